@@ -1,0 +1,1 @@
+"""Exporters: they read frame states and never call back into the simulation."""

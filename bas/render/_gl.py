@@ -1,0 +1,262 @@
+"""The one place that talks to OpenGL platforms: platform choice and the shared offscreen context.
+
+Three problems of headless pyrender are solved here, and only here (docs/rendering.md):
+
+* **Platform choice.** PyOpenGL picks its platform (EGL, OSMesa, GLX) from the environment
+  variable ``PYOPENGL_PLATFORM`` when ``OpenGL.platform`` is first imported, and never again.
+  :func:`select_platform` turns the renderer's explicit ``platform`` option into that variable
+  before the first OpenGL import, and raises :class:`RenderBackendError` if OpenGL was already
+  loaded with another platform (or the process already chose the other one).
+* **One context per process.** Deleting a pyrender ``OffscreenRenderer`` on EGL calls
+  ``eglTerminate`` on the display, which kills every other renderer of the process; creating one
+  costs ~100 ms. :func:`shared_context` keeps one context per process, resized per call and
+  released at interpreter exit; ``Renderer.close()`` only forgets its own meshes.
+* **Colour-only read-back.** pyrender's offscreen path always reads and linearises the depth
+  buffer (~3 ms at 640x480 on llvmpipe); the renderer here returns colour only.
+
+Importing this module does not import OpenGL.
+"""
+
+from __future__ import annotations
+
+import atexit
+import ctypes
+import ctypes.util
+import os
+import sys
+import threading
+
+import numpy as np
+
+__all__ = ["PLATFORMS", "RenderBackendError", "resolve_platform", "select_platform",
+           "shared_context"]
+
+PLATFORMS = ("egl", "osmesa")
+
+_lock = threading.RLock()
+_chosen_platform: str | None = None
+_context: "_SharedContext | None" = None
+
+
+class RenderBackendError(RuntimeError):
+    """The OpenGL platform cannot be used as asked (wrong platform already loaded, missing
+    system library, no EGL device)."""
+
+
+def resolve_platform(platform: str | None) -> str:
+    """The platform to use: ``platform`` if given, else ``$PYOPENGL_PLATFORM``, else ``"egl"``.
+
+    Raises
+    ------
+    ValueError
+        If the result is not one of :data:`PLATFORMS`.
+    """
+    source = "platform"
+    if platform is None:
+        platform, source = os.environ.get("PYOPENGL_PLATFORM", "egl"), "$PYOPENGL_PLATFORM"
+    platform = str(platform).lower()
+    if platform not in PLATFORMS:
+        raise ValueError(f"{source} must be one of {PLATFORMS} for headless rendering, "
+                         f"got {platform!r}")
+    return platform
+
+
+def _loaded_opengl_platform() -> str | None:
+    """Name of the platform PyOpenGL already loaded ("egl", "osmesa", "glx", ...), or None."""
+    module = sys.modules.get("OpenGL.platform")
+    if module is None or getattr(module, "PLATFORM", None) is None:
+        return None
+    name = type(module.PLATFORM).__module__.rsplit(".", 1)[-1]  # OpenGL.platform.egl -> egl
+    return name.lower()
+
+
+def _check_osmesa_library() -> None:
+    names = [ctypes.util.find_library("OSMesa"), "libOSMesa.so.8", "libOSMesa.so.6",
+             "libOSMesa.so"]
+    for name in names:
+        if not name:
+            continue
+        try:
+            ctypes.CDLL(name)
+            return
+        except OSError:
+            continue
+    raise RenderBackendError(
+        "platform='osmesa' needs the system library libOSMesa, which was not found "
+        "(Debian/Ubuntu: apt-get install libosmesa6; or use platform='egl')"
+    )
+
+
+def select_platform(platform: str | None) -> str:
+    """Fix the process's OpenGL platform before OpenGL is imported; return its name.
+
+    Call this before importing ``OpenGL`` or ``pyrender``. Calling it again with the same
+    platform is free.
+
+    Raises
+    ------
+    ValueError
+        For a platform name other than :data:`PLATFORMS`.
+    RenderBackendError
+        If the process already uses another platform (chosen here, or loaded by an earlier
+        ``import OpenGL.GL`` under another ``PYOPENGL_PLATFORM``), or if OSMesa is asked for and
+        libOSMesa is missing.
+    """
+    global _chosen_platform
+    platform = resolve_platform(platform)
+    with _lock:
+        if _chosen_platform is not None:
+            if platform != _chosen_platform:
+                raise RenderBackendError(
+                    f"this process already renders with platform={_chosen_platform!r}; "
+                    f"platform={platform!r} needs a new process (PyOpenGL loads one platform "
+                    "per process)"
+                )
+            return platform
+        loaded = _loaded_opengl_platform()
+        if loaded is not None and loaded != platform:
+            raise RenderBackendError(
+                f"OpenGL was already imported with the {loaded!r} platform, so "
+                f"platform={platform!r} cannot be used in this process; create the Renderer "
+                f"before anything imports OpenGL, or set PYOPENGL_PLATFORM={platform} before "
+                "starting Python"
+            )
+        if platform == "osmesa":
+            _check_osmesa_library()
+        os.environ["PYOPENGL_PLATFORM"] = platform
+        _chosen_platform = platform
+        return platform
+
+
+def _colour_renderer_class():
+    """pyrender's Renderer with a colour-only read-back (imported only after the platform)."""
+    import pyrender
+    from OpenGL import GL
+
+    class ColourRenderer(pyrender.Renderer):
+        def _read_main_framebuffer(self, scene, flags):
+            width, height = self._main_fb_dims
+            GL.glBindFramebuffer(GL.GL_READ_FRAMEBUFFER, self._main_fb_ms)
+            GL.glBindFramebuffer(GL.GL_DRAW_FRAMEBUFFER, self._main_fb)
+            GL.glBlitFramebuffer(0, 0, width, height, 0, 0, width, height,
+                                 GL.GL_COLOR_BUFFER_BIT, GL.GL_LINEAR)
+            GL.glBindFramebuffer(GL.GL_READ_FRAMEBUFFER, self._main_fb)
+            return _read_rgb(width, height)
+
+        def forget(self, meshes) -> None:
+            """Free the GL buffers of ``meshes`` if they are in this context."""
+            for mesh in set(meshes) & self._meshes:
+                for primitive in mesh.primitives:
+                    primitive.delete()
+                self._meshes.discard(mesh)
+
+    return ColourRenderer
+
+
+def _read_rgb(width: int, height: int) -> np.ndarray:
+    from OpenGL import GL
+
+    GL.glPixelStorei(GL.GL_PACK_ALIGNMENT, 1)  # rows of odd widths are not 4-byte padded
+    buf = GL.glReadPixels(0, 0, width, height, GL.GL_RGB, GL.GL_UNSIGNED_BYTE)
+    image = np.frombuffer(buf, dtype=np.uint8).reshape(height, width, 3)
+    return np.ascontiguousarray(image[::-1])  # GL's origin is the bottom-left corner
+
+
+class _SharedContext:
+    """One offscreen GL context and pyrender renderer for the whole process."""
+
+    def __init__(self, platform: str, width: int, height: int) -> None:
+        self.platform_name = platform
+        self._renderer_class = _colour_renderer_class()
+        self._platform = None
+        self._renderer = None
+        self._create(width, height)
+
+    def _create(self, width: int, height: int) -> None:
+        if self.platform_name == "egl":
+            from pyrender.platforms import egl
+
+            device_id = int(os.environ.get("EGL_DEVICE_ID", "0"))
+            try:
+                device = egl.get_device_by_index(device_id)
+                platform = egl.EGLPlatform(width, height, device=device)
+                platform.init_context()
+            except (AssertionError, RuntimeError, ValueError, OSError) as exc:
+                raise RenderBackendError(
+                    f"could not create an EGL context on device {device_id} "
+                    f"(EGL_DEVICE_ID): {exc!r}; is libEGL (Mesa or a GPU driver) installed?"
+                ) from exc
+        else:
+            from pyrender.platforms.osmesa import OSMesaPlatform
+
+            platform = OSMesaPlatform(width, height)
+            try:
+                platform.init_context()
+            except Exception as exc:  # PyOpenGL raises several kinds here
+                raise RenderBackendError(f"could not create an OSMesa context: {exc!r}") from exc
+        platform.make_current()
+        self._platform = platform
+        self._renderer = self._renderer_class(width, height)
+
+    def render(self, scene, width: int, height: int, flags: int) -> np.ndarray:
+        """Render ``scene`` at ``width`` x ``height``; (height, width, 3) uint8, colour only."""
+        import pyrender
+
+        with _lock:
+            self._platform.make_current()
+            if self._platform.supports_framebuffers():
+                self._renderer.viewport_width, self._renderer.viewport_height = width, height
+                return self._renderer.render(scene, flags | pyrender.RenderFlags.OFFSCREEN)
+            # OSMesa draws into a fixed-size client buffer: a new size needs a new context.
+            if (self._platform.viewport_width, self._platform.viewport_height) != (width, height):
+                self._destroy()
+                self._create(width, height)
+            self._renderer.render(scene, flags)
+            from OpenGL import GL
+
+            GL.glBindFramebuffer(GL.GL_READ_FRAMEBUFFER, 0)
+            GL.glReadBuffer(GL.GL_FRONT)
+            return _read_rgb(width, height)
+
+    def forget(self, meshes) -> None:
+        """Free the GL buffers of ``meshes`` (a closing renderer's scene)."""
+        with _lock:
+            if self._renderer is not None:
+                self._platform.make_current()
+                self._renderer.forget(meshes)
+
+    def _destroy(self) -> None:
+        if self._renderer is not None:
+            self._platform.make_current()
+            self._renderer.delete()
+            self._platform.delete_context()
+        self._renderer = None
+        self._platform = None
+
+
+def shared_context(platform: str | None, width: int, height: int) -> _SharedContext:
+    """The process's offscreen context, created on first use with ``platform``.
+
+    Raises
+    ------
+    RenderBackendError
+        As :func:`select_platform`, or if no context can be created.
+    """
+    global _context
+    platform = select_platform(platform)
+    with _lock:
+        if _context is None:
+            _context = _SharedContext(platform, width, height)
+        return _context
+
+
+@atexit.register
+def _release_at_exit() -> None:
+    global _context
+    with _lock:
+        if _context is not None:
+            try:
+                _context._destroy()
+            except Exception:  # the interpreter is going away; nothing left to report to
+                pass
+            _context = None

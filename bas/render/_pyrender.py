@@ -1,0 +1,168 @@
+"""The headless renderer: FrameState + Camera -> RGB image, with pyrender.
+
+The seed's virtual camera "draws the floor and all the cast" each frame as wire frames without
+hidden-line elimination (4.3.3); that is ``style="wireframe"``. ``style="shaded"`` draws lit
+solids for people who want to see depth. See docs/rendering.md for the cost model and the
+platform notes.
+"""
+
+from __future__ import annotations
+
+import numbers
+
+import numpy as np
+
+from bas.camera import Camera
+from bas.render import _gl
+from bas.state import FrameState
+
+__all__ = ["Renderer", "STYLES"]
+
+STYLES = ("wireframe", "shaded")
+DEFAULT_BACKGROUND = (0.93, 0.93, 0.93)
+
+
+def _size(width, height) -> tuple[int, int]:
+    for name, value in (("width", width), ("height", height)):
+        if not isinstance(value, numbers.Integral) or isinstance(value, bool) or value <= 0:
+            raise ValueError(f"Renderer: {name} must be a positive int (pixels), got {value!r}")
+    return int(width), int(height)
+
+
+def _background(background) -> tuple[float, ...]:
+    try:
+        b = np.asarray(background, dtype=float)
+    except (TypeError, ValueError) as exc:
+        raise ValueError(f"Renderer: background must be 3 or 4 floats in 0..1, "
+                         f"got {background!r}") from exc
+    if b.shape not in ((3,), (4,)) or not np.all((b >= 0.0) & (b <= 1.0)):
+        raise ValueError(f"Renderer: background must be 3 or 4 floats in 0..1, "
+                         f"got {background!r}")
+    if b.shape == (3,):
+        b = np.append(b, 1.0)
+    return tuple(float(x) for x in b)  # floats: pyrender reads integers as 0..255
+
+
+class Renderer:
+    """Renders frame states through a virtual camera into (H, W, 3) uint8 images.
+
+    The static part of the scene (floor, areas, props) is built once and rebuilt only when the
+    props' names, kinds, sizes or colours or the areas change; per frame the props are moved by
+    pose and the whole cast (every actor's limbs and every held prop) is drawn as one merged
+    mesh. All renderers of a process share one offscreen GL context (``_gl``).
+
+    Parameters
+    ----------
+    width, height : int
+        Image size, pixels.
+    style : {"wireframe", "shaded"}
+        ``wireframe``: unlit GL_LINES, no hidden-line elimination between figures beyond the
+        depth test (the seed's look). ``shaded``: lit solid boxes and props, directional key
+        light from above-left of the camera plus ambient, no shadows.
+    platform : {"egl", "osmesa"} or None
+        OpenGL platform; None uses ``$PYOPENGL_PLATFORM`` or else ``"egl"``. One per process.
+    background : 3 or 4 floats in 0..1
+        Clear colour (RGB or RGBA).
+    floor : (x_min, z_min, x_max, z_max) or None
+        Floor rectangle in metres; None derives it from the areas and props (docs/rendering.md).
+
+    Raises
+    ------
+    ValueError
+        On a bad size, style, platform name or background.
+    bas.render.RenderBackendError
+        If the GL platform cannot be used (see :func:`bas.render._gl.select_platform`).
+    """
+
+    def __init__(self, width: int, height: int, style: str = "wireframe",
+                 platform: str | None = None, background=DEFAULT_BACKGROUND, floor=None) -> None:
+        self._width, self._height = _size(width, height)
+        if style not in STYLES:
+            raise ValueError(f"Renderer: style must be one of {STYLES}, got {style!r}")
+        self._style = style
+        self._background = _background(background)
+        if floor is not None:
+            f = tuple(float(x) for x in floor)
+            if len(f) != 4 or f[0] >= f[2] or f[1] >= f[3]:
+                raise ValueError("Renderer: floor must be (x_min, z_min, x_max, z_max) with "
+                                 f"min < max, got {floor!r}")
+            floor = f
+        self._floor = floor
+        self._context = _gl.shared_context(platform, self._width, self._height)
+        self.platform = self._context.platform_name
+        from bas.render import _scene  # pyrender: only after the platform is fixed
+
+        self._scene_module = _scene
+        self._static = None
+        self._static_key = None
+        self._closed = False
+
+    @property
+    def width(self) -> int:
+        return self._width
+
+    @property
+    def height(self) -> int:
+        return self._height
+
+    @property
+    def style(self) -> str:
+        return self._style
+
+    def resize(self, width: int, height: int) -> None:
+        """Render later frames at ``width`` x ``height`` pixels (the static scene is kept)."""
+        self._width, self._height = _size(width, height)
+
+    def render(self, frame: FrameState, camera: Camera) -> np.ndarray:
+        """Draw ``frame`` as seen by ``camera``.
+
+        Returns
+        -------
+        (height, width, 3) uint8
+            RGB, row 0 at the top; a new writable array each call.
+
+        Raises
+        ------
+        RuntimeError
+            If the renderer was closed.
+        TypeError
+            If ``camera`` is not a :class:`bas.camera.Camera`.
+        """
+        if self._closed:
+            raise RuntimeError("Renderer.render: this renderer was closed")
+        if not isinstance(camera, Camera):
+            raise TypeError(f"Renderer.render: camera must be a bas.camera.Camera, "
+                            f"got {type(camera).__name__}")
+        sc = self._scene_module
+        key = sc.static_key(frame, self._style, self._floor)
+        if key != self._static_key:
+            self._drop_static()
+            self._static = sc.StaticScene(frame, self._style, self._floor, self._background)
+            self._static_key = key
+        self._static.update(frame, camera, self._width, self._height)
+        flags = sc.pyrender.RenderFlags.FLAT if self._style == "wireframe" else 0
+        return self._context.render(self._static.scene, self._width, self._height, flags)
+
+    @property
+    def floor_rect(self) -> tuple[float, float, float, float] | None:
+        """The floor rectangle of the current static scene (None before the first render)."""
+        return None if self._static is None else self._static.floor_rect
+
+    def _drop_static(self) -> None:
+        if self._static is not None:
+            self._context.forget(self._static.scene.meshes)
+        self._static = None
+        self._static_key = None
+
+    def close(self) -> None:
+        """Free this renderer's GL buffers; the process's shared context stays up for other
+        renderers and is released at interpreter exit. Calling it twice is harmless."""
+        if not self._closed:
+            self._drop_static()
+            self._closed = True
+
+    def __enter__(self) -> "Renderer":
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()

@@ -1,0 +1,221 @@
+"""Frame writers: a PNG sequence or an H.264 MP4, both atomic.
+
+Atomic means an interrupted or failed render leaves nothing that looks complete (DESIGN.md,
+"never half-written files"):
+
+* :class:`Mp4Writer` streams raw RGB frames to ffmpeg (``imageio_ffmpeg.write_frames``, the
+  ffmpeg bundled with imageio-ffmpeg, libx264, yuv420p) into a hidden ``.name.mp4.partial`` in
+  the same folder, and renames it to ``name.mp4`` only when the ``with`` block ends normally.
+* :class:`PngSequenceWriter` writes ``frame_00001.png, frame_00002.png, ...`` (1-based, in the
+  order written) into a hidden temporary sibling folder and moves it into place, replacing an
+  older output of the same name, only when the ``with`` block ends normally.
+
+On an exception inside the ``with`` block the partial output is removed and the exception
+propagates. Frames are (H, W, 3) uint8 RGB arrays, row 0 at the top (what ``Renderer.render``
+returns). No OpenGL here.
+"""
+
+from __future__ import annotations
+
+import os
+import shutil
+import tempfile
+from fractions import Fraction
+from pathlib import Path
+
+import numpy as np
+
+__all__ = ["PngSequenceWriter", "Mp4Writer"]
+
+
+def _check_frame(frame, size: tuple[int, int] | None, who: str) -> np.ndarray:
+    a = np.asarray(frame)
+    if a.dtype != np.uint8 or a.ndim != 3 or a.shape[2] != 3:
+        raise ValueError(f"{who}: a frame must be an (H, W, 3) uint8 array, "
+                         f"got shape {a.shape} dtype {a.dtype}")
+    if size is not None and (a.shape[1], a.shape[0]) != size:
+        raise ValueError(f"{who}: frame is {a.shape[1]}x{a.shape[0]} pixels, the writer was "
+                         f"opened for {size[0]}x{size[1]}")
+    return np.ascontiguousarray(a)
+
+
+class PngSequenceWriter:
+    """Writes ``out_dir/frame_00001.png, ...``; the folder appears only on success.
+
+    Parameters
+    ----------
+    out_dir : path
+        The folder to create (or replace, on success). Its parent is created if needed.
+    compress_level : int
+        zlib level 0-9 for PIL (6 is PIL's default; 1 is about twice as fast, larger files).
+
+    Raises
+    ------
+    ValueError
+        If ``out_dir`` exists and is not a folder.
+    """
+
+    def __init__(self, out_dir, compress_level: int = 6) -> None:
+        self.path = Path(out_dir)
+        if self.path.exists() and not self.path.is_dir():
+            raise ValueError(f"PngSequenceWriter: {self.path} exists and is not a folder")
+        self.path.parent.mkdir(parents=True, exist_ok=True)
+        self._tmp = Path(tempfile.mkdtemp(prefix=f".{self.path.name}.", suffix=".partial",
+                                          dir=self.path.parent))
+        self._compress_level = int(compress_level)
+        self._count = 0
+        self._size: tuple[int, int] | None = None
+        self._done = False
+
+    @property
+    def frames_written(self) -> int:
+        return self._count
+
+    def write(self, frame) -> Path:
+        """Add one frame; returns the name it will have in ``out_dir`` once closed."""
+        from PIL import Image
+
+        if self._done:
+            raise RuntimeError("PngSequenceWriter.write: the writer is closed")
+        a = _check_frame(frame, self._size, "PngSequenceWriter")
+        self._size = (a.shape[1], a.shape[0])
+        self._count += 1
+        name = f"frame_{self._count:05d}.png"
+        Image.fromarray(a).save(self._tmp / name, compress_level=self._compress_level)
+        return self.path / name
+
+    def close(self) -> None:
+        """Move the finished sequence into place, replacing an older ``out_dir``."""
+        if self._done:
+            return
+        self._done = True
+        old = None
+        if self.path.exists():
+            old = Path(tempfile.mkdtemp(prefix=f".{self.path.name}.", suffix=".old",
+                                        dir=self.path.parent))
+            os.replace(self.path, old / self.path.name)
+        os.replace(self._tmp, self.path)
+        if old is not None:
+            shutil.rmtree(old, ignore_errors=True)
+
+    def abort(self) -> None:
+        """Throw away what was written; ``out_dir`` (and any older output there) is untouched."""
+        self._done = True
+        shutil.rmtree(self._tmp, ignore_errors=True)
+
+    def __enter__(self) -> "PngSequenceWriter":
+        return self
+
+    def __exit__(self, exc_type, exc, tb) -> None:
+        if exc_type is None:
+            self.close()
+        else:
+            self.abort()
+
+
+class _Abort(BaseException):
+    """Thrown into imageio-ffmpeg's generator so that it kills ffmpeg instead of waiting."""
+
+
+class Mp4Writer:
+    """Streams frames to an H.264 (libx264, yuv420p) MP4 at ``fps``; the file appears on success.
+
+    Parameters
+    ----------
+    path : path
+        The ``.mp4`` to create (replaced on success if it exists). Its folder is created if
+        needed.
+    fps : positive int, float or Fraction
+        Frame rate stored in the file.
+    size : (width, height) int
+        Frame size in pixels; every frame must have it. Sizes not divisible by 16 are encoded as
+        they are (``macro_block_size=1``: no silent resize). yuv420p needs even sizes, so an odd
+        width or height is padded with one black column or row at the right or bottom.
+    crf : int
+        x264 constant rate factor (0 lossless .. 51 worst; 18 looks lossless for these images).
+
+    Raises
+    ------
+    ValueError
+        On a bad fps or size.
+    """
+
+    def __init__(self, path, fps, size, crf: int = 18) -> None:
+        import imageio_ffmpeg
+
+        self.path = Path(path)
+        if not isinstance(fps, (int, float, Fraction)) or isinstance(fps, bool) or not fps > 0:
+            raise ValueError(f"Mp4Writer: fps must be a positive number, got {fps!r}")
+        try:
+            width, height = (int(s) for s in size)
+        except (TypeError, ValueError) as exc:
+            raise ValueError(f"Mp4Writer: size must be (width, height), got {size!r}") from exc
+        if width <= 0 or height <= 0:
+            raise ValueError(f"Mp4Writer: size must be positive, got {size!r}")
+        self.fps, self.size = fps, (width, height)
+        self.path.parent.mkdir(parents=True, exist_ok=True)
+        self._partial = self.path.with_name(f".{self.path.name}.partial")
+        output_params = ["-f", "mp4", "-crf", str(int(crf))]
+        if width % 2 or height % 2:
+            output_params += ["-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2"]
+        self._gen = imageio_ffmpeg.write_frames(
+            str(self._partial), self.size, pix_fmt_in="rgb24", pix_fmt_out="yuv420p", fps=fps,
+            codec="libx264", quality=None, macro_block_size=1, ffmpeg_log_level="error",
+            output_params=output_params)
+        self._gen.send(None)  # starts ffmpeg
+        self._count = 0
+        self._done = False
+
+    @property
+    def frames_written(self) -> int:
+        return self._count
+
+    def write(self, frame) -> None:
+        """Send one (height, width, 3) uint8 frame to ffmpeg."""
+        if self._done:
+            raise RuntimeError("Mp4Writer.write: the writer is closed")
+        self._gen.send(_check_frame(frame, self.size, "Mp4Writer"))
+        self._count += 1
+
+    def close(self) -> None:
+        """Finish the file and rename it into place.
+
+        Raises
+        ------
+        RuntimeError
+            If no frame was written or ffmpeg left no output (the partial file is removed).
+        """
+        if self._done:
+            return
+        self._done = True
+        try:
+            self._gen.close()  # waits for ffmpeg to finish the file
+        except BaseException:
+            self._partial.unlink(missing_ok=True)
+            raise
+        if self._count == 0 or not self._partial.is_file() or self._partial.stat().st_size == 0:
+            self._partial.unlink(missing_ok=True)
+            raise RuntimeError(f"Mp4Writer: no video written to {self.path} "
+                               f"({self._count} frames sent; ffmpeg produced no file)")
+        os.replace(self._partial, self.path)
+
+    def abort(self) -> None:
+        """Stop ffmpeg and delete the partial file; ``path`` is untouched."""
+        if self._done:
+            return
+        self._done = True
+        try:
+            self._gen.throw(_Abort())
+        except (_Abort, StopIteration):
+            pass
+        finally:
+            self._partial.unlink(missing_ok=True)
+
+    def __enter__(self) -> "Mp4Writer":
+        return self
+
+    def __exit__(self, exc_type, exc, tb) -> None:
+        if exc_type is None:
+            self.close()
+        else:
+            self.abort()

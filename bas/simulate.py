@@ -1,0 +1,248 @@
+"""The headless simulation: the world of one session and its frame loop.
+
+:class:`World` gathers the decor, the cast and the Motion Library, schedules skills on actors
+and advances every actor one frame at a time, yielding an immutable :class:`bas.state.FrameState`
+per frame (DESIGN.md, data flow). It imports numpy only.
+
+Example
+-------
+>>> from bas.figures import builtin_figure
+>>> w = World(fps=25, figures={"human": builtin_figure("human")})
+>>> _ = w.create_actor("ann")
+>>> inv = w.run_skill("ann", "nod")
+>>> states = list(w.run(inv.duration + 1))
+"""
+
+from __future__ import annotations
+
+import itertools
+from dataclasses import dataclass, field
+from types import MappingProxyType
+from typing import Any, Callable, Iterator
+
+import numpy as np
+
+from bas.cast import Actor, Cast, CastError
+from bas.decor import Decor
+from bas.figure import Figure
+from bas.motion import Completion, Process, SkillContext, SkillError
+from bas.state import ActorState, AreaState, FrameState, PropState, readonly
+
+__all__ = ["World", "Invocation"]
+
+
+@dataclass(frozen=True)
+class Invocation:
+    """What scheduling a skill returned: its process number, the frame it ends at (if known
+    when scheduled) and any warnings (clamped bends)."""
+
+    process: int
+    actor: str
+    skill: str
+    start: int
+    end: int | None
+    warnings: tuple[str, ...] = ()
+
+    @property
+    def duration(self) -> int:
+        return 0 if self.end is None else self.end - self.start
+
+
+class World:
+    """One animation session: decor, cast, skills and the clock.
+
+    Parameters
+    ----------
+    fps : int
+        Frames per second of the animation.
+    figures : mapping of name -> Figure
+        The figures actors can be created with; the first is the default.
+    library : SkillLibrary, optional
+        Defaults to the shipped skills checked against the default figure.
+
+    Attributes
+    ----------
+    time : int
+        The frame the next :meth:`step` computes. Commands issued now act from this frame.
+    """
+
+    def __init__(self, fps: int = 25, figures: dict[str, Figure] | None = None,
+                 library=None):
+        if figures is None:
+            from bas.figures import builtin_figure  # the YAML loader, outside the core
+
+            figures = {"human": builtin_figure("human")}
+        if int(fps) <= 0:
+            raise ValueError(f"fps must be a positive integer, got {fps}")
+        self.fps = int(fps)
+        self.figures = dict(figures)
+        self.default_figure = next(iter(self.figures))
+        if library is None:
+            from bas.skills import SkillLibrary
+
+            library = SkillLibrary.default(self.figures[self.default_figure])
+        self.library = library
+        self.decor = Decor()
+        self.cast = Cast()
+        self.time = 0
+        self.camera = ""
+        self.warnings: list[str] = []
+        self.listeners: list[Callable[[Completion], None]] = []
+        self.completions: list[Completion] = []
+        self._process_numbers = itertools.count(1)
+        self.last_state: FrameState | None = None
+
+    # -- the cast -------------------------------------------------------------------------
+    def create_actor(self, name: str, figure: str | None = None, position=(0.0, 0.0),
+                     facing_deg: float = 0.0, colour=(0.8, 0.8, 0.8)) -> Actor:
+        fig_name = figure or self.default_figure
+        if fig_name not in self.figures:
+            raise CastError(f"unknown figure {fig_name!r}; known: {', '.join(self.figures)}")
+        return self.cast.create_actor(name, self.figures[fig_name], position, facing_deg, colour)
+
+    def destroy_actor(self, name: str) -> None:
+        actor = self.cast.actor(name)
+        for p in list(actor.motion.processes.values()):
+            self.end_process(actor, p, ok=False, reason=f"actor {name!r} was removed")
+        self.cast.destroy_actor(name)
+
+    # -- skills ---------------------------------------------------------------------------
+    def run_skill(self, actor: str, skill: str, *args: Any, process: int | None = None,
+                  **kwargs: Any) -> Invocation:
+        """Schedule ``skill`` on ``actor`` from frame :attr:`time` on.
+
+        Returns
+        -------
+        Invocation
+            The process number; its :class:`Completion` comes through :attr:`listeners` and
+            :meth:`step`'s completions when the skill's last move ends.
+
+        Raises
+        ------
+        SkillError
+            Unknown skill (with the nearest names), limb, axis or bad parameters; nothing is
+            scheduled then.
+        CastError
+            Unknown actor.
+        """
+        a = self.cast.actor(actor)
+        number = next(self._process_numbers) if process is None else int(process)
+        if number in a.motion.processes:
+            raise SkillError(f"process {number} is already running on {actor!r}")
+        proc = Process(number, skill, actor, self.time)
+        a.motion.processes[number] = proc
+        ctx = SkillContext(self, a, proc, self.time)
+        try:
+            self.library.expand(skill, ctx, *args, **kwargs)
+        except Exception:
+            a.motion.drop_process(number)  # all or nothing
+            raise
+        if proc.callback_frame is None and not proc.done:
+            proc.callback_frame = proc.last_move_end
+        return Invocation(number, actor, skill, self.time, proc.callback_frame,
+                          tuple(proc.warnings))
+
+    def cancel(self, actor: str, process: int | None = None, reason: str = "cancelled") -> None:
+        """Stop a process (or every process) of an actor: its pending moves are dropped and a
+        failure completion is sent. Bends already running finish."""
+        a = self.cast.actor(actor)
+        for p in list(a.motion.processes.values()):
+            if process is None or p.number == process:
+                self.end_process(a, p, ok=False, reason=reason)
+
+    def end_process(self, actor: Actor, proc: Process, ok: bool, reason: str = "") -> None:
+        if proc.done:
+            return
+        proc.done = True
+        actor.motion.drop_process(proc.number)
+        c = Completion(proc.number, actor.name, proc.skill, self.time if not ok else
+                       int(proc.callback_frame if proc.callback_frame is not None
+                           else self.time), ok, reason)
+        self.completions.append(c)
+        for fn in self.listeners:
+            fn(c)
+
+    # -- the frame loop -------------------------------------------------------------------
+    def step(self) -> FrameState:
+        """Compute frame :attr:`time`, return its state and advance the clock."""
+        f = self.time
+        self.completions = []
+        busy = [a for a in self.cast.actors.values() if a.motion.next_frame <= f]
+        post: list[tuple[Actor, Any]] = []
+        for a in busy:  # 1. bends start (their start angle is the angle at f - 1)
+            for m in a.motion.pop_due(f):
+                if m.kind in ("bend", "pivot"):
+                    a.pool.bend(a.row, m.limb, m.axis, m.target, m.start, m.duration)
+                if m.kind != "bend":
+                    post.append((a, m))
+        for pool in self.cast.pools.values():  # 2. interpolate, traverse, fix
+            pool.advance(f)
+            pool.solve()
+        for a, m in post:  # 3. fixes, pivot anchors and actions act on the pose of frame f
+            if m.kind == "fix":
+                a.pool.fix(a.row, m.limb)
+            elif m.kind == "pivot":
+                self._start_pivot(a, m)
+            elif m.fn is not None:
+                m.fn()
+        self.cast.update_held()  # 4. held props follow their hands (equation 4)
+        for a in busy:
+            for p in a.motion.due_processes(f):
+                self._callback(a, p, f)
+        state = self.snapshot()
+        self.last_state = state
+        self.time = f + 1
+        return state
+
+    def _start_pivot(self, a: Actor, m) -> None:
+        previous = int(a.pool.fixed_limb[a.row])
+        a.pool.fix(a.row, m.limb)
+
+        def restore():
+            if int(a.pool.fixed_limb[a.row]) == m.limb:
+                a.pool.fix(a.row, previous)
+
+        from bas.motion import Move, _seq
+
+        a.motion.schedule(Move(m.start + m.duration, next(_seq), "call", m.process, fn=restore))
+
+    def _callback(self, a: Actor, p: Process, f: int) -> None:
+        then, p.then = p.then, None
+        if then is None:
+            self.end_process(a, p, ok=True)
+            return
+        p.callback_frame = None
+        ctx = SkillContext(self, a, p, f)
+        try:
+            then(ctx)
+        except SkillError as e:
+            self.end_process(a, p, ok=False, reason=str(e))
+            return
+        if not p.done and (p.callback_frame is None or p.callback_frame <= f):
+            p.callback_frame = f
+            self.end_process(a, p, ok=True)
+
+    def run(self, frames: int) -> Iterator[FrameState]:
+        """Step ``frames`` times, yielding each frame's state."""
+        for _ in range(int(frames)):
+            yield self.step()
+
+    # -- the frame state ------------------------------------------------------------------
+    def snapshot(self) -> FrameState:
+        """The immutable state of the last computed frame."""
+        actors = {}
+        for name, a in self.cast.actors.items():
+            pool, r, fig = a.pool, a.row, a.figure
+            fixed = np.zeros(pool.L, dtype=bool)
+            if pool.fixed_limb[r] >= 0:
+                fixed[pool.fixed_limb[r]] = True
+            actors[name] = ActorState(
+                name, fig.name, a.colour, fig.names, fig.parents,
+                readonly(pool.limb2world[r].copy()), readonly(pool.tip[r].copy()),
+                readonly(fixed), readonly(pool.angles[r].copy()), fig.widths, fig.radius)
+        props = {n: PropState(n, p.kind, p.size, p.colour, readonly(p.prop2world.copy()),
+                              "/".join(p.held_by) if p.held_by else "", p.shape)
+                 for n, p in self.cast.props.items()}
+        areas = tuple(AreaState(a.name, a.colour, a.rect) for a in self.decor.areas.values())
+        return FrameState(self.time, self.fps, MappingProxyType(actors), MappingProxyType(props),
+                          areas, self.camera)

@@ -1,0 +1,174 @@
+"""Pose state of every actor of one figure: DOF angles, bends, forward kinematics, fix.
+
+The seed's ``Skeleton`` (4.2.4) holds one figure's limbs and DOFs; here a
+:class:`SkeletonPool` holds the same data for *all* actors of one figure in arrays, so that one
+frame costs a fixed number of numpy operations however many actors there are (the traversal
+from ``body``, proximal to distal, runs level by level of the limb tree over every actor at once).
+
+Operators (seed 4.2.3, DESIGN.md):
+
+* ``bend``: one DOF towards a target angle by linear interpolation between a start and an end
+  frame (the seed's ``ProcessInstruction``/``TickDof``); a new bend on a DOF replaces the running
+  one from the DOF's current angle.
+* ``fix``: one limb keeps its world pose while the rest of the body moves relative to it. After
+  the traversal from ``body`` the whole figure is moved rigidly by
+  ``C = fixed2world @ inv(limb2world)``, which puts the fixed limb back where it was; the actor's
+  floor frame (``base``) takes the same correction, so the displacement persists. This is how a
+  walking figure moves forward: nothing translates the root.
+* ``pivot`` is a bend during which the bent limb is the fixed one (the distal chain stays still and
+  the rest of the figure rotates about the joint); it is scheduled by :mod:`bas.motion`.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from bas.figure import Figure
+from bas.geometry import rigid_inverses, rotations3_x, rotations3_y, rotations3_z
+
+__all__ = ["SkeletonPool"]
+
+
+class SkeletonPool:
+    """Arrays of pose state for the actors of one figure.
+
+    Rows are actors; a row is stable until an actor is removed (:meth:`remove` compacts and
+    returns the new row of every remaining actor).
+
+    Attributes (A actors, L limbs)
+    ------------------------------
+    angles : (A, L, 3) float64, degrees, columns X, Y, Z
+    base : (A, 4, 4) float64
+        Each actor's floor frame: where ``body``'s joint offset is measured from.
+    limb2world : (A, L, 4, 4) float64, the result of :meth:`solve`
+    tip : (A, L, 3) float64, world position of every limb's distal end
+    fixed_limb : (A,) int, the fixed limb or -1
+    fixed2world : (A, 4, 4) float64, the world pose the fixed limb keeps
+    """
+
+    def __init__(self, figure: Figure):
+        self.figure = figure
+        L = len(figure.limbs)
+        self.L = L
+        self.angles = np.zeros((0, L, 3))
+        self.bend_from = np.zeros((0, L, 3))
+        self.bend_to = np.zeros((0, L, 3))
+        self.bend_t0 = np.zeros((0, L, 3))
+        self.bend_t1 = np.zeros((0, L, 3))
+        self.bending = np.zeros((0, L, 3), dtype=bool)
+        self.base = np.zeros((0, 4, 4))
+        self.fixed_limb = np.zeros(0, dtype=np.int64)
+        self.fixed2world = np.zeros((0, 4, 4))
+        self.limb2world = np.zeros((0, L, 4, 4))
+        self.tip = np.zeros((0, L, 3))
+        self._local = np.zeros((0, L, 4, 4))
+        self._arange_l = np.arange(L)
+
+    def __len__(self) -> int:
+        return self.angles.shape[0]
+
+    # -- actors ---------------------------------------------------------------------------
+    def add(self, base: np.ndarray) -> int:
+        """Add an actor in the rest pose with floor frame ``base`` (4, 4); returns its row."""
+        L = self.L
+        grow = lambda a, row: np.concatenate([a, row[None]], axis=0)  # noqa: E731
+        self.angles = grow(self.angles, np.zeros((L, 3)))
+        self.bend_from = grow(self.bend_from, np.zeros((L, 3)))
+        self.bend_to = grow(self.bend_to, np.zeros((L, 3)))
+        self.bend_t0 = grow(self.bend_t0, np.zeros((L, 3)))
+        self.bend_t1 = grow(self.bend_t1, np.zeros((L, 3)))
+        self.bending = grow(self.bending, np.zeros((L, 3), dtype=bool))
+        self.base = grow(self.base, np.asarray(base, dtype=float))
+        self.fixed_limb = np.append(self.fixed_limb, -1)
+        self.fixed2world = grow(self.fixed2world, np.eye(4))
+        self.limb2world = grow(self.limb2world, np.zeros((L, 4, 4)))
+        self.tip = grow(self.tip, np.zeros((L, 3)))
+        self._local = grow(self._local, np.zeros((L, 4, 4)))
+        row = len(self) - 1
+        self.solve(rows=np.array([row]))
+        return row
+
+    def remove(self, row: int) -> None:
+        """Remove an actor; rows after it shift down by one."""
+        for name in ("angles", "bend_from", "bend_to", "bend_t0", "bend_t1", "bending", "base",
+                     "fixed_limb", "fixed2world", "limb2world", "tip", "_local"):
+            setattr(self, name, np.delete(getattr(self, name), row, axis=0))
+
+    # -- operators ------------------------------------------------------------------------
+    def bend(self, row: int, limb: int, axis: int, target_deg: float, start: int,
+             duration: int) -> None:
+        """Start a bend of one DOF from its current angle to ``target_deg`` (already clamped),
+        reaching it exactly at frame ``start + duration``. Replaces a running bend."""
+        self.bend_from[row, limb, axis] = self.angles[row, limb, axis]
+        self.bend_to[row, limb, axis] = target_deg
+        self.bend_t0[row, limb, axis] = start
+        self.bend_t1[row, limb, axis] = start + max(int(duration), 0)
+        self.bending[row, limb, axis] = True
+
+    def fix(self, row: int, limb: int) -> None:
+        """Fix ``limb`` (-1 releases) at its current world pose (from the last :meth:`solve`)."""
+        self.fixed_limb[row] = limb
+        if limb >= 0:
+            self.fixed2world[row] = self.limb2world[row, limb]
+
+    # -- per frame ------------------------------------------------------------------------
+    def advance(self, frame: int) -> None:
+        """Set every running bend's DOF to its linear interpolation at ``frame``."""
+        b = self.bending
+        if not b.any():
+            return
+        t0, t1 = self.bend_t0[b], self.bend_t1[b]
+        span = t1 - t0
+        u = np.where(span > 0, (frame - t0) / np.where(span > 0, span, 1.0), 1.0)
+        u = np.clip(u, 0.0, 1.0)
+        f, to = self.bend_from[b], self.bend_to[b]
+        # Exactly the target at the end frame (no rounding drift from increments).
+        self.angles[b] = np.where(u >= 1.0, to, f + (to - f) * u)
+        done = np.zeros_like(b)
+        done[b] = frame >= t1
+        self.bending &= ~done
+
+    def solve(self, rows: np.ndarray | None = None) -> None:
+        """Forward kinematics from ``body``, proximal to distal, then the fix correction.
+
+        Updates :attr:`limb2world`, :attr:`tip` and (for fixed actors) :attr:`base`. With
+        ``rows`` only those actors are solved.
+        """
+        fig = self.figure
+        sel = slice(None) if rows is None else rows
+        ang = self.angles[sel]
+        if ang.shape[0] == 0:
+            return
+        r = np.stack([rotations3_x(ang[..., 0]), rotations3_y(ang[..., 1]),
+                      rotations3_z(ang[..., 2])])  # (3, A, L, 3, 3)
+        o = fig.orders  # (L, 3)
+        li = self._arange_l
+        rot = r[o[:, 0], :, li] @ r[o[:, 1], :, li] @ r[o[:, 2], :, li]  # (L, A, 3, 3)
+        local = np.zeros(ang.shape[:2] + (4, 4))
+        local[..., :3, :3] = np.swapaxes(rot, 0, 1)
+        local[..., :3, 3] = fig.offsets
+        local[..., 3, 3] = 1.0
+        # Traverse relative to the floor frame, then place: base @ rel. For a fixed actor the
+        # base is solved from the fixed pose, base = fixed2world @ inv(rel[fixed]), rather than
+        # corrected incrementally, so rounding errors cannot accumulate frame after frame.
+        rel = np.empty_like(local)
+        root = fig.root
+        rel[:, root] = local[:, root]
+        for level in fig.levels[1:]:
+            rel[:, level] = rel[:, fig.parents[level]] @ local[:, level]
+        base = self.base[sel]
+        fixed = self.fixed_limb[sel]
+        fx = np.flatnonzero(fixed >= 0)
+        if fx.size:
+            base = base.copy()
+            base[fx] = self.fixed2world[sel][fx] @ rigid_inverses(rel[fx, fixed[fx]])
+            if rows is None:
+                self.base[fx] = base[fx]
+            else:
+                self.base[rows[fx]] = base[fx]
+        world = base[:, None] @ rel
+        tip = np.einsum("alij,lj->ali", world[..., :3, :3], fig.tips) + world[..., :3, 3]
+        if rows is None:
+            self.limb2world, self.tip = world, tip
+        else:
+            self.limb2world[rows], self.tip[rows] = world, tip

@@ -1,0 +1,9 @@
+"""The Motion Library: the skill language, the procedural table and the shipped procedures."""
+
+from bas.skills.language import SkillDefinition, SkillSyntaxError, parse_skills
+from bas.skills.library import SKILL_DIR, SkillLibrary, convert_args
+from bas.skills.registry import PROCEDURES, procedure
+from bas.skills import gestures  # noqa: F401  (registers the procedures)
+
+__all__ = ["SkillDefinition", "SkillSyntaxError", "parse_skills", "SkillLibrary", "SKILL_DIR",
+           "PROCEDURES", "procedure", "convert_args"]

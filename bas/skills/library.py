@@ -1,0 +1,187 @@
+"""The Motion Library (seed 4.3.4): the table of interpreted skills, then the procedures."""
+
+from __future__ import annotations
+
+import difflib
+import inspect
+from pathlib import Path
+from typing import Any, Callable, Iterable
+
+from bas.figure import Figure
+from bas.motion import SkillContext, SkillError
+from bas.skills.language import (SkillDefinition, SkillSyntaxError, check_against_figure,
+                                 parse_skills)
+from bas.skills.registry import PROCEDURES
+
+__all__ = ["SkillLibrary", "SKILL_DIR", "convert_args"]
+
+# The shipped skill files: the top-level skills/ folder of the project.
+SKILL_DIR = Path(__file__).resolve().parents[2] / "skills"
+
+
+class SkillLibrary:
+    """Skills by name: interpreted definitions first, procedures second (seed 4.3.4).
+
+    Parameters
+    ----------
+    figure : Figure
+        The figure skill files are checked against when loaded (limb names, DOFs).
+    procedures : mapping of name -> callable, optional
+        Defaults to every registered procedure (:data:`bas.skills.registry.PROCEDURES`).
+    """
+
+    def __init__(self, figure: Figure, procedures: dict[str, Callable] | None = None):
+        self.figure = figure
+        self.table: dict[str, SkillDefinition] = {}
+        self.procedures: dict[str, Callable] = dict(PROCEDURES if procedures is None
+                                                    else procedures)
+
+    @classmethod
+    def default(cls, figure: Figure, extra_dirs: Iterable[str | Path] = ()) -> "SkillLibrary":
+        """The shipped skills (``skills/*.skill`` and every procedure) plus ``extra_dirs``."""
+        lib = cls(figure)
+        if SKILL_DIR.is_dir():
+            lib.load_dir(SKILL_DIR)
+        for d in extra_dirs:
+            lib.load_dir(d)
+        return lib
+
+    def load_text(self, text: str, file: str = "<string>") -> list[str]:
+        """Add the skills of one file's text; returns their names.
+
+        Raises
+        ------
+        SkillSyntaxError
+            ``file:line:col: message`` for a syntax error, an unknown limb or axis, or a name
+            defined twice.
+        """
+        skills = parse_skills(text, file)
+        for s in skills:
+            check_against_figure(s, self.figure)
+            if s.name in self.table:
+                old = self.table[s.name]
+                raise SkillSyntaxError(file, s.line, 1, f"skill {s.name!r} is already defined "
+                                                       f"at {old.file}:{old.line}")
+        for s in skills:
+            self.table[s.name] = s
+        return [s.name for s in skills]
+
+    def load_file(self, path: str | Path) -> list[str]:
+        path = Path(path)
+        return self.load_text(path.read_text(encoding="utf-8"), str(path))
+
+    def load_dir(self, directory: str | Path) -> list[str]:
+        """Load every ``*.skill`` file of a folder, in name order."""
+        names: list[str] = []
+        for p in sorted(Path(directory).glob("*.skill")):
+            names += self.load_file(p)
+        return names
+
+    def register(self, name: str, fn: Callable) -> None:
+        """Add a procedural skill to this library only."""
+        self.procedures[name] = fn
+
+    def names(self) -> list[str]:
+        return sorted(set(self.table) | set(self.procedures))
+
+    def __contains__(self, name: str) -> bool:
+        return name in self.table or name in self.procedures
+
+    def unknown_message(self, name: str) -> str:
+        near = difflib.get_close_matches(name, self.names(), n=3, cutoff=0.4)
+        hint = f"; did you mean {', '.join(near)}?" if near else ""
+        return f"unknown skill {name!r}{hint}"
+
+    def lookup(self, name: str) -> SkillDefinition | Callable:
+        """The interpreted definition or, failing that, the procedure named ``name``.
+
+        Raises
+        ------
+        SkillError
+            With the nearest known names.
+        """
+        if name in self.table:
+            return self.table[name]
+        if name in self.procedures:
+            return self.procedures[name]
+        raise SkillError(self.unknown_message(name))
+
+    def expand(self, name: str, ctx: SkillContext, *args: Any, **kwargs: Any) -> None:
+        """Expand skill ``name`` into moves of ``ctx``'s actor and process."""
+        skill = self.lookup(name)
+        if isinstance(skill, SkillDefinition):
+            if args or kwargs:
+                raise SkillError(f"skill {name!r} is interpreted and takes no parameters")
+            _expand_interpreted(skill, ctx)
+        else:
+            try:
+                inspect.signature(skill).bind(ctx, *args, **kwargs)
+            except TypeError as e:
+                raise SkillError(f"skill {name!r}{signature_text(skill)}: {e}") from None
+            skill(ctx, *args, **kwargs)
+
+
+def _expand_interpreted(skill: SkillDefinition, ctx: SkillContext) -> None:
+    for kf in skill.keyframes:
+        ctx.start(kf.start)
+        for op in kf.operations:
+            if op.kind == "bend":
+                ctx.bend(op.limb, op.axis, op.degrees, op.frames)
+            elif op.kind == "pivot":
+                ctx.pivot(op.limb, op.axis, op.degrees, op.frames)
+            elif op.kind == "fix":
+                ctx.fix(op.limb)
+            else:
+                ctx.fix(None)
+    ctx.save_callback(skill.duration)
+
+
+def signature_text(fn: Callable) -> str:
+    """``(times: int = 3, arm: str = 'right')``: a procedure's parameters after the context."""
+    params = list(inspect.signature(fn).parameters.values())[1:]
+    return "(" + ", ".join(str(p) for p in params) + ")"
+
+
+_CONVERT = {int: int, float: float, str: str, "int": int, "float": float, "str": str}
+
+
+def _to_bool(word: str) -> bool:
+    w = word.lower()
+    if w in ("1", "true", "yes", "on"):
+        return True
+    if w in ("0", "false", "no", "off"):
+        return False
+    raise ValueError(f"expected true or false, got {word!r}")
+
+
+def convert_args(fn: Callable, words: list[str], named: dict[str, str]) -> tuple[list, dict]:
+    """Convert the string parameters of a command to a procedure's annotated types.
+
+    Raises
+    ------
+    SkillError
+        Unknown parameter name or a value that does not convert.
+    """
+    params = list(inspect.signature(fn).parameters.values())[1:]
+    by_name = {p.name: p for p in params}
+
+    def conv(p: inspect.Parameter, word: str):
+        ann = p.annotation
+        try:
+            if ann in (bool, "bool"):
+                return _to_bool(word)
+            return _CONVERT.get(ann, lambda w: w)(word)
+        except ValueError:
+            raise SkillError(f"parameter {p.name!r} of {getattr(fn, 'skill_name', fn.__name__)}"
+                             f" expects {getattr(ann, '__name__', ann)}, got {word!r}") from None
+
+    args = [conv(params[i], w) if i < len(params) else w for i, w in enumerate(words)]
+    kwargs = {}
+    for k, v in named.items():
+        if k not in by_name:
+            near = difflib.get_close_matches(k, list(by_name), n=2)
+            hint = f"; did you mean {', '.join(near)}?" if near else ""
+            raise SkillError(f"skill {getattr(fn, 'skill_name', fn.__name__)!r} has no "
+                             f"parameter {k!r}{hint} (parameters: {signature_text(fn)})")
+        kwargs[k] = conv(by_name[k], v)
+    return args, kwargs

@@ -1,0 +1,420 @@
+"""Renderer, camera and frame writers.
+
+Golden images (tests/golden/*.png, 160x120) are compared with a tolerance that survives a Mesa
+minor version: a pixel "differs" when any channel differs by more than GOLDEN_CHANNEL_TOL, and
+at most GOLDEN_MAX_FRACTION of the pixels may differ. Regenerate them (then look at them!) with
+
+    BAS_UPDATE_GOLDEN=1 .venv/bin/python -m pytest tests/test_render.py
+
+On a mismatch the test writes ``<name>_actual.png`` and ``<name>_diff.png`` under its tmp_path
+and names them in the assertion message.
+"""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+from pathlib import Path
+from types import MappingProxyType
+
+import numpy as np
+import pytest
+from PIL import Image
+
+from bas import geometry as g
+from bas.camera import Camera, default_camera
+from bas.render import Mp4Writer, PngSequenceWriter, RenderBackendError, Renderer
+from bas.state import ActorState, AreaState, FrameState, PropState
+
+GOLDEN_DIR = Path(__file__).parent / "golden"
+GOLDEN_CHANNEL_TOL = 24
+GOLDEN_MAX_FRACTION = 0.01
+REPO = Path(__file__).resolve().parents[1]
+
+# ---------------------------------------------------------------------------------------------
+# Synthetic frame states: stick figures from hand-made joint positions (facing +x, +z is the
+# figure's right, y up), a table, a chair, two glasses (one held), two areas.
+# ---------------------------------------------------------------------------------------------
+
+# limb: (parent, proximal joint, tip, width) in the figure's frame, standing pose
+_STAND = {
+    "body": (-1, (0, 0.95, 0), (0, 0.95, 0), 0.0),
+    "spine": (0, (0, 0.95, 0), (0, 1.45, 0), 0.10),
+    "neck": (1, (0, 1.45, 0), (0, 1.55, 0), 0.05),
+    "head": (2, (0, 1.55, 0), (0.02, 1.78, 0), 0.16),
+    "hip_l": (0, (0, 0.95, 0), (0, 0.95, -0.1), 0.06),
+    "thigh_l": (4, (0, 0.95, -0.1), (0, 0.50, -0.1), 0.08),
+    "shin_l": (5, (0, 0.50, -0.1), (0, 0.08, -0.1), 0.06),
+    "foot_l": (6, (0, 0.08, -0.1), (0.18, 0.02, -0.1), 0.05),
+    "hip_r": (0, (0, 0.95, 0), (0, 0.95, 0.1), 0.06),
+    "thigh_r": (8, (0, 0.95, 0.1), (0, 0.50, 0.1), 0.08),
+    "shin_r": (9, (0, 0.50, 0.1), (0, 0.08, 0.1), 0.06),
+    "foot_r": (10, (0, 0.08, 0.1), (0.18, 0.02, 0.1), 0.05),
+    "shoulder_l": (1, (0, 1.45, 0), (0, 1.42, -0.2), 0.05),
+    "arm_l": (12, (0, 1.42, -0.2), (0, 1.12, -0.22), 0.05),
+    "forearm_l": (13, (0, 1.12, -0.22), (0, 0.85, -0.22), 0.04),
+    "hand_l": (14, (0, 0.85, -0.22), (0, 0.75, -0.22), 0.03),
+    "shoulder_r": (1, (0, 1.45, 0), (0, 1.42, 0.2), 0.05),
+    "arm_r": (16, (0, 1.42, 0.2), (0, 1.12, 0.22), 0.05),
+    "forearm_r": (17, (0, 1.12, 0.22), (0, 0.85, 0.22), 0.04),
+    "hand_r": (18, (0, 0.85, 0.22), (0, 0.75, 0.22), 0.03),
+}
+# a stride and a right arm reaching forward
+_REACH = dict(_STAND)
+_REACH.update({
+    "thigh_l": (4, (0, 0.95, -0.1), (0.2, 0.53, -0.1), 0.08),
+    "shin_l": (5, (0.2, 0.53, -0.1), (0.15, 0.08, -0.1), 0.06),
+    "foot_l": (6, (0.15, 0.08, -0.1), (0.33, 0.02, -0.1), 0.05),
+    "arm_r": (16, (0, 1.42, 0.2), (0.28, 1.30, 0.2), 0.05),
+    "forearm_r": (17, (0.28, 1.30, 0.2), (0.55, 1.25, 0.2), 0.04),
+    "hand_r": (18, (0.55, 1.25, 0.2), (0.65, 1.24, 0.2), 0.03),
+})
+
+
+def make_actor(name, colour, position, heading_deg, pose=_STAND) -> ActorState:
+    """An actor whose limb frames are the figure's heading (limbs need no own rotation)."""
+    figure2world = g.translation(position) @ g.rotation_y(heading_deg)
+    limbs = tuple(pose)
+    n = len(limbs)
+    limb2world = np.empty((n, 4, 4))
+    tip = np.empty((n, 3))
+    for i, (_, start, end, _) in enumerate(pose.values()):
+        limb2world[i] = figure2world @ g.translation(start)
+        tip[i] = (figure2world @ np.append(end, 1.0))[:3]
+    return ActorState(
+        name=name, figure="human", colour=colour, limbs=limbs,
+        parents=np.array([v[0] for v in pose.values()]), limb2world=limb2world, tip=tip,
+        fixed=np.zeros(n, bool), angles=np.zeros((n, 3)),
+        widths=np.array([v[3] for v in pose.values()]))
+
+
+def make_frame(frame=0, shift=0.0, glass_colour=(0.3, 0.6, 0.9)) -> FrameState:
+    john = make_actor("john", (0.15, 0.3, 0.8), (-1.0 + shift, 0.0, 0.5), 0.0, _REACH)
+    mary = make_actor("mary", (0.85, 0.2, 0.25), (1.6, 0.0, -1.0), 135.0)
+    bob = make_actor("bob", (0.2, 0.6, 0.25), (-0.5, 0.0, -1.6), -30.0)
+    hand = mary.limb("hand_r")
+    props = {
+        "table": PropState("table", "table", (1.2, 0.75, 0.8), (0.55, 0.35, 0.18),
+                           g.translation((0.6, 0.0, 0.6)), shape="rect"),
+        "chair": PropState("chair", "chair", (0.45, 0.9, 0.45), (0.45, 0.3, 0.15),
+                           g.translation((1.55, 0.0, 0.6)) @ g.rotation_y(180.0), shape="rect"),
+        "glass": PropState("glass", "glass", (0.08, 0.14, 0.08), glass_colour,
+                           g.translation((0.5, 0.75, 0.5))),
+        "glass2": PropState("glass2", "glass", (0.08, 0.14, 0.08), (0.9, 0.7, 0.1),
+                            hand @ g.translation((0.0, -0.12, 0.0)), held_by="mary/hand_r"),
+    }
+    areas = (AreaState("bar", (0.9, 0.75, 0.3), (-2.5, -2.5, -0.5, -0.5)),
+             AreaState("stage", (0.5, 0.8, 0.9), (1.0, -2.0, 2.5, -0.5)))
+    return FrameState(frame=frame, fps=25,
+                      actors=MappingProxyType({a.name: a for a in (john, mary, bob)}),
+                      props=MappingProxyType(props), areas=areas)
+
+
+PERSPECTIVE = Camera("persp", "perspective", eye=(4.8, 3.4, 5.2), target=(0.1, 0.6, -0.2),
+                     yfov_deg=45.0)
+PARALLEL = Camera("front", "parallel", eye=(0.3, 6.0, 9.0), target=(0.3, 0.7, -0.3),
+                  scale=2.3)
+CAMERAS = {"perspective": PERSPECTIVE, "parallel": PARALLEL}
+
+
+@pytest.fixture(scope="module")
+def renderers():
+    made = {style: Renderer(160, 120, style=style) for style in ("wireframe", "shaded")}
+    yield made
+    for r in made.values():
+        r.close()
+
+
+# ---------------------------------------------------------------------------------------------
+# Golden images
+# ---------------------------------------------------------------------------------------------
+
+def compare_with_golden(image: np.ndarray, name: str, out_dir: Path) -> None:
+    golden_path = GOLDEN_DIR / f"{name}.png"
+    if os.environ.get("BAS_UPDATE_GOLDEN") == "1":
+        GOLDEN_DIR.mkdir(exist_ok=True)
+        Image.fromarray(image).save(golden_path)
+        pytest.skip(f"BAS_UPDATE_GOLDEN=1: wrote {golden_path}; look at it before committing")
+    assert golden_path.exists(), (f"no golden image {golden_path}; make it with "
+                                  "BAS_UPDATE_GOLDEN=1 pytest tests/test_render.py")
+    golden = np.asarray(Image.open(golden_path).convert("RGB"))
+    assert golden.shape == image.shape, f"{name}: size {image.shape} != golden {golden.shape}"
+    diff = np.abs(image.astype(np.int16) - golden.astype(np.int16)).max(axis=2)
+    bad = diff > GOLDEN_CHANNEL_TOL
+    fraction = bad.mean()
+    if fraction > GOLDEN_MAX_FRACTION:
+        actual_path, diff_path = out_dir / f"{name}_actual.png", out_dir / f"{name}_diff.png"
+        Image.fromarray(image).save(actual_path)
+        vis = np.zeros(image.shape, np.uint8)
+        vis[..., 0] = np.clip(diff * 4, 0, 255)
+        vis[bad] = (255, 255, 0)
+        Image.fromarray(vis).save(diff_path)
+        pytest.fail(f"{name}: {fraction:.2%} of pixels differ by more than {GOLDEN_CHANNEL_TOL} "
+                    f"(allowed {GOLDEN_MAX_FRACTION:.0%}); see {actual_path} and {diff_path} "
+                    f"against {golden_path}")
+
+
+@pytest.mark.parametrize("projection", ["perspective", "parallel"])
+@pytest.mark.parametrize("style", ["wireframe", "shaded"])
+def test_golden(renderers, style, projection, tmp_path):
+    image = renderers[style].render(make_frame(), CAMERAS[projection])
+    assert image.shape == (120, 160, 3) and image.dtype == np.uint8
+    compare_with_golden(image, f"{style}_{projection}", tmp_path)
+
+
+# ---------------------------------------------------------------------------------------------
+# Renderer behaviour
+# ---------------------------------------------------------------------------------------------
+
+def test_render_is_deterministic_and_colour_only(renderers):
+    a = renderers["shaded"].render(make_frame(), PERSPECTIVE)
+    b = renderers["shaded"].render(make_frame(), PERSPECTIVE)
+    assert a.shape == (120, 160, 3) and a.dtype == np.uint8 and a.flags.writeable
+    np.testing.assert_array_equal(a, b)
+
+
+def test_static_scene_built_once_and_rebuilt_only_on_change(renderers):
+    r = renderers["wireframe"]
+    r.render(make_frame(), PERSPECTIVE)
+    builds = r.static_builds
+    first = r.render(make_frame(1, shift=0.0), PERSPECTIVE)
+    moved = r.render(make_frame(2, shift=0.5), PERSPECTIVE)  # actors move: poses only
+    assert r.static_builds == builds
+    assert np.any(first != moved)
+    r.render(make_frame(3, glass_colour=(1.0, 0.0, 0.0)), PERSPECTIVE)  # a prop's colour
+    assert r.static_builds == builds + 1
+
+
+def test_held_prop_follows_the_hand_and_free_prop_moves(renderers):
+    r = renderers["shaded"]
+    frame = make_frame()
+    base = r.render(frame, PERSPECTIVE)
+    props = dict(frame.props)
+    props["glass"] = PropState("glass", "glass", (0.08, 0.14, 0.08), (0.3, 0.6, 0.9),
+                               g.translation((0.9, 0.75, 0.7)))
+    moved = r.render(FrameState(1, 25, frame.actors, MappingProxyType(props), frame.areas),
+                     PERSPECTIVE)
+    assert r.static_builds >= 1
+    assert np.count_nonzero(np.any(base != moved, axis=2)) > 10
+
+
+def test_never_reaches_bounds(monkeypatch, renderers):
+    import pyrender
+
+    def forbidden(self):
+        raise AssertionError("bounds were computed (np.infty on numpy 2 in pyrender 0.1.45)")
+
+    for cls in (pyrender.Mesh, pyrender.Primitive, pyrender.Scene):
+        monkeypatch.setattr(cls, "bounds", property(forbidden))
+    frame = make_frame(shift=0.2, glass_colour=(0.2, 0.9, 0.9))  # forces a static rebuild
+    for r in renderers.values():
+        for camera in CAMERAS.values():
+            r.render(frame, camera)
+
+
+def test_parallel_projection_scale_is_half_height_in_metres():
+    # a 1 x 2 x 1 m counter seen from the front by a parallel camera: the view spans
+    # y in [1 - 2, 1 + 2] and x in +-(2 * 160/120), so the counter fills rows 30..89 and
+    # columns 65..94 of a 160x120 image.
+    camera = Camera("front", "parallel", eye=(0.0, 1.0, 10.0), target=(0.0, 1.0, 0.0),
+                    scale=2.0)
+    counter = PropState("counter", "counter", (1.0, 2.0, 1.0), (1.0, 0.0, 0.0), g.identity())
+    frame = FrameState(0, 25, props=MappingProxyType({"counter": counter}))
+    with Renderer(160, 120, style="shaded", background=(0.0, 0.0, 0.0),
+                  floor=(-0.5, -0.5, 0.5, 0.5)) as r:
+        image = r.render(frame, camera)
+    red = (image[..., 0] > 60) & (image[..., 1] < 40) & (image[..., 2] < 40)
+    rows, cols = np.nonzero(red)
+    assert abs(rows.min() - 30) <= 1 and abs(rows.max() - 89) <= 1
+    assert abs(cols.min() - 65) <= 1 and abs(cols.max() - 94) <= 1
+
+
+def test_resize_odd_sizes_and_empty_frame():
+    with Renderer(161, 121, style="wireframe") as r:
+        assert r.render(make_frame(), PERSPECTIVE).shape == (121, 161, 3)
+        r.resize(97, 55)
+        image = r.render(FrameState(0, 25), default_camera((-5, -5, 5, 5)))
+        assert image.shape == (55, 97, 3)
+        assert r.floor_rect == (-5.0, -5.0, 5.0, 5.0)
+        # the image is not garbled by row padding: the top rows are background only
+        np.testing.assert_array_equal(image[0], np.broadcast_to(image[0, 0], (97, 3)))
+
+
+def test_closing_one_renderer_keeps_the_others_working(renderers):
+    before = renderers["wireframe"].render(make_frame(), PERSPECTIVE)
+    extra = Renderer(64, 48, style="shaded")
+    extra.render(make_frame(), PARALLEL)
+    extra.close()
+    extra.close()
+    with pytest.raises(RuntimeError, match="closed"):
+        extra.render(make_frame(), PARALLEL)
+    np.testing.assert_array_equal(renderers["wireframe"].render(make_frame(), PERSPECTIVE),
+                                  before)
+
+
+@pytest.mark.parametrize("kwargs, message", [
+    (dict(width=0, height=10), "width"),
+    (dict(width=10, height=2.5), "height"),
+    (dict(width=10, height=10, style="toon"), "style"),
+    (dict(width=10, height=10, background=(1, 1)), "background"),
+    (dict(width=10, height=10, background=(0, 0, 300)), "background"),
+    (dict(width=10, height=10, platform="glx"), "platform"),
+    (dict(width=10, height=10, floor=(1, 1, 0, 2)), "floor"),
+])
+def test_renderer_validation(kwargs, message):
+    with pytest.raises(ValueError, match=message):
+        Renderer(**kwargs)
+
+
+def test_other_platform_in_the_same_process_is_refused(renderers):
+    with pytest.raises(RenderBackendError, match="already renders with platform='egl'"):
+        Renderer(16, 16, platform="osmesa")
+
+
+def _run_python(code: str) -> subprocess.CompletedProcess:
+    env = dict(os.environ)
+    env.pop("PYOPENGL_PLATFORM", None)
+    env["PYTHONPATH"] = str(REPO)
+    return subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                          env=env, timeout=120, cwd=str(REPO))
+
+
+def test_opengl_imported_with_another_platform_is_a_clear_error():
+    code = ("import os; os.environ['PYOPENGL_PLATFORM'] = 'glx'\n"
+            "import OpenGL.platform\n"
+            "from bas.render import Renderer, RenderBackendError\n"
+            "try:\n    Renderer(16, 16, platform='egl')\n"
+            "except RenderBackendError as e:\n    print('REFUSED', e)\n")
+    done = _run_python(code)
+    assert "REFUSED OpenGL was already imported with the 'glx' platform" in done.stdout, (
+        done.stdout + done.stderr)
+
+
+def test_osmesa_option_renders_or_says_what_is_missing():
+    code = ("from bas.render import Renderer, RenderBackendError\n"
+            "from tests.test_render import make_frame, PERSPECTIVE\n"
+            "try:\n    r = Renderer(32, 24, platform='osmesa')\n"
+            "except RenderBackendError as e:\n    print('MISSING', e)\n"
+            "else:\n    print('RENDERED', r.render(make_frame(), PERSPECTIVE).shape)\n")
+    done = _run_python(code)
+    assert ("MISSING platform='osmesa' needs the system library libOSMesa" in done.stdout
+            and "libosmesa6" in done.stdout) or "RENDERED (24, 32, 3)" in done.stdout, (
+        done.stdout + done.stderr)
+
+
+# ---------------------------------------------------------------------------------------------
+# Camera
+# ---------------------------------------------------------------------------------------------
+
+def test_camera2world_looks_at_target():
+    m = PERSPECTIVE.camera2world()
+    forward = -m[:3, 2]
+    to_target = np.subtract(PERSPECTIVE.target, PERSPECTIVE.eye)
+    np.testing.assert_allclose(forward, to_target / np.linalg.norm(to_target), atol=1e-12)
+    assert m[:3, 1][1] > 0.0  # up stays up
+
+
+@pytest.mark.parametrize("kwargs, message", [
+    (dict(projection="fisheye"), "projection"),
+    (dict(eye=(0, 0)), "eye"),
+    (dict(target=(0, float("nan"), 0)), "target"),
+    (dict(eye=(1, 2, 3), target=(1, 2, 3)), "coincide"),
+    (dict(eye=(0, 5, 0), target=(0, 0, 0)), "parallel"),
+    (dict(yfov_deg=180.0), "yfov_deg"),
+    (dict(scale=0.0), "scale"),
+    (dict(znear=1.0, zfar=0.5), "znear"),
+])
+def test_camera_validation(kwargs, message):
+    args = dict(name="c", projection="perspective", eye=(5, 2, 5), target=(0, 1, 0))
+    args.update(kwargs)
+    with pytest.raises(ValueError, match=message):
+        Camera(**args)
+
+
+def test_default_camera_frames_the_floor():
+    camera = default_camera((-3, -2, 5, 2))
+    assert camera.projection == "perspective"
+    np.testing.assert_allclose(camera.target, (1.0, 0.9, 0.0))
+    assert camera.eye[0] > 1.0 and camera.eye[1] > 0.9 and camera.eye[2] > 0.0
+    with pytest.raises(ValueError, match="bounds"):
+        default_camera((1, 1, 0, 0))
+
+
+# ---------------------------------------------------------------------------------------------
+# Writers
+# ---------------------------------------------------------------------------------------------
+
+def _frames(n, size=(64, 48)):
+    rng = np.random.default_rng(7)
+    return [rng.integers(0, 256, (size[1], size[0], 3), dtype=np.uint8) for _ in range(n)]
+
+
+@pytest.mark.parametrize("size", [(64, 48), (75, 41)])
+def test_mp4_frame_count_and_fps(tmp_path, size):
+    import imageio_ffmpeg
+
+    path = tmp_path / "clip.mp4"
+    with Mp4Writer(path, fps=25, size=size) as writer:
+        for frame in _frames(30, size):
+            writer.write(frame)
+        assert not path.exists()  # only the hidden partial file so far
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["clip.mp4"]
+    n_frames, secs = imageio_ffmpeg.count_frames_and_secs(str(path))
+    assert n_frames == 30
+    assert abs(n_frames / secs - 25.0) < 0.01
+    reader = imageio_ffmpeg.read_frames(str(path))
+    meta = reader.__next__()
+    reader.close()
+    assert meta["size"] == (size[0] + size[0] % 2, size[1] + size[1] % 2)  # even-padded only
+
+
+def test_mp4_failure_inside_with_leaves_no_file(tmp_path):
+    path = tmp_path / "clip.mp4"
+    with pytest.raises(KeyError):
+        with Mp4Writer(path, fps=24, size=(64, 48)) as writer:
+            for frame in _frames(5):
+                writer.write(frame)
+            raise KeyError("interrupted")
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_mp4_rejects_wrong_frames_and_empty_video(tmp_path):
+    writer = Mp4Writer(tmp_path / "a.mp4", fps=24, size=(64, 48))
+    with pytest.raises(ValueError, match="64x48"):
+        writer.write(np.zeros((40, 64, 3), np.uint8))
+    with pytest.raises(RuntimeError, match="no video"):
+        writer.close()
+    assert list(tmp_path.iterdir()) == []
+    with pytest.raises(ValueError, match="fps"):
+        Mp4Writer(tmp_path / "b.mp4", fps=0, size=(64, 48))
+
+
+def test_png_sequence_replaces_old_output_only_on_success(tmp_path):
+    out = tmp_path / "frames"
+    out.mkdir()
+    (out / "frame_00001.png").write_bytes(b"old")
+    (out / "stale.txt").write_text("from an older render")
+    frames = _frames(3)
+    with pytest.raises(ZeroDivisionError):
+        with PngSequenceWriter(out) as writer:
+            writer.write(frames[0])
+            1 / 0
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["frames"]
+    assert (out / "frame_00001.png").read_bytes() == b"old"
+    with PngSequenceWriter(out) as writer:
+        for frame in frames:
+            writer.write(frame)
+        assert (out / "frame_00001.png").read_bytes() == b"old"  # not yet
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["frames"]
+    assert sorted(p.name for p in out.iterdir()) == [
+        "frame_00001.png", "frame_00002.png", "frame_00003.png"]
+    for i, frame in enumerate(frames, start=1):
+        np.testing.assert_array_equal(np.asarray(Image.open(out / f"frame_{i:05d}.png")), frame)
+
+
+def test_png_writer_rejects_bad_frames(tmp_path):
+    with pytest.raises(ValueError, match="uint8"):
+        with PngSequenceWriter(tmp_path / "f") as writer:
+            writer.write(np.zeros((4, 4, 3), np.float32))
+    assert list(tmp_path.iterdir()) == []

@@ -1,0 +1,33 @@
+import numpy as np
+
+from bas.export.track import PoseTrack, read_track
+
+
+def test_pose_track_keys_shapes_and_values(world, tmp_path):
+    world.create_actor("a")
+    world.cast.create_prop("g", "glass", (0.07, 0.12, 0.07), position=(1, 0), height=1.0)
+    world.run_skill("a", "nod")
+    track = PoseTrack(world.fps)
+    states = []
+    for i, s in enumerate(world.run(10)):
+        track.add(s)
+        states.append(s)
+        if i == 4:
+            world.create_actor("late", position=(2, 2))
+    path = track.write(tmp_path / "t.npz")
+    z = read_track(path)
+    L = len(states[0].actors["a"].limbs)
+    assert set(z) == {"fps", "frames", "actor/a/limbs", "actor/a/world", "actor/a/tip",
+                      "actor/a/fixed", "actor/a/angles", "actor/late/limbs", "actor/late/world",
+                      "actor/late/tip", "actor/late/fixed", "actor/late/angles",
+                      "prop/g/world", "prop/g/held_by"}
+    assert z["fps"] == 25 and list(z["frames"]) == list(range(10))
+    assert z["actor/a/world"].shape == (10, L, 4, 4) and z["actor/a/world"].dtype == np.float64
+    assert z["actor/a/tip"].shape == (10, L, 3) and z["actor/a/fixed"].dtype == bool
+    assert z["actor/a/angles"].shape == (10, L, 3)
+    assert list(z["actor/a/limbs"]) == list(states[0].actors["a"].limbs)
+    np.testing.assert_array_equal(z["actor/a/world"][7], states[7].actors["a"].limb2world)
+    np.testing.assert_array_equal(z["actor/a/angles"][7], states[7].actors["a"].angles)
+    assert np.isnan(z["actor/late/world"][:5]).all() and np.isfinite(z["actor/late/world"][5:]).all()
+    assert z["prop/g/world"].shape == (10, 4, 4) and list(z["prop/g/held_by"]) == [""] * 10
+    assert not list(tmp_path.glob(".*partial"))
