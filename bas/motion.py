@@ -104,6 +104,8 @@ class Process:
     last_move_end: int = 0
     warnings: list[str] = field(default_factory=list)
     done: bool = False
+    parent: "Process | None" = None  # set for a sub-skill started with SkillContext.call
+    waiting: bool = False  # a parent waiting for a sub-skill
 
 
 class MotionStructure:
@@ -282,6 +284,23 @@ class SkillContext:
     def limb2world(self, limb: str) -> np.ndarray:
         """Current world transform (4, 4) of a limb (a copy)."""
         return self.actor.limb2world(limb).copy()
+
+    def call(self, skill: str, *args: Any, then: Callable[["SkillContext"], None] | None = None,
+             **kwargs: Any) -> int:
+        """Start ``skill`` as a sub-process of this one, from this keyframe's start.
+
+        This process waits: when the sub-skill ends well, ``then(ctx)`` runs (at that frame,
+        with a fresh context) and may schedule more; without ``then`` this process ends too.
+        When the sub-skill fails, this process fails with the same reason. A sub-skill's own
+        continuations (a walk's swings) run inside it, so any skill can be composed this way.
+        Returns the sub-process number.
+        """
+        inv = self.world.run_skill(self.actor.name, skill, *args, parent=self.process,
+                                   at=self.curr_time + self._kf_start, **kwargs)
+        self.process.callback_frame = None
+        self.process.then = then
+        self.process.waiting = True
+        return inv.process
 
     def run(self, skill: str, *args: Any, **kwargs: Any) -> None:
         """Expand another skill into this process, from this keyframe's start (its own

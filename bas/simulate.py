@@ -108,6 +108,7 @@ class World:
 
     # -- skills ---------------------------------------------------------------------------
     def run_skill(self, actor: str, skill: str, *args: Any, process: int | None = None,
+                  parent: Process | None = None, at: int | None = None,
                   **kwargs: Any) -> Invocation:
         """Schedule ``skill`` on ``actor`` from frame :attr:`time` on.
 
@@ -129,25 +130,31 @@ class World:
         number = next(self._process_numbers) if process is None else int(process)
         if number in a.motion.processes:
             raise SkillError(f"process {number} is already running on {actor!r}")
-        proc = Process(number, skill, actor, self.time)
+        now = self.time if at is None else int(at)
+        proc = Process(number, skill, actor, now, parent=parent)
         a.motion.processes[number] = proc
-        ctx = SkillContext(self, a, proc, self.time)
+        ctx = SkillContext(self, a, proc, now)
         try:
             self.library.expand(skill, ctx, *args, **kwargs)
         except Exception:
             a.motion.drop_process(number)  # all or nothing
             raise
-        if proc.callback_frame is None and not proc.done:
+        if proc.callback_frame is None and not proc.done and not proc.waiting:
             proc.callback_frame = proc.last_move_end
-        return Invocation(number, actor, skill, self.time, proc.callback_frame,
+        return Invocation(number, actor, skill, now, proc.callback_frame,
                           tuple(proc.warnings))
 
     def cancel(self, actor: str, process: int | None = None, reason: str = "cancelled") -> None:
-        """Stop a process (or every process) of an actor: its pending moves are dropped and a
-        failure completion is sent. Bends already running finish."""
+        """Stop a process (or every process) of an actor: its pending moves and those of its
+        sub-skills are dropped and a failure completion is sent. Bends already running
+        finish."""
         a = self.cast.actor(actor)
         for p in list(a.motion.processes.values()):
             if process is None or p.number == process:
+                for child in [c for c in a.motion.processes.values() if c.parent is p]:
+                    child.parent = None
+                    child.done = True
+                    a.motion.drop_process(child.number)
                 self.end_process(a, p, ok=False, reason=reason)
 
     def end_process(self, actor: Actor, proc: Process, ok: bool, reason: str = "") -> None:
@@ -155,9 +162,21 @@ class World:
             return
         proc.done = True
         actor.motion.drop_process(proc.number)
-        c = Completion(proc.number, actor.name, proc.skill, self.time if not ok else
-                       int(proc.callback_frame if proc.callback_frame is not None
-                           else self.time), ok, reason)
+        frame = self.time
+        if ok and proc.callback_frame is not None:
+            frame = int(proc.callback_frame)
+        parent = proc.parent
+        if parent is not None:  # a sub-skill: tell the parent, not the outside world
+            if parent.done:
+                return
+            parent.waiting = False
+            if not ok:
+                self.end_process(actor, parent, ok=False, reason=reason)
+                return
+            parent.callback_frame = frame
+            self._callback(actor, parent, frame)
+            return
+        c = Completion(proc.number, actor.name, proc.skill, frame, ok, reason)
         self.completions.append(c)
         for fn in self.listeners:
             fn(c)
@@ -218,7 +237,7 @@ class World:
         except SkillError as e:
             self.end_process(a, p, ok=False, reason=str(e))
             return
-        if not p.done and (p.callback_frame is None or p.callback_frame <= f):
+        if not p.done and not p.waiting and (p.callback_frame is None or p.callback_frame <= f):
             p.callback_frame = f
             self.end_process(a, p, ok=True)
 

@@ -188,3 +188,42 @@ def test_sit_down_keeps_feet_on_floor(world):
             assert abs(a.limb2world[i, 1, 3]) < 1e-9 and abs(a.tip[i, 1]) < 1e-9
     body = st[-1].actors["a"].limb2world[0, :3, 3]
     np.testing.assert_allclose(body, [-0.45, 0.55, 0.0], atol=1e-9)  # a thigh back and down
+
+
+def test_sub_skills_compose_with_continuations(world):
+    """A composite skill calls a chained skill, then continues; failure propagates."""
+    world.create_actor("a")
+    got = []
+    world.listeners.append(got.append)
+
+    def chained(ctx, n: int = 2):
+        def step(c, left=n):
+            if left == 0:
+                return
+            c.bend("head", "Y", 10 * left, 4)
+            c.save_callback(4, then=lambda c2: step(c2, left - 1))
+
+        step(ctx)
+
+    def composite(ctx):
+        ctx.call("chained", 2, then=lambda c: (c.bend("head", "Z", -20, 3), c.save_callback(3)))
+
+    def composite_fail(ctx):
+        ctx.call("nod", then=lambda c: c.call("failing"))
+
+    def failing(ctx):
+        ctx.fail("no path: the goal is inside table t1")
+
+    for n, fn in [("chained", chained), ("composite", composite),
+                  ("composite_fail", composite_fail), ("failing", failing)]:
+        _proc(world, n, fn)
+    inv = world.run_skill("a", "composite")
+    st = _states(world, 15)
+    assert [(c.process, c.frame, c.ok) for c in got] == [(inv.process, 11, True)]
+    a = st[-1].actors["a"]
+    assert a.angles[a.limbs.index("head"), 2] == -20
+    inv = world.run_skill("a", "composite_fail")
+    _states(world, 20)
+    assert got[-1].process == inv.process and not got[-1].ok
+    assert "inside table t1" in got[-1].reason and got[-1].frame == 15 + 12
+    assert world.cast.actor("a").motion.is_idle()
