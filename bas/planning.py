@@ -516,13 +516,16 @@ class _Search:
         else:
             k = int(np.flatnonzero(scene.rect_idx == j)[0])
             rays = _rect_rays(ob, a_arr, b_arr, int(axis_row[k]))
-        first, later = [], []
-        for origin, direction, s0 in rays:
+        cands = []
+        for k, (origin, direction, s0) in enumerate(rays):
             p = self.push_out(origin, direction, s0)
             if p is None:
                 continue
-            (first if p[1] == 0 else later).append(p[0])
-        return first + later
+            m = p[0]
+            detour = math.hypot(m[0] - a[0], m[1] - a[1]) + math.hypot(b[0] - m[0], b[1] - m[1])
+            cands.append((detour, k, m))
+        cands.sort()
+        return [m for _, _, m in cands]
 
     def push_out(self, origin, direction, s):
         """The first point origin + s' direction, s' >= s, outside every obstacle."""

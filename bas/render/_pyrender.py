@@ -95,6 +95,7 @@ class Renderer:
         self._scene_module = _scene
         self._static = None
         self._static_key = None
+        self._static_builds = 0
         self._closed = False
 
     @property
@@ -139,9 +140,16 @@ class Renderer:
             self._drop_static()
             self._static = sc.StaticScene(frame, self._style, self._floor, self._background)
             self._static_key = key
+            self._static_builds += 1
         self._static.update(frame, camera, self._width, self._height)
         flags = sc.pyrender.RenderFlags.FLAT if self._style == "wireframe" else 0
         return self._context.render(self._static.scene, self._width, self._height, flags)
+
+    @property
+    def static_builds(self) -> int:
+        """How many times the static scene (floor, areas, props) was built: once per change
+        of the props' names, kinds, sizes or colours or of the areas, not per frame."""
+        return self._static_builds
 
     @property
     def floor_rect(self) -> tuple[float, float, float, float] | None:

@@ -5,7 +5,7 @@ from __future__ import annotations
 from bas.motion import SkillContext, SkillError
 from bas.skills.registry import procedure
 
-__all__ = ["wave_hand", "nod_times", "turn_head", "point_at_height"]
+__all__ = ["bend_dof", "wave_hand", "nod_times", "turn_head", "point_at_height"]
 
 
 def _side(arm: str) -> str:
@@ -15,6 +15,13 @@ def _side(arm: str) -> str:
     if a in ("l", "left"):
         return "l"
     raise SkillError(f"arm must be 'left' or 'right', got {arm!r}")
+
+
+@procedure("bend_dof")
+def bend_dof(ctx: SkillContext, limb: str, axis: str, angle_deg: float, frames: int = 10):
+    """One bend as a skill: ``limb``'s ``axis`` DOF to ``angle_deg`` over ``frames``."""
+    ctx.bend(limb, axis, angle_deg, frames)
+    ctx.save_callback(frames)
 
 
 @procedure("wave_hand")

@@ -1,0 +1,1 @@
+"""Command-line programs: thin layers that parse arguments, call the library and report."""

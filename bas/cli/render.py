@@ -1,0 +1,114 @@
+"""``bas-render``: render a scene file to a PNG sequence or an MP4."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+EXAMPLES = """\
+examples:
+  bas-render scenes/bar.yaml                      PNG frames in out/bar/
+  bas-render scenes/bar.yaml --format mp4         out/bar/bar.mp4
+  bas-render scenes/bar.yaml --style shaded --size 320x240 --frames 0:50
+  bas-render scenes/bar.yaml --camera top --track out/bar.npz
+  bas-render --check scenes/bar.yaml              validate only, write nothing
+  bas-render --schema > scene.schema.json         JSON Schema for editors
+
+Exit status: 0 done, 2 invalid input (the message says file:line:col), 1 anything else.
+Scene format: docs/scene-format.md. Skills: docs/skill-language.md.
+"""
+
+
+def _size(text: str) -> tuple[int, int]:
+    try:
+        w, h = (int(v) for v in text.lower().split("x"))
+        if w <= 0 or h <= 0:
+            raise ValueError
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected WIDTHxHEIGHT such as 640x480, got {text!r}")
+    return w, h
+
+
+def _frames(text: str) -> slice:
+    try:
+        a, b = text.split(":")
+        s = slice(int(a) if a else None, int(b) if b else None)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected A:B (frames A to B-1, like a Python slice), "
+                                         f"got {text!r}")
+    return s
+
+
+def parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(
+        prog="bas-render", formatter_class=argparse.RawDescriptionHelpFormatter,
+        description="Render a bas scene file (YAML) to an animation: a PNG sequence or an MP4.",
+        epilog=EXAMPLES)
+    p.add_argument("scene", nargs="?", type=Path, help="the scene file (YAML)")
+    p.add_argument("-o", "--out", type=Path, help="output folder, or FILE.mp4 "
+                   "(default: out/<scene name>/)")
+    p.add_argument("--format", choices=["png", "mp4"], help="default: the scene's render.format")
+    p.add_argument("--camera", help="render every frame through this camera (ignores cuts)")
+    p.add_argument("--style", choices=["wireframe", "shaded"], help="default: the scene's")
+    p.add_argument("--size", type=_size, help="WIDTHxHEIGHT in pixels, e.g. 640x480")
+    p.add_argument("--frames", type=_frames, default=slice(None),
+                   help="A:B renders frames A to B-1 (a Python slice); default all")
+    p.add_argument("--track", type=Path, help="also write the pose track (.npz)")
+    p.add_argument("--bvh", type=Path, help="also write one BVH per actor into this folder")
+    p.add_argument("--gltf", type=Path, help="also write the scene as binary glTF (.glb)")
+    p.add_argument("--plan-map", type=Path, help="also draw the floor plan (.png or .svg)")
+    p.add_argument("--curves", type=Path, help="also plot joint-angle curves (.png)")
+    p.add_argument("--platform", choices=["egl", "osmesa"],
+                   help="OpenGL platform (default: $PYOPENGL_PLATFORM or egl)")
+    p.add_argument("--no-render", action="store_true", help="simulate and export only")
+    p.add_argument("--check", action="store_true", help="validate the scene and exit")
+    p.add_argument("--schema", action="store_true", help="print the scene JSON Schema and exit")
+    return p
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = parser().parse_args(argv)
+    from bas.scene import SceneError, json_schema, load_scene
+
+    if args.schema:
+        json.dump(json_schema(), sys.stdout, indent=2)
+        sys.stdout.write("\n")
+        return 0
+    if args.scene is None:
+        parser().error("the scene file is required")
+    try:
+        scene = load_scene(args.scene)
+        if args.camera and args.camera not in scene.cameras:
+            raise SceneError(str(args.scene), 1, 1, f"--camera {args.camera!r}: no such camera; "
+                             f"the scene has: {', '.join(scene.cameras) or 'none'}")
+    except SceneError as e:
+        print(f"bas-render: {e}", file=sys.stderr)
+        return 2
+    if args.check:
+        print(f"{args.scene}: ok ({scene.spec.length} frames, {len(scene.spec.actors)} actors, "
+              f"{len(scene.spec.timeline)} timeline entries)")
+        return 0
+    from bas.pipeline import RenderOptions, output_path, render_scene, tty_progress
+
+    spec = scene.spec.render
+    opts = RenderOptions(out=args.out or Path("out") / scene.name,
+                         format=args.format or spec.format, camera=args.camera,
+                         style=args.style or spec.style, size=args.size or spec.size,
+                         frames=args.frames, track=args.track, bvh=args.bvh, gltf=args.gltf,
+                         plan_map=args.plan_map, curves=args.curves, platform=args.platform,
+                         draw=not args.no_render)
+    try:
+        result = render_scene(scene, opts, progress=tty_progress())
+    except SceneError as e:
+        print(f"bas-render: {e}", file=sys.stderr)
+        return 2
+    where = output_path(scene, opts) if opts.draw else ", ".join(map(str, result.outputs))
+    fps = result.frames / max(result.seconds, 1e-9)
+    print(f"rendered {result.frames} frames in {result.seconds:.1f} s ({fps:.1f} fps) -> {where}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

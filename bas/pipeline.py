@@ -1,0 +1,175 @@
+"""Scene -> frames -> files: the work behind ``bas-render`` and every ``bas-batch`` job.
+
+The simulation runs from frame 0 (a frame's pose depends on all the frames before it); only the
+frames asked for are drawn and written. Every output is written atomically, so a failed or
+interrupted render leaves nothing that looks complete.
+"""
+
+from __future__ import annotations
+
+import sys
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Callable
+
+from bas.camera import Camera, default_camera
+from bas.export.track import PoseTrack
+from bas.scene import LoadedScene, Session
+
+__all__ = ["RenderOptions", "RenderResult", "render_scene", "scene_floor_rect"]
+
+
+@dataclass
+class RenderOptions:
+    """What to render and where. ``out`` is a folder (PNG frames; the MP4 ``<name>.mp4``
+    inside it unless ``out`` ends with .mp4)."""
+
+    out: Path
+    format: str = "png"
+    camera: str | None = None
+    style: str = "wireframe"
+    size: tuple[int, int] = (640, 480)
+    frames: slice = field(default_factory=lambda: slice(None))
+    track: Path | None = None
+    bvh: Path | None = None
+    gltf: Path | None = None
+    plan_map: Path | None = None
+    curves: Path | None = None
+    platform: str | None = None
+    draw: bool = True  # False: simulate and export only
+
+
+@dataclass
+class RenderResult:
+    frames: int
+    seconds: float
+    output: Path | None
+    outputs: list[Path] = field(default_factory=list)
+
+
+def scene_floor_rect(scene: LoadedScene) -> tuple[float, float, float, float]:
+    (w, d), (cx, cz) = scene.spec.floor.size, scene.spec.floor.centre
+    return (cx - w / 2, cz - d / 2, cx + w / 2, cz + d / 2)
+
+
+def output_path(scene: LoadedScene, opts: RenderOptions) -> Path:
+    if opts.format == "mp4":
+        return opts.out if opts.out.suffix == ".mp4" else opts.out / f"{scene.name}.mp4"
+    return opts.out
+
+
+def render_scene(scene: LoadedScene, opts: RenderOptions, renderer=None,
+                 progress: Callable[[int, int], None] | None = None) -> RenderResult:
+    """Simulate ``scene`` and write what ``opts`` asks for.
+
+    Parameters
+    ----------
+    renderer : bas.render.Renderer, optional
+        Reused if given (a batch worker keeps one per process); resized to ``opts.size``.
+    progress : callable(done, total), optional
+    """
+    t0 = time.perf_counter()
+    length = scene.spec.length
+    start, stop, step = opts.frames.indices(length)
+    if step != 1:
+        raise ValueError("--frames takes A:B (a step is not supported)")
+    wanted = range(start, stop)
+    session = Session(scene)
+    track = PoseTrack(scene.spec.fps) if (opts.track or opts.bvh or opts.gltf or opts.plan_map
+                                          or opts.curves) else None
+    writer = None
+    out = output_path(scene, opts) if opts.draw else None
+    cameras = scene.cameras
+    floor = scene_floor_rect(scene)
+    fallback = default_camera(floor)
+    if opts.draw:
+        from bas.render import Mp4Writer, PngSequenceWriter, Renderer
+
+        if renderer is None:
+            renderer = Renderer(*opts.size, style=opts.style, platform=opts.platform,
+                                background=scene.spec.render.background, floor=floor)
+        else:
+            renderer.resize(*opts.size)
+        writer = (Mp4Writer(out, scene.spec.fps, opts.size) if opts.format == "mp4"
+                  else PngSequenceWriter(out))
+    states = []
+    try:
+        done = 0
+        for state in session.frames(stop):
+            if track is not None and state.frame in wanted:
+                track.add(state)
+                states.append(state)
+            if state.frame < start:
+                continue
+            if writer is not None:
+                cam: Camera = cameras.get(opts.camera or state.camera, fallback)
+                writer.write(renderer.render(state, cam))
+            done += 1
+            if progress:
+                progress(done, len(wanted))
+    except BaseException:
+        if writer is not None:
+            writer.abort()
+        raise
+    if writer is not None:
+        writer.close()
+    outputs = [out] if out else []
+    if opts.track:
+        outputs.append(track.write(opts.track))
+    outputs += _exports(scene, opts, states, session)
+    return RenderResult(len(wanted), time.perf_counter() - t0, out, outputs)
+
+
+def _exports(scene: LoadedScene, opts: RenderOptions, states, session) -> list[Path]:
+    out: list[Path] = []
+    if not states:
+        return out
+    figures = session.world.figures
+    if opts.bvh:
+        from bas.export.bvh import write_bvh_dir
+
+        write_bvh_dir(opts.bvh, states, figures)
+        out.append(opts.bvh)
+    if opts.gltf:
+        from bas.export.gltf import write_glb
+
+        write_glb(opts.gltf, states, figures)
+        out.append(opts.gltf)
+    if opts.plan_map:
+        from bas.export.planmap import write_plan_map
+
+        paths = {n: list(a.planned_path) for n, a in session.world.cast.actors.items()}
+        write_plan_map(opts.plan_map, states, planned_paths=paths)
+        out.append(opts.plan_map)
+    if opts.curves:
+        from bas.export.curves import write_curves
+
+        actor = next(iter(states[0].actors), None)
+        if actor is not None:
+            write_curves(opts.curves, states, actor, _default_dofs(states[0].actors[actor]))
+            out.append(opts.curves)
+    return out
+
+
+def _default_dofs(actor) -> list[str]:
+    wanted = ["body.Y", "l_femur.Z", "r_femur.Z", "l_tibia.Z", "r_arm.Z", "r_biceps.Z"]
+    return [d for d in wanted if d.split(".")[0] in actor.limbs]
+
+
+def tty_progress(stream=sys.stderr) -> Callable[[int, int], None] | None:
+    """A one-line progress bar on a terminal, or None when ``stream`` is not one."""
+    if not stream.isatty():
+        return None
+    t0 = time.perf_counter()
+
+    def show(done: int, total: int) -> None:
+        width = 30
+        k = int(width * done / max(total, 1))
+        fps = done / max(time.perf_counter() - t0, 1e-9)
+        stream.write(f"\r[{'#' * k}{'.' * (width - k)}] {done}/{total} frames {fps:5.1f} fps")
+        if done == total:
+            stream.write("\n")
+        stream.flush()
+
+    return show

@@ -1,0 +1,15 @@
+"""Scene files: YAML -> validated plain data -> a session run through the interface."""
+
+from bas.scene._yaml import SceneError
+from bas.scene.build import LoadedScene, Session, load_scene
+from bas.scene.model import Scene
+
+__all__ = ["SceneError", "LoadedScene", "Session", "load_scene", "Scene", "json_schema"]
+
+
+def json_schema() -> dict:
+    """The JSON Schema of scene files, generated from the same pydantic definitions."""
+    schema = Scene.model_json_schema()
+    schema["$schema"] = "https://json-schema.org/draft/2020-12/schema"
+    schema["title"] = "bas scene file"
+    return schema

@@ -1,0 +1,188 @@
+"""The scene file's data model (pydantic), from which the JSON Schema is generated.
+
+``docs/scene-format.md`` describes every field with a full example. Units: metres, degrees,
+frames; colours are RGB in 0..1; floor points are ``[x, z]``.
+"""
+
+from __future__ import annotations
+
+from typing import Annotated, Literal
+
+from pydantic import (BaseModel, ConfigDict, Field, NonNegativeFloat, NonNegativeInt,
+                      PositiveFloat, PositiveInt, field_validator, model_validator)
+
+__all__ = ["Scene", "Floor", "AreaSpec", "PropSpec", "ActorSpec", "CameraSpec", "Command",
+           "RenderSpec", "Views", "PROP_KINDS", "DEFAULT_PROP_SIZE"]
+
+Name = Annotated[str, Field(pattern=r"^[A-Za-z_][A-Za-z0-9_.-]*$", min_length=1,
+                            description="a name: letters, digits, _ . -, not starting with a digit")]
+Unit = Annotated[float, Field(ge=0.0, le=1.0)]
+Colour = tuple[Unit, Unit, Unit]
+Point = tuple[float, float]
+Vec3 = tuple[float, float, float]
+
+PROP_KINDS = ("table", "chair", "stool", "counter", "glass", "door", "box")
+DEFAULT_PROP_SIZE = {"table": (0.9, 0.75, 0.9), "chair": (0.45, 0.9, 0.45),
+                     "stool": (0.38, 0.75, 0.38), "counter": (3.0, 1.05, 0.6),
+                     "glass": (0.07, 0.12, 0.07), "door": (1.0, 2.1, 0.1),
+                     "box": (0.5, 0.5, 0.5)}
+DEFAULT_PROP_COLOUR = {"table": (0.55, 0.35, 0.2), "chair": (0.45, 0.3, 0.2),
+                       "stool": (0.35, 0.35, 0.4), "counter": (0.4, 0.25, 0.15),
+                       "glass": (0.7, 0.85, 0.95), "door": (0.5, 0.3, 0.15),
+                       "box": (0.6, 0.5, 0.3)}
+
+
+class _Strict(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+
+class Floor(_Strict):
+    """The floor: a rectangle centred at ``centre``."""
+
+    size: tuple[PositiveFloat, PositiveFloat] = Field((10.0, 10.0), description="x and z extent, m")
+    centre: Point = (0.0, 0.0)
+    colour: Colour = (0.82, 0.82, 0.78)
+
+
+class AreaSpec(_Strict):
+    """A named coloured rectangle on the floor (the decor controller's areas, seed 4.3.1)."""
+
+    name: Name
+    rect: tuple[float, float, float, float] = Field(description="[x_min, z_min, x_max, z_max], m")
+    colour: Colour = (0.6, 0.6, 0.6)
+
+    @field_validator("rect")
+    @classmethod
+    def _ordered(cls, r):
+        if not (r[0] < r[2] and r[1] < r[3]):
+            raise ValueError(f"rect must be [x_min, z_min, x_max, z_max] with min < max, got "
+                             f"{list(r)}")
+        return r
+
+
+class PropSpec(_Strict):
+    """A static object: kind, size, colour, location and orientation (seed 4.3.2.2)."""
+
+    name: Name
+    kind: Literal[PROP_KINDS]  # type: ignore[valid-type]
+    size: tuple[PositiveFloat, PositiveFloat, PositiveFloat] | None = Field(
+        None, description="extent along its own x, y (up), z, m; default per kind")
+    colour: Colour | None = None
+    position: Point = Field((0.0, 0.0), description="[x, z] of the centre of its base, m")
+    height: NonNegativeFloat = Field(0.0, description="base height above the floor, m")
+    on: Name | None = Field(None, description="stand on top of this prop (sets height)")
+    facing: float = Field(0.0, description="rotation about +Y, degrees")
+
+    @property
+    def resolved_size(self) -> tuple[float, float, float]:
+        return self.size or DEFAULT_PROP_SIZE[self.kind]
+
+    @property
+    def resolved_colour(self) -> tuple[float, float, float]:
+        return self.colour or DEFAULT_PROP_COLOUR[self.kind]
+
+
+class ActorSpec(_Strict):
+    """A synthetic actor."""
+
+    name: Name
+    figure: str = "human"
+    position: Point = (0.0, 0.0)
+    facing: float = Field(0.0, description="degrees; 0 faces +x, 90 faces -z")
+    colour: Colour = (0.85, 0.85, 0.85)
+
+
+class CameraSpec(_Strict):
+    """A virtual camera (seed 4.3.3): parallel or perspective."""
+
+    name: Name
+    projection: Literal["perspective", "parallel"] = "perspective"
+    eye: Vec3 = Field(description="the centre of projection, m")
+    target: Vec3 = Field((0.0, 0.0, 0.0), description="the reference point looked at, m")
+    up: Vec3 = Field((0.0, 1.0, 0.0), description="the view-up vector")
+    fov: Annotated[float, Field(gt=0.0, lt=180.0)] = Field(
+        50.0, description="vertical field of view, degrees (perspective)")
+    scale: PositiveFloat = Field(5.0, description="half the visible height, m (parallel)")
+
+
+class Views(_Strict):
+    """A views file: named preset cameras kept apart from the scene."""
+
+    views: list[CameraSpec]
+
+
+class Command(_Strict):
+    """One timeline entry, executed at frame ``at`` through the command interface.
+
+    Exactly one of: ``skill`` (with ``actor``, optional ``args`` and ``params``), ``bend``
+    (with ``actor``), ``gesture`` (with ``actor``), ``create_actor``, ``create_prop``,
+    ``remove``, ``camera``, ``command`` (a raw interface command string).
+    """
+
+    at: NonNegativeInt = Field(description="frame")
+    actor: Name | None = None
+    skill: Name | None = None
+    args: list[str | float | int] = Field(default_factory=list)
+    params: dict[str, str | float | int | bool] = Field(default_factory=dict)
+    bend: dict[str, str | float | int] | None = Field(
+        None, description="{limb, axis, angle, frames}")
+    gesture: dict[str, bool] | None = Field(None, description="e.g. {r_arm_swing: false}")
+    create_actor: ActorSpec | None = None
+    create_prop: PropSpec | None = None
+    remove: Name | None = None
+    camera: Name | None = None
+    command: str | None = None
+
+    @model_validator(mode="after")
+    def _one_action(self):
+        actions = [k for k in ("skill", "bend", "gesture", "create_actor", "create_prop",
+                               "remove", "camera", "command") if getattr(self, k) is not None]
+        if len(actions) != 1:
+            raise ValueError("a timeline entry needs exactly one of skill, bend, gesture, "
+                             "create_actor, create_prop, remove, camera, command; got "
+                             f"{actions or 'none'}")
+        needs_actor = actions[0] in ("skill", "bend", "gesture")
+        if needs_actor and self.actor is None:
+            raise ValueError(f"'{actions[0]}' needs 'actor'")
+        if not needs_actor and self.actor is not None:
+            raise ValueError(f"'actor' does not go with '{actions[0]}'")
+        if (self.args or self.params) and actions[0] != "skill":
+            raise ValueError("'args' and 'params' go with 'skill' only")
+        if self.bend is not None and set(self.bend) != {"limb", "axis", "angle", "frames"}:
+            raise ValueError(f"bend needs exactly limb, axis, angle, frames; got "
+                             f"{sorted(self.bend)}")
+        return self
+
+    @property
+    def action(self) -> str:
+        return next(k for k in ("skill", "bend", "gesture", "create_actor", "create_prop",
+                                "remove", "camera", "command") if getattr(self, k) is not None)
+
+
+class RenderSpec(_Strict):
+    """Defaults for bas-render (the command line overrides them)."""
+
+    size: tuple[PositiveInt, PositiveInt] = (640, 480)
+    style: Literal["wireframe", "shaded"] = "wireframe"
+    format: Literal["png", "mp4"] = "png"
+    background: Colour = (0.12, 0.12, 0.14)
+
+
+class Scene(_Strict):
+    """A scene file: the floor and its areas, props, actors, cameras and a timeline."""
+
+    name: Name | None = Field(None, description="default: the file name without .yaml")
+    fps: PositiveInt = 25
+    length: PositiveInt = Field(description="number of frames")
+    render: RenderSpec = RenderSpec()
+    floor: Floor = Floor()
+    areas: list[AreaSpec] = Field(default_factory=list)
+    props: list[PropSpec] = Field(default_factory=list)
+    actors: list[ActorSpec] = Field(default_factory=list)
+    cameras: list[CameraSpec] = Field(default_factory=list)
+    views: str | None = Field(None, description="a views file of preset cameras, relative "
+                                                "to the scene file")
+    camera: Name | None = Field(None, description="the camera active at frame 0")
+    skills: list[str] = Field(default_factory=list,
+                              description="extra folders of .skill files, relative to the scene")
+    timeline: list[Command] = Field(default_factory=list)

@@ -1,0 +1,261 @@
+"""Render figures at 640x480: ms per frame per style, scaling with the cast, pipeline overhead.
+
+``run(frames_factory)`` returns ``(name, value, unit)`` rows; ``frames_factory(n_actors)``
+returns a list of FrameState (the lead wires it to the simulation; ``synthetic_frames`` stands
+in for standalone runs: ``python -m bench.render_bench``). ``--compare-shaded`` also times the
+two shaded strategies (merged boxes, the one the renderer uses, against instanced unit boxes).
+
+Figures (names as the issues use them):
+
+* ``render_ms_per_frame_640x480_wireframe`` / ``_shaded``: full pipeline (static scene kept,
+  props posed, cast mesh rebuilt, colour read back) with 10 actors; ``..._<n>`` for 1, 10, 50.
+* ``render_scaling_50_over_1``: wireframe time per frame with 50 actors over 1 (goal <= 3).
+* ``render_overhead_ratio_<style>``: full pipeline over :func:`pyrender_baseline_ms`, pyrender
+  alone drawing the same geometry already built (goal <= 1.25), 10 actors.
+"""
+
+from __future__ import annotations
+
+import sys
+import time
+from types import MappingProxyType
+
+import numpy as np
+
+from bas import geometry as g
+from bas.camera import Camera, default_camera
+from bas.state import ActorState, AreaState, FrameState, PropState
+
+WIDTH, HEIGHT = 640, 480
+N_FRAMES = 40
+REPEATS = 5
+COUNTS = (1, 10, 50)
+
+# limb: (parent, proximal joint, tip, width) of a standing figure facing +x, +z its right
+_LIMBS = {
+    "body": (-1, (0, 0.95, 0), (0, 0.95, 0), 0.0),
+    "spine": (0, (0, 0.95, 0), (0, 1.45, 0), 0.10),
+    "neck": (1, (0, 1.45, 0), (0, 1.55, 0), 0.05),
+    "head": (2, (0, 1.55, 0), (0.02, 1.78, 0), 0.16),
+    "hip_l": (0, (0, 0.95, 0), (0, 0.95, -0.1), 0.06),
+    "thigh_l": (4, (0, 0.95, -0.1), (0, 0.50, -0.1), 0.08),
+    "shin_l": (5, (0, 0.50, -0.1), (0, 0.08, -0.1), 0.06),
+    "foot_l": (6, (0, 0.08, -0.1), (0.18, 0.02, -0.1), 0.05),
+    "hip_r": (0, (0, 0.95, 0), (0, 0.95, 0.1), 0.06),
+    "thigh_r": (8, (0, 0.95, 0.1), (0, 0.50, 0.1), 0.08),
+    "shin_r": (9, (0, 0.50, 0.1), (0, 0.08, 0.1), 0.06),
+    "foot_r": (10, (0, 0.08, 0.1), (0.18, 0.02, 0.1), 0.05),
+    "shoulder_l": (1, (0, 1.45, 0), (0, 1.42, -0.2), 0.05),
+    "arm_l": (12, (0, 1.42, -0.2), (0, 1.12, -0.22), 0.05),
+    "forearm_l": (13, (0, 1.12, -0.22), (0, 0.85, -0.22), 0.04),
+    "hand_l": (14, (0, 0.85, -0.22), (0, 0.75, -0.22), 0.03),
+    "shoulder_r": (1, (0, 1.45, 0), (0, 1.42, 0.2), 0.05),
+    "arm_r": (16, (0, 1.42, 0.2), (0, 1.12, 0.22), 0.05),
+    "forearm_r": (17, (0, 1.12, 0.22), (0, 0.85, 0.22), 0.04),
+    "hand_r": (18, (0, 0.85, 0.22), (0, 0.75, 0.22), 0.03),
+}
+_NAMES = tuple(_LIMBS)
+_PARENTS = np.array([v[0] for v in _LIMBS.values()])
+_START = np.array([v[1] for v in _LIMBS.values()], dtype=float)
+_END = np.array([v[2] for v in _LIMBS.values()], dtype=float)
+_WIDTHS = np.array([v[3] for v in _LIMBS.values()])
+_SWING = {"thigh_l": 1.0, "shin_l": 1.0, "foot_l": 1.0, "thigh_r": -1.0, "shin_r": -1.0,
+          "foot_r": -1.0, "arm_l": -1.0, "forearm_l": -1.0, "hand_l": -1.0, "arm_r": 1.0,
+          "forearm_r": 1.0, "hand_r": 1.0}
+
+
+def _actor(i: int, t: float, position, heading_deg: float) -> ActorState:
+    """A figure swinging its legs and arms (rotation about the hip / shoulder height)."""
+    figure2world = g.translation(position) @ g.rotation_y(heading_deg)
+    start, end = _START.copy(), _END.copy()
+    for name, sign in _SWING.items():
+        k = _NAMES.index(name)
+        pivot_y = 0.95 if name.split("_")[0] in ("thigh", "shin", "foot") else 1.42
+        swing = g.rotation_about_axis((0, pivot_y, 0), (0, 0, 1), sign * 25 * np.sin(t))
+        start[k] = (swing @ np.append(start[k], 1))[:3]
+        end[k] = (swing @ np.append(end[k], 1))[:3]
+    limb2world = np.repeat(figure2world[None], len(_NAMES), axis=0)
+    limb2world[:, :3, 3] = start @ figure2world[:3, :3].T + figure2world[:3, 3]
+    tip = end @ figure2world[:3, :3].T + figure2world[:3, 3]
+    hue = (i * 0.61803) % 1.0
+    colour = tuple(float(0.25 + 0.6 * abs(np.sin(np.pi * (hue + k / 3)))) for k in range(3))
+    n = len(_NAMES)
+    return ActorState(name=f"actor{i}", figure="human", colour=colour, limbs=_NAMES,
+                      parents=_PARENTS, limb2world=limb2world, tip=tip,
+                      fixed=np.zeros(n, bool), angles=np.zeros((n, 3)), widths=_WIDTHS)
+
+
+def synthetic_frames(n_actors: int, n_frames: int = N_FRAMES) -> list[FrameState]:
+    """A bar: actors in a grid walking in place around a table, chairs, a counter, glasses
+    (one held by actor0's right hand), two areas."""
+    props = {
+        "counter": PropState("counter", "counter", (3.0, 1.1, 0.6), (0.45, 0.3, 0.2),
+                             g.translation((0.0, 0.0, -4.0)), shape="rect"),
+        "table": PropState("table", "table", (1.2, 0.75, 0.8), (0.55, 0.35, 0.18),
+                           g.translation((2.0, 0.0, 2.0)), shape="rect"),
+        "chair": PropState("chair", "chair", (0.45, 0.9, 0.45), (0.4, 0.3, 0.15),
+                           g.translation((3.0, 0.0, 2.0)) @ g.rotation_y(180.0)),
+        "stool": PropState("stool", "stool", (0.35, 0.7, 0.35), (0.3, 0.3, 0.3),
+                           g.translation((0.5, 0.0, -3.2))),
+        "door": PropState("door", "door", (0.05, 2.0, 0.9), (0.5, 0.4, 0.3),
+                          g.translation((-5.0, 0.0, 0.0))),
+        "glass": PropState("glass", "glass", (0.08, 0.14, 0.08), (0.3, 0.6, 0.9),
+                           g.translation((2.0, 0.75, 2.0))),
+    }
+    areas = (AreaState("bar", (0.9, 0.75, 0.3), (-2.0, -5.0, 2.0, -3.0)),
+             AreaState("dance", (0.5, 0.8, 0.9), (-4.0, -2.0, 0.0, 2.0)))
+    side = max(1, int(np.ceil(np.sqrt(n_actors))))
+    frames = []
+    for f in range(n_frames):
+        t = 2 * np.pi * f / 25.0
+        actors = {}
+        for i in range(n_actors):
+            pos = (-4.0 + 8.0 * (i % side) / side, 0.0, -2.5 + 5.0 * (i // side) / side)
+            a = _actor(i, t + i, pos, 10.0 * i)
+            actors[a.name] = a
+        frame_props = dict(props)
+        if n_actors:
+            hand = actors["actor0"].limb("hand_r")
+            frame_props["glass"] = PropState("glass", "glass", (0.08, 0.14, 0.08),
+                                             (0.3, 0.6, 0.9), hand, held_by="actor0/hand_r")
+        frames.append(FrameState(frame=f, fps=25, actors=MappingProxyType(actors),
+                                 props=MappingProxyType(frame_props), areas=areas))
+    return frames
+
+
+def bench_camera() -> Camera:
+    return default_camera((-5.0, -5.0, 5.0, 5.0))
+
+
+def _pass_ms(fn, frames) -> float:
+    t0 = time.perf_counter()
+    for frame in frames:
+        fn(frame)
+    return (time.perf_counter() - t0) / len(frames) * 1e3
+
+
+def _best_ms(fn, frames, repeats: int = REPEATS) -> float:
+    fn(frames[0])  # shaders, static scene, GL buffers
+    return min(_pass_ms(fn, frames) for _ in range(repeats))
+
+
+def render_ms(frames_by_count: dict, style: str, camera: Camera | None = None,
+              repeats: int = REPEATS) -> dict:
+    """Full pipeline, ``Renderer.render`` per frame at 640x480: {n_actors: best ms per frame}.
+
+    The counts are timed in turns within each repeat, so that load from other processes on a
+    shared machine hits them alike; the best of ``repeats`` passes is kept.
+    """
+    from bas.render import Renderer
+
+    camera = camera or bench_camera()
+    best = {n: float("inf") for n in frames_by_count}
+    with Renderer(WIDTH, HEIGHT, style=style) as r:
+        for frames in frames_by_count.values():
+            r.render(frames[0], camera)
+        for _ in range(repeats):
+            for n, frames in frames_by_count.items():
+                best[n] = min(best[n], _pass_ms(lambda fr: r.render(fr, camera), frames))
+    return best
+
+
+def pipeline_and_baseline_ms(frames, style: str = "wireframe", camera: Camera | None = None,
+                             repeats: int = REPEATS) -> tuple[float, float]:
+    """(full pipeline, pyrender alone) ms per frame, timed in turns in one renderer.
+
+    pyrender alone renders + reads back the geometry of the last frame drawn, as an already
+    built scene (static scene and one merged cast mesh, uploaded), so what remains is
+    pyrender's own draw loop and the read-back. The read-back is the same colour-only one;
+    stock ``OffscreenRenderer.render`` also reads and linearises depth (slower).
+    """
+    from bas.render import Renderer
+
+    camera = camera or bench_camera()
+    with Renderer(WIDTH, HEIGHT, style=style) as r:
+        r.render(frames[0], camera)
+        flags = r._scene_module.pyrender.RenderFlags.FLAT if style == "wireframe" else 0
+        full = base = float("inf")
+        for _ in range(repeats):
+            full = min(full, _pass_ms(lambda fr: r.render(fr, camera), frames))
+            scene, ctx = r._static.scene, r._context
+            base = min(base, _pass_ms(lambda fr: ctx.render(scene, WIDTH, HEIGHT, flags),
+                                      frames))
+    return full, base
+
+
+def pyrender_baseline_ms(frames, style: str = "wireframe", camera: Camera | None = None) -> float:
+    """pyrender's own time to render + read back the same geometry as an already built static
+    scene, ms per frame (see :func:`pipeline_and_baseline_ms`)."""
+    return pipeline_and_baseline_ms(frames, style, camera)[1]
+
+
+def instanced_shaded_ms(frames, camera: Camera | None = None) -> float:
+    """The alternative shaded strategy: one instanced unit box per actor (poses= per limb),
+    rebuilt per frame (pyrender uploads instance poses only when a mesh enters the context)."""
+    from bas.render import Renderer
+    from bas.render import _meshes as gm
+
+    camera = camera or bench_camera()
+    with Renderer(WIDTH, HEIGHT, style="shaded") as r:
+        pr, sc = r._scene_module.pyrender, r._scene_module
+        box = gm.segment_boxes(np.zeros((1, 3)), np.array([[0.0, 0.0, 1.0]]), np.ones(1),
+                               np.eye(4)[None])
+        nodes: list = []
+        r.render(frames[0], camera)  # builds the static scene
+
+        def one(frame):
+            static = r._static  # props, camera and held props; no actors in the merged cast
+            static.update(FrameState(frame.frame, frame.fps, props=frame.props,
+                                     areas=frame.areas), camera, WIDTH, HEIGHT)
+            for node in nodes:
+                static.scene.remove_node(node)
+            nodes.clear()
+            for actor in frame.actors.values():
+                start, end, width, limb_frames = gm.limb_segments(actor)
+                d = end - start
+                length = np.linalg.norm(d, axis=1)
+                a = d / length[:, None]
+                ref = limb_frames[:, :3, 0]
+                u = ref - np.einsum("ki,ki->k", ref, a)[:, None] * a
+                u /= np.linalg.norm(u, axis=1, keepdims=True)
+                poses = np.zeros((len(start), 4, 4))
+                poses[:, :3, 0] = u * width[:, None]
+                poses[:, :3, 1] = np.cross(a, u) * width[:, None]
+                poses[:, :3, 2] = d
+                poses[:, :3, 3] = start
+                poses[:, 3, 3] = 1.0
+                prim = pr.Primitive(positions=box.positions, normals=box.normals,
+                                    indices=box.indices, material=sc._material(), poses=poses,
+                                    color_0=sc._rgba(actor.colour, len(box.positions), True))
+                nodes.append(static.scene.add(pr.Mesh([prim])))
+            return r._context.render(static.scene, WIDTH, HEIGHT, 0)
+
+        return _best_ms(one, frames)
+
+
+def run(frames_factory=None, compare_shaded: bool = False) -> list[tuple[str, float, str]]:
+    """All figures; ``frames_factory(n_actors) -> list[FrameState]`` (default synthetic)."""
+    frames_factory = frames_factory or synthetic_frames
+    by_count = {n: frames_factory(n) for n in COUNTS}
+    rows = []
+    for style in ("wireframe", "shaded"):
+        ms = render_ms(by_count, style)
+        rows += [(f"render_ms_per_frame_640x480_{style}_{n}", ms[n], "ms") for n in COUNTS]
+        rows.append((f"render_ms_per_frame_640x480_{style}", ms[10], "ms"))
+        if style == "wireframe":
+            rows.append(("render_scaling_50_over_1", ms[50] / ms[1], "x"))
+        full, base = pipeline_and_baseline_ms(by_count[10], style)
+        rows.append((f"pyrender_baseline_ms_640x480_{style}", base, "ms"))
+        rows.append((f"render_overhead_ratio_{style}", full / base, "x"))
+        if style == "wireframe":
+            rows.append(("render_overhead_ratio", full / base, "x"))
+    if compare_shaded:
+        for n in COUNTS:
+            rows.append((f"shaded_instanced_ms_per_frame_640x480_{n}",
+                         instanced_shaded_ms(by_count[n]), "ms"))
+    return rows
+
+
+if __name__ == "__main__":
+    for name, value, unit in run(compare_shaded="--compare-shaded" in sys.argv):
+        print(f"{name} {value:.3f} {unit}", flush=True)
