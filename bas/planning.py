@@ -254,12 +254,32 @@ class _Scene:
         ang = np.radians([self.obstacles[i].angle_deg for i in rect])
         self.rcos, self.rsin = np.cos(ang), np.sin(ang)
         self.n = len(self.obstacles)
-        self.exempt = np.zeros(self.n, dtype=bool)  # obstacles that contain the start
-        self._circ_exempt = self.exempt[self.circ_idx]
-        self._rect_exempt = self.exempt[self.rect_idx]
+        # Every obstacle's bounding circle (exact for circles), for the scalar fast path.
+        self.is_rect = [isinstance(ob, Rect) for ob in self.obstacles]
+        self.bcx = np.array([ob.center[0] for ob in self.obstacles], dtype=float)
+        self.bcz = np.array([ob.center[1] for ob in self.obstacles], dtype=float)
+        self.br2 = np.array(
+            [
+                math.hypot(*ob.half_size) ** 2 if r else max(ob.radius - TOLERANCE_M, 0.0) ** 2
+                for ob, r in zip(self.obstacles, self.is_rect)
+            ],
+            dtype=float,
+        )
+        self.rect_params = {
+            i: (
+                *self.obstacles[i].center,
+                *_cos_sin(self.obstacles[i].angle_deg),
+                self.obstacles[i].half_size[0] - TOLERANCE_M,
+                self.obstacles[i].half_size[1] - TOLERANCE_M,
+            )
+            for i in rect
+        }
+        self.set_exempt(np.zeros(self.n, dtype=bool))
 
     def set_exempt(self, mask: np.ndarray) -> None:
-        self.exempt = mask.copy()
+        """Mark the obstacles that contain the start (see :meth:`entries`)."""
+        self.exempt = np.array(mask, dtype=bool)
+        self.any_exempt = bool(self.exempt.any())
         self._circ_exempt = self.exempt[self.circ_idx]
         self._rect_exempt = self.exempt[self.rect_idx]
 
@@ -267,19 +287,19 @@ class _Scene:
         name = self.obstacles[i].name
         return name if name else f"obstacles[{i}]"
 
-    def containing(self, p) -> np.ndarray:
+    def containing(self, p) -> list[int]:
         """Indices of the obstacles that contain point ``p``."""
-        p = np.asarray(p, dtype=float)
-        inside = np.zeros(self.n, dtype=bool)
-        if self.cc.shape[0]:
-            f = p - self.cc
-            inside[self.circ_idx] = (f * f).sum(-1) < self.cr_in2
-        if self.rc.shape[0]:
-            lu, lw = self._local(p[None, :])
-            inside[self.rect_idx] = (np.abs(lu[0]) < self.rh_in[:, 0]) & (
-                np.abs(lw[0]) < self.rh_in[:, 1]
-            )
-        return np.flatnonzero(inside)
+        px, pz = float(p[0]), float(p[1])
+        fx = px - self.bcx
+        fz = pz - self.bcz
+        out = []
+        for j in np.flatnonzero(fx * fx + fz * fz < self.br2).tolist():
+            if self.is_rect[j]:
+                lu, lw, _, _, hu, hw = self._rect_local(j, px, pz, 0.0, 0.0)
+                if not (abs(lu) < hu and abs(lw) < hw):
+                    continue
+            out.append(j)
+        return out
 
     def _local(self, v: np.ndarray):
         """World points ``v`` (M, 2) to every rectangle's local frame: two (M, Nr) arrays."""
@@ -367,16 +387,101 @@ class _Scene:
         return t, rect_axis
 
     def first_hit(self, a, b, from_start: bool):
-        """``(j, t, rect_axis_row)`` of the first obstacle crossed by a-b, or ``None``."""
-        a2 = np.asarray(a, dtype=float).reshape(1, 2)
-        b2 = np.asarray(b, dtype=float).reshape(1, 2)
-        t, axis = self.entries(a2, b2, from_start)
+        """``(j, t, axis)`` of the first obstacle the segment a-b enters, or ``None``.
+
+        The scalar fast path of :meth:`entries` (which it must agree with): one numpy pass
+        against every obstacle's bounding circle, exact for circles, then an exact slab test in
+        plain Python for the few rectangles whose bounding circle the segment crosses. ``axis``
+        is the local axis of the rectangle side first crossed (0 for circles).
+        """
         if self.n == 0:
             return None
-        j = int(np.argmin(t[0]))
-        if not math.isfinite(t[0, j]):
+        ax, az = float(a[0]), float(a[1])
+        dx, dz = float(b[0]) - ax, float(b[1]) - az
+        dd = dx * dx + dz * dz
+        fx = ax - self.bcx
+        fz = az - self.bcz
+        bq = fx * dx + fz * dz
+        cq = fx * fx + fz * fz - self.br2
+        exempt = from_start and self.any_exempt
+        if dd > 0.0:
+            disc = bq * bq - dd * cq
+            cand = disc > 0.0
+            if exempt:
+                cand |= self.exempt
+            idx = np.flatnonzero(cand)
+            if idx.size == 0:
+                return None
+            sq = np.sqrt(np.maximum(disc[idx], 0.0))
+            t1 = ((-bq[idx] - sq) / dd).tolist()
+            t2 = ((-bq[idx] + sq) / dd).tolist()
+        else:
+            idx = np.flatnonzero(cq < 0.0)
+            if idx.size == 0:
+                return None
+            t1 = [0.0] * idx.size
+            t2 = [1.0] * idx.size
+        best, best_j, best_axis = math.inf, -1, 0
+        dlen = math.sqrt(dd)
+        for i, j in enumerate(idx.tolist()):
+            if exempt and self.exempt[j]:
+                t, axis = self._leaving(j, ax, az, dx, dz, dlen, float(bq[j]), float(cq[j]))
+            elif self.is_rect[j]:
+                t, axis = self._rect_entry(j, ax, az, dx, dz)
+            elif t1[i] < 1.0 and t2[i] > 0.0:
+                t, axis = max(t1[i], 0.0), 0
+            else:
+                continue
+            if t < best:
+                best, best_j, best_axis = t, j, axis
+        if best_j < 0:
             return None
-        return j, float(t[0, j]), axis[0]
+        return best_j, best, best_axis
+
+    def _rect_local(self, j, ax, az, dx, dz):
+        cx, cz, c, s, hu, hw = self.rect_params[j]
+        fx, fz = ax - cx, az - cz
+        return c * fx - s * fz, s * fx + c * fz, c * dx - s * dz, s * dx + c * dz, hu, hw
+
+    def _rect_entry(self, j, ax, az, dx, dz):
+        """Exact slab test of segment a + t d, t in [0, 1], against rectangle j's interior."""
+        lu, lw, du, dw, hu, hw = self._rect_local(j, ax, az, dx, dz)
+        if du == 0.0:
+            if abs(lu) >= hu:
+                return math.inf, 0
+            lo_u, hi_u = -math.inf, math.inf
+        else:
+            t1, t2 = (-hu - lu) / du, (hu - lu) / du
+            lo_u, hi_u = (t1, t2) if t1 < t2 else (t2, t1)
+        if dw == 0.0:
+            if abs(lw) >= hw:
+                return math.inf, 0
+            lo_w, hi_w = -math.inf, math.inf
+        else:
+            t1, t2 = (-hw - lw) / dw, (hw - lw) / dw
+            lo_w, hi_w = (t1, t2) if t1 < t2 else (t2, t1)
+        enter = max(lo_u, lo_w, 0.0)
+        if enter < min(hi_u, hi_w, 1.0):
+            return enter, (1 if lo_w > lo_u else 0)
+        return math.inf, 0
+
+    def _leaving(self, j, ax, az, dx, dz, dlen, bq, cq):
+        """A segment from the start against obstacle j, which contains the start: blocked at
+        t = 0 when it goes deeper (the signed distance decreases at a), else never."""
+        if not self.is_rect[j]:
+            return (0.0 if bq < -TOLERANCE_M * dlen else math.inf), 0
+        lu, lw, du, dw, hu, hw = self._rect_local(j, ax, az, dx, dz)
+        if not (abs(lu) < hu and abs(lw) < hw):
+            return self._rect_entry(j, ax, az, dx, dz)
+        qu, qw = abs(lu) - hu, abs(lw) - hw
+        qmax = max(qu, qw)
+        act = 1e-12 * (1.0 + abs(qmax))
+        g = -math.inf
+        if qu >= qmax - act:
+            g = max(g, math.copysign(1.0, lu) * du if abs(lu) > TOLERANCE_M else abs(du))
+        if qw >= qmax - act:
+            g = max(g, math.copysign(1.0, lw) * dw if abs(lw) > TOLERANCE_M else abs(dw))
+        return (0.0 if g < -TOLERANCE_M * dlen else math.inf), int(qw > qu)
 
     def free_many(self, a: np.ndarray, b: np.ndarray, from_start) -> np.ndarray:
         """(M,) bool: which segments cross no obstacle."""
@@ -474,14 +579,14 @@ class _Search:
         hit = self.scene.first_hit(a, b, from_start)
         if hit is None:
             return [b]  # clause 2: the straight segment is free
-        j, _, axis_row = hit
+        j, _, axis = hit
         if self.first_block < 0:
             self.first_block = j
         if depth >= self.max_depth:
             self.depth_hit = True
             return None
         tried = False
-        for m in self.waypoints(a, b, j, axis_row, from_start):
+        for m in self.waypoints(a, b, j, axis, from_start):
             if _near_any(m, (a, b) + stack):
                 continue  # would go round in a circle
             tried = True
@@ -500,7 +605,7 @@ class _Search:
             self.no_waypoint = j
         return None
 
-    def waypoints(self, a, b, j, axis_row, from_start):
+    def waypoints(self, a, b, j, axis, from_start):
         """Candidate waypoints round obstacle ``j`` for the blocked segment a-b, best first.
 
         Candidates inside another obstacle are pushed further out along their own direction;
@@ -514,8 +619,7 @@ class _Search:
         elif isinstance(ob, Circle):
             rays = _circle_rays(ob, a_arr, b_arr)
         else:
-            k = int(np.flatnonzero(scene.rect_idx == j)[0])
-            rays = _rect_rays(ob, a_arr, b_arr, int(axis_row[k]))
+            rays = _rect_rays(ob, a_arr, b_arr, axis)
         cands = []
         for k, (origin, direction, s0) in enumerate(rays):
             p = self.push_out(origin, direction, s0)
@@ -532,7 +636,7 @@ class _Search:
         for pushes in range(_MAX_PUSHES + 1):
             p = origin + s * direction
             inside = self.scene.containing(p)
-            if inside.size == 0:
+            if not inside:
                 return (float(p[0]), float(p[1])), pushes
             s = max(_ray_exit(self.scene.obstacles[i], origin, direction) for i in inside)
             s = s * (1.0 + 1e-9) + RECT_PUSH_M
@@ -673,6 +777,15 @@ def _shortcut(scene: _Scene, start, pts: list) -> list:
     return out
 
 
+def _depth_schedule(max_depth: int) -> list[int]:
+    """Depth limits tried in turn: 4, 6, 8, 11, 15, ... (about x1.4), ending at max_depth."""
+    out, d = [], 4
+    while d < max_depth:
+        out.append(d)
+        d = max(d + 2, int(d * 1.4))
+    return out + [max_depth]
+
+
 def plan_path(
     start,
     goal,
@@ -734,8 +847,8 @@ def plan_path(
     scene = _Scene(grown)
 
     inside_goal = scene.containing(goal)
-    if inside_goal.size:
-        j = int(inside_goal[0])
+    if inside_goal:
+        j = inside_goal[0]
         return PlanResult(
             False,
             (),
@@ -748,8 +861,16 @@ def plan_path(
     mask[inside_start] = True
     scene.set_exempt(mask)
 
-    search = _Search(scene, start, int(max_depth), int(max_expansions))
-    pts = search.find(start, goal, True, 0, ())
+    # Iterative deepening: the first path found is one of the shallowest (fewest nested
+    # detours), and a cluttered corner cannot swallow the whole budget at the deepest level.
+    search = _Search(scene, start, 0, int(max_expansions))
+    pts = None
+    for depth in _depth_schedule(int(max_depth)):
+        search.max_depth = depth
+        search.depth_hit = False
+        pts = search.find(start, goal, True, 0, ())
+        if pts is not None or search.exhausted or not search.depth_hit:
+            break
     if pts is None:
         return _failure(search, scene, start, inside_start)
     pts[-1] = goal
@@ -769,8 +890,8 @@ def _failure(search: _Search, scene: _Scene, start, inside_start) -> PlanResult:
         why = f"no path found: every waypoint round obstacle {name!r} lies inside another obstacle"
     else:
         why = "no path found"
-    if inside_start.size:
-        k = int(inside_start[0])
+    if inside_start:
+        k = inside_start[0]
         why += f"; the start {_fmt(start)} is inside obstacle {scene.label(k)!r}"
         if j < 0:
             name = scene.label(k)

@@ -69,6 +69,7 @@ def _unit_box() -> tuple[np.ndarray, np.ndarray, np.ndarray]:
 
 
 _BOX_P, _BOX_N, _BOX_I = _unit_box()
+BOX_VERTICES = len(_BOX_P)
 # The 12 edges of the unit box as vertex pairs.
 _BOX_EDGES = _readonly(np.array([
     [[x0, y0, 0.0], [x0, y0, 1.0]] for x0 in (-0.5, 0.5) for y0 in (-0.5, 0.5)
@@ -252,6 +253,7 @@ def segment_boxes(start: np.ndarray, end: np.ndarray, width: np.ndarray,
 
     The box's sides follow the limb's own axes (``frames`` (K, 4, 4)) so it twists with the
     limb; all K boxes come back merged into one mesh (24 vertices and 12 triangles each).
+    Segments must have non-zero length (:func:`limb_segments` drops the others).
     """
     k = len(start)
     d = end - start
@@ -264,11 +266,10 @@ def segment_boxes(start: np.ndarray, end: np.ndarray, width: np.ndarray,
     u = ref - np.einsum("ki,ki->k", ref, a)[:, None] * a
     u /= np.linalg.norm(u, axis=1, keepdims=True)
     v = np.cross(a, u)
-    basis = np.stack([u * width[:, None], v * width[:, None], a * length[:, None]], axis=2)
-    positions = np.einsum("kij,vj->kvi", basis, _BOX_P) + start[:, None, :]
-    unit = np.stack([u, v, a], axis=2)
-    normals = np.einsum("kij,vj->kvi", unit, _BOX_N)
-    indices = _BOX_I[None] + (24 * np.arange(k, dtype=np.uint32))[:, None, None]
+    basis = np.stack([u * width[:, None], v * width[:, None], d], axis=2)  # (K, 3, 3)
+    positions = np.matmul(basis, _BOX_P.T).transpose(0, 2, 1) + start[:, None, :]
+    normals = np.matmul(np.stack([u, v, a], axis=2), _BOX_N.T).transpose(0, 2, 1)
+    indices = _BOX_I[None] + (BOX_VERTICES * np.arange(k, dtype=np.uint32))[:, None, None]
     return Tris(positions.reshape(-1, 3).astype(np.float32),
                 normals.reshape(-1, 3).astype(np.float32),
                 indices.reshape(-1, 3))

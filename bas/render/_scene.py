@@ -34,11 +34,16 @@ def _material() -> pyrender.MetallicRoughnessMaterial:
                                               metallicFactor=0.0, roughnessFactor=0.85)
 
 
-def _rgba(colour, count: int, lit: bool) -> np.ndarray:
+def _colour(colour, lit: bool) -> np.ndarray:
+    """RGBA (4,) float32 for the vertices; linearised for the lit shader."""
     c = np.clip(np.asarray(colour, dtype=np.float32)[:3], 0.0, 1.0)
     if lit:
         c = c ** _GAMMA  # so that a fully lit face shows the colour as given
-    return np.tile(np.append(c, np.float32(1.0)), (count, 1)).astype(np.float32)
+    return np.append(c, np.float32(1.0)).astype(np.float32)
+
+
+def _rgba(colour, count: int, lit: bool) -> np.ndarray:
+    return np.tile(_colour(colour, lit), (count, 1))
 
 
 def lines_mesh(positions: np.ndarray, colours: np.ndarray) -> pyrender.Mesh:
@@ -158,20 +163,32 @@ def pyrender_camera(camera: Camera, width: int, height: int) -> pyrender.Camera:
 
 
 def cast_mesh(frame: FrameState, static: StaticScene) -> pyrender.Mesh | None:
-    """All actors' limbs and all held props of ``frame`` as one mesh (None if nothing)."""
+    """All actors' limbs and all held props of ``frame`` as one mesh (None if nothing).
+
+    The limbs of all actors are gathered first and turned into lines or boxes in one batch:
+    the per-frame numpy cost stays small with many actors.
+    """
     lit = static.lit
-    positions, colours, parts = [], [], []
+    starts, ends, widths, frames, seg_colours = [], [], [], [], []
     for actor in frame.actors.values():
-        start, end, width, frames = gm.limb_segments(actor)
-        if len(start) == 0:
-            continue
+        start, end, width, limb_frames = gm.limb_segments(actor)
+        if len(start):
+            starts.append(start)
+            ends.append(end)
+            widths.append(width)
+            frames.append(limb_frames)
+            seg_colours.append(np.broadcast_to(_colour(actor.colour, lit), (len(start), 4)))
+    parts, colours = [], []
+    if starts:
+        seg_rgba = np.concatenate(seg_colours)
         if lit:
-            tris = gm.segment_boxes(start, end, width, frames)
-            parts.append(tris)
-            colours.append(_rgba(actor.colour, len(tris.positions), True))
+            parts.append(gm.segment_boxes(np.concatenate(starts), np.concatenate(ends),
+                                          np.concatenate(widths), np.concatenate(frames)))
+            colours.append(np.repeat(seg_rgba, gm.BOX_VERTICES, axis=0))
         else:
-            positions.append(np.stack([start, end], axis=1).reshape(-1, 3))
-            colours.append(_rgba(actor.colour, 2 * len(start), False))
+            start, end = np.concatenate(starts), np.concatenate(ends)
+            parts.append(np.stack([start, end], axis=1).reshape(-1, 3))
+            colours.append(np.repeat(seg_rgba, 2, axis=0))
     for prop in frame.props.values():
         if not prop.held_by:
             continue
@@ -182,11 +199,11 @@ def cast_mesh(frame: FrameState, static: StaticScene) -> pyrender.Mesh | None:
                                  model.indices))
             colours.append(_rgba(prop.colour, len(model.positions), True))
         else:
-            positions.append(gm.transform_points(prop2world, model))
+            parts.append(gm.transform_points(prop2world, model))
             colours.append(_rgba(prop.colour, len(model), False))
-    if not colours:
+    if not parts:
         return None
-    rgba = np.concatenate(colours)
+    rgba = np.concatenate(colours).astype(np.float32)
     if lit:
         return tris_mesh(gm.merge_tris(parts), rgba)
-    return lines_mesh(np.concatenate(positions).astype(np.float32), rgba)
+    return lines_mesh(np.concatenate(parts).astype(np.float32), rgba)

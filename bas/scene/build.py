@@ -293,8 +293,10 @@ class Session:
             self._run(p.name, self._prop_command(p, tops), ("props", i))
         for i, a in enumerate(spec.actors):
             self._run(a.name, self._actor_command(a), ("actors", i))
-        if spec.camera or scene.cameras:
-            self._run("camera", f"camera {spec.camera or next(iter(scene.cameras))}", ("camera",))
+        first = spec.camera or (spec.cameras[0].name if spec.cameras else
+                                next(iter(scene.cameras), None))
+        if first:  # the scene's own first camera, else the first view
+            self._run("camera", f"camera {first}", ("camera",))
         self._tops = tops
         self._by_frame: dict[int, list[tuple[int, str]]] = {}
         for k, c in enumerate(spec.timeline):
