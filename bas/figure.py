@@ -111,6 +111,10 @@ class Figure:
             depth[i] = 0 if l.parent < 0 else depth[l.parent] + 1
         self.depth = ro(depth)
         self.levels = [ro(np.flatnonzero(depth == d)) for d in range(int(depth.max()) + 1)]
+        # limbs grouped by rotation order, for the vectorised traversal
+        self.order_groups = [(tuple(axis_index(c) for c in o),
+                              ro(np.array([i for i, l in enumerate(limbs) if l.order == o])))
+                             for o in sorted({l.order for l in limbs})]
         self.root = int(self.levels[0][0])
 
     def __repr__(self) -> str:

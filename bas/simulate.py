@@ -249,16 +249,20 @@ class World:
     # -- the frame state ------------------------------------------------------------------
     def snapshot(self) -> FrameState:
         """The immutable state of the last computed frame."""
+        frozen = {}  # one read-only copy per pool; every actor's arrays are views into it
+        for fig_name, pool in self.cast.pools.items():
+            n = len(pool)
+            fixed = np.zeros((n, pool.L), dtype=bool)
+            has = pool.fixed_limb >= 0
+            fixed[np.flatnonzero(has), pool.fixed_limb[has]] = True
+            frozen[fig_name] = tuple(readonly(x) for x in (
+                pool.limb2world.copy(), pool.tip.copy(), fixed, pool.angles.copy()))
         actors = {}
         for name, a in self.cast.actors.items():
-            pool, r, fig = a.pool, a.row, a.figure
-            fixed = np.zeros(pool.L, dtype=bool)
-            if pool.fixed_limb[r] >= 0:
-                fixed[pool.fixed_limb[r]] = True
-            actors[name] = ActorState(
-                name, fig.name, a.colour, fig.names, fig.parents,
-                readonly(pool.limb2world[r].copy()), readonly(pool.tip[r].copy()),
-                readonly(fixed), readonly(pool.angles[r].copy()), fig.widths, fig.radius)
+            fig, r = a.figure, a.row
+            w, t, fx, ang = frozen[fig.name]
+            actors[name] = ActorState(name, fig.name, a.colour, fig.names, fig.parents, w[r],
+                                      t[r], fx[r], ang[r], fig.widths, fig.radius)
         props = {n: PropState(n, p.kind, p.size, p.colour, readonly(p.prop2world.copy()),
                               "/".join(p.held_by) if p.held_by else "", p.shape)
                  for n, p in self.cast.props.items()}

@@ -24,9 +24,22 @@ from __future__ import annotations
 import numpy as np
 
 from bas.figure import Figure
-from bas.geometry import rigid_inverses, rotations3_x, rotations3_y, rotations3_z
+from bas.geometry import rigid_inverses
 
 __all__ = ["SkeletonPool"]
+
+
+def _rot3(axis: int, c: np.ndarray, s: np.ndarray) -> np.ndarray:
+    """Rotations about one axis from cosines and sines of shape S: S + (3, 3) (the same
+    matrices as :func:`bas.geometry.rotations3_x` and its siblings)."""
+    out = np.zeros(c.shape + (3, 3))
+    i, j = [(1, 2), (2, 0), (0, 1)][axis]
+    out[..., axis, axis] = 1.0
+    out[..., i, i] = c
+    out[..., j, j] = c
+    out[..., i, j] = -s
+    out[..., j, i] = s
+    return out
 
 
 class SkeletonPool:
@@ -139,13 +152,14 @@ class SkeletonPool:
         ang = self.angles[sel]
         if ang.shape[0] == 0:
             return
-        r = np.stack([rotations3_x(ang[..., 0]), rotations3_y(ang[..., 1]),
-                      rotations3_z(ang[..., 2])])  # (3, A, L, 3, 3)
-        o = fig.orders  # (L, 3)
-        li = self._arange_l
-        rot = r[o[:, 0], :, li] @ r[o[:, 1], :, li] @ r[o[:, 2], :, li]  # (L, A, 3, 3)
+        rot = np.empty(ang.shape[:2] + (3, 3))
+        rad = np.radians(ang)
+        cos, sin = np.cos(rad), np.sin(rad)
+        for order, idx in fig.order_groups:  # R = R_a @ R_b @ R_c per composition order
+            m = [_rot3(axis, cos[:, idx, axis], sin[:, idx, axis]) for axis in order]
+            rot[:, idx] = m[0] @ m[1] @ m[2]
         local = np.zeros(ang.shape[:2] + (4, 4))
-        local[..., :3, :3] = np.swapaxes(rot, 0, 1)
+        local[..., :3, :3] = rot
         local[..., :3, 3] = fig.offsets
         local[..., 3, 3] = 1.0
         # Traverse relative to the floor frame, then place: base @ rel. For a fixed actor the
@@ -167,7 +181,7 @@ class SkeletonPool:
             else:
                 self.base[rows[fx]] = base[fx]
         world = base[:, None] @ rel
-        tip = np.einsum("alij,lj->ali", world[..., :3, :3], fig.tips) + world[..., :3, 3]
+        tip = (world[..., :3, :3] @ fig.tips[:, :, None])[..., 0] + world[..., :3, 3]
         if rows is None:
             self.limb2world, self.tip = world, tip
         else:
