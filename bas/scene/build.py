@@ -20,7 +20,7 @@ from bas.simulate import World
 from bas.skills import SkillLibrary, convert_args
 from bas.state import FrameState
 
-__all__ = ["LoadedScene", "load_scene", "Session"]
+__all__ = ["LoadedScene", "load_scene", "scene_from_located", "Session"]
 
 # Parameters of procedural skills that name a thing in the scene ("x,z" points pass too).
 NAME_PARAMS = {"target", "prop", "on", "to"}
@@ -112,7 +112,19 @@ def load_scene(path: str | Path, text: str | None = None) -> LoadedScene:
         ``file:line:col: message (at key.path)`` for the first problem found.
     """
     path = Path(path)
-    loc = load_located(path, text)
+    return scene_from_located(load_located(path, text), path)
+
+
+def scene_from_located(loc: Located, path: str | Path) -> LoadedScene:
+    """Validate and check already-parsed scene data (``loc.data``, possibly edited, e.g. a
+    batch variant) whose marks point into the file ``path``; relative paths in the scene
+    (views, skills) are resolved against ``path``'s folder.
+
+    Raises
+    ------
+    SceneError
+    """
+    path = Path(path)
     if not isinstance(loc.data, dict):
         raise loc.error((), "a scene file must be a mapping (fps, length, props, actors, ...)")
     try:
