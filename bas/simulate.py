@@ -15,7 +15,6 @@ Example
 
 from __future__ import annotations
 
-import itertools
 from dataclasses import dataclass, field
 from types import MappingProxyType
 from typing import Any, Callable, Iterator
@@ -89,7 +88,7 @@ class World:
         self.warnings: list[str] = []
         self.listeners: list[Callable[[Completion], None]] = []
         self.completions: list[Completion] = []
-        self._process_numbers = itertools.count(1)
+        self._next_process = 1  # process numbers: unique per world, callers may choose them
         self.last_state: FrameState | None = None
 
     # -- the cast -------------------------------------------------------------------------
@@ -127,7 +126,8 @@ class World:
             Unknown actor.
         """
         a = self.cast.actor(actor)
-        number = next(self._process_numbers) if process is None else int(process)
+        number = self._next_process if process is None else int(process)
+        self._next_process = max(self._next_process, number + 1)
         if number in a.motion.processes:
             raise SkillError(f"process {number} is already running on {actor!r}")
         now = self.time if at is None else int(at)
