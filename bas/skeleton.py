@@ -110,9 +110,18 @@ class SkeletonPool:
     # -- operators ------------------------------------------------------------------------
     def bend(self, row: int, limb: int, axis: int, target_deg: float, start: int,
              duration: int) -> None:
-        """Start a bend of one DOF from its current angle to ``target_deg`` (already clamped),
-        reaching it exactly at frame ``start + duration``. Replaces a running bend."""
-        self.bend_from[row, limb, axis] = self.angles[row, limb, axis]
+        """Start a bend of one DOF to ``target_deg`` (already clamped), reaching it exactly at
+        frame ``start + duration``. It replaces a running bend, starting from that bend's
+        angle at ``start``; otherwise from the DOF's current angle."""
+        if self.bending[row, limb, axis]:
+            # Start from where the running bend is at ``start`` (its target if it ends there),
+            # so consecutive bends on one DOF join without a held frame.
+            t0, t1 = self.bend_t0[row, limb, axis], self.bend_t1[row, limb, axis]
+            f, to = self.bend_from[row, limb, axis], self.bend_to[row, limb, axis]
+            u = 1.0 if t1 <= t0 else min(max((start - t0) / (t1 - t0), 0.0), 1.0)
+            self.bend_from[row, limb, axis] = to if u >= 1.0 else f + (to - f) * u
+        else:
+            self.bend_from[row, limb, axis] = self.angles[row, limb, axis]
         self.bend_to[row, limb, axis] = target_deg
         self.bend_t0[row, limb, axis] = start
         self.bend_t1[row, limb, axis] = start + max(int(duration), 0)

@@ -5,7 +5,7 @@ from __future__ import annotations
 import importlib
 import sys
 
-MODULES = ["bench.core_bench", "bench.plan_bench", "bench.render_bench", "bench.reach_bench",
+MODULES = ["bench.core_bench", "bench.plan_bench", "bench.pipeline_bench", "bench.reach_bench",
            "bench.batch_bench"]
 
 

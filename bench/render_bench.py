@@ -27,8 +27,8 @@ from bas.camera import Camera, default_camera
 from bas.state import ActorState, AreaState, FrameState, PropState
 
 WIDTH, HEIGHT = 640, 480
-N_FRAMES = 40
-REPEATS = 5
+N_FRAMES = 30
+REPEATS = 4
 COUNTS = (1, 10, 50)
 
 # limb: (parent, proximal joint, tip, width) of a standing figure facing +x, +z its right

@@ -47,11 +47,23 @@ def test_new_bend_replaces_running_one_from_current_angle(world):
     st = _states(world, 5)  # frames 0..4: at frame 4 the angle is 24
     i = st[0].actors["a"].limbs.index("head")
     assert st[-1].actors["a"].angles[i, 1] == pytest.approx(24.0)
-    world.run_skill("a", "second")  # from frame 5: starts from the angle at frame 4
+    world.run_skill("a", "second")  # from frame 5, where the running bend is at 30
     st = _states(world, 8)
     y = [s.actors["a"].angles[i, 1] for s in st]
-    np.testing.assert_allclose(y[:5], np.linspace(24, -20, 5), atol=1e-12)
+    np.testing.assert_allclose(y[:5], np.linspace(30, -20, 5), atol=1e-12)
     assert y[4] == -20.0 and y[-1] == -20.0  # the first bend no longer pulls towards 60
+
+
+def test_consecutive_bends_on_one_dof_reach_every_target(world):
+    """wave: r_biceps 0 -> 100 over frames 0..10, -> 70 by 15, -> 110 by 20: each keyframe's
+    target is reached exactly at its end, the next one starting there."""
+    world.create_actor("a")
+    world.run_skill("a", "wave")
+    st = _states(world, 41)
+    i = st[0].actors["a"].limbs.index("r_biceps")
+    z = [s.actors["a"].angles[i, 2] for s in st]
+    assert (z[10], z[15], z[20], z[25], z[30], z[40]) == (100.0, 70.0, 110.0, 70.0, 110.0, 0.0)
+    np.testing.assert_allclose(z[10:16], np.linspace(100, 70, 6), atol=1e-12)
 
 
 def test_clamping_is_reported(world):

@@ -120,7 +120,9 @@ CAMERAS = {"perspective": PERSPECTIVE, "parallel": PARALLEL}
 
 @pytest.fixture(scope="module")
 def renderers():
-    made = {style: Renderer(160, 120, style=style) for style in ("wireframe", "shaded")}
+    # goldens are EGL images (OSMesa has no MSAA); the other tests follow the process's choice
+    made = {style: Renderer(160, 120, style=style, platform="egl")
+            for style in ("wireframe", "shaded")}
     yield made
     for r in made.values():
         r.close()

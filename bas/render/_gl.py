@@ -44,7 +44,8 @@ class RenderBackendError(RuntimeError):
 
 
 def resolve_platform(platform: str | None) -> str:
-    """The platform to use: ``platform`` if given, else ``$PYOPENGL_PLATFORM``, else ``"egl"``.
+    """The platform to use: ``platform`` if given; else the one this process already renders
+    with; else ``$PYOPENGL_PLATFORM``; else ``"egl"``.
 
     Raises
     ------
@@ -52,6 +53,8 @@ def resolve_platform(platform: str | None) -> str:
         If the result is not one of :data:`PLATFORMS`.
     """
     source = "platform"
+    if platform is None and _chosen_platform is not None:
+        return _chosen_platform
     if platform is None:
         platform, source = os.environ.get("PYOPENGL_PLATFORM", "egl"), "$PYOPENGL_PLATFORM"
     platform = str(platform).lower()

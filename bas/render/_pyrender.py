@@ -60,7 +60,8 @@ class Renderer:
         depth test (the seed's look). ``shaded``: lit solid boxes and props, directional key
         light from above-left of the camera plus ambient, no shadows.
     platform : {"egl", "osmesa"} or None
-        OpenGL platform; None uses ``$PYOPENGL_PLATFORM`` or else ``"egl"``. One per process.
+        OpenGL platform, one per process; None means the one the process already uses, else
+        ``$PYOPENGL_PLATFORM``, else ``"egl"``.
     background : 3 or 4 floats in 0..1
         Clear colour (RGB or RGBA).
     floor : (x_min, z_min, x_max, z_max) or None

@@ -18,6 +18,8 @@ returns). No OpenGL here.
 from __future__ import annotations
 
 import os
+import queue
+import threading
 import shutil
 import tempfile
 from fractions import Fraction
@@ -155,7 +157,9 @@ class Mp4Writer:
         self.fps, self.size = fps, (width, height)
         self.path.parent.mkdir(parents=True, exist_ok=True)
         self._partial = self.path.with_name(f".{self.path.name}.partial")
-        output_params = ["-f", "mp4", "-crf", str(int(crf))]
+        # ultrafast: a fraction of x264's default encoder time (larger files at the same crf),
+        # so the encoder keeps up with the renderer on a 2-core machine (docs/rendering.md)
+        output_params = ["-f", "mp4", "-crf", str(int(crf)), "-preset", "ultrafast"]
         if width % 2 or height % 2:
             output_params += ["-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2"]
         self._gen = imageio_ffmpeg.write_frames(
@@ -165,6 +169,28 @@ class Mp4Writer:
         self._gen.send(None)  # starts ffmpeg
         self._count = 0
         self._done = False
+        # Frames go to ffmpeg from a feeder thread (pipe writes release the GIL), so drawing
+        # the next frame overlaps with handing this one over; the queue bounds the memory.
+        self._queue: queue.Queue = queue.Queue(maxsize=4)
+        self._error: BaseException | None = None
+        self._feeder = threading.Thread(target=self._feed, name="bas-mp4-feeder", daemon=True)
+        self._feeder.start()
+
+    def _feed(self) -> None:
+        while True:
+            frame = self._queue.get()
+            if frame is None:
+                return
+            if self._error is not None:
+                continue  # drain after a failure
+            try:
+                self._gen.send(frame)
+            except BaseException as exc:  # reported by the next write or close
+                self._error = exc
+
+    def _stop_feeder(self) -> None:
+        self._queue.put(None)
+        self._feeder.join()
 
     @property
     def frames_written(self) -> int:
@@ -174,7 +200,9 @@ class Mp4Writer:
         """Send one (height, width, 3) uint8 frame to ffmpeg."""
         if self._done:
             raise RuntimeError("Mp4Writer.write: the writer is closed")
-        self._gen.send(_check_frame(frame, self.size, "Mp4Writer"))
+        if self._error is not None:
+            raise RuntimeError(f"Mp4Writer: ffmpeg failed: {self._error}") from self._error
+        self._queue.put(_check_frame(frame, self.size, "Mp4Writer"))
         self._count += 1
 
     def close(self) -> None:
@@ -188,7 +216,10 @@ class Mp4Writer:
         if self._done:
             return
         self._done = True
+        self._stop_feeder()
         try:
+            if self._error is not None:
+                raise RuntimeError(f"Mp4Writer: ffmpeg failed: {self._error}") from self._error
             self._gen.close()  # waits for ffmpeg to finish the file
         except BaseException:
             self._partial.unlink(missing_ok=True)
@@ -204,6 +235,8 @@ class Mp4Writer:
         if self._done:
             return
         self._done = True
+        self._error = self._error or _Abort()  # the feeder drops what is still queued
+        self._stop_feeder()
         try:
             self._gen.throw(_Abort())
         except (_Abort, StopIteration):
