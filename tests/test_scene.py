@@ -133,7 +133,12 @@ def test_json_schema_is_generated_from_the_model_and_shipped():
 
 @pytest.mark.parametrize("path", sorted((REPO / "scenes").glob("*.yaml")), ids=lambda p: p.name)
 def test_shipped_scenes_are_valid(path):
-    if path.name.startswith("views"):
+    import yaml
+
+    data = yaml.safe_load(path.read_text())
+    if set(data) == {"views"}:
         pytest.skip("a views file, not a scene")
+    if "base" in data and "matrix" in data:
+        pytest.skip("a bas-batch variants file, not a scene (tests/test_batch.py)")
     scene = load_scene(path)
     assert scene.spec.length > 0

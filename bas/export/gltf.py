@@ -165,7 +165,7 @@ def glb_bytes(states: Sequence[FrameState], figures: Mapping[str, Figure]) -> by
     blob = _Blob(gltf)
     roots: list[int] = []
     anim = g.Animation(name="take", samplers=[], channels=[])
-    t_acc = blob.add(times[:, None], g.SCALAR, minmax=True)
+    t_acc: list[int] = []  # the shared sampler input, made with the first channel
 
     def node(**kw) -> int:
         gltf.nodes.append(g.Node(**kw))
@@ -196,8 +196,10 @@ def glb_bytes(states: Sequence[FrameState], figures: Mapping[str, Figure]) -> by
 
     def channel(target: int, path: str, values: np.ndarray, kind: str,
                 interpolation: str = g.ANIM_LINEAR) -> None:
+        if not t_acc:
+            t_acc.append(blob.add(times[:, None], g.SCALAR, minmax=True))
         out = blob.add(values.astype(np.float32), kind)
-        anim.samplers.append(g.AnimationSampler(input=t_acc, output=out,
+        anim.samplers.append(g.AnimationSampler(input=t_acc[0], output=out,
                                                 interpolation=interpolation))
         anim.channels.append(g.AnimationChannel(
             sampler=len(anim.samplers) - 1,
@@ -333,6 +335,7 @@ def _write_atomic(path: Path, data: bytes) -> Path:
     try:
         with os.fdopen(fd, "wb") as fh:
             fh.write(data)
+        os.chmod(tmp, 0o644)  # mkstemp makes it 0600; an export is for others to read
         os.replace(tmp, path)
     except BaseException:
         Path(tmp).unlink(missing_ok=True)
