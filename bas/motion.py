@@ -78,6 +78,7 @@ class Completion:
     frame: int
     ok: bool = True
     reason: str = ""
+    start: int = 0  # the frame the skill was invoked at
 
 
 @dataclass(frozen=True)

@@ -147,7 +147,14 @@ def _exports(scene: LoadedScene, opts: RenderOptions, states, session) -> list[P
 
         actor = next(iter(states[0].actors), None)
         if actor is not None:
-            write_curves(opts.curves, states, actor, _default_dofs(states[0].actors[actor]))
+            spans = [(c.skill, c.start, c.frame) for c in session.callbacks if c.actor == actor]
+            if actor in session.world.cast.actors:  # skills still running at the end
+                last = states[-1].frame
+                spans += [(p.skill, p.invoked, last) for p in
+                          session.world.cast.actors[actor].motion.processes.values()
+                          if p.parent is None]
+            write_curves(opts.curves, states, actor, _default_dofs(states[0].actors[actor]),
+                         spans=spans)
             out.append(opts.curves)
     return out
 

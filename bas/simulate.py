@@ -176,7 +176,7 @@ class World:
             parent.callback_frame = frame
             self._callback(actor, parent, frame)
             return
-        c = Completion(proc.number, actor.name, proc.skill, frame, ok, reason)
+        c = Completion(proc.number, actor.name, proc.skill, frame, ok, reason, proc.invoked)
         self.completions.append(c)
         for fn in self.listeners:
             fn(c)
