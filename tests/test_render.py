@@ -27,9 +27,8 @@ from bas.camera import Camera, default_camera
 from bas.render import Mp4Writer, PngSequenceWriter, RenderBackendError, Renderer
 from bas.state import ActorState, AreaState, FrameState, PropState
 
-GOLDEN_DIR = Path(__file__).parent / "golden"
-GOLDEN_CHANNEL_TOL = 24
-GOLDEN_MAX_FRACTION = 0.01
+from golden_compare import compare_with_golden  # noqa: E402  (tests/golden_compare.py)
+
 REPO = Path(__file__).resolve().parents[1]
 
 # ---------------------------------------------------------------------------------------------
@@ -131,31 +130,6 @@ def renderers():
 # ---------------------------------------------------------------------------------------------
 # Golden images
 # ---------------------------------------------------------------------------------------------
-
-def compare_with_golden(image: np.ndarray, name: str, out_dir: Path) -> None:
-    golden_path = GOLDEN_DIR / f"{name}.png"
-    if os.environ.get("BAS_UPDATE_GOLDEN") == "1":
-        GOLDEN_DIR.mkdir(exist_ok=True)
-        Image.fromarray(image).save(golden_path)
-        pytest.skip(f"BAS_UPDATE_GOLDEN=1: wrote {golden_path}; look at it before committing")
-    assert golden_path.exists(), (f"no golden image {golden_path}; make it with "
-                                  "BAS_UPDATE_GOLDEN=1 pytest tests/test_render.py")
-    golden = np.asarray(Image.open(golden_path).convert("RGB"))
-    assert golden.shape == image.shape, f"{name}: size {image.shape} != golden {golden.shape}"
-    diff = np.abs(image.astype(np.int16) - golden.astype(np.int16)).max(axis=2)
-    bad = diff > GOLDEN_CHANNEL_TOL
-    fraction = bad.mean()
-    if fraction > GOLDEN_MAX_FRACTION:
-        actual_path, diff_path = out_dir / f"{name}_actual.png", out_dir / f"{name}_diff.png"
-        Image.fromarray(image).save(actual_path)
-        vis = np.zeros(image.shape, np.uint8)
-        vis[..., 0] = np.clip(diff * 4, 0, 255)
-        vis[bad] = (255, 255, 0)
-        Image.fromarray(vis).save(diff_path)
-        pytest.fail(f"{name}: {fraction:.2%} of pixels differ by more than {GOLDEN_CHANNEL_TOL} "
-                    f"(allowed {GOLDEN_MAX_FRACTION:.0%}); see {actual_path} and {diff_path} "
-                    f"against {golden_path}")
-
 
 @pytest.mark.parametrize("projection", ["perspective", "parallel"])
 @pytest.mark.parametrize("style", ["wireframe", "shaded"])
@@ -277,7 +251,7 @@ def test_other_platform_in_the_same_process_is_refused(renderers):
 def _run_python(code: str) -> subprocess.CompletedProcess:
     env = dict(os.environ)
     env.pop("PYOPENGL_PLATFORM", None)
-    env["PYTHONPATH"] = str(REPO)
+    env["PYTHONPATH"] = os.pathsep.join([str(REPO), str(REPO / "tests")])
     return subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                           env=env, timeout=120, cwd=str(REPO))
 
