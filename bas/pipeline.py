@@ -46,6 +46,7 @@ class RenderResult:
     seconds: float
     output: Path | None
     outputs: list[Path] = field(default_factory=list)
+    notes: list[str] = field(default_factory=list)  # failed skills, entries not run
 
 
 def scene_floor_rect(scene: LoadedScene) -> tuple[float, float, float, float]:
@@ -118,7 +119,9 @@ def render_scene(scene: LoadedScene, opts: RenderOptions, renderer=None,
     if opts.track:
         outputs.append(track.write(opts.track))
     outputs += _exports(scene, opts, states, session)
-    return RenderResult(len(wanted), time.perf_counter() - t0, out, outputs)
+    notes = [f"{c.actor}: {c.skill} (process {c.process}) failed at frame {c.frame}: {c.reason}"
+             for c in session.callbacks if not c.ok] + session.skipped
+    return RenderResult(len(wanted), time.perf_counter() - t0, out, outputs, notes)
 
 
 def _exports(scene: LoadedScene, opts: RenderOptions, states, session) -> list[Path]:

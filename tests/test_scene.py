@@ -142,3 +142,25 @@ def test_shipped_scenes_are_valid(path):
         pytest.skip("a bas-batch variants file, not a scene (tests/test_batch.py)")
     scene = load_scene(path)
     assert scene.spec.length > 0
+
+
+def test_after_chains_entries_on_skill_completion(tmp_path):
+    scene = _load(tmp_path, BASE.replace("  - {at: 0, actor: ann, skill: wave}",
+                                         "  - {at: 0, id: w, actor: ann, skill: wave}\n"
+                                         "  - {after: w, id: n, actor: ann, skill: nod}\n"
+                                         "  - {after: n, wait: 3, actor: ann, skill: bow}")
+                  .replace("length: 40", "length: 120"))
+    session = Session(scene)
+    list(session.frames())
+    got = [(c.skill, c.start, c.frame) for c in session.callbacks]
+    # wave ends at 40, nod runs from 41 to 53, bow from 53 + 1 + 3 = 57 for 32 frames
+    assert got == [("wave", 0, 40), ("nod", 41, 53), ("bow", 57, 89)]
+
+
+def test_after_errors(tmp_path):
+    e = _error(tmp_path, BASE + "  - {after: nope, actor: ann, skill: nod}\n")
+    assert e.line == 14 and "no timeline entry has id 'nope'" in str(e)
+    e = _error(tmp_path, BASE + "  - {at: 3, after: x, actor: ann, skill: nod}\n")
+    assert e.line == 14 and "exactly one of 'at'" in str(e)
+    e = _error(tmp_path, BASE + "  - {at: 1, id: c, camera: front}\n  - {after: c, actor: ann, skill: nod}\n")
+    assert e.line == 15 and "runs no skill" in str(e)

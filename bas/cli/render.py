@@ -104,6 +104,8 @@ def main(argv: list[str] | None = None) -> int:
     except SceneError as e:
         print(f"bas-render: {e}", file=sys.stderr)
         return 2
+    for note in result.notes:
+        print(f"bas-render: note: {note}", file=sys.stderr)
     where = output_path(scene, opts) if opts.draw else ", ".join(map(str, result.outputs))
     fps = result.frames / max(result.seconds, 1e-9)
     print(f"rendered {result.frames} frames in {result.seconds:.1f} s ({fps:.1f} fps) -> {where}")

@@ -193,22 +193,51 @@ def _check(scene: LoadedScene) -> None:
         if isinstance(e, SkillSyntaxError):
             raise SceneError(e.file, e.line, e.col, e.message) from None
         raise
-    # Walk the timeline in frame order, keeping track of who exists.
+    # Walk the timeline in frame order, keeping track of who exists. Entries chained with
+    # 'after' have no fixed frame: they are checked after the fixed ones, in chain order,
+    # against everything that exists at the end of their root's frame.
     actors = {a.name for a in spec.actors}
     things = set(props) | actors | {a.name for a in spec.areas}
-    order = sorted(range(len(spec.timeline)), key=lambda k: (spec.timeline[k].at, k))
+    ids: dict[str, int] = {}
+    for k, c in enumerate(spec.timeline):
+        if c.id is not None:
+            if c.id in ids:
+                raise err(("timeline", k, "id"), f"duplicate id {c.id!r} (first at "
+                          f"timeline[{ids[c.id]}])")
+            ids[c.id] = k
+    for k, c in enumerate(spec.timeline):
+        if c.after is not None:
+            if c.after not in ids:
+                raise err(("timeline", k, "after"), f"no timeline entry has id {c.after!r}"
+                          f"{_near(c.after, ids)}")
+            if spec.timeline[ids[c.after]].action != "skill":
+                raise err(("timeline", k, "after"), f"entry {c.after!r} runs no skill, so "
+                          "nothing ends for 'after' to wait on")
+
+    def root_frame(k: int, seen=()) -> int:
+        c = spec.timeline[k]
+        if c.at is not None:
+            return c.at
+        if k in seen:
+            raise err(("timeline", k, "after"), "the 'after' entries form a cycle")
+        return root_frame(ids[c.after], seen + (k,))
+
+    order = sorted(range(len(spec.timeline)),
+                   key=lambda k: (root_frame(k), spec.timeline[k].at is None, k))
     for k in order:
         c = spec.timeline[k]
-        if c.at >= spec.length:
-            raise err(("timeline", k, "at"), f"frame {c.at} is past the scene's end "
+        frame = root_frame(k)
+        if frame >= spec.length:
+            raise err(("timeline", k, "at"), f"frame {frame} is past the scene's end "
                       f"(length {spec.length}: frames 0..{spec.length - 1})")
         base = ("timeline", k)
+        when = f"frame {c.at}" if c.at is not None else f"its turn (after {c.after!r})"
         if c.actor is not None and c.actor not in actors:
-            raise err(base + ("actor",), f"no actor {c.actor!r} exists at frame {c.at}"
+            raise err(base + ("actor",), f"no actor {c.actor!r} exists at {when}"
                       f"{_near(c.actor, actors)}")
         act = c.action
         if act == "skill":
-            _check_skill(scene, c, base, things)
+            _check_skill(scene, c, base, things, when)
         elif act == "bend":
             fig = human
             limb, axis = str(c.bend["limb"]), str(c.bend["axis"]).upper()
@@ -225,19 +254,19 @@ def _check(scene: LoadedScene) -> None:
             item = c.create_actor or c.create_prop
             if item.name in things:
                 raise err(base + (act, "name"), f"the name {item.name!r} is already taken at "
-                          f"frame {c.at}")
+                          f"{when}")
             things.add(item.name)
             if act == "create_actor":
                 actors.add(item.name)
         elif act == "remove":
             if c.remove not in things:
-                raise err(base + ("remove",), f"nothing named {c.remove!r} exists at frame "
-                          f"{c.at}{_near(c.remove, things)}")
+                raise err(base + ("remove",), f"nothing named {c.remove!r} exists at "
+                          f"{when}{_near(c.remove, things)}")
             things.discard(c.remove)
             actors.discard(c.remove)
 
 
-def _check_skill(scene: LoadedScene, c: Command, base, things: set[str]) -> None:
+def _check_skill(scene: LoadedScene, c: Command, base, things: set[str], when: str) -> None:
     lib = scene.library
     if c.skill not in lib:
         raise scene.error(base + ("skill",), lib.unknown_message(c.skill))
@@ -262,7 +291,7 @@ def _check_skill(scene: LoadedScene, c: Command, base, things: set[str]) -> None
         if pname in NAME_PARAMS and isinstance(value, str) and not _is_point(value):
             if value not in things:
                 raise scene.error(base + ("args",), f"skill {c.skill!r}: {pname} {value!r} is "
-                                  f"no actor, prop or area at frame {c.at}{_near(value, things)}")
+                                  f"no actor, prop or area at {when}{_near(value, things)}")
 
 
 def _is_point(text: str) -> bool:
@@ -311,9 +340,14 @@ class Session:
             self._run("camera", f"camera {first}", ("camera",))
         self._tops = tops
         self._by_frame: dict[int, list[tuple[int, str]]] = {}
+        self._after: dict[str, list[int]] = {}  # id -> entries waiting for its skill
+        self._process_of: dict[int, str] = {}  # process number -> id of its entry
+        self.skipped: list[str] = []  # entries not run because what they waited for failed
         for k, c in enumerate(spec.timeline):
-            self._by_frame.setdefault(c.at, []).append((k, self._command(c)))
-        self.world_ = world
+            if c.at is not None:
+                self._by_frame.setdefault(c.at, []).append((k, self._command(c)))
+            else:
+                self._after.setdefault(c.after, []).append(k)
 
     @property
     def world(self) -> World:
@@ -362,7 +396,25 @@ class Session:
             reply = self.interface.execute(part)
             if not reply.ok:
                 raise self.scene.error(path, f"{reply.error} (command: {part})")
-            self.callbacks += reply.callbacks
+            self._completed(reply.callbacks)
+            if len(path) == 2 and path[0] == "timeline" and reply.values[:1] == ["process"]:
+                entry = self.scene.spec.timeline[path[1]]
+                if entry.id is not None:
+                    self._process_of[int(reply.values[1])] = entry.id
+
+    def _completed(self, callbacks) -> None:
+        """Record callbacks; schedule the entries chained after the skills that ended."""
+        self.callbacks += callbacks
+        for c in callbacks:
+            ident = self._process_of.pop(c.process, None)
+            for k in self._after.pop(ident, ()) if ident else ():
+                entry = self.scene.spec.timeline[k]
+                if not c.ok:
+                    self.skipped.append(f"timeline[{k}] not run: {ident!r} failed: {c.reason}")
+                    self._after.pop(entry.id, None) if entry.id else None
+                    continue
+                self._by_frame.setdefault(c.frame + 1 + entry.wait, []).append(
+                    (k, self._command(entry)))
 
     def frames(self, stop: int | None = None) -> Iterator[FrameState]:
         """Run the timeline and yield the state of frames 0 .. ``stop``-1 (default: length)."""
@@ -373,5 +425,5 @@ class Session:
             reply = self.interface.execute("advance")
             if not reply.ok:
                 raise RuntimeError(reply.error)
-            self.callbacks += reply.callbacks
+            self._completed(reply.callbacks)
             yield reply.states[0]

@@ -117,9 +117,17 @@ class Command(_Strict):
     Exactly one of: ``skill`` (with ``actor``, optional ``args`` and ``params``), ``bend``
     (with ``actor``), ``gesture`` (with ``actor``), ``create_actor``, ``create_prop``,
     ``remove``, ``camera``, ``command`` (a raw interface command string).
+
+    It runs at frame ``at``, or (``after``) when the skill of the entry with that ``id`` has
+    ended, ``wait`` frames later: the way an external controller chains commands on the
+    motion structure's callbacks. An entry after a failed skill does not run (the session
+    records why).
     """
 
-    at: NonNegativeInt = Field(description="frame")
+    at: NonNegativeInt | None = Field(None, description="frame (or use after)")
+    id: Name | None = Field(None, description="a name for this entry, for 'after'")
+    after: Name | None = Field(None, description="run when the skill of entry ID has ended")
+    wait: NonNegativeInt = Field(0, description="frames to wait after 'after'")
     actor: Name | None = None
     skill: Name | None = None
     args: list[str | float | int] = Field(default_factory=list)
@@ -135,6 +143,11 @@ class Command(_Strict):
 
     @model_validator(mode="after")
     def _one_action(self):
+        if (self.at is None) == (self.after is None):
+            raise ValueError("a timeline entry needs exactly one of 'at' (a frame) and "
+                             "'after' (the id of an earlier skill entry)")
+        if self.wait and self.after is None:
+            raise ValueError("'wait' goes with 'after'")
         actions = [k for k in ("skill", "bend", "gesture", "create_actor", "create_prop",
                                "remove", "camera", "command") if getattr(self, k) is not None]
         if len(actions) != 1:
