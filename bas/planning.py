@@ -39,6 +39,7 @@ __all__ = [
     "PlanResult",
     "plan_path",
     "segment_is_free",
+    "segments_are_free",
     "first_blocking",
     "path_length",
     "TOLERANCE_M",
@@ -63,6 +64,7 @@ DEFAULT_MAX_EXPANSIONS = 2000
 _ABS_PUSH_M = 1e-6
 _SAME_POINT_M = 1e-7  # waypoints closer than this are the same point (loop guard)
 _MAX_PUSHES = 8  # how many obstacles a waypoint may be pushed through before it is given up
+_NUMPY_FROM = 48  # scenes this large test one segment with numpy, smaller ones in plain Python
 
 
 def _point(p, what: str) -> tuple[float, float]:
@@ -230,11 +232,12 @@ class PlanResult:
 
 
 # --------------------------------------------------------------------------------------------
-# The vectorised core: M segments against all obstacles at once.
+# The core: one segment (scalar fast path) or M segments (numpy) against all obstacles.
 
 
 class _Scene:
-    """Obstacles packed into arrays, circles and rectangles apart, for batched segment tests."""
+    """Obstacles packed for segment tests: arrays (circles and rectangles apart) for batches of
+    segments, bounding circles and plain tuples for the single segments of the search."""
 
     def __init__(self, obstacles: Sequence[Obstacle]):
         self.obstacles = tuple(obstacles)
@@ -274,12 +277,15 @@ class _Scene:
             )
             for i in rect
         }
+        self.bounds = list(zip(self.bcx.tolist(), self.bcz.tolist(), self.br2.tolist()))
         self.set_exempt(np.zeros(self.n, dtype=bool))
 
     def set_exempt(self, mask: np.ndarray) -> None:
         """Mark the obstacles that contain the start (see :meth:`entries`)."""
         self.exempt = np.array(mask, dtype=bool)
         self.any_exempt = bool(self.exempt.any())
+        self.exempt_list = np.flatnonzero(self.exempt).tolist()
+        self.exempt_list_set = frozenset(self.exempt_list)
         self._circ_exempt = self.exempt[self.circ_idx]
         self._rect_exempt = self.exempt[self.rect_idx]
 
@@ -290,10 +296,18 @@ class _Scene:
     def containing(self, p) -> list[int]:
         """Indices of the obstacles that contain point ``p``."""
         px, pz = float(p[0]), float(p[1])
-        fx = px - self.bcx
-        fz = pz - self.bcz
+        if self.n < _NUMPY_FROM:
+            near = [
+                j
+                for j, (cx, cz, r2) in enumerate(self.bounds)
+                if (px - cx) * (px - cx) + (pz - cz) * (pz - cz) < r2
+            ]
+        else:
+            fx = px - self.bcx
+            fz = pz - self.bcz
+            near = np.flatnonzero(fx * fx + fz * fz < self.br2).tolist()
         out = []
-        for j in np.flatnonzero(fx * fx + fz * fz < self.br2).tolist():
+        for j in near:
             if self.is_rect[j]:
                 lu, lw, _, _, hu, hw = self._rect_local(j, px, pz, 0.0, 0.0)
                 if not (abs(lu) < hu and abs(lw) < hw):
@@ -323,8 +337,6 @@ class _Scene:
         t : (M, N) float
             The segment parameter in [0, 1] of the first entry into obstacle j, ``inf`` where
             segment i does not pass through obstacle j.
-        rect_axis : (M, Nr) int
-            For rectangles, the local axis (0: x, 1: z) of the side first crossed.
         """
         m = a.shape[0]
         t = np.full((m, self.n), np.inf)
@@ -332,7 +344,6 @@ class _Scene:
         dd = (d * d).sum(-1)  # (M,)
         dlen = np.sqrt(dd)
         fs = np.broadcast_to(np.asarray(from_start, dtype=bool), (m,))
-        rect_axis = np.zeros((m, self.rc.shape[0]), dtype=np.intp)
         with np.errstate(divide="ignore", invalid="ignore"):
             if self.cc.shape[0]:
                 fx = a[:, 0:1] - self.cc[:, 0]  # (M, Nc)
@@ -366,7 +377,6 @@ class _Scene:
                 enter = np.maximum(np.maximum(lo_u, lo_w), 0.0)
                 leave = np.minimum(np.minimum(hi_u, hi_w), 1.0)
                 tr = np.where(enter < leave, enter, np.inf)
-                rect_axis = (lo_w > lo_u).astype(np.intp)
                 inside = in_u & in_w
                 ex = inside & self._rect_exempt & fs[:, None]
                 if ex.any():
@@ -384,59 +394,95 @@ class _Scene:
                     deeper = g < -TOLERANCE_M * dlen[:, None]
                     tr = np.where(ex, np.where(deeper, 0.0, np.inf), tr)
                 t[:, self.rect_idx] = tr
-        return t, rect_axis
+        return t
 
     def first_hit(self, a, b, from_start: bool):
         """``(j, t, axis)`` of the first obstacle the segment a-b enters, or ``None``.
 
-        The scalar fast path of :meth:`entries` (which it must agree with): one numpy pass
-        against every obstacle's bounding circle, exact for circles, then an exact slab test in
-        plain Python for the few rectangles whose bounding circle the segment crosses. ``axis``
-        is the local axis of the rectangle side first crossed (0 for circles).
+        The scalar fast path of :meth:`entries` (which it must agree with): a pass against
+        every obstacle's bounding circle (exact for circles), then an exact slab test for the
+        few rectangles whose bounding circle the segment crosses. ``axis`` is the local axis of
+        the rectangle side first crossed (0 for circles).
         """
         if self.n == 0:
             return None
         ax, az = float(a[0]), float(a[1])
         dx, dz = float(b[0]) - ax, float(b[1]) - az
         dd = dx * dx + dz * dz
-        fx = ax - self.bcx
-        fz = az - self.bcz
-        bq = fx * dx + fz * dz
-        cq = fx * fx + fz * fz - self.br2
-        exempt = from_start and self.any_exempt
-        if dd > 0.0:
-            disc = bq * bq - dd * cq
-            cand = disc > 0.0
-            if exempt:
-                cand |= self.exempt
-            idx = np.flatnonzero(cand)
-            if idx.size == 0:
-                return None
-            sq = np.sqrt(np.maximum(disc[idx], 0.0))
-            t1 = ((-bq[idx] - sq) / dd).tolist()
-            t2 = ((-bq[idx] + sq) / dd).tolist()
-        else:
-            idx = np.flatnonzero(cq < 0.0)
-            if idx.size == 0:
-                return None
-            t1 = [0.0] * idx.size
-            t2 = [1.0] * idx.size
+        exempt = self.exempt_list if from_start and self.any_exempt else ()
         best, best_j, best_axis = math.inf, -1, 0
-        dlen = math.sqrt(dd)
-        for i, j in enumerate(idx.tolist()):
-            if exempt and self.exempt[j]:
-                t, axis = self._leaving(j, ax, az, dx, dz, dlen, float(bq[j]), float(cq[j]))
-            elif self.is_rect[j]:
-                t, axis = self._rect_entry(j, ax, az, dx, dz)
-            elif t1[i] < 1.0 and t2[i] > 0.0:
-                t, axis = max(t1[i], 0.0), 0
-            else:
+        for j in exempt:  # obstacles that contain the start: leaving them is allowed
+            t, axis = self._leaving(j, ax, az, dx, dz, dd)
+            if t < best:
+                best, best_j, best_axis = t, j, axis
+        hits = self._bounding_hits(ax, az, dx, dz, dd)
+        for t1, j in hits:
+            if t1 >= best:
+                break  # sorted by bounding-circle entry, a lower bound of the exact entry
+            if exempt and j in self.exempt_list_set:
                 continue
+            if self.is_rect[j]:
+                t, axis = self._rect_entry(j, ax, az, dx, dz)
+            else:
+                t, axis = t1, 0
             if t < best:
                 best, best_j, best_axis = t, j, axis
         if best_j < 0:
             return None
         return best_j, best, best_axis
+
+    def _bounding_hits(self, ax, az, dx, dz, dd) -> list[tuple[float, int]]:
+        """``(t_entry, j)`` sorted, for the bounding circles the segment passes inside.
+
+        Plain Python below ``_NUMPY_FROM`` obstacles: per segment, numpy's call overhead costs
+        more than the loop there (measured ~6 us against ~12 us for 20 circles).
+        """
+        out = []
+        if self.n < _NUMPY_FROM:
+            for j, (cx, cz, r2) in enumerate(self.bounds):
+                fx, fz = ax - cx, az - cz
+                bq = fx * dx + fz * dz
+                cq = fx * fx + fz * fz - r2
+                if dd > 0.0:
+                    disc = bq * bq - dd * cq
+                    if disc <= 0.0:
+                        continue
+                    sq = math.sqrt(disc)
+                    t1, t2 = (-bq - sq) / dd, (-bq + sq) / dd
+                    if t1 < 1.0 and t2 > 0.0:
+                        out.append((max(t1, 0.0), j))
+                elif cq < 0.0:
+                    out.append((0.0, j))
+        else:
+            fx = ax - self.bcx
+            fz = az - self.bcz
+            bq = fx * dx + fz * dz
+            cq = fx * fx + fz * fz - self.br2
+            if dd > 0.0:
+                disc = bq * bq - dd * cq
+                idx = np.flatnonzero(disc > 0.0)
+                sq = np.sqrt(disc[idx])
+                t1 = (-bq[idx] - sq) / dd
+                t2 = (-bq[idx] + sq) / dd
+                keep = (t1 < 1.0) & (t2 > 0.0)
+                out = list(zip(np.maximum(t1[keep], 0.0).tolist(), idx[keep].tolist()))
+            else:
+                out = [(0.0, j) for j in np.flatnonzero(cq < 0.0).tolist()]
+        out.sort()
+        return out
+
+    def ray_exit(self, j, ox, oz, ux, uz) -> float:
+        """The parameter s where o + s u (u a unit vector) last leaves obstacle j."""
+        if not self.is_rect[j]:
+            cx, cz, _ = self.bounds[j]
+            fx, fz = ox - cx, oz - cz
+            bq = fx * ux + fz * uz
+            r = self.obstacles[j].radius
+            return -bq + math.sqrt(max(bq * bq - (fx * fx + fz * fz - r * r), 0.0))
+        lu, lw, du, dw, hu, hw = self._rect_local(j, ox, oz, ux, uz)
+        hu, hw = hu + TOLERANCE_M, hw + TOLERANCE_M
+        exits = [max((h - p) / dp, (-h - p) / dp) for p, dp, h in ((lu, du, hu), (lw, dw, hw)) if dp]
+        return min(exits) if exits else 0.0
 
     def _rect_local(self, j, ax, az, dx, dz):
         cx, cz, c, s, hu, hw = self.rect_params[j]
@@ -465,10 +511,13 @@ class _Scene:
             return enter, (1 if lo_w > lo_u else 0)
         return math.inf, 0
 
-    def _leaving(self, j, ax, az, dx, dz, dlen, bq, cq):
+    def _leaving(self, j, ax, az, dx, dz, dd):
         """A segment from the start against obstacle j, which contains the start: blocked at
         t = 0 when it goes deeper (the signed distance decreases at a), else never."""
+        dlen = math.sqrt(dd)
         if not self.is_rect[j]:
+            cx, cz, _ = self.bounds[j]
+            bq = (ax - cx) * dx + (az - cz) * dz  # d . (a - c): < 0 moves towards the centre
             return (0.0 if bq < -TOLERANCE_M * dlen else math.inf), 0
         lu, lw, du, dw, hu, hw = self._rect_local(j, ax, az, dx, dz)
         if not (abs(lu) < hu and abs(lw) < hw):
@@ -487,8 +536,7 @@ class _Scene:
         """(M,) bool: which segments cross no obstacle."""
         if self.n == 0:
             return np.ones(a.shape[0], dtype=bool)
-        t, _ = self.entries(a, b, from_start)
-        return ~np.isfinite(t).any(axis=1)
+        return ~np.isfinite(self.entries(a, b, from_start)).any(axis=1)
 
 
 def _slab(p, dp, h, inside_axis):
@@ -525,6 +573,35 @@ def segment_is_free(a, b, obstacles: Iterable[Obstacle]) -> bool:
     return first_blocking(a, b, obstacles) is None
 
 
+def segments_are_free(a, b, obstacles: Iterable[Obstacle]) -> np.ndarray:
+    """Batched :func:`segment_is_free`: M segments against all obstacles in one numpy pass.
+
+    Parameters
+    ----------
+    a, b : (M, 2) float, metres
+        Segment starts and ends, ``(x, z)`` rows.
+    obstacles : iterable of Circle or Rect
+        Used as given.
+
+    Returns
+    -------
+    (M,) bool
+        ``True`` where segment i crosses no obstacle.
+
+    Raises
+    ------
+    ValueError
+        ``a`` and ``b`` not both of shape (M, 2), or not finite.
+    """
+    a = np.asarray(a, dtype=float)
+    b = np.asarray(b, dtype=float)
+    if a.ndim != 2 or a.shape[1:] != (2,) or a.shape != b.shape:
+        raise ValueError(f"a and b must both be (M, 2) arrays, got {a.shape} and {b.shape}")
+    if not (np.isfinite(a).all() and np.isfinite(b).all()):
+        raise ValueError("segment ends must be finite")
+    return _Scene(tuple(obstacles)).free_many(a, b, from_start=False)
+
+
 def first_blocking(a, b, obstacles: Iterable[Obstacle]) -> Obstacle | None:
     """The first obstacle the segment ``a`` -> ``b`` enters, walking from ``a``.
 
@@ -559,9 +636,8 @@ def path_length(start, waypoints: Iterable) -> float:
 class _Search:
     """State of one ``find_path`` run: the scene, the work budget and what went wrong."""
 
-    def __init__(self, scene: _Scene, start, max_depth: int, max_expansions: int):
+    def __init__(self, scene: _Scene, max_depth: int, max_expansions: int):
         self.scene = scene
-        self.start = start
         self.max_depth = max_depth
         self.max_expansions = max_expansions
         self.expansions = 0
@@ -569,9 +645,34 @@ class _Search:
         self.depth_hit = False
         self.no_waypoint = -1  # an obstacle all of whose waypoints were unusable
         self.first_block = -1
+        self.memo: dict = {}
 
     # -- the seed's find_path, clauses 1 and 2, with backtracking over the waypoint --
     def find(self, a, b, from_start: bool, depth: int, stack: tuple) -> list | None:
+        """Waypoints from ``a`` (excluded) to ``b`` (included), or ``None``.
+
+        Sub-problems are memoised for the whole plan: a solved one is reused, and one that
+        failed with at least as much depth left fails again at once.
+        """
+        key = (a, b, from_start)
+        left_depth = self.max_depth - depth
+        memo = self.memo.get(key)
+        if memo is not None:
+            if memo[0] is not None:
+                return memo[0]
+            if left_depth <= memo[1]:
+                self.depth_hit |= memo[2]
+                return None
+        outer_depth_hit, self.depth_hit = self.depth_hit, False
+        found = self._find(a, b, from_start, depth, stack)
+        if found is not None:
+            self.memo[key] = (found, 0, False)
+        elif not self.exhausted:
+            self.memo[key] = (None, left_depth, self.depth_hit)
+        self.depth_hit |= outer_depth_hit
+        return found
+
+    def _find(self, a, b, from_start: bool, depth: int, stack: tuple) -> list | None:
         if self.expansions >= self.max_expansions:
             self.exhausted = True
             return None
@@ -608,37 +709,37 @@ class _Search:
     def waypoints(self, a, b, j, axis, from_start):
         """Candidate waypoints round obstacle ``j`` for the blocked segment a-b, best first.
 
-        Candidates inside another obstacle are pushed further out along their own direction;
-        the pushed ones come after all the unpushed ones.
+        Ordered by the detour ``|AM| + |MB|`` (for a circle's two points, the same as the seed's
+        "closest to the segment"); a candidate inside another obstacle is pushed further out
+        along its own ray. Each ray is ``(ox, oz, ux, uz, s)``: the candidate is o + s u.
         """
-        scene = self.scene
-        ob = scene.obstacles[j]
-        a_arr, b_arr = np.asarray(a), np.asarray(b)
-        if from_start and scene.exempt[j]:
-            rays = _escape_rays(ob, a_arr, b_arr)
+        ob = self.scene.obstacles[j]
+        if from_start and self.scene.exempt[j]:
+            rays = _escape_rays(ob, a, b)
         elif isinstance(ob, Circle):
-            rays = _circle_rays(ob, a_arr, b_arr)
+            rays = _circle_rays(ob, a, b)
         else:
-            rays = _rect_rays(ob, a_arr, b_arr, axis)
-        cands = []
-        for k, (origin, direction, s0) in enumerate(rays):
-            p = self.push_out(origin, direction, s0)
-            if p is None:
-                continue
-            m = p[0]
-            detour = math.hypot(m[0] - a[0], m[1] - a[1]) + math.hypot(b[0] - m[0], b[1] - m[1])
-            cands.append((detour, k, m))
-        cands.sort()
-        return [m for _, _, m in cands]
+            rays = _rect_rays(ob, a, b, axis)
+        order = []
+        for k, (ox, oz, ux, uz, s0) in enumerate(rays):
+            mx, mz = ox + s0 * ux, oz + s0 * uz
+            order.append((math.hypot(mx - a[0], mz - a[1]) + math.hypot(b[0] - mx, b[1] - mz), k))
+        order.sort()
+        for _, k in order:  # pushed lazily: most searches never look past the first
+            p = self.push_out(*rays[k])
+            if p is not None:
+                yield p
 
-    def push_out(self, origin, direction, s):
-        """The first point origin + s' direction, s' >= s, outside every obstacle."""
-        for pushes in range(_MAX_PUSHES + 1):
-            p = origin + s * direction
-            inside = self.scene.containing(p)
+    def push_out(self, ox, oz, ux, uz, s):
+        """The first point o + s' u, s' >= s, outside every obstacle (``None`` past
+        ``_MAX_PUSHES`` obstacles)."""
+        scene = self.scene
+        for _ in range(_MAX_PUSHES + 1):
+            p = (ox + s * ux, oz + s * uz)
+            inside = scene.containing(p)
             if not inside:
-                return (float(p[0]), float(p[1])), pushes
-            s = max(_ray_exit(self.scene.obstacles[i], origin, direction) for i in inside)
+                return p
+            s = max(scene.ray_exit(i, ox, oz, ux, uz) for i in inside)
             s = s * (1.0 + 1e-9) + RECT_PUSH_M
         return None
 
@@ -647,11 +748,11 @@ def _near_any(p, points) -> bool:
     return any(abs(p[0] - q[0]) < _SAME_POINT_M and abs(p[1] - q[1]) < _SAME_POINT_M for q in points)
 
 
-def _left_normal(a, b):
-    d = b - a
-    n = np.array([-d[1], d[0]])
-    ln = math.hypot(n[0], n[1])
-    return n / ln if ln > 0 else np.array([0.0, 1.0])
+def _right_normal(a, b) -> tuple[float, float]:
+    """Unit normal ``(-dz, dx)`` of a-b: the walker's right, seen with +Y up (heading x up)."""
+    dx, dz = b[0] - a[0], b[1] - a[1]
+    ln = math.hypot(dx, dz)
+    return (-dz / ln, dx / ln) if ln > 0.0 else (0.0, 1.0)
 
 
 def _circle_push(ob: Circle) -> float:
@@ -660,120 +761,93 @@ def _circle_push(ob: Circle) -> float:
 
 def _circle_rays(ob: Circle, a, b):
     """Seed Figure 4-24: the two points on the normal to a-b through the centre, the one on the
-    segment's side first (a centre on the line prefers the left normal)."""
-    c = np.asarray(ob.center)
-    n = _left_normal(a, b)
-    h = float(np.dot(c - a, n))  # signed offset of the centre from the line a-b
-    near = -n if h > 0.0 else n
+    segment's side first. A centre exactly on the line is passed with the waypoint on the
+    walker's right."""
+    cx, cz = ob.center
+    nx, nz = _right_normal(a, b)
+    h = (cx - a[0]) * nx + (cz - a[1]) * nz  # signed offset of the centre from the line a-b
+    if h > 0.0:
+        nx, nz = -nx, -nz
     s = _circle_push(ob)
-    return [(c, near, s), (c, -near, s)]
+    return [(cx, cz, nx, nz, s), (cx, cz, -nx, -nz, s)]
 
 
 def _rect_rays(ob: Rect, a, b, axis: int):
     """Seed Figure 4-25: the two corners of the side first crossed, the one nearer the line a-b
     first, then the two far corners; each pushed out diagonally by ``RECT_PUSH_M``."""
     hx, hz = ob.half_size
-    c = np.asarray(ob.center)
+    cx, cz = ob.center
     cs, sn = _cos_sin(ob.angle_deg)
-    d_local = (cs * (b[0] - a[0]) - sn * (b[1] - a[1]), sn * (b[0] - a[0]) + cs * (b[1] - a[1]))
-    side = -1.0 if d_local[axis] > 0 else 1.0  # the segment enters through the side facing a
-    near_corners, far_corners = [], []
-    for s1 in (1.0, -1.0):
-        for s2 in (1.0, -1.0):
-            q = (s1, s2)
-            (near_corners if q[axis] == side else far_corners).append(q)
-    n = _left_normal(a, b)
-    rays = []
-    for group in (near_corners, far_corners):
-        cand = []
-        for su, sw in group:
+    dx, dz = b[0] - a[0], b[1] - a[1]
+    d_axis = cs * dx - sn * dz if axis == 0 else sn * dx + cs * dz
+    side = -1.0 if d_axis > 0 else 1.0  # the segment enters through the side facing a
+    nx, nz = _right_normal(a, b)
+    near, far = [], []
+    for su in (1.0, -1.0):
+        for sw in (1.0, -1.0):
             lu, lw = su * (hx + RECT_PUSH_M), sw * (hz + RECT_PUSH_M)
-            off = np.array([cs * lu + sn * lw, -sn * lu + cs * lw])
-            p = c + off
-            dist = math.hypot(off[0], off[1])
-            cand.append((abs(float(np.dot(p - a, n))), (c, off / dist, dist)))
-        cand.sort(key=lambda e: e[0])
-        rays.extend(r for _, r in cand)
-    return rays
+            ox, oz = cs * lu + sn * lw, -sn * lu + cs * lw  # corner offset in world
+            dist = math.hypot(ox, oz)
+            off_line = abs((cx + ox - a[0]) * nx + (cz + oz - a[1]) * nz)
+            ray = (cx, cz, ox / dist, oz / dist, dist)
+            ((near if (su, sw)[axis] == side else far)).append((off_line, ray))
+    near.sort()
+    far.sort()
+    return [r for _, r in near] + [r for _, r in far]
 
 
 def _escape_rays(ob: Obstacle, a, b):
     """Ways out of an obstacle that contains the start: straight out, or sideways along the
-    boundary's level set, so the first segment never goes deeper (see ``docs/planning.md``).
-    Ordered by the length of the detour a -> exit -> b."""
-    rays = []
+    boundary's level set, so the first segment never goes deeper (see ``docs/planning.md``)."""
+    ax, az = a
     if isinstance(ob, Circle):
-        c = np.asarray(ob.center)
+        cx, cz = ob.center
         s = _circle_push(ob)
-        f = a - c
-        df = math.hypot(f[0], f[1])
+        fx, fz = ax - cx, az - cz
+        df = math.hypot(fx, fz)
         if df < 1e-12:
-            n = _left_normal(a, b)
-            dirs = [n, -n]
-            d = b - a
-            if np.any(d):
-                dirs.append(-d / math.hypot(d[0], d[1]))
-            rays = [(c, u, s) for u in dirs]
-        else:
-            u = f / df
-            rays.append((c, u, s))
-            t = math.sqrt(max(s * s - df * df, 0.0))
-            perp = np.array([-u[1], u[0]])
-            rays.append((a, perp, t))
-            rays.append((a, -perp, t))
-    else:
-        hx, hz = ob.half_size
-        cs, sn = _cos_sin(ob.angle_deg)
-        ex = np.array([cs, -sn])  # local +x in world
-        ez = np.array([sn, cs])  # local +z in world
-        lu, lw = ob.to_local(a)
-        qu, qw = abs(lu) - hx, abs(lw) - hz
-        # Straight out through a side; a side across the rectangle only if moving towards it
-        # does not go deeper (the start is not nearer the other axis's sides).
-        for axis_dir, l, h, q, q_other in ((ex, lu, hx, qu, qw), (ez, lw, hz, qw, qu)):
-            for sgn in (1.0, -1.0):
-                if sgn * l < 0.0 and q >= q_other:
-                    continue
-                rays.append((a, sgn * axis_dir, h + RECT_PUSH_M - sgn * l))
-
-    def detour(r):
-        p = r[0] + r[2] * r[1]
-        return math.hypot(*(p - a)) + math.hypot(*(b - p))
-
-    return sorted(rays, key=detour)
-
-
-def _ray_exit(ob: Obstacle, origin, u) -> float:
-    """The parameter s where origin + s u (u a unit vector) last leaves ``ob``."""
-    if isinstance(ob, Circle):
-        f = origin - np.asarray(ob.center)
-        bq = float(np.dot(f, u))
-        disc = bq * bq - (float(np.dot(f, f)) - ob.radius**2)
-        return -bq + math.sqrt(max(disc, 0.0))
-    lu, lw = ob.to_local(origin)
+            nx, nz = _right_normal(a, b)
+            rays = [(cx, cz, nx, nz, s), (cx, cz, -nx, -nz, s)]
+            dx, dz = b[0] - ax, b[1] - az
+            if dx or dz:
+                ln = math.hypot(dx, dz)
+                rays.append((cx, cz, -dx / ln, -dz / ln, s))
+            return rays
+        ux, uz = fx / df, fz / df
+        t = math.sqrt(max(s * s - df * df, 0.0))
+        return [(cx, cz, ux, uz, s), (ax, az, -uz, ux, t), (ax, az, uz, -ux, t)]
+    hx, hz = ob.half_size
     cs, sn = _cos_sin(ob.angle_deg)
-    du, dw = cs * u[0] - sn * u[1], sn * u[0] + cs * u[1]
-    exits = []
-    for p, dp, h in ((lu, du, ob.half_size[0]), (lw, dw, ob.half_size[1])):
-        if dp != 0.0:
-            exits.append(max((h - p) / dp, (-h - p) / dp))
-    return min(exits) if exits else 0.0
+    lu, lw = ob.to_local(a)
+    qu, qw = abs(lu) - hx, abs(lw) - hz
+    rays = []
+    # Straight out through a side; through a side across the rectangle only if moving towards
+    # it does not go deeper (the start is not nearer the other axis's sides).
+    for (ex, ez), l, h, q, q_other in (((cs, -sn), lu, hx, qu, qw), ((sn, cs), lw, hz, qw, qu)):
+        for sgn in (1.0, -1.0):
+            if sgn * l < 0.0 and q >= q_other:
+                continue
+            rays.append((ax, az, sgn * ex, sgn * ez, h + RECT_PUSH_M - sgn * l))
+    return rays
 
 
 def _shortcut(scene: _Scene, start, pts: list) -> list:
-    """Greedy: from each point jump to the farthest later waypoint in a free straight line."""
-    out = []
-    cur, i = start, -1
-    chain = np.asarray(pts, dtype=float)
-    while i < len(pts) - 1:
-        rest = chain[i + 1 :]
-        a = np.broadcast_to(np.asarray(cur, dtype=float), rest.shape)
-        free = scene.free_many(np.ascontiguousarray(a), rest, from_start=(i == -1))
-        free[0] = True  # the planner's own segment (already known free)
-        k = int(np.flatnonzero(free)[-1])
-        i += k + 1
-        cur = pts[i]
-        out.append(cur)
+    """Greedy: from each point jump to the farthest later waypoint in a free straight line.
+
+    Every non-adjacent pair of the chain is tested in one batched call (adjacent pairs are the
+    planner's own, already free segments).
+    """
+    chain = np.asarray([start] + pts, dtype=float)
+    n = chain.shape[0]
+    i, j = np.triu_indices(n, 2)
+    free = np.zeros((n, n), dtype=bool)
+    free[np.arange(n - 1), np.arange(1, n)] = True
+    if i.size:
+        free[i, j] = scene.free_many(chain[i], chain[j], from_start=(i == 0))
+    out, k = [], 0
+    while k < n - 1:
+        k = int(np.flatnonzero(free[k])[-1])
+        out.append(pts[k - 1])
     return out
 
 
@@ -863,7 +937,7 @@ def plan_path(
 
     # Iterative deepening: the first path found is one of the shallowest (fewest nested
     # detours), and a cluttered corner cannot swallow the whole budget at the deepest level.
-    search = _Search(scene, start, 0, int(max_expansions))
+    search = _Search(scene, 0, int(max_expansions))
     pts = None
     for depth in _depth_schedule(int(max_depth)):
         search.max_depth = depth
@@ -873,7 +947,6 @@ def plan_path(
             break
     if pts is None:
         return _failure(search, scene, start, inside_start)
-    pts[-1] = goal
     if shortcut and len(pts) > 1:
         pts = _shortcut(scene, start, pts)
     return PlanResult(True, tuple(pts), "", "", search.expansions)
@@ -891,10 +964,11 @@ def _failure(search: _Search, scene: _Scene, start, inside_start) -> PlanResult:
     else:
         why = "no path found"
     if inside_start:
-        k = inside_start[0]
-        why += f"; the start {_fmt(start)} is inside obstacle {scene.label(k)!r}"
+        names = ", ".join(repr(scene.label(k)) for k in inside_start)
+        plural = "s" if len(inside_start) > 1 else ""
+        why += f"; the start {_fmt(start)} is inside obstacle{plural} {names}"
         if j < 0:
-            name = scene.label(k)
+            name = scene.label(inside_start[0])
     elif j >= 0 and search.no_waypoint < 0:
         why += f"; the way is first blocked by obstacle {name!r}"
     return PlanResult(False, (), why, name, search.expansions)

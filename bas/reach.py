@@ -35,18 +35,31 @@ Z). A limb's frame has its origin at its proximal joint. This module needs numpy
 
 from __future__ import annotations
 
+import weakref
 from dataclasses import dataclass, field
 
 import numpy as np
 
 from bas.figure import Figure
+from bas.geometry import rotations3_x, rotations3_y, rotations3_z
 
 __all__ = ["UnreachableGoal", "ArmChain", "ReachSolution", "ReachBatch", "solve_reach",
            "solve_reach_batch", "arm_forward", "hand_angles_aligning", "arm_dofs"]
 
 _LIMIT_TOL_DEG = 1e-7
+_REFINE_SEEDS = 8
+_X_CHUNK = 6  # wing candidates evaluated together, at least
+_X_AMORTISE = 20_000  # ... or enough for about this many candidates at once
+_CHUNK = 200_000  # candidates evaluated at once (each carries ~20 float64 temporaries)
 _X_STEP_DEG = 5.0
-_HAND_GRID = ((-30.0, -15.0, 0.0, 15.0, 30.0), (-70.0, -35.0, 0.0, 35.0, 70.0))
+# Hand X/Z grids (degrees) tried after the straight and current hand, coarse then fine: the
+# configurations that reach a goal near the limits of arm Z and the elbow can be a band only
+# a few degrees wide in hand Z.
+_HAND_GRID_AXES = (((-30.0, -15.0, 0.0, 15.0, 30.0), tuple(np.arange(-70.0, 71.0, 17.5))),
+                   ((-30.0, -15.0, 0.0, 15.0, 30.0), tuple(np.arange(-70.0, 71.0, 5.0))))
+
+
+_CHAINS: "weakref.WeakKeyDictionary[Figure, dict]" = weakref.WeakKeyDictionary()
 
 
 class UnreachableGoal(ValueError):
@@ -118,7 +131,7 @@ class ArmChain:
             shape (arm X/Y/Z composed XYZ, biceps Z only, hand X and Z with X first).
         """
         s = _side(side)
-        cache = figure.__dict__.setdefault("_arm_chains", {})
+        cache = _CHAINS.setdefault(figure, {})
         if s in cache:
             return cache[s]
         try:
@@ -180,8 +193,6 @@ class ReachSolution:
         Where the elbow and the tool point end up, metres.
     align_error_deg : float
         With ``align``: the angle left between the aligned axes (0 without).
-    warnings : tuple of str
-        E.g. that the wing had to open wider than asked.
     """
 
     ok: bool
@@ -191,7 +202,6 @@ class ReachSolution:
     elbow_world: np.ndarray = field(default_factory=lambda: np.full(3, np.nan))
     tip_world: np.ndarray = field(default_factory=lambda: np.full(3, np.nan))
     align_error_deg: float = 0.0
-    warnings: tuple[str, ...] = ()
 
     def require(self) -> "ReachSolution":
         """Return self, or raise :class:`UnreachableGoal` with the reason."""
@@ -200,8 +210,8 @@ class ReachSolution:
         return self
 
     def vector(self, side: str) -> np.ndarray:
-        """The angles as a (6,) array in :func:`arm_dofs` order."""
-        return np.array([self.angles[d] for d in arm_dofs(side)])
+        """The angles as a (6,) array in :func:`arm_dofs` order (NaN when there are none)."""
+        return np.array([self.angles.get(d, np.nan) for d in arm_dofs(side)])
 
 
 @dataclass(frozen=True)
@@ -240,27 +250,6 @@ class ReachBatch:
 
 
 # -- forward kinematics of the arm ---------------------------------------------------------
-def _rx(a):
-    c, s = np.cos(a), np.sin(a)
-    o, z = np.ones_like(a), np.zeros_like(a)
-    return np.stack([np.stack([o, z, z], -1), np.stack([z, c, -s], -1),
-                     np.stack([z, s, c], -1)], -2)
-
-
-def _ry(a):
-    c, s = np.cos(a), np.sin(a)
-    o, z = np.ones_like(a), np.zeros_like(a)
-    return np.stack([np.stack([c, z, s], -1), np.stack([z, o, z], -1),
-                     np.stack([-s, z, c], -1)], -2)
-
-
-def _rz(a):
-    c, s = np.cos(a), np.sin(a)
-    o, z = np.ones_like(a), np.zeros_like(a)
-    return np.stack([np.stack([c, -s, z], -1), np.stack([s, c, z], -1),
-                     np.stack([z, z, o], -1)], -2)
-
-
 def _joint2world(chain: ArmChain, parent2world: np.ndarray) -> np.ndarray:
     """The arm's joint frame in the world: at rest a limb has its parent's orientation."""
     j = np.array(parent2world, dtype=float, copy=True)
@@ -288,14 +277,14 @@ def arm_forward(chain: ArmChain, parent2world: np.ndarray, angles_deg: np.ndarra
     dict
         ``arm``, ``biceps``, ``hand``: (..., 4, 4) limb2world; ``elbow``, ``tip``: (..., 3).
     """
-    ang = np.radians(np.asarray(angles_deg, dtype=float))
+    ang = np.asarray(angles_deg, dtype=float)
     p2w = np.asarray(parent2world, dtype=float)
     shape = np.broadcast_shapes(p2w.shape[:-2], ang.shape[:-1])
     j = np.broadcast_to(_joint2world(chain, p2w), shape + (4, 4))
     ang = np.broadcast_to(ang, shape + (6,))
-    r_arm = _rx(ang[..., 0]) @ _ry(ang[..., 1]) @ _rz(ang[..., 2])
-    r_bic = _rz(ang[..., 3])
-    r_hand = _rx(ang[..., 4]) @ _rz(ang[..., 5])
+    r_arm = rotations3_x(ang[..., 0]) @ rotations3_y(ang[..., 1]) @ rotations3_z(ang[..., 2])
+    r_bic = rotations3_z(ang[..., 3])
+    r_hand = rotations3_x(ang[..., 4]) @ rotations3_z(ang[..., 5])
 
     def h(r, o):
         m = np.zeros(shape + (4, 4))
@@ -312,17 +301,33 @@ def arm_forward(chain: ArmChain, parent2world: np.ndarray, angles_deg: np.ndarra
     return {"arm": arm, "biceps": bic, "hand": hand, "elbow": bic[..., :3, 3], "tip": tip}
 
 
+def _tip_forward(chain: ArmChain, joint2world: np.ndarray, angles_deg: np.ndarray, tool):
+    """The elbow and tool point (N, 3) of :func:`arm_forward`, computed with 3x3 rotations
+    only (the solver's check of its own answer)."""
+    a = angles_deg
+    r_arm = rotations3_x(a[:, 0]) @ rotations3_y(a[:, 1]) @ rotations3_z(a[:, 2])
+    r_bic = r_arm @ rotations3_z(a[:, 3])
+    r_hand = r_bic @ rotations3_x(a[:, 4]) @ rotations3_z(a[:, 5])
+    elbow_j = r_arm @ chain.elbow
+    tip_j = elbow_j + r_bic @ chain.wrist + r_hand @ tool
+    rj, oj = joint2world[:, :3, :3], joint2world[:, :3, 3]
+    return {"elbow": np.einsum("nij,nj->ni", rj, elbow_j) + oj,
+            "tip": np.einsum("nij,nj->ni", rj, tip_j) + oj}
+
+
 # -- the analytic solution -----------------------------------------------------------------
 def _trig_roots(a, b, k):
-    """Both solutions x of ``a cos x + b sin x = k`` (radians, last axis 2) and whether real."""
+    """Both solutions x of ``a cos x + b sin x = k`` (radians, a last axis of 2) and whether
+    they are real (a last axis of 1). With ``a = b = 0`` only ``k = 0`` is solvable (any x)."""
     r = np.hypot(a, b)
-    phi = np.arctan2(b, a)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        c = np.where(r > 1e-12, k / np.where(r > 1e-12, r, 1.0), np.where(np.abs(k) < 1e-12,
-                                                                            1.0, np.inf))
-    real = np.abs(c) <= 1.0 + 1e-9
-    d = np.arccos(np.clip(c, -1.0, 1.0))
-    return np.stack([phi - d, phi + d], -1), np.stack([real, real], -1)
+    c = k / np.maximum(r, 1e-12)
+    d = np.arccos(np.minimum(np.maximum(c, -1.0), 1.0))[..., None]
+    phi = np.arctan2(b, a)[..., None]
+    return phi + _PM * d, (np.abs(c) <= 1.0 + 1e-9)[..., None]
+
+
+_PM = np.array([-1.0, 1.0])
+_PM.flags.writeable = False
 
 
 def _into_limits(x_deg, lo, hi):
@@ -356,7 +361,7 @@ def _candidates(chain: ArmChain, g, xa_deg, hands_deg, tool, joint_rot_y):
     # iv. the segment elbow -> tool point in the biceps frame: w = o_h + Rx(hx) Rz(hz) tool.
     ch, sh = np.cos(hz), np.sin(hz)
     tx, ty, tz = tool
-    ux, uy, uz = tx * ch - ty * sh, tx * sh + ty * ch, tz * np.ones_like(hz)  # Rz(hz) tool
+    ux, uy, uz = tx * ch - ty * sh, tx * sh + ty * ch, tz  # Rz(hz) tool
     cx, sx = np.cos(hx), np.sin(hx)
     wx, wy, wz = oh[0] + ux, oh[1] + uy * cx - uz * sx, oh[2] + uy * sx + uz * cx  # (N, KH)
     # vii. the elbow from the triangle: |o_b + Rz(e) w|^2 = |g|^2 is a cos e + b sin e = k.
@@ -370,11 +375,11 @@ def _candidates(chain: ArmChain, g, xa_deg, hands_deg, tool, joint_rot_y):
     wx_, wy_, wz_ = wx[..., None], wy[..., None], wz[..., None]
     px = ob[0] + wx_ * ce - wy_ * se  # the tool point in the arm frame, (N, KH, 2)
     py = ob[1] + wx_ * se + wy_ * ce
-    pz = ob[2] + wz_ * np.ones_like(ce)
+    pz = ob[2] + wz_  # (N, KH, 1): Rz(e) keeps z
     # iii. the goal in the frame of the arm after its X rotation (g1 = Rx(a)^T g).
     xa = np.radians(xa_deg)
     ca, sa = np.cos(xa), np.sin(xa)  # (N, KX)
-    g1x = np.broadcast_to(g[:, 0:1], xa.shape)
+    g1x = g[:, 0:1]  # (N, 1)
     g1y = ca * g[:, 1:2] + sa * g[:, 2:3]
     g1z = -sa * g[:, 1:2] + ca * g[:, 2:3]
     # vi. arm Z: the tool point's height along the arm's Y axis equals the goal's
@@ -390,15 +395,15 @@ def _candidates(chain: ArmChain, g, xa_deg, hands_deg, tool, joint_rot_y):
     by = np.arctan2(g1x[G][..., None], g1z[G][..., None]) - np.arctan2(qx, qz)
     shape = c.shape
     ang = np.empty(shape + (6,))
-    ang[..., 0] = np.broadcast_to(xa_deg[G][..., None], shape)
+    ang[..., 0] = xa_deg[G][..., None]
     ang[..., 1] = np.degrees(by)
     ang[..., 2] = np.degrees(c)
-    ang[..., 3] = np.broadcast_to(np.degrees(e)[P][..., None], shape)
+    ang[..., 3] = np.degrees(e)[P][..., None]
     H = (slice(None), None, slice(None), None, None)  # (N, 1, KH, 1, 1)
-    ang[..., 4] = np.broadcast_to(hands_deg[..., 0][H], shape)
-    ang[..., 5] = np.broadcast_to(hands_deg[..., 1][H], shape)
+    ang[..., 4] = hands_deg[..., 0][H]
+    ang[..., 5] = hands_deg[..., 1][H]
     ang, excess = _into_limits(ang, chain.limits[:, 0], chain.limits[:, 1])
-    excess = excess.max(-1)
+    excess = excess.sum(-1)  # degrees outside the limits, summed over the six DOFs
     real = e_real[P][..., None] & c_real
     excess = np.where(real, excess, np.inf)
     # The elbow's world height above the shoulder joint: R_joint Rx Ry Rz o_b.
@@ -425,13 +430,13 @@ def _x_candidates(chain: ArmChain, x_pref: np.ndarray, step_deg: float) -> np.nd
     return np.concatenate([x_pref[:, None], grid[order]], axis=1)
 
 
-def _hand_grid() -> np.ndarray:
-    hx, hz = np.meshgrid(*_HAND_GRID, indexing="ij")
+def _hand_grid(axes) -> np.ndarray:
+    hx, hz = np.meshgrid(*axes, indexing="ij")
     g = np.stack([hx.ravel(), hz.ravel()], -1)
-    return g[np.argsort(np.abs(g).sum(1), kind="stable")]
+    return _readonly(g[np.argsort(np.abs(g).sum(1), kind="stable")])
 
 
-_HAND_GRID_ARR = _readonly(_hand_grid())
+_HAND_GRIDS = tuple(_hand_grid(a) for a in _HAND_GRID_AXES)
 
 
 def _as_current(chain: ArmChain, current, n: int) -> np.ndarray:
@@ -451,14 +456,16 @@ def _as_current(chain: ArmChain, current, n: int) -> np.ndarray:
     return np.broadcast_to(v, (n, 6)).copy()
 
 
-def _select(chain, g, xa, hands, tool, ry, pending):
-    """Solve the goals ``pending`` (indices) with the candidate sets; returns per goal the best
-    feasible angles (NaN where none) and the least-violating candidate's excess/angles."""
-    ang, excess, elbow_y = _candidates(chain, g[pending], xa[pending], hands[pending], tool,
-                                       ry[pending])
+def _select(chain, g, xa, hands, tool, ry, seeds=1):
+    """The best feasible configuration per goal of the candidate sets (see
+    :func:`_candidates`; NaN where none), and the least-violating candidate (its limit excess
+    in degrees and its angles; with ``seeds`` > 1 the that many best, (n, seeds[, 6])), which
+    the refinement starts from."""
+    ang, excess, elbow_y = _candidates(chain, g, xa, hands, tool, ry)
     n, kx, kh = ang.shape[:3]
     feasible = excess <= _LIMIT_TOL_DEG
-    # Preference: the nearest wing (X index), then the hand candidate, then the lower elbow.
+    # Preference: the nearest wing (X index), then the hand candidate, then the lower elbow
+    # (the "lower" circle intersection of step vi; elbow_y is within +-0.3 m).
     ix = np.arange(kx)[None, :, None, None, None]
     ih = np.arange(kh)[None, None, :, None, None]
     cost = np.where(feasible, ix * 100.0 + ih * 1.0 + 0.5 * elbow_y, np.inf).reshape(n, -1)
@@ -468,8 +475,43 @@ def _select(chain, g, xa, hands, tool, ry, pending):
     found = np.isfinite(cost[rows, best])
     out = np.where(found[:, None], flat[rows, best], np.nan)
     ex = excess.reshape(n, -1)
-    least = np.argmin(ex, axis=1)
-    return out, found, ex[rows, least], flat[rows, least]
+    if seeds == 1:
+        least = np.argmin(ex, axis=1)
+        return out, found, ex[rows, least], flat[rows, least]
+    least = np.argsort(ex, axis=1)[:, :seeds]
+    return out, found, np.take_along_axis(ex, least, 1), flat[rows[:, None], least]
+
+
+_OFFSETS3 = np.array([0.0, -1.0, 1.0])
+_OFFSETS_HAND = _readonly(np.stack(np.meshgrid(_OFFSETS3, _OFFSETS3, indexing="ij"),
+                                   -1).reshape(-1, 2))
+
+
+def _refine(chain, g, tool, ry, params, excess, step, iterations=40):
+    """Pattern search over the three free parameters (wing X, hand X, hand Z) for goals the
+    grids missed: every probe is an exact analytic configuration, and the search minimises its
+    largest limit excess until one is within the limits. Returns (angles, found)."""
+    n = len(g)
+    lim = chain.limits
+    d = np.broadcast_to(np.asarray(step, dtype=float), (n, 3)).copy()
+    angles = np.full((n, 6), np.nan)
+    todo = np.arange(n)
+    for _ in range(iterations):
+        if todo.size == 0:
+            break
+        p = params[todo]
+        xa = np.clip(p[:, 0:1] + d[todo, 0:1] * _OFFSETS3, *lim[0])
+        hands = p[:, None, 1:3] + d[todo, None, 1:3] * _OFFSETS_HAND
+        hands = np.clip(hands, lim[4:6, 0], lim[4:6, 1])
+        out, found, lex, lang = _select(chain, g[todo], xa, hands, tool, ry[todo])
+        angles[todo[found]] = out[found]
+        better = lex < excess[todo] - 1e-12
+        params[todo[better]] = lang[better][:, [0, 4, 5]]
+        excess[todo[better]] = lex[better]
+        d[todo[~better]] *= 0.5
+        keep = ~found & (d[todo].max(1) > 1e-3)
+        todo = todo[keep]
+    return angles, ~np.isnan(angles[:, 0])
 
 
 def solve_reach_batch(figure: Figure, parent2world: np.ndarray, goals_world: np.ndarray,
@@ -545,47 +587,78 @@ def solve_reach_batch(figure: Figure, parent2world: np.ndarray, goals_world: np.
     least_excess = np.full(n, np.inf)
     least_angles = np.full((n, 6), np.nan)
     pending = np.flatnonzero(~beyond)
-    stages = [(x_pref[:, None], first_hands)]
-    xs = _x_candidates(chain, x_pref, x_step_deg)
-    stages.append((xs, first_hands))
-    if hand == "free":
-        grid = np.broadcast_to(_HAND_GRID_ARR, (n,) + _HAND_GRID_ARR.shape)
-        stages.append((xs, np.concatenate([first_hands, grid], 1)))
-    for xa, hands in stages:
+    # ii-vii with the preferred wing and hand; then other wings (nearest first); then other
+    # hand angles; then a search between the grid points.
+    def stages():
+        yield x_pref[:, None], first_hands
+        xs = _x_candidates(chain, x_pref, x_step_deg)
+        yield xs, first_hands
+        if hand == "free":
+            for hg in _HAND_GRIDS:
+                yield xs, np.concatenate([first_hands, np.broadcast_to(hg, (n,) + hg.shape)], 1)
+
+    last = None
+    for xa, hands in (stages() if pending.size else ()):
+        last = xa, hands
+        # The wings in order of preference, a few at a time: the nearest wing that reaches
+        # wins, so the farther ones need not be computed. And about _CHUNK candidates at once.
+        # (enough wings at once to amortise numpy's per-call cost when few goals are left)
+        x_chunk = max(_X_CHUNK, -(-_X_AMORTISE // (4 * hands.shape[1] * pending.size)))
+        for x0 in range(0, xa.shape[1], x_chunk):
+            xc = xa[:, x0:x0 + x_chunk]
+            per_goal = 4 * xc.shape[1] * hands.shape[1]
+            size = max(1, _CHUNK // per_goal)
+            solved = np.zeros(pending.size, dtype=bool)
+            for k in range(0, pending.size, size):
+                idx = pending[k:k + size]
+                out, found, lex, lang = _select(chain, g[idx], xc[idx], hands[idx], tool,
+                                                ry[idx])
+                angles[idx[found]] = out[found]
+                better = lex < least_excess[idx]
+                least_excess[idx[better]] = lex[better]
+                least_angles[idx[better]] = lang[better]
+                solved[k:k + size] = found
+            pending = pending[~solved]
+            if pending.size == 0:
+                break
         if pending.size == 0:
             break
-        xa = np.broadcast_to(xa, (n, xa.shape[1]))
-        out, found, lex, lang = _select(chain, g, xa, hands, tool, ry, pending)
-        angles[pending[found]] = out[found]
-        better = lex < least_excess[pending]
-        least_excess[pending[better]] = lex[better]
-        least_angles[pending[better]] = lang[better]
-        pending = pending[~found]
+    pending = pending[np.isfinite(least_excess[pending])]
+    if pending.size and hand == "free":
+        # Start from the few least-violating configurations of the last grid.
+        k = _REFINE_SEEDS
+        xa, hands = last
+        _, _, lex, lang = _select(chain, g[pending], xa[pending], hands[pending], tool,
+                                  ry[pending], seeds=k)
+        k = lex.shape[1]
+        rep = np.repeat(pending, k)
+        out, found = _refine(chain, g[rep], tool, ry[rep], lang.reshape(-1, 6)[:, [0, 4, 5]],
+                             lex.reshape(-1).copy(), (x_step_deg / 2, 2.5, 5.0))
+        for j in np.flatnonzero(found)[::-1]:  # the best seed wins: write it last
+            angles[rep[j]] = out[j]
 
     ok = ~np.isnan(angles[:, 0])
-    fk = arm_forward(chain, np.broadcast_to(p2w, (n, 4, 4)), np.where(ok[:, None], angles, 0.0),
-                     tool)
+    fk = _tip_forward(chain, j2w, np.where(ok[:, None], angles, 0.0), tool)
     err = np.where(ok, np.linalg.norm(fk["tip"] - goals, axis=1), np.inf)
     ok &= err <= 1e-6
-    reasons = []
+    reasons = [""] * n
     names = [f"{l} {a}" for l, a in chain.dofs]
-    for i in range(n):
-        if ok[i]:
-            reasons.append("")
-        elif beyond[i]:
-            reasons.append(f"unreachable: the goal is {dist[i]:.3f} m from the {chain.side}_arm "
-                           f"joint, beyond the fully stretched arm ({reach:.3f} m)")
+    for i in np.flatnonzero(~ok):
+        if beyond[i]:
+            reasons[i] = (f"unreachable: the goal is {dist[i]:.3f} m from the {chain.side}_arm "
+                          f"joint, beyond the fully stretched arm ({reach:.3f} m)")
         elif not np.isfinite(least_excess[i]):
-            reasons.append(f"unreachable: the goal is {dist[i]:.3f} m from the {chain.side}_arm "
-                           "joint, too close for the elbow to fold that far within its limits")
+            reasons[i] = (f"unreachable: the goal is {dist[i]:.3f} m from the {chain.side}_arm "
+                          "joint, too close for the elbow to fold that far within its limits")
         elif not np.isnan(angles[i, 0]):
-            reasons.append(f"internal error: tool point {err[i]:.2e} m off the goal")
+            reasons[i] = f"internal error: tool point {err[i]:.2e} m off the goal"
         else:
             la = least_angles[i]
             _, exc = _into_limits(la, lim[:, 0], lim[:, 1])
             k = int(np.argmax(exc))
-            reasons.append(f"unreachable within the joint limits: the closest configuration needs "
-                           f"{names[k]} = {la[k]:.1f} deg, outside [{lim[k, 0]:g}, {lim[k, 1]:g}]")
+            reasons[i] = (f"unreachable within the joint limits: the closest configuration "
+                          f"needs {names[k]} = {la[k]:.1f} deg, outside "
+                          f"[{lim[k, 0]:g}, {lim[k, 1]:g}]")
     return ReachBatch(ok, angles, err, tuple(reasons), np.where(ok[:, None], fk["elbow"], np.nan),
                       np.where(ok[:, None], fk["tip"], np.nan), chain.dofs)
 
@@ -611,10 +684,10 @@ def hand_angles_aligning(chain: ArmChain, biceps2world: np.ndarray, axis_hand, a
     best, best_err = np.zeros(2), np.inf
     for hx in cands:
         hx_deg = float(np.clip(_into_limits(np.degrees(hx), -180.0, 180.0)[0], *lim[0]))
-        r = _rx(np.radians(hx_deg)).T @ v
+        r = rotations3_x(hx_deg).T @ v
         hz = np.arctan2(r[1], r[0]) - np.arctan2(u[1], u[0])
         hz_deg = float(np.clip(_into_limits(np.degrees(hz), -180.0, 180.0)[0], *lim[1]))
-        got = _rx(np.radians(hx_deg)) @ _rz(np.radians(hz_deg)) @ u
+        got = rotations3_x(hx_deg) @ rotations3_z(hz_deg) @ u
         err = float(np.degrees(np.arccos(np.clip(got @ v, -1.0, 1.0))))
         if err < best_err:
             best, best_err = np.array([hx_deg, hz_deg]), err
@@ -664,23 +737,38 @@ def solve_reach(figure: Figure, parent2world: np.ndarray, goal_world, side: str 
     axis_hand, axis_world = (np.asarray(v, dtype=float) for v in align)
     vec = batch.angles[0]
     best, best_err = sol, _align_error(chain, p2w, vec, axis_hand, axis_world)
+    # Of every analytic configuration on the wing and hand grids, start from the one whose
+    # hand is best aligned (a little preference for keeping the wing), then refine.
+    if hand == "free":
+        cand = _best_aligned(chain, p2w, goal[0], tool, axis_hand, axis_world, vec)
+        if cand is not None:
+            b = solve_reach_batch(figure, p2w, goal, side, cand, tool=tool, hand="keep",
+                                  wing_max_deg=180.0)
+            if b.ok[0]:
+                err = _align_error(chain, p2w, b.angles[0], axis_hand, axis_world)
+                if err < best_err:
+                    vec, best, best_err = b.angles[0], b.solution(0), err
     for _ in range(int(align_iterations)):
         fk = arm_forward(chain, p2w, vec)
         h, _ = hand_angles_aligning(chain, fk["biceps"], axis_hand, axis_world)
-        cur = vec.copy()
-        cur[4:6] = h
-        b = solve_reach_batch(figure, p2w, goal, side, cur, tool=tool, hand="keep",
-                              wing_max_deg=180.0)
-        if not b.ok[0]:
-            break
-        vec = b.angles[0]
-        err = _align_error(chain, p2w, vec, axis_hand, axis_world)
-        if err < best_err - 1e-9:
-            best, best_err = b.solution(0), err
-        if err < 1e-6:
+        # Move the hand towards the aligning angles, less far when the arm cannot follow.
+        moved = False
+        for frac in (1.0, 0.5, 0.25, 0.125):
+            cur = vec.copy()
+            cur[4:6] = vec[4:6] + frac * (h - vec[4:6])
+            b = solve_reach_batch(figure, p2w, goal, side, cur, tool=tool, hand="keep",
+                                  wing_max_deg=180.0)
+            if not b.ok[0]:
+                continue
+            err = _align_error(chain, p2w, b.angles[0], axis_hand, axis_world)
+            if err < best_err - 1e-9:
+                vec, moved = b.angles[0], True
+                best, best_err = b.solution(0), err
+                break
+        if not moved or best_err < 1e-6:
             break
     return ReachSolution(best.ok, best.angles, best.reason, best.tip_error_m, best.elbow_world,
-                         best.tip_world, float(best_err), best.warnings)
+                         best.tip_world, float(best_err))
 
 
 def _align_error(chain, p2w, vec, axis_hand, axis_world) -> float:
@@ -688,3 +776,25 @@ def _align_error(chain, p2w, vec, axis_hand, axis_world) -> float:
     a = hand[:3, :3] @ (axis_hand / np.linalg.norm(axis_hand))
     b = axis_world / np.linalg.norm(axis_world)
     return float(np.degrees(np.arccos(np.clip(a @ b, -1.0, 1.0))))
+
+
+def _best_aligned(chain, p2w, goal, tool, axis_hand, axis_world, start):
+    """The grid configuration (6,) reaching ``goal`` whose hand turns ``axis_hand`` nearest to
+    ``axis_world`` (degrees of misalignment + 0.02 per degree of wing change), or None."""
+    tool = chain.hand_tip if tool is None else np.asarray(tool, dtype=float).reshape(3)
+    j2w = _joint2world(chain, p2w)
+    g = (j2w[:3, :3].T @ (goal - j2w[:3, 3]))[None]
+    xs = _x_candidates(chain, np.array([start[0]]), _X_STEP_DEG)
+    hands = np.concatenate([start[None, 4:6], np.zeros((1, 2)), _HAND_GRIDS[-1]])[None]
+    ang, excess, _ = _candidates(chain, g, xs, hands, tool, j2w[None, 1, :3])
+    ang, excess = ang.reshape(-1, 6), excess.reshape(-1)
+    ang = ang[excess <= _LIMIT_TOL_DEG]
+    if len(ang) == 0:
+        return None
+    r = (rotations3_x(ang[:, 0]) @ rotations3_y(ang[:, 1]) @ rotations3_z(ang[:, 2])
+         @ rotations3_z(ang[:, 3]) @ rotations3_x(ang[:, 4]) @ rotations3_z(ang[:, 5]))
+    u = axis_hand / np.linalg.norm(axis_hand)
+    v = j2w[:3, :3].T @ (axis_world / np.linalg.norm(axis_world))  # in the joint frame
+    cos = np.clip((r @ u) @ v, -1.0, 1.0)
+    cost = np.degrees(np.arccos(cos)) + 0.02 * np.abs(ang[:, 0] - start[0])
+    return ang[int(np.argmin(cost))]

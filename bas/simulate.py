@@ -140,7 +140,8 @@ class World:
             a.motion.drop_process(number)  # all or nothing
             raise
         if proc.callback_frame is None and not proc.done and not proc.waiting:
-            proc.callback_frame = proc.last_move_end
+            # a skill that schedules nothing ends at once, not at frame 0
+            proc.callback_frame = max(proc.last_move_end, now)
         return Invocation(number, actor, skill, now, proc.callback_frame,
                           tuple(proc.warnings))
 

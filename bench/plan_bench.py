@@ -196,4 +196,4 @@ def run() -> list[tuple[str, float, str]]:
 
 if __name__ == "__main__":
     for name, value, unit in run():
-        print(f"{name} {value:.4g} {unit}")
+        print(f"{name} {value:.6g} {unit}")

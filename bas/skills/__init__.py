@@ -4,6 +4,8 @@ from bas.skills.language import SkillDefinition, SkillSyntaxError, parse_skills
 from bas.skills.library import SKILL_DIR, SkillLibrary, convert_args
 from bas.skills.registry import PROCEDURES, procedure
 from bas.skills import gestures  # noqa: F401  (registers the procedures)
+from bas.skills import walking  # noqa: F401  (registers the walking procedures)
+from bas.skills import reach  # noqa: F401  (registers reach, pick_up, put_down, give)
 
 __all__ = ["SkillDefinition", "SkillSyntaxError", "parse_skills", "SkillLibrary", "SKILL_DIR",
            "PROCEDURES", "procedure", "convert_args"]

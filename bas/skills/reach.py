@@ -1,0 +1,667 @@
+"""Reach, pick up, put down and give (seed 4.3.6 and 4.3.7) as procedural skills.
+
+``reach`` puts a hand on a goal with the analytic solution of :mod:`bas.reach`, executed as
+bends of the arm's six DOFs over ``frames`` frames so the motion is visible. When the goal is
+out of reach it first *approaches* it (4.3.6 step i):
+
+1. a goal outside the front half-space (behind the plane through the shoulder joint facing the
+   body's heading) makes the actor turn towards it (``turn_to``);
+2. a goal just beyond the arm is reached by leaning forward (torso Z, at most
+   :data:`MAX_LEAN_DEG`), the lean bent together with the arm;
+3. a goal farther away makes the actor walk (``walk_to``) to a place in front of it, turn to
+   it and try again; a goal too close to the shoulder makes it step back;
+4. when nothing works the skill fails with the reason (``ctx.fail``).
+
+``pick_up`` reaches a prop's centre, grasps it at the frame the hand arrives (``ctx.at`` calling
+:meth:`bas.cast.Cast.grasp`, equation 5) and brings it to a carrying pose in front of the body
+that keeps it upright; ``put_down`` sets a held prop's base on the top of a table or counter
+and releases it (equation 4 once); ``give`` hands a held prop to another actor, who reaches for
+it at the same time and takes it when both hands meet. While a prop is held the cast moves it
+with the hand every frame (equation 4) and the walker does not swing that arm
+(``actor.holding``).
+
+Angles in degrees, lengths in metres, times in frames; world Y up, heading 0 faces +x.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+from dataclasses import dataclass
+from typing import Callable
+
+import numpy as np
+
+from bas.cast import CastError
+from bas.geometry import rigid_inverse, rotation_y, rotations3_x, rotations3_y, rotations3_z, \
+    translation
+from bas.motion import SkillContext, SkillError
+from bas.reach import ArmChain, arm_dofs, arm_forward, solve_reach, solve_reach_batch
+from bas.skills.registry import procedure
+
+__all__ = ["reach", "pick_up", "put_down", "give", "receive", "plan_reach", "ReachPlan",
+           "MAX_LEAN_DEG", "LEAN_BEFORE_WALK_DEG", "ALIGN_OK_DEG", "CARRY_POINT"]
+
+#: The deepest forward lean (torso Z) used to reach a goal just beyond the arm, degrees.
+MAX_LEAN_DEG = 50.0
+#: The deepest lean tried before walking closer instead, degrees.
+LEAN_BEFORE_WALK_DEG = 20.0
+#: A held prop tilted less than this from upright counts as upright, degrees.
+ALIGN_OK_DEG = 5.0
+_LEAN_STEP_DEG = 5.0
+#: Where a carried prop's grasp point is held, in the body's heading frame (x forward, y up
+#: from the floor, z to the right; z is mirrored for the left hand), metres.
+CARRY_POINT = (0.32, 1.05, 0.20)
+#: Two actors farther apart than this (root to root) walk together before a hand-over, metres.
+GIVE_DISTANCE_M = 0.9
+#: Seconds a reach takes when ``frames`` is 0.
+REACH_SECONDS = 0.8
+#: A goal nearer the shoulder joint than this is too close: the actor steps back first.
+TOO_CLOSE_M = 0.3
+#: Gap between a surface's edge and the place the actor walks to, beyond its radius, metres.
+_STAND_GAP_M = 0.1
+#: Keep a placed prop this far inside the surface's edge, beyond its own radius, metres.
+_EDGE_MARGIN_M = 0.03
+
+_XYZ = re.compile(r"^\s*([-+0-9.eE]+)\s*,\s*([-+0-9.eE]+)\s*,\s*([-+0-9.eE]+)\s*$")
+
+
+def _side(arm: str) -> str:
+    a = str(arm).lower()
+    if a in ("r", "right"):
+        return "r"
+    if a in ("l", "left"):
+        return "l"
+    raise SkillError(f"arm must be 'left' or 'right', got {arm!r}")
+
+
+def _frames(ctx: SkillContext, frames: int) -> int:
+    f = int(frames)
+    if f < 0:
+        raise SkillError(f"frames must be >= 0 (0: {REACH_SECONDS} s), got {frames}")
+    return f if f > 0 else max(1, round(REACH_SECONDS * ctx.fps))
+
+
+def _prop(ctx: SkillContext, name: str):
+    try:
+        return ctx.world.cast.prop(name)
+    except CastError as e:
+        raise SkillError(str(e)) from None
+
+
+def grasp_point(prop) -> np.ndarray:
+    """The point a hand aims at to take a prop: the centre of its volume, world (3,)."""
+    return (prop.prop2world @ np.array([0.0, prop.size[1] / 2.0, 0.0, 1.0]))[:3]
+
+
+# -- planning a reach from the actor's pose -------------------------------------------------
+def _local(fig, limb: int, angles_row: np.ndarray) -> np.ndarray:
+    """A limb's transform in its parent's frame for given angles (L, 3) degrees."""
+    r = (rotations3_x(angles_row[limb, 0]), rotations3_y(angles_row[limb, 1]),
+         rotations3_z(angles_row[limb, 2]))
+    o = fig.orders[limb]
+    m = np.eye(4)
+    m[:3, :3] = r[o[0]] @ r[o[1]] @ r[o[2]]
+    m[:3, 3] = fig.offsets[limb]
+    return m
+
+
+def _parent_pose_leaning(actor, chain: ArmChain, lean_limb: str, leans_deg) -> np.ndarray:
+    """World poses (K, 4, 4) of the arm's parent if ``lean_limb``'s Z were each of
+    ``leans_deg`` (everything else as now; the fix is unaffected since the lean is above it)."""
+    fig = actor.figure
+    top = fig.limb_index(lean_limb)
+    path = fig.chain(fig.names[chain.parent], proximal=lean_limb)  # top ... parent
+    above = actor.limb2world(fig.names[int(fig.parents[top])]) if fig.parents[top] >= 0 \
+        else actor.pool.base[actor.row]
+    ang = actor.angles.copy()
+    below = np.eye(4)
+    for i in path[1:]:
+        below = below @ _local(fig, i, ang)
+    out = []
+    for lean in leans_deg:
+        a = ang.copy()
+        a[top, 2] = lean
+        out.append(above @ _local(fig, top, a) @ below)
+    return np.array(out)
+
+
+@dataclass(frozen=True)
+class ReachPlan:
+    """A reach ready to be scheduled.
+
+    Attributes
+    ----------
+    side : "r" or "l"
+    angles : (6,) float64
+        Arm, biceps and hand targets in :func:`bas.reach.arm_dofs` order, degrees.
+    lean_deg : float or None
+        The torso Z target when the actor has to lean, else None.
+    torso_deg : float
+        The torso Z now (to return to).
+    parent2world : (4, 4) float64
+        The arm's parent pose the plan was solved for (leaning included).
+    hand2world : (4, 4) float64
+        The hand's predicted world pose when it arrives.
+    tip : (3,) float64
+        The predicted tool point, world metres.
+    align_error_deg : float
+        How far the aligned axis stays from its goal direction (0 without alignment).
+    """
+
+    side: str
+    angles: np.ndarray
+    lean_deg: float | None
+    torso_deg: float
+    parent2world: np.ndarray
+    hand2world: np.ndarray
+    tip: np.ndarray
+    align_error_deg: float = 0.0
+
+
+def plan_reach(actor, goal, side: str, tool=None, align=None,
+               max_lean_deg: float = MAX_LEAN_DEG,
+               lean_limb: str = "torso") -> tuple[ReachPlan | None, str, str]:
+    """Solve a reach for ``actor`` from its current pose, leaning forward if it must.
+
+    The leans tried are the current one, then deeper by 5 degrees down to ``max_lean_deg``
+    more; the shallowest that reaches wins. With ``align`` (see :func:`bas.reach.solve_reach`)
+    the shallowest lean whose hand is aligned within :data:`ALIGN_OK_DEG` wins, else the best
+    aligned one (a nearly stretched arm has no freedom left for the hand).
+
+    Returns
+    -------
+    (plan, kind, reason)
+        ``plan`` is None on failure; ``kind`` is "" (ok), "beyond" (farther than the arm, even
+        leaning), "close" (too near the shoulder) or "limits" (no configuration within the
+        joint limits); ``reason`` says it in words.
+    """
+    fig = actor.figure
+    chain = ArmChain.from_figure(fig, side)
+    goal = np.asarray(goal, dtype=float)
+    ti = fig.limb_index(lean_limb)
+    torso = float(actor.angles[ti, 2])
+    lo = float(fig.limits[ti, 2, 0])
+    leans = [torso]
+    if max_lean_deg > 0:
+        target = max(lo, torso - max_lean_deg)
+        leans += list(np.arange(torso - _LEAN_STEP_DEG, target - 1e-9, -_LEAN_STEP_DEG))
+    p2w = _parent_pose_leaning(actor, chain, lean_limb, leans)
+    batch = solve_reach_batch(fig, p2w, np.broadcast_to(goal, (len(leans), 3)), side,
+                              actor.angles, tool=tool)
+    if not batch.ok.any():
+        joint = (p2w[0] @ np.append(chain.joint_offset, 1.0))[:3]
+        d = float(np.linalg.norm(goal - joint))
+        reason = batch.reason[0]
+        if "beyond" in reason:
+            kind = "beyond"
+            if max_lean_deg > 0:
+                reason += f", even leaning {max_lean_deg:g} deg forward"
+        elif d < TOO_CLOSE_M or "too close" in reason:
+            kind = "close"
+        else:
+            kind = "limits"
+        return None, kind, reason
+    best = None
+    for k in np.flatnonzero(batch.ok):
+        sol = solve_reach(fig, p2w[k], goal, side, actor.angles, tool=tool, align=align)
+        if sol.ok and (best is None or sol.align_error_deg < best[1].align_error_deg):
+            best = (k, sol)
+        if align is None or (best is not None and best[1].align_error_deg <= ALIGN_OK_DEG):
+            break
+    if best is None:  # cannot happen when the batch found one; kept for safety
+        return None, "limits", batch.reason[0] or "no configuration found"
+    k, sol = best
+    vec = sol.vector(side)
+    fk = arm_forward(chain, p2w[k], vec, tool)
+    lean_deg = None if k == 0 else float(leans[k])
+    return ReachPlan(chain.side, vec, lean_deg, torso, p2w[k], fk["hand"], fk["tip"],
+                     sol.align_error_deg), "", ""
+
+
+def _schedule(ctx: SkillContext, plan: ReachPlan, frames: int, lean_limb: str = "torso") -> None:
+    """Bend the arm (and the lean) to the plan over ``frames`` from the keyframe start."""
+    for (limb, axis), a in zip(arm_dofs(plan.side), plan.angles):
+        ctx.bend(limb, axis, float(a), frames)
+    if plan.lean_deg is not None:
+        ctx.bend(lean_limb, "Z", plan.lean_deg, frames)
+
+
+def _heading_frame(actor) -> np.ndarray:
+    p = actor.position()
+    return translation((p[0], 0.0, p[1])) @ rotation_y(actor.heading_deg())
+
+
+def _carry_plan(actor, side: str, grasp: ReachPlan, prop) -> ReachPlan | None:
+    """The carrying pose after a grasp: the grasp point in front of the body at
+    :data:`CARRY_POINT`, the prop upright (its up axis kept on world +Y), torso upright."""
+    x, y, z = CARRY_POINT
+    goal = (_heading_frame(actor) @ np.array([x, y, z if side == "r" else -z, 1.0]))[:3]
+    up_in_hand = grasp.hand2world[:3, :3].T @ prop.prop2world[:3, 1]
+    tool = (rigid_inverse(grasp.hand2world) @ np.append(grasp.tip, 1.0))[:3]
+    fig = actor.figure
+    chain = ArmChain.from_figure(fig, side)
+    p2w = _parent_pose_leaning(actor, chain, "torso", [grasp.torso_deg])[0]
+    sol = solve_reach(fig, p2w, goal, side, grasp.angles, tool=tool,
+                      align=(up_in_hand, (0.0, 1.0, 0.0)))
+    if not sol.ok:
+        return None
+    vec = sol.vector(side)
+    fk = arm_forward(chain, p2w, vec, tool)
+    return ReachPlan(side, vec, None, grasp.torso_deg, p2w, fk["hand"], fk["tip"])
+
+
+# -- the approach: turn, lean, walk (4.3.6 step i) -------------------------------------------
+class _Approach:
+    """Get within reach of a goal, then hand over to ``on_plan(ctx, plan)``.
+
+    ``goal(ctx) -> (3,)`` is evaluated afresh at each attempt (after a walk the place to put a
+    glass down depends on where the actor stands); ``tool``/``align`` as for
+    :func:`plan_reach`; ``walk`` is the walk target (a prop, an actor or "x,z") or a callable
+    giving one, ``face`` what to turn to."""
+
+    def __init__(self, what: str, side: str, goal: Callable, on_plan: Callable,
+                 walk=None, face=None, tool: Callable | None = None,
+                 align: Callable | None = None, too_far: Callable | None = None):
+        self.what, self.side, self.goal, self.on_plan = what, side, goal, on_plan
+        self.walk, self.face, self.tool, self.align = walk, face, tool, align
+        self.too_far = too_far
+        self.walked = self.turned = self.stepped = False
+
+    def _can(self, ctx, skill: str) -> bool:
+        return skill in ctx.world.library
+
+    def attempt(self, ctx: SkillContext) -> None:
+        actor = ctx.actor
+        can_walk = not self.walked and self.walk is not None and self._can(ctx, "walk_to")
+        if can_walk and self.too_far is not None and self.too_far(ctx):
+            self._walk(ctx)
+            return
+        goal = np.asarray(self.goal(ctx), dtype=float)
+        chain = ArmChain.from_figure(actor.figure, self.side)
+        joint = (actor.limb2world(actor.figure.names[chain.parent])
+                 @ np.append(chain.joint_offset, 1.0))[:3]
+        h = math.radians(actor.heading_deg())
+        forward = np.array([math.cos(h), 0.0, -math.sin(h)])
+        # i. the front half-space: a goal behind the shoulder's frontal plane needs a turn.
+        if float((goal - joint) @ forward) <= 0.0:
+            if self.turned or not self._can(ctx, "turn_to") or self.face is None:
+                ctx.fail(f"{self.what}: the goal is behind the actor and it cannot turn to it")
+                return
+            self.turned = True
+            ctx.call("turn_to", self._text(ctx, self.face), then=self.attempt)
+            return
+        tool = None if self.tool is None else self.tool(ctx)
+        align = None if self.align is None else self.align(ctx)
+        # Lean a little before walking; once there (or when walking is not possible) lean as
+        # far as it takes.
+        plan, kind, why = plan_reach(actor, goal, self.side, tool=tool, align=align,
+                                     max_lean_deg=LEAN_BEFORE_WALK_DEG if can_walk
+                                     else MAX_LEAN_DEG)
+        if plan is not None and align is not None and can_walk \
+                and plan.align_error_deg > ALIGN_OK_DEG:
+            plan, kind, why = None, "beyond", "cannot keep it upright from here"
+        if plan is not None:
+            if plan.align_error_deg > ALIGN_OK_DEG:
+                ctx.warn(f"{self.what}: the held prop ends {plan.align_error_deg:.0f} deg "
+                         "from upright")
+            self.on_plan(ctx, plan)
+            return
+        if kind == "close" and not self.stepped and self._can(ctx, "step"):
+            self.stepped = True
+            ctx.call("step", "back", 0.4, then=self.attempt)
+            return
+        if kind == "beyond" and can_walk:
+            self._walk(ctx)
+            return
+        ctx.fail(f"{self.what}: {why}" + (" (after walking there)" if self.walked else ""))
+
+    def _walk(self, ctx: SkillContext) -> None:
+        self.walked, self.turned = True, False
+        ctx.call("walk_to", self._text(ctx, self.walk), then=self._after_walk)
+
+    def _after_walk(self, ctx: SkillContext) -> None:
+        if self.face is not None and self._can(ctx, "turn_to"):
+            self.turned = True
+            ctx.call("turn_to", self._text(ctx, self.face), then=self.attempt)
+        else:
+            self.attempt(ctx)
+
+    @staticmethod
+    def _text(ctx, target) -> str:
+        t = target(ctx) if callable(target) else target
+        if isinstance(t, str):
+            return t
+        return f"{float(t[0]):.4f},{float(t[1]):.4f}"
+
+
+def _stand_point(ctx: SkillContext, surface, focus_xz: np.ndarray) -> np.ndarray:
+    """A floor point (x, z) in front of ``surface`` (as the walk planner sees it: a circle of
+    its bounding radius or its rectangle), nearest to ``focus_xz``, outside by the walker's
+    radius plus a gap."""
+    gap = ctx.actor.radius + _STAND_GAP_M
+    c = surface.position
+    if surface.shape == "rect":
+        inv = rigid_inverse(surface.prop2world)
+        f = inv @ np.array([focus_xz[0], 0.0, focus_xz[1], 1.0])
+        hx, hz = surface.size[0] / 2.0, surface.size[2] / 2.0
+        u, w = float(np.clip(f[0], -hx, hx)), float(np.clip(f[2], -hz, hz))
+        # out through the edge nearest the focus
+        dists = {"+x": hx - u, "-x": u + hx, "+z": hz - w, "-z": w + hz}
+        edge = min(dists, key=dists.get)
+        if edge == "+x":
+            u = hx + gap
+        elif edge == "-x":
+            u = -hx - gap
+        elif edge == "+z":
+            w = hz + gap
+        else:
+            w = -hz - gap
+        p = surface.prop2world @ np.array([u, 0.0, w, 1.0])
+        return np.array([p[0], p[2]])
+    d = np.asarray(focus_xz, dtype=float) - c
+    n = float(np.hypot(*d))
+    if n < 1e-6:
+        d = ctx.actor.position() - c
+        n = float(np.hypot(*d)) or 1.0
+    return c + d / n * (surface.radius + gap)
+
+
+def _support_of(ctx: SkillContext, prop):
+    """The surface (table, counter, stool) a prop stands on, or None."""
+    base = prop.prop2world[:3, 3]
+    for s in ctx.world.cast.props.values():
+        if s is prop or not s.surface or s.held_by is not None:
+            continue
+        if abs(s.top_height - base[1]) > 0.02:
+            continue
+        if _inside_footprint(s, base[[0, 2]], 0.0):
+            return s
+    return None
+
+
+def _footprint_local(surface, xz):
+    p = rigid_inverse(surface.prop2world) @ np.array([xz[0], 0.0, xz[1], 1.0])
+    return p[0], p[2]
+
+
+def _inside_footprint(surface, xz, margin: float) -> bool:
+    u, w = _footprint_local(surface, xz)
+    hx, hz = surface.size[0] / 2.0 - margin, surface.size[2] / 2.0 - margin
+    if surface.shape == "rect":
+        return abs(u) <= hx + 1e-9 and abs(w) <= hz + 1e-9
+    return math.hypot(u, w) <= min(hx, hz) + 1e-9
+
+
+def place_on(surface, near_xz, prop_radius: float) -> np.ndarray:
+    """Where to set a prop's base on ``surface``: the point of its top, kept
+    ``prop_radius + 3 cm`` inside the footprint, nearest to ``near_xz``; world (3,)."""
+    u, w = _footprint_local(surface, near_xz)
+    m = prop_radius + _EDGE_MARGIN_M
+    hx, hz = surface.size[0] / 2.0 - m, surface.size[2] / 2.0 - m
+    if hx < 0 or hz < 0:
+        raise SkillError(f"{surface.name!r} is too small to put a prop of radius "
+                         f"{prop_radius:.2f} m on")
+    if surface.shape == "rect":
+        u, w = float(np.clip(u, -hx, hx)), float(np.clip(w, -hz, hz))
+    else:
+        r = min(hx, hz)
+        n = math.hypot(u, w)
+        if n > r:
+            u, w = u / n * r, w / n * r
+    p = surface.prop2world @ np.array([u, surface.size[1], w, 1.0])
+    return p[:3]
+
+
+def _parse_point(text: str):
+    m = _XYZ.match(str(text))
+    if not m:
+        return None
+    try:
+        return np.array([float(m[1]), float(m[2]), float(m[3])])
+    except ValueError:
+        return None
+
+
+# -- the skills ------------------------------------------------------------------------------
+@procedure("reach")
+def reach(ctx: SkillContext, target: str, arm: str = "right", frames: int = 0):
+    """Reach ``target`` with one hand's tip: a prop (its centre) or a point "x,y,z" (world
+    metres). Turns, leans or walks first when it is out of reach (seed 4.3.6 step i); fails
+    with the reason when no approach works. The arm stays where it arrives.
+
+    ``frames`` is the duration of the reach (0: 0.8 s)."""
+    s = _side(arm)
+    n = _frames(ctx, frames)
+    point = _parse_point(target)
+    if point is None:
+        prop = _prop(ctx, target)
+        goal = lambda c: grasp_point(prop)  # noqa: E731
+        walk = _walk_target_for(ctx, prop)
+        face = prop.name
+    else:
+        goal = lambda c: point  # noqa: E731
+        walk = lambda c: _short_of(c, point)  # noqa: E731
+        face = (point[0], point[2])
+
+    def on_plan(c: SkillContext, plan: ReachPlan) -> None:
+        c.start(0)
+        _schedule(c, plan, n)
+        c.save_callback(n)
+
+    _Approach(f"reach {target}", s, goal, on_plan, walk=walk, face=face).attempt(ctx)
+
+
+def _short_of(ctx: SkillContext, point) -> tuple[float, float]:
+    """A floor point 0.45 m short of ``point`` on the way from the actor."""
+    p = np.array([point[0], point[2]])
+    d = p - ctx.actor.position()
+    n = float(np.hypot(*d)) or 1.0
+    q = p - d / n * 0.45
+    return float(q[0]), float(q[1])
+
+
+def _walk_target_for(ctx: SkillContext, prop):
+    """Where to walk to reach a prop: in front of the surface it stands on, near it (a glass
+    on a long counter), or in front of the prop itself."""
+    support = _support_of(ctx, prop)
+    if support is None:
+        return prop.name
+    return lambda c: tuple(_stand_point(c, support, prop.position))
+
+
+@procedure("pick_up")
+def pick_up(ctx: SkillContext, prop: str, arm: str = "right", frames: int = 0):
+    """Pick up ``prop`` with one hand: approach it if needed, reach its centre, grasp it at the
+    frame the hand arrives (equation 5: ``prop2hand = inv(hand2world) @ prop2world``), then
+    bring it to the carrying pose (upright in front of the body) over the same time."""
+    s = _side(arm)
+    hand = f"{s}_hand"
+    n = _frames(ctx, frames)
+    p = _prop(ctx, prop)
+    if p.held_by is not None:
+        raise SkillError(f"pick_up: {prop!r} is already held by {'/'.join(p.held_by)}")
+    if hand in ctx.actor.holding:
+        raise SkillError(f"pick_up: {ctx.actor.name!r} already holds "
+                         f"{ctx.actor.holding[hand]!r} in {hand}")
+    world, name = ctx.world, ctx.actor.name
+
+    def on_plan(c: SkillContext, plan: ReachPlan) -> None:
+        carry = _carry_plan(c.actor, s, plan, p)
+        proc = c.process
+
+        def grasp() -> None:
+            try:
+                world.cast.grasp(name, hand, prop)
+            except CastError as e:
+                world.end_process(world.cast.actor(name), proc, ok=False,
+                                  reason=f"pick_up {prop}: {e}")
+
+        c.start(0)
+        _schedule(c, plan, n)
+        c.at(n, grasp)
+        c.start(n)
+        if carry is None:
+            c.warn(f"pick_up {prop}: no upright carrying pose; holding it where it was taken")
+        else:
+            _schedule(c, carry, n)
+        if plan.lean_deg is not None:
+            c.bend("torso", "Z", plan.torso_deg, n)
+        c.save_callback(2 * n)
+
+    _Approach(f"pick_up {prop}", s, lambda c: grasp_point(p), on_plan,
+              walk=_walk_target_for(ctx, p), face=p.name).attempt(ctx)
+
+
+def _held(ctx: SkillContext, prop: str, what: str):
+    p = _prop(ctx, prop)
+    if p.held_by is None or p.held_by[0] != ctx.actor.name:
+        who = "nobody" if p.held_by is None else "/".join(p.held_by)
+        raise SkillError(f"{what}: {ctx.actor.name!r} does not hold {prop!r} (held by {who})")
+    hand = p.held_by[1]
+    if not hand.endswith("_hand"):
+        raise SkillError(f"{what}: {prop!r} is held by {hand}, not a hand")
+    return p, hand[0]
+
+
+def _rest(ctx: SkillContext, side: str, frames: int, plan: ReachPlan) -> None:
+    """Let the arm hang again (every arm DOF to 0) and undo a lean, from the keyframe start."""
+    for limb, axis in arm_dofs(side):
+        ctx.bend(limb, axis, 0.0, frames)
+    if plan.lean_deg is not None:
+        ctx.bend("torso", "Z", plan.torso_deg, frames)
+
+
+@procedure("put_down")
+def put_down(ctx: SkillContext, prop: str, on: str, frames: int = 0):
+    """Put a held ``prop`` down on the top of ``on`` (a table, counter or stool): walk there if
+    needed, set the prop's base on the top within the footprint, nearest the actor, keeping it
+    upright as far as the hand allows, release it at the frame it arrives (equation 4 once: it
+    stays there) and let the arm hang."""
+    p, s = _held(ctx, prop, "put_down")
+    n = _frames(ctx, frames)
+    surface = _prop(ctx, on)
+    if not surface.surface:
+        raise SkillError(f"put_down: {on!r} is a {surface.kind}, not a table, counter or stool")
+    world = ctx.world
+    radius = 0.5 * max(p.size[0], p.size[2])
+    chain = ArmChain.from_figure(ctx.actor.figure, s)
+
+    def goal(c: SkillContext) -> np.ndarray:
+        j = (c.actor.limb2world(c.actor.figure.names[chain.parent])
+             @ np.append(chain.joint_offset, 1.0))
+        return place_on(surface, j[[0, 2]], radius)
+
+    def on_plan(c: SkillContext, plan: ReachPlan) -> None:
+        c.start(0)
+        _schedule(c, plan, n)
+        c.at(n, lambda: world.cast.release(prop))
+        c.start(n)
+        _rest(c, s, n, plan)
+        c.save_callback(2 * n)
+
+    _Approach(f"put_down {prop} on {on}", s, goal, on_plan,
+              walk=lambda c: tuple(_stand_point(c, surface, c.actor.position())), face=on,
+              tool=lambda c: p.prop2hand[:3, 3].copy(),
+              align=lambda c: (p.prop2hand[:3, 1].copy(), (0.0, 1.0, 0.0))).attempt(ctx)
+
+
+@procedure("give")
+def give(ctx: SkillContext, prop: str, to: str, frames: int = 0):
+    """Hand a held ``prop`` to actor ``to``: walk up to them if needed, both reach for a point
+    between them (the receiver with a free hand, right first), the receiver takes it when the
+    hands meet (``receive``), and the giver's arm comes back to rest."""
+    p, s = _held(ctx, prop, "give")
+    n = _frames(ctx, frames)
+    world = ctx.world
+    try:
+        other = world.cast.actor(to)
+    except CastError as e:
+        raise SkillError(str(e)) from None
+    if other is ctx.actor:
+        raise SkillError("give: an actor cannot give a prop to itself")
+    free = [x for x in ("r", "l") if f"{x}_hand" not in other.holding]
+    if not free:
+        raise SkillError(f"give: {to!r} has no free hand")
+    rs = free[0]  # the receiver's hand; the meeting point lies between it and the giver's
+    centre_in_hand = (p.prop2hand @ np.array([0.0, p.size[1] / 2.0, 0.0, 1.0]))[:3]
+    up_in_hand = p.prop2hand[:3, 1].copy()
+
+    def meeting(c: SkillContext) -> np.ndarray:
+        a = ArmChain.from_figure(c.actor.figure, s)
+        b = ArmChain.from_figure(other.figure, rs)
+        ja = (c.actor.limb2world(c.actor.figure.names[a.parent])
+              @ np.append(a.joint_offset, 1.0))[:3]
+        jb = (other.limb2world(other.figure.names[b.parent]) @ np.append(b.joint_offset, 1.0))[:3]
+        m = 0.5 * (ja + jb)
+        m[1] -= 0.3
+        return m
+
+    def on_plan(c: SkillContext, plan: ReachPlan) -> None:
+        glass_at = (plan.hand2world @ np.append(centre_in_hand, 1.0))[:3]
+        rside, why = None, ""
+        for x in free:
+            rplan, _, why = plan_reach(other, glass_at, x)
+            if rplan is not None:
+                rside = x
+                break
+        if rside is None:
+            c.fail(f"give {prop} to {to}: {to} cannot reach it: {why}")
+            return
+        if not other.motion.is_idle():
+            c.fail(f"give {prop} to {to}: {to} is busy")
+            return
+        c.start(0)
+        _schedule(c, plan, n)
+        world.run_skill(to, "receive", prop, ctx.actor.name,
+                        f"{glass_at[0]:.9f},{glass_at[1]:.9f},{glass_at[2]:.9f}",
+                        "right" if rside == "r" else "left", n, at=c.curr_time)
+        c.start(n)
+        _rest(c, s, n, plan)
+        c.save_callback(2 * n)
+
+    def too_far(c: SkillContext) -> bool:
+        return float(np.hypot(*(c.actor.position() - other.position()))) > GIVE_DISTANCE_M
+
+    _Approach(f"give {prop} to {to}", s, meeting, on_plan, walk=to, face=to,
+              tool=lambda c: centre_in_hand, align=lambda c: (up_in_hand, (0.0, 1.0, 0.0)),
+              too_far=too_far).attempt(ctx)
+
+
+@procedure("receive")
+def receive(ctx: SkillContext, prop: str, giver: str, point: str, arm: str = "right",
+            frames: int = 0):
+    """The receiving half of ``give``: reach ``point`` ("x,y,z") with a free hand, take
+    ``prop`` from ``giver`` at the frame the hand arrives (release, then grasp, in that frame)
+    and bring it to the carrying pose."""
+    s = _side(arm)
+    hand = f"{s}_hand"
+    n = _frames(ctx, frames)
+    p = _prop(ctx, prop)
+    goal = _parse_point(point)
+    if goal is None:
+        raise SkillError(f"receive: point must be 'x,y,z' in metres, got {point!r}")
+    plan, _, why = plan_reach(ctx.actor, goal, s)
+    if plan is None:
+        ctx.fail(f"receive {prop}: {why}")
+        return
+    world, name, proc = ctx.world, ctx.actor.name, ctx.process
+
+    def take() -> None:
+        if p.held_by is None or p.held_by[0] != giver:
+            world.end_process(world.cast.actor(name), proc, ok=False,
+                              reason=f"receive {prop}: {giver!r} no longer holds it")
+            return
+        world.cast.release(prop)
+        world.cast.grasp(name, hand, prop)
+
+    ctx.start(0)
+    _schedule(ctx, plan, n)
+    ctx.at(n, take)
+    carry = _carry_plan(ctx.actor, s, plan, p)
+    ctx.start(n)
+    if carry is not None:
+        _schedule(ctx, carry, n)
+    if plan.lean_deg is not None:
+        ctx.bend("torso", "Z", plan.torso_deg, n)
+    ctx.save_callback(2 * n)
