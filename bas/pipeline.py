@@ -82,6 +82,9 @@ def render_scene(scene: LoadedScene, opts: RenderOptions, renderer=None,
     writer = None
     out = output_path(scene, opts) if opts.draw else None
     cameras = scene.cameras
+    if opts.camera is not None and opts.camera not in cameras:
+        raise ValueError(f"no camera {opts.camera!r} in {scene.path}; it has: "
+                         f"{', '.join(cameras) or 'none'}")
     floor = scene_floor_rect(scene)
     fallback = default_camera(floor)
     if opts.draw:

@@ -1,15 +1,20 @@
 """Batch rendering: how much a second worker process buys.
 
-``batch_speedup_2_workers``: the wall time of one batch of 8 variants (60 frames each at
+``batch_speedup_2_workers``: the wall time of one batch of 8 variants (200 frames each at
 320x240, half wireframe and half shaded, three actors) rendered by a pool of 1 worker process,
 over the same batch by a pool of 2 (goal >= 1.7 on a 2-core machine). Both runs use a spawned
 process pool and are timed from the call to ``run_batch`` to its return, so both include the
 workers' start-up (imports and the GL context, ~2 s) and writing every PNG and track. Each run
-renders into a fresh folder (no variant is skipped). ``python -m bench.batch_bench``.
+renders into a fresh folder (no variant is skipped); the runs alternate and each figure is the
+best of ``REPEATS``, since other load on a shared machine can only slow a run down (with one
+of two cores busy elsewhere the speedup drops to ~1.1). The workers' CPU seconds (user + sys,
+from ``RUSAGE_CHILDREN``) are printed too: equal CPU for both runs means that the second
+worker adds no work, so a low speedup is the machine's other load. ``python -m bench.batch_bench``.
 """
 
 from __future__ import annotations
 
+import resource
 import sys
 import tempfile
 import time
@@ -18,7 +23,7 @@ from pathlib import Path
 SCENE = """\
 name: bench
 fps: 25
-length: 60
+length: 200
 render: {size: [320, 240], style: shaded}
 floor: {size: [8, 6]}
 areas:
@@ -37,6 +42,9 @@ timeline:
   - {at: 5, actor: bob, skill: bow}
   - {at: 10, actor: cid, skill: nod_times, params: {times: 3}}
   - {at: 45, actor: bob, skill: arms_out}
+  - {at: 90, actor: ann, skill: look_around}
+  - {at: 120, actor: bob, skill: lower_left_arm}
+  - {at: 120, actor: bob, skill: lower_right_arm}
 """
 
 VARIANTS = """\
@@ -46,29 +54,42 @@ matrix:
   actors[name=bob].position: [[0, 0], [0, -1], [0.5, 0.5], [-0.5, 0.5]]
 """
 
+REPEATS = 2
 
-def _time_batch(folder: Path, workers: int) -> float:
+
+def _cpu_children() -> float:
+    r = resource.getrusage(resource.RUSAGE_CHILDREN)  # exited (joined) workers only
+    return r.ru_utime + r.ru_stime
+
+
+def _time_batch(folder: Path, workers: int, k: int) -> tuple[float, float]:
+    """(wall seconds, CPU seconds of the workers) of one batch on a fresh pool."""
     from bas.batch import load_variants, run_batch
 
-    batch = load_variants(folder / "variants.yaml", out=folder / f"out{workers}")
-    t0 = time.perf_counter()
+    batch = load_variants(folder / "variants.yaml", out=folder / f"out{workers}_{k}")
+    cpu, t0 = _cpu_children(), time.perf_counter()
     report = run_batch(batch, workers=workers, in_process=False)
     seconds = time.perf_counter() - t0
     if not report.ok or report.count("done") != 8:
         raise RuntimeError("batch bench: a variant failed:\n" + "\n".join(
             f"{r.name}: {r.error}" for r in report.results if r.status != "done"))
-    return seconds
+    return seconds, _cpu_children() - cpu
 
 
-def run() -> list[tuple[str, float, str]]:
+def run(repeats: int = REPEATS) -> list[tuple[str, float, str]]:
+    one, two = [], []
     with tempfile.TemporaryDirectory(prefix="bas-batch-bench-") as tmp:
         folder = Path(tmp)
         (folder / "bench.yaml").write_text(SCENE)
         (folder / "variants.yaml").write_text(VARIANTS)
-        one = _time_batch(folder, 1)
-        two = _time_batch(folder, 2)
+        for k in range(repeats):  # alternated, best of each: other load on the machine only
+            one.append(_time_batch(folder, 1, k))  # ever slows a run down
+            two.append(_time_batch(folder, 2, k))
+    (one, cpu1), (two, cpu2) = min(one), min(two)
     return [("batch_seconds_8_variants_1_worker", one, "s"),
             ("batch_seconds_8_variants_2_workers", two, "s"),
+            ("batch_worker_cpu_seconds_1_worker", cpu1, "s"),
+            ("batch_worker_cpu_seconds_2_workers", cpu2, "s"),
             ("batch_speedup_2_workers", one / two, "x")]
 
 

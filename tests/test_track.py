@@ -31,3 +31,20 @@ def test_pose_track_keys_shapes_and_values(world, tmp_path):
     assert np.isnan(z["actor/late/world"][:5]).all() and np.isfinite(z["actor/late/world"][5:]).all()
     assert z["prop/g/world"].shape == (10, 4, 4) and list(z["prop/g/held_by"]) == [""] * 10
     assert not list(tmp_path.glob(".*partial"))
+
+
+def test_track_files_are_byte_reproducible(world, tmp_path):
+    import time
+
+    world.create_actor("a")
+    world.run_skill("a", "wave")
+    track = PoseTrack(world.fps)
+    for s in world.run(5):
+        track.add(s)
+    one = track.write(tmp_path / "one.npz").read_bytes()
+    time.sleep(2.1)  # zip dates have a 2 s resolution
+    two = track.write(tmp_path / "two.npz").read_bytes()
+    assert one == two
+    z = read_track(tmp_path / "two.npz")
+    assert z["actor/a/world"].shape == (5, 21, 4, 4)
+    assert (tmp_path / "two.npz").stat().st_mode & 0o777 == 0o644

@@ -15,8 +15,10 @@ transforms, tips and angles there, ``fixed`` False and ``held_by`` "".
 
 from __future__ import annotations
 
+import io
 import os
 import tempfile
+import zipfile
 from pathlib import Path
 from typing import Iterable
 
@@ -77,12 +79,26 @@ class PoseTrack:
 
 
 def write_track(path: str | Path, arrays: dict[str, np.ndarray]) -> Path:
+    """Write arrays as an ``.npz`` atomically (a hidden partial file renamed into place).
+
+    The file is byte-for-byte reproducible: the same arrays give the same bytes whatever the
+    time or the machine (``np.savez_compressed`` stamps every member with the current time,
+    so the members are written here with a fixed date), which lets a batch compare the tracks
+    of two runs as files.
+    """
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".partial", dir=path.parent)
     try:
-        with os.fdopen(fd, "wb") as fh:
-            np.savez_compressed(fh, **arrays)
+        with os.fdopen(fd, "wb") as fh, zipfile.ZipFile(fh, "w", zipfile.ZIP_DEFLATED) as z:
+            for key, value in arrays.items():
+                info = zipfile.ZipInfo(f"{key}.npy", date_time=(1980, 1, 1, 0, 0, 0))
+                info.compress_type = zipfile.ZIP_DEFLATED
+                info.external_attr = 0o644 << 16
+                buf = io.BytesIO()
+                np.lib.format.write_array(buf, np.asanyarray(value), allow_pickle=False)
+                z.writestr(info, buf.getvalue())
+        os.chmod(tmp, 0o644)
         os.replace(tmp, path)
     except BaseException:
         Path(tmp).unlink(missing_ok=True)

@@ -203,31 +203,53 @@ class _SharedContext:
         self._renderer = self._renderer_class(width, height)
 
     def render(self, scene, width: int, height: int, flags: int) -> np.ndarray:
-        """Render ``scene`` at ``width`` x ``height``; (height, width, 3) uint8, colour only."""
+        """Render ``scene`` at ``width`` x ``height``; (height, width, 3) uint8, colour only.
+
+        An EGL context is current to one thread at a time; a render on a thread other than the
+        main one (a Dask worker's thread pool) hands the context back when it is done, so the
+        next render may come from any thread."""
+        with _lock:
+            try:
+                return self._render(scene, width, height, flags)
+            finally:
+                if threading.current_thread() is not threading.main_thread():
+                    self._release_current()
+
+    def _release_current(self) -> None:
+        display = getattr(self._platform, "_egl_display", None)
+        if display is not None:  # pyrender's EGLPlatform.make_uncurrent() does nothing
+            from OpenGL.EGL import EGL_NO_CONTEXT, EGL_NO_SURFACE, eglMakeCurrent
+
+            eglMakeCurrent(display, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT)
+
+    def _render(self, scene, width: int, height: int, flags: int) -> np.ndarray:
         import pyrender
 
-        with _lock:
-            self._platform.make_current()
-            if self._platform.supports_framebuffers():
-                self._renderer.viewport_width, self._renderer.viewport_height = width, height
-                return self._renderer.render(scene, flags | pyrender.RenderFlags.OFFSCREEN)
-            # OSMesa draws into a fixed-size client buffer: a new size needs a new context.
-            if (self._platform.viewport_width, self._platform.viewport_height) != (width, height):
-                self._destroy()
-                self._create(width, height)
-            self._renderer.render(scene, flags)
-            from OpenGL import GL
+        self._platform.make_current()
+        if self._platform.supports_framebuffers():
+            self._renderer.viewport_width, self._renderer.viewport_height = width, height
+            return self._renderer.render(scene, flags | pyrender.RenderFlags.OFFSCREEN)
+        # OSMesa draws into a fixed-size client buffer: a new size needs a new context.
+        if (self._platform.viewport_width, self._platform.viewport_height) != (width, height):
+            self._destroy()
+            self._create(width, height)
+        self._renderer.render(scene, flags)
+        from OpenGL import GL
 
-            GL.glBindFramebuffer(GL.GL_READ_FRAMEBUFFER, 0)
-            GL.glReadBuffer(GL.GL_FRONT)
-            return _read_rgb(width, height)
+        GL.glBindFramebuffer(GL.GL_READ_FRAMEBUFFER, 0)
+        GL.glReadBuffer(GL.GL_FRONT)
+        return _read_rgb(width, height)
 
     def forget(self, meshes) -> None:
         """Free the GL buffers of ``meshes`` (a closing renderer's scene)."""
         with _lock:
             if self._renderer is not None:
                 self._platform.make_current()
-                self._renderer.forget(meshes)
+                try:
+                    self._renderer.forget(meshes)
+                finally:
+                    if threading.current_thread() is not threading.main_thread():
+                        self._release_current()
 
     def _destroy(self) -> None:
         if self._renderer is not None:

@@ -1,0 +1,349 @@
+"""Render a batch's variants: in-process, on a local pool of worker processes, or on Dask.
+
+Every variant is one :class:`Job`, rendered by :func:`run_variant` into ``OUT/<variant>/``: the
+frames (PNG files there, or ``<variant>.mp4``), the pose track ``track.npz`` and, written last
+and atomically, the completion marker ``.complete.json``. A variant whose marker matches (same
+overrides and base scene digests, every output present with its recorded size) is skipped; a
+partial output has no marker and is rendered again. ``run_variant`` never raises for a bad
+variant: the result says ``failed`` with the message (and the traceback for anything that is
+not a SceneError or ValueError), so one bad variant does not stop the others.
+
+One renderer per process: ``run_variant`` keeps its renderers in a module-level cache (one per
+style, background and floor, all sharing the process's single GL context, never deleted), so a
+pool worker or a Dask worker process builds its GL context once and reuses it for every job.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import os
+import tempfile
+import threading
+import time
+import traceback
+from concurrent.futures import ProcessPoolExecutor, as_completed
+from dataclasses import asdict, dataclass
+from pathlib import Path
+from typing import Callable
+
+from bas.batch.variants import Batch, Override, variant_digest, variant_scene
+from bas.scene import SceneError
+
+__all__ = ["Job", "VariantResult", "BatchReport", "jobs_for", "run_batch", "run_variant",
+           "is_complete", "format_table", "MARKER"]
+
+MARKER = ".complete.json"
+TRACK = "track.npz"
+
+_RENDERERS: dict[tuple, object] = {}  # this process's renderers; never deleted (EGL)
+_JOB_LOCK = threading.Lock()  # one GL context per process: jobs of one process take turns
+
+
+@dataclass(frozen=True)
+class Job:
+    """Everything a worker needs to render one variant (picklable; the base scene travels as
+    text, its views and skill folders are read from ``base``'s folder on the worker)."""
+
+    name: str
+    index: int
+    folder: str
+    base: str
+    base_text: str
+    variants_file: str
+    overrides: tuple[Override, ...]  # the file's render defaults first
+    digest: str
+    scene_digest: str
+    platform: str | None = None
+
+
+@dataclass
+class VariantResult:
+    name: str
+    status: str  # "done", "skipped" or "failed"
+    frames: int = 0
+    seconds: float = 0.0
+    error: str = ""
+    traceback: str = ""  # for failures that are bugs rather than invalid input
+
+
+@dataclass
+class BatchReport:
+    batch: str
+    out: Path
+    results: list[VariantResult]
+    seconds: float
+    workers: str = ""
+
+    def count(self, status: str) -> int:
+        return sum(r.status == status for r in self.results)
+
+    @property
+    def frames(self) -> int:
+        return sum(r.frames for r in self.results if r.status == "done")
+
+    @property
+    def ok(self) -> bool:
+        return self.count("failed") == 0
+
+
+def jobs_for(batch: Batch, platform: str | None = None) -> list[Job]:
+    scene_digest = hashlib.sha256(batch.base_text.encode("utf-8")).hexdigest()
+    return [Job(v.name, v.index, str(batch.out / v.name), str(batch.base), batch.base_text,
+                str(batch.file), batch.defaults + v.overrides, variant_digest(batch.defaults, v),
+                scene_digest, platform) for v in batch.variants]
+
+
+# -- completion markers ------------------------------------------------------------------------
+
+def _read_marker(folder: Path) -> dict | None:
+    try:
+        return json.loads((folder / MARKER).read_text(encoding="utf-8"))
+    except (OSError, ValueError):
+        return None
+
+
+def is_complete(job: Job) -> dict | None:
+    """The marker of ``job``'s folder if its outputs are complete and current, else None."""
+    folder = Path(job.folder)
+    m = _read_marker(folder)
+    if not isinstance(m, dict) or m.get("overrides_sha256") != job.digest \
+            or m.get("scene_sha256") != job.scene_digest:
+        return None
+    try:
+        for rel, size in m["outputs"].items():
+            if (folder / rel).stat().st_size != size:
+                return None
+        if m["format"] == "png" and len(list(folder.glob("frame_*.png"))) != m["frames"]:
+            return None
+    except (OSError, KeyError, TypeError, AttributeError):
+        return None
+    return m
+
+
+def _write_json(path: Path, data: dict) -> None:
+    """Atomically: a hidden temporary file in the same folder renamed into place."""
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".partial", dir=path.parent)
+    try:
+        with os.fdopen(fd, "w", encoding="utf-8") as fh:
+            json.dump(data, fh, indent=2)
+            fh.flush()
+            os.fsync(fh.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+
+
+# -- one job -----------------------------------------------------------------------------------
+
+def _renderer_for(style: str, size, background, floor, platform):
+    key = (style, tuple(background), tuple(floor), platform)
+    if key not in _RENDERERS:
+        from bas.render import Renderer
+
+        _RENDERERS[key] = Renderer(*size, style=style, platform=platform,
+                                   background=background, floor=floor)
+    return _RENDERERS[key]
+
+
+def run_variant(job: Job) -> VariantResult:
+    """Render one variant into ``job.folder``; never raises for a bad variant (see the module)."""
+    t0 = time.perf_counter()
+    folder = Path(job.folder)
+    try:
+        (folder / MARKER).unlink(missing_ok=True)  # from here on the folder is incomplete
+        scene, camera = variant_scene(job.base, job.base_text, job.variants_file, job.overrides)
+        from bas.pipeline import RenderOptions, render_scene, scene_floor_rect
+
+        spec = scene.spec.render
+        out = folder if spec.format == "png" else folder / f"{job.name}.mp4"
+        opts = RenderOptions(out=out, format=spec.format, camera=camera, style=spec.style,
+                             size=tuple(spec.size), track=folder / TRACK, platform=job.platform)
+        with _JOB_LOCK:
+            renderer = _renderer_for(spec.style, spec.size, spec.background,
+                                     scene_floor_rect(scene), job.platform)
+            if spec.format == "mp4":
+                for old in folder.glob("frame_*.png"):  # a png render of this variant before
+                    old.unlink()
+            result = render_scene(scene, opts, renderer=renderer)
+        outputs = {TRACK: (folder / TRACK).stat().st_size}
+        if spec.format == "mp4":
+            outputs[out.name] = out.stat().st_size
+        _write_json(folder / MARKER, {
+            "variant": job.name, "frames": result.frames, "format": spec.format,
+            "overrides_sha256": job.digest, "scene_sha256": job.scene_digest,
+            "overrides": {o.key: o.value for o in job.overrides}, "outputs": outputs,
+            "seconds": round(result.seconds, 3)})
+        return VariantResult(job.name, "done", result.frames, time.perf_counter() - t0)
+    except SceneError as e:  # invalid input, located: the message says it all
+        return VariantResult(job.name, "failed", 0, time.perf_counter() - t0, str(e))
+    except Exception as e:  # a bug, or a broken GL platform: keep the traceback for the report
+        return VariantResult(job.name, "failed", 0, time.perf_counter() - t0,
+                             f"{type(e).__name__}: {e}", traceback.format_exc())
+
+
+# -- the local pool ----------------------------------------------------------------------------
+
+def _watch_parent(parent: int) -> None:
+    """Exit when the batch process is gone (killed), instead of rendering on as an orphan."""
+    while True:
+        time.sleep(0.5)
+        if os.getppid() != parent:
+            os._exit(1)
+
+
+def _init_worker(parent: int, llvmpipe_threads: int, warm: tuple | None) -> None:
+    """Pool initializer, in a fresh ("spawn") process: no GL state inherited from the parent.
+    Splits llvmpipe's rasteriser threads among the workers (unless LP_NUM_THREADS is set) and
+    builds the worker's renderer (its GL context) once."""
+    threading.Thread(target=_watch_parent, args=(parent,), daemon=True).start()
+    os.environ.setdefault("LP_NUM_THREADS", str(llvmpipe_threads))
+    if warm is not None:
+        try:
+            _renderer_for(*warm)
+        except Exception:  # reported by each job of this worker, with the traceback
+            pass
+
+
+def _warm_key(batch: Batch, platform) -> tuple | None:
+    """(style, size, background, floor, platform) of the base scene with the file's defaults."""
+    try:
+        from bas.pipeline import scene_floor_rect
+
+        scene, _ = variant_scene(batch.base, batch.base_text, batch.file, batch.defaults)
+    except SceneError:
+        return None
+    r = scene.spec.render
+    return (r.style, tuple(r.size), tuple(r.background), scene_floor_rect(scene), platform)
+
+
+def _failed(job: Job, exc: BaseException) -> VariantResult:
+    return VariantResult(job.name, "failed", error=f"{type(exc).__name__}: {exc}",
+                         traceback="".join(traceback.format_exception(exc)))
+
+
+def _run_pool(jobs, workers: int, warm, on_result) -> None:
+    import multiprocessing
+
+    cores = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count()
+    ctx = multiprocessing.get_context("spawn")  # never fork a process that may hold GL state
+    pool = ProcessPoolExecutor(workers, mp_context=ctx, initializer=_init_worker,
+                               initargs=(os.getpid(), max(1, (cores or 1) // workers), warm))
+    try:
+        futures = {pool.submit(run_variant, job): job for job in jobs}
+        for fut in as_completed(futures):
+            try:
+                on_result(fut.result())
+            except Exception as e:  # the worker process died (BrokenProcessPool)
+                on_result(_failed(futures[fut], e))
+    except BaseException:
+        pool.shutdown(wait=False, cancel_futures=True)
+        raise
+    pool.shutdown(wait=True)
+
+
+def _run_dask(jobs, address: str, on_result) -> None:
+    from dask.distributed import Client, as_completed as dask_completed
+
+    with Client(address, timeout="20s") as client:
+        futures = [client.submit(run_variant, job, key=f"bas-batch-{job.name}-{job.digest[:12]}",
+                                 pure=False) for job in jobs]
+        by_key = {f.key: job for f, job in zip(futures, jobs)}
+        for fut in dask_completed(futures):
+            try:
+                on_result(fut.result())
+            except Exception as e:  # a worker died on it (KilledWorker) or could not run it
+                on_result(_failed(by_key[fut.key], e))
+            fut.release()
+
+
+def run_batch(batch: Batch, workers: int | None = None, scheduler: str | None = None,
+              platform: str | None = None, force: bool = False,
+              names: Callable[[str], bool] | None = None,
+              progress: Callable[[BatchReport], None] | None = None,
+              in_process: bool | None = None) -> BatchReport:
+    """Render every variant of ``batch`` that is not already complete.
+
+    Parameters
+    ----------
+    workers : int, optional
+        Local worker processes (default: the number of cores); 1 renders in this process.
+        Ignored with ``scheduler``.
+    scheduler : str, optional
+        ``tcp://host:port`` of a running Dask scheduler: the jobs run on its workers, which
+        need bas installed and this batch's files and ``OUT`` at the same paths.
+    force : bool
+        Render complete variants again.
+    names : callable(name) -> bool, optional
+        Only the variants it accepts (the others are left out of the report).
+    progress : callable(report), optional
+        Called after each variant with the report so far.
+    in_process : bool, optional
+        Render in this process (default: when there is one worker) or on a process pool
+        (``False``: a pool even of one worker, e.g. to time pools of different sizes alike).
+
+    Returns
+    -------
+    BatchReport
+        ``results`` in variant order; it is also written to ``OUT/report.json``.
+    """
+    t0 = time.perf_counter()
+    jobs = [j for j in jobs_for(batch, platform) if names is None or names(j.name)]
+    batch.out.mkdir(parents=True, exist_ok=True)
+    done: dict[str, VariantResult] = {}
+    pending = []
+    for job in jobs:
+        marker = None if force else is_complete(job)
+        if marker is not None:
+            done[job.name] = VariantResult(job.name, "skipped", int(marker["frames"]), 0.0)
+        else:
+            pending.append(job)
+    n = max(1, min(workers or os.cpu_count() or 1, len(pending) or 1))
+    if in_process is None:
+        in_process = n == 1
+    how = (f"dask {scheduler}" if scheduler else "in-process" if in_process else
+           f"{n} worker{'s' if n > 1 else ''}") if pending else "nothing to render"
+    report = BatchReport(batch.name, batch.out, [], 0.0, how)
+
+    def on_result(result: VariantResult) -> None:
+        done[result.name] = result
+        report.results = [done[j.name] for j in jobs if j.name in done]
+        report.seconds = time.perf_counter() - t0
+        if progress:
+            progress(report)
+
+    if pending:
+        if progress:
+            report.results = [done[j.name] for j in jobs if j.name in done]
+            progress(report)
+        if scheduler:
+            _run_dask(pending, scheduler, on_result)
+        elif in_process:
+            for job in pending:
+                on_result(run_variant(job))
+        else:
+            _run_pool(pending, n, _warm_key(batch, platform), on_result)
+    report.results = [done[j.name] for j in jobs]
+    report.seconds = time.perf_counter() - t0
+    _write_json(batch.out / "report.json", {
+        "batch": batch.name, "variants_file": str(batch.file), "seconds": report.seconds,
+        "workers": how, "results": [asdict(r) for r in report.results]})
+    return report
+
+
+def format_table(report: BatchReport) -> str:
+    """The report as a text table: variant, status, frames, seconds, error; then the
+    traceback of each failure that is not a SceneError (likely a bug, or a broken platform)."""
+    rows = [("variant", "status", "frames", "seconds", "error")]
+    for r in report.results:
+        ran = r.status != "skipped"
+        rows.append((r.name, r.status, str(r.frames) if r.status != "failed" else "-",
+                     f"{r.seconds:.1f}" if ran else "-", r.error))
+    w = [max(len(row[i]) for row in rows) for i in range(4)]
+    lines = [f"{a:<{w[0]}}  {b:<{w[1]}}  {c:>{w[2]}}  {d:>{w[3]}}  {e}".rstrip()
+             for a, b, c, d, e in rows]
+    for r in report.results:
+        if r.status == "failed" and r.traceback:
+            lines += ["", f"{r.name}: {r.error}", r.traceback.rstrip()]
+    return "\n".join(lines)
