@@ -1,6 +1,5 @@
 """bas-render and bas-session as a user runs them: separate processes, real files."""
 
-import os
 import signal
 import subprocess
 import sys

@@ -31,8 +31,6 @@ The file is written atomically: a hidden ``.NAME.partial`` in the same folder re
 from __future__ import annotations
 
 import io
-import os
-import tempfile
 from pathlib import Path
 from typing import Iterable, Mapping, Sequence
 
@@ -40,6 +38,7 @@ import numpy as np
 
 from bas.figure import AXES, Figure
 from bas.geometry import rotations3_x, rotations3_y, rotations3_z
+from bas.export._atomic import write_bytes_atomic
 from bas.state import FrameState
 
 __all__ = ["write_bvh", "write_bvh_dir", "bvh_text", "matrices_from_euler",
@@ -240,20 +239,6 @@ def bvh_text(states: Sequence[FrameState], actor: str, figure: Figure,
     return out.getvalue()
 
 
-def _write_atomic(path: Path, data: bytes) -> Path:
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".partial", dir=path.parent)
-    try:
-        with os.fdopen(fd, "wb") as fh:
-            fh.write(data)
-        os.chmod(tmp, 0o644)  # mkstemp makes it 0600; an export is for others to read
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
-    return path
-
-
 def write_bvh(path: str | Path, states: Iterable[FrameState], actor: str, figure: Figure,
               units: str = "cm") -> Path:
     """Write one actor's motion as a BVH file, atomically.
@@ -279,7 +264,7 @@ def write_bvh(path: str | Path, states: Iterable[FrameState], actor: str, figure
         As :func:`bvh_text`.
     """
     text = bvh_text(list(states), actor, figure, units)
-    return _write_atomic(Path(path), text.encode("ascii"))
+    return write_bytes_atomic(Path(path), text.encode("ascii"))
 
 
 def write_bvh_dir(directory: str | Path, states: Iterable[FrameState],

@@ -29,8 +29,6 @@ The file is written atomically: a hidden ``.NAME.partial`` in the same folder re
 
 from __future__ import annotations
 
-import os
-import tempfile
 from pathlib import Path
 from typing import Iterable, Mapping, Sequence
 
@@ -40,6 +38,7 @@ import pygltflib as g
 from bas.figure import Figure
 from bas.geometry import rigid_inverses
 from bas.render._meshes import Tris, floor_rect, prop_tris, rect_tris, segment_boxes
+from bas.export._atomic import write_bytes_atomic
 from bas.state import FrameState
 
 __all__ = ["write_glb", "glb_bytes", "quaternions_from_matrices"]
@@ -329,20 +328,6 @@ def glb_bytes(states: Sequence[FrameState], figures: Mapping[str, Figure]) -> by
     return b"".join(gltf.save_to_bytes())
 
 
-def _write_atomic(path: Path, data: bytes) -> Path:
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".partial", dir=path.parent)
-    try:
-        with os.fdopen(fd, "wb") as fh:
-            fh.write(data)
-        os.chmod(tmp, 0o644)  # mkstemp makes it 0600; an export is for others to read
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
-    return path
-
-
 def write_glb(path: str | Path, states: Iterable[FrameState],
               figures: Mapping[str, Figure]) -> Path:
     """Write the scene of ``states`` as one binary glTF 2.0 file, atomically.
@@ -362,4 +347,4 @@ def write_glb(path: str | Path, states: Iterable[FrameState],
     ValueError, KeyError
         As :func:`glb_bytes`.
     """
-    return _write_atomic(Path(path), glb_bytes(list(states), figures))
+    return write_bytes_atomic(Path(path), glb_bytes(list(states), figures))

@@ -28,9 +28,7 @@ atomically, PNG or SVG by the path's suffix, exactly ``size_px`` pixels (an SVG'
 from __future__ import annotations
 
 import io
-import os
 import re
-import tempfile
 from pathlib import Path
 from typing import Iterable, Mapping, Sequence
 
@@ -42,6 +40,7 @@ from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 from matplotlib.patches import Circle, Polygon, Rectangle
 
+from bas.export._atomic import write_bytes_atomic
 from bas.state import FrameState
 
 __all__ = ["write_plan_map", "new_figure", "save_figure", "actor_colours", "FORMATS"]
@@ -96,16 +95,7 @@ def save_figure(fig: Figure, path: str | Path) -> Path:
         text = re.sub(r'(<svg[^>]*?)width="[^"]+" height="[^"]+"',
                       rf'\1width="{w}px" height="{h}px"', text, count=1)
         data = text.encode("utf-8")
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".partial", dir=path.parent)
-    try:
-        with os.fdopen(fd, "wb") as fh:
-            fh.write(data)
-        os.chmod(tmp, 0o644)
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
+    write_bytes_atomic(path, data)
     return path
 
 

@@ -324,7 +324,6 @@ class Session:
         self.interface.cameras = set(scene.cameras)
         self.callbacks: list = []
         self._run("init", f"init fps={spec.fps}", ())
-        world = self.world
         for i, a in enumerate(spec.areas):
             self._run(f"area {a.name}", "area " + " ".join(
                 [shlex.quote(a.name)] + [f"{v:g}" for v in a.rect]) + f" colour={_colour(a.colour)}",
