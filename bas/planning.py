@@ -9,9 +9,9 @@ chair, a table, another actor) and a :class:`Rect` for a large one (a counter).
     find_path(A, B) = find_path(A, M) ++ find_path(M, B)   if A-B is blocked, M a waypoint
     find_path(A, B) = [B]                                  otherwise
 
-made safe (bounded depth and work, no waypoint inside an obstacle, backtracking to the other
-side of an obstacle when one side fails) and followed by a greedy shortcut pass. See
-``docs/planning.md`` for the rules and the limitations.
+made safe (bounded depth and work, iterative deepening, no waypoint inside an obstacle,
+backtracking to the other side of an obstacle when one side fails) and followed by a greedy
+shortcut pass. See ``docs/planning.md`` for the rules and the limitations.
 
 Conventions
 -----------
@@ -193,10 +193,10 @@ class Rect:
 Obstacle = Union[Circle, Rect]
 
 
-def _margin(margin: float) -> float:
+def _margin(margin: float, what: str = "margin") -> float:
     m = float(margin)
     if not (math.isfinite(m) and m >= 0.0):
-        raise ValueError(f"margin must be a finite number >= 0 m, got {margin!r}")
+        raise ValueError(f"{what} must be a finite number >= 0 m, got {margin!r}")
     return m
 
 
@@ -481,7 +481,9 @@ class _Scene:
             return -bq + math.sqrt(max(bq * bq - (fx * fx + fz * fz - r * r), 0.0))
         lu, lw, du, dw, hu, hw = self._rect_local(j, ox, oz, ux, uz)
         hu, hw = hu + TOLERANCE_M, hw + TOLERANCE_M
-        exits = [max((h - p) / dp, (-h - p) / dp) for p, dp, h in ((lu, du, hu), (lw, dw, hw)) if dp]
+        exits = [
+            max((h - p) / dp, (-h - p) / dp) for p, dp, h in ((lu, du, hu), (lw, dw, hw)) if dp
+        ]
         return min(exits) if exits else 0.0
 
     def _rect_local(self, j, ax, az, dx, dz):
@@ -745,7 +747,8 @@ class _Search:
 
 
 def _near_any(p, points) -> bool:
-    return any(abs(p[0] - q[0]) < _SAME_POINT_M and abs(p[1] - q[1]) < _SAME_POINT_M for q in points)
+    tol = _SAME_POINT_M
+    return any(abs(p[0] - q[0]) < tol and abs(p[1] - q[1]) < tol for q in points)
 
 
 def _right_normal(a, b) -> tuple[float, float]:
@@ -886,7 +889,8 @@ def plan_path(
     clearance : float, metres, >= 0
         The walker's radius: every obstacle is grown by it before planning.
     max_depth : int
-        Deepest recursion of the subdivision (each level adds one waypoint to a sub-path).
+        Deepest recursion of the subdivision. The search is run with rising depth limits
+        (4, 6, 8, 11, ...) up to this one and stops at the first that finds a path.
     shortcut : bool
         Run the greedy shortcut pass over the waypoints.
     max_expansions : int
@@ -910,6 +914,15 @@ def plan_path(
     A start inside a grown obstacle (an actor standing close to a table) may leave it: the
     segments from the start are blocked by such an obstacle only where they would go deeper
     into it. A goal inside one is a failure. No waypoint lies inside any grown obstacle.
+    Obstacles are static: re-plan when an actor moves.
+
+    Examples
+    --------
+    >>> res = plan_path((-3.0, 0.0), (3.0, 0.0), [Circle((0.0, -0.2), 1.0, "table")])
+    >>> res.ok, res.waypoints[-1]
+    (True, (3.0, 0.0))
+    >>> plan_path((0.0, 0.0), (1.0, 0.0), [Circle((1.0, 0.0), 0.5, "table")]).reason
+    "goal (1.000, 0.000) is inside obstacle 'table' (grown by the clearance of 0.000 m)"
     """
     start = _point(start, "start")
     goal = _point(goal, "goal")
@@ -917,6 +930,7 @@ def plan_path(
         raise ValueError(
             f"max_depth must be >= 0 and max_expansions >= 1, got {max_depth!r}, {max_expansions!r}"
         )
+    clearance = _margin(clearance, "clearance")
     grown = tuple(ob.grown(clearance) for ob in obstacles) if clearance else tuple(obstacles)
     scene = _Scene(grown)
 

@@ -138,6 +138,8 @@ def test_obstacle_validation():
         plan_path((0, 0), (1, 1), ["table"])
     with pytest.raises(ValueError, match="goal"):
         plan_path((0, 0), (1, float("inf")), [])
+    with pytest.raises(ValueError, match="clearance"):
+        plan_path((0, 0), (1, 1), [], clearance=-0.1)
 
 
 def test_segment_tests_by_hand():
@@ -150,7 +152,8 @@ def test_segment_tests_by_hand():
     assert r.intersects_segment((-2.0, 0.0), (2.0, 0.0))
     assert not r.intersects_segment((-2.0, 0.5), (2.0, 0.5))  # along a side is free
     assert r.intersects_segment((0.0, 0.0), (0.1, 0.0))  # wholly inside
-    assert first_blocking((-5.0, 0.0), (5.0, 0.0), [c, Circle((-3.0, 0.0), 0.5, "near")]).name == "near"
+    near = Circle((-3.0, 0.0), 0.5, "near")
+    assert first_blocking((-5.0, 0.0), (5.0, 0.0), [c, near]) is near
     assert first_blocking((-5.0, 3.0), (5.0, 3.0), [c]) is None
 
 
