@@ -5,7 +5,8 @@ from bas.skills.library import SKILL_DIR, SkillLibrary, convert_args
 from bas.skills.registry import PROCEDURES, procedure
 from bas.skills import gestures  # noqa: F401  (registers the procedures)
 from bas.skills import walking  # noqa: F401  (registers the walking procedures)
-from bas.skills import reach  # noqa: F401  (registers reach, pick_up, put_down, give)
+from bas.skills import reach  # noqa: F401  (registers reach)
+from bas.skills import holding  # noqa: F401  (registers pick_up, put_down, give, receive)
 
 __all__ = ["SkillDefinition", "SkillSyntaxError", "parse_skills", "SkillLibrary", "SKILL_DIR",
            "PROCEDURES", "procedure", "convert_args"]

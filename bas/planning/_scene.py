@@ -1,0 +1,331 @@
+"""The core of the segment tests: one segment (scalar fast path) or M segments (numpy)
+against all obstacles, packed once per plan in a :class:`_Scene`."""
+
+from __future__ import annotations
+
+import math
+from typing import Sequence
+
+import numpy as np
+
+from bas.planning._obstacles import TOLERANCE_M, Circle, Obstacle, Rect, _cos_sin
+
+_NUMPY_FROM = 48  # scenes this large test one segment with numpy, smaller ones in plain Python
+
+
+class _Scene:
+    """Obstacles packed for segment tests: arrays (circles and rectangles apart) for batches of
+    segments, bounding circles and plain tuples for the single segments of the search."""
+
+    def __init__(self, obstacles: Sequence[Obstacle]):
+        self.obstacles = tuple(obstacles)
+        for i, ob in enumerate(self.obstacles):
+            if not isinstance(ob, (Circle, Rect)):
+                raise TypeError(f"obstacles[{i}] must be a Circle or a Rect, got {ob!r}")
+        circ = [i for i, ob in enumerate(self.obstacles) if isinstance(ob, Circle)]
+        rect = [i for i, ob in enumerate(self.obstacles) if isinstance(ob, Rect)]
+        self.circ_idx = np.array(circ, dtype=np.intp)
+        self.rect_idx = np.array(rect, dtype=np.intp)
+        self.cc = np.array([self.obstacles[i].center for i in circ], dtype=float).reshape(-1, 2)
+        self.cr = np.array([self.obstacles[i].radius for i in circ], dtype=float)
+        self.cr_in2 = np.maximum(self.cr - TOLERANCE_M, 0.0) ** 2
+        self.rc = np.array([self.obstacles[i].center for i in rect], dtype=float).reshape(-1, 2)
+        self.rh = np.array([self.obstacles[i].half_size for i in rect], dtype=float).reshape(-1, 2)
+        self.rh_in = self.rh - TOLERANCE_M
+        ang = np.radians([self.obstacles[i].angle_deg for i in rect])
+        self.rcos, self.rsin = np.cos(ang), np.sin(ang)
+        self.n = len(self.obstacles)
+        # Every obstacle's bounding circle (exact for circles), for the scalar fast path.
+        self.is_rect = [isinstance(ob, Rect) for ob in self.obstacles]
+        self.bcx = np.array([ob.center[0] for ob in self.obstacles], dtype=float)
+        self.bcz = np.array([ob.center[1] for ob in self.obstacles], dtype=float)
+        self.br2 = np.array(
+            [
+                math.hypot(*ob.half_size) ** 2 if r else max(ob.radius - TOLERANCE_M, 0.0) ** 2
+                for ob, r in zip(self.obstacles, self.is_rect)
+            ],
+            dtype=float,
+        )
+        self.rect_params = {
+            i: (
+                *self.obstacles[i].center,
+                *_cos_sin(self.obstacles[i].angle_deg),
+                self.obstacles[i].half_size[0] - TOLERANCE_M,
+                self.obstacles[i].half_size[1] - TOLERANCE_M,
+            )
+            for i in rect
+        }
+        self.bounds = list(zip(self.bcx.tolist(), self.bcz.tolist(), self.br2.tolist()))
+        self.set_exempt(np.zeros(self.n, dtype=bool))
+
+    def set_exempt(self, mask: np.ndarray) -> None:
+        """Mark the obstacles that contain the start (see :meth:`entries`)."""
+        self.exempt = np.array(mask, dtype=bool)
+        self.any_exempt = bool(self.exempt.any())
+        self.exempt_list = np.flatnonzero(self.exempt).tolist()
+        self.exempt_list_set = frozenset(self.exempt_list)
+        self._circ_exempt = self.exempt[self.circ_idx]
+        self._rect_exempt = self.exempt[self.rect_idx]
+
+    def label(self, i: int) -> str:
+        name = self.obstacles[i].name
+        return name if name else f"obstacles[{i}]"
+
+    def containing(self, p) -> list[int]:
+        """Indices of the obstacles that contain point ``p``."""
+        px, pz = float(p[0]), float(p[1])
+        if self.n < _NUMPY_FROM:
+            near = [
+                j
+                for j, (cx, cz, r2) in enumerate(self.bounds)
+                if (px - cx) * (px - cx) + (pz - cz) * (pz - cz) < r2
+            ]
+        else:
+            fx = px - self.bcx
+            fz = pz - self.bcz
+            near = np.flatnonzero(fx * fx + fz * fz < self.br2).tolist()
+        out = []
+        for j in near:
+            if self.is_rect[j]:
+                lu, lw, _, _, hu, hw = self._rect_local(j, px, pz, 0.0, 0.0)
+                if not (abs(lu) < hu and abs(lw) < hw):
+                    continue
+            out.append(j)
+        return out
+
+    def _local(self, v: np.ndarray):
+        """World points ``v`` (M, 2) to every rectangle's local frame: two (M, Nr) arrays."""
+        dx = v[:, 0:1] - self.rc[:, 0]
+        dz = v[:, 1:2] - self.rc[:, 1]
+        return self.rcos * dx - self.rsin * dz, self.rsin * dx + self.rcos * dz
+
+    def entries(self, a: np.ndarray, b: np.ndarray, from_start: np.ndarray | bool):
+        """Where each segment first enters each obstacle.
+
+        Parameters
+        ----------
+        a, b : (M, 2) float
+            Segment ends, metres.
+        from_start : (M,) bool or bool
+            Segments that leave from the start: for them an obstacle containing the start only
+            blocks if the segment goes deeper into it (its signed distance decreases at ``a``).
+
+        Returns
+        -------
+        t : (M, N) float
+            The segment parameter in [0, 1] of the first entry into obstacle j, ``inf`` where
+            segment i does not pass through obstacle j.
+        """
+        m = a.shape[0]
+        t = np.full((m, self.n), np.inf)
+        d = b - a
+        dd = (d * d).sum(-1)  # (M,)
+        dlen = np.sqrt(dd)
+        fs = np.broadcast_to(np.asarray(from_start, dtype=bool), (m,))
+        with np.errstate(divide="ignore", invalid="ignore"):
+            if self.cc.shape[0]:
+                fx = a[:, 0:1] - self.cc[:, 0]  # (M, Nc)
+                fz = a[:, 1:2] - self.cc[:, 1]
+                bq = fx * d[:, 0:1] + fz * d[:, 1:2]
+                cq = fx * fx + fz * fz - self.cr_in2
+                ddc = dd[:, None]
+                disc = bq * bq - ddc * cq
+                sq = np.sqrt(np.maximum(disc, 0.0))
+                t1 = (-bq - sq) / ddc
+                t2 = (-bq + sq) / ddc
+                hit = (disc > 0.0) & (t1 < 1.0) & (t2 > 0.0) & (ddc > 0.0)
+                tc = np.where(hit, np.maximum(t1, 0.0), np.inf)
+                inside = cq < 0.0
+                tc = np.where(inside & (ddc == 0.0), 0.0, tc)  # a point segment inside
+                ex = inside & self._circ_exempt & fs[:, None]
+                if ex.any():
+                    # Leaving the circle: the distance to the centre must not decrease at a.
+                    deeper = bq < -TOLERANCE_M * dlen[:, None]
+                    tc = np.where(ex, np.where(deeper, 0.0, np.inf), tc)
+                t[:, self.circ_idx] = tc
+            if self.rc.shape[0]:
+                lu, lw = self._local(a)  # (M, Nr)
+                cos, sin = self.rcos, self.rsin
+                du = cos * d[:, 0:1] - sin * d[:, 1:2]
+                dw = sin * d[:, 0:1] + cos * d[:, 1:2]
+                hu, hw = self.rh_in[:, 0], self.rh_in[:, 1]
+                in_u, in_w = np.abs(lu) < hu, np.abs(lw) < hw
+                lo_u, hi_u = _slab(lu, du, hu, in_u)
+                lo_w, hi_w = _slab(lw, dw, hw, in_w)
+                enter = np.maximum(np.maximum(lo_u, lo_w), 0.0)
+                leave = np.minimum(np.minimum(hi_u, hi_w), 1.0)
+                tr = np.where(enter < leave, enter, np.inf)
+                inside = in_u & in_w
+                ex = inside & self._rect_exempt & fs[:, None]
+                if ex.any():
+                    # Directional derivative of the signed distance max(|u|-hu, |w|-hw) at a,
+                    # over the active axes; by convexity, >= 0 there means never deeper.
+                    qu, qw = np.abs(lu) - hu, np.abs(lw) - hw
+                    qmax = np.maximum(qu, qw)
+                    gu = np.where(np.abs(lu) > TOLERANCE_M, np.sign(lu) * du, np.abs(du))
+                    gw = np.where(np.abs(lw) > TOLERANCE_M, np.sign(lw) * dw, np.abs(dw))
+                    act = 1e-12 * (1.0 + np.abs(qmax))
+                    g = np.maximum(
+                        np.where(qu >= qmax - act, gu, -np.inf),
+                        np.where(qw >= qmax - act, gw, -np.inf),
+                    )
+                    deeper = g < -TOLERANCE_M * dlen[:, None]
+                    tr = np.where(ex, np.where(deeper, 0.0, np.inf), tr)
+                t[:, self.rect_idx] = tr
+        return t
+
+    def first_hit(self, a, b, from_start: bool):
+        """``(j, t, axis)`` of the first obstacle the segment a-b enters, or ``None``.
+
+        The scalar fast path of :meth:`entries` (which it must agree with): a pass against
+        every obstacle's bounding circle (exact for circles), then an exact slab test for the
+        few rectangles whose bounding circle the segment crosses. ``axis`` is the local axis of
+        the rectangle side first crossed (0 for circles).
+        """
+        if self.n == 0:
+            return None
+        ax, az = float(a[0]), float(a[1])
+        dx, dz = float(b[0]) - ax, float(b[1]) - az
+        dd = dx * dx + dz * dz
+        exempt = self.exempt_list if from_start and self.any_exempt else ()
+        best, best_j, best_axis = math.inf, -1, 0
+        for j in exempt:  # obstacles that contain the start: leaving them is allowed
+            t, axis = self._leaving(j, ax, az, dx, dz, dd)
+            if t < best:
+                best, best_j, best_axis = t, j, axis
+        hits = self._bounding_hits(ax, az, dx, dz, dd)
+        for t1, j in hits:
+            if t1 >= best:
+                break  # sorted by bounding-circle entry, a lower bound of the exact entry
+            if exempt and j in self.exempt_list_set:
+                continue
+            if self.is_rect[j]:
+                t, axis = self._rect_entry(j, ax, az, dx, dz)
+            else:
+                t, axis = t1, 0
+            if t < best:
+                best, best_j, best_axis = t, j, axis
+        if best_j < 0:
+            return None
+        return best_j, best, best_axis
+
+    def _bounding_hits(self, ax, az, dx, dz, dd) -> list[tuple[float, int]]:
+        """``(t_entry, j)`` sorted, for the bounding circles the segment passes inside.
+
+        Plain Python below ``_NUMPY_FROM`` obstacles: per segment, numpy's call overhead costs
+        more than the loop there (measured ~6 us against ~12 us for 20 circles).
+        """
+        out = []
+        if self.n < _NUMPY_FROM:
+            for j, (cx, cz, r2) in enumerate(self.bounds):
+                fx, fz = ax - cx, az - cz
+                bq = fx * dx + fz * dz
+                cq = fx * fx + fz * fz - r2
+                if dd > 0.0:
+                    disc = bq * bq - dd * cq
+                    if disc <= 0.0:
+                        continue
+                    sq = math.sqrt(disc)
+                    t1, t2 = (-bq - sq) / dd, (-bq + sq) / dd
+                    if t1 < 1.0 and t2 > 0.0:
+                        out.append((max(t1, 0.0), j))
+                elif cq < 0.0:
+                    out.append((0.0, j))
+        else:
+            fx = ax - self.bcx
+            fz = az - self.bcz
+            bq = fx * dx + fz * dz
+            cq = fx * fx + fz * fz - self.br2
+            if dd > 0.0:
+                disc = bq * bq - dd * cq
+                idx = np.flatnonzero(disc > 0.0)
+                sq = np.sqrt(disc[idx])
+                t1 = (-bq[idx] - sq) / dd
+                t2 = (-bq[idx] + sq) / dd
+                keep = (t1 < 1.0) & (t2 > 0.0)
+                out = list(zip(np.maximum(t1[keep], 0.0).tolist(), idx[keep].tolist()))
+            else:
+                out = [(0.0, j) for j in np.flatnonzero(cq < 0.0).tolist()]
+        out.sort()
+        return out
+
+    def ray_exit(self, j, ox, oz, ux, uz) -> float:
+        """The parameter s where o + s u (u a unit vector) last leaves obstacle j."""
+        if not self.is_rect[j]:
+            cx, cz, _ = self.bounds[j]
+            fx, fz = ox - cx, oz - cz
+            bq = fx * ux + fz * uz
+            r = self.obstacles[j].radius
+            return -bq + math.sqrt(max(bq * bq - (fx * fx + fz * fz - r * r), 0.0))
+        lu, lw, du, dw, hu, hw = self._rect_local(j, ox, oz, ux, uz)
+        hu, hw = hu + TOLERANCE_M, hw + TOLERANCE_M
+        exits = [
+            max((h - p) / dp, (-h - p) / dp) for p, dp, h in ((lu, du, hu), (lw, dw, hw)) if dp
+        ]
+        return min(exits) if exits else 0.0
+
+    def _rect_local(self, j, ax, az, dx, dz):
+        cx, cz, c, s, hu, hw = self.rect_params[j]
+        fx, fz = ax - cx, az - cz
+        return c * fx - s * fz, s * fx + c * fz, c * dx - s * dz, s * dx + c * dz, hu, hw
+
+    def _rect_entry(self, j, ax, az, dx, dz):
+        """Exact slab test of segment a + t d, t in [0, 1], against rectangle j's interior."""
+        lu, lw, du, dw, hu, hw = self._rect_local(j, ax, az, dx, dz)
+        if du == 0.0:
+            if abs(lu) >= hu:
+                return math.inf, 0
+            lo_u, hi_u = -math.inf, math.inf
+        else:
+            t1, t2 = (-hu - lu) / du, (hu - lu) / du
+            lo_u, hi_u = (t1, t2) if t1 < t2 else (t2, t1)
+        if dw == 0.0:
+            if abs(lw) >= hw:
+                return math.inf, 0
+            lo_w, hi_w = -math.inf, math.inf
+        else:
+            t1, t2 = (-hw - lw) / dw, (hw - lw) / dw
+            lo_w, hi_w = (t1, t2) if t1 < t2 else (t2, t1)
+        enter = max(lo_u, lo_w, 0.0)
+        if enter < min(hi_u, hi_w, 1.0):
+            return enter, (1 if lo_w > lo_u else 0)
+        return math.inf, 0
+
+    def _leaving(self, j, ax, az, dx, dz, dd):
+        """A segment from the start against obstacle j, which contains the start: blocked at
+        t = 0 when it goes deeper (the signed distance decreases at a), else never."""
+        dlen = math.sqrt(dd)
+        if not self.is_rect[j]:
+            cx, cz, _ = self.bounds[j]
+            bq = (ax - cx) * dx + (az - cz) * dz  # d . (a - c): < 0 moves towards the centre
+            return (0.0 if bq < -TOLERANCE_M * dlen else math.inf), 0
+        lu, lw, du, dw, hu, hw = self._rect_local(j, ax, az, dx, dz)
+        if not (abs(lu) < hu and abs(lw) < hw):
+            return self._rect_entry(j, ax, az, dx, dz)
+        qu, qw = abs(lu) - hu, abs(lw) - hw
+        qmax = max(qu, qw)
+        act = 1e-12 * (1.0 + abs(qmax))
+        g = -math.inf
+        if qu >= qmax - act:
+            g = max(g, math.copysign(1.0, lu) * du if abs(lu) > TOLERANCE_M else abs(du))
+        if qw >= qmax - act:
+            g = max(g, math.copysign(1.0, lw) * dw if abs(lw) > TOLERANCE_M else abs(dw))
+        return (0.0 if g < -TOLERANCE_M * dlen else math.inf), int(qw > qu)
+
+    def free_many(self, a: np.ndarray, b: np.ndarray, from_start) -> np.ndarray:
+        """(M,) bool: which segments cross no obstacle."""
+        if self.n == 0:
+            return np.ones(a.shape[0], dtype=bool)
+        return ~np.isfinite(self.entries(a, b, from_start)).any(axis=1)
+
+
+def _slab(p, dp, h, inside_axis):
+    """Entry and exit parameters of p + t dp through the slab |.| < h (arrays of one shape)."""
+    lo = (-h - p) / dp
+    hi = (h - p) / dp
+    tmin = np.minimum(lo, hi)
+    tmax = np.maximum(lo, hi)
+    par = dp == 0.0
+    tmin = np.where(par, np.where(inside_axis, -np.inf, np.inf), tmin)
+    tmax = np.where(par, np.where(inside_axis, np.inf, -np.inf), tmax)
+    return tmin, tmax
