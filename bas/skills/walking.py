@@ -31,10 +31,12 @@ heading change turns left (towards -z), as :func:`bas.geometry.yaw_deg_of`.
 
 from __future__ import annotations
 
+import difflib
 import math
 import re
 import weakref
-from typing import Callable
+from collections.abc import Callable
+from itertools import pairwise
 
 import numpy as np
 
@@ -63,33 +65,38 @@ RETRACT_KNEE_DEG = 32.0
 #: Margin (degrees of hip flexion) that keeps the swing foot descending at heel strike and the
 #: trailing foot rising at toe-off (docs/walking.md, "Clearance").
 _HIP_MARGIN_DEG = 4.0
-#: Walking aims: extra clearance to the grown obstacles, arrival tolerance, facing tolerance.
-PATH_MARGIN_M = 0.05
-#: Extra gap the walker keeps from other actors' bounding circles, metres.
+#: Paths keep this far (m) outside the obstacles grown by the walker's radius.
+PATH_MARGIN_M = 0.1
+#: Extra gap (m) the walker keeps from other actors' bounding circles.
 PERSONAL_M = 0.05
-STAND_GAP_M = 0.1
+#: Gap (m) between the walker's bounding circle and a prop or actor it walks to.
+STAND_GAP_M = 0.15
+#: A goal is reached when the body would stand this close (m) to it.
 ARRIVE_M = 0.06
+#: At a prop or actor the walker turns until it faces it within this, degrees.
 FACE_TOL_DEG = 4.0
-_LOOKAHEAD_M = 3.0
-_MAX_REPLANS = 60
+_LOOKAHEAD_M = 3.0  # how much of the path ahead is checked for other actors
+_MAX_REPLANS = 60  # bounds on the work of one walk_to (with its max_swings)
 _MAX_WAITS = 16
 _FEET_DOWN_M = 0.005
 _SAMPLES_PER_STAGE = 4  # poses checked per stage of a candidate swing
 _SWEEP_SWINGS = 2  # how far ahead (in swings) a walking actor is kept out of the path
-_PURSUIT_M = 0.8  # the walker steers at the planned line this far ahead
+_PURSUIT_M = 1.5  # the walker steers at the planned line this far ahead
+_PROGRESS_M = 0.05  # progress along the path that counts (m) ...
+_IDLE_SWINGS = 8  # ... within this many swings (re-plan), or twice as many (fail)
+_TURN_COST_M = 0.002  # landing error (m) worth one degree less turning
 _EXACT_M = 0.015  # a waypoint this close is reached whatever lies beyond
-_HUG_WEIGHT = 2.0  # metres of landing error worth one metre less room inside the margin
+_HUG_WEIGHT = 5.0  # metres of landing error worth one metre less room inside the margin
 _SAFE_M = 0.003  # the body keeps this far out of an obstacle grown by the walker's radius
 
-_LEG_LIMBS = ("femur", "tibia", "foot")
 # What each walking actor will do during its current swing: (frames, (N, 2) floor points).
-_INTENTS: "weakref.WeakKeyDictionary" = weakref.WeakKeyDictionary()
+_INTENTS: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
 
 
 def default_stage(fps: int) -> int:
     """Frames per walking stage for a human pace: ``round(fps / 5)`` (5 at 25 fps: a swing of
     0.6 s, 100 steps a minute)."""
-    return max(1, int(round(fps / 5.0)))
+    return max(1, round(fps / 5.0))
 
 
 def _wrap(angle_deg: float) -> float:
@@ -98,10 +105,6 @@ def _wrap(angle_deg: float) -> float:
 
 def _other(side: str) -> str:
     return "l" if side == "r" else "r"
-
-
-def _rot(x: float, y: float, z: float) -> np.ndarray:
-    return rotations3_x(x) @ rotations3_y(y) @ rotations3_z(z)
 
 
 # ---------------------------------------------------------------------------------------------
@@ -379,13 +382,15 @@ class _Kinematics:
         self.rest_of = {s: rigid_inverse(zero[figure.index[f"{s}_foot"]]) @ body for s in "lr"}
 
     def rel(self, angles: np.ndarray) -> np.ndarray:
-        k = angles.shape[0]
-        if k > self.rows:
-            raise ValueError("too many candidate poses")
-        self.pool.angles[:k] = angles
-        rows = np.arange(k)
-        self.pool.solve(rows=rows)
-        return self.pool.limb2world[:k].copy()
+        """``limb2floor`` (K, L, 4, 4) of each pose of ``angles`` (K, L, 3), degrees."""
+        out = np.empty(angles.shape[:2] + (4, 4))
+        for k0 in range(0, angles.shape[0], self.rows):
+            chunk = angles[k0:k0 + self.rows]
+            k = chunk.shape[0]
+            self.pool.angles[:k] = chunk
+            self.pool.solve(rows=np.arange(k))
+            out[k0:k0 + k] = self.pool.limb2world[:k]
+        return out
 
     def apply(self, base_angles: np.ndarray, targets: dict) -> np.ndarray:
         out = base_angles.copy()
@@ -418,7 +423,6 @@ class _Walker:
         self.swings = 0
         self.replans = 0
         self.waits = 0
-        self.next_side: str | None = None  # forced by alternation; None = free choice
         self.face_swings = 0
         self.stalls = 0
         self.seen: dict[str, tuple[int, np.ndarray]] = {}  # other actors at the last look
@@ -529,14 +533,13 @@ class _Walker:
               sideways: float = 0.0, then: Callable | None = None) -> None:
         self.swings += 1
         if sideways == 0.0:
-            rest, track = self.simulate(side, [(forward, turn)])
+            _, track = self.simulate(side, [(forward, turn)])
             n = _SAMPLES_PER_STAGE
             self.publish(np.arange(1, 3 * n + 1) * self.stage / n, track[0])
         else:
             self.publish(np.zeros(1), self.actor.position()[None])
         ctx.run(f"walk_{'right' if side == 'r' else 'left'}_swing", forward, sideways, turn,
                 self.stage)
-        self.next_side = _other(side)
         ctx.save_callback(3 * self.stage, then=then or self.decide)
 
     def stop(self, ctx: SkillContext, fail: str | None = None) -> None:
@@ -548,7 +551,6 @@ class _Walker:
             return
         self.publish(np.array([float(self.stage)]), self.rest()[0][None])
         ctx.run("walk_stop", self.stage)
-        self.next_side = None
         if fail:
             ctx.save_callback(self.stage, then=lambda c: c.fail(fail))
         else:
@@ -563,7 +565,6 @@ class _Walker:
         self.publish(np.array([float(self.stage)]), self.rest()[0][None])
         if not self.feet_down():
             ctx.run("walk_stop", self.stage)
-            self.next_side = None
         ctx.save_callback(3 * self.stage, then=self.decide)
 
     def turn_swing(self, ctx: SkillContext, error_deg: float, max_turn: float,
@@ -599,8 +600,6 @@ class _Target:
         elif text in cast.actors and text != walker_name:
             self.kind, self.other = "actor", cast.actors[text]
         else:
-            import difflib
-
             names = list(cast.props) + list(world.decor.areas) + \
                 [n for n in cast.actors if n != walker_name]
             near = difflib.get_close_matches(text, names, n=3, cutoff=0.5)
@@ -619,7 +618,18 @@ class _Target:
             return self.other.position()
         return self.point
 
-    def stand_points(self, near: np.ndarray, clearance: float, radius: float):
+    def facing_point(self, pos: np.ndarray, default: np.ndarray) -> np.ndarray:
+        """What a walker standing at ``pos`` in front of the target looks at: the nearest point
+        of a rectangular prop (square to its side), else ``default`` (the centre)."""
+        if self.kind == "prop" and self.prop.shape == "rect":
+            p = self.prop
+            r = Rect(p.position, (p.size[0] / 2.0, p.size[2] / 2.0), yaw_deg_of(p.prop2world))
+            u, w = r.to_local(pos)
+            hx, hz = r.half_size
+            return np.asarray(r.to_world((min(max(u, -hx), hx), min(max(w, -hz), hz))))
+        return np.asarray(default, float)
+
+    def stand_points(self, near: np.ndarray, radius: float):
         """Candidate places to stand in front of the target, each with the point to face, the
         nearest to ``near`` first, at ``target edge + radius + STAND_GAP_M`` and further out."""
         gap = radius + STAND_GAP_M
@@ -630,10 +640,11 @@ class _Target:
                 hx, hz = p.size[0] / 2.0, p.size[2] / 2.0
                 r = Rect(p.position, (hx, hz), yaw_deg_of(p.prop2world))
                 d = gap + extra
-                for u in np.linspace(-hx, hx, max(2, int(2 * hx / 0.25) + 1)):
+                ix, iz = max(hx - 0.1, 0.0), max(hz - 0.1, 0.0)  # not at the very corners
+                for u in np.linspace(-ix, ix, max(2, int(2 * ix / 0.25) + 1)):
                     cands.append((r.to_world((u, hz + d)), r.to_world((u, hz))))
                     cands.append((r.to_world((u, -hz - d)), r.to_world((u, -hz))))
-                for w in np.linspace(-hz, hz, max(2, int(2 * hz / 0.25) + 1)):
+                for w in np.linspace(-iz, iz, max(2, int(2 * iz / 0.25) + 1)):
                     cands.append((r.to_world((hx + d, w)), r.to_world((hx, w))))
                     cands.append((r.to_world((-hx - d, w)), r.to_world((-hx, w))))
             else:
@@ -716,6 +727,8 @@ class _WalkTo(_Walker):
         self.known: set[str] = set()  # actors that the current plan goes round
         self.occupants: set[str] = set()  # actors standing on the goal
         self.target_seen = None  # where an actor target was when the goal was chosen
+        self.best_left = math.inf  # the least path length still to go so far, metres
+        self.idle_swings = 0  # swings since that last improved
         # a target that is not in the way (a glass on a counter) is not an obstacle either
         self.exclude_props: tuple[str, ...] = (
             (target.prop.name,) if target.kind == "prop" and not target.prop.obstacle else ())
@@ -743,14 +756,19 @@ class _WalkTo(_Walker):
             known, occupants = set(), set()
             if self.target.kind == "actor":
                 known.add(self.target.other.name)
+            for ob in props:  # the body must fit at the goal; the margin is for the way there
+                if ob.grown(self.radius).contains(goal):
+                    return (f"goal ({goal[0]:.3f}, {goal[1]:.3f}) is inside obstacle "
+                            f"{ob.name!r} (grown by the walker's radius of {self.radius:.2f} m)")
             for _ in range(5):  # plan, ask who is on the way, plan round them too
+                known &= set(cast.actors)  # an actor may have left the scene
                 obs = props + [self.actor_obstacle(n) for n in sorted(known)]
-                res = plan_path(tuple(pos), tuple(goal), obs, clearance=self.clearance)
+                res = plan_path(tuple(pos), tuple(goal), [self.grow(o, goal) for o in obs])
                 if not res.ok:
                     break
                 pts = [tuple(pos)] + list(res.waypoints)
                 near = set()
-                for a, b in zip(pts[:-1], pts[1:]):
+                for a, b in pairwise(pts):
                     near |= set(cast.actors_near_segment(a, b, margin=self.clearance,
                                                          exclude=(self.name,)))
                 for n in list(near):  # standing on the goal: wait for them later
@@ -776,14 +794,25 @@ class _WalkTo(_Walker):
                 return f"actor:{res.blocking}:{res.reason}"
         if last is None:
             return f"no free place to stand near {self.target.text!r}"
-        return last.reason
+        why = last.reason
+        if last.blocking and repr(last.blocking) not in why:
+            why += f"; the way is blocked by {last.blocking!r}"
+        return why
+
+    def grow(self, ob, goal):
+        """An obstacle grown for planning: by the walker's radius and the margin, or by the
+        radius alone when the goal lies in its margin (a place near a table is reachable)."""
+        grown = ob.grown(self.clearance)
+        if grown.contains(goal):
+            return ob.grown(self.radius + _SAFE_M)
+        return grown
 
     def goals(self, pos, obstacles):
         if self.target.is_point:
             yield self.target.point, None
             return
         tried = 0
-        for p, f in self.target.stand_points(pos, self.clearance, self.radius):
+        for p, f in self.target.stand_points(pos, self.radius):
             if _inside_any(p, obstacles, self.clearance):
                 continue
             yield p, f
@@ -808,14 +837,14 @@ class _WalkTo(_Walker):
         cast's broadcast query finds who is near each segment, then each one's obstacle is
         tested against the segment."""
         cast = self.world.cast
-        if self.target.kind == "actor" and self.target_seen is not None:
-            if np.hypot(*(self.target.other.position() - self.target_seen)) > 0.25:
-                return True
+        if self.target.kind == "actor" and self.target_seen is not None and np.hypot(
+                *(self.target.other.position() - self.target_seen)) > 0.25:
+            return True  # the actor walked to has moved: choose where to stand afresh
         sweep = max([float(np.hypot(*v)) for v in self.velocity.values()] + [0.0])
         sweep *= _SWEEP_SWINGS * 3 * self.stage
         pts = [pos] + self.path[self.i:]
         run = 0.0
-        for a, b in zip(pts[:-1], pts[1:]):
+        for a, b in pairwise(pts):
             near = set(cast.actors_near_segment(a, b, margin=self.radius + sweep,
                                                 exclude=(self.name,))) - self.occupants
             if self.target.kind == "actor":
@@ -871,12 +900,37 @@ class _WalkTo(_Walker):
                     self.i += 1
                     continue
             break
+        left = float(np.hypot(*d)) + sum(float(np.hypot(*(b - a)))
+                                         for a, b in pairwise(self.path[self.i:]))
+        if left < self.best_left - _PROGRESS_M:
+            self.best_left, self.idle_swings = left, 0
+        else:
+            self.idle_swings += 1
+            if self.idle_swings > 2 * _IDLE_SWINGS:
+                self.fail_now(ctx, f"no progress from ({pos[0]:.2f}, {pos[1]:.2f}) in "
+                                   f"{self.idle_swings} swings")
+                return
+            if self.idle_swings % _IDLE_SWINGS == 0:
+                self.best_left = math.inf  # a fresh plan is measured afresh
+                why = self.plan(pos)
+                if why is not None:
+                    self.fail_now(ctx, why)
+                    return
+                self.decide_on(ctx, pos, heading)
+                return
+        self.decide_on(ctx, pos, heading)
+
+    def decide_on(self, ctx: SkillContext, pos, heading) -> None:
+        """Choose and schedule the next swing towards waypoint ``self.i``."""
+        w = self.path[self.i]
         prev = self.path[self.i - 1] if self.i > 0 else np.asarray(self.actor.planned_path[0])
         aim = _pursuit_point(prev, w, pos, _PURSUIT_M)
         e = aim - pos
         err = _wrap(math.degrees(math.atan2(-e[1], e[0])) - heading)
         t_want = max(-MAX_TURN_DEG, min(MAX_TURN_DEG, err))
         pick = self.choose(t_want, w, prev, pos)
+        if pick is None or (pick[1] < 1e-6 and abs(pick[2]) < 1.0):
+            pick = self.escape(pos) or pick
         if pick is None or (pick[1] < 1e-6 and abs(pick[2]) < 1.0):
             # no safe move, or one that goes nowhere (changing the support foot in place)
             self.stalls += 1
@@ -921,38 +975,83 @@ class _WalkTo(_Walker):
             t = max(-MAX_TURN_DEG, min(MAX_TURN_DEG, t))
             if all(abs(t - u) > 2.0 for u in turns):
                 turns.append(t)
-        for t in turns:
+        # a small wanted turn competes with half of it and none, at a small cost a degree
+        pooled = [t_want, t_want / 2.0, 0.0] if 2.0 < abs(t_want) < 20.0 else [t_want]
+        pool = []
+        for t in pooled:
             for side in sides:
-                cap = self.stride * turn_stride_cap(t)
-                grid = np.linspace(0.0, cap, 9)
-                best = None
-                for _ in range(2):  # a coarse grid, then a finer one round its best
-                    cands = [(float(f), t) for f in grid]
-                    rest, track = self.simulate(side, cands)
-                    track = np.concatenate([track, rest[:, None]], axis=1)  # closing the feet
-                    room = self.room(track.reshape(-1, 2), np.tile(times, len(cands)))
-                    room = room.reshape(track.shape[:2]).min(axis=1)
-                    ok = room >= need
-                    if not ok.any():
-                        break
-                    # land near w, on the line to it, and keep out of the planning margin
-                    score = (np.hypot(*(rest - w).T) + np.abs((rest - w) @ normal)
-                             + _HUG_WEIGHT * np.maximum(PATH_MARGIN_M - room, 0.0))
-                    score = np.where(ok, score, np.inf)
-                    best = None
-                    for k in np.argsort(score)[:4]:  # the best whose track passes exactly
-                        if np.isfinite(score[k]) and self.track_is_free(track[k], need):
-                            best = cands[int(k)]
-                            break
-                    if best is None:
-                        break
-                    if cap == 0.0:
-                        break
-                    h = cap / 8.0
-                    grid = np.linspace(max(0.0, best[0] - h), min(cap, best[0] + h), 9)
-                if best is not None:
-                    return (side, best[0], best[1])
+                got = self.best_swing(side, t, w, normal, need, times)
+                if got is not None:
+                    pool.append((got[1] + _TURN_COST_M * abs(t), side, got[0], t))
+        if pool:
+            _, side, f, t = min(pool)
+            return (side, f, t)
+        for t in turns[1:]:
+            for side in sides:
+                got = self.best_swing(side, t, w, normal, need, times)
+                if got is not None:
+                    return (side, got[0], t)
         return None
+
+    def escape(self, pos) -> tuple[str, float, float] | None:
+        """A swing away from an obstacle the walker is pressed against (no other move was
+        safe): any turn, a short stride, whose track never enters an obstacle and whose end has
+        more room than now; the one with the most room. None when there is none."""
+        here = np.array([pos, self.actor.position()])
+        now = float(self.room(here, np.zeros(2)).min())
+        n = _SAMPLES_PER_STAGE
+        times = np.append(np.arange(1, 3 * n + 1) * self.stage / n, 4.0 * self.stage)
+        forced = self.forced_side()
+        best, best_room = None, now + 0.005
+        for side in [forced] if forced else ["r", "l"]:
+            cands = [(f * turn_stride_cap(t), float(t)) for t in np.linspace(-70, 70, 15)
+                     for f in (0.0, 0.15, 0.3)]
+            rest, track = self.simulate(side, cands)
+            track = np.concatenate([track, rest[:, None]], axis=1)
+            room = self.room(track.reshape(-1, 2), np.tile(times, len(cands)))
+            room = room.reshape(track.shape[:2])
+            for k in np.argsort(-room[:, -1]):
+                if room[k, -1] <= best_room:
+                    break
+                if room[k].min() >= min(now, 0.0) and self.track_is_free(track[k], 0.0):
+                    best, best_room = (side, cands[k][0], cands[k][1]), float(room[k, -1])
+                    break
+        return best
+
+    def best_swing(self, side, t, w, normal, need, times) -> tuple[float, float] | None:
+        """The best stride (and its score) for a swing of ``side`` turning ``t``, among those
+        whose track is safe; None when none is."""
+        cap = self.stride * turn_stride_cap(t)
+        grid = np.linspace(0.0, cap, 9)
+        best = None
+        margin = min(PATH_MARGIN_M, float(self.room(w[None], np.zeros(1))[0]))
+        for _ in range(2):  # a coarse grid, then a finer one round its best
+            cands = [(float(f), t) for f in grid]
+            rest, track = self.simulate(side, cands)
+            track = np.concatenate([track, rest[:, None]], axis=1)  # closing the feet
+            room = self.room(track.reshape(-1, 2), np.tile(times, len(cands)))
+            room = room.reshape(track.shape[:2]).min(axis=1)
+            ok = room >= need
+            if not ok.any():
+                break
+            # land near w, on the line to it, and keep out of the planning margin (as far as
+            # w itself is out of it)
+            score = (np.hypot(*(rest - w).T) + np.abs((rest - w) @ normal)
+                     + _HUG_WEIGHT * np.maximum(margin - room, 0.0))
+            score = np.where(ok, score, np.inf)
+            found = None
+            for k in np.argsort(score)[:4]:  # the best whose track passes exactly
+                if np.isfinite(score[k]) and self.track_is_free(track[k], need):
+                    found = (cands[int(k)][0], float(score[k]))
+                    break
+            if found is None:
+                break
+            best = found
+            if cap == 0.0:
+                break
+            h = cap / 8.0
+            grid = np.linspace(max(0.0, best[0] - h), min(cap, best[0] + h), 9)
+        return best
 
     def track_is_free(self, track: np.ndarray, need: float) -> bool:
         """The body's track (from where it is now) as a polyline against the props grown by
@@ -964,7 +1063,7 @@ class _WalkTo(_Walker):
         if not props:
             return True
         pts = np.vstack([self.actor.position()[None], track])
-        return all(segment_is_free(tuple(a), tuple(b), props) for a, b in zip(pts[:-1], pts[1:]))
+        return all(segment_is_free(tuple(a), tuple(b), props) for a, b in pairwise(pts))
 
     def free_to(self, a, b) -> bool:
         """Whether the straight way a-b keeps the planning clearance from the props."""
@@ -988,14 +1087,15 @@ class _WalkTo(_Walker):
         for n, o in self.world.cast.actors.items():
             if n == self.name:
                 continue
-            there = self.predict_other(n, frames_ahead)
             gap = o.radius + self.radius + PERSONAL_M
-            out = np.minimum(out, np.hypot(*(points - there).T) - gap)
+            for there in self.predict_other(n, frames_ahead):
+                out = np.minimum(out, np.hypot(*(points - there).T) - gap)
         return out
 
-    def predict_other(self, name: str, frames_ahead: np.ndarray) -> np.ndarray:
-        """Where another actor will be (N, 2) ``frames_ahead`` (N,) from now: along the track
-        it published for its current swing, then on at its present velocity."""
+    def predict_other(self, name: str, frames_ahead: np.ndarray) -> tuple[np.ndarray, ...]:
+        """Where another actor may be (N, 2) ``frames_ahead`` (N,) from now: along the track it
+        published for its current swing, then either on at its present velocity or standing
+        where that track ends (both are returned, the walker keeps clear of both)."""
         o = self.world.cast.actors[name]
         now = self.world.time
         v = self.velocity.get(name, np.zeros(2))
@@ -1004,13 +1104,21 @@ class _WalkTo(_Walker):
         if intent is not None and intent[0][-1] > now:
             fr, pts = intent
             at = np.stack([np.interp(f, fr, pts[:, 0]), np.interp(f, fr, pts[:, 1])], axis=1)
-            return at + np.maximum(f - fr[-1], 0.0)[:, None] * v
-        return o.position() + (f - now)[:, None] * v
+            beyond = np.maximum(f - fr[-1], 0.0)[:, None]
+        else:
+            at = np.broadcast_to(o.position(), (len(f), 2))
+            beyond = (f - now)[:, None]
+        if not np.any(v):
+            return (at,)
+        return (at, at + beyond * v)
 
     def arrive(self, ctx: SkillContext) -> None:
         if self.face is not None and self.face_swings < 8:
             pos, heading = self.rest()
-            d = self.face - pos
+            if self.target.kind == "prop" and self.target.prop.shape == "rect":
+                d = self.face - self.goal  # square to the side it stands at
+            else:
+                d = self.face - pos  # at the centre
             err = _wrap(math.degrees(math.atan2(-d[1], d[0])) - heading)
             if abs(err) > FACE_TOL_DEG:
                 self.face_swings += 1
@@ -1025,10 +1133,11 @@ def walk_to(ctx: SkillContext, target: str, stage: int = 0, stride: float = 1.0,
     """Walk to ``target`` round the obstacles (seed 4.3.8, 4.4).
 
     ``target`` is a point ``"x,z"`` (metres), an area (its centre), a prop or another actor; for
-    a prop or an actor the walker stops in front of it (its edge + the walker's radius + 0.1 m)
-    and turns to face it. The path is planned round the props with ``obstacle=True`` and the
-    actors on the way (circles, the cast's broadcast query), grown by the walker's radius +
-    0.05 m, and re-planned whenever another actor steps onto it. Each swing chooses the leg,
+    a prop or an actor the walker stops in front of it (its edge + the walker's radius +
+    ``STAND_GAP_M``) and turns to face it. The path is planned round the props with
+    ``obstacle=True`` and the actors on the way (circles, or the area a walking one sweeps; the
+    cast's broadcast query), grown by the walker's radius + ``PATH_MARGIN_M``, and re-planned
+    whenever another actor steps onto it. Each swing chooses the leg,
     the turn (at most 70 degrees) and the stride (at most ``stride`` of a full one) so that the
     last step lands on the goal. The planned waypoints are kept in ``actor.planned_path`` (the
     start first). Fails (``ctx.fail``) when the goal is inside an obstacle, no path exists, or
@@ -1064,15 +1173,8 @@ def turn_to(ctx: SkillContext, target: str, stage: int = 0):
     """Turn in place to face ``target`` (a point "x,z", prop, area or actor) in steps of at
     most 45 degrees, then close the feet."""
     t = _Target(ctx.world, ctx.actor.name, str(target))
-    centre = t.centre()
-    if t.kind == "prop" and t.prop.shape == "rect":
-        p = t.prop
-        r = Rect(p.position, (p.size[0] / 2.0, p.size[2] / 2.0), yaw_deg_of(p.prop2world))
-        u, w = r.to_local(ctx.actor.position())
-        centre = np.asarray(r.to_world((min(max(u, -r.half_size[0]), r.half_size[0]),
-                                        min(max(w, -r.half_size[1]), r.half_size[1]))))
     ctx.actor.planned_path = []
-    _TurnTo(ctx, np.asarray(centre, float), stage).decide(ctx)
+    _TurnTo(ctx, t.facing_point(ctx.actor.position(), t.centre()), stage).decide(ctx)
 
 
 class _Step(_Walker):
