@@ -15,7 +15,7 @@ examples:
   bas-batch --list scenes/variants.yaml           the variants and their overrides, no render
   bas-batch scenes/variants.yaml --workers 2 -o out/v
   bas-batch scenes/variants.yaml --only 'v00[0-3]_*'
-  bas-batch scenes/variants.yaml --scheduler tcp://10.0.0.5:8786     on a Dask cluster
+  bas-batch scenes/variants.yaml --scheduler tcp://scheduler-host:8786   on a Dask cluster
 
 Variants whose outputs are complete (OUT/<variant>/.complete.json matches) are skipped: run the
 same command again after an interruption. --force renders them again.
