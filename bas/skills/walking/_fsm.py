@@ -1,0 +1,530 @@
+"""``walk_to``: the finite-state machine that plans a path and walks it, one decision per
+swing (docs/walking.md, "walk_to: the finite-state machine")."""
+
+from __future__ import annotations
+
+import math
+from itertools import pairwise
+
+import numpy as np
+
+from bas.motion import SkillContext
+from bas.planning import plan_path, segment_is_free
+from bas.skills.registry import procedure
+from bas.skills.walking._gait import MAX_TURN_DEG, _wrap, leg_length_m, step_length_m
+from bas.skills.walking._obstacles import (_actor_circle, _Clearance, _inside_any,
+                                           prop_obstacles)
+from bas.skills.walking._targets import _Target
+from bas.skills.walking._walker import (_INTENTS, _SAMPLES_PER_STAGE, _SWEEP_SWINGS,
+                                        PATH_MARGIN_M, _Walker)
+
+#: Extra gap (m) the walker keeps from other actors' bounding circles.
+PERSONAL_M = 0.05
+#: A goal is reached when the body would stand this close (m) to it.
+ARRIVE_M = 0.06
+#: At a prop or actor the walker turns until it faces it within this, degrees.
+FACE_TOL_DEG = 4.0
+_LOOKAHEAD_M = 3.0  # how much of the path ahead is checked for other actors
+_MAX_REPLANS = 60  # bounds on the work of one walk_to (with its max_swings)
+_PURSUIT_M = 1.5  # the walker steers at the planned line this far ahead
+_PROGRESS_M = 0.05  # progress along the path that counts (m) ...
+_IDLE_SWINGS = 8  # ... within this many swings (re-plan), or twice as many (fail)
+_TURN_COST_M = 0.002  # landing error (m) worth one degree less turning
+_EXACT_M = 0.015  # a waypoint this close is reached whatever lies beyond
+_HUG_WEIGHT = 5.0  # metres of landing error worth one metre less room inside the margin
+_SAFE_M = 0.003  # the body keeps this far out of an obstacle grown by the walker's radius
+
+
+def turn_stride_cap(turn_deg: float) -> float:
+    """Largest stride fraction with a turn: 1 up to 20 degrees, none from 55 (a sharp turn is
+    made in place, so the body does not drift along the old heading: docs/walking.md)."""
+    return min(1.0, max(0.0, (55.0 - abs(turn_deg)) / 35.0))
+
+
+
+def _pursuit_point(a: np.ndarray, b: np.ndarray, p: np.ndarray, ahead: float) -> np.ndarray:
+    """The point ``ahead`` metres along the segment a-b beyond the foot of ``p`` on it (b at
+    most): steering at it brings a walker that drifted off the planned line back onto it."""
+    d = b - a
+    n = float(np.hypot(*d))
+    if n < 1e-9:
+        return b
+    t = float(np.clip((p - a) @ d / n, 0.0, n))
+    return a + d * min(n, t + ahead) / n
+
+
+
+# ---------------------------------------------------------------------------------------------
+# walk_to: the finite-state machine.
+
+
+class _WalkTo(_Walker):
+    """Plan, then per swing: look for actors in the way (re-plan), aim at the next waypoint,
+    choose the leg, the turn and the stride so that the swing lands on the waypoint; at the
+    goal turn to face a prop or actor target and close the feet."""
+
+    def __init__(self, ctx, target: _Target, stage, stride, max_swings):
+        super().__init__(ctx, stage, stride, max_swings)
+        self.target = target
+        self.path: list[np.ndarray] = []
+        self.i = 0
+        self.goal = None
+        self.face = None
+        self.known: set[str] = set()  # actors that the current plan goes round
+        self.occupants: set[str] = set()  # actors standing on the goal
+        self.target_seen = None  # where an actor target was when the goal was chosen
+        self.best_left = math.inf  # the least path length still to go so far, metres
+        self.idle_swings = 0  # swings since that last improved
+        self._props_at = None  # (frame, grown props, their clearance): see props_in_the_way
+        # a target that is not in the way (a glass on a counter) is not an obstacle either
+        self.exclude_props: tuple[str, ...] = (
+            (target.prop.name,) if target.kind == "prop" and not target.prop.obstacle else ())
+
+    def fail_now(self, ctx, reason: str) -> None:
+        msg = f"walk_to {self.target.text!r}: {reason}"
+        if self.swings == 0 and self.feet_down():
+            ctx.fail(msg)
+        else:
+            self.stop(ctx, fail=msg)
+
+    # -- planning ------------------------------------------------------------------------
+    def plan(self, pos: np.ndarray) -> str | None:
+        """Choose the goal and plan a path to it; returns a failure reason or None."""
+        self.replans += 1
+        world, cast = self.world, self.world.cast
+        props = prop_obstacles(world, self.exclude_props)
+        nearby = set(cast.actors_near_segment(pos, self.target.centre(), margin=2.0,
+                                              exclude=(self.name,)))
+        if self.target.kind == "actor":
+            nearby.add(self.target.other.name)
+        goals = self.goals(pos, props + [_actor_circle(cast.actors[n]) for n in nearby])
+        last = None
+        for goal, face in goals:
+            known, occupants = set(), set()
+            if self.target.kind == "actor":
+                known.add(self.target.other.name)
+            for ob in props:  # the body must fit at the goal; the margin is for the way there
+                if ob.grown(self.radius).contains(goal):
+                    return (f"goal ({goal[0]:.3f}, {goal[1]:.3f}) is inside obstacle "
+                            f"{ob.name!r} (grown by the walker's radius of {self.radius:.2f} m)")
+            for _ in range(5):  # plan, ask who is on the way, plan round them too
+                known &= set(cast.actors)  # an actor may have left the scene
+                obs = props + [self.actor_obstacle(n) for n in sorted(known)]
+                res = plan_path(tuple(pos), tuple(goal), [self.grow(o, goal) for o in obs])
+                if not res.ok:
+                    break
+                pts = [tuple(pos)] + list(res.waypoints)
+                near = set()
+                for a, b in pairwise(pts):
+                    near |= set(cast.actors_near_segment(a, b, margin=self.clearance,
+                                                         exclude=(self.name,)))
+                for n in list(near):  # standing on the goal: wait for them later
+                    o = cast.actors[n]
+                    if np.hypot(*(o.position() - goal)) < o.radius + self.clearance:
+                        occupants.add(n)
+                        near.discard(n)
+                if near <= known:
+                    break
+                known |= near
+            last = res
+            if res.ok:
+                self.goal, self.face = np.asarray(goal, float), face
+                self.path = [np.asarray(w, float) for w in res.waypoints]
+                self.i = 0
+                self.known, self.occupants = known, occupants
+                if self.target.kind == "actor":
+                    self.target_seen = self.target.other.position().copy()
+                self.actor.planned_path = [tuple(map(float, pos))] + \
+                    [tuple(map(float, w)) for w in res.waypoints]
+                return None
+            if res.blocking in cast.actors:
+                return f"actor:{res.blocking}:{res.reason}"
+        if last is None:
+            return f"no free place to stand near {self.target.text!r}"
+        why = last.reason
+        if last.blocking and repr(last.blocking) not in why:
+            why += f"; the way is blocked by {last.blocking!r}"
+        return why
+
+    def grow(self, ob, goal):
+        """An obstacle grown for planning: by the walker's radius and the margin, or by the
+        radius alone when the goal lies in its margin (a place near a table is reachable)."""
+        grown = ob.grown(self.clearance)
+        if grown.contains(goal):
+            return ob.grown(self.radius + _SAFE_M)
+        return grown
+
+    def goals(self, pos, obstacles):
+        if self.target.is_point:
+            yield self.target.point, None
+            return
+        tried = 0
+        for p, f in self.target.stand_points(pos, self.radius):
+            if _inside_any(p, obstacles, self.clearance):
+                continue
+            yield p, f
+            tried += 1
+            if tried >= 6:
+                return
+
+    # -- the state machine ---------------------------------------------------------------
+    def start(self, ctx: SkillContext) -> None:
+        pos, _ = self.rest()
+        why = self.plan(pos)
+        if why is not None:
+            if why.startswith("actor:"):
+                self.wait(ctx, why.split(":", 2)[2])
+                return
+            self.fail_now(ctx, why)
+            return
+        self.decide(ctx)
+
+    def need_replan(self, pos) -> bool:
+        """Whether another actor (or the area it is about to sweep) is on the path ahead: the
+        cast's broadcast query finds who is near each segment, then each one's obstacle is
+        tested against the segment."""
+        cast = self.world.cast
+        if self.target.kind == "actor" and self.target_seen is not None and np.hypot(
+                *(self.target.other.position() - self.target_seen)) > 0.25:
+            return True  # the actor walked to has moved: choose where to stand afresh
+        sweep = max([float(np.hypot(*v)) for v in self.velocity.values()] + [0.0])
+        sweep *= _SWEEP_SWINGS * 3 * self.stage
+        pts = [pos] + self.path[self.i:]
+        run = 0.0
+        for a, b in pairwise(pts):
+            near = set(cast.actors_near_segment(a, b, margin=self.radius + sweep,
+                                                exclude=(self.name,))) - self.occupants
+            if self.target.kind == "actor":
+                near.discard(self.target.other.name)
+            for n in near:
+                if not segment_is_free(tuple(a), tuple(b),
+                                       (self.actor_obstacle(n).grown(self.radius),)):
+                    return True
+            run += float(np.hypot(*(b - a)))
+            if run > _LOOKAHEAD_M:
+                break
+        return False
+
+    def decide(self, ctx: SkillContext) -> None:
+        if self.swings >= self.max_swings:
+            self.fail_now(ctx, f"gave up after {self.max_swings} swings")
+            return
+        pos, heading = self.rest()
+        self.look()
+        if self.replans < _MAX_REPLANS and self.need_replan(pos):
+            why = self.plan(pos)
+            if why is not None:
+                if why.startswith("actor:"):
+                    self.wait(ctx, why.split(":", 2)[2])
+                else:
+                    self.fail_now(ctx, why)
+                return
+        # someone standing on the goal: wait near it rather than walk into them
+        for n in sorted(self.occupants):
+            o = self.world.cast.actors.get(n)
+            if o is None:
+                continue
+            if np.hypot(*(o.position() - self.goal)) < o.radius + self.clearance:
+                if np.hypot(*(pos - self.goal)) < o.radius + self.radius + 1.0:
+                    self.wait(ctx, f"the goal is occupied by {n!r}")
+                    return
+            else:
+                self.occupants.discard(n)
+        step_m = step_length_m(self.stride, leg_length_m(self.actor.figure))
+        while True:
+            w = self.path[self.i]
+            last = self.i == len(self.path) - 1
+            d = w - pos
+            dist = float(np.hypot(*d))
+            if dist < ARRIVE_M and last:
+                self.arrive(ctx)
+                return
+            if not last:
+                # reached, or a gentle bend within a step: aim past it, if the way on from here
+                # keeps the planning clearance (else land on the waypoint first)
+                reached = dist < ARRIVE_M or (dist < step_m and self.corner_deg(self.i) < 20.0)
+                if reached and (dist < _EXACT_M or self.free_to(pos, self.path[self.i + 1])):
+                    self.i += 1
+                    continue
+            break
+        left = float(np.hypot(*d)) + sum(float(np.hypot(*(b - a)))
+                                         for a, b in pairwise(self.path[self.i:]))
+        if left < self.best_left - _PROGRESS_M:
+            self.best_left, self.idle_swings = left, 0
+        else:
+            self.idle_swings += 1
+            if self.idle_swings > 2 * _IDLE_SWINGS:
+                self.fail_now(ctx, f"no progress from ({pos[0]:.2f}, {pos[1]:.2f}) in "
+                                   f"{self.idle_swings} swings")
+                return
+            if self.idle_swings % _IDLE_SWINGS == 0:
+                self.best_left = math.inf  # a fresh plan is measured afresh
+                why = self.plan(pos)
+                if why is not None:
+                    self.fail_now(ctx, why)
+                    return
+                self.decide_on(ctx, pos, heading)
+                return
+        self.decide_on(ctx, pos, heading)
+
+    def decide_on(self, ctx: SkillContext, pos, heading) -> None:
+        """Choose and schedule the next swing towards waypoint ``self.i``."""
+        self._props_at = None  # look at the props afresh for this decision
+        w = self.path[self.i]
+        prev = self.path[self.i - 1] if self.i > 0 else np.asarray(self.actor.planned_path[0])
+        aim = _pursuit_point(prev, w, pos, _PURSUIT_M)
+        e = aim - pos
+        err = _wrap(math.degrees(math.atan2(-e[1], e[0])) - heading)
+        t_want = max(-MAX_TURN_DEG, min(MAX_TURN_DEG, err))
+        pick = self.choose(t_want, w, prev, pos)
+        if pick is None or (pick[1] < 1e-6 and abs(pick[2]) < 1.0):
+            pick = self.escape(pos) or pick
+        if pick is None or (pick[1] < 1e-6 and abs(pick[2]) < 1.0):
+            # no safe move, or one that goes nowhere (changing the support foot in place)
+            self.stalls += 1
+            if self.stalls > 6:
+                self.fail_now(ctx, f"cannot move on from ({pos[0]:.2f}, {pos[1]:.2f}) without "
+                                   "entering an obstacle")
+                return
+            if pick is None or self.stalls % 3 == 0:
+                why = self.plan(pos)  # plan afresh from here
+                if why is not None:
+                    if why.startswith("actor:"):
+                        self.wait(ctx, why.split(":", 2)[2])
+                    else:
+                        self.fail_now(ctx, why)
+                    return
+            if pick is None:
+                self.wait(ctx, "no safe step")
+                return
+        else:
+            self.stalls = 0
+        self.swing(ctx, *pick)
+
+    def choose(self, t_want, w, prev, pos) -> tuple[str, float, float] | None:
+        """The swing (leg, forward, turn) whose landing is nearest ``w`` (and the line prev-w),
+        among those whose body track keeps out of the obstacles grown by the walker's radius and
+        of the other actors. The wanted turn is tried first, then turns steering 10, 20, 35
+        degrees either way, half of it and none; with both feet down either leg may swing.
+        ``None`` when no candidate is safe."""
+        # the room where the walker stands, and at w (how far the landing may hug the margin)
+        here = self.room(np.array([pos, self.actor.position(), w]), np.zeros(3))
+        need = min(float(here[:2].min()), _SAFE_M) - 1e-9
+        margin = min(PATH_MARGIN_M, float(here[2]))
+        n = _SAMPLES_PER_STAGE
+        times = np.append(np.arange(1, 3 * n + 1) * self.stage / n, 4.0 * self.stage)
+        seg = w - prev
+        seg_len = float(np.hypot(*seg))
+        normal = np.array([-seg[1], seg[0]]) / seg_len if seg_len > 1e-9 else np.zeros(2)
+        forced = self.forced_side()
+        sides = [forced] if forced else (["r", "l"] if t_want >= 0 else ["l", "r"])
+        # the wanted turn first, then steering round it, then less turning
+        turns = [t_want]
+        for t in (t_want + 10, t_want - 10, t_want / 2.0, t_want + 20, t_want - 20, 0.0,
+                  t_want + 35, t_want - 35):
+            t = max(-MAX_TURN_DEG, min(MAX_TURN_DEG, t))
+            if all(abs(t - u) > 2.0 for u in turns):
+                turns.append(t)
+        # a small wanted turn competes with half of it and none, at a small cost a degree
+        pooled = [t_want, t_want / 2.0, 0.0] if 2.0 < abs(t_want) < 20.0 else [t_want]
+        pool = []
+        for side in sides:
+            for t, got in zip(pooled, self.best_swings(side, pooled, w, normal, need, times,
+                                                        margin)):
+                if got is not None:
+                    pool.append((got[1] + _TURN_COST_M * abs(t), side, got[0], t))
+        if pool:
+            _, side, f, t = min(pool)
+            return (side, f, t)
+        for t in turns[1:]:
+            for side in sides:
+                got = self.best_swings(side, [t], w, normal, need, times, margin)[0]
+                if got is not None:
+                    return (side, got[0], t)
+        return None
+
+    def escape(self, pos) -> tuple[str, float, float] | None:
+        """A swing away from an obstacle the walker is pressed against (no other move was
+        safe): any turn, a short stride, whose track never enters an obstacle and whose end has
+        more room than now; the one with the most room. None when there is none."""
+        here = np.array([pos, self.actor.position()])
+        now = float(self.room(here, np.zeros(2)).min())
+        n = _SAMPLES_PER_STAGE
+        times = np.append(np.arange(1, 3 * n + 1) * self.stage / n, 4.0 * self.stage)
+        forced = self.forced_side()
+        best, best_room = None, now + 0.005
+        for side in [forced] if forced else ["r", "l"]:
+            cands = [(f * turn_stride_cap(t), float(t)) for t in np.linspace(-70, 70, 15)
+                     for f in (0.0, 0.15, 0.3)]
+            rest, track = self.simulate(side, cands)
+            track = np.concatenate([track, rest[:, None]], axis=1)
+            room = self.room(track.reshape(-1, 2), np.tile(times, len(cands)))
+            room = room.reshape(track.shape[:2])
+            for k in np.argsort(-room[:, -1]):
+                if room[k, -1] <= best_room:
+                    break
+                if room[k].min() >= min(now, 0.0) and self.track_is_free(track[k], 0.0):
+                    best, best_room = (side, cands[k][0], cands[k][1]), float(room[k, -1])
+                    break
+        return best
+
+    def best_swings(self, side, turns, w, normal, need, times,
+                    margin) -> list[tuple[float, float] | None]:
+        """For each turn ``t`` of ``turns``, the best stride (and its score) for a swing of
+        ``side`` turning ``t``, among those whose track is safe; None when none is. A coarse
+        grid of strides, then a finer one round its best; each round predicts the
+        candidates of every turn in one batch. ``margin``: how far the landing may come into
+        the planning margin unpenalised (as far as w itself is out of it)."""
+        grid_n = 9
+        state = []  # per turn: [t, cap, grid, best, still refining]
+        for t in turns:
+            cap = self.stride * turn_stride_cap(t)
+            state.append([t, cap, np.linspace(0.0, cap, grid_n), None, True])
+        for _ in range(2):  # a coarse grid, then a finer one round its best
+            live = [s for s in state if s[4]]
+            if not live:
+                break
+            cands = [(float(f), s[0]) for s in live for f in s[2]]
+            rest, track = self.simulate(side, cands)
+            track = np.concatenate([track, rest[:, None]], axis=1)  # closing the feet
+            room = self.room(track.reshape(-1, 2), np.tile(times, len(cands)))
+            room = room.reshape(track.shape[:2]).min(axis=1)
+            for i, s in enumerate(live):
+                at = slice(grid_n * i, grid_n * (i + 1))
+                found = self.pick_stride(cands[at], rest[at], track[at], room[at], w, normal,
+                                         need, margin)
+                if found is None:
+                    s[4] = False
+                    continue
+                s[3] = found
+                if s[1] == 0.0:
+                    s[4] = False
+                    continue
+                h = s[1] / 8.0
+                s[2] = np.linspace(max(0.0, found[0] - h), min(s[1], found[0] + h), grid_n)
+        return [s[3] for s in state]
+
+    def pick_stride(self, cands, rest, track, room, w, normal, need,
+                    margin) -> tuple[float, float] | None:
+        """Of a grid of candidate swings (their landings ``rest``, tracks and least room),
+        the stride and score of the best whose track is safe; None when none is."""
+        ok = room >= need
+        if not ok.any():
+            return None
+        # land near w, on the line to it, and keep out of the planning margin (as far as
+        # w itself is out of it)
+        score = (np.hypot(*(rest - w).T) + np.abs((rest - w) @ normal)
+                 + _HUG_WEIGHT * np.maximum(margin - room, 0.0))
+        score = np.where(ok, score, np.inf)
+        for k in np.argsort(score)[:4]:  # the best whose track passes exactly
+            if np.isfinite(score[k]) and self.track_is_free(track[k], need):
+                return (cands[int(k)][0], float(score[k]))
+        return None
+
+    def track_is_free(self, track: np.ndarray, need: float) -> bool:
+        """The body's track (from where it is now) as a polyline against the props grown by
+        the walker's radius, exactly (sampled points can miss a corner between them); skipped
+        while the walker is already inside (``need`` < 0)."""
+        if need < 0.0:
+            return True
+        props, clearance = self.props_in_the_way()
+        if not props:
+            return True
+        pts = np.vstack([self.actor.position()[None], track])
+        # The clearance is 1-Lipschitz: a segment whose ends both lie further from every prop
+        # than half its length cannot enter one, so only the others need the exact test.
+        room = clearance(pts)
+        half = 0.5 * np.hypot(*np.diff(pts, axis=0).T)
+        near = np.flatnonzero(np.minimum(room[:-1], room[1:]) <= half + 1e-9)
+        return all(segment_is_free(tuple(pts[i]), tuple(pts[i + 1]), props) for i in near)
+
+    def props_in_the_way(self) -> tuple[list, _Clearance]:
+        """The props in the way grown by the walker's radius, and their clearance. Nothing
+        moves while the walker decides, so they are kept for the rest of the decision (the
+        frame); :meth:`decide_on` drops them before it starts."""
+        now = self.world.time
+        if self._props_at is None or self._props_at[0] != now:
+            grown = [o.grown(self.radius) for o in prop_obstacles(self.world, self.exclude_props)]
+            self._props_at = (now, grown, _Clearance(grown))
+        return self._props_at[1], self._props_at[2]
+
+    def free_to(self, a, b) -> bool:
+        """Whether the straight way a-b keeps the planning clearance from the props."""
+        props = prop_obstacles(self.world, self.exclude_props)
+        return segment_is_free(tuple(a), tuple(b), [o.grown(self.clearance) for o in props])
+
+    def corner_deg(self, i: int) -> float:
+        """How sharply the path bends at waypoint ``i``, degrees (180 at the goal)."""
+        if i + 1 >= len(self.path):
+            return 180.0
+        prev = self.path[i - 1] if i > 0 else np.asarray(self.actor.planned_path[0])
+        a, b = self.path[i] - prev, self.path[i + 1] - self.path[i]
+        return abs(math.degrees(math.atan2(a[0] * b[1] - a[1] * b[0], float(a @ b))))
+
+    def room(self, points: np.ndarray, frames_ahead: np.ndarray) -> np.ndarray:
+        """How far (N,) each floor point (N, 2) is, ``frames_ahead`` (N,) from now, from the
+        props in the way (grown by the walker's radius) and from the other actors where they
+        will be then (grown by both radii and ``PERSONAL_M``); negative inside."""
+        out = self.props_in_the_way()[1](points)
+        for n, o in self.world.cast.actors.items():
+            if n == self.name:
+                continue
+            gap = o.radius + self.radius + PERSONAL_M
+            for there in self.predict_other(n, frames_ahead):
+                out = np.minimum(out, np.hypot(*(points - there).T) - gap)
+        return out
+
+    def predict_other(self, name: str, frames_ahead: np.ndarray) -> tuple[np.ndarray, ...]:
+        """Where another actor may be (N, 2) ``frames_ahead`` (N,) from now: along the track it
+        published for its current swing, then either on at its present velocity or standing
+        where that track ends (both are returned, the walker keeps clear of both)."""
+        o = self.world.cast.actors[name]
+        now = self.world.time
+        v = self.velocity.get(name, np.zeros(2))
+        f = now + np.asarray(frames_ahead, float)
+        intent = _INTENTS.get(o)
+        if intent is not None and intent[0][-1] > now:
+            fr, pts = intent
+            at = np.stack([np.interp(f, fr, pts[:, 0]), np.interp(f, fr, pts[:, 1])], axis=1)
+            beyond = np.maximum(f - fr[-1], 0.0)[:, None]
+        else:
+            at = np.broadcast_to(o.position(), (len(f), 2))
+            beyond = (f - now)[:, None]
+        if not np.any(v):
+            return (at,)
+        return (at, at + beyond * v)
+
+    def arrive(self, ctx: SkillContext) -> None:
+        if self.face is not None and self.face_swings < 8:
+            pos, heading = self.rest()
+            if self.target.kind == "prop" and self.target.prop.shape == "rect":
+                d = self.face - self.goal  # square to the side it stands at
+            else:
+                d = self.face - pos  # at the centre
+            err = _wrap(math.degrees(math.atan2(-d[1], d[0])) - heading)
+            if abs(err) > FACE_TOL_DEG:
+                self.face_swings += 1
+                self.turn_swing(ctx, err, 45.0, then=lambda c: self.arrive(c))
+                return
+        self.stop(ctx)
+
+
+@procedure("walk_to")
+def walk_to(ctx: SkillContext, target: str, stage: int = 0, stride: float = 1.0,
+            max_swings: int = 300):
+    """Walk to ``target`` round the obstacles (seed 4.3.8, 4.4).
+
+    ``target`` is a point ``"x,z"`` (metres), an area (its centre), a prop or another actor; for
+    a prop or an actor the walker stops in front of it (its edge + the walker's radius +
+    ``STAND_GAP_M``) and turns to face it. The path is planned round the props with
+    ``obstacle=True`` and the actors on the way (circles, or the area a walking one sweeps; the
+    cast's broadcast query), grown by the walker's radius + ``PATH_MARGIN_M``, and re-planned
+    whenever another actor steps onto it. Each swing chooses the leg,
+    the turn (at most 70 degrees) and the stride (at most ``stride`` of a full one) so that the
+    last step lands on the goal. The planned waypoints are kept in ``actor.planned_path`` (the
+    start first). Fails (``ctx.fail``) when the goal is inside an obstacle, no path exists, or
+    after ``max_swings`` swings; the feet are closed first.
+    """
+    t = _Target(ctx.world, ctx.actor.name, str(target))
+    w = _WalkTo(ctx, t, stage, stride, max_swings)
+    w.start(ctx)

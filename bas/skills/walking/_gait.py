@@ -1,0 +1,164 @@
+"""The gait of one swing: the joint angles of the three stages (seed 4.3.8.1, Figures 4-16
+and 4-19), and the step length and speed they give (docs/walking.md)."""
+
+from __future__ import annotations
+
+import math
+
+from bas.geometry import rotations3_x, rotations3_y, rotations3_z
+
+#: Largest change of direction in one swing (seed Figure 4-19), degrees.
+MAX_TURN_DEG = 70.0
+#: Angle between the legs at a full forward stride (seed Figure 4-20), degrees.
+MAX_STRIDE_DEG = 44.0
+#: Angle between the legs at a full sideways step, degrees.
+MAX_SIDE_DEG = 24.0
+#: Knee flexion of the lifted swing leg (stage 1), forward / backward steps, degrees.
+LIFT_KNEE_DEG = (40.0, 36.0)
+#: Knee flexion of the retracted trailing leg (end of stage 3), degrees.
+RETRACT_KNEE_DEG = 32.0
+#: Margin (degrees of hip flexion) that keeps the swing foot descending at heel strike and the
+#: trailing foot rising at toe-off (docs/walking.md, "Clearance").
+_HIP_MARGIN_DEG = 4.0
+
+
+def default_stage(fps: int) -> int:
+    """Frames per walking stage for a human pace: ``round(fps / 5)`` (5 at 25 fps: a swing of
+    0.6 s, 100 steps a minute)."""
+    return max(1, round(fps / 5.0))
+
+
+def _wrap(angle_deg: float) -> float:
+    return (angle_deg + 180.0) % 360.0 - 180.0
+
+
+def _other(side: str) -> str:
+    return "l" if side == "r" else "r"
+
+
+
+# ---------------------------------------------------------------------------------------------
+# The joint angles of one leg.
+
+
+def leg_angles(abduct_deg: float, flex_deg: float, knee_deg: float = 0.0,
+               twist_deg: float = 0.0) -> tuple[float, float, float, float, float, float]:
+    """Angles of a leg whose foot is flat and turned ``twist_deg`` about the vertical from the
+    body, the thigh pointing ``Rx(abduct) @ Rz(flex) @ (0, -1, 0)`` in the body frame.
+
+    Without abduction the femur is ``Ry(twist) @ Rz(flex)`` (the figure's XYZ order: the stride
+    is in the plane of the foot) and the foot is compensated at the ankle:
+    ``foot Z = -(flex + knee)``. With abduction the femur is ``Rx(abduct) @ Rz(flex) @ Ry(rho)``,
+    the spin ``rho`` about the thigh solved in closed form so that the foot rotation
+    ``(femur @ Rz(knee)).T @ Ry(twist)`` has no Y part (the foot has X and Z only), then
+    written as the femur's X, Y, Z angles.
+
+    Returns
+    -------
+    (femur X, femur Y, femur Z, tibia Z, foot X, foot Z), degrees
+    """
+    x, z, k, t = float(abduct_deg), float(flex_deg), float(knee_deg), float(twist_deg)
+    if x == 0.0:
+        return (0.0, t, z, k, 0.0, -(z + k))
+    p = rotations3_x(x) @ rotations3_z(z)
+    m = p.T @ rotations3_y(t)
+    kr = math.radians(k)
+    # foot Y = 0  <=>  A cos(rho) + B sin(rho) + C = 0
+    a_, b_, c_ = math.cos(kr) * m[0, 2], -math.cos(kr) * m[2, 2], math.sin(kr) * m[1, 2]
+    r = math.hypot(a_, b_)
+    phi = math.atan2(b_, a_)
+    delta = math.acos(max(-1.0, min(1.0, -c_ / r)))
+    rho = min((phi + delta, phi - delta),
+              key=lambda v: abs(_wrap(math.degrees(v) - t)))
+    femur = p @ rotations3_y(math.degrees(rho))
+    fx = math.degrees(math.atan2(-femur[1, 2], femur[2, 2]))
+    fy = math.degrees(math.asin(max(-1.0, min(1.0, femur[0, 2]))))
+    fz = math.degrees(math.atan2(-femur[0, 1], femur[0, 0]))
+    foot = (femur @ rotations3_z(k)).T @ rotations3_y(t)
+    ax = math.degrees(math.atan2(-foot[1, 2], foot[2, 2]))
+    az = math.degrees(math.atan2(-foot[0, 1], foot[0, 0]))
+    return (fx, fy, fz, k, ax, az)
+
+
+def _put(targets: dict, side: str, leg: tuple) -> None:
+    fx, fy, fz, kz, ax, az = leg
+    targets[(f"{side}_femur", "X")] = fx
+    targets[(f"{side}_femur", "Y")] = fy
+    targets[(f"{side}_femur", "Z")] = fz
+    targets[(f"{side}_tibia", "Z")] = kz
+    targets[(f"{side}_foot", "X")] = ax
+    targets[(f"{side}_foot", "Z")] = az
+
+
+def swing_targets(side: str, forward: float, sideways: float, turn_deg: float,
+                  twist_deg: float = 0.0, body_y_deg: float = 0.0) -> list[dict]:
+    """The leg and body targets at the end of the three stages of one swing.
+
+    Parameters
+    ----------
+    side : "r" or "l"
+        The swing leg; the other one supports.
+    forward : float in [-1, 1]
+        Fraction of the full stride (44 degrees between the legs); negative steps back.
+    sideways : float in [0, 1]
+        Fraction of the full sideways step (24 degrees), towards the swing leg's side.
+    turn_deg : float
+        Change of direction in stage 1 (already clamped), + = left.
+    twist_deg : float
+        Current yaw of the support foot relative to the body (0 after a swing).
+    body_y_deg : float
+        Current body Y angle.
+
+    Returns
+    -------
+    list of 3 dicts ``{(limb, axis): degrees}``
+    """
+    w, s = side, _other(side)
+    sx = -1.0 if w == "r" else 1.0  # abduction: -X for the right leg, +X for the left
+    a = forward * MAX_STRIDE_DEG / 2.0
+    b = sideways * MAX_SIDE_DEG / 2.0
+    # The support leg sweeps uniformly from +a to -a over the three stages (compass gait):
+    # +c at the end of stage 3 (body behind the new support foot), -c at the end of stage 1.
+    c = math.degrees(math.asin(math.sin(math.radians(a)) / 3.0))
+    sg = 1.0 if a >= 0.0 else -1.0
+    knee = LIFT_KNEE_DEG[0] if a >= 0.0 else LIFT_KNEE_DEG[1]
+    lift_hip = c + 0.52 * knee + _HIP_MARGIN_DEG * sg
+    retract_hip = 0.52 * RETRACT_KNEE_DEG - c - _HIP_MARGIN_DEG * sg
+    twist1 = twist_deg - turn_deg
+
+    k1: dict = {("body", "Y"): body_y_deg + turn_deg}
+    _put(k1, s, leg_angles(0.0, -c, 0.0, twist1))
+    _put(k1, w, leg_angles(sx * b, lift_hip, -knee, 0.0))
+
+    k2: dict = {}
+    support = leg_angles(-sx * b, -a, 0.0, twist1)
+    _put(k2, s, support)
+    # Mirror images of one another, so both ankles are at the floor's height exactly.
+    swing = leg_angles(sx * b, a, 0.0, 0.0)
+    _put(k2, w, swing)
+
+    k3: dict = {}
+    _put(k3, w, leg_angles(0.0, c, 0.0, 0.0))
+    _put(k3, s, leg_angles(0.0, retract_hip, -RETRACT_KNEE_DEG, 0.0))
+    return [k1, k2, k3]
+
+
+
+def leg_length_m(figure) -> float:
+    """Hip to ankle of a straight leg (femur + tibia), metres."""
+    return figure.limbs[figure.limb_index("r_femur")].length + \
+        figure.limbs[figure.limb_index("r_tibia")].length
+
+
+def step_length_m(forward: float = 1.0, leg_m: float = 0.94) -> float:
+    """How far one swing moves the body: ``2 L sin(forward * 22 deg)`` (0.704 m at a full
+    stride for the 0.94 m leg of the human figure)."""
+    return 2.0 * leg_m * math.sin(math.radians(forward * MAX_STRIDE_DEG / 2.0))
+
+
+def walking_speed_mps(fps: int, forward: float = 1.0, stage: int = 0,
+                      leg_m: float = 0.94) -> float:
+    """Steady walking speed: one step length per ``3 * stage`` frames."""
+    stage = stage or default_stage(fps)
+    return step_length_m(forward, leg_m) * fps / (3.0 * stage)
+

@@ -1,0 +1,188 @@
+"""Exact forward kinematics of hypothetical poses, for predicting where a swing goes.
+
+While a foot is fixed, the body's world pose is ``foot2world @ inv(foot2floor) @ body2floor``
+(the fix operator, :meth:`bas.skeleton.SkeletonPool.solve`), and ``foot2floor`` is the product
+of the local poses of the few limbs between the floor frame and that foot: the body, then
+pelvis, hip, femur, tibia and foot for the human figure. So a candidate swing needs the
+forward kinematics of the body and the two leg chains only, not of the whole figure, and a
+whole batch of candidates (every sample of every stage) costs a fixed handful of numpy
+operations.
+
+The products are the ones :class:`bas.skeleton.SkeletonPool` computes for those limbs, in the
+same order (``R = R_a @ R_b @ R_c`` per limb, ``rel = rel[parent] @ local`` down the chain,
+then ``fixed2world @ inv(rel[fixed]) @ rel[body]``): the same floating-point operations as a
+traversal of a scratch pool of the whole figure, so the same results to the last bit (a
+walker's choice between two mirror-image swings that tie exactly stays a tie), at a fraction
+of the cost.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from bas.geometry import rigid_inverses, rotations3_x, rotations3_y, rotations3_z
+from bas.skeleton import SkeletonPool
+
+_ROTATIONS = (rotations3_x, rotations3_y, rotations3_z)
+
+# ---------------------------------------------------------------------------------------------
+# Where a swing will leave the walker: exact forward kinematics of the keyframe poses.
+
+
+class _Kinematics:
+    """The body and leg chains of one figure, and where hypothetical poses put its body."""
+
+    def __init__(self, figure):
+        self.figure = figure
+        pool = SkeletonPool(figure)  # the rest pose, floor frame = identity
+        pool.add(np.eye(4))
+        zero = pool.limb2world[0]
+        body = zero[figure.root]
+        # foot2body of the feet-together stance: the rest position over each foot.
+        self.rest_of = {s: rigid_inverses(zero[figure.index[f"{s}_foot"]]) @ body for s in "lr"}
+        # The limbs below the body down to each foot, proximal first.
+        self.leg = {s: np.array(figure.chain(f"{s}_foot")[1:], dtype=np.intp) for s in "lr"}
+        self._layouts: dict[tuple, tuple] = {}
+        self._held: dict[tuple, list] = {}  # the local poses of limbs that hold still
+
+    def limbs(self, support: str) -> np.ndarray:
+        """The limbs a swing's prediction needs: the body (root), then the support leg and
+        the swing leg, each proximal first (1 + 2h,)."""
+        swing = "l" if support == "r" else "r"
+        return np.concatenate([[self.figure.root], self.leg[support], self.leg[swing]])
+
+    def _layout(self, support: str, targets: list[dict]) -> tuple:
+        """Where the targets of a swing's three keyframes (:func:`swing_targets`, whose keys
+        depend on the legs only) go among the angles of :meth:`limbs`: for each keyframe
+        ``(values, rows, cols, lo, hi)`` (the positions of its DOFs among all the targets'
+        values, their row and axis, their limits), and the rows that any keyframe moves.
+        Cached by the targets' keys."""
+        key = (support, tuple(tuple(k) for k in targets))
+        got = self._layouts.get(key)
+        if got is None:
+            fig = self.figure
+            limbs = self.limbs(support)
+            where = {li: row for row, li in enumerate(limbs.tolist())}
+            frames, v0, moved = [], 0, set()
+            for kf in targets:
+                sel, rows, cols = [], [], []
+                for v, (limb, axis) in enumerate(kf, start=v0):
+                    li = fig.index[limb]
+                    if li in where:
+                        sel.append(v)
+                        rows.append(where[li])
+                        cols.append("XYZ".index(axis))
+                v0 += len(kf)
+                moved |= set(rows)
+                li = limbs[rows]
+                frames.append((np.array(sel, dtype=np.intp), np.array(rows, dtype=np.intp),
+                               np.array(cols, dtype=np.intp), fig.limits[li, cols, 0],
+                               fig.limits[li, cols, 1]))
+            got = self._layouts[key] = (frames, sorted(moved))
+        return got
+
+    def swing_track(self, support: str, support2world: np.ndarray, angles: np.ndarray,
+                    targets: list[list[dict]], samples: int) -> tuple[np.ndarray, np.ndarray]:
+        """Where the body goes during the swings whose three keyframes are ``targets`` (one
+        :func:`swing_targets` list for each of K candidates, the same legs), from the figure
+        pose ``angles`` (L, 3), with the support foot fixed at ``support2world`` in stages 1-2
+        and the landing foot where it is at the end of stage 2 in stage 3. Each target is
+        clamped to its DOF's limits, as a bend is; ``samples`` evenly spaced poses a stage
+        (the angles interpolate linearly from keyframe to keyframe).
+
+        Returns
+        -------
+        rest : (K, 2) the rest position over the landing foot (feet together)
+        track : (K, 3 * samples, 2) the body's floor positions
+        """
+        swing = "l" if support == "r" else "r"
+        limbs = self.limbs(support)
+        h = len(self.leg[support])
+        frames, moved = self._layout(support, targets[0])
+        keys = np.empty((len(targets), 4) + angles[limbs].shape)
+        keys[:] = angles[limbs]
+        flat = np.array([[v for kf in tg for v in kf.values()] for tg in targets])
+        for i, (sel, rows, cols, lo, hi) in enumerate(frames):
+            keys[:, i + 1] = keys[:, i]
+            keys[:, i + 1, rows, cols] = np.minimum(np.maximum(flat[:, sel], lo), hi)
+        n = samples
+        us = np.arange(1, n + 1)[:, None, None] / n
+        ang = np.concatenate([keys[:, i, None] + us * (keys[:, i + 1, None] - keys[:, i, None])
+                              for i in range(3)], axis=1)  # (K, 3n, 1 + 2h, 3)
+        # rel = rel[parent] @ local down each leg: the support leg over stages 1-2, the
+        # swing leg from the end of stage 2. The local poses of the limbs that move only where
+        # they are needed, of those that hold still once. The body's poses are the same for
+        # the candidates with the same body keyframes (the same turn): them, and the limbs
+        # that hold still just below the body, once for each such group.
+        e = 2 * n - 1
+        groups: dict[bytes, int] = {}
+        which = np.array([groups.setdefault(k.tobytes(), len(groups)) for k in keys[:, :, 0]])
+        firsts = np.unique(which, return_index=True)[1]
+        parts = [ang[firsts, :, :1], ang[:, :e + 1, 1:1 + h], ang[:, e:, 1 + h:]]
+        local = self._locals(limbs, moved, parts, keys[0, 0])
+        root = np.broadcast_to(local[0], (len(firsts),) + ang.shape[1:2] + (4, 4))
+        rel_s, rel_w = root[:, :e + 1], root[:, e:]
+        top = 1
+        while top <= h and local[top].ndim == 2 and local[h + top].ndim == 2:
+            rel_s, rel_w, top = rel_s @ local[top], rel_w @ local[h + top], top + 1
+        root, rel_s, rel_w = root[which], rel_s[which], rel_w[which]
+        for j in range(top, h + 1):
+            rel_s = rel_s @ local[j]
+            rel_w = rel_w @ local[h + j]
+        # the fix: body2world = fixed2world @ inv(rel[fixed]) @ rel[body]
+        inv_s = rigid_inverses(rel_s)
+        body12 = (support2world @ inv_s) @ root[:, :e + 1]
+        landing = (support2world @ inv_s[:, -1]) @ rel_w[:, 0]
+        body3 = (landing[:, None] @ rigid_inverses(rel_w[:, 1:])) @ root[:, e + 1:]
+        track = np.concatenate([body12[..., [0, 2], 3], body3[..., [0, 2], 3]], axis=1)
+        rest = (landing @ self.rest_of[swing])[:, [0, 2], 3]
+        return rest, track
+
+    def _locals(self, limbs: np.ndarray, moved: list[int], parts: list[np.ndarray],
+                now: np.ndarray) -> list[np.ndarray]:
+        """The local poses ``T(offset) R`` of ``limbs``: for those of rows ``moved``, at the
+        angles of ``parts`` (the body's (G, S0, 1, 3), the support leg's (K, S1, h, 3), the
+        swing leg's (K, S2, h, 3), degrees), each (G or K, S, 4, 4); for the others (4, 4), at
+        ``now`` (1 + 2h, 3), kept while they hold."""
+        out: list = [None] * len(limbs)
+        still = [j for j in range(len(limbs)) if j not in moved]
+        key = (limbs.tobytes(), tuple(still), now[still].tobytes())
+        held = self._held.get(key)
+        if held is None:
+            if len(self._held) > 64:  # the still limbs' angles have changed many times
+                self._held.clear()
+            held = self._held[key] = [m[0] for m in _local_poses(
+                self.figure, limbs[still].tolist(), [now[j][None] for j in still])]
+        for j, m in zip(still, held):
+            out[j] = m
+        h = parts[1].shape[2]
+        blocks = [parts[0][:, :, 0] if j == 0 else parts[1 + (j - 1) // h][:, :, (j - 1) % h]
+                  for j in moved]
+        poses = _local_poses(self.figure, limbs[moved].tolist(),
+                             [b.reshape(-1, 3) for b in blocks])
+        for j, b, m in zip(moved, blocks, poses):
+            out[j] = m.reshape(b.shape[:-1] + (4, 4))
+        return out
+
+
+def _local_poses(fig, limbs: list[int], blocks: list[np.ndarray]) -> list[np.ndarray]:
+    """``T(offset) R`` (N_i, 4, 4) of each limb of ``limbs`` at its angles ``blocks[i]``
+    (N_i, 3), degrees; one batch per rotation order, with the same products as
+    :meth:`bas.skeleton.SkeletonPool.solve` (``R = R_a @ R_b @ R_c``)."""
+    out: list = [None] * len(limbs)
+    groups: dict[tuple, list[int]] = {}
+    for i, li in enumerate(limbs):
+        groups.setdefault(tuple(fig.orders[li].tolist()), []).append(i)
+    for order, idx in groups.items():
+        deg = np.concatenate([blocks[i] for i in idx])
+        m = [_ROTATIONS[ax](deg[:, ax]) for ax in order]
+        lp = np.zeros((len(deg), 4, 4))
+        lp[:, :3, :3] = m[0] @ m[1] @ m[2]
+        lp[:, :3, 3] = np.repeat(fig.offsets[[limbs[i] for i in idx]],
+                                 [len(blocks[i]) for i in idx], axis=0)
+        lp[:, 3, 3] = 1.0
+        at = 0
+        for i in idx:
+            out[i] = lp[at:at + len(blocks[i])]
+            at += len(blocks[i])
+    return out

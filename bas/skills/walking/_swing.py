@@ -1,0 +1,116 @@
+"""The swing skills: ``walk_right_swing``, ``walk_left_swing`` (seed Figure 4-16) and
+``walk_stop``."""
+
+from __future__ import annotations
+
+import math
+
+from bas.geometry import yaw_deg_of
+from bas.motion import SkillContext, SkillError
+from bas.skills.registry import procedure
+from bas.skills.walking._arms import _arm_targets, swinging_arms
+from bas.skills.walking._gait import (MAX_TURN_DEG, _other, _put, _wrap, default_stage,
+                                      leg_angles, swing_targets)
+
+# ---------------------------------------------------------------------------------------------
+# The swings (seed Figures 4-16 and 4-19).
+
+
+
+def _stage_of(ctx: SkillContext, stage: int) -> int:
+    stage = int(stage)
+    if stage < 0:
+        raise SkillError(f"stage must be >= 1 frame (0 = the human pace), got {stage}")
+    return stage or default_stage(ctx.fps)
+
+
+def _yaw_of(ctx: SkillContext, limb: str) -> float:
+    return yaw_deg_of(ctx.actor.limb2world(limb))
+
+
+def _support_twist(ctx: SkillContext, support_side: str) -> float:
+    return _wrap(_yaw_of(ctx, f"{support_side}_foot") - _yaw_of(ctx, "body"))
+
+
+def _schedule_swing(ctx: SkillContext, side: str, fraction_forward: float,
+                    fraction_sideways: float, turn: float, stage: int) -> None:
+    stage = _stage_of(ctx, stage)
+    name = f"walk_{'right' if side == 'r' else 'left'}_swing"
+    f, sw, t = float(fraction_forward), float(fraction_sideways), float(turn)
+    if not all(math.isfinite(v) for v in (f, sw, t)):
+        raise SkillError(f"{name}: fractions and turn must be finite numbers")
+    if abs(t) > MAX_TURN_DEG:
+        clamped = math.copysign(MAX_TURN_DEG, t)
+        ctx.warn(f"{name}: turn {t:g} clamped to {clamped:g} (at most {MAX_TURN_DEG:g} degrees "
+                 "a swing)")
+        t = clamped
+    if not -1.0 <= f <= 1.0:
+        ctx.warn(f"{name}: fraction_forward {f:g} clamped to [-1, 1]")
+        f = min(max(f, -1.0), 1.0)
+    if not 0.0 <= sw <= 1.0:
+        ctx.warn(f"{name}: fraction_sideways {sw:g} clamped to [0, 1] (a sideways step goes "
+                 "towards the swing leg's side)")
+        sw = min(max(sw, 0.0), 1.0)
+    if sw > 0.0 and t != 0.0:
+        ctx.warn(f"{name}: a sideways step does not turn; turn {t:g} ignored")
+        t = 0.0
+    s = _other(side)
+    kfs = swing_targets(side, f, sw, t, _support_twist(ctx, s), ctx.angle("body", "Y"))
+    arms = swinging_arms(ctx.actor)
+    arm_kfs = _arm_targets(side, f)
+    ctx.save_callback(3 * stage)
+    for k, kf in enumerate(kfs):
+        ctx.start(k * stage)
+        if k == 0:
+            ctx.fix(f"{s}_foot")  # the supporting leg (Figure 4-19)
+        elif k == 2:
+            ctx.fix(f"{side}_foot")  # the weight passes to the front foot
+        for (limb, axis), v in kf.items():
+            ctx.bend(limb, axis, v, stage)
+        for arm in arms:
+            ctx.bend(arm, "Z", arm_kfs[k][arm], stage)
+
+
+@procedure("walk_right_swing")
+def walk_right_swing(ctx: SkillContext, fraction_forward: float = 1.0,
+                     fraction_sideways: float = 0.0, turn: float = 0.0, stage: int = 0):
+    """Swing the right leg with the left foot fixed (seed Figure 4-16).
+
+    ``fraction_forward`` of a full stride (44 degrees between the legs; negative steps back),
+    ``fraction_sideways`` of a full sideways step to the right, ``turn`` degrees (+ = left,
+    clamped to +-70), ``stage`` frames per stage (0 = the human pace at the world's fps). Ends
+    with the body upright over the right foot (fixed) and the left foot lifted under the body.
+    """
+    _schedule_swing(ctx, "r", fraction_forward, fraction_sideways, turn, stage)
+
+
+@procedure("walk_left_swing")
+def walk_left_swing(ctx: SkillContext, fraction_forward: float = 1.0,
+                    fraction_sideways: float = 0.0, turn: float = 0.0, stage: int = 0):
+    """Swing the left leg with the right foot fixed; the mirror of :func:`walk_right_swing`."""
+    _schedule_swing(ctx, "l", fraction_forward, fraction_sideways, turn, stage)
+
+
+def _support_side(actor) -> str | None:
+    fixed = actor.fixed_limb
+    return fixed[0] if fixed in ("l_foot", "r_foot") else None
+
+
+@procedure("walk_stop")
+def walk_stop(ctx: SkillContext, stage: int = 0):
+    """Put the lifted foot down beside the fixed one and stand upright (feet together).
+
+    The fixed foot stays fixed (the left one is fixed if none is); free arms return to 0."""
+    stage = _stage_of(ctx, stage)
+    s = _support_side(ctx.actor) or "l"
+    k: dict = {}
+    _put(k, s, leg_angles(0.0, 0.0, 0.0, _support_twist(ctx, s)))
+    _put(k, _other(s), leg_angles(0.0, 0.0, 0.0, 0.0))
+    ctx.start(0)
+    ctx.fix(f"{s}_foot")
+    for (limb, axis), v in k.items():
+        ctx.bend(limb, axis, v, stage)
+    for arm in swinging_arms(ctx.actor):
+        ctx.bend(arm, "Z", 0.0, stage)
+    ctx.save_callback(stage)
+
