@@ -18,6 +18,7 @@ __all__ = [
     "rotations3_x",
     "rotations3_y",
     "rotations3_z",
+    "rotations3_from_cos_sin",
     "rotation_about_axis",
     "rigid_inverse",
     "rigid_inverses",
@@ -38,10 +39,10 @@ def translation(offset) -> np.ndarray:
     return m
 
 
-def _rot3(axis: int, angle_rad: np.ndarray) -> np.ndarray:
-    angle_rad = np.asarray(angle_rad, dtype=float)
-    c, s = np.cos(angle_rad), np.sin(angle_rad)
-    out = np.zeros(angle_rad.shape + (3, 3))
+def rotations3_from_cos_sin(axis: int, c: np.ndarray, s: np.ndarray) -> np.ndarray:
+    """Rotations about axis 0, 1 or 2 (X, Y, Z) from the cosines and sines of their angles,
+    arrays of shape S: S + (3, 3). The batched traversal builds its rotations this way."""
+    out = np.zeros(np.shape(c) + (3, 3))
     i, j = [(1, 2), (2, 0), (0, 1)][axis]  # the plane the rotation acts in, right-handed
     out[..., axis, axis] = 1.0
     out[..., i, i] = c
@@ -49,6 +50,11 @@ def _rot3(axis: int, angle_rad: np.ndarray) -> np.ndarray:
     out[..., i, j] = -s
     out[..., j, i] = s
     return out
+
+
+def _rot3(axis: int, angle_rad: np.ndarray) -> np.ndarray:
+    angle_rad = np.asarray(angle_rad, dtype=float)
+    return rotations3_from_cos_sin(axis, np.cos(angle_rad), np.sin(angle_rad))
 
 
 def rotations3_x(angle_deg) -> np.ndarray:

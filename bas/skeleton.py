@@ -24,22 +24,9 @@ from __future__ import annotations
 import numpy as np
 
 from bas.figure import Figure
-from bas.geometry import rigid_inverses
+from bas.geometry import rigid_inverses, rotations3_from_cos_sin
 
 __all__ = ["SkeletonPool"]
-
-
-def _rot3(axis: int, c: np.ndarray, s: np.ndarray) -> np.ndarray:
-    """Rotations about one axis from cosines and sines of shape S: S + (3, 3) (the same
-    matrices as :func:`bas.geometry.rotations3_x` and its siblings)."""
-    out = np.zeros(c.shape + (3, 3))
-    i, j = [(1, 2), (2, 0), (0, 1)][axis]
-    out[..., axis, axis] = 1.0
-    out[..., i, i] = c
-    out[..., j, j] = c
-    out[..., i, j] = -s
-    out[..., j, i] = s
-    return out
 
 
 class SkeletonPool:
@@ -165,7 +152,8 @@ class SkeletonPool:
         rad = np.radians(ang)
         cos, sin = np.cos(rad), np.sin(rad)
         for order, idx in fig.order_groups:  # R = R_a @ R_b @ R_c per composition order
-            m = [_rot3(axis, cos[:, idx, axis], sin[:, idx, axis]) for axis in order]
+            m = [rotations3_from_cos_sin(axis, cos[:, idx, axis], sin[:, idx, axis])
+                 for axis in order]
             rot[:, idx] = m[0] @ m[1] @ m[2]
         local = np.zeros(ang.shape[:2] + (4, 4))
         local[..., :3, :3] = rot
