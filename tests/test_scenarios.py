@@ -62,8 +62,15 @@ def test_bar_every_skill_ends_well(bar):
     done = {(c.actor, c.skill) for c in session.callbacks}
     for actor, skill in [("ann", "pick_up"), ("ann", "put_down"), ("ann", "wave"),
                          ("bob", "pick_up"), ("bob", "put_down"), ("bob", "nod_times"),
-                         ("cid", "walk_to"), ("cid", "look_around"), ("cid", "pick_up")]:
+                         ("cid", "walk_to"), ("cid", "look_around"), ("cid", "pick_up"),
+                         ("cid", "put_down"), ("cid", "wave_hand"), ("ann", "walk_to"),
+                         ("bob", "walk_to")]:
         assert (actor, skill) in done, (actor, skill)
+    # and they leave: every actor is removed at the exit before the end
+    assert session.world.cast.actors == {}
+    for name in ("ann", "bob", "cid"):
+        present = np.isfinite(track[f"actor/{name}/world"][:, 0, 0, 0])
+        assert present.any() and not present[-1], name
 
 
 def test_bar_feet_do_not_slide_or_sink(bar):
@@ -74,7 +81,7 @@ def test_bar_held_glasses_move_with_the_hand_and_rest_on_tables(bar):
     scene, session, track = bar
     props = {p.name: p for p in scene.spec.props}
     tops = {n: p.resolved_size[1] for n, p in props.items() if p.kind == "table"}
-    served = {"glass1": "table1", "glass3": "table3"}
+    served = {"glass1": "table1", "glass3": "table3", "glass2": "table4"}
     for glass, table in served.items():
         held = track[f"prop/{glass}/held_by"]
         frames = np.flatnonzero(held != "")
