@@ -7,6 +7,7 @@ interrupted render leaves nothing that looks complete.
 
 from __future__ import annotations
 
+import contextlib
 import sys
 import time
 from dataclasses import dataclass, field
@@ -98,7 +99,7 @@ def render_scene(scene: LoadedScene, opts: RenderOptions, renderer=None,
         writer = (Mp4Writer(out, scene.spec.fps, opts.size) if opts.format == "mp4"
                   else PngSequenceWriter(out))
     states = []
-    try:
+    with writer if writer is not None else contextlib.nullcontext():  # atomic: abort on error
         done = 0
         for state in session.frames(stop):
             if track is not None and state.frame in wanted:
@@ -112,12 +113,6 @@ def render_scene(scene: LoadedScene, opts: RenderOptions, renderer=None,
             done += 1
             if progress:
                 progress(done, len(wanted))
-    except BaseException:
-        if writer is not None:
-            writer.abort()
-        raise
-    if writer is not None:
-        writer.close()
     outputs = [out] if out else []
     if opts.track:
         outputs.append(track.write(opts.track))

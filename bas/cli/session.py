@@ -10,6 +10,7 @@ those of :mod:`bas.interface` (send ``help``). With ``--render DIR`` every frame
 from __future__ import annotations
 
 import argparse
+import contextlib
 import sys
 from pathlib import Path
 
@@ -50,7 +51,7 @@ def main(argv: list[str] | None = None, stdin=None, stdout=None) -> int:
         renderer = Renderer(w, h, style=args.style)
         writer = PngSequenceWriter(args.render)
         camera = Camera("session", "perspective", eye, (0.0, 0.8, 0.0))
-    try:
+    with writer if writer is not None else contextlib.nullcontext():  # atomic frames
         for line in stdin:
             line = line.strip()
             if not line:
@@ -66,12 +67,6 @@ def main(argv: list[str] | None = None, stdin=None, stdout=None) -> int:
                     writer.write(renderer.render(state, camera))
             if line.split()[0].lower() == "finish":
                 break
-    except BaseException:
-        if writer is not None:
-            writer.abort()
-        raise
-    if writer is not None:
-        writer.close()
     return 0
 
 

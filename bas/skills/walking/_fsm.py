@@ -205,6 +205,18 @@ class _WalkTo(_Walker):
                 break
         return False
 
+    def replan(self, ctx, pos) -> bool:
+        """Plan afresh from ``pos``; False when the walk must wait (an actor in the way) or
+        fail (no path), which this has then arranged."""
+        why = self.plan(pos)
+        if why is None:
+            return True
+        if why.startswith("actor:"):
+            self.wait(ctx, why.split(":", 2)[2])
+        else:
+            self.fail_now(ctx, why)
+        return False
+
     def decide(self, ctx: SkillContext) -> None:
         if self.swings >= self.max_swings:
             self.fail_now(ctx, f"gave up after {self.max_swings} swings")
@@ -212,12 +224,7 @@ class _WalkTo(_Walker):
         pos, heading = self.rest()
         self.look()
         if self.replans < _MAX_REPLANS and self.need_replan(pos):
-            why = self.plan(pos)
-            if why is not None:
-                if why.startswith("actor:"):
-                    self.wait(ctx, why.split(":", 2)[2])
-                else:
-                    self.fail_now(ctx, why)
+            if not self.replan(ctx, pos):
                 return
         # someone standing on the goal: wait near it rather than walk into them
         for n in sorted(self.occupants):
@@ -287,12 +294,7 @@ class _WalkTo(_Walker):
                                    "entering an obstacle")
                 return
             if pick is None or self.stalls % 3 == 0:
-                why = self.plan(pos)  # plan afresh from here
-                if why is not None:
-                    if why.startswith("actor:"):
-                        self.wait(ctx, why.split(":", 2)[2])
-                    else:
-                        self.fail_now(ctx, why)
+                if not self.replan(ctx, pos):  # plan afresh from here
                     return
             if pick is None:
                 self.wait(ctx, "no safe step")
