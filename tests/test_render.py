@@ -162,6 +162,32 @@ def test_static_scene_built_once_and_rebuilt_only_on_change(renderers):
     assert r.static_builds == builds + 1
 
 
+def _crowd(n: int) -> FrameState:
+    frame = make_frame()
+    actors = {f"a{i}": make_actor(f"a{i}", (0.2, 0.3 + 0.01 * i, 0.5),
+                                  (-2.0 + 0.2 * (i % 20), 0.0, -1.0 + 0.3 * (i // 20)), 7.0 * i)
+              for i in range(n)}
+    return FrameState(0, 25, MappingProxyType(actors), frame.props, frame.areas)
+
+
+@pytest.mark.parametrize("style", ["wireframe", "shaded"])
+def test_cast_is_rewritten_in_place_and_grows(style):
+    # one cast node and GL vertex array for the whole run; a frame with more vertices than the
+    # buffer holds grows it; fewer vertices, or none, after more draw only what is there now
+    frames = [make_frame(), _crowd(60), make_frame(shift=0.3), FrameState(0, 25,
+              props=make_frame().props, areas=make_frame().areas), make_frame()]
+    with Renderer(160, 120, style=style) as r:
+        r.render(frames[0], PERSPECTIVE)
+        cast, vaid = r._static.cast, r._static.cast._vaid
+        images = [r.render(f, PERSPECTIVE) for f in frames]
+        assert r._static.cast is cast and cast._vaid == vaid
+        assert len(cast._host) > 4096 or style == "wireframe"  # 60 actors of boxes grew it
+    for frame, image in zip(frames, images):
+        with Renderer(160, 120, style=style) as fresh:
+            np.testing.assert_array_equal(fresh.render(frame, PERSPECTIVE), image)
+    assert np.any(images[1] != images[0]) and np.any(images[3] != images[0])
+
+
 def test_held_prop_follows_the_hand_and_free_prop_moves(renderers):
     r = renderers["shaded"]
     frame = make_frame()

@@ -1,12 +1,13 @@
-"""pyrender scene building: the static decor and props once, the cast as one mesh per frame.
+"""pyrender scene building: the static decor and props once, the cast as one streamed mesh.
 
 Imports pyrender (hence OpenGL): import this module only after
 :func:`bas.render._gl.select_platform` has fixed the platform (``Renderer`` does).
 
 Cost model (docs/rendering.md): pyrender spends ~0.2 ms of Python per mesh node per frame, so
 the scene holds one node for the floor and areas, one per prop (moved by pose only) and ONE for
-the whole cast, all actors' limbs and held props merged: a GL_LINES primitive in the wireframe
-style, lit boxes in the shaded style.
+the whole cast, all actors' limbs and held props merged: GL_LINES in the wireframe style, lit
+boxes (triangles) in the shaded style. The cast's node stays in the scene; its vertices are
+rewritten in place each frame (:class:`bas.render._stream.StreamPrimitive`).
 """
 
 from __future__ import annotations
@@ -17,9 +18,10 @@ import pyrender
 from bas.camera import Camera
 from bas.geometry import look_at
 from bas.render import _meshes as gm
+from bas.render._stream import StreamPrimitive
 from bas.state import FrameState
 
-__all__ = ["StaticScene", "static_key", "pyrender_camera", "cast_mesh", "FLOOR_COLOUR"]
+__all__ = ["StaticScene", "static_key", "pyrender_camera", "cast_vertices", "FLOOR_COLOUR"]
 
 FLOOR_COLOUR = (0.72, 0.72, 0.70)
 FLOOR_LINE_COLOUR = (0.62, 0.62, 0.62)
@@ -94,7 +96,9 @@ class StaticScene:
         if self.lit:
             light = pyrender.DirectionalLight(color=np.ones(3), intensity=2.6)
             self.light_node = self.scene.add(light, name="key_light")
-        self.cast_node = None
+        mode = pyrender.GLTF.TRIANGLES if self.lit else pyrender.GLTF.LINES
+        self.cast = StreamPrimitive(mode, self.lit, _material())
+        self.cast_node = self.scene.add(pyrender.Mesh([self.cast]), name="cast")
 
     # -- static geometry --------------------------------------------------------------------
     def _decor_mesh(self, rect, areas) -> pyrender.Mesh:
@@ -127,7 +131,7 @@ class StaticScene:
 
     # -- per frame --------------------------------------------------------------------------
     def update(self, frame: FrameState, camera: Camera, width: int, height: int) -> None:
-        """Move the props, put the camera and light, and swap in this frame's cast mesh."""
+        """Move the props, put the camera and light, and write this frame's cast vertices."""
         for prop in frame.props.values():
             node = self.prop_nodes[prop.name]
             held = bool(prop.held_by)
@@ -144,12 +148,9 @@ class StaticScene:
                 light2camera = look_at((0.0, 0.0, 0.0), (0.35, -0.6, -1.0))
                 self.scene.set_pose(self.light_node, camera2world @ light2camera)
             self._camera_key = camera_key
-        mesh = cast_mesh(frame, self)
-        if self.cast_node is not None:
-            self.scene.remove_node(self.cast_node)
-            self.cast_node = None
-        if mesh is not None:
-            self.cast_node = self.scene.add(mesh, name="cast")
+        positions, colours, normals = cast_vertices(frame, self)
+        self.cast.set_vertices(positions, colours, normals)
+        self.cast_node.mesh.is_visible = self.cast.count > 0
 
 
 def pyrender_camera(camera: Camera, width: int, height: int) -> pyrender.Camera:
@@ -162,11 +163,13 @@ def pyrender_camera(camera: Camera, width: int, height: int) -> pyrender.Camera:
                                        znear=camera.znear, zfar=camera.zfar)
 
 
-def cast_mesh(frame: FrameState, static: StaticScene) -> pyrender.Mesh | None:
-    """All actors' limbs and all held props of ``frame`` as one mesh (None if nothing).
+def cast_vertices(frame: FrameState, static: StaticScene):
+    """All actors' limbs and all held props of ``frame`` as one vertex list.
 
-    The limbs of all actors are gathered first and turned into lines or boxes in one batch:
-    the per-frame numpy cost stays small with many actors.
+    Returns ``(positions (N, 3), colours (N, 4), normals (N, 3) or None)``: vertex pairs for
+    GL_LINES in the wireframe style, vertex triples (non-indexed triangles, with normals) in the
+    shaded style; N may be 0. The limbs of all actors are gathered first and turned into lines
+    or boxes in one batch, so the per-frame numpy cost stays small with many actors.
     """
     lit = static.lit
     starts, ends, widths, frames, seg_colours = [], [], [], [], []
@@ -202,8 +205,10 @@ def cast_mesh(frame: FrameState, static: StaticScene) -> pyrender.Mesh | None:
             parts.append(gm.transform_points(prop2world, model))
             colours.append(_rgba(prop.colour, len(model), False))
     if not parts:
-        return None
-    rgba = np.concatenate(colours).astype(np.float32)
-    if lit:
-        return tris_mesh(gm.merge_tris(parts), rgba)
-    return lines_mesh(np.concatenate(parts).astype(np.float32), rgba)
+        return np.zeros((0, 3)), np.zeros((0, 4)), (np.zeros((0, 3)) if lit else None)
+    rgba = np.concatenate(colours)
+    if not lit:
+        return np.concatenate(parts), rgba, None
+    tris = gm.merge_tris(parts)
+    corners = tris.indices.reshape(-1)  # indexed -> non-indexed triangles
+    return tris.positions[corners], rgba[corners], tris.normals[corners]

@@ -1,0 +1,140 @@
+"""A pyrender primitive whose vertices change every frame, rewritten in place in one GL buffer.
+
+pyrender uploads a primitive when its mesh enters the renderer's context and deletes it when
+the mesh leaves: a new cast mesh per frame means a new vertex array object and vertex buffer
+per frame, and on llvmpipe that costs more than drawing them (~1.3 ms a frame at 640x480 on
+the bar scene, measured: docs/rendering.md). :class:`StreamPrimitive` stays in the scene; each
+frame's vertices are copied into its host array, and the next draw writes them into the same
+GL buffer (``glBufferSubData``), growing it (doubling) only when a frame has more vertices than
+ever before.
+
+Imports pyrender (hence OpenGL): import only after :func:`bas.render._gl.select_platform`.
+"""
+
+from __future__ import annotations
+
+import ctypes
+
+import numpy as np
+import pyrender
+from OpenGL import GL
+
+__all__ = ["StreamPrimitive"]
+
+_FLOAT = 4  # bytes
+
+
+class StreamPrimitive(pyrender.Primitive):
+    """Non-indexed lines or triangles with per-vertex RGBA colour (and normals if ``lit``).
+
+    The vertex layout is pyrender's own (position at attribute 0, then normal, then colour,
+    then the instance matrix), so pyrender's shader choice and draw call apply unchanged:
+    it draws ``len(self.positions)`` vertices, which :meth:`set_vertices` sets.
+
+    Parameters
+    ----------
+    mode : int
+        ``pyrender.GLTF.LINES`` (vertex pairs) or ``pyrender.GLTF.TRIANGLES`` (vertex triples).
+    lit : bool
+        Whether the vertices carry normals (the lit shader).
+    material : pyrender.Material
+    capacity : int
+        Initial number of vertices the buffers hold; they grow as needed.
+    """
+
+    def __init__(self, mode: int, lit: bool, material, capacity: int = 4096) -> None:
+        self._lit = bool(lit)
+        self._width = 3 + (3 if self._lit else 0) + 4  # floats per vertex
+        self._host = np.zeros((max(int(capacity), 1), self._width), dtype=np.float32)
+        self._host[:, -1] = 1.0
+        self._gl_capacity = 0  # vertices the GL buffer holds
+        self._dirty = True
+        super().__init__(positions=self._host[:1, :3],
+                         normals=self._host[:1, 3:6] if self._lit else None,
+                         color_0=self._host[:1, -4:], material=material, mode=mode)
+        self._set_count(0)
+
+    # -- data -----------------------------------------------------------------------------
+    def _set_count(self, n: int) -> None:
+        # pyrender reads positions (draw count, bounds), normals and colours (transparency)
+        # through these attributes; views of the host array, no copies
+        self._positions = self._host[:n, :3]
+        if self._lit:
+            self._normals = self._host[:n, 3:6]
+        self._color_0 = self._host[:n, -4:]
+        self._is_transparent = False  # every colour is written with alpha 1
+        self._bounds = None
+
+    @property
+    def count(self) -> int:
+        """Vertices drawn now."""
+        return len(self._positions)
+
+    def set_vertices(self, positions: np.ndarray, colours: np.ndarray,
+                     normals: np.ndarray | None = None) -> None:
+        """This frame's vertices: ``positions`` (N, 3) metres, ``colours`` (N, 4) RGBA in 0..1
+        (alpha is drawn as 1), ``normals`` (N, 3) unit vectors when lit (else ignored).
+
+        The GL buffer is written at the next draw, when the context is current."""
+        n = len(positions)
+        if n > len(self._host):
+            grown = np.zeros((max(n, 2 * len(self._host)), self._width), dtype=np.float32)
+            self._host = grown
+        host = self._host
+        host[:n, :3] = positions
+        if self._lit:
+            host[:n, 3:6] = normals
+        host[:n, -4:-1] = colours[:, :3]
+        host[:n, -1] = 1.0
+        self._set_count(n)
+        self._dirty = True
+
+    # -- GL ---------------------------------------------------------------------------------
+    def _add_to_context(self) -> None:
+        if self._vaid is not None:
+            raise ValueError("StreamPrimitive is already bound to a context")
+        self._vaid = GL.glGenVertexArrays(1)
+        GL.glBindVertexArray(self._vaid)
+        vertex_buffer = GL.glGenBuffers(1)
+        self._buffers.append(vertex_buffer)
+        GL.glBindBuffer(GL.GL_ARRAY_BUFFER, vertex_buffer)
+        self._gl_capacity = len(self._host)
+        GL.glBufferData(GL.GL_ARRAY_BUFFER, self._host.nbytes, None, GL.GL_DYNAMIC_DRAW)
+        sizes = [3] + ([3] if self._lit else []) + [4]
+        offset = 0
+        for location, size in enumerate(sizes):
+            GL.glVertexAttribPointer(location, size, GL.GL_FLOAT, GL.GL_FALSE,
+                                     _FLOAT * self._width, ctypes.c_void_p(_FLOAT * offset))
+            GL.glEnableVertexAttribArray(location)
+            offset += size
+        # one instance, identity model matrix (attributes after the vertex's, as pyrender's)
+        model_buffer = GL.glGenBuffers(1)
+        self._buffers.append(model_buffer)
+        GL.glBindBuffer(GL.GL_ARRAY_BUFFER, model_buffer)
+        identity = np.eye(4, dtype=np.float32)
+        GL.glBufferData(GL.GL_ARRAY_BUFFER, identity.nbytes, identity, GL.GL_STATIC_DRAW)
+        for i in range(4):
+            location = len(sizes) + i
+            GL.glEnableVertexAttribArray(location)
+            GL.glVertexAttribPointer(location, 4, GL.GL_FLOAT, GL.GL_FALSE, _FLOAT * 16,
+                                     ctypes.c_void_p(4 * _FLOAT * i))
+            GL.glVertexAttribDivisor(location, 1)
+        GL.glBindVertexArray(0)
+        self._dirty = True
+
+    def _remove_from_context(self) -> None:
+        super()._remove_from_context()
+        self._gl_capacity = 0
+
+    def _bind(self) -> None:
+        super()._bind()
+        if not self._dirty:
+            return
+        GL.glBindBuffer(GL.GL_ARRAY_BUFFER, self._buffers[0])
+        if len(self._host) > self._gl_capacity:  # new storage; the VAO keeps the buffer name
+            self._gl_capacity = len(self._host)
+            GL.glBufferData(GL.GL_ARRAY_BUFFER, self._host.nbytes, None, GL.GL_DYNAMIC_DRAW)
+        n = self.count
+        if n:
+            GL.glBufferSubData(GL.GL_ARRAY_BUFFER, 0, n * self._width * _FLOAT, self._host[:n])
+        self._dirty = False
