@@ -142,6 +142,8 @@ class Mp4Writer:
         On a bad fps or size.
     """
 
+    QUEUE_BYTES = 32 * 2**20  # frames waiting for ffmpeg, at most (34 at 640x480)
+
     def __init__(self, path, fps, size, crf: int = 18) -> None:
         import imageio_ffmpeg
 
@@ -170,8 +172,11 @@ class Mp4Writer:
         self._count = 0
         self._done = False
         # Frames go to ffmpeg from a feeder thread (pipe writes release the GIL), so drawing
-        # the next frame overlaps with handing this one over; the queue bounds the memory.
-        self._queue: queue.Queue = queue.Queue(maxsize=4)
+        # the next frame overlaps with handing this one over. The queue holds up to
+        # QUEUE_BYTES of frames: enough that the renderer does not wait while ffmpeg starts
+        # (x264's set-up takes ~20-40 ms, several frames' time), bounded in memory.
+        frame_bytes = 3 * width * height
+        self._queue: queue.Queue = queue.Queue(maxsize=max(2, self.QUEUE_BYTES // frame_bytes))
         self._error: BaseException | None = None
         self._feeder = threading.Thread(target=self._feed, name="bas-mp4-feeder", daemon=True)
         self._feeder.start()
