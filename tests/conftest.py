@@ -1,9 +1,15 @@
+import atexit
 import os
+import shutil
 import tempfile
 
 # Hypothesis keeps its example database and caches under the working directory by default;
-# tests write only to temporary folders, and every run is seeded (derandomize).
-os.environ.setdefault("HYPOTHESIS_STORAGE_DIRECTORY", tempfile.mkdtemp(prefix="bas-hypothesis-"))
+# tests write only to temporary folders (this one is removed when the run ends), and every run
+# is seeded (derandomize).
+if "HYPOTHESIS_STORAGE_DIRECTORY" not in os.environ:
+    _storage = tempfile.mkdtemp(prefix="bas-hypothesis-")
+    os.environ["HYPOTHESIS_STORAGE_DIRECTORY"] = _storage
+    atexit.register(shutil.rmtree, _storage, ignore_errors=True)
 
 from hypothesis import settings  # noqa: E402
 
