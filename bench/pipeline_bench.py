@@ -1,10 +1,14 @@
 """Rendering figures of the whole pipeline on a shipped scene, at 640x480.
 
 * ``render_ms_per_frame_640x480_wireframe`` / ``_shaded``: drawing and reading back one frame
-  of the shipped scene (``Renderer.render``), best pass of several.
-* ``render_overhead_ratio``: the whole pipeline per frame (simulation, drawing, read-back, MP4
-  encoding: ``render_scene`` to MP4, wireframe) over pyrender's own time to render and read
-  back the same frames' geometry as an already built static scene (goal <= 1.25).
+  of the shipped scene (``Renderer.render``, first 100 frames), best pass of several.
+* ``render_overhead_ratio``: the whole pipeline per frame (simulation from frame 0, drawing,
+  read-back, MP4 encoding: ``render_scene`` to MP4, wireframe, the first 250 frames = 10 s
+  through the scene's first camera) over pyrender's own time to render and read back the same
+  geometry as an already built static scene (goal <= 1.25). The two are timed in turns, in one
+  renderer, best of several passes, so load from other processes hits them alike. 250 frames,
+  because a file's fixed cost (ffmpeg and x264 starting, the last frames' encoding and the
+  MP4 index: ~40 ms a file) is a cost per render, not per frame.
 * ``render_scaling_50_over_1``: time per frame (simulation + drawing) with 50 actors each
   running a skill over the time with 1 (goal <= 3).
 """
@@ -16,7 +20,6 @@ import time
 from pathlib import Path
 
 from bench.core_bench import SKILLS
-from bench.render_bench import pyrender_baseline_ms
 from bas.camera import default_camera
 from bas.pipeline import RenderOptions, render_scene, scene_floor_rect
 from bas.scene import Session, load_scene
@@ -25,7 +28,9 @@ SCENE = Path(__file__).resolve().parents[1] / "scenes" / "bar.yaml"
 FALLBACK = Path(__file__).resolve().parents[1] / "scenes" / "greetings.yaml"
 SIZE = (640, 480)
 FRAMES = 100
+PIPELINE_FRAMES = 250
 REPEATS = 3
+PIPELINE_REPEATS = 5
 
 
 def _scene():
@@ -51,20 +56,35 @@ def draw_ms(scene, states, style: str) -> float:
     return best
 
 
-def pipeline_ms(scene, frames: int) -> float:
-    """``render_scene`` to MP4 with one renderer kept, as a batch worker keeps it."""
+def pipeline_and_baseline_ms(scene, frames: int) -> tuple[float, float]:
+    """(whole pipeline, pyrender alone) ms per frame over the first ``frames`` frames.
+
+    The pipeline is ``render_scene`` to MP4 with one renderer kept, as a batch worker keeps it,
+    through the camera of frame 0 (so the baseline's view is the same all along). The baseline
+    is pyrender rendering and reading back that renderer's scene as it stands after the pass:
+    static decor and props, the camera, the cast of the last frame, all uploaded."""
     from bas.render import Renderer
 
-    r = Renderer(*SIZE, style="wireframe", floor=scene_floor_rect(scene))
-    best = float("inf")
+    first = next(iter(Session(scene).frames(1)))
+    camera = first.camera if first.camera in scene.cameras else None
+    r = Renderer(*SIZE, style="wireframe", floor=scene_floor_rect(scene),
+                 background=scene.spec.render.background)
+    flags = r._scene_module.pyrender.RenderFlags.FLAT
+    full = base = float("inf")
     with tempfile.TemporaryDirectory() as tmp:
-        for _ in range(REPEATS):
-            opts = RenderOptions(out=Path(tmp) / "o.mp4", format="mp4", size=SIZE,
-                                 frames=slice(0, frames))
+        opts = RenderOptions(out=Path(tmp) / "o.mp4", format="mp4", size=SIZE, camera=camera,
+                             frames=slice(0, frames))
+        render_scene(scene, opts, renderer=r)  # warm: shaders, static scene, buffers
+        for _ in range(PIPELINE_REPEATS):
             res = render_scene(scene, opts, renderer=r)
-            best = min(best, res.seconds / res.frames * 1e3)
+            full = min(full, res.seconds / res.frames * 1e3)
+            static, ctx = r._static.scene, r._context
+            t0 = time.perf_counter()
+            for _ in range(frames):
+                ctx.render(static, *SIZE, flags)
+            base = min(base, (time.perf_counter() - t0) / frames * 1e3)
     r.close()
-    return best
+    return full, base
 
 
 def scaling(n_actors: int, frames: int = 60) -> float:
@@ -95,8 +115,7 @@ def run() -> list[tuple[str, float, str]]:
     states = list(Session(scene).frames(n))
     rows = [(f"render_ms_per_frame_640x480_{style}", draw_ms(scene, states, style), "ms")
             for style in ("wireframe", "shaded")]
-    full = pipeline_ms(scene, n)
-    base = pyrender_baseline_ms(states, "wireframe", _camera(scene, states[0]))
+    full, base = pipeline_and_baseline_ms(scene, min(PIPELINE_FRAMES, scene.spec.length))
     rows.append(("render_pipeline_ms_per_frame_640x480_wireframe", full, "ms"))
     rows.append(("pyrender_baseline_ms_640x480_wireframe", base, "ms"))
     rows.append(("render_overhead_ratio", full / base, "ratio"))
