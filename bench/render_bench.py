@@ -2,13 +2,12 @@
 
 ``run(frames_factory)`` returns ``(name, value, unit)`` rows; ``frames_factory(n_actors)``
 returns a list of FrameState (the lead wires it to the simulation; ``synthetic_frames`` stands
-in for standalone runs: ``python -m bench.render_bench``). ``--compare-shaded`` also times the
-two shaded strategies (merged boxes, the one the renderer uses, against instanced unit boxes).
+in for standalone runs: ``python -m bench.render_bench``).
 
 Figures (names as the issues use them):
 
 * ``render_ms_per_frame_640x480_wireframe`` / ``_shaded``: full pipeline (static scene kept,
-  props posed, cast mesh rebuilt, colour read back) with 10 actors; ``..._<n>`` for 1, 10, 50.
+  props posed, cast vertices rewritten, colour read back) with 10 actors; ``..._<n>`` for 1, 10, 50.
 * ``render_scaling_50_over_1``: wireframe time per frame with 50 actors over 1 (goal <= 3).
 * ``render_overhead_ratio_<style>``: full pipeline over :func:`pyrender_baseline_ms`, pyrender
   alone drawing the same geometry already built (goal <= 1.25), 10 actors.
@@ -16,7 +15,6 @@ Figures (names as the issues use them):
 
 from __future__ import annotations
 
-import sys
 import time
 from types import MappingProxyType
 
@@ -173,7 +171,7 @@ def pipeline_and_baseline_ms(frames, style: str = "wireframe", camera: Camera | 
     camera = camera or bench_camera()
     with Renderer(WIDTH, HEIGHT, style=style) as r:
         r.render(frames[0], camera)
-        flags = r._scene_module.pyrender.RenderFlags.FLAT if style == "wireframe" else 0
+        flags = r._scene_module.pyrender.RenderFlags.FLAT  # both styles (shaded: baked light)
         full = base = float("inf")
         for _ in range(repeats):
             full = min(full, _pass_ms(lambda fr: r.render(fr, camera), frames))
@@ -189,51 +187,7 @@ def pyrender_baseline_ms(frames, style: str = "wireframe", camera: Camera | None
     return pipeline_and_baseline_ms(frames, style, camera)[1]
 
 
-def instanced_shaded_ms(frames, camera: Camera | None = None) -> float:
-    """The alternative shaded strategy: one instanced unit box per actor (poses= per limb),
-    rebuilt per frame (pyrender uploads instance poses only when a mesh enters the context)."""
-    from bas.render import Renderer
-    from bas.render import _meshes as gm
-
-    camera = camera or bench_camera()
-    with Renderer(WIDTH, HEIGHT, style="shaded") as r:
-        pr, sc = r._scene_module.pyrender, r._scene_module
-        box = gm.segment_boxes(np.zeros((1, 3)), np.array([[0.0, 0.0, 1.0]]), np.ones(1),
-                               np.eye(4)[None])
-        nodes: list = []
-        r.render(frames[0], camera)  # builds the static scene
-
-        def one(frame):
-            static = r._static  # props, camera and held props; no actors in the merged cast
-            static.update(FrameState(frame.frame, frame.fps, props=frame.props,
-                                     areas=frame.areas), camera, WIDTH, HEIGHT)
-            for node in nodes:
-                static.scene.remove_node(node)
-            nodes.clear()
-            for actor in frame.actors.values():
-                start, end, width, limb_frames = gm.limb_segments(actor)
-                d = end - start
-                length = np.linalg.norm(d, axis=1)
-                a = d / length[:, None]
-                ref = limb_frames[:, :3, 0]
-                u = ref - np.einsum("ki,ki->k", ref, a)[:, None] * a
-                u /= np.linalg.norm(u, axis=1, keepdims=True)
-                poses = np.zeros((len(start), 4, 4))
-                poses[:, :3, 0] = u * width[:, None]
-                poses[:, :3, 1] = np.cross(a, u) * width[:, None]
-                poses[:, :3, 2] = d
-                poses[:, :3, 3] = start
-                poses[:, 3, 3] = 1.0
-                prim = pr.Primitive(positions=box.positions, normals=box.normals,
-                                    indices=box.indices, material=sc._material(), poses=poses,
-                                    color_0=sc._rgba(actor.colour, len(box.positions), True))
-                nodes.append(static.scene.add(pr.Mesh([prim])))
-            return r._context.render(static.scene, WIDTH, HEIGHT, 0)
-
-        return _best_ms(one, frames)
-
-
-def run(frames_factory=None, compare_shaded: bool = False) -> list[tuple[str, float, str]]:
+def run(frames_factory=None) -> list[tuple[str, float, str]]:
     """All figures; ``frames_factory(n_actors) -> list[FrameState]`` (default synthetic)."""
     frames_factory = frames_factory or synthetic_frames
     by_count = {n: frames_factory(n) for n in COUNTS}
@@ -249,13 +203,9 @@ def run(frames_factory=None, compare_shaded: bool = False) -> list[tuple[str, fl
         rows.append((f"render_overhead_ratio_{style}", full / base, "x"))
         if style == "wireframe":
             rows.append(("render_overhead_ratio", full / base, "x"))
-    if compare_shaded:
-        for n in COUNTS:
-            rows.append((f"shaded_instanced_ms_per_frame_640x480_{n}",
-                         instanced_shaded_ms(by_count[n]), "ms"))
     return rows
 
 
 if __name__ == "__main__":
-    for name, value, unit in run(compare_shaded="--compare-shaded" in sys.argv):
+    for name, value, unit in run():
         print(f"{name} {value:.3f} {unit}", flush=True)

@@ -215,6 +215,51 @@ def test_never_reaches_bounds(monkeypatch, renderers):
             r.render(frame, camera)
 
 
+def test_baked_light_by_hand():
+    from bas.render._meshes import AMBIENT, KEY_LIGHT, lit_colours
+
+    to_light = np.array([0.0, 0.6, 0.8])
+    normals = np.array([[0.0, 0.6, 0.8], [0.0, 1.0, 0.0], [0.0, -0.6, -0.8], [1.0, 0.0, 0.0]])
+    got = lit_colours((0.8, 0.4, 0.2), normals, to_light)
+    # facing the light: the colour as given; 0.6 of the way: (0.3 + 0.7 * 0.6) ** (1 / 2.2);
+    # facing away or edge-on: ambient only
+    factors = np.array([1.0, (AMBIENT + KEY_LIGHT * 0.6) ** (1 / 2.2), AMBIENT ** (1 / 2.2),
+                        AMBIENT ** (1 / 2.2)])
+    np.testing.assert_allclose(got[:, :3], np.outer(factors, (0.8, 0.4, 0.2)), rtol=1e-6)
+    np.testing.assert_array_equal(got[:, 3], 1.0)
+
+
+def test_shaded_faces_show_the_key_light_and_follow_a_turned_prop():
+    # A red box seen face-on by a parallel camera looking down -z: the key light comes from
+    # above-left of the camera, (-0.35, 0.6, 1) / |.| towards it, so the front face (normal
+    # +z) shows (0.3 + 0.7 * 0.821) ** (1 / 2.2) = 0.941 of its red. Turned 90 degrees about
+    # y the box shows another face, as lit; turned 45 degrees, two faces, each lit for its
+    # own normal (the light is re-baked when a prop turns).
+    camera = Camera("front", "parallel", eye=(0.0, 1.0, 10.0), target=(0.0, 1.0, 0.0),
+                    scale=2.0)
+    to_light = np.array([-0.35, 0.6, 1.0]) / np.linalg.norm([-0.35, 0.6, 1.0])
+
+    def red_of(normal):
+        return 255 * (0.3 + 0.7 * max(0.0, float(np.dot(normal, to_light)))) ** (1 / 2.2)
+
+    def frame(turn_deg):
+        box = PropState("box", "box", (1.0, 2.0, 1.0), (1.0, 0.0, 0.0),
+                        g.rotation_y(turn_deg))
+        return FrameState(0, 25, props=MappingProxyType({"box": box}))
+
+    with Renderer(160, 120, style="shaded", background=(0.0, 0.0, 0.0),
+                  floor=(-0.5, -0.5, 0.5, 0.5)) as r:
+        front = r.render(frame(0.0), camera)
+        assert abs(int(front[60, 80, 0]) - red_of((0, 0, 1))) <= 2
+        turned = r.render(frame(45.0), camera)
+        # rotation_y(45) takes the box's +z face to (sin 45, 0, cos 45) and its +x face to
+        # (cos 45, 0, -sin 45), seen at the left and the right of the image
+        s = np.sqrt(0.5)
+        assert abs(int(turned[60, 70, 0]) - red_of((-s, 0, s))) <= 3
+        assert abs(int(turned[60, 90, 0]) - red_of((s, 0, s))) <= 3
+        assert r.static_builds == 1  # the light was re-baked, the scene not rebuilt
+
+
 def test_parallel_projection_scale_is_half_height_in_metres():
     # a 1 x 2 x 1 m counter seen from the front by a parallel camera: the view spans
     # y in [1 - 2, 1 + 2] and x in +-(2 * 160/120), so the counter fills rows 30..89 and

@@ -18,8 +18,15 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["Tris", "merge_tris", "prop_lines", "prop_tris", "floor_grid_lines", "rect_lines",
-           "rect_tris", "limb_segments", "segment_boxes", "transform_points", "floor_rect"]
+__all__ = ["Tris", "merge_tris", "unindexed", "prop_lines", "prop_tris", "floor_grid_lines",
+           "rect_lines", "rect_tris", "limb_segments", "segment_boxes", "transform_points",
+           "floor_rect", "lit_colours", "AMBIENT", "KEY_LIGHT"]
+
+# Baked lighting of the shaded style (linear light, then display gamma): a face turned to the
+# key light shows its colour as given, a face turned away AMBIENT ** (1 / 2.2) ~ 0.58 of it.
+AMBIENT = 0.30
+KEY_LIGHT = 0.70
+DISPLAY_GAMMA = 2.2
 
 
 @dataclass(frozen=True)
@@ -39,6 +46,29 @@ def merge_tris(parts: list[Tris]) -> Tris:
         np.concatenate([p.normals for p in parts]).astype(np.float32),
         np.concatenate([p.indices + o for p, o in zip(parts, offsets)]).astype(np.uint32),
     )
+
+
+def unindexed(tris: Tris) -> tuple[np.ndarray, np.ndarray]:
+    """``(positions (3T, 3), normals (3T, 3))``: the triangles as vertex triples, no indices."""
+    corners = tris.indices.reshape(-1)
+    return tris.positions[corners], tris.normals[corners]
+
+
+def lit_colours(colour, normals: np.ndarray, to_light: np.ndarray) -> np.ndarray:
+    """Lambert shading baked into vertex colours, (N, 4) float32 RGBA.
+
+    ``colour`` (3,) or (N, 3) in 0..1 is what a face turned to the light shows; ``normals``
+    (N, 3) unit, world; ``to_light`` (3,) unit, world, from the surface towards the key light.
+    Light adds in linear units, ``AMBIENT + KEY_LIGHT * max(0, n . l)``, and the result is
+    brought to display values with ``** (1 / 2.2)``.
+    """
+    ndotl = np.clip(np.asarray(normals, dtype=np.float32) @ np.asarray(to_light, np.float32),
+                    0.0, 1.0)
+    light = (AMBIENT + KEY_LIGHT * ndotl) ** (1.0 / DISPLAY_GAMMA)
+    rgba = np.empty((len(ndotl), 4), dtype=np.float32)
+    rgba[:, :3] = np.clip(np.asarray(colour, dtype=np.float32), 0.0, 1.0) * light[:, None]
+    rgba[:, 3] = 1.0
+    return rgba
 
 
 def _readonly(a: np.ndarray) -> np.ndarray:

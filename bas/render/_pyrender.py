@@ -57,8 +57,9 @@ class Renderer:
         Image size, pixels.
     style : {"wireframe", "shaded"}
         ``wireframe``: unlit GL_LINES, no hidden-line elimination between figures beyond the
-        depth test (the seed's look). ``shaded``: lit solid boxes and props, directional key
-        light from above-left of the camera plus ambient, no shadows.
+        depth test (the seed's look). ``shaded``: lit solid boxes and props, Lambert light
+        from one key light above-left of the camera plus ambient, baked into the vertex
+        colours (docs/rendering.md), no shadows.
     platform : {"egl", "osmesa"} or None
         OpenGL platform, one per process; None means the one the process already uses, else
         ``$PYOPENGL_PLATFORM``, else ``"egl"``.
@@ -143,7 +144,7 @@ class Renderer:
             self._static_key = key
             self._static_builds += 1
         self._static.update(frame, camera, self._width, self._height)
-        flags = sc.pyrender.RenderFlags.FLAT if self._style == "wireframe" else 0
+        flags = sc.pyrender.RenderFlags.FLAT  # both styles: the shaded one bakes its light
         return self._context.render(self._static.scene, self._width, self._height, flags)
 
     @property

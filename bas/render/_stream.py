@@ -25,43 +25,38 @@ _FLOAT = 4  # bytes
 
 
 class StreamPrimitive(pyrender.Primitive):
-    """Non-indexed lines or triangles with per-vertex RGBA colour (and normals if ``lit``).
+    """Non-indexed lines or triangles with per-vertex RGBA colour, drawn unlit (pyrender's
+    FLAT shader: the colour is the vertex colour; the shaded style bakes its light into it).
 
-    The vertex layout is pyrender's own (position at attribute 0, then normal, then colour,
-    then the instance matrix), so pyrender's shader choice and draw call apply unchanged:
-    it draws ``len(self.positions)`` vertices, which :meth:`set_vertices` sets.
+    The vertex layout is pyrender's own (position at attribute 0, then colour, then the
+    instance matrix), so pyrender's shader choice and draw call apply unchanged: it draws
+    ``len(self.positions)`` vertices, which :meth:`set_vertices` sets.
 
     Parameters
     ----------
     mode : int
         ``pyrender.GLTF.LINES`` (vertex pairs) or ``pyrender.GLTF.TRIANGLES`` (vertex triples).
-    lit : bool
-        Whether the vertices carry normals (the lit shader).
     material : pyrender.Material
     capacity : int
         Initial number of vertices the buffers hold; they grow as needed.
     """
 
-    def __init__(self, mode: int, lit: bool, material, capacity: int = 4096) -> None:
-        self._lit = bool(lit)
-        self._width = 3 + (3 if self._lit else 0) + 4  # floats per vertex
-        self._host = np.zeros((max(int(capacity), 1), self._width), dtype=np.float32)
-        self._host[:, -1] = 1.0
+    _WIDTH = 3 + 4  # floats per vertex: position, RGBA
+
+    def __init__(self, mode: int, material, capacity: int = 4096) -> None:
+        self._host = np.zeros((max(int(capacity), 1), self._WIDTH), dtype=np.float32)
         self._gl_capacity = 0  # vertices the GL buffer holds
         self._dirty = True
-        super().__init__(positions=self._host[:1, :3],
-                         normals=self._host[:1, 3:6] if self._lit else None,
-                         color_0=self._host[:1, -4:], material=material, mode=mode)
+        super().__init__(positions=self._host[:1, :3], color_0=self._host[:1, 3:],
+                         material=material, mode=mode)
         self._set_count(0)
 
     # -- data -----------------------------------------------------------------------------
     def _set_count(self, n: int) -> None:
-        # pyrender reads positions (draw count, bounds), normals and colours (transparency)
-        # through these attributes; views of the host array, no copies
+        # pyrender reads positions (draw count, bounds) and colours (transparency) through
+        # these attributes; views of the host array, no copies
         self._positions = self._host[:n, :3]
-        if self._lit:
-            self._normals = self._host[:n, 3:6]
-        self._color_0 = self._host[:n, -4:]
+        self._color_0 = self._host[:n, 3:]
         self._is_transparent = False  # every colour is written with alpha 1
         self._bounds = None
 
@@ -70,22 +65,18 @@ class StreamPrimitive(pyrender.Primitive):
         """Vertices drawn now."""
         return len(self._positions)
 
-    def set_vertices(self, positions: np.ndarray, colours: np.ndarray,
-                     normals: np.ndarray | None = None) -> None:
-        """This frame's vertices: ``positions`` (N, 3) metres, ``colours`` (N, 4) RGBA in 0..1
-        (alpha is drawn as 1), ``normals`` (N, 3) unit vectors when lit (else ignored).
+    def set_vertices(self, positions: np.ndarray, colours: np.ndarray) -> None:
+        """The vertices to draw from now on: ``positions`` (N, 3) metres, ``colours`` (N, 3)
+        or (N, 4) RGB(A) in 0..1 (alpha is drawn as 1).
 
         The GL buffer is written at the next draw, when the context is current."""
         n = len(positions)
         if n > len(self._host):
-            grown = np.zeros((max(n, 2 * len(self._host)), self._width), dtype=np.float32)
-            self._host = grown
+            self._host = np.zeros((max(n, 2 * len(self._host)), self._WIDTH), dtype=np.float32)
         host = self._host
         host[:n, :3] = positions
-        if self._lit:
-            host[:n, 3:6] = normals
-        host[:n, -4:-1] = colours[:, :3]
-        host[:n, -1] = 1.0
+        host[:n, 3:6] = np.asarray(colours)[:, :3]
+        host[:n, 6] = 1.0
         self._set_count(n)
         self._dirty = True
 
@@ -100,11 +91,11 @@ class StreamPrimitive(pyrender.Primitive):
         GL.glBindBuffer(GL.GL_ARRAY_BUFFER, vertex_buffer)
         self._gl_capacity = len(self._host)
         GL.glBufferData(GL.GL_ARRAY_BUFFER, self._host.nbytes, None, GL.GL_DYNAMIC_DRAW)
-        sizes = [3] + ([3] if self._lit else []) + [4]
+        sizes = (3, 4)  # position, colour
         offset = 0
         for location, size in enumerate(sizes):
             GL.glVertexAttribPointer(location, size, GL.GL_FLOAT, GL.GL_FALSE,
-                                     _FLOAT * self._width, ctypes.c_void_p(_FLOAT * offset))
+                                     _FLOAT * self._WIDTH, ctypes.c_void_p(_FLOAT * offset))
             GL.glEnableVertexAttribArray(location)
             offset += size
         # one instance, identity model matrix (attributes after the vertex's, as pyrender's)
@@ -136,5 +127,5 @@ class StreamPrimitive(pyrender.Primitive):
             GL.glBufferData(GL.GL_ARRAY_BUFFER, self._host.nbytes, None, GL.GL_DYNAMIC_DRAW)
         n = self.count
         if n:
-            GL.glBufferSubData(GL.GL_ARRAY_BUFFER, 0, n * self._width * _FLOAT, self._host[:n])
+            GL.glBufferSubData(GL.GL_ARRAY_BUFFER, 0, n * self._WIDTH * _FLOAT, self._host[:n])
         self._dirty = False
