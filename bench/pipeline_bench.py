@@ -5,10 +5,16 @@
 * ``render_overhead_ratio``: the whole pipeline per frame (simulation from frame 0, drawing,
   read-back, MP4 encoding: ``render_scene`` to MP4, wireframe, the first 250 frames = 10 s
   through the scene's first camera) over pyrender's own time to render and read back the same
-  geometry as an already built static scene (goal <= 1.25). The two are timed in turns, in one
-  renderer, best of several passes, so load from other processes hits them alike. 250 frames,
-  because a file's fixed cost (ffmpeg and x264 starting, the last frames' encoding and the
-  MP4 index: ~40 ms a file) is a cost per render, not per frame.
+  geometry as an already built static scene (goal <= 1.25). The baseline
+  (``pyrender_baseline_ms``) reads back colour only, as the pipeline does, so the ratio counts
+  what the simulation, the scene updates and the encoder add. pyrender's stock read-back
+  (``OffscreenRenderer.render``: colour and linearised depth) is timed too
+  (``pyrender_stock_readback_ms``) to show what the colour-only read-back saves; a ratio over
+  it would credit the pipeline with skipping pyrender's depth read-back, so it is not the goal's.
+  All are timed in turns, in one renderer, best of several passes, so load from other
+  processes hits them alike. 250 frames, because a file's fixed cost (ffmpeg and x264
+  starting, the last frames' encoding and the MP4 index: ~40 ms a file) is a cost per render,
+  not per frame.
 * ``render_scaling_50_over_1``: time per frame (simulation + drawing) with 50 actors each
   running a skill over the time with 1 (goal <= 3).
 """
@@ -17,6 +23,7 @@ from __future__ import annotations
 
 import tempfile
 import time
+import types
 from pathlib import Path
 
 from bench.core_bench import SKILLS
@@ -56,21 +63,33 @@ def draw_ms(scene, states, style: str) -> float:
     return best
 
 
-def pipeline_and_baseline_ms(scene, frames: int) -> tuple[float, float]:
-    """(whole pipeline, pyrender alone) ms per frame over the first ``frames`` frames.
+def pipeline_and_baselines_ms(scene, frames: int) -> tuple[float, float, float]:
+    """(whole pipeline, pyrender's own render + read-back, the same with the pipeline's
+    colour-only read-back) ms per frame over the first ``frames`` frames.
 
     The pipeline is ``render_scene`` to MP4 with one renderer kept, as a batch worker keeps it,
-    through the camera of frame 0 (so the baseline's view is the same all along). The baseline
-    is pyrender rendering and reading back that renderer's scene as it stands after the pass:
-    static decor and props, the camera, the cast of the last frame, all uploaded."""
+    through the camera of frame 0 (so the baselines' view is the same all along). The
+    baselines render that renderer's scene as it stands after the pass: static decor and
+    props, the camera, the cast of the last frame, all uploaded."""
+    import pyrender
+
     from bas.render import Renderer
 
     first = next(iter(Session(scene).frames(1)))
     camera = first.camera if first.camera in scene.cameras else None
     r = Renderer(*SIZE, style="wireframe", floor=scene_floor_rect(scene),
                  background=scene.spec.render.background)
-    flags = r._scene_module.pyrender.RenderFlags.FLAT
-    full = base = float("inf")
+    flags = pyrender.RenderFlags.FLAT
+    ctx = r._context
+    stock_read = types.MethodType(pyrender.Renderer._read_main_framebuffer, ctx._renderer)
+
+    def draw_static() -> float:
+        t0 = time.perf_counter()
+        for _ in range(frames):
+            ctx.render(r._static.scene, *SIZE, flags)
+        return (time.perf_counter() - t0) / frames * 1e3
+
+    full = stock = colour = float("inf")
     with tempfile.TemporaryDirectory() as tmp:
         opts = RenderOptions(out=Path(tmp) / "o.mp4", format="mp4", size=SIZE, camera=camera,
                              frames=slice(0, frames))
@@ -78,13 +97,14 @@ def pipeline_and_baseline_ms(scene, frames: int) -> tuple[float, float]:
         for _ in range(PIPELINE_REPEATS):
             res = render_scene(scene, opts, renderer=r)
             full = min(full, res.seconds / res.frames * 1e3)
-            static, ctx = r._static.scene, r._context
-            t0 = time.perf_counter()
-            for _ in range(frames):
-                ctx.render(static, *SIZE, flags)
-            base = min(base, (time.perf_counter() - t0) / frames * 1e3)
+            colour = min(colour, draw_static())
+            ctx._renderer._read_main_framebuffer = stock_read  # pyrender's own read-back
+            try:
+                stock = min(stock, draw_static())
+            finally:
+                del ctx._renderer._read_main_framebuffer
     r.close()
-    return full, base
+    return full, stock, colour
 
 
 def scaling(n_actors: int, frames: int = 60) -> float:
@@ -115,10 +135,12 @@ def run() -> list[tuple[str, float, str]]:
     states = list(Session(scene).frames(n))
     rows = [(f"render_ms_per_frame_640x480_{style}", draw_ms(scene, states, style), "ms")
             for style in ("wireframe", "shaded")]
-    full, base = pipeline_and_baseline_ms(scene, min(PIPELINE_FRAMES, scene.spec.length))
+    full, stock, colour = pipeline_and_baselines_ms(scene, min(PIPELINE_FRAMES,
+                                                               scene.spec.length))
     rows.append(("render_pipeline_ms_per_frame_640x480_wireframe", full, "ms"))
-    rows.append(("pyrender_baseline_ms_640x480_wireframe", base, "ms"))
-    rows.append(("render_overhead_ratio", full / base, "ratio"))
+    rows.append(("pyrender_baseline_ms_640x480_wireframe", colour, "ms"))
+    rows.append(("pyrender_stock_readback_ms_640x480_wireframe", stock, "ms"))
+    rows.append(("render_overhead_ratio", full / colour, "ratio"))
     one, fifty = scaling(1), scaling(50)
     rows.append(("render_scaling_50_over_1", fifty / one, "ratio"))
     return rows
