@@ -308,3 +308,56 @@ def test_bad_parameters_are_skill_errors(world):
         world.run_skill("ann", "put_down", "glass", "table")
     with pytest.raises(SkillError, match="arm must be"):
         world.run_skill("ann", "reach", "glass", "middle")
+
+
+def _spy_skills(world):
+    """The names of every skill run on the world from now on, sub-skills included."""
+    calls = []
+    run_skill = world.run_skill
+
+    def spy(actor, skill, *args, **kwargs):
+        calls.append(skill)
+        return run_skill(actor, skill, *args, **kwargs)
+
+    world.run_skill = spy
+    return calls
+
+
+def test_far_goal_behind_is_walked_to_at_once_arriving_facing_it(world):
+    # a glass on a counter 4 m behind the actor: no turn in place first, none at the counter
+    c = world.cast
+    c.create_prop("counter", "counter", (3.0, 1.05, 0.6), position=(-4.0, 0.0), facing_deg=90)
+    c.create_prop("glass", "glass", (0.07, 0.12, 0.07), position=(-3.85, 0.5), height=1.05)
+    world.create_actor("ann", position=(0.0, 0.0))  # faces +x, away from the counter
+    run = _Run(world)
+    calls = _spy_skills(world)
+    glass = c.props["glass"].position.copy()
+    got = run.until(world.run_skill("ann", "pick_up", "glass"))
+    assert got.ok, got.reason
+    assert "walk_to" in calls and "turn_to" not in calls
+    a = world.cast.actors["ann"]
+    assert a.holding == {"r_hand": "glass"}
+    to_glass = glass - a.position()
+    facing = np.degrees(np.arctan2(-to_glass[1], to_glass[0]))
+    assert abs((a.heading_deg() - facing + 180) % 360 - 180) <= 20.0
+
+
+def test_stand_point_keeps_clear_of_chairs_and_of_other_actors(world):
+    c = world.cast
+    c.create_prop("table", "table", (0.9, 0.75, 0.9), position=(2.0, 0.0))
+    # a chair at the table right where the place nearest the counter would be
+    c.create_prop("chair", "chair", (0.45, 0.9, 0.45), position=(1.5, -0.65))
+    c.create_prop("counter", "counter", (3.0, 1.05, 0.6), position=(0.0, -3.0))
+    c.create_prop("glass", "glass", (0.07, 0.12, 0.07), position=(0.0, -2.85), height=1.05)
+    world.create_actor("bob", position=(-0.45, -2.3), facing_deg=90)  # beside the glass
+    world.create_actor("ann", position=(0.0, 0.0))
+    run = _Run(world)
+    got = run.until(world.run_skill("ann", "pick_up", "glass"))
+    assert got.ok, got.reason
+    ann, bob = world.cast.actors["ann"], world.cast.actors["bob"]
+    assert np.hypot(*(ann.position() - bob.position())) > ann.radius + bob.radius
+    got = run.until(world.run_skill("ann", "put_down", "glass", "table"))
+    assert got.ok, got.reason  # the place in front of the table is not inside the chair
+    chair = c.props["chair"]
+    assert np.hypot(*(ann.position() - chair.position)) > chair.radius + ann.radius
+    assert c.props["glass"].prop2world[1, 3] == pytest.approx(c.props["table"].top_height)

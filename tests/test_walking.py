@@ -363,6 +363,54 @@ def test_walk_to_another_actor_and_turn_to_and_step(world):
         _check_feet(arrays, "ann")
 
 
+def test_walk_to_a_point_facing_something_arrives_facing_it(world):
+    # the goal lies to the side of the way there: the last stretch runs straight at the face
+    # target, so the walk ends facing it without a turn in place
+    world.create_actor("ann", position=(0.0, 0.0))
+    arrays, done = _world_after(world, [("ann", "walk_to", "3,1", 0, 1.0, 300, "3,3")])
+    assert done["ann"].ok
+    assert np.hypot(*(_body_xz(arrays, "ann")[-1] - (3.0, 1.0))) < 0.1
+    assert abs(((_heading(arrays, "ann") - (-90.0)) + 180) % 360 - 180) <= 4.0  # faces +z
+    path = np.array(world.cast.actor("ann").planned_path)
+    last = path[-1] - path[-2]
+    assert np.degrees(np.arctan2(abs(last[0]), last[1])) < 1.0  # straight at (3, 3)
+    # the last swings before closing the feet are no turns in place
+    assert all(abs(t) < 30.0 for t in _swing_turns(arrays, "ann")[-3:])
+    _check_feet(arrays, "ann")
+    # near: a walk that need only get roughly there ends within it
+    arrays, done = _world_after(world, [("ann", "walk_to", "0,0", 0, 1.0, 300, "", 0.3)])
+    assert done["ann"].ok
+    assert 0.0 <= np.hypot(*_body_xz(arrays, "ann")[-1]) < 0.3
+
+
+def test_a_walker_follows_one_walking_ahead_without_a_detour(world):
+    # bob starts behind ann, both going the same way: he follows, without planning round her
+    world.create_actor("ann", position=(0.0, 0.0))
+    world.create_actor("bob", position=(-1.3, 0.0))
+    arrays, done = _world_after(world, [("ann", "walk_to", "8,0.5"), ("bob", "walk_to", "7,0")])
+    assert done["ann"].ok and done["bob"].ok
+    gap = np.hypot(*(_body_xz(arrays, "ann") - _body_xz(arrays, "bob")).T)
+    assert gap.min() >= 2 * RADIUS
+    assert np.abs(_body_xz(arrays, "bob")[:, 1]).max() < 0.3  # no way round her
+    assert np.hypot(*(_body_xz(arrays, "bob")[-1] - (7.0, 0.0))) < 0.15
+
+
+def test_a_walker_lets_one_walking_across_pass_rather_than_go_far_round(world):
+    # ann is about to cross right in front of bob: going round the area she sweeps would be a
+    # long detour, so bob stands for a swing (his very first plan waits) and then goes
+    # straight on behind her
+    world.create_actor("ann", position=(2.0, -0.6), facing_deg=-90)
+    world.create_actor("bob", position=(1.0, 0.0))
+    arrays, done = _world_after(world, [("ann", "walk_to", "2,4"), ("bob", "walk_to", "5,0")])
+    assert done["ann"].ok and done["bob"].ok
+    bob = _body_xz(arrays, "bob")
+    assert np.hypot(*(bob[:15] - bob[0]).T).max() < 0.05  # stood first
+    assert np.abs(bob[:, 1]).max() < 0.3  # no way round her
+    assert np.hypot(*(bob[-1] - (5.0, 0.0))) < 0.15
+    gap = np.hypot(*(_body_xz(arrays, "ann") - bob).T)
+    assert gap.min() >= 2 * RADIUS
+
+
 # ---------------------------------------------------------------------------------------------
 # the scene of scenes/crossing_sketch.md, built through the World API
 

@@ -4,12 +4,15 @@
 bends of the arm's six DOFs over ``frames`` frames so the motion is visible. When the goal is
 out of reach it first *approaches* it (4.3.6 step i):
 
-1. a goal outside the front half-space (behind the plane through the shoulder joint facing the
-   body's heading) makes the actor turn towards it (``turn_to``);
-2. a goal just beyond the arm is reached by leaning forward (torso Z, at most
-   :data:`MAX_LEAN_DEG`), the lean bent together with the arm;
-3. a goal farther away makes the actor walk (``walk_to``) to a place in front of it, turn to
-   it and try again; a goal too close to the shoulder makes it step back;
+1. a goal that no lean could bring within the arm from here makes the actor walk
+   (``walk_to``) at once, whichever way it faces, to a free place in front of it (clear of the
+   other props and actors), arriving facing it (the walk's ``face``: no turn in place there),
+   and try again;
+2. a nearer goal outside the front half-space (behind the plane through the shoulder joint
+   facing the body's heading) makes the actor turn towards it (``turn_to``);
+3. a goal just beyond the arm is reached by leaning forward (torso Z, at most
+   :data:`MAX_LEAN_DEG`), the lean bent together with the arm; one still beyond a shallow lean
+   is walked to as in 1; a goal too close to the shoulder makes it step back;
 4. when nothing works the skill fails with the reason (``ctx.fail``).
 
 ``pick_up``, ``put_down``, ``give`` and ``receive`` (seed 4.3.7) are in
@@ -32,6 +35,7 @@ from bas.geometry import rigid_inverse, rotations3_x, rotations3_y, rotations3_z
 from bas.motion import SkillContext, SkillError
 from bas.reach import ArmChain, arm_dofs, arm_forward, solve_reach, solve_reach_batch
 from bas.skills.registry import procedure
+from bas.skills.walking import PATH_MARGIN_M, prop_obstacles
 
 __all__ = ["reach", "plan_reach", "ReachPlan", "MAX_LEAN_DEG", "LEAN_BEFORE_WALK_DEG",
            "ALIGN_OK_DEG"]
@@ -49,6 +53,13 @@ REACH_SECONDS = 0.8
 TOO_CLOSE_M = 0.3
 #: Gap between a surface's edge and the place the actor walks to, beyond its radius, metres.
 _STAND_GAP_M = 0.1
+#: A place in front of the surface a prop stands on is at most this far along its edge from
+#: the prop, metres (further, a glass on a counter would be out of reach).
+GLASS_SLIDE_M = 0.3
+#: The approach's walk ends this close to the place in front of the goal, metres ...
+APPROACH_NEAR_M = 0.15
+#: ... facing the goal within this, degrees: the reach (and a lean) makes up the rest.
+APPROACH_FACE_DEG = 20.0
 
 _XYZ = re.compile(r"^\s*([-+0-9.eE]+)\s*,\s*([-+0-9.eE]+)\s*,\s*([-+0-9.eE]+)\s*$")
 
@@ -245,6 +256,12 @@ class _Approach:
         chain = ArmChain.from_figure(actor.figure, self.side)
         joint = (actor.limb2world(actor.figure.names[chain.parent])
                  @ np.append(chain.joint_offset, 1.0))[:3]
+        tool = None if self.tool is None else self.tool(ctx)
+        # A goal that no lean before walking can bring within the stretched arm: walk at
+        # once, whichever way the actor faces (the walk turns on the way, and arrives facing).
+        if can_walk and _beyond_lean(actor, chain, joint, goal, tool):
+            self._walk(ctx)
+            return
         h = math.radians(actor.heading_deg())
         forward = np.array([math.cos(h), 0.0, -math.sin(h)])
         # i. the front half-space: a goal behind the shoulder's frontal plane needs a turn.
@@ -255,7 +272,6 @@ class _Approach:
             self.turned = True
             ctx.call("turn_to", self._text(ctx, self.face), then=self.attempt)
             return
-        tool = None if self.tool is None else self.tool(ctx)
         align = None if self.align is None else self.align(ctx)
         # Lean a little before walking; once there (or when walking is not possible) lean as
         # far as it takes.
@@ -281,15 +297,12 @@ class _Approach:
         ctx.fail(f"{self.what}: {why}" + (" (after walking there)" if self.walked else ""))
 
     def _walk(self, ctx: SkillContext) -> None:
+        """Walk to the place in front of the goal, arriving facing it (``walk_to``'s ``face``:
+        the last steps head at it, so no turn in place is needed there), and try again."""
         self.walked, self.turned = True, False
-        ctx.call("walk_to", self._text(ctx, self.walk), then=self._after_walk)
-
-    def _after_walk(self, ctx: SkillContext) -> None:
-        if self.face is not None and self._can(ctx, "turn_to"):
-            self.turned = True
-            ctx.call("turn_to", self._text(ctx, self.face), then=self.attempt)
-        else:
-            self.attempt(ctx)
+        face = "" if self.face is None else self._text(ctx, self.face)
+        ctx.call("walk_to", self._text(ctx, self.walk), face=face, near=APPROACH_NEAR_M,
+                 face_tol=APPROACH_FACE_DEG, then=self.attempt)
 
     @staticmethod
     def _text(ctx, target) -> str:
@@ -299,36 +312,85 @@ class _Approach:
         return f"{float(t[0]):.4f},{float(t[1]):.4f}"
 
 
-def _stand_point(ctx: SkillContext, surface, focus_xz: np.ndarray) -> np.ndarray:
+def _beyond_lean(actor, chain: ArmChain, joint: np.ndarray, goal: np.ndarray, tool) -> bool:
+    """Whether ``goal`` is farther from the shoulder ``joint`` than the stretched arm (with
+    ``tool``) plus the distance that the deepest lean tried before walking
+    (:data:`LEAN_BEFORE_WALK_DEG`) moves the joint: then no plan from here can reach it."""
+    torso = float(actor.angles[actor.figure.limb_index("torso"), 2])
+    leaned = _parent_pose_leaning(actor, chain, "torso", [torso - LEAN_BEFORE_WALK_DEG])[0]
+    gain = float(np.linalg.norm((leaned @ np.append(chain.joint_offset, 1.0))[:3] - joint))
+    return float(np.linalg.norm(goal - joint)) > chain.stretched_length(tool) + gain + 1e-6
+
+
+def _stand_point(ctx: SkillContext, surface, focus_xz: np.ndarray,
+                 slide_m: float = math.inf) -> np.ndarray:
     """A floor point (x, z) in front of ``surface`` (as the walk planner sees it: a circle of
-    its bounding radius or its rectangle), nearest to ``focus_xz``, outside by the walker's
-    radius plus a gap."""
-    gap = ctx.actor.radius + _STAND_GAP_M
-    c = surface.position
+    its bounding radius or its rectangle), outside by the walker's radius plus a gap, nearest
+    to ``focus_xz`` among the places that are free.
+
+    The candidates lie on that outline, the one nearest the focus first, then further along
+    it on either side in 0.1 m steps (at most ``slide_m`` along a rectangle's edge, a quarter
+    turn round a circle). A place is free when the walker standing there keeps the planning
+    margin from every other prop (a chair at a table) and from every other actor, both where
+    it stands and where it is walking to (its planned goal): two actors
+    fetching from the same counter stand side by side, not on one spot. When no place is
+    free the nearest one is returned (the walk then says what is in the way)."""
+    actor = ctx.actor
+    gap = actor.radius + _STAND_GAP_M
+    cands = []
     if surface.shape == "rect":
         inv = rigid_inverse(surface.prop2world)
         f = inv @ np.array([focus_xz[0], 0.0, focus_xz[1], 1.0])
         hx, hz = surface.size[0] / 2.0, surface.size[2] / 2.0
         u, w = float(np.clip(f[0], -hx, hx)), float(np.clip(f[2], -hz, hz))
-        # out through the edge nearest the focus
+        # out through the edge nearest the focus, then along it
         dists = {"+x": hx - u, "-x": u + hx, "+z": hz - w, "-z": w + hz}
         edge = min(dists, key=dists.get)
-        if edge == "+x":
-            u = hx + gap
-        elif edge == "-x":
-            u = -hx - gap
-        elif edge == "+z":
-            w = hz + gap
-        else:
-            w = -hz - gap
-        p = surface.prop2world @ np.array([u, 0.0, w, 1.0])
-        return np.array([p[0], p[2]])
-    d = np.asarray(focus_xz, dtype=float) - c
-    n = float(np.hypot(*d))
-    if n < 1e-6:
-        d = ctx.actor.position() - c
-        n = float(np.hypot(*d)) or 1.0
-    return c + d / n * (surface.radius + gap)
+        along, half = (w, hz) if edge in ("+x", "-x") else (u, hx)
+        for k in range(41):
+            for d in ((0.0,) if k == 0 else (0.1 * k, -0.1 * k)):
+                a = along + d
+                if abs(d) > slide_m + 1e-9 or abs(a) > half + 1e-9:
+                    continue
+                lu, lw = {"+x": (hx + gap, a), "-x": (-hx - gap, a),
+                          "+z": (a, hz + gap), "-z": (a, -hz - gap)}[edge]
+                q = surface.prop2world @ np.array([lu, 0.0, lw, 1.0])
+                cands.append(np.array([q[0], q[2]]))
+    else:
+        c = surface.position
+        d = np.asarray(focus_xz, dtype=float) - c
+        if float(np.hypot(*d)) < 1e-6:
+            d = actor.position() - c
+            if float(np.hypot(*d)) < 1e-6:
+                d = np.array([1.0, 0.0])
+        th0 = math.atan2(d[1], d[0])
+        r = surface.radius + gap
+        for k in range(10):
+            for dth in ((0.0,) if k == 0 else (10.0 * k, -10.0 * k)):
+                th = th0 + math.radians(dth)
+                cands.append(c + r * np.array([math.cos(th), math.sin(th)]))
+    return next((p for p in cands if _free_to_stand(ctx, surface, p)), cands[0])
+
+
+def _free_to_stand(ctx: SkillContext, surface, p: np.ndarray) -> bool:
+    """Whether the actor could stand at floor point ``p`` in front of ``surface``: out of the
+    other props grown by its radius + the planning margin, and out of the other actors (where
+    they are and where they walk to) grown by the same (``walk_to`` would wait for one
+    standing there)."""
+    actor = ctx.actor
+    room = actor.radius + PATH_MARGIN_M
+    for ob in prop_obstacles(ctx.world, (surface.name,)):
+        if ob.grown(room).contains(tuple(p)):
+            return False
+    for other in ctx.world.cast.actors.values():
+        if other is actor:
+            continue
+        keep = other.radius + room  # walk_to waits for an actor this close to its goal
+        spots = [other.position()] + ([np.asarray(other.planned_path[-1], float)]
+                                      if other.planned_path else [])
+        if any(float(np.hypot(*(p - q))) < keep for q in spots):
+            return False
+    return True
 
 
 def _support_of(ctx: SkillContext, prop):
@@ -412,4 +474,4 @@ def _walk_target_for(ctx: SkillContext, prop):
     support = _support_of(ctx, prop)
     if support is None:
         return prop.name
-    return lambda c: tuple(_stand_point(c, support, prop.position))
+    return lambda c: tuple(_stand_point(c, support, prop.position, slide_m=GLASS_SLIDE_M))

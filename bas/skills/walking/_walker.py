@@ -117,27 +117,37 @@ class _Walker:
         return np.array([g[0] for g in got]), np.array([g[1] for g in got])
 
     def look(self) -> None:
-        """Estimate the other actors' velocities from where they were at the last look."""
+        """Estimate the other actors' velocities from where they were at the last look, or,
+        before that, from the track each published for the swing it is making now."""
         now = self.world.time
         for n, o in self.world.cast.actors.items():
             if n == self.name:
                 continue
             p = o.position().copy()
-            v = np.zeros(2)
+            v = None
             if n in self.seen:
                 f0, p0 = self.seen[n]
                 if 0 < now - f0 <= 12 * self.stage:
                     v = (p - p0) / (now - f0)
-            self.velocity[n] = v
+            if v is None:
+                intent = _INTENTS.get(o)
+                if intent is not None and intent[0][-1] > now and intent[0][-1] > intent[0][0]:
+                    fr, pts = intent
+                    v = (pts[-1] - pts[0]) / (fr[-1] - fr[0])
+            self.velocity[n] = np.zeros(2) if v is None else v
             self.seen[n] = (now, p)
 
     def actor_obstacle(self, name: str):
         """Another actor as a planning obstacle: its bounding circle, or, while it walks, the
-        rectangle it sweeps over the next two swings (``_SWEEP_SWINGS``)."""
+        rectangle it sweeps over the next two swings (``_SWEEP_SWINGS``), but not beyond the
+        goal of its planned path (``planned_path``)."""
         o = self.world.cast.actors[name]
         v = self.velocity.get(name, np.zeros(2))
         horizon = _SWEEP_SWINGS * 3 * self.stage
         reach = float(np.hypot(*v)) * horizon
+        if reach > 0.0 and o.planned_path:
+            # it walks to the goal it planned (public, like its published swing), not beyond
+            reach = min(reach, float(np.hypot(*(np.asarray(o.planned_path[-1]) - o.position()))))
         if reach < 0.1:
             return _actor_circle(o)
         centre = o.position() + v * horizon / 2.0
