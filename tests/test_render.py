@@ -164,7 +164,7 @@ def test_static_scene_built_once_and_rebuilt_only_on_change(renderers):
 
 def _crowd(n: int) -> FrameState:
     frame = make_frame()
-    actors = {f"a{i}": make_actor(f"a{i}", (0.2, 0.3 + 0.01 * i, 0.5),
+    actors = {f"a{i}": make_actor(f"a{i}", (0.2, 0.3 + 0.005 * i, 0.5),
                                   (-2.0 + 0.2 * (i % 20), 0.0, -1.0 + 0.3 * (i // 20)), 7.0 * i)
               for i in range(n)}
     return FrameState(0, 25, MappingProxyType(actors), frame.props, frame.areas)
@@ -174,14 +174,15 @@ def _crowd(n: int) -> FrameState:
 def test_cast_is_rewritten_in_place_and_grows(style):
     # one cast node and GL vertex array for the whole run; a frame with more vertices than the
     # buffer holds grows it; fewer vertices, or none, after more draw only what is there now
-    frames = [make_frame(), _crowd(60), make_frame(shift=0.3), FrameState(0, 25,
+    frames = [make_frame(), _crowd(120), make_frame(shift=0.3), FrameState(0, 25,
               props=make_frame().props, areas=make_frame().areas), make_frame()]
     with Renderer(160, 120, style=style) as r:
         r.render(frames[0], PERSPECTIVE)
         cast, vaid = r._static.cast, r._static.cast._vaid
         images = [r.render(f, PERSPECTIVE) for f in frames]
         assert r._static.cast is cast and cast._vaid == vaid
-        assert len(cast._host) > 4096 or style == "wireframe"  # 60 actors of boxes grew it
+        # 120 actors: 4,680 line vertices (the buffer doubles to 8,192) or 82,080 box corners
+        assert len(cast._host) > 4096 and cast._gl_capacity == len(cast._host)
     for frame, image in zip(frames, images):
         with Renderer(160, 120, style=style) as fresh:
             np.testing.assert_array_equal(fresh.render(frame, PERSPECTIVE), image)
@@ -252,8 +253,8 @@ def test_shaded_faces_show_the_key_light_and_follow_a_turned_prop():
         front = r.render(frame(0.0), camera)
         assert abs(int(front[60, 80, 0]) - red_of((0, 0, 1))) <= 2
         turned = r.render(frame(45.0), camera)
-        # rotation_y(45) takes the box's +z face to (sin 45, 0, cos 45) and its +x face to
-        # (cos 45, 0, -sin 45), seen at the left and the right of the image
+        # rotation_y(45) turns the box's -x face to (-cos 45, 0, sin 45), seen at the left,
+        # and its +z face to (sin 45, 0, cos 45), seen at the right
         s = np.sqrt(0.5)
         assert abs(int(turned[60, 70, 0]) - red_of((-s, 0, s))) <= 3
         assert abs(int(turned[60, 90, 0]) - red_of((s, 0, s))) <= 3

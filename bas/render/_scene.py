@@ -89,8 +89,8 @@ class _LitSolid:
         """Bake the light for a node rotated by ``rotation`` (3, 3) into the colours, if the
         light as seen from the solid changed."""
         local = rotation.T @ to_light_world  # the light in the solid's frame
-        if self._lit_for is not None and np.allclose(local, self._lit_for, atol=1e-9):
-            return
+        if self._lit_for is not None and float(np.abs(local - self._lit_for).max()) < 1e-9:
+            return  # (np.allclose costs ~25 us, this ~4 us: it runs per free prop per frame)
         self._lit_for = local
         self.primitive.set_vertices(self.positions,
                                     gm.lit_colours(self.colour, self.normals, local))

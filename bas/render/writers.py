@@ -142,7 +142,7 @@ class Mp4Writer:
         On a bad fps or size.
     """
 
-    QUEUE_BYTES = 32 * 2**20  # frames waiting for ffmpeg, at most (34 at 640x480)
+    QUEUE_BYTES = 32 * 2**20  # frames waiting for ffmpeg, at most (36 at 640x480)
 
     def __init__(self, path, fps, size, crf: int = 18) -> None:
         import imageio_ffmpeg
