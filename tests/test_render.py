@@ -181,7 +181,7 @@ def test_cast_is_rewritten_in_place_and_grows(style):
         cast, vaid = r._static.cast, r._static.cast._vaid
         images = [r.render(f, PERSPECTIVE) for f in frames]
         assert r._static.cast is cast and cast._vaid == vaid
-        # 120 actors: 4,680 line vertices (the buffer doubles to 8,192) or 82,080 box corners
+        # 120 actors: 4,632 line vertices (the buffer doubles to 8,192) or 82,368 box corners
         assert len(cast._host) > 4096 and cast._gl_capacity == len(cast._host)
     for frame, image in zip(frames, images):
         with Renderer(160, 120, style=style) as fresh:
