@@ -301,6 +301,28 @@ def test_closing_one_renderer_keeps_the_others_working(renderers):
                                   before)
 
 
+def test_renderer_made_on_one_thread_renders_on_another():
+    # An EGL context is current to one thread at a time: one created on a worker thread that
+    # never renders there must not stay bound to it (a fresh process: the context is made once)
+    script = """
+import threading
+from bas.camera import default_camera
+from bas.render import Renderer
+from bas.state import FrameState
+made = []
+t = threading.Thread(target=lambda: made.append(Renderer(32, 24)))
+t.start(); t.join()
+out = []
+t = threading.Thread(target=lambda: out.append(made[0].render(FrameState(0, 25),
+                                                default_camera((-5, -5, 5, 5)))))
+t.start(); t.join()
+print(out[0].shape)
+"""
+    r = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True,
+                       timeout=120, cwd=REPO)
+    assert r.returncode == 0 and r.stdout.strip() == "(24, 32, 3)", r.stderr[-2000:]
+
+
 @pytest.mark.parametrize("kwargs, message", [
     (dict(width=0, height=10), "width"),
     (dict(width=10, height=2.5), "height"),

@@ -273,6 +273,8 @@ def shared_context(platform: str | None, width: int, height: int) -> _SharedCont
     with _lock:
         if _context is None:
             _context = _SharedContext(platform, width, height)
+            if threading.current_thread() is not threading.main_thread():
+                _context._release_current()  # so that any thread may render next
         return _context
 
 
