@@ -3,8 +3,8 @@
 * ``render_ms_per_frame_640x480_wireframe`` / ``_shaded``: drawing and reading back one frame
   of the shipped scene (``Renderer.render``, first 100 frames), best pass of several.
 * ``render_overhead_ratio``: the whole pipeline per frame (simulation from frame 0, drawing,
-  read-back, MP4 encoding: ``render_scene`` to MP4, wireframe, the first 250 frames = 10 s
-  through the scene's first camera) over pyrender's own time to render and read back the same
+  read-back, MP4 encoding: ``render_scene`` to MP4, wireframe, the whole scene, through its
+  first camera) over pyrender's own time to render and read back the same
   geometry as an already built static scene (goal <= 1.25). The baseline
   (``pyrender_baseline_ms``) reads back colour only, as the pipeline does, so the ratio counts
   what the simulation, the scene updates and the encoder add. pyrender's stock read-back
@@ -12,9 +12,9 @@
   (``pyrender_stock_readback_ms``) to show what the colour-only read-back saves; a ratio over
   it would credit the pipeline with skipping pyrender's depth read-back, so it is not the goal's.
   All are timed in turns, in one renderer, best of several passes, so load from other
-  processes hits them alike. 250 frames, because a file's fixed cost (ffmpeg and x264
-  starting, the last frames' encoding and the MP4 index: ~40 ms a file) is a cost per render,
-  not per frame.
+  processes hits them alike. The whole scene, because a file's fixed costs (building the
+  session; ffmpeg and x264 starting, the last frames' encoding and the MP4 index: ~40 ms) are
+  costs per render, and the simulation's cost varies along the story.
 * ``render_scaling_50_over_1``: time per frame (simulation + drawing) with 50 actors each
   running a skill over the time with 1 (goal <= 3).
 """
@@ -35,9 +35,8 @@ SCENE = Path(__file__).resolve().parents[1] / "scenes" / "bar.yaml"
 FALLBACK = Path(__file__).resolve().parents[1] / "scenes" / "greetings.yaml"
 SIZE = (640, 480)
 FRAMES = 100
-PIPELINE_FRAMES = 250
 REPEATS = 3
-PIPELINE_REPEATS = 5
+PIPELINE_REPEATS = 4
 
 
 def _scene():
@@ -135,8 +134,7 @@ def run() -> list[tuple[str, float, str]]:
     states = list(Session(scene).frames(n))
     rows = [(f"render_ms_per_frame_640x480_{style}", draw_ms(scene, states, style), "ms")
             for style in ("wireframe", "shaded")]
-    full, stock, colour = pipeline_and_baselines_ms(scene, min(PIPELINE_FRAMES,
-                                                               scene.spec.length))
+    full, stock, colour = pipeline_and_baselines_ms(scene, scene.spec.length)
     rows.append(("render_pipeline_ms_per_frame_640x480_wireframe", full, "ms"))
     rows.append(("pyrender_baseline_ms_640x480_wireframe", colour, "ms"))
     rows.append(("pyrender_stock_readback_ms_640x480_wireframe", stock, "ms"))
