@@ -261,6 +261,18 @@ def test_shaded_faces_show_the_key_light_and_follow_a_turned_prop():
         assert r.static_builds == 1  # the light was re-baked, the scene not rebuilt
 
 
+def test_a_prop_may_be_called_decor():
+    # the floor's solid is not one of the props: a prop named "decor" changes nothing
+    def frame(name):
+        box = PropState(name, "box", (0.5, 0.5, 0.5), (0.2, 0.5, 0.9), g.translation((1, 0, 0)))
+        return FrameState(0, 25, props=MappingProxyType({name: box}))
+
+    with Renderer(160, 120, style="shaded") as r:
+        named_box = r.render(frame("box"), PERSPECTIVE)
+    with Renderer(160, 120, style="shaded") as r:
+        np.testing.assert_array_equal(r.render(frame("decor"), PERSPECTIVE), named_box)
+
+
 def test_parallel_projection_scale_is_half_height_in_metres():
     # a 1 x 2 x 1 m counter seen from the front by a parallel camera: the view spans
     # y in [1 - 2, 1 + 2] and x in +-(2 * 160/120), so the counter fills rows 30..89 and

@@ -108,7 +108,8 @@ class StaticScene:
                                                                      frame.props.values())
         self.floor_rect = rect
         self._prop_models: dict[tuple, object] = {}
-        self._solids: dict[str, _LitSolid] = {}  # shaded: "decor" and each prop
+        self._decor_solid: _LitSolid | None = None  # shaded: the floor and areas
+        self._solids: dict[str, _LitSolid] = {}  # shaded: each prop, by name
         self.scene.add(self._decor_mesh(rect, frame.areas), name="decor")
         self.prop_nodes: dict[str, pyrender.Node] = {}
         for prop in frame.props.values():
@@ -129,9 +130,8 @@ class StaticScene:
             colours = [FLOOR_COLOUR] + [a.colour for a in areas]
             per_vertex = np.repeat(np.array([c[:3] for c in colours], dtype=float),
                                    [3 * len(p.indices) for p in parts], axis=0)
-            solid = _LitSolid(gm.merge_tris(parts), per_vertex)
-            self._solids["decor"] = solid
-            return solid.mesh
+            self._decor_solid = _LitSolid(gm.merge_tris(parts), per_vertex)
+            return self._decor_solid.mesh
         parts = [gm.floor_grid_lines(rect), gm.rect_lines(rect, 0.0)]
         parts += [gm.rect_lines(a.rect, AREA_LIFT_M) for a in areas]
         colours = [FLOOR_LINE_COLOUR, FLOOR_EDGE_COLOUR] + [a.colour for a in areas]
@@ -165,8 +165,8 @@ class StaticScene:
             self.scene.set_pose(self.camera_node, camera.camera2world())
             self.to_light = key_light(camera)
             self._camera_key = camera_key
-            if self.solid:
-                self._solids["decor"].relight(self.to_light, np.eye(3))
+            if self._decor_solid is not None:
+                self._decor_solid.relight(self.to_light, np.eye(3))
         for prop in frame.props.values():
             node = self.prop_nodes[prop.name]
             held = bool(prop.held_by)
