@@ -71,6 +71,9 @@ def test_valid_scene_loads_and_runs(tmp_path):
     (("- {at: 0, actor: ann, skill: wave}", "- {at: 0, camera: top}"), 13, 5, "unknown camera 'top'"),
     # bad prop kind
     (("kind: counter", "kind: countre"), 6, 5, "counter"),
+    # a walk's face that names nothing ("" is none, a point is a point)
+    (("skill: wave}", "skill: walk_to, args: ['1,3'], params: {face: glas}}"), 13, 5,
+     "face 'glas' is no actor, prop or area at frame 0; did you mean glass"),
 ])
 def test_invalid_scenes_are_located(tmp_path, edit, line, col, match):
     old, new = edit
@@ -88,6 +91,12 @@ def test_unknown_limb_in_bend_and_unknown_target(tmp_path):
     e = _error(tmp_path, BASE + "  - {at: 2, actor: ann, skill: turn_head, args: [40]}\n"
                                 "  - {at: 3, actor: ann, skill: nod_times, params: {tims: 2}}\n")
     assert e.line == 15 and "no parameter 'tims'; did you mean times" in str(e)
+
+
+def test_a_walk_with_no_face_or_a_point_face_loads(tmp_path):
+    for face in ('""', "'3,0'", "counter"):
+        _load(tmp_path, BASE.replace("skill: wave}",
+                                     f"skill: walk_to, args: ['-2,3'], params: {{face: {face}}}}}"))
 
 
 def test_yaml_is_loaded_safely(tmp_path):

@@ -14,6 +14,7 @@ from bas.export.track import PoseTrack
 from bas.geometry import yaw_deg_of
 from bas.motion import SkillError
 from bas.planning import Circle, Rect
+from bas.simulate import World
 from bas.skills.walking import (MAX_STRIDE_DEG, STAND_GAP_M, default_stage, step_length_m,
                                 swing_targets, walking_speed_mps)
 
@@ -377,10 +378,14 @@ def test_walk_to_a_point_facing_something_arrives_facing_it(world):
     # the last swings before closing the feet are no turns in place
     assert all(abs(t) < 30.0 for t in _swing_turns(arrays, "ann")[-3:])
     _check_feet(arrays, "ann")
-    # near: a walk that need only get roughly there ends within it
-    arrays, done = _world_after(world, [("ann", "walk_to", "0,0", 0, 1.0, 300, "", 0.3)])
-    assert done["ann"].ok
-    assert 0.0 <= np.hypot(*_body_xz(arrays, "ann")[-1]) < 0.3
+    # near: a walk that need only get roughly there ends within it, a swing sooner than one
+    # that must land on the goal (within ARRIVE_M)
+    for near, frames, (lo, hi) in ((0.0, 50, (0.0, 0.06)), (0.3, 35, (0.06, 0.3))):
+        w = World(fps=25)
+        w.create_actor("ann", position=(0.0, 0.0))
+        arrays, done = _world_after(w, [("ann", "walk_to", "1.6,0", 0, 1.0, 300, "", near)])
+        assert done["ann"].ok and done["ann"].frame == frames, (near, done["ann"].frame)
+        assert lo <= np.hypot(*(_body_xz(arrays, "ann")[-1] - (1.6, 0.0))) < hi
 
 
 def test_a_walker_follows_one_walking_ahead_without_a_detour(world):
@@ -393,6 +398,47 @@ def test_a_walker_follows_one_walking_ahead_without_a_detour(world):
     assert gap.min() >= 2 * RADIUS
     assert np.abs(_body_xz(arrays, "bob")[:, 1]).max() < 0.3  # no way round her
     assert np.hypot(*(_body_xz(arrays, "bob")[-1] - (7.0, 0.0))) < 0.15
+
+
+@pytest.mark.parametrize("kwargs, match", [
+    (dict(near=float("nan")), "near must be a distance in metres >= 0"),
+    (dict(near=-1.0), "near must be a distance in metres >= 0"),
+    (dict(face_tol=float("inf")), "face_tol must be an angle in degrees >= 0"),
+    (dict(face="tabel"), "walk_to face 'tabel'"),
+])
+def test_walk_to_refuses_bad_arrival_parameters(world, kwargs, match):
+    world.create_actor("ann", position=(0.0, 0.0))
+    with pytest.raises(SkillError, match=match):
+        world.run_skill("ann", "walk_to", "3,0", **kwargs)
+
+
+def test_walk_to_facing_a_point_at_its_goal_fails_clearly(world):
+    # there is no way to face a point under one's own feet: say so rather than spin there
+    world.create_actor("ann", position=(0.0, 0.0))
+    _, done = _world_after(world, [("ann", "walk_to", "3,0", 0, 1.0, 300, "3,0.1")])
+    assert not done["ann"].ok and "is at the goal" in done["ann"].reason
+    assert np.hypot(*world.cast.actor("ann").position()) < 0.01  # it did not set off
+
+
+def test_a_follower_making_for_the_leaders_spot_does_not_push_it_past_its_goal(world):
+    # bob walks behind ann to a spot just short of hers, then to hers: ann still stops on her
+    # goal as if alone (no overshoot); bob, the later one, stops behind her or waits for the
+    # spot (and gives up) rather than push her on
+    alone = World(fps=25)
+    alone.create_actor("ann", position=(0.0, 0.0))
+    arrays, done = _world_after(alone, [("ann", "walk_to", "5,0")])
+    frames_alone = done["ann"].frame
+    for bob_goal in ("4,0", "4.6,0"):
+        w = World(fps=25)
+        w.create_actor("ann", position=(0.0, 0.0))
+        w.create_actor("bob", position=(-1.3, 0.0))
+        arrays, done = _world_after(w, [("ann", "walk_to", "5,0"), ("bob", "walk_to", bob_goal)])
+        ann = _body_xz(arrays, "ann")
+        assert done["ann"].ok and done["ann"].frame == frames_alone, bob_goal
+        assert ann[:, 0].max() < 5.0 + 0.05, bob_goal
+        gap = np.hypot(*(ann - _body_xz(arrays, "bob")).T)
+        assert gap.min() >= 2 * RADIUS, bob_goal
+    assert not done["bob"].ok and "occupied by 'ann'" in done["bob"].reason
 
 
 def test_a_walker_lets_one_walking_across_pass_rather_than_go_far_round(world):

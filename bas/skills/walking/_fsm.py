@@ -8,15 +8,15 @@ from itertools import pairwise
 
 import numpy as np
 
-from bas.motion import SkillContext
+from bas.motion import SkillContext, SkillError
 from bas.planning import PlanResult, path_length, plan_path, segment_is_free
 from bas.skills.registry import procedure
 from bas.skills.walking._gait import MAX_TURN_DEG, _wrap, leg_length_m, step_length_m
 from bas.skills.walking._obstacles import (_actor_circle, _Clearance, _inside_any,
                                            prop_obstacles)
 from bas.skills.walking._targets import _Target
-from bas.skills.walking._walker import (_INTENTS, _SAMPLES_PER_STAGE, _SWEEP_SWINGS,
-                                        PATH_MARGIN_M, _Walker)
+from bas.skills.walking._walker import (_INTENTS, _SAMPLES_PER_STAGE, _STANDING,
+                                        _SWEEP_SWINGS, PATH_MARGIN_M, _Walker)
 
 #: Extra gap (m) the walker keeps from other actors' bounding circles.
 PERSONAL_M = 0.05
@@ -122,6 +122,9 @@ class _WalkTo(_Walker):
         for goal, face in goals:
             if self.face_target is not None:
                 face = self.face_target.facing_point(goal, self.face_target.centre())
+                if float(np.hypot(*(np.asarray(face) - goal))) < self.radius:
+                    return (f"face {self.face_target.text!r} is at the goal (within the body's "
+                            f"radius, {self.radius:.2f} m): there is no way to face it there")
             known, occupants = set(), set()
             if self.target.kind == "actor":
                 known.add(self.target.other.name)
@@ -306,6 +309,11 @@ class _WalkTo(_Walker):
         it no longer leads and is planned round like anyone else."""
         if self.target.kind == "actor" and self.target.other.name == name:
             return False
+        o = self.world.cast.actors[name]
+        if self.goal is not None and o.planned_path and float(np.hypot(*(
+                np.asarray(o.planned_path[-1]) - self.goal))) < (
+                o.radius + self.radius + PERSONAL_M):
+            return False  # both make for one spot: not a leader but a rival (the later waits)
         v = self.velocity.get(name)
         if v is None or float(np.hypot(*v)) < 1e-3:
             return False  # standing still: an obstacle
@@ -320,9 +328,12 @@ class _WalkTo(_Walker):
 
     def walking_on(self, name: str) -> bool:
         """Whether actor ``name`` is walking on: the swing it published moves it by more than
-        5 cm. One that has just stopped to let this walker pass (it published standing) does
-        not count, so that two walkers do not both stand and wait for each other."""
-        intent = _INTENTS.get(self.world.cast.actors[name])
+        5 cm. One that stands waiting (``_STANDING``: it is only closing its feet) does not
+        count, so that two walkers do not both stand and wait for each other."""
+        o = self.world.cast.actors[name]
+        if _STANDING.get(o, -1) > self.world.time:
+            return False
+        intent = _INTENTS.get(o)
         if intent is None or intent[0][-1] <= self.world.time:
             return False
         pts = intent[1]
@@ -624,7 +635,13 @@ class _WalkTo(_Walker):
             beyond = (f - now)[:, None]
         if not np.any(v):
             return (at,)
-        return (at, at + beyond * v)
+        ahead = beyond * v
+        if o.planned_path:  # on at its velocity, but not past the goal it planned (public)
+            speed = float(np.hypot(*v))
+            to_goal = np.maximum((np.asarray(o.planned_path[-1]) - at) @ (v / speed), 0.0)
+            ahead = ahead * np.minimum(1.0, to_goal / np.maximum(beyond[:, 0] * speed,
+                                                                1e-12))[:, None]
+        return (at, at + ahead)
 
     def arrive(self, ctx: SkillContext) -> None:
         if self.face is not None and self.face_swings < 8:
@@ -668,7 +685,16 @@ def walk_to(ctx: SkillContext, target: str, stage: int = 0, stride: float = 1.0,
     start first). Fails (``ctx.fail``) when the goal is inside an obstacle, no path exists, or
     after ``max_swings`` swings; the feet are closed first.
     """
+    for pname, value, unit in (("near", near, "a distance in metres"),
+                               ("face_tol", face_tol, "an angle in degrees")):
+        if not math.isfinite(float(value)) or float(value) < 0.0:
+            raise SkillError(f"walk_to: {pname} must be {unit} >= 0, got {value!r}")
     t = _Target(ctx.world, ctx.actor.name, str(target))
-    f = _Target(ctx.world, ctx.actor.name, str(face)) if str(face) else None
+    f = None
+    if str(face):
+        try:
+            f = _Target(ctx.world, ctx.actor.name, str(face))
+        except SkillError as e:
+            raise SkillError(f"walk_to face {str(face)!r}: {e}") from None
     w = _WalkTo(ctx, t, stage, stride, max_swings, face=f, near=near, face_tol=face_tol)
     w.start(ctx)

@@ -26,6 +26,9 @@ _SWEEP_SWINGS = 2  # how far ahead (in swings) a walking actor is kept out of th
 
 # What each walking actor will do during its current swing: (frames, (N, 2) floor points).
 _INTENTS: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
+# Actors standing to wait (for a way to clear, or to let someone pass): the frame until which
+# they stand. Their published track only closes the feet, which is no walking on.
+_STANDING: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
 
 
 class _Walker:
@@ -129,6 +132,8 @@ class _Walker:
                 f0, p0 = self.seen[n]
                 if 0 < now - f0 <= 12 * self.stage:
                     v = (p - p0) / (now - f0)
+            if _STANDING.get(o, -1) > now:
+                v = np.zeros(2)  # waiting: closing its feet, not walking
             if v is None:
                 intent = _INTENTS.get(o)
                 if intent is not None and intent[0][-1] > now and intent[0][-1] > intent[0][0]:
@@ -165,6 +170,7 @@ class _Walker:
     def swing(self, ctx: SkillContext, side: str, forward: float, turn: float,
               sideways: float = 0.0, then: Callable | None = None) -> None:
         self.swings += 1
+        _STANDING.pop(self.actor, None)
         if sideways == 0.0:
             _, track = self.simulate(side, [(forward, turn)])
             n = _SAMPLES_PER_STAGE
@@ -196,6 +202,7 @@ class _Walker:
             self.stop(ctx, fail=f"{why}; gave up after waiting {_MAX_WAITS} times")
             return
         self.publish(np.array([float(self.stage)]), self.rest()[0][None])
+        _STANDING[self.actor] = self.world.time + 3 * self.stage
         if not self.feet_down():
             ctx.run("walk_stop", self.stage)
         ctx.save_callback(3 * self.stage, then=self.decide)
