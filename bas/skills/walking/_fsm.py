@@ -292,7 +292,8 @@ class _WalkTo(_Walker):
         goal = self.goal
         left = float(np.hypot(*(self.path[self.i] - pos))) + sum(
             float(np.hypot(*(b - a))) for a, b in pairwise(self.path[self.i:]))
-        if left < float(np.hypot(*(goal - pos))) + 0.3:
+        lead_in = LEAD_IN_M if self.face_target is not None else 0.0  # longer by design
+        if left < float(np.hypot(*(goal - pos))) + 0.3 + lead_in:
             return False
         cast = self.world.cast
         grown = [self.actor_obstacle(n).grown(self.clearance) for n in sorted(self.known)
