@@ -39,6 +39,10 @@ class RenderOptions:
     curves: Path | None = None
     platform: str | None = None
     draw: bool = True  # False: simulate and export only
+    # PNG frames compressed and written on a thread while the next frame is drawn (~1.6x
+    # faster on two cores); bas-batch's workers write in their own thread instead, since the
+    # pool's workers are what spreads a batch over the cores
+    background_writes: bool = True
 
 
 @dataclass
@@ -97,7 +101,7 @@ def render_scene(scene: LoadedScene, opts: RenderOptions, renderer=None,
         else:
             renderer.resize(*opts.size)
         writer = (Mp4Writer(out, scene.spec.fps, opts.size) if opts.format == "mp4"
-                  else PngSequenceWriter(out))
+                  else PngSequenceWriter(out, background=opts.background_writes))
     states = []
     with writer if writer is not None else contextlib.nullcontext():  # atomic: abort on error
         done = 0

@@ -13,6 +13,7 @@ and names them in the assertion message.
 from __future__ import annotations
 
 import os
+import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -472,19 +473,20 @@ def test_mp4_rejects_wrong_frames_and_empty_video(tmp_path):
         Mp4Writer(tmp_path / "b.mp4", fps=0, size=(64, 48))
 
 
-def test_png_sequence_replaces_old_output_only_on_success(tmp_path):
+@pytest.mark.parametrize("background", [False, True])
+def test_png_sequence_replaces_old_output_only_on_success(tmp_path, background):
     out = tmp_path / "frames"
     out.mkdir()
     (out / "frame_00001.png").write_bytes(b"old")
     (out / "stale.txt").write_text("from an older render")
     frames = _frames(3)
     with pytest.raises(ZeroDivisionError):
-        with PngSequenceWriter(out) as writer:
+        with PngSequenceWriter(out, background=background) as writer:
             writer.write(frames[0])
             1 / 0
     assert sorted(p.name for p in tmp_path.iterdir()) == ["frames"]
     assert (out / "frame_00001.png").read_bytes() == b"old"
-    with PngSequenceWriter(out) as writer:
+    with PngSequenceWriter(out, background=background) as writer:
         for frame in frames:
             writer.write(frame)
         assert (out / "frame_00001.png").read_bytes() == b"old"  # not yet
@@ -493,6 +495,24 @@ def test_png_sequence_replaces_old_output_only_on_success(tmp_path):
         "frame_00001.png", "frame_00002.png", "frame_00003.png"]
     for i, frame in enumerate(frames, start=1):
         np.testing.assert_array_equal(np.asarray(Image.open(out / f"frame_{i:05d}.png")), frame)
+
+
+def test_png_written_in_background_is_the_same_and_reports_a_failure(tmp_path):
+    frames = _frames(12)
+    for name, background in (("sync", False), ("bg", True)):
+        with PngSequenceWriter(tmp_path / name, background=background) as writer:
+            for frame in frames:
+                writer.write(frame)
+    for i in range(1, 13):
+        assert ((tmp_path / "sync" / f"frame_{i:05d}.png").read_bytes()
+                == (tmp_path / "bg" / f"frame_{i:05d}.png").read_bytes())
+    # the thread's failure (its folder gone) comes back by close, and nothing appears
+    writer = PngSequenceWriter(tmp_path / "broken", background=True)
+    shutil.rmtree(writer._tmp)  # its hidden folder is gone: the thread's save fails
+    writer.write(frames[0])
+    with pytest.raises(RuntimeError, match="writing a frame failed"):
+        writer.close()
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["bg", "sync"]
 
 
 def test_png_writer_rejects_bad_frames(tmp_path):

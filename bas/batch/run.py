@@ -159,7 +159,8 @@ def run_variant(job: Job) -> VariantResult:
         spec = scene.spec.render
         out = folder if spec.format == "png" else folder / f"{job.name}.mp4"
         opts = RenderOptions(out=out, format=spec.format, camera=camera, style=spec.style,
-                             size=tuple(spec.size), track=folder / TRACK, platform=job.platform)
+                             size=tuple(spec.size), track=folder / TRACK, platform=job.platform,
+                             background_writes=False)  # the pool spreads the work
         with _JOB_LOCK:
             renderer = _renderer_for(spec.style, spec.size, spec.background,
                                      scene_floor_rect(scene), job.platform)

@@ -41,6 +41,42 @@ def _check_frame(frame, size: tuple[int, int] | None, who: str) -> np.ndarray:
     return np.ascontiguousarray(a)
 
 
+class _Feeder:
+    """A thread that hands queued items to ``fn`` in order, so that the caller's next frame
+    overlaps with this one's compression or pipe write (both release the GIL). The queue holds
+    at most ``maxsize`` items (memory bound); after the first error the rest are dropped and the
+    error is kept for :meth:`check`."""
+
+    def __init__(self, fn, maxsize: int, name: str) -> None:
+        self._fn = fn
+        self._queue: queue.Queue = queue.Queue(maxsize=max(1, int(maxsize)))
+        self.error: BaseException | None = None
+        self._thread = threading.Thread(target=self._run, name=name, daemon=True)
+        self._thread.start()
+
+    def _run(self) -> None:
+        while True:
+            item = self._queue.get()
+            if item is None:
+                return
+            if self.error is not None:
+                continue  # drain after a failure
+            try:
+                self._fn(item)
+            except BaseException as exc:  # reported by the next put, check or finish
+                self.error = exc
+
+    def put(self, item) -> None:
+        self._queue.put(item)
+
+    def finish(self, error: BaseException | None = None) -> None:
+        """Wait for the queued items (all dropped if ``error`` is given, which is kept)."""
+        if error is not None and self.error is None:
+            self.error = error
+        self._queue.put(None)
+        self._thread.join()
+
+
 class PngSequenceWriter:
     """Writes ``out_dir/frame_00001.png, ...``; the folder appears only on success.
 
@@ -50,6 +86,12 @@ class PngSequenceWriter:
         The folder to create (or replace, on success). Its parent is created if needed.
     compress_level : int
         zlib level 0-9 for PIL (6 is PIL's default; 1 is about twice as fast, larger files).
+    background : bool
+        Compress and write on a thread, so that the next frame is drawn meanwhile (Pillow
+        releases the GIL while compressing; ~1.6x faster renders to PNG on two cores). A frame
+        passed to :meth:`write` must not be changed afterwards (the renderer returns a new
+        array each frame). An error on that thread is raised by the next ``write`` or by
+        ``close``; either way nothing is moved into place.
 
     Raises
     ------
@@ -57,7 +99,9 @@ class PngSequenceWriter:
         If ``out_dir`` exists and is not a folder.
     """
 
-    def __init__(self, out_dir, compress_level: int = 6) -> None:
+    QUEUE_FRAMES = 8  # frames waiting for the background thread, at most
+
+    def __init__(self, out_dir, compress_level: int = 6, background: bool = False) -> None:
         self.path = Path(out_dir)
         if self.path.exists() and not self.path.is_dir():
             raise ValueError(f"PngSequenceWriter: {self.path} exists and is not a folder")
@@ -68,29 +112,56 @@ class PngSequenceWriter:
         self._count = 0
         self._size: tuple[int, int] | None = None
         self._done = False
+        self._feeder = (_Feeder(self._save, self.QUEUE_FRAMES, "bas-png-writer")
+                        if background else None)
 
     @property
     def frames_written(self) -> int:
         return self._count
 
-    def write(self, frame) -> Path:
-        """Add one frame; returns the name it will have in ``out_dir`` once closed."""
+    def _save(self, item) -> None:
         from PIL import Image
 
+        name, a = item
+        Image.fromarray(a).save(self._tmp / name, compress_level=self._compress_level)
+
+    def _raise_feeder_error(self) -> None:
+        if self._feeder is not None and self._feeder.error is not None:
+            err = self._feeder.error
+            raise RuntimeError(f"PngSequenceWriter: writing a frame failed: {err}") from err
+
+    def write(self, frame) -> Path:
+        """Add one frame; returns the name it will have in ``out_dir`` once closed."""
         if self._done:
             raise RuntimeError("PngSequenceWriter.write: the writer is closed")
+        self._raise_feeder_error()
         a = _check_frame(frame, self._size, "PngSequenceWriter")
         self._size = (a.shape[1], a.shape[0])
         self._count += 1
         name = f"frame_{self._count:05d}.png"
-        Image.fromarray(a).save(self._tmp / name, compress_level=self._compress_level)
+        if self._feeder is not None:
+            self._feeder.put((name, a))
+        else:
+            self._save((name, a))
         return self.path / name
 
     def close(self) -> None:
-        """Move the finished sequence into place, replacing an older ``out_dir``."""
+        """Move the finished sequence into place, replacing an older ``out_dir``.
+
+        Raises
+        ------
+        RuntimeError
+            If writing a frame on the background thread failed (nothing is moved then)."""
         if self._done:
             return
         self._done = True
+        if self._feeder is not None:
+            self._feeder.finish()
+            try:
+                self._raise_feeder_error()
+            except RuntimeError:
+                shutil.rmtree(self._tmp, ignore_errors=True)
+                raise
         old = None
         if self.path.exists():
             old = Path(tempfile.mkdtemp(prefix=f".{self.path.name}.", suffix=".old",
@@ -102,6 +173,8 @@ class PngSequenceWriter:
 
     def abort(self) -> None:
         """Throw away what was written; ``out_dir`` (and any older output there) is untouched."""
+        if self._feeder is not None and not self._done:
+            self._feeder.finish(error=_Abort())  # drop what is still queued
         self._done = True
         shutil.rmtree(self._tmp, ignore_errors=True)
 
@@ -176,38 +249,25 @@ class Mp4Writer:
         # QUEUE_BYTES of frames: enough that the renderer does not wait while ffmpeg starts
         # (x264's set-up takes ~20-40 ms, several frames' time), bounded in memory.
         frame_bytes = 3 * width * height
-        self._queue: queue.Queue = queue.Queue(maxsize=max(2, self.QUEUE_BYTES // frame_bytes))
-        self._error: BaseException | None = None
-        self._feeder = threading.Thread(target=self._feed, name="bas-mp4-feeder", daemon=True)
-        self._feeder.start()
+        self._feeder = _Feeder(self._gen.send, max(2, self.QUEUE_BYTES // frame_bytes),
+                               "bas-mp4-feeder")
 
-    def _feed(self) -> None:
-        while True:
-            frame = self._queue.get()
-            if frame is None:
-                return
-            if self._error is not None:
-                continue  # drain after a failure
-            try:
-                self._gen.send(frame)
-            except BaseException as exc:  # reported by the next write or close
-                self._error = exc
-
-    def _stop_feeder(self) -> None:
-        self._queue.put(None)
-        self._feeder.join()
+    def _raise_feeder_error(self) -> None:
+        if self._feeder.error is not None:
+            err = self._feeder.error
+            raise RuntimeError(f"Mp4Writer: ffmpeg failed: {err}") from err
 
     @property
     def frames_written(self) -> int:
         return self._count
 
     def write(self, frame) -> None:
-        """Send one (height, width, 3) uint8 frame to ffmpeg."""
+        """Send one (height, width, 3) uint8 frame to ffmpeg (from a thread: the frame must not
+        be changed afterwards; the renderer returns a new array each frame)."""
         if self._done:
             raise RuntimeError("Mp4Writer.write: the writer is closed")
-        if self._error is not None:
-            raise RuntimeError(f"Mp4Writer: ffmpeg failed: {self._error}") from self._error
-        self._queue.put(_check_frame(frame, self.size, "Mp4Writer"))
+        self._raise_feeder_error()
+        self._feeder.put(_check_frame(frame, self.size, "Mp4Writer"))
         self._count += 1
 
     def close(self) -> None:
@@ -221,10 +281,9 @@ class Mp4Writer:
         if self._done:
             return
         self._done = True
-        self._stop_feeder()
+        self._feeder.finish()
         try:
-            if self._error is not None:
-                raise RuntimeError(f"Mp4Writer: ffmpeg failed: {self._error}") from self._error
+            self._raise_feeder_error()
             self._gen.close()  # waits for ffmpeg to finish the file
         except BaseException:
             self._partial.unlink(missing_ok=True)
@@ -240,8 +299,7 @@ class Mp4Writer:
         if self._done:
             return
         self._done = True
-        self._error = self._error or _Abort()  # the feeder drops what is still queued
-        self._stop_feeder()
+        self._feeder.finish(error=_Abort())  # drop what is still queued
         try:
             self._gen.throw(_Abort())
         except (_Abort, StopIteration):
