@@ -49,7 +49,7 @@ def main(argv: list[str] | None = None, stdin=None, stdout=None) -> int:
             print("bas-session: --size is WxH and --camera-eye x,y,z", file=sys.stderr)
             return 2
         renderer = Renderer(w, h, style=args.style)
-        writer = PngSequenceWriter(args.render)
+        writer = PngSequenceWriter(args.render, background=True)  # draw while compressing
         camera = Camera("session", "perspective", eye, (0.0, 0.8, 0.0))
     with writer if writer is not None else contextlib.nullcontext():  # atomic frames
         for line in stdin:
