@@ -254,6 +254,36 @@ def test_killed_batch_resumes_and_skips_completed(tmp_path, capsys):
     assert "8 variants: " in table and " 0 failed" in table
 
 
+def _render_or_die(job):
+    """A job function for a pool: the variant with bob at (-1, 0) kills its worker."""
+    import os
+
+    from bas.batch.run import run_variant
+
+    if "position--1x" in job.name:
+        os._exit(3)  # as a segfault or the OOM killer would: no result, the pool breaks
+    return run_variant(job)
+
+
+def test_a_worker_that_dies_loses_only_its_own_variant(tmp_path):
+    # one variant kills its worker: the jobs lost with that pool are run again, each alone,
+    # so the others are rendered and only the killer is reported failed
+    from bas.batch.run import _run_pool, jobs_for
+
+    path = _files(tmp_path, "base: tiny.yaml\nout: out\nmatrix:\n"
+                            "  actors[name=bob].position: [[0, 0], [-1, 0], [1, 0], [0, 1]]\n")
+    batch = load_variants(path)
+    jobs = jobs_for(batch)
+    got = []
+    _run_pool(jobs, 2, None, got.append, run=_render_or_die)
+    status = {r.name: r.status for r in got}
+    assert sorted(status) == sorted(j.name for j in jobs)
+    killer = [n for n in status if "position--1x" in n]
+    assert len(killer) == 1 and status[killer[0]] == "failed"
+    assert all(st == "done" for n, st in status.items() if n not in killer)
+    assert "worker process died" in next(r.error for r in got if r.name == killer[0])
+
+
 def test_invalid_variant_fails_alone(tmp_path, capsys):
     text = ("base: tiny.yaml\nout: out\nmatrix:\n  render.size:\n    - [64, 48]\n"
             "    - [-64, 48]\n  render.style: [wireframe]\ninclude:\n"

@@ -224,24 +224,44 @@ def _failed(job: Job, exc: BaseException) -> VariantResult:
                          traceback="".join(traceback.format_exception(exc)))
 
 
-def _run_pool(jobs, workers: int, warm, on_result) -> None:
+def _pool_round(jobs, workers: int, warm, on_result, run) -> list:
+    """Run ``jobs`` on a fresh pool; return the jobs lost with a worker that died (a crash,
+    the OOM killer) instead of failing them."""
     import multiprocessing
+    from concurrent.futures.process import BrokenProcessPool
 
     cores = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count()
     ctx = multiprocessing.get_context("spawn")  # never fork a process that may hold GL state
     pool = ProcessPoolExecutor(workers, mp_context=ctx, initializer=_init_worker,
                                initargs=(os.getpid(), max(1, (cores or 1) // workers), warm))
+    lost = []
     try:
-        futures = {pool.submit(run_variant, job): job for job in jobs}
+        futures = {pool.submit(run, job): job for job in jobs}
         for fut in as_completed(futures):
             try:
                 on_result(fut.result())
-            except Exception as e:  # the worker process died (BrokenProcessPool)
+            except BrokenProcessPool:
+                lost.append(futures[fut])
+            except Exception as e:  # the job could not even be handed over
                 on_result(_failed(futures[fut], e))
     except BaseException:
         pool.shutdown(wait=False, cancel_futures=True)
         raise
     pool.shutdown(wait=True)
+    return lost
+
+
+def _run_pool(jobs, workers: int, warm, on_result, run=None) -> None:
+    """The local pool. When a worker process dies, every job of that pool still running or
+    waiting is lost with it: those are run again, each alone in a fresh one-worker pool, so
+    only a variant that itself kills its worker is reported failed."""
+    run = run or run_variant
+    lost = _pool_round(jobs, workers, warm, on_result, run)
+    for job in sorted(lost, key=lambda j: j.name):
+        for again in _pool_round([job], 1, warm, on_result, run):
+            on_result(VariantResult(again.name, "failed", error=(
+                "its worker process died while rendering it, twice (a crash or the OOM "
+                "killer; the system log says which)")))
 
 
 def _run_dask(jobs, address: str, on_result) -> None:
