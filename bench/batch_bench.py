@@ -1,10 +1,15 @@
 """Batch rendering: how much a second worker process buys.
 
-``batch_speedup_2_workers``: the wall time of one batch of 8 variants (200 frames each at
-320x240, half wireframe and half shaded, three actors) rendered by a pool of 1 worker process,
-over the same batch by a pool of 2 (goal >= 1.7 on a 2-core machine). Both runs use a spawned
-process pool and are timed from the call to ``run_batch`` to its return, so both include the
-workers' start-up (imports and the GL context, ~2 s) and writing every PNG and track. Each run
+``batch_speedup_2_workers``: the wall time of one batch of 8 variants of the shipped bar
+scenario (``scenes/bar.yaml``, all 500 frames at 320x240, PNG frames and the pose track:
+wireframe and shaded x the overview and the top camera x two glass colours) rendered by a pool
+of 1 worker process, over the same batch by a pool of 2 (goal >= 1.7 on a 2-core machine): the
+kind of batch the issue's users run overnight, one variant ~4 s of work.
+``..._small_variants``: the same for 8 tiny variants of a gesture scene (200 frames, 320x240,
+~1.2 s each), where a pool's fixed costs weigh most: ~1.3 s for a worker to start (imports,
+the GL context) and ~0.3 s to stop, paid once by either pool.
+Both runs use a spawned process pool and are timed from the call to ``run_batch`` to its
+return, so both include the workers' start-up and writing every PNG and track. Each run
 renders into a fresh folder (no variant is skipped); the runs alternate and each figure is the
 best of ``REPEATS``, since other load on a shared machine can only slow a run down (with one
 of two cores busy elsewhere the speedup drops to ~1.1). The workers' CPU seconds (user + sys,
@@ -54,6 +59,18 @@ matrix:
   actors[name=bob].position: [[0, 0], [0, -1], [0.5, 0.5], [-0.5, 0.5]]
 """
 
+BAR = Path(__file__).resolve().parents[1] / "scenes" / "bar.yaml"
+
+BAR_VARIANTS = f"""\
+base: {BAR}
+name: bar-bench
+render: {{size: [320, 240], format: png}}
+matrix:
+  render.style: [wireframe, shaded]
+  render.camera: [overview, top]
+  props[name=glass1].colour: [[0.70, 0.85, 0.95], [0.95, 0.80, 0.50]]
+"""
+
 REPEATS = 2
 
 
@@ -62,11 +79,11 @@ def _cpu_children() -> float:
     return r.ru_utime + r.ru_stime
 
 
-def _time_batch(folder: Path, workers: int, k: int) -> tuple[float, float]:
+def _time_batch(variants: Path, workers: int, k: int) -> tuple[float, float]:
     """(wall seconds, CPU seconds of the workers) of one batch on a fresh pool."""
     from bas.batch import load_variants, run_batch
 
-    batch = load_variants(folder / "variants.yaml", out=folder / f"out{workers}_{k}")
+    batch = load_variants(variants, out=variants.parent / f"out{workers}_{k}")
     cpu, t0 = _cpu_children(), time.perf_counter()
     report = run_batch(batch, workers=workers, in_process=False)
     seconds = time.perf_counter() - t0
@@ -76,21 +93,32 @@ def _time_batch(folder: Path, workers: int, k: int) -> tuple[float, float]:
     return seconds, _cpu_children() - cpu
 
 
-def run(repeats: int = REPEATS) -> list[tuple[str, float, str]]:
+def _speedup(variants: Path, repeats: int) -> tuple[tuple[float, float], tuple[float, float]]:
     one, two = [], []
+    for k in range(repeats):  # alternated, best of each: other load on the machine only
+        one.append(_time_batch(variants, 1, k))  # ever slows a run down
+        two.append(_time_batch(variants, 2, k))
+    return min(one), min(two)
+
+
+def run(repeats: int = REPEATS) -> list[tuple[str, float, str]]:
     with tempfile.TemporaryDirectory(prefix="bas-batch-bench-") as tmp:
-        folder = Path(tmp)
-        (folder / "bench.yaml").write_text(SCENE)
-        (folder / "variants.yaml").write_text(VARIANTS)
-        for k in range(repeats):  # alternated, best of each: other load on the machine only
-            one.append(_time_batch(folder, 1, k))  # ever slows a run down
-            two.append(_time_batch(folder, 2, k))
-    (one, cpu1), (two, cpu2) = min(one), min(two)
+        bar, small = Path(tmp) / "bar", Path(tmp) / "small"
+        bar.mkdir()
+        small.mkdir()
+        (bar / "variants.yaml").write_text(BAR_VARIANTS)
+        (small / "bench.yaml").write_text(SCENE)
+        (small / "variants.yaml").write_text(VARIANTS)
+        (one, cpu1), (two, cpu2) = _speedup(bar / "variants.yaml", repeats)
+        (s_one, _), (s_two, _) = _speedup(small / "variants.yaml", repeats)
     return [("batch_seconds_8_variants_1_worker", one, "s"),
             ("batch_seconds_8_variants_2_workers", two, "s"),
             ("batch_worker_cpu_seconds_1_worker", cpu1, "s"),
             ("batch_worker_cpu_seconds_2_workers", cpu2, "s"),
-            ("batch_speedup_2_workers", one / two, "x")]
+            ("batch_speedup_2_workers", one / two, "x"),
+            ("batch_seconds_8_small_variants_1_worker", s_one, "s"),
+            ("batch_seconds_8_small_variants_2_workers", s_two, "s"),
+            ("batch_speedup_2_workers_small_variants", s_one / s_two, "x")]
 
 
 def main() -> int:
