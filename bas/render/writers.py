@@ -45,7 +45,7 @@ class _Feeder:
     """A thread that hands queued items to ``fn`` in order, so that the caller's next frame
     overlaps with this one's compression or pipe write (both release the GIL). The queue holds
     at most ``maxsize`` items (memory bound); after the first error the rest are dropped and the
-    error is kept for :meth:`check`."""
+    error is kept in :attr:`error`, for the writer to raise at its next write or close."""
 
     def __init__(self, fn, maxsize: int, name: str) -> None:
         self._fn = fn
@@ -63,7 +63,7 @@ class _Feeder:
                 continue  # drain after a failure
             try:
                 self._fn(item)
-            except BaseException as exc:  # reported by the next put, check or finish
+            except BaseException as exc:  # the writer raises it at its next write or close
                 self.error = exc
 
     def put(self, item) -> None:
