@@ -38,15 +38,16 @@ Layout (one concept a module; this ``__init__`` re-exports the public names):
 * ``_walker`` - the walker base class: state, swing prediction, publishing, scheduling;
 * ``_targets`` - what a walk aims at and where to stand at it;
 * ``_obstacles`` - the world's props and actors as planning obstacles, clearance checks;
-* ``_fsm`` - ``walk_to``: its finite-state machine and its choice of swing;
+* ``_fsm`` - ``walk_to``: its finite-state machine;
+* ``_choice`` - the choice of its next swing (candidates, room, score);
 * ``_skills`` - ``turn_to`` and ``step``.
 
 Importing this package registers the procedures (``@procedure``) in the Motion Library.
 """
 
 from bas.skills.walking._arms import ARM_SWING_DEG, swinging_arms
-from bas.skills.walking._fsm import (ARRIVE_M, FACE_TOL_DEG, PERSONAL_M, turn_stride_cap,
-                                     walk_to)
+from bas.skills.walking._choice import PERSONAL_M, turn_stride_cap
+from bas.skills.walking._fsm import ARRIVE_M, FACE_TOL_DEG, walk_to
 from bas.skills.walking._gait import (LIFT_KNEE_DEG, MAX_SIDE_DEG, MAX_STRIDE_DEG, MAX_TURN_DEG,
                                       RETRACT_KNEE_DEG, default_stage, leg_angles, leg_length_m,
                                       step_length_m, swing_targets, walking_speed_mps)

@@ -1,0 +1,224 @@
+"""Choosing the next swing of ``walk_to``: the candidates (leg, stride, turn), the room their
+body tracks keep from the props and from the other actors where those will be, and the score
+that picks among the safe ones (docs/walking.md, "walk_to: the finite-state machine", 6.).
+
+:class:`_SwingChoice` is the part of the walker that chooses; :class:`bas.skills.walking._fsm.
+_WalkTo` is the state machine that asks it, once per swing.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from bas.planning import segment_is_free
+from bas.skills.walking._gait import MAX_TURN_DEG
+from bas.skills.walking._obstacles import _Clearance, prop_obstacles
+from bas.skills.walking._walker import _INTENTS, _SAMPLES_PER_STAGE, PATH_MARGIN_M, _Walker
+
+#: Extra gap (m) the walker keeps from other actors' bounding circles.
+PERSONAL_M = 0.05
+_TURN_COST_M = 0.002  # landing error (m) worth one degree less turning
+_HUG_WEIGHT = 5.0  # metres of landing error worth one metre less room inside the margin
+_SAFE_M = 0.003  # the body keeps this far out of an obstacle grown by the walker's radius
+
+
+def turn_stride_cap(turn_deg: float) -> float:
+    """Largest stride fraction with a turn: 1 up to 20 degrees, none from 55 (a sharp turn is
+    made in place, so the body does not drift along the old heading: docs/walking.md)."""
+    return min(1.0, max(0.0, (55.0 - abs(turn_deg)) / 35.0))
+
+
+class _SwingChoice(_Walker):
+    """The swing choice of a walker that has a goal: needs the walker's ``world``, ``actor``,
+    ``radius``, ``stage``, ``stride``, ``velocity`` (other actors', m a frame),
+    ``exclude_props`` and ``_props_at`` (set by :class:`bas.skills.walking._fsm._WalkTo`)."""
+
+    def sample_times(self) -> np.ndarray:
+        """Frames ahead at which a candidate swing's body track is checked: ``_SAMPLES_PER_STAGE``
+        a stage over its three stages, then closing the feet (4 stages)."""
+        n = _SAMPLES_PER_STAGE
+        return np.append(np.arange(1, 3 * n + 1) * self.stage / n, 4.0 * self.stage)
+
+    def choose(self, t_want, w, prev, pos) -> tuple[str, float, float] | None:
+        """The swing (leg, forward, turn) whose landing is nearest ``w`` (and the line prev-w),
+        among those whose body track keeps out of the obstacles grown by the walker's radius and
+        of the other actors. The wanted turn is tried first, then turns steering 10, 20, 35
+        degrees either way, half of it and none; with both feet down either leg may swing.
+        ``None`` when no candidate is safe."""
+        # the room where the walker stands, and at w (how far the landing may hug the margin)
+        here = self.room(np.array([pos, self.actor.position(), w]), np.zeros(3))
+        need = min(float(here[:2].min()), _SAFE_M) - 1e-9
+        margin = min(PATH_MARGIN_M, float(here[2]))
+        times = self.sample_times()
+        seg = w - prev
+        seg_len = float(np.hypot(*seg))
+        normal = np.array([-seg[1], seg[0]]) / seg_len if seg_len > 1e-9 else np.zeros(2)
+        forced = self.forced_side()
+        sides = [forced] if forced else (["r", "l"] if t_want >= 0 else ["l", "r"])
+        # the wanted turn first, then steering round it, then less turning
+        turns = [t_want]
+        for t in (t_want + 10, t_want - 10, t_want / 2.0, t_want + 20, t_want - 20, 0.0,
+                  t_want + 35, t_want - 35):
+            t = max(-MAX_TURN_DEG, min(MAX_TURN_DEG, t))
+            if all(abs(t - u) > 2.0 for u in turns):
+                turns.append(t)
+        # a small wanted turn competes with half of it and none, at a small cost a degree
+        pooled = [t_want, t_want / 2.0, 0.0] if 2.0 < abs(t_want) < 20.0 else [t_want]
+        pool = []
+        for side in sides:
+            for t, got in zip(pooled, self.best_swings(side, pooled, w, normal, need, times,
+                                                        margin)):
+                if got is not None:
+                    pool.append((got[1] + _TURN_COST_M * abs(t), side, got[0], t))
+        if pool:
+            _, side, f, t = min(pool)
+            return (side, f, t)
+        for t in turns[1:]:
+            for side in sides:
+                got = self.best_swings(side, [t], w, normal, need, times, margin)[0]
+                if got is not None:
+                    return (side, got[0], t)
+        return None
+
+    def escape(self, pos) -> tuple[str, float, float] | None:
+        """A swing away from an obstacle the walker is pressed against (no other move was
+        safe): any turn, a short stride, whose track never enters an obstacle and whose end has
+        more room than now; the one with the most room. None when there is none."""
+        here = np.array([pos, self.actor.position()])
+        now = float(self.room(here, np.zeros(2)).min())
+        times = self.sample_times()
+        forced = self.forced_side()
+        best, best_room = None, now + 0.005
+        for side in [forced] if forced else ["r", "l"]:
+            cands = [(f * turn_stride_cap(t), float(t)) for t in np.linspace(-70, 70, 15)
+                     for f in (0.0, 0.15, 0.3)]
+            rest, track = self.simulate(side, cands)
+            track = np.concatenate([track, rest[:, None]], axis=1)
+            room = self.room(track.reshape(-1, 2), np.tile(times, len(cands)))
+            room = room.reshape(track.shape[:2])
+            for k in np.argsort(-room[:, -1]):
+                if room[k, -1] <= best_room:
+                    break
+                if room[k].min() >= min(now, 0.0) and self.track_is_free(track[k], 0.0):
+                    best, best_room = (side, cands[k][0], cands[k][1]), float(room[k, -1])
+                    break
+        return best
+
+    def best_swings(self, side, turns, w, normal, need, times,
+                    margin) -> list[tuple[float, float] | None]:
+        """For each turn ``t`` of ``turns``, the best stride (and its score) for a swing of
+        ``side`` turning ``t``, among those whose track is safe; None when none is. A coarse
+        grid of strides, then a finer one round its best; each round predicts the
+        candidates of every turn in one batch. ``margin``: how far the landing may come into
+        the planning margin unpenalised (as far as w itself is out of it)."""
+        grid_n = 9
+        state = []  # per turn: [t, cap, grid, best, still refining]
+        for t in turns:
+            cap = self.stride * turn_stride_cap(t)
+            state.append([t, cap, np.linspace(0.0, cap, grid_n), None, True])
+        for _ in range(2):  # a coarse grid, then a finer one round its best
+            live = [s for s in state if s[4]]
+            if not live:
+                break
+            cands = [(float(f), s[0]) for s in live for f in s[2]]
+            rest, track = self.simulate(side, cands)
+            track = np.concatenate([track, rest[:, None]], axis=1)  # closing the feet
+            room = self.room(track.reshape(-1, 2), np.tile(times, len(cands)))
+            room = room.reshape(track.shape[:2]).min(axis=1)
+            for i, s in enumerate(live):
+                at = slice(grid_n * i, grid_n * (i + 1))
+                found = self.pick_stride(cands[at], rest[at], track[at], room[at], w, normal,
+                                         need, margin)
+                if found is None:
+                    s[4] = False
+                    continue
+                s[3] = found
+                if s[1] == 0.0:
+                    s[4] = False
+                    continue
+                h = s[1] / 8.0
+                s[2] = np.linspace(max(0.0, found[0] - h), min(s[1], found[0] + h), grid_n)
+        return [s[3] for s in state]
+
+    def pick_stride(self, cands, rest, track, room, w, normal, need,
+                    margin) -> tuple[float, float] | None:
+        """Of a grid of candidate swings (their landings ``rest``, tracks and least room),
+        the stride and score of the best whose track is safe; None when none is."""
+        ok = room >= need
+        if not ok.any():
+            return None
+        # land near w, on the line to it, and keep out of the planning margin (as far as
+        # w itself is out of it)
+        score = (np.hypot(*(rest - w).T) + np.abs((rest - w) @ normal)
+                 + _HUG_WEIGHT * np.maximum(margin - room, 0.0))
+        score = np.where(ok, score, np.inf)
+        for k in np.argsort(score)[:4]:  # the best whose track passes exactly
+            if np.isfinite(score[k]) and self.track_is_free(track[k], need):
+                return (cands[int(k)][0], float(score[k]))
+        return None
+
+    def track_is_free(self, track: np.ndarray, need: float) -> bool:
+        """The body's track (from where it is now) as a polyline against the props grown by
+        the walker's radius, exactly (sampled points can miss a corner between them); skipped
+        while the walker is already inside (``need`` < 0)."""
+        if need < 0.0:
+            return True
+        props, clearance = self.props_in_the_way()
+        if not props:
+            return True
+        pts = np.vstack([self.actor.position()[None], track])
+        # The clearance is 1-Lipschitz: a segment whose ends both lie further from every prop
+        # than half its length cannot enter one, so only the others need the exact test.
+        room = clearance(pts)
+        half = 0.5 * np.hypot(*np.diff(pts, axis=0).T)
+        near = np.flatnonzero(np.minimum(room[:-1], room[1:]) <= half + 1e-9)
+        return all(segment_is_free(tuple(pts[i]), tuple(pts[i + 1]), props) for i in near)
+
+    def props_in_the_way(self) -> tuple[list, _Clearance]:
+        """The props in the way grown by the walker's radius, and their clearance. Nothing
+        moves while the walker decides, so they are kept for the rest of the decision (the
+        frame); :meth:`decide_on` drops them before it starts."""
+        now = self.world.time
+        if self._props_at is None or self._props_at[0] != now:
+            grown = [o.grown(self.radius) for o in prop_obstacles(self.world, self.exclude_props)]
+            self._props_at = (now, grown, _Clearance(grown))
+        return self._props_at[1], self._props_at[2]
+
+    def room(self, points: np.ndarray, frames_ahead: np.ndarray) -> np.ndarray:
+        """How far (N,) each floor point (N, 2) is, ``frames_ahead`` (N,) from now, from the
+        props in the way (grown by the walker's radius) and from the other actors where they
+        will be then (grown by both radii and ``PERSONAL_M``); negative inside."""
+        out = self.props_in_the_way()[1](points)
+        for n, o in self.world.cast.actors.items():
+            if n == self.name:
+                continue
+            gap = o.radius + self.radius + PERSONAL_M
+            for there in self.predict_other(n, frames_ahead):
+                out = np.minimum(out, np.hypot(*(points - there).T) - gap)
+        return out
+
+    def predict_other(self, name: str, frames_ahead: np.ndarray) -> tuple[np.ndarray, ...]:
+        """Where another actor may be (N, 2) ``frames_ahead`` (N,) from now: along the track it
+        published for its current swing, then either on at its present velocity or standing
+        where that track ends (both are returned, the walker keeps clear of both)."""
+        o = self.world.cast.actors[name]
+        now = self.world.time
+        v = self.velocity.get(name, np.zeros(2))
+        f = now + np.asarray(frames_ahead, float)
+        intent = _INTENTS.get(o)
+        if intent is not None and intent[0][-1] > now:
+            fr, pts = intent
+            at = np.stack([np.interp(f, fr, pts[:, 0]), np.interp(f, fr, pts[:, 1])], axis=1)
+            beyond = np.maximum(f - fr[-1], 0.0)[:, None]
+        else:
+            at = np.broadcast_to(o.position(), (len(f), 2))
+            beyond = (f - now)[:, None]
+        if not np.any(v):
+            return (at,)
+        ahead = beyond * v
+        if o.planned_path:  # on at its velocity, but not past the goal it planned (public)
+            speed = float(np.hypot(*v))
+            to_goal = np.maximum((np.asarray(o.planned_path[-1]) - at) @ (v / speed), 0.0)
+            ahead = ahead * np.minimum(1.0, to_goal / np.maximum(beyond[:, 0] * speed,
+                                                                1e-12))[:, None]
+        return (at, at + ahead)
