@@ -272,20 +272,10 @@ class _Scene:
     def _rect_entry(self, j, ax, az, dx, dz):
         """Exact slab test of segment a + t d, t in [0, 1], against rectangle j's interior."""
         lu, lw, du, dw, hu, hw = self._rect_local(j, ax, az, dx, dz)
-        if du == 0.0:
-            if abs(lu) >= hu:
-                return math.inf, 0
-            lo_u, hi_u = -math.inf, math.inf
-        else:
-            t1, t2 = (-hu - lu) / du, (hu - lu) / du
-            lo_u, hi_u = (t1, t2) if t1 < t2 else (t2, t1)
-        if dw == 0.0:
-            if abs(lw) >= hw:
-                return math.inf, 0
-            lo_w, hi_w = -math.inf, math.inf
-        else:
-            t1, t2 = (-hw - lw) / dw, (hw - lw) / dw
-            lo_w, hi_w = (t1, t2) if t1 < t2 else (t2, t1)
+        slab_u, slab_w = _slab_scalar(lu, du, hu), _slab_scalar(lw, dw, hw)
+        if slab_u is None or slab_w is None:
+            return math.inf, 0
+        (lo_u, hi_u), (lo_w, hi_w) = slab_u, slab_w
         enter = max(lo_u, lo_w, 0.0)
         if enter < min(hi_u, hi_w, 1.0):
             return enter, (1 if lo_w > lo_u else 0)
@@ -329,3 +319,13 @@ def _slab(p, dp, h, inside_axis):
     tmin = np.where(par, np.where(inside_axis, -np.inf, np.inf), tmin)
     tmax = np.where(par, np.where(inside_axis, np.inf, -np.inf), tmax)
     return tmin, tmax
+
+
+def _slab_scalar(l: float, d: float, h: float) -> tuple[float, float] | None:
+    """:func:`_slab` for one segment in plain floats (the per-segment test's fast path): the
+    interval (t_in, t_out) in which l + t d lies strictly inside (-h, h), or None when a
+    segment parallel to the axis never does."""
+    if d == 0.0:
+        return None if abs(l) >= h else (-math.inf, math.inf)
+    t1, t2 = (-h - l) / d, (h - l) / d
+    return (t1, t2) if t1 < t2 else (t2, t1)
