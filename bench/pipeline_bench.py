@@ -4,8 +4,8 @@
   of the shipped scene (``Renderer.render``, first 100 frames), best pass of several.
 * ``render_overhead_ratio``: the whole pipeline per frame (simulation from frame 0, drawing,
   read-back, MP4 encoding: ``render_scene`` to MP4, wireframe, the whole scene, through its
-  first camera) over pyrender's own time to render and read back the same
-  geometry as an already built static scene (goal <= 1.25). The baseline
+  first camera) over pyrender's own time to render and read back the same frames, each from
+  an already built static scene of that frame's geometry (goal <= 1.25). The baseline
   (``pyrender_baseline_ms``) reads back colour only, as the pipeline does, so the ratio counts
   what the simulation, the scene updates and the encoder add. pyrender's stock read-back
   (``OffscreenRenderer.render``: colour and linearised depth) is timed too
@@ -68,25 +68,31 @@ def pipeline_and_baselines_ms(scene, frames: int) -> tuple[float, float, float]:
 
     The pipeline is ``render_scene`` to MP4 with one renderer kept, as a batch worker keeps it,
     through the camera of frame 0 (so the baselines' view is the same all along). The
-    baselines render that renderer's scene as it stands after the pass: static decor and
-    props, the camera, the cast of the last frame, all uploaded."""
-    import pyrender
-
+    baselines draw the same frames, simulated beforehand: for each frame the renderer's scene
+    is brought to that frame and drawn once untimed (poses set, the cast's vertices uploaded:
+    an already built static scene of that frame's geometry), then drawn and read back again,
+    timed."""
     from bas.render import Renderer
 
-    first = next(iter(Session(scene).frames(1)))
-    camera = first.camera if first.camera in scene.cameras else None
+    states = list(Session(scene).frames(frames))
+    camera = states[0].camera if states[0].camera in scene.cameras else None
+    view = _camera(scene, states[0])
     r = Renderer(*SIZE, style="wireframe", floor=scene_floor_rect(scene),
                  background=scene.spec.render.background)
+    import pyrender  # after the renderer: it fixes the GL platform
+
     flags = pyrender.RenderFlags.FLAT
     ctx = r._context
     stock_read = types.MethodType(pyrender.Renderer._read_main_framebuffer, ctx._renderer)
 
     def draw_static() -> float:
-        t0 = time.perf_counter()
-        for _ in range(frames):
+        total = 0.0
+        for state in states:
+            r.render(state, view)  # untimed: the scene now holds this frame, uploaded
+            t0 = time.perf_counter()
             ctx.render(r._static.scene, *SIZE, flags)
-        return (time.perf_counter() - t0) / frames * 1e3
+            total += time.perf_counter() - t0
+        return total / len(states) * 1e3
 
     full = stock = colour = float("inf")
     with tempfile.TemporaryDirectory() as tmp:
