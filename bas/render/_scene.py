@@ -46,8 +46,14 @@ def _material() -> pyrender.MetallicRoughnessMaterial:
 
 def _rgba(colour, count: int) -> np.ndarray:
     """(count, 4) float32 copies of ``colour`` (3 floats in 0..1) with alpha 1."""
-    c = np.clip(np.asarray(colour, dtype=np.float32)[:3], 0.0, 1.0)
-    return np.tile(np.append(c, np.float32(1.0)), (count, 1))
+    return _rgba_rows(np.broadcast_to(np.asarray(colour, dtype=np.float32)[:3], (count, 3)))
+
+
+def _rgba_rows(rgb: np.ndarray) -> np.ndarray:
+    """(N, 4) float32: the rows of ``rgb`` (N, 3), clipped to 0..1, with alpha 1."""
+    rgba = np.ones((len(rgb), 4), dtype=np.float32)
+    rgba[:, :3] = np.clip(rgb, 0.0, 1.0)
+    return rgba
 
 
 def lines_mesh(positions: np.ndarray, colours: np.ndarray) -> pyrender.Mesh:
@@ -240,9 +246,3 @@ def cast_vertices(frame: FrameState, static: StaticScene) -> tuple[np.ndarray, n
     if not positions:
         return np.zeros((0, 3)), np.zeros((0, 4))
     return np.concatenate(positions), np.concatenate(colours)
-
-
-def _rgba_rows(rgb: np.ndarray) -> np.ndarray:
-    rgba = np.ones((len(rgb), 4), dtype=np.float32)
-    rgba[:, :3] = np.clip(rgb, 0.0, 1.0)
-    return rgba
