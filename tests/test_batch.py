@@ -284,6 +284,25 @@ def test_a_worker_that_dies_loses_only_its_own_variant(tmp_path):
     assert "worker process died" in next(r.error for r in got if r.name == killer[0])
 
 
+def test_an_error_of_the_result_callback_is_not_the_variants(tmp_path):
+    # a variant that rendered is not reported failed because the caller's callback raised:
+    # the callback's error propagates
+    from bas.batch.run import _run_pool, jobs_for
+
+    path = _files(tmp_path, "base: tiny.yaml\nout: out\nmatrix:\n"
+                            "  actors[name=bob].position: [[0, 0]]\n")
+    got = []
+
+    def on_result(result):
+        got.append(result)
+        if len(got) == 1:
+            raise KeyError("the caller's own bug")
+
+    with pytest.raises(KeyError, match="the caller's own bug"):
+        _run_pool(jobs_for(load_variants(path)), 1, None, on_result)
+    assert [r.status for r in got] == ["done"]
+
+
 def test_invalid_variant_fails_alone(tmp_path, capsys):
     text = ("base: tiny.yaml\nout: out\nmatrix:\n  render.size:\n    - [64, 48]\n"
             "    - [-64, 48]\n  render.style: [wireframe]\ninclude:\n"

@@ -239,11 +239,13 @@ def _pool_round(jobs, workers: int, warm, on_result, run) -> list:
         futures = {pool.submit(run, job): job for job in jobs}
         for fut in as_completed(futures):
             try:
-                on_result(fut.result())
+                result = fut.result()
             except BrokenProcessPool:
                 lost.append(futures[fut])
             except Exception as e:  # the job could not even be handed over
                 on_result(_failed(futures[fut], e))
+            else:  # (an error of on_result itself is not the variant's)
+                on_result(result)
     except BaseException:
         pool.shutdown(wait=False, cancel_futures=True)
         raise
