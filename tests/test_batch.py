@@ -266,8 +266,9 @@ def _render_or_die(job):
 
 
 def test_a_worker_that_dies_loses_only_its_own_variant(tmp_path):
-    # one variant kills its worker: the jobs lost with that pool are run again, each alone,
-    # so the others are rendered and only the killer is reported failed
+    # one variant kills its worker: the jobs lost with that pool are run again (together, then
+    # the ones lost again each alone), so the others are rendered and only the killer is
+    # reported failed
     from bas.batch.run import _run_pool, jobs_for
 
     path = _files(tmp_path, "base: tiny.yaml\nout: out\nmatrix:\n"

@@ -253,17 +253,19 @@ def _pool_round(jobs, workers: int, warm, on_result, run) -> list:
     return lost
 
 
-def _run_pool(jobs, workers: int, warm, on_result, run=None) -> None:
+def _run_pool(jobs, workers: int, warm, on_result, run=run_variant) -> None:
     """The local pool. When a worker process dies, every job of that pool still running or
-    waiting is lost with it: those are run again, each alone in a fresh one-worker pool, so
-    only a variant that itself kills its worker is reported failed."""
-    run = run or run_variant
+    waiting is lost with it. Those are run again together in a fresh pool (a crash by chance
+    costs one pool's start); the ones lost a second time are run each alone in a fresh
+    one-worker pool, so only a variant that itself kills its worker is reported failed."""
     lost = _pool_round(jobs, workers, warm, on_result, run)
+    if len(lost) > 1:
+        lost = _pool_round(lost, min(workers, len(lost)), warm, on_result, run)
     for job in sorted(lost, key=lambda j: j.name):
         for again in _pool_round([job], 1, warm, on_result, run):
             on_result(VariantResult(again.name, "failed", error=(
-                "its worker process died while rendering it, twice (a crash or the OOM "
-                "killer; the system log says which)")))
+                "its worker process died while rendering it alone, after its pool had lost "
+                "a worker (a crash or the OOM killer; the system log says which)")))
 
 
 def _run_dask(jobs, address: str, on_result) -> None:
