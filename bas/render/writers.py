@@ -69,6 +69,11 @@ class _Feeder:
     def put(self, item) -> None:
         self._queue.put(item)
 
+    def raise_error(self, what: str) -> None:
+        """Raise ``RuntimeError("<what>: <the thread's error>")`` if the thread failed."""
+        if self.error is not None:
+            raise RuntimeError(f"{what}: {self.error}") from self.error
+
     def finish(self, error: BaseException | None = None) -> None:
         """Wait for the queued items (all dropped if ``error`` is given, which is kept)."""
         if error is not None and self.error is None:
@@ -125,16 +130,12 @@ class PngSequenceWriter:
         name, a = item
         Image.fromarray(a).save(self._tmp / name, compress_level=self._compress_level)
 
-    def _raise_feeder_error(self) -> None:
-        if self._feeder is not None and self._feeder.error is not None:
-            err = self._feeder.error
-            raise RuntimeError(f"PngSequenceWriter: writing a frame failed: {err}") from err
-
     def write(self, frame) -> Path:
         """Add one frame; returns the name it will have in ``out_dir`` once closed."""
         if self._done:
             raise RuntimeError("PngSequenceWriter.write: the writer is closed")
-        self._raise_feeder_error()
+        if self._feeder is not None:
+            self._feeder.raise_error("PngSequenceWriter: writing a frame failed")
         a = _check_frame(frame, self._size, "PngSequenceWriter")
         self._size = (a.shape[1], a.shape[0])
         self._count += 1
@@ -158,7 +159,7 @@ class PngSequenceWriter:
         if self._feeder is not None:
             self._feeder.finish()
             try:
-                self._raise_feeder_error()
+                self._feeder.raise_error("PngSequenceWriter: writing a frame failed")
             except RuntimeError:
                 shutil.rmtree(self._tmp, ignore_errors=True)
                 raise
@@ -252,11 +253,6 @@ class Mp4Writer:
         self._feeder = _Feeder(self._gen.send, max(2, self.QUEUE_BYTES // frame_bytes),
                                "bas-mp4-feeder")
 
-    def _raise_feeder_error(self) -> None:
-        if self._feeder.error is not None:
-            err = self._feeder.error
-            raise RuntimeError(f"Mp4Writer: ffmpeg failed: {err}") from err
-
     @property
     def frames_written(self) -> int:
         return self._count
@@ -266,7 +262,7 @@ class Mp4Writer:
         be changed afterwards; the renderer returns a new array each frame)."""
         if self._done:
             raise RuntimeError("Mp4Writer.write: the writer is closed")
-        self._raise_feeder_error()
+        self._feeder.raise_error("Mp4Writer: ffmpeg failed")
         self._feeder.put(_check_frame(frame, self.size, "Mp4Writer"))
         self._count += 1
 
@@ -283,7 +279,7 @@ class Mp4Writer:
         self._done = True
         self._feeder.finish()
         try:
-            self._raise_feeder_error()
+            self._feeder.raise_error("Mp4Writer: ffmpeg failed")
             self._gen.close()  # waits for ffmpeg to finish the file
         except BaseException:
             self._partial.unlink(missing_ok=True)
