@@ -27,6 +27,7 @@ import types
 from pathlib import Path
 
 from bench.core_bench import SKILLS
+from bench.render_bench import _pass_ms, static_redraw_ms
 from bas.camera import default_camera
 from bas.pipeline import RenderOptions, render_scene, scene_floor_rect
 from bas.scene import Session, load_scene
@@ -52,62 +53,45 @@ def draw_ms(scene, states, style: str) -> float:
 
     r = Renderer(*SIZE, style=style, floor=scene_floor_rect(scene))
     r.render(states[0], _camera(scene, states[0]))
-    best = float("inf")
-    for _ in range(REPEATS):
-        t0 = time.perf_counter()
-        for s in states:
-            r.render(s, _camera(scene, s))
-        best = min(best, (time.perf_counter() - t0) / len(states) * 1e3)
+    best = min(_pass_ms(lambda s: r.render(s, _camera(scene, s)), states)
+               for _ in range(REPEATS))
     r.close()
     return best
 
 
-def pipeline_and_baselines_ms(scene, frames: int) -> tuple[float, float, float]:
+def pipeline_and_baselines_ms(scene, states) -> tuple[float, float, float]:
     """(whole pipeline, pyrender's own render + read-back, the same with the pipeline's
-    colour-only read-back) ms per frame over the first ``frames`` frames.
+    colour-only read-back) ms per frame over the frames ``states`` (frame 0 on, simulated
+    beforehand).
 
     The pipeline is ``render_scene`` to MP4 with one renderer kept, as a batch worker keeps it,
     through the camera of frame 0 (so the baselines' view is the same all along). The
-    baselines draw the same frames, simulated beforehand: for each frame the renderer's scene
-    is brought to that frame and drawn once untimed (poses set, the cast's vertices uploaded:
-    an already built static scene of that frame's geometry), then drawn and read back again,
-    timed."""
+    baselines draw the same frames, each from an already built static scene of that frame's
+    geometry (:func:`bench.render_bench.static_redraw_ms`)."""
     from bas.render import Renderer
 
-    states = list(Session(scene).frames(frames))
     camera = states[0].camera if states[0].camera in scene.cameras else None
     view = _camera(scene, states[0])
     r = Renderer(*SIZE, style="wireframe", floor=scene_floor_rect(scene),
                  background=scene.spec.render.background)
     import pyrender  # after the renderer: it fixes the GL platform
 
-    flags = pyrender.RenderFlags.FLAT
-    ctx = r._context
-    stock_read = types.MethodType(pyrender.Renderer._read_main_framebuffer, ctx._renderer)
-
-    def draw_static() -> float:
-        total = 0.0
-        for state in states:
-            r.render(state, view)  # untimed: the scene now holds this frame, uploaded
-            t0 = time.perf_counter()
-            ctx.render(r._static.scene, *SIZE, flags)
-            total += time.perf_counter() - t0
-        return total / len(states) * 1e3
-
+    renderer = r._context._renderer
+    stock_read = types.MethodType(pyrender.Renderer._read_main_framebuffer, renderer)
     full = stock = colour = float("inf")
     with tempfile.TemporaryDirectory() as tmp:
         opts = RenderOptions(out=Path(tmp) / "o.mp4", format="mp4", size=SIZE, camera=camera,
-                             frames=slice(0, frames))
+                             frames=slice(0, len(states)))
         render_scene(scene, opts, renderer=r)  # warm: shaders, static scene, buffers
         for _ in range(PIPELINE_REPEATS):
             res = render_scene(scene, opts, renderer=r)
             full = min(full, res.seconds / res.frames * 1e3)
-            colour = min(colour, draw_static())
-            ctx._renderer._read_main_framebuffer = stock_read  # pyrender's own read-back
+            colour = min(colour, static_redraw_ms(r, states, view))
+            renderer._read_main_framebuffer = stock_read  # pyrender's own read-back
             try:
-                stock = min(stock, draw_static())
+                stock = min(stock, static_redraw_ms(r, states, view))
             finally:
-                del ctx._renderer._read_main_framebuffer
+                del renderer._read_main_framebuffer
     r.close()
     return full, stock, colour
 
@@ -136,11 +120,10 @@ def scaling(n_actors: int, frames: int = 60) -> float:
 
 def run() -> list[tuple[str, float, str]]:
     scene = _scene()
-    n = min(FRAMES, scene.spec.length)
-    states = list(Session(scene).frames(n))
-    rows = [(f"render_ms_per_frame_640x480_{style}", draw_ms(scene, states, style), "ms")
-            for style in ("wireframe", "shaded")]
-    full, stock, colour = pipeline_and_baselines_ms(scene, scene.spec.length)
+    states = list(Session(scene).frames(scene.spec.length))
+    rows = [(f"render_ms_per_frame_640x480_{style}", draw_ms(scene, states[:FRAMES], style),
+             "ms") for style in ("wireframe", "shaded")]
+    full, stock, colour = pipeline_and_baselines_ms(scene, states)
     rows.append(("render_pipeline_ms_per_frame_640x480_wireframe", full, "ms"))
     rows.append(("pyrender_baseline_ms_640x480_wireframe", colour, "ms"))
     rows.append(("pyrender_stock_readback_ms_640x480_wireframe", stock, "ms"))

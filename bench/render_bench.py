@@ -1,4 +1,4 @@
-"""Render figures at 640x480: ms per frame per style, scaling with the cast, pipeline overhead.
+"""Render figures at 640x480: ms per frame per style, scaling with the cast, update overhead.
 
 ``run(frames_factory)`` returns ``(name, value, unit)`` rows; ``frames_factory(n_actors)``
 returns a list of FrameState (the lead wires it to the simulation; ``synthetic_frames`` stands
@@ -6,11 +6,13 @@ in for standalone runs: ``python -m bench.render_bench``).
 
 Figures (names as the issues use them):
 
-* ``render_ms_per_frame_640x480_wireframe`` / ``_shaded``: full pipeline (static scene kept,
-  props posed, cast vertices rewritten, colour read back) with 10 actors; ``..._<n>`` for 1, 10, 50.
+* ``render_ms_per_frame_640x480_wireframe`` / ``_shaded``: ``Renderer.render`` (static scene
+  kept, props posed, cast vertices rewritten, colour read back) with 10 actors; ``..._<n>`` for 1, 10, 50.
 * ``render_scaling_50_over_1``: wireframe time per frame with 50 actors over 1 (goal <= 3).
-* ``render_overhead_ratio_<style>``: full pipeline over :func:`pyrender_baseline_ms`, pyrender
-  alone drawing the same geometry already built (goal <= 1.25), 10 actors.
+* ``render_draw_overhead_ratio_<style>``: ``Renderer.render`` over :func:`static_redraw_ms`,
+  pyrender alone drawing the same frames already built, 10 actors: what the scene updates add.
+  (The goal's ``render_overhead_ratio``, the whole pipeline with simulation and MP4 encoding,
+  is ``bench/pipeline_bench.py``'s.)
 """
 
 from __future__ import annotations
@@ -132,11 +134,6 @@ def _pass_ms(fn, frames) -> float:
     return (time.perf_counter() - t0) / len(frames) * 1e3
 
 
-def _best_ms(fn, frames, repeats: int = REPEATS) -> float:
-    fn(frames[0])  # shaders, static scene, GL buffers
-    return min(_pass_ms(fn, frames) for _ in range(repeats))
-
-
 def render_ms(frames_by_count: dict, style: str, camera: Camera | None = None,
               repeats: int = REPEATS) -> dict:
     """Full pipeline, ``Renderer.render`` per frame at 640x480: {n_actors: best ms per frame}.
@@ -157,34 +154,37 @@ def render_ms(frames_by_count: dict, style: str, camera: Camera | None = None,
     return best
 
 
-def pipeline_and_baseline_ms(frames, style: str = "wireframe", camera: Camera | None = None,
-                             repeats: int = REPEATS) -> tuple[float, float]:
-    """(full pipeline, pyrender alone) ms per frame, timed in turns in one renderer.
+def static_redraw_ms(renderer, frames, camera: Camera) -> float:
+    """pyrender's own time to draw and read back ``frames`` (FrameState) as already built
+    static scenes, ms per frame: each frame is drawn once untimed through ``renderer`` (the
+    scene now holds that frame's geometry, uploaded), then drawn and read back again by
+    pyrender alone, timed. The read-back is the renderer's colour-only one (stock
+    ``OffscreenRenderer.render`` also reads and linearises depth: slower)."""
+    ctx = renderer._context
+    flags = renderer._scene_module.pyrender.RenderFlags.FLAT  # both styles (shaded: baked)
+    total = 0.0
+    for frame in frames:
+        renderer.render(frame, camera)
+        t0 = time.perf_counter()
+        ctx.render(renderer._static.scene, renderer.width, renderer.height, flags)
+        total += time.perf_counter() - t0
+    return total / len(frames) * 1e3
 
-    pyrender alone renders + reads back the geometry of the last frame drawn, as an already
-    built scene (static scene and one merged cast mesh, uploaded), so what remains is
-    pyrender's own draw loop and the read-back. The read-back is the same colour-only one;
-    stock ``OffscreenRenderer.render`` also reads and linearises depth (slower).
-    """
+
+def draw_and_baseline_ms(frames, style: str = "wireframe", camera: Camera | None = None,
+                         repeats: int = REPEATS) -> tuple[float, float]:
+    """(``Renderer.render`` per frame, :func:`static_redraw_ms` of the same frames) ms per
+    frame, timed in turns in one renderer: what the scene updates add to pyrender's draw."""
     from bas.render import Renderer
 
     camera = camera or bench_camera()
     with Renderer(WIDTH, HEIGHT, style=style) as r:
         r.render(frames[0], camera)
-        flags = r._scene_module.pyrender.RenderFlags.FLAT  # both styles (shaded: baked light)
         full = base = float("inf")
         for _ in range(repeats):
             full = min(full, _pass_ms(lambda fr: r.render(fr, camera), frames))
-            scene, ctx = r._static.scene, r._context
-            base = min(base, _pass_ms(lambda fr: ctx.render(scene, WIDTH, HEIGHT, flags),
-                                      frames))
+            base = min(base, static_redraw_ms(r, frames, camera))
     return full, base
-
-
-def pyrender_baseline_ms(frames, style: str = "wireframe", camera: Camera | None = None) -> float:
-    """pyrender's own time to render + read back the same geometry as an already built static
-    scene, ms per frame (see :func:`pipeline_and_baseline_ms`)."""
-    return pipeline_and_baseline_ms(frames, style, camera)[1]
 
 
 def run(frames_factory=None) -> list[tuple[str, float, str]]:
@@ -198,11 +198,9 @@ def run(frames_factory=None) -> list[tuple[str, float, str]]:
         rows.append((f"render_ms_per_frame_640x480_{style}", ms[10], "ms"))
         if style == "wireframe":
             rows.append(("render_scaling_50_over_1", ms[50] / ms[1], "x"))
-        full, base = pipeline_and_baseline_ms(by_count[10], style)
+        full, base = draw_and_baseline_ms(by_count[10], style)
         rows.append((f"pyrender_baseline_ms_640x480_{style}", base, "ms"))
-        rows.append((f"render_overhead_ratio_{style}", full / base, "x"))
-        if style == "wireframe":
-            rows.append(("render_overhead_ratio", full / base, "x"))
+        rows.append((f"render_draw_overhead_ratio_{style}", full / base, "x"))
     return rows
 
 
