@@ -441,6 +441,22 @@ def test_a_follower_making_for_the_leaders_spot_does_not_push_it_past_its_goal(w
     assert not done["bob"].ok and "occupied by 'ann'" in done["bob"].reason
 
 
+def test_the_sweep_of_a_walker_runs_from_it_to_its_goal_not_past(world):
+    # bob stands at the origin walking +x, 1.5 m over the sweep's horizon, to a goal 0.6 m on:
+    # the rectangle kept out of others' paths covers him and his way to the goal, no further
+    from bas.skills.walking._walker import _SWEEP_SWINGS, _Walker
+
+    bob = world.create_actor("bob", position=(0.0, 0.0))
+    bob.planned_path = [(0.6, 0.0)]
+    w = _Walker.__new__(_Walker)  # only what actor_obstacle reads
+    w.world, w.stage = world, 8
+    w.velocity = {"bob": np.array([1.5 / (_SWEEP_SWINGS * 3 * w.stage), 0.0])}
+    sweep = w.actor_obstacle("bob")
+    assert isinstance(sweep, Rect)
+    np.testing.assert_allclose(sweep.center, (0.3, 0.0), atol=1e-12)
+    np.testing.assert_allclose(sweep.half_size, (0.3 + bob.radius, bob.radius), atol=1e-12)
+
+
 def test_a_walker_lets_one_walking_across_pass_rather_than_go_far_round(world):
     # ann is about to cross right in front of bob: going round the area she sweeps would be a
     # long detour, so bob stands for a swing (his very first plan waits) and then goes

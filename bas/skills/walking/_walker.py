@@ -155,7 +155,7 @@ class _Walker:
             reach = min(reach, float(np.hypot(*(np.asarray(o.planned_path[-1]) - o.position()))))
         if reach < 0.1:
             return _actor_circle(o)
-        centre = o.position() + v * horizon / 2.0
+        centre = o.position() + v / float(np.hypot(*v)) * reach / 2.0  # from it, as capped
         return Rect(tuple(centre), (reach / 2.0 + o.radius, o.radius),
                     math.degrees(math.atan2(-v[1], v[0])), name=name)
 
