@@ -135,7 +135,7 @@ class _WalkTo(_SwingChoice):
                 for a, b in pairwise(pts):
                     near |= set(cast.actors_near_segment(a, b, margin=self.clearance,
                                                          exclude=(self.name,)))
-                near = {n for n in near if not self.leading(n, pos)}
+                near = {n for n in near if not self.leading(n, pos, goal)}
                 for n in list(near):  # standing on the goal: wait for them later
                     o = cast.actors[n]
                     if np.hypot(*(o.position() - goal)) < o.radius + self.clearance:
@@ -233,14 +233,8 @@ class _WalkTo(_SwingChoice):
     def start(self, ctx: SkillContext) -> None:
         pos, _ = self.rest()
         self.look()
-        why = self.plan(pos)
-        if why is not None:
-            if why.startswith("actor:"):
-                self.wait(ctx, why.split(":", 2)[2])
-                return
-            self.fail_now(ctx, why)
-            return
-        self.decide(ctx)
+        if self.replan(ctx, pos):
+            self.decide(ctx)
 
     def need_replan(self, pos) -> bool:
         """Whether another actor (or the area it is about to sweep) is on the path ahead: the
@@ -290,18 +284,21 @@ class _WalkTo(_SwingChoice):
         grown += [self.grow(o, goal) for o in prop_obstacles(self.world, self.exclude_props)]
         return segment_is_free(tuple(pos), tuple(goal), grown)
 
-    def leading(self, name: str, pos) -> bool:
+    def leading(self, name: str, pos, goal=None) -> bool:
         """Whether actor ``name`` leads this walker: it is ahead, walks the same way (within
         45 degrees) at least 0.8 times as fast, and at the walker's own pace their distance
         shrinks by at most a fifth of that pace. The path is not planned round a leader, and it does not make the
         walker re-plan: following someone in from the door needs no detour. The swing checks
         still keep clear of where it will be (:meth:`room`), and once it stops or turns back
-        it no longer leads and is planned round like anyone else."""
+        it no longer leads and is planned round like anyone else. One bound for (near) this
+        walker's ``goal`` — the goal being planned, by default the planned one — is a rival,
+        never a leader."""
         if self.target.kind == "actor" and self.target.other.name == name:
             return False
         o = self.world.cast.actors[name]
-        if self.goal is not None and o.planned_path and float(np.hypot(*(
-                np.asarray(o.planned_path[-1]) - self.goal))) < (
+        goal = self.goal if goal is None else goal  # the one being planned, or the planned one
+        if goal is not None and o.planned_path and float(np.hypot(*(
+                np.asarray(o.planned_path[-1]) - goal))) < (
                 o.radius + self.radius + PERSONAL_M):
             return False  # both make for one spot: not a leader but a rival (the later waits)
         v = self.velocity.get(name)
