@@ -177,7 +177,7 @@ class _SwingChoice(_Walker):
     def props_in_the_way(self) -> tuple[list, _Clearance]:
         """The props in the way grown by the walker's radius, and their clearance. Nothing
         moves while the walker decides, so they are kept for the rest of the decision (the
-        frame); :meth:`decide_on` drops them before it starts."""
+        frame); :meth:`decide` drops them before it starts."""
         now = self.world.time
         if self._props_at is None or self._props_at[0] != now:
             grown = [o.grown(self.radius) for o in prop_obstacles(self.world, self.exclude_props)]

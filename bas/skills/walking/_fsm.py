@@ -273,9 +273,8 @@ class _WalkTo(_SwingChoice):
         goal is now free of them and keeps the planning clearance from the props, and is more
         than 0.3 m shorter: someone who crossed in front has passed."""
         goal = self.goal
-        left = float(np.hypot(*(self.path[self.i] - pos))) + sum(
-            float(np.hypot(*(b - a))) for a, b in pairwise(self.path[self.i:]))
-        lead_in = LEAD_IN_M if self.face_target is not None else 0.0  # longer by design
+        left = self.path_left(pos)
+        lead_in = LEAD_IN_M if self.face is not None else 0.0  # plan_to's lead-in: by design
         if left < float(np.hypot(*(goal - pos))) + 0.3 + lead_in:
             return False
         cast = self.world.cast
@@ -284,11 +283,17 @@ class _WalkTo(_SwingChoice):
         grown += [self.grow(o, goal) for o in prop_obstacles(self.world, self.exclude_props)]
         return segment_is_free(tuple(pos), tuple(goal), grown)
 
+    def path_left(self, pos) -> float:
+        """The length of the way left, metres: from ``pos`` to waypoint ``i`` and on."""
+        return float(np.hypot(*(self.path[self.i] - pos))) + sum(
+            float(np.hypot(*(b - a))) for a, b in pairwise(self.path[self.i:]))
+
     def leading(self, name: str, pos, goal=None) -> bool:
         """Whether actor ``name`` leads this walker: it is ahead, walks the same way (within
         45 degrees) at least 0.8 times as fast, and at the walker's own pace their distance
-        shrinks by at most a fifth of that pace. The path is not planned round a leader, and it does not make the
-        walker re-plan: following someone in from the door needs no detour. The swing checks
+        shrinks by at most a fifth of that pace. The path is not planned round a leader, and
+        it does not make the walker re-plan: following someone in from the door needs no
+        detour. The swing checks
         still keep clear of where it will be (:meth:`room`), and once it stops or turns back
         it no longer leads and is planned round like anyone else. One bound for (near) this
         walker's ``goal`` — the goal being planned, by default the planned one — is a rival,
@@ -339,6 +344,7 @@ class _WalkTo(_SwingChoice):
         return False
 
     def decide(self, ctx: SkillContext) -> None:
+        self._props_at = None  # look at the props afresh for this decision
         if self.swings >= self.max_swings:
             self.fail_now(ctx, f"gave up after {self.max_swings} swings")
             return
@@ -378,8 +384,7 @@ class _WalkTo(_SwingChoice):
                     self.i += 1
                     continue
             break
-        left = float(np.hypot(*d)) + sum(float(np.hypot(*(b - a)))
-                                         for a, b in pairwise(self.path[self.i:]))
+        left = self.path_left(pos)
         if left < self.best_left - _PROGRESS_M:
             self.best_left, self.idle_swings = left, 0
         else:
@@ -398,7 +403,6 @@ class _WalkTo(_SwingChoice):
 
     def decide_on(self, ctx: SkillContext, pos, heading) -> None:
         """Choose and schedule the next swing towards waypoint ``self.i``."""
-        self._props_at = None  # look at the props afresh for this decision
         w = self.path[self.i]
         prev = self.path[self.i - 1] if self.i > 0 else np.asarray(self.actor.planned_path[0])
         aim = _pursuit_point(prev, w, pos, _PURSUIT_M)
