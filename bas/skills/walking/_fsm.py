@@ -13,7 +13,7 @@ from bas.motion import SkillContext, SkillError
 from bas.planning import PlanResult, path_length, plan_path, segment_is_free
 from bas.skills.registry import procedure
 from bas.skills.walking._choice import PERSONAL_M, _SAFE_M, _SwingChoice
-from bas.skills.walking._gait import MAX_TURN_DEG, _wrap, leg_length_m, step_length_m
+from bas.skills.walking._gait import MAX_TURN_DEG, _turn_to_deg, leg_length_m, step_length_m
 from bas.skills.walking._obstacles import _actor_circle, _inside_any, prop_obstacles
 from bas.skills.walking._targets import _Target
 from bas.skills.walking._walker import _INTENTS, _STANDING, _SWEEP_SWINGS, PATH_MARGIN_M
@@ -407,7 +407,7 @@ class _WalkTo(_SwingChoice):
         prev = self.path[self.i - 1] if self.i > 0 else np.asarray(self.actor.planned_path[0])
         aim = _pursuit_point(prev, w, pos, _PURSUIT_M)
         e = aim - pos
-        err = _wrap(math.degrees(math.atan2(-e[1], e[0])) - heading)
+        err = _turn_to_deg(e, heading)
         t_want = max(-MAX_TURN_DEG, min(MAX_TURN_DEG, err))
         pick = self.choose(t_want, w, prev, pos)
         if pick is None or (pick[1] < 1e-6 and abs(pick[2]) < 1.0):
@@ -455,7 +455,7 @@ class _WalkTo(_SwingChoice):
                 d = self.face - self.goal  # square to the side it stands at
             else:
                 d = self.face - pos  # at the centre
-            err = _wrap(math.degrees(math.atan2(-d[1], d[0])) - heading)
+            err = _turn_to_deg(d, heading)
             if abs(err) > self.face_tol:
                 self.face_swings += 1
                 self.turn_swing(ctx, err, 45.0, then=lambda c: self.arrive(c))

@@ -32,6 +32,12 @@ def _wrap(angle_deg: float) -> float:
     return (angle_deg + 180.0) % 360.0 - 180.0
 
 
+def _turn_to_deg(d, heading_deg: float) -> float:
+    """The turn, degrees in -180..180, from ``heading_deg`` to the floor direction ``d``
+    (x, z); a heading turns +x towards -z, as ``geometry.yaw_deg_of``."""
+    return _wrap(math.degrees(math.atan2(-d[1], d[0])) - heading_deg)
+
+
 def _other(side: str) -> str:
     return "l" if side == "r" else "r"
 

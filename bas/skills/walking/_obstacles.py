@@ -19,11 +19,16 @@ def prop_obstacles(world, exclude: tuple[str, ...] = ()) -> list:
         if not p.obstacle or p.held_by is not None or p.name in exclude:
             continue
         if p.shape == "rect":
-            out.append(Rect(p.position, (p.size[0] / 2.0, p.size[2] / 2.0),
-                            yaw_deg_of(p.prop2world), name=p.name))
+            out.append(prop_rect(p))
         else:
             out.append(Circle(p.position, max(p.radius, 1e-3), name=p.name))
     return out
+
+
+def prop_rect(p) -> Rect:
+    """A prop's floor rectangle: its x and z size about its position, turned as it is."""
+    return Rect(p.position, (p.size[0] / 2.0, p.size[2] / 2.0), yaw_deg_of(p.prop2world),
+                name=p.name)
 
 
 def _actor_circle(actor) -> Circle:

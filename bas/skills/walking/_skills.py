@@ -2,14 +2,12 @@
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 
 from bas.motion import SkillContext, SkillError
 from bas.skills.registry import procedure
 from bas.skills.walking._fsm import FACE_TOL_DEG
-from bas.skills.walking._gait import _wrap
+from bas.skills.walking._gait import _turn_to_deg
 from bas.skills.walking._targets import _Target
 from bas.skills.walking._walker import _Walker
 
@@ -25,7 +23,7 @@ class _TurnTo(_Walker):
     def decide(self, ctx: SkillContext) -> None:
         pos, heading = self.rest()
         d = self.point - pos
-        err = _wrap(math.degrees(math.atan2(-d[1], d[0])) - heading) \
+        err = _turn_to_deg(d, heading) \
             if np.hypot(*d) > 1e-6 else 0.0
         if abs(err) <= FACE_TOL_DEG or self.swings >= self.max_swings:
             self.stop(ctx)

@@ -8,9 +8,8 @@ import re
 
 import numpy as np
 
-from bas.geometry import yaw_deg_of
 from bas.motion import SkillError
-from bas.planning import Rect
+from bas.skills.walking._obstacles import prop_rect
 
 #: Gap (m) between the walker's bounding circle and a prop or actor it walks to.
 STAND_GAP_M = 0.15
@@ -61,8 +60,7 @@ class _Target:
         """What a walker standing at ``pos`` in front of the target looks at: the nearest point
         of a rectangular prop (square to its side), else ``default`` (the centre)."""
         if self.kind == "prop" and self.prop.shape == "rect":
-            p = self.prop
-            r = Rect(p.position, (p.size[0] / 2.0, p.size[2] / 2.0), yaw_deg_of(p.prop2world))
+            r = prop_rect(self.prop)
             u, w = r.to_local(pos)
             hx, hz = r.half_size
             return np.asarray(r.to_world((min(max(u, -hx), hx), min(max(w, -hz), hz))))
@@ -75,9 +73,8 @@ class _Target:
         for extra in np.arange(0.0, 1.55, 0.1):
             cands = []
             if self.kind == "prop" and self.prop.shape == "rect":
-                p = self.prop
-                hx, hz = p.size[0] / 2.0, p.size[2] / 2.0
-                r = Rect(p.position, (hx, hz), yaw_deg_of(p.prop2world))
+                r = prop_rect(self.prop)
+                hx, hz = r.half_size
                 d = gap + extra
                 ix, iz = max(hx - 0.1, 0.0), max(hz - 0.1, 0.0)  # not at the very corners
                 for u in np.linspace(-ix, ix, max(2, int(2 * ix / 0.25) + 1)):
