@@ -177,12 +177,9 @@ def plan_reach(actor, goal, side: str, tool=None, align=None,
     fig = actor.figure
     chain = ArmChain.from_figure(fig, side)
     goal = np.asarray(goal, dtype=float)
-    ti = fig.limb_index(lean_limb)
-    torso = float(actor.angles[ti, 2])
-    lo = float(fig.limits[ti, 2, 0])
+    torso, target = _lean_range(actor, lean_limb, max_lean_deg)
     leans = [torso]
     if max_lean_deg > 0:
-        target = max(lo, torso - max_lean_deg)
         leans += list(np.arange(torso - _LEAN_STEP_DEG, target - 1e-9, -_LEAN_STEP_DEG))
     p2w = _parent_pose_leaning(actor, chain, lean_limb, leans)
     batch = solve_reach_batch(fig, p2w, np.broadcast_to(goal, (len(leans), 3)), side,
@@ -312,12 +309,22 @@ class _Approach:
         return f"{float(t[0]):.4f},{float(t[1]):.4f}"
 
 
+def _lean_range(actor, lean_limb: str, max_lean_deg: float) -> tuple[float, float]:
+    """(the lean limb's bend now, the deepest lean tried: ``max_lean_deg`` further forward
+    but not past the joint's limit), degrees about its z axis (forward is negative)."""
+    fig = actor.figure
+    ti = fig.limb_index(lean_limb)
+    now = float(actor.angles[ti, 2])
+    return now, max(float(fig.limits[ti, 2, 0]), now - max(max_lean_deg, 0.0))
+
+
 def _beyond_lean(actor, chain: ArmChain, joint: np.ndarray, goal: np.ndarray, tool) -> bool:
     """Whether ``goal`` is farther from the shoulder ``joint`` than the stretched arm (with
     ``tool``) plus the distance that the deepest lean tried before walking
-    (:data:`LEAN_BEFORE_WALK_DEG`) moves the joint: then no plan from here can reach it."""
-    torso = float(actor.angles[actor.figure.limb_index("torso"), 2])
-    leaned = _parent_pose_leaning(actor, chain, "torso", [torso - LEAN_BEFORE_WALK_DEG])[0]
+    (:data:`LEAN_BEFORE_WALK_DEG`, within the joint's limit) moves the joint: then no plan
+    from here can reach it."""
+    deepest = _lean_range(actor, "torso", LEAN_BEFORE_WALK_DEG)[1]
+    leaned = _parent_pose_leaning(actor, chain, "torso", [deepest])[0]
     gain = float(np.linalg.norm((leaned @ np.append(chain.joint_offset, 1.0))[:3] - joint))
     return float(np.linalg.norm(goal - joint)) > chain.stretched_length(tool) + gain + 1e-6
 
