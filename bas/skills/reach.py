@@ -376,28 +376,33 @@ def _stand_point(ctx: SkillContext, surface, focus_xz: np.ndarray,
             for dth in ((0.0,) if k == 0 else (10.0 * k, -10.0 * k)):
                 th = th0 + math.radians(dth)
                 cands.append(c + r * np.array([math.cos(th), math.sin(th)]))
-    return next((p for p in cands if _free_to_stand(ctx, surface, p)), cands[0])
+    free = _free_to_stand(ctx, surface)
+    return next((p for p in cands if free(p)), cands[0])
 
 
-def _free_to_stand(ctx: SkillContext, surface, p: np.ndarray) -> bool:
-    """Whether the actor could stand at floor point ``p`` in front of ``surface``: out of the
-    other props grown by its radius + the planning margin, and out of the other actors (where
-    they are and where they walk to) grown by the same (``walk_to`` would wait for one
-    standing there)."""
+def _free_to_stand(ctx: SkillContext, surface):
+    """A test ``free(p) -> bool``: whether the actor could stand at floor point ``p`` in front
+    of ``surface``: out of the other props grown by its radius + the planning margin, and out
+    of the other actors (where they are and where they walk to) grown by the same
+    (``walk_to`` would wait for one standing there). The obstacles are gathered once, for
+    every candidate point."""
     actor = ctx.actor
     room = actor.radius + PATH_MARGIN_M
-    for ob in prop_obstacles(ctx.world, (surface.name,)):
-        if ob.grown(room).contains(tuple(p)):
-            return False
+    props = [ob.grown(room) for ob in prop_obstacles(ctx.world, (surface.name,))]
+    spots = []  # (point, how near is too near)
     for other in ctx.world.cast.actors.values():
         if other is actor:
             continue
         keep = other.radius + room  # walk_to waits for an actor this close to its goal
-        spots = [other.position()] + ([np.asarray(other.planned_path[-1], float)]
-                                      if other.planned_path else [])
-        if any(float(np.hypot(*(p - q))) < keep for q in spots):
-            return False
-    return True
+        spots.append((other.position(), keep))
+        if other.planned_path:
+            spots.append((np.asarray(other.planned_path[-1], float), keep))
+
+    def free(p: np.ndarray) -> bool:
+        return (not any(ob.contains(tuple(p)) for ob in props)
+                and all(float(np.hypot(*(p - q))) >= keep for q, keep in spots))
+
+    return free
 
 
 def _support_of(ctx: SkillContext, prop):
