@@ -22,10 +22,9 @@ from bas.state import FrameState
 
 __all__ = ["LoadedScene", "load_scene", "scene_from_located", "Session"]
 
-# Parameters of procedural skills that name a thing in the scene ("x,z" points pass too);
-# those of OPTIONAL_NAME_PARAMS may also be "" (none: walk_to's face).
+# Parameters of procedural skills that name a thing in the scene ("x,z" points pass too); one
+# whose default is "" (none: walk_to's face) may also be given as "".
 NAME_PARAMS = {"target", "prop", "on", "to", "face"}
-OPTIONAL_NAME_PARAMS = {"face"}
 
 
 def _near(name: str, names) -> str:
@@ -289,9 +288,10 @@ def _check_skill(scene: LoadedScene, c: Command, base, things: set[str], when: s
         raise scene.error(base + ("params",), str(e)) from None
     except TypeError as e:
         raise scene.error(base + ("args",), f"skill {c.skill!r}: {e}") from None
+    params = bound.signature.parameters
     for pname, value in list(bound.arguments.items())[1:]:
-        if pname in OPTIONAL_NAME_PARAMS and value == "":
-            continue
+        if value == "" and params[pname].default == "":
+            continue  # the parameter's own "none"
         if pname in NAME_PARAMS and isinstance(value, str) and not _is_point(value):
             if value not in things:
                 raise scene.error(base + ("args",), f"skill {c.skill!r}: {pname} {value!r} is "
