@@ -10,7 +10,8 @@ grown by its radius, the least distance between two bodies, and the mean frames 
     .venv/bin/python tools/walk_check.py [ROOMS [SWAPS]]      (default 300 120)
 
 ``BAS_ROOT=/path/to/another/checkout`` measures that checkout's ``bas`` instead (a before/after
-comparison).
+comparison; the checkout must have ``bas/skills/walking/_obstacles.py``, i.e. be of 2026-12-14
+or later: the clearance measure is the walker's own).
 """
 
 import math
@@ -62,7 +63,7 @@ def rooms(n, rng):
                 world.cast.create_prop(f"b{j}", "box", (rng.uniform(0.5, 2.0), 0.8,
                                                         rng.uniform(0.3, 1.0)),
                                        position=tuple(c), facing_deg=float(rng.uniform(0, 180)))
-        grown = [o.grown(0.3) for o in prop_obstacles(world)]
+        grown = [o.grown(FIG.radius) for o in prop_obstacles(world)]
         if any(o.contains(tuple(start)) or o.contains(tuple(goal)) for o in grown):
             continue  # no room to stand at the start or the goal
         tried += 1
