@@ -252,6 +252,7 @@ def test_killed_batch_resumes_and_skips_completed(tmp_path, capsys):
     assert all(s == "done" for n, s in rows.items() if n not in complete)
     assert len(list(out.glob("*/.complete.json"))) == 8
     assert "8 variants: " in table and " 0 failed" in table
+    assert not list(out.glob(".*.partial"))  # the killed workers' half-written frames: gone
 
 
 def _render_or_die(job):

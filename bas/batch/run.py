@@ -15,9 +15,11 @@ pool worker or a Dask worker process builds its GL context once and reuses it fo
 
 from __future__ import annotations
 
+import glob
 import hashlib
 import json
 import os
+import shutil
 import tempfile
 import threading
 import time
@@ -153,6 +155,8 @@ def run_variant(job: Job) -> VariantResult:
     folder = Path(job.folder)
     try:
         (folder / MARKER).unlink(missing_ok=True)  # from here on the folder is incomplete
+        for partial in folder.parent.glob(f".{glob.escape(folder.name)}.*.partial"):
+            shutil.rmtree(partial, ignore_errors=True)  # left by a worker that died on it
         scene, camera = variant_scene(job.base, job.base_text, job.variants_file, job.overrides)
         from bas.pipeline import RenderOptions, render_scene, scene_floor_rect
 
