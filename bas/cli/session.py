@@ -51,7 +51,10 @@ def main(argv: list[str] | None = None, stdin=None, stdout=None) -> int:
         renderer = Renderer(w, h, style=args.style)
         writer = PngSequenceWriter(args.render, background=True)  # draw while compressing
         camera = Camera("session", "perspective", eye, (0.0, 0.8, 0.0))
-    with writer if writer is not None else contextlib.nullcontext():  # atomic frames
+    with contextlib.ExitStack() as stack:
+        if writer is not None:  # atomic frames; the renderer's buffers freed at the end
+            stack.enter_context(renderer)
+            stack.enter_context(writer)
         for line in stdin:
             line = line.strip()
             if not line:
