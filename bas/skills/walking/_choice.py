@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from bas.planning import segment_is_free
+from bas.planning import segments_are_free
 from bas.skills.walking._gait import MAX_TURN_DEG
 from bas.skills.walking._obstacles import _Clearance, prop_obstacles
 from bas.skills.walking._walker import _INTENTS, _SAMPLES_PER_STAGE, PATH_MARGIN_M, _Walker
@@ -172,7 +172,7 @@ class _SwingChoice(_Walker):
         room = clearance(pts)
         half = 0.5 * np.hypot(*np.diff(pts, axis=0).T)
         near = np.flatnonzero(np.minimum(room[:-1], room[1:]) <= half + 1e-9)
-        return all(segment_is_free(tuple(pts[i]), tuple(pts[i + 1]), props) for i in near)
+        return near.size == 0 or bool(segments_are_free(pts[near], pts[near + 1], props).all())
 
     def props_in_the_way(self) -> tuple[list, _Clearance]:
         """The props in the way grown by the walker's radius, and their clearance. Nothing
