@@ -26,7 +26,7 @@ import numpy as np
 from bas.figure import Figure
 from bas.geometry import rigid_inverses, rotations3_from_cos_sin
 
-__all__ = ["SkeletonPool"]
+__all__ = ["SkeletonPool", "local_poses"]
 
 
 class SkeletonPool:
@@ -148,17 +148,7 @@ class SkeletonPool:
         ang = self.angles[sel]
         if ang.shape[0] == 0:
             return
-        rot = np.empty(ang.shape[:2] + (3, 3))
-        rad = np.radians(ang)
-        cos, sin = np.cos(rad), np.sin(rad)
-        for order, idx in fig.order_groups:  # R = R_a @ R_b @ R_c per composition order
-            m = [rotations3_from_cos_sin(axis, cos[:, idx, axis], sin[:, idx, axis])
-                 for axis in order]
-            rot[:, idx] = m[0] @ m[1] @ m[2]
-        local = np.zeros(ang.shape[:2] + (4, 4))
-        local[..., :3, :3] = rot
-        local[..., :3, 3] = fig.offsets
-        local[..., 3, 3] = 1.0
+        local = local_poses(fig, ang)
         # Traverse relative to the floor frame, then place: base @ rel. For a fixed actor the
         # base is solved from the fixed pose, base = fixed2world @ inv(rel[fixed]), rather than
         # corrected incrementally, so rounding errors cannot accumulate frame after frame.
@@ -183,3 +173,46 @@ class SkeletonPool:
             self.limb2world, self.tip = world, tip
         else:
             self.limb2world[rows], self.tip[rows] = world, tip
+
+
+def local_poses(fig: Figure, angles_deg: np.ndarray, limbs=None) -> np.ndarray:
+    """Limb poses in their parents' frames, ``T(offset) @ R``, ``R = R_a @ R_b @ R_c`` in each
+    limb's rotation order: the products :meth:`SkeletonPool.solve` makes (it calls this), so
+    a caller that predicts poses gets its numbers exactly.
+
+    Parameters
+    ----------
+    angles_deg : (..., L, 3) float, degrees
+        Every limb's angles (``limbs`` None); or (N, 3), the angles of ``limbs``.
+    limbs : (N,) int, optional
+        Limb indices, in any order and with repeats.
+
+    Returns
+    -------
+    (..., L, 4, 4) or (N, 4, 4) float
+    """
+    ang = np.asarray(angles_deg, dtype=float)
+    rad = np.radians(ang)
+    cos, sin = np.cos(rad), np.sin(rad)
+    out = np.zeros(ang.shape[:-1] + (4, 4))
+    if limbs is None:
+        for order, idx in fig.order_groups:
+            m = [rotations3_from_cos_sin(axis, cos[..., idx, axis], sin[..., idx, axis])
+                 for axis in order]
+            out[..., idx, :3, :3] = m[0] @ m[1] @ m[2]
+        out[..., :3, 3] = fig.offsets
+    else:
+        limbs = np.asarray(limbs, dtype=np.intp)
+        group = np.empty(len(fig.offsets), dtype=np.intp)
+        for g, (_, idx) in enumerate(fig.order_groups):
+            group[idx] = g
+        of = group[limbs]
+        for g, (order, _) in enumerate(fig.order_groups):
+            sel = np.flatnonzero(of == g)
+            if sel.size:
+                m = [rotations3_from_cos_sin(axis, cos[sel, axis], sin[sel, axis])
+                     for axis in order]
+                out[sel, :3, :3] = m[0] @ m[1] @ m[2]
+        out[:, :3, 3] = fig.offsets[limbs]
+    out[..., 3, 3] = 1.0
+    return out

@@ -31,9 +31,10 @@ from typing import Callable
 import numpy as np
 
 from bas.cast import CastError
-from bas.geometry import rigid_inverse, rotations3_x, rotations3_y, rotations3_z
+from bas.geometry import rigid_inverse
 from bas.motion import SkillContext, SkillError
 from bas.reach import ArmChain, arm_dofs, arm_forward, solve_reach, solve_reach_batch
+from bas.skeleton import local_poses
 from bas.skills.registry import procedure
 from bas.skills.walking import PATH_MARGIN_M, prop_obstacles
 
@@ -95,13 +96,7 @@ def grasp_point(prop) -> np.ndarray:
 # -- planning a reach from the actor's pose -------------------------------------------------
 def _local(fig, limb: int, angles_row: np.ndarray) -> np.ndarray:
     """A limb's transform in its parent's frame for given angles (L, 3) degrees."""
-    r = (rotations3_x(angles_row[limb, 0]), rotations3_y(angles_row[limb, 1]),
-         rotations3_z(angles_row[limb, 2]))
-    o = fig.orders[limb]
-    m = np.eye(4)
-    m[:3, :3] = r[o[0]] @ r[o[1]] @ r[o[2]]
-    m[:3, 3] = fig.offsets[limb]
-    return m
+    return local_poses(fig, angles_row[limb][None], [limb])[0]
 
 
 def _parent_pose_leaning(actor, chain: ArmChain, lean_limb: str, leans_deg) -> np.ndarray:

@@ -20,10 +20,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from bas.geometry import rigid_inverses, rotations3_x, rotations3_y, rotations3_z
-from bas.skeleton import SkeletonPool
-
-_ROTATIONS = (rotations3_x, rotations3_y, rotations3_z)
+from bas.geometry import rigid_inverses
+from bas.skeleton import SkeletonPool, local_poses
 
 # ---------------------------------------------------------------------------------------------
 # Where a swing will leave the walker: exact forward kinematics of the keyframe poses.
@@ -167,22 +165,7 @@ class _Kinematics:
 
 def _local_poses(fig, limbs: list[int], blocks: list[np.ndarray]) -> list[np.ndarray]:
     """``T(offset) R`` (N_i, 4, 4) of each limb of ``limbs`` at its angles ``blocks[i]``
-    (N_i, 3), degrees; one batch per rotation order, with the same products as
-    :meth:`bas.skeleton.SkeletonPool.solve` (``R = R_a @ R_b @ R_c``)."""
-    out: list = [None] * len(limbs)
-    groups: dict[tuple, list[int]] = {}
-    for i, li in enumerate(limbs):
-        groups.setdefault(tuple(fig.orders[li].tolist()), []).append(i)
-    for order, idx in groups.items():
-        deg = np.concatenate([blocks[i] for i in idx])
-        m = [_ROTATIONS[ax](deg[:, ax]) for ax in order]
-        lp = np.zeros((len(deg), 4, 4))
-        lp[:, :3, :3] = m[0] @ m[1] @ m[2]
-        lp[:, :3, 3] = np.repeat(fig.offsets[[limbs[i] for i in idx]],
-                                 [len(blocks[i]) for i in idx], axis=0)
-        lp[:, 3, 3] = 1.0
-        at = 0
-        for i in idx:
-            out[i] = lp[at:at + len(blocks[i])]
-            at += len(blocks[i])
-    return out
+    (N_i, 3), degrees: :func:`bas.skeleton.local_poses` in one batch."""
+    sizes = [len(b) for b in blocks]
+    poses = local_poses(fig, np.concatenate(blocks), np.repeat(limbs, sizes))
+    return np.split(poses, np.cumsum(sizes)[:-1])
