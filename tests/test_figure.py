@@ -109,3 +109,24 @@ def test_load_figure_names_the_file(tmp_path):
     p.write_text("name: t\nlimbs: []\n")
     with pytest.raises(FigureError, match="bad.yaml"):
         load_figure(p)
+
+
+def test_local_poses_of_chosen_limbs_are_the_traversals(human):
+    # the poses of a few limbs, in any order and repeated, are exactly those the whole-figure
+    # batch gives them, and each is T(offset) @ R in the limb's rotation order, by hand
+    from bas.geometry import rotations3_x, rotations3_y, rotations3_z
+    from bas.skeleton import local_poses
+
+    rng = np.random.default_rng(11)
+    ang = rng.uniform(-60.0, 60.0, size=(len(human.names), 3))
+    whole = local_poses(human, ang)
+    limbs = [human.index["r_arm"], human.index["body"], human.index["l_tibia"],
+             human.index["r_arm"]]
+    np.testing.assert_array_equal(local_poses(human, ang[limbs], limbs), whole[limbs])
+    rot = (rotations3_x, rotations3_y, rotations3_z)
+    for li in limbs:
+        a, b, c = (rot[ax](ang[li, ax]) for ax in human.orders[li])
+        by_hand = np.eye(4)
+        by_hand[:3, :3] = a @ b @ c
+        by_hand[:3, 3] = human.offsets[li]
+        np.testing.assert_allclose(whole[li], by_hand, atol=1e-15)
