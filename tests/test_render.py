@@ -433,12 +433,12 @@ def _frames(n, size=(64, 48)):
     return [rng.integers(0, 256, (size[1], size[0], 3), dtype=np.uint8) for _ in range(n)]
 
 
-@pytest.mark.parametrize("size", [(64, 48), (75, 41)])
-def test_mp4_frame_count_and_fps(tmp_path, size):
+@pytest.mark.parametrize("size, threads", [((64, 48), None), ((75, 41), None), ((64, 48), 0)])
+def test_mp4_frame_count_and_fps(tmp_path, size, threads):
     import imageio_ffmpeg
 
     path = tmp_path / "clip.mp4"
-    with Mp4Writer(path, fps=25, size=size) as writer:
+    with Mp4Writer(path, fps=25, size=size, threads=threads) as writer:
         for frame in _frames(30, size):
             writer.write(frame)
         assert not path.exists()  # only the hidden partial file so far
@@ -450,6 +450,17 @@ def test_mp4_frame_count_and_fps(tmp_path, size):
     meta = reader.__next__()
     reader.close()
     assert meta["size"] == (size[0] + size[0] % 2, size[1] + size[1] % 2)  # even-padded only
+
+
+def test_encoder_threads_one_for_small_frames_or_few_cores():
+    from bas.render.writers import encoder_threads
+
+    assert encoder_threads((640, 480), cores=16) == 1
+    assert encoder_threads((1280, 720), cores=16) == 1
+    assert encoder_threads((1281, 720), cores=16) == 0  # x264's own choice
+    assert encoder_threads((1920, 1080), cores=3) == 0
+    assert encoder_threads((1920, 1080), cores=2) == 1
+    assert encoder_threads((3840, 2160), cores=1) == 1
 
 
 def test_mp4_failure_inside_with_leaves_no_file(tmp_path):

@@ -27,7 +27,28 @@ from pathlib import Path
 
 import numpy as np
 
-__all__ = ["PngSequenceWriter", "Mp4Writer"]
+__all__ = ["PngSequenceWriter", "Mp4Writer", "encoder_threads"]
+
+#: Frames up to this many pixels (1280x720) are encoded by one x264 thread on any machine.
+ONE_THREAD_PIXELS = 1280 * 720
+
+
+def encoder_threads(size: tuple[int, int], cores: int | None = None) -> int:
+    """x264's thread count for frames of ``size`` (width, height) px: 1, or 0 (x264's own
+    choice, ~1.5 a core).
+
+    One thread when ``cores`` (default: the cores this process may run on) are two or fewer,
+    or for frames of at most :data:`ONE_THREAD_PIXELS`. x264's frame threads buy throughput,
+    which the encoder needs only when it is slower than the renderer; one ultrafast thread
+    encodes 640x480 at ~1000 frames a second, 1280x720 at ~400 (measured on a 2-core
+    machine), faster than the renderer draws. On two cores one thread is faster even at
+    1920x1080, since ffmpeg's reading and RGB-to-YUV conversion run on threads of their own,
+    and the frame threads' CPU is taken from the renderer (docs/rendering.md, "Benchmark")."""
+    if cores is None:
+        cores = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else (
+            os.cpu_count() or 1)
+    width, height = size
+    return 1 if cores <= 2 or width * height <= ONE_THREAD_PIXELS else 0
 
 
 def _check_frame(frame, size: tuple[int, int] | None, who: str) -> np.ndarray:
@@ -209,6 +230,8 @@ class Mp4Writer:
         width or height is padded with one black column or row at the right or bottom.
     crf : int
         x264 constant rate factor (0 lossless .. 51 worst; 18 looks lossless for these images).
+    threads : int, optional
+        x264's threads (0: its own choice); default :func:`encoder_threads` of ``size``.
 
     Raises
     ------
@@ -218,7 +241,7 @@ class Mp4Writer:
 
     QUEUE_BYTES = 32 * 2**20  # frames waiting for ffmpeg, at most (36 at 640x480)
 
-    def __init__(self, path, fps, size, crf: int = 18) -> None:
+    def __init__(self, path, fps, size, crf: int = 18, threads: int | None = None) -> None:
         import imageio_ffmpeg
 
         self.path = Path(path)
@@ -235,7 +258,9 @@ class Mp4Writer:
         self._partial = self.path.with_name(f".{self.path.name}.partial")
         # ultrafast: a fraction of x264's default encoder time (larger files at the same crf),
         # so the encoder keeps up with the renderer on a 2-core machine (docs/rendering.md)
-        output_params = ["-f", "mp4", "-crf", str(int(crf)), "-preset", "ultrafast"]
+        threads = encoder_threads(self.size) if threads is None else int(threads)
+        output_params = ["-f", "mp4", "-crf", str(int(crf)), "-preset", "ultrafast",
+                         "-threads", str(threads)]
         if width % 2 or height % 2:
             output_params += ["-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2"]
         self._gen = imageio_ffmpeg.write_frames(
