@@ -452,6 +452,77 @@ def test_mp4_frame_count_and_fps(tmp_path, size, threads):
     assert meta["size"] == (size[0] + size[0] % 2, size[1] + size[1] % 2)  # even-padded only
 
 
+def test_mp4_keeps_a_fractional_fps_exact(tmp_path):
+    import imageio_ffmpeg
+    from fractions import Fraction
+
+    path = tmp_path / "ntsc.mp4"
+    with Mp4Writer(path, fps=Fraction(30000, 1001), size=(64, 48)) as writer:
+        for frame in _frames(10):
+            writer.write(frame)
+    reader = imageio_ffmpeg.read_frames(str(path))
+    meta = reader.__next__()
+    reader.close()
+    assert meta["fps"] == pytest.approx(30000 / 1001, abs=1e-3)
+
+
+def test_mp4_ffmpeg_error_is_raised_with_its_message_and_leaves_nothing(tmp_path, monkeypatch):
+    import imageio_ffmpeg
+
+    fake = tmp_path / "bin" / "ffmpeg"
+    fake.parent.mkdir()
+    fake.write_text("#!/bin/sh\ncat > /dev/null\necho 'first line' >&2\n"
+                    "echo 'Error opening output: no space left' >&2\nexit 3\n")
+    fake.chmod(0o755)
+    monkeypatch.setattr(imageio_ffmpeg, "get_ffmpeg_exe", lambda: str(fake))
+    out = tmp_path / "out"
+    out.mkdir()
+    path = out / "clip.mp4"
+    path.write_bytes(b"older")
+    writer = Mp4Writer(path, fps=25, size=(64, 48))
+    for frame in _frames(3):
+        writer.write(frame)
+    with pytest.raises(RuntimeError,
+                       match=r"ffmpeg exited with status 3 writing .*clip.mp4\n  ffmpeg: first line"
+                             r"\n  ffmpeg: Error opening output: no space left$"):
+        writer.close()
+    assert sorted(p.name for p in out.iterdir()) == ["clip.mp4"]
+    assert path.read_bytes() == b"older"
+
+
+def test_mp4_rejects_bad_crf_and_threads(tmp_path):
+    with pytest.raises(ValueError, match="crf"):
+        Mp4Writer(tmp_path / "a.mp4", fps=25, size=(64, 48), crf=52)
+    with pytest.raises(ValueError, match="threads"):
+        Mp4Writer(tmp_path / "a.mp4", fps=25, size=(64, 48), threads=-1)
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_mp4_ffmpeg_killed_mid_stream_fails_the_next_write(tmp_path):
+    path = tmp_path / "clip.mp4"
+    writer = Mp4Writer(path, fps=25, size=(320, 240))
+    writer.write(_frames(1, (320, 240))[0])
+    writer._proc.kill()
+    writer._proc.wait()
+    with pytest.raises(RuntimeError, match="ffmpeg stopped reading frames"):
+        for frame in _frames(20, (320, 240)):  # more than the pipe holds
+            writer.write(frame)
+    writer.close()  # already aborted: nothing left to do
+    assert list(tmp_path.iterdir()) == []
+
+
+@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="F_GETPIPE_SZ is Linux's")
+def test_mp4_pipe_holds_a_whole_640x480_frame(tmp_path):
+    import fcntl
+
+    limit = int(Path("/proc/sys/fs/pipe-max-size").read_text())
+    if limit < Mp4Writer.PIPE_BYTES:
+        pytest.skip(f"pipe-max-size is {limit}")
+    with Mp4Writer(tmp_path / "clip.mp4", fps=25, size=(640, 480)) as writer:
+        assert fcntl.fcntl(writer._proc.stdin.fileno(), fcntl.F_GETPIPE_SZ) >= 640 * 480 * 3
+        writer.write(np.zeros((480, 640, 3), np.uint8))
+
+
 def test_encoder_threads_one_for_small_frames_or_few_cores():
     from bas.render.writers import encoder_threads
 

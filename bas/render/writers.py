@@ -3,9 +3,9 @@
 Atomic means an interrupted or failed render leaves nothing that looks complete (DESIGN.md,
 "never half-written files"):
 
-* :class:`Mp4Writer` streams raw RGB frames to ffmpeg (``imageio_ffmpeg.write_frames``, the
-  ffmpeg bundled with imageio-ffmpeg, libx264, yuv420p) into a hidden ``.name.mp4.partial`` in
-  the same folder, and renames it to ``name.mp4`` only when the ``with`` block ends normally.
+* :class:`Mp4Writer` streams raw RGB frames through a pipe to ffmpeg (the one bundled with
+  imageio-ffmpeg; libx264, yuv420p) into a hidden ``.name.mp4.partial`` in the same folder,
+  and renames it to ``name.mp4`` only when the ``with`` block ends normally.
 * :class:`PngSequenceWriter` writes ``frame_00001.png, frame_00002.png, ...`` (1-based, in the
   order written) into a hidden temporary sibling folder and moves it into place, replacing an
   older output of the same name, only when the ``with`` block ends normally.
@@ -19,9 +19,10 @@ from __future__ import annotations
 
 import os
 import queue
-import threading
 import shutil
+import subprocess
 import tempfile
+import threading
 from fractions import Fraction
 from pathlib import Path
 
@@ -101,6 +102,11 @@ class _Feeder:
             self.error = error
         self._queue.put(None)
         self._thread.join()
+
+
+class _Abort(BaseException):
+    """The error a writer's feeder keeps when the writer is aborted: the queued items are
+    dropped."""
 
 
 class PngSequenceWriter:
@@ -210,10 +216,6 @@ class PngSequenceWriter:
             self.abort()
 
 
-class _Abort(BaseException):
-    """Thrown into imageio-ffmpeg's generator so that it kills ffmpeg instead of waiting."""
-
-
 class Mp4Writer:
     """Streams frames to an H.264 (libx264, yuv420p) MP4 at ``fps``; the file appears on success.
 
@@ -223,11 +225,12 @@ class Mp4Writer:
         The ``.mp4`` to create (replaced on success if it exists). Its folder is created if
         needed.
     fps : positive int, float or Fraction
-        Frame rate stored in the file.
+        Frame rate stored in the file, as a fraction (a float as the simplest one within
+        1e-6, so 29.97 is 2997/100; ``Fraction(30000, 1001)`` stays exact).
     size : (width, height) int
         Frame size in pixels; every frame must have it. Sizes not divisible by 16 are encoded as
-        they are (``macro_block_size=1``: no silent resize). yuv420p needs even sizes, so an odd
-        width or height is padded with one black column or row at the right or bottom.
+        they are (no silent resize). yuv420p needs even sizes, so an odd width or height is
+        padded with one black column or row at the right or bottom.
     crf : int
         x264 constant rate factor (0 lossless .. 51 worst; 18 looks lossless for these images).
     threads : int, optional
@@ -236,10 +239,22 @@ class Mp4Writer:
     Raises
     ------
     ValueError
-        On a bad fps or size.
+        On a bad fps, size, crf or thread count.
+
+    Notes
+    -----
+    ffmpeg is the one bundled with imageio-ffmpeg (``imageio_ffmpeg.get_ffmpeg_exe``), started
+    here rather than through ``imageio_ffmpeg.write_frames`` so that its stdin pipe can be
+    enlarged to hold a whole frame, and frames are written to it from the caller's thread:
+    the render loop then hands a frame over in one copy and goes on while ffmpeg reads it. A
+    writer thread with a queue, as before, cost ~1 ms a frame at 640x480 on two cores, most
+    of it in handing the GIL back and forth with the renderer (docs/rendering.md,
+    "Benchmark"). ffmpeg's errors are kept and raised with its last lines.
     """
 
-    QUEUE_BYTES = 32 * 2**20  # frames waiting for ffmpeg, at most (36 at 640x480)
+    #: Capacity asked for ffmpeg's stdin pipe, bytes (Linux's default limit for a user; one
+    #: 640x480 frame is 921600). Where it cannot be set the system's default (64 KiB) serves.
+    PIPE_BYTES = 2**20
 
     def __init__(self, path, fps, size, crf: int = 18, threads: int | None = None) -> None:
         import imageio_ffmpeg
@@ -253,42 +268,57 @@ class Mp4Writer:
             raise ValueError(f"Mp4Writer: size must be (width, height), got {size!r}") from exc
         if width <= 0 or height <= 0:
             raise ValueError(f"Mp4Writer: size must be positive, got {size!r}")
+        if not 0 <= int(crf) <= 51:
+            raise ValueError(f"Mp4Writer: crf must be 0 (lossless) .. 51, got {crf!r}")
+        threads = encoder_threads((width, height)) if threads is None else int(threads)
+        if threads < 0:
+            raise ValueError(f"Mp4Writer: threads must be 0 (x264's choice) or more, "
+                             f"got {threads}")
         self.fps, self.size = fps, (width, height)
         self.path.parent.mkdir(parents=True, exist_ok=True)
         self._partial = self.path.with_name(f".{self.path.name}.partial")
+        rate = fps if isinstance(fps, Fraction) else Fraction(fps).limit_denominator()
         # ultrafast: a fraction of x264's default encoder time (larger files at the same crf),
         # so the encoder keeps up with the renderer on a 2-core machine (docs/rendering.md)
-        threads = encoder_threads(self.size) if threads is None else int(threads)
-        output_params = ["-f", "mp4", "-crf", str(int(crf)), "-preset", "ultrafast",
-                         "-threads", str(threads)]
+        cmd = [imageio_ffmpeg.get_ffmpeg_exe(), "-hide_banner", "-loglevel", "error", "-y",
+               "-f", "rawvideo", "-pix_fmt", "rgb24", "-s", f"{width}x{height}",
+               "-r", f"{rate.numerator}/{rate.denominator}", "-i", "pipe:0", "-an",
+               "-c:v", "libx264", "-pix_fmt", "yuv420p", "-crf", str(int(crf)),
+               "-preset", "ultrafast", "-threads", str(threads)]
         if width % 2 or height % 2:
-            output_params += ["-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2"]
-        self._gen = imageio_ffmpeg.write_frames(
-            str(self._partial), self.size, pix_fmt_in="rgb24", pix_fmt_out="yuv420p", fps=fps,
-            codec="libx264", quality=None, macro_block_size=1, ffmpeg_log_level="error",
-            output_params=output_params)
-        self._gen.send(None)  # starts ffmpeg
+            cmd += ["-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2"]
+        cmd += ["-f", "mp4", str(self._partial)]
+        self._stderr = tempfile.TemporaryFile()  # a file, so a chatty ffmpeg never blocks
+        # its own process group: a Ctrl-C at the terminal reaches bas, which then kills
+        # ffmpeg (abort), instead of ffmpeg ending the file on its own
+        self._proc = subprocess.Popen(cmd, stdin=subprocess.PIPE, stdout=subprocess.DEVNULL,
+                                      stderr=self._stderr, bufsize=0, process_group=0)
+        _enlarge_pipe(self._proc.stdin.fileno(), self.PIPE_BYTES)
         self._count = 0
         self._done = False
-        # Frames go to ffmpeg from a feeder thread (pipe writes release the GIL), so drawing
-        # the next frame overlaps with handing this one over. The queue holds up to
-        # QUEUE_BYTES of frames: enough that the renderer does not wait while ffmpeg starts
-        # (x264's set-up takes ~20-40 ms, several frames' time), bounded in memory.
-        frame_bytes = 3 * width * height
-        self._feeder = _Feeder(self._gen.send, max(2, self.QUEUE_BYTES // frame_bytes),
-                               "bas-mp4-feeder")
 
     @property
     def frames_written(self) -> int:
         return self._count
 
     def write(self, frame) -> None:
-        """Send one (height, width, 3) uint8 frame to ffmpeg (from a thread: the frame must not
-        be changed afterwards; the renderer returns a new array each frame)."""
+        """Send one (height, width, 3) uint8 frame to ffmpeg; returns once the pipe holds it.
+
+        Raises
+        ------
+        RuntimeError
+            If ffmpeg has stopped (with its last lines); the writer is then aborted.
+        """
         if self._done:
             raise RuntimeError("Mp4Writer.write: the writer is closed")
-        self._feeder.raise_error("Mp4Writer: ffmpeg failed")
-        self._feeder.put(_check_frame(frame, self.size, "Mp4Writer"))
+        data = memoryview(_check_frame(frame, self.size, "Mp4Writer")).cast("B")
+        try:
+            while data:  # a blocking pipe takes it all at once unless a signal came
+                data = data[self._proc.stdin.write(data):]
+        except OSError as exc:  # BrokenPipeError: ffmpeg is gone
+            message = self._failure("ffmpeg stopped reading frames")
+            self.abort()
+            raise RuntimeError(message) from exc
         self._count += 1
 
     def close(self) -> None:
@@ -297,36 +327,57 @@ class Mp4Writer:
         Raises
         ------
         RuntimeError
-            If no frame was written or ffmpeg left no output (the partial file is removed).
+            If no frame was written or ffmpeg failed (the partial file is removed).
         """
         if self._done:
             return
         self._done = True
-        self._feeder.finish()
         try:
-            self._feeder.raise_error("Mp4Writer: ffmpeg failed")
-            self._gen.close()  # waits for ffmpeg to finish the file
+            try:
+                self._proc.stdin.close()
+            except OSError:  # ffmpeg already gone: its status says why
+                pass
+            status = self._proc.wait()
+            if status != 0:
+                raise RuntimeError(self._failure(f"ffmpeg exited with status {status}"))
+            if self._count == 0 or not self._partial.is_file() or \
+                    self._partial.stat().st_size == 0:
+                raise RuntimeError(f"Mp4Writer: no video written to {self.path} "
+                                   f"({self._count} frames sent; ffmpeg produced no file)")
+            os.replace(self._partial, self.path)
         except BaseException:
+            self._kill()
             self._partial.unlink(missing_ok=True)
             raise
-        if self._count == 0 or not self._partial.is_file() or self._partial.stat().st_size == 0:
-            self._partial.unlink(missing_ok=True)
-            raise RuntimeError(f"Mp4Writer: no video written to {self.path} "
-                               f"({self._count} frames sent; ffmpeg produced no file)")
-        os.replace(self._partial, self.path)
+        finally:
+            self._stderr.close()
 
     def abort(self) -> None:
         """Stop ffmpeg and delete the partial file; ``path`` is untouched."""
         if self._done:
             return
         self._done = True
-        self._feeder.finish(error=_Abort())  # drop what is still queued
         try:
-            self._gen.throw(_Abort())
-        except (_Abort, StopIteration):
-            pass
+            self._kill()
         finally:
             self._partial.unlink(missing_ok=True)
+            self._stderr.close()
+
+    def _kill(self) -> None:
+        if self._proc.poll() is None:
+            self._proc.kill()
+        self._proc.wait()
+        try:
+            self._proc.stdin.close()
+        except OSError:  # the pipe's last bytes had no reader
+            pass
+
+    def _failure(self, what: str) -> str:
+        """``Mp4Writer: <what> writing <path>`` and ffmpeg's last lines of errors."""
+        self._stderr.seek(0)
+        lines = self._stderr.read().decode(errors="replace").strip().splitlines()[-5:]
+        return (f"Mp4Writer: {what} writing {self.path}"
+                + ("".join(f"\n  ffmpeg: {line}" for line in lines) if lines else ""))
 
     def __enter__(self) -> "Mp4Writer":
         return self
@@ -336,3 +387,15 @@ class Mp4Writer:
             self.close()
         else:
             self.abort()
+
+
+def _enlarge_pipe(fd: int, size: int) -> None:
+    """Ask for ``size`` bytes of capacity in the pipe ``fd`` (Linux only; the kernel rounds
+    it up to pages and refuses more than ``/proc/sys/fs/pipe-max-size``, 1 MiB by default,
+    then the pipe keeps its default size, 64 KiB)."""
+    try:
+        import fcntl
+
+        fcntl.fcntl(fd, fcntl.F_SETPIPE_SZ, size)
+    except (ImportError, AttributeError, OSError):  # not Linux, or over the limit
+        pass
