@@ -284,6 +284,15 @@ def test_a_worker_that_dies_loses_only_its_own_variant(tmp_path):
     assert len(killer) == 1 and status[killer[0]] == "failed"
     assert all(st == "done" for n, st in status.items() if n not in killer)
     assert "worker process died" in next(r.error for r in got if r.name == killer[0])
+    # the variants rendered again say so (in report.json and the table): a crash stays in view
+    from bas.batch.run import RERUN_NOTE, BatchReport
+
+    by_name = {r.name: r for r in got}
+    rerun = [n for n in status if n not in killer and by_name[n].note == RERUN_NOTE]
+    assert rerun  # the pool of two lost at least the killer's neighbour's variant or its queue
+    assert all(by_name[n].note in ("", RERUN_NOTE) for n in status)
+    table = format_table(BatchReport("b", tmp_path, got, 1.0))
+    assert f"({RERUN_NOTE})" in next(line for line in table.splitlines() if rerun[0] in line)
 
 
 def test_an_error_of_the_result_callback_is_not_the_variants(tmp_path):

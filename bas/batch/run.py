@@ -67,6 +67,7 @@ class VariantResult:
     seconds: float = 0.0
     error: str = ""
     traceback: str = ""  # for failures that are bugs rather than invalid input
+    note: str = ""  # e.g. rendered again after a worker of its pool died
 
 
 @dataclass
@@ -257,16 +258,25 @@ def _pool_round(jobs, workers: int, warm, on_result, run) -> list:
     return lost
 
 
+#: The note on a variant rendered again because a worker of its pool died.
+RERUN_NOTE = "rendered again: a worker of its pool died (a crash or the OOM killer)"
+
+
 def _run_pool(jobs, workers: int, warm, on_result, run=run_variant) -> None:
     """The local pool. When a worker process dies, every job of that pool still running or
     waiting is lost with it. Those are run again together in a fresh pool (a crash by chance
     costs one pool's start); the ones lost a second time are run each alone in a fresh
     one-worker pool, so only a variant that itself kills its worker is reported failed."""
+    def noted(result: VariantResult) -> None:  # a crash stays in view in the report
+        if not result.note:
+            result.note = RERUN_NOTE
+        on_result(result)
+
     lost = _pool_round(jobs, workers, warm, on_result, run)
     if len(lost) > 1:
-        lost = _pool_round(lost, min(workers, len(lost)), warm, on_result, run)
+        lost = _pool_round(lost, min(workers, len(lost)), warm, noted, run)
     for job in sorted(lost, key=lambda j: j.name):
-        for again in _pool_round([job], 1, warm, on_result, run):
+        for again in _pool_round([job], 1, warm, noted, run):
             on_result(VariantResult(again.name, "failed", error=(
                 "its worker process died while rendering it alone, after its pool had lost "
                 "a worker (a crash or the OOM killer; the system log says which)")))
@@ -362,13 +372,15 @@ def run_batch(batch: Batch, workers: int | None = None, scheduler: str | None = 
 
 
 def format_table(report: BatchReport) -> str:
-    """The report as a text table: variant, status, frames, seconds, error; then the
-    traceback of each failure that is not a SceneError (likely a bug, or a broken platform)."""
+    """The report as a text table: variant, status, frames, seconds, error (or the note of a
+    variant that did not fail); then the traceback of each failure that is not a SceneError
+    (likely a bug, or a broken platform)."""
     rows = [("variant", "status", "frames", "seconds", "error")]
     for r in report.results:
         ran = r.status != "skipped"
         rows.append((r.name, r.status, str(r.frames) if r.status != "failed" else "-",
-                     f"{r.seconds:.1f}" if ran else "-", r.error))
+                     f"{r.seconds:.1f}" if ran else "-",
+                     r.error or (f"({r.note})" if r.note else "")))
     w = [max(len(row[i]) for row in rows) for i in range(4)]
     lines = [f"{a:<{w[0]}}  {b:<{w[1]}}  {c:>{w[2]}}  {d:>{w[3]}}  {e}".rstrip()
              for a, b, c, d, e in rows]
