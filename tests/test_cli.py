@@ -116,6 +116,38 @@ def test_killed_render_leaves_no_complete_looking_output(tmp_path, fmt):
     assert not (out / "tiny.mp4").exists()
 
 
+@pytest.mark.parametrize("fmt", ["png", "mp4"])
+def test_interrupted_render_says_so_and_leaves_nothing(tmp_path, fmt):
+    # Ctrl-C: exit status 130, one line, no traceback, no partial output, no ffmpeg left
+    scene = _scene(tmp_path, length=100000)
+    out = tmp_path / "o"
+    proc = subprocess.Popen([sys.executable, "-m", "bas.cli.render", str(scene), "-o", str(out),
+                             "--format", fmt], stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+    try:
+        deadline = time.time() + 60
+        while time.time() < deadline and not list(tmp_path.rglob("*partial*")):
+            time.sleep(0.2)
+        time.sleep(0.5)
+        proc.send_signal(signal.SIGINT)
+        _, err = proc.communicate(timeout=30)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+    assert proc.returncode == 130, err
+    assert "bas-render: interrupted; nothing written" in err.decode()
+    assert "Traceback" not in err.decode()
+    assert not out.exists() or list(out.iterdir()) == []
+    # ffmpeg was killed with the render, not left writing
+    left = []
+    for cmdline in Path("/proc").glob("[0-9]*/cmdline"):
+        try:
+            if str(out).encode() in cmdline.read_bytes():
+                left.append(cmdline.parent.name)
+        except OSError:  # the process has gone meanwhile
+            pass
+    assert left == []
+
+
 def test_session_over_a_pipe():
     commands = textwrap.dedent("""\
         init fps=25

@@ -104,6 +104,9 @@ def main(argv: list[str] | None = None) -> int:
     except SceneError as e:
         print(f"bas-render: {e}", file=sys.stderr)
         return 2
+    except KeyboardInterrupt:  # the writers removed their partial output on the way out
+        print("\nbas-render: interrupted; nothing written", file=sys.stderr)
+        return 130
     for note in result.notes:
         print(f"bas-render: note: {note}", file=sys.stderr)
     where = output_path(scene, opts) if opts.draw else ", ".join(map(str, result.outputs))
