@@ -16,7 +16,8 @@ examples:
   bas-render --check scenes/bar.yaml              validate only, write nothing
   bas-render --schema > scene.schema.json         JSON Schema for editors
 
-Exit status: 0 done, 2 invalid input (the message says file:line:col), 1 anything else.
+Exit status: 0 done, 2 invalid input (the message says file:line:col), 130 interrupted (Ctrl-C:
+nothing written), 1 anything else.
 Scene format: docs/scene-format.md. Skills: docs/skill-language.md.
 """
 
