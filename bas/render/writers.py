@@ -289,10 +289,11 @@ class Mp4Writer:
             cmd += ["-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2"]
         cmd += ["-f", "mp4", str(self._partial)]
         self._stderr = tempfile.TemporaryFile()  # a file, so a chatty ffmpeg never blocks
-        # its own process group: a Ctrl-C at the terminal reaches bas, which then kills
-        # ffmpeg (abort), instead of ffmpeg ending the file on its own
+        # its own process group (POSIX): a Ctrl-C at the terminal reaches bas, which then
+        # kills ffmpeg (abort), instead of ffmpeg ending the file on its own
         self._proc = subprocess.Popen(cmd, stdin=subprocess.PIPE, stdout=subprocess.DEVNULL,
-                                      stderr=self._stderr, bufsize=0, process_group=0)
+                                      stderr=self._stderr, bufsize=0,
+                                      process_group=0 if os.name == "posix" else None)
         _enlarge_pipe(self._proc.stdin.fileno(), self.PIPE_BYTES)
         self._count = 0
         self._done = False
