@@ -90,8 +90,9 @@ def test_check_and_bad_arguments(tmp_path):
     assert r.returncode == 0 and "A:B" in r.stdout and "examples:" in r.stdout
 
 
-@pytest.mark.parametrize("fmt", ["png", "mp4"])
-def test_killed_render_leaves_no_complete_looking_output(tmp_path, fmt):
+def _signal_midway(tmp_path, fmt: str, sig) -> tuple[subprocess.Popen, Path, bytes]:
+    """Start bas-render on a very long scene, send ``sig`` once frames are being written;
+    returns (the finished process, its output folder, its stderr)."""
     scene = _scene(tmp_path, length=100000)
     out = tmp_path / "o"
     proc = subprocess.Popen([sys.executable, "-m", "bas.cli.render", str(scene), "-o", str(out),
@@ -106,11 +107,17 @@ def test_killed_render_leaves_no_complete_looking_output(tmp_path, fmt):
         else:
             pytest.fail("the render never started writing")
         time.sleep(0.5)
-        proc.send_signal(signal.SIGKILL)
-        proc.wait(timeout=30)
+        proc.send_signal(sig)
+        _, err = proc.communicate(timeout=30)
     finally:
         if proc.poll() is None:
             proc.kill()
+    return proc, out, err
+
+
+@pytest.mark.parametrize("fmt", ["png", "mp4"])
+def test_killed_render_leaves_no_complete_looking_output(tmp_path, fmt):
+    _, out, _ = _signal_midway(tmp_path, fmt, signal.SIGKILL)
     # nothing under the final names: only hidden partial files remain
     assert not out.exists() or not any(p for p in out.iterdir() if not p.name.startswith("."))
     assert not (out / "tiny.mp4").exists()
@@ -119,20 +126,7 @@ def test_killed_render_leaves_no_complete_looking_output(tmp_path, fmt):
 @pytest.mark.parametrize("fmt", ["png", "mp4"])
 def test_interrupted_render_says_so_and_leaves_nothing(tmp_path, fmt):
     # Ctrl-C: exit status 130, one line, no traceback, no partial output, no ffmpeg left
-    scene = _scene(tmp_path, length=100000)
-    out = tmp_path / "o"
-    proc = subprocess.Popen([sys.executable, "-m", "bas.cli.render", str(scene), "-o", str(out),
-                             "--format", fmt], stdout=subprocess.PIPE, stderr=subprocess.PIPE)
-    try:
-        deadline = time.time() + 60
-        while time.time() < deadline and not list(tmp_path.rglob("*partial*")):
-            time.sleep(0.2)
-        time.sleep(0.5)
-        proc.send_signal(signal.SIGINT)
-        _, err = proc.communicate(timeout=30)
-    finally:
-        if proc.poll() is None:
-            proc.kill()
+    proc, out, err = _signal_midway(tmp_path, fmt, signal.SIGINT)
     assert proc.returncode == 130, err
     assert "bas-render: interrupted; nothing written" in err.decode()
     assert "Traceback" not in err.decode()
