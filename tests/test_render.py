@@ -523,6 +523,36 @@ def test_mp4_pipe_holds_a_whole_640x480_frame(tmp_path):
         writer.write(np.zeros((480, 640, 3), np.uint8))
 
 
+def test_a_ctrl_c_during_gl_work_is_held_until_the_block_ends():
+    # a SIGINT inside the block would surface from a ctypes argument conversion as
+    # ctypes.ArgumentError (and be lost); held, it is raised as KeyboardInterrupt after it
+    import signal
+    import threading
+
+    from bas.render._gl import interrupts_held
+
+    before = signal.getsignal(signal.SIGINT)
+    ran_on = []
+    with pytest.raises(KeyboardInterrupt):
+        with interrupts_held():
+            os.kill(os.getpid(), signal.SIGINT)
+            for _ in range(1000):  # Python runs the handler at one of these
+                ran_on.append(1)
+            assert len(ran_on) == 1000  # not interrupted inside
+    assert signal.getsignal(signal.SIGINT) is before
+    with interrupts_held():  # nothing pending: nothing raised
+        pass
+
+    def off_main():  # handlers belong to the main thread: off it, the block just runs
+        with interrupts_held():
+            ran_on.append(threading.current_thread().name)
+
+    t = threading.Thread(target=off_main, name="worker")
+    t.start()
+    t.join()
+    assert ran_on[-1] == "worker" and signal.getsignal(signal.SIGINT) is before
+
+
 def test_encoder_threads_one_for_small_frames_or_few_cores():
     from bas.render.writers import encoder_threads
 

@@ -13,6 +13,11 @@ Three problems of headless pyrender are solved here, and only here (docs/renderi
   released at interpreter exit; ``Renderer.close()`` only forgets its own meshes.
 * **Colour-only read-back.** pyrender's offscreen path always reads and linearises the depth
   buffer (~3 ms at 640x480 on llvmpipe); the renderer here returns colour only.
+* **Ctrl-C during GL calls.** A KeyboardInterrupt raised while ctypes converts the arguments
+  of a PyOpenGL call comes out as ``ctypes.ArgumentError``, an ordinary exception that
+  PyOpenGL's wrappers may catch: the interrupt was lost (the render went on) or became a
+  program error, about one Ctrl-C in fifteen. :func:`interrupts_held` holds a SIGINT that
+  arrives during the context's work and raises it when that work is done.
 
 Importing this module does not import OpenGL.
 """
@@ -20,22 +25,49 @@ Importing this module does not import OpenGL.
 from __future__ import annotations
 
 import atexit
+import contextlib
 import ctypes
 import ctypes.util
 import os
+import signal
 import sys
 import threading
 
 import numpy as np
 
-__all__ = ["PLATFORMS", "RenderBackendError", "resolve_platform", "select_platform",
-           "shared_context"]
+__all__ = ["PLATFORMS", "RenderBackendError", "interrupts_held", "resolve_platform",
+           "select_platform", "shared_context"]
 
 PLATFORMS = ("egl", "osmesa")
 
 _lock = threading.RLock()
 _chosen_platform: str | None = None
 _context: "_SharedContext | None" = None
+
+
+@contextlib.contextmanager
+def interrupts_held():
+    """Hold a SIGINT (Ctrl-C) that arrives inside the block; on leaving it, hand the signal to
+    the handler that was there (Python's raises KeyboardInterrupt), outside any GL call.
+
+    Only in the main thread (where Python runs signal handlers) and only over a Python
+    handler; otherwise (a worker thread, SIGINT ignored or default) the block just runs. A
+    block of GL calls is one frame's drawing: a Ctrl-C waits for it, a few milliseconds."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    previous = signal.getsignal(signal.SIGINT)
+    if not callable(previous):
+        yield
+        return
+    held = []
+    signal.signal(signal.SIGINT, lambda signum, frame: held.append(frame))
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGINT, previous)
+        if held:
+            previous(signal.SIGINT, held[-1])
 
 
 class RenderBackendError(RuntimeError):
@@ -208,7 +240,7 @@ class _SharedContext:
         An EGL context is current to one thread at a time; a render on a thread other than the
         main one (a Dask worker's thread pool) hands the context back when it is done, so the
         next render may come from any thread."""
-        with _lock:
+        with _lock, interrupts_held():
             try:
                 return self._render(scene, width, height, flags)
             finally:
@@ -242,7 +274,7 @@ class _SharedContext:
 
     def forget(self, meshes) -> None:
         """Free the GL buffers of ``meshes`` (a closing renderer's scene)."""
-        with _lock:
+        with _lock, interrupts_held():
             if self._renderer is not None:
                 self._platform.make_current()
                 try:
@@ -270,7 +302,7 @@ def shared_context(platform: str | None, width: int, height: int) -> _SharedCont
     """
     global _context
     platform = select_platform(platform)
-    with _lock:
+    with _lock, interrupts_held():
         if _context is None:
             _context = _SharedContext(platform, width, height)
             if threading.current_thread() is not threading.main_thread():
