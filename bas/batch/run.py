@@ -31,6 +31,7 @@ from typing import Callable
 
 from bas.batch.variants import Batch, Override, variant_digest, variant_scene
 from bas.scene import SceneError
+from bas.system import usable_cores
 
 __all__ = ["Job", "VariantResult", "BatchReport", "jobs_for", "run_batch", "run_variant",
            "is_complete", "format_table", "MARKER"]
@@ -235,10 +236,10 @@ def _pool_round(jobs, workers: int, warm, on_result, run) -> list:
     import multiprocessing
     from concurrent.futures.process import BrokenProcessPool
 
-    cores = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count()
+    cores = usable_cores()
     ctx = multiprocessing.get_context("spawn")  # never fork a process that may hold GL state
     pool = ProcessPoolExecutor(workers, mp_context=ctx, initializer=_init_worker,
-                               initargs=(os.getpid(), max(1, (cores or 1) // workers), warm))
+                               initargs=(os.getpid(), max(1, cores // workers), warm))
     lost = []
     try:
         futures = {pool.submit(run, job): job for job in jobs}
@@ -307,7 +308,8 @@ def run_batch(batch: Batch, workers: int | None = None, scheduler: str | None = 
     Parameters
     ----------
     workers : int, optional
-        Local worker processes (default: the number of cores); 1 renders in this process.
+        Local worker processes (default: the cores this process may use); 1 renders in this
+        process.
         Ignored with ``scheduler``.
     scheduler : str, optional
         ``tcp://host:port`` of a running Dask scheduler: the jobs run on its workers, which
@@ -338,7 +340,7 @@ def run_batch(batch: Batch, workers: int | None = None, scheduler: str | None = 
             done[job.name] = VariantResult(job.name, "skipped", int(marker["frames"]), 0.0)
         else:
             pending.append(job)
-    n = max(1, min(workers or os.cpu_count() or 1, len(pending) or 1))
+    n = max(1, min(workers or usable_cores(), len(pending) or 1))
     if in_process is None:
         in_process = n == 1
     how = (f"dask {scheduler}" if scheduler else "in-process" if in_process else

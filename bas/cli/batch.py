@@ -47,7 +47,7 @@ def parser() -> argparse.ArgumentParser:
     p.add_argument("-o", "--out", type=Path, help="output folder (default: the file's out, "
                    "else out/<name>/)")
     p.add_argument("--workers", type=_workers, help="local worker processes (default: the "
-                   "number of cores); 1 renders in this process")
+                   "cores this process may use); 1 renders in this process")
     p.add_argument("--scheduler", metavar="tcp://HOST:PORT",
                    help="run the jobs on this Dask scheduler's workers instead")
     p.add_argument("--only", metavar="GLOB", help="only the variants whose name matches")

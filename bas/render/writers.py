@@ -28,6 +28,8 @@ from pathlib import Path
 
 import numpy as np
 
+from bas.system import usable_cores
+
 __all__ = ["PngSequenceWriter", "Mp4Writer", "encoder_threads"]
 
 #: Frames up to this many pixels (1280x720) are encoded by one x264 thread on any machine.
@@ -46,8 +48,7 @@ def encoder_threads(size: tuple[int, int], cores: int | None = None) -> int:
     1920x1080, since ffmpeg's reading and RGB-to-YUV conversion run on threads of their own,
     and the frame threads' CPU is taken from the renderer (docs/rendering.md, "Benchmark")."""
     if cores is None:
-        cores = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else (
-            os.cpu_count() or 1)
+        cores = usable_cores()
     width, height = size
     return 1 if cores <= 2 or width * height <= ONE_THREAD_PIXELS else 0
 
