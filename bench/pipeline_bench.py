@@ -11,10 +11,16 @@
   (``OffscreenRenderer.render``: colour and linearised depth) is timed too
   (``pyrender_stock_readback_ms``) to show what the colour-only read-back saves; a ratio over
   it would credit the pipeline with skipping pyrender's depth read-back, so it is not the goal's.
-  All are timed in turns, in one renderer, best of several passes, so load from other
-  processes hits them alike. The whole scene, because a file's fixed costs (building the
-  session; ffmpeg and x264 starting, the last frames' encoding and the MP4 index: ~40 ms) are
-  costs per render, and the simulation's cost varies along the story.
+  The whole scene, because a file's fixed costs (building the session; ffmpeg and x264
+  starting, the last frames' encoding and the MP4 index: ~40 ms) are costs per render, and the
+  simulation's cost varies along the story.
+  The ratio is the median over ``PIPELINE_ROUNDS`` rounds of the ratio within a round: each
+  round times the pipeline and then, straight after, the baseline, in one renderer, so that
+  both meet the same load from other processes. The times printed are the medians of the
+  rounds. (The best pass of each, taken separately, pairs a pipeline and a baseline timed at
+  different moments: on a shared machine whose speed drifts by tens of percent within a
+  minute, their quotient measures the drift as much as the pipeline;
+  ``render_overhead_ratio_best_passes`` prints it for comparison.)
 * ``render_scaling_50_over_1``: time per frame (simulation + drawing) with 50 actors each
   running a skill over the time with 1 (goal <= 3).
 """
@@ -25,6 +31,7 @@ import tempfile
 import time
 import types
 from pathlib import Path
+from statistics import median
 
 from bench.core_bench import SKILLS
 from bench.render_bench import _pass_ms, static_redraw_ms
@@ -37,7 +44,7 @@ FALLBACK = Path(__file__).resolve().parents[1] / "scenes" / "greetings.yaml"
 SIZE = (640, 480)
 FRAMES = 100
 REPEATS = 3
-PIPELINE_REPEATS = 4
+PIPELINE_ROUNDS = 7
 
 
 def _scene():
@@ -59,15 +66,18 @@ def draw_ms(scene, states, style: str) -> float:
     return best
 
 
-def pipeline_and_baselines_ms(scene, states) -> tuple[float, float, float]:
-    """(whole pipeline, pyrender's own render + read-back, the same with the pipeline's
-    colour-only read-back) ms per frame over the frames ``states`` (frame 0 on, simulated
-    beforehand).
+def pipeline_and_baselines_ms(scene, states, rounds: int = PIPELINE_ROUNDS) -> dict:
+    """The whole pipeline and pyrender's own render + read-back of the frames ``states``
+    (frame 0 on, simulated beforehand), ms per frame, timed in ``rounds`` rounds.
 
     The pipeline is ``render_scene`` to MP4 with one renderer kept, as a batch worker keeps it,
     through the camera of frame 0 (so the baselines' view is the same all along). The
     baselines draw the same frames, each from an already built static scene of that frame's
-    geometry (:func:`bench.render_bench.static_redraw_ms`)."""
+    geometry (:func:`bench.render_bench.static_redraw_ms`): ``colour`` with the pipeline's
+    colour-only read-back, ``stock`` with pyrender's own (colour and depth).
+
+    Returns ``{"pipeline": [...], "colour": [...], "stock": [...]}``, one value per round,
+    each round's three timed one after the other."""
     from bas.render import Renderer
 
     camera = states[0].camera if states[0].camera in scene.cameras else None
@@ -78,22 +88,22 @@ def pipeline_and_baselines_ms(scene, states) -> tuple[float, float, float]:
 
     renderer = r._context._renderer
     stock_read = types.MethodType(pyrender.Renderer._read_main_framebuffer, renderer)
-    full = stock = colour = float("inf")
+    out = {"pipeline": [], "colour": [], "stock": []}
     with tempfile.TemporaryDirectory() as tmp:
         opts = RenderOptions(out=Path(tmp) / "o.mp4", format="mp4", size=SIZE, camera=camera,
                              frames=slice(0, len(states)))
         render_scene(scene, opts, renderer=r)  # warm: shaders, static scene, buffers
-        for _ in range(PIPELINE_REPEATS):
+        for _ in range(rounds):
             res = render_scene(scene, opts, renderer=r)
-            full = min(full, res.seconds / res.frames * 1e3)
-            colour = min(colour, static_redraw_ms(r, states, view))
+            out["pipeline"].append(res.seconds / res.frames * 1e3)
+            out["colour"].append(static_redraw_ms(r, states, view))
             renderer._read_main_framebuffer = stock_read  # pyrender's own read-back
             try:
-                stock = min(stock, static_redraw_ms(r, states, view))
+                out["stock"].append(static_redraw_ms(r, states, view))
             finally:
                 del renderer._read_main_framebuffer
     r.close()
-    return full, stock, colour
+    return out
 
 
 def scaling(n_actors: int, frames: int = 60) -> float:
@@ -123,11 +133,14 @@ def run() -> list[tuple[str, float, str]]:
     states = list(Session(scene).frames(scene.spec.length))
     rows = [(f"render_ms_per_frame_640x480_{style}", draw_ms(scene, states[:FRAMES], style),
              "ms") for style in ("wireframe", "shaded")]
-    full, stock, colour = pipeline_and_baselines_ms(scene, states)
-    rows.append(("render_pipeline_ms_per_frame_640x480_wireframe", full, "ms"))
-    rows.append(("pyrender_baseline_ms_640x480_wireframe", colour, "ms"))
-    rows.append(("pyrender_stock_readback_ms_640x480_wireframe", stock, "ms"))
-    rows.append(("render_overhead_ratio", full / colour, "ratio"))
+    t = pipeline_and_baselines_ms(scene, states)
+    rows.append(("render_pipeline_ms_per_frame_640x480_wireframe", median(t["pipeline"]), "ms"))
+    rows.append(("pyrender_baseline_ms_640x480_wireframe", median(t["colour"]), "ms"))
+    rows.append(("pyrender_stock_readback_ms_640x480_wireframe", median(t["stock"]), "ms"))
+    rows.append(("render_overhead_ratio",
+                 median([p / c for p, c in zip(t["pipeline"], t["colour"])]), "ratio"))
+    rows.append(("render_overhead_ratio_best_passes", min(t["pipeline"]) / min(t["colour"]),
+                 "ratio"))
     one, fifty = scaling(1), scaling(50)
     rows.append(("render_scaling_50_over_1", fifty / one, "ratio"))
     return rows
