@@ -176,7 +176,7 @@ def _colour_renderer_class():
             GL.glBlitFramebuffer(0, 0, width, height, 0, 0, width, height,
                                  GL.GL_COLOR_BUFFER_BIT, GL.GL_LINEAR)
             GL.glBindFramebuffer(GL.GL_READ_FRAMEBUFFER, self._main_fb)
-            return _read_rgb(width, height)
+            return _read_rgb(width, height)  # bottom row first: the context turns it over
 
         def forget(self, meshes) -> None:
             """Free the GL buffers of ``meshes`` if they are in this context."""
@@ -189,13 +189,20 @@ def _colour_renderer_class():
 
 
 def _read_rgb(width: int, height: int) -> np.ndarray:
+    """The bound read framebuffer's colour, (height, width, 3) uint8 in GL's row order (the
+    bottom row first): a new array."""
     from OpenGL import GL
 
     GL.glPixelStorei(GL.GL_PACK_ALIGNMENT, 1)  # rows of odd widths are not 4-byte padded
     # Reading into our own array skips PyOpenGL's bytes round trip (~1.5 ms at 640x480).
     image = np.empty((height, width, 3), dtype=np.uint8)
     GL.glReadPixels(0, 0, width, height, GL.GL_RGB, GL.GL_UNSIGNED_BYTE, image)
-    return np.ascontiguousarray(image[::-1])  # GL's origin is the bottom-left corner
+    return image
+
+
+def _top_down(bottom_up: np.ndarray) -> np.ndarray:
+    """A new array with row 0 at the top (GL's origin is the bottom-left corner)."""
+    return np.ascontiguousarray(bottom_up[::-1])
 
 
 class _SharedContext:
@@ -206,6 +213,8 @@ class _SharedContext:
         self._renderer_class = _colour_renderer_class()
         self._platform = None
         self._renderer = None
+        self._serial = 0  # renders so far: names the picture last read back
+        self._last = None  # that picture (bottom row first), for repeat()
         self._create(width, height)
 
     def _create(self, width: int, height: int) -> None:
@@ -235,17 +244,36 @@ class _SharedContext:
         self._renderer = self._renderer_class(width, height)
 
     def render(self, scene, width: int, height: int, flags: int) -> np.ndarray:
-        """Render ``scene`` at ``width`` x ``height``; (height, width, 3) uint8, colour only.
+        """Render ``scene`` at ``width`` x ``height``; (height, width, 3) uint8, colour only,
+        row 0 at the top, a new array.
 
         An EGL context is current to one thread at a time; a render on a thread other than the
         main one (a Dask worker's thread pool) hands the context back when it is done, so the
         next render may come from any thread."""
+        return self.draw(scene, width, height, flags)[0]
+
+    def draw(self, scene, width: int, height: int, flags: int) -> tuple[np.ndarray, int]:
+        """:meth:`render`, and the number that names this picture for :meth:`repeat`."""
         with _lock, interrupts_held():
             try:
-                return self._render(scene, width, height, flags)
+                image = self._render(scene, width, height, flags)
             finally:
                 if threading.current_thread() is not threading.main_thread():
                     self._release_current()
+            self._serial += 1
+            if not isinstance(image, np.ndarray):  # pyrender's own read-back (a benchmark
+                self._last = None  # swaps it in): (colour, depth), already turned over
+                return image, self._serial
+            self._last = image
+            return _top_down(image), self._serial
+
+    def repeat(self, serial: int) -> np.ndarray | None:
+        """The picture :meth:`draw` named ``serial`` again (a new array), if nothing was
+        drawn in this context since; else None."""
+        with _lock:
+            if serial != self._serial or self._last is None:
+                return None
+            return _top_down(self._last)
 
     def _release_current(self) -> None:
         display = getattr(self._platform, "_egl_display", None)

@@ -67,6 +67,11 @@ class Renderer:
         Clear colour (RGB or RGBA).
     floor : (x_min, z_min, x_max, z_max) or None
         Floor rectangle in metres; None derives it from the areas and props (docs/rendering.md).
+    reuse : bool
+        Give a frame that draws exactly as the one before (the same camera and size, every
+        prop where it was, the same cast vertices as drawn) that frame's picture again instead
+        of drawing it (:attr:`frames_reused`); the pictures are the same either way. False
+        draws every frame (to time the drawing, or to check that claim).
 
     Raises
     ------
@@ -77,7 +82,8 @@ class Renderer:
     """
 
     def __init__(self, width: int, height: int, style: str = "wireframe",
-                 platform: str | None = None, background=DEFAULT_BACKGROUND, floor=None) -> None:
+                 platform: str | None = None, background=DEFAULT_BACKGROUND, floor=None,
+                 reuse: bool = True) -> None:
         self._width, self._height = _size(width, height)
         if style not in STYLES:
             raise ValueError(f"Renderer: style must be one of {STYLES}, got {style!r}")
@@ -98,6 +104,9 @@ class Renderer:
         self._static = None
         self._static_key = None
         self._static_builds = 0
+        self._reuse = bool(reuse)
+        self._drawn = -1  # the context's name of this renderer's last picture
+        self._frames_reused = 0
         self._closed = False
 
     @property
@@ -138,14 +147,29 @@ class Renderer:
                             f"got {type(camera).__name__}")
         sc = self._scene_module
         key = sc.static_key(frame, self._style, self._floor)
-        if key != self._static_key:
+        rebuilt = key != self._static_key
+        if rebuilt:
             self._drop_static()
             self._static = sc.StaticScene(frame, self._style, self._floor, self._background)
             self._static_key = key
             self._static_builds += 1
-        self._static.update(frame, camera, self._width, self._height)
+        changed = self._static.update(frame, camera, self._width, self._height) or rebuilt
+        if not changed and self._reuse:  # drawn exactly as the last frame: its picture again
+            image = self._context.repeat(self._drawn)
+            if image is not None:
+                self._frames_reused += 1
+                return image
         flags = sc.pyrender.RenderFlags.FLAT  # both styles: the shaded one bakes its light
-        return self._context.render(self._static.scene, self._width, self._height, flags)
+        image, self._drawn = self._context.draw(self._static.scene, self._width, self._height,
+                                                flags)
+        return image
+
+    @property
+    def frames_reused(self) -> int:
+        """How many frames drew exactly as the one before (the same camera and size, every prop
+        where it was, the same cast vertices) and were given that frame's picture again instead
+        of being drawn: a standing cast in a still shot costs a copy, not a render."""
+        return self._frames_reused
 
     @property
     def static_builds(self) -> int:

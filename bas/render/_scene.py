@@ -91,15 +91,15 @@ class _LitSolid:
         self.mesh = pyrender.Mesh([self.primitive])
         self._lit_for = None  # (to_light in the solid's frame) it was last lit for
 
-    def relight(self, to_light_world: np.ndarray, rotation: np.ndarray) -> None:
+    def relight(self, to_light_world: np.ndarray, rotation: np.ndarray) -> bool:
         """Bake the light for a node rotated by ``rotation`` (3, 3) into the colours, if the
-        light as seen from the solid changed."""
+        light as seen from the solid changed; returns whether the colours drawn changed."""
         local = rotation.T @ to_light_world  # the light in the solid's frame
         if self._lit_for is not None and float(np.abs(local - self._lit_for).max()) < 1e-9:
-            return  # (np.allclose costs ~25 us, this ~4 us: it runs per free prop per frame)
+            return False  # (np.allclose costs ~25 us, this ~4 us: it runs per free prop)
         self._lit_for = local
-        self.primitive.set_vertices(self.positions,
-                                    gm.lit_colours(self.colour, self.normals, local))
+        return self.primitive.set_vertices(self.positions,
+                                           gm.lit_colours(self.colour, self.normals, local))
 
 
 class StaticScene:
@@ -122,6 +122,7 @@ class StaticScene:
             self.prop_nodes[prop.name] = self.scene.add(self._prop_mesh(prop),
                                                         name=f"prop:{prop.name}",
                                                         pose=np.asarray(prop.prop2world))
+        self._prop_poses: dict[str, bytes | None] = {}  # per prop: its pose drawn, None: held
         self.camera_node = self.scene.add(pyrender.PerspectiveCamera(yfov=1.0), name="camera")
         self._camera_key = None
         self.to_light = np.array([0.0, 1.0, 0.0])
@@ -162,11 +163,14 @@ class StaticScene:
         return lines_mesh(model, _rgba(prop.colour, len(model)))
 
     # -- per frame --------------------------------------------------------------------------
-    def update(self, frame: FrameState, camera: Camera, width: int, height: int) -> None:
+    def update(self, frame: FrameState, camera: Camera, width: int, height: int) -> bool:
         """Put the camera (and the shaded style's light), move the props, and write this
-        frame's cast vertices."""
+        frame's cast vertices. Returns whether anything drawn changed since the last update:
+        False when this frame draws exactly as the last did (the same camera and size, every
+        prop where it was, the same cast vertices)."""
         camera_key = (camera, width, height)
-        if camera_key != self._camera_key:
+        changed = camera_moved = camera_key != self._camera_key
+        if camera_moved:
             self.camera_node.camera = pyrender_camera(camera, width, height)
             self.scene.set_pose(self.camera_node, camera.camera2world())
             self.to_light = key_light(camera)
@@ -174,17 +178,23 @@ class StaticScene:
             if self._decor_solid is not None:
                 self._decor_solid.relight(self.to_light, np.eye(3))
         for prop in frame.props.values():
-            node = self.prop_nodes[prop.name]
             held = bool(prop.held_by)
-            node.mesh.is_visible = not held
-            if not held:
-                prop2world = np.asarray(prop.prop2world, dtype=float)
-                self.scene.set_pose(node, prop2world)
-                if self.solid:
-                    self._solids[prop.name].relight(self.to_light, prop2world[:3, :3])
+            prop2world = None if held else np.asarray(prop.prop2world, dtype=float)
+            pose = None if held else prop2world.tobytes()
+            moved = pose != self._prop_poses.get(prop.name, b"")
+            if moved:
+                changed = True
+                self._prop_poses[prop.name] = pose
+                node = self.prop_nodes[prop.name]
+                node.mesh.is_visible = not held
+                if not held:
+                    self.scene.set_pose(node, prop2world)
+            if self.solid and not held and (moved or camera_moved):  # the light is the camera's
+                changed |= self._solids[prop.name].relight(self.to_light, prop2world[:3, :3])
         positions, colours = cast_vertices(frame, self)
-        self.cast.set_vertices(positions, colours)
+        changed |= self.cast.set_vertices(positions, colours)
         self.cast_node.mesh.is_visible = self.cast.count > 0
+        return changed
 
 
 def pyrender_camera(camera: Camera, width: int, height: int) -> pyrender.Camera:

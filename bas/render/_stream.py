@@ -65,20 +65,26 @@ class StreamPrimitive(pyrender.Primitive):
         """Vertices drawn now."""
         return len(self._positions)
 
-    def set_vertices(self, positions: np.ndarray, colours: np.ndarray) -> None:
+    def set_vertices(self, positions: np.ndarray, colours: np.ndarray) -> bool:
         """The vertices to draw from now on: ``positions`` (N, 3) metres, ``colours`` (N, 3)
         or (N, 4) RGB(A) in 0..1 (alpha is drawn as 1).
 
-        The GL buffer is written at the next draw, when the context is current."""
+        The GL buffer is written at the next draw, when the context is current. Returns
+        whether anything drawn changed: False when the vertices are those already held, as
+        the 32-bit floats drawn (then the buffer is not written again)."""
         n = len(positions)
+        block = np.empty((n, self._WIDTH), dtype=np.float32)
+        block[:, :3] = positions
+        block[:, 3:6] = np.asarray(colours)[:, :3]
+        block[:, 6] = 1.0
+        if n == self.count and np.array_equal(block, self._host[:n]):
+            return False
         if n > len(self._host):
             self._host = np.zeros((max(n, 2 * len(self._host)), self._WIDTH), dtype=np.float32)
-        host = self._host
-        host[:n, :3] = positions
-        host[:n, 3:6] = np.asarray(colours)[:, :3]
-        host[:n, 6] = 1.0
+        self._host[:n] = block
         self._set_count(n)
         self._dirty = True
+        return True
 
     # -- GL ---------------------------------------------------------------------------------
     def _add_to_context(self) -> None:
