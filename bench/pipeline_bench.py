@@ -21,6 +21,10 @@
   different moments: on a shared machine whose speed drifts by tens of percent within a
   minute, their quotient measures the drift as much as the pipeline;
   ``render_overhead_ratio_best_passes`` prints it for comparison.)
+  The pipeline gives a frame that draws exactly as the one before that frame's picture again
+  (``Renderer(reuse=True)``, as every render does; the bar scene has 25 such frames of 500,
+  ``render_pipeline_frames_reused``); ``render_overhead_ratio_drawing_every_frame`` is the
+  ratio with every frame drawn, timed in the same rounds.
 * ``render_scaling_50_over_1``: time per frame (simulation + drawing) with 50 actors each
   running a skill over the time with 1 (goal <= 3).
 """
@@ -58,7 +62,7 @@ def _camera(scene, state):
 def draw_ms(scene, states, style: str) -> float:
     from bas.render import Renderer
 
-    r = Renderer(*SIZE, style=style, floor=scene_floor_rect(scene))
+    r = Renderer(*SIZE, style=style, floor=scene_floor_rect(scene), reuse=False)  # draw all
     r.render(states[0], _camera(scene, states[0]))
     best = min(_pass_ms(lambda s: r.render(s, _camera(scene, s)), states)
                for _ in range(REPEATS))
@@ -76,8 +80,12 @@ def pipeline_and_baselines_ms(scene, states, rounds: int = PIPELINE_ROUNDS) -> d
     geometry (:func:`bench.render_bench.static_redraw_ms`): ``colour`` with the pipeline's
     colour-only read-back, ``stock`` with pyrender's own (colour and depth).
 
-    Returns ``{"pipeline": [...], "colour": [...], "stock": [...]}``, one value per round,
-    each round's three timed one after the other."""
+    ``pipeline`` gives a frame that draws exactly as the one before that frame's picture
+    again, as ``render_scene`` does (``reused``: how many, per pass); ``pipeline_drawn`` is the
+    same pass drawing every frame.
+
+    Returns ``{"pipeline": [...], "colour": [...], "pipeline_drawn": [...], "stock": [...],
+    "reused": [...]}``, one value per round, each round's timed one after the other."""
     from bas.render import Renderer
 
     camera = states[0].camera if states[0].camera in scene.cameras else None
@@ -88,15 +96,23 @@ def pipeline_and_baselines_ms(scene, states, rounds: int = PIPELINE_ROUNDS) -> d
 
     renderer = r._context._renderer
     stock_read = types.MethodType(pyrender.Renderer._read_main_framebuffer, renderer)
-    out = {"pipeline": [], "colour": [], "stock": []}
+    out = {"pipeline": [], "colour": [], "pipeline_drawn": [], "stock": [], "reused": []}
     with tempfile.TemporaryDirectory() as tmp:
         opts = RenderOptions(out=Path(tmp) / "o.mp4", format="mp4", size=SIZE, camera=camera,
                              frames=slice(0, len(states)))
         render_scene(scene, opts, renderer=r)  # warm: shaders, static scene, buffers
         for _ in range(rounds):
+            reused = r.frames_reused
             res = render_scene(scene, opts, renderer=r)
             out["pipeline"].append(res.seconds / res.frames * 1e3)
+            out["reused"].append(r.frames_reused - reused)
             out["colour"].append(static_redraw_ms(r, states, view))
+            r._reuse = False
+            try:
+                res = render_scene(scene, opts, renderer=r)
+            finally:
+                r._reuse = True
+            out["pipeline_drawn"].append(res.seconds / res.frames * 1e3)
             renderer._read_main_framebuffer = stock_read  # pyrender's own read-back
             try:
                 out["stock"].append(static_redraw_ms(r, states, view))
@@ -113,7 +129,7 @@ def scaling(n_actors: int, frames: int = 60) -> float:
     w = World(fps=25)
     for i in range(n_actors):
         w.create_actor(f"a{i}", position=(i % 10 - 4.5, i // 10 - 2.0))
-    r = Renderer(*SIZE, style="wireframe", floor=(-6.0, -4.0, 6.0, 4.0))
+    r = Renderer(*SIZE, style="wireframe", floor=(-6.0, -4.0, 6.0, 4.0), reuse=False)
     cam = default_camera((-6.0, -4.0, 6.0, 4.0))
     best = float("inf")
     for _ in range(REPEATS):
@@ -141,6 +157,9 @@ def run() -> list[tuple[str, float, str]]:
                  median([p / c for p, c in zip(t["pipeline"], t["colour"])]), "ratio"))
     rows.append(("render_overhead_ratio_best_passes", min(t["pipeline"]) / min(t["colour"]),
                  "ratio"))
+    rows.append(("render_pipeline_frames_reused", median(t["reused"]), "frames"))
+    rows.append(("render_overhead_ratio_drawing_every_frame",
+                 median([p / c for p, c in zip(t["pipeline_drawn"], t["colour"])]), "ratio"))
     one, fifty = scaling(1), scaling(50)
     rows.append(("render_scaling_50_over_1", fifty / one, "ratio"))
     return rows

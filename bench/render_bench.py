@@ -145,7 +145,7 @@ def render_ms(frames_by_count: dict, style: str, camera: Camera | None = None,
 
     camera = camera or bench_camera()
     best = {n: float("inf") for n in frames_by_count}
-    with Renderer(WIDTH, HEIGHT, style=style) as r:
+    with Renderer(WIDTH, HEIGHT, style=style, reuse=False) as r:  # every frame drawn
         for frames in frames_by_count.values():
             r.render(frames[0], camera)
         for _ in range(repeats):
@@ -178,7 +178,7 @@ def draw_and_baseline_ms(frames, style: str = "wireframe", camera: Camera | None
     from bas.render import Renderer
 
     camera = camera or bench_camera()
-    with Renderer(WIDTH, HEIGHT, style=style) as r:
+    with Renderer(WIDTH, HEIGHT, style=style, reuse=False) as r:  # every frame drawn
         r.render(frames[0], camera)
         full = base = float("inf")
         for _ in range(repeats):

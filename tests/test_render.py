@@ -142,11 +142,68 @@ def test_golden(renderers, style, projection, tmp_path):
 # Renderer behaviour
 # ---------------------------------------------------------------------------------------------
 
-def test_render_is_deterministic_and_colour_only(renderers):
-    a = renderers["shaded"].render(make_frame(), PERSPECTIVE)
-    b = renderers["shaded"].render(make_frame(), PERSPECTIVE)
+def test_render_is_deterministic_and_colour_only():
+    with Renderer(160, 120, style="shaded", reuse=False) as r:  # both drawn
+        a = r.render(make_frame(), PERSPECTIVE)
+        b = r.render(make_frame(), PERSPECTIVE)
+        assert r.frames_reused == 0
     assert a.shape == (120, 160, 3) and a.dtype == np.uint8 and a.flags.writeable
     np.testing.assert_array_equal(a, b)
+
+
+def _moved_glass(frame: FrameState, x: float) -> FrameState:
+    props = dict(frame.props)
+    props["glass"] = PropState("glass", "glass", (0.08, 0.14, 0.08), (0.3, 0.6, 0.9),
+                               g.translation((x, 0.75, 0.5)))
+    return FrameState(frame.frame, 25, frame.actors, MappingProxyType(props), frame.areas)
+
+
+def _dropped_glass2(frame: FrameState) -> FrameState:
+    props = dict(frame.props)
+    held = props["glass2"]
+    props["glass2"] = PropState("glass2", "glass", held.size, held.colour, held.prop2world)
+    return FrameState(frame.frame, 25, frame.actors, MappingProxyType(props), frame.areas)
+
+
+@pytest.mark.parametrize("style", ["wireframe", "shaded"])
+def test_a_frame_drawn_as_the_one_before_gets_that_picture_again(style):
+    with Renderer(160, 120, style=style) as r:
+        first = r.render(make_frame(0), PERSPECTIVE)
+        again = r.render(make_frame(1), PERSPECTIVE)  # the next frame, nothing moved
+        assert r.frames_reused == 1
+        assert again is not first and again.flags.writeable
+        np.testing.assert_array_equal(again, first)
+        again[:] = 0  # the caller's own array: the picture kept is not touched
+        np.testing.assert_array_equal(r.render(make_frame(2), PERSPECTIVE), first)
+        assert r.frames_reused == 2
+        # whatever changes what is drawn is drawn: the camera, a free prop, an actor by a
+        # millimetre, each differing from the picture before; a held prop let go where it
+        # is (drawn as a prop of its own now, not with the cast: the same lines in wireframe)
+        changes = [(make_frame(3), PARALLEL), (make_frame(4), PERSPECTIVE),
+                   (_moved_glass(make_frame(5), 0.2), PERSPECTIVE),
+                   (make_frame(6, shift=0.001), PERSPECTIVE),
+                   (_dropped_glass2(make_frame(7, shift=0.001)), PERSPECTIVE)]
+        before = r.render(make_frame(2), PERSPECTIVE)
+        for frame, camera in changes:
+            image = r.render(frame, camera)
+            assert r.frames_reused == 3, frame.frame  # only the unchanged make_frame(2)
+            if frame.frame < 7:
+                assert np.any(image != before), frame.frame
+            before = image
+        r.resize(120, 90)
+        assert r.render(_dropped_glass2(make_frame(8, shift=0.001)),
+                        PERSPECTIVE).shape == (90, 120, 3)
+        assert r.frames_reused == 3
+
+
+def test_a_picture_is_not_reused_after_another_renderer_drew():
+    with Renderer(160, 120) as r, Renderer(160, 120) as other:
+        first = r.render(make_frame(0), PERSPECTIVE)
+        other.render(make_frame(0, shift=0.5), PARALLEL)  # the context's last picture now
+        np.testing.assert_array_equal(r.render(make_frame(1), PERSPECTIVE), first)
+        assert r.frames_reused == 0  # drawn again
+        np.testing.assert_array_equal(r.render(make_frame(2), PERSPECTIVE), first)
+        assert r.frames_reused == 1
 
 
 def test_static_scene_built_once_and_rebuilt_only_on_change(renderers):
