@@ -169,6 +169,8 @@ def _colour_renderer_class():
     from OpenGL import GL
 
     class ColourRenderer(pyrender.Renderer):
+        last_read = None  # the last colour read back, bottom row first (see draw/repeat)
+
         def _read_main_framebuffer(self, scene, flags):
             width, height = self._main_fb_dims
             GL.glBindFramebuffer(GL.GL_READ_FRAMEBUFFER, self._main_fb_ms)
@@ -176,7 +178,8 @@ def _colour_renderer_class():
             GL.glBlitFramebuffer(0, 0, width, height, 0, 0, width, height,
                                  GL.GL_COLOR_BUFFER_BIT, GL.GL_LINEAR)
             GL.glBindFramebuffer(GL.GL_READ_FRAMEBUFFER, self._main_fb)
-            return _read_rgb(width, height)  # bottom row first: the context turns it over
+            self.last_read = _read_rgb(width, height)
+            return _top_down(self.last_read)
 
         def forget(self, meshes) -> None:
             """Free the GL buffers of ``meshes`` if they are in this context."""
@@ -255,17 +258,17 @@ class _SharedContext:
     def draw(self, scene, width: int, height: int, flags: int) -> tuple[np.ndarray, int]:
         """:meth:`render`, and the number that names this picture for :meth:`repeat`."""
         with _lock, interrupts_held():
+            self._renderer.last_read = None
             try:
                 image = self._render(scene, width, height, flags)
             finally:
                 if threading.current_thread() is not threading.main_thread():
                     self._release_current()
             self._serial += 1
-            if not isinstance(image, np.ndarray):  # pyrender's own read-back (a benchmark
-                self._last = None  # swaps it in): (colour, depth), already turned over
-                return image, self._serial
-            self._last = image
-            return _top_down(image), self._serial
+            # kept for repeat(); None when another read-back ran (a benchmark swaps pyrender's
+            # own in: colour and depth)
+            self._last = self._renderer.last_read
+            return image, self._serial
 
     def repeat(self, serial: int) -> np.ndarray | None:
         """The picture :meth:`draw` named ``serial`` again (a new array), if nothing was
@@ -298,7 +301,8 @@ class _SharedContext:
 
         GL.glBindFramebuffer(GL.GL_READ_FRAMEBUFFER, 0)
         GL.glReadBuffer(GL.GL_FRONT)
-        return _read_rgb(width, height)
+        self._renderer.last_read = _read_rgb(width, height)
+        return _top_down(self._renderer.last_read)
 
     def forget(self, meshes) -> None:
         """Free the GL buffers of ``meshes`` (a closing renderer's scene)."""

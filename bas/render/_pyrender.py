@@ -147,13 +147,13 @@ class Renderer:
                             f"got {type(camera).__name__}")
         sc = self._scene_module
         key = sc.static_key(frame, self._style, self._floor)
-        rebuilt = key != self._static_key
-        if rebuilt:
+        if key != self._static_key:
             self._drop_static()
             self._static = sc.StaticScene(frame, self._style, self._floor, self._background)
             self._static_key = key
             self._static_builds += 1
-        changed = self._static.update(frame, camera, self._width, self._height) or rebuilt
+        # a new static scene's first update is a change (it has no camera yet)
+        changed = self._static.update(frame, camera, self._width, self._height)
         if not changed and self._reuse:  # drawn exactly as the last frame: its picture again
             image = self._context.repeat(self._drawn)
             if image is not None:
