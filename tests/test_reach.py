@@ -129,6 +129,40 @@ def test_tool_point_and_alignment(human):
                                                                      abs=1e-6)
 
 
+@pytest.mark.parametrize("side", ["r", "l"])
+def test_the_aligned_start_is_the_best_aligned_grid_configuration(human, side):
+    # solve_reach(align=...) starts from the grid configuration whose hand axis is nearest
+    # the world axis (+0.02 per degree of wing change): the same choice as the misalignment
+    # of every feasible configuration measured by the arm's forward kinematics.
+    from bas.reach._align import _best_aligned
+    from bas.reach._solve import _HAND_GRIDS, _X_STEP_DEG, _candidates, _x_candidates
+
+    rng = np.random.default_rng(SEED + 7)
+    pool, ch, goals, _ = _random_arm_goals(human, side, 4, rng)
+    shoulder = human.limb_index(f"{side}_shoulder")
+    for i, goal in enumerate(goals):
+        p2w = pool.limb2world[i, shoulder]
+        axis_hand, axis_world = rng.normal(size=3), rng.normal(size=3)
+        start = np.array([10.0, 0.0, 0.0, 0.0, 5.0, -5.0])
+        got = _best_aligned(ch, p2w, goal, None, axis_hand, axis_world, start)
+        j2w = p2w.copy()
+        j2w[:3, 3] += p2w[:3, :3] @ ch.joint_offset
+        g = (j2w[:3, :3].T @ (goal - j2w[:3, 3]))[None]
+        xs = _x_candidates(ch, start[:1], _X_STEP_DEG)
+        hands = np.concatenate([start[None, 4:6], np.zeros((1, 2)), _HAND_GRIDS[-1]])[None]
+        ang, excess, _ = _candidates(ch, g, xs, hands, ch.hand_tip)
+        ang = ang.reshape(-1, 6)[excess.reshape(-1) <= 1e-7]
+        fk = arm_forward(ch, p2w, ang)
+        a = fk["hand"][:, :3, :3] @ (axis_hand / np.linalg.norm(axis_hand))
+        cos = np.clip(a @ (axis_world / np.linalg.norm(axis_world)), -1.0, 1.0)
+        cost = np.degrees(np.arccos(cos)) + 0.02 * np.abs(ang[:, 0] - start[0])
+        mine = np.flatnonzero(np.all(ang == got, axis=1))
+        assert mine.size, "the choice is one of the feasible grid configurations"
+        fk_cost = cost[mine[0]]
+        assert fk_cost == pytest.approx(cost.min(), abs=1e-9)
+        np.testing.assert_allclose(fk["tip"][mine[0]], goal, atol=1e-9)
+
+
 def test_dofs_order():
     assert arm_dofs("left")[3] == ("l_biceps", "Z")
 

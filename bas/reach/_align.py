@@ -6,7 +6,7 @@ from __future__ import annotations
 import numpy as np
 
 from bas.figure import Figure
-from bas.geometry import rotations3_x, rotations3_y, rotations3_z
+from bas.geometry import rotations3_x, rotations3_z
 from bas.reach._batch import solve_reach_batch
 from bas.reach._chain import ArmChain, ReachSolution, _joint2world, arm_forward
 from bas.reach._solve import (_HAND_GRIDS, _LIMIT_TOL_DEG, _X_STEP_DEG, _candidates,
@@ -130,21 +130,47 @@ def _align_error(chain, p2w, vec, axis_hand, axis_world) -> float:
 
 def _best_aligned(chain, p2w, goal, tool, axis_hand, axis_world, start):
     """The grid configuration (6,) reaching ``goal`` whose hand turns ``axis_hand`` nearest to
-    ``axis_world`` (degrees of misalignment + 0.02 per degree of wing change), or None."""
+    ``axis_world`` (degrees of misalignment + 0.02 per degree of wing change), or None.
+
+    The hand axis in the joint frame is ``Rx(a0) Ry(a1) Rz(a2) Rz(a3) Rx(a4) Rz(a5) u``; its
+    cosine with ``v`` is ``(Ry(a1) Rz(a2) w) . (Rx(a0)^T v)`` with ``w = Rz(a3) Rx(a4) Rz(a5)
+    u``, which depends on the hand candidate and elbow root only, and ``Rx(a0)^T v`` on the wing
+    only: just the arm's Y and Z are turned per configuration."""
     tool = chain.hand_tip if tool is None else np.asarray(tool, dtype=float).reshape(3)
     j2w = _joint2world(chain, p2w)
     g = (j2w[:3, :3].T @ (goal - j2w[:3, 3]))[None]
     xs = _x_candidates(chain, np.array([start[0]]), _X_STEP_DEG)
     hands = np.concatenate([start[None, 4:6], np.zeros((1, 2)), _HAND_GRIDS[-1]])[None]
-    ang, excess, _ = _candidates(chain, g, xs, hands, tool, j2w[None, 1, :3])
-    ang, excess = ang.reshape(-1, 6), excess.reshape(-1)
-    ang = ang[excess <= _LIMIT_TOL_DEG]
-    if len(ang) == 0:
+    ang, excess, _ = _candidates(chain, g, xs, hands, tool)
+    ang = ang[0]  # (KX, KH, 2, 2, 6)
+    ix, ih, ie, ic = np.nonzero(excess[0] <= _LIMIT_TOL_DEG)
+    if len(ix) == 0:
         return None
-    r = (rotations3_x(ang[:, 0]) @ rotations3_y(ang[:, 1]) @ rotations3_z(ang[:, 2])
-         @ rotations3_z(ang[:, 3]) @ rotations3_x(ang[:, 4]) @ rotations3_z(ang[:, 5]))
     u = axis_hand / np.linalg.norm(axis_hand)
     v = j2w[:3, :3].T @ (axis_world / np.linalg.norm(axis_world))  # in the joint frame
-    cos = np.clip((r @ u) @ v, -1.0, 1.0)
-    cost = np.degrees(np.arccos(cos)) + 0.02 * np.abs(ang[:, 0] - start[0])
-    return ang[int(np.argmin(cost))]
+    w = _turn(5, ang[0, :, 0, 0, 5], u)  # (KH, 3)
+    w = _turn(4, ang[0, :, 0, 0, 4], w)
+    w = _turn(3, ang[0, :, :, 0, 3], w[:, None])  # (KH, 2, 3)
+    v0 = _turn(0, -ang[:, 0, 0, 0, 0], v)  # (KX, 3)
+    sel = ang[ix, ih, ie, ic]  # (M, 6), the feasible configurations in grid order
+    w = _turn(1, sel[:, 1], _turn(2, sel[:, 2], w[ih, ie]))
+    cos = np.clip(np.einsum("mi,mi->m", w, v0[ix]), -1.0, 1.0)
+    cost = np.degrees(np.arccos(cos)) + 0.02 * np.abs(sel[:, 0] - start[0])
+    return sel[int(np.argmin(cost))]
+
+
+# The axis each arm DOF turns about (arm_dofs order: arm X, Y, Z, elbow Z, hand X, Z).
+_DOF_AXIS = (0, 1, 2, 2, 0, 2)
+
+
+def _turn(dof: int, angle_deg, vec):
+    """``vec`` (3,) or (S, 3) turned by the rotation of arm DOF ``dof`` by ``angle_deg``
+    (shape S): (S, 3)."""
+    t = np.radians(angle_deg)
+    c, s = np.cos(t), np.sin(t)
+    i, j = [(1, 2), (2, 0), (0, 1)][_DOF_AXIS[dof]]  # the plane turned, right-handed
+    vec = np.broadcast_to(vec, c.shape + (3,))
+    out = np.array(vec, dtype=float)
+    out[..., i] = c * vec[..., i] - s * vec[..., j]
+    out[..., j] = s * vec[..., i] + c * vec[..., j]
+    return out

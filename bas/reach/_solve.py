@@ -44,20 +44,28 @@ def _into_limits(x_deg, lo, hi):
     return x, excess
 
 
-def _candidates(chain: ArmChain, g, xa_deg, hands_deg, tool, joint_rot_y):
+def _candidates(chain: ArmChain, g, xa_deg, hands_deg, tool, joint_rot_y=None):
     """Every analytic configuration for goals ``g`` (N, 3) in the arm's joint frame.
 
     Parameters
     ----------
     xa_deg : (N, KX) arm X candidates; hands_deg : (N, KH, 2) hand X/Z candidates.
-    joint_rot_y : (N, 3) the world-Y row of the joint frame's rotation (elbow height).
+    joint_rot_y : (N, 3), optional
+        The world-Y row of the joint frame's rotation, for the elbow's height (None: not
+        computed).
 
     Returns
     -------
     angles (N, KX, KH, 2, 2, 6) deg, excess (same shape without 6) deg (inf: no real root),
-    elbow_y (N, KX, KH, 2, 2) world height of the elbow above the shoulder joint.
+    elbow_y (N, KX, KH, 2, 2) world height of the elbow above the shoulder joint (None without
+    ``joint_rot_y``).
+
+    Arm X and the hand angles are the candidates themselves and the elbow depends on the hand
+    candidate only, so each angle is brought into its limits at the shape it has (the arm's Y
+    and Z alone vary over every configuration) and broadcast afterwards.
     """
     ob, oh = chain.elbow, chain.wrist
+    lim = chain.limits
     hx, hz = np.radians(hands_deg[..., 0]), np.radians(hands_deg[..., 1])
     # iv. the segment elbow -> tool point in the biceps frame: w = o_h + Rx(hx) Rz(hz) tool.
     ch, sh = np.cos(hz), np.sin(hz)
@@ -94,19 +102,28 @@ def _candidates(chain: ArmChain, g, xa_deg, hands_deg, tool, joint_rot_y):
     # v. arm Y: turn about the arm's long axis so the tool point comes into the plane of the
     # arm and the goal (Ry maps (qx, qz) onto (g1x, g1z)).
     by = np.arctan2(g1x[G][..., None], g1z[G][..., None]) - np.arctan2(qx, qz)
-    shape = c.shape
-    ang = np.empty(shape + (6,))
-    ang[..., 0] = xa_deg[G][..., None]
-    ang[..., 1] = np.degrees(by)
-    ang[..., 2] = np.degrees(c)
-    ang[..., 3] = np.degrees(e)[P][..., None]
+    # Each angle into its limits at its own shape; the excess is their sum, in DOF order.
+    x0, ex0 = _into_limits(xa_deg, lim[0, 0], lim[0, 1])  # (N, KX)
+    x1, ex1 = _into_limits(np.degrees(by), lim[1, 0], lim[1, 1])  # (N, KX, KH, 2, 2)
+    x2, ex2 = _into_limits(np.degrees(c), lim[2, 0], lim[2, 1])
+    x3, ex3 = _into_limits(np.degrees(e), lim[3, 0], lim[3, 1])  # (N, KH, 2)
+    x4, ex4 = _into_limits(hands_deg[..., 0], lim[4, 0], lim[4, 1])  # (N, KH)
+    x5, ex5 = _into_limits(hands_deg[..., 1], lim[5, 0], lim[5, 1])
+    X = (slice(None), slice(None), None, None, None)  # (N, KX, 1, 1, 1)
+    E = (slice(None), None, slice(None), slice(None), None)  # (N, 1, KH, 2, 1)
     H = (slice(None), None, slice(None), None, None)  # (N, 1, KH, 1, 1)
-    ang[..., 4] = hands_deg[..., 0][H]
-    ang[..., 5] = hands_deg[..., 1][H]
-    ang, excess = _into_limits(ang, chain.limits[:, 0], chain.limits[:, 1])
-    excess = excess.sum(-1)  # degrees outside the limits, summed over the six DOFs
+    ang = np.empty(c.shape + (6,))
+    ang[..., 0] = x0[X]
+    ang[..., 1] = x1
+    ang[..., 2] = x2
+    ang[..., 3] = x3[E]
+    ang[..., 4] = x4[H]
+    ang[..., 5] = x5[H]
+    excess = ex0[X] + ex1 + ex2 + ex3[E] + ex4[H] + ex5[H]  # degrees outside the limits
     real = e_real[P][..., None] & c_real
     excess = np.where(real, excess, np.inf)
+    if joint_rot_y is None:
+        return ang, excess, None
     # The elbow's world height above the shoulder joint: R_joint Rx Ry Rz o_b.
     ex = ob[0] * cc - ob[1] * sc
     ey = ob[0] * sc + ob[1] * cc
