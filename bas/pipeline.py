@@ -1,24 +1,37 @@
 """Scene -> frames -> files: the work behind ``bas-render`` and every ``bas-batch`` job.
 
 The simulation runs from frame 0 (a frame's pose depends on all the frames before it); only the
-frames asked for are drawn and written. Every output is written atomically, so a failed or
-interrupted render leaves nothing that looks complete.
+frames asked for are drawn and written. It runs ahead of the drawing by
+:data:`SIMULATE_AHEAD_FRAMES` frames at a time, since nothing drawn feeds back into it (the
+frame states are immutable). Every output is written atomically, so a failed or interrupted
+render leaves nothing that looks complete.
 """
 
 from __future__ import annotations
 
 import contextlib
+import itertools
 import sys
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Callable
+from typing import Callable, Iterator
+
+from bas.state import FrameState
 
 from bas.camera import Camera, default_camera
 from bas.export.track import PoseTrack
 from bas.scene import LoadedScene, Session
 
-__all__ = ["RenderOptions", "RenderResult", "render_scene", "scene_floor_rect"]
+__all__ = ["RenderOptions", "RenderResult", "render_scene", "scene_floor_rect",
+           "SIMULATE_AHEAD_FRAMES"]
+
+#: Frames simulated in one run before they are drawn. Run after run, the simulation's code and
+#: data stay in the CPU's caches, which a frame's drawing and encoding evict: simulating one
+#: frame between two drawings cost the bar scene ~1.3-1.8 ms a frame, in runs of 50 frames
+#: ~1.1 ms, about what it costs alone (docs/rendering.md, "Benchmark"). The states held are
+#: small (a few kB an actor a frame).
+SIMULATE_AHEAD_FRAMES = 32
 
 
 @dataclass
@@ -105,7 +118,7 @@ def render_scene(scene: LoadedScene, opts: RenderOptions, renderer=None,
     states = []
     with writer if writer is not None else contextlib.nullcontext():  # atomic: abort on error
         done = 0
-        for state in session.frames(stop):
+        for state in simulated_ahead(session.frames(stop), SIMULATE_AHEAD_FRAMES):
             if track is not None and state.frame in wanted:
                 track.add(state)
                 states.append(state)
@@ -124,6 +137,17 @@ def render_scene(scene: LoadedScene, opts: RenderOptions, renderer=None,
     notes = [f"{c.actor}: {c.skill} (process {c.process}) failed at frame {c.frame}: {c.reason}"
              for c in session.callbacks if not c.ok] + session.skipped
     return RenderResult(len(wanted), time.perf_counter() - t0, out, outputs, notes)
+
+
+def simulated_ahead(frames: Iterator[FrameState], n: int) -> Iterator[FrameState]:
+    """The states of ``frames`` in order, ``n`` of them computed before the first of them is
+    given (the simulation runs in runs of ``n`` frames; an error in it is raised before the
+    states of its run are given)."""
+    while True:
+        run = list(itertools.islice(frames, n))
+        if not run:
+            return
+        yield from run
 
 
 def _exports(scene: LoadedScene, opts: RenderOptions, states, session) -> list[Path]:

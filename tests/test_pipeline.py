@@ -1,0 +1,55 @@
+"""The pipeline behind bas-render: the simulation runs ahead of the drawing in runs of frames,
+and what it hands over is exactly what the simulation alone computes."""
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from bas.export.track import read_track
+from bas.pipeline import SIMULATE_AHEAD_FRAMES, RenderOptions, render_scene, simulated_ahead
+from bas.scene import Session, load_scene
+
+SCENES = Path(__file__).resolve().parents[1] / "scenes"
+
+
+def _logged(n, log, fail_at=None):
+    for i in range(n):
+        if i == fail_at:
+            raise RuntimeError(f"step {i} failed")
+        log.append(("made", i))
+        yield i
+
+
+def test_the_simulation_runs_ahead_in_runs_and_gives_every_state_in_order():
+    log = []
+    for i in simulated_ahead(_logged(7, log), 3):
+        log.append(("given", i))
+    made = lambda *i: [("made", k) for k in i]  # noqa: E731
+    given = lambda *i: [("given", k) for k in i]  # noqa: E731
+    assert log == (made(0, 1, 2) + given(0, 1, 2) + made(3, 4, 5) + given(3, 4, 5)
+                   + made(6) + given(6))
+
+
+def test_an_error_in_a_run_is_raised_before_its_states_are_given():
+    given = []
+    with pytest.raises(RuntimeError, match="step 4 failed"):
+        for i in simulated_ahead(_logged(9, [], fail_at=4), 3):
+            given.append(i)
+    assert given == [0, 1, 2]  # frame 3 was made, but its run did not finish
+
+
+def test_the_rendered_pose_track_is_the_simulations_own(tmp_path):
+    # More frames than one run ahead, from a frame inside the first run: every frame asked for
+    # carries the simulation's own numbers to the last bit.
+    scene = load_scene(SCENES / "greetings.yaml")
+    start, stop = 5, SIMULATE_AHEAD_FRAMES * 2 + 3
+    track = tmp_path / "t.npz"
+    render_scene(scene, RenderOptions(out=tmp_path / "o", frames=slice(start, stop), track=track,
+                                      draw=False))
+    z = read_track(track)
+    states = list(Session(scene).frames(stop))[start:]
+    assert list(z["frames"]) == list(range(start, stop))
+    for name in states[0].actors:
+        want = np.stack([s.actors[name].limb2world for s in states])
+        np.testing.assert_array_equal(z[f"actor/{name}/world"], want)
