@@ -27,10 +27,10 @@ __all__ = ["RenderOptions", "RenderResult", "render_scene", "scene_floor_rect",
            "SIMULATE_AHEAD_FRAMES"]
 
 #: Frames simulated in one run before they are drawn. Run after run, the simulation's code and
-#: data stay in the CPU's caches, which a frame's drawing and encoding evict: simulating one
-#: frame between two drawings cost the bar scene ~1.3-1.8 ms a frame, in runs of 50 frames
-#: ~1.1 ms, about what it costs alone (docs/rendering.md, "Benchmark"). The states held are
-#: small (a few kB an actor a frame).
+#: data stay in the CPU's caches, and so do the drawing's: in the bar scene's render, simulating
+#: one frame between two drawings cost 1.46 ms a frame and drawing 8.17; in runs of 32, 0.96
+#: (what the simulation costs alone) and 7.87 (docs/rendering.md, "Benchmark"). The states
+#: held are small (a few kB an actor a frame).
 SIMULATE_AHEAD_FRAMES = 32
 
 
