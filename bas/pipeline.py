@@ -17,14 +17,13 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Callable, Iterator
 
-from bas.state import FrameState
-
 from bas.camera import Camera, default_camera
 from bas.export.track import PoseTrack
 from bas.scene import LoadedScene, Session
+from bas.state import FrameState
 
 __all__ = ["RenderOptions", "RenderResult", "render_scene", "scene_floor_rect",
-           "SIMULATE_AHEAD_FRAMES"]
+           "simulated_ahead", "SIMULATE_AHEAD_FRAMES"]
 
 #: Frames simulated in one run before they are drawn. Run after run, the simulation's code and
 #: data stay in the CPU's caches, and so do the drawing's: in the bar scene's render, simulating
