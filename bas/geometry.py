@@ -19,6 +19,7 @@ __all__ = [
     "rotations3_y",
     "rotations3_z",
     "rotations3_from_cos_sin",
+    "turn_vectors",
     "rotation_about_axis",
     "rigid_inverse",
     "rigid_inverses",
@@ -39,16 +40,35 @@ def translation(offset) -> np.ndarray:
     return m
 
 
+# The plane a rotation about X, Y or Z turns, right-handed: +angle turns its first axis
+# towards its second.
+_PLANES = ((1, 2), (2, 0), (0, 1))
+
+
 def rotations3_from_cos_sin(axis: int, c: np.ndarray, s: np.ndarray) -> np.ndarray:
     """Rotations about axis 0, 1 or 2 (X, Y, Z) from the cosines and sines of their angles,
     arrays of shape S: S + (3, 3). The batched traversal builds its rotations this way."""
     out = np.zeros(np.shape(c) + (3, 3))
-    i, j = [(1, 2), (2, 0), (0, 1)][axis]  # the plane the rotation acts in, right-handed
+    i, j = _PLANES[axis]
     out[..., axis, axis] = 1.0
     out[..., i, i] = c
     out[..., j, j] = c
     out[..., i, j] = -s
     out[..., j, i] = s
+    return out
+
+
+def turn_vectors(axis: int, angle_deg, vectors) -> np.ndarray:
+    """``vectors`` (3,) or S + (3,) turned about axis 0, 1 or 2 (X, Y, Z) by ``angle_deg``
+    (shape S): S + (3,), the same as ``rotations3_*(angle_deg) @ v`` without building the
+    matrices."""
+    t = np.radians(angle_deg)
+    c, s = np.cos(t), np.sin(t)
+    i, j = _PLANES[axis]
+    v = np.broadcast_to(vectors, np.shape(c) + (3,))
+    out = np.array(v, dtype=float)
+    out[..., i] = c * v[..., i] - s * v[..., j]
+    out[..., j] = s * v[..., i] + c * v[..., j]
     return out
 
 

@@ -30,6 +30,19 @@ def test_batched_rotations_equal_scalar():
             np.testing.assert_allclose(batch[i, j], g.rotation_z(angles[i, j]), atol=1e-14)
 
 
+def test_turned_vectors_by_hand_and_as_the_matrices_turn_them():
+    # +Z turns +X towards +Y, +X turns +Y towards +Z, +Y turns +Z towards +X
+    np.testing.assert_allclose(g.turn_vectors(2, 90.0, (1.0, 0.0, 0.0)), (0, 1, 0), atol=1e-15)
+    np.testing.assert_allclose(g.turn_vectors(0, 90.0, (0.0, 1.0, 0.0)), (0, 0, 1), atol=1e-15)
+    np.testing.assert_allclose(g.turn_vectors(1, 90.0, (0.0, 0.0, 1.0)), (1, 0, 0), atol=1e-15)
+    rng = np.random.default_rng(3)
+    ang, vec = rng.uniform(-400, 400, (5, 4)), rng.normal(size=(5, 4, 3))
+    for axis, fn in enumerate((g.rotations3_x, g.rotations3_y, g.rotations3_z)):
+        got = g.turn_vectors(axis, ang, vec)
+        assert got.shape == (5, 4, 3)
+        np.testing.assert_allclose(got, (fn(ang) @ vec[..., None])[..., 0], atol=1e-12)
+
+
 def test_rotation_about_axis_matches_rodrigues():
     rng = np.random.default_rng(3)
     for _ in range(50):

@@ -135,6 +135,7 @@ def test_the_aligned_start_is_the_best_aligned_grid_configuration(human, side):
     # the world axis (+0.02 per degree of wing change): the same choice as the misalignment
     # of every feasible configuration measured by the arm's forward kinematics.
     from bas.reach._align import _best_aligned
+    from bas.reach._chain import _joint2world
     from bas.reach._solve import _HAND_GRIDS, _X_STEP_DEG, _candidates, _x_candidates
 
     rng = np.random.default_rng(SEED + 7)
@@ -145,8 +146,7 @@ def test_the_aligned_start_is_the_best_aligned_grid_configuration(human, side):
         axis_hand, axis_world = rng.normal(size=3), rng.normal(size=3)
         start = np.array([10.0, 0.0, 0.0, 0.0, 5.0, -5.0])
         got = _best_aligned(ch, p2w, goal, None, axis_hand, axis_world, start)
-        j2w = p2w.copy()
-        j2w[:3, 3] += p2w[:3, :3] @ ch.joint_offset
+        j2w = _joint2world(ch, p2w)
         g = (j2w[:3, :3].T @ (goal - j2w[:3, 3]))[None]
         xs = _x_candidates(ch, start[:1], _X_STEP_DEG)
         hands = np.concatenate([start[None, 4:6], np.zeros((1, 2)), _HAND_GRIDS[-1]])[None]

@@ -6,7 +6,7 @@ from __future__ import annotations
 import numpy as np
 
 from bas.figure import Figure
-from bas.geometry import rotations3_x, rotations3_z
+from bas.geometry import rotations3_x, rotations3_z, turn_vectors
 from bas.reach._batch import solve_reach_batch
 from bas.reach._chain import ArmChain, ReachSolution, _joint2world, arm_forward
 from bas.reach._solve import (_HAND_GRIDS, _LIMIT_TOL_DEG, _X_STEP_DEG, _candidates,
@@ -148,29 +148,13 @@ def _best_aligned(chain, p2w, goal, tool, axis_hand, axis_world, start):
         return None
     u = axis_hand / np.linalg.norm(axis_hand)
     v = j2w[:3, :3].T @ (axis_world / np.linalg.norm(axis_world))  # in the joint frame
-    w = _turn(5, ang[0, :, 0, 0, 5], u)  # (KH, 3)
-    w = _turn(4, ang[0, :, 0, 0, 4], w)
-    w = _turn(3, ang[0, :, :, 0, 3], w[:, None])  # (KH, 2, 3)
-    v0 = _turn(0, -ang[:, 0, 0, 0, 0], v)  # (KX, 3)
+    axis = ["XYZ".index(a) for _, a in chain.dofs]  # what each arm DOF turns about
+    w = turn_vectors(axis[5], ang[0, :, 0, 0, 5], u)  # (KH, 3)
+    w = turn_vectors(axis[4], ang[0, :, 0, 0, 4], w)
+    w = turn_vectors(axis[3], ang[0, :, :, 0, 3], w[:, None])  # (KH, 2, 3)
+    v0 = turn_vectors(axis[0], -ang[:, 0, 0, 0, 0], v)  # (KX, 3)
     sel = ang[ix, ih, ie, ic]  # (M, 6), the feasible configurations in grid order
-    w = _turn(1, sel[:, 1], _turn(2, sel[:, 2], w[ih, ie]))
+    w = turn_vectors(axis[1], sel[:, 1], turn_vectors(axis[2], sel[:, 2], w[ih, ie]))
     cos = np.clip(np.einsum("mi,mi->m", w, v0[ix]), -1.0, 1.0)
     cost = np.degrees(np.arccos(cos)) + 0.02 * np.abs(sel[:, 0] - start[0])
     return sel[int(np.argmin(cost))]
-
-
-# The axis each arm DOF turns about (arm_dofs order: arm X, Y, Z, elbow Z, hand X, Z).
-_DOF_AXIS = (0, 1, 2, 2, 0, 2)
-
-
-def _turn(dof: int, angle_deg, vec):
-    """``vec`` (3,) or (S, 3) turned by the rotation of arm DOF ``dof`` by ``angle_deg``
-    (shape S): (S, 3)."""
-    t = np.radians(angle_deg)
-    c, s = np.cos(t), np.sin(t)
-    i, j = [(1, 2), (2, 0), (0, 1)][_DOF_AXIS[dof]]  # the plane turned, right-handed
-    vec = np.broadcast_to(vec, c.shape + (3,))
-    out = np.array(vec, dtype=float)
-    out[..., i] = c * vec[..., i] - s * vec[..., j]
-    out[..., j] = s * vec[..., i] + c * vec[..., j]
-    return out
