@@ -4,17 +4,28 @@ VENV   := .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed
 
-.PHONY: venv demo test bench golden clean
+# The installer: uv, pinned, in a small venv of its own (.uv/). `uv sync --locked` installs
+# exactly uv.lock and refuses, instead of resolving again, when the lock no longer matches
+# pyproject.toml (README.md, "Installs").
+UV_VERSION := 0.13.15
+UV         := .uv/bin/uv
+UV_ENV     := UV_PROJECT_ENVIRONMENT=$(VENV) UV_PYTHON=$(PYTHON)
+
+.PHONY: venv demo test bench golden lock upgrade test-latest system-deps clean
 
 # The Khronos glTF validator (Node.js, npm) used by tests/test_export.py.
 VALIDATOR := tools/gltf-validate/node_modules/.package-lock.json
 
-# Create the virtual environment if it is missing and (re)install the project whenever
-# pyproject.toml changes. Editable, so the top-level skills/ and scenes/ are found.
-$(STAMP): pyproject.toml
-	test -x $(PY) || $(PYTHON) -m venv $(VENV)
-	$(PY) -m pip install --quiet --upgrade pip
-	$(PY) -m pip install --quiet -e '.[test,bench]'
+$(UV):
+	test -x .uv/bin/python || $(PYTHON) -m venv .uv
+	.uv/bin/python -m pip install --quiet --disable-pip-version-check uv==$(UV_VERSION)
+
+# The project's environment: exactly the versions of uv.lock, the project itself editable (so
+# the top-level skills/ and scenes/ are the ones in use).
+$(STAMP): pyproject.toml uv.lock | $(UV)
+	@$(UV_ENV) $(UV) sync --locked --extra test --extra bench --quiet || { \
+	  echo "make: uv.lock does not match pyproject.toml (or could not be installed);" \
+	       "run 'make lock', check the diff of uv.lock and commit it" >&2; exit 2; }
 	touch $(STAMP)
 
 $(VALIDATOR): tools/gltf-validate/package.json tools/gltf-validate/package-lock.json
@@ -24,21 +35,42 @@ $(VALIDATOR): tools/gltf-validate/package.json tools/gltf-validate/package-lock.
 
 venv: $(STAMP) $(VALIDATOR)
 
+# System libraries for headless OpenGL (Mesa's EGL and OSMesa), installed only when missing and
+# only where this is allowed: as root with apt-get. Otherwise it says what to install.
+system-deps:
+	@sh tools/system-deps.sh
+
 # The main job: render the shipped bar scenario to out/bar/bar.mp4.
 demo: $(STAMP)
 	$(VENV)/bin/bas-render scenes/bar.yaml --format mp4 -o out/bar
 
 # The whole test suite.
-test: $(STAMP) $(VALIDATOR)
+test: $(STAMP) $(VALIDATOR) system-deps
 	$(PY) -m pytest -q
 
 # Speed figures, one `NAME VALUE UNIT` line each.
-bench: $(STAMP)
+bench: $(STAMP) system-deps
 	$(PY) -m bench
 
 # Regenerate the golden images after an intended change to the drawing (look at them!).
 golden: $(STAMP)
 	BAS_UPDATE_GOLDEN=1 $(PY) -m pytest -q tests/test_render.py tests/test_golden_scenes.py
 
+# Refresh uv.lock after a change to pyproject.toml (keeps every pin that still fits).
+lock: $(UV)
+	$(UV_ENV) $(UV) lock
+
+# A deliberate upgrade: every dependency to its newest release that pyproject.toml allows.
+upgrade: $(UV)
+	$(UV_ENV) $(UV) lock --upgrade
+
+# The tests against the newest releases, in .venv-latest, without touching uv.lock or .venv
+# (not run by CI: it shows what an upgrade would break before you make it).
+test-latest: $(UV) $(VALIDATOR) system-deps
+	rm -rf .venv-latest
+	$(UV) venv --quiet --python $(PYTHON) .venv-latest
+	VIRTUAL_ENV=.venv-latest $(UV) pip install --quiet --upgrade -e '.[test,bench]'
+	.venv-latest/bin/python -m pytest -q
+
 clean:
-	rm -rf $(VENV) out .pytest_cache .hypothesis tools/gltf-validate/node_modules
+	rm -rf $(VENV) .venv-latest .uv out .pytest_cache .hypothesis tools/gltf-validate/node_modules

@@ -418,15 +418,37 @@ def _run_python(code: str) -> subprocess.CompletedProcess:
                           env=env, timeout=120, cwd=str(REPO))
 
 
-def test_opengl_imported_with_another_platform_is_a_clear_error():
-    code = ("import os; os.environ['PYOPENGL_PLATFORM'] = 'glx'\n"
-            "import OpenGL.platform\n"
+@pytest.mark.parametrize("imported, wanted", [("glx", "egl"), ("osmesa", "egl"),
+                                             ("egl", "osmesa")])
+def test_opengl_imported_with_another_platform_renders_or_is_refused_by_name(imported, wanted):
+    """OpenGL imported first under PYOPENGL_PLATFORM=imported, then a Renderer asks for
+    ``wanted``: if the platform PyOpenGL loaded can serve ``wanted`` (PyOpenGL 4's one Linux
+    platform serves EGL for the 'glx' key too) a frame is drawn; otherwise one clear refusal
+    that names the loaded platform and how to choose before starting Python. Asserted on what
+    the loaded platform can do, so it holds on PyOpenGL 3.1.x (one class per platform) and 4.x."""
+    api = {"egl": "EGL", "osmesa": "OSMesa"}[wanted]
+    code = (f"import os; os.environ['PYOPENGL_PLATFORM'] = {imported!r}\n"
+            "import OpenGL.platform as P\n"
+            "try:\n"
+            f"    serves = getattr(P.PLATFORM, {api!r}, None) is not None\n"
+            "except OSError:\n    serves = False\n"
+            "print('LOADED', type(P.PLATFORM).__name__, 'SERVES', serves)\n"
             "from bas.render import Renderer, RenderBackendError\n"
-            "try:\n    Renderer(16, 16, platform='egl')\n"
-            "except RenderBackendError as e:\n    print('REFUSED', e)\n")
+            "from tests.test_render import make_frame, PERSPECTIVE\n"
+            f"try:\n    r = Renderer(32, 24, platform={wanted!r})\n"
+            "except RenderBackendError as e:\n    print('REFUSED', e)\n"
+            "else:\n    print('RENDERED', r.render(make_frame(), PERSPECTIVE).shape)\n")
     done = _run_python(code)
-    assert "REFUSED OpenGL was already imported with the 'glx' platform" in done.stdout, (
-        done.stdout + done.stderr)
+    out = done.stdout
+    assert done.returncode == 0 and "LOADED" in out, out + done.stderr
+    loaded_class = out.split("LOADED ", 1)[1].split()[0]
+    if "SERVES True" in out:
+        assert "RENDERED (24, 32, 3)" in out, out + done.stderr
+    else:
+        name = loaded_class.removesuffix("Platform").lower()
+        assert (f"REFUSED OpenGL was already imported with the {name!r} platform, so "
+                f"platform={wanted!r} cannot be used in this process") in out, out + done.stderr
+        assert f"PYOPENGL_PLATFORM={wanted}" in out
 
 
 def test_osmesa_option_renders_or_says_what_is_missing():

@@ -96,13 +96,26 @@ def resolve_platform(platform: str | None) -> str:
     return platform
 
 
-def _loaded_opengl_platform() -> str | None:
-    """Name of the platform PyOpenGL already loaded ("egl", "osmesa", "glx", ...), or None."""
+def _loaded_opengl_platform() -> tuple[str, frozenset[str]] | None:
+    """The platform PyOpenGL already loaded, or None: its name as PyOpenGL's platform class
+    gives it ("egl", "osmesa", "glx", "linux", ...) and which of :data:`PLATFORMS` it serves.
+
+    What it serves is read off what it can do, not off its name: PyOpenGL 3.1 loads one class
+    per platform (``EGLPlatform``, ``GLXPlatform``, ``OSMesaPlatform``), PyOpenGL 4 one
+    ``LinuxPlatform`` for the ``egl``, ``glx`` and ``linux`` keys alike, which serves EGL."""
     module = sys.modules.get("OpenGL.platform")
-    if module is None or getattr(module, "PLATFORM", None) is None:
+    loaded = getattr(module, "PLATFORM", None) if module is not None else None
+    if loaded is None:
         return None
-    name = type(module.PLATFORM).__module__.rsplit(".", 1)[-1]  # OpenGL.platform.egl -> egl
-    return name.lower()
+    name = type(loaded).__name__.removesuffix("Platform").lower() or "unknown"
+    serves = set()
+    for wanted, api in (("egl", "EGL"), ("osmesa", "OSMesa")):
+        try:
+            if getattr(loaded, api, None) is not None:
+                serves.add(wanted)
+        except (AttributeError, OSError):
+            pass
+    return name, frozenset(serves)
 
 
 def _check_osmesa_library() -> None:
@@ -149,9 +162,9 @@ def select_platform(platform: str | None) -> str:
                 )
             return platform
         loaded = _loaded_opengl_platform()
-        if loaded is not None and loaded != platform:
+        if loaded is not None and platform not in loaded[1]:
             raise RenderBackendError(
-                f"OpenGL was already imported with the {loaded!r} platform, so "
+                f"OpenGL was already imported with the {loaded[0]!r} platform, so "
                 f"platform={platform!r} cannot be used in this process; create the Renderer "
                 f"before anything imports OpenGL, or set PYOPENGL_PLATFORM={platform} before "
                 "starting Python"
