@@ -11,7 +11,7 @@ UV_VERSION := 0.13.15
 UV         := .uv/bin/uv
 UV_ENV     := UV_PROJECT_ENVIRONMENT=$(VENV) UV_PYTHON=$(PYTHON)
 
-.PHONY: venv demo test bench golden lock upgrade test-latest system-deps clean
+.PHONY: venv demo test lint format bench golden lock upgrade test-latest system-deps clean
 
 # The Khronos glTF validator (Node.js, npm) used by tests/test_export.py.
 VALIDATOR := tools/gltf-validate/node_modules/.package-lock.json
@@ -44,9 +44,18 @@ system-deps:
 demo: $(STAMP)
 	$(VENV)/bin/bas-render scenes/bar.yaml --format mp4 -o out/bar
 
-# The whole test suite.
-test: $(STAMP) $(VALIDATOR) system-deps
+# The whole test suite, after the lint and format checks (ruff, configured in pyproject.toml).
+test: $(STAMP) $(VALIDATOR) system-deps lint
 	$(PY) -m pytest -q
+
+lint: $(STAMP)
+	$(VENV)/bin/ruff check --quiet .
+	$(VENV)/bin/ruff format --check --quiet .
+
+# Apply the formatter and the linter's safe fixes.
+format: $(STAMP)
+	$(VENV)/bin/ruff check --fix --quiet .
+	$(VENV)/bin/ruff format --quiet .
 
 # Speed figures, one `NAME VALUE UNIT` line each.
 bench: $(STAMP) system-deps

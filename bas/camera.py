@@ -113,8 +113,9 @@ class Camera:
         return look_at(self.eye, self.target, self.up)
 
 
-def default_camera(bounds, name: str = "default", yfov_deg: float = 50.0,
-                   figure_height_m: float = 1.8) -> Camera:
+def default_camera(
+    bounds, name: str = "default", yfov_deg: float = 50.0, figure_height_m: float = 1.8
+) -> Camera:
     """A 3/4 perspective view that frames a floor rectangle with people standing on it.
 
     The eye is in front of and to the right of a figure facing +x (azimuth 45 degrees between
@@ -145,17 +146,25 @@ def default_camera(bounds, name: str = "default", yfov_deg: float = 50.0,
             f"got {bounds!r}"
         )
     centre = np.array([(b[0] + b[2]) / 2.0, figure_height_m / 2.0, (b[1] + b[3]) / 2.0])
-    radius = 0.5 * math.sqrt((b[2] - b[0]) ** 2 + (b[3] - b[1]) ** 2 + figure_height_m ** 2)
+    radius = 0.5 * math.sqrt((b[2] - b[0]) ** 2 + (b[3] - b[1]) ** 2 + figure_height_m**2)
     radius = max(radius, 1.0)
     # A sphere round the rectangle fits the view at radius / sin(fov / 2); seen at 30 degrees
     # the floor projects much smaller than that sphere, so come in closer.
     distance = 0.8 * radius / math.tan(math.radians(yfov_deg) / 2.0)
     elevation, azimuth = math.radians(30.0), math.radians(45.0)
-    direction = np.array([
-        math.cos(elevation) * math.cos(azimuth),
-        math.sin(elevation),
-        math.cos(elevation) * math.sin(azimuth),
-    ])
+    direction = np.array(
+        [
+            math.cos(elevation) * math.cos(azimuth),
+            math.sin(elevation),
+            math.cos(elevation) * math.sin(azimuth),
+        ]
+    )
     eye = centre + distance * direction
-    return Camera(name=name, projection="perspective", eye=tuple(eye), target=tuple(centre),
-                  yfov_deg=yfov_deg, zfar=max(200.0, 4.0 * distance))
+    return Camera(
+        name=name,
+        projection="perspective",
+        eye=tuple(eye),
+        target=tuple(centre),
+        yfov_deg=yfov_deg,
+        zfar=max(200.0, 4.0 * distance),
+    )

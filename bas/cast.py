@@ -26,8 +26,15 @@ class CastError(ValueError):
 
 # Bounding shape of each prop kind on the floor (seed 4.4.1): small things are circles,
 # large ones rectangles.
-PROP_SHAPES = {"table": "circle", "chair": "circle", "stool": "circle", "glass": "circle",
-               "counter": "rect", "door": "rect", "box": "rect"}
+PROP_SHAPES = {
+    "table": "circle",
+    "chair": "circle",
+    "stool": "circle",
+    "glass": "circle",
+    "counter": "rect",
+    "door": "rect",
+    "box": "rect",
+}
 
 
 def _nearest(name: str, names) -> str:
@@ -58,8 +65,9 @@ class Actor:
     gestures : dict of gesture name -> bool (e.g. "r_arm_swing")
     """
 
-    def __init__(self, name: str, figure: Figure, pool: SkeletonPool, row: int,
-                 colour=(0.8, 0.8, 0.8)):
+    def __init__(
+        self, name: str, figure: Figure, pool: SkeletonPool, row: int, colour=(0.8, 0.8, 0.8)
+    ):
         self.name = name
         self.figure = figure
         self.pool = pool
@@ -145,8 +153,14 @@ class Cast:
         self.pools: dict[str, SkeletonPool] = {}
 
     # -- creation and destruction ---------------------------------------------------------
-    def create_actor(self, name: str, figure: Figure, position=(0.0, 0.0),
-                     facing_deg: float = 0.0, colour=(0.8, 0.8, 0.8)) -> Actor:
+    def create_actor(
+        self,
+        name: str,
+        figure: Figure,
+        position=(0.0, 0.0),
+        facing_deg: float = 0.0,
+        colour=(0.8, 0.8, 0.8),
+    ) -> Actor:
         """Create an actor standing at floor point ``position`` (x, z), facing ``facing_deg``
         (0 = +x, counter-clockwise seen from above), in the rest pose."""
         self._check_new(name)
@@ -172,9 +186,18 @@ class Cast:
             if other.pool is actor.pool and other.row > actor.row:
                 other.row -= 1
 
-    def create_prop(self, name: str, kind: str, size, colour=(0.6, 0.45, 0.3),
-                    position=(0.0, 0.0), height: float = 0.0, facing_deg: float = 0.0,
-                    shape: str | None = None, obstacle: bool | None = None) -> Prop:
+    def create_prop(
+        self,
+        name: str,
+        kind: str,
+        size,
+        colour=(0.6, 0.45, 0.3),
+        position=(0.0, 0.0),
+        height: float = 0.0,
+        facing_deg: float = 0.0,
+        shape: str | None = None,
+        obstacle: bool | None = None,
+    ) -> Prop:
         """Create a static object standing at floor point ``position`` (x, z) with its base at
         ``height`` above the floor (a glass on a counter), rotated by ``facing_deg`` about +Y."""
         self._check_new(name)
@@ -183,8 +206,16 @@ class Cast:
         shape = shape or PROP_SHAPES.get(kind, "circle")
         if obstacle is None:  # things standing on other things are not in the way on the floor
             obstacle = float(height) <= 0.0 and kind != "glass"
-        prop = Prop(name, kind, tuple(float(s) for s in size), tuple(float(c) for c in colour),
-                    m, shape, obstacle=obstacle, surface=kind in ("table", "counter", "stool"))
+        prop = Prop(
+            name,
+            kind,
+            tuple(float(s) for s in size),
+            tuple(float(c) for c in colour),
+            m,
+            shape,
+            obstacle=obstacle,
+            surface=kind in ("table", "counter", "stool"),
+        )
         self.props[name] = prop
         return prop
 
@@ -242,8 +273,9 @@ class Cast:
                 p.prop2world = self.actors[actor].limb2world(hand) @ p.prop2hand
 
     # -- broadcast queries ----------------------------------------------------------------
-    def actors_near_segment(self, a, b, margin: float = 0.0,
-                            exclude: tuple[str, ...] = ()) -> list[str]:
+    def actors_near_segment(
+        self, a, b, margin: float = 0.0, exclude: tuple[str, ...] = ()
+    ) -> list[str]:
         """Names of the actors whose bounding circle, grown by ``margin``, meets the floor
         segment a-b (the walker's broadcast "is anyone in my path?", seed 4.3.2)."""
         names = [n for n in self.actors if n not in exclude]

@@ -38,8 +38,10 @@ class Decor:
             raise ValueError(f"area {name!r} is already defined")
         x0, z0, x1, z1 = (float(v) for v in rect)
         if x1 <= x0 or z1 <= z0:
-            raise ValueError(f"area {name!r}: rect must be (x_min, z_min, x_max, z_max) with "
-                             f"min < max, got {tuple(rect)}")
+            raise ValueError(
+                f"area {name!r}: rect must be (x_min, z_min, x_max, z_max) with "
+                f"min < max, got {tuple(rect)}"
+            )
         area = Area(name, (x0, z0, x1, z1), tuple(float(c) for c in colour))
         self.areas[name] = area
         return area

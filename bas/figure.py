@@ -15,8 +15,9 @@ from __future__ import annotations
 
 import difflib
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import Any, Mapping
+from typing import Any
 
 import numpy as np
 
@@ -112,9 +113,13 @@ class Figure:
         self.depth = ro(depth)
         self.levels = [ro(np.flatnonzero(depth == d)) for d in range(int(depth.max()) + 1)]
         # limbs grouped by rotation order, for the vectorised traversal
-        self.order_groups = [(tuple(axis_index(c) for c in o),
-                              ro(np.array([i for i, l in enumerate(limbs) if l.order == o])))
-                             for o in sorted({l.order for l in limbs})]
+        self.order_groups = [
+            (
+                tuple(axis_index(c) for c in o),
+                ro(np.array([i for i, l in enumerate(limbs) if l.order == o])),
+            )
+            for o in sorted({l.order for l in limbs})
+        ]
         self.root = int(self.levels[0][0])
 
     def __repr__(self) -> str:
@@ -173,7 +178,7 @@ class Figure:
 
     # -- construction ---------------------------------------------------------------------
     @classmethod
-    def from_mapping(cls, data: Mapping[str, Any]) -> "Figure":
+    def from_mapping(cls, data: Mapping[str, Any]) -> Figure:
         """Build a figure from the mapping of a figure file.
 
         Raises
@@ -198,16 +203,19 @@ class Figure:
                 raise FigureError(f"{where}: each limb needs a string 'name'")
             extra = set(item) - known
             if extra:
-                raise FigureError(f"{where} ({item['name']}): unknown field(s) {sorted(extra)}; "
-                                  f"expected {sorted(known)}")
+                raise FigureError(
+                    f"{where} ({item['name']}): unknown field(s) {sorted(extra)}; "
+                    f"expected {sorted(known)}"
+                )
             if item["name"] in by_name:
                 raise FigureError(f"{where}: duplicate limb name {item['name']!r}")
             by_name[item["name"]] = k
             entries.append((item["name"], item.get("parent"), dict(item)))
         roots = [n for n, p, _ in entries if p is None]
         if len(roots) != 1:
-            raise FigureError(f"figure {name!r}: exactly one limb must have parent null "
-                              f"(found {roots or 'none'})")
+            raise FigureError(
+                f"figure {name!r}: exactly one limb must have parent null (found {roots or 'none'})"
+            )
         for n, p, _ in entries:
             if p is not None and p not in by_name:
                 raise FigureError(f"figure {name!r}, limb {n!r}: unknown parent {p!r}")
@@ -239,13 +247,16 @@ class Figure:
                     try:
                         lo, hi = (float(v) for v in lim)
                     except (TypeError, ValueError):
-                        raise FigureError(f"{where}: limit of {ax} must be [min, max] in "
-                                          f"degrees or null, got {lim!r}") from None
+                        raise FigureError(
+                            f"{where}: limit of {ax} must be [min, max] in "
+                            f"degrees or null, got {lim!r}"
+                        ) from None
                     if lo > hi:
                         raise FigureError(f"{where}: limit of {ax} has min {lo} > max {hi}")
                     if not lo <= 0.0 <= hi:
-                        raise FigureError(f"{where}: limit of {ax} [{lo}, {hi}] must contain "
-                                          "0, the rest pose")
+                        raise FigureError(
+                            f"{where}: limit of {ax} [{lo}, {hi}] must contain 0, the rest pose"
+                        )
                     limits[a] = [lo, hi]
             order = str(item.get("order", "XYZ")).upper()
             if sorted(order) != ["X", "Y", "Z"]:
@@ -263,6 +274,16 @@ class Figure:
             if width < 0:
                 raise FigureError(f"{where}: width must be >= 0, got {width}")
             p = item.get("parent")
-            limbs.append(Limb(n, -1 if p is None else new_index[p], vecs["offset"], vecs["tip"],
-                              tuple(has), tuple(tuple(l) for l in limits), order, width))
+            limbs.append(
+                Limb(
+                    n,
+                    -1 if p is None else new_index[p],
+                    vecs["offset"],
+                    vecs["tip"],
+                    tuple(has),
+                    tuple(tuple(l) for l in limits),
+                    order,
+                    width,
+                )
+            )
         return cls(name, limbs, float(data.get("height", 1.75)), float(data.get("radius", 0.3)))

@@ -32,8 +32,8 @@ Replies: ``ok [values...]`` or ``error MESSAGE``. Callbacks:
 from __future__ import annotations
 
 import shlex
+from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Callable
 
 from bas.cast import CastError
 from bas.figure import FigureError
@@ -75,7 +75,9 @@ def _floats(text: str, n: int, what: str) -> tuple[float, ...]:
     try:
         v = tuple(float(x) for x in text.split(","))
     except ValueError:
-        raise CommandError(f"{what} must be {n} numbers separated by commas, got {text!r}")
+        raise CommandError(
+            f"{what} must be {n} numbers separated by commas, got {text!r}"
+        ) from None
     if len(v) != n:
         raise CommandError(f"{what} must be {n} numbers separated by commas, got {text!r}")
     return v
@@ -90,7 +92,7 @@ class Interface:
         Builds the world on ``init`` (so the figures and skill library are chosen by the caller).
     """
 
-    def __init__(self, make_world: Callable[[int], "object"]):
+    def __init__(self, make_world: Callable[[int], object]):
         self._make_world = make_world
         self.world = None
         self.cameras: set[str] = set()
@@ -181,24 +183,32 @@ class Interface:
             usage = "create actor NAME [figure=human] [x=0] [z=0] [facing=0] [colour=R,G,B]"
             self._need(pos, 2, usage)
             self._only(named, {"figure", "x", "z", "facing", "colour"}, usage)
-            w.create_actor(pos[1], named.get("figure"), (float(named.get("x", 0)),
-                                                         float(named.get("z", 0))),
-                           float(named.get("facing", 0)),
-                           _floats(named["colour"], 3, "colour") if "colour" in named
-                           else (0.8, 0.8, 0.8))
+            w.create_actor(
+                pos[1],
+                named.get("figure"),
+                (float(named.get("x", 0)), float(named.get("z", 0))),
+                float(named.get("facing", 0)),
+                _floats(named["colour"], 3, "colour") if "colour" in named else (0.8, 0.8, 0.8),
+            )
         else:
-            usage = ("create prop NAME KIND [size=W,H,D] [x=0] [z=0] [height=0] [facing=0] "
-                     "[colour=R,G,B]")
+            usage = (
+                "create prop NAME KIND [size=W,H,D] [x=0] [z=0] [height=0] [facing=0] "
+                "[colour=R,G,B]"
+            )
             self._need(pos, 3, usage)
             self._only(named, {"size", "x", "z", "height", "facing", "colour"}, usage)
             size = _floats(named.get("size", "0.5,0.5,0.5"), 3, "size")
             if min(size) <= 0:
                 raise CommandError(f"size must be positive, got {named.get('size')}")
-            w.cast.create_prop(pos[1], pos[2], size,
-                               _floats(named["colour"], 3, "colour") if "colour" in named
-                               else (0.6, 0.45, 0.3),
-                               (float(named.get("x", 0)), float(named.get("z", 0))),
-                               float(named.get("height", 0)), float(named.get("facing", 0)))
+            w.cast.create_prop(
+                pos[1],
+                pos[2],
+                size,
+                _floats(named["colour"], 3, "colour") if "colour" in named else (0.6, 0.45, 0.3),
+                (float(named.get("x", 0)), float(named.get("z", 0))),
+                float(named.get("height", 0)),
+                float(named.get("facing", 0)),
+            )
         return Reply(True)
 
     def _cmd_destroy(self, pos, named):
@@ -225,8 +235,9 @@ class Interface:
             raise CommandError(f"skill {name!r} is interpreted and takes no parameters")
         else:
             args, kwargs = [], {}
-        inv = w.run_skill(actor, name, *args, process=None if process is None else int(process),
-                          **kwargs)
+        inv = w.run_skill(
+            actor, name, *args, process=None if process is None else int(process), **kwargs
+        )
         values = ["process", str(inv.process)]
         if inv.end is not None:
             values += ["end", str(inv.end)]
@@ -237,9 +248,15 @@ class Interface:
         self._need(pos, 5, usage)
         self._only(named, {"process"}, usage)
         actor, limb, axis, deg, frames = pos
-        inv = self.world.run_skill(actor, "bend_dof", limb, axis, float(deg), int(frames),
-                                   process=None if "process" not in named
-                                   else int(named["process"]))
+        inv = self.world.run_skill(
+            actor,
+            "bend_dof",
+            limb,
+            axis,
+            float(deg),
+            int(frames),
+            process=None if "process" not in named else int(named["process"]),
+        )
         return Reply(True, ["process", str(inv.process), "end", str(inv.end)])
 
     def _cmd_cancel(self, pos, named):
@@ -275,8 +292,9 @@ class Interface:
         if n < 0:
             raise CommandError(f"advance: N must be >= 0, got {n}")
         states = [self.world.step() for _ in range(n)]
-        return Reply(True, [str(self.world.time - 1)], callbacks=self._take_callbacks(),
-                     states=states)
+        return Reply(
+            True, [str(self.world.time - 1)], callbacks=self._take_callbacks(), states=states
+        )
 
     # -- queries --------------------------------------------------------------------------
     def _cmd_where(self, pos, named):
@@ -287,14 +305,19 @@ class Interface:
 
     def _cmd_near(self, pos, named):
         self._need(pos, 3, "near ACTOR TARGET DISTANCE")
-        return Reply(True, ["yes" if self.world.cast.within(pos[0], pos[1], float(pos[2]))
-                            else "no"])
+        return Reply(
+            True, ["yes" if self.world.cast.within(pos[0], pos[1], float(pos[2])) else "no"]
+        )
 
     def _cmd_who(self, pos, named):
         self._need(pos, 4, "who X0 Z0 X1 Z1 [margin=0]")
         x0, z0, x1, z1 = (float(v) for v in pos)
-        return Reply(True, self.world.cast.actors_near_segment(
-            (x0, z0), (x1, z1), float(named.get("margin", 0.0))))
+        return Reply(
+            True,
+            self.world.cast.actors_near_segment(
+                (x0, z0), (x1, z1), float(named.get("margin", 0.0))
+            ),
+        )
 
     def _cmd_skills(self, pos, named):
         return Reply(True, self.world.library.names())

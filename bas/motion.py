@@ -26,8 +26,9 @@ from __future__ import annotations
 
 import heapq
 import itertools
+from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING, Any, Callable
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -37,8 +38,15 @@ if TYPE_CHECKING:  # pragma: no cover
     from bas.cast import Actor
     from bas.simulate import World
 
-__all__ = ["SkillError", "Move", "Completion", "Process", "MotionStructure", "SkillContext",
-           "BendResult"]
+__all__ = [
+    "SkillError",
+    "Move",
+    "Completion",
+    "Process",
+    "MotionStructure",
+    "SkillContext",
+    "BendResult",
+]
 
 
 class SkillError(ValueError):
@@ -101,11 +109,11 @@ class Process:
     actor: str
     invoked: int
     callback_frame: int | None = None
-    then: Callable[["SkillContext"], None] | None = None
+    then: Callable[[SkillContext], None] | None = None
     last_move_end: int = 0
     warnings: list[str] = field(default_factory=list)
     done: bool = False
-    parent: "Process | None" = None  # set for a sub-skill started with SkillContext.call
+    parent: Process | None = None  # set for a sub-skill started with SkillContext.call
     waiting: bool = False  # a parent waiting for a sub-skill
 
 
@@ -141,9 +149,14 @@ class MotionStructure:
         return out
 
     def due_processes(self, frame: int) -> list[Process]:
-        return sorted((p for p in self.processes.values()
-                       if p.callback_frame is not None and p.callback_frame <= frame),
-                      key=lambda p: (p.callback_frame, p.number))
+        return sorted(
+            (
+                p
+                for p in self.processes.values()
+                if p.callback_frame is not None and p.callback_frame <= frame
+            ),
+            key=lambda p: (p.callback_frame, p.number),
+        )
 
     def drop_process(self, number: int) -> None:
         """Forget a process and its pending moves."""
@@ -163,7 +176,7 @@ class SkillContext:
     ``curr_time + rel``.
     """
 
-    def __init__(self, world: "World", actor: "Actor", process: Process, now: int):
+    def __init__(self, world: World, actor: Actor, process: Process, now: int):
         self.world = world
         self.actor = actor
         self.process = process
@@ -195,8 +208,9 @@ class SkillContext:
             raise SkillError(f"limb {limb!r} has no {AXES[ai]} DOF (it has: {have})")
         return li, ai
 
-    def _schedule_bend(self, kind: str, limb: str, axis: str, angle_deg: float,
-                       duration: int) -> BendResult:
+    def _schedule_bend(
+        self, kind: str, limb: str, axis: str, angle_deg: float, duration: int
+    ) -> BendResult:
         li, ai = self._limb_axis(limb, axis)
         duration = int(duration)
         if duration < 0:
@@ -204,11 +218,14 @@ class SkillContext:
         target, clamped = self.actor.figure.clamp(li, ai, float(angle_deg))
         if clamped:
             lo, hi = self.actor.figure.limits[li, ai]
-            self.warn(f"{kind} {limb} {AXES[ai]} {float(angle_deg):g} clamped to {target:g} "
-                      f"(limits [{lo:g}, {hi:g}])")
+            self.warn(
+                f"{kind} {limb} {AXES[ai]} {float(angle_deg):g} clamped to {target:g} "
+                f"(limits [{lo:g}, {hi:g}])"
+            )
         start = self.curr_time + self._kf_start
-        self.actor.motion.schedule(Move(start, next(_seq), kind, self.process.number, li, ai,
-                                        target, duration))
+        self.actor.motion.schedule(
+            Move(start, next(_seq), kind, self.process.number, li, ai, target, duration)
+        )
         self.process.last_move_end = max(self.process.last_move_end, start + duration)
         return BendResult(limb, AXES[ai], float(angle_deg), target, clamped)
 
@@ -255,8 +272,9 @@ class SkillContext:
         self.actor.motion.schedule(Move(start, next(_seq), "call", self.process.number, fn=fn))
         self.process.last_move_end = max(self.process.last_move_end, start)
 
-    def save_callback(self, rel_frame: int,
-                      then: Callable[["SkillContext"], None] | None = None) -> None:
+    def save_callback(
+        self, rel_frame: int, then: Callable[[SkillContext], None] | None = None
+    ) -> None:
         """Set the frame ``curr_time + rel_frame`` at which this process ends (seed
         ``SaveCallBack``). With ``then``, the process does not end there: ``then(ctx)`` runs at
         that frame with a fresh context and may schedule more and save a new callback; if it
@@ -286,8 +304,13 @@ class SkillContext:
         """Current world transform (4, 4) of a limb (a copy)."""
         return self.actor.limb2world(limb).copy()
 
-    def call(self, skill: str, *args: Any, then: Callable[["SkillContext"], None] | None = None,
-             **kwargs: Any) -> int:
+    def call(
+        self,
+        skill: str,
+        *args: Any,
+        then: Callable[[SkillContext], None] | None = None,
+        **kwargs: Any,
+    ) -> int:
         """Start ``skill`` as a sub-process of this one, from this keyframe's start.
 
         This process waits: when the sub-skill ends well, ``then(ctx)`` runs (at that frame,
@@ -296,8 +319,14 @@ class SkillContext:
         continuations (a walk's swings) run inside it, so any skill can be composed this way.
         Returns the sub-process number.
         """
-        inv = self.world.run_skill(self.actor.name, skill, *args, parent=self.process,
-                                   at=self.curr_time + self._kf_start, **kwargs)
+        inv = self.world.run_skill(
+            self.actor.name,
+            skill,
+            *args,
+            parent=self.process,
+            at=self.curr_time + self._kf_start,
+            **kwargs,
+        )
         self.process.callback_frame = None
         self.process.then = then
         self.process.waiting = True
@@ -306,12 +335,22 @@ class SkillContext:
     def run(self, skill: str, *args: Any, **kwargs: Any) -> None:
         """Expand another skill into this process, from this keyframe's start (its own
         save_callback does not end this process: only this one's does)."""
-        saved = (self.process.callback_frame, self.process.then, self.curr_time,
-                 self._kf_start, self._kf_has_fix)
+        saved = (
+            self.process.callback_frame,
+            self.process.then,
+            self.curr_time,
+            self._kf_start,
+            self._kf_has_fix,
+        )
         self.curr_time += self._kf_start
         self._kf_start, self._kf_has_fix = 0, False
         try:
             self.world.library.expand(skill, self, *args, **kwargs)
         finally:
-            (self.process.callback_frame, self.process.then, self.curr_time,
-             self._kf_start, self._kf_has_fix) = saved
+            (
+                self.process.callback_frame,
+                self.process.then,
+                self.curr_time,
+                self._kf_start,
+                self._kf_has_fix,
+            ) = saved

@@ -13,17 +13,23 @@ import contextlib
 import itertools
 import sys
 import time
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Callable, Iterator
 
 from bas.camera import Camera, default_camera
 from bas.export.track import PoseTrack
 from bas.scene import LoadedScene, Session
 from bas.state import FrameState
 
-__all__ = ["RenderOptions", "RenderResult", "render_scene", "scene_floor_rect",
-           "simulated_ahead", "SIMULATE_AHEAD_FRAMES"]
+__all__ = [
+    "RenderOptions",
+    "RenderResult",
+    "render_scene",
+    "scene_floor_rect",
+    "simulated_ahead",
+    "SIMULATE_AHEAD_FRAMES",
+]
 
 #: Frames simulated in one run before they are drawn. Run after run, the simulation's code and
 #: data stay in the CPU's caches, and so do the drawing's: in the bar scene's render, simulating
@@ -77,8 +83,12 @@ def output_path(scene: LoadedScene, opts: RenderOptions) -> Path:
     return opts.out
 
 
-def render_scene(scene: LoadedScene, opts: RenderOptions, renderer=None,
-                 progress: Callable[[int, int], None] | None = None) -> RenderResult:
+def render_scene(
+    scene: LoadedScene,
+    opts: RenderOptions,
+    renderer=None,
+    progress: Callable[[int, int], None] | None = None,
+) -> RenderResult:
     """Simulate ``scene`` and write what ``opts`` asks for.
 
     Parameters
@@ -94,26 +104,38 @@ def render_scene(scene: LoadedScene, opts: RenderOptions, renderer=None,
         raise ValueError("--frames takes A:B (a step is not supported)")
     wanted = range(start, stop)
     session = Session(scene)
-    track = PoseTrack(scene.spec.fps) if (opts.track or opts.bvh or opts.gltf or opts.plan_map
-                                          or opts.curves) else None
+    track = (
+        PoseTrack(scene.spec.fps)
+        if (opts.track or opts.bvh or opts.gltf or opts.plan_map or opts.curves)
+        else None
+    )
     writer = None
     out = output_path(scene, opts) if opts.draw else None
     cameras = scene.cameras
     if opts.camera is not None and opts.camera not in cameras:
-        raise ValueError(f"no camera {opts.camera!r} in {scene.path}; it has: "
-                         f"{', '.join(cameras) or 'none'}")
+        raise ValueError(
+            f"no camera {opts.camera!r} in {scene.path}; it has: {', '.join(cameras) or 'none'}"
+        )
     floor = scene_floor_rect(scene)
     fallback = default_camera(floor)
     if opts.draw:
         from bas.render import Mp4Writer, PngSequenceWriter, Renderer
 
         if renderer is None:
-            renderer = Renderer(*opts.size, style=opts.style, platform=opts.platform,
-                                background=scene.spec.render.background, floor=floor)
+            renderer = Renderer(
+                *opts.size,
+                style=opts.style,
+                platform=opts.platform,
+                background=scene.spec.render.background,
+                floor=floor,
+            )
         else:
             renderer.resize(*opts.size)
-        writer = (Mp4Writer(out, scene.spec.fps, opts.size) if opts.format == "mp4"
-                  else PngSequenceWriter(out, background=opts.background_writes))
+        writer = (
+            Mp4Writer(out, scene.spec.fps, opts.size)
+            if opts.format == "mp4"
+            else PngSequenceWriter(out, background=opts.background_writes)
+        )
     states = []
     with writer if writer is not None else contextlib.nullcontext():  # atomic: abort on error
         done = 0
@@ -133,8 +155,11 @@ def render_scene(scene: LoadedScene, opts: RenderOptions, renderer=None,
     if opts.track:
         outputs.append(track.write(opts.track))
     outputs += _exports(scene, opts, states, session)
-    notes = [f"{c.actor}: {c.skill} (process {c.process}) failed at frame {c.frame}: {c.reason}"
-             for c in session.callbacks if not c.ok] + session.skipped
+    notes = [
+        f"{c.actor}: {c.skill} (process {c.process}) failed at frame {c.frame}: {c.reason}"
+        for c in session.callbacks
+        if not c.ok
+    ] + session.skipped
     return RenderResult(len(wanted), time.perf_counter() - t0, out, outputs, notes)
 
 
@@ -178,11 +203,14 @@ def _exports(scene: LoadedScene, opts: RenderOptions, states, session) -> list[P
             spans = [(c.skill, c.start, c.frame) for c in session.callbacks if c.actor == actor]
             if actor in session.world.cast.actors:  # skills still running at the end
                 last = states[-1].frame
-                spans += [(p.skill, p.invoked, last) for p in
-                          session.world.cast.actors[actor].motion.processes.values()
-                          if p.parent is None]
-            write_curves(opts.curves, states, actor, _default_dofs(states[0].actors[actor]),
-                         spans=spans)
+                spans += [
+                    (p.skill, p.invoked, last)
+                    for p in session.world.cast.actors[actor].motion.processes.values()
+                    if p.parent is None
+                ]
+            write_curves(
+                opts.curves, states, actor, _default_dofs(states[0].actors[actor]), spans=spans
+            )
             out.append(opts.curves)
     return out
 

@@ -15,9 +15,10 @@ Example
 
 from __future__ import annotations
 
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass
 from types import MappingProxyType
-from typing import Any, Callable, Iterator
+from typing import Any
 
 import numpy as np
 
@@ -65,8 +66,7 @@ class World:
         The frame the next :meth:`step` computes. Commands issued now act from this frame.
     """
 
-    def __init__(self, fps: int = 25, figures: dict[str, Figure] | None = None,
-                 library=None):
+    def __init__(self, fps: int = 25, figures: dict[str, Figure] | None = None, library=None):
         if figures is None:
             from bas.figures import builtin_figure  # the YAML loader, outside the core
 
@@ -92,8 +92,14 @@ class World:
         self.last_state: FrameState | None = None
 
     # -- the cast -------------------------------------------------------------------------
-    def create_actor(self, name: str, figure: str | None = None, position=(0.0, 0.0),
-                     facing_deg: float = 0.0, colour=(0.8, 0.8, 0.8)) -> Actor:
+    def create_actor(
+        self,
+        name: str,
+        figure: str | None = None,
+        position=(0.0, 0.0),
+        facing_deg: float = 0.0,
+        colour=(0.8, 0.8, 0.8),
+    ) -> Actor:
         fig_name = figure or self.default_figure
         if fig_name not in self.figures:
             raise CastError(f"unknown figure {fig_name!r}; known: {', '.join(self.figures)}")
@@ -106,9 +112,16 @@ class World:
         self.cast.destroy_actor(name)
 
     # -- skills ---------------------------------------------------------------------------
-    def run_skill(self, actor: str, skill: str, *args: Any, process: int | None = None,
-                  parent: Process | None = None, at: int | None = None,
-                  **kwargs: Any) -> Invocation:
+    def run_skill(
+        self,
+        actor: str,
+        skill: str,
+        *args: Any,
+        process: int | None = None,
+        parent: Process | None = None,
+        at: int | None = None,
+        **kwargs: Any,
+    ) -> Invocation:
         """Schedule ``skill`` on ``actor`` from frame :attr:`time` on.
 
         Returns
@@ -142,8 +155,7 @@ class World:
         if proc.callback_frame is None and not proc.done and not proc.waiting:
             # a skill that schedules nothing ends at once, not at frame 0
             proc.callback_frame = max(proc.last_move_end, now)
-        return Invocation(number, actor, skill, now, proc.callback_frame,
-                          tuple(proc.warnings))
+        return Invocation(number, actor, skill, now, proc.callback_frame, tuple(proc.warnings))
 
     def cancel(self, actor: str, process: int | None = None, reason: str = "cancelled") -> None:
         """Stop a process (or every process) of an actor: its pending moves and those of its
@@ -256,17 +268,45 @@ class World:
             fixed = np.zeros((n, pool.L), dtype=bool)
             has = pool.fixed_limb >= 0
             fixed[np.flatnonzero(has), pool.fixed_limb[has]] = True
-            frozen[fig_name] = tuple(readonly(x) for x in (
-                pool.limb2world.copy(), pool.tip.copy(), fixed, pool.angles.copy()))
+            frozen[fig_name] = tuple(
+                readonly(x)
+                for x in (pool.limb2world.copy(), pool.tip.copy(), fixed, pool.angles.copy())
+            )
         actors = {}
         for name, a in self.cast.actors.items():
             fig, r = a.figure, a.row
             w, t, fx, ang = frozen[fig.name]
-            actors[name] = ActorState(name, fig.name, a.colour, fig.names, fig.parents, w[r],
-                                      t[r], fx[r], ang[r], fig.widths, fig.radius)
-        props = {n: PropState(n, p.kind, p.size, p.colour, readonly(p.prop2world.copy()),
-                              "/".join(p.held_by) if p.held_by else "", p.shape)
-                 for n, p in self.cast.props.items()}
+            actors[name] = ActorState(
+                name,
+                fig.name,
+                a.colour,
+                fig.names,
+                fig.parents,
+                w[r],
+                t[r],
+                fx[r],
+                ang[r],
+                fig.widths,
+                fig.radius,
+            )
+        props = {
+            n: PropState(
+                n,
+                p.kind,
+                p.size,
+                p.colour,
+                readonly(p.prop2world.copy()),
+                "/".join(p.held_by) if p.held_by else "",
+                p.shape,
+            )
+            for n, p in self.cast.props.items()
+        }
         areas = tuple(AreaState(a.name, a.colour, a.rect) for a in self.decor.areas.values())
-        return FrameState(self.time, self.fps, MappingProxyType(actors), MappingProxyType(props),
-                          areas, self.camera)
+        return FrameState(
+            self.time,
+            self.fps,
+            MappingProxyType(actors),
+            MappingProxyType(props),
+            areas,
+            self.camera,
+        )

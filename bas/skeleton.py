@@ -90,13 +90,26 @@ class SkeletonPool:
 
     def remove(self, row: int) -> None:
         """Remove an actor; rows after it shift down by one."""
-        for name in ("angles", "bend_from", "bend_to", "bend_t0", "bend_t1", "bending", "base",
-                     "fixed_limb", "fixed2world", "limb2world", "tip", "_local"):
+        for name in (
+            "angles",
+            "bend_from",
+            "bend_to",
+            "bend_t0",
+            "bend_t1",
+            "bending",
+            "base",
+            "fixed_limb",
+            "fixed2world",
+            "limb2world",
+            "tip",
+            "_local",
+        ):
             setattr(self, name, np.delete(getattr(self, name), row, axis=0))
 
     # -- operators ------------------------------------------------------------------------
-    def bend(self, row: int, limb: int, axis: int, target_deg: float, start: int,
-             duration: int) -> None:
+    def bend(
+        self, row: int, limb: int, axis: int, target_deg: float, start: int, duration: int
+    ) -> None:
         """Start a bend of one DOF to ``target_deg`` (already clamped), reaching it exactly at
         frame ``start + duration``. It replaces a running bend, starting from that bend's
         angle at ``start``; otherwise from the DOF's current angle."""
@@ -197,8 +210,10 @@ def local_poses(fig: Figure, angles_deg: np.ndarray, limbs=None) -> np.ndarray:
     out = np.zeros(ang.shape[:-1] + (4, 4))
     if limbs is None:
         for order, idx in fig.order_groups:
-            m = [rotations3_from_cos_sin(axis, cos[..., idx, axis], sin[..., idx, axis])
-                 for axis in order]
+            m = [
+                rotations3_from_cos_sin(axis, cos[..., idx, axis], sin[..., idx, axis])
+                for axis in order
+            ]
             out[..., idx, :3, :3] = m[0] @ m[1] @ m[2]
         out[..., :3, 3] = fig.offsets
     else:
@@ -210,8 +225,9 @@ def local_poses(fig: Figure, angles_deg: np.ndarray, limbs=None) -> np.ndarray:
         for g, (order, _) in enumerate(fig.order_groups):
             sel = np.flatnonzero(of == g)
             if sel.size:
-                m = [rotations3_from_cos_sin(axis, cos[sel, axis], sin[sel, axis])
-                     for axis in order]
+                m = [
+                    rotations3_from_cos_sin(axis, cos[sel, axis], sin[sel, axis]) for axis in order
+                ]
                 out[sel, :3, :3] = m[0] @ m[1] @ m[2]
         out[:, :3, 3] = fig.offsets[limbs]
     out[..., 3, 3] = 1.0

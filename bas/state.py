@@ -11,9 +11,9 @@ column vectors (``p_world = limb2world @ p_limb``).
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from types import MappingProxyType
-from typing import Mapping
 
 import numpy as np
 

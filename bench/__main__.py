@@ -5,8 +5,13 @@ from __future__ import annotations
 import importlib
 import sys
 
-MODULES = ["bench.core_bench", "bench.plan_bench", "bench.pipeline_bench", "bench.reach_bench",
-           "bench.batch_bench"]
+MODULES = [
+    "bench.core_bench",
+    "bench.plan_bench",
+    "bench.pipeline_bench",
+    "bench.reach_bench",
+    "bench.batch_bench",
+]
 
 
 def main() -> int:

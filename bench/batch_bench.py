@@ -88,8 +88,10 @@ def _time_batch(variants: Path, workers: int, k: int) -> tuple[float, float]:
     report = run_batch(batch, workers=workers, in_process=False)
     seconds = time.perf_counter() - t0
     if not report.ok or report.count("done") != 8:
-        raise RuntimeError("batch bench: a variant failed:\n" + "\n".join(
-            f"{r.name}: {r.error}" for r in report.results if r.status != "done"))
+        raise RuntimeError(
+            "batch bench: a variant failed:\n"
+            + "\n".join(f"{r.name}: {r.error}" for r in report.results if r.status != "done")
+        )
     return seconds, _cpu_children() - cpu
 
 
@@ -111,14 +113,16 @@ def run(repeats: int = REPEATS) -> list[tuple[str, float, str]]:
         (small / "variants.yaml").write_text(VARIANTS)
         (one, cpu1), (two, cpu2) = _speedup(bar / "variants.yaml", repeats)
         (s_one, _), (s_two, _) = _speedup(small / "variants.yaml", repeats)
-    return [("batch_seconds_8_variants_1_worker", one, "s"),
-            ("batch_seconds_8_variants_2_workers", two, "s"),
-            ("batch_worker_cpu_seconds_1_worker", cpu1, "s"),
-            ("batch_worker_cpu_seconds_2_workers", cpu2, "s"),
-            ("batch_speedup_2_workers", one / two, "x"),
-            ("batch_seconds_8_small_variants_1_worker", s_one, "s"),
-            ("batch_seconds_8_small_variants_2_workers", s_two, "s"),
-            ("batch_speedup_2_workers_small_variants", s_one / s_two, "x")]
+    return [
+        ("batch_seconds_8_variants_1_worker", one, "s"),
+        ("batch_seconds_8_variants_2_workers", two, "s"),
+        ("batch_worker_cpu_seconds_1_worker", cpu1, "s"),
+        ("batch_worker_cpu_seconds_2_workers", cpu2, "s"),
+        ("batch_speedup_2_workers", one / two, "x"),
+        ("batch_seconds_8_small_variants_1_worker", s_one, "s"),
+        ("batch_seconds_8_small_variants_2_workers", s_two, "s"),
+        ("batch_speedup_2_workers_small_variants", s_one / s_two, "x"),
+    ]
 
 
 def main() -> int:

@@ -28,8 +28,10 @@ def us_per_actor_frame(n_actors: int, frames: int = 200, repeats: int = 3) -> fl
 
 
 def run() -> list[tuple[str, float, str]]:
-    return [("core_us_per_actor_frame_1", us_per_actor_frame(1, 400), "us"),
-            ("core_us_per_actor_frame_100", us_per_actor_frame(100, 100), "us")]
+    return [
+        ("core_us_per_actor_frame_1", us_per_actor_frame(1, 400), "us"),
+        ("core_us_per_actor_frame_100", us_per_actor_frame(100, 100), "us"),
+    ]
 
 
 if __name__ == "__main__":

@@ -37,11 +37,11 @@ import types
 from pathlib import Path
 from statistics import median
 
-from bench.core_bench import SKILLS
-from bench.render_bench import _pass_ms, static_redraw_ms
 from bas.camera import default_camera
 from bas.pipeline import RenderOptions, render_scene, scene_floor_rect
 from bas.scene import Session, load_scene
+from bench.core_bench import SKILLS
+from bench.render_bench import _pass_ms, static_redraw_ms
 
 SCENE = Path(__file__).resolve().parents[1] / "scenes" / "bar.yaml"
 FALLBACK = Path(__file__).resolve().parents[1] / "scenes" / "greetings.yaml"
@@ -64,8 +64,7 @@ def draw_ms(scene, states, style: str) -> float:
 
     r = Renderer(*SIZE, style=style, floor=scene_floor_rect(scene), reuse=False)  # draw all
     r.render(states[0], _camera(scene, states[0]))
-    best = min(_pass_ms(lambda s: r.render(s, _camera(scene, s)), states)
-               for _ in range(REPEATS))
+    best = min(_pass_ms(lambda s: r.render(s, _camera(scene, s)), states) for _ in range(REPEATS))
     r.close()
     return best
 
@@ -90,16 +89,25 @@ def pipeline_and_baselines_ms(scene, states, rounds: int = PIPELINE_ROUNDS) -> d
 
     camera = states[0].camera if states[0].camera in scene.cameras else None
     view = _camera(scene, states[0])
-    r = Renderer(*SIZE, style="wireframe", floor=scene_floor_rect(scene),
-                 background=scene.spec.render.background)
+    r = Renderer(
+        *SIZE,
+        style="wireframe",
+        floor=scene_floor_rect(scene),
+        background=scene.spec.render.background,
+    )
     import pyrender  # after the renderer: it fixes the GL platform
 
     renderer = r._context._renderer
     stock_read = types.MethodType(pyrender.Renderer._read_main_framebuffer, renderer)
     out = {"pipeline": [], "colour": [], "pipeline_drawn": [], "stock": [], "reused": []}
     with tempfile.TemporaryDirectory() as tmp:
-        opts = RenderOptions(out=Path(tmp) / "o.mp4", format="mp4", size=SIZE, camera=camera,
-                             frames=slice(0, len(states)))
+        opts = RenderOptions(
+            out=Path(tmp) / "o.mp4",
+            format="mp4",
+            size=SIZE,
+            camera=camera,
+            frames=slice(0, len(states)),
+        )
         render_scene(scene, opts, renderer=r)  # warm: shaders, static scene, buffers
         for _ in range(rounds):
             reused = r.frames_reused
@@ -147,19 +155,32 @@ def scaling(n_actors: int, frames: int = 60) -> float:
 def run() -> list[tuple[str, float, str]]:
     scene = _scene()
     states = list(Session(scene).frames(scene.spec.length))
-    rows = [(f"render_ms_per_frame_640x480_{style}", draw_ms(scene, states[:FRAMES], style),
-             "ms") for style in ("wireframe", "shaded")]
+    rows = [
+        (f"render_ms_per_frame_640x480_{style}", draw_ms(scene, states[:FRAMES], style), "ms")
+        for style in ("wireframe", "shaded")
+    ]
     t = pipeline_and_baselines_ms(scene, states)
     rows.append(("render_pipeline_ms_per_frame_640x480_wireframe", median(t["pipeline"]), "ms"))
     rows.append(("pyrender_baseline_ms_640x480_wireframe", median(t["colour"]), "ms"))
     rows.append(("pyrender_stock_readback_ms_640x480_wireframe", median(t["stock"]), "ms"))
-    rows.append(("render_overhead_ratio",
-                 median([p / c for p, c in zip(t["pipeline"], t["colour"])]), "ratio"))
-    rows.append(("render_overhead_ratio_best_passes", min(t["pipeline"]) / min(t["colour"]),
-                 "ratio"))
+    rows.append(
+        (
+            "render_overhead_ratio",
+            median([p / c for p, c in zip(t["pipeline"], t["colour"])]),
+            "ratio",
+        )
+    )
+    rows.append(
+        ("render_overhead_ratio_best_passes", min(t["pipeline"]) / min(t["colour"]), "ratio")
+    )
     rows.append(("render_pipeline_frames_reused", median(t["reused"]), "frames"))
-    rows.append(("render_overhead_ratio_drawing_every_frame",
-                 median([p / c for p, c in zip(t["pipeline_drawn"], t["colour"])]), "ratio"))
+    rows.append(
+        (
+            "render_overhead_ratio_drawing_every_frame",
+            median([p / c for p, c in zip(t["pipeline_drawn"], t["colour"])]),
+            "ratio",
+        )
+    )
     one, fifty = scaling(1), scaling(50)
     rows.append(("render_scaling_50_over_1", fifty / one, "ratio"))
     return rows

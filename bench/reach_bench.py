@@ -4,9 +4,10 @@ Goals are made by forward kinematics of random right-arm configurations within t
 limits (seeded), so every goal is reachable; both solvers get the same 100 goals.
 ``reach_us_per_solve`` is one ``solve_reach`` call per goal (the speed ratio uses it);
 ``reach_batch_us_per_solve`` one ``solve_reach_batch`` call for all of them. Both solvers
-start from the hanging arm (all six angles 0). ikpy gets the same chain: the arm's X, Y, Z at the shoulder joint, the elbow (Z) at
-the arm's end, the hand's X and Z at the forearm's end and the hand's tip as the end effector,
-with the figure's limits; its default least-squares optimiser.
+start from the hanging arm (all six angles 0). ikpy gets the same chain: the arm's X, Y, Z
+at the shoulder joint, the elbow (Z) at the arm's end, the hand's X and Z at the forearm's
+end and the hand's tip as the end effector, with the figure's limits; its default
+least-squares optimiser.
 
 ``python -m bench.reach_bench`` prints ``NAME VALUE UNIT`` lines.
 """
@@ -43,18 +44,32 @@ def ikpy_chain(ch: ArmChain):
     lim = np.radians(ch.limits)
 
     def joint(name, origin, axis, k):
-        return URDFLink(name, origin_translation=np.asarray(origin, dtype=float),
-                        origin_orientation=np.zeros(3), rotation=np.asarray(axis, dtype=float),
-                        bounds=tuple(lim[k]), use_symbolic_matrix=SYMBOLIC)
+        return URDFLink(
+            name,
+            origin_translation=np.asarray(origin, dtype=float),
+            origin_orientation=np.zeros(3),
+            rotation=np.asarray(axis, dtype=float),
+            bounds=tuple(lim[k]),
+            use_symbolic_matrix=SYMBOLIC,
+        )
 
     x, y, z = (1, 0, 0), (0, 1, 0), (0, 0, 1)
-    links = [OriginLink(),
-             joint("arm_x", (0, 0, 0), x, 0), joint("arm_y", (0, 0, 0), y, 1),
-             joint("arm_z", (0, 0, 0), z, 2), joint("biceps_z", ch.elbow, z, 3),
-             joint("hand_x", ch.wrist, x, 4), joint("hand_z", (0, 0, 0), z, 5),
-             URDFLink("hand_tip", origin_translation=np.asarray(ch.hand_tip, dtype=float),
-                      origin_orientation=np.zeros(3), joint_type="fixed",
-                      use_symbolic_matrix=SYMBOLIC)]
+    links = [
+        OriginLink(),
+        joint("arm_x", (0, 0, 0), x, 0),
+        joint("arm_y", (0, 0, 0), y, 1),
+        joint("arm_z", (0, 0, 0), z, 2),
+        joint("biceps_z", ch.elbow, z, 3),
+        joint("hand_x", ch.wrist, x, 4),
+        joint("hand_z", (0, 0, 0), z, 5),
+        URDFLink(
+            "hand_tip",
+            origin_translation=np.asarray(ch.hand_tip, dtype=float),
+            origin_orientation=np.zeros(3),
+            joint_type="fixed",
+            use_symbolic_matrix=SYMBOLIC,
+        ),
+    ]
     mask = [False, True, True, True, True, True, True, False]
     return Chain(links, active_links_mask=mask)
 
@@ -102,13 +117,15 @@ def run(n: int = 100) -> list[tuple[str, float, str]]:
     goals = _goals(n)[3]
     us, batch_us, err = ours(goals)
     ik_us, ik_err = ikpy_run(goals)
-    return [("reach_us_per_solve", us, "us"),
-            ("reach_batch_us_per_solve", batch_us, "us"),
-            ("reach_vs_ikpy_speed_ratio", ik_us / us, "x"),
-            ("reach_error_mm_max", err * 1e3, "mm"),
-            ("ikpy_error_mm_max", float(ik_err.max()) * 1e3, "mm"),
-            ("ikpy_error_mm_median", float(np.median(ik_err)) * 1e3, "mm"),
-            ("ikpy_us_per_solve", ik_us, "us")]
+    return [
+        ("reach_us_per_solve", us, "us"),
+        ("reach_batch_us_per_solve", batch_us, "us"),
+        ("reach_vs_ikpy_speed_ratio", ik_us / us, "x"),
+        ("reach_error_mm_max", err * 1e3, "mm"),
+        ("ikpy_error_mm_max", float(ik_err.max()) * 1e3, "mm"),
+        ("ikpy_error_mm_median", float(np.median(ik_err)) * 1e3, "mm"),
+        ("ikpy_us_per_solve", ik_us, "us"),
+    ]
 
 
 if __name__ == "__main__":

@@ -7,7 +7,8 @@ in for standalone runs: ``python -m bench.render_bench``).
 Figures (names as the issues use them):
 
 * ``render_ms_per_frame_640x480_wireframe`` / ``_shaded``: ``Renderer.render`` (static scene
-  kept, props posed, cast vertices rewritten, colour read back) with 10 actors; ``..._<n>`` for 1, 10, 50.
+  kept, props posed, cast vertices rewritten, colour read back) with 10 actors;
+  ``..._<n>`` for 1, 10, 50.
 * ``render_scaling_50_over_1``: wireframe time per frame with 50 actors over 1 (goal <= 3).
 * ``render_draw_overhead_ratio_<style>``: ``Renderer.render`` over :func:`static_redraw_ms`,
   pyrender alone drawing the same frames already built, 10 actors: what the scene updates add.
@@ -59,9 +60,20 @@ _PARENTS = np.array([v[0] for v in _LIMBS.values()])
 _START = np.array([v[1] for v in _LIMBS.values()], dtype=float)
 _END = np.array([v[2] for v in _LIMBS.values()], dtype=float)
 _WIDTHS = np.array([v[3] for v in _LIMBS.values()])
-_SWING = {"thigh_l": 1.0, "shin_l": 1.0, "foot_l": 1.0, "thigh_r": -1.0, "shin_r": -1.0,
-          "foot_r": -1.0, "arm_l": -1.0, "forearm_l": -1.0, "hand_l": -1.0, "arm_r": 1.0,
-          "forearm_r": 1.0, "hand_r": 1.0}
+_SWING = {
+    "thigh_l": 1.0,
+    "shin_l": 1.0,
+    "foot_l": 1.0,
+    "thigh_r": -1.0,
+    "shin_r": -1.0,
+    "foot_r": -1.0,
+    "arm_l": -1.0,
+    "forearm_l": -1.0,
+    "hand_l": -1.0,
+    "arm_r": 1.0,
+    "forearm_r": 1.0,
+    "hand_r": 1.0,
+}
 
 
 def _actor(i: int, t: float, position, heading_deg: float) -> ActorState:
@@ -80,30 +92,61 @@ def _actor(i: int, t: float, position, heading_deg: float) -> ActorState:
     hue = (i * 0.61803) % 1.0
     colour = tuple(float(0.25 + 0.6 * abs(np.sin(np.pi * (hue + k / 3)))) for k in range(3))
     n = len(_NAMES)
-    return ActorState(name=f"actor{i}", figure="human", colour=colour, limbs=_NAMES,
-                      parents=_PARENTS, limb2world=limb2world, tip=tip,
-                      fixed=np.zeros(n, bool), angles=np.zeros((n, 3)), widths=_WIDTHS)
+    return ActorState(
+        name=f"actor{i}",
+        figure="human",
+        colour=colour,
+        limbs=_NAMES,
+        parents=_PARENTS,
+        limb2world=limb2world,
+        tip=tip,
+        fixed=np.zeros(n, bool),
+        angles=np.zeros((n, 3)),
+        widths=_WIDTHS,
+    )
 
 
 def synthetic_frames(n_actors: int, n_frames: int = N_FRAMES) -> list[FrameState]:
     """A bar: actors in a grid walking in place around a table, chairs, a counter, glasses
     (one held by actor0's right hand), two areas."""
     props = {
-        "counter": PropState("counter", "counter", (3.0, 1.1, 0.6), (0.45, 0.3, 0.2),
-                             g.translation((0.0, 0.0, -4.0)), shape="rect"),
-        "table": PropState("table", "table", (1.2, 0.75, 0.8), (0.55, 0.35, 0.18),
-                           g.translation((2.0, 0.0, 2.0)), shape="rect"),
-        "chair": PropState("chair", "chair", (0.45, 0.9, 0.45), (0.4, 0.3, 0.15),
-                           g.translation((3.0, 0.0, 2.0)) @ g.rotation_y(180.0)),
-        "stool": PropState("stool", "stool", (0.35, 0.7, 0.35), (0.3, 0.3, 0.3),
-                           g.translation((0.5, 0.0, -3.2))),
-        "door": PropState("door", "door", (0.05, 2.0, 0.9), (0.5, 0.4, 0.3),
-                          g.translation((-5.0, 0.0, 0.0))),
-        "glass": PropState("glass", "glass", (0.08, 0.14, 0.08), (0.3, 0.6, 0.9),
-                           g.translation((2.0, 0.75, 2.0))),
+        "counter": PropState(
+            "counter",
+            "counter",
+            (3.0, 1.1, 0.6),
+            (0.45, 0.3, 0.2),
+            g.translation((0.0, 0.0, -4.0)),
+            shape="rect",
+        ),
+        "table": PropState(
+            "table",
+            "table",
+            (1.2, 0.75, 0.8),
+            (0.55, 0.35, 0.18),
+            g.translation((2.0, 0.0, 2.0)),
+            shape="rect",
+        ),
+        "chair": PropState(
+            "chair",
+            "chair",
+            (0.45, 0.9, 0.45),
+            (0.4, 0.3, 0.15),
+            g.translation((3.0, 0.0, 2.0)) @ g.rotation_y(180.0),
+        ),
+        "stool": PropState(
+            "stool", "stool", (0.35, 0.7, 0.35), (0.3, 0.3, 0.3), g.translation((0.5, 0.0, -3.2))
+        ),
+        "door": PropState(
+            "door", "door", (0.05, 2.0, 0.9), (0.5, 0.4, 0.3), g.translation((-5.0, 0.0, 0.0))
+        ),
+        "glass": PropState(
+            "glass", "glass", (0.08, 0.14, 0.08), (0.3, 0.6, 0.9), g.translation((2.0, 0.75, 2.0))
+        ),
     }
-    areas = (AreaState("bar", (0.9, 0.75, 0.3), (-2.0, -5.0, 2.0, -3.0)),
-             AreaState("dance", (0.5, 0.8, 0.9), (-4.0, -2.0, 0.0, 2.0)))
+    areas = (
+        AreaState("bar", (0.9, 0.75, 0.3), (-2.0, -5.0, 2.0, -3.0)),
+        AreaState("dance", (0.5, 0.8, 0.9), (-4.0, -2.0, 0.0, 2.0)),
+    )
     side = max(1, int(np.ceil(np.sqrt(n_actors))))
     frames = []
     for f in range(n_frames):
@@ -116,10 +159,18 @@ def synthetic_frames(n_actors: int, n_frames: int = N_FRAMES) -> list[FrameState
         frame_props = dict(props)
         if n_actors:
             hand = actors["actor0"].limb("hand_r")
-            frame_props["glass"] = PropState("glass", "glass", (0.08, 0.14, 0.08),
-                                             (0.3, 0.6, 0.9), hand, held_by="actor0/hand_r")
-        frames.append(FrameState(frame=f, fps=25, actors=MappingProxyType(actors),
-                                 props=MappingProxyType(frame_props), areas=areas))
+            frame_props["glass"] = PropState(
+                "glass", "glass", (0.08, 0.14, 0.08), (0.3, 0.6, 0.9), hand, held_by="actor0/hand_r"
+            )
+        frames.append(
+            FrameState(
+                frame=f,
+                fps=25,
+                actors=MappingProxyType(actors),
+                props=MappingProxyType(frame_props),
+                areas=areas,
+            )
+        )
     return frames
 
 
@@ -134,8 +185,9 @@ def _pass_ms(fn, frames) -> float:
     return (time.perf_counter() - t0) / len(frames) * 1e3
 
 
-def render_ms(frames_by_count: dict, style: str, camera: Camera | None = None,
-              repeats: int = REPEATS) -> dict:
+def render_ms(
+    frames_by_count: dict, style: str, camera: Camera | None = None, repeats: int = REPEATS
+) -> dict:
     """Full pipeline, ``Renderer.render`` per frame at 640x480: {n_actors: best ms per frame}.
 
     The counts are timed in turns within each repeat, so that load from other processes on a
@@ -171,8 +223,9 @@ def static_redraw_ms(renderer, frames, camera: Camera) -> float:
     return total / len(frames) * 1e3
 
 
-def draw_and_baseline_ms(frames, style: str = "wireframe", camera: Camera | None = None,
-                         repeats: int = REPEATS) -> tuple[float, float]:
+def draw_and_baseline_ms(
+    frames, style: str = "wireframe", camera: Camera | None = None, repeats: int = REPEATS
+) -> tuple[float, float]:
     """(``Renderer.render`` per frame, :func:`static_redraw_ms` of the same frames) ms per
     frame, timed in turns in one renderer: what the scene updates add to pyrender's draw."""
     from bas.render import Renderer

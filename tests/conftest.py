@@ -16,10 +16,10 @@ from hypothesis import settings  # noqa: E402
 settings.register_profile("bas", derandomize=True, database=None, deadline=None)
 settings.load_profile("bas")
 
-import pytest
+import pytest  # noqa: E402
 
-from bas.figures import builtin_figure
-from bas.simulate import World
+from bas.figures import builtin_figure  # noqa: E402
+from bas.simulate import World  # noqa: E402
 
 
 @pytest.fixture

@@ -28,8 +28,10 @@ def compare_with_golden(image: np.ndarray, name: str, out_dir: Path) -> None:
         GOLDEN_DIR.mkdir(exist_ok=True)
         Image.fromarray(image).save(golden_path)
         pytest.skip(f"BAS_UPDATE_GOLDEN=1: wrote {golden_path}; look at it before committing")
-    assert golden_path.exists(), (f"no golden image {golden_path}; make it with "
-                                  "BAS_UPDATE_GOLDEN=1 pytest tests/test_render.py")
+    assert golden_path.exists(), (
+        f"no golden image {golden_path}; make it with "
+        "BAS_UPDATE_GOLDEN=1 pytest tests/test_render.py"
+    )
     golden = np.asarray(Image.open(golden_path).convert("RGB"))
     assert golden.shape == image.shape, f"{name}: size {image.shape} != golden {golden.shape}"
     diff = np.abs(image.astype(np.int16) - golden.astype(np.int16)).max(axis=2)
@@ -42,6 +44,8 @@ def compare_with_golden(image: np.ndarray, name: str, out_dir: Path) -> None:
         vis[..., 0] = np.clip(diff * 4, 0, 255)
         vis[bad] = (255, 255, 0)
         Image.fromarray(vis).save(diff_path)
-        pytest.fail(f"{name}: {fraction:.2%} of pixels differ by more than {GOLDEN_CHANNEL_TOL} "
-                    f"(allowed {GOLDEN_MAX_FRACTION:.0%}); see {actual_path} and {diff_path} "
-                    f"against {golden_path}")
+        pytest.fail(
+            f"{name}: {fraction:.2%} of pixels differ by more than {GOLDEN_CHANNEL_TOL} "
+            f"(allowed {GOLDEN_MAX_FRACTION:.0%}); see {actual_path} and {diff_path} "
+            f"against {golden_path}"
+        )

@@ -71,9 +71,11 @@ def test_matrix_expands_in_key_order_with_exclude_and_include(tmp_path):
     batch = load_variants(_files(tmp_path, MATRIX), out=tmp_path / "out")
     names = [v.name for v in batch.variants]
     assert len(names) == 2 * 2 * 2 - 2 + 2
-    assert names[:3] == ["v000_style-wireframe_bob.position-0x0_camera-front",
-                         "v001_style-wireframe_bob.position-0x0_camera-top",
-                         "v002_style-wireframe_bob.position-1x-1.5_camera-front"]
+    assert names[:3] == [
+        "v000_style-wireframe_bob.position-0x0_camera-front",
+        "v001_style-wireframe_bob.position-0x0_camera-top",
+        "v002_style-wireframe_bob.position-1x-1.5_camera-front",
+    ]
     # render.camera and camera would both be "camera": the clash takes the longer label
     assert names[-2:] == ["v006_fps-12", "v007_actors0.facing-90_render.camera-top"]
     assert all(SAFE.match(n) for n in names) and len(set(names)) == len(names)
@@ -82,16 +84,19 @@ def test_matrix_expands_in_key_order_with_exclude_and_include(tmp_path):
     assert not any(c["render.style"] == "shaded" and c["camera"] == "top" for c in combos)
     # key paths resolve to indices: [name=bob] is actors[1]; render.camera is an option
     v = batch.variants[2]
-    assert [o.path for o in v.overrides] == [("render", "style"), ("actors", 1, "position"),
-                                             ("camera",)]
+    assert [o.path for o in v.overrides] == [
+        ("render", "style"),
+        ("actors", 1, "position"),
+        ("camera",),
+    ]
     assert batch.variants[7].overrides[1].path == RENDER_CAMERA
     assert batch.name == "variants" and [o.key for o in batch.defaults] == ["render.style"]
-    scene, camera = variant_scene(batch.base, batch.base_text, batch.file,
-                                  batch.defaults + v.overrides)
+    scene, camera = variant_scene(
+        batch.base, batch.base_text, batch.file, batch.defaults + v.overrides
+    )
     assert scene.spec.actors[1].position == (1.0, -1.5) and scene.spec.camera == "front"
     assert scene.spec.render.style == "wireframe" and camera is None
-    _, camera = variant_scene(batch.base, batch.base_text, batch.file,
-                              batch.variants[7].overrides)
+    _, camera = variant_scene(batch.base, batch.base_text, batch.file, batch.variants[7].overrides)
     assert camera == "top"
 
 
@@ -143,15 +148,19 @@ def test_seeded_random_is_reproducible_and_differs_across_variants(tmp_path):
 
 # -- invalid variants files --------------------------------------------------------------------
 
-@pytest.mark.parametrize("key, message", [
-    ("actors[name=zed].position", "no item with name 'zed'"),
-    ("actors[5].position", "index out of range"),
-    ("actors[0].positon", "did you mean position"),
-    ("render.colour", "render has no field 'colour'"),
-    ("props[0].size", "props is not in the base scene"),
-    ("actors..x", "invalid key path"),
-    ("actors[name=a.b].facing", "no item with name 'a.b'"),
-])
+
+@pytest.mark.parametrize(
+    "key, message",
+    [
+        ("actors[name=zed].position", "no item with name 'zed'"),
+        ("actors[5].position", "index out of range"),
+        ("actors[0].positon", "did you mean position"),
+        ("render.colour", "render has no field 'colour'"),
+        ("props[0].size", "props is not in the base scene"),
+        ("actors..x", "invalid key path"),
+        ("actors[name=a.b].facing", "no item with name 'a.b'"),
+    ],
+)
 def test_bad_key_path_is_located_in_the_variants_file(tmp_path, capsys, key, message):
     text = f"base: tiny.yaml\nout: out\nmatrix:\n  render.style: [shaded]\n  {key}: [1]\n"
     path = _files(tmp_path, text)
@@ -161,15 +170,18 @@ def test_bad_key_path_is_located_in_the_variants_file(tmp_path, capsys, key, mes
     assert not (tmp_path / "out").exists()  # nothing rendered
 
 
-@pytest.mark.parametrize("text, where, message", [
-    ("matrix:\n  fps: 25\n", ":3:8:", "takes a list of values"),
-    ("matrix:\n  fps: [25]\nexclude:\n  - {fps: 30}\n", ":5:5:", "matches no combination"),
-    ("matrix:\n  fps: [25]\nexclude:\n  - {length: 3}\n", ":5:6:", "not a matrix key"),
-    ("random:\n  fps: {uniform: [1]}\n", ":3:18:", "uniform takes [low, high]"),
-    ("render: {style: flat}\n", ":2:17:", "'wireframe' or 'shaded'"),
-    ("matrixx: {}\n", ":2:1:", "did you mean matrix"),
-    ("base: nosuch.yaml\n", ":1:7:", "cannot read the base scene"),
-])
+@pytest.mark.parametrize(
+    "text, where, message",
+    [
+        ("matrix:\n  fps: 25\n", ":3:8:", "takes a list of values"),
+        ("matrix:\n  fps: [25]\nexclude:\n  - {fps: 30}\n", ":5:5:", "matches no combination"),
+        ("matrix:\n  fps: [25]\nexclude:\n  - {length: 3}\n", ":5:6:", "not a matrix key"),
+        ("random:\n  fps: {uniform: [1]}\n", ":3:18:", "uniform takes [low, high]"),
+        ("render: {style: flat}\n", ":2:17:", "'wireframe' or 'shaded'"),
+        ("matrixx: {}\n", ":2:1:", "did you mean matrix"),
+        ("base: nosuch.yaml\n", ":1:7:", "cannot read the base scene"),
+    ],
+)
 def test_bad_variants_file_exits_2(tmp_path, capsys, text, where, message):
     path = _files(tmp_path, text if text.startswith("base:") else "base: tiny.yaml\n" + text)
     assert batch_main([str(path), "--list"]) == 2
@@ -183,9 +195,12 @@ def test_list_prints_names_and_overrides(tmp_path, capsys):
     out = capsys.readouterr().out.splitlines()
     assert out[0].startswith("variants: 8 variants of ")
     assert out[1] == "defaults: render.style=wireframe"
-    assert out[2].split() == ["v000_style-wireframe_bob.position-0x0_camera-front",
-                              "render.style=wireframe", "actors[name=bob].position=[0,0]",
-                              "camera=front"]
+    assert out[2].split() == [
+        "v000_style-wireframe_bob.position-0x0_camera-front",
+        "render.style=wireframe",
+        "actors[name=bob].position=[0,0]",
+        "camera=front",
+    ]
 
 
 # -- rendering, resume, failures ---------------------------------------------------------------
@@ -227,13 +242,18 @@ def test_resume_renders_only_incomplete_or_changed_variants(tmp_path):
 
 
 def test_killed_batch_resumes_and_skips_completed(tmp_path, capsys):
-    text = ("base: tiny.yaml\nout: out\nmatrix:\n  render.style: [wireframe, shaded]\n"
-            "  actors[name=bob].position: [[0, 0], [0, 1], [1, 0], [1, 1]]\n")
+    text = (
+        "base: tiny.yaml\nout: out\nmatrix:\n  render.style: [wireframe, shaded]\n"
+        "  actors[name=bob].position: [[0, 0], [0, 1], [1, 0], [1, 1]]\n"
+    )
     path = _files(tmp_path, text, length=40)
     out = tmp_path / "out"
-    proc = subprocess.Popen([sys.executable, "-m", "bas.cli.batch", str(path), "--workers", "2"],
-                            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
-                            start_new_session=True)
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "bas.cli.batch", str(path), "--workers", "2"],
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.PIPE,
+        start_new_session=True,
+    )
     try:
         deadline = time.monotonic() + 90
         while not list(out.glob("*/.complete.json")):
@@ -272,8 +292,11 @@ def test_a_worker_that_dies_loses_only_its_own_variant(tmp_path):
     # reported failed
     from bas.batch.run import _run_pool, jobs_for
 
-    path = _files(tmp_path, "base: tiny.yaml\nout: out\nmatrix:\n"
-                            "  actors[name=bob].position: [[0, 0], [-1, 0], [1, 0], [0, 1]]\n")
+    path = _files(
+        tmp_path,
+        "base: tiny.yaml\nout: out\nmatrix:\n"
+        "  actors[name=bob].position: [[0, 0], [-1, 0], [1, 0], [0, 1]]\n",
+    )
     batch = load_variants(path)
     jobs = jobs_for(batch)
     got = []
@@ -300,8 +323,9 @@ def test_an_error_of_the_result_callback_is_not_the_variants(tmp_path):
     # the callback's error propagates
     from bas.batch.run import _run_pool, jobs_for
 
-    path = _files(tmp_path, "base: tiny.yaml\nout: out\nmatrix:\n"
-                            "  actors[name=bob].position: [[0, 0]]\n")
+    path = _files(
+        tmp_path, "base: tiny.yaml\nout: out\nmatrix:\n  actors[name=bob].position: [[0, 0]]\n"
+    )
     got = []
 
     def on_result(result):
@@ -315,9 +339,11 @@ def test_an_error_of_the_result_callback_is_not_the_variants(tmp_path):
 
 
 def test_invalid_variant_fails_alone(tmp_path, capsys):
-    text = ("base: tiny.yaml\nout: out\nmatrix:\n  render.size:\n    - [64, 48]\n"
-            "    - [-64, 48]\n  render.style: [wireframe]\ninclude:\n"
-            "  - {render.camera: nosuch}\n")
+    text = (
+        "base: tiny.yaml\nout: out\nmatrix:\n  render.size:\n    - [64, 48]\n"
+        "    - [-64, 48]\n  render.style: [wireframe]\ninclude:\n"
+        "  - {render.camera: nosuch}\n"
+    )
     path = _files(tmp_path, text)
     assert batch_main([str(path), "--workers", "1"]) == 1
     out = capsys.readouterr().out
@@ -351,6 +377,7 @@ def test_unexpected_error_keeps_its_traceback(tmp_path, monkeypatch):
 
 # -- Dask against the local pool ---------------------------------------------------------------
 
+
 def _zip_members(path: Path) -> list[tuple]:
     with zipfile.ZipFile(path) as z:
         return [(i.filename, i.CRC, i.file_size, z.read(i.filename)) for i in z.infolist()]
@@ -361,10 +388,12 @@ def test_dask_cluster_gives_the_same_outputs_as_the_local_pool(tmp_path):
     path = _files(tmp_path, SMALL)
     pool = run_batch(load_variants(path, out=tmp_path / "pool"), workers=2)
     assert pool.ok and pool.workers == "2 workers"
-    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
-                                  host="127.0.0.1", dashboard_address=None) as cluster:
-        dask = run_batch(load_variants(path, out=tmp_path / "dask"),
-                         scheduler=cluster.scheduler_address)
+    with distributed.LocalCluster(
+        n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1", dashboard_address=None
+    ) as cluster:
+        dask = run_batch(
+            load_variants(path, out=tmp_path / "dask"), scheduler=cluster.scheduler_address
+        )
     assert dask.ok and [r.status for r in dask.results] == ["done"] * 4
     for v in load_variants(path).variants:
         a, b = tmp_path / "pool" / v.name, tmp_path / "dask" / v.name
@@ -385,7 +414,8 @@ def test_dask_worker_with_two_threads_shares_its_gl_context(tmp_path):
     # still render (run_variant hands the context back after each job off the main thread).
     distributed = pytest.importorskip("dask.distributed")
     path = _files(tmp_path, SMALL)
-    with distributed.LocalCluster(n_workers=1, threads_per_worker=2, processes=True,
-                                  host="127.0.0.1", dashboard_address=None) as cluster:
+    with distributed.LocalCluster(
+        n_workers=1, threads_per_worker=2, processes=True, host="127.0.0.1", dashboard_address=None
+    ) as cluster:
         report = run_batch(load_variants(path), scheduler=cluster.scheduler_address)
     assert [r.status for r in report.results] == ["done"] * 4, format_table(report)

@@ -36,15 +36,24 @@ def _scene(tmp_path, length=12, text=None):
 
 
 def _cli(*args, **kw):
-    return subprocess.run([sys.executable, "-m", "bas.cli.render", *map(str, args)],
-                          capture_output=True, text=True, timeout=120, **kw)
+    return subprocess.run(
+        [sys.executable, "-m", "bas.cli.render", *map(str, args)],
+        capture_output=True,
+        text=True,
+        timeout=120,
+        **kw,
+    )
 
 
 def test_png_sequence_and_frames_slice(tmp_path):
     scene = _scene(tmp_path)
     out = tmp_path / "frames"
-    assert render_main([str(scene), "-o", str(out), "--frames", "2:7", "--track",
-                        str(tmp_path / "t.npz")]) == 0
+    assert (
+        render_main(
+            [str(scene), "-o", str(out), "--frames", "2:7", "--track", str(tmp_path / "t.npz")]
+        )
+        == 0
+    )
     files = sorted(p.name for p in out.iterdir())
     assert files == [f"frame_{i:05d}.png" for i in range(1, 6)]
     assert Image.open(out / files[0]).size == (64, 48)
@@ -95,8 +104,11 @@ def _signal_midway(tmp_path, fmt: str, sig) -> tuple[subprocess.Popen, Path, byt
     returns (the finished process, its output folder, its stderr)."""
     scene = _scene(tmp_path, length=100000)
     out = tmp_path / "o"
-    proc = subprocess.Popen([sys.executable, "-m", "bas.cli.render", str(scene), "-o", str(out),
-                             "--format", fmt], stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "bas.cli.render", str(scene), "-o", str(out), "--format", fmt],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+    )
     try:
         deadline = time.time() + 60
         while time.time() < deadline:  # wait until frames are being written
@@ -155,8 +167,13 @@ def test_session_over_a_pipe():
         near ann t 2
         finish
         """)
-    r = subprocess.run([sys.executable, "-m", "bas.cli.session"], input=commands,
-                       capture_output=True, text=True, timeout=60)
+    r = subprocess.run(
+        [sys.executable, "-m", "bas.cli.session"],
+        input=commands,
+        capture_output=True,
+        text=True,
+        timeout=60,
+    )
     assert r.returncode == 0, r.stderr
     lines = r.stdout.splitlines()
     assert lines[:4] == ["ok 25", "ok", "ok", "ok process 7 end 12"]
@@ -168,8 +185,13 @@ def test_session_over_a_pipe():
 
 
 def test_session_drives_frame_by_frame_interactively():
-    proc = subprocess.Popen([sys.executable, "-m", "bas.cli.session"], stdin=subprocess.PIPE,
-                            stdout=subprocess.PIPE, text=True, bufsize=1)
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "bas.cli.session"],
+        stdin=subprocess.PIPE,
+        stdout=subprocess.PIPE,
+        text=True,
+        bufsize=1,
+    )
 
     def ask(line):
         proc.stdin.write(line + "\n")

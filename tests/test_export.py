@@ -74,16 +74,24 @@ class Scene:
         w.library.load_text(WALK, "<test_export>")
         w.decor.add_area("bar", (2.0, -3.0, 5.0, -1.0), (0.9, 0.6, 0.3))
         w.decor.add_area("exit", (-3.0, 1.5, -1.0, 3.0), (0.3, 0.6, 0.9))
-        w.cast.create_prop("counter", "counter", (3.0, 1.1, 0.6), (0.5, 0.3, 0.2),
-                           position=(3.5, -1.2))
-        w.cast.create_prop("table", "table", (0.8, 0.75, 0.8), (0.6, 0.45, 0.3),
-                           position=(-1.5, -1.0))
+        w.cast.create_prop(
+            "counter", "counter", (3.0, 1.1, 0.6), (0.5, 0.3, 0.2), position=(3.5, -1.2)
+        )
+        w.cast.create_prop(
+            "table", "table", (0.8, 0.75, 0.8), (0.6, 0.45, 0.3), position=(-1.5, -1.0)
+        )
         w.create_actor("ann", colour=(0.85, 0.25, 0.2))
         # bob starts away from the origin, facing 135 degrees, and walks carrying a glass
         w.create_actor("bob", position=(1.5, 1.0), facing_deg=135.0, colour=(0.2, 0.4, 0.85))
         hand = w.cast.actor("bob").tip("r_hand")
-        w.cast.create_prop("glass", "glass", (0.07, 0.12, 0.07), (0.4, 0.7, 0.95),
-                           position=(hand[0], hand[2]), height=hand[1] - 0.06)
+        w.cast.create_prop(
+            "glass",
+            "glass",
+            (0.07, 0.12, 0.07),
+            (0.4, 0.7, 0.95),
+            position=(hand[0], hand[2]),
+            height=hand[1] - 0.06,
+        )
         w.cast.grasp("bob", "r_hand", "glass")
         self.states, self.spans = [], []
         for skill in ANN_SKILLS:
@@ -121,9 +129,13 @@ def _bvh_fk(mocap: Bvh, metres_per_unit: float):
         parent = mocap.joint_parent(n)
         node = mocap.get_joint(n)
         ends = [np.array([float(v) for v in e["OFFSET"]]) for e in node.filter("End")]
-        info[n] = (None if parent is None else parent.name, np.array(mocap.joint_offset(n)),
-                   mocap.joint_channels(n), np.array(mocap.frames_joint_channels(
-                       n, mocap.joint_channels(n))), ends)
+        info[n] = (
+            None if parent is None else parent.name,
+            np.array(mocap.joint_offset(n)),
+            mocap.joint_channels(n),
+            np.array(mocap.frames_joint_channels(n, mocap.joint_channels(n))),
+            ends,
+        )
     F = mocap.nframes
     joints = {n: np.zeros((F, 3)) for n in names}
     ends = {}
@@ -142,7 +154,7 @@ def _bvh_fk(mocap: Bvh, metres_per_unit: float):
             m[:3, :3], m[:3, 3] = r, t
             world[n] = m if parent is None else world[parent] @ m
             joints[n][f] = world[n][:3, 3] * metres_per_unit
-            for k, e in enumerate(end):
+            for _k, e in enumerate(end):
                 ends.setdefault(n, np.zeros((F, 3)))
                 ends[n][f] = (world[n] @ np.r_[e, 1.0])[:3] * metres_per_unit
     return joints, ends
@@ -163,14 +175,20 @@ def test_bvh_forward_kinematics_reproduces_the_pose_track(scene, tmp_path, actor
     world = scene.track[f"actor/{actor}/world"]
     tips = scene.track[f"actor/{actor}/tip"]
     for i, limb in enumerate(limbs):
-        np.testing.assert_allclose(joints[limb], world[:, i, :3, 3], atol=1e-4, rtol=0,
-                                   err_msg=f"{actor}/{limb} joint")
+        np.testing.assert_allclose(
+            joints[limb], world[:, i, :3, 3], atol=1e-4, rtol=0, err_msg=f"{actor}/{limb} joint"
+        )
     fig = scene.figure
     leaves = [l.name for i, l in enumerate(fig.limbs) if i not in set(fig.parents.tolist())]
     assert sorted(ends) == sorted(leaves)
     for limb in leaves:
-        np.testing.assert_allclose(ends[limb], tips[:, limbs.index(limb)], atol=1e-4, rtol=0,
-                                   err_msg=f"{actor}/{limb} end site")
+        np.testing.assert_allclose(
+            ends[limb],
+            tips[:, limbs.index(limb)],
+            atol=1e-4,
+            rtol=0,
+            err_msg=f"{actor}/{limb} end site",
+        )
     # the scene moved the root: a walk for bob, sitting down for ann
     travel = np.linalg.norm(world[-1, 0, [0, 2], 3] - world[0, 0, [0, 2], 3])
     assert travel > (3.0 if actor == "bob" else 0.3)
@@ -183,15 +201,20 @@ def test_bvh_layout_and_channel_order(scene, tmp_path):
     # Blender's parser wants every brace on its own line
     assert all(l.strip() in ("{", "}") for l in lines if "{" in l or "}" in l)
     mocap = Bvh(text)
-    assert mocap.joint_channels("body") == ["Xposition", "Yposition", "Zposition",
-                                            "Yrotation", "Zrotation", "Xrotation"]
+    assert mocap.joint_channels("body") == [
+        "Xposition",
+        "Yposition",
+        "Zposition",
+        "Yrotation",
+        "Zrotation",
+        "Xrotation",
+    ]
     assert mocap.joint_offset("body") == (0.0, 0.0, 0.0)
     assert mocap.joint_channels("l_hip") == ["Xrotation", "Yrotation", "Zrotation"]
     assert mocap.joint_offset("l_tibia") == pytest.approx((0.0, -45.0, 0.0))  # cm
     # below the root the channels are the DOF angles the skills drove
     k = scene.figure.names.index("r_arm")
-    got = np.array(mocap.frames_joint_channels("r_arm", ["Xrotation", "Yrotation",
-                                                        "Zrotation"]))
+    got = np.array(mocap.frames_joint_channels("r_arm", ["Xrotation", "Yrotation", "Zrotation"]))
     np.testing.assert_allclose(got, scene.track["actor/ann/angles"][:, k], atol=1e-5)
     assert not list(tmp_path.glob(".*partial"))
 
@@ -205,8 +228,9 @@ def test_bvh_rejects_an_unknown_actor(scene, tmp_path):
 # -- glTF --------------------------------------------------------------------------------------
 @pytest.fixture(scope="module")
 def glb(scene, tmp_path_factory):
-    return write_glb(tmp_path_factory.mktemp("glb") / "scene.glb", scene.states,
-                     {"human": scene.figure})
+    return write_glb(
+        tmp_path_factory.mktemp("glb") / "scene.glb", scene.states, {"human": scene.figure}
+    )
 
 
 def _validator() -> list[str]:
@@ -217,22 +241,26 @@ def _validator() -> list[str]:
         npm = shutil.which("npm")
         if npm is None:
             pytest.fail("gltf-validator is not installed and npm is missing: run `make venv`")
-        cmd = [npm, "ci" if (VALIDATOR / "package-lock.json").is_file() else "install",
-               "--no-audit", "--no-fund"]
+        cmd = [
+            npm,
+            "ci" if (VALIDATOR / "package-lock.json").is_file() else "install",
+            "--no-audit",
+            "--no-fund",
+        ]
         try:
-            done = subprocess.run(cmd, cwd=VALIDATOR, capture_output=True, text=True,
-                                  timeout=300)
+            done = subprocess.run(cmd, cwd=VALIDATOR, capture_output=True, text=True, timeout=300)
         except subprocess.TimeoutExpired:
             pytest.fail(f"`{' '.join(cmd)}` in {VALIDATOR} took over 300 s: run `make venv`")
         if done.returncode != 0:
-            pytest.fail(f"`{' '.join(cmd)}` in {VALIDATOR} failed ({done.returncode}): "
-                        f"{done.stderr[-2000:]}\nrun `make venv`")
+            pytest.fail(
+                f"`{' '.join(cmd)}` in {VALIDATOR} failed ({done.returncode}): "
+                f"{done.stderr[-2000:]}\nrun `make venv`"
+            )
     return [node, str(VALIDATOR / "validate.mjs")]
 
 
 def test_gltf_passes_the_khronos_validator(glb):
-    done = subprocess.run(_validator() + [str(glb)], capture_output=True, text=True,
-                          timeout=120)
+    done = subprocess.run(_validator() + [str(glb)], capture_output=True, text=True, timeout=120)
     assert done.stdout, done.stderr
     report = json.loads(done.stdout)
     issues = report["issues"]
@@ -249,15 +277,25 @@ def _node_world(gltf: pygltflib.GLTF2, values: dict, key: int) -> dict[int, np.n
 
     def local(i):
         n = gltf.nodes[i]
-        t = np.array(values.get((i, "translation"), [n.translation or [0, 0, 0]])[
-            min(key, len(values.get((i, "translation"), [0])) - 1)], dtype=float)
-        q = np.array(values.get((i, "rotation"), [n.rotation or [0, 0, 0, 1]])[
-            min(key, len(values.get((i, "rotation"), [0])) - 1)], dtype=float)
+        t = np.array(
+            values.get((i, "translation"), [n.translation or [0, 0, 0]])[
+                min(key, len(values.get((i, "translation"), [0])) - 1)
+            ],
+            dtype=float,
+        )
+        q = np.array(
+            values.get((i, "rotation"), [n.rotation or [0, 0, 0, 1]])[
+                min(key, len(values.get((i, "rotation"), [0])) - 1)
+            ],
+            dtype=float,
+        )
         x, y, z, w = q / np.linalg.norm(q)
         m = np.eye(4)
-        m[:3, :3] = [[1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
-                     [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
-                     [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)]]
+        m[:3, :3] = [
+            [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+            [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+            [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)],
+        ]
         m[:3, 3] = t
         return m
 
@@ -284,8 +322,9 @@ def _animation(gltf: pygltflib.GLTF2):
 
     (anim,) = gltf.animations
     inputs = {s.input for s in anim.samplers}
-    values = {(c.target.node, c.target.path): read(anim.samplers[c.sampler].output)
-              for c in anim.channels}
+    values = {
+        (c.target.node, c.target.path): read(anim.samplers[c.sampler].output) for c in anim.channels
+    }
     return [read(i)[:, 0] for i in inputs], values, anim
 
 
@@ -299,7 +338,7 @@ def test_gltf_loads_back_with_joints_and_one_key_per_frame(scene, glb):
         (skin,) = [s for s in gltf.skins if s.name == actor]
         assert [names[j] for j in skin.joints] == joints
         # the node hierarchy is the limb tree
-        for i, limb in enumerate(scene.figure.limbs):
+        for limb in scene.figure.limbs:
             if limb.parent >= 0:
                 p = names.index(f"{actor}/{limbs[limb.parent]}")
                 assert names.index(f"{actor}/{limb.name}") in gltf.nodes[p].children
@@ -310,7 +349,7 @@ def test_gltf_loads_back_with_joints_and_one_key_per_frame(scene, glb):
     np.testing.assert_allclose(inputs[0], np.arange(F) / 25, atol=1e-6)
     acc = gltf.accessors[anim.samplers[0].input]
     assert acc.min == [0.0] and acc.max[0] == pytest.approx((F - 1) / 25)
-    for (node, path), v in values.items():
+    for (_node, path), v in values.items():
         if path == "rotation":
             np.testing.assert_allclose(np.linalg.norm(v, axis=1), 1.0, atol=1e-6)
     # the joints' animation reproduces the pose track (float32: within 1e-4 m)
@@ -337,8 +376,7 @@ def test_gltf_carried_glass_follows_the_hand(scene, glb):
         nodes = _node_world(gltf, values, key)
         np.testing.assert_allclose(nodes[glass][:3, 3], track[key, :3, 3], atol=1e-4)
         rel.append(np.linalg.inv(nodes[hand]) @ nodes[glass])
-    np.testing.assert_allclose(np.array(rel), np.broadcast_to(rel[0], (len(rel), 4, 4)),
-                               atol=1e-4)
+    np.testing.assert_allclose(np.array(rel), np.broadcast_to(rel[0], (len(rel), 4, 4)), atol=1e-4)
     assert np.linalg.norm(track[-1, :3, 3] - track[0, :3, 3]) > 3.0  # it was carried away
     # the counter stands still: no channel, a fixed node transform
     counter = names.index("counter")
@@ -365,8 +403,9 @@ def _colours(image: np.ndarray) -> int:
 
 @pytest.mark.parametrize("size", [(900, 700), (641, 357)])
 def test_plan_map_png_has_the_size_asked_and_content(scene, tmp_path, size):
-    path = write_plan_map(tmp_path / "map.png", scene.states, size_px=size,
-                          planned_paths=scene.planned)
+    path = write_plan_map(
+        tmp_path / "map.png", scene.states, size_px=size, planned_paths=scene.planned
+    )
     image = _image(path)
     assert image.shape[:2] == (size[1], size[0])
     assert _colours(image) >= 12
@@ -388,9 +427,14 @@ def test_plan_map_rejects_unknown_planned_actor_and_suffix(scene, tmp_path):
 
 
 def test_curves_png_has_the_size_asked_and_content(scene, tmp_path):
-    path = write_curves(tmp_path / "c.png", scene.states, "ann",
-                        ["r_arm.X", "r_biceps.Z", "l_femur.Z", "head.Y", "torso.Z"],
-                        spans=scene.spans, size_px=(800, 400))
+    path = write_curves(
+        tmp_path / "c.png",
+        scene.states,
+        "ann",
+        ["r_arm.X", "r_biceps.Z", "l_femur.Z", "head.Y", "torso.Z"],
+        spans=scene.spans,
+        size_px=(800, 400),
+    )
     image = _image(path)
     assert image.shape[:2] == (400, 800)
     assert _colours(image) >= 12

@@ -31,7 +31,9 @@ def test_rest_pose_by_hand(human):
     np.testing.assert_allclose(tip("r_tibia"), [0, 0.0, 0.09], atol=1e-12)
     np.testing.assert_allclose(tip("l_foot"), [0.22, 0.0, -0.09], atol=1e-12)
     np.testing.assert_allclose(tip("r_hand"), [0, 1.5 - 0.75, 0.18], atol=1e-12)
-    np.testing.assert_allclose(pool.limb2world[0, :, :3, :3], np.broadcast_to(np.eye(3), (21, 3, 3)))
+    np.testing.assert_allclose(
+        pool.limb2world[0, :, :3, :3], np.broadcast_to(np.eye(3), (21, 3, 3))
+    )
 
 
 def test_fk_hand_computed_pose(human):
@@ -59,14 +61,15 @@ def test_fk_body_heading_and_composition_order(human):
     head = pool.tip[0, i["head"]]
     up = 0.75  # torso + neck + head above the body joint
     # leaning forward (towards -z) by 30 degrees
-    np.testing.assert_allclose(head, [0, 1.0 + up * np.cos(np.radians(30)),
-                                      -up * np.sin(np.radians(30))], atol=1e-12)
+    np.testing.assert_allclose(
+        head, [0, 1.0 + up * np.cos(np.radians(30)), -up * np.sin(np.radians(30))], atol=1e-12
+    )
 
 
 def test_vectorised_equals_one_by_one(human):
     rng = np.random.default_rng(5)
     pool = SkeletonPool(human)
-    for k in range(6):
+    for _ in range(6):
         pool.add(np.eye(4) @ np.diag([1, 1, 1, 1.0]))
     lo, hi = human.limits[..., 0], human.limits[..., 1]
     ang = rng.uniform(np.maximum(lo, -90), np.minimum(hi, 90), size=(6,) + lo.shape)
@@ -89,16 +92,24 @@ def test_stick_figure_loader_is_not_human_specific():
     np.testing.assert_allclose(pool.tip[0, stick.index["lower"]], [0, 1.3, 0], atol=1e-12)
 
 
-@pytest.mark.parametrize("mutate,match", [
-    (lambda d: d["limbs"].append({"name": "x", "parent": "nope"}), "unknown parent"),
-    (lambda d: d["limbs"].append(dict(d["limbs"][1])), "duplicate"),
-    (lambda d: d["limbs"][1].update(dofs={"Q": [0, 1]}), "unknown axis"),
-    (lambda d: d["limbs"][1].update(dofs={"Z": [10, 5]}), "min"),
-    (lambda d: d["limbs"][1].update(colour=1), "unknown field"),
-])
+@pytest.mark.parametrize(
+    "mutate,match",
+    [
+        (lambda d: d["limbs"].append({"name": "x", "parent": "nope"}), "unknown parent"),
+        (lambda d: d["limbs"].append(dict(d["limbs"][1])), "duplicate"),
+        (lambda d: d["limbs"][1].update(dofs={"Q": [0, 1]}), "unknown axis"),
+        (lambda d: d["limbs"][1].update(dofs={"Z": [10, 5]}), "min"),
+        (lambda d: d["limbs"][1].update(colour=1), "unknown field"),
+    ],
+)
 def test_bad_figure_definitions(mutate, match):
-    data = {"name": "t", "limbs": [{"name": "a", "parent": None, "tip": [0, 1, 0]},
-                                   {"name": "b", "parent": "a", "tip": [0, 1, 0]}]}
+    data = {
+        "name": "t",
+        "limbs": [
+            {"name": "a", "parent": None, "tip": [0, 1, 0]},
+            {"name": "b", "parent": "a", "tip": [0, 1, 0]},
+        ],
+    }
     mutate(data)
     with pytest.raises(FigureError, match=match):
         Figure.from_mapping(data)
@@ -120,8 +131,12 @@ def test_local_poses_of_chosen_limbs_are_the_traversals(human):
     rng = np.random.default_rng(11)
     ang = rng.uniform(-60.0, 60.0, size=(len(human.names), 3))
     whole = local_poses(human, ang)
-    limbs = [human.index["r_arm"], human.index["body"], human.index["l_tibia"],
-             human.index["r_arm"]]
+    limbs = [
+        human.index["r_arm"],
+        human.index["body"],
+        human.index["l_tibia"],
+        human.index["r_arm"],
+    ]
     np.testing.assert_array_equal(local_poses(human, ang[limbs], limbs), whole[limbs])
     rot = (rotations3_x, rotations3_y, rotations3_z)
     for li in limbs:

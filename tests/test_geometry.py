@@ -13,8 +13,7 @@ def test_quarter_turns_by_hand():
     np.testing.assert_allclose(g.rotation_z(90)[:3, :3] @ [1, 0, 0], [0, 1, 0], atol=1e-12)
 
 
-@pytest.mark.parametrize("fn,axis", [(g.rotation_x, "x"), (g.rotation_y, "y"),
-                                     (g.rotation_z, "z")])
+@pytest.mark.parametrize("fn,axis", [(g.rotation_x, "x"), (g.rotation_y, "y"), (g.rotation_z, "z")])
 def test_axis_rotations_match_scipy(fn, axis):
     for a in np.random.default_rng(1).uniform(-360, 360, 20):
         ref = Rotation.from_euler(axis, a, degrees=True).as_matrix()
@@ -64,7 +63,9 @@ def test_rotation_about_axis_leaves_axis_points_fixed():
 
 def test_rigid_inverse():
     rng = np.random.default_rng(4)
-    m = g.rotation_about_axis(rng.normal(size=3), rng.normal(size=3), 71) @ g.translation([1, -2, 3])
+    m = g.rotation_about_axis(rng.normal(size=3), rng.normal(size=3), 71) @ g.translation(
+        [1, -2, 3]
+    )
     np.testing.assert_allclose(g.rigid_inverse(m) @ m, np.eye(4), atol=1e-12)
     np.testing.assert_allclose(g.rigid_inverse(m), np.linalg.inv(m), atol=1e-12)
 

@@ -6,11 +6,11 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from golden_compare import compare_with_golden
 from PIL import Image
 
 from bas.pipeline import RenderOptions, render_scene
 from bas.scene import load_scene
-from golden_compare import compare_with_golden
 
 SCENE = Path(__file__).parent / "scenes" / "golden_room.yaml"
 
@@ -20,8 +20,17 @@ SCENE = Path(__file__).parent / "scenes" / "golden_room.yaml"
 def test_scene_golden(style, camera, tmp_path):
     scene = load_scene(SCENE)
     out = tmp_path / "frames"
-    render_scene(scene, RenderOptions(out=out, style=style, camera=camera, size=(160, 120),
-                                      frames=slice(15, 16), platform="egl"))
+    render_scene(
+        scene,
+        RenderOptions(
+            out=out,
+            style=style,
+            camera=camera,
+            size=(160, 120),
+            frames=slice(15, 16),
+            platform="egl",
+        ),
+    )
     image = np.asarray(Image.open(out / "frame_00001.png").convert("RGB"))
     assert image.shape == (120, 160, 3)
     compare_with_golden(image, f"scene_{style}_{camera}", tmp_path)

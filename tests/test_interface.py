@@ -16,7 +16,11 @@ def iface(human):
 def test_needs_init_and_unknown_commands(human):
     i = Interface(lambda fps: World(fps, {"human": human}))
     assert i.execute("advance").line() == "error no session: send 'init' first"
-    assert i.execute("advnce").line().startswith("error unknown command 'advnce'; did you mean advance?")
+    assert (
+        i.execute("advnce")
+        .line()
+        .startswith("error unknown command 'advnce'; did you mean advance?")
+    )
 
 
 def test_create_query_and_proximity(iface):
@@ -25,7 +29,7 @@ def test_create_query_and_proximity(iface):
     assert iface.execute("area bar 0 0 2 2 colour=1,0,0").ok
     assert iface.execute("advance").ok
     assert iface.execute("where ann").values == ["1.0000", "2.0000", "90.00"]
-    assert iface.execute("near ann t 1.0").values == ["yes"]   # 1.5 m minus the table's radius
+    assert iface.execute("near ann t 1.0").values == ["yes"]  # 1.5 m minus the table's radius
     assert iface.execute("near ann t 0.5").values == ["no"]
     assert iface.execute("who 0 2 3 2").values == ["ann"]
     assert iface.execute("who 0 5 3 5").values == []
@@ -43,8 +47,10 @@ def test_skills_callbacks_and_warnings(iface):
     r = iface.execute("bend ann l_tibia Z 20 4")
     assert r.ok and any("clamped to 0" in w for w in r.warnings)
     r = iface.execute("advance 13")  # frames 0..12: nod ends at frame 12
-    assert [format_callback(c) for c in r.callbacks] == ["callback 6 ann bend_dof 4 ok",
-                                                        "callback 5 ann nod 12 ok"]
+    assert [format_callback(c) for c in r.callbacks] == [
+        "callback 6 ann bend_dof 4 ok",
+        "callback 5 ann nod 12 ok",
+    ]
     assert len(r.states) == 13 and r.values == ["12"]
     r = iface.execute("skill ann nod_times times=two")
     assert not r.ok and "expects int" in r.error
@@ -61,7 +67,9 @@ def test_cancel_sends_a_failure_callback(iface):
     iface.execute("skill ann look_around process=9")
     iface.execute("advance 3")
     r = iface.execute("cancel ann")
-    assert [format_callback(c) for c in r.callbacks] == ["callback 9 ann look_around 3 failed cancelled"]
+    assert [format_callback(c) for c in r.callbacks] == [
+        "callback 9 ann look_around 3 failed cancelled"
+    ]
 
 
 def test_camera_and_gesture(iface):

@@ -118,8 +118,9 @@ def test_pivot_on_knee_leaves_tibia_and_foot_still(world):
     for s in st:
         a = s.actors["a"]
         np.testing.assert_allclose(a.limb2world[tib], st[0].actors["a"].limb2world[tib], atol=1e-9)
-        np.testing.assert_allclose(a.limb2world[foot], st[0].actors["a"].limb2world[foot],
-                                   atol=1e-9)
+        np.testing.assert_allclose(
+            a.limb2world[foot], st[0].actors["a"].limb2world[foot], atol=1e-9
+        )
     # the rest rotated about the knee: the femur now leans back by 60 degrees
     femur_dir = st[-1].actors["a"].limb2world[fem, :3, 1]
     assert np.degrees(np.arccos(femur_dir[1])) == pytest.approx(60.0, abs=1e-6)
@@ -226,8 +227,12 @@ def test_sub_skills_compose_with_continuations(world):
     def failing(ctx):
         ctx.fail("no path: the goal is inside table t1")
 
-    for n, fn in [("chained", chained), ("composite", composite),
-                  ("composite_fail", composite_fail), ("failing", failing)]:
+    for n, fn in [
+        ("chained", chained),
+        ("composite", composite),
+        ("composite_fail", composite_fail),
+        ("failing", failing),
+    ]:
         _proc(world, n, fn)
     inv = world.run_skill("a", "composite")
     st = _states(world, 15)

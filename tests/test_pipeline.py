@@ -27,8 +27,9 @@ def test_the_simulation_runs_ahead_in_runs_and_gives_every_state_in_order():
         log.append(("given", i))
     made = lambda *i: [("made", k) for k in i]  # noqa: E731
     given = lambda *i: [("given", k) for k in i]  # noqa: E731
-    assert log == (made(0, 1, 2) + given(0, 1, 2) + made(3, 4, 5) + given(3, 4, 5)
-                   + made(6) + given(6))
+    assert log == (
+        made(0, 1, 2) + given(0, 1, 2) + made(3, 4, 5) + given(3, 4, 5) + made(6) + given(6)
+    )
 
 
 def test_an_error_in_a_run_is_raised_before_its_states_are_given():
@@ -45,8 +46,9 @@ def test_the_rendered_pose_track_is_the_simulations_own(tmp_path):
     scene = load_scene(SCENES / "greetings.yaml")
     start, stop = 5, SIMULATE_AHEAD_FRAMES * 2 + 3
     track = tmp_path / "t.npz"
-    render_scene(scene, RenderOptions(out=tmp_path / "o", frames=slice(start, stop), track=track,
-                                      draw=False))
+    render_scene(
+        scene, RenderOptions(out=tmp_path / "o", frames=slice(start, stop), track=track, draw=False)
+    )
     z = read_track(track)
     states = list(Session(scene).frames(stop))[start:]
     assert list(z["frames"]) == list(range(start, stop))

@@ -5,8 +5,14 @@ import numpy as np
 import pytest
 
 from bas.export.track import PoseTrack
-from bas.reach import (ArmChain, UnreachableGoal, arm_dofs, arm_forward, solve_reach,
-                       solve_reach_batch)
+from bas.reach import (
+    ArmChain,
+    UnreachableGoal,
+    arm_dofs,
+    arm_forward,
+    solve_reach,
+    solve_reach_batch,
+)
 from bas.skeleton import SkeletonPool
 
 SEED = 20240611
@@ -19,7 +25,7 @@ def _random_arm_goals(fig, side, n, rng):
     is not the world's; reachable by construction."""
     ch = ArmChain.from_figure(fig, side)
     pool = SkeletonPool(fig)
-    for i in range(n):
+    for _i in range(n):
         pool.add(np.eye(4))
     lim = ch.limits
     q = rng.uniform(lim[:, 0], lim[:, 1], size=(n, 6))
@@ -125,8 +131,7 @@ def test_tool_point_and_alignment(human):
     fk = arm_forward(ch, np.eye(4), sol.vector("r"), tool)
     np.testing.assert_allclose(fk["tip"], goal, atol=1e-9)
     assert sol.align_error_deg < 1.0
-    assert np.degrees(np.arccos(fk["hand"][1, 0])) == pytest.approx(sol.align_error_deg,
-                                                                     abs=1e-6)
+    assert np.degrees(np.arccos(fk["hand"][1, 0])) == pytest.approx(sol.align_error_deg, abs=1e-6)
 
 
 @pytest.mark.parametrize("side", ["r", "l"])
@@ -214,7 +219,7 @@ def test_pick_up_carry_and_put_down_on_a_counter(world):
     frames = np.flatnonzero(held != "")
     assert set(held[frames]) == {"ann/r_hand"}
     g0, g1 = frames[0], frames[-1]
-    assert np.all(held[g0:g1 + 1] == "ann/r_hand")  # one grasp, one release
+    assert np.all(held[g0 : g1 + 1] == "ann/r_hand")  # one grasp, one release
     limbs = list(tr["actor/ann/limbs"])
     h = limbs.index("r_hand")
     hand = tr["actor/ann/world"][:, h]
@@ -222,14 +227,14 @@ def test_pick_up_carry_and_put_down_on_a_counter(world):
     # at the grasp frame the hand's tip is at the glass
     assert np.linalg.norm(tr["actor/ann/tip"][g0, h] - _centre(glass[g0], (0, 0.12, 0))) < 0.02
     # held: the glass keeps its pose relative to the hand (equation 4), though the hand moved
-    rel = np.linalg.inv(hand[g0:g1 + 1]) @ glass[g0:g1 + 1]
+    rel = np.linalg.inv(hand[g0 : g1 + 1]) @ glass[g0 : g1 + 1]
     np.testing.assert_allclose(rel, np.broadcast_to(rel[0], rel.shape), atol=1e-9)
-    assert np.ptp(hand[g0:g1 + 1, :3, 3], axis=0).max() > 0.5  # it was carried somewhere
+    assert np.ptp(hand[g0 : g1 + 1, :3, 3], axis=0).max() > 0.5  # it was carried somewhere
     # before the grasp the glass stood still on the table
     np.testing.assert_allclose(glass[:g0], np.broadcast_to(glass[0], glass[:g0].shape), atol=0)
     # released: it rests on the counter's top, inside its footprint, upright, and stays
-    after = glass[g1 + 1:]
-    assert len(after) >= 10 and set(held[g1 + 1:]) == {""}
+    after = glass[g1 + 1 :]
+    assert len(after) >= 10 and set(held[g1 + 1 :]) == {""}
     np.testing.assert_allclose(after, np.broadcast_to(after[0], after.shape), atol=0)
     counter = c.props["counter"]
     assert after[0][1, 3] == pytest.approx(counter.top_height, abs=1e-6)

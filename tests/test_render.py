@@ -20,13 +20,12 @@ from types import MappingProxyType
 
 import numpy as np
 import pytest
+from golden_compare import compare_with_golden  # noqa: E402  (tests/golden_compare.py)
 
 from bas import geometry as g
 from bas.camera import Camera, default_camera
 from bas.render import RenderBackendError, Renderer
 from bas.state import ActorState, AreaState, FrameState, PropState
-
-from golden_compare import compare_with_golden  # noqa: E402  (tests/golden_compare.py)
 
 REPO = Path(__file__).resolve().parents[1]
 
@@ -60,14 +59,16 @@ _STAND = {
 }
 # a stride and a right arm reaching forward
 _REACH = dict(_STAND)
-_REACH.update({
-    "thigh_l": (4, (0, 0.95, -0.1), (0.2, 0.53, -0.1), 0.08),
-    "shin_l": (5, (0.2, 0.53, -0.1), (0.15, 0.08, -0.1), 0.06),
-    "foot_l": (6, (0.15, 0.08, -0.1), (0.33, 0.02, -0.1), 0.05),
-    "arm_r": (16, (0, 1.42, 0.2), (0.28, 1.30, 0.2), 0.05),
-    "forearm_r": (17, (0.28, 1.30, 0.2), (0.55, 1.25, 0.2), 0.04),
-    "hand_r": (18, (0.55, 1.25, 0.2), (0.65, 1.24, 0.2), 0.03),
-})
+_REACH.update(
+    {
+        "thigh_l": (4, (0, 0.95, -0.1), (0.2, 0.53, -0.1), 0.08),
+        "shin_l": (5, (0.2, 0.53, -0.1), (0.15, 0.08, -0.1), 0.06),
+        "foot_l": (6, (0.15, 0.08, -0.1), (0.33, 0.02, -0.1), 0.05),
+        "arm_r": (16, (0, 1.42, 0.2), (0.28, 1.30, 0.2), 0.05),
+        "forearm_r": (17, (0.28, 1.30, 0.2), (0.55, 1.25, 0.2), 0.04),
+        "hand_r": (18, (0.55, 1.25, 0.2), (0.65, 1.24, 0.2), 0.03),
+    }
+)
 
 
 def make_actor(name, colour, position, heading_deg, pose=_STAND) -> ActorState:
@@ -81,10 +82,17 @@ def make_actor(name, colour, position, heading_deg, pose=_STAND) -> ActorState:
         limb2world[i] = figure2world @ g.translation(start)
         tip[i] = (figure2world @ np.append(end, 1.0))[:3]
     return ActorState(
-        name=name, figure="human", colour=colour, limbs=limbs,
-        parents=np.array([v[0] for v in pose.values()]), limb2world=limb2world, tip=tip,
-        fixed=np.zeros(n, bool), angles=np.zeros((n, 3)),
-        widths=np.array([v[3] for v in pose.values()]))
+        name=name,
+        figure="human",
+        colour=colour,
+        limbs=limbs,
+        parents=np.array([v[0] for v in pose.values()]),
+        limb2world=limb2world,
+        tip=tip,
+        fixed=np.zeros(n, bool),
+        angles=np.zeros((n, 3)),
+        widths=np.array([v[3] for v in pose.values()]),
+    )
 
 
 def make_frame(frame=0, shift=0.0, glass_colour=(0.3, 0.6, 0.9)) -> FrameState:
@@ -93,34 +101,60 @@ def make_frame(frame=0, shift=0.0, glass_colour=(0.3, 0.6, 0.9)) -> FrameState:
     bob = make_actor("bob", (0.2, 0.6, 0.25), (-0.5, 0.0, -1.6), -30.0)
     hand = mary.limb("hand_r")
     props = {
-        "table": PropState("table", "table", (1.2, 0.75, 0.8), (0.55, 0.35, 0.18),
-                           g.translation((0.6, 0.0, 0.6)), shape="rect"),
-        "chair": PropState("chair", "chair", (0.45, 0.9, 0.45), (0.45, 0.3, 0.15),
-                           g.translation((1.55, 0.0, 0.6)) @ g.rotation_y(180.0), shape="rect"),
-        "glass": PropState("glass", "glass", (0.08, 0.14, 0.08), glass_colour,
-                           g.translation((0.5, 0.75, 0.5))),
-        "glass2": PropState("glass2", "glass", (0.08, 0.14, 0.08), (0.9, 0.7, 0.1),
-                            hand @ g.translation((0.0, -0.12, 0.0)), held_by="mary/hand_r"),
+        "table": PropState(
+            "table",
+            "table",
+            (1.2, 0.75, 0.8),
+            (0.55, 0.35, 0.18),
+            g.translation((0.6, 0.0, 0.6)),
+            shape="rect",
+        ),
+        "chair": PropState(
+            "chair",
+            "chair",
+            (0.45, 0.9, 0.45),
+            (0.45, 0.3, 0.15),
+            g.translation((1.55, 0.0, 0.6)) @ g.rotation_y(180.0),
+            shape="rect",
+        ),
+        "glass": PropState(
+            "glass", "glass", (0.08, 0.14, 0.08), glass_colour, g.translation((0.5, 0.75, 0.5))
+        ),
+        "glass2": PropState(
+            "glass2",
+            "glass",
+            (0.08, 0.14, 0.08),
+            (0.9, 0.7, 0.1),
+            hand @ g.translation((0.0, -0.12, 0.0)),
+            held_by="mary/hand_r",
+        ),
     }
-    areas = (AreaState("bar", (0.9, 0.75, 0.3), (-2.5, -2.5, -0.5, -0.5)),
-             AreaState("stage", (0.5, 0.8, 0.9), (1.0, -2.0, 2.5, -0.5)))
-    return FrameState(frame=frame, fps=25,
-                      actors=MappingProxyType({a.name: a for a in (john, mary, bob)}),
-                      props=MappingProxyType(props), areas=areas)
+    areas = (
+        AreaState("bar", (0.9, 0.75, 0.3), (-2.5, -2.5, -0.5, -0.5)),
+        AreaState("stage", (0.5, 0.8, 0.9), (1.0, -2.0, 2.5, -0.5)),
+    )
+    return FrameState(
+        frame=frame,
+        fps=25,
+        actors=MappingProxyType({a.name: a for a in (john, mary, bob)}),
+        props=MappingProxyType(props),
+        areas=areas,
+    )
 
 
-PERSPECTIVE = Camera("persp", "perspective", eye=(4.8, 3.4, 5.2), target=(0.1, 0.6, -0.2),
-                     yfov_deg=45.0)
-PARALLEL = Camera("front", "parallel", eye=(0.3, 6.0, 9.0), target=(0.3, 0.7, -0.3),
-                  scale=2.3)
+PERSPECTIVE = Camera(
+    "persp", "perspective", eye=(4.8, 3.4, 5.2), target=(0.1, 0.6, -0.2), yfov_deg=45.0
+)
+PARALLEL = Camera("front", "parallel", eye=(0.3, 6.0, 9.0), target=(0.3, 0.7, -0.3), scale=2.3)
 CAMERAS = {"perspective": PERSPECTIVE, "parallel": PARALLEL}
 
 
 @pytest.fixture(scope="module")
 def renderers():
     # goldens are EGL images (OSMesa has no MSAA); the other tests follow the process's choice
-    made = {style: Renderer(160, 120, style=style, platform="egl")
-            for style in ("wireframe", "shaded")}
+    made = {
+        style: Renderer(160, 120, style=style, platform="egl") for style in ("wireframe", "shaded")
+    }
     yield made
     for r in made.values():
         r.close()
@@ -129,6 +163,7 @@ def renderers():
 # ---------------------------------------------------------------------------------------------
 # Golden images
 # ---------------------------------------------------------------------------------------------
+
 
 @pytest.mark.parametrize("projection", ["perspective", "parallel"])
 @pytest.mark.parametrize("style", ["wireframe", "shaded"])
@@ -142,6 +177,7 @@ def test_golden(renderers, style, projection, tmp_path):
 # Renderer behaviour
 # ---------------------------------------------------------------------------------------------
 
+
 def test_render_is_deterministic_and_colour_only():
     with Renderer(160, 120, style="shaded", reuse=False) as r:  # both drawn
         a = r.render(make_frame(), PERSPECTIVE)
@@ -153,8 +189,9 @@ def test_render_is_deterministic_and_colour_only():
 
 def _moved_glass(frame: FrameState, x: float) -> FrameState:
     props = dict(frame.props)
-    props["glass"] = PropState("glass", "glass", (0.08, 0.14, 0.08), (0.3, 0.6, 0.9),
-                               g.translation((x, 0.75, 0.5)))
+    props["glass"] = PropState(
+        "glass", "glass", (0.08, 0.14, 0.08), (0.3, 0.6, 0.9), g.translation((x, 0.75, 0.5))
+    )
     return FrameState(frame.frame, 25, frame.actors, MappingProxyType(props), frame.areas)
 
 
@@ -179,10 +216,13 @@ def test_a_frame_drawn_as_the_one_before_gets_that_picture_again(style):
         # whatever changes what is drawn is drawn: the camera, a free prop, an actor by a
         # millimetre, each differing from the picture before; a held prop let go where it
         # is (drawn as a prop of its own now, not with the cast: the same lines in wireframe)
-        changes = [(make_frame(3), PARALLEL), (make_frame(4), PERSPECTIVE),
-                   (_moved_glass(make_frame(5), 0.2), PERSPECTIVE),
-                   (make_frame(6, shift=0.001), PERSPECTIVE),
-                   (_dropped_glass2(make_frame(7, shift=0.001)), PERSPECTIVE)]
+        changes = [
+            (make_frame(3), PARALLEL),
+            (make_frame(4), PERSPECTIVE),
+            (_moved_glass(make_frame(5), 0.2), PERSPECTIVE),
+            (make_frame(6, shift=0.001), PERSPECTIVE),
+            (_dropped_glass2(make_frame(7, shift=0.001)), PERSPECTIVE),
+        ]
         before = r.render(make_frame(2), PERSPECTIVE)
         for frame, camera in changes:
             image = r.render(frame, camera)
@@ -191,8 +231,11 @@ def test_a_frame_drawn_as_the_one_before_gets_that_picture_again(style):
                 assert np.any(image != before), frame.frame
             before = image
         r.resize(120, 90)
-        assert r.render(_dropped_glass2(make_frame(8, shift=0.001)),
-                        PERSPECTIVE).shape == (90, 120, 3)
+        assert r.render(_dropped_glass2(make_frame(8, shift=0.001)), PERSPECTIVE).shape == (
+            90,
+            120,
+            3,
+        )
         assert r.frames_reused == 3
 
 
@@ -220,9 +263,15 @@ def test_static_scene_built_once_and_rebuilt_only_on_change(renderers):
 
 def _crowd(n: int) -> FrameState:
     frame = make_frame()
-    actors = {f"a{i}": make_actor(f"a{i}", (0.2, 0.3 + 0.005 * i, 0.5),
-                                  (-2.0 + 0.2 * (i % 20), 0.0, -1.0 + 0.3 * (i // 20)), 7.0 * i)
-              for i in range(n)}
+    actors = {
+        f"a{i}": make_actor(
+            f"a{i}",
+            (0.2, 0.3 + 0.005 * i, 0.5),
+            (-2.0 + 0.2 * (i % 20), 0.0, -1.0 + 0.3 * (i // 20)),
+            7.0 * i,
+        )
+        for i in range(n)
+    }
     return FrameState(0, 25, MappingProxyType(actors), frame.props, frame.areas)
 
 
@@ -230,8 +279,13 @@ def _crowd(n: int) -> FrameState:
 def test_cast_is_rewritten_in_place_and_grows(style):
     # one cast node and GL vertex array for the whole run; a frame with more vertices than the
     # buffer holds grows it; fewer vertices, or none, after more draw only what is there now
-    frames = [make_frame(), _crowd(120), make_frame(shift=0.3), FrameState(0, 25,
-              props=make_frame().props, areas=make_frame().areas), make_frame()]
+    frames = [
+        make_frame(),
+        _crowd(120),
+        make_frame(shift=0.3),
+        FrameState(0, 25, props=make_frame().props, areas=make_frame().areas),
+        make_frame(),
+    ]
     with Renderer(160, 120, style=style) as r:
         r.render(frames[0], PERSPECTIVE)
         cast, vaid = r._static.cast, r._static.cast._vaid
@@ -250,10 +304,12 @@ def test_held_prop_follows_the_hand_and_free_prop_moves(renderers):
     frame = make_frame()
     base = r.render(frame, PERSPECTIVE)
     props = dict(frame.props)
-    props["glass"] = PropState("glass", "glass", (0.08, 0.14, 0.08), (0.3, 0.6, 0.9),
-                               g.translation((0.9, 0.75, 0.7)))
-    moved = r.render(FrameState(1, 25, frame.actors, MappingProxyType(props), frame.areas),
-                     PERSPECTIVE)
+    props["glass"] = PropState(
+        "glass", "glass", (0.08, 0.14, 0.08), (0.3, 0.6, 0.9), g.translation((0.9, 0.75, 0.7))
+    )
+    moved = r.render(
+        FrameState(1, 25, frame.actors, MappingProxyType(props), frame.areas), PERSPECTIVE
+    )
     assert r.static_builds >= 1
     assert np.count_nonzero(np.any(base != moved, axis=2)) > 10
 
@@ -280,8 +336,9 @@ def test_baked_light_by_hand():
     got = lit_colours((0.8, 0.4, 0.2), normals, to_light)
     # facing the light: the colour as given; 0.6 of the way: (0.3 + 0.7 * 0.6) ** (1 / 2.2);
     # facing away or edge-on: ambient only
-    factors = np.array([1.0, (AMBIENT + KEY_LIGHT * 0.6) ** (1 / 2.2), AMBIENT ** (1 / 2.2),
-                        AMBIENT ** (1 / 2.2)])
+    factors = np.array(
+        [1.0, (AMBIENT + KEY_LIGHT * 0.6) ** (1 / 2.2), AMBIENT ** (1 / 2.2), AMBIENT ** (1 / 2.2)]
+    )
     np.testing.assert_allclose(got[:, :3], np.outer(factors, (0.8, 0.4, 0.2)), rtol=1e-6)
     np.testing.assert_array_equal(got[:, 3], 1.0)
 
@@ -292,20 +349,19 @@ def test_shaded_faces_show_the_key_light_and_follow_a_turned_prop():
     # +z) shows (0.3 + 0.7 * 0.821) ** (1 / 2.2) = 0.941 of its red. Turned 90 degrees about
     # y the box shows another face, as lit; turned 45 degrees, two faces, each lit for its
     # own normal (the light is re-baked when a prop turns).
-    camera = Camera("front", "parallel", eye=(0.0, 1.0, 10.0), target=(0.0, 1.0, 0.0),
-                    scale=2.0)
+    camera = Camera("front", "parallel", eye=(0.0, 1.0, 10.0), target=(0.0, 1.0, 0.0), scale=2.0)
     to_light = np.array([-0.35, 0.6, 1.0]) / np.linalg.norm([-0.35, 0.6, 1.0])
 
     def red_of(normal):
         return 255 * (0.3 + 0.7 * max(0.0, float(np.dot(normal, to_light)))) ** (1 / 2.2)
 
     def frame(turn_deg):
-        box = PropState("box", "box", (1.0, 2.0, 1.0), (1.0, 0.0, 0.0),
-                        g.rotation_y(turn_deg))
+        box = PropState("box", "box", (1.0, 2.0, 1.0), (1.0, 0.0, 0.0), g.rotation_y(turn_deg))
         return FrameState(0, 25, props=MappingProxyType({"box": box}))
 
-    with Renderer(160, 120, style="shaded", background=(0.0, 0.0, 0.0),
-                  floor=(-0.5, -0.5, 0.5, 0.5)) as r:
+    with Renderer(
+        160, 120, style="shaded", background=(0.0, 0.0, 0.0), floor=(-0.5, -0.5, 0.5, 0.5)
+    ) as r:
         front = r.render(frame(0.0), camera)
         assert abs(int(front[60, 80, 0]) - red_of((0, 0, 1))) <= 2
         turned = r.render(frame(45.0), camera)
@@ -333,12 +389,12 @@ def test_parallel_projection_scale_is_half_height_in_metres():
     # a 1 x 2 x 1 m counter seen from the front by a parallel camera: the view spans
     # y in [1 - 2, 1 + 2] and x in +-(2 * 160/120), so the counter fills rows 30..89 and
     # columns 65..94 of a 160x120 image.
-    camera = Camera("front", "parallel", eye=(0.0, 1.0, 10.0), target=(0.0, 1.0, 0.0),
-                    scale=2.0)
+    camera = Camera("front", "parallel", eye=(0.0, 1.0, 10.0), target=(0.0, 1.0, 0.0), scale=2.0)
     counter = PropState("counter", "counter", (1.0, 2.0, 1.0), (1.0, 0.0, 0.0), g.identity())
     frame = FrameState(0, 25, props=MappingProxyType({"counter": counter}))
-    with Renderer(160, 120, style="shaded", background=(0.0, 0.0, 0.0),
-                  floor=(-0.5, -0.5, 0.5, 0.5)) as r:
+    with Renderer(
+        160, 120, style="shaded", background=(0.0, 0.0, 0.0), floor=(-0.5, -0.5, 0.5, 0.5)
+    ) as r:
         image = r.render(frame, camera)
     red = (image[..., 0] > 60) & (image[..., 1] < 40) & (image[..., 2] < 40)
     rows, cols = np.nonzero(red)
@@ -365,8 +421,7 @@ def test_closing_one_renderer_keeps_the_others_working(renderers):
     extra.close()
     with pytest.raises(RuntimeError, match="closed"):
         extra.render(make_frame(), PARALLEL)
-    np.testing.assert_array_equal(renderers["wireframe"].render(make_frame(), PERSPECTIVE),
-                                  before)
+    np.testing.assert_array_equal(renderers["wireframe"].render(make_frame(), PERSPECTIVE), before)
 
 
 def test_renderer_made_on_one_thread_renders_on_another():
@@ -386,20 +441,24 @@ t = threading.Thread(target=lambda: out.append(made[0].render(FrameState(0, 25),
 t.start(); t.join()
 print(out[0].shape)
 """
-    r = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True,
-                       timeout=120, cwd=REPO)
+    r = subprocess.run(
+        [sys.executable, "-c", script], capture_output=True, text=True, timeout=120, cwd=REPO
+    )
     assert r.returncode == 0 and r.stdout.strip() == "(24, 32, 3)", r.stderr[-2000:]
 
 
-@pytest.mark.parametrize("kwargs, message", [
-    (dict(width=0, height=10), "width"),
-    (dict(width=10, height=2.5), "height"),
-    (dict(width=10, height=10, style="toon"), "style"),
-    (dict(width=10, height=10, background=(1, 1)), "background"),
-    (dict(width=10, height=10, background=(0, 0, 300)), "background"),
-    (dict(width=10, height=10, platform="glx"), "platform"),
-    (dict(width=10, height=10, floor=(1, 1, 0, 2)), "floor"),
-])
+@pytest.mark.parametrize(
+    "kwargs, message",
+    [
+        (dict(width=0, height=10), "width"),
+        (dict(width=10, height=2.5), "height"),
+        (dict(width=10, height=10, style="toon"), "style"),
+        (dict(width=10, height=10, background=(1, 1)), "background"),
+        (dict(width=10, height=10, background=(0, 0, 300)), "background"),
+        (dict(width=10, height=10, platform="glx"), "platform"),
+        (dict(width=10, height=10, floor=(1, 1, 0, 2)), "floor"),
+    ],
+)
 def test_renderer_validation(kwargs, message):
     with pytest.raises(ValueError, match=message):
         Renderer(**kwargs)
@@ -414,12 +473,17 @@ def _run_python(code: str) -> subprocess.CompletedProcess:
     env = dict(os.environ)
     env.pop("PYOPENGL_PLATFORM", None)
     env["PYTHONPATH"] = os.pathsep.join([str(REPO), str(REPO / "tests")])
-    return subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
-                          env=env, timeout=120, cwd=str(REPO))
+    return subprocess.run(
+        [sys.executable, "-c", code],
+        capture_output=True,
+        text=True,
+        env=env,
+        timeout=120,
+        cwd=str(REPO),
+    )
 
 
-@pytest.mark.parametrize("imported, wanted", [("glx", "egl"), ("osmesa", "egl"),
-                                             ("egl", "osmesa")])
+@pytest.mark.parametrize("imported, wanted", [("glx", "egl"), ("osmesa", "egl"), ("egl", "osmesa")])
 def test_opengl_imported_with_another_platform_renders_or_is_refused_by_name(imported, wanted):
     """OpenGL imported first under PYOPENGL_PLATFORM=imported, then a Renderer asks for
     ``wanted``: if the platform PyOpenGL loaded can serve ``wanted`` (PyOpenGL 4's one Linux
@@ -427,17 +491,19 @@ def test_opengl_imported_with_another_platform_renders_or_is_refused_by_name(imp
     that names the loaded platform and how to choose before starting Python. Asserted on what
     the loaded platform can do, so it holds on PyOpenGL 3.1.x (one class per platform) and 4.x."""
     api = {"egl": "EGL", "osmesa": "OSMesa"}[wanted]
-    code = (f"import os; os.environ['PYOPENGL_PLATFORM'] = {imported!r}\n"
-            "import OpenGL.platform as P\n"
-            "try:\n"
-            f"    serves = getattr(P.PLATFORM, {api!r}, None) is not None\n"
-            "except OSError:\n    serves = False\n"
-            "print('LOADED', type(P.PLATFORM).__name__, 'SERVES', serves)\n"
-            "from bas.render import Renderer, RenderBackendError\n"
-            "from tests.test_render import make_frame, PERSPECTIVE\n"
-            f"try:\n    r = Renderer(32, 24, platform={wanted!r})\n"
-            "except RenderBackendError as e:\n    print('REFUSED', e)\n"
-            "else:\n    print('RENDERED', r.render(make_frame(), PERSPECTIVE).shape)\n")
+    code = (
+        f"import os; os.environ['PYOPENGL_PLATFORM'] = {imported!r}\n"
+        "import OpenGL.platform as P\n"
+        "try:\n"
+        f"    serves = getattr(P.PLATFORM, {api!r}, None) is not None\n"
+        "except OSError:\n    serves = False\n"
+        "print('LOADED', type(P.PLATFORM).__name__, 'SERVES', serves)\n"
+        "from bas.render import Renderer, RenderBackendError\n"
+        "from tests.test_render import make_frame, PERSPECTIVE\n"
+        f"try:\n    r = Renderer(32, 24, platform={wanted!r})\n"
+        "except RenderBackendError as e:\n    print('REFUSED', e)\n"
+        "else:\n    print('RENDERED', r.render(make_frame(), PERSPECTIVE).shape)\n"
+    )
     done = _run_python(code)
     out = done.stdout
     assert done.returncode == 0 and "LOADED" in out, out + done.stderr
@@ -446,26 +512,32 @@ def test_opengl_imported_with_another_platform_renders_or_is_refused_by_name(imp
         assert "RENDERED (24, 32, 3)" in out, out + done.stderr
     else:
         name = loaded_class.removesuffix("Platform").lower()
-        assert (f"REFUSED OpenGL was already imported with the {name!r} platform, so "
-                f"platform={wanted!r} cannot be used in this process") in out, out + done.stderr
+        assert (
+            f"REFUSED OpenGL was already imported with the {name!r} platform, so "
+            f"platform={wanted!r} cannot be used in this process"
+        ) in out, out + done.stderr
         assert f"PYOPENGL_PLATFORM={wanted}" in out
 
 
 def test_osmesa_option_renders_or_says_what_is_missing():
-    code = ("from bas.render import Renderer, RenderBackendError\n"
-            "from tests.test_render import make_frame, PERSPECTIVE\n"
-            "try:\n    r = Renderer(32, 24, platform='osmesa')\n"
-            "except RenderBackendError as e:\n    print('MISSING', e)\n"
-            "else:\n    print('RENDERED', r.render(make_frame(), PERSPECTIVE).shape)\n")
+    code = (
+        "from bas.render import Renderer, RenderBackendError\n"
+        "from tests.test_render import make_frame, PERSPECTIVE\n"
+        "try:\n    r = Renderer(32, 24, platform='osmesa')\n"
+        "except RenderBackendError as e:\n    print('MISSING', e)\n"
+        "else:\n    print('RENDERED', r.render(make_frame(), PERSPECTIVE).shape)\n"
+    )
     done = _run_python(code)
-    assert ("MISSING platform='osmesa' needs the system library libOSMesa" in done.stdout
-            and "libosmesa6" in done.stdout) or "RENDERED (24, 32, 3)" in done.stdout, (
-        done.stdout + done.stderr)
+    assert (
+        "MISSING platform='osmesa' needs the system library libOSMesa" in done.stdout
+        and "libosmesa6" in done.stdout
+    ) or "RENDERED (24, 32, 3)" in done.stdout, done.stdout + done.stderr
 
 
 # ---------------------------------------------------------------------------------------------
 # Camera
 # ---------------------------------------------------------------------------------------------
+
 
 def test_camera2world_looks_at_target():
     m = PERSPECTIVE.camera2world()
@@ -475,16 +547,19 @@ def test_camera2world_looks_at_target():
     assert m[:3, 1][1] > 0.0  # up stays up
 
 
-@pytest.mark.parametrize("kwargs, message", [
-    (dict(projection="fisheye"), "projection"),
-    (dict(eye=(0, 0)), "eye"),
-    (dict(target=(0, float("nan"), 0)), "target"),
-    (dict(eye=(1, 2, 3), target=(1, 2, 3)), "coincide"),
-    (dict(eye=(0, 5, 0), target=(0, 0, 0)), "parallel"),
-    (dict(yfov_deg=180.0), "yfov_deg"),
-    (dict(scale=0.0), "scale"),
-    (dict(znear=1.0, zfar=0.5), "znear"),
-])
+@pytest.mark.parametrize(
+    "kwargs, message",
+    [
+        (dict(projection="fisheye"), "projection"),
+        (dict(eye=(0, 0)), "eye"),
+        (dict(target=(0, float("nan"), 0)), "target"),
+        (dict(eye=(1, 2, 3), target=(1, 2, 3)), "coincide"),
+        (dict(eye=(0, 5, 0), target=(0, 0, 0)), "parallel"),
+        (dict(yfov_deg=180.0), "yfov_deg"),
+        (dict(scale=0.0), "scale"),
+        (dict(znear=1.0, zfar=0.5), "znear"),
+    ],
+)
 def test_camera_validation(kwargs, message):
     args = dict(name="c", projection="perspective", eye=(5, 2, 5), target=(0, 1, 0))
     args.update(kwargs)

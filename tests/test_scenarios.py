@@ -60,11 +60,21 @@ def test_bar_every_skill_ends_well(bar):
     failed = [c for c in session.callbacks if not c.ok]
     assert failed == []
     done = {(c.actor, c.skill) for c in session.callbacks}
-    for actor, skill in [("ann", "pick_up"), ("ann", "put_down"), ("ann", "wave"),
-                         ("bob", "pick_up"), ("bob", "put_down"), ("bob", "nod_times"),
-                         ("cid", "walk_to"), ("cid", "look_around"), ("cid", "pick_up"),
-                         ("cid", "put_down"), ("cid", "wave_hand"), ("ann", "walk_to"),
-                         ("bob", "walk_to")]:
+    for actor, skill in [
+        ("ann", "pick_up"),
+        ("ann", "put_down"),
+        ("ann", "wave"),
+        ("bob", "pick_up"),
+        ("bob", "put_down"),
+        ("bob", "nod_times"),
+        ("cid", "walk_to"),
+        ("cid", "look_around"),
+        ("cid", "pick_up"),
+        ("cid", "put_down"),
+        ("cid", "wave_hand"),
+        ("ann", "walk_to"),
+        ("bob", "walk_to"),
+    ]:
         assert (actor, skill) in done, (actor, skill)
     # and they leave: every actor is removed at the exit before the end
     assert session.world.cast.actors == {}
@@ -92,8 +102,9 @@ def test_bar_held_glasses_move_with_the_hand_and_rest_on_tables(bar):
         hand2world = track[f"actor/{actor}/world"][frames, limbs.index(hand)]
         glass2world = track[f"prop/{glass}/world"][frames]
         glass2hand = rigid_inverses(hand2world) @ glass2world
-        np.testing.assert_allclose(glass2hand, np.broadcast_to(glass2hand[0], glass2hand.shape),
-                                   atol=1e-9)  # equations 4 and 5
+        np.testing.assert_allclose(
+            glass2hand, np.broadcast_to(glass2hand[0], glass2hand.shape), atol=1e-9
+        )  # equations 4 and 5
         # at the grasp the hand tip is at the glass
         tip = track[f"actor/{actor}/tip"][frames[0], limbs.index(hand)]
         assert np.linalg.norm(tip - track[f"prop/{glass}/world"][frames[0], :3, 3]) < 0.1

@@ -47,34 +47,68 @@ def test_valid_scene_loads_and_runs(tmp_path):
     assert len(states) == 40 and states[-1].frame == 39
     glass = states[0].props["glass"]
     assert glass.prop2world[1, 3] == pytest.approx(1.05)  # on top of the counter
-    assert [(c.actor, c.skill, c.frame) for c in session.callbacks] == [("ann", "wave", 40)] or \
-        all(c.frame <= 40 for c in session.callbacks)
+    assert [(c.actor, c.skill, c.frame) for c in session.callbacks] == [("ann", "wave", 40)] or all(
+        c.frame <= 40 for c in session.callbacks
+    )
 
 
-@pytest.mark.parametrize("edit,line,col,match", [
-    # unknown key, with a did-you-mean
-    (("  - {name: ann, position: [-2, 0]}", "  - {name: ann, positon: [-2, 0]}"), 9, 18,
-     "unknown key 'positon'; did you mean position"),
-    (("fps: 25", "fsp: 25"), 1, 1, "unknown key 'fsp'; did you mean fps"),
-    # wrong type
-    (("length: 40", "length: forty"), 2, 9, "valid integer"),
-    # negative size
-    (("{name: counter, kind: counter, position: [1, 1]}",
-      "{name: counter, kind: counter, size: [1, -1, 1], position: [1, 1]}"), 6, 5, "greater than 0"),
-    # unknown skill
-    (("skill: wave}", "skill: wavy}"), 13, 5, "unknown skill 'wavy'; did you mean wave"),
-    # actor that does not exist at that frame
-    (("actor: ann, skill: wave}", "actor: bob, skill: wave}"), 13, 5, "no actor 'bob' exists at frame 0"),
-    # duplicate names
-    (("{name: glass, kind: glass", "{name: counter, kind: glass"), 7, 5, "duplicate name 'counter'"),
-    # unknown camera
-    (("- {at: 0, actor: ann, skill: wave}", "- {at: 0, camera: top}"), 13, 5, "unknown camera 'top'"),
-    # bad prop kind
-    (("kind: counter", "kind: countre"), 6, 5, "counter"),
-    # a walk's face that names nothing ("" is none, a point is a point)
-    (("skill: wave}", "skill: walk_to, args: ['1,3'], params: {face: glas}}"), 13, 5,
-     "face 'glas' is no actor, prop or area at frame 0; did you mean glass"),
-])
+@pytest.mark.parametrize(
+    "edit,line,col,match",
+    [
+        # unknown key, with a did-you-mean
+        (
+            ("  - {name: ann, position: [-2, 0]}", "  - {name: ann, positon: [-2, 0]}"),
+            9,
+            18,
+            "unknown key 'positon'; did you mean position",
+        ),
+        (("fps: 25", "fsp: 25"), 1, 1, "unknown key 'fsp'; did you mean fps"),
+        # wrong type
+        (("length: 40", "length: forty"), 2, 9, "valid integer"),
+        # negative size
+        (
+            (
+                "{name: counter, kind: counter, position: [1, 1]}",
+                "{name: counter, kind: counter, size: [1, -1, 1], position: [1, 1]}",
+            ),
+            6,
+            5,
+            "greater than 0",
+        ),
+        # unknown skill
+        (("skill: wave}", "skill: wavy}"), 13, 5, "unknown skill 'wavy'; did you mean wave"),
+        # actor that does not exist at that frame
+        (
+            ("actor: ann, skill: wave}", "actor: bob, skill: wave}"),
+            13,
+            5,
+            "no actor 'bob' exists at frame 0",
+        ),
+        # duplicate names
+        (
+            ("{name: glass, kind: glass", "{name: counter, kind: glass"),
+            7,
+            5,
+            "duplicate name 'counter'",
+        ),
+        # unknown camera
+        (
+            ("- {at: 0, actor: ann, skill: wave}", "- {at: 0, camera: top}"),
+            13,
+            5,
+            "unknown camera 'top'",
+        ),
+        # bad prop kind
+        (("kind: counter", "kind: countre"), 6, 5, "counter"),
+        # a walk's face that names nothing ("" is none, a point is a point)
+        (
+            ("skill: wave}", "skill: walk_to, args: ['1,3'], params: {face: glas}}"),
+            13,
+            5,
+            "face 'glas' is no actor, prop or area at frame 0; did you mean glass",
+        ),
+    ],
+)
 def test_invalid_scenes_are_located(tmp_path, edit, line, col, match):
     old, new = edit
     assert old in BASE
@@ -86,17 +120,27 @@ def test_invalid_scenes_are_located(tmp_path, edit, line, col, match):
 
 
 def test_unknown_limb_in_bend_and_unknown_target(tmp_path):
-    e = _error(tmp_path, BASE + "  - {at: 2, actor: ann, bend: {limb: r_elbow, axis: Z, angle: 1, frames: 2}}\n")
+    e = _error(
+        tmp_path,
+        BASE + "  - {at: 2, actor: ann, bend: {limb: r_elbow, axis: Z, angle: 1, frames: 2}}\n",
+    )
     assert e.line == 14 and "no limb 'r_elbow'" in str(e) and "timeline[1].bend.limb" in str(e)
-    e = _error(tmp_path, BASE + "  - {at: 2, actor: ann, skill: turn_head, args: [40]}\n"
-                                "  - {at: 3, actor: ann, skill: nod_times, params: {tims: 2}}\n")
+    e = _error(
+        tmp_path,
+        BASE + "  - {at: 2, actor: ann, skill: turn_head, args: [40]}\n"
+        "  - {at: 3, actor: ann, skill: nod_times, params: {tims: 2}}\n",
+    )
     assert e.line == 15 and "no parameter 'tims'; did you mean times" in str(e)
 
 
 def test_a_walk_with_no_face_or_a_point_face_loads(tmp_path):
     for face in ('""', "'3,0'", "counter"):
-        _load(tmp_path, BASE.replace("skill: wave}",
-                                     f"skill: walk_to, args: ['-2,3'], params: {{face: {face}}}}}"))
+        _load(
+            tmp_path,
+            BASE.replace(
+                "skill: wave}", f"skill: walk_to, args: ['-2,3'], params: {{face: {face}}}}}"
+            ),
+        )
 
 
 def test_yaml_is_loaded_safely(tmp_path):
@@ -110,9 +154,12 @@ def test_duplicate_yaml_keys(tmp_path):
 
 
 def test_timeline_creates_and_removes(tmp_path):
-    scene = _load(tmp_path, BASE + "  - {at: 5, create_actor: {name: bob, position: [3, 3]}}\n"
-                                   "  - {at: 6, actor: bob, skill: nod}\n"
-                                   "  - {at: 20, remove: bob}\n")
+    scene = _load(
+        tmp_path,
+        BASE + "  - {at: 5, create_actor: {name: bob, position: [3, 3]}}\n"
+        "  - {at: 6, actor: bob, skill: nod}\n"
+        "  - {at: 20, remove: bob}\n",
+    )
     states = list(Session(scene).frames())
     assert "bob" not in states[4].actors and "bob" in states[5].actors
     assert "bob" not in states[20].actors
@@ -121,13 +168,19 @@ def test_timeline_creates_and_removes(tmp_path):
 
 
 def test_views_file(tmp_path):
-    (tmp_path / "views.yaml").write_text("views:\n  - {name: top, projection: parallel, eye: [0, 10, 0.01]}\n"
-                                         "  - {name: side, eye: [10, 1, 0], fov: 200}\n")
+    (tmp_path / "views.yaml").write_text(
+        "views:\n  - {name: top, projection: parallel, eye: [0, 10, 0.01]}\n"
+        "  - {name: side, eye: [10, 1, 0], fov: 200}\n"
+    )
     e = _error(tmp_path, BASE.replace("cameras:", "views: views.yaml\ncameras:"))
     assert e.file.endswith("views.yaml") and e.line == 3
-    (tmp_path / "views.yaml").write_text("views:\n  - {name: top, projection: parallel, eye: [0, 10, 0.01]}\n")
-    scene = _load(tmp_path, BASE.replace("cameras:", "views: views.yaml\ncameras:")
-                  + "  - {at: 10, camera: top}\n")
+    (tmp_path / "views.yaml").write_text(
+        "views:\n  - {name: top, projection: parallel, eye: [0, 10, 0.01]}\n"
+    )
+    scene = _load(
+        tmp_path,
+        BASE.replace("cameras:", "views: views.yaml\ncameras:") + "  - {at: 10, camera: top}\n",
+    )
     assert set(scene.cameras) == {"top", "front"}
     states = list(Session(scene).frames())
     assert states[9].camera == "front" and states[10].camera == "top"
@@ -137,7 +190,9 @@ def test_json_schema_is_generated_from_the_model_and_shipped():
     schema = json_schema()
     assert schema["type"] == "object" and "timeline" in schema["properties"]
     shipped = json.loads((REPO / "docs" / "scene.schema.json").read_text())
-    assert shipped == schema, "docs/scene.schema.json is stale: bas-render --schema > docs/scene.schema.json"
+    assert shipped == schema, (
+        "docs/scene.schema.json is stale: bas-render --schema > docs/scene.schema.json"
+    )
 
 
 @pytest.mark.parametrize("path", sorted((REPO / "scenes").glob("*.yaml")), ids=lambda p: p.name)
@@ -154,11 +209,15 @@ def test_shipped_scenes_are_valid(path):
 
 
 def test_after_chains_entries_on_skill_completion(tmp_path):
-    scene = _load(tmp_path, BASE.replace("  - {at: 0, actor: ann, skill: wave}",
-                                         "  - {at: 0, id: w, actor: ann, skill: wave}\n"
-                                         "  - {after: w, id: n, actor: ann, skill: nod}\n"
-                                         "  - {after: n, wait: 3, actor: ann, skill: bow}")
-                  .replace("length: 40", "length: 120"))
+    scene = _load(
+        tmp_path,
+        BASE.replace(
+            "  - {at: 0, actor: ann, skill: wave}",
+            "  - {at: 0, id: w, actor: ann, skill: wave}\n"
+            "  - {after: w, id: n, actor: ann, skill: nod}\n"
+            "  - {after: n, wait: 3, actor: ann, skill: bow}",
+        ).replace("length: 40", "length: 120"),
+    )
     session = Session(scene)
     list(session.frames())
     got = [(c.skill, c.start, c.frame) for c in session.callbacks]
@@ -171,5 +230,8 @@ def test_after_errors(tmp_path):
     assert e.line == 14 and "no timeline entry has id 'nope'" in str(e)
     e = _error(tmp_path, BASE + "  - {at: 3, after: x, actor: ann, skill: nod}\n")
     assert e.line == 14 and "exactly one of 'at'" in str(e)
-    e = _error(tmp_path, BASE + "  - {at: 1, id: c, camera: front}\n  - {after: c, actor: ann, skill: nod}\n")
+    e = _error(
+        tmp_path,
+        BASE + "  - {at: 1, id: c, camera: front}\n  - {after: c, actor: ann, skill: nod}\n",
+    )
     assert e.line == 15 and "runs no skill" in str(e)

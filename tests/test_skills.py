@@ -2,7 +2,8 @@
 
 import numpy as np
 import pytest
-from hypothesis import given, settings, strategies as st
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from bas.skills import SKILL_DIR, SkillLibrary, SkillSyntaxError, parse_skills
 from bas.skills.language import KEYWORDS
@@ -28,17 +29,25 @@ def test_parse_good_file():
     assert k1.operations[0].axis == "Z" and k1.operations[0].degrees == 0.0
 
 
-@pytest.mark.parametrize("text,line,col,match", [
-    ("INSTRUCTION a\n  MOVE 0\n    BEDN r_arm Z 1 1\nEND\n", 3, 5, "unknown keyword 'BEDN'.*did you mean BEND"),
-    ("INSTRUCTION a\n  MOVE 0\n    BEND r_arm Q 1 1\nEND\n", 3, 16, "unknown axis 'Q'"),
-    ("INSTRUCTION a\n  MOVE 0\n    BEND r_arm Z x 1\nEND\n", 3, 18, "target angle"),
-    ("INSTRUCTION a\n  MOVE -1\nEND\n", 2, 8, "whole number"),
-    ("INSTRUCTION a\n  MOVE 0\n    FIX l_foot\n    FIX r_foot\nEND\n", 4, 5, "at most one FIX"),
-    ("INSTRUCTION a\n  MOVE 0\n    BEND r_arm Z 1\nEND\n", 3, 19, "missing operand"),
-    ("INSTRUCTION a\n  MOVE 0\n", 3, 1, "has no END"),
-    ("  MOVE 0\n", 1, 3, "outside a skill"),
-    ("INSTRUCTION a\nEND\n", 2, 1, "has no MOVE"),
-])
+@pytest.mark.parametrize(
+    "text,line,col,match",
+    [
+        (
+            "INSTRUCTION a\n  MOVE 0\n    BEDN r_arm Z 1 1\nEND\n",
+            3,
+            5,
+            "unknown keyword 'BEDN'.*did you mean BEND",
+        ),
+        ("INSTRUCTION a\n  MOVE 0\n    BEND r_arm Q 1 1\nEND\n", 3, 16, "unknown axis 'Q'"),
+        ("INSTRUCTION a\n  MOVE 0\n    BEND r_arm Z x 1\nEND\n", 3, 18, "target angle"),
+        ("INSTRUCTION a\n  MOVE -1\nEND\n", 2, 8, "whole number"),
+        ("INSTRUCTION a\n  MOVE 0\n    FIX l_foot\n    FIX r_foot\nEND\n", 4, 5, "at most one FIX"),
+        ("INSTRUCTION a\n  MOVE 0\n    BEND r_arm Z 1\nEND\n", 3, 19, "missing operand"),
+        ("INSTRUCTION a\n  MOVE 0\n", 3, 1, "has no END"),
+        ("  MOVE 0\n", 1, 3, "outside a skill"),
+        ("INSTRUCTION a\nEND\n", 2, 1, "has no MOVE"),
+    ],
+)
 def test_syntax_errors_are_located(text, line, col, match):
     with pytest.raises(SkillSyntaxError, match=match) as e:
         parse_skills(text, "bad.skill")
@@ -69,8 +78,16 @@ def test_shipped_skill_table(human):
     lib = SkillLibrary.default(human)
     interpreted = set(lib.table)
     assert len(interpreted) >= 8
-    for name in ("wave", "nod", "bow", "raise_right_arm", "lower_right_arm", "sit_down",
-                 "stand_up", "look_around"):
+    for name in (
+        "wave",
+        "nod",
+        "bow",
+        "raise_right_arm",
+        "lower_right_arm",
+        "sit_down",
+        "stand_up",
+        "look_around",
+    ):
         assert name in interpreted
     assert {p.name for p in SKILL_DIR.glob("*.skill")} >= {"gestures.skill", "posture.skill"}
 
@@ -111,10 +128,32 @@ def test_procedural_skill_with_parameters(world):
     assert hand[1] > 1.5  # the left hand is up beside the head while waving
 
 
-_text = st.lists(st.one_of(
-    st.sampled_from(list(KEYWORDS) + ["r_arm", "l_foot", "X", "Z", "Q", "0", "10", "-5",
-                                      "1e3", "nan", "#", "\n", "  ", "move", "wave"]),
-    st.text(max_size=8)), max_size=40).map(" ".join)
+_text = st.lists(
+    st.one_of(
+        st.sampled_from(
+            list(KEYWORDS)
+            + [
+                "r_arm",
+                "l_foot",
+                "X",
+                "Z",
+                "Q",
+                "0",
+                "10",
+                "-5",
+                "1e3",
+                "nan",
+                "#",
+                "\n",
+                "  ",
+                "move",
+                "wave",
+            ]
+        ),
+        st.text(max_size=8),
+    ),
+    max_size=40,
+).map(" ".join)
 
 
 @settings(max_examples=300, deadline=None)

@@ -17,10 +17,22 @@ def test_pose_track_keys_shapes_and_values(world, tmp_path):
     path = track.write(tmp_path / "t.npz")
     z = read_track(path)
     L = len(states[0].actors["a"].limbs)
-    assert set(z) == {"fps", "frames", "actor/a/limbs", "actor/a/world", "actor/a/tip",
-                      "actor/a/fixed", "actor/a/angles", "actor/late/limbs", "actor/late/world",
-                      "actor/late/tip", "actor/late/fixed", "actor/late/angles",
-                      "prop/g/world", "prop/g/held_by"}
+    assert set(z) == {
+        "fps",
+        "frames",
+        "actor/a/limbs",
+        "actor/a/world",
+        "actor/a/tip",
+        "actor/a/fixed",
+        "actor/a/angles",
+        "actor/late/limbs",
+        "actor/late/world",
+        "actor/late/tip",
+        "actor/late/fixed",
+        "actor/late/angles",
+        "prop/g/world",
+        "prop/g/held_by",
+    }
     assert z["fps"] == 25 and list(z["frames"]) == list(range(10))
     assert z["actor/a/world"].shape == (10, L, 4, 4) and z["actor/a/world"].dtype == np.float64
     assert z["actor/a/tip"].shape == (10, L, 3) and z["actor/a/fixed"].dtype == bool
@@ -28,7 +40,9 @@ def test_pose_track_keys_shapes_and_values(world, tmp_path):
     assert list(z["actor/a/limbs"]) == list(states[0].actors["a"].limbs)
     np.testing.assert_array_equal(z["actor/a/world"][7], states[7].actors["a"].limb2world)
     np.testing.assert_array_equal(z["actor/a/angles"][7], states[7].actors["a"].angles)
-    assert np.isnan(z["actor/late/world"][:5]).all() and np.isfinite(z["actor/late/world"][5:]).all()
+    assert (
+        np.isnan(z["actor/late/world"][:5]).all() and np.isfinite(z["actor/late/world"][5:]).all()
+    )
     assert z["prop/g/world"].shape == (10, 4, 4) and list(z["prop/g/held_by"]) == [""] * 10
     assert not list(tmp_path.glob(".*partial"))
 

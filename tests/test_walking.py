@@ -15,8 +15,14 @@ from bas.geometry import yaw_deg_of
 from bas.motion import SkillError
 from bas.planning import Circle, Rect
 from bas.simulate import World
-from bas.skills.walking import (MAX_STRIDE_DEG, STAND_GAP_M, default_stage, step_length_m,
-                                swing_targets, walking_speed_mps)
+from bas.skills.walking import (
+    MAX_STRIDE_DEG,
+    STAND_GAP_M,
+    default_stage,
+    step_length_m,
+    swing_targets,
+    walking_speed_mps,
+)
 
 RADIUS = 0.3  # the human figure's bounding circle
 
@@ -135,6 +141,7 @@ def _swings(world, actor, swings, stage):
             name, *args = swings[k]
             ctx.run(name, *args, stage)
             ctx.save_callback(3 * stage, then=chain(k + 1))
+
         return step
 
     world.library.register("test_swings", chain(0))
@@ -142,13 +149,24 @@ def _swings(world, actor, swings, stage):
 
 
 @pytest.mark.parametrize("stage", [3, 5])
-@pytest.mark.parametrize("swings", [
-    [("walk_right_swing", 1.0, 0.0, 0.0), ("walk_left_swing", 1.0, 0.0, 0.0)] * 2,
-    [("walk_right_swing", 0.6, 0.0, 50.0), ("walk_left_swing", 1.0, 0.0, -30.0),
-     ("walk_right_swing", -0.7, 0.0, 0.0), ("walk_left_swing", 0.0, 0.0, 70.0)],
-    [("walk_right_swing", 0.0, 1.0, 0.0), ("walk_left_swing", 0.5, 0.5, 0.0),
-     ("walk_right_swing", 0.3, 0.0, -70.0)],
-], ids=["straight", "turns-and-back", "sideways"])
+@pytest.mark.parametrize(
+    "swings",
+    [
+        [("walk_right_swing", 1.0, 0.0, 0.0), ("walk_left_swing", 1.0, 0.0, 0.0)] * 2,
+        [
+            ("walk_right_swing", 0.6, 0.0, 50.0),
+            ("walk_left_swing", 1.0, 0.0, -30.0),
+            ("walk_right_swing", -0.7, 0.0, 0.0),
+            ("walk_left_swing", 0.0, 0.0, 70.0),
+        ],
+        [
+            ("walk_right_swing", 0.0, 1.0, 0.0),
+            ("walk_left_swing", 0.5, 0.5, 0.0),
+            ("walk_right_swing", 0.3, 0.0, -70.0),
+        ],
+    ],
+    ids=["straight", "turns-and-back", "sideways"],
+)
 def test_swings_hold_the_fixed_foot_and_keep_feet_on_the_floor(world, swings, stage):
     world.create_actor("a", position=(1.0, -2.0), facing_deg=20)
     arrays, done = _swings(world, "a", swings, stage)
@@ -308,8 +326,11 @@ def test_arm_swing_is_a_gesture_off_for_a_holding_hand(world):
     world.cast.actor("b").gestures["l_arm_swing"] = False
     arrays, done = _world_after(world, [("a", "walk_to", "4,0"), ("b", "walk_to", "4,3")])
     assert done["a"].ok and done["b"].ok
-    span = {(n, arm): np.ptp(arrays[f"actor/{n}/angles"][:, _limb(arrays, n, arm), 2])
-            for n in "ab" for arm in ("l_arm", "r_arm")}
+    span = {
+        (n, arm): np.ptp(arrays[f"actor/{n}/angles"][:, _limb(arrays, n, arm), 2])
+        for n in "ab"
+        for arm in ("l_arm", "r_arm")
+    }
     assert span[("a", "l_arm")] > 30.0 and span[("b", "r_arm")] > 30.0  # +-20 at full stride
     assert span[("a", "r_arm")] == 0.0 and span[("b", "l_arm")] == 0.0
     # the arms swing opposite to the legs: the left arm forward with the right leg
@@ -323,12 +344,13 @@ def test_two_actors_crossing_paths_do_not_collide(world):
     world.create_actor("ann", position=(0.0, 0.0), facing_deg=0)
     world.create_actor("bob", position=(6.0, 0.0), facing_deg=180)
     world.create_actor("cid", position=(3.0, -3.0), facing_deg=-90)
-    arrays, done = _world_after(world, [("ann", "walk_to", "6,0"), ("bob", "walk_to", "0,0"),
-                                        ("cid", "walk_to", "3,3")])
+    arrays, done = _world_after(
+        world, [("ann", "walk_to", "6,0"), ("bob", "walk_to", "0,0"), ("cid", "walk_to", "3,3")]
+    )
     assert all(c.ok for c in done.values())
     names = ["ann", "bob", "cid"]
     for i, a in enumerate(names):
-        for b in names[i + 1:]:
+        for b in names[i + 1 :]:
             gap = np.hypot(*(_body_xz(arrays, a) - _body_xz(arrays, b)).T)
             assert gap.min() >= 2 * RADIUS, f"{a} and {b} collided"
     for n, g in zip(names, [(6, 0), (0, 0), (3, 3)]):
@@ -350,17 +372,24 @@ def test_walk_to_another_actor_and_turn_to_and_step(world):
     p = _body_xz(arrays, "ann")
     assert np.hypot(*(p[-1] - p[0])) < 0.15
     to0 = -p[-1]
-    assert abs(((_heading(arrays, "ann") - math.degrees(math.atan2(-to0[1], to0[0])) + 180)
-                % 360) - 180) < 5.0
+    assert (
+        abs(
+            ((_heading(arrays, "ann") - math.degrees(math.atan2(-to0[1], to0[0])) + 180) % 360)
+            - 180
+        )
+        < 5.0
+    )
     # single steps, in the actor's own frame
     h = math.radians(_heading(arrays, "ann"))
     fwd, right = np.array([math.cos(h), -math.sin(h)]), np.array([math.sin(h), math.cos(h)])
-    for direction, along in [("forward", fwd), ("back", -fwd), ("right", right),
-                             ("left", -right)]:
+    for direction, along in [("forward", fwd), ("back", -fwd), ("right", right), ("left", -right)]:
         arrays, done = _world_after(world, [("ann", "step", direction, 0.5)])
         moved = _body_xz(arrays, "ann")[-1] - _body_xz(arrays, "ann")[0]
-        assert done["ann"].ok and moved @ along > 0.15 and abs(moved @ along) > 4 * abs(
-            moved @ np.array([-along[1], along[0]]))
+        assert (
+            done["ann"].ok
+            and moved @ along > 0.15
+            and abs(moved @ along) > 4 * abs(moved @ np.array([-along[1], along[0]]))
+        )
         _check_feet(arrays, "ann")
 
 
@@ -400,12 +429,15 @@ def test_a_walker_follows_one_walking_ahead_without_a_detour(world):
     assert np.hypot(*(_body_xz(arrays, "bob")[-1] - (7.0, 0.0))) < 0.15
 
 
-@pytest.mark.parametrize("kwargs, match", [
-    (dict(near=float("nan")), "near must be a distance in metres >= 0"),
-    (dict(near=-1.0), "near must be a distance in metres >= 0"),
-    (dict(face_tol=float("inf")), "face_tol must be an angle in degrees >= 0"),
-    (dict(face="tabel"), "walk_to face 'tabel'"),
-])
+@pytest.mark.parametrize(
+    "kwargs, match",
+    [
+        (dict(near=float("nan")), "near must be a distance in metres >= 0"),
+        (dict(near=-1.0), "near must be a distance in metres >= 0"),
+        (dict(face_tol=float("inf")), "face_tol must be an angle in degrees >= 0"),
+        (dict(face="tabel"), "walk_to face 'tabel'"),
+    ],
+)
 def test_walk_to_refuses_bad_arrival_parameters(world, kwargs, match):
     world.create_actor("ann", position=(0.0, 0.0))
     with pytest.raises(SkillError, match=match):
@@ -490,8 +522,12 @@ def _bar(world):
     c.create_prop("crate", "box", (0.8, 0.6, 0.5), position=(8.6, 6.6), facing_deg=30)
     world.decor.add_area("entrance", (0.0, 6.5, 1.5, 8.0), (0.3, 0.6, 0.3))
     world.decor.add_area("bar", (3.0, 0.0, 7.0, 2.2), (0.6, 0.3, 0.3))
-    return [("ann", (1.0, 7.2), 0.0, "counter"), ("bob", (9.0, 2.5), 180.0, "entrance"),
-            ("cid", (1.0, 2.0), -30.0, "9.0,7.6"), ("dee", (9.2, 7.6), 150.0, "t1")]
+    return [
+        ("ann", (1.0, 7.2), 0.0, "counter"),
+        ("bob", (9.0, 2.5), 180.0, "entrance"),
+        ("cid", (1.0, 2.0), -30.0, "9.0,7.6"),
+        ("dee", (9.2, 7.6), 150.0, "t1"),
+    ]
 
 
 def test_crossing_scene_every_actor_reaches_its_goal(world):
@@ -505,7 +541,7 @@ def test_crossing_scene_every_actor_reaches_its_goal(world):
         _check_feet(arrays, n)
         _check_clear_of_props(world, arrays, n)
     for i, a in enumerate(names):
-        for b in names[i + 1:]:
+        for b in names[i + 1 :]:
             assert np.hypot(*(_body_xz(arrays, a) - _body_xz(arrays, b)).T).min() >= 2 * RADIUS
     assert np.hypot(*(_body_xz(arrays, "bob")[-1] - (0.75, 7.25))) < 0.15  # the area's centre
     assert np.hypot(*(_body_xz(arrays, "cid")[-1] - (9.0, 7.6))) < 0.15
@@ -513,4 +549,5 @@ def test_crossing_scene_every_actor_reaches_its_goal(world):
     stand = RADIUS + STAND_GAP_M
     assert 3.4 <= x <= 6.6 and 1.3 + stand - 0.1 <= z <= 1.3 + stand + 0.1
     assert np.hypot(*(_body_xz(arrays, "dee")[-1] - (2.5, 4.0))) == pytest.approx(
-        0.5 * math.hypot(0.9, 0.9) + RADIUS + STAND_GAP_M, abs=0.1)
+        0.5 * math.hypot(0.9, 0.9) + RADIUS + STAND_GAP_M, abs=0.1
+    )

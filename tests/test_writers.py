@@ -39,8 +39,9 @@ def test_mp4_frame_count_and_fps(tmp_path, size, threads):
 
 
 def test_mp4_keeps_a_fractional_fps_exact(tmp_path):
-    import imageio_ffmpeg
     from fractions import Fraction
+
+    import imageio_ffmpeg
 
     path = tmp_path / "ntsc.mp4"
     with Mp4Writer(path, fps=Fraction(30000, 1001), size=(64, 48)) as writer:
@@ -57,8 +58,10 @@ def test_mp4_ffmpeg_error_is_raised_with_its_message_and_leaves_nothing(tmp_path
 
     fake = tmp_path / "bin" / "ffmpeg"
     fake.parent.mkdir()
-    fake.write_text("#!/bin/sh\ncat > /dev/null\necho 'first line' >&2\n"
-                    "echo 'Error opening output: no space left' >&2\nexit 3\n")
+    fake.write_text(
+        "#!/bin/sh\ncat > /dev/null\necho 'first line' >&2\n"
+        "echo 'Error opening output: no space left' >&2\nexit 3\n"
+    )
     fake.chmod(0o755)
     monkeypatch.setattr(imageio_ffmpeg, "get_ffmpeg_exe", lambda: str(fake))
     out = tmp_path / "out"
@@ -68,9 +71,11 @@ def test_mp4_ffmpeg_error_is_raised_with_its_message_and_leaves_nothing(tmp_path
     writer = Mp4Writer(path, fps=25, size=(64, 48))
     for frame in _frames(3):
         writer.write(frame)
-    with pytest.raises(RuntimeError,
-                       match=r"ffmpeg exited with status 3 writing .*clip.mp4\n  ffmpeg: first line"
-                             r"\n  ffmpeg: Error opening output: no space left$"):
+    with pytest.raises(
+        RuntimeError,
+        match=r"ffmpeg exited with status 3 writing .*clip.mp4\n  ffmpeg: first line"
+        r"\n  ffmpeg: Error opening output: no space left$",
+    ):
         writer.close()
     assert sorted(p.name for p in out.iterdir()) == ["clip.mp4"]
     assert path.read_bytes() == b"older"
@@ -151,7 +156,7 @@ def test_png_sequence_replaces_old_output_only_on_success(tmp_path, background):
     with pytest.raises(ZeroDivisionError):
         with PngSequenceWriter(out, background=background) as writer:
             writer.write(frames[0])
-            1 / 0
+            1 / 0  # noqa: B018 (the error inside the writer)
     assert sorted(p.name for p in tmp_path.iterdir()) == ["frames"]
     assert (out / "frame_00001.png").read_bytes() == b"old"
     with PngSequenceWriter(out, background=background) as writer:
@@ -160,7 +165,10 @@ def test_png_sequence_replaces_old_output_only_on_success(tmp_path, background):
         assert (out / "frame_00001.png").read_bytes() == b"old"  # not yet
     assert sorted(p.name for p in tmp_path.iterdir()) == ["frames"]
     assert sorted(p.name for p in out.iterdir()) == [
-        "frame_00001.png", "frame_00002.png", "frame_00003.png"]
+        "frame_00001.png",
+        "frame_00002.png",
+        "frame_00003.png",
+    ]
     for i, frame in enumerate(frames, start=1):
         np.testing.assert_array_equal(np.asarray(Image.open(out / f"frame_{i:05d}.png")), frame)
 
@@ -172,8 +180,9 @@ def test_png_written_in_background_is_the_same_and_reports_a_failure(tmp_path):
             for frame in frames:
                 writer.write(frame)
     for i in range(1, 13):
-        assert ((tmp_path / "sync" / f"frame_{i:05d}.png").read_bytes()
-                == (tmp_path / "bg" / f"frame_{i:05d}.png").read_bytes())
+        assert (tmp_path / "sync" / f"frame_{i:05d}.png").read_bytes() == (
+            tmp_path / "bg" / f"frame_{i:05d}.png"
+        ).read_bytes()
     # the thread's failure (its folder gone) comes back by close, and nothing appears
     writer = PngSequenceWriter(tmp_path / "broken", background=True)
     shutil.rmtree(writer._tmp)  # its hidden folder is gone: the thread's save fails

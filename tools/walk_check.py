@@ -38,7 +38,7 @@ def _run(world, commands, max_frames=3000):
     procs = {world.run_skill(a, s, *args).process for a, s, *args in commands}
     paths = {a: [] for a, *_ in commands}
     frames = 0
-    for frames in range(max_frames):
+    for frames in range(max_frames):  # noqa: B007 (returned: the frames it took)
         if procs <= {c.process for c in got}:
             break
         world.step()
@@ -60,9 +60,13 @@ def rooms(n, rng):
                 s = rng.uniform(0.4, 1.2)
                 world.cast.create_prop(f"t{j}", "table", (s, 0.75, s), position=tuple(c))
             else:
-                world.cast.create_prop(f"b{j}", "box", (rng.uniform(0.5, 2.0), 0.8,
-                                                        rng.uniform(0.3, 1.0)),
-                                       position=tuple(c), facing_deg=float(rng.uniform(0, 180)))
+                world.cast.create_prop(
+                    f"b{j}",
+                    "box",
+                    (rng.uniform(0.5, 2.0), 0.8, rng.uniform(0.3, 1.0)),
+                    position=tuple(c),
+                    facing_deg=float(rng.uniform(0, 180)),
+                )
         grown = [o.grown(FIG.radius) for o in prop_obstacles(world)]
         if any(o.contains(tuple(start)) or o.contains(tuple(goal)) for o in grown):
             continue  # no room to stand at the start or the goal
@@ -79,8 +83,10 @@ def rooms(n, rng):
         room = min(room, float(_Clearance(grown)(paths["ann"]).min()))
     if not tried:
         return
-    print(f"rooms: {arrived}/{tried} arrived, worst error {max(errors, default=0):.3f} m, least "
-          f"room {room * 1000:.1f} mm, mean {np.mean(frames):.1f} frames a walk")
+    print(
+        f"rooms: {arrived}/{tried} arrived, worst error {max(errors, default=0):.3f} m, least "
+        f"room {room * 1000:.1f} mm, mean {np.mean(frames):.1f} frames a walk"
+    )
     for f in failures[:5]:
         print("  failed:", f)
 
@@ -93,20 +99,29 @@ def swaps(n, rng):
         for i in range(count):
             a = phase + 2 * np.pi * i / count
             p = 3.0 * np.array([math.cos(a), math.sin(a)])
-            world.create_actor(f"a{i}", position=tuple(p),
-                               facing_deg=math.degrees(math.atan2(p[1], -p[0])))
+            world.create_actor(
+                f"a{i}", position=tuple(p), facing_deg=math.degrees(math.atan2(p[1], -p[0]))
+            )
             commands.append((f"a{i}", "walk_to", f"{-p[0]:.4f},{-p[1]:.4f}"))
         done, paths, f = _run(world, commands)
         if len(done) == count and all(c.ok for c in done.values()):
             arrived += 1
             frames.append(f)
         names = list(paths)
-        least = min([least] + [float(np.hypot(*(paths[a] - paths[b]).T).min())
-                               for i, a in enumerate(names) for b in names[i + 1:]])
+        least = min(
+            [least]
+            + [
+                float(np.hypot(*(paths[a] - paths[b]).T).min())
+                for i, a in enumerate(names)
+                for b in names[i + 1 :]
+            ]
+        )
     if not n:
         return
-    print(f"swaps: {arrived}/{n} scenes all arrived, bodies never closer than {least:.3f} m, "
-          f"mean {np.mean(frames):.1f} frames a scene")
+    print(
+        f"swaps: {arrived}/{n} scenes all arrived, bodies never closer than {least:.3f} m, "
+        f"mean {np.mean(frames):.1f} frames a scene"
+    )
 
 
 if __name__ == "__main__":

@@ -6,11 +6,44 @@ complete, on a local pool of worker processes or a Dask cluster; ``format_table(
 the report ``bas-batch`` prints. File format, naming and resume: docs/batch.md.
 """
 
-from bas.batch.run import (MARKER, BatchReport, Job, VariantResult, format_table, is_complete,
-                           jobs_for, run_batch, run_variant)
-from bas.batch.variants import (RENDER_CAMERA, Batch, Override, Variant, load_variants,
-                                parse_key_path, variant_digest, variant_scene)
+from bas.batch.run import (
+    MARKER,
+    BatchReport,
+    Job,
+    VariantResult,
+    format_table,
+    is_complete,
+    jobs_for,
+    run_batch,
+    run_variant,
+)
+from bas.batch.variants import (
+    RENDER_CAMERA,
+    Batch,
+    Override,
+    Variant,
+    load_variants,
+    parse_key_path,
+    variant_digest,
+    variant_scene,
+)
 
-__all__ = ["load_variants", "run_batch", "format_table", "Batch", "Variant", "Override",
-           "BatchReport", "VariantResult", "Job", "jobs_for", "run_variant", "is_complete",
-           "variant_scene", "variant_digest", "parse_key_path", "RENDER_CAMERA", "MARKER"]
+__all__ = [
+    "load_variants",
+    "run_batch",
+    "format_table",
+    "Batch",
+    "Variant",
+    "Override",
+    "BatchReport",
+    "VariantResult",
+    "Job",
+    "jobs_for",
+    "run_variant",
+    "is_complete",
+    "variant_scene",
+    "variant_digest",
+    "parse_key_path",
+    "RENDER_CAMERA",
+    "MARKER",
+]

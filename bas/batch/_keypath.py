@@ -23,8 +23,16 @@ from pydantic import BaseModel
 from bas.scene._yaml import format_path
 from bas.scene.model import Scene
 
-__all__ = ["Select", "RENDER_CAMERA", "parse_key_path", "resolve_key_path", "set_path",
-           "key_labels", "variant_name", "near"]
+__all__ = [
+    "Select",
+    "RENDER_CAMERA",
+    "parse_key_path",
+    "resolve_key_path",
+    "set_path",
+    "key_labels",
+    "variant_name",
+    "near",
+]
 
 # Not a scene field: the camera every frame of the variant is rendered through (bas-render's
 # --camera), ignoring the timeline's cuts. The scene field ``camera`` is the one active at frame 0.
@@ -57,8 +65,10 @@ def parse_key_path(text: str) -> tuple:
     for part in re.split(r"\.(?![^\[]*\])", str(text)):  # dots outside [...]
         m = _SEGMENT.fullmatch(part)
         if not m:
-            raise ValueError(f"invalid key path {text!r}: expected dotted keys with [index] or "
-                             "[name=value] selectors, e.g. actors[name=ann].position")
+            raise ValueError(
+                f"invalid key path {text!r}: expected dotted keys with [index] or "
+                "[name=value] selectors, e.g. actors[name=ann].position"
+            )
         steps.append(m.group(1))
         for sel in re.findall(r"\[([^\[\]]*)\]", m.group(2)):
             sel = sel.strip()
@@ -68,8 +78,10 @@ def parse_key_path(text: str) -> tuple:
                 field, value = (s.strip() for s in sel.split("=", 1))
                 steps.append(Select(field, value))
             else:
-                raise ValueError(f"invalid selector [{sel}] in key path {text!r}: expected a "
-                                 "non-negative index or field=value")
+                raise ValueError(
+                    f"invalid selector [{sel}] in key path {text!r}: expected a "
+                    "non-negative index or field=value"
+                )
     return tuple(steps)
 
 
@@ -84,8 +96,7 @@ def _unwrap(ann) -> list:
 
 
 def _model_of(ann):
-    return next((a for a in _unwrap(ann) if isinstance(a, type) and issubclass(a, BaseModel)),
-                None)
+    return next((a for a in _unwrap(ann) if isinstance(a, type) and issubclass(a, BaseModel)), None)
 
 
 def _item_of(ann, index: int):
@@ -136,8 +147,10 @@ def resolve_key_path(steps: tuple, data: Any) -> tuple:
                 fields = list(model.model_fields) if model else []
                 if out == ["render"]:
                     fields.append("camera")
-                raise ValueError(f"{where} has no field {step!r}"
-                                 + (near(step, fields) if fields else " (it is a value)"))
+                raise ValueError(
+                    f"{where} has no field {step!r}"
+                    + (near(step, fields) if fields else " (it is a value)")
+                )
             ann = model.model_fields[step].annotation
             if present and isinstance(node, dict) and step in node:
                 node = node[step]
@@ -146,26 +159,36 @@ def resolve_key_path(steps: tuple, data: Any) -> tuple:
             out.append(step)
             continue
         if not present:
-            raise ValueError(f"{where} is not in the base scene, so it has no items to select "
-                             f"(set {where} whole instead)")
+            raise ValueError(
+                f"{where} is not in the base scene, so it has no items to select "
+                f"(set {where} whole instead)"
+            )
         if not isinstance(node, list):
             raise ValueError(f"{where} is not a list in the base scene")
         if isinstance(step, int):
             if step >= len(node):
-                raise ValueError(f"{where}[{step}]: index out of range; {where} has "
-                                 f"{len(node)} item(s)")
+                raise ValueError(
+                    f"{where}[{step}]: index out of range; {where} has {len(node)} item(s)"
+                )
             index = step
         else:
-            hits = [i for i, item in enumerate(node) if isinstance(item, dict)
-                    and str(item.get(step.field)) == step.value]
+            hits = [
+                i
+                for i, item in enumerate(node)
+                if isinstance(item, dict) and str(item.get(step.field)) == step.value
+            ]
             if len(hits) != 1:
-                have = [str(item.get(step.field)) for item in node if isinstance(item, dict)
-                        and step.field in item]
+                have = [
+                    str(item.get(step.field))
+                    for item in node
+                    if isinstance(item, dict) and step.field in item
+                ]
                 what = "no item" if not hits else f"{len(hits)} items"
-                raise ValueError(f"{where}[{step.field}={step.value}]: {what} with "
-                                 f"{step.field} {step.value!r}; {where} has "
-                                 f"{step.field}s: {', '.join(have) or 'none'}"
-                                 + near(step.value, have))
+                raise ValueError(
+                    f"{where}[{step.field}={step.value}]: {what} with "
+                    f"{step.field} {step.value!r}; {where} has "
+                    f"{step.field}s: {', '.join(have) or 'none'}" + near(step.value, have)
+                )
             index = hits[0]
         ann = _item_of(ann, index)
         if ann is None:
@@ -185,6 +208,7 @@ def set_path(data: dict, path: tuple, value: Any) -> None:
 
 
 # -- names -------------------------------------------------------------------------------------
+
 
 def _item_key(steps: tuple) -> bool:
     """Whether the key's last word is a field of a list item (``actors[name=bob].position``)."""
@@ -209,9 +233,12 @@ def key_labels(keys: list[tuple]) -> dict[tuple, str]:
     ``bob.position``), more words where two collide."""
     depth = {k: min(2 if _item_key(k) else 1, len(_words(k))) for k in keys}
     while True:
-        labels = {k: ".".join(_words(k)[-depth[k]:]) for k in keys}
-        clash = [k for k in keys if list(labels.values()).count(labels[k]) > 1
-                 and depth[k] < len(_words(k))]
+        labels = {k: ".".join(_words(k)[-depth[k] :]) for k in keys}
+        clash = [
+            k
+            for k in keys
+            if list(labels.values()).count(labels[k]) > 1 and depth[k] < len(_words(k))
+        ]
         if not clash:
             return labels
         for k in clash:
@@ -242,5 +269,5 @@ def variant_name(index: int, width: int, parts: list[tuple[str, Any]]) -> str:
     index is zero-padded to ``width``; characters outside ``A-Za-z0-9._-`` become ``-``."""
     label = "_".join(_safe(f"{k}-{_value_label(v)}") for k, v in parts) or "base"
     if len(label) > LABEL_MAX:
-        label = label[:LABEL_MAX - 9] + "-" + hashlib.sha256(label.encode()).hexdigest()[:8]
+        label = label[: LABEL_MAX - 9] + "-" + hashlib.sha256(label.encode()).hexdigest()[:8]
     return f"v{index:0{width}d}_{label}"

@@ -24,17 +24,26 @@ import tempfile
 import threading
 import time
 import traceback
+from collections.abc import Callable
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import asdict, dataclass
 from pathlib import Path
-from typing import Callable
 
 from bas.batch.variants import Batch, Override, variant_digest, variant_scene
 from bas.scene import SceneError
 from bas.system import usable_cores
 
-__all__ = ["Job", "VariantResult", "BatchReport", "jobs_for", "run_batch", "run_variant",
-           "is_complete", "format_table", "MARKER"]
+__all__ = [
+    "Job",
+    "VariantResult",
+    "BatchReport",
+    "jobs_for",
+    "run_batch",
+    "run_variant",
+    "is_complete",
+    "format_table",
+    "MARKER",
+]
 
 MARKER = ".complete.json"
 TRACK = "track.npz"
@@ -93,12 +102,25 @@ class BatchReport:
 
 def jobs_for(batch: Batch, platform: str | None = None) -> list[Job]:
     scene_digest = hashlib.sha256(batch.base_text.encode("utf-8")).hexdigest()
-    return [Job(v.name, v.index, str(batch.out / v.name), str(batch.base), batch.base_text,
-                str(batch.file), batch.defaults + v.overrides, variant_digest(batch.defaults, v),
-                scene_digest, platform) for v in batch.variants]
+    return [
+        Job(
+            v.name,
+            v.index,
+            str(batch.out / v.name),
+            str(batch.base),
+            batch.base_text,
+            str(batch.file),
+            batch.defaults + v.overrides,
+            variant_digest(batch.defaults, v),
+            scene_digest,
+            platform,
+        )
+        for v in batch.variants
+    ]
 
 
 # -- completion markers ------------------------------------------------------------------------
+
 
 def _read_marker(folder: Path) -> dict | None:
     try:
@@ -111,8 +133,11 @@ def is_complete(job: Job) -> dict | None:
     """The marker of ``job``'s folder if its outputs are complete and current, else None."""
     folder = Path(job.folder)
     m = _read_marker(folder)
-    if not isinstance(m, dict) or m.get("overrides_sha256") != job.digest \
-            or m.get("scene_sha256") != job.scene_digest:
+    if (
+        not isinstance(m, dict)
+        or m.get("overrides_sha256") != job.digest
+        or m.get("scene_sha256") != job.scene_digest
+    ):
         return None
     try:
         for rel, size in m["outputs"].items():
@@ -141,13 +166,15 @@ def _write_json(path: Path, data: dict) -> None:
 
 # -- one job -----------------------------------------------------------------------------------
 
+
 def _renderer_for(style: str, size, background, floor, platform):
     key = (style, tuple(background), tuple(floor), platform)
     if key not in _RENDERERS:
         from bas.render import Renderer
 
-        _RENDERERS[key] = Renderer(*size, style=style, platform=platform,
-                                   background=background, floor=floor)
+        _RENDERERS[key] = Renderer(
+            *size, style=style, platform=platform, background=background, floor=floor
+        )
     return _RENDERERS[key]
 
 
@@ -164,12 +191,20 @@ def run_variant(job: Job) -> VariantResult:
 
         spec = scene.spec.render
         out = folder if spec.format == "png" else folder / f"{job.name}.mp4"
-        opts = RenderOptions(out=out, format=spec.format, camera=camera, style=spec.style,
-                             size=tuple(spec.size), track=folder / TRACK, platform=job.platform,
-                             background_writes=False)  # the pool spreads the work
+        opts = RenderOptions(
+            out=out,
+            format=spec.format,
+            camera=camera,
+            style=spec.style,
+            size=tuple(spec.size),
+            track=folder / TRACK,
+            platform=job.platform,
+            background_writes=False,
+        )  # the pool spreads the work
         with _JOB_LOCK:
-            renderer = _renderer_for(spec.style, spec.size, spec.background,
-                                     scene_floor_rect(scene), job.platform)
+            renderer = _renderer_for(
+                spec.style, spec.size, spec.background, scene_floor_rect(scene), job.platform
+            )
             if spec.format == "mp4":
                 for old in folder.glob("frame_*.png"):  # a png render of this variant before
                     old.unlink()
@@ -177,20 +212,35 @@ def run_variant(job: Job) -> VariantResult:
         outputs = {TRACK: (folder / TRACK).stat().st_size}
         if spec.format == "mp4":
             outputs[out.name] = out.stat().st_size
-        _write_json(folder / MARKER, {
-            "variant": job.name, "frames": result.frames, "format": spec.format,
-            "overrides_sha256": job.digest, "scene_sha256": job.scene_digest,
-            "overrides": {o.key: o.value for o in job.overrides}, "outputs": outputs,
-            "seconds": round(result.seconds, 3)})
+        _write_json(
+            folder / MARKER,
+            {
+                "variant": job.name,
+                "frames": result.frames,
+                "format": spec.format,
+                "overrides_sha256": job.digest,
+                "scene_sha256": job.scene_digest,
+                "overrides": {o.key: o.value for o in job.overrides},
+                "outputs": outputs,
+                "seconds": round(result.seconds, 3),
+            },
+        )
         return VariantResult(job.name, "done", result.frames, time.perf_counter() - t0)
     except SceneError as e:  # invalid input, located: the message says it all
         return VariantResult(job.name, "failed", 0, time.perf_counter() - t0, str(e))
     except Exception as e:  # a bug, or a broken GL platform: keep the traceback for the report
-        return VariantResult(job.name, "failed", 0, time.perf_counter() - t0,
-                             f"{type(e).__name__}: {e}", traceback.format_exc())
+        return VariantResult(
+            job.name,
+            "failed",
+            0,
+            time.perf_counter() - t0,
+            f"{type(e).__name__}: {e}",
+            traceback.format_exc(),
+        )
 
 
 # -- the local pool ----------------------------------------------------------------------------
+
 
 def _watch_parent(parent: int) -> None:
     """Exit when the batch process is gone (killed), instead of rendering on as an orphan."""
@@ -226,8 +276,12 @@ def _warm_key(batch: Batch, platform) -> tuple | None:
 
 
 def _failed(job: Job, exc: BaseException) -> VariantResult:
-    return VariantResult(job.name, "failed", error=f"{type(exc).__name__}: {exc}",
-                         traceback="".join(traceback.format_exception(exc)))
+    return VariantResult(
+        job.name,
+        "failed",
+        error=f"{type(exc).__name__}: {exc}",
+        traceback="".join(traceback.format_exception(exc)),
+    )
 
 
 def _pool_round(jobs, workers: int, warm, on_result, run) -> list:
@@ -238,8 +292,12 @@ def _pool_round(jobs, workers: int, warm, on_result, run) -> list:
 
     cores = usable_cores()
     ctx = multiprocessing.get_context("spawn")  # never fork a process that may hold GL state
-    pool = ProcessPoolExecutor(workers, mp_context=ctx, initializer=_init_worker,
-                               initargs=(os.getpid(), max(1, cores // workers), warm))
+    pool = ProcessPoolExecutor(
+        workers,
+        mp_context=ctx,
+        initializer=_init_worker,
+        initargs=(os.getpid(), max(1, cores // workers), warm),
+    )
     lost = []
     try:
         futures = {pool.submit(run, job): job for job in jobs}
@@ -268,6 +326,7 @@ def _run_pool(jobs, workers: int, warm, on_result, run=run_variant) -> None:
     waiting is lost with it. Those are run again together in a fresh pool (a crash by chance
     costs one pool's start); the ones lost a second time are run each alone in a fresh
     one-worker pool, so only a variant that itself kills its worker is reported failed."""
+
     def noted(result: VariantResult) -> None:  # a crash stays in view in the report
         if not result.note:
             result.note = RERUN_NOTE
@@ -278,17 +337,29 @@ def _run_pool(jobs, workers: int, warm, on_result, run=run_variant) -> None:
         lost = _pool_round(lost, min(workers, len(lost)), warm, noted, run)
     for job in sorted(lost, key=lambda j: j.name):
         for again in _pool_round([job], 1, warm, noted, run):
-            on_result(VariantResult(again.name, "failed", error=(
-                "its worker process died while rendering it alone, after its pool had lost "
-                "a worker (a crash or the OOM killer; the system log says which)")))
+            on_result(
+                VariantResult(
+                    again.name,
+                    "failed",
+                    error=(
+                        "its worker process died while rendering it alone, after its pool had lost "
+                        "a worker (a crash or the OOM killer; the system log says which)"
+                    ),
+                )
+            )
 
 
 def _run_dask(jobs, address: str, on_result) -> None:
-    from dask.distributed import Client, as_completed as dask_completed
+    from dask.distributed import Client
+    from dask.distributed import as_completed as dask_completed
 
     with Client(address, timeout="20s") as client:
-        futures = [client.submit(run_variant, job, key=f"bas-batch-{job.name}-{job.digest[:12]}",
-                                 pure=False) for job in jobs]
+        futures = [
+            client.submit(
+                run_variant, job, key=f"bas-batch-{job.name}-{job.digest[:12]}", pure=False
+            )
+            for job in jobs
+        ]
         by_key = {f.key: job for f, job in zip(futures, jobs)}
         for fut in dask_completed(futures):
             try:
@@ -298,11 +369,16 @@ def _run_dask(jobs, address: str, on_result) -> None:
             fut.release()
 
 
-def run_batch(batch: Batch, workers: int | None = None, scheduler: str | None = None,
-              platform: str | None = None, force: bool = False,
-              names: Callable[[str], bool] | None = None,
-              progress: Callable[[BatchReport], None] | None = None,
-              in_process: bool | None = None) -> BatchReport:
+def run_batch(
+    batch: Batch,
+    workers: int | None = None,
+    scheduler: str | None = None,
+    platform: str | None = None,
+    force: bool = False,
+    names: Callable[[str], bool] | None = None,
+    progress: Callable[[BatchReport], None] | None = None,
+    in_process: bool | None = None,
+) -> BatchReport:
     """Render every variant of ``batch`` that is not already complete.
 
     Parameters
@@ -343,8 +419,17 @@ def run_batch(batch: Batch, workers: int | None = None, scheduler: str | None = 
     n = max(1, min(workers or usable_cores(), len(pending) or 1))
     if in_process is None:
         in_process = n == 1
-    how = (f"dask {scheduler}" if scheduler else "in-process" if in_process else
-           f"{n} worker{'s' if n > 1 else ''}") if pending else "nothing to render"
+    how = (
+        (
+            f"dask {scheduler}"
+            if scheduler
+            else "in-process"
+            if in_process
+            else f"{n} worker{'s' if n > 1 else ''}"
+        )
+        if pending
+        else "nothing to render"
+    )
     report = BatchReport(batch.name, batch.out, [], 0.0, how)
 
     def on_result(result: VariantResult) -> None:
@@ -367,9 +452,16 @@ def run_batch(batch: Batch, workers: int | None = None, scheduler: str | None = 
             _run_pool(pending, n, _warm_key(batch, platform), on_result)
     report.results = [done[j.name] for j in jobs]
     report.seconds = time.perf_counter() - t0
-    _write_json(batch.out / "report.json", {
-        "batch": batch.name, "variants_file": str(batch.file), "seconds": report.seconds,
-        "workers": how, "results": [asdict(r) for r in report.results]})
+    _write_json(
+        batch.out / "report.json",
+        {
+            "batch": batch.name,
+            "variants_file": str(batch.file),
+            "seconds": report.seconds,
+            "workers": how,
+            "results": [asdict(r) for r in report.results],
+        },
+    )
     return report
 
 
@@ -380,12 +472,20 @@ def format_table(report: BatchReport) -> str:
     rows = [("variant", "status", "frames", "seconds", "error")]
     for r in report.results:
         ran = r.status != "skipped"
-        rows.append((r.name, r.status, str(r.frames) if r.status != "failed" else "-",
-                     f"{r.seconds:.1f}" if ran else "-",
-                     r.error or (f"({r.note})" if r.note else "")))
+        rows.append(
+            (
+                r.name,
+                r.status,
+                str(r.frames) if r.status != "failed" else "-",
+                f"{r.seconds:.1f}" if ran else "-",
+                r.error or (f"({r.note})" if r.note else ""),
+            )
+        )
     w = [max(len(row[i]) for row in rows) for i in range(4)]
-    lines = [f"{a:<{w[0]}}  {b:<{w[1]}}  {c:>{w[2]}}  {d:>{w[3]}}  {e}".rstrip()
-             for a, b, c, d, e in rows]
+    lines = [
+        f"{a:<{w[0]}}  {b:<{w[1]}}  {c:>{w[2]}}  {d:>{w[3]}}  {e}".rstrip()
+        for a, b, c, d, e in rows
+    ]
     for r in report.results:
         if r.status == "failed" and r.traceback:
             lines += ["", f"{r.name}: {r.error}", r.traceback.rstrip()]

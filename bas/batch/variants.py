@@ -22,14 +22,30 @@ import numpy as np
 import pydantic
 from pydantic import BaseModel, ConfigDict, Field, PositiveInt, model_validator
 
-from bas.batch._keypath import (RENDER_CAMERA, key_labels, near, parse_key_path,
-                                resolve_key_path, set_path, variant_name)
+from bas.batch._keypath import (
+    RENDER_CAMERA,
+    key_labels,
+    near,
+    parse_key_path,
+    resolve_key_path,
+    set_path,
+    variant_name,
+)
 from bas.scene import LoadedScene, Located, SceneError, load_located, scene_from_located
 from bas.scene._yaml import format_path
 from bas.scene.model import Colour, Name
 
-__all__ = ["Batch", "Variant", "Override", "load_variants", "variant_scene", "variant_digest",
-           "parse_key_path", "RENDER_CAMERA"]
+__all__ = [
+    "Batch",
+    "Variant",
+    "Override",
+    "load_variants",
+    "variant_scene",
+    "variant_digest",
+    "parse_key_path",
+    "RENDER_CAMERA",
+]
+
 
 class _Strict(BaseModel):
     model_config = ConfigDict(extra="forbid", frozen=True)
@@ -53,11 +69,14 @@ class RandomSpec(_Strict):
 
     @model_validator(mode="after")
     def _one(self):
-        given = [k for k in ("uniform", "normal", "integers", "choice") if getattr(self, k)
-                 is not None]
+        given = [
+            k for k in ("uniform", "normal", "integers", "choice") if getattr(self, k) is not None
+        ]
         if len(given) != 1:
-            raise ValueError(f"a random entry needs exactly one of uniform, normal, integers, "
-                             f"choice; got {given or 'none'}")
+            raise ValueError(
+                f"a random entry needs exactly one of uniform, normal, integers, "
+                f"choice; got {given or 'none'}"
+            )
         return self
 
 
@@ -110,6 +129,7 @@ class Batch:
 
 # -- loading -----------------------------------------------------------------------------------
 
+
 def _validation_error(loc: Located, err: pydantic.ValidationError) -> SceneError:
     e = err.errors()[0]
     data, path = loc.data, []
@@ -125,18 +145,26 @@ def _validation_error(loc: Located, err: pydantic.ValidationError) -> SceneError
         path.append(p)
     path = tuple(path)
     if e["type"] == "extra_forbidden":
-        model = VariantsFile if len(path) == 1 else RenderDefaults if path[0] == "render" \
+        model = (
+            VariantsFile
+            if len(path) == 1
+            else RenderDefaults
+            if path[0] == "render"
             else RandomSpec
-        return loc.error(path, f"unknown key {path[-1]!r}{near(path[-1], model.model_fields)}",
-                         key=True)
+        )
+        return loc.error(
+            path, f"unknown key {path[-1]!r}{near(path[-1], model.model_fields)}", key=True
+        )
     if e["type"] == "missing":
         return loc.error(path, f"missing required key {e['loc'][-1]!r}", key=True)
     got = e.get("input")
     shown = f" (got {got!r})" if "input" in e and not isinstance(got, (dict, list)) else ""
     msg = e["msg"]
     if path[:1] == ("matrix",) and e["type"] == "list_type":
-        msg = ("a matrix entry takes a list of values, e.g. [wireframe, shaded]; for a "
-               "list-valued field write a list of lists, e.g. [[0, 0], [1, 1]]")
+        msg = (
+            "a matrix entry takes a list of values, e.g. [wireframe, shaded]; for a "
+            "list-valued field write a list of lists, e.g. [[0, 0], [1, 1]]"
+        )
     return loc.error(path, msg + shown)
 
 
@@ -166,8 +194,9 @@ def load_variants(path: str | Path, out: str | Path | None = None) -> Batch:
     try:
         base_text = base.read_text(encoding="utf-8")
     except OSError as e:
-        raise loc.error(("base",), f"cannot read the base scene {str(base)!r}: "
-                        f"{e.strerror}") from None
+        raise loc.error(
+            ("base",), f"cannot read the base scene {str(base)!r}: {e.strerror}"
+        ) from None
     base_loc = load_located(base, base_text)
     scene_from_located(base_loc, base)  # an invalid base scene fails the whole batch
     batch_name = spec.name or path.stem
@@ -185,8 +214,10 @@ def load_variants(path: str | Path, out: str | Path | None = None) -> Batch:
         return Override(key, concrete or resolve(where, key), value, line, col, source)
 
     given = spec.render.model_dump(mode="json", exclude_none=True)
-    defaults = tuple(override(("render", k), f"render.{k}", given[k], "render", ("render", k))
-                     for k in loc.data.get("render") or {})  # in file order
+    defaults = tuple(
+        override(("render", k), f"render.{k}", given[k], "render", ("render", k))
+        for k in loc.data.get("render") or {}
+    )  # in file order
 
     # the matrix: keys resolved once, product in key order
     keys = {k: resolve(("matrix", k), k) for k in spec.matrix}
@@ -197,29 +228,38 @@ def load_variants(path: str | Path, out: str | Path | None = None) -> Batch:
         seen[p] = k
         if not spec.matrix[k]:
             raise loc.error(("matrix", k), "a matrix entry needs at least one value")
-    combos = [dict(zip(keys, values)) for values in
-              itertools.product(*(range(len(v)) for v in spec.matrix.values()))]
+    combos = [
+        dict(zip(keys, values))
+        for values in itertools.product(*(range(len(v)) for v in spec.matrix.values()))
+    ]
     if not spec.matrix and spec.include:
         combos = []  # only the explicit variants (an empty matrix alone is the base scene)
     for j, ex in enumerate(spec.exclude):
         for k in ex:
             p = resolve(("exclude", j, k), k)
             if p not in seen:
-                raise loc.error(("exclude", j, k), f"exclude key {k!r} is not a matrix key; "
-                                f"the matrix has: {', '.join(keys) or 'none'}", key=True)
+                raise loc.error(
+                    ("exclude", j, k),
+                    f"exclude key {k!r} is not a matrix key; "
+                    f"the matrix has: {', '.join(keys) or 'none'}",
+                    key=True,
+                )
         ex_paths = {resolve(("exclude", j, k), k): v for k, v in ex.items()}
 
         def hit(combo, ex_paths=ex_paths):
             return all(spec.matrix[seen[p]][combo[seen[p]]] == v for p, v in ex_paths.items())
 
         if not any(hit(c) for c in combos):
-            raise loc.error(("exclude", j), "this exclude matches no combination of the matrix "
-                            "(check its values)")
+            raise loc.error(
+                ("exclude", j),
+                "this exclude matches no combination of the matrix (check its values)",
+            )
         combos = [c for c in combos if not hit(c)]
 
     rows: list[list[Override]] = [
-        [override(("matrix", k, i), k, spec.matrix[k][i], "matrix", keys[k])
-         for k, i in c.items()] for c in combos]
+        [override(("matrix", k, i), k, spec.matrix[k][i], "matrix", keys[k]) for k, i in c.items()]
+        for c in combos
+    ]
     for j, inc in enumerate(spec.include):
         if not inc:
             raise loc.error(("include", j), "an include entry needs at least one key: value")
@@ -243,36 +283,41 @@ def load_variants(path: str | Path, out: str | Path | None = None) -> Batch:
             value = _draw(rng, spec.random[k])  # drawn even if unused: later keys stay put
             if p not in set_paths:
                 drawn.append(override(("random", k), k, value, "random", p))
-        name = variant_name(index, width,
-                            [(labels[parse_key_path(o.key)], o.value) for o in row])
+        name = variant_name(index, width, [(labels[parse_key_path(o.key)], o.value) for o in row])
         variants.append(Variant(index, name, tuple(row) + tuple(drawn)))
-    return Batch(path, batch_name, base, base_text, Path(out), spec.seed, defaults,
-                 tuple(variants))
+    return Batch(path, batch_name, base, base_text, Path(out), spec.seed, defaults, tuple(variants))
 
 
 def _check_random(loc: Located, key: str, r: RandomSpec) -> None:
     if r.uniform is not None or r.normal is not None:
         kind = "uniform" if r.uniform is not None else "normal"
         if len(getattr(r, kind)) != 2:
-            raise loc.error(("random", key, kind), f"{kind} takes "
-                            f"{'[low, high]' if kind == 'uniform' else '[mean, std]'}, got "
-                            f"{getattr(r, kind)!r}")
+            raise loc.error(
+                ("random", key, kind),
+                f"{kind} takes "
+                f"{'[low, high]' if kind == 'uniform' else '[mean, std]'}, got "
+                f"{getattr(r, kind)!r}",
+            )
         a, b = getattr(r, kind)
         try:
             lo, hi = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
         except (TypeError, ValueError):
             lo = hi = None
         if lo is None or lo.shape != hi.shape:
-            raise loc.error(("random", key, kind), f"{kind} takes two numbers or two lists of "
-                            f"the same length, got {a!r} and {b!r}")
+            raise loc.error(
+                ("random", key, kind),
+                f"{kind} takes two numbers or two lists of the same length, got {a!r} and {b!r}",
+            )
         if kind == "uniform" and np.any(lo > hi):
-            raise loc.error(("random", key, kind), f"uniform needs low <= high, got {a!r} and "
-                            f"{b!r}")
+            raise loc.error(
+                ("random", key, kind), f"uniform needs low <= high, got {a!r} and {b!r}"
+            )
         if kind == "normal" and np.any(hi < 0):
             raise loc.error(("random", key, kind), f"normal needs std >= 0, got {b!r}")
     if r.integers is not None and r.integers[0] > r.integers[1]:
-        raise loc.error(("random", key, "integers"), f"integers needs low <= high, got "
-                        f"{list(r.integers)}")
+        raise loc.error(
+            ("random", key, "integers"), f"integers needs low <= high, got {list(r.integers)}"
+        )
 
 
 def _draw(rng: np.random.Generator, r: RandomSpec) -> Any:
@@ -291,26 +336,34 @@ def _draw(rng: np.random.Generator, r: RandomSpec) -> Any:
 
 # -- one variant's scene -----------------------------------------------------------------------
 
+
 def variant_digest(defaults: tuple[Override, ...], variant: Variant) -> str:
     """sha256 of what the variant sets (resolved paths and values, defaults included): the
     resume marker's ``overrides_sha256``."""
     items = [[format_path(o.path), o.value] for o in defaults + variant.overrides]
-    return hashlib.sha256(json.dumps(items, sort_keys=True, separators=(",", ":"))
-                          .encode()).hexdigest()
+    return hashlib.sha256(
+        json.dumps(items, sort_keys=True, separators=(",", ":")).encode()
+    ).hexdigest()
 
 
 def _blame(key_path: str, overrides) -> Override | None:
     """The override an error at ``key_path`` (a scene key path) comes from, if any."""
+
     def under(a: str, b: str) -> bool:
         return a == b or (a.startswith(b) and a[len(b)] in ".[")
 
-    hits = [o for o in overrides if key_path and (under(key_path, format_path(o.path))
-                                                   or under(format_path(o.path), key_path))]
+    hits = [
+        o
+        for o in overrides
+        if key_path
+        and (under(key_path, format_path(o.path)) or under(format_path(o.path), key_path))
+    ]
     return max(hits, key=lambda o: len(o.path), default=None)
 
 
-def variant_scene(base: str | Path, base_text: str, variants_file: str | Path,
-                  overrides: tuple[Override, ...]) -> tuple[LoadedScene, str | None]:
+def variant_scene(
+    base: str | Path, base_text: str, variants_file: str | Path, overrides: tuple[Override, ...]
+) -> tuple[LoadedScene, str | None]:
     """The base scene with ``overrides`` applied, validated; and the ``render.camera`` to
     render every frame through (None: follow the timeline).
 
@@ -335,11 +388,17 @@ def variant_scene(base: str | Path, base_text: str, variants_file: str | Path,
         o = _blame(e.key_path, overrides)
         if o is None:
             raise
-        raise SceneError(str(variants_file), o.line, o.col, f"{e.message}; set by {o.key}",
-                         e.key_path) from None
+        raise SceneError(
+            str(variants_file), o.line, o.col, f"{e.message}; set by {o.key}", e.key_path
+        ) from None
     if camera is not None and camera.value not in scene.cameras:
-        raise SceneError(str(variants_file), camera.line, camera.col,
-                         f"unknown camera {camera.value!r}; the scene has: "
-                         f"{', '.join(scene.cameras) or 'none'}"
-                         f"{near(camera.value, scene.cameras)}", "render.camera")
+        raise SceneError(
+            str(variants_file),
+            camera.line,
+            camera.col,
+            f"unknown camera {camera.value!r}; the scene has: "
+            f"{', '.join(scene.cameras) or 'none'}"
+            f"{near(camera.value, scene.cameras)}",
+            "render.camera",
+        )
     return scene, (camera.value if camera is not None else None)

@@ -31,29 +31,45 @@ def _workers(text: str) -> int:
         if n < 1:
             raise ValueError
     except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a positive number of workers, got {text!r}")
+        raise argparse.ArgumentTypeError(
+            f"expected a positive number of workers, got {text!r}"
+        ) from None
     return n
 
 
 def parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(
-        prog="bas-batch", formatter_class=argparse.RawDescriptionHelpFormatter,
+        prog="bas-batch",
+        formatter_class=argparse.RawDescriptionHelpFormatter,
         description="Render the variants of a bas variants file (a base scene and a matrix of "
-                    "overrides), each into OUT/<variant>/ with its frames and pose track.",
-        epilog=EXAMPLES)
+        "overrides), each into OUT/<variant>/ with its frames and pose track.",
+        epilog=EXAMPLES,
+    )
     p.add_argument("variants", type=Path, help="the variants file (YAML)")
-    p.add_argument("--list", action="store_true",
-                   help="print the variants and their overrides, render nothing")
-    p.add_argument("-o", "--out", type=Path, help="output folder (default: the file's out, "
-                   "else out/<name>/)")
-    p.add_argument("--workers", type=_workers, help="local worker processes (default: the "
-                   "cores this process may use); 1 renders in this process")
-    p.add_argument("--scheduler", metavar="tcp://HOST:PORT",
-                   help="run the jobs on this Dask scheduler's workers instead")
+    p.add_argument(
+        "--list", action="store_true", help="print the variants and their overrides, render nothing"
+    )
+    p.add_argument(
+        "-o", "--out", type=Path, help="output folder (default: the file's out, else out/<name>/)"
+    )
+    p.add_argument(
+        "--workers",
+        type=_workers,
+        help="local worker processes (default: the "
+        "cores this process may use); 1 renders in this process",
+    )
+    p.add_argument(
+        "--scheduler",
+        metavar="tcp://HOST:PORT",
+        help="run the jobs on this Dask scheduler's workers instead",
+    )
     p.add_argument("--only", metavar="GLOB", help="only the variants whose name matches")
     p.add_argument("--force", action="store_true", help="render complete variants again")
-    p.add_argument("--platform", choices=["egl", "osmesa"],
-                   help="OpenGL platform (default: $PYOPENGL_PLATFORM or egl)")
+    p.add_argument(
+        "--platform",
+        choices=["egl", "osmesa"],
+        help="OpenGL platform (default: $PYOPENGL_PLATFORM or egl)",
+    )
     return p
 
 
@@ -64,8 +80,7 @@ def _value(v) -> str:
 def _listing(batch) -> str:
     lines = [f"{batch.name}: {len(batch.variants)} variants of {batch.base} -> {batch.out}"]
     if batch.defaults:
-        lines.append("defaults: " + " ".join(f"{o.key}={_value(o.value)}"
-                                             for o in batch.defaults))
+        lines.append("defaults: " + " ".join(f"{o.key}={_value(o.value)}" for o in batch.defaults))
     width = max((len(v.name) for v in batch.variants), default=0)
     for v in batch.variants:
         sets = " ".join(f"{o.key}={_value(o.value)}" for o in v.overrides) or "(base scene)"
@@ -81,9 +96,11 @@ def _tty_progress(total: int, stream=sys.stderr):
     def show(report) -> None:
         n = len(report.results)
         fps = report.frames / max(time.perf_counter() - t0, 1e-9)
-        stream.write(f"\rvariants {n}/{total} ({report.count('skipped')} skipped, "
-                     f"{report.count('failed')} failed)  {report.frames} frames  "
-                     f"{fps:5.1f} fps")
+        stream.write(
+            f"\rvariants {n}/{total} ({report.count('skipped')} skipped, "
+            f"{report.count('failed')} failed)  {report.frames} frames  "
+            f"{fps:5.1f} fps"
+        )
         if n == total:
             stream.write("\n")
         stream.flush()
@@ -107,23 +124,34 @@ def main(argv: list[str] | None = None) -> int:
     accept = (lambda name: fnmatch.fnmatchcase(name, args.only)) if args.only else None
     total = sum(1 for v in batch.variants if accept is None or accept(v.name))
     try:
-        report = run_batch(batch, workers=args.workers, scheduler=args.scheduler,
-                           platform=args.platform, force=args.force, names=accept,
-                           progress=_tty_progress(total))
+        report = run_batch(
+            batch,
+            workers=args.workers,
+            scheduler=args.scheduler,
+            platform=args.platform,
+            force=args.force,
+            names=accept,
+            progress=_tty_progress(total),
+        )
     except (OSError, TimeoutError) as e:
         where = f"the Dask scheduler at {args.scheduler}" if args.scheduler else batch.out
         print(f"bas-batch: cannot use {where}: {e}", file=sys.stderr)
         return 1
     except KeyboardInterrupt:
-        print("\nbas-batch: interrupted; run the same command again to resume (complete "
-              "variants are skipped)", file=sys.stderr)
+        print(
+            "\nbas-batch: interrupted; run the same command again to resume (complete "
+            "variants are skipped)",
+            file=sys.stderr,
+        )
         return 130
     print(format_table(report))
     fps = report.frames / max(report.seconds, 1e-9)
-    print(f"batch {batch.name}: {len(report.results)} variants: {report.count('done')} done, "
-          f"{report.count('skipped')} skipped, {report.count('failed')} failed in "
-          f"{report.seconds:.1f} s ({report.frames} frames, {fps:.1f} fps, {report.workers}) "
-          f"-> {batch.out}")
+    print(
+        f"batch {batch.name}: {len(report.results)} variants: {report.count('done')} done, "
+        f"{report.count('skipped')} skipped, {report.count('failed')} failed in "
+        f"{report.seconds:.1f} s ({report.frames} frames, {fps:.1f} fps, {report.workers}) "
+        f"-> {batch.out}"
+    )
     return 0 if report.ok else 1
 
 

@@ -28,7 +28,9 @@ def _size(text: str) -> tuple[int, int]:
         if w <= 0 or h <= 0:
             raise ValueError
     except ValueError:
-        raise argparse.ArgumentTypeError(f"expected WIDTHxHEIGHT such as 640x480, got {text!r}")
+        raise argparse.ArgumentTypeError(
+            f"expected WIDTHxHEIGHT such as 640x480, got {text!r}"
+        ) from None
     return w, h
 
 
@@ -37,32 +39,43 @@ def _frames(text: str) -> slice:
         a, b = text.split(":")
         s = slice(int(a) if a else None, int(b) if b else None)
     except ValueError:
-        raise argparse.ArgumentTypeError(f"expected A:B (frames A to B-1, like a Python slice), "
-                                         f"got {text!r}")
+        raise argparse.ArgumentTypeError(
+            f"expected A:B (frames A to B-1, like a Python slice), got {text!r}"
+        ) from None
     return s
 
 
 def parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(
-        prog="bas-render", formatter_class=argparse.RawDescriptionHelpFormatter,
+        prog="bas-render",
+        formatter_class=argparse.RawDescriptionHelpFormatter,
         description="Render a bas scene file (YAML) to an animation: a PNG sequence or an MP4.",
-        epilog=EXAMPLES)
+        epilog=EXAMPLES,
+    )
     p.add_argument("scene", nargs="?", type=Path, help="the scene file (YAML)")
-    p.add_argument("-o", "--out", type=Path, help="output folder, or FILE.mp4 "
-                   "(default: out/<scene name>/)")
+    p.add_argument(
+        "-o", "--out", type=Path, help="output folder, or FILE.mp4 (default: out/<scene name>/)"
+    )
     p.add_argument("--format", choices=["png", "mp4"], help="default: the scene's render.format")
     p.add_argument("--camera", help="render every frame through this camera (ignores cuts)")
     p.add_argument("--style", choices=["wireframe", "shaded"], help="default: the scene's")
     p.add_argument("--size", type=_size, help="WIDTHxHEIGHT in pixels, e.g. 640x480")
-    p.add_argument("--frames", type=_frames, default=slice(None),
-                   help="A:B renders frames A to B-1 (a Python slice); default all")
+    p.add_argument(
+        "--frames",
+        type=_frames,
+        default=slice(None),
+        help="A:B renders frames A to B-1 (a Python slice); default all",
+    )
     p.add_argument("--track", type=Path, help="also write the pose track (.npz)")
     p.add_argument("--bvh", type=Path, help="also write one BVH per actor into this folder")
     p.add_argument("--gltf", type=Path, help="also write the scene as binary glTF (.glb)")
     p.add_argument("--plan-map", type=Path, help="also draw the floor plan (.png or .svg)")
     p.add_argument("--curves", type=Path, help="also plot joint-angle curves (.png)")
-    p.add_argument("--platform", choices=["egl", "osmesa"],
-                   help="OpenGL platform (default: $PYOPENGL_PLATFORM or egl)")
+    p.add_argument(
+        "--platform",
+        choices=["egl", "osmesa"],
+        help="OpenGL platform (default: $PYOPENGL_PLATFORM or egl)",
+    )
     p.add_argument("--no-render", action="store_true", help="simulate and export only")
     p.add_argument("--check", action="store_true", help="validate the scene and exit")
     p.add_argument("--schema", action="store_true", help="print the scene JSON Schema and exit")
@@ -82,24 +95,40 @@ def main(argv: list[str] | None = None) -> int:
     try:
         scene = load_scene(args.scene)
         if args.camera and args.camera not in scene.cameras:
-            raise SceneError(str(args.scene), 1, 1, f"--camera {args.camera!r}: no such camera; "
-                             f"the scene has: {', '.join(scene.cameras) or 'none'}")
+            raise SceneError(
+                str(args.scene),
+                1,
+                1,
+                f"--camera {args.camera!r}: no such camera; "
+                f"the scene has: {', '.join(scene.cameras) or 'none'}",
+            )
     except SceneError as e:
         print(f"bas-render: {e}", file=sys.stderr)
         return 2
     if args.check:
-        print(f"{args.scene}: ok ({scene.spec.length} frames, {len(scene.spec.actors)} actors, "
-              f"{len(scene.spec.timeline)} timeline entries)")
+        print(
+            f"{args.scene}: ok ({scene.spec.length} frames, {len(scene.spec.actors)} actors, "
+            f"{len(scene.spec.timeline)} timeline entries)"
+        )
         return 0
     from bas.pipeline import RenderOptions, output_path, render_scene, tty_progress
 
     spec = scene.spec.render
-    opts = RenderOptions(out=args.out or Path("out") / scene.name,
-                         format=args.format or spec.format, camera=args.camera,
-                         style=args.style or spec.style, size=args.size or spec.size,
-                         frames=args.frames, track=args.track, bvh=args.bvh, gltf=args.gltf,
-                         plan_map=args.plan_map, curves=args.curves, platform=args.platform,
-                         draw=not args.no_render)
+    opts = RenderOptions(
+        out=args.out or Path("out") / scene.name,
+        format=args.format or spec.format,
+        camera=args.camera,
+        style=args.style or spec.style,
+        size=args.size or spec.size,
+        frames=args.frames,
+        track=args.track,
+        bvh=args.bvh,
+        gltf=args.gltf,
+        plan_map=args.plan_map,
+        curves=args.curves,
+        platform=args.platform,
+        draw=not args.no_render,
+    )
     try:
         result = render_scene(scene, opts, progress=tty_progress())
     except SceneError as e:

@@ -17,11 +17,13 @@ from pathlib import Path
 
 def parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(
-        prog="bas-session", formatter_class=argparse.RawDescriptionHelpFormatter,
+        prog="bas-session",
+        formatter_class=argparse.RawDescriptionHelpFormatter,
         description="Drive a bas animation session over stdin/stdout, one command a line.",
         epilog="example:\n  printf 'init fps=25\\ncreate actor ann\\nskill ann wave\\n"
-               "advance 40\\nwhere ann\\nfinish\\n' | bas-session\n\n"
-               "Commands: see `help` inside a session, or the bas.interface docstring.")
+        "advance 40\\nwhere ann\\nfinish\\n' | bas-session\n\n"
+        "Commands: see `help` inside a session, or the bas.interface docstring.",
+    )
     p.add_argument("--render", type=Path, help="draw the frames into this folder (PNG)")
     p.add_argument("--size", default="640x480", help="image size for --render, WxH")
     p.add_argument("--style", choices=["wireframe", "shaded"], default="wireframe")

@@ -31,18 +31,24 @@ The file is written atomically: a hidden ``.NAME.partial`` in the same folder re
 from __future__ import annotations
 
 import io
+from collections.abc import Iterable, Mapping, Sequence
 from pathlib import Path
-from typing import Iterable, Mapping, Sequence
 
 import numpy as np
 
+from bas.export._atomic import write_bytes_atomic
 from bas.figure import AXES, Figure
 from bas.geometry import rotations3_x, rotations3_y, rotations3_z
-from bas.export._atomic import write_bytes_atomic
 from bas.state import FrameState
 
-__all__ = ["write_bvh", "write_bvh_dir", "bvh_text", "matrices_from_euler",
-           "euler_from_matrices", "UNITS"]
+__all__ = [
+    "write_bvh",
+    "write_bvh_dir",
+    "bvh_text",
+    "matrices_from_euler",
+    "euler_from_matrices",
+    "UNITS",
+]
 
 # Length of one metre in each supported BVH unit.
 UNITS = {"cm": 100.0, "m": 1.0}
@@ -73,8 +79,9 @@ def _plane(axis: int) -> tuple[int, int]:
     return [(1, 2), (2, 0), (0, 1)][axis]
 
 
-def euler_from_matrices(r: np.ndarray, order: str,
-                        hint_deg: np.ndarray | None = None) -> np.ndarray:
+def euler_from_matrices(
+    r: np.ndarray, order: str, hint_deg: np.ndarray | None = None
+) -> np.ndarray:
     """Decompose rotations into Euler angles for ``R = R_a @ R_b @ R_c`` (intrinsic "abc").
 
     Of the two solutions (and their 360-degree aliases) the one nearest ``hint_deg`` is returned;
@@ -107,8 +114,11 @@ def euler_from_matrices(r: np.ndarray, order: str,
     if lock.any():
         a_l = np.radians(hint[lock][:, 0])
         b_l = b[lock]
-        rest = np.swapaxes(_ROT[j](np.degrees(b_l)), -1, -2) @ \
-            np.swapaxes(_ROT[i](np.degrees(a_l)), -1, -2) @ r[lock]
+        rest = (
+            np.swapaxes(_ROT[j](np.degrees(b_l)), -1, -2)
+            @ np.swapaxes(_ROT[i](np.degrees(a_l)), -1, -2)
+            @ r[lock]
+        )
         p, q = _plane(k)
         c_l = np.arctan2(rest[:, q, p], rest[:, p, p])
         locked = np.degrees(np.stack([a_l, b_l, c_l], axis=-1))
@@ -134,9 +144,11 @@ def _actor_frames(states: Sequence[FrameState], actor: str):
     if not present:
         raise ValueError(f"actor {actor!r} is in none of the {len(states)} frame states")
     if present[-1] - present[0] + 1 != len(present):
-        raise ValueError(f"actor {actor!r} is missing from some frame states between its first "
-                         f"({states[present[0]].frame}) and last ({states[present[-1]].frame}) "
-                         "frame: a BVH holds one contiguous take")
+        raise ValueError(
+            f"actor {actor!r} is missing from some frame states between its first "
+            f"({states[present[0]].frame}) and last ({states[present[-1]].frame}) "
+            "frame: a BVH holds one contiguous take"
+        )
     return [states[k].actors[actor] for k in present], states[present[0]].fps
 
 
@@ -170,8 +182,7 @@ def _channels(figure: Figure, world: np.ndarray, angles: np.ndarray):
     return world[:, figure.root, :3, 3], rot_channels
 
 
-def bvh_text(states: Sequence[FrameState], actor: str, figure: Figure,
-             units: str = "cm") -> str:
+def bvh_text(states: Sequence[FrameState], actor: str, figure: Figure, units: str = "cm") -> str:
     """The BVH file of one actor as a string (see the module docstring for the conventions).
 
     Raises
@@ -186,8 +197,10 @@ def bvh_text(states: Sequence[FrameState], actor: str, figure: Figure,
     states = list(states)
     actor_states, fps = _actor_frames(states, actor)
     if tuple(actor_states[0].limbs) != tuple(figure.names):
-        raise ValueError(f"actor {actor!r} has limbs {actor_states[0].limbs}, figure "
-                         f"{figure.name!r} has {figure.names}: pass the actor's own figure")
+        raise ValueError(
+            f"actor {actor!r} has limbs {actor_states[0].limbs}, figure "
+            f"{figure.name!r} has {figure.names}: pass the actor's own figure"
+        )
     world = np.stack([a.limb2world for a in actor_states])
     angles = np.stack([a.angles for a in actor_states])
     root_pos, rot_ch = _channels(figure, world, angles)
@@ -239,8 +252,9 @@ def bvh_text(states: Sequence[FrameState], actor: str, figure: Figure,
     return out.getvalue()
 
 
-def write_bvh(path: str | Path, states: Iterable[FrameState], actor: str, figure: Figure,
-              units: str = "cm") -> Path:
+def write_bvh(
+    path: str | Path, states: Iterable[FrameState], actor: str, figure: Figure, units: str = "cm"
+) -> Path:
     """Write one actor's motion as a BVH file, atomically.
 
     Parameters
@@ -267,8 +281,12 @@ def write_bvh(path: str | Path, states: Iterable[FrameState], actor: str, figure
     return write_bytes_atomic(Path(path), text.encode("ascii"))
 
 
-def write_bvh_dir(directory: str | Path, states: Iterable[FrameState],
-                  figures: Mapping[str, Figure], units: str = "cm") -> list[Path]:
+def write_bvh_dir(
+    directory: str | Path,
+    states: Iterable[FrameState],
+    figures: Mapping[str, Figure],
+    units: str = "cm",
+) -> list[Path]:
     """Write ``directory/ACTOR.bvh`` for every actor of the frame states.
 
     ``figures`` maps a figure name (:attr:`ActorState.figure`) to its :class:`Figure`.
@@ -286,8 +304,11 @@ def write_bvh_dir(directory: str | Path, states: Iterable[FrameState],
     paths = []
     for name, fig_name in actors.items():
         if fig_name not in figures:
-            raise KeyError(f"actor {name!r} uses figure {fig_name!r}, not in figures "
-                           f"({', '.join(figures) or 'none'})")
-        paths.append(write_bvh(Path(directory) / f"{name}.bvh", states, name, figures[fig_name],
-                               units))
+            raise KeyError(
+                f"actor {name!r} uses figure {fig_name!r}, not in figures "
+                f"({', '.join(figures) or 'none'})"
+            )
+        paths.append(
+            write_bvh(Path(directory) / f"{name}.bvh", states, name, figures[fig_name], units)
+        )
     return paths

@@ -13,8 +13,8 @@ object API on an Agg canvas, no pyplot state; see :mod:`bas.export.planmap`).
 from __future__ import annotations
 
 import difflib
+from collections.abc import Iterable, Sequence
 from pathlib import Path
-from typing import Iterable, Sequence
 
 import matplotlib
 import numpy as np
@@ -28,8 +28,16 @@ __all__ = ["write_curves", "spans_from_invocations"]
 
 _INK = (0.2, 0.2, 0.22)
 # Light, distinct fills for the skill bands (ColorBrewer Pastel1, a little lighter).
-_SPAN_FILLS = ("#fbd5d0", "#cfe0ee", "#d6ecd2", "#e3d5ea", "#fde3c5", "#fdfdd0", "#e8dccf",
-               "#fbe0ef")
+_SPAN_FILLS = (
+    "#fbd5d0",
+    "#cfe0ee",
+    "#d6ecd2",
+    "#e3d5ea",
+    "#fde3c5",
+    "#fdfdd0",
+    "#e8dccf",
+    "#fbe0ef",
+)
 
 
 def spans_from_invocations(invocations) -> list[tuple[str, int, int]]:
@@ -52,9 +60,15 @@ def _parse_dofs(dofs: Sequence[str], limbs: Sequence[str]) -> list[tuple[str, in
     return out
 
 
-def write_curves(path: str | Path, states: Iterable[FrameState], actor: str,
-                 dofs: Sequence[str], spans: Sequence[tuple[str, int, int]] = (),
-                 size_px: tuple[int, int] = (900, 450), title: str | None = None) -> Path:
+def write_curves(
+    path: str | Path,
+    states: Iterable[FrameState],
+    actor: str,
+    dofs: Sequence[str],
+    spans: Sequence[tuple[str, int, int]] = (),
+    size_px: tuple[int, int] = (900, 450),
+    title: str | None = None,
+) -> Path:
     """Plot DOF angles of ``actor`` over the frames to a PNG or SVG.
 
     Parameters
@@ -117,9 +131,19 @@ def write_curves(path: str | Path, states: Iterable[FrameState], actor: str,
         ax.axvline(a, color=(0.6, 0.6, 0.6), lw=0.6, zorder=0.5)
         # the label at the middle of the visible part of the span
         mid = (max(a, lo) + min(b, hi)) / 2 if b >= lo and a <= hi else (a + b) / 2
-        ax.text(mid, 0.985 - 0.06 * row, name, transform=band, ha="center", va="top",
-                fontsize=8, color=_INK, clip_on=True, zorder=3,
-                bbox=dict(boxstyle="round,pad=0.15", fc="white", ec="none", alpha=0.6))
+        ax.text(
+            mid,
+            0.985 - 0.06 * row,
+            name,
+            transform=band,
+            ha="center",
+            va="top",
+            fontsize=8,
+            color=_INK,
+            clip_on=True,
+            zorder=3,
+            bbox=dict(boxstyle="round,pad=0.15", fc="white", ec="none", alpha=0.6),
+        )
     cmap = matplotlib.colormaps["tab10"]
     for j, (label, _, _) in enumerate(chosen):
         ax.plot(frames, angles[:, j], lw=1.8, color=cmap(j % 10), label=label, zorder=2)
@@ -140,8 +164,10 @@ def write_curves(path: str | Path, states: Iterable[FrameState], actor: str,
     sec = ax.secondary_xaxis("top", functions=(lambda f: f / fps, lambda t: t * fps))
     sec.set_xlabel("time (s)", fontsize=8, color=_INK)
     sec.tick_params(labelsize=7, colors=_INK)
-    ax.set_title(title if title is not None else f"{actor}: DOF angles", fontsize=10,
-                 color=_INK, loc="left")
-    ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0), frameon=False,
-              borderaxespad=0.0)
+    ax.set_title(
+        title if title is not None else f"{actor}: DOF angles", fontsize=10, color=_INK, loc="left"
+    )
+    ax.legend(
+        fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0), frameon=False, borderaxespad=0.0
+    )
     return save_figure(fig, path)

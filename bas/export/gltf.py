@@ -29,16 +29,16 @@ The file is written atomically: a hidden ``.NAME.partial`` in the same folder re
 
 from __future__ import annotations
 
+from collections.abc import Iterable, Mapping, Sequence
 from pathlib import Path
-from typing import Iterable, Mapping, Sequence
 
 import numpy as np
 import pygltflib as g
 
+from bas.export._atomic import write_bytes_atomic
 from bas.figure import Figure
 from bas.geometry import rigid_inverses
 from bas.render._meshes import Tris, floor_rect, prop_tris, rect_tris, segment_boxes
-from bas.export._atomic import write_bytes_atomic
 from bas.state import FrameState
 
 __all__ = ["write_glb", "glb_bytes", "quaternions_from_matrices"]
@@ -55,17 +55,26 @@ def quaternions_from_matrices(r: np.ndarray) -> np.ndarray:
     r = np.asarray(r, dtype=float)
     m = lambda i, j: r[..., i, j]  # noqa: E731
     # Shepperd's method: divide by the largest of 4w^2, 4x^2, 4y^2, 4z^2 (always >= 1).
-    t = np.stack([1 + m(0, 0) + m(1, 1) + m(2, 2), 1 + m(0, 0) - m(1, 1) - m(2, 2),
-                  1 - m(0, 0) + m(1, 1) - m(2, 2), 1 - m(0, 0) - m(1, 1) + m(2, 2)], axis=-1)
+    t = np.stack(
+        [
+            1 + m(0, 0) + m(1, 1) + m(2, 2),
+            1 + m(0, 0) - m(1, 1) - m(2, 2),
+            1 - m(0, 0) + m(1, 1) - m(2, 2),
+            1 - m(0, 0) - m(1, 1) + m(2, 2),
+        ],
+        axis=-1,
+    )
     k = np.argmax(t, axis=-1)
     s = 0.5 / np.sqrt(np.take_along_axis(t, k[..., None], -1)[..., 0])
     d21, d02, d10 = m(2, 1) - m(1, 2), m(0, 2) - m(2, 0), m(1, 0) - m(0, 1)
     s21, s02, s10 = m(2, 1) + m(1, 2), m(0, 2) + m(2, 0), m(1, 0) + m(0, 1)
     big = 0.25 / s
-    cases = [np.stack([d21 * s, d02 * s, d10 * s, big], -1),   # w largest
-             np.stack([big, s10 * s, s02 * s, d21 * s], -1),   # x largest
-             np.stack([s10 * s, big, s21 * s, d02 * s], -1),   # y largest
-             np.stack([s02 * s, s21 * s, big, d10 * s], -1)]   # z largest
+    cases = [
+        np.stack([d21 * s, d02 * s, d10 * s, big], -1),  # w largest
+        np.stack([big, s10 * s, s02 * s, d21 * s], -1),  # x largest
+        np.stack([s10 * s, big, s21 * s, d02 * s], -1),  # y largest
+        np.stack([s02 * s, s21 * s, big, d10 * s], -1),
+    ]  # z largest
     q = np.choose(k[..., None], cases)
     q = q / np.linalg.norm(q, axis=-1, keepdims=True)
     return np.where(q[..., 3:4] < 0, -q, q)
@@ -88,12 +97,16 @@ class _Blob:
         self.parts: list[bytes] = []
         self.size = 0
 
-    def add(self, data: np.ndarray, kind: str, target: int | None = None,
-            minmax: bool = False) -> int:
+    def add(
+        self, data: np.ndarray, kind: str, target: int | None = None, minmax: bool = False
+    ) -> int:
         data = np.ascontiguousarray(data)
-        component = {np.dtype(np.float32): g.FLOAT, np.dtype(np.uint16): g.UNSIGNED_SHORT,
-                     np.dtype(np.uint32): g.UNSIGNED_INT,
-                     np.dtype(np.uint8): g.UNSIGNED_BYTE}[data.dtype]
+        component = {
+            np.dtype(np.float32): g.FLOAT,
+            np.dtype(np.uint16): g.UNSIGNED_SHORT,
+            np.dtype(np.uint32): g.UNSIGNED_INT,
+            np.dtype(np.uint8): g.UNSIGNED_BYTE,
+        }[data.dtype]
         raw = data.tobytes()
         view = g.BufferView(buffer=0, byteOffset=self.size, byteLength=len(raw), target=target)
         self.parts.append(raw + b"\0" * (-len(raw) % 4))
@@ -101,8 +114,13 @@ class _Blob:
         self.gltf.bufferViews.append(view)
         count = data.shape[0]
         flat = data.reshape(count, -1)
-        acc = g.Accessor(bufferView=len(self.gltf.bufferViews) - 1, byteOffset=0,
-                         componentType=component, count=count, type=kind)
+        acc = g.Accessor(
+            bufferView=len(self.gltf.bufferViews) - 1,
+            byteOffset=0,
+            componentType=component,
+            count=count,
+            type=kind,
+        )
         if minmax:
             acc.min = [v.item() for v in flat.min(axis=0)]
             acc.max = [v.item() for v in flat.max(axis=0)]
@@ -118,8 +136,11 @@ def _fill_absent(world: np.ndarray, present: np.ndarray) -> np.ndarray:
     idx = np.flatnonzero(present)
     nearest = idx[np.clip(np.searchsorted(idx, np.arange(len(present))), 0, len(idx) - 1)]
     before = idx[np.clip(np.searchsorted(idx, np.arange(len(present))) - 1, 0, len(idx) - 1)]
-    use = np.where(np.abs(before - np.arange(len(present))) <
-                   np.abs(nearest - np.arange(len(present))), before, nearest)
+    use = np.where(
+        np.abs(before - np.arange(len(present))) < np.abs(nearest - np.arange(len(present))),
+        before,
+        nearest,
+    )
     return world[use]
 
 
@@ -134,8 +155,7 @@ def _rest_pose(figure: Figure) -> np.ndarray:
 
 
 def _trs(m: np.ndarray) -> tuple[list[float], list[float]]:
-    return ([float(v) for v in m[:3, 3]],
-            [float(v) for v in quaternions_from_matrices(m[:3, :3])])
+    return ([float(v) for v in m[:3, 3]], [float(v) for v in quaternions_from_matrices(m[:3, :3])])
 
 
 def glb_bytes(states: Sequence[FrameState], figures: Mapping[str, Figure]) -> bytes:
@@ -172,37 +192,53 @@ def glb_bytes(states: Sequence[FrameState], figures: Mapping[str, Figure]) -> by
 
     def material(name: str, colour) -> int:
         rgba = [float(c) for c in colour][:3] + [1.0]
-        gltf.materials.append(g.Material(
-            name=name, pbrMetallicRoughness=g.PbrMetallicRoughness(
-                baseColorFactor=rgba, metallicFactor=0.0, roughnessFactor=0.8)))
+        gltf.materials.append(
+            g.Material(
+                name=name,
+                pbrMetallicRoughness=g.PbrMetallicRoughness(
+                    baseColorFactor=rgba, metallicFactor=0.0, roughnessFactor=0.8
+                ),
+            )
+        )
         return len(gltf.materials) - 1
 
     def mesh(name: str, tris: Tris, mat: int, joints=None, weights=None) -> int:
         pos = np.asarray(tris.positions, dtype=np.float32)
         nrm = np.asarray(tris.normals, dtype=np.float64)
         nrm = (nrm / np.linalg.norm(nrm, axis=1, keepdims=True)).astype(np.float32)
-        attrs = g.Attributes(POSITION=blob.add(pos, g.VEC3, g.ARRAY_BUFFER, minmax=True),
-                             NORMAL=blob.add(nrm, g.VEC3, g.ARRAY_BUFFER))
+        attrs = g.Attributes(
+            POSITION=blob.add(pos, g.VEC3, g.ARRAY_BUFFER, minmax=True),
+            NORMAL=blob.add(nrm, g.VEC3, g.ARRAY_BUFFER),
+        )
         if joints is not None:
             attrs.JOINTS_0 = blob.add(joints, g.VEC4, g.ARRAY_BUFFER)
             attrs.WEIGHTS_0 = blob.add(weights, g.VEC4, g.ARRAY_BUFFER)
         idx = np.asarray(tris.indices).reshape(-1)
         idx = idx.astype(np.uint16 if len(pos) < 65535 else np.uint32)
-        prim = g.Primitive(attributes=attrs, mode=g.TRIANGLES, material=mat,
-                           indices=blob.add(idx[:, None], g.SCALAR, g.ELEMENT_ARRAY_BUFFER))
+        prim = g.Primitive(
+            attributes=attrs,
+            mode=g.TRIANGLES,
+            material=mat,
+            indices=blob.add(idx[:, None], g.SCALAR, g.ELEMENT_ARRAY_BUFFER),
+        )
         gltf.meshes.append(g.Mesh(name=name, primitives=[prim]))
         return len(gltf.meshes) - 1
 
-    def channel(target: int, path: str, values: np.ndarray, kind: str,
-                interpolation: str = g.ANIM_LINEAR) -> None:
+    def channel(
+        target: int, path: str, values: np.ndarray, kind: str, interpolation: str = g.ANIM_LINEAR
+    ) -> None:
         if not t_acc:
             t_acc.append(blob.add(times[:, None], g.SCALAR, minmax=True))
         out = blob.add(values.astype(np.float32), kind)
-        anim.samplers.append(g.AnimationSampler(input=t_acc[0], output=out,
-                                                interpolation=interpolation))
-        anim.channels.append(g.AnimationChannel(
-            sampler=len(anim.samplers) - 1,
-            target=g.AnimationChannelTarget(node=target, path=path)))
+        anim.samplers.append(
+            g.AnimationSampler(input=t_acc[0], output=out, interpolation=interpolation)
+        )
+        anim.channels.append(
+            g.AnimationChannel(
+                sampler=len(anim.samplers) - 1,
+                target=g.AnimationChannelTarget(node=target, path=path),
+            )
+        )
 
     def visibility(target: int, present: np.ndarray) -> None:
         if not present.all():
@@ -217,12 +253,15 @@ def glb_bytes(states: Sequence[FrameState], figures: Mapping[str, Figure]) -> by
     xs, zs = [], []
     for name, first in actors.items():
         if first.figure not in figures:
-            raise KeyError(f"actor {name!r} uses figure {first.figure!r}, not in figures "
-                           f"({', '.join(figures) or 'none'})")
+            raise KeyError(
+                f"actor {name!r} uses figure {first.figure!r}, not in figures "
+                f"({', '.join(figures) or 'none'})"
+            )
         fig = figures[first.figure]
         if tuple(first.limbs) != tuple(fig.names):
-            raise ValueError(f"actor {name!r} has limbs {first.limbs}, figure {fig.name!r} has "
-                             f"{fig.names}")
+            raise ValueError(
+                f"actor {name!r} has limbs {first.limbs}, figure {fig.name!r} has {fig.names}"
+            )
         L = len(fig.limbs)
         present = np.array([name in s.actors for s in states])
         world = np.zeros((F, L, 4, 4))
@@ -245,8 +284,9 @@ def glb_bytes(states: Sequence[FrameState], figures: Mapping[str, Figure]) -> by
         joint_nodes = []
         for i, limb in enumerate(fig.limbs):
             t, r = _trs(local[0, i])
-            joint_nodes.append(node(name=f"{name}/{limb.name}", translation=t, rotation=r,
-                                    children=[]))
+            joint_nodes.append(
+                node(name=f"{name}/{limb.name}", translation=t, rotation=r, children=[])
+            )
             if limb.parent < 0:
                 gltf.nodes[group].children.append(joint_nodes[-1])
             else:
@@ -263,9 +303,12 @@ def glb_bytes(states: Sequence[FrameState], figures: Mapping[str, Figure]) -> by
         start, end = rest[:, :3, 3], rest[:, :3, 3] + fig.tips
         keep = np.flatnonzero((widths > 0) & (np.linalg.norm(fig.tips, axis=1) > 1e-9))
         ibm = rigid_inverses(rest).astype(np.float32)
-        skin = g.Skin(name=name, joints=joint_nodes, skeleton=joint_nodes[fig.root],
-                      inverseBindMatrices=blob.add(
-                          np.swapaxes(ibm, 1, 2).reshape(L, 16), g.MAT4))  # column-major
+        skin = g.Skin(
+            name=name,
+            joints=joint_nodes,
+            skeleton=joint_nodes[fig.root],
+            inverseBindMatrices=blob.add(np.swapaxes(ibm, 1, 2).reshape(L, 16), g.MAT4),
+        )  # column-major
         gltf.skins.append(skin)
         if keep.size:
             boxes = segment_boxes(start[keep], end[keep], widths[keep], rest[keep])
@@ -298,8 +341,7 @@ def glb_bytes(states: Sequence[FrameState], figures: Mapping[str, Figure]) -> by
         roots.append(n)
         if np.abs(world - world[0]).max() > 1e-9:
             channel(n, "translation", world[:, :3, 3], g.VEC3)
-            channel(n, "rotation", _continuous(quaternions_from_matrices(world[:, :3, :3])),
-                    g.VEC4)
+            channel(n, "rotation", _continuous(quaternions_from_matrices(world[:, :3, :3])), g.VEC4)
         visibility(n, present)
 
     # -- floor and areas ------------------------------------------------------------------
@@ -311,12 +353,18 @@ def glb_bytes(states: Sequence[FrameState], figures: Mapping[str, Figure]) -> by
     if xs:
         x0, x1 = min(x0, np.floor(min(xs) - 1.0)), max(x1, np.ceil(max(xs) + 1.0))
         z0, z1 = min(z0, np.floor(min(zs) - 1.0)), max(z1, np.ceil(max(zs) + 1.0))
-    floor_mesh = mesh("floor", rect_tris((x0, z0, x1, z1), 0.0),
-                      material("floor", _FLOOR_COLOUR))
-    area_nodes = [node(name=f"area:{a.name}",
-                       mesh=mesh(f"area:{a.name}", rect_tris(a.rect, _AREA_LIFT_M),
-                                 material(f"area:{a.name}", a.colour)))
-                  for a in areas.values()]
+    floor_mesh = mesh("floor", rect_tris((x0, z0, x1, z1), 0.0), material("floor", _FLOOR_COLOUR))
+    area_nodes = [
+        node(
+            name=f"area:{a.name}",
+            mesh=mesh(
+                f"area:{a.name}",
+                rect_tris(a.rect, _AREA_LIFT_M),
+                material(f"area:{a.name}", a.colour),
+            ),
+        )
+        for a in areas.values()
+    ]
     roots.append(node(name="floor", mesh=floor_mesh, children=area_nodes or None))
 
     gltf.scenes.append(g.Scene(name="bas", nodes=roots))
@@ -328,8 +376,9 @@ def glb_bytes(states: Sequence[FrameState], figures: Mapping[str, Figure]) -> by
     return b"".join(gltf.save_to_bytes())
 
 
-def write_glb(path: str | Path, states: Iterable[FrameState],
-              figures: Mapping[str, Figure]) -> Path:
+def write_glb(
+    path: str | Path, states: Iterable[FrameState], figures: Mapping[str, Figure]
+) -> Path:
     """Write the scene of ``states`` as one binary glTF 2.0 file, atomically.
 
     Parameters

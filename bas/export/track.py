@@ -17,8 +17,8 @@ from __future__ import annotations
 
 import io
 import zipfile
+from collections.abc import Iterable
 from pathlib import Path
-from typing import Iterable
 
 import numpy as np
 
@@ -49,8 +49,10 @@ class PoseTrack:
     def arrays(self) -> dict[str, np.ndarray]:
         """The track as the mapping of arrays written to the file."""
         F = len(self.frames)
-        out: dict[str, np.ndarray] = {"fps": np.array(self.fps, dtype=np.int64),
-                                      "frames": np.array(self.frames, dtype=np.int64)}
+        out: dict[str, np.ndarray] = {
+            "fps": np.array(self.fps, dtype=np.int64),
+            "frames": np.array(self.frames, dtype=np.int64),
+        }
         for name, rec in self._actors.items():
             L = len(rec["limbs"])
             world = np.full((F, L, 4, 4), np.nan)

@@ -6,7 +6,7 @@ This module reads YAML (the simulation core itself needs numpy only and takes a
 
 from __future__ import annotations
 
-from functools import lru_cache
+from functools import cache
 from pathlib import Path
 
 import yaml
@@ -42,7 +42,7 @@ def builtin_names() -> list[str]:
     return sorted(p.stem for p in FIGURE_DIR.glob("*.yaml"))
 
 
-@lru_cache(maxsize=None)
+@cache
 def builtin_figure(name: str = "human") -> Figure:
     """One of the shipped figures, loaded once per process."""
     path = FIGURE_DIR / f"{name}.yaml"

@@ -5,7 +5,6 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Union
 
 #: Penetration (m) below which a point counts as outside an obstacle.
 TOLERANCE_M = 1e-9
@@ -55,7 +54,7 @@ class Circle:
             raise ValueError(f"Circle.radius must be a finite number > 0 m, got {self.radius!r}")
         object.__setattr__(self, "radius", r)
 
-    def grown(self, margin: float) -> "Circle":
+    def grown(self, margin: float) -> Circle:
         """This circle grown by ``margin`` metres (>= 0): the walker's radius."""
         return Circle(self.center, self.radius + _margin(margin), self.name)
 
@@ -104,7 +103,7 @@ class Rect:
             raise ValueError(f"Rect.angle_deg must be finite, got {self.angle_deg!r}")
         object.__setattr__(self, "angle_deg", a)
 
-    def grown(self, margin: float) -> "Rect":
+    def grown(self, margin: float) -> Rect:
         """This rectangle with both half sizes grown by ``margin`` metres (>= 0).
 
         The corners stay square, so the grown rectangle contains the true Minkowski sum (which
@@ -147,7 +146,7 @@ class Rect:
         return not segment_is_free(a, b, (self,))
 
 
-Obstacle = Union[Circle, Rect]
+Obstacle = Circle | Rect
 
 
 def _margin(margin: float, what: str = "margin") -> float:

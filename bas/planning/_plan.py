@@ -3,13 +3,18 @@
 
 from __future__ import annotations
 
+from collections.abc import Iterable
 from dataclasses import dataclass
-from typing import Iterable
 
 import numpy as np
 
-from bas.planning._obstacles import Circle  # noqa: F401  (the example of plan_path uses it)
-from bas.planning._obstacles import Obstacle, _fmt, _margin, _point
+from bas.planning._obstacles import (
+    Circle,  # noqa: F401  (the example of plan_path uses it)
+    Obstacle,
+    _fmt,
+    _margin,
+    _point,
+)
 from bas.planning._scene import _Scene
 from bas.planning._search import _depth_schedule, _Search, _shortcut
 

@@ -4,7 +4,7 @@ against all obstacles, packed once per plan in a :class:`_Scene`."""
 from __future__ import annotations
 
 import math
-from typing import Sequence
+from collections.abc import Sequence
 
 import numpy as np
 

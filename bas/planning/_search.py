@@ -174,7 +174,7 @@ def _rect_rays(ob: Rect, a, b, axis: int):
             dist = math.hypot(ox, oz)
             off_line = abs((cx + ox - a[0]) * nx + (cz + oz - a[1]) * nz)
             ray = (cx, cz, ox / dist, oz / dist, dist)
-            ((near if (su, sw)[axis] == side else far)).append((off_line, ray))
+            (near if (su, sw)[axis] == side else far).append((off_line, ray))
     near.sort()
     far.sort()
     return [r for _, r in near] + [r for _, r in far]

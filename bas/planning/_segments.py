@@ -3,7 +3,7 @@ length of a polyline."""
 
 from __future__ import annotations
 
-from typing import Iterable
+from collections.abc import Iterable
 
 import numpy as np
 

@@ -35,8 +35,23 @@ Z). A limb's frame has its origin at its proximal joint. This module needs numpy
 
 from bas.reach._align import hand_angles_aligning, solve_reach
 from bas.reach._batch import solve_reach_batch
-from bas.reach._chain import (ArmChain, ReachBatch, ReachSolution, UnreachableGoal, arm_dofs,
-                              arm_forward)
+from bas.reach._chain import (
+    ArmChain,
+    ReachBatch,
+    ReachSolution,
+    UnreachableGoal,
+    arm_dofs,
+    arm_forward,
+)
 
-__all__ = ["UnreachableGoal", "ArmChain", "ReachSolution", "ReachBatch", "solve_reach",
-           "solve_reach_batch", "arm_forward", "hand_angles_aligning", "arm_dofs"]
+__all__ = [
+    "UnreachableGoal",
+    "ArmChain",
+    "ReachSolution",
+    "ReachBatch",
+    "solve_reach",
+    "solve_reach_batch",
+    "arm_forward",
+    "hand_angles_aligning",
+    "arm_dofs",
+]

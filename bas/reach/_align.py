@@ -9,8 +9,15 @@ from bas.figure import Figure
 from bas.geometry import rotations3_x, rotations3_z, turn_vectors
 from bas.reach._batch import solve_reach_batch
 from bas.reach._chain import ArmChain, ReachSolution, _joint2world, arm_forward
-from bas.reach._solve import (_HAND_GRIDS, _LIMIT_TOL_DEG, _X_STEP_DEG, _candidates,
-                              _into_limits, _trig_roots, _x_candidates)
+from bas.reach._solve import (
+    _HAND_GRIDS,
+    _LIMIT_TOL_DEG,
+    _X_STEP_DEG,
+    _candidates,
+    _into_limits,
+    _trig_roots,
+    _x_candidates,
+)
 
 
 def hand_angles_aligning(chain: ArmChain, biceps2world: np.ndarray, axis_hand, axis_world):
@@ -26,8 +33,7 @@ def hand_angles_aligning(chain: ArmChain, biceps2world: np.ndarray, axis_hand, a
     """
     u = np.asarray(axis_hand, dtype=float)
     u = u / np.linalg.norm(u)
-    v = biceps2world[:3, :3].T @ (np.asarray(axis_world, dtype=float)
-                                  / np.linalg.norm(axis_world))
+    v = biceps2world[:3, :3].T @ (np.asarray(axis_world, dtype=float) / np.linalg.norm(axis_world))
     roots, real = _trig_roots(np.array(v[2]), np.array(-v[1]), np.array(u[2]))
     cands = list(roots) if real.all() else [np.arctan2(-v[1], v[2])]
     lim = chain.limits[4:6]
@@ -44,9 +50,19 @@ def hand_angles_aligning(chain: ArmChain, biceps2world: np.ndarray, axis_hand, a
     return best, best_err
 
 
-def solve_reach(figure: Figure, parent2world: np.ndarray, goal_world, side: str = "r",
-                current_angles=None, *, tool=None, align=None, wing_max_deg: float = 45.0,
-                hand: str = "free", align_iterations: int = 8) -> ReachSolution:
+def solve_reach(
+    figure: Figure,
+    parent2world: np.ndarray,
+    goal_world,
+    side: str = "r",
+    current_angles=None,
+    *,
+    tool=None,
+    align=None,
+    wing_max_deg: float = 45.0,
+    hand: str = "free",
+    align_iterations: int = 8,
+) -> ReachSolution:
     """Put the hand's tip (or ``tool``) of one arm on a goal point (seed 4.3.6, i to vii).
 
     Parameters
@@ -79,8 +95,9 @@ def solve_reach(figure: Figure, parent2world: np.ndarray, goal_world, side: str 
     chain = ArmChain.from_figure(figure, side)
     p2w = np.asarray(parent2world, dtype=float)
     goal = np.asarray(goal_world, dtype=float).reshape(1, 3)
-    batch = solve_reach_batch(figure, p2w, goal, side, current_angles, tool=tool,
-                              wing_max_deg=wing_max_deg, hand=hand)
+    batch = solve_reach_batch(
+        figure, p2w, goal, side, current_angles, tool=tool, wing_max_deg=wing_max_deg, hand=hand
+    )
     sol = batch.solution(0)
     if align is None or not sol.ok:
         return sol
@@ -92,8 +109,9 @@ def solve_reach(figure: Figure, parent2world: np.ndarray, goal_world, side: str 
     if hand == "free":
         cand = _best_aligned(chain, p2w, goal[0], tool, axis_hand, axis_world, vec)
         if cand is not None:
-            b = solve_reach_batch(figure, p2w, goal, side, cand, tool=tool, hand="keep",
-                                  wing_max_deg=180.0)
+            b = solve_reach_batch(
+                figure, p2w, goal, side, cand, tool=tool, hand="keep", wing_max_deg=180.0
+            )
             if b.ok[0]:
                 err = _align_error(chain, p2w, b.angles[0], axis_hand, axis_world)
                 if err < best_err:
@@ -106,8 +124,9 @@ def solve_reach(figure: Figure, parent2world: np.ndarray, goal_world, side: str 
         for frac in (1.0, 0.5, 0.25, 0.125):
             cur = vec.copy()
             cur[4:6] = vec[4:6] + frac * (h - vec[4:6])
-            b = solve_reach_batch(figure, p2w, goal, side, cur, tool=tool, hand="keep",
-                                  wing_max_deg=180.0)
+            b = solve_reach_batch(
+                figure, p2w, goal, side, cur, tool=tool, hand="keep", wing_max_deg=180.0
+            )
             if not b.ok[0]:
                 continue
             err = _align_error(chain, p2w, b.angles[0], axis_hand, axis_world)
@@ -117,8 +136,15 @@ def solve_reach(figure: Figure, parent2world: np.ndarray, goal_world, side: str 
                 break
         if not moved or best_err < 1e-6:
             break
-    return ReachSolution(best.ok, best.angles, best.reason, best.tip_error_m, best.elbow_world,
-                         best.tip_world, float(best_err))
+    return ReachSolution(
+        best.ok,
+        best.angles,
+        best.reason,
+        best.tip_error_m,
+        best.elbow_world,
+        best.tip_world,
+        float(best_err),
+    )
 
 
 def _align_error(chain, p2w, vec, axis_hand, axis_world) -> float:

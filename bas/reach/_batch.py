@@ -6,8 +6,15 @@ import numpy as np
 
 from bas.figure import Figure
 from bas.reach._chain import ArmChain, ReachBatch, _joint2world, _tip_forward
-from bas.reach._solve import (_HAND_GRIDS, _X_STEP_DEG, _as_current, _into_limits, _refine,
-                              _select, _x_candidates)
+from bas.reach._solve import (
+    _HAND_GRIDS,
+    _X_STEP_DEG,
+    _as_current,
+    _into_limits,
+    _refine,
+    _select,
+    _x_candidates,
+)
 
 _REFINE_SEEDS = 8
 _X_CHUNK = 6  # wing candidates evaluated together, at least
@@ -15,11 +22,19 @@ _X_AMORTISE = 20_000  # ... or enough for about this many candidates at once
 _CHUNK = 200_000  # candidates evaluated at once (each carries ~20 float64 temporaries)
 
 
-def solve_reach_batch(figure: Figure, parent2world: np.ndarray, goals_world: np.ndarray,
-                      side: str = "r", current_angles=None, *, tool=None,
-                      wing_max_deg: float = 45.0, hand: str = "free",
-                      hand_angles: np.ndarray | None = None,
-                      x_step_deg: float = _X_STEP_DEG) -> ReachBatch:
+def solve_reach_batch(
+    figure: Figure,
+    parent2world: np.ndarray,
+    goals_world: np.ndarray,
+    side: str = "r",
+    current_angles=None,
+    *,
+    tool=None,
+    wing_max_deg: float = 45.0,
+    hand: str = "free",
+    hand_angles: np.ndarray | None = None,
+    x_step_deg: float = _X_STEP_DEG,
+) -> ReachBatch:
     """Solve the arm reach for N goals at once (vectorised :func:`solve_reach`).
 
     Parameters
@@ -73,11 +88,13 @@ def solve_reach_batch(figure: Figure, parent2world: np.ndarray, goals_world: np.
     abd = chain.abduction_sign * np.clip(cur[:, 0], *lim[0])
     x_pref = chain.abduction_sign * np.minimum(abd, wing_max_deg)
     x_pref = np.clip(x_pref, *lim[0])
-    h_cur = cur[:, 4:6] if hand_angles is None else \
-        np.broadcast_to(np.asarray(hand_angles, dtype=float), (n, 2))
+    h_cur = (
+        cur[:, 4:6]
+        if hand_angles is None
+        else np.broadcast_to(np.asarray(hand_angles, dtype=float), (n, 2))
+    )
     h_cur = np.clip(h_cur, lim[4:6, 0], lim[4:6, 1])
-    first_hands = h_cur[:, None] if hand == "keep" else \
-        np.stack([h_cur, np.zeros_like(h_cur)], 1)
+    first_hands = h_cur[:, None] if hand == "keep" else np.stack([h_cur, np.zeros_like(h_cur)], 1)
     ry = rj[:, 1, :]
 
     # i. reachability against the workspace (the stretched arm, the most folded one).
@@ -88,6 +105,7 @@ def solve_reach_batch(figure: Figure, parent2world: np.ndarray, goals_world: np.
     least_excess = np.full(n, np.inf)
     least_angles = np.full((n, 6), np.nan)
     pending = np.flatnonzero(~beyond)
+
     # ii-vii with the preferred wing and hand; then other wings (nearest first); then other
     # hand angles; then a search between the grid points.
     def stages():
@@ -99,26 +117,25 @@ def solve_reach_batch(figure: Figure, parent2world: np.ndarray, goals_world: np.
                 yield xs, np.concatenate([first_hands, np.broadcast_to(hg, (n,) + hg.shape)], 1)
 
     last = None
-    for xa, hands in (stages() if pending.size else ()):
+    for xa, hands in stages() if pending.size else ():
         last = xa, hands
         # The wings in order of preference, a few at a time: the nearest wing that reaches
         # wins, so the farther ones need not be computed. And about _CHUNK candidates at once.
         # (enough wings at once to amortise numpy's per-call cost when few goals are left)
         x_chunk = max(_X_CHUNK, -(-_X_AMORTISE // (4 * hands.shape[1] * pending.size)))
         for x0 in range(0, xa.shape[1], x_chunk):
-            xc = xa[:, x0:x0 + x_chunk]
+            xc = xa[:, x0 : x0 + x_chunk]
             per_goal = 4 * xc.shape[1] * hands.shape[1]
             size = max(1, _CHUNK // per_goal)
             solved = np.zeros(pending.size, dtype=bool)
             for k in range(0, pending.size, size):
-                idx = pending[k:k + size]
-                out, found, lex, lang = _select(chain, g[idx], xc[idx], hands[idx], tool,
-                                                ry[idx])
+                idx = pending[k : k + size]
+                out, found, lex, lang = _select(chain, g[idx], xc[idx], hands[idx], tool, ry[idx])
                 angles[idx[found]] = out[found]
                 better = lex < least_excess[idx]
                 least_excess[idx[better]] = lex[better]
                 least_angles[idx[better]] = lang[better]
-                solved[k:k + size] = found
+                solved[k : k + size] = found
             pending = pending[~solved]
             if pending.size == 0:
                 break
@@ -129,12 +146,20 @@ def solve_reach_batch(figure: Figure, parent2world: np.ndarray, goals_world: np.
         # Start from the few least-violating configurations of the last grid.
         k = _REFINE_SEEDS
         xa, hands = last
-        _, _, lex, lang = _select(chain, g[pending], xa[pending], hands[pending], tool,
-                                  ry[pending], seeds=k)
+        _, _, lex, lang = _select(
+            chain, g[pending], xa[pending], hands[pending], tool, ry[pending], seeds=k
+        )
         k = lex.shape[1]
         rep = np.repeat(pending, k)
-        out, found = _refine(chain, g[rep], tool, ry[rep], lang.reshape(-1, 6)[:, [0, 4, 5]],
-                             lex.reshape(-1).copy(), (x_step_deg / 2, 2.5, 5.0))
+        out, found = _refine(
+            chain,
+            g[rep],
+            tool,
+            ry[rep],
+            lang.reshape(-1, 6)[:, [0, 4, 5]],
+            lex.reshape(-1).copy(),
+            (x_step_deg / 2, 2.5, 5.0),
+        )
         for j in np.flatnonzero(found)[::-1]:  # the best seed wins: write it last
             angles[rep[j]] = out[j]
 
@@ -146,19 +171,32 @@ def solve_reach_batch(figure: Figure, parent2world: np.ndarray, goals_world: np.
     names = [f"{l} {a}" for l, a in chain.dofs]
     for i in np.flatnonzero(~ok):
         if beyond[i]:
-            reasons[i] = (f"unreachable: the goal is {dist[i]:.3f} m from the {chain.side}_arm "
-                          f"joint, beyond the fully stretched arm ({reach:.3f} m)")
+            reasons[i] = (
+                f"unreachable: the goal is {dist[i]:.3f} m from the {chain.side}_arm "
+                f"joint, beyond the fully stretched arm ({reach:.3f} m)"
+            )
         elif not np.isfinite(least_excess[i]):
-            reasons[i] = (f"unreachable: the goal is {dist[i]:.3f} m from the {chain.side}_arm "
-                          "joint, too close for the elbow to fold that far within its limits")
+            reasons[i] = (
+                f"unreachable: the goal is {dist[i]:.3f} m from the {chain.side}_arm "
+                "joint, too close for the elbow to fold that far within its limits"
+            )
         elif not np.isnan(angles[i, 0]):
             reasons[i] = f"internal error: tool point {err[i]:.2e} m off the goal"
         else:
             la = least_angles[i]
             _, exc = _into_limits(la, lim[:, 0], lim[:, 1])
             k = int(np.argmax(exc))
-            reasons[i] = (f"unreachable within the joint limits: the closest configuration "
-                          f"needs {names[k]} = {la[k]:.1f} deg, outside "
-                          f"[{lim[k, 0]:g}, {lim[k, 1]:g}]")
-    return ReachBatch(ok, angles, err, tuple(reasons), np.where(ok[:, None], fk["elbow"], np.nan),
-                      np.where(ok[:, None], fk["tip"], np.nan), chain.dofs)
+            reasons[i] = (
+                f"unreachable within the joint limits: the closest configuration "
+                f"needs {names[k]} = {la[k]:.1f} deg, outside "
+                f"[{lim[k, 0]:g}, {lim[k, 1]:g}]"
+            )
+    return ReachBatch(
+        ok,
+        angles,
+        err,
+        tuple(reasons),
+        np.where(ok[:, None], fk["elbow"], np.nan),
+        np.where(ok[:, None], fk["tip"], np.nan),
+        chain.dofs,
+    )

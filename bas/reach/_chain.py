@@ -12,7 +12,7 @@ import numpy as np
 from bas.figure import Figure
 from bas.geometry import rotations3_x, rotations3_y, rotations3_z
 
-_CHAINS: "weakref.WeakKeyDictionary[Figure, dict]" = weakref.WeakKeyDictionary()
+_CHAINS: weakref.WeakKeyDictionary[Figure, dict] = weakref.WeakKeyDictionary()
 
 
 class UnreachableGoal(ValueError):
@@ -23,8 +23,14 @@ class UnreachableGoal(ValueError):
 def arm_dofs(side: str) -> tuple[tuple[str, str], ...]:
     """The six DOFs of one arm in solution order: ``(limb, axis)`` pairs."""
     s = _side(side)
-    return ((f"{s}_arm", "X"), (f"{s}_arm", "Y"), (f"{s}_arm", "Z"), (f"{s}_biceps", "Z"),
-            (f"{s}_hand", "X"), (f"{s}_hand", "Z"))
+    return (
+        (f"{s}_arm", "X"),
+        (f"{s}_arm", "Y"),
+        (f"{s}_arm", "Z"),
+        (f"{s}_biceps", "Z"),
+        (f"{s}_hand", "X"),
+        (f"{s}_hand", "Z"),
+    )
 
 
 def _side(side: str) -> str:
@@ -74,7 +80,7 @@ class ArmChain:
     abduction_sign: float
 
     @classmethod
-    def from_figure(cls, figure: Figure, side: str = "r") -> "ArmChain":
+    def from_figure(cls, figure: Figure, side: str = "r") -> ArmChain:
         """Read the arm of ``side`` from ``figure``.
 
         Raises
@@ -92,21 +98,36 @@ class ArmChain:
         except KeyError as e:
             raise ValueError(f"figure {figure.name!r} has no reaching arm: {e}") from None
         dof = figure.has_dof
-        if (figure.parents[bic] != arm or figure.parents[hand] != bic
-                or not dof[arm].all() or figure.limbs[arm].order != "XYZ"
-                or tuple(dof[bic]) != (False, False, True)
-                or tuple(dof[hand]) != (True, False, True)
-                or figure.limbs[hand].order.index("X") > figure.limbs[hand].order.index("Z")):
-            raise ValueError(f"figure {figure.name!r}: {s}_arm/{s}_biceps/{s}_hand is not the "
-                             "seed's arm (arm X/Y/Z in XYZ order, biceps Z, hand X then Z)")
+        if (
+            figure.parents[bic] != arm
+            or figure.parents[hand] != bic
+            or not dof[arm].all()
+            or figure.limbs[arm].order != "XYZ"
+            or tuple(dof[bic]) != (False, False, True)
+            or tuple(dof[hand]) != (True, False, True)
+            or figure.limbs[hand].order.index("X") > figure.limbs[hand].order.index("Z")
+        ):
+            raise ValueError(
+                f"figure {figure.name!r}: {s}_arm/{s}_biceps/{s}_hand is not the "
+                "seed's arm (arm X/Y/Z in XYZ order, biceps Z, hand X then Z)"
+            )
         lim = figure.limits
-        limits = np.array([lim[arm, 0], lim[arm, 1], lim[arm, 2], lim[bic, 2], lim[hand, 0],
-                           lim[hand, 2]], dtype=float)
+        limits = np.array(
+            [lim[arm, 0], lim[arm, 1], lim[arm, 2], lim[bic, 2], lim[hand, 0], lim[hand, 2]],
+            dtype=float,
+        )
         ro = _readonly
-        chain = cls(s, (arm, bic, hand), int(figure.parents[arm]),
-                    ro(figure.offsets[arm].copy()), ro(figure.offsets[bic].copy()),
-                    ro(figure.offsets[hand].copy()), ro(figure.tips[hand].copy()), ro(limits),
-                    -1.0 if s == "r" else 1.0)
+        chain = cls(
+            s,
+            (arm, bic, hand),
+            int(figure.parents[arm]),
+            ro(figure.offsets[arm].copy()),
+            ro(figure.offsets[bic].copy()),
+            ro(figure.offsets[hand].copy()),
+            ro(figure.tips[hand].copy()),
+            ro(limits),
+            -1.0 if s == "r" else 1.0,
+        )
         cache[s] = chain
         return chain
 
@@ -118,8 +139,7 @@ class ArmChain:
         """The farthest the tool point can be from the shoulder joint, metres (the fully
         stretched arm: every link and the tool in one line)."""
         t = self.hand_tip if tool is None else np.asarray(tool, dtype=float)
-        return float(np.linalg.norm(self.elbow) + np.linalg.norm(self.wrist)
-                     + np.linalg.norm(t))
+        return float(np.linalg.norm(self.elbow) + np.linalg.norm(self.wrist) + np.linalg.norm(t))
 
 
 def _readonly(a: np.ndarray) -> np.ndarray:
@@ -156,7 +176,7 @@ class ReachSolution:
     tip_world: np.ndarray = field(default_factory=lambda: np.full(3, np.nan))
     align_error_deg: float = 0.0
 
-    def require(self) -> "ReachSolution":
+    def require(self) -> ReachSolution:
         """Return self, or raise :class:`UnreachableGoal` with the reason."""
         if not self.ok:
             raise UnreachableGoal(self.reason)
@@ -196,23 +216,35 @@ class ReachBatch:
         return len(self.ok)
 
     def solution(self, i: int) -> ReachSolution:
-        ang = {} if np.isnan(self.angles[i]).any() else \
-            {d: float(a) for d, a in zip(self.dofs, self.angles[i])}
-        return ReachSolution(bool(self.ok[i]), ang, self.reason[i], float(self.tip_error_m[i]),
-                             self.elbow_world[i].copy(), self.tip_world[i].copy())
+        ang = (
+            {}
+            if np.isnan(self.angles[i]).any()
+            else {d: float(a) for d, a in zip(self.dofs, self.angles[i])}
+        )
+        return ReachSolution(
+            bool(self.ok[i]),
+            ang,
+            self.reason[i],
+            float(self.tip_error_m[i]),
+            self.elbow_world[i].copy(),
+            self.tip_world[i].copy(),
+        )
 
 
 # -- forward kinematics of the arm ---------------------------------------------------------
 def _joint2world(chain: ArmChain, parent2world: np.ndarray) -> np.ndarray:
     """The arm's joint frame in the world: at rest a limb has its parent's orientation."""
     j = np.array(parent2world, dtype=float, copy=True)
-    j[..., :3, 3] = j[..., :3, 3] + np.einsum("...ij,j->...i", j[..., :3, :3],
-                                              chain.joint_offset)
+    j[..., :3, 3] = j[..., :3, 3] + np.einsum("...ij,j->...i", j[..., :3, :3], chain.joint_offset)
     return j
 
 
-def arm_forward(chain: ArmChain, parent2world: np.ndarray, angles_deg: np.ndarray,
-                tool: np.ndarray | None = None) -> dict[str, np.ndarray]:
+def arm_forward(
+    chain: ArmChain,
+    parent2world: np.ndarray,
+    angles_deg: np.ndarray,
+    tool: np.ndarray | None = None,
+) -> dict[str, np.ndarray]:
     """Forward kinematics of one arm (the seed's equation 1 restricted to the arm).
 
     Parameters
@@ -264,5 +296,7 @@ def _tip_forward(chain: ArmChain, joint2world: np.ndarray, angles_deg: np.ndarra
     elbow_j = r_arm @ chain.elbow
     tip_j = elbow_j + r_bic @ chain.wrist + r_hand @ tool
     rj, oj = joint2world[:, :3, :3], joint2world[:, :3, 3]
-    return {"elbow": np.einsum("nij,nj->ni", rj, elbow_j) + oj,
-            "tip": np.einsum("nij,nj->ni", rj, tip_j) + oj}
+    return {
+        "elbow": np.einsum("nij,nj->ni", rj, elbow_j) + oj,
+        "tip": np.einsum("nij,nj->ni", rj, tip_j) + oj,
+    }

@@ -13,8 +13,10 @@ _X_STEP_DEG = 5.0
 # Hand X/Z grids (degrees) tried after the straight and current hand, coarse then fine: the
 # configurations that reach a goal near the limits of arm Z and the elbow can be a band only
 # a few degrees wide in hand Z.
-_HAND_GRID_AXES = (((-30.0, -15.0, 0.0, 15.0, 30.0), tuple(np.arange(-70.0, 71.0, 17.5))),
-                   ((-30.0, -15.0, 0.0, 15.0, 30.0), tuple(np.arange(-70.0, 71.0, 5.0))))
+_HAND_GRID_AXES = (
+    ((-30.0, -15.0, 0.0, 15.0, 30.0), tuple(np.arange(-70.0, 71.0, 17.5))),
+    ((-30.0, -15.0, 0.0, 15.0, 30.0), tuple(np.arange(-70.0, 71.0, 5.0))),
+)
 
 
 def _trig_roots(a, b, k):
@@ -163,14 +165,24 @@ def _as_current(chain: ArmChain, current, n: int) -> np.ndarray:
     if current is None:
         return np.zeros((n, 6))
     if isinstance(current, dict):
-        return np.broadcast_to(np.array([float(current.get(d, 0.0)) for d in chain.dofs]),
-                               (n, 6)).copy()
+        return np.broadcast_to(
+            np.array([float(current.get(d, 0.0)) for d in chain.dofs]), (n, 6)
+        ).copy()
     c = np.asarray(current, dtype=float)
     if c.shape[-1] == 6 and c.ndim <= 2:
         return np.broadcast_to(c, (n, 6)).copy()
     arm, bic, hand = chain.limbs
-    v = np.stack([c[..., arm, 0], c[..., arm, 1], c[..., arm, 2], c[..., bic, 2],
-                  c[..., hand, 0], c[..., hand, 2]], -1)
+    v = np.stack(
+        [
+            c[..., arm, 0],
+            c[..., arm, 1],
+            c[..., arm, 2],
+            c[..., bic, 2],
+            c[..., hand, 0],
+            c[..., hand, 2],
+        ],
+        -1,
+    )
     return np.broadcast_to(v, (n, 6)).copy()
 
 
@@ -201,8 +213,9 @@ def _select(chain, g, xa, hands, tool, ry, seeds=1):
 
 
 _OFFSETS3 = np.array([0.0, -1.0, 1.0])
-_OFFSETS_HAND = _readonly(np.stack(np.meshgrid(_OFFSETS3, _OFFSETS3, indexing="ij"),
-                                   -1).reshape(-1, 2))
+_OFFSETS_HAND = _readonly(
+    np.stack(np.meshgrid(_OFFSETS3, _OFFSETS3, indexing="ij"), -1).reshape(-1, 2)
+)
 
 
 def _refine(chain, g, tool, ry, params, excess, step, iterations=40):

@@ -12,5 +12,11 @@ from bas.render._gl import PLATFORMS, RenderBackendError
 from bas.render._pyrender import STYLES, Renderer
 from bas.render.writers import Mp4Writer, PngSequenceWriter
 
-__all__ = ["Renderer", "RenderBackendError", "STYLES", "PLATFORMS", "PngSequenceWriter",
-           "Mp4Writer"]
+__all__ = [
+    "Renderer",
+    "RenderBackendError",
+    "STYLES",
+    "PLATFORMS",
+    "PngSequenceWriter",
+    "Mp4Writer",
+]

@@ -35,14 +35,20 @@ import threading
 
 import numpy as np
 
-__all__ = ["PLATFORMS", "RenderBackendError", "interrupts_held", "resolve_platform",
-           "select_platform", "shared_context"]
+__all__ = [
+    "PLATFORMS",
+    "RenderBackendError",
+    "interrupts_held",
+    "resolve_platform",
+    "select_platform",
+    "shared_context",
+]
 
 PLATFORMS = ("egl", "osmesa")
 
 _lock = threading.RLock()
 _chosen_platform: str | None = None
-_context: "_SharedContext | None" = None
+_context: _SharedContext | None = None
 
 
 @contextlib.contextmanager
@@ -91,8 +97,9 @@ def resolve_platform(platform: str | None) -> str:
         platform, source = os.environ.get("PYOPENGL_PLATFORM", "egl"), "$PYOPENGL_PLATFORM"
     platform = str(platform).lower()
     if platform not in PLATFORMS:
-        raise ValueError(f"{source} must be one of {PLATFORMS} for headless rendering, "
-                         f"got {platform!r}")
+        raise ValueError(
+            f"{source} must be one of {PLATFORMS} for headless rendering, got {platform!r}"
+        )
     return platform
 
 
@@ -119,8 +126,7 @@ def _loaded_opengl_platform() -> tuple[str, frozenset[str]] | None:
 
 
 def _check_osmesa_library() -> None:
-    names = [ctypes.util.find_library("OSMesa"), "libOSMesa.so.8", "libOSMesa.so.6",
-             "libOSMesa.so"]
+    names = [ctypes.util.find_library("OSMesa"), "libOSMesa.so.8", "libOSMesa.so.6", "libOSMesa.so"]
     for name in names:
         if not name:
             continue
@@ -188,8 +194,9 @@ def _colour_renderer_class():
             width, height = self._main_fb_dims
             GL.glBindFramebuffer(GL.GL_READ_FRAMEBUFFER, self._main_fb_ms)
             GL.glBindFramebuffer(GL.GL_DRAW_FRAMEBUFFER, self._main_fb)
-            GL.glBlitFramebuffer(0, 0, width, height, 0, 0, width, height,
-                                 GL.GL_COLOR_BUFFER_BIT, GL.GL_LINEAR)
+            GL.glBlitFramebuffer(
+                0, 0, width, height, 0, 0, width, height, GL.GL_COLOR_BUFFER_BIT, GL.GL_LINEAR
+            )
             GL.glBindFramebuffer(GL.GL_READ_FRAMEBUFFER, self._main_fb)
             self.last_read = _read_rgb(width, height)
             return _top_down(self.last_read)

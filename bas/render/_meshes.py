@@ -18,9 +18,23 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["Tris", "merge_tris", "unindexed", "prop_lines", "prop_tris", "floor_grid_lines",
-           "rect_lines", "rect_tris", "limb_segments", "segment_boxes", "transform_points",
-           "floor_rect", "lit_colours", "AMBIENT", "KEY_LIGHT"]
+__all__ = [
+    "Tris",
+    "merge_tris",
+    "unindexed",
+    "prop_lines",
+    "prop_tris",
+    "floor_grid_lines",
+    "rect_lines",
+    "rect_tris",
+    "limb_segments",
+    "segment_boxes",
+    "transform_points",
+    "floor_rect",
+    "lit_colours",
+    "AMBIENT",
+    "KEY_LIGHT",
+]
 
 # Baked lighting of the shaded style (linear light, then display gamma): a face turned to the
 # key light shows its colour as given, a face turned away AMBIENT ** (1 / 2.2) ~ 0.58 of it.
@@ -62,8 +76,9 @@ def lit_colours(colour, normals: np.ndarray, to_light: np.ndarray) -> np.ndarray
     Light adds in linear units, ``AMBIENT + KEY_LIGHT * max(0, n . l)``, and the result is
     brought to display values with ``** (1 / 2.2)``.
     """
-    ndotl = np.clip(np.asarray(normals, dtype=np.float32) @ np.asarray(to_light, np.float32),
-                    0.0, 1.0)
+    ndotl = np.clip(
+        np.asarray(normals, dtype=np.float32) @ np.asarray(to_light, np.float32), 0.0, 1.0
+    )
     light = (AMBIENT + KEY_LIGHT * ndotl) ** (1.0 / DISPLAY_GAMMA)
     rgba = np.empty((len(ndotl), 4), dtype=np.float32)
     rgba[:, :3] = np.clip(np.asarray(colour, dtype=np.float32), 0.0, 1.0) * light[:, None]
@@ -94,20 +109,23 @@ def _unit_box() -> tuple[np.ndarray, np.ndarray, np.ndarray]:
             indices += [(base, base + 1, base + 2), (base, base + 2, base + 3)]
     p = np.array(positions)
     p[:, 2] += 0.5
-    return (_readonly(p), _readonly(np.array(normals)),
-            _readonly(np.array(indices, dtype=np.uint32)))
+    return (
+        _readonly(p),
+        _readonly(np.array(normals)),
+        _readonly(np.array(indices, dtype=np.uint32)),
+    )
 
 
 _BOX_P, _BOX_N, _BOX_I = _unit_box()
 BOX_VERTICES = len(_BOX_P)
 # The 12 edges of the unit box as vertex pairs.
-_BOX_EDGES = _readonly(np.array([
-    [[x0, y0, 0.0], [x0, y0, 1.0]] for x0 in (-0.5, 0.5) for y0 in (-0.5, 0.5)
-] + [
-    [[-0.5, y0, z0], [0.5, y0, z0]] for y0 in (-0.5, 0.5) for z0 in (0.0, 1.0)
-] + [
-    [[x0, -0.5, z0], [x0, 0.5, z0]] for x0 in (-0.5, 0.5) for z0 in (0.0, 1.0)
-]).reshape(-1, 3))
+_BOX_EDGES = _readonly(
+    np.array(
+        [[[x0, y0, 0.0], [x0, y0, 1.0]] for x0 in (-0.5, 0.5) for y0 in (-0.5, 0.5)]
+        + [[[-0.5, y0, z0], [0.5, y0, z0]] for y0 in (-0.5, 0.5) for z0 in (0.0, 1.0)]
+        + [[[x0, -0.5, z0], [x0, 0.5, z0]] for x0 in (-0.5, 0.5) for z0 in (0.0, 1.0)]
+    ).reshape(-1, 3)
+)
 
 # Prop parts: ("box" | "cylinder", centre_of_base (3,), extents (3,)), in the prop frame.
 _Part = tuple[str, tuple[float, float, float], tuple[float, float, float]]
@@ -115,8 +133,11 @@ _Part = tuple[str, tuple[float, float, float], tuple[float, float, float]]
 
 def _legs(sx: float, sz: float, height: float, thick: float) -> list[_Part]:
     inset_x, inset_z = sx / 2.0 - thick / 2.0, sz / 2.0 - thick / 2.0
-    return [("box", (ix, 0.0, iz), (thick, height, thick))
-            for ix in (-inset_x, inset_x) for iz in (-inset_z, inset_z)]
+    return [
+        ("box", (ix, 0.0, iz), (thick, height, thick))
+        for ix in (-inset_x, inset_x)
+        for iz in (-inset_z, inset_z)
+    ]
 
 
 def prop_parts(kind: str, size) -> list[_Part]:
@@ -131,14 +152,16 @@ def prop_parts(kind: str, size) -> list[_Part]:
         seat = min(0.05, 0.1 * sy)
         leg = min(0.04, 0.15 * min(sx, sz))
         back = min(0.05, 0.15 * sx)
-        return ([("box", (0.0, seat_h - seat, 0.0), (sx, seat, sz)),
-                 ("box", (-sx / 2.0 + back / 2.0, seat_h, 0.0), (back, sy - seat_h, sz))]
-                + _legs(sx, sz, seat_h - seat, leg))
+        return [
+            ("box", (0.0, seat_h - seat, 0.0), (sx, seat, sz)),
+            ("box", (-sx / 2.0 + back / 2.0, seat_h, 0.0), (back, sy - seat_h, sz)),
+        ] + _legs(sx, sz, seat_h - seat, leg)
     if kind == "stool":
         seat = min(0.05, 0.1 * sy)
         leg = min(0.04, 0.15 * min(sx, sz))
-        return ([("cylinder", (0.0, sy - seat, 0.0), (sx, seat, sz))]
-                + _legs(0.7 * sx, 0.7 * sz, sy - seat, leg))
+        return [("cylinder", (0.0, sy - seat, 0.0), (sx, seat, sz))] + _legs(
+            0.7 * sx, 0.7 * sz, sy - seat, leg
+        )
     if kind == "glass":
         return [("cylinder", (0.0, 0.0, 0.0), (sx, sy, sz))]
     # counter, door (a thin upright slab by its size), box and anything else: one box
@@ -148,9 +171,9 @@ def prop_parts(kind: str, size) -> list[_Part]:
 def _part_matrix(centre, extents) -> np.ndarray:
     """Maps the unit box / cylinder (z long, base at z=0) to a part standing on ``centre``."""
     m = np.zeros((4, 4))
-    m[:3, 0] = (extents[0], 0.0, 0.0)   # unit x -> prop x
+    m[:3, 0] = (extents[0], 0.0, 0.0)  # unit x -> prop x
     m[:3, 1] = (0.0, 0.0, -extents[2])  # unit y -> prop -z (keeps the frame right-handed)
-    m[:3, 2] = (0.0, extents[1], 0.0)   # unit z (long axis) -> prop y (up)
+    m[:3, 2] = (0.0, extents[1], 0.0)  # unit z (long axis) -> prop y (up)
     m[:3, 3] = centre
     m[3, 3] = 1.0
     return m
@@ -164,8 +187,9 @@ def _unit_cylinder(segments: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     side_n = np.concatenate([np.c_[2 * ring, np.zeros(segments)]] * 2)
     i = np.arange(segments)
     j = (i + 1) % segments
-    side_i = np.concatenate([np.stack([i, j, j + segments], 1),
-                             np.stack([i, j + segments, i + segments], 1)])
+    side_i = np.concatenate(
+        [np.stack([i, j, j + segments], 1), np.stack([i, j + segments, i + segments], 1)]
+    )
     cap_p, cap_n, cap_i = [side_p], [side_n], [side_i]
     base = 2 * segments
     for z, sign in ((1.0, 1.0), (0.0, -1.0)):
@@ -175,8 +199,7 @@ def _unit_cylinder(segments: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         tri = np.stack([np.full(segments, centre_index), base + i, base + j], 1)
         cap_i.append(tri if sign > 0 else tri[:, ::-1])
         base += segments + 1
-    return (np.concatenate(cap_p), np.concatenate(cap_n),
-            np.concatenate(cap_i).astype(np.uint32))
+    return (np.concatenate(cap_p), np.concatenate(cap_n), np.concatenate(cap_i).astype(np.uint32))
 
 
 _CYL_P, _CYL_N, _CYL_I = (_readonly(a) for a in _unit_cylinder(24))
@@ -189,9 +212,12 @@ def _cylinder_edges(segments: int = 16) -> np.ndarray:
     for z in (0.0, 1.0):
         pts = np.c_[ring, np.full(segments + 1, z)]
         lines.append(np.stack([pts[:-1], pts[1:]], axis=1).reshape(-1, 3))
-    verticals = ring[:-1:segments // 4]
-    lines.append(np.stack([np.c_[verticals, np.zeros(4)], np.c_[verticals, np.ones(4)]],
-                          axis=1).reshape(-1, 3))
+    verticals = ring[: -1 : segments // 4]
+    lines.append(
+        np.stack([np.c_[verticals, np.zeros(4)], np.c_[verticals, np.ones(4)]], axis=1).reshape(
+            -1, 3
+        )
+    )
     return np.concatenate(lines)
 
 
@@ -220,8 +246,10 @@ def prop_tris(kind: str, size) -> Tris:
 
 def prop_lines(kind: str, size) -> np.ndarray:
     """The wire-frame model of a prop in its own frame, (2N, 3) float32."""
-    lines = [transform_points(_part_matrix(c, e), _BOX_EDGES if s == "box" else _CYL_EDGES)
-             for s, c, e in prop_parts(kind, size)]
+    lines = [
+        transform_points(_part_matrix(c, e), _BOX_EDGES if s == "box" else _CYL_EDGES)
+        for s, c, e in prop_parts(kind, size)
+    ]
     return np.concatenate(lines).astype(np.float32)
 
 
@@ -245,8 +273,7 @@ def floor_grid_lines(rect, spacing_m: float = 1.0) -> np.ndarray:
     x0, z0, x1, z1 = rect
     xs = np.arange(np.ceil(x0 / spacing_m), np.floor(x1 / spacing_m) + 1) * spacing_m
     zs = np.arange(np.ceil(z0 / spacing_m), np.floor(z1 / spacing_m) + 1) * spacing_m
-    lines = [[[x, 0.0, z0], [x, 0.0, z1]] for x in xs] + [[[x0, 0.0, z], [x1, 0.0, z]]
-                                                         for z in zs]
+    lines = [[[x, 0.0, z0], [x, 0.0, z1]] for x in xs] + [[[x0, 0.0, z], [x1, 0.0, z]] for z in zs]
     return np.array(lines, dtype=np.float32).reshape(-1, 3)
 
 
@@ -263,8 +290,12 @@ def floor_rect(areas, props, margin_m: float = 1.0) -> tuple[float, float, float
         zs += [p.prop2world[2, 3] - r, p.prop2world[2, 3] + r]
     if not xs:
         return (-5.0, -5.0, 5.0, 5.0)
-    return (float(np.floor(min(xs) - margin_m)), float(np.floor(min(zs) - margin_m)),
-            float(np.ceil(max(xs) + margin_m)), float(np.ceil(max(zs) + margin_m)))
+    return (
+        float(np.floor(min(xs) - margin_m)),
+        float(np.floor(min(zs) - margin_m)),
+        float(np.ceil(max(xs) + margin_m)),
+        float(np.ceil(max(zs) + margin_m)),
+    )
 
 
 def limb_segments(actor) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
@@ -277,8 +308,9 @@ def limb_segments(actor) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray
     return start[keep], end[keep], widths[keep], actor.limb2world[keep]
 
 
-def segment_boxes(start: np.ndarray, end: np.ndarray, width: np.ndarray,
-                  frames: np.ndarray) -> Tris:
+def segment_boxes(
+    start: np.ndarray, end: np.ndarray, width: np.ndarray, frames: np.ndarray
+) -> Tris:
     """One box per segment, square cross-section ``width``, from ``start`` to ``end``.
 
     The box's sides follow the limb's own axes (``frames`` (K, 4, 4)) so it twists with the
@@ -300,6 +332,8 @@ def segment_boxes(start: np.ndarray, end: np.ndarray, width: np.ndarray,
     positions = np.matmul(basis, _BOX_P.T).transpose(0, 2, 1) + start[:, None, :]
     normals = np.matmul(np.stack([u, v, a], axis=2), _BOX_N.T).transpose(0, 2, 1)
     indices = _BOX_I[None] + (BOX_VERTICES * np.arange(k, dtype=np.uint32))[:, None, None]
-    return Tris(positions.reshape(-1, 3).astype(np.float32),
-                normals.reshape(-1, 3).astype(np.float32),
-                indices.reshape(-1, 3))
+    return Tris(
+        positions.reshape(-1, 3).astype(np.float32),
+        normals.reshape(-1, 3).astype(np.float32),
+        indices.reshape(-1, 3),
+    )

@@ -33,11 +33,11 @@ def _background(background) -> tuple[float, ...]:
     try:
         b = np.asarray(background, dtype=float)
     except (TypeError, ValueError) as exc:
-        raise ValueError(f"Renderer: background must be 3 or 4 floats in 0..1, "
-                         f"got {background!r}") from exc
+        raise ValueError(
+            f"Renderer: background must be 3 or 4 floats in 0..1, got {background!r}"
+        ) from exc
     if b.shape not in ((3,), (4,)) or not np.all((b >= 0.0) & (b <= 1.0)):
-        raise ValueError(f"Renderer: background must be 3 or 4 floats in 0..1, "
-                         f"got {background!r}")
+        raise ValueError(f"Renderer: background must be 3 or 4 floats in 0..1, got {background!r}")
     if b.shape == (3,):
         b = np.append(b, 1.0)
     return tuple(float(x) for x in b)  # floats: pyrender reads integers as 0..255
@@ -81,9 +81,16 @@ class Renderer:
         If the GL platform cannot be used (see :func:`bas.render._gl.select_platform`).
     """
 
-    def __init__(self, width: int, height: int, style: str = "wireframe",
-                 platform: str | None = None, background=DEFAULT_BACKGROUND, floor=None,
-                 reuse: bool = True) -> None:
+    def __init__(
+        self,
+        width: int,
+        height: int,
+        style: str = "wireframe",
+        platform: str | None = None,
+        background=DEFAULT_BACKGROUND,
+        floor=None,
+        reuse: bool = True,
+    ) -> None:
         self._width, self._height = _size(width, height)
         if style not in STYLES:
             raise ValueError(f"Renderer: style must be one of {STYLES}, got {style!r}")
@@ -92,8 +99,10 @@ class Renderer:
         if floor is not None:
             f = tuple(float(x) for x in floor)
             if len(f) != 4 or f[0] >= f[2] or f[1] >= f[3]:
-                raise ValueError("Renderer: floor must be (x_min, z_min, x_max, z_max) with "
-                                 f"min < max, got {floor!r}")
+                raise ValueError(
+                    "Renderer: floor must be (x_min, z_min, x_max, z_max) with "
+                    f"min < max, got {floor!r}"
+                )
             floor = f
         self._floor = floor
         self._context = _gl.shared_context(platform, self._width, self._height)
@@ -143,8 +152,9 @@ class Renderer:
         if self._closed:
             raise RuntimeError("Renderer.render: this renderer was closed")
         if not isinstance(camera, Camera):
-            raise TypeError(f"Renderer.render: camera must be a bas.camera.Camera, "
-                            f"got {type(camera).__name__}")
+            raise TypeError(
+                f"Renderer.render: camera must be a bas.camera.Camera, got {type(camera).__name__}"
+            )
         sc = self._scene_module
         key = sc.static_key(frame, self._style, self._floor)
         if key != self._static_key:
@@ -160,8 +170,9 @@ class Renderer:
                 self._frames_reused += 1
                 return image
         flags = sc.pyrender.RenderFlags.FLAT  # both styles: the shaded one bakes its light
-        image, self._drawn = self._context.draw(self._static.scene, self._width, self._height,
-                                                flags)
+        image, self._drawn = self._context.draw(
+            self._static.scene, self._width, self._height, flags
+        )
         return image
 
     @property
@@ -195,7 +206,7 @@ class Renderer:
             self._drop_static()
             self._closed = True
 
-    def __enter__(self) -> "Renderer":
+    def __enter__(self) -> Renderer:
         return self
 
     def __exit__(self, *exc) -> None:

@@ -26,8 +26,14 @@ from bas.render import _meshes as gm
 from bas.render._stream import StreamPrimitive
 from bas.state import FrameState
 
-__all__ = ["StaticScene", "static_key", "pyrender_camera", "cast_vertices", "key_light",
-           "FLOOR_COLOUR"]
+__all__ = [
+    "StaticScene",
+    "static_key",
+    "pyrender_camera",
+    "cast_vertices",
+    "key_light",
+    "FLOOR_COLOUR",
+]
 
 FLOOR_COLOUR = (0.72, 0.72, 0.70)
 FLOOR_LINE_COLOUR = (0.62, 0.62, 0.62)
@@ -40,8 +46,9 @@ KEY_LIGHT_IN_CAMERA = (0.35, -0.6, -1.0)
 
 def _material() -> pyrender.MetallicRoughnessMaterial:
     # white: the colour comes from the vertices (the FLAT shader multiplies the two)
-    return pyrender.MetallicRoughnessMaterial(baseColorFactor=(1.0, 1.0, 1.0, 1.0),
-                                              metallicFactor=0.0, roughnessFactor=0.85)
+    return pyrender.MetallicRoughnessMaterial(
+        baseColorFactor=(1.0, 1.0, 1.0, 1.0), metallicFactor=0.0, roughnessFactor=0.85
+    )
 
 
 def _rgba(colour, count: int) -> np.ndarray:
@@ -58,8 +65,13 @@ def _rgba_rows(rgb: np.ndarray) -> np.ndarray:
 
 def lines_mesh(positions: np.ndarray, colours: np.ndarray) -> pyrender.Mesh:
     """One GL_LINES primitive (mode 1) from vertex pairs (2N, 3) and RGBA colours (2N, 4)."""
-    return pyrender.Mesh([pyrender.Primitive(positions=positions, color_0=colours,
-                                             material=_material(), mode=pyrender.GLTF.LINES)])
+    return pyrender.Mesh(
+        [
+            pyrender.Primitive(
+                positions=positions, color_0=colours, material=_material(), mode=pyrender.GLTF.LINES
+            )
+        ]
+    )
 
 
 def key_light(camera: Camera) -> np.ndarray:
@@ -71,10 +83,13 @@ def key_light(camera: Camera) -> np.ndarray:
 def static_key(frame: FrameState, style: str, floor) -> tuple:
     """What the static scene depends on: style, floor, props' names/kinds/sizes/colours, areas.
     Poses are not in it: they are set per frame."""
-    props = tuple((p.name, p.kind, tuple(map(float, p.size)), tuple(map(float, p.colour)))
-                  for p in frame.props.values())
-    areas = tuple((a.name, tuple(map(float, a.colour)), tuple(map(float, a.rect)))
-                  for a in frame.areas)
+    props = tuple(
+        (p.name, p.kind, tuple(map(float, p.size)), tuple(map(float, p.colour)))
+        for p in frame.props.values()
+    )
+    areas = tuple(
+        (a.name, tuple(map(float, a.colour)), tuple(map(float, a.rect))) for a in frame.areas
+    )
     return (style, None if floor is None else tuple(map(float, floor)), props, areas)
 
 
@@ -86,8 +101,9 @@ class _LitSolid:
         """``colour``: (3,) for the whole solid, or (3T, 3) per unindexed vertex."""
         self.positions, self.normals = gm.unindexed(tris)
         self.colour = np.asarray(colour, dtype=float)[..., :3]
-        self.primitive = StreamPrimitive(pyrender.GLTF.TRIANGLES, _material(),
-                                         capacity=len(self.positions))
+        self.primitive = StreamPrimitive(
+            pyrender.GLTF.TRIANGLES, _material(), capacity=len(self.positions)
+        )
         self.mesh = pyrender.Mesh([self.primitive])
         self._lit_for = None  # (to_light in the solid's frame) it was last lit for
 
@@ -98,8 +114,9 @@ class _LitSolid:
         if self._lit_for is not None and float(np.abs(local - self._lit_for).max()) < 1e-9:
             return False  # (np.allclose costs ~25 us, this ~4 us: it runs per free prop)
         self._lit_for = local
-        return self.primitive.set_vertices(self.positions,
-                                           gm.lit_colours(self.colour, self.normals, local))
+        return self.primitive.set_vertices(
+            self.positions, gm.lit_colours(self.colour, self.normals, local)
+        )
 
 
 class StaticScene:
@@ -108,10 +125,12 @@ class StaticScene:
     def __init__(self, frame: FrameState, style: str, floor, background) -> None:
         self.style = style
         self.solid = style == "shaded"
-        self.scene = pyrender.Scene(bg_color=np.array(background, dtype=float),
-                                    ambient_light=np.zeros(3))
-        rect = tuple(floor) if floor is not None else gm.floor_rect(frame.areas,
-                                                                     frame.props.values())
+        self.scene = pyrender.Scene(
+            bg_color=np.array(background, dtype=float), ambient_light=np.zeros(3)
+        )
+        rect = (
+            tuple(floor) if floor is not None else gm.floor_rect(frame.areas, frame.props.values())
+        )
         self.floor_rect = rect
         self._prop_models: dict[tuple, object] = {}
         self._decor_solid: _LitSolid | None = None  # shaded: the floor and areas
@@ -119,9 +138,9 @@ class StaticScene:
         self.scene.add(self._decor_mesh(rect, frame.areas), name="decor")
         self.prop_nodes: dict[str, pyrender.Node] = {}
         for prop in frame.props.values():
-            self.prop_nodes[prop.name] = self.scene.add(self._prop_mesh(prop),
-                                                        name=f"prop:{prop.name}",
-                                                        pose=np.asarray(prop.prop2world))
+            self.prop_nodes[prop.name] = self.scene.add(
+                self._prop_mesh(prop), name=f"prop:{prop.name}", pose=np.asarray(prop.prop2world)
+            )
         self._prop_poses: dict[str, bytes | None] = {}  # per prop: its pose drawn, None: held
         self.camera_node = self.scene.add(pyrender.PerspectiveCamera(yfov=1.0), name="camera")
         self._camera_key = None
@@ -135,8 +154,11 @@ class StaticScene:
         if self.solid:
             parts = [gm.rect_tris(rect, 0.0)] + [gm.rect_tris(a.rect, AREA_LIFT_M) for a in areas]
             colours = [FLOOR_COLOUR] + [a.colour for a in areas]
-            per_vertex = np.repeat(np.array([c[:3] for c in colours], dtype=float),
-                                   [3 * len(p.indices) for p in parts], axis=0)
+            per_vertex = np.repeat(
+                np.array([c[:3] for c in colours], dtype=float),
+                [3 * len(p.indices) for p in parts],
+                axis=0,
+            )
             self._decor_solid = _LitSolid(gm.merge_tris(parts), per_vertex)
             return self._decor_solid.mesh
         parts = [gm.floor_grid_lines(rect), gm.rect_lines(rect, 0.0)]
@@ -201,10 +223,15 @@ def pyrender_camera(camera: Camera, width: int, height: int) -> pyrender.Camera:
     """Perspective -> PerspectiveCamera(yfov); parallel -> OrthographicCamera(xmag=scale *
     aspect, ymag=scale), so ``scale`` is half the visible height in metres."""
     if camera.projection == "perspective":
-        return pyrender.PerspectiveCamera(yfov=np.radians(camera.yfov_deg), znear=camera.znear,
-                                          zfar=camera.zfar, aspectRatio=width / height)
-    return pyrender.OrthographicCamera(xmag=camera.scale * width / height, ymag=camera.scale,
-                                       znear=camera.znear, zfar=camera.zfar)
+        return pyrender.PerspectiveCamera(
+            yfov=np.radians(camera.yfov_deg),
+            znear=camera.znear,
+            zfar=camera.zfar,
+            aspectRatio=width / height,
+        )
+    return pyrender.OrthographicCamera(
+        xmag=camera.scale * width / height, ymag=camera.scale, znear=camera.znear, zfar=camera.zfar
+    )
 
 
 def cast_vertices(frame: FrameState, static: StaticScene) -> tuple[np.ndarray, np.ndarray]:
@@ -224,19 +251,25 @@ def cast_vertices(frame: FrameState, static: StaticScene) -> tuple[np.ndarray, n
             ends.append(end)
             widths.append(width)
             frames.append(limb_frames)
-            seg_colours.append(np.broadcast_to(np.asarray(actor.colour, float)[:3],
-                                               (len(start), 3)))
+            seg_colours.append(
+                np.broadcast_to(np.asarray(actor.colour, float)[:3], (len(start), 3))
+            )
     positions, colours = [], []
     if starts:
         seg_colour = np.concatenate(seg_colours)
         if solid:
-            boxes = gm.segment_boxes(np.concatenate(starts), np.concatenate(ends),
-                                     np.concatenate(widths), np.concatenate(frames))
+            boxes = gm.segment_boxes(
+                np.concatenate(starts),
+                np.concatenate(ends),
+                np.concatenate(widths),
+                np.concatenate(frames),
+            )
             p, n = gm.unindexed(boxes)
             positions.append(p)
             per_box = len(p) // len(seg_colour)  # 12 triangles
-            colours.append(gm.lit_colours(np.repeat(seg_colour, per_box, axis=0), n,
-                                          static.to_light))
+            colours.append(
+                gm.lit_colours(np.repeat(seg_colour, per_box, axis=0), n, static.to_light)
+            )
         else:
             start, end = np.concatenate(starts), np.concatenate(ends)
             positions.append(np.stack([start, end], axis=1).reshape(-1, 3))
@@ -248,8 +281,9 @@ def cast_vertices(frame: FrameState, static: StaticScene) -> tuple[np.ndarray, n
         if solid:
             p, n = gm.unindexed(model)
             positions.append(gm.transform_points(prop2world, p))
-            colours.append(gm.lit_colours(prop.colour, n @ prop2world[:3, :3].T,
-                                          static.to_light))  # rigid: rotate the normals
+            colours.append(
+                gm.lit_colours(prop.colour, n @ prop2world[:3, :3].T, static.to_light)
+            )  # rigid: rotate the normals
         else:
             positions.append(gm.transform_points(prop2world, model))
             colours.append(_rgba(prop.colour, len(model)))

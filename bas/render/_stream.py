@@ -47,8 +47,9 @@ class StreamPrimitive(pyrender.Primitive):
         self._host = np.zeros((max(int(capacity), 1), self._WIDTH), dtype=np.float32)
         self._gl_capacity = 0  # vertices the GL buffer holds
         self._dirty = True
-        super().__init__(positions=self._host[:1, :3], color_0=self._host[:1, 3:],
-                         material=material, mode=mode)
+        super().__init__(
+            positions=self._host[:1, :3], color_0=self._host[:1, 3:], material=material, mode=mode
+        )
         self._set_count(0)
 
     # -- data -----------------------------------------------------------------------------
@@ -100,8 +101,14 @@ class StreamPrimitive(pyrender.Primitive):
         sizes = (3, 4)  # position, colour
         offset = 0
         for location, size in enumerate(sizes):
-            GL.glVertexAttribPointer(location, size, GL.GL_FLOAT, GL.GL_FALSE,
-                                     _FLOAT * self._WIDTH, ctypes.c_void_p(_FLOAT * offset))
+            GL.glVertexAttribPointer(
+                location,
+                size,
+                GL.GL_FLOAT,
+                GL.GL_FALSE,
+                _FLOAT * self._WIDTH,
+                ctypes.c_void_p(_FLOAT * offset),
+            )
             GL.glEnableVertexAttribArray(location)
             offset += size
         # one instance, identity model matrix (attributes after the vertex's, as pyrender's)
@@ -113,8 +120,9 @@ class StreamPrimitive(pyrender.Primitive):
         for i in range(4):
             location = len(sizes) + i
             GL.glEnableVertexAttribArray(location)
-            GL.glVertexAttribPointer(location, 4, GL.GL_FLOAT, GL.GL_FALSE, _FLOAT * 16,
-                                     ctypes.c_void_p(4 * _FLOAT * i))
+            GL.glVertexAttribPointer(
+                location, 4, GL.GL_FLOAT, GL.GL_FALSE, _FLOAT * 16, ctypes.c_void_p(4 * _FLOAT * i)
+            )
             GL.glVertexAttribDivisor(location, 1)
         GL.glBindVertexArray(0)
         self._dirty = True

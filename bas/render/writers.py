@@ -56,11 +56,14 @@ def encoder_threads(size: tuple[int, int], cores: int | None = None) -> int:
 def _check_frame(frame, size: tuple[int, int] | None, who: str) -> np.ndarray:
     a = np.asarray(frame)
     if a.dtype != np.uint8 or a.ndim != 3 or a.shape[2] != 3:
-        raise ValueError(f"{who}: a frame must be an (H, W, 3) uint8 array, "
-                         f"got shape {a.shape} dtype {a.dtype}")
+        raise ValueError(
+            f"{who}: a frame must be an (H, W, 3) uint8 array, got shape {a.shape} dtype {a.dtype}"
+        )
     if size is not None and (a.shape[1], a.shape[0]) != size:
-        raise ValueError(f"{who}: frame is {a.shape[1]}x{a.shape[0]} pixels, the writer was "
-                         f"opened for {size[0]}x{size[1]}")
+        raise ValueError(
+            f"{who}: frame is {a.shape[1]}x{a.shape[0]} pixels, the writer was "
+            f"opened for {size[0]}x{size[1]}"
+        )
     return np.ascontiguousarray(a)
 
 
@@ -139,14 +142,16 @@ class PngSequenceWriter:
         if self.path.exists() and not self.path.is_dir():
             raise ValueError(f"PngSequenceWriter: {self.path} exists and is not a folder")
         self.path.parent.mkdir(parents=True, exist_ok=True)
-        self._tmp = Path(tempfile.mkdtemp(prefix=f".{self.path.name}.", suffix=".partial",
-                                          dir=self.path.parent))
+        self._tmp = Path(
+            tempfile.mkdtemp(prefix=f".{self.path.name}.", suffix=".partial", dir=self.path.parent)
+        )
         self._compress_level = int(compress_level)
         self._count = 0
         self._size: tuple[int, int] | None = None
         self._done = False
-        self._feeder = (_Feeder(self._save, self.QUEUE_FRAMES, "bas-png-writer")
-                        if background else None)
+        self._feeder = (
+            _Feeder(self._save, self.QUEUE_FRAMES, "bas-png-writer") if background else None
+        )
 
     @property
     def frames_written(self) -> int:
@@ -193,8 +198,9 @@ class PngSequenceWriter:
                 raise
         old = None
         if self.path.exists():
-            old = Path(tempfile.mkdtemp(prefix=f".{self.path.name}.", suffix=".old",
-                                        dir=self.path.parent))
+            old = Path(
+                tempfile.mkdtemp(prefix=f".{self.path.name}.", suffix=".old", dir=self.path.parent)
+            )
             os.replace(self.path, old / self.path.name)
         os.replace(self._tmp, self.path)
         if old is not None:
@@ -207,7 +213,7 @@ class PngSequenceWriter:
         self._done = True
         shutil.rmtree(self._tmp, ignore_errors=True)
 
-    def __enter__(self) -> "PngSequenceWriter":
+    def __enter__(self) -> PngSequenceWriter:
         return self
 
     def __exit__(self, exc_type, exc, tb) -> None:
@@ -273,28 +279,55 @@ class Mp4Writer:
             raise ValueError(f"Mp4Writer: crf must be 0 (lossless) .. 51, got {crf!r}")
         threads = encoder_threads((width, height)) if threads is None else int(threads)
         if threads < 0:
-            raise ValueError(f"Mp4Writer: threads must be 0 (x264's choice) or more, "
-                             f"got {threads}")
+            raise ValueError(f"Mp4Writer: threads must be 0 (x264's choice) or more, got {threads}")
         self.fps, self.size = fps, (width, height)
         self.path.parent.mkdir(parents=True, exist_ok=True)
         self._partial = self.path.with_name(f".{self.path.name}.partial")
         rate = fps if isinstance(fps, Fraction) else Fraction(fps).limit_denominator()
         # ultrafast: a fraction of x264's default encoder time (larger files at the same crf),
         # so the encoder keeps up with the renderer on a 2-core machine (docs/rendering.md)
-        cmd = [imageio_ffmpeg.get_ffmpeg_exe(), "-hide_banner", "-loglevel", "error", "-y",
-               "-f", "rawvideo", "-pix_fmt", "rgb24", "-s", f"{width}x{height}",
-               "-r", f"{rate.numerator}/{rate.denominator}", "-i", "pipe:0", "-an",
-               "-c:v", "libx264", "-pix_fmt", "yuv420p", "-crf", str(int(crf)),
-               "-preset", "ultrafast", "-threads", str(threads)]
+        cmd = [
+            imageio_ffmpeg.get_ffmpeg_exe(),
+            "-hide_banner",
+            "-loglevel",
+            "error",
+            "-y",
+            "-f",
+            "rawvideo",
+            "-pix_fmt",
+            "rgb24",
+            "-s",
+            f"{width}x{height}",
+            "-r",
+            f"{rate.numerator}/{rate.denominator}",
+            "-i",
+            "pipe:0",
+            "-an",
+            "-c:v",
+            "libx264",
+            "-pix_fmt",
+            "yuv420p",
+            "-crf",
+            str(int(crf)),
+            "-preset",
+            "ultrafast",
+            "-threads",
+            str(threads),
+        ]
         if width % 2 or height % 2:
             cmd += ["-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2"]
         cmd += ["-f", "mp4", str(self._partial)]
         self._stderr = tempfile.TemporaryFile()  # a file, so a chatty ffmpeg never blocks
         # its own process group (POSIX): a Ctrl-C at the terminal reaches bas, which then
         # kills ffmpeg (abort), instead of ffmpeg ending the file on its own
-        self._proc = subprocess.Popen(cmd, stdin=subprocess.PIPE, stdout=subprocess.DEVNULL,
-                                      stderr=self._stderr, bufsize=0,
-                                      process_group=0 if os.name == "posix" else None)
+        self._proc = subprocess.Popen(
+            cmd,
+            stdin=subprocess.PIPE,
+            stdout=subprocess.DEVNULL,
+            stderr=self._stderr,
+            bufsize=0,
+            process_group=0 if os.name == "posix" else None,
+        )
         _enlarge_pipe(self._proc.stdin.fileno(), self.PIPE_BYTES)
         self._count = 0
         self._done = False
@@ -316,7 +349,7 @@ class Mp4Writer:
         data = memoryview(_check_frame(frame, self.size, "Mp4Writer")).cast("B")
         try:
             while data:  # a blocking pipe takes it all at once unless a signal came
-                data = data[self._proc.stdin.write(data):]
+                data = data[self._proc.stdin.write(data) :]
         except OSError as exc:  # BrokenPipeError: ffmpeg is gone
             message = self._failure("ffmpeg stopped reading frames")
             self.abort()
@@ -342,10 +375,11 @@ class Mp4Writer:
             status = self._proc.wait()
             if status != 0:
                 raise RuntimeError(self._failure(f"ffmpeg exited with status {status}"))
-            if self._count == 0 or not self._partial.is_file() or \
-                    self._partial.stat().st_size == 0:
-                raise RuntimeError(f"Mp4Writer: no video written to {self.path} "
-                                   f"({self._count} frames sent; ffmpeg produced no file)")
+            if self._count == 0 or not self._partial.is_file() or self._partial.stat().st_size == 0:
+                raise RuntimeError(
+                    f"Mp4Writer: no video written to {self.path} "
+                    f"({self._count} frames sent; ffmpeg produced no file)"
+                )
             os.replace(self._partial, self.path)
         except BaseException:
             self._kill()
@@ -378,10 +412,11 @@ class Mp4Writer:
         """``Mp4Writer: <what> writing <path>`` and ffmpeg's last lines of errors."""
         self._stderr.seek(0)
         lines = self._stderr.read().decode(errors="replace").strip().splitlines()[-5:]
-        return (f"Mp4Writer: {what} writing {self.path}"
-                + ("".join(f"\n  ffmpeg: {line}" for line in lines) if lines else ""))
+        return f"Mp4Writer: {what} writing {self.path}" + (
+            "".join(f"\n  ffmpeg: {line}" for line in lines) if lines else ""
+        )
 
-    def __enter__(self) -> "Mp4Writer":
+    def __enter__(self) -> Mp4Writer:
         return self
 
     def __exit__(self, exc_type, exc, tb) -> None:

@@ -1,12 +1,20 @@
 """Scene files: YAML -> validated plain data -> a session run through the interface."""
 
-from bas.scene._yaml import SceneError
-from bas.scene._yaml import Located, load_located
+from bas.scene._yaml import Located, SceneError, load_located
 from bas.scene.build import LoadedScene, Session, load_scene, scene_from_located
 from bas.scene.model import Scene
 
-__all__ = ["SceneError", "Located", "load_located", "LoadedScene", "Session", "load_scene",
-           "scene_from_located", "Scene", "json_schema"]
+__all__ = [
+    "SceneError",
+    "Located",
+    "load_located",
+    "LoadedScene",
+    "Session",
+    "load_scene",
+    "scene_from_located",
+    "Scene",
+    "json_schema",
+]
 
 
 def json_schema() -> dict:

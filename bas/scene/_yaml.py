@@ -2,11 +2,10 @@
 
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
-
-import re
 
 import yaml
 
@@ -70,10 +69,11 @@ class _Loader(yaml.SafeLoader):
 
 _Loader.yaml_implicit_resolvers = {
     k: [(tag, rx) for tag, rx in v if tag != "tag:yaml.org,2002:bool"]
-    for k, v in yaml.SafeLoader.yaml_implicit_resolvers.items()}
+    for k, v in yaml.SafeLoader.yaml_implicit_resolvers.items()
+}
 _Loader.add_implicit_resolver(
-    "tag:yaml.org,2002:bool", re.compile(r"^(?:true|True|TRUE|false|False|FALSE)$"),
-    list("tTfF"))
+    "tag:yaml.org,2002:bool", re.compile(r"^(?:true|True|TRUE|false|False|FALSE)$"), list("tTfF")
+)
 
 
 def _walk(node: yaml.Node, path: Path_, loc: Located) -> None:
@@ -83,10 +83,13 @@ def _walk(node: yaml.Node, path: Path_, loc: Located) -> None:
         for knode, vnode in node.value:
             key = knode.value if isinstance(knode, yaml.ScalarNode) else str(knode.value)
             if key in seen:
-                raise SceneError(loc.file, knode.start_mark.line + 1,
-                                 knode.start_mark.column + 1,
-                                 f"duplicate key {key!r} (first at line {seen[key]})",
-                                 format_path(path + (key,)))
+                raise SceneError(
+                    loc.file,
+                    knode.start_mark.line + 1,
+                    knode.start_mark.column + 1,
+                    f"duplicate key {key!r} (first at line {seen[key]})",
+                    format_path(path + (key,)),
+                )
             seen[key] = knode.start_mark.line + 1
             loc.keys[path + (key,)] = (knode.start_mark.line + 1, knode.start_mark.column + 1)
             _walk(vnode, path + (key,), loc)

@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import difflib
 import shlex
+from collections.abc import Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Iterator
 
 import pydantic
 
@@ -55,8 +55,12 @@ def _pydantic_error(loc: Located, err: pydantic.ValidationError, prefix=()) -> S
         return loc.error(path, msg, key=True)
     if e["type"] == "missing":
         return loc.error(path, f"missing required key {e['loc'][-1]!r}", key=True)
-    return loc.error(path, f"{e['msg']} (got {e.get('input')!r})" if "input" in e and not
-                     isinstance(e.get("input"), (dict, list)) else e["msg"])
+    return loc.error(
+        path,
+        f"{e['msg']} (got {e.get('input')!r})"
+        if "input" in e and not isinstance(e.get("input"), (dict, list))
+        else e["msg"],
+    )
 
 
 def _fields_at(path) -> list[str]:
@@ -72,12 +76,15 @@ def _fields_at(path) -> list[str]:
             return []
         ann = f.annotation
         inner = getattr(ann, "__args__", (ann,))
-        nxt = next((a for a in inner if isinstance(a, type) and issubclass(a, pydantic.BaseModel)),
-                   None)
+        nxt = next(
+            (a for a in inner if isinstance(a, type) and issubclass(a, pydantic.BaseModel)), None
+        )
         if nxt is None:
             inner2 = [x for a in inner for x in getattr(a, "__args__", ())]
-            nxt = next((a for a in inner2 if isinstance(a, type)
-                        and issubclass(a, pydantic.BaseModel)), None)
+            nxt = next(
+                (a for a in inner2 if isinstance(a, type) and issubclass(a, pydantic.BaseModel)),
+                None,
+            )
         if nxt is None:
             return []
         cls = nxt
@@ -100,8 +107,7 @@ class LoadedScene:
 
 
 def _camera(spec: CameraSpec) -> Camera:
-    return Camera(spec.name, spec.projection, spec.eye, spec.target, spec.up, spec.fov,
-                  spec.scale)
+    return Camera(spec.name, spec.projection, spec.eye, spec.target, spec.up, spec.fov, spec.scale)
 
 
 def load_scene(path: str | Path, text: str | None = None) -> LoadedScene:
@@ -135,7 +141,7 @@ def scene_from_located(loc: Located, path: str | Path) -> LoadedScene:
     scene = LoadedScene(spec, path, loc, spec.name or path.stem)
     # cameras: the views file first, then the scene's own (which may not repeat a name)
     if spec.views:
-        vpath = (path.parent / spec.views)
+        vpath = path.parent / spec.views
         vloc = load_located(vpath)
         try:
             views = Views.model_validate(vloc.data)
@@ -147,9 +153,12 @@ def scene_from_located(loc: Located, path: str | Path) -> LoadedScene:
             scene.cameras[c.name] = _checked_camera(vloc, ("views", i), c)
     for i, c in enumerate(spec.cameras):
         if c.name in scene.cameras:
-            raise loc.error(("cameras", i, "name"), f"duplicate camera {c.name!r} (also in "
-                                                    "the views file)" if spec.views else
-                            f"duplicate camera {c.name!r}")
+            raise loc.error(
+                ("cameras", i, "name"),
+                f"duplicate camera {c.name!r} (also in the views file)"
+                if spec.views
+                else f"duplicate camera {c.name!r}",
+            )
         scene.cameras[c.name] = _checked_camera(loc, ("cameras", i), c)
     _check(scene)
     return scene
@@ -170,19 +179,23 @@ def _check(scene: LoadedScene) -> None:
     for group in ("areas", "props", "actors"):
         for i, item in enumerate(getattr(spec, group)):
             if item.name in names:
-                raise err((group, i, "name"), f"duplicate name {item.name!r} (first at "
-                          f"{'.'.join(map(str, names[item.name]))})")
+                raise err(
+                    (group, i, "name"),
+                    f"duplicate name {item.name!r} (first at "
+                    f"{'.'.join(map(str, names[item.name]))})",
+                )
             names[item.name] = (group, i)
     figures = set(builtin_names())
     for i, a in enumerate(spec.actors):
         if a.figure not in figures:
-            raise err(("actors", i, "figure"), f"unknown figure {a.figure!r}; known: "
-                      f"{', '.join(sorted(figures))}")
+            raise err(
+                ("actors", i, "figure"),
+                f"unknown figure {a.figure!r}; known: {', '.join(sorted(figures))}",
+            )
     props = {p.name: p for p in spec.props}
     for i, p in enumerate(spec.props):
         if p.on is not None and (p.on not in props or p.on == p.name):
-            raise err(("props", i, "on"), f"unknown prop {p.on!r} to stand on"
-                      f"{_near(p.on, props)}")
+            raise err(("props", i, "on"), f"unknown prop {p.on!r} to stand on{_near(p.on, props)}")
     if spec.camera is not None and spec.camera not in scene.cameras:
         raise err(("camera",), f"unknown camera {spec.camera!r}{_near(spec.camera, scene.cameras)}")
     human = builtin_figure("human")
@@ -203,17 +216,22 @@ def _check(scene: LoadedScene) -> None:
     for k, c in enumerate(spec.timeline):
         if c.id is not None:
             if c.id in ids:
-                raise err(("timeline", k, "id"), f"duplicate id {c.id!r} (first at "
-                          f"timeline[{ids[c.id]}])")
+                raise err(
+                    ("timeline", k, "id"), f"duplicate id {c.id!r} (first at timeline[{ids[c.id]}])"
+                )
             ids[c.id] = k
     for k, c in enumerate(spec.timeline):
         if c.after is not None:
             if c.after not in ids:
-                raise err(("timeline", k, "after"), f"no timeline entry has id {c.after!r}"
-                          f"{_near(c.after, ids)}")
+                raise err(
+                    ("timeline", k, "after"),
+                    f"no timeline entry has id {c.after!r}{_near(c.after, ids)}",
+                )
             if spec.timeline[ids[c.after]].action != "skill":
-                raise err(("timeline", k, "after"), f"entry {c.after!r} runs no skill, so "
-                          "nothing ends for 'after' to wait on")
+                raise err(
+                    ("timeline", k, "after"),
+                    f"entry {c.after!r} runs no skill, so nothing ends for 'after' to wait on",
+                )
 
     def root_frame(k: int, seen=()) -> int:
         c = spec.timeline[k]
@@ -223,19 +241,24 @@ def _check(scene: LoadedScene) -> None:
             raise err(("timeline", k, "after"), "the 'after' entries form a cycle")
         return root_frame(ids[c.after], seen + (k,))
 
-    order = sorted(range(len(spec.timeline)),
-                   key=lambda k: (root_frame(k), spec.timeline[k].at is None, k))
+    order = sorted(
+        range(len(spec.timeline)), key=lambda k: (root_frame(k), spec.timeline[k].at is None, k)
+    )
     for k in order:
         c = spec.timeline[k]
         frame = root_frame(k)
         if frame >= spec.length:
-            raise err(("timeline", k, "at"), f"frame {frame} is past the scene's end "
-                      f"(length {spec.length}: frames 0..{spec.length - 1})")
+            raise err(
+                ("timeline", k, "at"),
+                f"frame {frame} is past the scene's end "
+                f"(length {spec.length}: frames 0..{spec.length - 1})",
+            )
         base = ("timeline", k)
         when = f"frame {c.at}" if c.at is not None else f"its turn (after {c.after!r})"
         if c.actor is not None and c.actor not in actors:
-            raise err(base + ("actor",), f"no actor {c.actor!r} exists at {when}"
-                      f"{_near(c.actor, actors)}")
+            raise err(
+                base + ("actor",), f"no actor {c.actor!r} exists at {when}{_near(c.actor, actors)}"
+            )
         act = c.action
         if act == "skill":
             _check_skill(scene, c, base, things, when)
@@ -245,24 +268,31 @@ def _check(scene: LoadedScene) -> None:
             if limb not in fig.index:
                 raise err(base + ("bend", "limb"), fig.unknown_limb_message(limb))
             if axis not in ("X", "Y", "Z") or axis not in fig.dof_axes(limb):
-                raise err(base + ("bend", "axis"), f"limb {limb!r} has no {axis} DOF (it has:"
-                          f" {fig.dof_axes(limb) or 'none'})")
+                raise err(
+                    base + ("bend", "axis"),
+                    f"limb {limb!r} has no {axis} DOF (it has: {fig.dof_axes(limb) or 'none'})",
+                )
         elif act == "camera":
             if c.camera not in scene.cameras:
-                raise err(base + ("camera",), f"unknown camera {c.camera!r}"
-                          f"{_near(c.camera, scene.cameras)}")
+                raise err(
+                    base + ("camera",),
+                    f"unknown camera {c.camera!r}{_near(c.camera, scene.cameras)}",
+                )
         elif act in ("create_actor", "create_prop"):
             item = c.create_actor or c.create_prop
             if item.name in things:
-                raise err(base + (act, "name"), f"the name {item.name!r} is already taken at "
-                          f"{when}")
+                raise err(
+                    base + (act, "name"), f"the name {item.name!r} is already taken at {when}"
+                )
             things.add(item.name)
             if act == "create_actor":
                 actors.add(item.name)
         elif act == "remove":
             if c.remove not in things:
-                raise err(base + ("remove",), f"nothing named {c.remove!r} exists at "
-                          f"{when}{_near(c.remove, things)}")
+                raise err(
+                    base + ("remove",),
+                    f"nothing named {c.remove!r} exists at {when}{_near(c.remove, things)}",
+                )
             things.discard(c.remove)
             actors.discard(c.remove)
 
@@ -276,8 +306,10 @@ def _check_skill(scene: LoadedScene, c: Command, base, things: set[str], when: s
     named = {k: _word(v) for k, v in c.params.items()}
     if not callable(fn):
         if words or named:
-            raise scene.error(base + ("args" if words else "params",),
-                              f"skill {c.skill!r} is interpreted and takes no parameters")
+            raise scene.error(
+                base + ("args" if words else "params",),
+                f"skill {c.skill!r} is interpreted and takes no parameters",
+            )
         return
     import inspect
 
@@ -294,8 +326,11 @@ def _check_skill(scene: LoadedScene, c: Command, base, things: set[str], when: s
             continue  # the parameter's own "none"
         if pname in NAME_PARAMS and isinstance(value, str) and not _is_point(value):
             if value not in things:
-                raise scene.error(base + ("args",), f"skill {c.skill!r}: {pname} {value!r} is "
-                                  f"no actor, prop or area at {when}{_near(value, things)}")
+                raise scene.error(
+                    base + ("args",),
+                    f"skill {c.skill!r}: {pname} {value!r} is "
+                    f"no actor, prop or area at {when}{_near(value, things)}",
+                )
 
 
 def _is_point(text: str) -> bool:
@@ -329,16 +364,21 @@ class Session:
         self.callbacks: list = []
         self._run("init", f"init fps={spec.fps}", ())
         for i, a in enumerate(spec.areas):
-            self._run(f"area {a.name}", "area " + " ".join(
-                [shlex.quote(a.name)] + [f"{v:g}" for v in a.rect]) + f" colour={_colour(a.colour)}",
-                ("areas", i))
+            self._run(
+                f"area {a.name}",
+                "area "
+                + " ".join([shlex.quote(a.name)] + [f"{v:g}" for v in a.rect])
+                + f" colour={_colour(a.colour)}",
+                ("areas", i),
+            )
         tops = {}
         for i, p in enumerate(spec.props):
             self._run(p.name, self._prop_command(p, tops), ("props", i))
         for i, a in enumerate(spec.actors):
             self._run(a.name, self._actor_command(a), ("actors", i))
-        first = spec.camera or (spec.cameras[0].name if spec.cameras else
-                                next(iter(scene.cameras), None))
+        first = spec.camera or (
+            spec.cameras[0].name if spec.cameras else next(iter(scene.cameras), None)
+        )
         if first:  # the scene's own first camera, else the first view
             self._run("camera", f"camera {first}", ("camera",))
         self._tops = tops
@@ -362,28 +402,34 @@ class Session:
             base = next(q for q in self.scene.spec.props if q.name == p.on)
             height = tops.get(base.name, base.height + base.resolved_size[1])
         tops[p.name] = height + p.resolved_size[1]
-        return (f"create prop {shlex.quote(p.name)} {p.kind} size={_colour(p.resolved_size)} "
-                f"x={p.position[0]:g} z={p.position[1]:g} height={height:g} "
-                f"facing={p.facing:g} colour={_colour(p.resolved_colour)}")
+        return (
+            f"create prop {shlex.quote(p.name)} {p.kind} size={_colour(p.resolved_size)} "
+            f"x={p.position[0]:g} z={p.position[1]:g} height={height:g} "
+            f"facing={p.facing:g} colour={_colour(p.resolved_colour)}"
+        )
 
     @staticmethod
     def _actor_command(a) -> str:
-        return (f"create actor {shlex.quote(a.name)} figure={a.figure} x={a.position[0]:g} "
-                f"z={a.position[1]:g} facing={a.facing:g} colour={_colour(a.colour)}")
+        return (
+            f"create actor {shlex.quote(a.name)} figure={a.figure} x={a.position[0]:g} "
+            f"z={a.position[1]:g} facing={a.facing:g} colour={_colour(a.colour)}"
+        )
 
     def _command(self, c: Command) -> str:
         act = c.action
         q = shlex.quote
         if act == "skill":
-            words = [q(_word(a)) for a in c.args] + [f"{k}={q(_word(v))}" for k, v in
-                                                      c.params.items()]
+            words = [q(_word(a)) for a in c.args] + [
+                f"{k}={q(_word(v))}" for k, v in c.params.items()
+            ]
             return " ".join(["skill", q(c.actor), q(c.skill), *words])
         if act == "bend":
             b = c.bend
             return f"bend {q(c.actor)} {b['limb']} {b['axis']} {b['angle']} {b['frames']}"
         if act == "gesture":
-            return "; ".join(f"gesture {q(c.actor)} {k} {'on' if v else 'off'}"
-                             for k, v in c.gesture.items())
+            return "; ".join(
+                f"gesture {q(c.actor)} {k} {'on' if v else 'off'}" for k, v in c.gesture.items()
+            )
         if act == "create_actor":
             return self._actor_command(c.create_actor)
         if act == "create_prop":
@@ -417,7 +463,8 @@ class Session:
                     self._after.pop(entry.id, None) if entry.id else None
                     continue
                 self._by_frame.setdefault(c.frame + 1 + entry.wait, []).append(
-                    (k, self._command(entry)))
+                    (k, self._command(entry))
+                )
 
     def frames(self, stop: int | None = None) -> Iterator[FrameState]:
         """Run the timeline and yield the state of frames 0 .. ``stop``-1 (default: length)."""

@@ -8,28 +8,64 @@ from __future__ import annotations
 
 from typing import Annotated, Literal
 
-from pydantic import (BaseModel, ConfigDict, Field, NonNegativeFloat, NonNegativeInt,
-                      PositiveFloat, PositiveInt, field_validator, model_validator)
+from pydantic import (
+    BaseModel,
+    ConfigDict,
+    Field,
+    NonNegativeFloat,
+    NonNegativeInt,
+    PositiveFloat,
+    PositiveInt,
+    field_validator,
+    model_validator,
+)
 
-__all__ = ["Scene", "Floor", "AreaSpec", "PropSpec", "ActorSpec", "CameraSpec", "Command",
-           "RenderSpec", "Views", "PROP_KINDS", "DEFAULT_PROP_SIZE"]
+__all__ = [
+    "Scene",
+    "Floor",
+    "AreaSpec",
+    "PropSpec",
+    "ActorSpec",
+    "CameraSpec",
+    "Command",
+    "RenderSpec",
+    "Views",
+    "PROP_KINDS",
+    "DEFAULT_PROP_SIZE",
+]
 
-Name = Annotated[str, Field(pattern=r"^[A-Za-z_][A-Za-z0-9_.-]*$", min_length=1,
-                            description="a name: letters, digits, _ . -, not starting with a digit")]
+Name = Annotated[
+    str,
+    Field(
+        pattern=r"^[A-Za-z_][A-Za-z0-9_.-]*$",
+        min_length=1,
+        description="a name: letters, digits, _ . -, not starting with a digit",
+    ),
+]
 Unit = Annotated[float, Field(ge=0.0, le=1.0)]
 Colour = tuple[Unit, Unit, Unit]
 Point = tuple[float, float]
 Vec3 = tuple[float, float, float]
 
 PROP_KINDS = ("table", "chair", "stool", "counter", "glass", "door", "box")
-DEFAULT_PROP_SIZE = {"table": (0.9, 0.75, 0.9), "chair": (0.45, 0.9, 0.45),
-                     "stool": (0.38, 0.75, 0.38), "counter": (3.0, 1.05, 0.6),
-                     "glass": (0.07, 0.12, 0.07), "door": (1.0, 2.1, 0.1),
-                     "box": (0.5, 0.5, 0.5)}
-DEFAULT_PROP_COLOUR = {"table": (0.55, 0.35, 0.2), "chair": (0.45, 0.3, 0.2),
-                       "stool": (0.35, 0.35, 0.4), "counter": (0.4, 0.25, 0.15),
-                       "glass": (0.7, 0.85, 0.95), "door": (0.5, 0.3, 0.15),
-                       "box": (0.6, 0.5, 0.3)}
+DEFAULT_PROP_SIZE = {
+    "table": (0.9, 0.75, 0.9),
+    "chair": (0.45, 0.9, 0.45),
+    "stool": (0.38, 0.75, 0.38),
+    "counter": (3.0, 1.05, 0.6),
+    "glass": (0.07, 0.12, 0.07),
+    "door": (1.0, 2.1, 0.1),
+    "box": (0.5, 0.5, 0.5),
+}
+DEFAULT_PROP_COLOUR = {
+    "table": (0.55, 0.35, 0.2),
+    "chair": (0.45, 0.3, 0.2),
+    "stool": (0.35, 0.35, 0.4),
+    "counter": (0.4, 0.25, 0.15),
+    "glass": (0.7, 0.85, 0.95),
+    "door": (0.5, 0.3, 0.15),
+    "box": (0.6, 0.5, 0.3),
+}
 
 
 class _Strict(BaseModel):
@@ -55,8 +91,9 @@ class AreaSpec(_Strict):
     @classmethod
     def _ordered(cls, r):
         if not (r[0] < r[2] and r[1] < r[3]):
-            raise ValueError(f"rect must be [x_min, z_min, x_max, z_max] with min < max, got "
-                             f"{list(r)}")
+            raise ValueError(
+                f"rect must be [x_min, z_min, x_max, z_max] with min < max, got {list(r)}"
+            )
         return r
 
 
@@ -66,7 +103,8 @@ class PropSpec(_Strict):
     name: Name
     kind: Literal[PROP_KINDS]  # type: ignore[valid-type]
     size: tuple[PositiveFloat, PositiveFloat, PositiveFloat] | None = Field(
-        None, description="extent along its own x, y (up), z, m; default per kind")
+        None, description="extent along its own x, y (up), z, m; default per kind"
+    )
     colour: Colour | None = None
     position: Point = Field((0.0, 0.0), description="[x, z] of the centre of its base, m")
     height: NonNegativeFloat = Field(0.0, description="base height above the floor, m")
@@ -101,7 +139,8 @@ class CameraSpec(_Strict):
     target: Vec3 = Field((0.0, 0.0, 0.0), description="the reference point looked at, m")
     up: Vec3 = Field((0.0, 1.0, 0.0), description="the view-up vector")
     fov: Annotated[float, Field(gt=0.0, lt=180.0)] = Field(
-        50.0, description="vertical field of view, degrees (perspective)")
+        50.0, description="vertical field of view, degrees (perspective)"
+    )
     scale: PositiveFloat = Field(5.0, description="half the visible height, m (parallel)")
 
 
@@ -133,7 +172,8 @@ class Command(_Strict):
     args: list[str | float | int] = Field(default_factory=list)
     params: dict[str, str | float | int | bool] = Field(default_factory=dict)
     bend: dict[str, str | float | int] | None = Field(
-        None, description="{limb, axis, angle, frames}")
+        None, description="{limb, axis, angle, frames}"
+    )
     gesture: dict[str, bool] | None = Field(None, description="e.g. {r_arm_swing: false}")
     create_actor: ActorSpec | None = None
     create_prop: PropSpec | None = None
@@ -144,16 +184,32 @@ class Command(_Strict):
     @model_validator(mode="after")
     def _one_action(self):
         if (self.at is None) == (self.after is None):
-            raise ValueError("a timeline entry needs exactly one of 'at' (a frame) and "
-                             "'after' (the id of an earlier skill entry)")
+            raise ValueError(
+                "a timeline entry needs exactly one of 'at' (a frame) and "
+                "'after' (the id of an earlier skill entry)"
+            )
         if self.wait and self.after is None:
             raise ValueError("'wait' goes with 'after'")
-        actions = [k for k in ("skill", "bend", "gesture", "create_actor", "create_prop",
-                               "remove", "camera", "command") if getattr(self, k) is not None]
+        actions = [
+            k
+            for k in (
+                "skill",
+                "bend",
+                "gesture",
+                "create_actor",
+                "create_prop",
+                "remove",
+                "camera",
+                "command",
+            )
+            if getattr(self, k) is not None
+        ]
         if len(actions) != 1:
-            raise ValueError("a timeline entry needs exactly one of skill, bend, gesture, "
-                             "create_actor, create_prop, remove, camera, command; got "
-                             f"{actions or 'none'}")
+            raise ValueError(
+                "a timeline entry needs exactly one of skill, bend, gesture, "
+                "create_actor, create_prop, remove, camera, command; got "
+                f"{actions or 'none'}"
+            )
         needs_actor = actions[0] in ("skill", "bend", "gesture")
         if needs_actor and self.actor is None:
             raise ValueError(f"'{actions[0]}' needs 'actor'")
@@ -162,14 +218,27 @@ class Command(_Strict):
         if (self.args or self.params) and actions[0] != "skill":
             raise ValueError("'args' and 'params' go with 'skill' only")
         if self.bend is not None and set(self.bend) != {"limb", "axis", "angle", "frames"}:
-            raise ValueError(f"bend needs exactly limb, axis, angle, frames; got "
-                             f"{sorted(self.bend)}")
+            raise ValueError(
+                f"bend needs exactly limb, axis, angle, frames; got {sorted(self.bend)}"
+            )
         return self
 
     @property
     def action(self) -> str:
-        return next(k for k in ("skill", "bend", "gesture", "create_actor", "create_prop",
-                                "remove", "camera", "command") if getattr(self, k) is not None)
+        return next(
+            k
+            for k in (
+                "skill",
+                "bend",
+                "gesture",
+                "create_actor",
+                "create_prop",
+                "remove",
+                "camera",
+                "command",
+            )
+            if getattr(self, k) is not None
+        )
 
 
 class RenderSpec(_Strict):
@@ -193,9 +262,11 @@ class Scene(_Strict):
     props: list[PropSpec] = Field(default_factory=list)
     actors: list[ActorSpec] = Field(default_factory=list)
     cameras: list[CameraSpec] = Field(default_factory=list)
-    views: str | None = Field(None, description="a views file of preset cameras, relative "
-                                                "to the scene file")
+    views: str | None = Field(
+        None, description="a views file of preset cameras, relative to the scene file"
+    )
     camera: Name | None = Field(None, description="the camera active at frame 0")
-    skills: list[str] = Field(default_factory=list,
-                              description="extra folders of .skill files, relative to the scene")
+    skills: list[str] = Field(
+        default_factory=list, description="extra folders of .skill files, relative to the scene"
+    )
     timeline: list[Command] = Field(default_factory=list)

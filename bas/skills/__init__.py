@@ -1,12 +1,22 @@
 """The Motion Library: the skill language, the procedural table and the shipped procedures."""
 
+from bas.skills import (
+    gestures,  # noqa: F401  (registers the procedures)
+    holding,  # noqa: F401  (registers pick_up, put_down, give, receive)
+    reach,  # noqa: F401  (registers reach)
+    walking,  # noqa: F401  (registers the walking procedures)
+)
 from bas.skills.language import SkillDefinition, SkillSyntaxError, parse_skills
 from bas.skills.library import SKILL_DIR, SkillLibrary, convert_args
 from bas.skills.registry import PROCEDURES, procedure
-from bas.skills import gestures  # noqa: F401  (registers the procedures)
-from bas.skills import walking  # noqa: F401  (registers the walking procedures)
-from bas.skills import reach  # noqa: F401  (registers reach)
-from bas.skills import holding  # noqa: F401  (registers pick_up, put_down, give, receive)
 
-__all__ = ["SkillDefinition", "SkillSyntaxError", "parse_skills", "SkillLibrary", "SKILL_DIR",
-           "PROCEDURES", "procedure", "convert_args"]
+__all__ = [
+    "SkillDefinition",
+    "SkillSyntaxError",
+    "parse_skills",
+    "SkillLibrary",
+    "SKILL_DIR",
+    "PROCEDURES",
+    "procedure",
+    "convert_args",
+]

@@ -78,8 +78,9 @@ def turn_head(ctx: SkillContext, angle_deg: float = 45.0, frames: int = 10):
 
 
 @procedure("point_at_height")
-def point_at_height(ctx: SkillContext, elevation_deg: float = 0.0, arm: str = "right",
-                    frames: int = 12):
+def point_at_height(
+    ctx: SkillContext, elevation_deg: float = 0.0, arm: str = "right", frames: int = 12
+):
     """Point straight ahead with one arm, raised ``elevation_deg`` above the horizontal."""
     s = _side(arm)
     ctx.start(0)

@@ -23,9 +23,21 @@ from bas.cast import CastError
 from bas.geometry import rigid_inverse, rotation_y, translation
 from bas.motion import SkillContext, SkillError
 from bas.reach import ArmChain, arm_dofs, arm_forward, solve_reach
-from bas.skills.reach import (ReachPlan, _Approach, _footprint_local, _frames,
-                              _parent_pose_leaning, _parse_point, _prop, _schedule, _side,
-                              _stand_point, _walk_target_for, grasp_point, plan_reach)
+from bas.skills.reach import (
+    ReachPlan,
+    _Approach,
+    _footprint_local,
+    _frames,
+    _parent_pose_leaning,
+    _parse_point,
+    _prop,
+    _schedule,
+    _side,
+    _stand_point,
+    _walk_target_for,
+    grasp_point,
+    plan_reach,
+)
 from bas.skills.registry import procedure
 
 __all__ = ["pick_up", "put_down", "give", "receive", "CARRY_POINT"]
@@ -54,14 +66,14 @@ def _carry_plan(actor, side: str, grasp: ReachPlan, prop) -> ReachPlan | None:
     fig = actor.figure
     chain = ArmChain.from_figure(fig, side)
     p2w = _parent_pose_leaning(actor, chain, "torso", [grasp.torso_deg])[0]
-    sol = solve_reach(fig, p2w, goal, side, grasp.angles, tool=tool,
-                      align=(up_in_hand, (0.0, 1.0, 0.0)))
+    sol = solve_reach(
+        fig, p2w, goal, side, grasp.angles, tool=tool, align=(up_in_hand, (0.0, 1.0, 0.0))
+    )
     if not sol.ok:
         return None
     vec = sol.vector(side)
     fk = arm_forward(chain, p2w, vec, tool)
     return ReachPlan(side, vec, None, grasp.torso_deg, p2w, fk["hand"], fk["tip"])
-
 
 
 def place_on(surface, near_xz, prop_radius: float) -> np.ndarray:
@@ -71,8 +83,9 @@ def place_on(surface, near_xz, prop_radius: float) -> np.ndarray:
     m = prop_radius + _EDGE_MARGIN_M
     hx, hz = surface.size[0] / 2.0 - m, surface.size[2] / 2.0 - m
     if hx < 0 or hz < 0:
-        raise SkillError(f"{surface.name!r} is too small to put a prop of radius "
-                         f"{prop_radius:.2f} m on")
+        raise SkillError(
+            f"{surface.name!r} is too small to put a prop of radius {prop_radius:.2f} m on"
+        )
     if surface.shape == "rect":
         u, w = float(np.clip(u, -hx, hx)), float(np.clip(w, -hz, hz))
     else:
@@ -82,7 +95,6 @@ def place_on(surface, near_xz, prop_radius: float) -> np.ndarray:
             u, w = u / n * r, w / n * r
     p = surface.prop2world @ np.array([u, surface.size[1], w, 1.0])
     return p[:3]
-
 
 
 @procedure("pick_up")
@@ -97,8 +109,9 @@ def pick_up(ctx: SkillContext, prop: str, arm: str = "right", frames: int = 0):
     if p.held_by is not None:
         raise SkillError(f"pick_up: {prop!r} is already held by {'/'.join(p.held_by)}")
     if hand in ctx.actor.holding:
-        raise SkillError(f"pick_up: {ctx.actor.name!r} already holds "
-                         f"{ctx.actor.holding[hand]!r} in {hand}")
+        raise SkillError(
+            f"pick_up: {ctx.actor.name!r} already holds {ctx.actor.holding[hand]!r} in {hand}"
+        )
     world, name = ctx.world, ctx.actor.name
 
     def on_plan(c: SkillContext, plan: ReachPlan) -> None:
@@ -109,8 +122,9 @@ def pick_up(ctx: SkillContext, prop: str, arm: str = "right", frames: int = 0):
             try:
                 world.cast.grasp(name, hand, prop)
             except CastError as e:
-                world.end_process(world.cast.actor(name), proc, ok=False,
-                                  reason=f"pick_up {prop}: {e}")
+                world.end_process(
+                    world.cast.actor(name), proc, ok=False, reason=f"pick_up {prop}: {e}"
+                )
 
         c.start(0)
         _schedule(c, plan, n)
@@ -124,8 +138,14 @@ def pick_up(ctx: SkillContext, prop: str, arm: str = "right", frames: int = 0):
             c.bend("torso", "Z", plan.torso_deg, n)
         c.save_callback(2 * n)
 
-    _Approach(f"pick_up {prop}", s, lambda c: grasp_point(p), on_plan,
-              walk=_walk_target_for(ctx, p), face=p.name).attempt(ctx)
+    _Approach(
+        f"pick_up {prop}",
+        s,
+        lambda c: grasp_point(p),
+        on_plan,
+        walk=_walk_target_for(ctx, p),
+        face=p.name,
+    ).attempt(ctx)
 
 
 def _held(ctx: SkillContext, prop: str, what: str):
@@ -163,8 +183,9 @@ def put_down(ctx: SkillContext, prop: str, on: str, frames: int = 0):
     chain = ArmChain.from_figure(ctx.actor.figure, s)
 
     def goal(c: SkillContext) -> np.ndarray:
-        j = (c.actor.limb2world(c.actor.figure.names[chain.parent])
-             @ np.append(chain.joint_offset, 1.0))
+        j = c.actor.limb2world(c.actor.figure.names[chain.parent]) @ np.append(
+            chain.joint_offset, 1.0
+        )
         return place_on(surface, j[[0, 2]], radius)
 
     def on_plan(c: SkillContext, plan: ReachPlan) -> None:
@@ -175,10 +196,16 @@ def put_down(ctx: SkillContext, prop: str, on: str, frames: int = 0):
         _rest(c, s, n, plan)
         c.save_callback(2 * n)
 
-    _Approach(f"put_down {prop} on {on}", s, goal, on_plan,
-              walk=lambda c: tuple(_stand_point(c, surface, c.actor.position())), face=on,
-              tool=lambda c: p.prop2hand[:3, 3].copy(),
-              align=lambda c: (p.prop2hand[:3, 1].copy(), (0.0, 1.0, 0.0))).attempt(ctx)
+    _Approach(
+        f"put_down {prop} on {on}",
+        s,
+        goal,
+        on_plan,
+        walk=lambda c: tuple(_stand_point(c, surface, c.actor.position())),
+        face=on,
+        tool=lambda c: p.prop2hand[:3, 3].copy(),
+        align=lambda c: (p.prop2hand[:3, 1].copy(), (0.0, 1.0, 0.0)),
+    ).attempt(ctx)
 
 
 @procedure("give")
@@ -205,8 +232,9 @@ def give(ctx: SkillContext, prop: str, to: str, frames: int = 0):
     def meeting(c: SkillContext) -> np.ndarray:
         a = ArmChain.from_figure(c.actor.figure, s)
         b = ArmChain.from_figure(other.figure, rs)
-        ja = (c.actor.limb2world(c.actor.figure.names[a.parent])
-              @ np.append(a.joint_offset, 1.0))[:3]
+        ja = (c.actor.limb2world(c.actor.figure.names[a.parent]) @ np.append(a.joint_offset, 1.0))[
+            :3
+        ]
         jb = (other.limb2world(other.figure.names[b.parent]) @ np.append(b.joint_offset, 1.0))[:3]
         m = 0.5 * (ja + jb)
         m[1] -= 0.3
@@ -228,9 +256,16 @@ def give(ctx: SkillContext, prop: str, to: str, frames: int = 0):
             return
         c.start(0)
         _schedule(c, plan, n)
-        world.run_skill(to, "receive", prop, ctx.actor.name,
-                        f"{glass_at[0]:.9f},{glass_at[1]:.9f},{glass_at[2]:.9f}",
-                        "right" if rside == "r" else "left", n, at=c.curr_time)
+        world.run_skill(
+            to,
+            "receive",
+            prop,
+            ctx.actor.name,
+            f"{glass_at[0]:.9f},{glass_at[1]:.9f},{glass_at[2]:.9f}",
+            "right" if rside == "r" else "left",
+            n,
+            at=c.curr_time,
+        )
         c.start(n)
         _rest(c, s, n, plan)
         c.save_callback(2 * n)
@@ -238,14 +273,23 @@ def give(ctx: SkillContext, prop: str, to: str, frames: int = 0):
     def too_far(c: SkillContext) -> bool:
         return float(np.hypot(*(c.actor.position() - other.position()))) > GIVE_DISTANCE_M
 
-    _Approach(f"give {prop} to {to}", s, meeting, on_plan, walk=to, face=to,
-              tool=lambda c: centre_in_hand, align=lambda c: (up_in_hand, (0.0, 1.0, 0.0)),
-              too_far=too_far).attempt(ctx)
+    _Approach(
+        f"give {prop} to {to}",
+        s,
+        meeting,
+        on_plan,
+        walk=to,
+        face=to,
+        tool=lambda c: centre_in_hand,
+        align=lambda c: (up_in_hand, (0.0, 1.0, 0.0)),
+        too_far=too_far,
+    ).attempt(ctx)
 
 
 @procedure("receive")
-def receive(ctx: SkillContext, prop: str, giver: str, point: str, arm: str = "right",
-            frames: int = 0):
+def receive(
+    ctx: SkillContext, prop: str, giver: str, point: str, arm: str = "right", frames: int = 0
+):
     """The receiving half of ``give``: reach ``point`` ("x,y,z") with a free hand, take
     ``prop`` from ``giver`` at the frame the hand arrives (release, then grasp, in that frame)
     and bring it to the carrying pose."""
@@ -264,8 +308,12 @@ def receive(ctx: SkillContext, prop: str, giver: str, point: str, arm: str = "ri
 
     def take() -> None:
         if p.held_by is None or p.held_by[0] != giver:
-            world.end_process(world.cast.actor(name), proc, ok=False,
-                              reason=f"receive {prop}: {giver!r} no longer holds it")
+            world.end_process(
+                world.cast.actor(name),
+                proc,
+                ok=False,
+                reason=f"receive {prop}: {giver!r} no longer holds it",
+            )
             return
         world.cast.release(prop)
         world.cast.grasp(name, hand, prop)

@@ -26,8 +26,15 @@ from dataclasses import dataclass
 
 from bas.figure import AXES, Figure
 
-__all__ = ["SkillSyntaxError", "Operation", "Keyframe", "SkillDefinition", "parse_skills",
-           "check_against_figure", "KEYWORDS"]
+__all__ = [
+    "SkillSyntaxError",
+    "Operation",
+    "Keyframe",
+    "SkillDefinition",
+    "parse_skills",
+    "check_against_figure",
+    "KEYWORDS",
+]
 
 KEYWORDS = ("INSTRUCTION", "MOVE", "BEND", "PIVOT", "FIX", "UNFIX", "END")
 _NAME = re.compile(r"[A-Za-z_][A-Za-z0-9_]*\Z")
@@ -76,8 +83,10 @@ class SkillDefinition:
     @property
     def duration(self) -> int:
         """Frames from the skill's start to the end of its last operation."""
-        return max((k.start + o.frames for k in self.keyframes for o in k.operations),
-                   default=max((k.start for k in self.keyframes), default=0))
+        return max(
+            (k.start + o.frames for k in self.keyframes for o in k.operations),
+            default=max((k.start for k in self.keyframes), default=0),
+        )
 
 
 def _tokens(line: str) -> list[tuple[str, int]]:
@@ -151,15 +160,15 @@ def parse_skills(text: str, file: str = "<string>") -> list[SkillDefinition]:
         kw = word.upper()
         if kw == "INSTRUCTION":
             if current is not None:
-                raise err(ln, col, f"INSTRUCTION inside skill {current['name']!r}: "
-                                   "end it with END first")
+                raise err(
+                    ln, col, f"INSTRUCTION inside skill {current['name']!r}: end it with END first"
+                )
             arity(toks, 2, ln, "INSTRUCTION name")
             name, ncol = toks[1]
             if not _NAME.match(name):
                 raise err(ln, ncol, f"invalid skill name {name!r}: use letters, digits and _")
             if name in names_seen:
-                raise err(ln, ncol, f"skill {name!r} is already defined at line "
-                                    f"{names_seen[name]}")
+                raise err(ln, ncol, f"skill {name!r} is already defined at line {names_seen[name]}")
             names_seen[name] = ln
             current = {"name": name, "line": ln, "keyframes": []}
         elif kw == "END":
@@ -203,11 +212,18 @@ def parse_skills(text: str, file: str = "<string>") -> list[SkillDefinition]:
                     arity(toks, 1, ln, "UNFIX")
                     ops.append(Operation("unfix", line=ln, col=col))
         else:
-            raise err(ln, col, f"unknown keyword {word!r}: expected one of "
-                               f"{', '.join(KEYWORDS)}{_near_keyword(word)}")
+            raise err(
+                ln,
+                col,
+                f"unknown keyword {word!r}: expected one of "
+                f"{', '.join(KEYWORDS)}{_near_keyword(word)}",
+            )
     if current is not None:
-        raise err(len(lines) + 1 if lines else 1, 1,
-                  f"skill {current['name']!r} (line {current['line']}) has no END")
+        raise err(
+            len(lines) + 1 if lines else 1,
+            1,
+            f"skill {current['name']!r} (line {current['line']}) has no END",
+        )
     return skills
 
 
@@ -224,12 +240,16 @@ def check_against_figure(skill: SkillDefinition, figure: Figure) -> None:
             if op.kind == "unfix":
                 continue
             if op.limb not in figure.index:
-                raise SkillSyntaxError(skill.file, op.line, op.col,
-                                       figure.unknown_limb_message(op.limb))
+                raise SkillSyntaxError(
+                    skill.file, op.line, op.col, figure.unknown_limb_message(op.limb)
+                )
             if op.kind in ("bend", "pivot"):
                 li = figure.index[op.limb]
                 if not figure.has_dof[li, AXES.index(op.axis)]:
                     have = figure.dof_axes(li) or "none"
-                    raise SkillSyntaxError(skill.file, op.line, op.axis_col,
-                                           f"limb {op.limb!r} has no {op.axis} DOF "
-                                           f"(it has: {have})")
+                    raise SkillSyntaxError(
+                        skill.file,
+                        op.line,
+                        op.axis_col,
+                        f"limb {op.limb!r} has no {op.axis} DOF (it has: {have})",
+                    )

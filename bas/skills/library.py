@@ -4,13 +4,18 @@ from __future__ import annotations
 
 import difflib
 import inspect
+from collections.abc import Callable, Iterable
 from pathlib import Path
-from typing import Any, Callable, Iterable
+from typing import Any
 
 from bas.figure import Figure
 from bas.motion import SkillContext, SkillError
-from bas.skills.language import (SkillDefinition, SkillSyntaxError, check_against_figure,
-                                 parse_skills)
+from bas.skills.language import (
+    SkillDefinition,
+    SkillSyntaxError,
+    check_against_figure,
+    parse_skills,
+)
 from bas.skills.registry import PROCEDURES
 
 __all__ = ["SkillLibrary", "SKILL_DIR", "convert_args"]
@@ -33,11 +38,12 @@ class SkillLibrary:
     def __init__(self, figure: Figure, procedures: dict[str, Callable] | None = None):
         self.figure = figure
         self.table: dict[str, SkillDefinition] = {}
-        self.procedures: dict[str, Callable] = dict(PROCEDURES if procedures is None
-                                                    else procedures)
+        self.procedures: dict[str, Callable] = dict(
+            PROCEDURES if procedures is None else procedures
+        )
 
     @classmethod
-    def default(cls, figure: Figure, extra_dirs: Iterable[str | Path] = ()) -> "SkillLibrary":
+    def default(cls, figure: Figure, extra_dirs: Iterable[str | Path] = ()) -> SkillLibrary:
         """The shipped skills (``skills/*.skill`` and every procedure) plus ``extra_dirs``."""
         lib = cls(figure)
         if SKILL_DIR.is_dir():
@@ -60,8 +66,9 @@ class SkillLibrary:
             check_against_figure(s, self.figure)
             if s.name in self.table:
                 old = self.table[s.name]
-                raise SkillSyntaxError(file, s.line, 1, f"skill {s.name!r} is already defined "
-                                                       f"at {old.file}:{old.line}")
+                raise SkillSyntaxError(
+                    file, s.line, 1, f"skill {s.name!r} is already defined at {old.file}:{old.line}"
+                )
         for s in skills:
             self.table[s.name] = s
         return [s.name for s in skills]
@@ -172,8 +179,10 @@ def convert_args(fn: Callable, words: list[str], named: dict[str, str]) -> tuple
                 return _to_bool(word)
             return _CONVERT.get(ann, lambda w: w)(word)
         except ValueError:
-            raise SkillError(f"parameter {p.name!r} of {getattr(fn, 'skill_name', fn.__name__)}"
-                             f" expects {getattr(ann, '__name__', ann)}, got {word!r}") from None
+            raise SkillError(
+                f"parameter {p.name!r} of {getattr(fn, 'skill_name', fn.__name__)}"
+                f" expects {getattr(ann, '__name__', ann)}, got {word!r}"
+            ) from None
 
     args = [conv(params[i], w) if i < len(params) else w for i, w in enumerate(words)]
     kwargs = {}
@@ -181,7 +190,9 @@ def convert_args(fn: Callable, words: list[str], named: dict[str, str]) -> tuple
         if k not in by_name:
             near = difflib.get_close_matches(k, list(by_name), n=2)
             hint = f"; did you mean {', '.join(near)}?" if near else ""
-            raise SkillError(f"skill {getattr(fn, 'skill_name', fn.__name__)!r} has no "
-                             f"parameter {k!r}{hint} (parameters: {signature_text(fn)})")
+            raise SkillError(
+                f"skill {getattr(fn, 'skill_name', fn.__name__)!r} has no "
+                f"parameter {k!r}{hint} (parameters: {signature_text(fn)})"
+            )
         kwargs[k] = conv(by_name[k], v)
     return args, kwargs

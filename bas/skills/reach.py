@@ -25,8 +25,8 @@ from __future__ import annotations
 
 import math
 import re
+from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Callable
 
 import numpy as np
 
@@ -38,8 +38,14 @@ from bas.skeleton import local_poses
 from bas.skills.registry import procedure
 from bas.skills.walking import PATH_MARGIN_M, prop_obstacles
 
-__all__ = ["reach", "plan_reach", "ReachPlan", "MAX_LEAN_DEG", "LEAN_BEFORE_WALK_DEG",
-           "ALIGN_OK_DEG"]
+__all__ = [
+    "reach",
+    "plan_reach",
+    "ReachPlan",
+    "MAX_LEAN_DEG",
+    "LEAN_BEFORE_WALK_DEG",
+    "ALIGN_OK_DEG",
+]
 
 #: The deepest forward lean (torso Z) used to reach a goal just beyond the arm, degrees.
 MAX_LEAN_DEG = 50.0
@@ -105,8 +111,11 @@ def _parent_pose_leaning(actor, chain: ArmChain, lean_limb: str, leans_deg) -> n
     fig = actor.figure
     top = fig.limb_index(lean_limb)
     path = fig.chain(fig.names[chain.parent], proximal=lean_limb)  # top ... parent
-    above = actor.limb2world(fig.names[int(fig.parents[top])]) if fig.parents[top] >= 0 \
+    above = (
+        actor.limb2world(fig.names[int(fig.parents[top])])
+        if fig.parents[top] >= 0
         else actor.pool.base[actor.row]
+    )
     ang = actor.angles.copy()
     below = np.eye(4)
     for i in path[1:]:
@@ -152,9 +161,15 @@ class ReachPlan:
     align_error_deg: float = 0.0
 
 
-def plan_reach(actor, goal, side: str, tool=None, align=None,
-               max_lean_deg: float = MAX_LEAN_DEG,
-               lean_limb: str = "torso") -> tuple[ReachPlan | None, str, str]:
+def plan_reach(
+    actor,
+    goal,
+    side: str,
+    tool=None,
+    align=None,
+    max_lean_deg: float = MAX_LEAN_DEG,
+    lean_limb: str = "torso",
+) -> tuple[ReachPlan | None, str, str]:
     """Solve a reach for ``actor`` from its current pose, leaning forward if it must.
 
     The leans tried are the current one, then deeper by 5 degrees down to ``max_lean_deg``
@@ -177,8 +192,9 @@ def plan_reach(actor, goal, side: str, tool=None, align=None,
     if max_lean_deg > 0:
         leans += list(np.arange(torso - _LEAN_STEP_DEG, target - 1e-9, -_LEAN_STEP_DEG))
     p2w = _parent_pose_leaning(actor, chain, lean_limb, leans)
-    batch = solve_reach_batch(fig, p2w, np.broadcast_to(goal, (len(leans), 3)), side,
-                              actor.angles, tool=tool)
+    batch = solve_reach_batch(
+        fig, p2w, np.broadcast_to(goal, (len(leans), 3)), side, actor.angles, tool=tool
+    )
     if not batch.ok.any():
         joint = (p2w[0] @ np.append(chain.joint_offset, 1.0))[:3]
         d = float(np.linalg.norm(goal - joint))
@@ -205,8 +221,13 @@ def plan_reach(actor, goal, side: str, tool=None, align=None,
     vec = sol.vector(side)
     fk = arm_forward(chain, p2w[k], vec, tool)
     lean_deg = None if k == 0 else float(leans[k])
-    return ReachPlan(chain.side, vec, lean_deg, torso, p2w[k], fk["hand"], fk["tip"],
-                     sol.align_error_deg), "", ""
+    return (
+        ReachPlan(
+            chain.side, vec, lean_deg, torso, p2w[k], fk["hand"], fk["tip"], sol.align_error_deg
+        ),
+        "",
+        "",
+    )
 
 
 def _schedule(ctx: SkillContext, plan: ReachPlan, frames: int, lean_limb: str = "torso") -> None:
@@ -215,7 +236,6 @@ def _schedule(ctx: SkillContext, plan: ReachPlan, frames: int, lean_limb: str = 
         ctx.bend(limb, axis, float(a), frames)
     if plan.lean_deg is not None:
         ctx.bend(lean_limb, "Z", plan.lean_deg, frames)
-
 
 
 # -- the approach: turn, lean, walk (4.3.6 step i) -------------------------------------------
@@ -227,9 +247,18 @@ class _Approach:
     :func:`plan_reach`; ``walk`` is the walk target (a prop, an actor or "x,z") or a callable
     giving one, ``face`` what to turn to."""
 
-    def __init__(self, what: str, side: str, goal: Callable, on_plan: Callable,
-                 walk=None, face=None, tool: Callable | None = None,
-                 align: Callable | None = None, too_far: Callable | None = None):
+    def __init__(
+        self,
+        what: str,
+        side: str,
+        goal: Callable,
+        on_plan: Callable,
+        walk=None,
+        face=None,
+        tool: Callable | None = None,
+        align: Callable | None = None,
+        too_far: Callable | None = None,
+    ):
         self.what, self.side, self.goal, self.on_plan = what, side, goal, on_plan
         self.walk, self.face, self.tool, self.align = walk, face, tool, align
         self.too_far = too_far
@@ -246,8 +275,9 @@ class _Approach:
             return
         goal = np.asarray(self.goal(ctx), dtype=float)
         chain = ArmChain.from_figure(actor.figure, self.side)
-        joint = (actor.limb2world(actor.figure.names[chain.parent])
-                 @ np.append(chain.joint_offset, 1.0))[:3]
+        joint = (
+            actor.limb2world(actor.figure.names[chain.parent]) @ np.append(chain.joint_offset, 1.0)
+        )[:3]
         tool = None if self.tool is None else self.tool(ctx)
         # A goal that no lean before walking can bring within the stretched arm: walk at
         # once, whichever way the actor faces (the walk turns on the way, and arrives facing).
@@ -267,16 +297,26 @@ class _Approach:
         align = None if self.align is None else self.align(ctx)
         # Lean a little before walking; once there (or when walking is not possible) lean as
         # far as it takes.
-        plan, kind, why = plan_reach(actor, goal, self.side, tool=tool, align=align,
-                                     max_lean_deg=LEAN_BEFORE_WALK_DEG if can_walk
-                                     else MAX_LEAN_DEG)
-        if plan is not None and align is not None and can_walk \
-                and plan.align_error_deg > ALIGN_OK_DEG:
+        plan, kind, why = plan_reach(
+            actor,
+            goal,
+            self.side,
+            tool=tool,
+            align=align,
+            max_lean_deg=LEAN_BEFORE_WALK_DEG if can_walk else MAX_LEAN_DEG,
+        )
+        if (
+            plan is not None
+            and align is not None
+            and can_walk
+            and plan.align_error_deg > ALIGN_OK_DEG
+        ):
             plan, kind, why = None, "beyond", "cannot keep it upright from here"
         if plan is not None:
             if plan.align_error_deg > ALIGN_OK_DEG:
-                ctx.warn(f"{self.what}: the held prop ends {plan.align_error_deg:.0f} deg "
-                         "from upright")
+                ctx.warn(
+                    f"{self.what}: the held prop ends {plan.align_error_deg:.0f} deg from upright"
+                )
             self.on_plan(ctx, plan)
             return
         if kind == "close" and not self.stepped and self._can(ctx, "step"):
@@ -293,8 +333,14 @@ class _Approach:
         the last steps head at it, so no turn in place is needed there), and try again."""
         self.walked, self.turned = True, False
         face = "" if self.face is None else self._text(ctx, self.face)
-        ctx.call("walk_to", self._text(ctx, self.walk), face=face, near=APPROACH_NEAR_M,
-                 face_tol=APPROACH_FACE_DEG, then=self.attempt)
+        ctx.call(
+            "walk_to",
+            self._text(ctx, self.walk),
+            face=face,
+            near=APPROACH_NEAR_M,
+            face_tol=APPROACH_FACE_DEG,
+            then=self.attempt,
+        )
 
     @staticmethod
     def _text(ctx, target) -> str:
@@ -324,8 +370,9 @@ def _beyond_lean(actor, chain: ArmChain, joint: np.ndarray, goal: np.ndarray, to
     return float(np.linalg.norm(goal - joint)) > chain.stretched_length(tool) + gain + 1e-6
 
 
-def _stand_point(ctx: SkillContext, surface, focus_xz: np.ndarray,
-                 slide_m: float = math.inf) -> np.ndarray:
+def _stand_point(
+    ctx: SkillContext, surface, focus_xz: np.ndarray, slide_m: float = math.inf
+) -> np.ndarray:
     """A floor point (x, z) in front of ``surface`` (as the walk planner sees it: a circle of
     its bounding radius or its rectangle), outside by the walker's radius plus a gap, nearest
     to ``focus_xz`` among the places that are free.
@@ -350,12 +397,16 @@ def _stand_point(ctx: SkillContext, surface, focus_xz: np.ndarray,
         edge = min(dists, key=dists.get)
         along, half = (w, hz) if edge in ("+x", "-x") else (u, hx)
         for k in range(41):
-            for d in ((0.0,) if k == 0 else (0.1 * k, -0.1 * k)):
+            for d in (0.0,) if k == 0 else (0.1 * k, -0.1 * k):
                 a = along + d
                 if abs(d) > slide_m + 1e-9 or abs(a) > half + 1e-9:
                     continue
-                lu, lw = {"+x": (hx + gap, a), "-x": (-hx - gap, a),
-                          "+z": (a, hz + gap), "-z": (a, -hz - gap)}[edge]
+                lu, lw = {
+                    "+x": (hx + gap, a),
+                    "-x": (-hx - gap, a),
+                    "+z": (a, hz + gap),
+                    "-z": (a, -hz - gap),
+                }[edge]
                 q = surface.prop2world @ np.array([lu, 0.0, lw, 1.0])
                 cands.append(np.array([q[0], q[2]]))
     else:
@@ -368,7 +419,7 @@ def _stand_point(ctx: SkillContext, surface, focus_xz: np.ndarray,
         th0 = math.atan2(d[1], d[0])
         r = surface.radius + gap
         for k in range(10):
-            for dth in ((0.0,) if k == 0 else (10.0 * k, -10.0 * k)):
+            for dth in (0.0,) if k == 0 else (10.0 * k, -10.0 * k):
                 th = th0 + math.radians(dth)
                 cands.append(c + r * np.array([math.cos(th), math.sin(th)]))
     free = _free_to_stand(ctx, surface)
@@ -394,8 +445,9 @@ def _free_to_stand(ctx: SkillContext, surface):
             spots.append((np.asarray(other.planned_path[-1], float), keep))
 
     def free(p: np.ndarray) -> bool:
-        return (not any(ob.contains(tuple(p)) for ob in props)
-                and all(float(np.hypot(*(p - q))) >= keep for q, keep in spots))
+        return not any(ob.contains(tuple(p)) for ob in props) and all(
+            float(np.hypot(*(p - q))) >= keep for q, keep in spots
+        )
 
     return free
 
@@ -424,7 +476,6 @@ def _inside_footprint(surface, xz, margin: float) -> bool:
     if surface.shape == "rect":
         return abs(u) <= hx + 1e-9 and abs(w) <= hz + 1e-9
     return math.hypot(u, w) <= min(hx, hz) + 1e-9
-
 
 
 def _parse_point(text: str):

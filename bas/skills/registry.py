@@ -14,7 +14,7 @@ words of a command string.
 
 from __future__ import annotations
 
-from typing import Callable
+from collections.abc import Callable
 
 __all__ = ["PROCEDURES", "procedure"]
 

@@ -48,18 +48,50 @@ Importing this package registers the procedures (``@procedure``) in the Motion L
 from bas.skills.walking._arms import ARM_SWING_DEG, swinging_arms
 from bas.skills.walking._choice import PERSONAL_M, turn_stride_cap
 from bas.skills.walking._fsm import ARRIVE_M, FACE_TOL_DEG, walk_to
-from bas.skills.walking._gait import (LIFT_KNEE_DEG, MAX_SIDE_DEG, MAX_STRIDE_DEG, MAX_TURN_DEG,
-                                      RETRACT_KNEE_DEG, default_stage, leg_angles, leg_length_m,
-                                      step_length_m, swing_targets, walking_speed_mps)
+from bas.skills.walking._gait import (
+    LIFT_KNEE_DEG,
+    MAX_SIDE_DEG,
+    MAX_STRIDE_DEG,
+    MAX_TURN_DEG,
+    RETRACT_KNEE_DEG,
+    default_stage,
+    leg_angles,
+    leg_length_m,
+    step_length_m,
+    swing_targets,
+    walking_speed_mps,
+)
 from bas.skills.walking._obstacles import prop_obstacles
 from bas.skills.walking._skills import step, turn_to
 from bas.skills.walking._swing import walk_left_swing, walk_right_swing, walk_stop
 from bas.skills.walking._targets import STAND_GAP_M
 from bas.skills.walking._walker import PATH_MARGIN_M
 
-__all__ = ["walk_right_swing", "walk_left_swing", "walk_stop", "walk_to", "turn_to", "step",
-           "leg_angles", "swing_targets", "default_stage", "step_length_m", "walking_speed_mps",
-           "MAX_TURN_DEG", "MAX_STRIDE_DEG", "MAX_SIDE_DEG", "ARM_SWING_DEG",
-           "LIFT_KNEE_DEG", "RETRACT_KNEE_DEG", "PATH_MARGIN_M", "PERSONAL_M", "STAND_GAP_M",
-           "ARRIVE_M", "FACE_TOL_DEG", "swinging_arms", "leg_length_m", "turn_stride_cap",
-           "prop_obstacles"]
+__all__ = [
+    "walk_right_swing",
+    "walk_left_swing",
+    "walk_stop",
+    "walk_to",
+    "turn_to",
+    "step",
+    "leg_angles",
+    "swing_targets",
+    "default_stage",
+    "step_length_m",
+    "walking_speed_mps",
+    "MAX_TURN_DEG",
+    "MAX_STRIDE_DEG",
+    "MAX_SIDE_DEG",
+    "ARM_SWING_DEG",
+    "LIFT_KNEE_DEG",
+    "RETRACT_KNEE_DEG",
+    "PATH_MARGIN_M",
+    "PERSONAL_M",
+    "STAND_GAP_M",
+    "ARRIVE_M",
+    "FACE_TOL_DEG",
+    "swinging_arms",
+    "leg_length_m",
+    "turn_stride_cap",
+    "prop_obstacles",
+]

@@ -30,4 +30,3 @@ def swinging_arms(actor) -> list[str]:
         if actor.gestures.get(f"{s}_arm_swing", True) and not busy:
             out.append(f"{s}_arm")
     return out
-

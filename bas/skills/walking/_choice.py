@@ -57,8 +57,16 @@ class _SwingChoice(_Walker):
         sides = [forced] if forced else (["r", "l"] if t_want >= 0 else ["l", "r"])
         # the wanted turn first, then steering round it, then less turning
         turns = [t_want]
-        for t in (t_want + 10, t_want - 10, t_want / 2.0, t_want + 20, t_want - 20, 0.0,
-                  t_want + 35, t_want - 35):
+        for t in (
+            t_want + 10,
+            t_want - 10,
+            t_want / 2.0,
+            t_want + 20,
+            t_want - 20,
+            0.0,
+            t_want + 35,
+            t_want - 35,
+        ):
             t = max(-MAX_TURN_DEG, min(MAX_TURN_DEG, t))
             if all(abs(t - u) > 2.0 for u in turns):
                 turns.append(t)
@@ -66,8 +74,9 @@ class _SwingChoice(_Walker):
         pooled = [t_want, t_want / 2.0, 0.0] if 2.0 < abs(t_want) < 20.0 else [t_want]
         pool = []
         for side in sides:
-            for t, got in zip(pooled, self.best_swings(side, pooled, w, normal, need, times,
-                                                        margin)):
+            for t, got in zip(
+                pooled, self.best_swings(side, pooled, w, normal, need, times, margin)
+            ):
                 if got is not None:
                     pool.append((got[1] + _TURN_COST_M * abs(t), side, got[0], t))
         if pool:
@@ -90,8 +99,11 @@ class _SwingChoice(_Walker):
         forced = self.forced_side()
         best, best_room = None, now + 0.005
         for side in [forced] if forced else ["r", "l"]:
-            cands = [(f * turn_stride_cap(t), float(t)) for t in np.linspace(-70, 70, 15)
-                     for f in (0.0, 0.15, 0.3)]
+            cands = [
+                (f * turn_stride_cap(t), float(t))
+                for t in np.linspace(-70, 70, 15)
+                for f in (0.0, 0.15, 0.3)
+            ]
             rest, track = self.simulate(side, cands)
             track = np.concatenate([track, rest[:, None]], axis=1)
             room = self.room(track.reshape(-1, 2), np.tile(times, len(cands)))
@@ -104,8 +116,9 @@ class _SwingChoice(_Walker):
                     break
         return best
 
-    def best_swings(self, side, turns, w, normal, need, times,
-                    margin) -> list[tuple[float, float] | None]:
+    def best_swings(
+        self, side, turns, w, normal, need, times, margin
+    ) -> list[tuple[float, float] | None]:
         """For each turn ``t`` of ``turns``, the best stride (and its score) for a swing of
         ``side`` turning ``t``, among those whose track is safe; None when none is. A coarse
         grid of strides, then a finer one round its best; each round predicts the
@@ -127,8 +140,9 @@ class _SwingChoice(_Walker):
             room = room.reshape(track.shape[:2]).min(axis=1)
             for i, s in enumerate(live):
                 at = slice(grid_n * i, grid_n * (i + 1))
-                found = self.pick_stride(cands[at], rest[at], track[at], room[at], w, normal,
-                                         need, margin)
+                found = self.pick_stride(
+                    cands[at], rest[at], track[at], room[at], w, normal, need, margin
+                )
                 if found is None:
                     s[4] = False
                     continue
@@ -140,8 +154,9 @@ class _SwingChoice(_Walker):
                 s[2] = np.linspace(max(0.0, found[0] - h), min(s[1], found[0] + h), grid_n)
         return [s[3] for s in state]
 
-    def pick_stride(self, cands, rest, track, room, w, normal, need,
-                    margin) -> tuple[float, float] | None:
+    def pick_stride(
+        self, cands, rest, track, room, w, normal, need, margin
+    ) -> tuple[float, float] | None:
         """Of a grid of candidate swings (their landings ``rest``, tracks and least room),
         the stride and score of the best whose track is safe; None when none is."""
         ok = room >= need
@@ -149,8 +164,11 @@ class _SwingChoice(_Walker):
             return None
         # land near w, on the line to it, and keep out of the planning margin (as far as
         # w itself is out of it)
-        score = (np.hypot(*(rest - w).T) + np.abs((rest - w) @ normal)
-                 + _HUG_WEIGHT * np.maximum(margin - room, 0.0))
+        score = (
+            np.hypot(*(rest - w).T)
+            + np.abs((rest - w) @ normal)
+            + _HUG_WEIGHT * np.maximum(margin - room, 0.0)
+        )
         score = np.where(ok, score, np.inf)
         for k in np.argsort(score)[:4]:  # the best whose track passes exactly
             if np.isfinite(score[k]) and self.track_is_free(track[k], need):
@@ -219,6 +237,7 @@ class _SwingChoice(_Walker):
         if o.planned_path:  # on at its velocity, but not past the goal it planned (public)
             speed = float(np.hypot(*v))
             to_goal = np.maximum((np.asarray(o.planned_path[-1]) - at) @ (v / speed), 0.0)
-            ahead = ahead * np.minimum(1.0, to_goal / np.maximum(beyond[:, 0] * speed,
-                                                                1e-12))[:, None]
+            ahead = (
+                ahead * np.minimum(1.0, to_goal / np.maximum(beyond[:, 0] * speed, 1e-12))[:, None]
+            )
         return (at, at + ahead)

@@ -12,7 +12,7 @@ import numpy as np
 from bas.motion import SkillContext, SkillError
 from bas.planning import PlanResult, path_length, plan_path, segment_is_free
 from bas.skills.registry import procedure
-from bas.skills.walking._choice import PERSONAL_M, _SAFE_M, _SwingChoice
+from bas.skills.walking._choice import _SAFE_M, PERSONAL_M, _SwingChoice
 from bas.skills.walking._gait import MAX_TURN_DEG, _turn_to_deg, leg_length_m, step_length_m
 from bas.skills.walking._obstacles import _actor_circle, _inside_any, prop_obstacles
 from bas.skills.walking._targets import _Target
@@ -43,7 +43,6 @@ _IDLE_SWINGS = 8  # ... within this many swings (re-plan), or twice as many (fai
 _EXACT_M = 0.015  # a waypoint this close is reached whatever lies beyond
 
 
-
 def _pursuit_point(a: np.ndarray, b: np.ndarray, p: np.ndarray, ahead: float) -> np.ndarray:
     """The point ``ahead`` metres along the segment a-b beyond the foot of ``p`` on it (b at
     most): steering at it brings a walker that drifted off the planned line back onto it."""
@@ -55,7 +54,6 @@ def _pursuit_point(a: np.ndarray, b: np.ndarray, p: np.ndarray, ahead: float) ->
     return a + d * min(n, t + ahead) / n
 
 
-
 # ---------------------------------------------------------------------------------------------
 # walk_to: the finite-state machine.
 
@@ -65,9 +63,17 @@ class _WalkTo(_SwingChoice):
     choose the leg, the turn and the stride so that the swing lands on the waypoint; at the
     goal turn to face a prop or actor target and close the feet."""
 
-    def __init__(self, ctx, target: _Target, stage, stride, max_swings,
-                 face: _Target | None = None, near: float = ARRIVE_M,
-                 face_tol: float = FACE_TOL_DEG):
+    def __init__(
+        self,
+        ctx,
+        target: _Target,
+        stage,
+        stride,
+        max_swings,
+        face: _Target | None = None,
+        near: float = ARRIVE_M,
+        face_tol: float = FACE_TOL_DEG,
+    ):
         super().__init__(ctx, stage, stride, max_swings)
         self.target = target
         self.near = max(float(near), ARRIVE_M)  # the goal is reached this close (m)
@@ -87,7 +93,8 @@ class _WalkTo(_SwingChoice):
         self._props_at = None  # (frame, grown props, their clearance): see props_in_the_way
         # a target that is not in the way (a glass on a counter) is not an obstacle either
         self.exclude_props: tuple[str, ...] = (
-            (target.prop.name,) if target.kind == "prop" and not target.prop.obstacle else ())
+            (target.prop.name,) if target.kind == "prop" and not target.prop.obstacle else ()
+        )
 
     def fail_now(self, ctx, reason: str) -> None:
         msg = f"walk_to {self.target.text!r}: {reason}"
@@ -102,8 +109,9 @@ class _WalkTo(_SwingChoice):
         self.replans += 1
         world, cast = self.world, self.world.cast
         props = prop_obstacles(world, self.exclude_props)
-        nearby = set(cast.actors_near_segment(pos, self.target.centre(), margin=2.0,
-                                              exclude=(self.name,)))
+        nearby = set(
+            cast.actors_near_segment(pos, self.target.centre(), margin=2.0, exclude=(self.name,))
+        )
         if self.target.kind == "actor":
             nearby.add(self.target.other.name)
         goals = self.goals(pos, props + [_actor_circle(cast.actors[n]) for n in nearby])
@@ -112,15 +120,19 @@ class _WalkTo(_SwingChoice):
             if self.face_target is not None:
                 face = self.face_target.facing_point(goal, self.face_target.centre())
                 if float(np.hypot(*(np.asarray(face) - goal))) < self.radius:
-                    return (f"face {self.face_target.text!r} is at the goal (within the body's "
-                            f"radius, {self.radius:.2f} m): there is no way to face it there")
+                    return (
+                        f"face {self.face_target.text!r} is at the goal (within the body's "
+                        f"radius, {self.radius:.2f} m): there is no way to face it there"
+                    )
             known, occupants = set(), set()
             if self.target.kind == "actor":
                 known.add(self.target.other.name)
             for ob in props:  # the body must fit at the goal; the margin is for the way there
                 if ob.grown(self.radius).contains(goal):
-                    return (f"goal ({goal[0]:.3f}, {goal[1]:.3f}) is inside obstacle "
-                            f"{ob.name!r} (grown by the walker's radius of {self.radius:.2f} m)")
+                    return (
+                        f"goal ({goal[0]:.3f}, {goal[1]:.3f}) is inside obstacle "
+                        f"{ob.name!r} (grown by the walker's radius of {self.radius:.2f} m)"
+                    )
             plain = None  # the length of the way round the props alone
             for _ in range(5):  # plan, ask who is on the way, plan round them too
                 known &= set(cast.actors)  # an actor may have left the scene
@@ -133,8 +145,9 @@ class _WalkTo(_SwingChoice):
                 pts = [tuple(pos)] + list(res.waypoints)
                 near = set()
                 for a, b in pairwise(pts):
-                    near |= set(cast.actors_near_segment(a, b, margin=self.clearance,
-                                                         exclude=(self.name,)))
+                    near |= set(
+                        cast.actors_near_segment(a, b, margin=self.clearance, exclude=(self.name,))
+                    )
                 near = {n for n in near if not self.leading(n, pos, goal)}
                 for n in list(near):  # standing on the goal: wait for them later
                     o = cast.actors[n]
@@ -160,8 +173,9 @@ class _WalkTo(_SwingChoice):
                 self.known, self.occupants = known, occupants
                 if self.target.kind == "actor":
                     self.target_seen = self.target.other.position().copy()
-                self.actor.planned_path = [tuple(map(float, pos))] + \
-                    [tuple(map(float, w)) for w in res.waypoints]
+                self.actor.planned_path = [tuple(map(float, pos))] + [
+                    tuple(map(float, w)) for w in res.waypoints
+                ]
                 return None
             if res.blocking in cast.actors:
                 return f"actor:{res.blocking}:{res.reason}"
@@ -245,23 +259,31 @@ class _WalkTo(_SwingChoice):
             return True  # an actor the path goes round has left the scene: take the short way
         if self.known and self.goal is not None and self.detour_is_needless(pos):
             return True  # the actors the path goes round have passed: take the short way
-        if self.target.kind == "actor" and self.target_seen is not None and np.hypot(
-                *(self.target.other.position() - self.target_seen)) > 0.25:
+        if (
+            self.target.kind == "actor"
+            and self.target_seen is not None
+            and np.hypot(*(self.target.other.position() - self.target_seen)) > 0.25
+        ):
             return True  # the actor walked to has moved: choose where to stand afresh
         sweep = max([float(np.hypot(*v)) for v in self.velocity.values()] + [0.0])
         sweep *= _SWEEP_SWINGS * 3 * self.stage
-        pts = [pos] + self.path[self.i:]
+        pts = [pos] + self.path[self.i :]
         run = 0.0
         for a, b in pairwise(pts):
-            near = set(cast.actors_near_segment(a, b, margin=self.radius + sweep,
-                                                exclude=(self.name,))) - self.occupants
+            near = (
+                set(
+                    cast.actors_near_segment(a, b, margin=self.radius + sweep, exclude=(self.name,))
+                )
+                - self.occupants
+            )
             if self.target.kind == "actor":
                 near.discard(self.target.other.name)
             for n in near:
                 if self.leading(n, pos):
                     continue
-                if not segment_is_free(tuple(a), tuple(b),
-                                       (self.actor_obstacle(n).grown(self.radius),)):
+                if not segment_is_free(
+                    tuple(a), tuple(b), (self.actor_obstacle(n).grown(self.radius),)
+                ):
                     return True
             run += float(np.hypot(*(b - a)))
             if run > _LOOKAHEAD_M:
@@ -278,15 +300,19 @@ class _WalkTo(_SwingChoice):
         if left < float(np.hypot(*(goal - pos))) + 0.3 + lead_in:
             return False
         cast = self.world.cast
-        grown = [self.actor_obstacle(n).grown(self.clearance) for n in sorted(self.known)
-                 if n in cast.actors]
+        grown = [
+            self.actor_obstacle(n).grown(self.clearance)
+            for n in sorted(self.known)
+            if n in cast.actors
+        ]
         grown += [self.grow(o, goal) for o in prop_obstacles(self.world, self.exclude_props)]
         return segment_is_free(tuple(pos), tuple(goal), grown)
 
     def path_left(self, pos) -> float:
         """The length of the way left, metres: from ``pos`` to waypoint ``i`` and on."""
         return float(np.hypot(*(self.path[self.i] - pos))) + sum(
-            float(np.hypot(*(b - a))) for a, b in pairwise(self.path[self.i:]))
+            float(np.hypot(*(b - a))) for a, b in pairwise(self.path[self.i :])
+        )
 
     def leading(self, name: str, pos, goal=None) -> bool:
         """Whether actor ``name`` leads this walker: it is ahead, walks the same way (within
@@ -302,9 +328,12 @@ class _WalkTo(_SwingChoice):
             return False
         o = self.world.cast.actors[name]
         goal = self.goal if goal is None else goal  # the one being planned, or the planned one
-        if goal is not None and o.planned_path and float(np.hypot(*(
-                np.asarray(o.planned_path[-1]) - goal))) < (
-                o.radius + self.radius + PERSONAL_M):
+        if (
+            goal is not None
+            and o.planned_path
+            and float(np.hypot(*(np.asarray(o.planned_path[-1]) - goal)))
+            < (o.radius + self.radius + PERSONAL_M)
+        ):
             return False  # both make for one spot: not a leader but a rival (the later waits)
         v = self.velocity.get(name)
         if v is None or float(np.hypot(*v)) < 1e-3:
@@ -315,8 +344,12 @@ class _WalkTo(_SwingChoice):
         rel = self.world.cast.actors[name].position() - np.asarray(pos, float)
         along, dist = float(v @ fwd), float(np.hypot(*rel))
         closing = -float(rel @ (v - own * fwd)) / max(dist, 1e-9)  # m a frame, + when closing
-        return (float(rel @ fwd) > 0.0 and along >= float(np.hypot(*v)) * _LEAD_COS
-                and along >= 0.8 * own and closing <= 0.2 * own)
+        return (
+            float(rel @ fwd) > 0.0
+            and along >= float(np.hypot(*v)) * _LEAD_COS
+            and along >= 0.8 * own
+            and closing <= 0.2 * own
+        )
 
     def walking_on(self, name: str) -> bool:
         """Whether actor ``name`` is walking on: the swing it published moves it by more than
@@ -390,8 +423,10 @@ class _WalkTo(_SwingChoice):
         else:
             self.idle_swings += 1
             if self.idle_swings > 2 * _IDLE_SWINGS:
-                self.fail_now(ctx, f"no progress from ({pos[0]:.2f}, {pos[1]:.2f}) in "
-                                   f"{self.idle_swings} swings")
+                self.fail_now(
+                    ctx,
+                    f"no progress from ({pos[0]:.2f}, {pos[1]:.2f}) in {self.idle_swings} swings",
+                )
                 return
             if self.idle_swings % _IDLE_SWINGS == 0:
                 self.best_left = math.inf  # a fresh plan is measured afresh
@@ -416,8 +451,11 @@ class _WalkTo(_SwingChoice):
             # no safe move, or one that goes nowhere (changing the support foot in place)
             self.stalls += 1
             if self.stalls > 6:
-                self.fail_now(ctx, f"cannot move on from ({pos[0]:.2f}, {pos[1]:.2f}) without "
-                                   "entering an obstacle")
+                self.fail_now(
+                    ctx,
+                    f"cannot move on from ({pos[0]:.2f}, {pos[1]:.2f}) without "
+                    "entering an obstacle",
+                )
                 return
             if pick is None or self.stalls % 3 == 0:
                 if not self.replan(ctx, pos):  # plan afresh from here
@@ -464,9 +502,16 @@ class _WalkTo(_SwingChoice):
 
 
 @procedure("walk_to")
-def walk_to(ctx: SkillContext, target: str, stage: int = 0, stride: float = 1.0,
-            max_swings: int = 300, face: str = "", near: float = 0.0,
-            face_tol: float = 0.0):
+def walk_to(
+    ctx: SkillContext,
+    target: str,
+    stage: int = 0,
+    stride: float = 1.0,
+    max_swings: int = 300,
+    face: str = "",
+    near: float = 0.0,
+    face_tol: float = 0.0,
+):
     """Walk to ``target`` round the obstacles (seed 4.3.8, 4.4).
 
     ``target`` is a point ``"x,z"`` (metres), an area (its centre), a prop or another actor; for
@@ -490,8 +535,10 @@ def walk_to(ctx: SkillContext, target: str, stage: int = 0, stride: float = 1.0,
     start first). Fails (``ctx.fail``) when the goal is inside an obstacle, no path exists, or
     after ``max_swings`` swings; the feet are closed first.
     """
-    for pname, value, unit in (("near", near, "a distance in metres"),
-                               ("face_tol", face_tol, "an angle in degrees")):
+    for pname, value, unit in (
+        ("near", near, "a distance in metres"),
+        ("face_tol", face_tol, "an angle in degrees"),
+    ):
         if not math.isfinite(float(value)) or float(value) < 0.0:
             raise SkillError(f"walk_to: {pname} must be {unit} >= 0, got {value!r}")
     t = _Target(ctx.world, ctx.actor.name, str(target))

@@ -42,13 +42,13 @@ def _other(side: str) -> str:
     return "l" if side == "r" else "r"
 
 
-
 # ---------------------------------------------------------------------------------------------
 # The joint angles of one leg.
 
 
-def leg_angles(abduct_deg: float, flex_deg: float, knee_deg: float = 0.0,
-               twist_deg: float = 0.0) -> tuple[float, float, float, float, float, float]:
+def leg_angles(
+    abduct_deg: float, flex_deg: float, knee_deg: float = 0.0, twist_deg: float = 0.0
+) -> tuple[float, float, float, float, float, float]:
     """Angles of a leg whose foot is flat and turned ``twist_deg`` about the vertical from the
     body, the thigh pointing ``Rx(abduct) @ Rz(flex) @ (0, -1, 0)`` in the body frame.
 
@@ -74,8 +74,7 @@ def leg_angles(abduct_deg: float, flex_deg: float, knee_deg: float = 0.0,
     r = math.hypot(a_, b_)
     phi = math.atan2(b_, a_)
     delta = math.acos(max(-1.0, min(1.0, -c_ / r)))
-    rho = min((phi + delta, phi - delta),
-              key=lambda v: abs(_wrap(math.degrees(v) - t)))
+    rho = min((phi + delta, phi - delta), key=lambda v: abs(_wrap(math.degrees(v) - t)))
     femur = p @ rotations3_y(math.degrees(rho))
     fx = math.degrees(math.atan2(-femur[1, 2], femur[2, 2]))
     fy = math.degrees(math.asin(max(-1.0, min(1.0, femur[0, 2]))))
@@ -96,8 +95,14 @@ def _put(targets: dict, side: str, leg: tuple) -> None:
     targets[(f"{side}_foot", "Z")] = az
 
 
-def swing_targets(side: str, forward: float, sideways: float, turn_deg: float,
-                  twist_deg: float = 0.0, body_y_deg: float = 0.0) -> list[dict]:
+def swing_targets(
+    side: str,
+    forward: float,
+    sideways: float,
+    turn_deg: float,
+    twist_deg: float = 0.0,
+    body_y_deg: float = 0.0,
+) -> list[dict]:
     """The leg and body targets at the end of the three stages of one swing.
 
     Parameters
@@ -149,11 +154,12 @@ def swing_targets(side: str, forward: float, sideways: float, turn_deg: float,
     return [k1, k2, k3]
 
 
-
 def leg_length_m(figure) -> float:
     """Hip to ankle of a straight leg (femur + tibia), metres."""
-    return figure.limbs[figure.limb_index("r_femur")].length + \
-        figure.limbs[figure.limb_index("r_tibia")].length
+    return (
+        figure.limbs[figure.limb_index("r_femur")].length
+        + figure.limbs[figure.limb_index("r_tibia")].length
+    )
 
 
 def step_length_m(forward: float = 1.0, leg_m: float = 0.94) -> float:
@@ -162,9 +168,7 @@ def step_length_m(forward: float = 1.0, leg_m: float = 0.94) -> float:
     return 2.0 * leg_m * math.sin(math.radians(forward * MAX_STRIDE_DEG / 2.0))
 
 
-def walking_speed_mps(fps: int, forward: float = 1.0, stage: int = 0,
-                      leg_m: float = 0.94) -> float:
+def walking_speed_mps(fps: int, forward: float = 1.0, stage: int = 0, leg_m: float = 0.94) -> float:
     """Steady walking speed: one step length per ``3 * stage`` frames."""
     stage = stage or default_stage(fps)
     return step_length_m(forward, leg_m) * fps / (3.0 * stage)
-

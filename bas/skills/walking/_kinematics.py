@@ -73,14 +73,26 @@ class _Kinematics:
                 v0 += len(kf)
                 moved |= set(rows)
                 li = limbs[rows]
-                frames.append((np.array(sel, dtype=np.intp), np.array(rows, dtype=np.intp),
-                               np.array(cols, dtype=np.intp), fig.limits[li, cols, 0],
-                               fig.limits[li, cols, 1]))
+                frames.append(
+                    (
+                        np.array(sel, dtype=np.intp),
+                        np.array(rows, dtype=np.intp),
+                        np.array(cols, dtype=np.intp),
+                        fig.limits[li, cols, 0],
+                        fig.limits[li, cols, 1],
+                    )
+                )
             got = self._layouts[key] = (frames, sorted(moved))
         return got
 
-    def swing_track(self, support: str, support2world: np.ndarray, angles: np.ndarray,
-                    targets: list[list[dict]], samples: int) -> tuple[np.ndarray, np.ndarray]:
+    def swing_track(
+        self,
+        support: str,
+        support2world: np.ndarray,
+        angles: np.ndarray,
+        targets: list[list[dict]],
+        samples: int,
+    ) -> tuple[np.ndarray, np.ndarray]:
         """Where the body goes during the swings whose three keyframes are ``targets`` (one
         :func:`swing_targets` list for each of K candidates, the same legs), from the figure
         pose ``angles`` (L, 3), with the support foot fixed at ``support2world`` in stages 1-2
@@ -105,8 +117,10 @@ class _Kinematics:
             keys[:, i + 1, rows, cols] = np.minimum(np.maximum(flat[:, sel], lo), hi)
         n = samples
         us = np.arange(1, n + 1)[:, None, None] / n
-        ang = np.concatenate([keys[:, i, None] + us * (keys[:, i + 1, None] - keys[:, i, None])
-                              for i in range(3)], axis=1)  # (K, 3n, 1 + 2h, 3)
+        ang = np.concatenate(
+            [keys[:, i, None] + us * (keys[:, i + 1, None] - keys[:, i, None]) for i in range(3)],
+            axis=1,
+        )  # (K, 3n, 1 + 2h, 3)
         # rel = rel[parent] @ local down each leg: the support leg over stages 1-2, the
         # swing leg from the end of stage 2. The local poses of the limbs that move only where
         # they are needed, of those that hold still once. The body's poses are the same for
@@ -116,10 +130,10 @@ class _Kinematics:
         groups: dict[bytes, int] = {}
         which = np.array([groups.setdefault(k.tobytes(), len(groups)) for k in keys[:, :, 0]])
         firsts = np.unique(which, return_index=True)[1]
-        parts = [ang[firsts, :, :1], ang[:, :e + 1, 1:1 + h], ang[:, e:, 1 + h:]]
+        parts = [ang[firsts, :, :1], ang[:, : e + 1, 1 : 1 + h], ang[:, e:, 1 + h :]]
         local = self._locals(limbs, moved, parts, keys[0, 0])
         root = np.broadcast_to(local[0], (len(firsts),) + ang.shape[1:2] + (4, 4))
-        rel_s, rel_w = root[:, :e + 1], root[:, e:]
+        rel_s, rel_w = root[:, : e + 1], root[:, e:]
         top = 1
         while top <= h and local[top].ndim == 2 and local[h + top].ndim == 2:
             rel_s, rel_w, top = rel_s @ local[top], rel_w @ local[h + top], top + 1
@@ -129,15 +143,16 @@ class _Kinematics:
             rel_w = rel_w @ local[h + j]
         # the fix: body2world = fixed2world @ inv(rel[fixed]) @ rel[body]
         inv_s = rigid_inverses(rel_s)
-        body12 = (support2world @ inv_s) @ root[:, :e + 1]
+        body12 = (support2world @ inv_s) @ root[:, : e + 1]
         landing = (support2world @ inv_s[:, -1]) @ rel_w[:, 0]
-        body3 = (landing[:, None] @ rigid_inverses(rel_w[:, 1:])) @ root[:, e + 1:]
+        body3 = (landing[:, None] @ rigid_inverses(rel_w[:, 1:])) @ root[:, e + 1 :]
         track = np.concatenate([body12[..., [0, 2], 3], body3[..., [0, 2], 3]], axis=1)
         rest = (landing @ self.rest_of[swing])[:, [0, 2], 3]
         return rest, track
 
-    def _locals(self, limbs: np.ndarray, moved: list[int], parts: list[np.ndarray],
-                now: np.ndarray) -> list[np.ndarray]:
+    def _locals(
+        self, limbs: np.ndarray, moved: list[int], parts: list[np.ndarray], now: np.ndarray
+    ) -> list[np.ndarray]:
         """The local poses ``T(offset) R`` of ``limbs``: for those of rows ``moved``, at the
         angles of ``parts`` (the body's (G, S0, 1, 3), the support leg's (K, S1, h, 3), the
         swing leg's (K, S2, h, 3), degrees), each (G or K, S, 4, 4); for the others (4, 4), at
@@ -149,15 +164,20 @@ class _Kinematics:
         if held is None:
             if len(self._held) > 64:  # the still limbs' angles have changed many times
                 self._held.clear()
-            held = self._held[key] = [m[0] for m in _local_poses(
-                self.figure, limbs[still].tolist(), [now[j][None] for j in still])]
+            held = self._held[key] = [
+                m[0]
+                for m in _local_poses(
+                    self.figure, limbs[still].tolist(), [now[j][None] for j in still]
+                )
+            ]
         for j, m in zip(still, held):
             out[j] = m
         h = parts[1].shape[2]
-        blocks = [parts[0][:, :, 0] if j == 0 else parts[1 + (j - 1) // h][:, :, (j - 1) % h]
-                  for j in moved]
-        poses = _local_poses(self.figure, limbs[moved].tolist(),
-                             [b.reshape(-1, 3) for b in blocks])
+        blocks = [
+            parts[0][:, :, 0] if j == 0 else parts[1 + (j - 1) // h][:, :, (j - 1) % h]
+            for j in moved
+        ]
+        poses = _local_poses(self.figure, limbs[moved].tolist(), [b.reshape(-1, 3) for b in blocks])
         for j, b, m in zip(moved, blocks, poses):
             out[j] = m.reshape(b.shape[:-1] + (4, 4))
         return out

@@ -27,8 +27,9 @@ def prop_obstacles(world, exclude: tuple[str, ...] = ()) -> list:
 
 def prop_rect(p) -> Rect:
     """A prop's floor rectangle: its x and z size about its position, turned as it is."""
-    return Rect(p.position, (p.size[0] / 2.0, p.size[2] / 2.0), yaw_deg_of(p.prop2world),
-                name=p.name)
+    return Rect(
+        p.position, (p.size[0] / 2.0, p.size[2] / 2.0), yaw_deg_of(p.prop2world), name=p.name
+    )
 
 
 def _actor_circle(actor) -> Circle:
@@ -60,8 +61,9 @@ class _Clearance:
             dx, dz = px - self.rc[:, 0], pz - self.rc[:, 1]
             qu = np.abs(self.rcos * dx - self.rsin * dz) - self.rh[:, 0]
             qw = np.abs(self.rsin * dx + self.rcos * dz) - self.rh[:, 1]
-            d = np.hypot(np.maximum(qu, 0.0), np.maximum(qw, 0.0)) + \
-                np.minimum(np.maximum(qu, qw), 0.0)
+            d = np.hypot(np.maximum(qu, 0.0), np.maximum(qw, 0.0)) + np.minimum(
+                np.maximum(qu, qw), 0.0
+            )
             out = np.minimum(out, d.min(axis=1))
         return out
 

@@ -23,8 +23,7 @@ class _TurnTo(_Walker):
     def decide(self, ctx: SkillContext) -> None:
         pos, heading = self.rest()
         d = self.point - pos
-        err = _turn_to_deg(d, heading) \
-            if np.hypot(*d) > 1e-6 else 0.0
+        err = _turn_to_deg(d, heading) if np.hypot(*d) > 1e-6 else 0.0
         if abs(err) <= FACE_TOL_DEG or self.swings >= self.max_swings:
             self.stop(ctx)
             return
@@ -67,12 +66,18 @@ def step(ctx: SkillContext, direction: str = "forward", fraction: float = 0.5, s
     """One step ``forward``, ``back``, ``left`` or ``right``, ``fraction`` of a full one (a
     forward step of 1 moves 0.70 m, a sideways one 0.39 m), then close the feet."""
     d = str(direction).lower()
-    aliases = {"forward": "forward", "forwards": "forward", "ahead": "forward",
-               "back": "back", "backward": "back", "backwards": "back",
-               "left": "left", "right": "right"}
+    aliases = {
+        "forward": "forward",
+        "forwards": "forward",
+        "ahead": "forward",
+        "back": "back",
+        "backward": "back",
+        "backwards": "back",
+        "left": "left",
+        "right": "right",
+    }
     if d not in aliases:
-        raise SkillError(f"step: direction must be forward, back, left or right, got "
-                         f"{direction!r}")
+        raise SkillError(f"step: direction must be forward, back, left or right, got {direction!r}")
     f = float(fraction)
     if not 0.0 <= f <= 1.0:
         raise SkillError(f"step: fraction must be in [0, 1], got {fraction!r}")

@@ -9,12 +9,18 @@ from bas.geometry import yaw_deg_of
 from bas.motion import SkillContext, SkillError
 from bas.skills.registry import procedure
 from bas.skills.walking._arms import _arm_targets, swinging_arms
-from bas.skills.walking._gait import (MAX_TURN_DEG, _other, _put, _wrap, default_stage,
-                                      leg_angles, swing_targets)
+from bas.skills.walking._gait import (
+    MAX_TURN_DEG,
+    _other,
+    _put,
+    _wrap,
+    default_stage,
+    leg_angles,
+    swing_targets,
+)
 
 # ---------------------------------------------------------------------------------------------
 # The swings (seed Figures 4-16 and 4-19).
-
 
 
 def _stage_of(ctx: SkillContext, stage: int) -> int:
@@ -32,8 +38,14 @@ def _support_twist(ctx: SkillContext, support_side: str) -> float:
     return _wrap(_yaw_of(ctx, f"{support_side}_foot") - _yaw_of(ctx, "body"))
 
 
-def _schedule_swing(ctx: SkillContext, side: str, fraction_forward: float,
-                    fraction_sideways: float, turn: float, stage: int) -> None:
+def _schedule_swing(
+    ctx: SkillContext,
+    side: str,
+    fraction_forward: float,
+    fraction_sideways: float,
+    turn: float,
+    stage: int,
+) -> None:
     stage = _stage_of(ctx, stage)
     name = f"walk_{'right' if side == 'r' else 'left'}_swing"
     f, sw, t = float(fraction_forward), float(fraction_sideways), float(turn)
@@ -41,15 +53,18 @@ def _schedule_swing(ctx: SkillContext, side: str, fraction_forward: float,
         raise SkillError(f"{name}: fractions and turn must be finite numbers")
     if abs(t) > MAX_TURN_DEG:
         clamped = math.copysign(MAX_TURN_DEG, t)
-        ctx.warn(f"{name}: turn {t:g} clamped to {clamped:g} (at most {MAX_TURN_DEG:g} degrees "
-                 "a swing)")
+        ctx.warn(
+            f"{name}: turn {t:g} clamped to {clamped:g} (at most {MAX_TURN_DEG:g} degrees a swing)"
+        )
         t = clamped
     if not -1.0 <= f <= 1.0:
         ctx.warn(f"{name}: fraction_forward {f:g} clamped to [-1, 1]")
         f = min(max(f, -1.0), 1.0)
     if not 0.0 <= sw <= 1.0:
-        ctx.warn(f"{name}: fraction_sideways {sw:g} clamped to [0, 1] (a sideways step goes "
-                 "towards the swing leg's side)")
+        ctx.warn(
+            f"{name}: fraction_sideways {sw:g} clamped to [0, 1] (a sideways step goes "
+            "towards the swing leg's side)"
+        )
         sw = min(max(sw, 0.0), 1.0)
     if sw > 0.0 and t != 0.0:
         ctx.warn(f"{name}: a sideways step does not turn; turn {t:g} ignored")
@@ -72,8 +87,13 @@ def _schedule_swing(ctx: SkillContext, side: str, fraction_forward: float,
 
 
 @procedure("walk_right_swing")
-def walk_right_swing(ctx: SkillContext, fraction_forward: float = 1.0,
-                     fraction_sideways: float = 0.0, turn: float = 0.0, stage: int = 0):
+def walk_right_swing(
+    ctx: SkillContext,
+    fraction_forward: float = 1.0,
+    fraction_sideways: float = 0.0,
+    turn: float = 0.0,
+    stage: int = 0,
+):
     """Swing the right leg with the left foot fixed (seed Figure 4-16).
 
     ``fraction_forward`` of a full stride (44 degrees between the legs; negative steps back),
@@ -85,8 +105,13 @@ def walk_right_swing(ctx: SkillContext, fraction_forward: float = 1.0,
 
 
 @procedure("walk_left_swing")
-def walk_left_swing(ctx: SkillContext, fraction_forward: float = 1.0,
-                    fraction_sideways: float = 0.0, turn: float = 0.0, stage: int = 0):
+def walk_left_swing(
+    ctx: SkillContext,
+    fraction_forward: float = 1.0,
+    fraction_sideways: float = 0.0,
+    turn: float = 0.0,
+    stage: int = 0,
+):
     """Swing the left leg with the right foot fixed; the mirror of :func:`walk_right_swing`."""
     _schedule_swing(ctx, "l", fraction_forward, fraction_sideways, turn, stage)
 
@@ -113,4 +138,3 @@ def walk_stop(ctx: SkillContext, stage: int = 0):
     for arm in swinging_arms(ctx.actor):
         ctx.bend(arm, "Z", 0.0, stage)
     ctx.save_callback(stage)
-

@@ -18,8 +18,10 @@ STAND_GAP_M = 0.15
 # ---------------------------------------------------------------------------------------------
 # Targets and obstacles.
 
-_POINT = re.compile(r"^\s*(-?\d+(?:\.\d*)?(?:[eE][-+]?\d+)?|-?\.\d+)\s*,\s*"
-                    r"(-?\d+(?:\.\d*)?(?:[eE][-+]?\d+)?|-?\.\d+)\s*$")
+_POINT = re.compile(
+    r"^\s*(-?\d+(?:\.\d*)?(?:[eE][-+]?\d+)?|-?\.\d+)\s*,\s*"
+    r"(-?\d+(?:\.\d*)?(?:[eE][-+]?\d+)?|-?\.\d+)\s*$"
+)
 
 
 class _Target:
@@ -38,12 +40,17 @@ class _Target:
         elif text in cast.actors and text != walker_name:
             self.kind, self.other = "actor", cast.actors[text]
         else:
-            names = list(cast.props) + list(world.decor.areas) + \
-                [n for n in cast.actors if n != walker_name]
+            names = (
+                list(cast.props)
+                + list(world.decor.areas)
+                + [n for n in cast.actors if n != walker_name]
+            )
             near = difflib.get_close_matches(text, names, n=3, cutoff=0.5)
             hint = f"; did you mean {', '.join(near)}?" if near else ""
-            raise SkillError(f"walk target {text!r} is neither a point 'x,z' nor a prop, area or "
-                             f"other actor{hint}")
+            raise SkillError(
+                f"walk target {text!r} is neither a point 'x,z' nor a prop, area or "
+                f"other actor{hint}"
+            )
 
     @property
     def is_point(self) -> bool:
@@ -93,4 +100,3 @@ class _Target:
             cands.sort(key=lambda pf: float(np.hypot(*(np.asarray(pf[0]) - near))))
             for p, f in cands:
                 yield np.asarray(p, float), np.asarray(f, float)
-

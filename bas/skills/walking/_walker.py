@@ -63,8 +63,11 @@ class _Walker:
     # -- the walker's state --------------------------------------------------------------
     def feet_down(self) -> bool:
         a = self.actor
-        return all(abs(a.limb2world(f"{s}_foot")[1, 3]) < _FEET_DOWN_M
-                   and abs(a.tip(f"{s}_foot")[1]) < _FEET_DOWN_M for s in "lr")
+        return all(
+            abs(a.limb2world(f"{s}_foot")[1, 3]) < _FEET_DOWN_M
+            and abs(a.tip(f"{s}_foot")[1]) < _FEET_DOWN_M
+            for s in "lr"
+        )
 
     def rest(self) -> tuple[np.ndarray, float]:
         """Where the body stands once the feet close (over the support foot), and its heading."""
@@ -103,8 +106,12 @@ class _Walker:
         support2world = a.limb2world(f"{s}_foot")
         heading = a.heading_deg()
         memo = self._simulated
-        if (memo is None or memo[0] != (side, heading) or not np.array_equal(memo[1], support2world)
-                or not np.array_equal(memo[2], a.angles)):
+        if (
+            memo is None
+            or memo[0] != (side, heading)
+            or not np.array_equal(memo[1], support2world)
+            or not np.array_equal(memo[2], a.angles)
+        ):
             # the pose has changed since the last prediction: forget its results
             memo = self._simulated = ((side, heading), support2world.copy(), a.angles.copy(), {})
         known = memo[3]
@@ -113,8 +120,9 @@ class _Walker:
         if todo:
             twist = _wrap(yaw_deg_of(support2world) - heading)
             targets = [swing_targets(side, f, 0.0, t, twist) for f, t in todo]
-            rest, track = self.kin.swing_track(s, support2world, a.angles, targets,
-                                               _SAMPLES_PER_STAGE)
+            rest, track = self.kin.swing_track(
+                s, support2world, a.angles, targets, _SAMPLES_PER_STAGE
+            )
             known.update(zip(todo, zip(rest, track)))
         got = [known[c] for c in candidates]
         return np.array([g[0] for g in got]), np.array([g[1] for g in got])
@@ -156,19 +164,32 @@ class _Walker:
         if reach < 0.1:
             return _actor_circle(o)
         centre = o.position() + v / float(np.hypot(*v)) * reach / 2.0  # from it, as capped
-        return Rect(tuple(centre), (reach / 2.0 + o.radius, o.radius),
-                    math.degrees(math.atan2(-v[1], v[0])), name=name)
+        return Rect(
+            tuple(centre),
+            (reach / 2.0 + o.radius, o.radius),
+            math.degrees(math.atan2(-v[1], v[0])),
+            name=name,
+        )
 
     # -- scheduling ----------------------------------------------------------------------
     def publish(self, frames_ahead: np.ndarray, points: np.ndarray) -> None:
         """Tell the other walkers where this body will be (the "smart table" of seed 4.3.2):
         ``points`` (N, 2) at ``frames_ahead`` (N,) from now."""
         now = self.world.time
-        _INTENTS[self.actor] = (np.concatenate([[now], now + np.asarray(frames_ahead, float)]),
-                                np.vstack([self.actor.position()[None], points]))
+        _INTENTS[self.actor] = (
+            np.concatenate([[now], now + np.asarray(frames_ahead, float)]),
+            np.vstack([self.actor.position()[None], points]),
+        )
 
-    def swing(self, ctx: SkillContext, side: str, forward: float, turn: float,
-              sideways: float = 0.0, then: Callable | None = None) -> None:
+    def swing(
+        self,
+        ctx: SkillContext,
+        side: str,
+        forward: float,
+        turn: float,
+        sideways: float = 0.0,
+        then: Callable | None = None,
+    ) -> None:
         self.swings += 1
         _STANDING.pop(self.actor, None)
         if sideways == 0.0:
@@ -177,8 +198,9 @@ class _Walker:
             self.publish(np.arange(1, 3 * n + 1) * self.stage / n, track[0])
         else:
             self.publish(np.zeros(1), self.actor.position()[None])
-        ctx.run(f"walk_{'right' if side == 'r' else 'left'}_swing", forward, sideways, turn,
-                self.stage)
+        ctx.run(
+            f"walk_{'right' if side == 'r' else 'left'}_swing", forward, sideways, turn, self.stage
+        )
         ctx.save_callback(3 * self.stage, then=then or self.decide)
 
     def stop(self, ctx: SkillContext, fail: str | None = None) -> None:
@@ -207,12 +229,12 @@ class _Walker:
             ctx.run("walk_stop", self.stage)
         ctx.save_callback(3 * self.stage, then=self.decide)
 
-    def turn_swing(self, ctx: SkillContext, error_deg: float, max_turn: float,
-                   then: Callable) -> None:
+    def turn_swing(
+        self, ctx: SkillContext, error_deg: float, max_turn: float, then: Callable
+    ) -> None:
         t = max(-max_turn, min(max_turn, error_deg))
         side = self.forced_side() or ("r" if t >= 0 else "l")
         self.swing(ctx, side, 0.0, t, then=then)
 
     def decide(self, ctx: SkillContext) -> None:  # pragma: no cover - overridden
         raise NotImplementedError
-

@@ -1,0 +1,59 @@
+"""The errors of bas: one root, one located error, one "did you mean".
+
+Every error that bas raises on purpose, because of what a user wrote or asked for, is a
+:class:`BasError`. The programs (``bas-render``, ``bas-session``, ``bas-batch``) and the command
+interface catch ``BasError`` and report its message (exit status 2, or an ``error`` reply);
+anything else is a program error and keeps its traceback.
+
+:class:`LocatedError` is the error of a file a user wrote (a scene, views, variants, skill or
+figure file): it carries ``file``, ``line`` and ``col`` (1-based) and, for YAML files, the key
+path of the value (``props[2].size``), and prints as ``file:line:col: message (at key.path)``.
+
+The simulation core imports this module; it imports nothing of bas.
+"""
+
+from __future__ import annotations
+
+import difflib
+from collections.abc import Iterable
+
+__all__ = ["BasError", "LocatedError", "did_you_mean"]
+
+
+class BasError(Exception):
+    """Root of every error bas raises on purpose about its input or its use. The message is
+    for the user: it says what was wrong and, where it can, what would be right."""
+
+
+class LocatedError(BasError, ValueError):
+    """An error at a place in a file a user wrote: ``file:line:col: message (at key_path)``.
+
+    Attributes
+    ----------
+    file : str
+        The file's name as the user gave it (or ``<string>``, ``<stdin>``).
+    line, col : int
+        1-based position of the offending text.
+    message : str
+        What is wrong, without the location.
+    key_path : str
+        For YAML files, where the value sits in the document (``actors[0].position``), or "".
+    """
+
+    def __init__(self, file: str, line: int, col: int, message: str, key_path: str = ""):
+        self.file, self.line, self.col = str(file), int(line), int(col)
+        self.message, self.key_path = message, key_path
+        where = f" (at {key_path})" if key_path else ""
+        super().__init__(f"{self.file}:{self.line}:{self.col}: {message}{where}")
+
+    def __reduce__(self):  # picklable across processes (bas-batch workers)
+        return (type(self), (self.file, self.line, self.col, self.message, self.key_path))
+
+
+def did_you_mean(name: str, names: Iterable[str], n: int = 3, cutoff: float = 0.5) -> str:
+    """``"; did you mean a, b?"`` naming up to ``n`` of ``names`` close to ``name``, or ``""``.
+
+    Meant to be appended to a message: ``f"unknown skill {name!r}{did_you_mean(name, known)}"``.
+    """
+    near = difflib.get_close_matches(str(name), [str(x) for x in names], n=n, cutoff=cutoff)
+    return f"; did you mean {', '.join(near)}?" if near else ""
