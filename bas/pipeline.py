@@ -154,7 +154,7 @@ def render_scene(
     outputs = [out] if out else []
     if opts.track:
         outputs.append(track.write(opts.track))
-    outputs += _exports(scene, opts, states, session)
+    outputs += _exports(scene, opts, states, session.callbacks)
     notes = [
         f"{c.actor}: {c.skill} (process {c.process}) failed at frame {c.frame}: {c.reason}"
         for c in session.callbacks
@@ -174,25 +174,28 @@ def simulated_ahead(frames: Iterator[FrameState], n: int) -> Iterator[FrameState
         yield from run
 
 
-def _exports(scene: LoadedScene, opts: RenderOptions, states, session) -> list[Path]:
+def _exports(scene: LoadedScene, opts: RenderOptions, states, callbacks) -> list[Path]:
+    """Write the exports ``opts`` asks for from the frame ``states`` and the run's record of
+    the skills that ended (``callbacks``, :class:`bas.motion.Completion`): the figures, the
+    planned paths and the skills still running are in the states; nothing here reads the
+    world."""
     out: list[Path] = []
     if not states:
         return out
-    figures = session.world.figures
     if opts.bvh:
         from bas.export.bvh import write_bvh_dir
 
-        write_bvh_dir(opts.bvh, states, figures)
+        write_bvh_dir(opts.bvh, states)
         out.append(opts.bvh)
     if opts.gltf:
         from bas.export.gltf import write_glb
 
-        write_glb(opts.gltf, states, figures)
+        write_glb(opts.gltf, states)
         out.append(opts.gltf)
     if opts.plan_map:
         from bas.export.planmap import write_plan_map
 
-        paths = {n: list(a.planned_path) for n, a in session.world.cast.actors.items()}
+        paths = {n: list(a.planned_path) for n, a in states[-1].actors.items()}
         write_plan_map(opts.plan_map, states, planned_paths=paths)
         out.append(opts.plan_map)
     if opts.curves:
@@ -200,19 +203,23 @@ def _exports(scene: LoadedScene, opts: RenderOptions, states, session) -> list[P
 
         actor = next(iter(states[0].actors), None)
         if actor is not None:
-            spans = [(c.skill, c.start, c.frame) for c in session.callbacks if c.actor == actor]
-            if actor in session.world.cast.actors:  # skills still running at the end
-                last = states[-1].frame
-                spans += [
-                    (p.skill, p.invoked, last)
-                    for p in session.world.cast.actors[actor].motion.processes.values()
-                    if p.parent is None
-                ]
+            spans = skill_spans(callbacks, states[-1], actor)
             write_curves(
                 opts.curves, states, actor, _default_dofs(states[0].actors[actor]), spans=spans
             )
             out.append(opts.curves)
     return out
+
+
+def skill_spans(callbacks, last: FrameState, actor: str) -> list[tuple[str, int, int]]:
+    """The skills ``actor`` ran as ``(skill, first frame, last frame)``: those that ended
+    (``callbacks``, in the order they ended), then those still running at the ``last`` frame
+    state (ending there)."""
+    spans = [(c.skill, c.start, c.frame) for c in callbacks if c.actor == actor]
+    a = last.actors.get(actor)
+    if a is not None:
+        spans += [(skill, invoked, last.frame) for skill, invoked in a.running]
+    return spans
 
 
 def _default_dofs(actor) -> list[str]:

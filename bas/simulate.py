@@ -27,6 +27,7 @@ from bas.decor import Decor
 from bas.figure import Figure
 from bas.motion import Completion, Process, SkillContext, SkillError
 from bas.state import ActorState, AreaState, FrameState, PropState, readonly
+from bas.traffic import Traffic
 
 __all__ = ["World", "Invocation"]
 
@@ -64,6 +65,8 @@ class World:
     ----------
     time : int
         The frame the next :meth:`step` computes. Commands issued now act from this frame.
+    traffic : bas.traffic.Traffic
+        What the walking actors publish to each other (their swings, who stands waiting).
     """
 
     def __init__(self, fps: int = 25, figures: dict[str, Figure] | None = None, library=None):
@@ -83,6 +86,7 @@ class World:
         self.library = library
         self.decor = Decor()
         self.cast = Cast()
+        self.traffic = Traffic()  # what the walkers publish to each other (bas.traffic)
         self.time = 0
         self.camera = ""
         self.warnings: list[str] = []
@@ -288,6 +292,10 @@ class World:
                 ang[r],
                 fig.widths,
                 fig.radius,
+                tuple(a.planned_path),
+                tuple((p.skill, p.invoked) for p in a.motion.processes.values() if p.parent is None)
+                if a.motion.processes
+                else (),
             )
         props = {
             n: PropState(
@@ -309,4 +317,5 @@ class World:
             MappingProxyType(props),
             areas,
             self.camera,
+            MappingProxyType({n: pool.figure for n, pool in self.cast.pools.items()}),
         )

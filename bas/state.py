@@ -11,13 +11,17 @@ column vectors (``p_world = limb2world @ p_limb``).
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, field
 from types import MappingProxyType
+from typing import TYPE_CHECKING
 
 import numpy as np
 
-__all__ = ["ActorState", "PropState", "AreaState", "FrameState", "readonly"]
+if TYPE_CHECKING:
+    from bas.figure import Figure
+
+__all__ = ["ActorState", "PropState", "AreaState", "FrameState", "figures_of", "readonly"]
 
 
 def readonly(a: np.ndarray) -> np.ndarray:
@@ -53,6 +57,12 @@ class ActorState:
         Drawing thickness of each limb, metres (0 for an abstract limb such as ``body``).
     radius : float
         Radius of the actor's bounding circle on the floor, metres (path planning).
+    planned_path : tuple of (x, z)
+        The waypoints of the actor's last planned walk, metres, the start first (``()`` when it
+        has planned none, or its last locomotion skill was a turn or a step).
+    running : tuple of (skill, invoked)
+        The top-level skills the actor is running at this frame, in the order they were
+        invoked: each one's name and the frame it was invoked at.
     """
 
     name: str
@@ -66,6 +76,8 @@ class ActorState:
     angles: np.ndarray
     widths: np.ndarray
     radius: float = 0.3
+    planned_path: tuple[tuple[float, float], ...] = ()
+    running: tuple[tuple[str, int], ...] = ()
 
     def limb(self, name: str) -> np.ndarray:
         """World transform (4, 4) of the named limb."""
@@ -128,6 +140,9 @@ class FrameState:
     areas : tuple of AreaState
     camera : str
         Name of the active camera ("" when the scene defines none).
+    figures : Mapping[str, Figure]
+        The figure definitions of the actors, by :attr:`ActorState.figure` (immutable; the
+        exporters that write skeletons read them here).
     """
 
     frame: int
@@ -136,3 +151,12 @@ class FrameState:
     props: Mapping[str, PropState] = field(default_factory=lambda: MappingProxyType({}))
     areas: tuple[AreaState, ...] = ()
     camera: str = ""
+    figures: Mapping[str, Figure] = field(default_factory=lambda: MappingProxyType({}))
+
+
+def figures_of(states: Iterable[FrameState]) -> dict[str, Figure]:
+    """Every figure definition the frame ``states`` name, by figure name."""
+    out: dict[str, Figure] = {}
+    for s in states:
+        out.update(s.figures)
+    return out

@@ -329,7 +329,7 @@ def test_never_reaches_bounds(monkeypatch, renderers):
 
 
 def test_baked_light_by_hand():
-    from bas.render._meshes import AMBIENT, KEY_LIGHT, lit_colours
+    from bas.meshes import AMBIENT, KEY_LIGHT, lit_colours
 
     to_light = np.array([0.0, 0.6, 0.8])
     normals = np.array([[0.0, 0.6, 0.8], [0.0, 1.0, 0.0], [0.0, -0.6, -0.8], [1.0, 0.0, 0.0]])

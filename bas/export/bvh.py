@@ -39,7 +39,7 @@ import numpy as np
 from bas.export._atomic import write_bytes_atomic
 from bas.figure import AXES, Figure
 from bas.geometry import rotations3_x, rotations3_y, rotations3_z
-from bas.state import FrameState
+from bas.state import FrameState, figures_of
 
 __all__ = [
     "write_bvh",
@@ -284,12 +284,13 @@ def write_bvh(
 def write_bvh_dir(
     directory: str | Path,
     states: Iterable[FrameState],
-    figures: Mapping[str, Figure],
+    figures: Mapping[str, Figure] | None = None,
     units: str = "cm",
 ) -> list[Path]:
     """Write ``directory/ACTOR.bvh`` for every actor of the frame states.
 
-    ``figures`` maps a figure name (:attr:`ActorState.figure`) to its :class:`Figure`.
+    ``figures`` maps a figure name (:attr:`ActorState.figure`) to its :class:`Figure`; by
+    default the ones the states carry (:attr:`FrameState.figures`).
 
     Raises
     ------
@@ -297,6 +298,8 @@ def write_bvh_dir(
         An actor's figure is missing from ``figures``.
     """
     states = list(states)
+    if figures is None:
+        figures = figures_of(states)
     actors: dict[str, str] = {}
     for s in states:
         for name, a in s.actors.items():

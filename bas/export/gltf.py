@@ -9,7 +9,7 @@ Structure (docs/exports.md):
   its joint to its tip, each vertex bound to its limb alone (``JOINTS_0`` / ``WEIGHTS_0``
   ``(limb, 0, 0, 0)`` / ``(1, 0, 0, 0)``). The bind pose is the rest pose at the origin; the
   inverse bind matrices are its inverses.
-* **Props**: node ``PROP`` with the renderer's model of its kind (:mod:`bas.render._meshes`), in
+* **Props**: node ``PROP`` with the renderer's model of its kind (:mod:`bas.meshes`), in
   the prop's frame (origin at the centre of its footprint). A prop whose pose changes (a carried
   glass) has its own translation and rotation channels; a still one a fixed node transform.
 * **Decor**: node ``floor`` (a grey rectangle at y = 0 around everything) with one child
@@ -38,8 +38,8 @@ import pygltflib as g
 from bas.export._atomic import write_bytes_atomic
 from bas.figure import Figure
 from bas.geometry import rigid_inverses
-from bas.render._meshes import Tris, floor_rect, prop_tris, rect_tris, segment_boxes
-from bas.state import FrameState
+from bas.meshes import Tris, floor_rect, prop_tris, rect_tris, segment_boxes
+from bas.state import FrameState, figures_of
 
 __all__ = ["write_glb", "glb_bytes", "quaternions_from_matrices"]
 
@@ -377,7 +377,7 @@ def glb_bytes(states: Sequence[FrameState], figures: Mapping[str, Figure]) -> by
 
 
 def write_glb(
-    path: str | Path, states: Iterable[FrameState], figures: Mapping[str, Figure]
+    path: str | Path, states: Iterable[FrameState], figures: Mapping[str, Figure] | None = None
 ) -> Path:
     """Write the scene of ``states`` as one binary glTF 2.0 file, atomically.
 
@@ -385,7 +385,8 @@ def write_glb(
     ----------
     path : path of the ``.glb`` (its folder is created)
     states : frame states in time order (frame numbers strictly increasing)
-    figures : mapping of figure name (:attr:`ActorState.figure`) -> Figure
+    figures : mapping of figure name (:attr:`ActorState.figure`) -> Figure, optional
+        By default the ones the states carry (:attr:`FrameState.figures`).
 
     Returns
     -------
@@ -396,4 +397,7 @@ def write_glb(
     ValueError, KeyError
         As :func:`glb_bytes`.
     """
-    return write_bytes_atomic(Path(path), glb_bytes(list(states), figures))
+    states = list(states)
+    if figures is None:
+        figures = figures_of(states)
+    return write_bytes_atomic(Path(path), glb_bytes(states, figures))

@@ -10,7 +10,7 @@ the whole cast, all actors' limbs and held props merged: GL_LINES in the wirefra
 in place each frame (:class:`bas.render._stream.StreamPrimitive`).
 
 Both styles draw with pyrender's FLAT shader (colour = vertex colour). The shaded style's light
-is baked into the vertex colours on the CPU (:func:`bas.render._meshes.lit_colours`: Lambert,
+is baked into the vertex colours on the CPU (:func:`bas.meshes.lit_colours`: Lambert,
 one key light from above-left of the camera plus ambient): per frame for the cast, and for the
 floor and a prop only when the camera or the prop's orientation changes. pyrender's own lit
 shader (PBR per pixel, a matrix inverse per vertex) cost ~3x the whole frame on llvmpipe.
@@ -22,7 +22,7 @@ import numpy as np
 import pyrender
 
 from bas.camera import Camera
-from bas.render import _meshes as gm
+from bas import meshes as gm
 from bas.render._stream import StreamPrimitive
 from bas.state import FrameState
 

@@ -1,4 +1,7 @@
-"""Geometry for the renderer as plain numpy arrays (no OpenGL): props, floor, areas, limbs.
+"""Geometry of what is drawn, as plain numpy arrays (no OpenGL): props, floor, areas, limbs.
+
+Shared by the renderer (:mod:`bas.render`) and the glTF exporter (:mod:`bas.export.gltf`), so a
+prop looks the same in an image and in a viewer; numpy only.
 
 Two forms of everything, one per style:
 
