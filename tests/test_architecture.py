@@ -263,7 +263,7 @@ def global_state_changes(sources: dict[str, str]) -> set[tuple[str, str, str]]:
                     if a.name in owned and a.asname:
                         modules[a.asname] = a.name
 
-        def ref(expr):
+        def ref(expr, names=names, modules=modules):
             if isinstance(expr, ast.Name):
                 return names.get(expr.id)
             if (

@@ -21,8 +21,8 @@ from __future__ import annotations
 import numpy as np
 import pyrender
 
-from bas.camera import Camera
 from bas import meshes as gm
+from bas.camera import Camera
 from bas.render._stream import StreamPrimitive
 from bas.state import FrameState
 

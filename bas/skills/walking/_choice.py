@@ -2,8 +2,9 @@
 body tracks keep from the props and from the other actors where those will be, and the score
 that picks among the safe ones (docs/walking.md, "walk_to: the finite-state machine", 6.).
 
-:class:`_SwingChoice` is the part of the walker that chooses; :class:`bas.skills.walking._fsm.
-_WalkTo` is the state machine that asks it, once per swing.
+:class:`_SwingChooser` chooses for a :class:`bas.skills.walking._walker._Walker` and returns a
+:class:`bas.skills.walking._walker.Swing`; :class:`bas.skills.walking._fsm._WalkTo` is the state
+machine that asks it, once per swing.
 """
 
 from __future__ import annotations
@@ -13,7 +14,7 @@ import numpy as np
 from bas.planning import segments_are_free
 from bas.skills.walking._gait import MAX_TURN_DEG
 from bas.skills.walking._obstacles import _Clearance, prop_obstacles
-from bas.skills.walking._walker import _INTENTS, _SAMPLES_PER_STAGE, PATH_MARGIN_M, _Walker
+from bas.skills.walking._walker import _SAMPLES_PER_STAGE, PATH_MARGIN_M, Swing, _Walker
 
 #: Extra gap (m) the walker keeps from other actors' bounding circles.
 PERSONAL_M = 0.05
@@ -28,32 +29,43 @@ def turn_stride_cap(turn_deg: float) -> float:
     return min(1.0, max(0.0, (55.0 - abs(turn_deg)) / 35.0))
 
 
-class _SwingChoice(_Walker):
-    """The swing choice of a walker that has a goal: needs the walker's ``world``, ``actor``,
-    ``radius``, ``stage``, ``stride``, ``velocity`` (other actors', m a frame),
-    ``exclude_props`` and ``_props_at`` (set by :class:`bas.skills.walking._fsm._WalkTo`)."""
+class _SwingChooser:
+    """The swing choice of a walker (``body``) that has a goal: from the body's pose and its
+    last look at the other actors (their velocities), and the world's props less
+    ``exclude_props`` (names). The props in the way are kept for one decision: call
+    :meth:`forget` before each."""
+
+    def __init__(self, body: _Walker, exclude_props: tuple[str, ...] = ()):
+        self.body = body
+        self.world = body.world
+        self.exclude_props = exclude_props
+        self._props_at = None  # (frame, grown props, their clearance): see props_in_the_way
+
+    def forget(self) -> None:
+        """Look at the props afresh (a new decision)."""
+        self._props_at = None
 
     def sample_times(self) -> np.ndarray:
         """Frames ahead at which a candidate swing's body track is checked: ``_SAMPLES_PER_STAGE``
         a stage over its three stages, then closing the feet (4 stages)."""
         n = _SAMPLES_PER_STAGE
-        return np.append(np.arange(1, 3 * n + 1) * self.stage / n, 4.0 * self.stage)
+        return np.append(np.arange(1, 3 * n + 1) * self.body.stage / n, 4.0 * self.body.stage)
 
-    def choose(self, t_want, w, prev, pos) -> tuple[str, float, float] | None:
-        """The swing (leg, forward, turn) whose landing is nearest ``w`` (and the line prev-w),
+    def choose(self, t_want, w, prev, pos) -> Swing | None:
+        """The swing whose landing is nearest ``w`` (and the line prev-w),
         among those whose body track keeps out of the obstacles grown by the walker's radius and
         of the other actors. The wanted turn is tried first, then turns steering 10, 20, 35
         degrees either way, half of it and none; with both feet down either leg may swing.
         ``None`` when no candidate is safe."""
         # the room where the walker stands, and at w (how far the landing may hug the margin)
-        here = self.room(np.array([pos, self.actor.position(), w]), np.zeros(3))
+        here = self.room(np.array([pos, self.body.actor.position(), w]), np.zeros(3))
         need = min(float(here[:2].min()), _SAFE_M) - 1e-9
         margin = min(PATH_MARGIN_M, float(here[2]))
         times = self.sample_times()
         seg = w - prev
         seg_len = float(np.hypot(*seg))
         normal = np.array([-seg[1], seg[0]]) / seg_len if seg_len > 1e-9 else np.zeros(2)
-        forced = self.forced_side()
+        forced = self.body.forced_side()
         sides = [forced] if forced else (["r", "l"] if t_want >= 0 else ["l", "r"])
         # the wanted turn first, then steering round it, then less turning
         turns = [t_want]
@@ -81,22 +93,22 @@ class _SwingChoice(_Walker):
                     pool.append((got[1] + _TURN_COST_M * abs(t), side, got[0], t))
         if pool:
             _, side, f, t = min(pool)
-            return (side, f, t)
+            return Swing(side, f, t)
         for t in turns[1:]:
             for side in sides:
                 got = self.best_swings(side, [t], w, normal, need, times, margin)[0]
                 if got is not None:
-                    return (side, got[0], t)
+                    return Swing(side, got[0], t)
         return None
 
-    def escape(self, pos) -> tuple[str, float, float] | None:
+    def escape(self, pos) -> Swing | None:
         """A swing away from an obstacle the walker is pressed against (no other move was
         safe): any turn, a short stride, whose track never enters an obstacle and whose end has
         more room than now; the one with the most room. None when there is none."""
-        here = np.array([pos, self.actor.position()])
+        here = np.array([pos, self.body.actor.position()])
         now = float(self.room(here, np.zeros(2)).min())
         times = self.sample_times()
-        forced = self.forced_side()
+        forced = self.body.forced_side()
         best, best_room = None, now + 0.005
         for side in [forced] if forced else ["r", "l"]:
             cands = [
@@ -104,7 +116,7 @@ class _SwingChoice(_Walker):
                 for t in np.linspace(-70, 70, 15)
                 for f in (0.0, 0.15, 0.3)
             ]
-            rest, track = self.simulate(side, cands)
+            rest, track = self.body.simulate(side, cands)
             track = np.concatenate([track, rest[:, None]], axis=1)
             room = self.room(track.reshape(-1, 2), np.tile(times, len(cands)))
             room = room.reshape(track.shape[:2])
@@ -112,7 +124,8 @@ class _SwingChoice(_Walker):
                 if room[k, -1] <= best_room:
                     break
                 if room[k].min() >= min(now, 0.0) and self.track_is_free(track[k], 0.0):
-                    best, best_room = (side, cands[k][0], cands[k][1]), float(room[k, -1])
+                    best = Swing(side, cands[k][0], cands[k][1])
+                    best_room = float(room[k, -1])
                     break
         return best
 
@@ -127,14 +140,14 @@ class _SwingChoice(_Walker):
         grid_n = 9
         state = []  # per turn: [t, cap, grid, best, still refining]
         for t in turns:
-            cap = self.stride * turn_stride_cap(t)
+            cap = self.body.stride * turn_stride_cap(t)
             state.append([t, cap, np.linspace(0.0, cap, grid_n), None, True])
         for _ in range(2):  # a coarse grid, then a finer one round its best
             live = [s for s in state if s[4]]
             if not live:
                 break
             cands = [(float(f), s[0]) for s in live for f in s[2]]
-            rest, track = self.simulate(side, cands)
+            rest, track = self.body.simulate(side, cands)
             track = np.concatenate([track, rest[:, None]], axis=1)  # closing the feet
             room = self.room(track.reshape(-1, 2), np.tile(times, len(cands)))
             room = room.reshape(track.shape[:2]).min(axis=1)
@@ -184,7 +197,7 @@ class _SwingChoice(_Walker):
         props, clearance = self.props_in_the_way()
         if not props:
             return True
-        pts = np.vstack([self.actor.position()[None], track])
+        pts = np.vstack([self.body.actor.position()[None], track])
         # The clearance is 1-Lipschitz: a segment whose ends both lie further from every prop
         # than half its length cannot enter one, so only the others need the exact test.
         room = clearance(pts)
@@ -195,10 +208,12 @@ class _SwingChoice(_Walker):
     def props_in_the_way(self) -> tuple[list, _Clearance]:
         """The props in the way grown by the walker's radius, and their clearance. Nothing
         moves while the walker decides, so they are kept for the rest of the decision (the
-        frame); :meth:`decide` drops them before it starts."""
+        frame); the state machine calls :meth:`forget` before each decision."""
         now = self.world.time
         if self._props_at is None or self._props_at[0] != now:
-            grown = [o.grown(self.radius) for o in prop_obstacles(self.world, self.exclude_props)]
+            grown = [
+                o.grown(self.body.radius) for o in prop_obstacles(self.world, self.exclude_props)
+            ]
             self._props_at = (now, grown, _Clearance(grown))
         return self._props_at[1], self._props_at[2]
 
@@ -208,9 +223,9 @@ class _SwingChoice(_Walker):
         will be then (grown by both radii and ``PERSONAL_M``); negative inside."""
         out = self.props_in_the_way()[1](points)
         for n, o in self.world.cast.actors.items():
-            if n == self.name:
+            if n == self.body.name:
                 continue
-            gap = o.radius + self.radius + PERSONAL_M
+            gap = o.radius + self.body.radius + PERSONAL_M
             for there in self.predict_other(n, frames_ahead):
                 out = np.minimum(out, np.hypot(*(points - there).T) - gap)
         return out
@@ -221,9 +236,9 @@ class _SwingChoice(_Walker):
         where that track ends (both are returned, the walker keeps clear of both)."""
         o = self.world.cast.actors[name]
         now = self.world.time
-        v = self.velocity.get(name, np.zeros(2))
+        v = self.body.velocity.get(name, np.zeros(2))
         f = now + np.asarray(frames_ahead, float)
-        intent = _INTENTS.get(o)
+        intent = self.body.traffic.intent(o)
         if intent is not None and intent[0][-1] > now:
             fr, pts = intent
             at = np.stack([np.interp(f, fr, pts[:, 0]), np.interp(f, fr, pts[:, 1])], axis=1)

@@ -1,42 +1,43 @@
 """``walk_to``: the finite-state machine that plans a path and walks it, one decision per
-swing (docs/walking.md, "walk_to: the finite-state machine"). Which swing to make is chosen
-in :mod:`bas.skills.walking._choice`."""
+swing (docs/walking.md, "walk_to: the finite-state machine"). It composes three parts: the
+planner (:mod:`bas.skills.walking._planner`, a typed outcome per plan), the swing chooser
+(:mod:`bas.skills.walking._choice`, a :class:`Swing` per decision) and the walker that makes
+the swings (:mod:`bas.skills.walking._walker`)."""
 
 from __future__ import annotations
 
 import math
-from itertools import pairwise
 
 import numpy as np
 
 from bas.motion import SkillContext, SkillError
-from bas.planning import PlanResult, path_length, plan_path, segment_is_free
+from bas.planning import segment_is_free
 from bas.skills.registry import procedure
-from bas.skills.walking._choice import _SAFE_M, PERSONAL_M, _SwingChoice
+from bas.skills.walking._choice import _SAFE_M, _SwingChooser
 from bas.skills.walking._gait import MAX_TURN_DEG, _turn_to_deg, leg_length_m, step_length_m
-from bas.skills.walking._obstacles import _actor_circle, _inside_any, prop_obstacles
+from bas.skills.walking._obstacles import prop_obstacles
+from bas.skills.walking._planner import (
+    LEAD_IN_M,
+    YIELD_DETOUR_M,
+    NoPath,
+    Planned,
+    WaitFor,
+    _Planner,
+    path_left,
+)
 from bas.skills.walking._targets import _Target
-from bas.skills.walking._walker import _INTENTS, _STANDING, _SWEEP_SWINGS, PATH_MARGIN_M
+from bas.skills.walking._walker import PATH_MARGIN_M, _Walker
+
+__all__ = ["walk_to", "ARRIVE_M", "FACE_TOL_DEG", "LEAD_IN_M", "YIELD_DETOUR_M"]
 
 #: A goal is reached when the body would stand this close (m) to it.
 ARRIVE_M = 0.06
 #: At a prop or actor the walker turns until it faces it within this, degrees.
 FACE_TOL_DEG = 4.0
-#: When the walk must end facing something, the last stretch of the path runs straight at it
-#: over this length (m), so that the walker arrives facing it instead of turning in place.
-LEAD_IN_M = 0.6
-#: ... unless the planned path already arrives within this of the facing direction, degrees.
-_LEAD_IN_TOL_DEG = 10.0
 #: A waypoint where the path bends sharply counts as reached this close (m), if the way on from
 #: there is free: a landing 7 cm off it is not worth turning round for a short step.
 _CORNER_M = 0.15
-_LOOKAHEAD_M = 3.0  # how much of the path ahead is checked for other actors
 _MAX_REPLANS = 60  # bounds on the work of one walk_to (with its max_swings)
-#: A way round walking actors longer than the way round the props alone by more than this
-#: (m) makes the walker stand and let them pass first, at most ``_MAX_YIELDS`` times a walk.
-YIELD_DETOUR_M = 1.0
-_MAX_YIELDS = 4
-_LEAD_COS = math.cos(math.radians(45.0))  # a leader goes this way within 45 degrees
 _PURSUIT_M = 1.5  # the walker steers at the planned line this far ahead
 _PROGRESS_M = 0.05  # progress along the path that counts (m) ...
 _IDLE_SWINGS = 8  # ... within this many swings (re-plan), or twice as many (fail)
@@ -58,10 +59,12 @@ def _pursuit_point(a: np.ndarray, b: np.ndarray, p: np.ndarray, ahead: float) ->
 # walk_to: the finite-state machine.
 
 
-class _WalkTo(_SwingChoice):
-    """Plan, then per swing: look for actors in the way (re-plan), aim at the next waypoint,
-    choose the leg, the turn and the stride so that the swing lands on the waypoint; at the
-    goal turn to face a prop or actor target and close the feet."""
+class _WalkTo:
+    """Plan (:class:`_Planner`), then per swing: re-plan when an actor steps into the way, aim
+    at the next waypoint, let the :class:`_SwingChooser` choose the swing that lands on it and
+    the :class:`_Walker` make it; at the goal turn to face a prop or actor target and close the
+    feet. The state between swings is the route (the last :class:`Planned`), the waypoint
+    aimed at and the counters that bound the work."""
 
     def __init__(
         self,
@@ -74,333 +77,87 @@ class _WalkTo(_SwingChoice):
         near: float = ARRIVE_M,
         face_tol: float = FACE_TOL_DEG,
     ):
-        super().__init__(ctx, stage, stride, max_swings)
+        self.body = body = _Walker(ctx, stage, stride, max_swings)
+        self.world, self.actor = ctx.world, ctx.actor
         self.target = target
         self.near = max(float(near), ARRIVE_M)  # the goal is reached this close (m)
         self.face_tol = max(float(face_tol), FACE_TOL_DEG)  # and faced within this (deg)
-        self.face_target = face  # what to face at the goal, instead of the target itself
-        self.face_square = False  # face square to a rectangle's side (else at the point)
-        self.yields = 0  # times it stood to let a walking actor pass rather than go round
+        # a target that is not in the way (a glass on a counter) is not an obstacle either
+        exclude = (target.prop.name,) if target.kind == "prop" and not target.prop.obstacle else ()
+        self.exclude_props: tuple[str, ...] = exclude
+        self.planner = _Planner(body, target, face, exclude)
+        self.chooser = _SwingChooser(body, exclude)
+        self.route: Planned | None = None
         self.path: list[np.ndarray] = []
-        self.i = 0
-        self.goal = None
-        self.face = None
-        self.known: set[str] = set()  # actors that the current plan goes round
+        self.i = 0  # the waypoint aimed at
         self.occupants: set[str] = set()  # actors standing on the goal
-        self.target_seen = None  # where an actor target was when the goal was chosen
+        self.replans = 0
+        self.face_swings = 0
+        self.stalls = 0
         self.best_left = math.inf  # the least path length still to go so far, metres
         self.idle_swings = 0  # swings since that last improved
-        self._props_at = None  # (frame, grown props, their clearance): see props_in_the_way
-        # a target that is not in the way (a glass on a counter) is not an obstacle either
-        self.exclude_props: tuple[str, ...] = (
-            (target.prop.name,) if target.kind == "prop" and not target.prop.obstacle else ()
-        )
 
     def fail_now(self, ctx, reason: str) -> None:
         msg = f"walk_to {self.target.text!r}: {reason}"
-        if self.swings == 0 and self.feet_down():
+        if self.body.swings == 0 and self.body.feet_down():
             ctx.fail(msg)
         else:
-            self.stop(ctx, fail=msg)
-
-    # -- planning ------------------------------------------------------------------------
-    def plan(self, pos: np.ndarray) -> str | None:
-        """Choose the goal and plan a path to it; returns a failure reason or None."""
-        self.replans += 1
-        world, cast = self.world, self.world.cast
-        props = prop_obstacles(world, self.exclude_props)
-        nearby = set(
-            cast.actors_near_segment(pos, self.target.centre(), margin=2.0, exclude=(self.name,))
-        )
-        if self.target.kind == "actor":
-            nearby.add(self.target.other.name)
-        goals = self.goals(pos, props + [_actor_circle(cast.actors[n]) for n in nearby])
-        last = None
-        for goal, face in goals:
-            if self.face_target is not None:
-                face = self.face_target.facing_point(goal, self.face_target.centre())
-                if float(np.hypot(*(np.asarray(face) - goal))) < self.radius:
-                    return (
-                        f"face {self.face_target.text!r} is at the goal (within the body's "
-                        f"radius, {self.radius:.2f} m): there is no way to face it there"
-                    )
-            known, occupants = set(), set()
-            if self.target.kind == "actor":
-                known.add(self.target.other.name)
-            for ob in props:  # the body must fit at the goal; the margin is for the way there
-                if ob.grown(self.radius).contains(goal):
-                    return (
-                        f"goal ({goal[0]:.3f}, {goal[1]:.3f}) is inside obstacle "
-                        f"{ob.name!r} (grown by the walker's radius of {self.radius:.2f} m)"
-                    )
-            plain = None  # the length of the way round the props alone
-            for _ in range(5):  # plan, ask who is on the way, plan round them too
-                known &= set(cast.actors)  # an actor may have left the scene
-                obs = props + [self.actor_obstacle(n) for n in sorted(known)]
-                res = self.plan_to(pos, goal, face, [self.grow(o, goal) for o in obs])
-                if not res.ok:
-                    break
-                if plain is None and not known:
-                    plain = path_length(tuple(pos), res.waypoints)
-                pts = [tuple(pos)] + list(res.waypoints)
-                near = set()
-                for a, b in pairwise(pts):
-                    near |= set(
-                        cast.actors_near_segment(a, b, margin=self.clearance, exclude=(self.name,))
-                    )
-                near = {n for n in near if not self.leading(n, pos, goal)}
-                for n in list(near):  # standing on the goal: wait for them later
-                    o = cast.actors[n]
-                    if np.hypot(*(o.position() - goal)) < o.radius + self.clearance:
-                        occupants.add(n)
-                        near.discard(n)
-                if near <= known:
-                    break
-                known |= near
-            last = res
-            if res.ok and plain is not None and self.yields < _MAX_YIELDS:
-                # a long way round someone walking across: let them pass (bounded) instead
-                walking = sorted(n for n in known if n in cast.actors and self.walking_on(n))
-                if walking and path_length(tuple(pos), res.waypoints) > plain + YIELD_DETOUR_M:
-                    self.yields += 1
-                    return f"actor:{walking[0]}:letting {walking[0]!r} pass"
-            if res.ok:
-                self.goal, self.face = np.asarray(goal, float), face
-                t = self.face_target or self.target
-                self.face_square = t.kind == "prop" and t.prop.shape == "rect"
-                self.path = [np.asarray(w, float) for w in res.waypoints]
-                self.i = 0
-                self.known, self.occupants = known, occupants
-                if self.target.kind == "actor":
-                    self.target_seen = self.target.other.position().copy()
-                self.actor.planned_path = [tuple(map(float, pos))] + [
-                    tuple(map(float, w)) for w in res.waypoints
-                ]
-                return None
-            if res.blocking in cast.actors:
-                return f"actor:{res.blocking}:{res.reason}"
-        if last is None:
-            return f"no free place to stand near {self.target.text!r}"
-        why = last.reason
-        if last.blocking and repr(last.blocking) not in why:
-            why += f"; the way is blocked by {last.blocking!r}"
-        return why
-
-    def plan_to(self, pos, goal, face, grown) -> PlanResult:
-        """Plan from ``pos`` to ``goal`` round the ``grown`` obstacles. When the walk ends
-        facing ``face`` and the plan's last segment does not already head that way (within
-        ``_LEAD_IN_TOL_DEG``), the path is planned to a lead-in point ``LEAD_IN_M`` short of
-        the goal on the line from ``face`` instead, and then straight on to the goal: the last
-        steps head at what is to be faced, so the walker arrives facing it rather than turning
-        in place there. The plain plan is kept when the lead-in is blocked, or longer than the
-        plain path by more than ``LEAD_IN_M`` (about what the turn in place it saves costs)."""
-        res = plan_path(tuple(pos), tuple(goal), grown)
-        if not res.ok or face is None:
-            return res
-        goal = np.asarray(goal, float)
-        u = np.asarray(face, float) - goal
-        n = float(np.hypot(*u))
-        if n < 1e-6 or float(np.hypot(*(goal - pos))) < LEAD_IN_M:
-            return res
-        u /= n
-        pts = [tuple(pos)] + list(res.waypoints)
-        seg = goal - np.asarray(pts[-2], float)
-        if float(np.hypot(*seg)) < 1e-6:
-            return res
-        off = math.degrees(math.atan2(abs(seg[0] * u[1] - seg[1] * u[0]), float(seg @ u)))
-        if off <= _LEAD_IN_TOL_DEG:
-            return res
-        lead = goal - u * LEAD_IN_M
-        if not segment_is_free(tuple(lead), tuple(goal), grown):
-            return res
-        via = plan_path(tuple(pos), tuple(lead), grown)
-        if not via.ok:
-            return res
-        waypoints = via.waypoints + (tuple(map(float, goal)),)
-        start = tuple(pos)
-        if path_length(start, waypoints) > path_length(start, res.waypoints) + LEAD_IN_M:
-            return res
-        return PlanResult(True, waypoints, expansions=res.expansions + via.expansions)
-
-    def grow(self, ob, goal):
-        """An obstacle grown for planning: by the walker's radius and the margin, or by the
-        radius alone when the goal lies in its margin (a place near a table is reachable)."""
-        grown = ob.grown(self.clearance)
-        if grown.contains(goal):
-            return ob.grown(self.radius + _SAFE_M)
-        return grown
-
-    def goals(self, pos, obstacles):
-        if self.target.is_point:
-            yield self.target.point, None
-            return
-        tried = 0
-        for p, f in self.target.stand_points(pos, self.radius):
-            if _inside_any(p, obstacles, self.clearance):
-                continue
-            yield p, f
-            tried += 1
-            if tried >= 6:
-                return
+            self.body.stop(ctx, fail=msg)
 
     # -- the state machine ---------------------------------------------------------------
     def start(self, ctx: SkillContext) -> None:
-        pos, _ = self.rest()
-        self.look()
+        pos, _ = self.body.rest()
+        self.body.look()
         if self.replan(ctx, pos):
             self.decide(ctx)
 
-    def need_replan(self, pos) -> bool:
-        """Whether another actor (or the area it is about to sweep) is on the path ahead: the
-        cast's broadcast query finds who is near each segment, then each one's obstacle is
-        tested against the segment."""
-        cast = self.world.cast
-        if self.known - set(cast.actors):
-            return True  # an actor the path goes round has left the scene: take the short way
-        if self.known and self.goal is not None and self.detour_is_needless(pos):
-            return True  # the actors the path goes round have passed: take the short way
-        if (
-            self.target.kind == "actor"
-            and self.target_seen is not None
-            and np.hypot(*(self.target.other.position() - self.target_seen)) > 0.25
-        ):
-            return True  # the actor walked to has moved: choose where to stand afresh
-        sweep = max([float(np.hypot(*v)) for v in self.velocity.values()] + [0.0])
-        sweep *= _SWEEP_SWINGS * 3 * self.stage
-        pts = [pos] + self.path[self.i :]
-        run = 0.0
-        for a, b in pairwise(pts):
-            near = (
-                set(
-                    cast.actors_near_segment(a, b, margin=self.radius + sweep, exclude=(self.name,))
-                )
-                - self.occupants
-            )
-            if self.target.kind == "actor":
-                near.discard(self.target.other.name)
-            for n in near:
-                if self.leading(n, pos):
-                    continue
-                if not segment_is_free(
-                    tuple(a), tuple(b), (self.actor_obstacle(n).grown(self.radius),)
-                ):
-                    return True
-            run += float(np.hypot(*(b - a)))
-            if run > _LOOKAHEAD_M:
-                break
-        return False
-
-    def detour_is_needless(self, pos) -> bool:
-        """Whether the way left goes round actors (``known``) although the straight way to the
-        goal is now free of them and keeps the planning clearance from the props, and is more
-        than 0.3 m shorter: someone who crossed in front has passed."""
-        goal = self.goal
-        left = self.path_left(pos)
-        lead_in = LEAD_IN_M if self.face is not None else 0.0  # plan_to's lead-in: by design
-        if left < float(np.hypot(*(goal - pos))) + 0.3 + lead_in:
-            return False
-        cast = self.world.cast
-        grown = [
-            self.actor_obstacle(n).grown(self.clearance)
-            for n in sorted(self.known)
-            if n in cast.actors
-        ]
-        grown += [self.grow(o, goal) for o in prop_obstacles(self.world, self.exclude_props)]
-        return segment_is_free(tuple(pos), tuple(goal), grown)
-
-    def path_left(self, pos) -> float:
-        """The length of the way left, metres: from ``pos`` to waypoint ``i`` and on."""
-        return float(np.hypot(*(self.path[self.i] - pos))) + sum(
-            float(np.hypot(*(b - a))) for a, b in pairwise(self.path[self.i :])
-        )
-
-    def leading(self, name: str, pos, goal=None) -> bool:
-        """Whether actor ``name`` leads this walker: it is ahead, walks the same way (within
-        45 degrees) at least 0.8 times as fast, and at the walker's own pace their distance
-        shrinks by at most a fifth of that pace. The path is not planned round a leader, and
-        it does not make the walker re-plan: following someone in from the door needs no
-        detour. The swing checks
-        still keep clear of where it will be (:meth:`room`), and once it stops or turns back
-        it no longer leads and is planned round like anyone else. One bound for (near) this
-        walker's ``goal`` — the goal being planned, by default the planned one — is a rival,
-        never a leader."""
-        if self.target.kind == "actor" and self.target.other.name == name:
-            return False
-        o = self.world.cast.actors[name]
-        goal = self.goal if goal is None else goal  # the one being planned, or the planned one
-        if (
-            goal is not None
-            and o.planned_path
-            and float(np.hypot(*(np.asarray(o.planned_path[-1]) - goal)))
-            < (o.radius + self.radius + PERSONAL_M)
-        ):
-            return False  # both make for one spot: not a leader but a rival (the later waits)
-        v = self.velocity.get(name)
-        if v is None or float(np.hypot(*v)) < 1e-3:
-            return False  # standing still: an obstacle
-        h = math.radians(self.rest()[1])
-        fwd = np.array([math.cos(h), -math.sin(h)])
-        own = step_length_m(self.stride, leg_length_m(self.actor.figure)) / (3 * self.stage)
-        rel = self.world.cast.actors[name].position() - np.asarray(pos, float)
-        along, dist = float(v @ fwd), float(np.hypot(*rel))
-        closing = -float(rel @ (v - own * fwd)) / max(dist, 1e-9)  # m a frame, + when closing
-        return (
-            float(rel @ fwd) > 0.0
-            and along >= float(np.hypot(*v)) * _LEAD_COS
-            and along >= 0.8 * own
-            and closing <= 0.2 * own
-        )
-
-    def walking_on(self, name: str) -> bool:
-        """Whether actor ``name`` is walking on: the swing it published moves it by more than
-        5 cm. One that stands waiting (``_STANDING``: it is only closing its feet) does not
-        count, so that two walkers do not both stand and wait for each other."""
-        o = self.world.cast.actors[name]
-        if _STANDING.get(o, -1) > self.world.time:
-            return False
-        intent = _INTENTS.get(o)
-        if intent is None or intent[0][-1] <= self.world.time:
-            return False
-        pts = intent[1]
-        return float(np.hypot(*(pts[-1] - pts[0]))) > 0.05
-
     def replan(self, ctx, pos) -> bool:
-        """Plan afresh from ``pos``; False when the walk must wait (an actor in the way) or
-        fail (no path), which this has then arranged."""
-        why = self.plan(pos)
-        if why is None:
+        """Plan afresh from ``pos`` and follow the new route; False when the walk must wait
+        (an actor in the way) or fail (no path), which this has then arranged."""
+        self.replans += 1
+        outcome = self.planner.plan(pos)
+        if isinstance(outcome, Planned):
+            self.route = outcome
+            self.path, self.i = list(outcome.path), 0
+            self.occupants = set(outcome.occupants)
+            self.actor.planned_path = list(outcome.planned_path)
             return True
-        if why.startswith("actor:"):
-            self.wait(ctx, why.split(":", 2)[2])
+        if isinstance(outcome, WaitFor):
+            self.body.wait(ctx, outcome.reason, then=self.decide)
         else:
-            self.fail_now(ctx, why)
+            assert isinstance(outcome, NoPath)
+            self.fail_now(ctx, outcome.reason)
         return False
 
     def decide(self, ctx: SkillContext) -> None:
-        self._props_at = None  # look at the props afresh for this decision
-        if self.swings >= self.max_swings:
-            self.fail_now(ctx, f"gave up after {self.max_swings} swings")
+        body = self.body
+        self.chooser.forget()  # look at the props afresh for this decision
+        if body.swings >= body.max_swings:
+            self.fail_now(ctx, f"gave up after {body.max_swings} swings")
             return
-        pos, heading = self.rest()
-        self.look()
+        pos, heading = body.rest()
+        body.look()
         if not self.path:  # the first plan waited for an actor: there is no path yet
             if not self.replan(ctx, pos):
                 return
-        elif self.replans < _MAX_REPLANS and self.need_replan(pos):
+        elif self.replans < _MAX_REPLANS and self.planner.needs_replan(
+            self.route, self.path, self.i, self.occupants, pos
+        ):
             if not self.replan(ctx, pos):
                 return
+        goal = self.route.goal
         # someone standing on the goal: wait near it rather than walk into them
         for n in sorted(self.occupants):
             o = self.world.cast.actors.get(n)
             if o is None:
                 continue
-            if np.hypot(*(o.position() - self.goal)) < o.radius + self.clearance:
-                if np.hypot(*(pos - self.goal)) < o.radius + self.radius + 1.0:
-                    self.wait(ctx, f"the goal is occupied by {n!r}")
+            if np.hypot(*(o.position() - goal)) < o.radius + body.clearance:
+                if np.hypot(*(pos - goal)) < o.radius + body.radius + 1.0:
+                    body.wait(ctx, f"the goal is occupied by {n!r}", then=self.decide)
                     return
             else:
                 self.occupants.discard(n)
-        step_m = step_length_m(self.stride, leg_length_m(self.actor.figure))
+        step_m = step_length_m(body.stride, leg_length_m(self.actor.figure))
         while True:
             w = self.path[self.i]
             last = self.i == len(self.path) - 1
@@ -417,7 +174,7 @@ class _WalkTo(_SwingChoice):
                     self.i += 1
                     continue
             break
-        left = self.path_left(pos)
+        left = path_left(self.path, self.i, pos)
         if left < self.best_left - _PROGRESS_M:
             self.best_left, self.idle_swings = left, 0
         else:
@@ -444,10 +201,10 @@ class _WalkTo(_SwingChoice):
         e = aim - pos
         err = _turn_to_deg(e, heading)
         t_want = max(-MAX_TURN_DEG, min(MAX_TURN_DEG, err))
-        pick = self.choose(t_want, w, prev, pos)
-        if pick is None or (pick[1] < 1e-6 and abs(pick[2]) < 1.0):
-            pick = self.escape(pos) or pick
-        if pick is None or (pick[1] < 1e-6 and abs(pick[2]) < 1.0):
+        pick = self.chooser.choose(t_want, w, prev, pos)
+        if pick is None or pick.goes_nowhere:
+            pick = self.chooser.escape(pos) or pick
+        if pick is None or pick.goes_nowhere:
             # no safe move, or one that goes nowhere (changing the support foot in place)
             self.stalls += 1
             if self.stalls > 6:
@@ -461,11 +218,11 @@ class _WalkTo(_SwingChoice):
                 if not self.replan(ctx, pos):  # plan afresh from here
                     return
             if pick is None:
-                self.wait(ctx, "no safe step")
+                self.body.wait(ctx, "no safe step", then=self.decide)
                 return
         else:
             self.stalls = 0
-        self.swing(ctx, *pick)
+        self.body.swing(ctx, pick, then=self.decide)
 
     def free_to(self, a, b) -> bool:
         """Whether the straight way a-b keeps half the planning margin from the props (or,
@@ -474,8 +231,8 @@ class _WalkTo(_SwingChoice):
         waypoints round a chair (16 degrees apart) is then walked with full strides along its
         chords instead of a short step onto each waypoint."""
         props = prop_obstacles(self.world, self.exclude_props)
-        room = float(self.props_in_the_way()[1](np.asarray(a, float)[None])[0])
-        grow = self.radius + max(0.0, min(PATH_MARGIN_M / 2.0, room - _SAFE_M))
+        room = float(self.chooser.props_in_the_way()[1](np.asarray(a, float)[None])[0])
+        grow = self.body.radius + max(0.0, min(PATH_MARGIN_M / 2.0, room - _SAFE_M))
         return segment_is_free(tuple(a), tuple(b), [o.grown(grow) for o in props])
 
     def corner_deg(self, i: int) -> float:
@@ -487,18 +244,19 @@ class _WalkTo(_SwingChoice):
         return abs(math.degrees(math.atan2(a[0] * b[1] - a[1] * b[0], float(a @ b))))
 
     def arrive(self, ctx: SkillContext) -> None:
-        if self.face is not None and self.face_swings < 8:
-            pos, heading = self.rest()
-            if self.face_square:
-                d = self.face - self.goal  # square to the side it stands at
+        route = self.route
+        if route.face is not None and self.face_swings < 8:
+            pos, heading = self.body.rest()
+            if route.face_square:
+                d = route.face - route.goal  # square to the side it stands at
             else:
-                d = self.face - pos  # at the centre
+                d = route.face - pos  # at the centre
             err = _turn_to_deg(d, heading)
             if abs(err) > self.face_tol:
                 self.face_swings += 1
-                self.turn_swing(ctx, err, 45.0, then=lambda c: self.arrive(c))
+                self.body.turn_swing(ctx, err, 45.0, then=lambda c: self.arrive(c))
                 return
-        self.stop(ctx)
+        self.body.stop(ctx)
 
 
 @procedure("walk_to")

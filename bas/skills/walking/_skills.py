@@ -9,25 +9,26 @@ from bas.skills.registry import procedure
 from bas.skills.walking._fsm import FACE_TOL_DEG
 from bas.skills.walking._gait import _turn_to_deg
 from bas.skills.walking._targets import _Target
-from bas.skills.walking._walker import _Walker
+from bas.skills.walking._walker import Swing, _Walker
 
 # ---------------------------------------------------------------------------------------------
-# turn_to and step.
+# turn_to and step: each drives a walker, one decision a swing.
 
 
-class _TurnTo(_Walker):
+class _TurnTo:
     def __init__(self, ctx, point, stage):
-        super().__init__(ctx, stage, 0.0, 12)
+        self.body = _Walker(ctx, stage, 0.0, 12)
         self.point = point
 
     def decide(self, ctx: SkillContext) -> None:
-        pos, heading = self.rest()
+        body = self.body
+        pos, heading = body.rest()
         d = self.point - pos
         err = _turn_to_deg(d, heading) if np.hypot(*d) > 1e-6 else 0.0
-        if abs(err) <= FACE_TOL_DEG or self.swings >= self.max_swings:
-            self.stop(ctx)
+        if abs(err) <= FACE_TOL_DEG or body.swings >= body.max_swings:
+            body.stop(ctx)
             return
-        self.turn_swing(ctx, err, 45.0, then=self.decide)
+        body.turn_swing(ctx, err, 45.0, then=self.decide)
 
 
 @procedure("turn_to")
@@ -39,26 +40,26 @@ def turn_to(ctx: SkillContext, target: str, stage: int = 0):
     _TurnTo(ctx, t.facing_point(ctx.actor.position(), t.centre()), stage).decide(ctx)
 
 
-class _Step(_Walker):
+class _Step:
     def __init__(self, ctx, direction, fraction, stage):
-        super().__init__(ctx, stage, 1.0, 3)
+        self.body = _Walker(ctx, stage, 1.0, 3)
         self.direction = direction
         self.fraction = fraction
 
     def decide(self, ctx: SkillContext) -> None:
-        forced = self.forced_side()
+        body = self.body
+        forced = body.forced_side()
         d, f = self.direction, self.fraction
         if d in ("left", "right"):
             side = d[0]
             if forced is not None and forced != side:
-                self.on_done = self.decide  # close the feet first, then step
-                self.stop(ctx)
+                body.stop(ctx, then=self.decide)  # close the feet first, then step
                 return
-            self.on_done = None
-            self.swing(ctx, side, 0.0, 0.0, sideways=f, then=lambda c: self.stop(c))
+            body.swing(ctx, Swing(side, 0.0, 0.0, sideways=f), then=lambda c: body.stop(c))
         else:
             side = forced or "r"
-            self.swing(ctx, side, f if d == "forward" else -f, 0.0, then=lambda c: self.stop(c))
+            forward = f if d == "forward" else -f
+            body.swing(ctx, Swing(side, forward, 0.0), then=lambda c: body.stop(c))
 
 
 @procedure("step")

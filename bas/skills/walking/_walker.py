@@ -1,11 +1,12 @@
-"""The walker base class: the state, prediction and scheduling shared by ``walk_to``,
-``turn_to`` and ``step``."""
+"""The walker: the body's state, its swing prediction and the scheduling of its swings, which
+``walk_to``, ``turn_to`` and ``step`` each drive (by composition: each holds a :class:`_Walker`
+and tells it which :class:`Swing` to make and what to call when it is made)."""
 
 from __future__ import annotations
 
 import math
-import weakref
 from collections.abc import Callable
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -24,22 +25,35 @@ _FEET_DOWN_M = 0.005
 _SAMPLES_PER_STAGE = 4  # poses checked per stage of a candidate swing
 _SWEEP_SWINGS = 2  # how far ahead (in swings) a walking actor is kept out of the path
 
-# What each walking actor will do during its current swing: (frames, (N, 2) floor points).
-_INTENTS: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
-# Actors standing to wait (for a way to clear, or to let someone pass): the frame until which
-# they stand. Their published track only closes the feet, which is no walking on.
-_STANDING: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
+
+@dataclass(frozen=True)
+class Swing:
+    """One swing to make: the leg (``"r"`` or ``"l"``), the stride forward and sideways as
+    fractions of a full one (seed Figure 4-16's ``fraction_forward``/``fraction_sideways``) and
+    the body's turn, degrees (positive turns left)."""
+
+    side: str
+    forward: float
+    turn: float
+    sideways: float = 0.0
+
+    @property
+    def goes_nowhere(self) -> bool:
+        """Whether it only changes the support foot in place (no stride, no real turn)."""
+        return self.forward < 1e-6 and abs(self.turn) < 1.0
 
 
 class _Walker:
-    """The finite-state machine of ``walk_to``, ``turn_to`` and ``step``: one decision per swing.
+    """A walking body: one decision per swing, taken by whoever drives it.
 
-    State between swings: the support foot (fixed), the path and the index of the waypoint
-    aimed at, counters that bound the work (swings, re-plans, waits).
+    State between swings: the support foot (fixed, in the pose), the counters that bound the
+    work (swings, waits), the other actors as last seen (their velocities). The world's
+    :class:`bas.traffic.Traffic` is where it publishes each swing and reads the others'.
     """
 
     def __init__(self, ctx: SkillContext, stage: int, stride: float, max_swings: int):
         self.world = ctx.world
+        self.traffic = ctx.world.traffic
         self.actor = ctx.actor
         self.name = ctx.actor.name
         self.stage = _stage_of(ctx, stage)
@@ -52,13 +66,9 @@ class _Walker:
         # {candidate: (rest, track)})
         self._simulated = None
         self.swings = 0
-        self.replans = 0
         self.waits = 0
-        self.face_swings = 0
-        self.stalls = 0
         self.seen: dict[str, tuple[int, np.ndarray]] = {}  # other actors at the last look
         self.velocity: dict[str, np.ndarray] = {}  # their floor velocity, metres per frame
-        self.on_done: Callable[[SkillContext], None] | None = None
 
     # -- the walker's state --------------------------------------------------------------
     def feet_down(self) -> bool:
@@ -140,10 +150,10 @@ class _Walker:
                 f0, p0 = self.seen[n]
                 if 0 < now - f0 <= 12 * self.stage:
                     v = (p - p0) / (now - f0)
-            if _STANDING.get(o, -1) > now:
+            if self.traffic.standing_until(o) > now:
                 v = np.zeros(2)  # waiting: closing its feet, not walking
             if v is None:
-                intent = _INTENTS.get(o)
+                intent = self.traffic.intent(o)
                 if intent is not None and intent[0][-1] > now and intent[0][-1] > intent[0][0]:
                     fr, pts = intent
                     v = (pts[-1] - pts[0]) / (fr[-1] - fr[0])
@@ -176,22 +186,18 @@ class _Walker:
         """Tell the other walkers where this body will be (the "smart table" of seed 4.3.2):
         ``points`` (N, 2) at ``frames_ahead`` (N,) from now."""
         now = self.world.time
-        _INTENTS[self.actor] = (
+        self.traffic.publish(
+            self.actor,
             np.concatenate([[now], now + np.asarray(frames_ahead, float)]),
             np.vstack([self.actor.position()[None], points]),
         )
 
-    def swing(
-        self,
-        ctx: SkillContext,
-        side: str,
-        forward: float,
-        turn: float,
-        sideways: float = 0.0,
-        then: Callable | None = None,
-    ) -> None:
+    def swing(self, ctx: SkillContext, swing: Swing, then: Callable[[SkillContext], None]) -> None:
+        """Make ``swing`` (publishing where it takes the body), then call ``then`` once it is
+        made (3 stages on)."""
+        side, forward, turn, sideways = swing.side, swing.forward, swing.turn, swing.sideways
         self.swings += 1
-        _STANDING.pop(self.actor, None)
+        self.traffic.walk_on(self.actor)
         if sideways == 0.0:
             _, track = self.simulate(side, [(forward, turn)])
             n = _SAMPLES_PER_STAGE
@@ -201,10 +207,15 @@ class _Walker:
         ctx.run(
             f"walk_{'right' if side == 'r' else 'left'}_swing", forward, sideways, turn, self.stage
         )
-        ctx.save_callback(3 * self.stage, then=then or self.decide)
+        ctx.save_callback(3 * self.stage, then=then)
 
-    def stop(self, ctx: SkillContext, fail: str | None = None) -> None:
-        """Close the feet, then end (ok) or fail with ``fail``."""
+    def stop(
+        self,
+        ctx: SkillContext,
+        fail: str | None = None,
+        then: Callable[[SkillContext], None] | None = None,
+    ) -> None:
+        """Close the feet, then end (ok; or call ``then``) or fail with ``fail``."""
         if self.feet_down() and _support_side(self.actor) is not None:
             self.publish(np.zeros(1), self.actor.position()[None])
             if fail:
@@ -215,26 +226,24 @@ class _Walker:
         if fail:
             ctx.save_callback(self.stage, then=lambda c: c.fail(fail))
         else:
-            ctx.save_callback(self.stage, then=self.on_done)
+            ctx.save_callback(self.stage, then=then)
 
-    def wait(self, ctx: SkillContext, why: str) -> None:
-        """Stand still for one swing's time (bounded), then decide again."""
+    def wait(self, ctx: SkillContext, why: str, then: Callable[[SkillContext], None]) -> None:
+        """Stand still for one swing's time (bounded), then call ``then`` (to decide again);
+        after ``_MAX_WAITS`` waits, close the feet and fail with ``why``."""
         self.waits += 1
         if self.waits > _MAX_WAITS:
             self.stop(ctx, fail=f"{why}; gave up after waiting {_MAX_WAITS} times")
             return
         self.publish(np.array([float(self.stage)]), self.rest()[0][None])
-        _STANDING[self.actor] = self.world.time + 3 * self.stage
+        self.traffic.stand(self.actor, self.world.time + 3 * self.stage)
         if not self.feet_down():
             ctx.run("walk_stop", self.stage)
-        ctx.save_callback(3 * self.stage, then=self.decide)
+        ctx.save_callback(3 * self.stage, then=then)
 
     def turn_swing(
         self, ctx: SkillContext, error_deg: float, max_turn: float, then: Callable
     ) -> None:
         t = max(-max_turn, min(max_turn, error_deg))
         side = self.forced_side() or ("r" if t >= 0 else "l")
-        self.swing(ctx, side, 0.0, t, then=then)
-
-    def decide(self, ctx: SkillContext) -> None:  # pragma: no cover - overridden
-        raise NotImplementedError
+        self.swing(ctx, Swing(side, 0.0, t), then=then)

@@ -1,0 +1,374 @@
+"""Planning ``walk_to``'s way: where to stand at the target, the path there round the props and
+the actors in the way, and whether a plan still holds (docs/walking.md, "walk_to: the
+finite-state machine", 1.-3.).
+
+:meth:`_Planner.plan` returns a typed outcome, never a string to parse back: a :class:`Planned`
+route, :class:`WaitFor` (an actor is in the way: stand and let it move) or :class:`NoPath` (the
+walk cannot go on). A :class:`NoPath` carries the path planner's own result
+(:class:`bas.planning.PlanResult`) when there was one, so that whatever the planner says about
+the failure reaches the caller unchanged.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from itertools import pairwise
+
+import numpy as np
+
+from bas.planning import PlanResult, path_length, plan_path, segment_is_free
+from bas.skills.walking._choice import _SAFE_M, PERSONAL_M
+from bas.skills.walking._gait import leg_length_m, step_length_m
+from bas.skills.walking._obstacles import _actor_circle, _inside_any, prop_obstacles
+from bas.skills.walking._targets import _Target
+from bas.skills.walking._walker import _SWEEP_SWINGS, _Walker
+
+#: When the walk must end facing something, the last stretch of the path runs straight at it
+#: over this length (m), so that the walker arrives facing it instead of turning in place.
+LEAD_IN_M = 0.6
+#: ... unless the planned path already arrives within this of the facing direction, degrees.
+_LEAD_IN_TOL_DEG = 10.0
+_LOOKAHEAD_M = 3.0  # how much of the path ahead is checked for other actors
+#: A way round walking actors longer than the way round the props alone by more than this
+#: (m) makes the walker stand and let them pass first, at most ``_MAX_YIELDS`` times a walk.
+YIELD_DETOUR_M = 1.0
+_MAX_YIELDS = 4
+_LEAD_COS = math.cos(math.radians(45.0))  # a leader goes this way within 45 degrees
+
+
+@dataclass(frozen=True)
+class Planned:
+    """A route to walk.
+
+    Attributes
+    ----------
+    path : tuple of (2,) float arrays
+        The waypoints (x, z) in metres, excluding the start, the goal last.
+    goal : (2,) float
+        Where the body is to stand.
+    face : (2,) float or None
+        The point to face there (None: no turn at the goal).
+    face_square : bool
+        Face square to a rectangular prop's side (else at the point).
+    known : frozenset of str
+        The actors the path goes round.
+    occupants : frozenset of str
+        The actors standing on the goal (waited for near it).
+    target_seen : (2,) float or None
+        Where an actor target stood when the goal was chosen.
+    planned_path : tuple of (x, z)
+        The start, then the waypoints: what ``actor.planned_path`` shows.
+    """
+
+    path: tuple[np.ndarray, ...]
+    goal: np.ndarray
+    face: np.ndarray | None
+    face_square: bool
+    known: frozenset[str]
+    occupants: frozenset[str]
+    target_seen: np.ndarray | None
+    planned_path: tuple[tuple[float, float], ...]
+
+
+@dataclass(frozen=True)
+class WaitFor:
+    """No route now: actor ``actor`` is in the way (or is let pass); stand a swing and plan
+    again. ``reason`` says why, in words."""
+
+    actor: str
+    reason: str
+
+
+@dataclass(frozen=True)
+class NoPath:
+    """The walk cannot go on: ``reason`` in words; ``result`` is the path planner's own
+    outcome for the last goal tried, when it got that far (None otherwise)."""
+
+    reason: str
+    result: PlanResult | None = None
+
+
+PlanOutcome = Planned | WaitFor | NoPath
+
+
+def path_left(path, i: int, pos) -> float:
+    """The length of the way left, metres: from ``pos`` to waypoint ``i`` of ``path`` and on."""
+    return float(np.hypot(*(path[i] - pos))) + sum(
+        float(np.hypot(*(b - a))) for a, b in pairwise(path[i:])
+    )
+
+
+class _Planner:
+    """Plans the way of a walker (``body``) to ``target``, to end facing ``face_target`` (None:
+    the target itself), round the world's props less ``exclude_props`` and the actors in the
+    way; counts the times it let a walking actor pass (``yields``)."""
+
+    def __init__(
+        self,
+        body: _Walker,
+        target: _Target,
+        face_target: _Target | None,
+        exclude_props: tuple[str, ...],
+    ):
+        self.body = body
+        self.world = body.world
+        self.target = target
+        self.face_target = face_target
+        self.exclude_props = exclude_props
+        self.yields = 0  # times it stood to let a walking actor pass rather than go round
+
+    # -- a plan ------------------------------------------------------------------------
+    def plan(self, pos: np.ndarray) -> PlanOutcome:
+        """Choose the goal and plan a path to it from ``pos``."""
+        body = self.body
+        world, cast = self.world, self.world.cast
+        props = prop_obstacles(world, self.exclude_props)
+        nearby = set(
+            cast.actors_near_segment(pos, self.target.centre(), margin=2.0, exclude=(body.name,))
+        )
+        if self.target.kind == "actor":
+            nearby.add(self.target.other.name)
+        goals = self.goals(pos, props + [_actor_circle(cast.actors[n]) for n in nearby])
+        last = None
+        for goal, face in goals:
+            if self.face_target is not None:
+                face = self.face_target.facing_point(goal, self.face_target.centre())
+                if float(np.hypot(*(np.asarray(face) - goal))) < body.radius:
+                    return NoPath(
+                        f"face {self.face_target.text!r} is at the goal (within the body's "
+                        f"radius, {body.radius:.2f} m): there is no way to face it there"
+                    )
+            known, occupants = set(), set()
+            if self.target.kind == "actor":
+                known.add(self.target.other.name)
+            for ob in props:  # the body must fit at the goal; the margin is for the way there
+                if ob.grown(body.radius).contains(goal):
+                    return NoPath(
+                        f"goal ({goal[0]:.3f}, {goal[1]:.3f}) is inside obstacle "
+                        f"{ob.name!r} (grown by the walker's radius of {body.radius:.2f} m)"
+                    )
+            plain = None  # the length of the way round the props alone
+            for _ in range(5):  # plan, ask who is on the way, plan round them too
+                known &= set(cast.actors)  # an actor may have left the scene
+                obs = props + [body.actor_obstacle(n) for n in sorted(known)]
+                res = self.plan_to(pos, goal, face, [self.grow(o, goal) for o in obs])
+                if not res.ok:
+                    break
+                if plain is None and not known:
+                    plain = path_length(tuple(pos), res.waypoints)
+                pts = [tuple(pos)] + list(res.waypoints)
+                near = set()
+                for a, b in pairwise(pts):
+                    near |= set(
+                        cast.actors_near_segment(a, b, margin=body.clearance, exclude=(body.name,))
+                    )
+                near = {n for n in near if not self.leading(n, pos, goal)}
+                for n in list(near):  # standing on the goal: wait for them later
+                    o = cast.actors[n]
+                    if np.hypot(*(o.position() - goal)) < o.radius + body.clearance:
+                        occupants.add(n)
+                        near.discard(n)
+                if near <= known:
+                    break
+                known |= near
+            last = res
+            if res.ok and plain is not None and self.yields < _MAX_YIELDS:
+                # a long way round someone walking across: let them pass (bounded) instead
+                walking = sorted(n for n in known if n in cast.actors and self.walking_on(n))
+                if walking and path_length(tuple(pos), res.waypoints) > plain + YIELD_DETOUR_M:
+                    self.yields += 1
+                    return WaitFor(walking[0], f"letting {walking[0]!r} pass")
+            if res.ok:
+                t = self.face_target or self.target
+                return Planned(
+                    path=tuple(np.asarray(w, float) for w in res.waypoints),
+                    goal=np.asarray(goal, float),
+                    face=face,
+                    face_square=t.kind == "prop" and t.prop.shape == "rect",
+                    known=frozenset(known),
+                    occupants=frozenset(occupants),
+                    target_seen=(
+                        self.target.other.position().copy() if self.target.kind == "actor" else None
+                    ),
+                    planned_path=(tuple(map(float, pos)),)
+                    + tuple(tuple(map(float, w)) for w in res.waypoints),
+                )
+            if res.blocking in cast.actors:
+                return WaitFor(res.blocking, res.reason)
+        if last is None:
+            return NoPath(f"no free place to stand near {self.target.text!r}")
+        why = last.reason
+        if last.blocking and repr(last.blocking) not in why:
+            why += f"; the way is blocked by {last.blocking!r}"
+        return NoPath(why, last)
+
+    def plan_to(self, pos, goal, face, grown) -> PlanResult:
+        """Plan from ``pos`` to ``goal`` round the ``grown`` obstacles. When the walk ends
+        facing ``face`` and the plan's last segment does not already head that way (within
+        ``_LEAD_IN_TOL_DEG``), the path is planned to a lead-in point ``LEAD_IN_M`` short of
+        the goal on the line from ``face`` instead, and then straight on to the goal: the last
+        steps head at what is to be faced, so the walker arrives facing it rather than turning
+        in place there. The plain plan is kept when the lead-in is blocked, or longer than the
+        plain path by more than ``LEAD_IN_M`` (about what the turn in place it saves costs)."""
+        res = plan_path(tuple(pos), tuple(goal), grown)
+        if not res.ok or face is None:
+            return res
+        goal = np.asarray(goal, float)
+        u = np.asarray(face, float) - goal
+        n = float(np.hypot(*u))
+        if n < 1e-6 or float(np.hypot(*(goal - pos))) < LEAD_IN_M:
+            return res
+        u /= n
+        pts = [tuple(pos)] + list(res.waypoints)
+        seg = goal - np.asarray(pts[-2], float)
+        if float(np.hypot(*seg)) < 1e-6:
+            return res
+        off = math.degrees(math.atan2(abs(seg[0] * u[1] - seg[1] * u[0]), float(seg @ u)))
+        if off <= _LEAD_IN_TOL_DEG:
+            return res
+        lead = goal - u * LEAD_IN_M
+        if not segment_is_free(tuple(lead), tuple(goal), grown):
+            return res
+        via = plan_path(tuple(pos), tuple(lead), grown)
+        if not via.ok:
+            return res
+        waypoints = via.waypoints + (tuple(map(float, goal)),)
+        start = tuple(pos)
+        if path_length(start, waypoints) > path_length(start, res.waypoints) + LEAD_IN_M:
+            return res
+        return PlanResult(True, waypoints, expansions=res.expansions + via.expansions)
+
+    def grow(self, ob, goal):
+        """An obstacle grown for planning: by the walker's radius and the margin, or by the
+        radius alone when the goal lies in its margin (a place near a table is reachable)."""
+        grown = ob.grown(self.body.clearance)
+        if grown.contains(goal):
+            return ob.grown(self.body.radius + _SAFE_M)
+        return grown
+
+    def goals(self, pos, obstacles):
+        if self.target.is_point:
+            yield self.target.point, None
+            return
+        tried = 0
+        for p, f in self.target.stand_points(pos, self.body.radius):
+            if _inside_any(p, obstacles, self.body.clearance):
+                continue
+            yield p, f
+            tried += 1
+            if tried >= 6:
+                return
+
+    # -- whether a plan still holds ----------------------------------------------------
+    def needs_replan(self, route: Planned, path, i: int, occupants, pos) -> bool:
+        """Whether another actor (or the area it is about to sweep) is on ``route``'s path
+        ahead (``path`` from waypoint ``i``; the ``occupants`` of the goal aside): the cast's
+        broadcast query finds who is near each segment, then each one's obstacle is tested
+        against the segment."""
+        body = self.body
+        cast = self.world.cast
+        if route.known - set(cast.actors):
+            return True  # an actor the path goes round has left the scene: take the short way
+        if route.known and self.detour_is_needless(route, path, i, pos):
+            return True  # the actors the path goes round have passed: take the short way
+        if (
+            self.target.kind == "actor"
+            and route.target_seen is not None
+            and np.hypot(*(self.target.other.position() - route.target_seen)) > 0.25
+        ):
+            return True  # the actor walked to has moved: choose where to stand afresh
+        sweep = max([float(np.hypot(*v)) for v in body.velocity.values()] + [0.0])
+        sweep *= _SWEEP_SWINGS * 3 * body.stage
+        pts = [pos] + path[i:]
+        run = 0.0
+        for a, b in pairwise(pts):
+            near = (
+                set(
+                    cast.actors_near_segment(a, b, margin=body.radius + sweep, exclude=(body.name,))
+                )
+                - occupants
+            )
+            if self.target.kind == "actor":
+                near.discard(self.target.other.name)
+            for n in near:
+                if self.leading(n, pos, route.goal):
+                    continue
+                if not segment_is_free(
+                    tuple(a), tuple(b), (body.actor_obstacle(n).grown(body.radius),)
+                ):
+                    return True
+            run += float(np.hypot(*(b - a)))
+            if run > _LOOKAHEAD_M:
+                break
+        return False
+
+    def detour_is_needless(self, route: Planned, path, i: int, pos) -> bool:
+        """Whether the way left goes round actors (``route.known``) although the straight way
+        to the goal is now free of them and keeps the planning clearance from the props, and
+        is more than 0.3 m shorter: someone who crossed in front has passed."""
+        goal = route.goal
+        left = path_left(path, i, pos)
+        lead_in = LEAD_IN_M if route.face is not None else 0.0  # plan_to's lead-in: by design
+        if left < float(np.hypot(*(goal - pos))) + 0.3 + lead_in:
+            return False
+        cast = self.world.cast
+        grown = [
+            self.body.actor_obstacle(n).grown(self.body.clearance)
+            for n in sorted(route.known)
+            if n in cast.actors
+        ]
+        grown += [self.grow(o, goal) for o in prop_obstacles(self.world, self.exclude_props)]
+        return segment_is_free(tuple(pos), tuple(goal), grown)
+
+    # -- the other actors --------------------------------------------------------------
+    def leading(self, name: str, pos, goal) -> bool:
+        """Whether actor ``name`` leads this walker: it is ahead, walks the same way (within
+        45 degrees) at least 0.8 times as fast, and at the walker's own pace their distance
+        shrinks by at most a fifth of that pace. The path is not planned round a leader, and
+        it does not make the walker re-plan: following someone in from the door needs no
+        detour. The swing checks still keep clear of where it will be
+        (:meth:`bas.skills.walking._choice._SwingChooser.room`), and once it stops or turns
+        back it no longer leads and is planned round like anyone else. One bound for (near)
+        this walker's ``goal`` (the goal being planned, or the planned one; None before the
+        first plan) is a rival, never a leader."""
+        body = self.body
+        if self.target.kind == "actor" and self.target.other.name == name:
+            return False
+        o = self.world.cast.actors[name]
+        if (
+            goal is not None
+            and o.planned_path
+            and float(np.hypot(*(np.asarray(o.planned_path[-1]) - goal)))
+            < (o.radius + body.radius + PERSONAL_M)
+        ):
+            return False  # both make for one spot: not a leader but a rival (the later waits)
+        v = body.velocity.get(name)
+        if v is None or float(np.hypot(*v)) < 1e-3:
+            return False  # standing still: an obstacle
+        h = math.radians(body.rest()[1])
+        fwd = np.array([math.cos(h), -math.sin(h)])
+        own = step_length_m(body.stride, leg_length_m(body.actor.figure)) / (3 * body.stage)
+        rel = self.world.cast.actors[name].position() - np.asarray(pos, float)
+        along, dist = float(v @ fwd), float(np.hypot(*rel))
+        closing = -float(rel @ (v - own * fwd)) / max(dist, 1e-9)  # m a frame, + when closing
+        return (
+            float(rel @ fwd) > 0.0
+            and along >= float(np.hypot(*v)) * _LEAD_COS
+            and along >= 0.8 * own
+            and closing <= 0.2 * own
+        )
+
+    def walking_on(self, name: str) -> bool:
+        """Whether actor ``name`` is walking on: the swing it published moves it by more than
+        5 cm. One that stands waiting (``Traffic.standing_until``: it is only closing its
+        feet) does not count, so that two walkers do not both stand and wait for each other."""
+        o = self.world.cast.actors[name]
+        traffic = self.body.traffic
+        if traffic.standing_until(o) > self.world.time:
+            return False
+        intent = traffic.intent(o)
+        if intent is None or intent[0][-1] <= self.world.time:
+            return False
+        pts = intent[1]
+        return float(np.hypot(*(pts[-1] - pts[0]))) > 0.05
