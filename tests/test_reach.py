@@ -405,7 +405,7 @@ def test_stand_point_keeps_clear_of_chairs_and_of_other_actors(world):
 def test_the_lean_before_walking_stops_at_the_torsos_limit(world):
     # a torso already 5 degrees short of its forward limit gains only those 5 degrees of
     # reach by leaning: a goal 1 cm beyond that is walked to, not leaned for
-    from bas.skills.reach import _beyond_lean, _parent_pose_leaning
+    from bas.skills.approach import _beyond_lean, parent_pose_leaning
 
     a = world.create_actor("ann", position=(0.0, 0.0))
     fig = a.figure
@@ -415,7 +415,7 @@ def test_the_lean_before_walking_stops_at_the_torsos_limit(world):
     a.pool.solve()
     chain = ArmChain.from_figure(fig, "r")
     joint = (a.limb2world(fig.names[chain.parent]) @ np.append(chain.joint_offset, 1.0))[:3]
-    leaned = _parent_pose_leaning(a, chain, "torso", [lo])[0]
+    leaned = parent_pose_leaning(a, chain, "torso", [lo])[0]
     gain = float(np.linalg.norm((leaned @ np.append(chain.joint_offset, 1.0))[:3] - joint))
     far = chain.stretched_length(None) + gain + 0.01
     assert _beyond_lean(a, chain, joint, joint + np.array([far, 0.0, 0.0]), None)

@@ -8,7 +8,7 @@ it at the same time and takes it when both hands meet. While a prop is held the 
 with the hand every frame (equation 4) and the walker does not swing that arm
 (``actor.holding``).
 
-They plan the reach and approach the goal with :mod:`bas.skills.reach`.
+They plan the reach and approach the goal with :mod:`bas.skills.approach`.
 
 Angles in degrees, lengths in metres, times in frames; world Y up, heading 0 faces +x.
 """
@@ -23,20 +23,20 @@ from bas.cast import CastError
 from bas.geometry import rigid_inverse, rotation_y, translation
 from bas.motion import SkillContext, SkillError
 from bas.reach import ArmChain, arm_dofs, arm_forward, solve_reach
-from bas.skills.reach import (
+from bas.skills.approach import (
+    Approach,
     ReachPlan,
-    _Approach,
-    _footprint_local,
-    _frames,
-    _parent_pose_leaning,
-    _parse_point,
-    _prop,
-    _schedule,
-    _side,
-    _stand_point,
-    _walk_target_for,
+    arm_side,
+    footprint_local,
     grasp_point,
+    parent_pose_leaning,
+    parse_point,
     plan_reach,
+    prop_named,
+    reach_frames,
+    schedule_reach,
+    stand_point,
+    walk_target_for,
 )
 from bas.skills.registry import procedure
 
@@ -65,7 +65,7 @@ def _carry_plan(actor, side: str, grasp: ReachPlan, prop) -> ReachPlan | None:
     tool = (rigid_inverse(grasp.hand2world) @ np.append(grasp.tip, 1.0))[:3]
     fig = actor.figure
     chain = ArmChain.from_figure(fig, side)
-    p2w = _parent_pose_leaning(actor, chain, "torso", [grasp.torso_deg])[0]
+    p2w = parent_pose_leaning(actor, chain, "torso", [grasp.torso_deg])[0]
     sol = solve_reach(
         fig, p2w, goal, side, grasp.angles, tool=tool, align=(up_in_hand, (0.0, 1.0, 0.0))
     )
@@ -79,7 +79,7 @@ def _carry_plan(actor, side: str, grasp: ReachPlan, prop) -> ReachPlan | None:
 def place_on(surface, near_xz, prop_radius: float) -> np.ndarray:
     """Where to set a prop's base on ``surface``: the point of its top, kept
     ``prop_radius + 3 cm`` inside the footprint, nearest to ``near_xz``; world (3,)."""
-    u, w = _footprint_local(surface, near_xz)
+    u, w = footprint_local(surface, near_xz)
     m = prop_radius + _EDGE_MARGIN_M
     hx, hz = surface.size[0] / 2.0 - m, surface.size[2] / 2.0 - m
     if hx < 0 or hz < 0:
@@ -102,10 +102,10 @@ def pick_up(ctx: SkillContext, prop: str, arm: str = "right", frames: int = 0):
     """Pick up ``prop`` with one hand: approach it if needed, reach its centre, grasp it at the
     frame the hand arrives (equation 5: ``prop2hand = inv(hand2world) @ prop2world``), then
     bring it to the carrying pose (upright in front of the body) over the same time."""
-    s = _side(arm)
+    s = arm_side(arm)
     hand = f"{s}_hand"
-    n = _frames(ctx, frames)
-    p = _prop(ctx, prop)
+    n = reach_frames(ctx, frames)
+    p = prop_named(ctx, prop)
     if p.held_by is not None:
         raise SkillError(f"pick_up: {prop!r} is already held by {'/'.join(p.held_by)}")
     if hand in ctx.actor.holding:
@@ -127,29 +127,29 @@ def pick_up(ctx: SkillContext, prop: str, arm: str = "right", frames: int = 0):
                 )
 
         c.start(0)
-        _schedule(c, plan, n)
+        schedule_reach(c, plan, n)
         c.at(n, grasp)
         c.start(n)
         if carry is None:
             c.warn(f"pick_up {prop}: no upright carrying pose; holding it where it was taken")
         else:
-            _schedule(c, carry, n)
+            schedule_reach(c, carry, n)
         if plan.lean_deg is not None:
             c.bend("torso", "Z", plan.torso_deg, n)
         c.save_callback(2 * n)
 
-    _Approach(
+    Approach(
         f"pick_up {prop}",
         s,
         lambda c: grasp_point(p),
         on_plan,
-        walk=_walk_target_for(ctx, p),
+        walk=walk_target_for(ctx, p),
         face=p.name,
     ).attempt(ctx)
 
 
 def _held(ctx: SkillContext, prop: str, what: str):
-    p = _prop(ctx, prop)
+    p = prop_named(ctx, prop)
     if p.held_by is None or p.held_by[0] != ctx.actor.name:
         who = "nobody" if p.held_by is None else "/".join(p.held_by)
         raise SkillError(f"{what}: {ctx.actor.name!r} does not hold {prop!r} (held by {who})")
@@ -174,8 +174,8 @@ def put_down(ctx: SkillContext, prop: str, on: str, frames: int = 0):
     upright as far as the hand allows, release it at the frame it arrives (equation 4 once: it
     stays there) and let the arm hang."""
     p, s = _held(ctx, prop, "put_down")
-    n = _frames(ctx, frames)
-    surface = _prop(ctx, on)
+    n = reach_frames(ctx, frames)
+    surface = prop_named(ctx, on)
     if not surface.surface:
         raise SkillError(f"put_down: {on!r} is a {surface.kind}, not a table, counter or stool")
     world = ctx.world
@@ -190,18 +190,18 @@ def put_down(ctx: SkillContext, prop: str, on: str, frames: int = 0):
 
     def on_plan(c: SkillContext, plan: ReachPlan) -> None:
         c.start(0)
-        _schedule(c, plan, n)
+        schedule_reach(c, plan, n)
         c.at(n, lambda: world.cast.release(prop))
         c.start(n)
         _rest(c, s, n, plan)
         c.save_callback(2 * n)
 
-    _Approach(
+    Approach(
         f"put_down {prop} on {on}",
         s,
         goal,
         on_plan,
-        walk=lambda c: tuple(_stand_point(c, surface, c.actor.position())),
+        walk=lambda c: tuple(stand_point(c, surface, c.actor.position())),
         face=on,
         tool=lambda c: p.prop2hand[:3, 3].copy(),
         align=lambda c: (p.prop2hand[:3, 1].copy(), (0.0, 1.0, 0.0)),
@@ -214,7 +214,7 @@ def give(ctx: SkillContext, prop: str, to: str, frames: int = 0):
     between them (the receiver with a free hand, right first), the receiver takes it when the
     hands meet (``receive``), and the giver's arm comes back to rest."""
     p, s = _held(ctx, prop, "give")
-    n = _frames(ctx, frames)
+    n = reach_frames(ctx, frames)
     world = ctx.world
     try:
         other = world.cast.actor(to)
@@ -255,7 +255,7 @@ def give(ctx: SkillContext, prop: str, to: str, frames: int = 0):
             c.fail(f"give {prop} to {to}: {to} is busy")
             return
         c.start(0)
-        _schedule(c, plan, n)
+        schedule_reach(c, plan, n)
         world.run_skill(
             to,
             "receive",
@@ -273,7 +273,7 @@ def give(ctx: SkillContext, prop: str, to: str, frames: int = 0):
     def too_far(c: SkillContext) -> bool:
         return float(np.hypot(*(c.actor.position() - other.position()))) > GIVE_DISTANCE_M
 
-    _Approach(
+    Approach(
         f"give {prop} to {to}",
         s,
         meeting,
@@ -293,11 +293,11 @@ def receive(
     """The receiving half of ``give``: reach ``point`` ("x,y,z") with a free hand, take
     ``prop`` from ``giver`` at the frame the hand arrives (release, then grasp, in that frame)
     and bring it to the carrying pose."""
-    s = _side(arm)
+    s = arm_side(arm)
     hand = f"{s}_hand"
-    n = _frames(ctx, frames)
-    p = _prop(ctx, prop)
-    goal = _parse_point(point)
+    n = reach_frames(ctx, frames)
+    p = prop_named(ctx, prop)
+    goal = parse_point(point)
     if goal is None:
         raise SkillError(f"receive: point must be 'x,y,z' in metres, got {point!r}")
     plan, _, why = plan_reach(ctx.actor, goal, s)
@@ -319,12 +319,12 @@ def receive(
         world.cast.grasp(name, hand, prop)
 
     ctx.start(0)
-    _schedule(ctx, plan, n)
+    schedule_reach(ctx, plan, n)
     ctx.at(n, take)
     carry = _carry_plan(ctx.actor, s, plan, p)
     ctx.start(n)
     if carry is not None:
-        _schedule(ctx, carry, n)
+        schedule_reach(ctx, carry, n)
     if plan.lean_deg is not None:
         ctx.bend("torso", "Z", plan.torso_deg, n)
     ctx.save_callback(2 * n)
