@@ -23,7 +23,8 @@ one foot fixed). See ``docs/walking.md`` for the angles and the step length and 
 
 ``walk_to`` plans a path with :func:`bas.planning.plan_path` and walks it as a finite-state
 machine of swings chained with ``save_callback(then=)``; ``turn_to`` and ``step`` are small
-compositions of the same swings.
+compositions of the same swings. The walkers publish their swings to each other on the world
+(``World.traffic``, :mod:`bas.traffic`).
 
 World conventions: right-handed, Y up, floor = x-z plane; heading 0 faces +x, a positive
 heading change turns left (towards -z), as :func:`bas.geometry.yaw_deg_of`.
@@ -35,11 +36,13 @@ Layout (one concept a module; this ``__init__`` re-exports the public names):
 * ``_arms`` - the arm swing gesture;
 * ``_swing`` - the procedures ``walk_right_swing``, ``walk_left_swing`` and ``walk_stop``;
 * ``_kinematics`` - exact forward kinematics of candidate swings (body and leg chains);
-* ``_walker`` - the walker base class: state, swing prediction, publishing, scheduling;
+* ``_walker`` - the walker: state, swing prediction, publishing, scheduling; ``Swing``;
 * ``_targets`` - what a walk aims at and where to stand at it;
 * ``_obstacles`` - the world's props and actors as planning obstacles, clearance checks;
-* ``_fsm`` - ``walk_to``: its finite-state machine;
-* ``_choice`` - the choice of its next swing (candidates, room, score);
+* ``_planner`` - ``walk_to``'s planner, a typed outcome per plan (``Planned``, ``WaitFor``,
+  ``NoPath``);
+* ``_choice`` - the swing chooser (candidates, room, score), a ``Swing`` per decision;
+* ``_fsm`` - ``walk_to``: the state machine that composes walker, planner and chooser;
 * ``_skills`` - ``turn_to`` and ``step``.
 
 Importing this package registers the procedures (``@procedure``) in the Motion Library.
