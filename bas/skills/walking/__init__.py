@@ -65,10 +65,11 @@ from bas.skills.walking._gait import (
     walking_speed_mps,
 )
 from bas.skills.walking._obstacles import prop_obstacles
+from bas.skills.walking._planner import NoPath, Planned, WaitFor
 from bas.skills.walking._skills import step, turn_to
 from bas.skills.walking._swing import walk_left_swing, walk_right_swing, walk_stop
 from bas.skills.walking._targets import STAND_GAP_M
-from bas.skills.walking._walker import PATH_MARGIN_M
+from bas.skills.walking._walker import PATH_MARGIN_M, Swing
 
 __all__ = [
     "walk_right_swing",
@@ -97,4 +98,8 @@ __all__ = [
     "leg_length_m",
     "turn_stride_cap",
     "prop_obstacles",
+    "Swing",
+    "Planned",
+    "WaitFor",
+    "NoPath",
 ]
