@@ -11,7 +11,7 @@ UV_VERSION := 0.13.15
 UV         := .uv/bin/uv
 UV_ENV     := UV_PROJECT_ENVIRONMENT=$(VENV) UV_PYTHON=$(PYTHON)
 
-.PHONY: venv demo test lint format bench golden lock upgrade test-latest system-deps clean
+.PHONY: venv demo test test-fast lint format bench golden lock upgrade test-latest system-deps clean
 
 # The Khronos glTF validator (Node.js, npm) used by tests/test_export.py.
 VALIDATOR := tools/gltf-validate/node_modules/.package-lock.json
@@ -21,9 +21,10 @@ $(UV):
 	.uv/bin/python -m pip install --quiet --disable-pip-version-check uv==$(UV_VERSION)
 
 # The project's environment: exactly the versions of uv.lock, the project itself editable (so
-# the top-level skills/ and scenes/ are the ones in use).
-$(STAMP): pyproject.toml uv.lock | $(UV)
-	@$(UV_ENV) $(UV) sync --locked --extra test --extra bench --quiet || { \
+# the top-level skills/ and scenes/ are the ones in use). bas itself is rebuilt whenever its
+# build files change (an editable install records whether bas is a package).
+$(STAMP): pyproject.toml uv.lock setup.py bas/__init__.py | $(UV)
+	@$(UV_ENV) $(UV) sync --locked --extra test --extra bench --reinstall-package bas --quiet || { \
 	  echo "make: uv.lock does not match pyproject.toml (or could not be installed);" \
 	       "run 'make lock', check the diff of uv.lock and commit it" >&2; exit 2; }
 	touch $(STAMP)
@@ -47,6 +48,10 @@ demo: $(STAMP)
 # The whole test suite, after the lint and format checks (ruff, configured in pyproject.toml).
 test: $(STAMP) $(VALIDATOR) system-deps lint
 	$(PY) -m pytest -q
+
+# The quick tier while working: everything but the tests marked slow.
+test-fast: $(STAMP) $(VALIDATOR)
+	$(PY) -m pytest -q -m "not slow"
 
 lint: $(STAMP)
 	$(VENV)/bin/ruff check --quiet .

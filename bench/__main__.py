@@ -9,6 +9,7 @@ MODULES = [
     "bench.core_bench",
     "bench.plan_bench",
     "bench.pipeline_bench",
+    "bench.osmesa_bench",
     "bench.reach_bench",
     "bench.batch_bench",
 ]

@@ -9,6 +9,8 @@ import sys
 import time
 from pathlib import Path
 
+from bas.cli import add_version
+
 EXAMPLES = """\
 examples:
   bas-batch scenes/variants.yaml                  every variant, one worker per core
@@ -46,6 +48,7 @@ def parser() -> argparse.ArgumentParser:
         epilog=EXAMPLES,
     )
     p.add_argument("variants", type=Path, help="the variants file (YAML)")
+    add_version(p)
     p.add_argument(
         "--list", action="store_true", help="print the variants and their overrides, render nothing"
     )

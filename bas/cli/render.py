@@ -7,6 +7,8 @@ import json
 import sys
 from pathlib import Path
 
+from bas.cli import add_version
+
 EXAMPLES = """\
 examples:
   bas-render scenes/bar.yaml                      PNG frames in out/bar/
@@ -53,6 +55,7 @@ def parser() -> argparse.ArgumentParser:
         epilog=EXAMPLES,
     )
     p.add_argument("scene", nargs="?", type=Path, help="the scene file (YAML)")
+    add_version(p)
     p.add_argument(
         "-o", "--out", type=Path, help="output folder, or FILE.mp4 (default: out/<scene name>/)"
     )

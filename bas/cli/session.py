@@ -14,6 +14,8 @@ import contextlib
 import sys
 from pathlib import Path
 
+from bas.cli import add_version
+
 
 def parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(
@@ -25,6 +27,7 @@ def parser() -> argparse.ArgumentParser:
         "Commands: see `help` inside a session, or the bas.interface docstring.",
     )
     p.add_argument("--render", type=Path, help="draw the frames into this folder (PNG)")
+    add_version(p)
     p.add_argument("--size", default="640x480", help="image size for --render, WxH")
     p.add_argument("--style", choices=["wireframe", "shaded"], default="wireframe")
     p.add_argument("--camera-eye", default="6,4,6", help="camera position for --render, x,y,z")

@@ -7,6 +7,8 @@ This module reads YAML (the simulation core itself needs numpy only and takes a
 from __future__ import annotations
 
 from functools import cache
+from importlib import resources
+from importlib.resources.abc import Traversable
 from pathlib import Path
 
 import yaml
@@ -15,10 +17,12 @@ from bas.figure import Figure, FigureError
 
 __all__ = ["FIGURE_DIR", "load_figure", "builtin_figure", "builtin_names"]
 
-FIGURE_DIR = Path(__file__).resolve().parent
+# The shipped figure files, package data of bas.figures (read through importlib.resources, so
+# they are found in a wheel, a zip or a source checkout alike).
+FIGURE_DIR = resources.files(__name__)
 
 
-def load_figure(path: str | Path) -> Figure:
+def load_figure(path: str | Path | Traversable) -> Figure:
     """Read a figure file (YAML) and build the figure.
 
     Raises
@@ -26,7 +30,8 @@ def load_figure(path: str | Path) -> Figure:
     FigureError
         With the file name, on invalid YAML or an invalid definition.
     """
-    path = Path(path)
+    if not isinstance(path, Traversable):
+        path = Path(path)
     try:
         data = yaml.safe_load(path.read_text(encoding="utf-8"))
     except yaml.YAMLError as e:
@@ -39,13 +44,13 @@ def load_figure(path: str | Path) -> Figure:
 
 def builtin_names() -> list[str]:
     """Names of the shipped figures ("human", "stick")."""
-    return sorted(p.stem for p in FIGURE_DIR.glob("*.yaml"))
+    return sorted(p.name[: -len(".yaml")] for p in FIGURE_DIR.iterdir() if p.name.endswith(".yaml"))
 
 
 @cache
 def builtin_figure(name: str = "human") -> Figure:
     """One of the shipped figures, loaded once per process."""
-    path = FIGURE_DIR / f"{name}.yaml"
+    path = FIGURE_DIR.joinpath(f"{name}.yaml")
     if not path.is_file():
         raise FigureError(f"no built-in figure {name!r}; known: {', '.join(builtin_names())}")
     return load_figure(path)

@@ -5,6 +5,8 @@ from __future__ import annotations
 import difflib
 import inspect
 from collections.abc import Callable, Iterable
+from importlib import resources
+from importlib.resources.abc import Traversable
 from pathlib import Path
 from typing import Any
 
@@ -18,10 +20,32 @@ from bas.skills.language import (
 )
 from bas.skills.registry import PROCEDURES
 
-__all__ = ["SkillLibrary", "SKILL_DIR", "convert_args"]
+__all__ = ["SkillLibrary", "SKILL_DIR", "convert_args", "shipped_skill_dir"]
 
-# The shipped skill files: the top-level skills/ folder of the project.
+# Where people edit the shipped skill files: the top-level skills/ folder of a source checkout.
+# A built wheel carries copies of them as the package data bas/skills_data/ (setup.py copies
+# them there at build time); shipped_skill_dir() finds whichever this install has.
 SKILL_DIR = Path(__file__).resolve().parents[2] / "skills"
+
+
+def shipped_skill_dir() -> Traversable:
+    """The folder of the shipped ``*.skill`` files: the package data ``bas/skills_data`` of an
+    installed wheel, else the ``skills/`` folder of a source checkout (an editable install).
+
+    Raises
+    ------
+    SkillError
+        If neither exists or holds a skill file: an install that lost its skills must not
+        start with an empty skill table.
+    """
+    packaged = resources.files("bas").joinpath("skills_data")
+    for folder in (packaged, SKILL_DIR):
+        if folder.is_dir() and any(f.name.endswith(".skill") for f in folder.iterdir()):
+            return folder
+    raise SkillError(
+        f"the shipped skill files are missing: neither {packaged} (an installed package) nor "
+        f"{SKILL_DIR} (a source checkout) holds any *.skill file; reinstall bas"
+    )
 
 
 class SkillLibrary:
@@ -44,10 +68,18 @@ class SkillLibrary:
 
     @classmethod
     def default(cls, figure: Figure, extra_dirs: Iterable[str | Path] = ()) -> SkillLibrary:
-        """The shipped skills (``skills/*.skill`` and every procedure) plus ``extra_dirs``."""
+        """The shipped skills (``skills/*.skill`` and every procedure) plus ``extra_dirs``.
+
+        Raises
+        ------
+        SkillError
+            If the shipped skill files are missing (:func:`shipped_skill_dir`) or an extra
+            folder does not exist.
+        SkillSyntaxError
+            For an invalid skill file.
+        """
         lib = cls(figure)
-        if SKILL_DIR.is_dir():
-            lib.load_dir(SKILL_DIR)
+        lib.load_dir(shipped_skill_dir())
         for d in extra_dirs:
             lib.load_dir(d)
         return lib
@@ -73,14 +105,31 @@ class SkillLibrary:
             self.table[s.name] = s
         return [s.name for s in skills]
 
-    def load_file(self, path: str | Path) -> list[str]:
-        path = Path(path)
+    def load_file(self, path: str | Path | Traversable) -> list[str]:
+        if not isinstance(path, Traversable):
+            path = Path(path)
         return self.load_text(path.read_text(encoding="utf-8"), str(path))
 
-    def load_dir(self, directory: str | Path) -> list[str]:
-        """Load every ``*.skill`` file of a folder, in name order."""
+    def load_dir(self, directory: str | Path | Traversable) -> list[str]:
+        """Load every ``*.skill`` file of a folder, in name order.
+
+        Raises
+        ------
+        SkillError
+            If ``directory`` is not a readable folder.
+        """
+        if not isinstance(directory, Traversable):
+            directory = Path(directory)
+        try:
+            files = sorted(
+                (f for f in directory.iterdir() if f.name.endswith(".skill") and f.is_file()),
+                key=lambda f: f.name,
+            )
+        except OSError as e:
+            reason = e.strerror or type(e).__name__
+            raise SkillError(f"cannot read the skill folder {str(directory)!r}: {reason}") from None
         names: list[str] = []
-        for p in sorted(Path(directory).glob("*.skill")):
+        for p in files:
             names += self.load_file(p)
         return names
 
