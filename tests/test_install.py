@@ -47,7 +47,8 @@ def test_make_stops_on_a_lock_out_of_date_and_installs_nothing(tmp_path):
     pyproject = tmp_path / "pyproject.toml"
     text = pyproject.read_text()
     assert '    "pillow>=10",\n' in text
-    pyproject.write_text(text.replace('    "pillow>=10",\n', '    "pillow>=10",\n    "rich>=13",\n'))
+    added = '    "pillow>=10",\n    "rich>=13",\n'
+    pyproject.write_text(text.replace('    "pillow>=10",\n', added))
     done = _run(["make", "venv", f"UV={UV}"], tmp_path)
     assert done.returncode != 0
     assert "uv.lock does not match pyproject.toml" in done.stderr
@@ -100,9 +101,7 @@ def test_a_wheel_installed_elsewhere_renders_with_all_its_skills(tmp_path):
     venv = tmp_path / "venv"
     made = _run([UV, "venv", "--quiet", "--python", sys.executable, venv], tmp_path)
     assert made.returncode == 0, made.stderr
-    reqs = _run(
-        [UV, "export", "--frozen", "--no-hashes", "--no-emit-project", "--no-dev"], REPO
-    )
+    reqs = _run([UV, "export", "--frozen", "--no-hashes", "--no-emit-project", "--no-dev"], REPO)
     assert reqs.returncode == 0, reqs.stderr
     (tmp_path / "requirements.txt").write_text(reqs.stdout)
     python = venv / "bin" / "python"
@@ -121,9 +120,7 @@ def test_a_wheel_installed_elsewhere_renders_with_all_its_skills(tmp_path):
     bas_render = venv / "bin" / "bas-render"
     version = _run([bas_render, "--version"], work, env=env)
     assert version.returncode == 0 and version.stdout.startswith("bas-render "), version.stderr
-    done = _run(
-        [bas_render, "scene.yaml", "-o", "frames", "--track", "track.npz"], work, env=env
-    )
+    done = _run([bas_render, "scene.yaml", "-o", "frames", "--track", "track.npz"], work, env=env)
     assert done.returncode == 0, done.stdout + done.stderr
     # the installed package, not this checkout, did the work
     where = _run([python, "-c", "import bas; print(bas.__file__)"], work, env=env)
