@@ -238,24 +238,8 @@ def _validator() -> list[str]:
     if node is None:
         pytest.skip("node (Node.js) is not installed: the Khronos glTF validator runs on it")
     if not (VALIDATOR / "node_modules" / "gltf-validator").is_dir():
-        npm = shutil.which("npm")
-        if npm is None:
-            pytest.fail("gltf-validator is not installed and npm is missing: run `make venv`")
-        cmd = [
-            npm,
-            "ci" if (VALIDATOR / "package-lock.json").is_file() else "install",
-            "--no-audit",
-            "--no-fund",
-        ]
-        try:
-            done = subprocess.run(cmd, cwd=VALIDATOR, capture_output=True, text=True, timeout=300)
-        except subprocess.TimeoutExpired:
-            pytest.fail(f"`{' '.join(cmd)}` in {VALIDATOR} took over 300 s: run `make venv`")
-        if done.returncode != 0:
-            pytest.fail(
-                f"`{' '.join(cmd)}` in {VALIDATOR} failed ({done.returncode}): "
-                f"{done.stderr[-2000:]}\nrun `make venv`"
-            )
+        # installed by `make venv` (npm ci in tools/gltf-validate), never by a test
+        pytest.fail(f"the Khronos glTF validator is not installed in {VALIDATOR}: run `make venv`")
     return [node, str(VALIDATOR / "validate.mjs")]
 
 
