@@ -293,9 +293,7 @@ class World:
                 fig.widths,
                 fig.radius,
                 tuple(a.planned_path),
-                tuple((p.skill, p.invoked) for p in a.motion.processes.values() if p.parent is None)
-                if a.motion.processes
-                else (),
+                _running(a.motion.processes),
             )
         props = {
             n: PropState(
@@ -319,3 +317,10 @@ class World:
             self.camera,
             MappingProxyType({n: pool.figure for n, pool in self.cast.pools.items()}),
         )
+
+
+def _running(processes: dict[int, Process]) -> tuple[tuple[str, int], ...]:
+    """The top-level skills of a motion structure's ``processes``: (skill, invoked frame)."""
+    if not processes:
+        return ()
+    return tuple([(p.skill, p.invoked) for p in processes.values() if p.parent is None])
