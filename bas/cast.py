@@ -7,21 +7,17 @@ the "smart table" of the seed.
 
 from __future__ import annotations
 
-import difflib
 from dataclasses import dataclass, field
 
 import numpy as np
 
+from bas.errors import CastError, did_you_mean
 from bas.figure import Figure
 from bas.geometry import rigid_inverse, rotation_y, translation, yaw_deg_of
 from bas.motion import MotionStructure
 from bas.skeleton import SkeletonPool
 
 __all__ = ["CastError", "Actor", "Prop", "Cast", "PROP_SHAPES", "segment_point_distance"]
-
-
-class CastError(ValueError):
-    """An unknown or duplicate actor or prop name, or an invalid holding operation."""
 
 
 # Bounding shape of each prop kind on the floor (seed 4.4.1): small things are circles,
@@ -38,8 +34,7 @@ PROP_SHAPES = {
 
 
 def _nearest(name: str, names) -> str:
-    near = difflib.get_close_matches(name, list(names), n=3, cutoff=0.5)
-    return f"; did you mean {', '.join(near)}?" if near else ""
+    return did_you_mean(name, names)
 
 
 def segment_point_distance(a, b, p) -> np.ndarray:

@@ -6,6 +6,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from bas.errors import CastError
+
 __all__ = ["Area", "Decor"]
 
 
@@ -35,10 +37,10 @@ class Decor:
 
     def add_area(self, name: str, rect, colour=(0.5, 0.5, 0.5)) -> Area:
         if name in self.areas:
-            raise ValueError(f"area {name!r} is already defined")
+            raise CastError(f"area {name!r} is already defined")
         x0, z0, x1, z1 = (float(v) for v in rect)
         if x1 <= x0 or z1 <= z0:
-            raise ValueError(
+            raise CastError(
                 f"area {name!r}: rect must be (x_min, z_min, x_max, z_max) with "
                 f"min < max, got {tuple(rect)}"
             )

@@ -17,7 +17,20 @@ from __future__ import annotations
 import difflib
 from collections.abc import Iterable
 
-__all__ = ["BasError", "LocatedError", "did_you_mean"]
+__all__ = [
+    "BasError",
+    "LocatedError",
+    "did_you_mean",
+    "SceneError",
+    "SkillSyntaxError",
+    "FigureFileError",
+    "CastError",
+    "CommandError",
+    "SkillError",
+    "UnreachableGoal",
+    "RenderBackendError",
+    "FigureError",
+]
 
 
 class BasError(Exception):
@@ -48,6 +61,46 @@ class LocatedError(BasError, ValueError):
 
     def __reduce__(self):  # picklable across processes (bas-batch workers)
         return (type(self), (self.file, self.line, self.col, self.message, self.key_path))
+
+
+class SceneError(LocatedError):
+    """An invalid scene (or views or variants) file, located as ``file:line:col: message``."""
+
+
+class SkillSyntaxError(LocatedError):
+    """An error in a skill file, located as ``file:line:col: message`` (1-based)."""
+
+
+class FigureError(BasError, ValueError):
+    """A figure definition is invalid; the message names the limb and the field."""
+
+
+class FigureFileError(LocatedError, FigureError):
+    """An invalid figure file: ``file:line:col: message`` (the YAML or the definition)."""
+
+
+class CastError(BasError, ValueError):
+    """An unknown or duplicate actor, prop or area name, or an invalid holding operation."""
+
+
+class CommandError(BasError, ValueError):
+    """A command (a line of the command interface, or a command value) that cannot be decoded
+    or executed; the message says why."""
+
+
+class SkillError(BasError, ValueError):
+    """A skill could not be scheduled: unknown skill, limb or axis, two fixes in a keyframe,
+    bad parameters. The message says what and what would be right."""
+
+
+class UnreachableGoal(BasError, ValueError):
+    """A goal no configuration of the arm within its joint limits reaches; the message says
+    why (beyond the stretched arm, too close, or which DOF's limit stands in the way)."""
+
+
+class RenderBackendError(BasError, RuntimeError):
+    """The OpenGL platform cannot be used as asked (wrong platform already loaded, missing
+    system library, no EGL device)."""
 
 
 def did_you_mean(name: str, names: Iterable[str], n: int = 3, cutoff: float = 0.5) -> str:

@@ -13,7 +13,6 @@ world. The local rotation at a joint is ``R = R_a @ R_b @ R_c`` for the limb's `
 
 from __future__ import annotations
 
-import difflib
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass
@@ -21,13 +20,11 @@ from typing import Any
 
 import numpy as np
 
+from bas.errors import FigureError, did_you_mean
+
 __all__ = ["AXES", "FigureError", "Limb", "Figure", "axis_index"]
 
 AXES = ("X", "Y", "Z")
-
-
-class FigureError(ValueError):
-    """A figure definition is invalid; the message names the limb and the field."""
 
 
 def axis_index(axis: str) -> int:
@@ -140,8 +137,7 @@ class Figure:
             raise KeyError(self.unknown_limb_message(name)) from None
 
     def unknown_limb_message(self, name: str) -> str:
-        near = difflib.get_close_matches(name, self.names, n=3, cutoff=0.5)
-        hint = f"; did you mean {', '.join(near)}?" if near else ""
+        hint = did_you_mean(name, self.names)
         return f"figure {self.name!r} has no limb {name!r}{hint}"
 
     def dof_axes(self, limb: str | int) -> str:

@@ -1,4 +1,7 @@
-"""The interface (seed 4.3): command strings decoded into calls on the controllers.
+"""The interface (seed 4.3): commands decoded into calls on the controllers.
+
+A command is a value of :mod:`bas.commands`; :meth:`Interface.execute` reads one from a line of
+text, :meth:`Interface.run` executes one (the scene timeline calls it directly).
 
 An external task controller (any language, through ``bas-session``) or the scene timeline
 drives a session with one command a line; every command returns one reply line, and the
@@ -31,21 +34,16 @@ Replies: ``ok [values...]`` or ``error MESSAGE``. Callbacks:
 
 from __future__ import annotations
 
-import shlex
 from collections.abc import Callable
 from dataclasses import dataclass, field
 
-from bas.cast import CastError
-from bas.figure import FigureError
-from bas.motion import Completion, SkillError
+from bas import commands as cmd
+from bas.errors import BasError, CommandError, did_you_mean
+from bas.motion import Completion
 from bas.skills.library import convert_args
 from bas.state import FrameState
 
 __all__ = ["Interface", "CommandError", "Reply", "format_callback"]
-
-
-class CommandError(ValueError):
-    """A command string that cannot be decoded or executed; the message says why."""
 
 
 @dataclass
@@ -71,25 +69,16 @@ def format_callback(c: Completion) -> str:
     return f"{head} ok" if c.ok else f"{head} failed {c.reason}"
 
 
-def _floats(text: str, n: int, what: str) -> tuple[float, ...]:
-    try:
-        v = tuple(float(x) for x in text.split(","))
-    except ValueError:
-        raise CommandError(
-            f"{what} must be {n} numbers separated by commas, got {text!r}"
-        ) from None
-    if len(v) != n:
-        raise CommandError(f"{what} must be {n} numbers separated by commas, got {text!r}")
-    return v
-
-
 class Interface:
-    """Decodes command strings into calls on a :class:`bas.simulate.World`.
+    """Executes commands (:mod:`bas.commands`) on a :class:`bas.simulate.World`.
 
     Parameters
     ----------
     make_world : callable(fps) -> World
         Builds the world on ``init`` (so the figures and skill library are chosen by the caller).
+
+    Errors a command's user can mend (every :class:`bas.errors.BasError`) become ``error``
+    replies; any other exception is a bug and propagates with its traceback.
     """
 
     def __init__(self, make_world: Callable[[int], object]):
@@ -98,31 +87,35 @@ class Interface:
         self.cameras: set[str] = set()
         self._pending: list[Completion] = []
 
-    # -- entry point ----------------------------------------------------------------------
+    # -- entry points ---------------------------------------------------------------------
     def execute(self, command: str) -> Reply:
-        """Run one command; never raises for a bad command (the reply carries the error)."""
+        """Read one command line and run it; a bad command gives an error reply."""
         try:
-            words = shlex.split(command, comments=True)
-        except ValueError as e:
-            return Reply(False, error=f"cannot split the command: {e}")
+            words = cmd.split(command)
+        except CommandError as e:
+            return Reply(False, error=str(e))
         if not words:
             return Reply(True)
-        verb, rest = words[0].lower(), words[1:]
-        handler = getattr(self, f"_cmd_{verb}", None)
-        if handler is None:
-            import difflib
-
-            verbs = sorted(n[5:] for n in dir(self) if n.startswith("_cmd_"))
-            near = difflib.get_close_matches(verb, verbs, n=1)
-            hint = f"; did you mean {near[0]}?" if near else ""
+        verb = words[0].lower()
+        if verb not in cmd.VERBS:
+            hint = did_you_mean(verb, cmd.VERBS, n=1, cutoff=0.6)
             return Reply(False, error=f"unknown command {verb!r}{hint} (try: help)")
         if verb not in ("init", "help") and self.world is None:
             return Reply(False, error="no session: send 'init' first")
-        pos = [w for w in rest if "=" not in w or w.startswith("=")]
-        named = dict(w.split("=", 1) for w in rest if "=" in w and not w.startswith("="))
         try:
-            reply = handler(pos, named)
-        except (CommandError, SkillError, CastError, FigureError, ValueError) as e:
+            value = cmd.parse_words(verb, words[1:])
+        except CommandError as e:
+            return Reply(False, error=str(e))
+        return self.run(value)
+
+    def run(self, command: cmd.Command) -> Reply:
+        """Execute one command value; a :class:`bas.errors.BasError` gives an error reply."""
+        if not isinstance(command, (cmd.Init, cmd.Help)) and self.world is None:
+            return Reply(False, error="no session: send 'init' first")
+        handler = getattr(self, f"_run_{type(command).__name__}")
+        try:
+            reply = handler(command)
+        except BasError as e:
             return Reply(False, error=str(e))
         if self.world is not None:
             reply.warnings = self.world.warnings[:]
@@ -136,188 +129,105 @@ class Interface:
         out, self._pending = self._pending, []
         return out
 
-    @staticmethod
-    def _need(pos: list[str], n: int, usage: str) -> None:
-        if len(pos) < n:
-            raise CommandError(f"missing operand: usage: {usage}")
-        if len(pos) > n:
-            raise CommandError(f"unexpected {pos[n]!r}: usage: {usage}")
-
-    @staticmethod
-    def _only(named: dict, allowed: set[str], usage: str) -> None:
-        extra = set(named) - allowed
-        if extra:
-            raise CommandError(f"unknown parameter {sorted(extra)[0]!r}: usage: {usage}")
-
     # -- session --------------------------------------------------------------------------
-    def _cmd_init(self, pos, named):
-        self._only(named, {"fps"}, "init [fps=25]")
-        self._need(pos, 0, "init [fps=25]")
-        self.world = self._make_world(int(named.get("fps", 25)))
+    def _run_Init(self, c: cmd.Init) -> Reply:
+        self.world = self._make_world(c.fps)
         self.world.listeners.append(self._completions)
         return Reply(True, [str(self.world.fps)])
 
-    def _cmd_finish(self, pos, named):
+    def _run_Finish(self, c: cmd.Finish) -> Reply:
         frame = self.world.time
         self.world = None
         return Reply(True, [str(frame)])
 
-    def _cmd_help(self, pos, named):
-        return Reply(True, [" ".join(sorted(n[5:] for n in dir(self) if n.startswith("_cmd_")))])
+    def _run_Help(self, c: cmd.Help) -> Reply:
+        return Reply(True, [" ".join(cmd.VERBS)])
 
     # -- decor and cast -------------------------------------------------------------------
-    def _cmd_area(self, pos, named):
-        usage = "area NAME X0 Z0 X1 Z1 [colour=R,G,B]"
-        self._need(pos, 5, usage)
-        self._only(named, {"colour"}, usage)
-        rect = tuple(float(v) for v in pos[1:5])
-        colour = _floats(named["colour"], 3, "colour") if "colour" in named else (0.5, 0.5, 0.5)
-        self.world.decor.add_area(pos[0], rect, colour)
+    def _run_Area(self, c: cmd.Area) -> Reply:
+        self.world.decor.add_area(c.name, c.rect, c.colour)
         return Reply(True)
 
-    def _cmd_create(self, pos, named):
-        if not pos or pos[0] not in ("actor", "prop"):
-            raise CommandError("usage: create actor NAME ... | create prop NAME KIND ...")
-        w = self.world
-        if pos[0] == "actor":
-            usage = "create actor NAME [figure=human] [x=0] [z=0] [facing=0] [colour=R,G,B]"
-            self._need(pos, 2, usage)
-            self._only(named, {"figure", "x", "z", "facing", "colour"}, usage)
-            w.create_actor(
-                pos[1],
-                named.get("figure"),
-                (float(named.get("x", 0)), float(named.get("z", 0))),
-                float(named.get("facing", 0)),
-                _floats(named["colour"], 3, "colour") if "colour" in named else (0.8, 0.8, 0.8),
-            )
-        else:
-            usage = (
-                "create prop NAME KIND [size=W,H,D] [x=0] [z=0] [height=0] [facing=0] "
-                "[colour=R,G,B]"
-            )
-            self._need(pos, 3, usage)
-            self._only(named, {"size", "x", "z", "height", "facing", "colour"}, usage)
-            size = _floats(named.get("size", "0.5,0.5,0.5"), 3, "size")
-            if min(size) <= 0:
-                raise CommandError(f"size must be positive, got {named.get('size')}")
-            w.cast.create_prop(
-                pos[1],
-                pos[2],
-                size,
-                _floats(named["colour"], 3, "colour") if "colour" in named else (0.6, 0.45, 0.3),
-                (float(named.get("x", 0)), float(named.get("z", 0))),
-                float(named.get("height", 0)),
-                float(named.get("facing", 0)),
-            )
+    def _run_CreateActor(self, c: cmd.CreateActor) -> Reply:
+        self.world.create_actor(c.name, c.figure, c.position, c.facing, c.colour)
         return Reply(True)
 
-    def _cmd_destroy(self, pos, named):
-        self._need(pos, 1, "destroy NAME")
-        name = pos[0]
-        if name in self.world.cast.actors:
-            self.world.destroy_actor(name)
+    def _run_CreateProp(self, c: cmd.CreateProp) -> Reply:
+        if min(c.size) <= 0:
+            raise CommandError(f"size must be positive, got {cmd.format_number(min(c.size))}")
+        self.world.cast.create_prop(
+            c.name, c.kind, c.size, c.colour, c.position, c.height, c.facing
+        )
+        return Reply(True)
+
+    def _run_Destroy(self, c: cmd.Destroy) -> Reply:
+        if c.name in self.world.cast.actors:
+            self.world.destroy_actor(c.name)
         else:
-            self.world.cast.destroy_prop(name)
+            self.world.cast.destroy_prop(c.name)
         return Reply(True, callbacks=self._take_callbacks())
 
     # -- motion ---------------------------------------------------------------------------
-    def _cmd_skill(self, pos, named):
-        if len(pos) < 2:
-            raise CommandError("usage: skill ACTOR SKILL [ARG ...] [NAME=VALUE ...] [process=N]")
-        actor, name, words = pos[0], pos[1], pos[2:]
-        process = named.pop("process", None)
+    def _run_Skill(self, c: cmd.Skill) -> Reply:
         w = self.world
-        w.cast.actor(actor)
-        skill = w.library.lookup(name)
+        w.cast.actor(c.actor)
+        skill = w.library.lookup(c.skill)
         if callable(skill):
-            args, kwargs = convert_args(skill, words, named)
-        elif words or named:
-            raise CommandError(f"skill {name!r} is interpreted and takes no parameters")
+            args, kwargs = convert_args(skill, list(c.args), dict(c.params))
+        elif c.args or c.params:
+            raise CommandError(f"skill {c.skill!r} is interpreted and takes no parameters")
         else:
             args, kwargs = [], {}
-        inv = w.run_skill(
-            actor, name, *args, process=None if process is None else int(process), **kwargs
-        )
+        inv = w.run_skill(c.actor, c.skill, *args, process=c.process, **kwargs)
         values = ["process", str(inv.process)]
         if inv.end is not None:
             values += ["end", str(inv.end)]
         return Reply(True, values, callbacks=self._take_callbacks())
 
-    def _cmd_bend(self, pos, named):
-        usage = "bend ACTOR LIMB AXIS DEGREES FRAMES [process=N]"
-        self._need(pos, 5, usage)
-        self._only(named, {"process"}, usage)
-        actor, limb, axis, deg, frames = pos
+    def _run_Bend(self, c: cmd.Bend) -> Reply:
         inv = self.world.run_skill(
-            actor,
-            "bend_dof",
-            limb,
-            axis,
-            float(deg),
-            int(frames),
-            process=None if "process" not in named else int(named["process"]),
+            c.actor, "bend_dof", c.limb, c.axis, float(c.degrees), int(c.frames), process=c.process
         )
         return Reply(True, ["process", str(inv.process), "end", str(inv.end)])
 
-    def _cmd_cancel(self, pos, named):
-        self._need(pos, 1, "cancel ACTOR [process=N]")
-        self.world.cancel(pos[0], None if "process" not in named else int(named["process"]))
+    def _run_Cancel(self, c: cmd.Cancel) -> Reply:
+        self.world.cancel(c.actor, c.process)
         return Reply(True, callbacks=self._take_callbacks())
 
-    def _cmd_gesture(self, pos, named):
-        self._need(pos, 3, "gesture ACTOR NAME on|off")
-        actor = self.world.cast.actor(pos[0])
-        if pos[1] not in actor.gestures:
-            raise CommandError(f"unknown gesture {pos[1]!r}; known: {', '.join(actor.gestures)}")
-        if pos[2] not in ("on", "off"):
-            raise CommandError(f"gesture state must be on or off, got {pos[2]!r}")
-        actor.gestures[pos[1]] = pos[2] == "on"
+    def _run_Gesture(self, c: cmd.Gesture) -> Reply:
+        actor = self.world.cast.actor(c.actor)
+        if c.name not in actor.gestures:
+            raise CommandError(f"unknown gesture {c.name!r}; known: {', '.join(actor.gestures)}")
+        actor.gestures[c.name] = bool(c.on)
         return Reply(True)
 
-    def _cmd_camera(self, pos, named):
-        self._need(pos, 1, "camera NAME")
-        if self.cameras and pos[0] not in self.cameras:
-            import difflib
-
-            near = difflib.get_close_matches(pos[0], sorted(self.cameras), n=1)
-            hint = f"; did you mean {near[0]}?" if near else ""
-            raise CommandError(f"unknown camera {pos[0]!r}{hint}")
-        self.world.camera = pos[0]
+    def _run_SwitchCamera(self, c: cmd.SwitchCamera) -> Reply:
+        if self.cameras and c.name not in self.cameras:
+            hint = did_you_mean(c.name, self.cameras, n=1, cutoff=0.6)
+            raise CommandError(f"unknown camera {c.name!r}{hint}")
+        self.world.camera = c.name
         return Reply(True)
 
-    def _cmd_advance(self, pos, named):
-        if len(pos) > 1:
-            raise CommandError("usage: advance [N]")
-        n = int(pos[0]) if pos else 1
-        if n < 0:
-            raise CommandError(f"advance: N must be >= 0, got {n}")
-        states = [self.world.step() for _ in range(n)]
+    def _run_Advance(self, c: cmd.Advance) -> Reply:
+        if c.frames < 0:
+            raise CommandError(f"advance: N must be >= 0, got {c.frames}")
+        states = [self.world.step() for _ in range(c.frames)]
         return Reply(
             True, [str(self.world.time - 1)], callbacks=self._take_callbacks(), states=states
         )
 
     # -- queries --------------------------------------------------------------------------
-    def _cmd_where(self, pos, named):
-        self._need(pos, 1, "where ACTOR")
-        a = self.world.cast.actor(pos[0])
+    def _run_Where(self, c: cmd.Where) -> Reply:
+        a = self.world.cast.actor(c.actor)
         x, z = a.position()
         return Reply(True, [f"{x:.4f}", f"{z:.4f}", f"{a.heading_deg():.2f}"])
 
-    def _cmd_near(self, pos, named):
-        self._need(pos, 3, "near ACTOR TARGET DISTANCE")
-        return Reply(
-            True, ["yes" if self.world.cast.within(pos[0], pos[1], float(pos[2])) else "no"]
-        )
+    def _run_Near(self, c: cmd.Near) -> Reply:
+        near = self.world.cast.within(c.actor, c.target, float(c.distance))
+        return Reply(True, ["yes" if near else "no"])
 
-    def _cmd_who(self, pos, named):
-        self._need(pos, 4, "who X0 Z0 X1 Z1 [margin=0]")
-        x0, z0, x1, z1 = (float(v) for v in pos)
-        return Reply(
-            True,
-            self.world.cast.actors_near_segment(
-                (x0, z0), (x1, z1), float(named.get("margin", 0.0))
-            ),
-        )
+    def _run_Who(self, c: cmd.Who) -> Reply:
+        return Reply(True, self.world.cast.actors_near_segment(c.start, c.end, float(c.margin)))
 
-    def _cmd_skills(self, pos, named):
+    def _run_Skills(self, c: cmd.Skills) -> Reply:
         return Reply(True, self.world.library.names())

@@ -1,4 +1,4 @@
-"""The structure of executing motion (seed 4.3.4, Figure 4-11).
+"""The structure of executing motion (seed 4.3.4, Figure 4-11): plain data.
 
 Every actor holds a :class:`MotionStructure`: the list of scheduled *moves* (each a bend, pivot,
 fix or timed action with its absolute start frame, duration and target) and the list of
@@ -6,11 +6,8 @@ fix or timed action with its absolute start frame, duration and target) and the 
 each ends. When the last move of an invocation ends, its sender is notified with a
 :class:`Completion` (process number, frame).
 
-Skills build moves through a :class:`SkillContext`, the procedural API of seed 4.2.6.2 (Figure 4-8):
-``start`` opens a keyframe at a frame relative to the invocation, ``bend``/``pivot``/``fix`` add
-operations to it (at most one fix per keyframe), ``save_callback`` sets when the process ends and,
-optionally, a continuation that runs then and may schedule more (this is how a walk chains its
-swings as a finite-state machine).
+Skills build moves through :class:`bas.procedural.SkillContext`, the procedural API of seed
+4.2.6.2 (Figure 4-8); this module only holds what they build, and imports nothing of bas.
 
 Timing within one frame ``f`` (the order :class:`bas.simulate.World` runs them in):
 
@@ -28,33 +25,30 @@ import heapq
 import itertools
 from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 import numpy as np
 
-from bas.figure import AXES, axis_index
-
-if TYPE_CHECKING:  # pragma: no cover
-    from bas.cast import Actor
-    from bas.simulate import World
+from bas.errors import SkillError
 
 __all__ = [
-    "SkillError",
+    "SkillError",  # defined in bas.errors; here for the callers that knew it here
     "Move",
     "Completion",
     "Process",
+    "Invocation",
     "MotionStructure",
-    "SkillContext",
     "BendResult",
+    "next_seq",
 ]
 
-
-class SkillError(ValueError):
-    """A skill could not be scheduled: unknown skill, limb or axis, two fixes in a keyframe,
-    bad parameters. The message says what and what would be right."""
-
-
 _seq = itertools.count()
+
+
+def next_seq() -> int:
+    """The next tie-breaking number of a :class:`Move`: moves due at the same frame run in the
+    order they were scheduled."""
+    return next(_seq)
 
 
 @dataclass(order=True)
@@ -90,6 +84,23 @@ class Completion:
 
 
 @dataclass(frozen=True)
+class Invocation:
+    """What scheduling a skill returned: its process number, the frame it ends at (if known
+    when scheduled) and any warnings (clamped bends)."""
+
+    process: int
+    actor: str
+    skill: str
+    start: int
+    end: int | None
+    warnings: tuple[str, ...] = ()
+
+    @property
+    def duration(self) -> int:
+        return 0 if self.end is None else self.end - self.start
+
+
+@dataclass(frozen=True)
 class BendResult:
     """What a bend was scheduled with: the target after clamping, and whether it was clamped."""
 
@@ -109,7 +120,8 @@ class Process:
     actor: str
     invoked: int
     callback_frame: int | None = None
-    then: Callable[[SkillContext], None] | None = None
+    # the continuation: called with a fresh bas.procedural.SkillContext at callback_frame
+    then: Callable[[Any], None] | None = None
     last_move_end: int = 0
     warnings: list[str] = field(default_factory=list)
     done: bool = False
@@ -166,191 +178,3 @@ class MotionStructure:
 
     def is_idle(self) -> bool:
         return not self._moves and not self.processes
-
-
-class SkillContext:
-    """The procedural skill API of seed 4.2.6.2: what a skill procedure calls.
-
-    Angles are degrees, times frames. ``curr_time`` is the frame the invocation (or the
-    continuation) runs at; ``start(rel)`` places the following operations at
-    ``curr_time + rel``.
-    """
-
-    def __init__(self, world: World, actor: Actor, process: Process, now: int):
-        self.world = world
-        self.actor = actor
-        self.process = process
-        self.curr_time = now
-        self._kf_start = 0
-        self._kf_has_fix = False
-        self.fps = world.fps
-
-    # -- the seed's operational procedures -------------------------------------------------
-    def start(self, rel_frame: int) -> None:
-        """Open a keyframe at ``curr_time + rel_frame`` (seed ``start(Start)``)."""
-        rel = int(rel_frame)
-        if rel < 0:
-            raise SkillError(f"start({rel_frame}): a keyframe cannot start before the skill")
-        self._kf_start = rel
-        self._kf_has_fix = False
-
-    def _limb_axis(self, limb: str, axis: str) -> tuple[int, int]:
-        fig = self.actor.figure
-        if limb not in fig.index:
-            raise SkillError(fig.unknown_limb_message(limb))
-        li = fig.index[limb]
-        try:
-            ai = axis_index(axis)
-        except ValueError as e:
-            raise SkillError(str(e)) from None
-        if not fig.has_dof[li, ai]:
-            have = fig.dof_axes(li) or "none"
-            raise SkillError(f"limb {limb!r} has no {AXES[ai]} DOF (it has: {have})")
-        return li, ai
-
-    def _schedule_bend(
-        self, kind: str, limb: str, axis: str, angle_deg: float, duration: int
-    ) -> BendResult:
-        li, ai = self._limb_axis(limb, axis)
-        duration = int(duration)
-        if duration < 0:
-            raise SkillError(f"{kind} {limb} {axis}: duration must be >= 0 frames, got {duration}")
-        target, clamped = self.actor.figure.clamp(li, ai, float(angle_deg))
-        if clamped:
-            lo, hi = self.actor.figure.limits[li, ai]
-            self.warn(
-                f"{kind} {limb} {AXES[ai]} {float(angle_deg):g} clamped to {target:g} "
-                f"(limits [{lo:g}, {hi:g}])"
-            )
-        start = self.curr_time + self._kf_start
-        self.actor.motion.schedule(
-            Move(start, next(_seq), kind, self.process.number, li, ai, target, duration)
-        )
-        self.process.last_move_end = max(self.process.last_move_end, start + duration)
-        return BendResult(limb, AXES[ai], float(angle_deg), target, clamped)
-
-    def bend(self, limb: str, axis: str, angle_deg: float, duration: int) -> BendResult:
-        """Bend one DOF to ``angle_deg`` over ``duration`` frames from the keyframe start.
-
-        A target outside the joint limits is clamped; the result and the process's warnings
-        say so.
-
-        Raises
-        ------
-        SkillError
-            Unknown limb, or a DOF the limb lacks.
-        """
-        return self._schedule_bend("bend", limb, axis, angle_deg, duration)
-
-    def pivot(self, limb: str, axis: str, angle_deg: float, duration: int) -> BendResult:
-        """Like :meth:`bend`, but ``limb`` and everything below it stay still while the rest of
-        the figure rotates about the joint (seed 4.2.3, Figure 4-4b)."""
-        return self._schedule_bend("pivot", limb, axis, angle_deg, duration)
-
-    def fix(self, limb: str | None) -> None:
-        """Fix ``limb`` at its world pose from the keyframe start on (``None`` releases it).
-
-        Raises
-        ------
-        SkillError
-            A second fix in the same keyframe (seed 4.2.6.1), or an unknown limb.
-        """
-        if self._kf_has_fix:
-            raise SkillError("at most one fix per keyframe (seed 4.2.6.1)")
-        fig = self.actor.figure
-        if limb is not None and limb not in fig.index:
-            raise SkillError(fig.unknown_limb_message(limb))
-        li = -1 if limb is None else fig.index[limb]
-        self._kf_has_fix = True
-        start = self.curr_time + self._kf_start
-        self.actor.motion.schedule(Move(start, next(_seq), "fix", self.process.number, li))
-        self.process.last_move_end = max(self.process.last_move_end, start)
-
-    def at(self, rel_frame: int, fn: Callable[[], None]) -> None:
-        """Run ``fn()`` at ``curr_time + rel_frame``, after that frame's kinematics."""
-        start = self.curr_time + int(rel_frame)
-        self.actor.motion.schedule(Move(start, next(_seq), "call", self.process.number, fn=fn))
-        self.process.last_move_end = max(self.process.last_move_end, start)
-
-    def save_callback(
-        self, rel_frame: int, then: Callable[[SkillContext], None] | None = None
-    ) -> None:
-        """Set the frame ``curr_time + rel_frame`` at which this process ends (seed
-        ``SaveCallBack``). With ``then``, the process does not end there: ``then(ctx)`` runs at
-        that frame with a fresh context and may schedule more and save a new callback; if it
-        saves none, the process ends at that frame."""
-        rel = int(rel_frame)
-        if rel < 0:
-            raise SkillError("save_callback: the end cannot lie before the invocation")
-        self.process.callback_frame = self.curr_time + rel
-        self.process.then = then
-
-    def fail(self, reason: str) -> None:
-        """End this process now with a failure callback that carries ``reason``."""
-        self.world.end_process(self.actor, self.process, ok=False, reason=reason)
-
-    def warn(self, message: str) -> None:
-        """Record a warning for the caller (returned with the invocation and in the session)."""
-        self.process.warnings.append(message)
-        self.world.warnings.append(f"{self.actor.name}: {message}")
-
-    # -- reading the actor's state --------------------------------------------------------
-    def angle(self, limb: str, axis: str) -> float:
-        """The current angle of a DOF, degrees (e.g. ``angle("body", "Y")``)."""
-        li, ai = self._limb_axis(limb, axis)
-        return float(self.actor.angles[li, ai])
-
-    def limb2world(self, limb: str) -> np.ndarray:
-        """Current world transform (4, 4) of a limb (a copy)."""
-        return self.actor.limb2world(limb).copy()
-
-    def call(
-        self,
-        skill: str,
-        *args: Any,
-        then: Callable[[SkillContext], None] | None = None,
-        **kwargs: Any,
-    ) -> int:
-        """Start ``skill`` as a sub-process of this one, from this keyframe's start.
-
-        This process waits: when the sub-skill ends well, ``then(ctx)`` runs (at that frame,
-        with a fresh context) and may schedule more; without ``then`` this process ends too.
-        When the sub-skill fails, this process fails with the same reason. A sub-skill's own
-        continuations (a walk's swings) run inside it, so any skill can be composed this way.
-        Returns the sub-process number.
-        """
-        inv = self.world.run_skill(
-            self.actor.name,
-            skill,
-            *args,
-            parent=self.process,
-            at=self.curr_time + self._kf_start,
-            **kwargs,
-        )
-        self.process.callback_frame = None
-        self.process.then = then
-        self.process.waiting = True
-        return inv.process
-
-    def run(self, skill: str, *args: Any, **kwargs: Any) -> None:
-        """Expand another skill into this process, from this keyframe's start (its own
-        save_callback does not end this process: only this one's does)."""
-        saved = (
-            self.process.callback_frame,
-            self.process.then,
-            self.curr_time,
-            self._kf_start,
-            self._kf_has_fix,
-        )
-        self.curr_time += self._kf_start
-        self._kf_start, self._kf_has_fix = 0, False
-        try:
-            self.world.library.expand(skill, self, *args, **kwargs)
-        finally:
-            (
-                self.process.callback_frame,
-                self.process.then,
-                self.curr_time,
-                self._kf_start,
-                self._kf_has_fix,
-            ) = saved

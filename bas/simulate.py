@@ -7,7 +7,11 @@ per frame (DESIGN.md, data flow). It imports numpy only.
 Example
 -------
 >>> from bas.figures import builtin_figure
->>> w = World(fps=25, figures={"human": builtin_figure("human")})
+>>> from bas.skills import SkillLibrary
+>>> human = builtin_figure("human")
+>>> w = World(25, {"human": human}, SkillLibrary.default(human))
+
+(``bas.defaults.default_world(25)`` builds the same world in one call.)
 >>> _ = w.create_actor("ann")
 >>> inv = w.run_skill("ann", "nod")
 >>> states = list(w.run(inv.duration + 1))
@@ -15,37 +19,24 @@ Example
 
 from __future__ import annotations
 
-from collections.abc import Callable, Iterator
-from dataclasses import dataclass
+from collections.abc import Callable, Iterator, Mapping
 from types import MappingProxyType
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from bas.cast import Actor, Cast, CastError
+from bas.cast import Actor, Cast
 from bas.decor import Decor
+from bas.errors import CastError, SkillError
 from bas.figure import Figure
-from bas.motion import Completion, Process, SkillContext, SkillError
+from bas.motion import Completion, Invocation, Move, Process, next_seq
+from bas.procedural import SkillContext
 from bas.state import ActorState, AreaState, FrameState, PropState, readonly
 
+if TYPE_CHECKING:  # pragma: no cover
+    from bas.skills import SkillLibrary
+
 __all__ = ["World", "Invocation"]
-
-
-@dataclass(frozen=True)
-class Invocation:
-    """What scheduling a skill returned: its process number, the frame it ends at (if known
-    when scheduled) and any warnings (clamped bends)."""
-
-    process: int
-    actor: str
-    skill: str
-    start: int
-    end: int | None
-    warnings: tuple[str, ...] = ()
-
-    @property
-    def duration(self) -> int:
-        return 0 if self.end is None else self.end - self.start
 
 
 class World:
@@ -57,8 +48,9 @@ class World:
         Frames per second of the animation.
     figures : mapping of name -> Figure
         The figures actors can be created with; the first is the default.
-    library : SkillLibrary, optional
-        Defaults to the shipped skills checked against the default figure.
+    library : SkillLibrary
+        The skills actors can run (``SkillLibrary.default(figure)``: the shipped ones). The
+        world does not pick its own: :func:`bas.defaults.default_world` builds the usual one.
 
     Attributes
     ----------
@@ -66,20 +58,14 @@ class World:
         The frame the next :meth:`step` computes. Commands issued now act from this frame.
     """
 
-    def __init__(self, fps: int = 25, figures: dict[str, Figure] | None = None, library=None):
-        if figures is None:
-            from bas.figures import builtin_figure  # the YAML loader, outside the core
-
-            figures = {"human": builtin_figure("human")}
+    def __init__(self, fps: int, figures: Mapping[str, Figure], library: SkillLibrary):
         if int(fps) <= 0:
             raise ValueError(f"fps must be a positive integer, got {fps}")
+        if not figures:
+            raise ValueError("a world needs at least one figure")
         self.fps = int(fps)
         self.figures = dict(figures)
         self.default_figure = next(iter(self.figures))
-        if library is None:
-            from bas.skills import SkillLibrary
-
-            library = SkillLibrary.default(self.figures[self.default_figure])
         self.library = library
         self.decor = Decor()
         self.cast = Cast()
@@ -234,9 +220,7 @@ class World:
             if int(a.pool.fixed_limb[a.row]) == m.limb:
                 a.pool.fix(a.row, previous)
 
-        from bas.motion import Move, _seq
-
-        a.motion.schedule(Move(m.start + m.duration, next(_seq), "call", m.process, fn=restore))
+        a.motion.schedule(Move(m.start + m.duration, next_seq(), "call", m.process, fn=restore))
 
     def _callback(self, a: Actor, p: Process, f: int) -> None:
         then, p.then = p.then, None

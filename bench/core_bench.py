@@ -4,8 +4,7 @@ from __future__ import annotations
 
 import time
 
-from bas.figures import builtin_figure
-from bas.simulate import World
+from bas.defaults import default_world
 
 SKILLS = ("wave", "nod", "bow", "look_around", "shrug", "wave_hand", "raise_right_arm")
 
@@ -13,7 +12,7 @@ SKILLS = ("wave", "nod", "bow", "look_around", "shrug", "wave_hand", "raise_righ
 def us_per_actor_frame(n_actors: int, frames: int = 200, repeats: int = 3) -> float:
     best = float("inf")
     for _ in range(repeats):
-        w = World(fps=25, figures={"human": builtin_figure("human")})
+        w = default_world(25)
         for i in range(n_actors):
             w.create_actor(f"a{i}", position=(i % 10, i // 10))
         t0 = time.perf_counter()

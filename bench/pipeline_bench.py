@@ -131,10 +131,10 @@ def pipeline_and_baselines_ms(scene, states, rounds: int = PIPELINE_ROUNDS) -> d
 
 
 def scaling(n_actors: int, frames: int = 60) -> float:
+    from bas.defaults import default_world
     from bas.render import Renderer
-    from bas.simulate import World
 
-    w = World(fps=25)
+    w = default_world(25)
     for i in range(n_actors):
         w.create_actor(f"a{i}", position=(i % 10 - 4.5, i // 10 - 2.0))
     r = Renderer(*SIZE, style="wireframe", floor=(-6.0, -4.0, 6.0, 4.0), reuse=False)

@@ -18,8 +18,8 @@ settings.load_profile("bas")
 
 import pytest  # noqa: E402
 
+from bas.defaults import default_world  # noqa: E402
 from bas.figures import builtin_figure  # noqa: E402
-from bas.simulate import World  # noqa: E402
 
 
 @pytest.fixture
@@ -29,4 +29,4 @@ def human():
 
 @pytest.fixture
 def world(human):
-    return World(fps=25, figures={"human": human})
+    return default_world(25, {"human": human})

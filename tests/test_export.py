@@ -15,13 +15,13 @@ import pytest
 from bvh import Bvh
 from PIL import Image
 
+from bas.defaults import default_world
 from bas.export.bvh import write_bvh, write_bvh_dir
 from bas.export.curves import write_curves
 from bas.export.gltf import write_glb
 from bas.export.planmap import write_plan_map
 from bas.export.track import track_from_states
 from bas.figures import builtin_figure
-from bas.simulate import World
 
 REPO = Path(__file__).resolve().parents[1]
 VALIDATOR = REPO / "tools" / "gltf-validate"
@@ -70,7 +70,7 @@ class Scene:
 
     def __init__(self):
         self.figure = builtin_figure("human")
-        w = World(fps=25, figures={"human": self.figure})
+        w = default_world(25, {"human": self.figure})
         w.library.load_text(WALK, "<test_export>")
         w.decor.add_area("bar", (2.0, -3.0, 5.0, -1.0), (0.9, 0.6, 0.3))
         w.decor.add_area("exit", (-3.0, 1.5, -1.0, 3.0), (0.3, 0.6, 0.9))

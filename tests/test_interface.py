@@ -2,19 +2,19 @@
 
 import pytest
 
+from bas.defaults import default_world
 from bas.interface import Interface, format_callback
-from bas.simulate import World
 
 
 @pytest.fixture
 def iface(human):
-    i = Interface(lambda fps: World(fps, {"human": human}))
+    i = Interface(lambda fps: default_world(fps, {"human": human}))
     assert i.execute("init fps=10").line() == "ok 10"
     return i
 
 
 def test_needs_init_and_unknown_commands(human):
-    i = Interface(lambda fps: World(fps, {"human": human}))
+    i = Interface(lambda fps: default_world(fps, {"human": human}))
     assert i.execute("advance").line() == "error no session: send 'init' first"
     assert (
         i.execute("advnce")

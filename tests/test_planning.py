@@ -144,14 +144,14 @@ def test_obstacle_validation():
 
 def test_segment_tests_by_hand():
     c = Circle((0.0, 0.0), 1.0, "table")
-    assert c.intersects_segment((-2.0, 0.5), (2.0, 0.5))
-    assert not c.intersects_segment((-2.0, 1.0), (2.0, 1.0))  # tangent is free
-    assert not c.intersects_segment((-2.0, 1.5), (2.0, 1.5))
-    assert not c.intersects_segment((2.0, -2.0), (2.0, 2.0))
+    assert not segment_is_free((-2.0, 0.5), (2.0, 0.5), (c,))
+    assert segment_is_free((-2.0, 1.0), (2.0, 1.0), (c,))  # tangent is free
+    assert segment_is_free((-2.0, 1.5), (2.0, 1.5), (c,))
+    assert segment_is_free((2.0, -2.0), (2.0, 2.0), (c,))
     r = Rect((0.0, 0.0), (1.0, 0.5), 0.0, "counter")
-    assert r.intersects_segment((-2.0, 0.0), (2.0, 0.0))
-    assert not r.intersects_segment((-2.0, 0.5), (2.0, 0.5))  # along a side is free
-    assert r.intersects_segment((0.0, 0.0), (0.1, 0.0))  # wholly inside
+    assert not segment_is_free((-2.0, 0.0), (2.0, 0.0), (r,))
+    assert segment_is_free((-2.0, 0.5), (2.0, 0.5), (r,))  # along a side is free
+    assert not segment_is_free((0.0, 0.0), (0.1, 0.0), (r,))  # wholly inside
     near = Circle((-3.0, 0.0), 0.5, "near")
     assert first_blocking((-5.0, 0.0), (5.0, 0.0), [c, near]) is near
     assert first_blocking((-5.0, 3.0), (5.0, 3.0), [c]) is None
@@ -348,9 +348,9 @@ def test_prop_segment_test_agrees_with_sampling(obs, a, b):
             t = np.clip(np.dot(np.subtract(ob.center, a), d) / max(np.dot(d, d), 1e-300), 0, 1)
             gap = np.hypot(*(np.add(a, t * d) - ob.center)) - ob.radius
             if gap > PEN_TOL_M:
-                assert not ob.intersects_segment(a, b)
+                assert segment_is_free(a, b, (ob,))
             elif gap < -PEN_TOL_M:
-                assert ob.intersects_segment(a, b)
+                assert not segment_is_free(a, b, (ob,))
 
 
 @PROPS

@@ -10,11 +10,11 @@ from itertools import pairwise
 import numpy as np
 import pytest
 
+from bas.defaults import default_world
 from bas.export.track import PoseTrack
 from bas.geometry import yaw_deg_of
 from bas.motion import SkillError
 from bas.planning import Circle, Rect
-from bas.simulate import World
 from bas.skills.walking import (
     MAX_STRIDE_DEG,
     STAND_GAP_M,
@@ -410,7 +410,7 @@ def test_walk_to_a_point_facing_something_arrives_facing_it(world):
     # near: a walk that need only get roughly there ends within it, a swing sooner than one
     # that must land on the goal (within ARRIVE_M)
     for near, frames, (lo, hi) in ((0.0, 50, (0.0, 0.06)), (0.3, 35, (0.06, 0.3))):
-        w = World(fps=25)
+        w = default_world(25)
         w.create_actor("ann", position=(0.0, 0.0))
         arrays, done = _world_after(w, [("ann", "walk_to", "1.6,0", 0, 1.0, 300, "", near)])
         assert done["ann"].ok and done["ann"].frame == frames, (near, done["ann"].frame)
@@ -456,12 +456,12 @@ def test_a_follower_making_for_the_leaders_spot_does_not_push_it_past_its_goal(w
     # bob walks behind ann to a spot just short of hers, then to hers: ann still stops on her
     # goal as if alone (no overshoot); bob, the later one, stops behind her or waits for the
     # spot (and gives up) rather than push her on
-    alone = World(fps=25)
+    alone = default_world(25)
     alone.create_actor("ann", position=(0.0, 0.0))
     arrays, done = _world_after(alone, [("ann", "walk_to", "5,0")])
     frames_alone = done["ann"].frame
     for bob_goal in ("4,0", "4.6,0"):
-        w = World(fps=25)
+        w = default_world(25)
         w.create_actor("ann", position=(0.0, 0.0))
         w.create_actor("bob", position=(-1.3, 0.0))
         arrays, done = _world_after(w, [("ann", "walk_to", "5,0"), ("bob", "walk_to", bob_goal)])

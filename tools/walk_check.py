@@ -23,8 +23,8 @@ sys.path.insert(0, os.path.abspath(ROOT))
 
 import numpy as np  # noqa: E402
 
+from bas.defaults import default_world  # noqa: E402
 from bas.figures import builtin_figure  # noqa: E402
-from bas.simulate import World  # noqa: E402
 from bas.skills.walking import prop_obstacles  # noqa: E402
 from bas.skills.walking._obstacles import _Clearance  # noqa: E402
 
@@ -51,7 +51,7 @@ def _run(world, commands, max_frames=3000):
 def rooms(n, rng):
     arrived, errors, frames, room, tried, failures = 0, [], [], math.inf, 0, []
     for k in range(n):
-        world = World(fps=25, figures={"human": FIG})
+        world = default_world(25, {"human": FIG})
         start, a = np.zeros(2), rng.uniform(0, 2 * np.pi)
         goal = start + 8.0 * np.array([math.cos(a), math.sin(a)])
         for j in range(rng.integers(3, 8)):
@@ -94,7 +94,7 @@ def rooms(n, rng):
 def swaps(n, rng):
     arrived, least, frames = 0, math.inf, []
     for k in range(n):
-        world, count = World(fps=25, figures={"human": FIG}), 2 + k % 3
+        world, count = default_world(25, {"human": FIG}), 2 + k % 3
         phase, commands = rng.uniform(0, 2 * np.pi), []
         for i in range(count):
             a = phase + 2 * np.pi * i / count

@@ -10,7 +10,6 @@ filesystem-safe names of docs/batch.md.
 from __future__ import annotations
 
 import copy
-import difflib
 import hashlib
 import re
 import types
@@ -20,6 +19,7 @@ from typing import Annotated, Any
 
 from pydantic import BaseModel
 
+from bas.errors import did_you_mean
 from bas.scene._yaml import format_path
 from bas.scene.model import Scene
 
@@ -112,8 +112,7 @@ def _item_of(ann, index: int):
 
 
 def near(name: str, names) -> str:
-    near = difflib.get_close_matches(str(name), sorted(map(str, names)), n=3, cutoff=0.5)
-    return f"; did you mean {', '.join(near)}?" if near else ""
+    return did_you_mean(name, names)
 
 
 def resolve_key_path(steps: tuple, data: Any) -> tuple:

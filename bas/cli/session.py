@@ -35,10 +35,10 @@ def main(argv: list[str] | None = None, stdin=None, stdout=None) -> int:
     args = parser().parse_args(argv)
     stdin = stdin or sys.stdin
     stdout = stdout or sys.stdout
+    from bas.defaults import default_world
     from bas.interface import Interface, format_callback
-    from bas.simulate import World
 
-    interface = Interface(lambda fps: World(fps))
+    interface = Interface(default_world)
     renderer = writer = camera = None
     if args.render:
         from bas.camera import Camera

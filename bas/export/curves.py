@@ -12,7 +12,6 @@ object API on an Agg canvas, no pyplot state; see :mod:`bas.export.planmap`).
 
 from __future__ import annotations
 
-import difflib
 from collections.abc import Iterable, Sequence
 from pathlib import Path
 
@@ -20,6 +19,7 @@ import matplotlib
 import numpy as np
 from matplotlib.transforms import blended_transform_factory
 
+from bas.errors import did_you_mean
 from bas.export.planmap import new_figure, save_figure
 from bas.figure import AXES
 from bas.state import FrameState
@@ -53,8 +53,7 @@ def _parse_dofs(dofs: Sequence[str], limbs: Sequence[str]) -> list[tuple[str, in
         if not sep or axis.upper() not in AXES:
             raise ValueError(f"a DOF is written 'limb.axis' with axis X, Y or Z, got {d!r}")
         if limb not in limbs:
-            near = difflib.get_close_matches(limb, list(limbs), n=3, cutoff=0.5)
-            hint = f"; did you mean {', '.join(near)}?" if near else ""
+            hint = did_you_mean(limb, limbs)
             raise ValueError(f"{d!r}: the actor has no limb {limb!r}{hint}")
         out.append((f"{limb}.{axis.upper()}", list(limbs).index(limb), AXES.index(axis.upper())))
     return out

@@ -11,7 +11,8 @@ from pathlib import Path
 
 import yaml
 
-from bas.figure import Figure, FigureError
+from bas.errors import FigureError, FigureFileError
+from bas.figure import Figure
 
 __all__ = ["FIGURE_DIR", "load_figure", "builtin_figure", "builtin_names"]
 
@@ -23,18 +24,23 @@ def load_figure(path: str | Path) -> Figure:
 
     Raises
     ------
-    FigureError
-        With the file name, on invalid YAML or an invalid definition.
+    FigureFileError
+        ``file:line:col: message`` (a :class:`bas.errors.LocatedError` and a
+        :class:`bas.figure.FigureError`), on invalid YAML (at the offending text) or an invalid
+        definition (at the top of the file: the message names the limb and the field).
     """
     path = Path(path)
     try:
         data = yaml.safe_load(path.read_text(encoding="utf-8"))
     except yaml.YAMLError as e:
-        raise FigureError(f"{path}: invalid YAML: {e}") from e
+        mark = getattr(e, "problem_mark", None) or getattr(e, "context_mark", None)
+        line, col = (mark.line + 1, mark.column + 1) if mark is not None else (1, 1)
+        problem = getattr(e, "problem", None) or str(e)
+        raise FigureFileError(str(path), line, col, f"invalid YAML: {problem}") from None
     try:
         return Figure.from_mapping(data)
     except FigureError as e:
-        raise FigureError(f"{path}: {e}") from e
+        raise FigureFileError(str(path), 1, 1, str(e)) from None
 
 
 def builtin_names() -> list[str]:

@@ -63,13 +63,6 @@ class Circle:
         x, z = _point(p, "p")
         return math.hypot(x - self.center[0], z - self.center[1]) < self.radius - TOLERANCE_M
 
-    def intersects_segment(self, a, b) -> bool:
-        """Whether the segment ``a``-``b`` passes through the interior (touching is free)."""
-        # Imported here: bas.planning._segments imports this module.
-        from bas.planning._segments import segment_is_free
-
-        return not segment_is_free(a, b, (self,))
-
 
 @dataclass(frozen=True)
 class Rect:
@@ -137,13 +130,6 @@ class Rect:
         u, w = self.to_local(p)
         hx, hz = self.half_size
         return abs(u) < hx - TOLERANCE_M and abs(w) < hz - TOLERANCE_M
-
-    def intersects_segment(self, a, b) -> bool:
-        """Whether the segment ``a``-``b`` passes through the interior (touching is free)."""
-        # Imported here: bas.planning._segments imports this module.
-        from bas.planning._segments import segment_is_free
-
-        return not segment_is_free(a, b, (self,))
 
 
 Obstacle = Circle | Rect

@@ -9,15 +9,11 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from bas.errors import UnreachableGoal
 from bas.figure import Figure
 from bas.geometry import rotations3_x, rotations3_y, rotations3_z
 
 _CHAINS: weakref.WeakKeyDictionary[Figure, dict] = weakref.WeakKeyDictionary()
-
-
-class UnreachableGoal(ValueError):
-    """A goal no configuration of the arm within its joint limits reaches; the message says
-    why (beyond the stretched arm, too close, or which DOF's limit stands in the way)."""
 
 
 def arm_dofs(side: str) -> tuple[tuple[str, str], ...]:

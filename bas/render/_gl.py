@@ -35,6 +35,8 @@ import threading
 
 import numpy as np
 
+from bas.errors import RenderBackendError
+
 __all__ = [
     "PLATFORMS",
     "RenderBackendError",
@@ -74,11 +76,6 @@ def interrupts_held():
         signal.signal(signal.SIGINT, previous)
         if held:
             previous(signal.SIGINT, held[-1])
-
-
-class RenderBackendError(RuntimeError):
-    """The OpenGL platform cannot be used as asked (wrong platform already loaded, missing
-    system library, no EGL device)."""
 
 
 def resolve_platform(platform: str | None) -> str:

@@ -9,23 +9,11 @@ from typing import Any
 
 import yaml
 
+from bas.errors import SceneError
+
 __all__ = ["SceneError", "Located", "load_located"]
 
 Path_ = tuple  # a key path: ("props", 2, "size")
-
-
-class SceneError(ValueError):
-    """An invalid scene (or views or variants) file, located as ``file:line:col: message``.
-
-    Attributes: ``file``, ``line``, ``col`` (1-based), ``message``, ``key_path`` (e.g.
-    ``props[2].size``).
-    """
-
-    def __init__(self, file: str, line: int, col: int, message: str, key_path: str = ""):
-        self.file, self.line, self.col = file, line, col
-        self.message, self.key_path = message, key_path
-        where = f" (at {key_path})" if key_path else ""
-        super().__init__(f"{file}:{line}:{col}: {message}{where}")
 
 
 def format_path(path: Path_) -> str:

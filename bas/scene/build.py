@@ -1,113 +1,23 @@
-"""Scene file -> validated plain data -> a running session (the timeline through the interface)."""
+"""Scene file -> validated plain data -> checked scene (:class:`LoadedScene`).
+
+Three jobs, three modules: :mod:`bas.scene._pydantic` translates pydantic's errors into
+located ones, :mod:`bas.scene.check` checks the meaning, :mod:`bas.scene.session` runs the
+timeline. This module strings the first two together.
+"""
 
 from __future__ import annotations
 
-import difflib
-import shlex
-from collections.abc import Iterator
-from dataclasses import dataclass, field
 from pathlib import Path
 
 import pydantic
 
-from bas.camera import Camera
-from bas.figures import builtin_figure, builtin_names
-from bas.interface import Interface
-from bas.motion import SkillError
-from bas.scene._yaml import Located, SceneError, load_located
-from bas.scene.model import CameraSpec, Command, Scene, Views
-from bas.simulate import World
-from bas.skills import SkillLibrary, convert_args
-from bas.state import FrameState
+from bas.scene._pydantic import pydantic_error
+from bas.scene._yaml import Located, load_located
+from bas.scene.check import check, checked_camera
+from bas.scene.loaded import LoadedScene
+from bas.scene.model import Scene, Views
 
-__all__ = ["LoadedScene", "load_scene", "scene_from_located", "Session"]
-
-# Parameters of procedural skills that name a thing in the scene ("x,z" points pass too); one
-# whose default is "" (none: walk_to's face) may also be given as "".
-NAME_PARAMS = {"target", "prop", "on", "to", "face"}
-
-
-def _near(name: str, names) -> str:
-    near = difflib.get_close_matches(name, sorted(names), n=3, cutoff=0.5)
-    return f"; did you mean {', '.join(near)}?" if near else ""
-
-
-def _pydantic_error(loc: Located, err: pydantic.ValidationError, prefix=()) -> SceneError:
-    e = err.errors()[0]
-    path = prefix + tuple(p for p in e["loc"] if not (isinstance(p, str) and "[" in p))
-    # union and tagged branches add their own names to loc: keep only real keys/indices
-    data, real = loc.data, []
-    for p in path:
-        if isinstance(data, dict) and p in data:
-            data, real = data[p], real + [p]
-        elif isinstance(data, list) and isinstance(p, int) and p < len(data):
-            data, real = data[p], real + [p]
-        elif e["type"] == "extra_forbidden" and p == path[-1]:
-            real.append(p)
-        else:
-            break
-    path = tuple(real)
-    if e["type"] == "extra_forbidden":
-        key = path[-1]
-        model_fields = _fields_at(path[:-1])
-        hint = _near(str(key), model_fields) if model_fields else ""
-        msg = f"unknown key {key!r}{hint}"
-        return loc.error(path, msg, key=True)
-    if e["type"] == "missing":
-        return loc.error(path, f"missing required key {e['loc'][-1]!r}", key=True)
-    return loc.error(
-        path,
-        f"{e['msg']} (got {e.get('input')!r})"
-        if "input" in e and not isinstance(e.get("input"), (dict, list))
-        else e["msg"],
-    )
-
-
-def _fields_at(path) -> list[str]:
-    """Field names of the model found at a key path of a scene (for "did you mean")."""
-    from bas.scene import model as m
-
-    cls = m.Scene
-    for p in path:
-        if isinstance(p, int):
-            continue
-        f = cls.model_fields.get(p)
-        if f is None:
-            return []
-        ann = f.annotation
-        inner = getattr(ann, "__args__", (ann,))
-        nxt = next(
-            (a for a in inner if isinstance(a, type) and issubclass(a, pydantic.BaseModel)), None
-        )
-        if nxt is None:
-            inner2 = [x for a in inner for x in getattr(a, "__args__", ())]
-            nxt = next(
-                (a for a in inner2 if isinstance(a, type) and issubclass(a, pydantic.BaseModel)),
-                None,
-            )
-        if nxt is None:
-            return []
-        cls = nxt
-    return list(cls.model_fields)
-
-
-@dataclass
-class LoadedScene:
-    """A validated scene: the data, where it came from, and its cameras (views included)."""
-
-    spec: Scene
-    path: Path
-    located: Located
-    name: str
-    cameras: dict[str, Camera] = field(default_factory=dict)
-    library: SkillLibrary | None = None
-
-    def error(self, path, message, key=False) -> SceneError:
-        return self.located.error(path, message, key)
-
-
-def _camera(spec: CameraSpec) -> Camera:
-    return Camera(spec.name, spec.projection, spec.eye, spec.target, spec.up, spec.fov, spec.scale)
+__all__ = ["LoadedScene", "load_scene", "scene_from_located"]
 
 
 def load_scene(path: str | Path, text: str | None = None) -> LoadedScene:
@@ -137,7 +47,7 @@ def scene_from_located(loc: Located, path: str | Path) -> LoadedScene:
     try:
         spec = Scene.model_validate(loc.data)
     except pydantic.ValidationError as e:
-        raise _pydantic_error(loc, e) from None
+        raise pydantic_error(loc, e) from None
     scene = LoadedScene(spec, path, loc, spec.name or path.stem)
     # cameras: the views file first, then the scene's own (which may not repeat a name)
     if spec.views:
@@ -146,11 +56,11 @@ def scene_from_located(loc: Located, path: str | Path) -> LoadedScene:
         try:
             views = Views.model_validate(vloc.data)
         except pydantic.ValidationError as e:
-            raise _pydantic_error(vloc, e) from None
+            raise pydantic_error(vloc, e) from None
         for i, c in enumerate(views.views):
             if c.name in scene.cameras:
                 raise vloc.error(("views", i, "name"), f"duplicate camera {c.name!r}")
-            scene.cameras[c.name] = _checked_camera(vloc, ("views", i), c)
+            scene.cameras[c.name] = checked_camera(vloc, ("views", i), c)
     for i, c in enumerate(spec.cameras):
         if c.name in scene.cameras:
             raise loc.error(
@@ -159,321 +69,6 @@ def scene_from_located(loc: Located, path: str | Path) -> LoadedScene:
                 if spec.views
                 else f"duplicate camera {c.name!r}",
             )
-        scene.cameras[c.name] = _checked_camera(loc, ("cameras", i), c)
-    _check(scene)
+        scene.cameras[c.name] = checked_camera(loc, ("cameras", i), c)
+    check(scene)
     return scene
-
-
-def _checked_camera(loc: Located, path, spec: CameraSpec) -> Camera:
-    try:
-        cam = _camera(spec)
-        cam.camera2world()
-    except ValueError as e:
-        raise loc.error(path, str(e)) from None
-    return cam
-
-
-def _check(scene: LoadedScene) -> None:
-    spec, err = scene.spec, scene.error
-    names: dict[str, tuple] = {}
-    for group in ("areas", "props", "actors"):
-        for i, item in enumerate(getattr(spec, group)):
-            if item.name in names:
-                raise err(
-                    (group, i, "name"),
-                    f"duplicate name {item.name!r} (first at "
-                    f"{'.'.join(map(str, names[item.name]))})",
-                )
-            names[item.name] = (group, i)
-    figures = set(builtin_names())
-    for i, a in enumerate(spec.actors):
-        if a.figure not in figures:
-            raise err(
-                ("actors", i, "figure"),
-                f"unknown figure {a.figure!r}; known: {', '.join(sorted(figures))}",
-            )
-    props = {p.name: p for p in spec.props}
-    for i, p in enumerate(spec.props):
-        if p.on is not None and (p.on not in props or p.on == p.name):
-            raise err(("props", i, "on"), f"unknown prop {p.on!r} to stand on{_near(p.on, props)}")
-    if spec.camera is not None and spec.camera not in scene.cameras:
-        raise err(("camera",), f"unknown camera {spec.camera!r}{_near(spec.camera, scene.cameras)}")
-    human = builtin_figure("human")
-    try:
-        scene.library = SkillLibrary.default(human, [scene.path.parent / d for d in spec.skills])
-    except Exception as e:  # a skill file error is located in that file, report it as such
-        from bas.skills import SkillSyntaxError
-
-        if isinstance(e, SkillSyntaxError):
-            raise SceneError(e.file, e.line, e.col, e.message) from None
-        raise
-    # Walk the timeline in frame order, keeping track of who exists. Entries chained with
-    # 'after' have no fixed frame: they are checked after the fixed ones, in chain order,
-    # against everything that exists at the end of their root's frame.
-    actors = {a.name for a in spec.actors}
-    things = set(props) | actors | {a.name for a in spec.areas}
-    ids: dict[str, int] = {}
-    for k, c in enumerate(spec.timeline):
-        if c.id is not None:
-            if c.id in ids:
-                raise err(
-                    ("timeline", k, "id"), f"duplicate id {c.id!r} (first at timeline[{ids[c.id]}])"
-                )
-            ids[c.id] = k
-    for k, c in enumerate(spec.timeline):
-        if c.after is not None:
-            if c.after not in ids:
-                raise err(
-                    ("timeline", k, "after"),
-                    f"no timeline entry has id {c.after!r}{_near(c.after, ids)}",
-                )
-            if spec.timeline[ids[c.after]].action != "skill":
-                raise err(
-                    ("timeline", k, "after"),
-                    f"entry {c.after!r} runs no skill, so nothing ends for 'after' to wait on",
-                )
-
-    def root_frame(k: int, seen=()) -> int:
-        c = spec.timeline[k]
-        if c.at is not None:
-            return c.at
-        if k in seen:
-            raise err(("timeline", k, "after"), "the 'after' entries form a cycle")
-        return root_frame(ids[c.after], seen + (k,))
-
-    order = sorted(
-        range(len(spec.timeline)), key=lambda k: (root_frame(k), spec.timeline[k].at is None, k)
-    )
-    for k in order:
-        c = spec.timeline[k]
-        frame = root_frame(k)
-        if frame >= spec.length:
-            raise err(
-                ("timeline", k, "at"),
-                f"frame {frame} is past the scene's end "
-                f"(length {spec.length}: frames 0..{spec.length - 1})",
-            )
-        base = ("timeline", k)
-        when = f"frame {c.at}" if c.at is not None else f"its turn (after {c.after!r})"
-        if c.actor is not None and c.actor not in actors:
-            raise err(
-                base + ("actor",), f"no actor {c.actor!r} exists at {when}{_near(c.actor, actors)}"
-            )
-        act = c.action
-        if act == "skill":
-            _check_skill(scene, c, base, things, when)
-        elif act == "bend":
-            fig = human
-            limb, axis = str(c.bend["limb"]), str(c.bend["axis"]).upper()
-            if limb not in fig.index:
-                raise err(base + ("bend", "limb"), fig.unknown_limb_message(limb))
-            if axis not in ("X", "Y", "Z") or axis not in fig.dof_axes(limb):
-                raise err(
-                    base + ("bend", "axis"),
-                    f"limb {limb!r} has no {axis} DOF (it has: {fig.dof_axes(limb) or 'none'})",
-                )
-        elif act == "camera":
-            if c.camera not in scene.cameras:
-                raise err(
-                    base + ("camera",),
-                    f"unknown camera {c.camera!r}{_near(c.camera, scene.cameras)}",
-                )
-        elif act in ("create_actor", "create_prop"):
-            item = c.create_actor or c.create_prop
-            if item.name in things:
-                raise err(
-                    base + (act, "name"), f"the name {item.name!r} is already taken at {when}"
-                )
-            things.add(item.name)
-            if act == "create_actor":
-                actors.add(item.name)
-        elif act == "remove":
-            if c.remove not in things:
-                raise err(
-                    base + ("remove",),
-                    f"nothing named {c.remove!r} exists at {when}{_near(c.remove, things)}",
-                )
-            things.discard(c.remove)
-            actors.discard(c.remove)
-
-
-def _check_skill(scene: LoadedScene, c: Command, base, things: set[str], when: str) -> None:
-    lib = scene.library
-    if c.skill not in lib:
-        raise scene.error(base + ("skill",), lib.unknown_message(c.skill))
-    fn = lib.lookup(c.skill)
-    words = [_word(a) for a in c.args]
-    named = {k: _word(v) for k, v in c.params.items()}
-    if not callable(fn):
-        if words or named:
-            raise scene.error(
-                base + ("args" if words else "params",),
-                f"skill {c.skill!r} is interpreted and takes no parameters",
-            )
-        return
-    import inspect
-
-    try:
-        args, kwargs = convert_args(fn, words, named)
-        bound = inspect.signature(fn).bind(None, *args, **kwargs)
-    except SkillError as e:
-        raise scene.error(base + ("params",), str(e)) from None
-    except TypeError as e:
-        raise scene.error(base + ("args",), f"skill {c.skill!r}: {e}") from None
-    params = bound.signature.parameters
-    for pname, value in list(bound.arguments.items())[1:]:
-        if value == "" and params[pname].default == "":
-            continue  # the parameter's own "none"
-        if pname in NAME_PARAMS and isinstance(value, str) and not _is_point(value):
-            if value not in things:
-                raise scene.error(
-                    base + ("args",),
-                    f"skill {c.skill!r}: {pname} {value!r} is "
-                    f"no actor, prop or area at {when}{_near(value, things)}",
-                )
-
-
-def _is_point(text: str) -> bool:
-    try:
-        x, z = (float(v) for v in text.split(","))
-    except ValueError:
-        return False
-    return True
-
-
-def _word(v) -> str:
-    if isinstance(v, bool):
-        return "true" if v else "false"
-    return str(v)
-
-
-def _colour(c) -> str:
-    return ",".join(f"{v:g}" for v in c)
-
-
-class Session:
-    """A scene being run: the world, driven frame by frame through the interface."""
-
-    def __init__(self, scene: LoadedScene):
-        self.scene = scene
-        spec = scene.spec
-        figures = {n: builtin_figure(n) for n in builtin_names()}
-        figures = {"human": figures.pop("human"), **figures}
-        self.interface = Interface(lambda fps: World(fps, figures, scene.library))
-        self.interface.cameras = set(scene.cameras)
-        self.callbacks: list = []
-        self._run("init", f"init fps={spec.fps}", ())
-        for i, a in enumerate(spec.areas):
-            self._run(
-                f"area {a.name}",
-                "area "
-                + " ".join([shlex.quote(a.name)] + [f"{v:g}" for v in a.rect])
-                + f" colour={_colour(a.colour)}",
-                ("areas", i),
-            )
-        tops = {}
-        for i, p in enumerate(spec.props):
-            self._run(p.name, self._prop_command(p, tops), ("props", i))
-        for i, a in enumerate(spec.actors):
-            self._run(a.name, self._actor_command(a), ("actors", i))
-        first = spec.camera or (
-            spec.cameras[0].name if spec.cameras else next(iter(scene.cameras), None)
-        )
-        if first:  # the scene's own first camera, else the first view
-            self._run("camera", f"camera {first}", ("camera",))
-        self._tops = tops
-        self._by_frame: dict[int, list[tuple[int, str]]] = {}
-        self._after: dict[str, list[int]] = {}  # id -> entries waiting for its skill
-        self._process_of: dict[int, str] = {}  # process number -> id of its entry
-        self.skipped: list[str] = []  # entries not run because what they waited for failed
-        for k, c in enumerate(spec.timeline):
-            if c.at is not None:
-                self._by_frame.setdefault(c.at, []).append((k, self._command(c)))
-            else:
-                self._after.setdefault(c.after, []).append(k)
-
-    @property
-    def world(self) -> World:
-        return self.interface.world
-
-    def _prop_command(self, p, tops) -> str:
-        height = p.height
-        if p.on is not None:
-            base = next(q for q in self.scene.spec.props if q.name == p.on)
-            height = tops.get(base.name, base.height + base.resolved_size[1])
-        tops[p.name] = height + p.resolved_size[1]
-        return (
-            f"create prop {shlex.quote(p.name)} {p.kind} size={_colour(p.resolved_size)} "
-            f"x={p.position[0]:g} z={p.position[1]:g} height={height:g} "
-            f"facing={p.facing:g} colour={_colour(p.resolved_colour)}"
-        )
-
-    @staticmethod
-    def _actor_command(a) -> str:
-        return (
-            f"create actor {shlex.quote(a.name)} figure={a.figure} x={a.position[0]:g} "
-            f"z={a.position[1]:g} facing={a.facing:g} colour={_colour(a.colour)}"
-        )
-
-    def _command(self, c: Command) -> str:
-        act = c.action
-        q = shlex.quote
-        if act == "skill":
-            words = [q(_word(a)) for a in c.args] + [
-                f"{k}={q(_word(v))}" for k, v in c.params.items()
-            ]
-            return " ".join(["skill", q(c.actor), q(c.skill), *words])
-        if act == "bend":
-            b = c.bend
-            return f"bend {q(c.actor)} {b['limb']} {b['axis']} {b['angle']} {b['frames']}"
-        if act == "gesture":
-            return "; ".join(
-                f"gesture {q(c.actor)} {k} {'on' if v else 'off'}" for k, v in c.gesture.items()
-            )
-        if act == "create_actor":
-            return self._actor_command(c.create_actor)
-        if act == "create_prop":
-            return self._prop_command(c.create_prop, self._tops)
-        if act == "remove":
-            return f"destroy {q(c.remove)}"
-        if act == "camera":
-            return f"camera {q(c.camera)}"
-        return c.command
-
-    def _run(self, what: str, command: str, path) -> None:
-        for part in command.split("; "):
-            reply = self.interface.execute(part)
-            if not reply.ok:
-                raise self.scene.error(path, f"{reply.error} (command: {part})")
-            self._completed(reply.callbacks)
-            if len(path) == 2 and path[0] == "timeline" and reply.values[:1] == ["process"]:
-                entry = self.scene.spec.timeline[path[1]]
-                if entry.id is not None:
-                    self._process_of[int(reply.values[1])] = entry.id
-
-    def _completed(self, callbacks) -> None:
-        """Record callbacks; schedule the entries chained after the skills that ended."""
-        self.callbacks += callbacks
-        for c in callbacks:
-            ident = self._process_of.pop(c.process, None)
-            for k in self._after.pop(ident, ()) if ident else ():
-                entry = self.scene.spec.timeline[k]
-                if not c.ok:
-                    self.skipped.append(f"timeline[{k}] not run: {ident!r} failed: {c.reason}")
-                    self._after.pop(entry.id, None) if entry.id else None
-                    continue
-                self._by_frame.setdefault(c.frame + 1 + entry.wait, []).append(
-                    (k, self._command(entry))
-                )
-
-    def frames(self, stop: int | None = None) -> Iterator[FrameState]:
-        """Run the timeline and yield the state of frames 0 .. ``stop``-1 (default: length)."""
-        stop = self.scene.spec.length if stop is None else min(stop, self.scene.spec.length)
-        for f in range(stop):
-            for k, command in self._by_frame.get(f, ()):
-                self._run(command, command, ("timeline", k))
-            reply = self.interface.execute("advance")
-            if not reply.ok:
-                raise RuntimeError(reply.error)
-            self._completed(reply.callbacks)
-            yield reply.states[0]

@@ -2,7 +2,8 @@
 
 from __future__ import annotations
 
-from bas.motion import SkillContext, SkillError
+from bas.errors import SkillError
+from bas.procedural import SkillContext
 from bas.skills.registry import procedure
 
 __all__ = ["bend_dof", "wave_hand", "nod_times", "turn_head", "point_at_height"]

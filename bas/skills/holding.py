@@ -19,9 +19,9 @@ import math
 
 import numpy as np
 
-from bas.cast import CastError
+from bas.errors import CastError, SkillError
 from bas.geometry import rigid_inverse, rotation_y, translation
-from bas.motion import SkillContext, SkillError
+from bas.procedural import SkillContext
 from bas.reach import ArmChain, arm_dofs, arm_forward, solve_reach
 from bas.skills.reach import (
     ReachPlan,

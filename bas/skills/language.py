@@ -19,11 +19,11 @@ Parsing checks the grammar; :func:`check_against_figure` checks limb names and D
 
 from __future__ import annotations
 
-import difflib
 import math
 import re
 from dataclasses import dataclass
 
+from bas.errors import SkillSyntaxError, did_you_mean
 from bas.figure import AXES, Figure
 
 __all__ = [
@@ -38,14 +38,6 @@ __all__ = [
 
 KEYWORDS = ("INSTRUCTION", "MOVE", "BEND", "PIVOT", "FIX", "UNFIX", "END")
 _NAME = re.compile(r"[A-Za-z_][A-Za-z0-9_]*\Z")
-
-
-class SkillSyntaxError(ValueError):
-    """An error in a skill file, located as ``file:line:col: message`` (1-based)."""
-
-    def __init__(self, file: str, line: int, col: int, message: str):
-        self.file, self.line, self.col, self.message = file, line, col, message
-        super().__init__(f"{file}:{line}:{col}: {message}")
 
 
 @dataclass(frozen=True)
@@ -96,8 +88,7 @@ def _tokens(line: str) -> list[tuple[str, int]]:
 
 
 def _near_keyword(word: str) -> str:
-    near = difflib.get_close_matches(word.upper(), KEYWORDS, n=1, cutoff=0.6)
-    return f"; did you mean {near[0]}?" if near else ""
+    return did_you_mean(word.upper(), KEYWORDS, n=1, cutoff=0.6)
 
 
 def parse_skills(text: str, file: str = "<string>") -> list[SkillDefinition]:

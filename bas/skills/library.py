@@ -2,14 +2,14 @@
 
 from __future__ import annotations
 
-import difflib
 import inspect
 from collections.abc import Callable, Iterable
 from pathlib import Path
 from typing import Any
 
+from bas.errors import SkillError, did_you_mean
 from bas.figure import Figure
-from bas.motion import SkillContext, SkillError
+from bas.procedural import SkillContext
 from bas.skills.language import (
     SkillDefinition,
     SkillSyntaxError,
@@ -95,8 +95,7 @@ class SkillLibrary:
         return name in self.table or name in self.procedures
 
     def unknown_message(self, name: str) -> str:
-        near = difflib.get_close_matches(name, self.names(), n=3, cutoff=0.4)
-        hint = f"; did you mean {', '.join(near)}?" if near else ""
+        hint = did_you_mean(name, self.names(), cutoff=0.4)
         return f"unknown skill {name!r}{hint}"
 
     def lookup(self, name: str) -> SkillDefinition | Callable:
@@ -161,8 +160,21 @@ def _to_bool(word: str) -> bool:
     raise ValueError(f"expected true or false, got {word!r}")
 
 
-def convert_args(fn: Callable, words: list[str], named: dict[str, str]) -> tuple[list, dict]:
-    """Convert the string parameters of a command to a procedure's annotated types.
+def _word(value: Any) -> str:
+    """A value as the word a command line would carry it in (booleans as true/false)."""
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    return str(value)
+
+
+def convert_args(fn: Callable, words: list, named: dict) -> tuple[list, dict]:
+    """Convert the parameters of a command to a procedure's annotated types (int, float, str,
+    bool; others are passed as words).
+
+    ``words`` and ``named``'s values are the words of a command line, or values of a scene file
+    (str, int, float, bool): a value converts exactly as its word would (``str(value)``,
+    booleans ``true``/``false``), without a round trip through text where it already has the
+    annotated type (an int or float for a float, an int for an int, a bool for a bool).
 
     Raises
     ------
@@ -172,8 +184,16 @@ def convert_args(fn: Callable, words: list[str], named: dict[str, str]) -> tuple
     params = list(inspect.signature(fn).parameters.values())[1:]
     by_name = {p.name: p for p in params}
 
-    def conv(p: inspect.Parameter, word: str):
+    def conv(p: inspect.Parameter, value):
         ann = p.annotation
+        if not isinstance(value, str):
+            if ann in (float, "float") and type(value) in (int, float):
+                return float(value)
+            if ann in (int, "int") and type(value) is int:
+                return value
+            if ann in (bool, "bool") and type(value) is bool:
+                return value
+        word = value if isinstance(value, str) else _word(value)
         try:
             if ann in (bool, "bool"):
                 return _to_bool(word)
@@ -184,12 +204,14 @@ def convert_args(fn: Callable, words: list[str], named: dict[str, str]) -> tuple
                 f" expects {getattr(ann, '__name__', ann)}, got {word!r}"
             ) from None
 
-    args = [conv(params[i], w) if i < len(params) else w for i, w in enumerate(words)]
+    args = [
+        conv(params[i], w) if i < len(params) else w if isinstance(w, str) else _word(w)
+        for i, w in enumerate(words)
+    ]
     kwargs = {}
     for k, v in named.items():
         if k not in by_name:
-            near = difflib.get_close_matches(k, list(by_name), n=2)
-            hint = f"; did you mean {', '.join(near)}?" if near else ""
+            hint = did_you_mean(k, by_name, n=2, cutoff=0.6)
             raise SkillError(
                 f"skill {getattr(fn, 'skill_name', fn.__name__)!r} has no "
                 f"parameter {k!r}{hint} (parameters: {signature_text(fn)})"

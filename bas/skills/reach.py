@@ -30,9 +30,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from bas.cast import CastError
+from bas.errors import CastError, SkillError
 from bas.geometry import rigid_inverse
-from bas.motion import SkillContext, SkillError
+from bas.procedural import SkillContext
 from bas.reach import ArmChain, arm_dofs, arm_forward, solve_reach, solve_reach_batch
 from bas.skeleton import local_poses
 from bas.skills.registry import procedure

@@ -1,6 +1,6 @@
 """The table of procedural skills (seed 4.2.6.2): Python functions registered by name.
 
-A procedure takes a :class:`bas.motion.SkillContext` first, then its parameters, and calls
+A procedure takes a :class:`bas.procedural.SkillContext` first, then its parameters, and calls
 ``ctx.start``, ``ctx.bend``, ``ctx.fix`` and ``ctx.save_callback`` as the seed's C++ methods do
 (Figure 4-8)::
 

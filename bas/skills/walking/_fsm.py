@@ -9,8 +9,9 @@ from itertools import pairwise
 
 import numpy as np
 
-from bas.motion import SkillContext, SkillError
+from bas.errors import SkillError
 from bas.planning import PlanResult, path_length, plan_path, segment_is_free
+from bas.procedural import SkillContext
 from bas.skills.registry import procedure
 from bas.skills.walking._choice import _SAFE_M, PERSONAL_M, _SwingChoice
 from bas.skills.walking._gait import MAX_TURN_DEG, _turn_to_deg, leg_length_m, step_length_m

@@ -4,7 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from bas.motion import SkillContext, SkillError
+from bas.errors import SkillError
+from bas.procedural import SkillContext
 from bas.skills.registry import procedure
 from bas.skills.walking._fsm import FACE_TOL_DEG
 from bas.skills.walking._gait import _turn_to_deg

@@ -5,8 +5,9 @@ from __future__ import annotations
 
 import math
 
+from bas.errors import SkillError
 from bas.geometry import yaw_deg_of
-from bas.motion import SkillContext, SkillError
+from bas.procedural import SkillContext
 from bas.skills.registry import procedure
 from bas.skills.walking._arms import _arm_targets, swinging_arms
 from bas.skills.walking._gait import (

@@ -2,13 +2,12 @@
 
 from __future__ import annotations
 
-import difflib
 import math
 import re
 
 import numpy as np
 
-from bas.motion import SkillError
+from bas.errors import SkillError, did_you_mean
 from bas.skills.walking._obstacles import prop_rect
 
 #: Gap (m) between the walker's bounding circle and a prop or actor it walks to.
@@ -45,8 +44,7 @@ class _Target:
                 + list(world.decor.areas)
                 + [n for n in cast.actors if n != walker_name]
             )
-            near = difflib.get_close_matches(text, names, n=3, cutoff=0.5)
-            hint = f"; did you mean {', '.join(near)}?" if near else ""
+            hint = did_you_mean(text, names)
             raise SkillError(
                 f"walk target {text!r} is neither a point 'x,z' nor a prop, area or "
                 f"other actor{hint}"

@@ -10,8 +10,8 @@ from collections.abc import Callable
 import numpy as np
 
 from bas.geometry import yaw_deg_of
-from bas.motion import SkillContext
 from bas.planning import Rect
+from bas.procedural import SkillContext
 from bas.skills.walking._gait import _other, _wrap, swing_targets
 from bas.skills.walking._kinematics import _Kinematics
 from bas.skills.walking._obstacles import _actor_circle

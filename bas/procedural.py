@@ -1,0 +1,254 @@
+"""The procedural skill API of seed 4.2.6.2 (Figure 4-8): what a skill procedure calls.
+
+Skills build moves through a :class:`SkillContext`: ``start`` opens a keyframe at a frame
+relative to the invocation, ``bend``/``pivot``/``fix`` add operations to it (at most one fix per
+keyframe), ``save_callback`` sets when the process ends and, optionally, a continuation that runs
+then and may schedule more (this is how a walk chains its swings as a finite-state machine).
+
+The context needs a small part of the world, written down as the :class:`SkillHost` protocol
+(:class:`bas.simulate.World` is one): the clock, the cast and decor to read, the warnings to
+append to, the skill library to expand sub-skills with, and ``run_skill``/``end_process`` to
+start and end processes. This module imports the motion data and the cast's types, never the
+world, so skills and the world do not import each other.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from typing import TYPE_CHECKING, Any, Protocol
+
+import numpy as np
+
+from bas.errors import SkillError
+from bas.figure import AXES, axis_index
+from bas.motion import BendResult, Invocation, Move, Process, next_seq
+
+if TYPE_CHECKING:  # pragma: no cover
+    from bas.cast import Actor, Cast
+    from bas.decor import Decor
+
+__all__ = ["SkillContext", "SkillHost", "SkillExpander"]
+
+
+class SkillExpander(Protocol):
+    """What a context needs of a skill library (:class:`bas.skills.SkillLibrary` is one)."""
+
+    def expand(self, name: str, ctx: SkillContext, *args: Any, **kwargs: Any) -> None:
+        """Expand skill ``name`` into moves of ``ctx``'s actor and process."""
+
+    def __contains__(self, name: str) -> bool:
+        """Whether a skill of this name exists."""
+
+
+class SkillHost(Protocol):
+    """What a :class:`SkillContext` (and so a skill) needs of the world it runs in."""
+
+    fps: int
+    time: int
+    cast: Cast
+    decor: Decor
+    warnings: list[str]
+    library: SkillExpander
+
+    def run_skill(
+        self,
+        actor: str,
+        skill: str,
+        *args: Any,
+        process: int | None = None,
+        parent: Process | None = None,
+        at: int | None = None,
+        **kwargs: Any,
+    ) -> Invocation:
+        """Schedule ``skill`` on ``actor`` (as a sub-process of ``parent``, from frame ``at``)."""
+
+    def end_process(self, actor: Actor, proc: Process, ok: bool, reason: str = "") -> None:
+        """End a process and send its completion."""
+
+
+class SkillContext:
+    """The procedural skill API of seed 4.2.6.2: what a skill procedure calls.
+
+    Angles are degrees, times frames. ``curr_time`` is the frame the invocation (or the
+    continuation) runs at; ``start(rel)`` places the following operations at
+    ``curr_time + rel``.
+    """
+
+    def __init__(self, world: SkillHost, actor: Actor, process: Process, now: int):
+        self.world = world
+        self.actor = actor
+        self.process = process
+        self.curr_time = now
+        self._kf_start = 0
+        self._kf_has_fix = False
+        self.fps = world.fps
+
+    # -- the seed's operational procedures -------------------------------------------------
+    def start(self, rel_frame: int) -> None:
+        """Open a keyframe at ``curr_time + rel_frame`` (seed ``start(Start)``)."""
+        rel = int(rel_frame)
+        if rel < 0:
+            raise SkillError(f"start({rel_frame}): a keyframe cannot start before the skill")
+        self._kf_start = rel
+        self._kf_has_fix = False
+
+    def _limb_axis(self, limb: str, axis: str) -> tuple[int, int]:
+        fig = self.actor.figure
+        if limb not in fig.index:
+            raise SkillError(fig.unknown_limb_message(limb))
+        li = fig.index[limb]
+        try:
+            ai = axis_index(axis)
+        except ValueError as e:
+            raise SkillError(str(e)) from None
+        if not fig.has_dof[li, ai]:
+            have = fig.dof_axes(li) or "none"
+            raise SkillError(f"limb {limb!r} has no {AXES[ai]} DOF (it has: {have})")
+        return li, ai
+
+    def _schedule_bend(
+        self, kind: str, limb: str, axis: str, angle_deg: float, duration: int
+    ) -> BendResult:
+        li, ai = self._limb_axis(limb, axis)
+        duration = int(duration)
+        if duration < 0:
+            raise SkillError(f"{kind} {limb} {axis}: duration must be >= 0 frames, got {duration}")
+        target, clamped = self.actor.figure.clamp(li, ai, float(angle_deg))
+        if clamped:
+            lo, hi = self.actor.figure.limits[li, ai]
+            self.warn(
+                f"{kind} {limb} {AXES[ai]} {float(angle_deg):g} clamped to {target:g} "
+                f"(limits [{lo:g}, {hi:g}])"
+            )
+        start = self.curr_time + self._kf_start
+        self.actor.motion.schedule(
+            Move(start, next_seq(), kind, self.process.number, li, ai, target, duration)
+        )
+        self.process.last_move_end = max(self.process.last_move_end, start + duration)
+        return BendResult(limb, AXES[ai], float(angle_deg), target, clamped)
+
+    def bend(self, limb: str, axis: str, angle_deg: float, duration: int) -> BendResult:
+        """Bend one DOF to ``angle_deg`` over ``duration`` frames from the keyframe start.
+
+        A target outside the joint limits is clamped; the result and the process's warnings
+        say so.
+
+        Raises
+        ------
+        SkillError
+            Unknown limb, or a DOF the limb lacks.
+        """
+        return self._schedule_bend("bend", limb, axis, angle_deg, duration)
+
+    def pivot(self, limb: str, axis: str, angle_deg: float, duration: int) -> BendResult:
+        """Like :meth:`bend`, but ``limb`` and everything below it stay still while the rest of
+        the figure rotates about the joint (seed 4.2.3, Figure 4-4b)."""
+        return self._schedule_bend("pivot", limb, axis, angle_deg, duration)
+
+    def fix(self, limb: str | None) -> None:
+        """Fix ``limb`` at its world pose from the keyframe start on (``None`` releases it).
+
+        Raises
+        ------
+        SkillError
+            A second fix in the same keyframe (seed 4.2.6.1), or an unknown limb.
+        """
+        if self._kf_has_fix:
+            raise SkillError("at most one fix per keyframe (seed 4.2.6.1)")
+        fig = self.actor.figure
+        if limb is not None and limb not in fig.index:
+            raise SkillError(fig.unknown_limb_message(limb))
+        li = -1 if limb is None else fig.index[limb]
+        self._kf_has_fix = True
+        start = self.curr_time + self._kf_start
+        self.actor.motion.schedule(Move(start, next_seq(), "fix", self.process.number, li))
+        self.process.last_move_end = max(self.process.last_move_end, start)
+
+    def at(self, rel_frame: int, fn: Callable[[], None]) -> None:
+        """Run ``fn()`` at ``curr_time + rel_frame``, after that frame's kinematics."""
+        start = self.curr_time + int(rel_frame)
+        self.actor.motion.schedule(Move(start, next_seq(), "call", self.process.number, fn=fn))
+        self.process.last_move_end = max(self.process.last_move_end, start)
+
+    def save_callback(
+        self, rel_frame: int, then: Callable[[SkillContext], None] | None = None
+    ) -> None:
+        """Set the frame ``curr_time + rel_frame`` at which this process ends (seed
+        ``SaveCallBack``). With ``then``, the process does not end there: ``then(ctx)`` runs at
+        that frame with a fresh context and may schedule more and save a new callback; if it
+        saves none, the process ends at that frame."""
+        rel = int(rel_frame)
+        if rel < 0:
+            raise SkillError("save_callback: the end cannot lie before the invocation")
+        self.process.callback_frame = self.curr_time + rel
+        self.process.then = then
+
+    def fail(self, reason: str) -> None:
+        """End this process now with a failure callback that carries ``reason``."""
+        self.world.end_process(self.actor, self.process, ok=False, reason=reason)
+
+    def warn(self, message: str) -> None:
+        """Record a warning for the caller (returned with the invocation and in the session)."""
+        self.process.warnings.append(message)
+        self.world.warnings.append(f"{self.actor.name}: {message}")
+
+    # -- reading the actor's state --------------------------------------------------------
+    def angle(self, limb: str, axis: str) -> float:
+        """The current angle of a DOF, degrees (e.g. ``angle("body", "Y")``)."""
+        li, ai = self._limb_axis(limb, axis)
+        return float(self.actor.angles[li, ai])
+
+    def limb2world(self, limb: str) -> np.ndarray:
+        """Current world transform (4, 4) of a limb (a copy)."""
+        return self.actor.limb2world(limb).copy()
+
+    def call(
+        self,
+        skill: str,
+        *args: Any,
+        then: Callable[[SkillContext], None] | None = None,
+        **kwargs: Any,
+    ) -> int:
+        """Start ``skill`` as a sub-process of this one, from this keyframe's start.
+
+        This process waits: when the sub-skill ends well, ``then(ctx)`` runs (at that frame,
+        with a fresh context) and may schedule more; without ``then`` this process ends too.
+        When the sub-skill fails, this process fails with the same reason. A sub-skill's own
+        continuations (a walk's swings) run inside it, so any skill can be composed this way.
+        Returns the sub-process number.
+        """
+        inv = self.world.run_skill(
+            self.actor.name,
+            skill,
+            *args,
+            parent=self.process,
+            at=self.curr_time + self._kf_start,
+            **kwargs,
+        )
+        self.process.callback_frame = None
+        self.process.then = then
+        self.process.waiting = True
+        return inv.process
+
+    def run(self, skill: str, *args: Any, **kwargs: Any) -> None:
+        """Expand another skill into this process, from this keyframe's start (its own
+        save_callback does not end this process: only this one's does)."""
+        saved = (
+            self.process.callback_frame,
+            self.process.then,
+            self.curr_time,
+            self._kf_start,
+            self._kf_has_fix,
+        )
+        self.curr_time += self._kf_start
+        self._kf_start, self._kf_has_fix = 0, False
+        try:
+            self.world.library.expand(skill, self, *args, **kwargs)
+        finally:
+            (
+                self.process.callback_frame,
+                self.process.then,
+                self.curr_time,
+                self._kf_start,
+                self._kf_has_fix,
+            ) = saved
