@@ -111,11 +111,11 @@ def _tty_progress(total: int, stream=sys.stderr):
 def main(argv: list[str] | None = None) -> int:
     args = parser().parse_args(argv)
     from bas.batch import format_table, load_variants, run_batch
-    from bas.scene import SceneError
+    from bas.errors import BasError
 
     try:
         batch = load_variants(args.variants, out=args.out)
-    except SceneError as e:
+    except BasError as e:  # invalid input (a program error keeps its traceback)
         print(f"bas-batch: {e}", file=sys.stderr)
         return 2
     if args.list:

@@ -84,7 +84,8 @@ def parser() -> argparse.ArgumentParser:
 
 def main(argv: list[str] | None = None) -> int:
     args = parser().parse_args(argv)
-    from bas.scene import SceneError, json_schema, load_scene
+    from bas.errors import BasError, SceneError
+    from bas.scene import json_schema, load_scene
 
     if args.schema:
         json.dump(json_schema(), sys.stdout, indent=2)
@@ -102,7 +103,7 @@ def main(argv: list[str] | None = None) -> int:
                 f"--camera {args.camera!r}: no such camera; "
                 f"the scene has: {', '.join(scene.cameras) or 'none'}",
             )
-    except SceneError as e:
+    except BasError as e:  # invalid input (a program error keeps its traceback)
         print(f"bas-render: {e}", file=sys.stderr)
         return 2
     if args.check:
@@ -131,7 +132,7 @@ def main(argv: list[str] | None = None) -> int:
     )
     try:
         result = render_scene(scene, opts, progress=tty_progress())
-    except SceneError as e:
+    except BasError as e:  # invalid input (a program error keeps its traceback)
         print(f"bas-render: {e}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:  # the writers removed their partial output on the way out
