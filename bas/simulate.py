@@ -21,7 +21,7 @@ from __future__ import annotations
 
 from collections.abc import Callable, Iterator, Mapping
 from types import MappingProxyType
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 import numpy as np
 
@@ -30,11 +30,8 @@ from bas.decor import Decor
 from bas.errors import CastError, SkillError
 from bas.figure import Figure
 from bas.motion import Completion, Invocation, Move, Process, next_seq
-from bas.procedural import SkillContext
+from bas.procedural import SkillContext, SkillExpander
 from bas.state import ActorState, AreaState, FrameState, PropState, readonly
-
-if TYPE_CHECKING:  # pragma: no cover
-    from bas.skills import SkillLibrary
 
 __all__ = ["World", "Invocation"]
 
@@ -48,9 +45,10 @@ class World:
         Frames per second of the animation.
     figures : mapping of name -> Figure
         The figures actors can be created with; the first is the default.
-    library : SkillLibrary
+    library : bas.skills.SkillLibrary
         The skills actors can run (``SkillLibrary.default(figure)``: the shipped ones). The
         world does not pick its own: :func:`bas.defaults.default_world` builds the usual one.
+        The world itself needs only :class:`bas.procedural.SkillExpander` of it.
 
     Attributes
     ----------
@@ -58,7 +56,7 @@ class World:
         The frame the next :meth:`step` computes. Commands issued now act from this frame.
     """
 
-    def __init__(self, fps: int, figures: Mapping[str, Figure], library: SkillLibrary):
+    def __init__(self, fps: int, figures: Mapping[str, Figure], library: SkillExpander):
         if int(fps) <= 0:
             raise ValueError(f"fps must be a positive integer, got {fps}")
         if not figures:

@@ -30,6 +30,7 @@ SVG = REPO / "docs" / "architecture.svg"
 ROLES = {
     "bas.scene": "scene",
     "bas.figures": "scene",
+    "bas.defaults": "scene",
     "bas.textfile": "scene",
     "bas.render": "outputs",
     "bas.export": "outputs",
