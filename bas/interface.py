@@ -154,7 +154,8 @@ class Interface:
 
     def _run_CreateProp(self, c: cmd.CreateProp) -> Reply:
         if min(c.size) <= 0:
-            raise CommandError(f"size must be positive, got {cmd.format_number(min(c.size))}")
+            size = ",".join(cmd.format_number(v) for v in c.size)
+            raise CommandError(f"size must be positive, got {size}")
         self.world.cast.create_prop(
             c.name, c.kind, c.size, c.colour, c.position, c.height, c.facing
         )
