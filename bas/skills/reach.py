@@ -25,7 +25,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from bas.motion import SkillContext
+from bas.procedural import SkillContext
 from bas.skills.approach import (
     ALIGN_OK_DEG,
     LEAN_BEFORE_WALK_DEG,

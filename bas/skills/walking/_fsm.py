@@ -10,8 +10,9 @@ import math
 
 import numpy as np
 
-from bas.motion import SkillContext, SkillError
+from bas.errors import SkillError
 from bas.planning import segment_is_free
+from bas.procedural import SkillContext
 from bas.skills.registry import procedure
 from bas.skills.walking._choice import _SAFE_M, _SwingChooser
 from bas.skills.walking._gait import MAX_TURN_DEG, _turn_to_deg, leg_length_m, step_length_m
