@@ -358,6 +358,8 @@ def test_the_global_state_check_catches_the_walkers_old_dictionaries():
     local = "def f():\n    _INTENTS = {}\n    _INTENTS[1] = 2\n    return _INTENTS\n"
     got = global_state_changes({"pkg.walker": walker, "pkg.local": local})
     assert not any(where.startswith("pkg.local") for _, _, where in got)
+
+
 def _module_name(path: Path) -> str:
     parts = list(path.relative_to(BAS.parent).with_suffix("").parts)
     if parts[-1] == "__init__":
