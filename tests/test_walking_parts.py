@@ -51,9 +51,9 @@ def test_a_goal_inside_a_prop_is_no_path_without_a_planner_result(world):
 
 
 def test_the_walkers_table_belongs_to_each_world(human):
-    from bas.simulate import World
+    from bas.defaults import default_world
 
-    one, two = (World(fps=25, figures={"human": human}) for _ in range(2))
+    one, two = (default_world(25, {"human": human}) for _ in range(2))
     ann1, ann2 = one.create_actor("ann"), two.create_actor("ann")
     one.run_skill("ann", "walk_to", "3,0")
     frames, points = one.traffic.intent(ann1)
