@@ -6,10 +6,10 @@ keyframe), ``save_callback`` sets when the process ends and, optionally, a conti
 then and may schedule more (this is how a walk chains its swings as a finite-state machine).
 
 The context needs a small part of the world, written down as the :class:`SkillHost` protocol
-(:class:`bas.simulate.World` is one): the clock, the cast and decor to read, the warnings to
-append to, the skill library to expand sub-skills with, and ``run_skill``/``end_process`` to
-start and end processes. This module imports the motion data and the cast's types, never the
-world, so skills and the world do not import each other.
+(:class:`bas.simulate.World` is one): the clock, the cast and decor to read, the walkers' shared
+table (``traffic``), the warnings to append to, the skill library to expand sub-skills with,
+and ``run_skill``/``end_process`` to start and end processes. This module imports the motion
+data and the cast's types, never the world, so skills and the world do not import each other.
 """
 
 from __future__ import annotations
@@ -26,6 +26,7 @@ from bas.motion import BendResult, Invocation, Move, Process, next_seq
 if TYPE_CHECKING:  # pragma: no cover
     from bas.cast import Actor, Cast
     from bas.decor import Decor
+    from bas.traffic import Traffic
 
 __all__ = ["SkillContext", "SkillHost", "SkillExpander"]
 
@@ -49,6 +50,7 @@ class SkillHost(Protocol):
     decor: Decor
     warnings: list[str]
     library: SkillExpander
+    traffic: Traffic  # what the walkers publish to each other (bas.traffic)
 
     def run_skill(
         self,
