@@ -121,8 +121,10 @@ def test_grown_and_contains():
     assert not c.contains((1.75, 1.0))  # the boundary is outside
     r = Rect((0.0, 0.0), (1.0, 0.5), 0.0, "counter").grown(0.25)
     assert r.half_size == (1.25, 0.75) and r.name == "counter"
-    # Squared corners: a point near the grown corner is inside (conservative).
-    assert r.contains((1.2, 0.7))
+    # Rounded corners (the Minkowski sum): 0.283 m from the corner (1.0, 0.5) is outside,
+    # 0.212 m is inside.
+    assert r.corner_radius == 0.25
+    assert not r.contains((1.2, 0.7)) and r.contains((1.15, 0.65))
 
 
 def test_obstacle_validation():

@@ -25,7 +25,14 @@ Conventions
 """
 
 from bas.planning._obstacles import CIRCLE_PUSH, RECT_PUSH_M, TOLERANCE_M, Circle, Obstacle, Rect
-from bas.planning._plan import DEFAULT_MAX_DEPTH, DEFAULT_MAX_EXPANSIONS, PlanResult, plan_path
+from bas.planning._plan import (
+    ACCEPT_RATIO,
+    DEFAULT_MAX_DEPTH,
+    DEFAULT_MAX_EXPANSIONS,
+    Failure,
+    PlanResult,
+    plan_path,
+)
 from bas.planning._segments import first_blocking, path_length, segment_is_free, segments_are_free
 
 __all__ = [
@@ -33,6 +40,8 @@ __all__ = [
     "Rect",
     "Obstacle",
     "PlanResult",
+    "Failure",
+    "ACCEPT_RATIO",
     "plan_path",
     "segment_is_free",
     "segments_are_free",

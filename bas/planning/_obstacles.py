@@ -91,6 +91,7 @@ class Rect:
     half_size: tuple[float, float]
     angle_deg: float = 0.0
     name: str = ""
+    corner_radius: float = 0.0
 
     def __post_init__(self):
         object.__setattr__(self, "center", _point(self.center, "Rect.center"))
@@ -102,17 +103,22 @@ class Rect:
         if not math.isfinite(a):
             raise ValueError(f"Rect.angle_deg must be finite, got {self.angle_deg!r}")
         object.__setattr__(self, "angle_deg", a)
+        r = float(self.corner_radius)
+        if not (math.isfinite(r) and 0.0 <= r <= min(hx, hz)):
+            raise ValueError(
+                f"Rect.corner_radius must be in [0, {min(hx, hz):.6g}] m (the smaller half"
+                f" size), got {self.corner_radius!r}"
+            )
+        object.__setattr__(self, "corner_radius", r)
 
     def grown(self, margin: float) -> Rect:
-        """This rectangle with both half sizes grown by ``margin`` metres (>= 0).
-
-        The corners stay square, so the grown rectangle contains the true Minkowski sum (which
-        has rounded corners): conservative, the walker keeps a little more than ``margin`` off
-        the corners.
-        """
+        """The Minkowski sum of this rectangle and a disc of radius ``margin`` metres (>= 0):
+        both half sizes and the corner radius grow by ``margin``, so the corners are quarter
+        circles (straight sides plus arcs), the true clearance region of a walker of that
+        radius."""
         m = _margin(margin)
         hx, hz = self.half_size
-        return Rect(self.center, (hx + m, hz + m), self.angle_deg, self.name)
+        return Rect(self.center, (hx + m, hz + m), self.angle_deg, self.name, self.corner_radius + m)
 
     def to_local(self, p) -> tuple[float, float]:
         """World ``(x, z)`` to the rectangle's local frame (metres, origin at the centre)."""
@@ -133,10 +139,14 @@ class Rect:
         return tuple(self.to_world(q) for q in ((hx, hz), (-hx, hz), (-hx, -hz), (hx, -hz)))
 
     def contains(self, p) -> bool:
-        """Whether the point ``p`` (x, z) lies more than ``TOLERANCE_M`` inside."""
+        """Whether the point ``p`` (x, z) lies more than ``TOLERANCE_M`` inside (the rounded
+        corners included)."""
         u, w = self.to_local(p)
         hx, hz = self.half_size
-        return abs(u) < hx - TOLERANCE_M and abs(w) < hz - TOLERANCE_M
+        r = self.corner_radius
+        qu, qw = abs(u) - (hx - r), abs(w) - (hz - r)
+        sd = math.hypot(max(qu, 0.0), max(qw, 0.0)) + min(max(qu, qw), 0.0) - r
+        return sd < -TOLERANCE_M
 
     def intersects_segment(self, a, b) -> bool:
         """Whether the segment ``a``-``b`` passes through the interior (touching is free)."""

@@ -1,10 +1,13 @@
-"""The planner's entry point, :func:`plan_path` (seed 4.4.1), and its answer,
-:class:`PlanResult`."""
+"""The planner's entry point, :func:`plan_path`: the seed's segment subdivision (4.4.1) first,
+the exact tangent-graph method (:mod:`bas.planning._exact`) when the first try gives up or may
+be far from the shortest, and its typed answer, :class:`PlanResult`."""
 
 from __future__ import annotations
 
+import math
 from collections.abc import Iterable
 from dataclasses import dataclass
+from enum import StrEnum
 
 import numpy as np
 
@@ -15,16 +18,46 @@ from bas.planning._obstacles import (
     _margin,
     _point,
 )
+from bas.planning._exact import polyline, room_for
 from bas.planning._scene import _Scene
 from bas.planning._search import _depth_schedule, _Search, _shortcut
 
+
 DEFAULT_MAX_DEPTH = 32
-DEFAULT_MAX_EXPANSIONS = 2000
+#: The subdivision's budget of segment tests as the first try (the exact method answers when
+#: it runs out); see docs/planning.md, "When the exact method answers".
+DEFAULT_MAX_EXPANSIONS = 400
+#: The subdivision's path is kept when it is at most this many times the straight distance
+#: from start to goal, a lower bound of the shortest path: then it is within this ratio of the
+#: optimum. Otherwise the exact method answers.
+ACCEPT_RATIO = 1.03
+_ESCAPE_M = 1e-7  # how far outside an obstacle (or inside the floor) a start is moved out to
+_MAX_ESCAPES = 8
+_NAMES_SHOWN = 6
+
+
+class Failure(StrEnum):
+    """Why :func:`plan_path` found no path (a ``str``: compares equal to its value)."""
+
+    NONE = ""
+    #: The goal lies inside a grown obstacle (``blockers`` names them).
+    GOAL_INSIDE = "goal_inside"
+    #: The goal lies off the floor (``bounds``).
+    GOAL_OFF_FLOOR = "goal_off_floor"
+    #: The start is inside grown obstacles and no straight way out of them was found.
+    START_INSIDE = "start_inside"
+    #: Proved: no path exists; ``blockers`` names the obstacles round the enclosed end.
+    NO_PATH = "no_path"
+    #: The subdivision gave up within its budget and the exact method was not asked for.
+    BUDGET = "budget"
+    #: The exact path was found but its polyline round an arc could not be kept clear of an
+    #: obstacle within the arc tolerance (never seen in the tests and the bench).
+    UNRESOLVED = "unresolved"
 
 
 @dataclass(frozen=True)
 class PlanResult:
-    """What :func:`plan_path` found.
+    """What :func:`plan_path` found: a path, or the kind of failure with a reason.
 
     Attributes
     ----------
@@ -35,10 +68,18 @@ class PlanResult:
     reason : str
         ``""`` when ``ok``; otherwise one sentence naming the cause.
     blocking : str
-        The obstacle at fault (its name, or ``"obstacles[i]"`` when it has none); ``""`` when
-        ``ok`` or unknown.
+        The first obstacle at fault (its name, or ``"obstacles[i]"`` when it has none); ``""``
+        when ``ok`` or unknown.
     expansions : int
-        Segments tested by the subdivision (a measure of the work done).
+        Segments tested by the subdivision (a measure of its work).
+    failure : Failure
+        ``Failure.NONE`` when ``ok``.
+    blockers : tuple of str
+        Every obstacle at fault: those round the enclosed end for ``NO_PATH``, those holding
+        the goal for ``GOAL_INSIDE``.
+    method : str
+        Which method answered: ``"straight"``, ``"subdivision"`` or ``"visibility"`` (the exact
+        tangent graph); ``""`` for a failure found before planning.
     """
 
     ok: bool
@@ -46,6 +87,9 @@ class PlanResult:
     reason: str = ""
     blocking: str = ""
     expansions: int = 0
+    failure: Failure = Failure.NONE
+    blockers: tuple[str, ...] = ()
+    method: str = ""
 
 
 def plan_path(
@@ -57,40 +101,49 @@ def plan_path(
     shortcut: bool = True,
     *,
     max_expansions: int = DEFAULT_MAX_EXPANSIONS,
+    bounds=None,
+    exact: bool = True,
 ) -> PlanResult:
-    """Plan a collision-free polyline on the floor from ``start`` to ``goal`` (seed 4.4.1).
+    """Plan a collision-free polyline on the floor from ``start`` to ``goal``.
 
-    The seed's segment subdivision: if the straight segment is blocked, pick a waypoint M
-    beside the first obstacle it crosses (Figure 4-24 for a circle, 4-25 for a rectangle) and
-    solve start-M and M-goal the same way; then (``shortcut``) drop the waypoints that a
-    straight free segment can skip.
+    First the seed's segment subdivision (4.4.1): if the straight segment is blocked, pick a
+    waypoint M beside the first obstacle it crosses (Figure 4-24 for a circle, 4-25 for a
+    rectangle) and solve start-M and M-goal the same way; then (``shortcut``) drop the
+    waypoints that a straight free segment can skip. Its path is kept when it is no longer
+    than ``ACCEPT_RATIO`` times the straight distance (so within that of the optimum) and stays
+    on the floor. Otherwise (``exact``) the shortest path on the tangent graph of the grown
+    obstacles answers, or the proof that there is none.
 
     Parameters
     ----------
     start, goal : (x, z) float, metres
         On the floor (the x-z plane).
     obstacles : iterable of Circle or Rect
-        The bounding areas, not yet grown.
+        The bounding areas, not yet grown (a Rect grows with rounded corners).
     clearance : float, metres, >= 0
         The walker's radius: every obstacle is grown by it before planning.
     max_depth : int
-        Deepest recursion of the subdivision. The search is run with rising depth limits
-        (4, 6, 8, 11, ...) up to this one and stops at the first that finds a path.
+        Deepest recursion of the subdivision (iterative deepening 4, 6, 8, 11, ... up to it).
     shortcut : bool
-        Run the greedy shortcut pass over the waypoints.
+        Run the greedy shortcut pass over the subdivision's waypoints.
     max_expansions : int
-        Most segments tested in all; the search gives up (``ok=False``) past it.
+        Most segments the subdivision tests before it gives up.
+    bounds : (x_min, z_min, x_max, z_max) float, metres, or None
+        Where the path may go (the floor, shrunk by the walker's radius if its body must stay
+        on it); ``None`` for an unbounded floor.
+    exact : bool
+        Let the exact method answer (``False``: the subdivision alone, as in the seed).
 
     Returns
     -------
     PlanResult
         ``ok`` with ``waypoints`` ending in ``goal`` (exactly ``(goal,)`` when the straight line
-        is free), or ``ok=False`` with a ``reason`` and the ``blocking`` obstacle.
+        is free), or ``ok=False`` with the ``failure`` kind, a ``reason`` and the ``blockers``.
 
     Raises
     ------
     ValueError
-        A point that is not a finite (x, z) pair, a negative clearance or limit.
+        A point that is not a finite (x, z) pair, a negative clearance or limit, bad bounds.
     TypeError
         An obstacle that is neither a Circle nor a Rect.
 
@@ -98,8 +151,9 @@ def plan_path(
     -----
     A start inside a grown obstacle (an actor standing close to a table) may leave it: the
     segments from the start are blocked by such an obstacle only where they would go deeper
-    into it. A goal inside one is a failure. No waypoint lies inside any grown obstacle.
-    Obstacles are static: re-plan when an actor moves.
+    into it. A goal inside one is a failure. No waypoint lies inside any grown obstacle. The
+    static obstacles are indexed once per room for the exact method (cached on the grown
+    obstacles and the bounds). Re-plan when something moves.
 
     Examples
     --------
@@ -107,7 +161,7 @@ def plan_path(
     >>> res.ok, res.waypoints[-1]
     (True, (3.0, 0.0))
     >>> plan_path((0.0, 0.0), (1.0, 0.0), [Circle((1.0, 0.0), 0.5, "table")]).reason
-    "goal (1.000, 0.000) is inside obstacle 'table' (grown by the clearance of 0.000 m)"
+    "goal (1.000, 0.000) is inside obstacle 'table' (grown by 0.00 m)"
     """
     start = _point(start, "start")
     goal = _point(goal, "goal")
@@ -115,27 +169,38 @@ def plan_path(
         raise ValueError(
             f"max_depth must be >= 0 and max_expansions >= 1, got {max_depth!r}, {max_expansions!r}"
         )
+    bounds = _bounds(bounds)
     clearance = _margin(clearance, "clearance")
     grown = tuple(ob.grown(clearance) for ob in obstacles) if clearance else tuple(obstacles)
     scene = _Scene(grown)
 
-    inside_goal = scene.containing(goal)
-    if inside_goal:
-        j = inside_goal[0]
+    if bounds is not None and not _on_floor(goal, bounds):
+        x0, z0, x1, z1 = bounds
         return PlanResult(
             False,
             (),
-            f"goal {_fmt(goal)} is inside obstacle {scene.label(j)!r}"
-            f" (grown by the clearance of {float(clearance):.3f} m)",
-            scene.label(j),
+            f"goal {_fmt(goal)} is off the floor (x {x0:.3f} to {x1:.3f}, z {z0:.3f} to"
+            f" {z1:.3f})",
+            failure=Failure.GOAL_OFF_FLOOR,
+        )
+    inside_goal = scene.containing(goal)
+    if inside_goal:
+        names = tuple(scene.label(j) for j in inside_goal)
+        return PlanResult(
+            False,
+            (),
+            f"goal {_fmt(goal)} is inside obstacle {names[0]!r} (grown by {clearance:.2f} m)",
+            names[0],
+            failure=Failure.GOAL_INSIDE,
+            blockers=names,
         )
     mask = np.zeros(scene.n, dtype=bool)
     inside_start = scene.containing(start)
     mask[inside_start] = True
     scene.set_exempt(mask)
 
-    # Iterative deepening: the first path found is one of the shallowest (fewest nested
-    # detours), and a cluttered corner cannot swallow the whole budget at the deepest level.
+    # 1. The seed's subdivision, with iterative deepening: the first path found is one of the
+    # shallowest, and a cluttered corner cannot swallow the whole budget at the deepest level.
     search = _Search(scene, 0, int(max_expansions))
     pts = None
     for depth in _depth_schedule(int(max_depth)):
@@ -144,11 +209,173 @@ def plan_path(
         pts = search.find(start, goal, True, 0, ())
         if pts is not None or search.exhausted or not search.depth_hit:
             break
-    if pts is None:
+    sub = None
+    if pts is not None:
+        if shortcut and len(pts) > 1:
+            pts = _shortcut(scene, start, pts)
+        if bounds is None or all(_on_floor(p, bounds) for p in pts):
+            sub = tuple(pts)
+    straight = math.hypot(goal[0] - start[0], goal[1] - start[1])
+    if sub is not None:
+        method = "straight" if len(sub) == 1 else "subdivision"
+        if not exact or _length(start, sub) <= ACCEPT_RATIO * straight + 1e-12:
+            return PlanResult(True, sub, "", "", search.expansions, method=method)
+    if not exact:
         return _failure(search, scene, start, inside_start)
-    if shortcut and len(pts) > 1:
-        pts = _shortcut(scene, start, pts)
-    return PlanResult(True, tuple(pts), "", "", search.expansions)
+
+    # 2. The exact method: the tangent graph of the grown obstacles (indexed once per room).
+    return _exact(start, goal, grown, scene, bounds, clearance, sub, search.expansions)
+
+
+def _exact(start, goal, grown, scene, bounds, clearance, sub, expansions) -> PlanResult:
+    room = room_for(grown, bounds)
+    escape = _escape(start, grown, scene, bounds)
+    if escape is None:
+        names = tuple(scene.label(j) for j in scene.containing(start))
+        return PlanResult(
+            False,
+            (),
+            f"the start {_fmt(start)} is inside obstacle{'s' if len(names) > 1 else ''} "
+            + ", ".join(repr(n) for n in names)
+            + " and no straight way out of them was found",
+            names[0] if names else "",
+            expansions,
+            Failure.START_INSIDE,
+            names,
+            "visibility",
+        )
+    prefix, s_free = escape
+    pieces, enclosed = room.plan(s_free, goal)
+    if pieces is None:
+        return _no_path(room, scene, start, goal, enclosed, expansions)
+    overshoot = None
+    for _ in range(4):
+        overshoot = 2e-4 if overshoot is None else overshoot * 0.1
+        wps = tuple(prefix) + tuple(polyline(room, pieces, overshoot))
+        wps = wps[:-1] + ((float(goal[0]), float(goal[1])),)
+        if _clear(scene, bounds, start, wps):
+            break
+    else:
+        if sub is not None:
+            return PlanResult(True, sub, "", "", expansions, method="subdivision")
+        return PlanResult(
+            False,
+            (),
+            "the exact path could not be kept clear of the obstacles round its arcs",
+            failure=Failure.UNRESOLVED,
+            method="visibility",
+        )
+    if sub is not None and _length(start, sub) <= _length(start, wps):
+        return PlanResult(True, sub, "", "", expansions, method="subdivision")
+    return PlanResult(True, wps, "", "", expansions, method="visibility")
+
+
+def _no_path(room, scene, start, goal, enclosed, expansions) -> PlanResult:
+    from_start, from_goal = enclosed
+    if len(from_goal) <= len(from_start):
+        who, p, js = "goal", goal, sorted(from_goal)
+    else:
+        who, p, js = "start", start, sorted(from_start)
+    names = tuple(scene.label(j) for j in js)
+    shown = ", ".join(repr(n) for n in names[:_NAMES_SHOWN])
+    if len(names) > _NAMES_SHOWN:
+        shown += f" and {len(names) - _NAMES_SHOWN} more"
+    edge = room.bounds is not None and (
+        not js or any(room.touches_edge(j) for j in js)
+    )
+    if not names:
+        what = "the edge of the floor"
+    else:
+        what = shown + (" and the edge of the floor" if edge else "")
+    return PlanResult(
+        False,
+        (),
+        f"no path exists: the {who} {_fmt(p)} is enclosed by {what}",
+        names[0] if names else "",
+        expansions,
+        Failure.NO_PATH,
+        names,
+        "visibility",
+    )
+
+
+def _bounds(bounds):
+    if bounds is None:
+        return None
+    try:
+        x0, z0, x1, z1 = (float(v) for v in bounds)
+    except (TypeError, ValueError) as exc:
+        raise ValueError(f"bounds must be (x_min, z_min, x_max, z_max), got {bounds!r}") from exc
+    if not all(math.isfinite(v) for v in (x0, z0, x1, z1)) or x0 > x1 or z0 > z1:
+        raise ValueError(f"bounds must be finite with x_min <= x_max, z_min <= z_max: {bounds!r}")
+    return (x0, z0, x1, z1)
+
+
+def _on_floor(p, bounds, tol: float = 1e-9) -> bool:
+    x0, z0, x1, z1 = bounds
+    return x0 - tol <= p[0] <= x1 + tol and z0 - tol <= p[1] <= z1 + tol
+
+
+def _length(start, pts) -> float:
+    out, (x, z) = 0.0, start
+    for px, pz in pts:
+        out += math.hypot(px - x, pz - z)
+        x, z = px, pz
+    return out
+
+
+def _clear(scene: _Scene, bounds, start, wps) -> bool:
+    """Whether the polyline keeps out of every grown obstacle (the first segment may leave
+    one that holds the start) and on the floor."""
+    if bounds is not None and not all(_on_floor(p, bounds) for p in wps):
+        return False
+    chain = np.asarray((start,) + tuple(wps), dtype=float)
+    n = chain.shape[0] - 1
+    first = np.zeros(n, dtype=bool)
+    first[0] = True
+    return bool(scene.free_many(chain[:-1], chain[1:], from_start=first).all())
+
+
+def _escape(start, grown, scene: _Scene, bounds):
+    """A start inside grown obstacles or off the floor moved straight out (along the signed
+    distance's gradient, or onto the floor): ``(waypoints to the free point, the point)``, or
+    ``None`` when it stays caught after ``_MAX_ESCAPES`` moves."""
+    p, out = start, []
+    for _ in range(_MAX_ESCAPES + 1):
+        if bounds is not None and not _on_floor(p, bounds, 0.0):
+            x0, z0, x1, z1 = bounds
+            p = (min(max(p[0], x0), x1), min(max(p[1], z0), z1))
+            out.append(p)
+            continue
+        inside = scene.containing(p)
+        if not inside:
+            return out, p
+        p = _push_out(grown[inside[0]], p)
+        out.append(p)
+    return None
+
+
+def _push_out(ob, p):
+    if isinstance(ob, Circle):
+        dx, dz = p[0] - ob.center[0], p[1] - ob.center[1]
+        n = math.hypot(dx, dz)
+        ux, uz = (dx / n, dz / n) if n > 0.0 else (1.0, 0.0)
+        s = ob.radius + _ESCAPE_M
+        return (ob.center[0] + s * ux, ob.center[1] + s * uz)
+    u, w = ob.to_local(p)
+    hx, hz = ob.half_size
+    r = ob.corner_radius
+    cu, cw = hx - r, hz - r
+    nu, nw = min(max(u, -cu), cu), min(max(w, -cw), cw)
+    if r > 0.0 and (abs(u) > cu or abs(w) > cw):
+        du, dw = u - nu, w - nw
+        n = math.hypot(du, dw)
+        q = (nu + du / n * (r + _ESCAPE_M), nw + dw / n * (r + _ESCAPE_M))
+    elif hx - abs(u) < hz - abs(w):
+        q = (math.copysign(hx + _ESCAPE_M, u), w)
+    else:
+        q = (u, math.copysign(hz + _ESCAPE_M, w))
+    return ob.to_world(q)
 
 
 def _failure(search: _Search, scene: _Scene, start, inside_start) -> PlanResult:
@@ -170,4 +397,7 @@ def _failure(search: _Search, scene: _Scene, start, inside_start) -> PlanResult:
             name = scene.label(inside_start[0])
     elif j >= 0 and search.no_waypoint < 0:
         why += f"; the way is first blocked by obstacle {name!r}"
-    return PlanResult(False, (), why, name, search.expansions)
+    why += " (the subdivision alone: exact=False)"
+    return PlanResult(
+        False, (), why, name, search.expansions, Failure.BUDGET, (name,) if name else ()
+    )

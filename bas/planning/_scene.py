@@ -55,6 +55,10 @@ class _Scene:
             )
             for i in rect
         }
+        # Rounded corners (a grown rectangle is a Minkowski sum): the corner radius of each.
+        self.rround = np.array([self.obstacles[i].corner_radius for i in rect], dtype=float)
+        self.any_round = bool((self.rround > 0.0).any())
+        self.corner_r = {i: self.obstacles[i].corner_radius for i in rect}
         self.bounds = list(zip(self.bcx.tolist(), self.bcz.tolist(), self.br2.tolist()))
         self.set_exempt(np.zeros(self.n, dtype=bool))
 
@@ -89,6 +93,9 @@ class _Scene:
             if self.is_rect[j]:
                 lu, lw, _, _, hu, hw = self._rect_local(j, px, pz, 0.0, 0.0)
                 if not (abs(lu) < hu and abs(lw) < hw):
+                    continue
+                r = self.corner_r[j]
+                if r > 0.0 and not self.obstacles[j].contains((px, pz)):
                     continue
             out.append(j)
         return out
@@ -156,6 +163,8 @@ class _Scene:
                 leave = np.minimum(np.minimum(hi_u, hi_w), 1.0)
                 tr = np.where(enter < leave, enter, np.inf)
                 inside = in_u & in_w
+                if self.any_round:
+                    tr, inside = _rounded_entries(lu, lw, du, dw, self.rh, self.rround, tr, inside)
                 ex = inside & self._rect_exempt & fs[:, None]
                 if ex.any():
                     # Directional derivative of the signed distance max(|u|-hu, |w|-hw) at a,
@@ -278,6 +287,11 @@ class _Scene:
         (lo_u, hi_u), (lo_w, hi_w) = slab_u, slab_w
         enter = max(lo_u, lo_w, 0.0)
         if enter < min(hi_u, hi_w, 1.0):
+            r = self.corner_r[j]
+            if r > 0.0:
+                enter = _rounded_entry(lu, lw, du, dw, hu + TOLERANCE_M, hw + TOLERANCE_M, r)
+                if not math.isfinite(enter):
+                    return math.inf, 0
             return enter, (1 if lo_w > lo_u else 0)
         return math.inf, 0
 
@@ -292,6 +306,16 @@ class _Scene:
         lu, lw, du, dw, hu, hw = self._rect_local(j, ax, az, dx, dz)
         if not (abs(lu) < hu and abs(lw) < hw):
             return self._rect_entry(j, ax, az, dx, dz)
+        r = self.corner_r[j]
+        if r > 0.0:
+            # In the rounded band outside the core box, the signed distance grows along the
+            # direction from the nearest core point.
+            gu, gw = max(abs(lu) - (hu - r), 0.0), max(abs(lw) - (hw - r), 0.0)
+            if gu > 0.0 or gw > 0.0:
+                if not self.obstacles[j].contains((ax, az)):
+                    return self._rect_entry(j, ax, az, dx, dz)
+                g = (math.copysign(gu, lu) * du + math.copysign(gw, lw) * dw) / math.hypot(gu, gw)
+                return (0.0 if g < -TOLERANCE_M * dlen else math.inf), int(gw > gu)
         qu, qw = abs(lu) - hu, abs(lw) - hw
         qmax = max(qu, qw)
         act = 1e-12 * (1.0 + abs(qmax))
@@ -329,3 +353,75 @@ def _slab_scalar(l: float, d: float, h: float) -> tuple[float, float] | None:
         return None if abs(l) >= h else (-math.inf, math.inf)
     t1, t2 = (-h - l) / d, (h - l) / d
     return (t1, t2) if t1 < t2 else (t2, t1)
+
+
+def _circle_entry(px, pz, dx, dz, r2):
+    """Entry parameter in [0, 1] of p + t d into the open disc of squared radius r2 at the
+    origin, inf when it misses (scalar)."""
+    dd = dx * dx + dz * dz
+    bq = px * dx + pz * dz
+    cq = px * px + pz * pz - r2
+    if dd == 0.0:
+        return 0.0 if cq < 0.0 else math.inf
+    disc = bq * bq - dd * cq
+    if disc <= 0.0:
+        return math.inf
+    sq = math.sqrt(disc)
+    t1, t2 = (-bq - sq) / dd, (-bq + sq) / dd
+    if t1 < 1.0 and t2 > 0.0:
+        return max(t1, 0.0)
+    return math.inf
+
+
+def _rounded_entry(lu, lw, du, dw, hx, hz, r) -> float:
+    """Entry parameter of the local segment l + t d into the interior of a rectangle of half
+    sizes (hx, hz) with corners rounded to radius r: the first entry into the union of its two
+    core boxes and four corner discs (each shrunk by ``TOLERANCE_M``)."""
+    best = math.inf
+    for bu, bw in ((hx - TOLERANCE_M, hz - r), (hx - r, hz - TOLERANCE_M)):
+        su, sw = _slab_scalar(lu, du, bu), _slab_scalar(lw, dw, bw)
+        if bu <= 0.0 or bw <= 0.0 or su is None or sw is None:
+            continue
+        enter = max(su[0], sw[0], 0.0)
+        if enter < min(su[1], sw[1], 1.0):
+            best = min(best, enter)
+    ru = max(r - TOLERANCE_M, 0.0) ** 2
+    for cu in (hx - r, r - hx):
+        for cw in (hz - r, r - hz):
+            best = min(best, _circle_entry(lu - cu, lw - cw, du, dw, ru))
+    return best
+
+
+def _rounded_entries(lu, lw, du, dw, half, rad, tr, inside):
+    """:func:`_rounded_entry` for (M, Nr) arrays: ``tr`` (the square-box entries) refined
+    where the rectangle's corner radius is > 0; returns it and the rounded ``inside``."""
+    rnd = rad > 0.0
+    hx, hz = half[:, 0], half[:, 1]
+    best = np.full(tr.shape, np.inf)
+    for bu, bw in ((hx - TOLERANCE_M, hz - rad), (hx - rad, hz - TOLERANCE_M)):
+        ok = (bu > 0.0) & (bw > 0.0)
+        lo_u, hi_u = _slab(lu, du, bu, np.abs(lu) < bu)
+        lo_w, hi_w = _slab(lw, dw, bw, np.abs(lw) < bw)
+        enter = np.maximum(np.maximum(lo_u, lo_w), 0.0)
+        leave = np.minimum(np.minimum(hi_u, hi_w), 1.0)
+        best = np.where(ok & (enter < leave), np.minimum(best, enter), best)
+    r2 = np.maximum(rad - TOLERANCE_M, 0.0) ** 2
+    dd = du * du + dw * dw
+    for su in (1.0, -1.0):
+        for sw in (1.0, -1.0):
+            px = lu - su * (hx - rad)
+            pz = lw - sw * (hz - rad)
+            bq = px * du + pz * dw
+            cq = px * px + pz * pz - r2
+            disc = bq * bq - dd * cq
+            sq = np.sqrt(np.maximum(disc, 0.0))
+            t1 = (-bq - sq) / dd
+            t2 = (-bq + sq) / dd
+            hit = (disc > 0.0) & (t1 < 1.0) & (t2 > 0.0) & (dd > 0.0)
+            best = np.where(hit, np.minimum(best, np.maximum(t1, 0.0)), best)
+            best = np.where((cq < 0.0) & (dd == 0.0), 0.0, best)
+    qu, qw = np.abs(lu) - (hx - rad), np.abs(lw) - (hz - rad)
+    in_round = (np.hypot(np.maximum(qu, 0.0), np.maximum(qw, 0.0)) + np.minimum(
+        np.maximum(qu, qw), 0.0
+    ) - rad) < -TOLERANCE_M
+    return np.where(rnd, best, tr), np.where(rnd, inside & in_round, inside)
