@@ -34,6 +34,7 @@ PROP_SHAPES = {
     "counter": "rect",
     "door": "rect",
     "box": "rect",
+    "wall": "rect",
 }
 
 

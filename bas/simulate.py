@@ -83,6 +83,9 @@ class World:
         self.library = library
         self.decor = Decor()
         self.cast = Cast()
+        #: The floor rectangle ``(x_min, z_min, x_max, z_max)``, metres, that bounds every
+        #: planned walk (the walker's body stays on it); ``None``: an unbounded floor.
+        self.floor: tuple[float, float, float, float] | None = None
         self.time = 0
         self.camera = ""
         self.warnings: list[str] = []

@@ -1,199 +1,301 @@
-"""Benchmarks of the segment-subdivision planner (bas.planning, seed 4.4.1).
+"""The path planner (bas.planning) against an independent exact optimum, in seeded rooms.
 
-``run()`` returns ``(name, value, unit)`` rows:
+Suites (walker clearance 0.35 m, the floor rectangle bounding every plan):
 
-* ``plan_us_per_query_20_obstacles``: mean wall time of one :func:`bas.planning.plan_path` call
-  in seeded 8 m x 8 m rooms of 17 circles and 3 rectangles, walker clearance 0.25 m
-  (successful and failed queries alike).
-* ``plan_length_ratio_median``: over 200 seeded rooms, the median of the planner's path length
-  over the shortest path of the visibility graph of the same grown obstacles (each grown circle
-  replaced by its circumscribed 32-gon, slightly larger than the circle); only rooms where
-  both find a path count. Goal: <= 1.10.
+* ``random_N`` for N = 5, 10, 20, 40: N obstacles, half circles (diameter 0.2-1.5 m), half
+  rotated rectangles (sides 0.2-1.5 m), on a square floor of about 3.6 m^2 per obstacle;
+  start and goal free points at least half the floor's side apart (in a room where no path
+  exists, too);
+* ``restaurant``: 4 x 4 tables with 4 chairs each, jittered;
+* ``wall_gaps``: a wall across the room with one or two doorways, some as narrow as 5 mm once
+  the walls are grown;
+* ``u_trap``: the start inside a U of walls whose opening faces away from the goal;
+* ``enclosure_open`` / ``enclosure_shut``: four walls round the goal (or the start) with one
+  doorway (0.5 mm to 0.6 m once grown), or none.
 
-``python -m bench.plan_bench`` prints one ``NAME VALUE UNIT`` line per row.
+The reference is :class:`bench.plan_reference.Reference` (shapely + networkx, nothing of
+bas.planning). Figures printed (``NAME VALUE UNIT``):
+
+* ``plan_found_rate_N`` (N = 20, 40): paths found / queries where the reference has one;
+* ``plan_length_ratio_p95_N``, ``plan_length_ratio_max_N``: planner length / optimum;
+* ``plan_ms_p99_N``: the 99th percentile of one query's wall time, the room already indexed
+  (every query but each room's first); ``plan_first_ms_p99_N``: each room's first query,
+  which builds the room's index;
+* ``plan_no_path_proved_rate``: over every suite, queries where the reference has no path that
+  the planner answers ``Failure.NO_PATH``;
+* ``plan_found_rate_structured``, ``plan_length_ratio_max_structured``: the structured suites;
+* ``plan_collisions``: returned paths that leave the reference's free region (by > 1 um);
+* ``plan_length_ratio_median``: all suites.
+
+Goals: found rate 1.0, p95 <= 1.05, max <= 1.15, no-path proved 1.0, p99 <= 20 ms,
+collisions 0. ``python -m bench.plan_bench`` prints the rows; ``-v`` prints every suite.
 """
 
 from __future__ import annotations
 
 import math
+import sys
 import time
 
-import networkx as nx
 import numpy as np
 
-from bas.planning import Circle, Rect, path_length, plan_path
+from bas.planning import Circle, Failure, Rect, path_length, plan_path
+from bench.plan_reference import Reference
 
-SEED = 20240501
-ROOM_M = 8.0
-CLEARANCE_M = 0.25
-POLY_SIDES = 32
-_TOL = 1e-9
-
-
-# -- rooms --------------------------------------------------------------------------------
+SEED = 20261217
+CLEARANCE_M = 0.35
+WALL_HALF_M = 0.05  # a wall 10 cm thick
+RANDOM_SUITES = {5: (12, 5), 10: (12, 5), 20: (16, 5), 40: (16, 5)}  # N: (rooms, queries)
+STRUCTURED_ROOMS = 6
 
 
-def _obstacles(rng, n_circles: int, n_rects: int):
+# -- rooms ----------------------------------------------------------------------------------
+
+
+def _random_room(rng, n: int):
+    side = max(5.0, math.sqrt(3.6 * n))
     obs = []
-    for i in range(n_circles):
-        c = rng.uniform(0.5, ROOM_M - 0.5, 2)
-        obs.append(Circle((c[0], c[1]), rng.uniform(0.15, 0.45), f"c{i}"))
-    for i in range(n_rects):
-        c = rng.uniform(1.0, ROOM_M - 1.0, 2)
-        half = (rng.uniform(0.3, 1.2), rng.uniform(0.2, 0.5))
-        obs.append(Rect((c[0], c[1]), half, rng.uniform(0.0, 180.0), f"r{i}"))
-    return obs
+    for i in range(n):
+        c = tuple(rng.uniform(0.0, side, 2))
+        if i % 2 == 0:
+            obs.append(Circle(c, rng.uniform(0.1, 0.75), f"c{i}"))
+        else:
+            half = tuple(rng.uniform(0.1, 0.75, 2))
+            obs.append(Rect(c, half, rng.uniform(0.0, 180.0), f"r{i}"))
+    return obs, (0.0, 0.0, side, side)
 
 
-def _free_point(rng, polys, min_from=None, min_dist=0.0, tries=200):
-    for _ in range(tries):
-        p = rng.uniform(0.0, ROOM_M, 2)
-        if min_from is not None and np.hypot(*(p - min_from)) < min_dist:
-            continue
-        if not _inside_any(p, polys):
-            return p
-    return None
-
-
-def _room(rng, n_circles: int, n_rects: int):
-    """Obstacles, their grown polygons, and a start and goal outside both."""
-    while True:
-        obs = _obstacles(rng, n_circles, n_rects)
-        polys = [_polygon(ob.grown(CLEARANCE_M)) for ob in obs]
-        s = _free_point(rng, polys)
-        if s is None:
-            continue
-        g = _free_point(rng, polys, s, 3.0)
-        if g is None:
-            continue
-        return obs, polys, (float(s[0]), float(s[1])), (float(g[0]), float(g[1]))
-
-
-# -- the reference: visibility graph over convex polygons -----------------------------------
-
-
-def _polygon(ob) -> np.ndarray:
-    """(K, 2) counter-clockwise vertices: a rectangle's corners, or the circumscribed 32-gon."""
-    if isinstance(ob, Rect):
-        return np.array(ob.corners()[::-1] if _area(np.array(ob.corners())) < 0 else ob.corners())
-    k = np.arange(POLY_SIDES)
-    ang = (k + 0.5) * 2.0 * math.pi / POLY_SIDES
-    big = ob.radius / math.cos(math.pi / POLY_SIDES)
-    return np.asarray(ob.center) + big * np.stack([np.cos(ang), np.sin(ang)], axis=1)
-
-
-def _area(v: np.ndarray) -> float:
-    x, y = v[:, 0], v[:, 1]
-    return 0.5 * float(np.sum(x * np.roll(y, -1) - np.roll(x, -1) * y))
-
-
-def _halfplanes(poly: np.ndarray):
-    """Outward normals (K, 2) and offsets (K,) with n . p <= c inside."""
-    e = np.roll(poly, -1, axis=0) - poly
-    n = np.stack([e[:, 1], -e[:, 0]], axis=1)
-    n /= np.linalg.norm(n, axis=1, keepdims=True)
-    return n, (n * poly).sum(1)
-
-
-def _inside_any(p, polys) -> bool:
-    for poly in polys:
-        n, c = _halfplanes(poly)
-        if np.all(n @ p < c - _TOL):
-            return True
-    return False
-
-
-def _visibility_length(start, goal, polys) -> float | None:
-    hp = [_halfplanes(p) for p in polys]
-    pad = max(len(p) for p in polys)
-    normals = np.zeros((len(polys), pad, 2))
-    offsets = np.zeros((len(polys), pad))
-    for k, (n, c) in enumerate(hp):
-        normals[k, : len(c)], offsets[k, : len(c)] = n, c
-        normals[k, len(c) :], offsets[k, len(c) :] = n[0], c[0]  # repeat: harmless
-    centres = np.array([p.mean(0) for p in polys])
-    radii = np.array([np.max(np.hypot(*(p - p.mean(0)).T)) for p in polys])
-
-    verts = np.concatenate(polys)
-    keep = [v for v in verts if not _inside_any(v, polys)]
-    nodes = np.array([start, goal] + keep)
-    i, j = np.triu_indices(len(nodes), 1)
-    a, b = nodes[i], nodes[j]
+def _wall(a, b, name):
+    """A wall from floor point a to b (its centre line), 10 cm thick."""
+    a, b = np.asarray(a, float), np.asarray(b, float)
     d = b - a
-    dd = (d * d).sum(1)
-    # Prefilter by each polygon's circumscribed circle.
-    f = a[:, None, :] - centres[None]
-    t = np.clip(-(f * d[:, None, :]).sum(2) / np.maximum(dd[:, None], 1e-300), 0.0, 1.0)
-    closest = f + t[..., None] * d[:, None, :]
-    near = (closest**2).sum(2) < radii[None] ** 2
-    e_idx, k_idx = np.nonzero(near)
-    blocked = np.zeros(len(a), dtype=bool)
-    if e_idx.size:
-        n = normals[k_idx]  # (P, K, 2)
-        num = offsets[k_idx] - _TOL - np.einsum("pkc,pc->pk", n, a[e_idx])
-        den = np.einsum("pkc,pc->pk", n, d[e_idx])
-        with np.errstate(divide="ignore", invalid="ignore"):
-            r = num / den
-        enter = np.max(np.where(den < 0, r, -np.inf), axis=1)
-        leave = np.min(np.where(den > 0, r, np.inf), axis=1)
-        outside = np.any((den == 0) & (num < 0), axis=1)
-        hit = ~outside & (np.maximum(enter, 0.0) < np.minimum(leave, 1.0))
-        np.logical_or.at(blocked, e_idx, hit)
-    g = nx.Graph()
-    free = ~blocked
-    g.add_weighted_edges_from(zip(i[free], j[free], np.sqrt(dd[free])))
-    try:
-        return float(nx.shortest_path_length(g, 0, 1, weight="weight"))
-    except (nx.NetworkXNoPath, nx.NodeNotFound):
-        return None
+    length = float(np.hypot(*d))
+    ang = -math.degrees(math.atan2(d[1], d[0]))  # local +x along a-b (bas.planning convention)
+    c = (a + b) / 2.0
+    return Rect((c[0], c[1]), (length / 2.0, WALL_HALF_M), ang, name)
 
 
-# -- the two measures -----------------------------------------------------------------------
+def _gap_width(rng):
+    """A doorway's width once grown: 5 mm, 1 cm, 5 cm or up to 0.8 m."""
+    return float(rng.choice([0.005, 0.01, 0.05, rng.uniform(0.1, 0.8)]))
 
 
-def length_ratios(n_rooms: int = 200, seed: int = SEED):
-    """Per-room planner/optimal length ratios and the count of rooms each side solved."""
-    rng = np.random.default_rng(seed)
-    ratios, planner_ok, reference_ok = [], 0, 0
-    for _ in range(n_rooms):
-        obs, polys, s, g = _room(rng, int(rng.integers(3, 9)), int(rng.integers(1, 4)))
-        res = plan_path(s, g, obs, clearance=CLEARANCE_M)
-        ref = _visibility_length(s, g, polys)
-        planner_ok += res.ok
-        reference_ok += ref is not None
-        if res.ok and ref is not None and ref > 0:
-            ratios.append(path_length(s, res.waypoints) / ref)
-    return np.array(ratios), planner_ok, reference_ok
+def _restaurant(rng):
+    obs = []
+    for i in range(4):
+        for j in range(4):
+            c = np.array([1.6 + 2.3 * i, 1.6 + 2.3 * j]) + rng.uniform(-0.25, 0.25, 2)
+            r = rng.uniform(0.35, 0.5)
+            obs.append(Circle(tuple(c), r, f"table{i}{j}"))
+            a0 = rng.uniform(0.0, 2.0 * math.pi)
+            for k in range(4):
+                a = a0 + k * math.pi / 2.0
+                p = c + (r + 0.3) * np.array([math.cos(a), math.sin(a)])
+                obs.append(Circle(tuple(p), 0.22, f"chair{i}{j}{k}"))
+    return obs, (0.0, 0.0, 10.0, 10.0)
 
 
-def time_queries(n_rooms: int = 20, per_room: int = 10, seed: int = SEED + 1) -> float:
-    """Mean microseconds per plan_path call with 20 obstacles."""
-    rng = np.random.default_rng(seed)
-    cases = []
-    for _ in range(n_rooms):
-        obs, polys, _, _ = _room(rng, 17, 3)
-        for _ in range(per_room):
-            s = _free_point(rng, polys)
-            g = _free_point(rng, polys, s, 3.0)
-            if s is not None and g is not None:
-                cases.append((tuple(s), tuple(g), obs))
-    for s, g, obs in cases[:10]:  # warm up
-        plan_path(s, g, obs, clearance=CLEARANCE_M)
-    t0 = time.perf_counter()
-    for s, g, obs in cases:
-        plan_path(s, g, obs, clearance=CLEARANCE_M)
-    return (time.perf_counter() - t0) / len(cases) * 1e6
-
-
-def run() -> list[tuple[str, float, str]]:
-    us = time_queries()
-    ratios, _, _ = length_ratios()
-    return [
-        ("plan_us_per_query_20_obstacles", float(us), "us"),
-        ("plan_length_ratio_median", float(np.median(ratios)), "ratio"),
+def _wall_gaps(rng):
+    w, h = 10.0, 6.0
+    n_gaps = int(rng.integers(1, 3))
+    widths = [_gap_width(rng) + 2.0 * CLEARANCE_M for _ in range(n_gaps)]
+    centres = sorted(rng.uniform(0.8, h - 0.8, n_gaps))
+    if n_gaps == 2 and centres[1] - centres[0] < 1.5:
+        centres = [centres[0], min(centres[0] + 1.5, h - 0.5)]
+    x = w / 2.0 + rng.uniform(-1.0, 1.0)
+    edges = [0.0]
+    for c, gw in zip(centres, widths):
+        edges += [c - gw / 2.0, c + gw / 2.0]
+    edges.append(h)
+    obs = [
+        _wall((x, edges[k]), (x, edges[k + 1]), f"wall{k // 2}")
+        for k in range(0, len(edges), 2)
+        if edges[k + 1] - edges[k] > 1e-3
     ]
+    return obs, (0.0, 0.0, w, h), ("left", "right", x)
+
+
+def _u_trap(rng):
+    side = 9.0
+    c = np.array([side / 2.0, side / 2.0]) + rng.uniform(-0.5, 0.5, 2)
+    a = rng.uniform(0.0, 2.0 * math.pi)
+    u, v = np.array([math.cos(a), math.sin(a)]), np.array([-math.sin(a), math.cos(a)])
+    depth, width = rng.uniform(1.5, 3.0), rng.uniform(1.8, 3.0)
+    back = c + u * depth / 2.0  # the closed side faces +u, the goal's way
+    p1, p2 = back + v * width / 2.0, back - v * width / 2.0
+    q1, q2 = p1 - u * depth, p2 - u * depth
+    obs = [_wall(p1, p2, "u_back"), _wall(p1, q1, "u_left"), _wall(p2, q2, "u_right")]
+    start = c + u * (depth / 2.0 - 0.6)
+    goal = c + u * (depth / 2.0 + rng.uniform(1.0, 2.5)) + v * rng.uniform(-1.0, 1.0)
+    return obs, (0.0, 0.0, side, side), [(tuple(start), tuple(goal))]
+
+
+def _enclosure(rng, door: bool):
+    side = 9.0
+    c = np.array([side / 2.0, side / 2.0]) + rng.uniform(-0.5, 0.5, 2)
+    hw, hh = rng.uniform(1.0, 2.0), rng.uniform(1.0, 2.0)
+    corners = [c + (sx * hw, sz * hh) for sx, sz in ((-1, -1), (1, -1), (1, 1), (-1, 1))]
+    obs = []
+    for k in range(4):
+        a, b = corners[k], corners[(k + 1) % 4]
+        d = (b - a) / np.hypot(*(b - a))
+        a, b = a - d * WALL_HALF_M, b + d * WALL_HALF_M  # overlapping at the corners
+        if door and k == 0:
+            gw = float(rng.choice([0.0005, 0.005, rng.uniform(0.05, 0.6)])) + 2 * CLEARANCE_M
+            m = (a + b) / 2.0 + d * rng.uniform(-0.3, 0.3)
+            obs += [_wall(a, m - d * gw / 2, "wall_s1"), _wall(m + d * gw / 2, b, "wall_s2")]
+        else:
+            obs.append(_wall(a, b, ("wall_s", "wall_e", "wall_n", "wall_w")[k]))
+    inside = tuple(c + rng.uniform(-0.3, 0.3, 2))
+    outside = tuple(c + np.array([hw + 1.2, rng.uniform(-hh, hh)]))
+    pairs = [(outside, inside), (inside, outside)]
+    return obs, (0.0, 0.0, side, side), pairs
+
+
+def _free_points(rng, ref: Reference, floor, count: int, min_apart: float):
+    x0, z0, x1, z1 = floor
+    out = []
+    for _ in range(400 * count):
+        if len(out) >= count:
+            break
+        s = (float(rng.uniform(x0, x1)), float(rng.uniform(z0, z1)))
+        g = (float(rng.uniform(x0, x1)), float(rng.uniform(z0, z1)))
+        if math.hypot(g[0] - s[0], g[1] - s[1]) < min_apart:
+            continue
+        if ref.region.covers(_pt(s)) and ref.region.covers(_pt(g)):
+            out.append((s, g))
+    return out
+
+
+def _pt(p):
+    from shapely.geometry import Point
+
+    return Point(p)
+
+
+# -- measuring ------------------------------------------------------------------------------
+
+
+def _run_room(obs, floor, pairs, ref: Reference, rec: dict) -> None:
+    for q, (s, g) in enumerate(pairs):
+        t0 = time.perf_counter()
+        res = plan_path(s, g, obs, clearance=CLEARANCE_M, bounds=floor)
+        ms = (time.perf_counter() - t0) * 1e3
+        (rec["first_ms"] if q == 0 else rec["ms"]).append(ms)
+        opt = ref.length(s, g)
+        if opt is None:
+            rec["none"] += 1
+            rec["proved"] += res.failure == Failure.NO_PATH
+            continue
+        rec["exist"] += 1
+        if res.ok:
+            rec["found"] += 1
+            rec["ratios"].append(path_length(s, res.waypoints) / max(opt, 1e-12))
+            if not ref.covers_path((s,) + res.waypoints):
+                rec["collisions"] += 1
+
+
+def _record():
+    return {
+        "ms": [],
+        "first_ms": [],
+        "ratios": [],
+        "exist": 0,
+        "found": 0,
+        "none": 0,
+        "proved": 0,
+        "collisions": 0,
+    }
+
+
+def measure(seed: int = SEED) -> dict:
+    """Every suite's record: times (ms), ratios, counts."""
+    rng = np.random.default_rng(seed)
+    out = {}
+    for n, (rooms, queries) in RANDOM_SUITES.items():
+        rec = out[f"random_{n}"] = _record()
+        for _ in range(rooms):
+            obs, floor = _random_room(rng, n)
+            ref = Reference(obs, CLEARANCE_M, floor)
+            pairs = _free_points(rng, ref, floor, queries, 0.5 * (floor[2] - floor[0]))
+            _run_room(obs, floor, pairs, ref, rec)
+    for name in ("restaurant", "wall_gaps", "u_trap", "enclosure_open", "enclosure_shut"):
+        rec = out[name] = _record()
+        for _ in range(STRUCTURED_ROOMS):
+            if name == "restaurant":
+                obs, floor = _restaurant(rng)
+                ref = Reference(obs, CLEARANCE_M, floor)
+                pairs = _free_points(rng, ref, floor, 4, 4.0)
+            elif name == "wall_gaps":
+                obs, floor, (_, _, x) = _wall_gaps(rng)
+                ref = Reference(obs, CLEARANCE_M, floor)
+                pairs = [
+                    (
+                        (float(rng.uniform(0.5, x - 1.0)), float(rng.uniform(0.5, floor[3] - 0.5))),
+                        (
+                            float(rng.uniform(x + 1.0, floor[2] - 0.5)),
+                            float(rng.uniform(0.5, floor[3] - 0.5)),
+                        ),
+                    )
+                    for _ in range(2)
+                ]
+            elif name == "u_trap":
+                obs, floor, pairs = _u_trap(rng)
+                ref = Reference(obs, CLEARANCE_M, floor)
+            else:
+                obs, floor, pairs = _enclosure(rng, name == "enclosure_open")
+                ref = Reference(obs, CLEARANCE_M, floor)
+            _run_room(obs, floor, pairs, ref, rec)
+    return out
+
+
+def _p(values, q: float) -> float:
+    return float(np.percentile(values, q)) if len(values) else float("nan")
+
+
+def run(verbose: bool = False) -> list[tuple[str, float, str]]:
+    recs = measure()
+    rows = []
+    for n in (20, 40):
+        r = recs[f"random_{n}"]
+        rows += [
+            (f"plan_found_rate_{n}", r["found"] / max(r["exist"], 1), "ratio"),
+            (f"plan_length_ratio_p95_{n}", _p(r["ratios"], 95), "ratio"),
+            (f"plan_length_ratio_max_{n}", max(r["ratios"], default=float("nan")), "ratio"),
+            (f"plan_ms_p99_{n}", _p(r["ms"], 99), "ms"),
+            (f"plan_first_ms_p99_{n}", _p(r["first_ms"], 99), "ms"),
+        ]
+    none = sum(r["none"] for r in recs.values())
+    proved = sum(r["proved"] for r in recs.values())
+    structured = [recs[k] for k in recs if not k.startswith("random_")]
+    s_ratios = [x for r in structured for x in r["ratios"]]
+    all_ratios = [x for r in recs.values() for x in r["ratios"]]
+    rows += [
+        ("plan_no_path_proved_rate", proved / max(none, 1), "ratio"),
+        (
+            "plan_found_rate_structured",
+            sum(r["found"] for r in structured) / max(sum(r["exist"] for r in structured), 1),
+            "ratio",
+        ),
+        ("plan_length_ratio_max_structured", max(s_ratios, default=float("nan")), "ratio"),
+        ("plan_collisions", float(sum(r["collisions"] for r in recs.values())), "paths"),
+        ("plan_length_ratio_median", float(np.median(all_ratios)), "ratio"),
+    ]
+    if verbose:
+        for name, r in recs.items():
+            print(
+                f"# {name}: found {r['found']}/{r['exist']}, no path proved"
+                f" {r['proved']}/{r['none']}, ratio p95 {_p(r['ratios'], 95):.4f} max"
+                f" {max(r['ratios'], default=float('nan')):.4f}, ms p50 {_p(r['ms'], 50):.2f}"
+                f" p99 {_p(r['ms'], 99):.2f}, first p99 {_p(r['first_ms'], 99):.2f},"
+                f" collisions {r['collisions']}"
+            )
+    return rows
 
 
 if __name__ == "__main__":
-    for name, value, unit in run():
+    t0 = time.perf_counter()
+    for name, value, unit in run(verbose="-v" in sys.argv):
         print(f"{name} {value:.6g} {unit}")
+    if "-v" in sys.argv:
+        print(f"# {time.perf_counter() - t0:.1f} s")

@@ -18,6 +18,7 @@ from bas.planning import (
     CIRCLE_PUSH,
     RECT_PUSH_M,
     Circle,
+    Failure,
     PlanResult,
     Rect,
     first_blocking,
@@ -56,7 +57,12 @@ def penetration(points: np.ndarray, ob) -> np.ndarray:
     ex = np.array([math.cos(a), -math.sin(a)])
     ez = np.array([math.sin(a), math.cos(a)])
     u, w = p @ ex, p @ ez
-    return np.minimum(ob.half_size[0] - np.abs(u), ob.half_size[1] - np.abs(w))
+    # a rounded rectangle: the core box (half sizes less the corner radius) grown by r
+    r = ob.corner_radius
+    qu = np.abs(u) - (ob.half_size[0] - r)
+    qw = np.abs(w) - (ob.half_size[1] - r)
+    outside = np.hypot(np.maximum(qu, 0.0), np.maximum(qw, 0.0))
+    return r - outside - np.minimum(np.maximum(qu, qw), 0.0)
 
 
 def samples(a, b) -> np.ndarray:
@@ -165,7 +171,7 @@ def test_segment_tests_by_hand():
 def test_free_line_is_just_the_goal():
     obs = [Circle((0.0, 3.0), 1.0, "table"), Rect((0.0, -3.0), (2.0, 0.5), 10.0, "counter")]
     res = plan_path((-4.0, 0.0), (4.0, 0.25), obs, clearance=0.25)
-    assert res == PlanResult(True, ((4.0, 0.25),), "", "", res.expansions)
+    assert res == PlanResult(True, ((4.0, 0.25),), "", "", res.expansions, method="straight")
     assert plan_path((1, 2), (3, 4), []).waypoints == ((3.0, 4.0),)
 
 
@@ -173,7 +179,7 @@ def test_one_circle_seed_waypoint_and_clearance():
     centre, r = (0.0, -0.2), 1.0
     obs = [Circle(centre, r, "table")]
     start, goal = (-3.0, 0.0), (3.0, 0.0)
-    raw = plan_path(start, goal, obs, shortcut=False)
+    raw = plan_path(start, goal, obs, shortcut=False, exact=False)
     assert raw.ok
     # Seed Figure 4-24: the first waypoint is on the normal to AB through the centre, on the
     # side of the segment, just outside the circle.
@@ -191,7 +197,7 @@ def test_one_circle_seed_waypoint_and_clearance():
 def test_rectangle_corners_first_crossed_side():
     obs = [Rect((0.0, 0.0), (1.0, 0.5), 0.0, "counter")]
     start, goal = (-3.0, 0.1), (3.0, 0.1)
-    res = plan_path(start, goal, obs)
+    res = plan_path(start, goal, obs, exact=False)
     e = RECT_PUSH_M
     # Seed Figure 4-25: M is the corner of the side first crossed nearer the segment (the top
     # one), then N for M-B, which crosses the counter again.
@@ -260,17 +266,26 @@ def test_unreachable_goal_fails_and_terminates():
         for k in range(12)
     ]
     res = plan_path((5.0, 0.0), (0.0, 0.0), ring)
-    assert not res.ok and res.reason
-    assert res.waypoints == ()
-    assert res.expansions <= 2000
+    assert not res.ok and res.waypoints == ()
+    # the circles (radius 0.7 m, centres 2 sin 15 deg = 1.035 m apart) overlap: a proof
+    assert res.failure == Failure.NO_PATH
+    assert res.reason.startswith("no path exists: the goal (0.000, 0.000) is enclosed by 'c0'")
+    assert set(res.blockers) == {f"c{k}" for k in range(12)}
+    # the seed's subdivision alone gives up instead
+    res = plan_path((5.0, 0.0), (0.0, 0.0), ring, exact=False)
+    assert res.failure == Failure.BUDGET and "exact=False" in res.reason
 
 
 def test_depth_and_budget_limits_are_reported():
     obs = [Circle((0.0, 0.0), 1.0, "table")]
-    res = plan_path((-3.0, 0.0), (3.0, 0.0), obs, max_depth=0)
+    res = plan_path((-3.0, 0.0), (3.0, 0.0), obs, max_depth=0, exact=False)
     assert not res.ok and "depth 0" in res.reason and res.blocking == "table"
-    res = plan_path((-3.0, 0.0), (3.0, 0.0), obs, max_expansions=1)
+    res = plan_path((-3.0, 0.0), (3.0, 0.0), obs, max_expansions=1, exact=False)
     assert not res.ok and "1 segment tests" in res.reason
+    assert res.failure == Failure.BUDGET
+    # with the exact method the limits only cut the first try short
+    res = plan_path((-3.0, 0.0), (3.0, 0.0), obs, max_expansions=1)
+    assert res.ok and res.method == "visibility"
 
 
 def test_shortcut_never_lengthens():

@@ -40,8 +40,10 @@ MIN_CORNER_M = 1e-6
 #: are those of a circumscribed polygon, so it never cuts into the disc).
 ARC_OVERSHOOT_M = 2e-4
 #: Arcs are checked against the obstacles that overlap their disc at samples this far apart
-#: along the arc (m, at most; and at least every degree).
-_ARC_SAMPLE_M = 2e-4
+#: along the arc (m, at most; and at least every degree), and again finer, down to
+#: ``_ARC_FINE_M``, where a sample is too near an obstacle to decide.
+_ARC_COARSE_M = 0.02
+_ARC_FINE_M = 1e-6
 _CACHE_ROOMS = 16  # rooms kept indexed
 _TWO_PI = 2.0 * math.pi
 
@@ -322,14 +324,41 @@ class _Room:
         if js.size == 0 and not edge:
             return True
         r = float(d.r[k])
-        step = min(_ARC_SAMPLE_M / max(r, 1e-12), math.radians(1.0))
+        return self._arc_samples_free(k, r, theta, delta, orient, js, edge, _ARC_COARSE_M, 0)
+
+    def _arc_samples_free(self, k, r, theta, delta, orient, js, edge, spacing, level) -> bool:
+        """Samples ``spacing`` m apart along the arc: blocked when one is inside an obstacle
+        (or off the floor); free when every one is farther than half a spacing from them (the
+        signed distance is 1-Lipschitz, so the arc between is clear too); otherwise the
+        stretches round the doubtful samples are sampled again 20 times finer, down to
+        ``_ARC_FINE_M``."""
+        step = min(spacing / max(r, 1e-12), math.radians(1.0))
         m = max(2, int(math.ceil(delta / step)) + 1)
         ang = theta + orient * np.linspace(0.0, delta, m)
-        pts = d.c[k] + r * np.stack([np.cos(ang), np.sin(ang)], 1)
-        if edge and not self.in_bounds(pts).all():
+        pts = self.discs.c[k] + r * np.stack([np.cos(ang), np.sin(ang)], 1)
+        if edge and self.bounds is not None:
+            x0, z0, x1, z1 = self.bounds
+            gap = np.minimum(
+                np.minimum(pts[:, 0] - x0, x1 - pts[:, 0]), np.minimum(pts[:, 1] - z0, z1 - pts[:, 1])
+            )
+        else:
+            gap = np.full(m, np.inf)
+        if js.size:
+            gap = np.minimum(gap, self.shapes.sdf(pts, js).min(axis=1))
+        if (gap < -TOLERANCE_M).any():
             return False
-        if js.size and (self.shapes.sdf(pts, js) < -TOLERANCE_M).any():
-            return False
+        half = 0.5 * r * (delta / (m - 1))  # half the chord between samples, at most
+        doubt = np.flatnonzero(gap < half)
+        if doubt.size == 0 or spacing <= _ARC_FINE_M:
+            return True
+        seg = delta / (m - 1)
+        for i in doubt.tolist():
+            lo = max(i - 1, 0) * seg
+            hi = min(i + 1, m - 1) * seg
+            if not self._arc_samples_free(
+                k, r, theta + orient * lo, hi - lo, orient, js, edge, spacing / 20.0, level + 1
+            ):
+                return False
         return True
 
     # -- a query ---------------------------------------------------------------------------
@@ -351,7 +380,9 @@ class _Room:
 
 
 class _Query:
-    """One A* run on a room's graph plus the start's and the goal's tangents."""
+    """One A* run on a room's graph plus the start's and the goal's tangents. Nodes are
+    numbered: the room's, then the start S and the goal G, then the tangent points of the
+    start's and the goal's tangents."""
 
     def __init__(self, room: _Room, start, goal):
         self.room = room
@@ -359,23 +390,18 @@ class _Query:
         self.g = np.asarray(goal, float)
         self.base = room.n_nodes
         self.S, self.G = self.base, self.base + 1
-        self.extra_k: list = []
-        self.extra_t: list = []
-        self.extra_o: list = []
-        self.extra_xy: list = []
-        self.to_goal: dict = {}  # extra node -> length of its tangent to the goal
-        self.from_start: list = []  # (node, length)
+        s, g = (float(self.s[0]), float(self.s[1])), (float(self.g[0]), float(self.g[1]))
+        self.K = room.node_k + [-1, -1]
+        self.T = room.node_t + [0.0, 0.0]
+        self.O = room.node_o + [0, 0]
+        self.XY = room.node_xy + [s, g]
+        self.to_goal: dict = {}  # tangent point -> length of its tangent to the goal
+        self.from_start: list = []  # (tangent point, length)
+        self.extra: dict = {}  # (disc, way round) -> the query's nodes on it
         self.direct = False
         self.merged: dict = {}
         self.settled: set = set()
         self._tangents()
-
-    def _add(self, k, t, o, xy) -> int:
-        self.extra_k.append(k)
-        self.extra_t.append(t)
-        self.extra_o.append(o)
-        self.extra_xy.append(xy)
-        return self.base + 2 + len(self.extra_k) - 1
 
     def _tangents(self) -> None:
         room, d = self.room, self.room.discs
@@ -406,98 +432,86 @@ class _Query:
             for kk, tt, oo, pp, ll in zip(
                 k.tolist(), th.tolist(), o.tolist(), p.tolist(), length.tolist()
             ):
-                n = self._add(kk, tt, oo, tuple(pp))
+                n = len(self.K)
+                self.K.append(kk)
+                self.T.append(tt)
+                self.O.append(oo)
+                self.XY.append(tuple(pp))
+                self.extra.setdefault((kk, oo), []).append(n)
                 if is_start:
                     self.from_start.append((n, ll))
                 else:
                     self.to_goal[n] = ll
 
-    def k_of(self, n):
-        return self.room.node_k[n] if n < self.base else self.extra_k[n - self.base - 2]
-
-    def t_of(self, n):
-        return self.room.node_t[n] if n < self.base else self.extra_t[n - self.base - 2]
-
-    def o_of(self, n):
-        return self.room.node_o[n] if n < self.base else self.extra_o[n - self.base - 2]
-
-    def xy(self, n):
-        if n == self.S:
-            return (float(self.s[0]), float(self.s[1]))
-        if n == self.G:
-            return (float(self.g[0]), float(self.g[1]))
-        return self.room.node_xy[n] if n < self.base else self.extra_xy[n - self.base - 2]
-
     def chain(self, k, o):
         key = (k, o)
         ch = self.merged.get(key)
         if ch is None:
-            lst = list(self.room.chains.get(key, ()))
-            for i, (kk, oo) in enumerate(zip(self.extra_k, self.extra_o)):
-                if kk == k and oo == o:
-                    bisect.insort(lst, (self.extra_t[i], self.base + 2 + i))
+            lst = self.room.chains.get(key, [])
+            mine = self.extra.get(key)
+            if mine:
+                lst = list(lst)
+                for n in mine:
+                    bisect.insort(lst, (self.T[n], n))
             pos = {n: i for i, (_, n) in enumerate(lst)}
             ch = self.merged[key] = (lst, pos)
         return ch
 
     def arc_next(self, n):
         """The next node round n's disc the way n goes, and the angle to it (radians)."""
-        k, o = self.k_of(n), self.o_of(n)
-        lst, pos = self.chain(k, o)
+        o = self.O[n]
+        lst, pos = self.chain(self.K[n], o)
         if len(lst) < 2:
             return None
-        i = pos[n]
-        m = lst[(i + o) % len(lst)][1]
-        delta = ((self.t_of(m) - self.t_of(n)) * o) % _TWO_PI
-        return m, delta
+        m = lst[(pos[n] + o) % len(lst)][1]
+        return m, ((self.T[m] - self.T[n]) * o) % _TWO_PI
 
     def search(self):
         room = self.room
-        gx, gz = float(self.g[0]), float(self.g[1])
-        sx, sz = float(self.s[0]), float(self.s[1])
+        gx, gz = self.XY[self.G]
         if self.direct:
             return [("pt", (gx, gz))]
-
-        def h(n):
-            x, z = self.xy(n)
-            return math.hypot(x - gx, z - gz)
-
-        best = {self.S: 0.0}
-        parent = {self.S: None}
-        heap = [(math.hypot(sx - gx, sz - gz), 0.0, self.S)]
+        XY, K, T, O = self.XY, self.K, self.T, self.O
+        S, G, base = self.S, self.G, self.base
+        tan_to, tan_len, to_goal = room.tan_to, room.tan_len, self.to_goal
+        hypot, heappush, heappop = math.hypot, heapq.heappush, heapq.heappop
+        best = {S: 0.0}
+        parent = {S: None}
+        sx, sz = XY[S]
+        heap = [(hypot(sx - gx, sz - gz), 0.0, S)]
         settled = self.settled
         arc_cache = room._arc_ok
-        radius = room.discs.r
+        radius = room.discs.r.tolist()
         while heap:
-            f, gcost, u = heapq.heappop(heap)
+            _, gcost, u = heappop(heap)
             if u in settled:
                 continue
             settled.add(u)
-            if u == self.G:
+            if u == G:
                 return self._pieces(parent)
-            out = []
-            if u == self.S:
-                out = self.from_start
+            if u == S:
+                out = list(self.from_start)
             else:
-                if u < self.base:
-                    v = room.tan_to[u]
+                out = []
+                if u < base:
+                    v = tan_to[u]
                     if v >= 0:
-                        out = [(v, room.tan_len[u])]
-                tg = self.to_goal.get(u)
+                        out.append((v, tan_len[u]))
+                tg = to_goal.get(u)
                 if tg is not None:
-                    out = out + [(self.G, tg)]
+                    out.append((G, tg))
                 nxt = self.arc_next(u)
                 if nxt is not None:
                     m, delta = nxt
-                    k = self.k_of(u)
-                    key = (u, m) if (u < self.base and m < self.base) else None
-                    ok = arc_cache.get(key) if key is not None else None
+                    k = K[u]
+                    static = u < base and m < base
+                    ok = arc_cache.get((u, m)) if static else None
                     if ok is None:
-                        ok = room.arc_free(k, self.t_of(u), delta, self.o_of(u))
-                        if key is not None:
-                            arc_cache[key] = ok
+                        ok = room.arc_free(k, T[u], delta, O[u])
+                        if static:
+                            arc_cache[(u, m)] = ok
                     if ok:
-                        out = out + [(m, float(radius[k]) * delta)]
+                        out.append((m, radius[k] * delta))
             for v, cost in out:
                 if v in settled:
                     continue
@@ -505,32 +519,31 @@ class _Query:
                 if ng < best.get(v, math.inf) - 1e-15:
                     best[v] = ng
                     parent[v] = u
-                    heapq.heappush(heap, (ng + h(v), ng, v))
+                    x, z = XY[v]
+                    heappush(heap, (ng + hypot(x - gx, z - gz), ng, v))
         return None
 
     def _pieces(self, parent):
-        chainlist = []
+        seq = []
         n = self.G
         while n is not None:
-            chainlist.append(n)
+            seq.append(n)
             n = parent[n]
-        chainlist.reverse()
+        seq.reverse()
         pieces = []
-        for a, b in zip(chainlist[:-1], chainlist[1:]):
-            if a not in (self.S, self.G) and b not in (self.S, self.G):
-                if self.k_of(a) == self.k_of(b) and self.o_of(a) == self.o_of(b):
-                    nxt = self.arc_next(a)
-                    if nxt is not None and nxt[0] == b:
-                        pieces.append(("arc", self.k_of(a), self.t_of(a), nxt[1], self.o_of(a)))
-                        continue
-            pieces.append(("pt", self.xy(b)))
+        ends = (self.S, self.G)
+        for a, b in zip(seq[:-1], seq[1:]):
+            if a not in ends and b not in ends and self.K[a] == self.K[b] and self.O[a] == self.O[b]:
+                nxt = self.arc_next(a)
+                if nxt is not None and nxt[0] == b:
+                    pieces.append(("arc", self.K[a], self.T[a], nxt[1], self.O[a]))
+                    continue
+            pieces.append(("pt", self.XY[b]))
         return pieces
 
     def reached_obstacles(self) -> set:
-        d = self.room.discs
-        return {
-            int(d.ob[self.k_of(n)]) for n in self.settled if n not in (self.S, self.G)
-        }
+        ob = self.room.discs.ob
+        return {int(ob[self.K[n]]) for n in self.settled if n not in (self.S, self.G)}
 
 
 def polyline(room: _Room, pieces, overshoot: float = ARC_OVERSHOOT_M) -> list:

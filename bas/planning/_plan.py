@@ -5,6 +5,7 @@ be far from the shortest, and its typed answer, :class:`PlanResult`."""
 from __future__ import annotations
 
 import math
+from collections import OrderedDict
 from collections.abc import Iterable
 from dataclasses import dataclass
 from enum import StrEnum
@@ -26,7 +27,7 @@ from bas.planning._search import _depth_schedule, _Search, _shortcut
 DEFAULT_MAX_DEPTH = 32
 #: The subdivision's budget of segment tests as the first try (the exact method answers when
 #: it runs out); see docs/planning.md, "When the exact method answers".
-DEFAULT_MAX_EXPANSIONS = 400
+DEFAULT_MAX_EXPANSIONS = 60
 #: The subdivision's path is kept when it is at most this many times the straight distance
 #: from start to goal, a lower bound of the shortest path: then it is within this ratio of the
 #: optimum. Otherwise the exact method answers.
@@ -171,8 +172,7 @@ def plan_path(
         )
     bounds = _bounds(bounds)
     clearance = _margin(clearance, "clearance")
-    grown = tuple(ob.grown(clearance) for ob in obstacles) if clearance else tuple(obstacles)
-    scene = _Scene(grown)
+    grown, scene = _prepared(tuple(obstacles), clearance)
 
     if bounds is not None and not _on_floor(goal, bounds):
         x0, z0, x1, z1 = bounds
@@ -253,7 +253,7 @@ def _exact(start, goal, grown, scene, bounds, clearance, sub, expansions) -> Pla
         overshoot = 2e-4 if overshoot is None else overshoot * 0.1
         wps = tuple(prefix) + tuple(polyline(room, pieces, overshoot))
         wps = wps[:-1] + ((float(goal[0]), float(goal[1])),)
-        if _clear(scene, bounds, start, wps):
+        if _clear(room, bounds, wps[len(prefix) - 1] if prefix else start, wps[len(prefix) :]):
             break
     else:
         if sub is not None:
@@ -271,18 +271,20 @@ def _exact(start, goal, grown, scene, bounds, clearance, sub, expansions) -> Pla
 
 
 def _no_path(room, scene, start, goal, enclosed, expansions) -> PlanResult:
+    """The proof's answer: which end is enclosed (the one whose search reached fewer
+    obstacles), by which obstacles (those its search reached, else those that rays from it
+    meet first) and whether by the floor's edge too (a ray from it meets the edge first)."""
     from_start, from_goal = enclosed
     if len(from_goal) <= len(from_start):
-        who, p, js = "goal", goal, sorted(from_goal)
+        who, p, js = "goal", goal, set(from_goal)
     else:
-        who, p, js = "start", start, sorted(from_start)
+        who, p, js = "start", start, set(from_start)
+    hits, edge = _ray_hits(scene, room.bounds, p)
+    js = sorted(js or hits)
     names = tuple(scene.label(j) for j in js)
     shown = ", ".join(repr(n) for n in names[:_NAMES_SHOWN])
     if len(names) > _NAMES_SHOWN:
         shown += f" and {len(names) - _NAMES_SHOWN} more"
-    edge = room.bounds is not None and (
-        not js or any(room.touches_edge(j) for j in js)
-    )
     if not names:
         what = "the edge of the floor"
     else:
@@ -297,6 +299,51 @@ def _no_path(room, scene, start, goal, enclosed, expansions) -> PlanResult:
         names,
         "visibility",
     )
+
+
+_RAYS = 72
+
+
+def _ray_hits(scene: _Scene, bounds, p) -> tuple[set, bool]:
+    """The obstacles that rays from ``p`` (every 5 degrees) meet first, and whether one ray
+    meets the floor's edge first."""
+    ang = np.arange(_RAYS) * (2.0 * math.pi / _RAYS)
+    u = np.stack([np.cos(ang), np.sin(ang)], 1)
+    if bounds is not None:
+        x0, z0, x1, z1 = bounds
+        with np.errstate(divide="ignore", invalid="ignore"):
+            tx = np.where(u[:, 0] > 0, (x1 - p[0]) / u[:, 0], (x0 - p[0]) / u[:, 0])
+            tz = np.where(u[:, 1] > 0, (z1 - p[1]) / u[:, 1], (z0 - p[1]) / u[:, 1])
+        reach = np.maximum(np.minimum(np.nan_to_num(tx, nan=np.inf), np.nan_to_num(tz, nan=np.inf)), 0.0)
+    else:
+        span = max((abs(c) for ob in scene.obstacles for c in ob.center), default=0.0)
+        reach = np.full(_RAYS, 2.0 * span + 1e3)
+    a = np.broadcast_to(np.asarray(p, float), u.shape)
+    b = a + u * reach[:, None]
+    if scene.n == 0:
+        return set(), bounds is not None
+    t = scene.entries(a, b, from_start=False)
+    first = np.argmin(t, axis=1)
+    met = np.isfinite(t[np.arange(_RAYS), first])
+    return set(first[met].tolist()), bool(bounds is not None and (~met).any())
+
+
+_PREPARED: OrderedDict = OrderedDict()
+
+
+def _prepared(obstacles: tuple, clearance: float):
+    """The grown obstacles and their packed segment tests, kept per room (the obstacles as
+    given and the clearance: frozen dataclasses, so the key is their values)."""
+    key = (obstacles, clearance)
+    got = _PREPARED.get(key)
+    if got is None:
+        grown = tuple(ob.grown(clearance) for ob in obstacles) if clearance else obstacles
+        got = _PREPARED[key] = (grown, _Scene(grown))
+        while len(_PREPARED) > 16:
+            _PREPARED.popitem(last=False)
+    else:
+        _PREPARED.move_to_end(key)
+    return got
 
 
 def _bounds(bounds):
@@ -324,16 +371,13 @@ def _length(start, pts) -> float:
     return out
 
 
-def _clear(scene: _Scene, bounds, start, wps) -> bool:
-    """Whether the polyline keeps out of every grown obstacle (the first segment may leave
-    one that holds the start) and on the floor."""
+def _clear(room, bounds, start, wps) -> bool:
+    """Whether the polyline from ``start`` (outside every grown obstacle) keeps out of them
+    and on the floor (the exact shapes of the tangent graph)."""
     if bounds is not None and not all(_on_floor(p, bounds) for p in wps):
         return False
     chain = np.asarray((start,) + tuple(wps), dtype=float)
-    n = chain.shape[0] - 1
-    first = np.zeros(n, dtype=bool)
-    first[0] = True
-    return bool(scene.free_many(chain[:-1], chain[1:], from_start=first).all())
+    return not bool(room.shapes.blocked(chain[:-1], chain[1:]).any())
 
 
 def _escape(start, grown, scene: _Scene, bounds):

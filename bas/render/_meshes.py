@@ -164,7 +164,7 @@ def prop_parts(kind: str, size) -> list[_Part]:
         )
     if kind == "glass":
         return [("cylinder", (0.0, 0.0, 0.0), (sx, sy, sz))]
-    # counter, door (a thin upright slab by its size), box and anything else: one box
+    # counter, door and wall (thin upright slabs by their size), box and anything else: one box
     return [("box", (0.0, 0.0, 0.0), (sx, sy, sz))]
 
 

@@ -324,6 +324,16 @@ def _check_skill(scene: LoadedScene, c: Command, base, things: set[str], when: s
     for pname, value in list(bound.arguments.items())[1:]:
         if value == "" and params[pname].default == "":
             continue  # the parameter's own "none"
+        if c.skill == "walk_to" and pname == "target" and isinstance(value, str):
+            if _is_point(value):
+                x, z = (float(v) for v in value.split(","))
+                x0, z0, x1, z1 = _floor_rect(scene.spec.floor)
+                if not (x0 <= x <= x1 and z0 <= z <= z1):
+                    raise scene.error(
+                        base + ("args",),
+                        f"skill 'walk_to': target {value!r} is off the floor (x {x0:g} to"
+                        f" {x1:g}, z {z0:g} to {z1:g})",
+                    )
         if pname in NAME_PARAMS and isinstance(value, str) and not _is_point(value):
             if value not in things:
                 raise scene.error(
@@ -331,6 +341,12 @@ def _check_skill(scene: LoadedScene, c: Command, base, things: set[str], when: s
                     f"skill {c.skill!r}: {pname} {value!r} is "
                     f"no actor, prop or area at {when}{_near(value, things)}",
                 )
+
+
+def _floor_rect(floor) -> tuple[float, float, float, float]:
+    """The floor as ``(x_min, z_min, x_max, z_max)``, metres."""
+    (sx, sz), (cx, cz) = floor.size, floor.centre
+    return (cx - sx / 2.0, cz - sz / 2.0, cx + sx / 2.0, cz + sz / 2.0)
 
 
 def _is_point(text: str) -> bool:
@@ -363,6 +379,7 @@ class Session:
         self.interface.cameras = set(scene.cameras)
         self.callbacks: list = []
         self._run("init", f"init fps={spec.fps}", ())
+        self.world.floor = _floor_rect(spec.floor)  # bounds every planned walk
         for i, a in enumerate(spec.areas):
             self._run(
                 f"area {a.name}",

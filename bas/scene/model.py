@@ -47,7 +47,7 @@ Colour = tuple[Unit, Unit, Unit]
 Point = tuple[float, float]
 Vec3 = tuple[float, float, float]
 
-PROP_KINDS = ("table", "chair", "stool", "counter", "glass", "door", "box")
+PROP_KINDS = ("table", "chair", "stool", "counter", "glass", "door", "box", "wall")
 DEFAULT_PROP_SIZE = {
     "table": (0.9, 0.75, 0.9),
     "chair": (0.45, 0.9, 0.45),
@@ -56,6 +56,7 @@ DEFAULT_PROP_SIZE = {
     "glass": (0.07, 0.12, 0.07),
     "door": (1.0, 2.1, 0.1),
     "box": (0.5, 0.5, 0.5),
+    "wall": (3.0, 2.5, 0.1),  # a thin box: length along its x, 10 cm thick
 }
 DEFAULT_PROP_COLOUR = {
     "table": (0.55, 0.35, 0.2),
@@ -65,6 +66,7 @@ DEFAULT_PROP_COLOUR = {
     "glass": (0.7, 0.85, 0.95),
     "door": (0.5, 0.3, 0.15),
     "box": (0.6, 0.5, 0.3),
+    "wall": (0.78, 0.76, 0.72),
 }
 
 

@@ -194,7 +194,8 @@ class _WalkTo(_SwingChoice):
         steps head at what is to be faced, so the walker arrives facing it rather than turning
         in place there. The plain plan is kept when the lead-in is blocked, or longer than the
         plain path by more than ``LEAD_IN_M`` (about what the turn in place it saves costs)."""
-        res = plan_path(tuple(pos), tuple(goal), grown)
+        bounds = self.floor_bounds()
+        res = plan_path(tuple(pos), tuple(goal), grown, bounds=bounds)
         if not res.ok or face is None:
             return res
         goal = np.asarray(goal, float)
@@ -213,7 +214,7 @@ class _WalkTo(_SwingChoice):
         lead = goal - u * LEAD_IN_M
         if not segment_is_free(tuple(lead), tuple(goal), grown):
             return res
-        via = plan_path(tuple(pos), tuple(lead), grown)
+        via = plan_path(tuple(pos), tuple(lead), grown, bounds=bounds)
         if not via.ok:
             return res
         waypoints = via.waypoints + (tuple(map(float, goal)),)
@@ -221,6 +222,14 @@ class _WalkTo(_SwingChoice):
         if path_length(start, waypoints) > path_length(start, res.waypoints) + LEAD_IN_M:
             return res
         return PlanResult(True, waypoints, expansions=res.expansions + via.expansions)
+
+    def floor_bounds(self):
+        """Where the walker's centre may go: the world's floor shrunk by its radius (the body
+        stays on the floor), or ``None`` for an unbounded floor."""
+        floor, r = getattr(self.world, "floor", None), self.radius
+        if floor is None or floor[2] - floor[0] < 2 * r or floor[3] - floor[1] < 2 * r:
+            return None
+        return (floor[0] + r, floor[1] + r, floor[2] - r, floor[3] - r)
 
     def grow(self, ob, goal):
         """An obstacle grown for planning: by the walker's radius and the margin, or by the
