@@ -50,7 +50,9 @@ def free_region(obstacles, clearance: float, floor):
     """The floor ``(x0, z0, x1, z1)`` minus the grown obstacles."""
     region = box(*floor)
     if obstacles:
-        region = region.difference(shapely.union_all([grown_polygon(o, clearance) for o in obstacles]))
+        region = region.difference(
+            shapely.union_all([grown_polygon(o, clearance) for o in obstacles])
+        )
     return region
 
 
@@ -136,7 +138,9 @@ class Reference:
             s2 = _cross2(d, self.nxt - self.v)
             keep &= s1 * s2 >= -1e-18
             jj = js[keep]
-            ok = shapely.covers(self.region, shapely.linestrings(np.stack([a[keep], self.v[jj]], 1)))
+            ok = shapely.covers(
+                self.region, shapely.linestrings(np.stack([a[keep], self.v[jj]], 1))
+            )
             ln = np.hypot(*(self.v[jj[ok]] - p).T)
             gr.add_weighted_edges_from((node, int(k), float(w)) for k, w in zip(jj[ok], ln))
         try:

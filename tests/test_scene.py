@@ -107,6 +107,13 @@ def test_valid_scene_loads_and_runs(tmp_path):
             5,
             "face 'glas' is no actor, prop or area at frame 0; did you mean glass",
         ),
+        # a walk to a point off the (default 10 x 10 m) floor
+        (
+            ("skill: wave}", "skill: walk_to, args: ['6,1']}"),
+            13,
+            5,
+            r"target '6,1' is off the floor \(x -5 to 5, z -5 to 5\)",
+        ),
     ],
 )
 def test_invalid_scenes_are_located(tmp_path, edit, line, col, match):

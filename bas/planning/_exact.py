@@ -40,10 +40,11 @@ MIN_CORNER_M = 1e-6
 #: are those of a circumscribed polygon, so it never cuts into the disc).
 ARC_OVERSHOOT_M = 2e-4
 #: Arcs are checked against the obstacles that overlap their disc at samples this far apart
-#: along the arc (m, at most; and at least every degree), and again finer, down to
-#: ``_ARC_FINE_M``, where a sample is too near an obstacle to decide.
+#: along the arc (m, at most; and at least every degree), and again 20 times finer, down to
+#: ``_ARC_FINE_M``, where a sample is too near an obstacle to decide (there a sample on an
+#: obstacle's boundary, within ``TOLERANCE_M``, counts as outside).
 _ARC_COARSE_M = 0.02
-_ARC_FINE_M = 1e-6
+_ARC_FINE_M = 1e-4
 _CACHE_ROOMS = 16  # rooms kept indexed
 _TWO_PI = 2.0 * math.pi
 
@@ -214,9 +215,7 @@ class _Room:
             return np.ones(p.shape[0], dtype=bool)
         x0, z0, x1, z1 = self.bounds
         t = 1e-9
-        return (
-            (p[:, 0] >= x0 - t) & (p[:, 0] <= x1 + t) & (p[:, 1] >= z0 - t) & (p[:, 1] <= z1 + t)
-        )
+        return (p[:, 0] >= x0 - t) & (p[:, 0] <= x1 + t) & (p[:, 1] >= z0 - t) & (p[:, 1] <= z1 + t)
 
     def _neighbours(self) -> list:
         """For each disc, the other obstacles that its rim may meet, and whether the rim may
@@ -244,9 +243,11 @@ class _Room:
             i, j = np.triu_indices(d.n, 1)
             # pairs of discs of one obstacle: only its sides (adjacent corners) can be on a path
             same = d.ob[i] == d.ob[j]
-            adj = same & (
-                (d.sign[i, 0] == d.sign[j, 0]) | (d.sign[i, 1] == d.sign[j, 1])
-            ) & d.corner[i]
+            adj = (
+                same
+                & ((d.sign[i, 0] == d.sign[j, 0]) | (d.sign[i, 1] == d.sign[j, 1]))
+                & d.corner[i]
+            )
             keep = ~same | adj
             i, j = i[keep], j[keep]
             c1, c2, r1, r2 = d.c[i], d.c[j], d.r[i], d.r[j]
@@ -339,7 +340,8 @@ class _Room:
         if edge and self.bounds is not None:
             x0, z0, x1, z1 = self.bounds
             gap = np.minimum(
-                np.minimum(pts[:, 0] - x0, x1 - pts[:, 0]), np.minimum(pts[:, 1] - z0, z1 - pts[:, 1])
+                np.minimum(pts[:, 0] - x0, x1 - pts[:, 0]),
+                np.minimum(pts[:, 1] - z0, z1 - pts[:, 1]),
             )
         else:
             gap = np.full(m, np.inf)
@@ -352,9 +354,12 @@ class _Room:
         if doubt.size == 0 or spacing <= _ARC_FINE_M:
             return True
         seg = delta / (m - 1)
-        for i in doubt.tolist():
-            lo = max(i - 1, 0) * seg
-            hi = min(i + 1, m - 1) * seg
+        # each run of consecutive doubtful samples once (a neighbour's rim along this one, as
+        # at two walls' shared corner, doubts every sample: the work stays linear)
+        cut = np.flatnonzero(np.diff(doubt) > 1)
+        for i0, i1 in zip(np.r_[doubt[0], doubt[cut + 1]], np.r_[doubt[cut], doubt[-1]]):
+            lo = max(int(i0) - 1, 0) * seg
+            hi = min(int(i1) + 1, m - 1) * seg
             if not self._arc_samples_free(
                 k, r, theta + orient * lo, hi - lo, orient, js, edge, spacing / 20.0, level + 1
             ):
@@ -533,7 +538,12 @@ class _Query:
         pieces = []
         ends = (self.S, self.G)
         for a, b in zip(seq[:-1], seq[1:]):
-            if a not in ends and b not in ends and self.K[a] == self.K[b] and self.O[a] == self.O[b]:
+            if (
+                a not in ends
+                and b not in ends
+                and self.K[a] == self.K[b]
+                and self.O[a] == self.O[b]
+            ):
                 nxt = self.arc_next(a)
                 if nxt is not None and nxt[0] == b:
                     pieces.append(("arc", self.K[a], self.T[a], nxt[1], self.O[a]))

@@ -118,7 +118,9 @@ class Rect:
         radius."""
         m = _margin(margin)
         hx, hz = self.half_size
-        return Rect(self.center, (hx + m, hz + m), self.angle_deg, self.name, self.corner_radius + m)
+        return Rect(
+            self.center, (hx + m, hz + m), self.angle_deg, self.name, self.corner_radius + m
+        )
 
     def to_local(self, p) -> tuple[float, float]:
         """World ``(x, z)`` to the rectangle's local frame (metres, origin at the centre)."""

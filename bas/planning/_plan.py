@@ -12,6 +12,7 @@ from enum import StrEnum
 
 import numpy as np
 
+from bas.planning._exact import polyline, room_for
 from bas.planning._obstacles import (
     Circle,  # noqa: F401  (the example of plan_path uses it)
     Obstacle,
@@ -19,10 +20,8 @@ from bas.planning._obstacles import (
     _margin,
     _point,
 )
-from bas.planning._exact import polyline, room_for
 from bas.planning._scene import _Scene
 from bas.planning._search import _depth_schedule, _Search, _shortcut
-
 
 DEFAULT_MAX_DEPTH = 32
 #: The subdivision's budget of segment tests as the first try (the exact method answers when
@@ -179,8 +178,7 @@ def plan_path(
         return PlanResult(
             False,
             (),
-            f"goal {_fmt(goal)} is off the floor (x {x0:.3f} to {x1:.3f}, z {z0:.3f} to"
-            f" {z1:.3f})",
+            f"goal {_fmt(goal)} is off the floor (x {x0:.3f} to {x1:.3f}, z {z0:.3f} to {z1:.3f})",
             failure=Failure.GOAL_OFF_FLOOR,
         )
     inside_goal = scene.containing(goal)
@@ -272,15 +270,15 @@ def _exact(start, goal, grown, scene, bounds, clearance, sub, expansions) -> Pla
 
 def _no_path(room, scene, start, goal, enclosed, expansions) -> PlanResult:
     """The proof's answer: which end is enclosed (the one whose search reached fewer
-    obstacles), by which obstacles (those its search reached, else those that rays from it
-    meet first) and whether by the floor's edge too (a ray from it meets the edge first)."""
+    obstacles), by which obstacles (those its search reached and those that rays from it meet
+    first) and whether by the floor's edge too (a ray from it meets the edge first)."""
     from_start, from_goal = enclosed
     if len(from_goal) <= len(from_start):
         who, p, js = "goal", goal, set(from_goal)
     else:
         who, p, js = "start", start, set(from_start)
     hits, edge = _ray_hits(scene, room.bounds, p)
-    js = sorted(js or hits)
+    js = sorted(js | hits)
     names = tuple(scene.label(j) for j in js)
     shown = ", ".join(repr(n) for n in names[:_NAMES_SHOWN])
     if len(names) > _NAMES_SHOWN:
@@ -314,7 +312,9 @@ def _ray_hits(scene: _Scene, bounds, p) -> tuple[set, bool]:
         with np.errstate(divide="ignore", invalid="ignore"):
             tx = np.where(u[:, 0] > 0, (x1 - p[0]) / u[:, 0], (x0 - p[0]) / u[:, 0])
             tz = np.where(u[:, 1] > 0, (z1 - p[1]) / u[:, 1], (z0 - p[1]) / u[:, 1])
-        reach = np.maximum(np.minimum(np.nan_to_num(tx, nan=np.inf), np.nan_to_num(tz, nan=np.inf)), 0.0)
+        tx = np.where(np.abs(u[:, 0]) > 1e-12, tx, np.inf)
+        tz = np.where(np.abs(u[:, 1]) > 1e-12, tz, np.inf)
+        reach = np.maximum(np.minimum(tx, tz), 0.0)
     else:
         span = max((abs(c) for ob in scene.obstacles for c in ob.center), default=0.0)
         reach = np.full(_RAYS, 2.0 * span + 1e3)

@@ -421,7 +421,9 @@ def _rounded_entries(lu, lw, du, dw, half, rad, tr, inside):
             best = np.where(hit, np.minimum(best, np.maximum(t1, 0.0)), best)
             best = np.where((cq < 0.0) & (dd == 0.0), 0.0, best)
     qu, qw = np.abs(lu) - (hx - rad), np.abs(lw) - (hz - rad)
-    in_round = (np.hypot(np.maximum(qu, 0.0), np.maximum(qw, 0.0)) + np.minimum(
-        np.maximum(qu, qw), 0.0
-    ) - rad) < -TOLERANCE_M
+    in_round = (
+        np.hypot(np.maximum(qu, 0.0), np.maximum(qw, 0.0))
+        + np.minimum(np.maximum(qu, qw), 0.0)
+        - rad
+    ) < -TOLERANCE_M
     return np.where(rnd, best, tr), np.where(rnd, inside & in_round, inside)
