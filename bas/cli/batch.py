@@ -9,6 +9,8 @@ import sys
 import time
 from pathlib import Path
 
+from bas.cli import add_version
+
 EXAMPLES = """\
 examples:
   bas-batch scenes/variants.yaml                  every variant, one worker per core
@@ -46,6 +48,7 @@ def parser() -> argparse.ArgumentParser:
         epilog=EXAMPLES,
     )
     p.add_argument("variants", type=Path, help="the variants file (YAML)")
+    add_version(p)
     p.add_argument(
         "--list", action="store_true", help="print the variants and their overrides, render nothing"
     )
@@ -111,11 +114,11 @@ def _tty_progress(total: int, stream=sys.stderr):
 def main(argv: list[str] | None = None) -> int:
     args = parser().parse_args(argv)
     from bas.batch import format_table, load_variants, run_batch
-    from bas.scene import SceneError
+    from bas.errors import BasError
 
     try:
         batch = load_variants(args.variants, out=args.out)
-    except SceneError as e:
+    except BasError as e:  # invalid input (a program error keeps its traceback)
         print(f"bas-batch: {e}", file=sys.stderr)
         return 2
     if args.list:

@@ -7,6 +7,8 @@ import json
 import sys
 from pathlib import Path
 
+from bas.cli import add_version
+
 EXAMPLES = """\
 examples:
   bas-render scenes/bar.yaml                      PNG frames in out/bar/
@@ -53,6 +55,7 @@ def parser() -> argparse.ArgumentParser:
         epilog=EXAMPLES,
     )
     p.add_argument("scene", nargs="?", type=Path, help="the scene file (YAML)")
+    add_version(p)
     p.add_argument(
         "-o", "--out", type=Path, help="output folder, or FILE.mp4 (default: out/<scene name>/)"
     )
@@ -84,7 +87,8 @@ def parser() -> argparse.ArgumentParser:
 
 def main(argv: list[str] | None = None) -> int:
     args = parser().parse_args(argv)
-    from bas.scene import SceneError, json_schema, load_scene
+    from bas.errors import BasError, SceneError
+    from bas.scene import json_schema, load_scene
 
     if args.schema:
         json.dump(json_schema(), sys.stdout, indent=2)
@@ -102,7 +106,7 @@ def main(argv: list[str] | None = None) -> int:
                 f"--camera {args.camera!r}: no such camera; "
                 f"the scene has: {', '.join(scene.cameras) or 'none'}",
             )
-    except SceneError as e:
+    except BasError as e:  # invalid input (a program error keeps its traceback)
         print(f"bas-render: {e}", file=sys.stderr)
         return 2
     if args.check:
@@ -131,7 +135,7 @@ def main(argv: list[str] | None = None) -> int:
     )
     try:
         result = render_scene(scene, opts, progress=tty_progress())
-    except SceneError as e:
+    except BasError as e:  # invalid input (a program error keeps its traceback)
         print(f"bas-render: {e}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:  # the writers removed their partial output on the way out

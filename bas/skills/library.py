@@ -2,14 +2,16 @@
 
 from __future__ import annotations
 
-import difflib
 import inspect
 from collections.abc import Callable, Iterable
+from importlib import resources
+from importlib.resources.abc import Traversable
 from pathlib import Path
 from typing import Any
 
+from bas.errors import SkillError, did_you_mean
 from bas.figure import Figure
-from bas.motion import SkillContext, SkillError
+from bas.procedural import SkillContext
 from bas.skills.language import (
     SkillDefinition,
     SkillSyntaxError,
@@ -18,10 +20,32 @@ from bas.skills.language import (
 )
 from bas.skills.registry import PROCEDURES
 
-__all__ = ["SkillLibrary", "SKILL_DIR", "convert_args"]
+__all__ = ["SkillLibrary", "SKILL_DIR", "convert_args", "shipped_skill_dir"]
 
-# The shipped skill files: the top-level skills/ folder of the project.
+# Where people edit the shipped skill files: the top-level skills/ folder of a source checkout.
+# A built wheel carries copies of them as the package data bas/skills_data/ (setup.py copies
+# them there at build time); shipped_skill_dir() finds whichever this install has.
 SKILL_DIR = Path(__file__).resolve().parents[2] / "skills"
+
+
+def shipped_skill_dir() -> Traversable:
+    """The folder of the shipped ``*.skill`` files: the package data ``bas/skills_data`` of an
+    installed wheel, else the ``skills/`` folder of a source checkout (an editable install).
+
+    Raises
+    ------
+    SkillError
+        If neither exists or holds a skill file: an install that lost its skills must not
+        start with an empty skill table.
+    """
+    packaged = resources.files("bas").joinpath("skills_data")
+    for folder in (packaged, SKILL_DIR):
+        if folder.is_dir() and any(f.name.endswith(".skill") for f in folder.iterdir()):
+            return folder
+    raise SkillError(
+        f"the shipped skill files are missing: neither {packaged} (an installed package) nor "
+        f"{SKILL_DIR} (a source checkout) holds any *.skill file; reinstall bas"
+    )
 
 
 class SkillLibrary:
@@ -44,10 +68,18 @@ class SkillLibrary:
 
     @classmethod
     def default(cls, figure: Figure, extra_dirs: Iterable[str | Path] = ()) -> SkillLibrary:
-        """The shipped skills (``skills/*.skill`` and every procedure) plus ``extra_dirs``."""
+        """The shipped skills (``skills/*.skill`` and every procedure) plus ``extra_dirs``.
+
+        Raises
+        ------
+        SkillError
+            If the shipped skill files are missing (:func:`shipped_skill_dir`) or an extra
+            folder does not exist.
+        SkillSyntaxError
+            For an invalid skill file.
+        """
         lib = cls(figure)
-        if SKILL_DIR.is_dir():
-            lib.load_dir(SKILL_DIR)
+        lib.load_dir(shipped_skill_dir())
         for d in extra_dirs:
             lib.load_dir(d)
         return lib
@@ -73,14 +105,31 @@ class SkillLibrary:
             self.table[s.name] = s
         return [s.name for s in skills]
 
-    def load_file(self, path: str | Path) -> list[str]:
-        path = Path(path)
+    def load_file(self, path: str | Path | Traversable) -> list[str]:
+        if not isinstance(path, Traversable):
+            path = Path(path)
         return self.load_text(path.read_text(encoding="utf-8"), str(path))
 
-    def load_dir(self, directory: str | Path) -> list[str]:
-        """Load every ``*.skill`` file of a folder, in name order."""
+    def load_dir(self, directory: str | Path | Traversable) -> list[str]:
+        """Load every ``*.skill`` file of a folder, in name order.
+
+        Raises
+        ------
+        SkillError
+            If ``directory`` is not a readable folder.
+        """
+        if not isinstance(directory, Traversable):
+            directory = Path(directory)
+        try:
+            files = sorted(
+                (f for f in directory.iterdir() if f.name.endswith(".skill") and f.is_file()),
+                key=lambda f: f.name,
+            )
+        except OSError as e:
+            reason = e.strerror or type(e).__name__
+            raise SkillError(f"cannot read the skill folder {str(directory)!r}: {reason}") from None
         names: list[str] = []
-        for p in sorted(Path(directory).glob("*.skill")):
+        for p in files:
             names += self.load_file(p)
         return names
 
@@ -95,8 +144,7 @@ class SkillLibrary:
         return name in self.table or name in self.procedures
 
     def unknown_message(self, name: str) -> str:
-        near = difflib.get_close_matches(name, self.names(), n=3, cutoff=0.4)
-        hint = f"; did you mean {', '.join(near)}?" if near else ""
+        hint = did_you_mean(name, self.names(), cutoff=0.4)
         return f"unknown skill {name!r}{hint}"
 
     def lookup(self, name: str) -> SkillDefinition | Callable:
@@ -161,8 +209,21 @@ def _to_bool(word: str) -> bool:
     raise ValueError(f"expected true or false, got {word!r}")
 
 
-def convert_args(fn: Callable, words: list[str], named: dict[str, str]) -> tuple[list, dict]:
-    """Convert the string parameters of a command to a procedure's annotated types.
+def _word(value: Any) -> str:
+    """A value as the word a command line would carry it in (booleans as true/false)."""
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    return str(value)
+
+
+def convert_args(fn: Callable, words: list, named: dict) -> tuple[list, dict]:
+    """Convert the parameters of a command to a procedure's annotated types (int, float, str,
+    bool; others are passed as words).
+
+    ``words`` and ``named``'s values are the words of a command line, or values of a scene file
+    (str, int, float, bool): a value converts exactly as its word would (``str(value)``,
+    booleans ``true``/``false``), without a round trip through text where it already has the
+    annotated type (an int or float for a float, an int for an int, a bool for a bool).
 
     Raises
     ------
@@ -172,8 +233,16 @@ def convert_args(fn: Callable, words: list[str], named: dict[str, str]) -> tuple
     params = list(inspect.signature(fn).parameters.values())[1:]
     by_name = {p.name: p for p in params}
 
-    def conv(p: inspect.Parameter, word: str):
+    def conv(p: inspect.Parameter, value):
         ann = p.annotation
+        if not isinstance(value, str):
+            if ann in (float, "float") and type(value) in (int, float):
+                return float(value)
+            if ann in (int, "int") and type(value) is int:
+                return value
+            if ann in (bool, "bool") and type(value) is bool:
+                return value
+        word = value if isinstance(value, str) else _word(value)
         try:
             if ann in (bool, "bool"):
                 return _to_bool(word)
@@ -184,12 +253,14 @@ def convert_args(fn: Callable, words: list[str], named: dict[str, str]) -> tuple
                 f" expects {getattr(ann, '__name__', ann)}, got {word!r}"
             ) from None
 
-    args = [conv(params[i], w) if i < len(params) else w for i, w in enumerate(words)]
+    args = [
+        conv(params[i], w) if i < len(params) else w if isinstance(w, str) else _word(w)
+        for i, w in enumerate(words)
+    ]
     kwargs = {}
     for k, v in named.items():
         if k not in by_name:
-            near = difflib.get_close_matches(k, list(by_name), n=2)
-            hint = f"; did you mean {', '.join(near)}?" if near else ""
+            hint = did_you_mean(k, by_name, n=2, cutoff=0.6)
             raise SkillError(
                 f"skill {getattr(fn, 'skill_name', fn.__name__)!r} has no "
                 f"parameter {k!r}{hint} (parameters: {signature_text(fn)})"
