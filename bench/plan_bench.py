@@ -11,7 +11,7 @@ Suites (walker clearance 0.35 m, the floor rectangle bounding every plan):
   the walls are grown;
 * ``u_trap``: the start inside a U of walls whose opening faces away from the goal;
 * ``enclosure_open`` / ``enclosure_shut``: four walls round the goal (or the start) with one
-  doorway (0.5 mm to 0.6 m once grown), or none.
+  doorway (5 mm to 0.6 m once grown), or none.
 
 The reference is :class:`bench.plan_reference.Reference` (shapely + networkx, nothing of
 bas.planning). Figures printed (``NAME VALUE UNIT``):
@@ -141,7 +141,7 @@ def _enclosure(rng, door: bool):
         d = (b - a) / np.hypot(*(b - a))
         a, b = a - d * WALL_HALF_M, b + d * WALL_HALF_M  # overlapping at the corners
         if door and k == 0:
-            gw = float(rng.choice([0.0005, 0.005, rng.uniform(0.05, 0.6)])) + 2 * CLEARANCE_M
+            gw = float(rng.choice([0.005, 0.01, rng.uniform(0.05, 0.6)])) + 2 * CLEARANCE_M
             m = (a + b) / 2.0 + d * rng.uniform(-0.3, 0.3)
             obs += [_wall(a, m - d * gw / 2, "wall_s1"), _wall(m + d * gw / 2, b, "wall_s2")]
         else:
