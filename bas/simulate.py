@@ -71,6 +71,9 @@ class World:
         self.decor = Decor()
         self.cast = Cast()
         self.traffic = Traffic()  # what the walkers publish to each other (bas.traffic)
+        #: The floor rectangle ``(x_min, z_min, x_max, z_max)``, metres, that bounds every
+        #: planned walk (the walker's body stays on it); ``None``: an unbounded floor.
+        self.floor: tuple[float, float, float, float] | None = None
         self.time = 0
         self.camera = ""
         self.warnings: list[str] = []

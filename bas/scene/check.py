@@ -217,6 +217,16 @@ def _check_skill(
     for pname, value in list(bound.arguments.items())[1:]:
         if value == "" and params[pname].default == "":
             continue  # the parameter's own "none"
+        if c.skill == "walk_to" and pname == "target" and isinstance(value, str):
+            if _is_point(value):
+                x, z = (float(v) for v in value.split(","))
+                x0, z0, x1, z1 = floor_rect(scene.spec.floor)
+                if not (x0 <= x <= x1 and z0 <= z <= z1):
+                    raise scene.error(
+                        base + ("args",),
+                        f"skill 'walk_to': target {value!r} is off the floor (x {x0:g} to"
+                        f" {x1:g}, z {z0:g} to {z1:g})",
+                    )
         if pname in NAME_PARAMS and isinstance(value, str) and not _is_point(value):
             if value not in things:
                 raise scene.error(
@@ -224,6 +234,12 @@ def _check_skill(
                     f"skill {c.skill!r}: {pname} {value!r} is "
                     f"no actor, prop or area at {when}{did_you_mean(value, things)}",
                 )
+
+
+def floor_rect(floor) -> tuple[float, float, float, float]:
+    """The scene's floor as ``(x_min, z_min, x_max, z_max)``, metres."""
+    (sx, sz), (cx, cz) = floor.size, floor.centre
+    return (cx - sx / 2.0, cz - sz / 2.0, cx + sx / 2.0, cz + sz / 2.0)
 
 
 def _is_point(text: str) -> bool:
