@@ -49,6 +49,7 @@ class RenderOptions:
     camera: str | None = None
     style: str = "wireframe"
     size: tuple[int, int] = (640, 480)
+    antialias: int = 4  # samples a pixel: 0, 2, 4 or 8 (docs/rendering.md, "Antialiasing")
     frames: slice = field(default_factory=lambda: slice(None))
     track: Path | None = None
     bvh: Path | None = None
@@ -128,9 +129,11 @@ def render_scene(
                 platform=opts.platform,
                 background=scene.spec.render.background,
                 floor=floor,
+                antialias=opts.antialias,
             )
         else:
             renderer.resize(*opts.size)
+            renderer.antialias = opts.antialias
         writer = (
             Mp4Writer(out, scene.spec.fps, opts.size)
             if opts.format == "mp4"

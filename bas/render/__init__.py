@@ -8,8 +8,8 @@ Importing this package does not import OpenGL or pyrender: the GL platform is fi
 first ``Renderer`` is made (its ``platform`` option), in ``bas.render._gl``.
 """
 
-from bas.render._gl import PLATFORMS, RenderBackendError
-from bas.render._pyrender import STYLES, Renderer
+from bas.render._gl import PLATFORMS, SAMPLE_COUNTS, RenderBackendError
+from bas.render._pyrender import DEFAULT_ANTIALIAS, STYLES, Renderer
 from bas.render.writers import Mp4Writer, PngSequenceWriter
 
 __all__ = [
@@ -17,6 +17,8 @@ __all__ = [
     "RenderBackendError",
     "STYLES",
     "PLATFORMS",
+    "SAMPLE_COUNTS",
+    "DEFAULT_ANTIALIAS",
     "PngSequenceWriter",
     "Mp4Writer",
 ]

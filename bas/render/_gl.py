@@ -37,7 +37,9 @@ import numpy as np
 
 __all__ = [
     "PLATFORMS",
+    "SAMPLE_COUNTS",
     "RenderBackendError",
+    "check_samples",
     "interrupts_held",
     "resolve_platform",
     "select_platform",
@@ -182,21 +184,86 @@ def select_platform(platform: str | None) -> str:
         return platform
 
 
+#: The sample counts a framebuffer may have: 0 draws without multisampling (aliased lines),
+#: 2, 4 or 8 samples per pixel resolved into the picture (docs/rendering.md, "Antialiasing").
+SAMPLE_COUNTS = (0, 2, 4, 8)
+
+
+def check_samples(samples) -> int:
+    """``samples`` as an int of :data:`SAMPLE_COUNTS`; ValueError otherwise."""
+    if isinstance(samples, bool) or samples not in SAMPLE_COUNTS:
+        raise ValueError(f"antialias must be one of {SAMPLE_COUNTS} samples, got {samples!r}")
+    return int(samples)
+
+
 def _colour_renderer_class():
-    """pyrender's Renderer with a colour-only read-back (imported only after the platform)."""
+    """pyrender's Renderer with a chosen sample count and a colour-only read-back (imported
+    only after the platform)."""
     import pyrender
     from OpenGL import GL
 
     class ColourRenderer(pyrender.Renderer):
+        """pyrender's Renderer drawing into a framebuffer of :attr:`samples` samples a pixel
+        (pyrender's own always has 4) and reading colour only.
+
+        With ``samples == 0`` there is one single-sample framebuffer, drawn into and read
+        straight back; otherwise the multisampled one is resolved (blit) into the
+        single-sample one and that is read. The framebuffers are made again when the size or
+        the sample count changes."""
+
         last_read = None  # the last colour read back, bottom row first (see draw/repeat)
+        samples = 4
+        _main_fb_samples = None
+
+        def _configure_main_framebuffer(self):
+            dims = (self.viewport_width, self.viewport_height)
+            if self._main_fb is not None and (
+                dims != self._main_fb_dims or self.samples != self._main_fb_samples
+            ):
+                self._delete_main_framebuffer()
+            if self._main_fb is not None:
+                return
+            most = int(GL.glGetIntegerv(GL.GL_MAX_SAMPLES))
+            if self.samples > most:
+                raise RenderBackendError(
+                    f"antialias={self.samples} samples: this OpenGL "
+                    f"({GL.glGetString(GL.GL_RENDERER).decode(errors='replace')}) offers at "
+                    f"most {most}; choose one of "
+                    f"{tuple(n for n in SAMPLE_COUNTS if n <= most)}"
+                )
+            self._main_fb, self._main_cb, self._main_db = _framebuffer(*dims, 0)
+            if self.samples:
+                self._main_fb_ms, self._main_cb_ms, self._main_db_ms = _framebuffer(
+                    *dims, self.samples
+                )
+            else:  # pyrender draws into _main_fb_ms: the same framebuffer
+                self._main_fb_ms, self._main_cb_ms, self._main_db_ms = (
+                    self._main_fb,
+                    self._main_cb,
+                    self._main_db,
+                )
+            self._main_fb_dims = dims
+            self._main_fb_samples = self.samples
+
+        def _delete_main_framebuffer(self):
+            if self._main_fb is not None:
+                fbs = {self._main_fb, self._main_fb_ms} - {None}
+                GL.glDeleteFramebuffers(len(fbs), list(fbs))
+                rbs = {self._main_cb, self._main_cb_ms, self._main_db, self._main_db_ms} - {None}
+                GL.glDeleteRenderbuffers(len(rbs), list(rbs))
+            self._main_fb = self._main_cb = self._main_db = None
+            self._main_fb_ms = self._main_cb_ms = self._main_db_ms = None
+            self._main_fb_dims = (None, None)
+            self._main_fb_samples = None
 
         def _read_main_framebuffer(self, scene, flags):
             width, height = self._main_fb_dims
-            GL.glBindFramebuffer(GL.GL_READ_FRAMEBUFFER, self._main_fb_ms)
-            GL.glBindFramebuffer(GL.GL_DRAW_FRAMEBUFFER, self._main_fb)
-            GL.glBlitFramebuffer(
-                0, 0, width, height, 0, 0, width, height, GL.GL_COLOR_BUFFER_BIT, GL.GL_LINEAR
-            )
+            if self._main_fb_ms != self._main_fb:
+                GL.glBindFramebuffer(GL.GL_READ_FRAMEBUFFER, self._main_fb_ms)
+                GL.glBindFramebuffer(GL.GL_DRAW_FRAMEBUFFER, self._main_fb)
+                GL.glBlitFramebuffer(
+                    0, 0, width, height, 0, 0, width, height, GL.GL_COLOR_BUFFER_BIT, GL.GL_LINEAR
+                )
             GL.glBindFramebuffer(GL.GL_READ_FRAMEBUFFER, self._main_fb)
             self.last_read = _read_rgb(width, height)
             return _top_down(self.last_read)
@@ -209,6 +276,29 @@ def _colour_renderer_class():
                 self._meshes.discard(mesh)
 
     return ColourRenderer
+
+
+def _framebuffer(width: int, height: int, samples: int) -> tuple[int, int, int]:
+    """A new framebuffer with an RGBA8 colour and a 24-bit depth renderbuffer of ``samples``
+    samples a pixel (0: single-sample): (framebuffer, colour, depth) names."""
+    from OpenGL import GL
+
+    colour, depth = GL.glGenRenderbuffers(2)
+    for rb, fmt in ((colour, GL.GL_RGBA8), (depth, GL.GL_DEPTH_COMPONENT24)):
+        GL.glBindRenderbuffer(GL.GL_RENDERBUFFER, rb)
+        if samples:
+            GL.glRenderbufferStorageMultisample(GL.GL_RENDERBUFFER, samples, fmt, width, height)
+        else:
+            GL.glRenderbufferStorage(GL.GL_RENDERBUFFER, fmt, width, height)
+    fb = GL.glGenFramebuffers(1)
+    GL.glBindFramebuffer(GL.GL_DRAW_FRAMEBUFFER, fb)
+    GL.glFramebufferRenderbuffer(
+        GL.GL_DRAW_FRAMEBUFFER, GL.GL_COLOR_ATTACHMENT0, GL.GL_RENDERBUFFER, colour
+    )
+    GL.glFramebufferRenderbuffer(
+        GL.GL_DRAW_FRAMEBUFFER, GL.GL_DEPTH_ATTACHMENT, GL.GL_RENDERBUFFER, depth
+    )
+    return fb, colour, depth
 
 
 def _read_rgb(width: int, height: int) -> np.ndarray:
@@ -266,19 +356,23 @@ class _SharedContext:
         self._platform = platform
         self._renderer = self._renderer_class(width, height)
 
-    def render(self, scene, width: int, height: int, flags: int) -> np.ndarray:
-        """Render ``scene`` at ``width`` x ``height``; (height, width, 3) uint8, colour only,
-        row 0 at the top, a new array.
+    def render(self, scene, width: int, height: int, flags: int, samples: int = 4) -> np.ndarray:
+        """Render ``scene`` at ``width`` x ``height`` with ``samples`` samples a pixel (one of
+        :data:`SAMPLE_COUNTS`; OSMesa draws without multisampling whatever it is);
+        (height, width, 3) uint8, colour only, row 0 at the top, a new array.
 
         An EGL context is current to one thread at a time; a render on a thread other than the
         main one (a Dask worker's thread pool) hands the context back when it is done, so the
         next render may come from any thread."""
-        return self.draw(scene, width, height, flags)[0]
+        return self.draw(scene, width, height, flags, samples)[0]
 
-    def draw(self, scene, width: int, height: int, flags: int) -> tuple[np.ndarray, int]:
+    def draw(
+        self, scene, width: int, height: int, flags: int, samples: int = 4
+    ) -> tuple[np.ndarray, int]:
         """:meth:`render`, and the number that names this picture for :meth:`repeat`."""
         with _lock, interrupts_held():
             self._renderer.last_read = None
+            self._renderer.samples = samples
             try:
                 image = self._render(scene, width, height, flags)
             finally:

@@ -20,6 +20,8 @@ __all__ = ["Renderer", "STYLES"]
 
 STYLES = ("wireframe", "shaded")
 DEFAULT_BACKGROUND = (0.93, 0.93, 0.93)
+#: Samples a pixel by default (docs/rendering.md, "Antialiasing": why 4).
+DEFAULT_ANTIALIAS = 4
 
 
 def _size(width, height) -> tuple[int, int]:
@@ -67,6 +69,10 @@ class Renderer:
         Clear colour (RGB or RGBA).
     floor : (x_min, z_min, x_max, z_max) or None
         Floor rectangle in metres; None derives it from the areas and props (docs/rendering.md).
+    antialias : {0, 2, 4, 8}
+        Multisample antialiasing, samples a pixel: 0 draws aliased (stair-stepped) lines at
+        about a third of the cost on llvmpipe, 4 (the default) smooth ones
+        (docs/rendering.md, "Antialiasing"). OSMesa draws without multisampling whatever it is.
     reuse : bool
         Give a frame that draws exactly as the one before (the same camera and size, every
         prop where it was, the same cast vertices as drawn) that frame's picture again instead
@@ -76,7 +82,7 @@ class Renderer:
     Raises
     ------
     ValueError
-        On a bad size, style, platform name or background.
+        On a bad size, style, platform name, background or sample count.
     bas.render.RenderBackendError
         If the GL platform cannot be used (see :func:`bas.render._gl.select_platform`).
     """
@@ -90,8 +96,10 @@ class Renderer:
         background=DEFAULT_BACKGROUND,
         floor=None,
         reuse: bool = True,
+        antialias: int = DEFAULT_ANTIALIAS,
     ) -> None:
         self._width, self._height = _size(width, height)
+        self._samples = _gl.check_samples(antialias)
         if style not in STYLES:
             raise ValueError(f"Renderer: style must be one of {STYLES}, got {style!r}")
         self._style = style
@@ -129,6 +137,15 @@ class Renderer:
     @property
     def style(self) -> str:
         return self._style
+
+    @property
+    def antialias(self) -> int:
+        """Samples a pixel (0: none); setting it applies to later frames."""
+        return self._samples
+
+    @antialias.setter
+    def antialias(self, samples: int) -> None:
+        self._samples = _gl.check_samples(samples)
 
     def resize(self, width: int, height: int) -> None:
         """Render later frames at ``width`` x ``height`` pixels (the static scene is kept)."""
@@ -171,7 +188,7 @@ class Renderer:
                 return image
         flags = sc.pyrender.RenderFlags.FLAT  # both styles: the shaded one bakes its light
         image, self._drawn = self._context.draw(
-            self._static.scene, self._width, self._height, flags
+            self._static.scene, self._width, self._height, flags, self._samples
         )
         return image
 
