@@ -25,6 +25,18 @@
   (``Renderer(reuse=True)``, as every render does; the bar scene has 25 such frames of 500,
   ``render_pipeline_frames_reused``); ``render_overhead_ratio_drawing_every_frame`` is the
   ratio with every frame drawn, timed in the same rounds.
+* ``render_floor_ratio_aa0`` / ``_aa4``: the whole pipeline (``render_scene`` to MP4, as
+  above, with 0 and with 4 samples a pixel) over the bare-OpenGL floor
+  (:mod:`bench.render_floor`: the same vertices cleared, drawn in one call, resolved and read
+  back on the same context, at the same size and sample count; goal <= 1.5), the median over
+  ``FLOOR_ROUNDS`` rounds of the ratio within a round, each round timing the pipeline and the
+  floor at 0 samples and then at 4, one after the other; ``_min`` / ``_max`` give the rounds'
+  spread. ``render_floor_ratio`` is the default sample count's
+  (``bas.render.DEFAULT_ANTIALIAS``). ``render_floor_ms_640x480_aa<n>`` is the floor's time a
+  frame.
+* ``demo_fps_640x480_aa0`` / ``_aa4``: frames a second of that pipeline pass (``make demo``'s
+  work: the bar scene simulated, drawn and encoded to MP4 at 640x480, through one camera),
+  the rounds' median, with ``_min`` / ``_max``.
 * ``render_scaling_50_over_1``: time per frame (simulation + drawing) with 50 actors each
   running a skill over the time with 1 (goal <= 3).
 """
@@ -49,6 +61,8 @@ SIZE = (640, 480)
 FRAMES = 100
 REPEATS = 3
 PIPELINE_ROUNDS = 7
+FLOOR_ROUNDS = 5
+FLOOR_SAMPLES = (0, 4)
 
 
 def _scene():
@@ -130,6 +144,80 @@ def pipeline_and_baselines_ms(scene, states, rounds: int = PIPELINE_ROUNDS) -> d
     return out
 
 
+def floor_rounds(scene, states, rounds: int = FLOOR_ROUNDS, samples=FLOOR_SAMPLES) -> dict:
+    """The pipeline (``render_scene`` to MP4, one renderer kept, through the camera of frame
+    0) and the bare-OpenGL floor of the same frames (:class:`bench.render_floor.FloorRun`),
+    ms per frame, at each sample count of ``samples``, in ``rounds`` rounds: each round times
+    the pipeline and then the floor at each sample count in turn.
+
+    Returns ``{n: {"pipeline": [...], "floor": [...]}}``, one value per round."""
+    from bas.render import Renderer
+    from bench.render_floor import FloorRun
+
+    camera = states[0].camera if states[0].camera in scene.cameras else None
+    view = _camera(scene, states[0])
+    r = Renderer(
+        *SIZE,
+        style="wireframe",
+        floor=scene_floor_rect(scene),
+        background=scene.spec.render.background,
+    )
+    floors = {}
+    for n in samples:
+        r.antialias = n
+        floors[n] = FloorRun(r, states, view, n)
+    out = {n: {"pipeline": [], "floor": []} for n in samples}
+    with tempfile.TemporaryDirectory() as tmp:
+        opts = {
+            n: RenderOptions(
+                out=Path(tmp) / "o.mp4",
+                format="mp4",
+                size=SIZE,
+                camera=camera,
+                frames=slice(0, len(states)),
+                antialias=n,
+            )
+            for n in samples
+        }
+        for n in samples:  # warm: shaders, framebuffers, static scene, buffers
+            render_scene(scene, opts[n], renderer=r)
+            floors[n].ms()
+        for _ in range(rounds):
+            for n in samples:
+                res = render_scene(scene, opts[n], renderer=r)
+                out[n]["pipeline"].append(res.seconds / res.frames * 1e3)
+                out[n]["floor"].append(floors[n].ms())
+    for f in floors.values():
+        f.close()
+    r.close()
+    return out
+
+
+def floor_rows(t: dict) -> list[tuple[str, float, str]]:
+    """The rows of :func:`floor_rounds`' result."""
+    from bas.render import DEFAULT_ANTIALIAS
+
+    rows = []
+    for n, times in t.items():
+        ratios = [p / f for p, f in zip(times["pipeline"], times["floor"])]
+        fps = [1e3 / p for p in times["pipeline"]]
+        rows += [
+            (f"render_floor_ms_640x480_aa{n}", median(times["floor"]), "ms"),
+            (f"render_pipeline_ms_640x480_aa{n}", median(times["pipeline"]), "ms"),
+            (f"render_floor_ratio_aa{n}", median(ratios), "ratio"),
+            (f"render_floor_ratio_aa{n}_min", min(ratios), "ratio"),
+            (f"render_floor_ratio_aa{n}_max", max(ratios), "ratio"),
+            (f"demo_fps_640x480_aa{n}", median(fps), "fps"),
+            (f"demo_fps_640x480_aa{n}_min", min(fps), "fps"),
+            (f"demo_fps_640x480_aa{n}_max", max(fps), "fps"),
+        ]
+    if DEFAULT_ANTIALIAS in t:
+        times = t[DEFAULT_ANTIALIAS]
+        ratios = [p / f for p, f in zip(times["pipeline"], times["floor"])]
+        rows.append(("render_floor_ratio", median(ratios), "ratio"))
+    return rows
+
+
 def scaling(n_actors: int, frames: int = 60) -> float:
     from bas.render import Renderer
     from bas.simulate import World
@@ -181,6 +269,7 @@ def run() -> list[tuple[str, float, str]]:
             "ratio",
         )
     )
+    rows += floor_rows(floor_rounds(scene, states))
     one, fifty = scaling(1), scaling(50)
     rows.append(("render_scaling_50_over_1", fifty / one, "ratio"))
     return rows

@@ -15,9 +15,12 @@ from bas.scene import load_scene
 SCENE = Path(__file__).parent / "scenes" / "golden_room.yaml"
 
 
+@pytest.mark.parametrize("antialias", [4, 0])
 @pytest.mark.parametrize("camera", ["perspective", "parallel"])
 @pytest.mark.parametrize("style", ["wireframe", "shaded"])
-def test_scene_golden(style, camera, tmp_path):
+def test_scene_golden(style, camera, antialias, tmp_path):
+    """Both sample counts against their own goldens (``_aa0``: no multisampling); the goldens
+    of 4 samples, the default, keep their old names."""
     scene = load_scene(SCENE)
     out = tmp_path / "frames"
     render_scene(
@@ -27,10 +30,12 @@ def test_scene_golden(style, camera, tmp_path):
             style=style,
             camera=camera,
             size=(160, 120),
+            antialias=antialias,
             frames=slice(15, 16),
             platform="egl",
         ),
     )
     image = np.asarray(Image.open(out / "frame_00001.png").convert("RGB"))
     assert image.shape == (120, 160, 3)
-    compare_with_golden(image, f"scene_{style}_{camera}", tmp_path)
+    suffix = "" if antialias == 4 else f"_aa{antialias}"
+    compare_with_golden(image, f"scene_{style}_{camera}{suffix}", tmp_path)

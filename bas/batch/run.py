@@ -100,8 +100,18 @@ class BatchReport:
         return self.count("failed") == 0
 
 
-def jobs_for(batch: Batch, platform: str | None = None) -> list[Job]:
+def jobs_for(
+    batch: Batch, platform: str | None = None, antialias: int | None = None
+) -> list[Job]:
+    """One job per variant. ``antialias`` (``bas-batch --antialias``), when given, sets
+    ``render.antialias`` for every variant after its own overrides (it wins over the file's
+    ``render:`` and matrix) and is part of each variant's digest."""
     scene_digest = hashlib.sha256(batch.base_text.encode("utf-8")).hexdigest()
+    extra = (
+        ()
+        if antialias is None
+        else (Override("--antialias", ("render", "antialias"), antialias, 0, 0, "command line"),)
+    )
     return [
         Job(
             v.name,
@@ -110,8 +120,8 @@ def jobs_for(batch: Batch, platform: str | None = None) -> list[Job]:
             str(batch.base),
             batch.base_text,
             str(batch.file),
-            batch.defaults + v.overrides,
-            variant_digest(batch.defaults, v),
+            batch.defaults + v.overrides + extra,
+            variant_digest(batch.defaults + extra, v),
             scene_digest,
             platform,
         )
@@ -197,6 +207,7 @@ def run_variant(job: Job) -> VariantResult:
             camera=camera,
             style=spec.style,
             size=tuple(spec.size),
+            antialias=spec.antialias,
             track=folder / TRACK,
             platform=job.platform,
             background_writes=False,
@@ -378,6 +389,7 @@ def run_batch(
     names: Callable[[str], bool] | None = None,
     progress: Callable[[BatchReport], None] | None = None,
     in_process: bool | None = None,
+    antialias: int | None = None,
 ) -> BatchReport:
     """Render every variant of ``batch`` that is not already complete.
 
@@ -399,6 +411,8 @@ def run_batch(
     in_process : bool, optional
         Render in this process (default: when there is one worker) or on a process pool
         (``False``: a pool even of one worker, e.g. to time pools of different sizes alike).
+    antialias : {0, 2, 4, 8}, optional
+        Samples a pixel for every variant, over the file's ``render.antialias`` and matrix.
 
     Returns
     -------
@@ -406,7 +420,7 @@ def run_batch(
         ``results`` in variant order; it is also written to ``OUT/report.json``.
     """
     t0 = time.perf_counter()
-    jobs = [j for j in jobs_for(batch, platform) if names is None or names(j.name)]
+    jobs = [j for j in jobs_for(batch, platform, antialias) if names is None or names(j.name)]
     batch.out.mkdir(parents=True, exist_ok=True)
     done: dict[str, VariantResult] = {}
     pending = []

@@ -66,6 +66,13 @@ def parser() -> argparse.ArgumentParser:
     p.add_argument("--only", metavar="GLOB", help="only the variants whose name matches")
     p.add_argument("--force", action="store_true", help="render complete variants again")
     p.add_argument(
+        "--antialias",
+        type=int,
+        choices=[0, 2, 4, 8],
+        metavar="{0,2,4,8}",
+        help="samples a pixel for every variant (over the file's render.antialias and matrix)",
+    )
+    p.add_argument(
         "--platform",
         choices=["egl", "osmesa"],
         help="OpenGL platform (default: $PYOPENGL_PLATFORM or egl)",
@@ -129,6 +136,7 @@ def main(argv: list[str] | None = None) -> int:
             workers=args.workers,
             scheduler=args.scheduler,
             platform=args.platform,
+            antialias=args.antialias,
             force=args.force,
             names=accept,
             progress=_tty_progress(total),

@@ -12,6 +12,7 @@ examples:
   bas-render scenes/bar.yaml                      PNG frames in out/bar/
   bas-render scenes/bar.yaml --format mp4         out/bar/bar.mp4
   bas-render scenes/bar.yaml --style shaded --size 320x240 --frames 0:50
+  bas-render scenes/bar.yaml --format mp4 --antialias 0   aliased lines, ~2x the speed
   bas-render scenes/bar.yaml --camera top --track out/bar.npz
   bas-render --check scenes/bar.yaml              validate only, write nothing
   bas-render --schema > scene.schema.json         JSON Schema for editors
@@ -60,6 +61,13 @@ def parser() -> argparse.ArgumentParser:
     p.add_argument("--camera", help="render every frame through this camera (ignores cuts)")
     p.add_argument("--style", choices=["wireframe", "shaded"], help="default: the scene's")
     p.add_argument("--size", type=_size, help="WIDTHxHEIGHT in pixels, e.g. 640x480")
+    p.add_argument(
+        "--antialias",
+        type=int,
+        choices=[0, 2, 4, 8],
+        metavar="{0,2,4,8}",
+        help="samples a pixel: 0 none (fastest), 4 smooth; default: the scene's render.antialias",
+    )
     p.add_argument(
         "--frames",
         type=_frames,
@@ -120,6 +128,7 @@ def main(argv: list[str] | None = None) -> int:
         camera=args.camera,
         style=args.style or spec.style,
         size=args.size or spec.size,
+        antialias=spec.antialias if args.antialias is None else args.antialias,
         frames=args.frames,
         track=args.track,
         bvh=args.bvh,

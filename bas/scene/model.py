@@ -248,6 +248,11 @@ class RenderSpec(_Strict):
     style: Literal["wireframe", "shaded"] = "wireframe"
     format: Literal["png", "mp4"] = "png"
     background: Colour = (0.12, 0.12, 0.14)
+    antialias: Literal[0, 2, 4, 8] = Field(
+        4,
+        description="multisample antialiasing, samples a pixel: 0 none (aliased lines, "
+        "fastest), 4 smooth (docs/rendering.md)",
+    )
 
 
 class Scene(_Strict):
