@@ -147,9 +147,7 @@ class GLFloor:
         if self.samples:
             GL.glBindFramebuffer(GL.GL_READ_FRAMEBUFFER, self.draw_fb)
             GL.glBindFramebuffer(GL.GL_DRAW_FRAMEBUFFER, self.read_fb)
-            GL.glBlitFramebuffer(
-                0, 0, w, h, 0, 0, w, h, GL.GL_COLOR_BUFFER_BIT, GL.GL_NEAREST
-            )
+            GL.glBlitFramebuffer(0, 0, w, h, 0, 0, w, h, GL.GL_COLOR_BUFFER_BIT, GL.GL_NEAREST)
         GL.glBindFramebuffer(GL.GL_READ_FRAMEBUFFER, self.read_fb)
         GL.glPixelStorei(GL.GL_PACK_ALIGNMENT, 1)
         GL.glReadPixels(0, 0, w, h, GL.GL_RGB, GL.GL_UNSIGNED_BYTE, self.image)

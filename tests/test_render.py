@@ -187,6 +187,54 @@ def test_render_is_deterministic_and_colour_only():
     np.testing.assert_array_equal(a, b)
 
 
+@pytest.mark.parametrize("antialias", [0, 4])
+@pytest.mark.parametrize("style", ["wireframe", "shaded"])
+def test_lean_pass_draws_the_same_pixels_as_pyrenders_own(style, antialias):
+    """The lean forward pass (bas.render._gl) against pyrender's own pass, same frames: equal
+    to the byte, in both styles and both projections, with and without multisampling."""
+    with Renderer(160, 120, style=style, reuse=False, antialias=antialias) as r:
+        gl_renderer = r._context._renderer
+        for camera in CAMERAS.values():
+            lean = r.render(make_frame(), camera)
+            gl_renderer.lean = False
+            try:
+                own = r.render(make_frame(), camera)
+            finally:
+                gl_renderer.lean = True
+            np.testing.assert_array_equal(lean, own)
+
+
+def test_antialias_changes_the_picture_and_is_checked():
+    frame = make_frame()
+    with Renderer(160, 120, antialias=0) as r0, Renderer(160, 120, antialias=4) as r4:
+        aliased, smooth = r0.render(frame, PERSPECTIVE), r4.render(frame, PERSPECTIVE)
+        # without samples every pixel is either the background or a line's colour: no blends
+        # of the two along the lines, which 4 samples make
+        background = np.round(np.array(r0._static.scene.bg_color[:3]) * 255)
+        grey = np.all(np.abs(aliased - background) < 2, axis=2)
+        assert r0.antialias == 0 and r4.antialias == 4
+        assert grey.mean() > 0.5 and not np.array_equal(aliased, smooth)
+        near_smooth = np.all(np.abs(smooth.astype(int) - background) < 2, axis=2)
+        assert near_smooth.sum() < grey.sum()  # the smooth lines' edges blend into it
+        with pytest.raises(ValueError, match="antialias"):
+            r0.antialias = 3
+    with pytest.raises(ValueError, match="antialias"):
+        Renderer(16, 12, antialias=True)
+
+
+def test_more_samples_than_the_machine_offers_is_a_backend_error():
+    from OpenGL import GL
+
+    with Renderer(16, 12, antialias=0) as r:
+        r.render(make_frame(), PERSPECTIVE)
+        most = int(GL.glGetIntegerv(GL.GL_MAX_SAMPLES))
+        if most >= 8:
+            pytest.skip(f"this OpenGL offers {most} samples")
+        r.antialias = 8
+        with pytest.raises(RenderBackendError, match=f"at most {most}"):
+            r.render(make_frame(), PARALLEL)
+
+
 def _moved_glass(frame: FrameState, x: float) -> FrameState:
     props = dict(frame.props)
     props["glass"] = PropState(

@@ -100,9 +100,7 @@ class BatchReport:
         return self.count("failed") == 0
 
 
-def jobs_for(
-    batch: Batch, platform: str | None = None, antialias: int | None = None
-) -> list[Job]:
+def jobs_for(batch: Batch, platform: str | None = None, antialias: int | None = None) -> list[Job]:
     """One job per variant. ``antialias`` (``bas-batch --antialias``), when given, sets
     ``render.antialias`` for every variant after its own overrides (it wins over the file's
     ``render:`` and matrix) and is part of each variant's digest."""

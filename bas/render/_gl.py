@@ -211,7 +211,9 @@ def _colour_renderer_class():
         single-sample one and that is read. The framebuffers are made again when the size or
         the sample count changes."""
 
-        last_read = None  # the last colour read back, bottom row first (see draw/repeat)
+        # what repeat() may give again: "framebuffer" (the last picture is still in it), an
+        # array (OSMesa: the picture, bottom row first) or None (another read-back ran)
+        last_read = None
         samples = 4
         _main_fb_samples = None
 
@@ -264,9 +266,130 @@ def _colour_renderer_class():
                 GL.glBlitFramebuffer(
                     0, 0, width, height, 0, 0, width, height, GL.GL_COLOR_BUFFER_BIT, GL.GL_LINEAR
                 )
+            self.last_read = "framebuffer"  # the picture stays in _main_fb: read_again()
+            return self.read_again()
+
+        def read_again(self) -> np.ndarray:
+            """The picture in the single-sample framebuffer (the last one drawn and, with
+            samples, resolved), row 0 at the top: a new array."""
+            width, height = self._main_fb_dims
             GL.glBindFramebuffer(GL.GL_READ_FRAMEBUFFER, self._main_fb)
-            self.last_read = _read_rgb(width, height)
-            return _top_down(self.last_read)
+            return _top_down(_read_rgb(width, height))
+
+        # -- the lean forward pass ----------------------------------------------------------
+        _lean_programs: dict | None = None  # buf_flags -> (program, uniform locations)
+        lean = True  # False: every frame through pyrender's own pass (a test compares them)
+
+        def _forward_pass(self, scene, flags, seg_node_map=None):
+            """pyrender's forward pass for what bas draws (FLAT, offscreen, untextured
+            opaque materials), without its per-primitive Python: one program bound while it
+            serves, the camera's uniforms set once per program, the material's only when they
+            change, the blend, polygon and point state set once a frame, node poses read once,
+            uniform locations looked up once per program; the same GL calls in the same order
+            otherwise, so the same pixels. Anything else goes to pyrender's own pass."""
+            nodes = self._lean_nodes(scene, flags)
+            if nodes is None:
+                return super()._forward_pass(scene, flags, seg_node_map)
+            self._configure_forward_pass_viewport(flags)
+            GL.glClearColor(*scene.bg_color)
+            GL.glClear(GL.GL_COLOR_BUFFER_BIT | GL.GL_DEPTH_BUFFER_BIT)
+            (GL.glEnable if self.samples else GL.glDisable)(GL.GL_MULTISAMPLE)
+            V, P = self._get_camera_matrices(scene)
+            cam_pos = np.ascontiguousarray(np.linalg.inv(V)[:3, 3], dtype=np.float32)
+            V = np.ascontiguousarray(V, dtype=np.float32)
+            P = np.ascontiguousarray(P, dtype=np.float32)
+            GL.glEnable(GL.GL_BLEND)
+            GL.glBlendFunc(GL.GL_ONE, GL.GL_ZERO)
+            GL.glPolygonMode(GL.GL_FRONT_AND_BACK, GL.GL_FILL)
+            GL.glDisable(GL.GL_PROGRAM_POINT_SIZE)
+            GL.glEnable(GL.GL_CULL_FACE)
+            GL.glCullFace(GL.GL_BACK)
+            culling = True
+            bound = None
+            material_set = None
+            for pose, primitive in nodes:
+                program, where = self._lean_program(primitive, flags)
+                if program is not bound:
+                    program._bind()
+                    bound, material_set = program, None
+                    GL.glUniformMatrix4fv(where["V"], 1, GL.GL_TRUE, V)
+                    GL.glUniformMatrix4fv(where["P"], 1, GL.GL_TRUE, P)
+                    if where["cam_pos"] >= 0:
+                        GL.glUniform3fv(where["cam_pos"], 1, cam_pos)
+                GL.glUniformMatrix4fv(where["M"], 1, GL.GL_TRUE, pose)
+                material = primitive.material
+                values = _material_values(material)
+                if values != material_set:
+                    for name, value in zip(_MATERIAL_UNIFORMS, values):
+                        if where[name] >= 0:
+                            _set_float_uniform(where[name], value)
+                    material_set = values
+                cull = not material.doubleSided
+                if cull != culling:
+                    (GL.glEnable if cull else GL.glDisable)(GL.GL_CULL_FACE)
+                    culling = cull
+                primitive._bind()
+                if primitive.indices is not None:
+                    GL.glDrawElementsInstanced(
+                        primitive.mode,
+                        primitive.indices.size,
+                        GL.GL_UNSIGNED_INT,
+                        ctypes.c_void_p(0),
+                        1 if primitive.poses is None else len(primitive.poses),
+                    )
+                else:
+                    GL.glDrawArraysInstanced(
+                        primitive.mode,
+                        0,
+                        len(primitive.positions),
+                        1 if primitive.poses is None else len(primitive.poses),
+                    )
+            GL.glBindVertexArray(0)
+            GL.glUseProgram(0)
+            return self._read_main_framebuffer(scene, flags)
+
+        def _lean_nodes(self, scene, flags):
+            """[(pose (4, 4) float32, primitive)] of the visible mesh nodes in pyrender's
+            drawing order, or None when the lean pass does not serve this frame."""
+            lean_flags = pyrender.RenderFlags.OFFSCREEN | pyrender.RenderFlags.FLAT
+            if not self.lean or flags != lean_flags or scene.main_camera_node is None:
+                return None
+            cam_loc = scene.get_pose(scene.main_camera_node)[:3, 3]
+            keyed = []
+            for node in scene.mesh_nodes:
+                mesh = node.mesh
+                if mesh.is_transparent:
+                    return None
+                for primitive in mesh.primitives:
+                    m = primitive.material
+                    if m.tex_flags or m.alphaMode == "BLEND" or m.wireframe:
+                        return None
+                if not mesh.is_visible:
+                    continue
+                pose = scene.get_pose(node)
+                keyed.append((-float(np.linalg.norm(pose[:3, 3] - cam_loc)), node, pose))
+            keyed.sort(key=lambda k: k[0])  # pyrender's order: farthest first (stable)
+            pairs = []
+            for _, node, pose in keyed:
+                pose32 = np.ascontiguousarray(pose, dtype=np.float32)
+                pairs += [(pose32, p) for p in node.mesh.primitives]
+            return pairs
+
+        def _lean_program(self, primitive, flags):
+            if self._lean_programs is None:
+                self._lean_programs = {}
+            key = (primitive.buf_flags, primitive.mode == pyrender.GLTF.POINTS)
+            entry = self._lean_programs.get(key)
+            if entry is None or entry[0]._program_id is None:
+                program = self._get_primitive_program(
+                    primitive, flags, pyrender.constants.ProgramFlags.USE_MATERIAL
+                )
+                where = {
+                    name: GL.glGetUniformLocation(program._program_id, name)
+                    for name in ("M", "V", "P", "cam_pos", *_MATERIAL_UNIFORMS)
+                }
+                entry = self._lean_programs[key] = (program, where)
+            return entry
 
         def forget(self, meshes) -> None:
             """Free the GL buffers of ``meshes`` if they are in this context."""
@@ -276,6 +399,35 @@ def _colour_renderer_class():
                 self._meshes.discard(mesh)
 
     return ColourRenderer
+
+
+_MATERIAL_UNIFORMS = (
+    "material.emissive_factor",
+    "material.base_color_factor",
+    "material.metallic_factor",
+    "material.roughness_factor",
+)
+
+
+def _material_values(material) -> tuple:
+    """The values of :data:`_MATERIAL_UNIFORMS` for a MetallicRoughnessMaterial, as floats."""
+    return (
+        tuple(float(x) for x in material.emissiveFactor),
+        tuple(float(x) for x in material.baseColorFactor),
+        float(material.metallicFactor),
+        float(material.roughnessFactor),
+    )
+
+
+def _set_float_uniform(location: int, value) -> None:
+    from OpenGL import GL
+
+    if isinstance(value, float):
+        GL.glUniform1f(location, value)
+    elif len(value) == 3:
+        GL.glUniform3f(location, *value)
+    else:
+        GL.glUniform4f(location, *value)
 
 
 def _framebuffer(width: int, height: int, samples: int) -> tuple[int, int, int]:
@@ -386,11 +538,20 @@ class _SharedContext:
 
     def repeat(self, serial: int) -> np.ndarray | None:
         """The picture :meth:`draw` named ``serial`` again (a new array), if nothing was
-        drawn in this context since; else None."""
+        drawn in this context since; else None. It is read again from the framebuffer that
+        holds it (no copy is kept per frame), or with OSMesa copied from the one kept."""
         with _lock:
             if serial != self._serial or self._last is None:
                 return None
-            return _top_down(self._last)
+            if isinstance(self._last, np.ndarray):
+                return _top_down(self._last)
+            with interrupts_held():
+                self._platform.make_current()
+                try:
+                    return self._renderer.read_again()
+                finally:
+                    if threading.current_thread() is not threading.main_thread():
+                        self._release_current()
 
     def _release_current(self) -> None:
         display = getattr(self._platform, "_egl_display", None)
