@@ -25,6 +25,7 @@ from bas.state import FrameState
 __all__ = [
     "RenderOptions",
     "RenderResult",
+    "Simulated",
     "render_scene",
     "scene_floor_rect",
     "simulated_ahead",
@@ -65,6 +66,17 @@ class RenderOptions:
 
 
 @dataclass
+class Simulated:
+    """A scene's frame states simulated beforehand (``bas-batch`` simulates a group of
+    variants that differ only in how they are drawn once): ``states`` from frame 0 on, at least
+    as many as the render needs, and the ``notes`` of that simulation (failed skills, entries
+    not run)."""
+
+    states: list[FrameState]
+    notes: list[str] = field(default_factory=list)
+
+
+@dataclass
 class RenderResult:
     frames: int
     seconds: float
@@ -89,6 +101,7 @@ def render_scene(
     opts: RenderOptions,
     renderer=None,
     progress: Callable[[int, int], None] | None = None,
+    simulated: Simulated | None = None,
 ) -> RenderResult:
     """Simulate ``scene`` and write what ``opts`` asks for.
 
@@ -97,6 +110,10 @@ def render_scene(
     renderer : bas.render.Renderer, optional
         Reused if given (a batch worker keeps one per process); resized to ``opts.size``.
     progress : callable(done, total), optional
+    simulated : Simulated, optional
+        This scene's frame states, simulated beforehand: drawn instead of simulating again
+        (the pose track is written from them; the other exports need the live simulation and
+        are refused with them).
     """
     t0 = time.perf_counter()
     length = scene.spec.length
@@ -104,7 +121,11 @@ def render_scene(
     if step != 1:
         raise ValueError("--frames takes A:B (a step is not supported)")
     wanted = range(start, stop)
-    session = Session(scene)
+    if simulated is not None and (opts.bvh or opts.gltf or opts.plan_map or opts.curves):
+        raise ValueError("render_scene: only the pose track can be written from Simulated states")
+    if simulated is not None and len(simulated.states) < stop:
+        raise ValueError(f"render_scene: {len(simulated.states)} simulated states, {stop} needed")
+    session = Session(scene) if simulated is None else None
     track = (
         PoseTrack(scene.spec.fps)
         if (opts.track or opts.bvh or opts.gltf or opts.plan_map or opts.curves)
@@ -142,7 +163,12 @@ def render_scene(
     states = []
     with writer if writer is not None else contextlib.nullcontext():  # atomic: abort on error
         done = 0
-        for state in simulated_ahead(session.frames(stop), SIMULATE_AHEAD_FRAMES):
+        source = (
+            simulated_ahead(session.frames(stop), SIMULATE_AHEAD_FRAMES)
+            if simulated is None
+            else iter(simulated.states[:stop])
+        )
+        for state in source:
             if track is not None and state.frame in wanted:
                 track.add(state)
                 states.append(state)
@@ -157,13 +183,19 @@ def render_scene(
     outputs = [out] if out else []
     if opts.track:
         outputs.append(track.write(opts.track))
+    if simulated is not None:
+        return RenderResult(len(wanted), time.perf_counter() - t0, out, outputs, simulated.notes)
     outputs += _exports(scene, opts, states, session)
-    notes = [
+    return RenderResult(len(wanted), time.perf_counter() - t0, out, outputs, session_notes(session))
+
+
+def session_notes(session: Session) -> list[str]:
+    """What went wrong in a simulation that did not stop it: failed skills, entries not run."""
+    return [
         f"{c.actor}: {c.skill} (process {c.process}) failed at frame {c.frame}: {c.reason}"
         for c in session.callbacks
         if not c.ok
     ] + session.skipped
-    return RenderResult(len(wanted), time.perf_counter() - t0, out, outputs, notes)
 
 
 def simulated_ahead(frames: Iterator[FrameState], n: int) -> Iterator[FrameState]:

@@ -419,3 +419,58 @@ def test_dask_worker_with_two_threads_shares_its_gl_context(tmp_path):
     ) as cluster:
         report = run_batch(load_variants(path), scheduler=cluster.scheduler_address)
     assert [r.status for r in report.results] == ["done"] * 4, format_table(report)
+
+
+# -- simulate once, render many ----------------------------------------------------------------
+
+DRAWN = """\
+base: tiny.yaml
+render: {format: png}
+matrix:
+  render.style: [wireframe, shaded]
+  render.camera: [front, top]
+  actors[name=bob].colour: [[0.9, 0.3, 0.2], [0.123456789, 0.5, 0.5]]
+  render.antialias: [0, 4]
+include:
+  - {"actors[name=bob].position": [1, -1.5]}
+"""
+
+
+def _outputs(folder: Path) -> dict[str, bytes]:
+    return {
+        str(p.relative_to(folder)): p.read_bytes()
+        for p in sorted(folder.rglob("*"))
+        if p.is_file() and p.name not in (".complete.json", "report.json")
+    }
+
+
+def test_grouped_batch_simulates_once_and_gives_the_same_bytes_as_each_alone(tmp_path):
+    path = _files(tmp_path, DRAWN)
+    grouped = run_batch(load_variants(path, out=tmp_path / "grouped"), workers=1)
+    alone = run_batch(load_variants(path, out=tmp_path / "alone"), workers=1, group=False)
+    assert grouped.ok and alone.ok and grouped.count("done") == 17
+    # 16 variants differ only in how they are drawn: one simulation; the moved bob: another
+    assert grouped.simulations == 2 and alone.simulations == 17
+    a, b = _outputs(tmp_path / "grouped"), _outputs(tmp_path / "alone")
+    assert a.keys() == b.keys() and len(a) == 17 * 11  # 10 frames and the track each
+    assert [k for k in a if a[k] != b[k]] == []  # byte for byte
+    # the colours did reach the pictures: bob's two colours give different frames
+    v = sorted({k.split("/")[0] for k in a})
+    assert a[f"{v[0]}/frame_00005.png"] != a[f"{v[2]}/frame_00005.png"]
+    assert not (tmp_path / "grouped" / ".simulations").exists()  # removed when done
+
+
+def test_simulation_key_ignores_how_a_scene_is_drawn_only(tmp_path):
+    from bas.batch import simulation_key
+
+    path = _files(tmp_path, DRAWN)
+    batch = load_variants(path)
+    keys = {}
+    for v in batch.variants:
+        scene, _ = variant_scene(
+            batch.base, batch.base_text, batch.file, batch.defaults + v.overrides
+        )
+        keys[v.name] = simulation_key(scene)
+    assert len(set(keys.values())) == 2
+    moved = [n for n in keys if "position" in n]
+    assert len(moved) == 1 and list(keys.values()).count(keys[moved[0]]) == 1

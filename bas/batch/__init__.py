@@ -16,6 +16,7 @@ from bas.batch.run import (
     jobs_for,
     run_batch,
     run_variant,
+    simulation_key,
 )
 from bas.batch.variants import (
     RENDER_CAMERA,
@@ -31,6 +32,7 @@ from bas.batch.variants import (
 __all__ = [
     "load_variants",
     "run_batch",
+    "simulation_key",
     "format_table",
     "Batch",
     "Variant",

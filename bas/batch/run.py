@@ -40,6 +40,7 @@ __all__ = [
     "jobs_for",
     "run_batch",
     "run_variant",
+    "simulation_key",
     "is_complete",
     "format_table",
     "MARKER",
@@ -49,6 +50,7 @@ MARKER = ".complete.json"
 TRACK = "track.npz"
 
 _RENDERERS: dict[tuple, object] = {}  # this process's renderers; never deleted (EGL)
+_SIMULATIONS: dict[str, object] = {}  # the stored simulation last loaded, by path
 _JOB_LOCK = threading.Lock()  # one GL context per process: jobs of one process take turns
 
 
@@ -67,6 +69,7 @@ class Job:
     digest: str
     scene_digest: str
     platform: str | None = None
+    simulation: str | None = None  # a stored simulation of its group (simulate once)
 
 
 @dataclass
@@ -87,6 +90,7 @@ class BatchReport:
     results: list[VariantResult]
     seconds: float
     workers: str = ""
+    simulations: int = 0  # stories simulated: one per group of variants that share one
 
     def count(self, status: str) -> int:
         return sum(r.status == status for r in self.results)
@@ -217,7 +221,10 @@ def run_variant(job: Job) -> VariantResult:
             if spec.format == "mp4":
                 for old in folder.glob("frame_*.png"):  # a png render of this variant before
                     old.unlink()
-            result = render_scene(scene, opts, renderer=renderer)
+            simulated = None
+            if job.simulation is not None:
+                simulated = recoloured(load_simulation(job.simulation), scene)
+            result = render_scene(scene, opts, renderer=renderer, simulated=simulated)
         outputs = {TRACK: (folder / TRACK).stat().st_size}
         if spec.format == "mp4":
             outputs[out.name] = out.stat().st_size
@@ -246,6 +253,160 @@ def run_variant(job: Job) -> VariantResult:
             f"{type(e).__name__}: {e}",
             traceback.format_exc(),
         )
+
+
+# -- simulate once, render many ---------------------------------------------------------------
+
+#: The colours of a scene: what a group's variants may differ in besides how they are drawn.
+_COLOURED = ("actors", "props", "areas")
+
+
+def simulation_key(scene) -> str:
+    """sha256 of what a scene's simulation depends on: the scene file's fields but ``render``
+    (style, camera, size, format, background, antialias), ``name`` and every colour (actors',
+    props', areas', the floor's), and the scene's own path (its skills and views are read from
+    its folder). Variants with equal keys have the same frame states but for colours."""
+    data = scene.spec.model_dump(mode="json")
+    data.pop("render", None)
+    data.pop("name", None)
+    data.get("floor", {}).pop("colour", None)
+    for kind in _COLOURED:
+        for item in data.get(kind) or []:
+            item.pop("colour", None)
+    data["path"] = str(Path(scene.path).resolve())
+    return hashlib.sha256(json.dumps(data, sort_keys=True).encode()).hexdigest()
+
+
+def _colour_of(c) -> tuple[float, ...]:
+    # what the session's interface commands make of a colour (bas.scene.build: "%g")
+    return tuple(float(f"{v:g}") for v in c)
+
+
+def recoloured(simulated, scene):
+    """``simulated`` (bas.pipeline.Simulated) with the colours of ``scene``'s actors, props
+    and areas (by name; others, such as props created on the timeline, as they are)."""
+    import dataclasses
+    from types import MappingProxyType
+
+    spec = scene.spec
+    actors = {a.name: _colour_of(a.colour) for a in spec.actors}
+    props = {p.name: _colour_of(p.resolved_colour) for p in spec.props}
+    areas = {a.name: _colour_of(a.colour) for a in spec.areas}
+
+    def paint(items, colours):
+        return {
+            name: (
+                dataclasses.replace(x, colour=colours[name])
+                if name in colours and tuple(x.colour) != colours[name]
+                else x
+            )
+            for name, x in items.items()
+        }
+
+    states = []
+    for s in simulated.states:
+        area_list = tuple(
+            dataclasses.replace(a, colour=areas[a.name])
+            if a.name in areas and tuple(a.colour) != areas[a.name]
+            else a
+            for a in s.areas
+        )
+        states.append(
+            dataclasses.replace(
+                s,
+                actors=MappingProxyType(paint(s.actors, actors)),
+                props=MappingProxyType(paint(s.props, props)),
+                areas=area_list,
+            )
+        )
+    return dataclasses.replace(simulated, states=states)
+
+
+def store_simulation(scene, path: Path) -> None:
+    """Simulate ``scene`` (all its frames) and store the states and notes at ``path``
+    (pickle, written atomically; read back by :func:`load_simulation`)."""
+    import pickle
+
+    from bas.pipeline import SIMULATE_AHEAD_FRAMES, session_notes, simulated_ahead
+    from bas.scene import Session
+
+    session = Session(scene)
+    states = list(simulated_ahead(session.frames(scene.spec.length), SIMULATE_AHEAD_FRAMES))
+    plain = [  # FrameState's mappings are read-only proxies, which pickle refuses
+        (s.frame, s.fps, tuple(s.actors.values()), tuple(s.props.values()), s.areas, s.camera)
+        for s in states
+    ]
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".partial", dir=path.parent)
+    try:
+        with os.fdopen(fd, "wb") as fh:
+            pickle.dump((plain, session_notes(session)), fh, protocol=pickle.HIGHEST_PROTOCOL)
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+
+
+def load_simulation(path: str):
+    """The bas.pipeline.Simulated stored at ``path`` (the last one loaded is kept)."""
+    if path not in _SIMULATIONS:
+        import pickle
+        from types import MappingProxyType
+
+        from bas.pipeline import Simulated
+        from bas.state import FrameState
+
+        with open(path, "rb") as fh:
+            plain, notes = pickle.load(fh)
+        states = [
+            FrameState(
+                frame,
+                fps,
+                MappingProxyType({a.name: a for a in actors}),
+                MappingProxyType({p.name: p for p in props}),
+                areas,
+                camera,
+            )
+            for frame, fps, actors, props, areas, camera in plain
+        ]
+        _SIMULATIONS.clear()
+        _SIMULATIONS[path] = Simulated(states, notes)
+    return _SIMULATIONS[path]
+
+
+def _grouped(jobs: list[Job], folder: Path) -> tuple[list[Job], int]:
+    """``jobs`` with each group of two or more whose simulations are equal
+    (:func:`simulation_key`) given one stored simulation (in ``folder``), simulated here; and
+    how many simulations the batch then runs. A job whose scene is invalid, or whose group's
+    simulation fails, is left to run alone (and report its own error)."""
+    import dataclasses
+
+    keys: dict[str, list[int]] = {}
+    for i, job in enumerate(jobs):
+        try:
+            scene, _ = variant_scene(job.base, job.base_text, job.variants_file, job.overrides)
+        except SceneError:
+            continue
+        keys.setdefault(simulation_key(scene), []).append(i)
+    out = list(jobs)
+    stored = 0
+    for key, members in keys.items():
+        if len(members) < 2:
+            continue
+        first = jobs[members[0]]
+        path = folder / f"{key[:24]}.pickle"
+        try:
+            scene, _ = variant_scene(
+                first.base, first.base_text, first.variants_file, first.overrides
+            )
+            folder.mkdir(parents=True, exist_ok=True)
+            store_simulation(scene, path)
+        except Exception:  # each variant of it runs alone and says what went wrong
+            continue
+        stored += 1
+        for i in members:
+            out[i] = dataclasses.replace(jobs[i], simulation=str(path))
+    alone = sum(1 for job in out if job.simulation is None)
+    return out, stored + alone
 
 
 # -- the local pool ----------------------------------------------------------------------------
@@ -388,6 +549,7 @@ def run_batch(
     progress: Callable[[BatchReport], None] | None = None,
     in_process: bool | None = None,
     antialias: int | None = None,
+    group: bool = True,
 ) -> BatchReport:
     """Render every variant of ``batch`` that is not already complete.
 
@@ -411,6 +573,12 @@ def run_batch(
         (``False``: a pool even of one worker, e.g. to time pools of different sizes alike).
     antialias : {0, 2, 4, 8}, optional
         Samples a pixel for every variant, over the file's ``render.antialias`` and matrix.
+    group : bool
+        Simulate once per group of variants whose simulations are equal (they differ only in
+        style, camera, size, colours, format, background or antialiasing:
+        :func:`simulation_key`), here, before the variants are rendered from the stored
+        states; the outputs are the same bytes as rendering each alone. Not on a Dask
+        cluster (its workers need not share this machine's disk): each job simulates there.
 
     Returns
     -------
@@ -442,7 +610,12 @@ def run_batch(
         if pending
         else "nothing to render"
     )
-    report = BatchReport(batch.name, batch.out, [], 0.0, how)
+    sims = batch.out / ".simulations"
+    if pending and group and not scheduler:
+        pending, simulations = _grouped(pending, sims)
+    else:
+        simulations = len(pending)
+    report = BatchReport(batch.name, batch.out, [], 0.0, how, simulations)
 
     def on_result(result: VariantResult) -> None:
         done[result.name] = result
@@ -455,13 +628,17 @@ def run_batch(
         if progress:
             report.results = [done[j.name] for j in jobs if j.name in done]
             progress(report)
-        if scheduler:
-            _run_dask(pending, scheduler, on_result)
-        elif in_process:
-            for job in pending:
-                on_result(run_variant(job))
-        else:
-            _run_pool(pending, n, _warm_key(batch, platform), on_result)
+        try:
+            if scheduler:
+                _run_dask(pending, scheduler, on_result)
+            elif in_process:
+                for job in pending:
+                    on_result(run_variant(job))
+            else:
+                _run_pool(pending, n, _warm_key(batch, platform), on_result)
+        finally:
+            shutil.rmtree(sims, ignore_errors=True)
+            _SIMULATIONS.clear()
     report.results = [done[j.name] for j in jobs]
     report.seconds = time.perf_counter() - t0
     _write_json(
@@ -471,6 +648,7 @@ def run_batch(
             "variants_file": str(batch.file),
             "seconds": report.seconds,
             "workers": how,
+            "simulations": report.simulations,
             "results": [asdict(r) for r in report.results],
         },
     )
