@@ -1,10 +1,13 @@
 """Batch rendering: how much a second worker process buys.
 
-``batch_speedup_2_workers``: the wall time of one batch of 8 variants of the shipped bar
-scenario (``scenes/bar.yaml``, all 500 frames at 320x240, PNG frames and the pose track:
-wireframe and shaded x the overview and the top camera x two glass colours) rendered by a pool
-of 1 worker process, over the same batch by a pool of 2 (goal >= 1.7 on a 2-core machine): the
-kind of batch the issue's users run overnight, one variant ~4 s of work.
+``batch_simulations_8_variants``: the simulations the bar batch runs (its 8 variants differ
+only in how they are drawn: 1, simulated once and drawn 8 times; 8 before December 2026).
+``batch_worker_cpu_seconds_*``: the CPU seconds of the workers and of the batch process (where
+the simulations run). ``batch_speedup_2_workers``: the wall time of one batch of 8 variants of
+the shipped bar scenario (``scenes/bar.yaml``, all 500 frames at 320x240, PNG frames and the
+pose track: wireframe and shaded x the overview and the top camera x two glass colours)
+rendered by a pool of 1 worker process, over the same batch by a pool of 2 (goal >= 1.7 on a
+2-core machine): the kind of batch the issue's users run overnight, one variant ~4 s of work.
 ``..._small_variants``: the same for 8 tiny variants of a gesture scene (200 frames, 320x240,
 ~1.2 s each), where a pool's fixed costs weigh most: ~1.3 s for a worker to start (imports,
 the GL context) and ~0.3 s to stop, paid once by either pool.
@@ -79,12 +82,13 @@ def _cpu_children() -> float:
     return r.ru_utime + r.ru_stime
 
 
-def _time_batch(variants: Path, workers: int, k: int) -> tuple[float, float]:
-    """(wall seconds, CPU seconds of the workers) of one batch on a fresh pool."""
+def _time_batch(variants: Path, workers: int, k: int) -> tuple[float, float, int]:
+    """(wall seconds, CPU seconds of the workers and of this process's simulations,
+    simulations run) of one batch on a fresh pool."""
     from bas.batch import load_variants, run_batch
 
     batch = load_variants(variants, out=variants.parent / f"out{workers}_{k}")
-    cpu, t0 = _cpu_children(), time.perf_counter()
+    cpu, t0, own = _cpu_children(), time.perf_counter(), time.process_time()
     report = run_batch(batch, workers=workers, in_process=False)
     seconds = time.perf_counter() - t0
     if not report.ok or report.count("done") != 8:
@@ -92,10 +96,10 @@ def _time_batch(variants: Path, workers: int, k: int) -> tuple[float, float]:
             "batch bench: a variant failed:\n"
             + "\n".join(f"{r.name}: {r.error}" for r in report.results if r.status != "done")
         )
-    return seconds, _cpu_children() - cpu
+    return seconds, _cpu_children() - cpu + time.process_time() - own, report.simulations
 
 
-def _speedup(variants: Path, repeats: int) -> tuple[tuple[float, float], tuple[float, float]]:
+def _speedup(variants: Path, repeats: int) -> tuple[tuple, tuple]:
     one, two = [], []
     for k in range(repeats):  # alternated, best of each: other load on the machine only
         one.append(_time_batch(variants, 1, k))  # ever slows a run down
@@ -111,9 +115,10 @@ def run(repeats: int = REPEATS) -> list[tuple[str, float, str]]:
         (bar / "variants.yaml").write_text(BAR_VARIANTS)
         (small / "bench.yaml").write_text(SCENE)
         (small / "variants.yaml").write_text(VARIANTS)
-        (one, cpu1), (two, cpu2) = _speedup(bar / "variants.yaml", repeats)
-        (s_one, _), (s_two, _) = _speedup(small / "variants.yaml", repeats)
+        (one, cpu1, sims), (two, cpu2, _) = _speedup(bar / "variants.yaml", repeats)
+        (s_one, *_), (s_two, *_) = _speedup(small / "variants.yaml", repeats)
     return [
+        ("batch_simulations_8_variants", sims, "simulations"),
         ("batch_seconds_8_variants_1_worker", one, "s"),
         ("batch_seconds_8_variants_2_workers", two, "s"),
         ("batch_worker_cpu_seconds_1_worker", cpu1, "s"),
