@@ -33,7 +33,9 @@
   floor at 0 samples and then at 4, one after the other; ``_min`` / ``_max`` give the rounds'
   spread. ``render_floor_ratio`` is the default sample count's
   (``bas.render.DEFAULT_ANTIALIAS``). ``render_floor_ms_640x480_aa<n>`` is the floor's time a
-  frame.
+  frame. ``render_floor_cpu_ratio_aa<n>`` is the same quotient of CPU time (this process with
+  its llvmpipe threads, and ffmpeg): on a machine shared with other work the wall time of each
+  waits for the cores as much as it works, the CPU time only counts the work.
 * ``demo_fps_640x480_aa0`` / ``_aa4``: frames a second of that pipeline pass (``make demo``'s
   work: the bar scene simulated, drawn and encoded to MP4 at 640x480, through one camera),
   the rounds' median, with ``_min`` / ``_max``.
@@ -43,6 +45,7 @@
 
 from __future__ import annotations
 
+import resource
 import tempfile
 import time
 import types
@@ -144,6 +147,14 @@ def pipeline_and_baselines_ms(scene, states, rounds: int = PIPELINE_ROUNDS) -> d
     return out
 
 
+def _cpu_seconds() -> float:
+    """CPU seconds of this process (its llvmpipe threads included) and of its exited
+    children (ffmpeg, which exits at the end of each MP4)."""
+    own = resource.getrusage(resource.RUSAGE_SELF)
+    children = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return own.ru_utime + own.ru_stime + children.ru_utime + children.ru_stime
+
+
 def floor_rounds(scene, states, rounds: int = FLOOR_ROUNDS, samples=FLOOR_SAMPLES) -> dict:
     """The pipeline (``render_scene`` to MP4, one renderer kept, through the camera of frame
     0) and the bare-OpenGL floor of the same frames (:class:`bench.render_floor.FloorRun`),
@@ -166,7 +177,7 @@ def floor_rounds(scene, states, rounds: int = FLOOR_ROUNDS, samples=FLOOR_SAMPLE
     for n in samples:
         r.antialias = n
         floors[n] = FloorRun(r, states, view, n)
-    out = {n: {"pipeline": [], "floor": []} for n in samples}
+    out = {n: {"pipeline": [], "floor": [], "pipeline_cpu": [], "floor_cpu": []} for n in samples}
     with tempfile.TemporaryDirectory() as tmp:
         opts = {
             n: RenderOptions(
@@ -184,9 +195,13 @@ def floor_rounds(scene, states, rounds: int = FLOOR_ROUNDS, samples=FLOOR_SAMPLE
             floors[n].ms()
         for _ in range(rounds):
             for n in samples:
+                cpu = _cpu_seconds()
                 res = render_scene(scene, opts[n], renderer=r)
+                out[n]["pipeline_cpu"].append((_cpu_seconds() - cpu) / res.frames * 1e3)
                 out[n]["pipeline"].append(res.seconds / res.frames * 1e3)
+                cpu = _cpu_seconds()
                 out[n]["floor"].append(floors[n].ms())
+                out[n]["floor_cpu"].append((_cpu_seconds() - cpu) / len(states) * 1e3)
     for f in floors.values():
         f.close()
     r.close()
@@ -201,7 +216,11 @@ def floor_rows(t: dict) -> list[tuple[str, float, str]]:
     for n, times in t.items():
         ratios = [p / f for p, f in zip(times["pipeline"], times["floor"])]
         fps = [1e3 / p for p in times["pipeline"]]
+        cpu_ratios = [p / f for p, f in zip(times["pipeline_cpu"], times["floor_cpu"])]
         rows += [
+            (f"render_floor_cpu_ms_640x480_aa{n}", median(times["floor_cpu"]), "ms"),
+            (f"render_pipeline_cpu_ms_640x480_aa{n}", median(times["pipeline_cpu"]), "ms"),
+            (f"render_floor_cpu_ratio_aa{n}", median(cpu_ratios), "ratio"),
             (f"render_floor_ms_640x480_aa{n}", median(times["floor"]), "ms"),
             (f"render_pipeline_ms_640x480_aa{n}", median(times["pipeline"]), "ms"),
             (f"render_floor_ratio_aa{n}", median(ratios), "ratio"),

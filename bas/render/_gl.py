@@ -32,6 +32,7 @@ import os
 import signal
 import sys
 import threading
+import weakref
 
 import numpy as np
 
@@ -307,6 +308,7 @@ def _colour_renderer_class():
             culling = True
             bound = None
             material_set = None
+            last_material = None
             for pose, primitive in nodes:
                 program, where = self._lean_program(primitive, flags)
                 if program is not bound:
@@ -318,12 +320,14 @@ def _colour_renderer_class():
                         GL.glUniform3fv(where["cam_pos"], 1, cam_pos)
                 GL.glUniformMatrix4fv(where["M"], 1, GL.GL_TRUE, pose)
                 material = primitive.material
-                values = _material_values(material)
-                if values != material_set:
-                    for name, value in zip(_MATERIAL_UNIFORMS, values):
-                        if where[name] >= 0:
-                            _set_float_uniform(where[name], value)
-                    material_set = values
+                if material is not last_material or material_set is None:
+                    last_material = material
+                    values = _material_values(material)
+                    if values != material_set:
+                        for name, value in zip(_MATERIAL_UNIFORMS, values):
+                            if where[name] >= 0:
+                                _set_float_uniform(where[name], value)
+                        material_set = values
                 cull = not material.doubleSided
                 if cull != culling:
                     (GL.glEnable if cull else GL.glDisable)(GL.GL_CULL_FACE)
@@ -378,7 +382,11 @@ def _colour_renderer_class():
         def _lean_program(self, primitive, flags):
             if self._lean_programs is None:
                 self._lean_programs = {}
-            key = (primitive.buf_flags, primitive.mode == pyrender.GLTF.POINTS)
+                self._lean_keys = weakref.WeakKeyDictionary()  # primitive -> its key
+            key = self._lean_keys.get(primitive)
+            if key is None:
+                key = (primitive.buf_flags, primitive.mode == pyrender.GLTF.POINTS)
+                self._lean_keys[primitive] = key
             entry = self._lean_programs.get(key)
             if entry is None or entry[0]._program_id is None:
                 program = self._get_primitive_program(

@@ -44,11 +44,19 @@ AREA_LIFT_M = 0.004  # areas sit just above the floor so they do not z-fight wit
 KEY_LIGHT_IN_CAMERA = (0.35, -0.6, -1.0)
 
 
+_MATERIAL = None
+
+
 def _material() -> pyrender.MetallicRoughnessMaterial:
-    # white: the colour comes from the vertices (the FLAT shader multiplies the two)
-    return pyrender.MetallicRoughnessMaterial(
-        baseColorFactor=(1.0, 1.0, 1.0, 1.0), metallicFactor=0.0, roughnessFactor=0.85
-    )
+    """The one material of every primitive (shared, so that the lean forward pass sets its
+    uniforms once a frame): white, the colour comes from the vertices (the FLAT shader
+    multiplies the two)."""
+    global _MATERIAL
+    if _MATERIAL is None:
+        _MATERIAL = pyrender.MetallicRoughnessMaterial(
+            baseColorFactor=(1.0, 1.0, 1.0, 1.0), metallicFactor=0.0, roughnessFactor=0.85
+        )
+    return _MATERIAL
 
 
 def _rgba(colour, count: int) -> np.ndarray:
