@@ -61,6 +61,21 @@ def test_png_sequence_and_frames_slice(tmp_path):
     assert list(z["frames"]) == [2, 3, 4, 5, 6]
 
 
+def test_antialias_from_the_scene_and_the_command_line(tmp_path):
+    """render.antialias in the file is the default; --antialias overrides it; the frames at 0
+    samples are the same picture as the file's 0, and differ from 4."""
+    text = SCENE.format(length=3).replace("size: [64, 48]", "size: [64, 48], antialias: 0")
+    scene = _scene(tmp_path, text=text)
+    for name, extra in (
+        ("file0", []),
+        ("cli4", ["--antialias", "4"]),
+        ("cli0", ["--antialias", "0"]),
+    ):
+        assert render_main([str(scene), "-o", str(tmp_path / name), "--frames", "2:3", *extra]) == 0
+    frame = {n: (tmp_path / n / "frame_00001.png").read_bytes() for n in ("file0", "cli4", "cli0")}
+    assert frame["file0"] == frame["cli0"] != frame["cli4"]
+
+
 def test_mp4_has_frame_count_and_fps(tmp_path):
     scene = _scene(tmp_path, length=15)
     r = _cli(scene, "--format", "mp4", "-o", tmp_path / "o", "--style", "shaded")
