@@ -17,8 +17,8 @@ import time
 import numpy as np
 
 from bas import geometry as g
+from bas.defaults import default_world
 from bas.figures import builtin_figure
-from bas.simulate import World
 
 SKILLS = ("wave", "nod", "bow", "look_around", "shrug", "wave_hand", "raise_right_arm")
 
@@ -26,7 +26,7 @@ SKILLS = ("wave", "nod", "bow", "look_around", "shrug", "wave_hand", "raise_righ
 def us_per_actor_frame(n_actors: int, frames: int = 200, repeats: int = 3) -> float:
     best = float("inf")
     for _ in range(repeats):
-        w = World(fps=25, figures={"human": builtin_figure("human")})
+        w = default_world(25)
         for i in range(n_actors):
             w.create_actor(f"a{i}", position=(i % 10, i // 10))
         t0 = time.perf_counter()

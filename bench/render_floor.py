@@ -168,8 +168,8 @@ class FloorRun:
     ``camera`` (bas.camera.Camera) they are seen through; :meth:`ms` times one pass."""
 
     def __init__(self, renderer, states, camera, samples: int) -> None:
+        from bas.meshes import transform_points
         from bas.render import _gl
-        from bas.render._meshes import transform_points
         from bas.render._scene import cast_vertices, pyrender_camera
 
         self._gl = _gl
