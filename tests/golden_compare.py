@@ -18,6 +18,10 @@ import pytest
 from PIL import Image
 
 GOLDEN_DIR = Path(__file__).parent / "golden"
+# The OpenGL back end the golden tests draw with: EGL, or OSMesa when tests/test_backends.py
+# runs them again in a process of their own (PyOpenGL loads one platform per process). Both
+# meet the same goldens with the same tolerance.
+GOLDEN_PLATFORM = os.environ.get("BAS_GOLDEN_PLATFORM", "egl")
 GOLDEN_CHANNEL_TOL = 24
 GOLDEN_MAX_FRACTION = 0.01
 

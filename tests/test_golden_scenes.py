@@ -6,7 +6,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from golden_compare import compare_with_golden
+from golden_compare import GOLDEN_PLATFORM, compare_with_golden
 from PIL import Image
 
 from bas.pipeline import RenderOptions, render_scene
@@ -32,7 +32,7 @@ def test_scene_golden(style, camera, antialias, tmp_path):
             size=(160, 120),
             antialias=antialias,
             frames=slice(15, 16),
-            platform="egl",
+            platform=GOLDEN_PLATFORM,
         ),
     )
     image = np.asarray(Image.open(out / "frame_00001.png").convert("RGB"))

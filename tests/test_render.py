@@ -12,6 +12,7 @@ and names them in the assertion message.
 
 from __future__ import annotations
 
+import ctypes.util
 import os
 import subprocess
 import sys
@@ -20,7 +21,7 @@ from types import MappingProxyType
 
 import numpy as np
 import pytest
-from golden_compare import compare_with_golden  # noqa: E402  (tests/golden_compare.py)
+from golden_compare import GOLDEN_PLATFORM, compare_with_golden  # noqa: E402
 
 from bas import geometry as g
 from bas.camera import Camera, default_camera
@@ -151,9 +152,10 @@ CAMERAS = {"perspective": PERSPECTIVE, "parallel": PARALLEL}
 
 @pytest.fixture(scope="module")
 def renderers():
-    # goldens are EGL images (OSMesa has no MSAA); the other tests follow the process's choice
+    # the goldens hold on EGL and OSMesa alike (tests/test_backends.py runs them on OSMesa)
     made = {
-        style: Renderer(160, 120, style=style, platform="egl") for style in ("wireframe", "shaded")
+        style: Renderer(160, 120, style=style, platform=GOLDEN_PLATFORM)
+        for style in ("wireframe", "shaded")
     }
     yield made
     for r in made.values():
@@ -567,19 +569,51 @@ def test_opengl_imported_with_another_platform_renders_or_is_refused_by_name(imp
         assert f"PYOPENGL_PLATFORM={wanted}" in out
 
 
-def test_osmesa_option_renders_or_says_what_is_missing():
+def test_osmesa_renders_where_libosmesa_is_and_says_what_is_missing_elsewhere():
+    """With libOSMesa (``make system-deps`` installs it) OSMesa must draw; without it the
+    refusal names the library and the package. The missing case is made by hiding the
+    library from the loader: the check looks it up by name, as PyOpenGL does."""
     code = (
+        "import sys, ctypes, ctypes.util\n"
+        "if sys.argv[1] == 'hide':\n"
+        "    ctypes.util.find_library = lambda name: None\n"
+        "    real = ctypes.CDLL.__init__\n"
+        "    def cdll(self, name, *a, **k):\n"
+        "        if name and 'OSMesa' in str(name):\n"
+        "            raise OSError(name + ': cannot open shared object file')\n"
+        "        real(self, name, *a, **k)\n"
+        "    ctypes.CDLL.__init__ = cdll\n"
         "from bas.render import Renderer, RenderBackendError\n"
         "from tests.test_render import make_frame, PERSPECTIVE\n"
         "try:\n    r = Renderer(32, 24, platform='osmesa')\n"
         "except RenderBackendError as e:\n    print('MISSING', e)\n"
         "else:\n    print('RENDERED', r.render(make_frame(), PERSPECTIVE).shape)\n"
     )
-    done = _run_python(code)
-    assert (
-        "MISSING platform='osmesa' needs the system library libOSMesa" in done.stdout
-        and "libosmesa6" in done.stdout
-    ) or "RENDERED (24, 32, 3)" in done.stdout, done.stdout + done.stderr
+    env = {k: v for k, v in os.environ.items() if k != "PYOPENGL_PLATFORM"}
+    env["PYTHONPATH"] = os.pathsep.join([str(REPO), str(REPO / "tests")])
+    hidden = subprocess.run(
+        [sys.executable, "-c", code, "hide"],
+        capture_output=True,
+        text=True,
+        env=env,
+        timeout=120,
+        cwd=str(REPO),
+    )
+    assert "MISSING platform='osmesa' needs the system library libOSMesa" in hidden.stdout, (
+        hidden.stdout + hidden.stderr
+    )
+    assert "apt-get install libosmesa6" in hidden.stdout
+    if ctypes.util.find_library("OSMesa") is None and not os.environ.get("CI"):
+        pytest.skip("libOSMesa is not installed here (`make system-deps`)")
+    done = subprocess.run(
+        [sys.executable, "-c", code, "keep"],
+        capture_output=True,
+        text=True,
+        env=env,
+        timeout=120,
+        cwd=str(REPO),
+    )
+    assert "RENDERED (24, 32, 3)" in done.stdout, done.stdout + done.stderr
 
 
 # ---------------------------------------------------------------------------------------------

@@ -209,8 +209,8 @@ def _colour_renderer_class():
         single-sample one and that is read. The framebuffers are made again when the size or
         the sample count changes."""
 
-        # what repeat() may give again: "framebuffer" (the last picture is still in it), an
-        # array (OSMesa: the picture, bottom row first) or None (another read-back ran)
+        # what repeat() may give again: "framebuffer" (the last picture is still in it) or
+        # None (another read-back ran)
         last_read = None
         samples = 4
         _main_fb_samples = None
@@ -504,7 +504,16 @@ class _SharedContext:
         else:
             from pyrender.platforms.osmesa import OSMesaPlatform
 
-            platform = OSMesaPlatform(width, height)
+            class _OSMesaWithFramebuffers(OSMesaPlatform):
+                """Mesa's OSMesa contexts (OpenGL 3.3 core) have framebuffer objects: bas draws
+                into its own there, as on EGL, so the sample count and the picture are the
+                same on both back ends (pyrender assumes OSMesa draws into its client buffer
+                only, without multisampling)."""
+
+                def supports_framebuffers(self):
+                    return True
+
+            platform = _OSMesaWithFramebuffers(width, height)
             try:
                 platform.init_context()
             except Exception as exc:  # PyOpenGL raises several kinds here
@@ -515,7 +524,7 @@ class _SharedContext:
 
     def render(self, scene, width: int, height: int, flags: int, samples: int = 4) -> np.ndarray:
         """Render ``scene`` at ``width`` x ``height`` with ``samples`` samples a pixel (one of
-        :data:`SAMPLE_COUNTS`; OSMesa draws without multisampling whatever it is);
+        :data:`SAMPLE_COUNTS`, on EGL and OSMesa alike);
         (height, width, 3) uint8, colour only, row 0 at the top, a new array.
 
         An EGL context is current to one thread at a time; a render on a thread other than the
@@ -544,12 +553,10 @@ class _SharedContext:
     def repeat(self, serial: int) -> np.ndarray | None:
         """The picture :meth:`draw` named ``serial`` again (a new array), if nothing was
         drawn in this context since; else None. It is read again from the framebuffer that
-        holds it (no copy is kept per frame), or with OSMesa copied from the one kept."""
+        holds it (no copy is kept per frame)."""
         with _lock:
             if serial != self._serial or self._last is None:
                 return None
-            if isinstance(self._last, np.ndarray):
-                return _top_down(self._last)
             with interrupts_held():
                 self._platform.make_current()
                 try:
@@ -568,21 +575,11 @@ class _SharedContext:
     def _render(self, scene, width: int, height: int, flags: int) -> np.ndarray:
         import pyrender
 
+        # both back ends draw into the renderer's own framebuffers (EGL, and OSMesa through
+        # _OSMesaWithFramebuffers), resized with the viewport
         self._platform.make_current()
-        if self._platform.supports_framebuffers():
-            self._renderer.viewport_width, self._renderer.viewport_height = width, height
-            return self._renderer.render(scene, flags | pyrender.RenderFlags.OFFSCREEN)
-        # OSMesa draws into a fixed-size client buffer: a new size needs a new context.
-        if (self._platform.viewport_width, self._platform.viewport_height) != (width, height):
-            self._destroy()
-            self._create(width, height)
-        self._renderer.render(scene, flags)
-        from OpenGL import GL
-
-        GL.glBindFramebuffer(GL.GL_READ_FRAMEBUFFER, 0)
-        GL.glReadBuffer(GL.GL_FRONT)
-        self._renderer.last_read = _read_rgb(width, height)
-        return _top_down(self._renderer.last_read)
+        self._renderer.viewport_width, self._renderer.viewport_height = width, height
+        return self._renderer.render(scene, flags | pyrender.RenderFlags.OFFSCREEN)
 
     def forget(self, meshes) -> None:
         """Free the GL buffers of ``meshes`` (a closing renderer's scene)."""
