@@ -259,7 +259,9 @@ def _validator() -> list[str]:
     return [node, str(VALIDATOR / "validate.mjs")]
 
 
-def test_gltf_passes_the_khronos_validator(glb):
+@pytest.mark.parametrize("which", ["glb", "comings_glb"])
+def test_gltf_passes_the_khronos_validator(which, request):
+    glb = request.getfixturevalue(which)
     done = subprocess.run(_validator() + [str(glb)], capture_output=True, text=True, timeout=120)
     assert done.stdout, done.stderr
     report = json.loads(done.stdout)
@@ -333,20 +335,27 @@ def test_gltf_loads_back_with_joints_and_one_key_per_frame(scene, glb):
     names = [n.name for n in gltf.nodes]
     limbs = list(scene.figure.names)
     for actor in ("ann", "bob"):
-        joints = [f"{actor}/{l}" for l in limbs]
+        joints = [f"{actor}-{l}" for l in limbs]
         assert set(joints) <= set(names)
         (skin,) = [s for s in gltf.skins if s.name == actor]
         assert [names[j] for j in skin.joints] == joints
         # the node hierarchy is the limb tree
         for limb in scene.figure.limbs:
             if limb.parent >= 0:
-                p = names.index(f"{actor}/{limbs[limb.parent]}")
-                assert names.index(f"{actor}/{limb.name}") in gltf.nodes[p].children
+                p = names.index(f"{actor}-{limbs[limb.parent]}")
+                assert names.index(f"{actor}-{limb.name}") in gltf.nodes[p].children
     inputs, values, anim = _animation(gltf)
     F = len(scene.states)
     assert len(inputs) == 1 and len(inputs[0]) == F
     assert all(gltf.accessors[s.input].count == F for s in anim.samplers)
     np.testing.assert_allclose(inputs[0], np.arange(F) / 25, atol=1e-6)
+    first, last = scene.states[0].frame, scene.states[-1].frame
+    assert gltf.asset.extras == {
+        "fps": 25,
+        "frame_start": first,
+        "frame_end": last,
+        "frame_count": F,
+    }
     acc = gltf.accessors[anim.samplers[0].input]
     assert acc.min == [0.0] and acc.max[0] == pytest.approx((F - 1) / 25)
     for (_node, path), v in values.items():
@@ -357,7 +366,7 @@ def test_gltf_loads_back_with_joints_and_one_key_per_frame(scene, glb):
     for key in (0, F // 3, F - 1):
         nodes = _node_world(gltf, values, key)
         for i, limb in enumerate(limbs):
-            m = nodes[names.index(f"bob/{limb}")]
+            m = nodes[names.index(f"bob-{limb}")]
             np.testing.assert_allclose(m[:3, 3], world[key, i, :3, 3], atol=1e-4)
             np.testing.assert_allclose(m[:3, :3], world[key, i, :3, :3], atol=1e-4)
 
@@ -368,7 +377,7 @@ def test_gltf_carried_glass_follows_the_hand(scene, glb):
     _, values, _ = _animation(gltf)
     glass = names.index("glass")
     assert (glass, "translation") in values and (glass, "rotation") in values
-    hand = names.index("bob/r_hand")
+    hand = names.index("bob-r_hand")
     track = scene.track["prop/glass/world"]
     F = len(scene.states)
     rel = []
@@ -382,6 +391,139 @@ def test_gltf_carried_glass_follows_the_hand(scene, glb):
     counter = names.index("counter")
     assert (counter, "translation") not in values
     assert gltf.nodes[counter].translation == pytest.approx([3.5, 0.0, -1.2])
+
+
+# -- things that come and go ------------------------------------------------------------------
+# Who exists when: (name, kind, first frame, last frame). The frames are chosen where the
+# nearest float32 of n / 25 s lies above n / 25 (5, 9, 10, 15, 23, 27, 33, 34 are), which is
+# where a key stored to the nearest float32 is found one frame late.
+COMINGS = [
+    ("ann", "actor", 5, 14),
+    ("bob the 2nd", "actor", 9, 33),
+    ("glass.1", "prop", 10, 22),
+    ("cy", "actor", 27, 39),
+]
+COMINGS_FRAMES = 40
+
+
+@pytest.fixture(scope="module")
+def comings(scene):
+    w = World(fps=25, figures={"human": scene.figure})
+    w.decor.add_area("bar:left", (2.0, -3.0, 5.0, -1.0), (0.9, 0.6, 0.3))
+    states = []
+    for f in range(COMINGS_FRAMES):
+        for name, kind, first, last in COMINGS:
+            if f == first and kind == "actor":
+                w.create_actor(name, position=(first / 10, 0.0))
+            elif f == first:
+                w.cast.create_prop(name, "glass", (0.07, 0.12, 0.07), (0.4, 0.7, 0.9), (1, 1))
+            elif f == last + 1 and kind == "actor":
+                w.destroy_actor(name)
+            elif f == last + 1:
+                w.cast.destroy_prop(name)
+        states.append(w.step())
+    return states
+
+
+@pytest.fixture(scope="module")
+def comings_glb(scene, comings, tmp_path_factory):
+    path = tmp_path_factory.mktemp("comings") / "comings.glb"
+    return write_glb(path, comings, {"human": scene.figure})
+
+
+def _three_sanitized(name: str) -> str:
+    """three.js's PropertyBinding.sanitizeNodeName: blanks to _, then [ ] . : / dropped."""
+    return re.sub(r"[\[\].:/]", "", re.sub(r"\s", "_", name))
+
+
+def _step_sample(times: np.ndarray, values: np.ndarray, t) -> np.ndarray:
+    """A STEP sampler at time t (glTF 2.0: the key with the largest time not above t)."""
+    k = np.searchsorted(times, t, side="right") - 1
+    return values[max(int(k), 0)]
+
+
+def test_gltf_visibility_flips_exactly_on_the_first_and_last_frame(comings, comings_glb):
+    assert all(float(np.float32(n / 25)) > n / 25 for _, _, a, b in COMINGS for n in (a, b + 1))
+    gltf = pygltflib.GLTF2().load(str(comings_glb))
+    (times,), values, anim = _animation(gltf)
+    by_name = {json.dumps(n.extras, sort_keys=True): i for i, n in enumerate(gltf.nodes)}
+    frames = [s.frame for s in comings]
+    assert frames == list(range(COMINGS_FRAMES))
+    for name, kind, first, last in COMINGS:
+        node = by_name[json.dumps({kind: name})]
+        (sampler,) = [
+            anim.samplers[c.sampler]
+            for c in anim.channels
+            if c.target.node == node and c.target.path == "scale"
+        ]
+        assert sampler.interpolation == "STEP"
+        scale = values[(node, "scale")]
+        for f in range(COMINGS_FRAMES):
+            exists = first <= f <= last
+            assert (name in comings[f].actors or name in comings[f].props) == exists
+            # what a player computes: f / fps in float64 (three.js) or in float32
+            for t in (f / 25, np.float32(f) / np.float32(25)):
+                got = _step_sample(times, scale, t)
+                assert got.tolist() == ([1.0] * 3 if exists else [0.0] * 3), (name, f, t)
+
+
+def test_gltf_node_names_survive_three_js_and_keep_the_exact_names(comings, comings_glb):
+    gltf = pygltflib.GLTF2().load(str(comings_glb))
+    names = [n.name for n in gltf.nodes]
+    assert len(set(names)) == len(names)
+    assert all(_three_sanitized(n) == n for n in names)
+    by_name = {n.name: n for n in gltf.nodes}
+    assert by_name["bob_the_2nd"].extras == {"actor": "bob the 2nd"}
+    assert by_name["bob_the_2nd-r_foot"].extras == {"actor": "bob the 2nd", "limb": "r_foot"}
+    assert by_name["mesh-bob_the_2nd"].extras == {"actor": "bob the 2nd", "part": "mesh"}
+    assert by_name["glass_1"].extras == {"prop": "glass.1"}
+    assert by_name["area-bar_left"].extras == {"area": "bar:left"}
+    assert gltf.asset.extras == {
+        "fps": 25,
+        "frame_start": 0,
+        "frame_end": COMINGS_FRAMES - 1,
+        "frame_count": COMINGS_FRAMES,
+    }
+
+
+def test_gltf_names_that_collide_once_sanitized_are_made_unique(scene, tmp_path):
+    w = World(fps=25, figures={"human": scene.figure})
+    w.create_actor("a.b")
+    w.cast.create_prop("a b", "box", (0.5, 0.5, 0.5), (0.5, 0.5, 0.5), (2, 0))
+    w.cast.create_prop("a:b", "box", (0.5, 0.5, 0.5), (0.5, 0.5, 0.5), (3, 0))
+    path = write_glb(tmp_path / "c.glb", list(w.run(2)), {"human": scene.figure})
+    nodes = pygltflib.GLTF2().load(str(path)).nodes
+    got = {n.name: n.extras for n in nodes if n.name.startswith("a_b") and "-" not in n.name[3:]}
+    assert got == {"a_b": {"actor": "a.b"}}
+    named = {n.name: n.extras for n in nodes}
+    assert named["a_b-2"] == {"prop": "a b"} and named["a_b-3"] == {"prop": "a:b"}
+
+
+def test_bvh_sidecar_says_at_which_scene_frame_each_actor_appears(scene, comings, tmp_path):
+    paths = write_bvh_dir(tmp_path / "bvh", comings, {"human": scene.figure})
+    assert sorted(p.name for p in tmp_path.joinpath("bvh").iterdir()) == sorted(
+        [f"{n}.bvh" for n, kind, *_ in COMINGS if kind == "actor"]
+        + [f"{n}.bvh.json" for n, kind, *_ in COMINGS if kind == "actor"]
+    )
+    assert len(paths) == 3
+    for name, kind, first, last in COMINGS:
+        if kind != "actor":
+            continue
+        take = json.loads((tmp_path / "bvh" / f"{name}.bvh.json").read_text())
+        mocap = Bvh((tmp_path / "bvh" / f"{name}.bvh").read_text())
+        assert take == {
+            "actor": name,
+            "figure": "human",
+            "fps": 25,
+            "first_frame": first,
+            "last_frame": last,
+            "frames": last - first + 1,
+            "units": "cm",
+        }
+        assert mocap.nframes == take["frames"] == len(mocap.frames)
+        # BVH frame 0 is the actor's first scene frame: the root where it was created
+        root = np.array(mocap.frames_joint_channels("body", ["Xposition", "Zposition"])[0])
+        np.testing.assert_allclose(root / 100, [first / 10, 0.0], atol=1e-6)
 
 
 def test_gltf_loads_in_trimesh(glb):

@@ -23,7 +23,12 @@ Conventions (docs/exports.md):
   DOF angles reproduce that rotation (always, for joints below the root) they are written as they
   are, so the curves in a tool are the curves the skills drew; otherwise the decomposition
   nearest the DOF angles (root: nearest the previous frame) is chosen, so channels do not jump.
-* **Time**: one BVH frame per frame state that has the actor, ``Frame Time`` = 1 / fps.
+* **Time**: one BVH frame per frame state that has the actor, ``Frame Time`` = 1 / fps. BVH
+  frame k (from 0) is scene frame ``first_frame + k``; ``first_frame`` and the rest of the take
+  are in a sidecar ``NAME.bvh.json`` beside the file (:func:`take_info`). Not in a comment line:
+  BVH has no comment syntax, and readers disagree on where a stray line may go (Blender's
+  importer ignores unknown lines in the hierarchy but reads every line after ``Frame Time`` as a
+  frame; bvhio wants ``ROOT`` right after ``HIERARCHY`` and nothing unknown in a joint).
 
 The file is written atomically: a hidden ``.NAME.partial`` in the same folder renamed into place.
 """
@@ -31,6 +36,7 @@ The file is written atomically: a hidden ``.NAME.partial`` in the same folder re
 from __future__ import annotations
 
 import io
+import json
 from collections.abc import Iterable, Mapping, Sequence
 from pathlib import Path
 
@@ -47,6 +53,8 @@ __all__ = [
     "bvh_text",
     "matrices_from_euler",
     "euler_from_matrices",
+    "take_info",
+    "sidecar_path",
     "UNITS",
 ]
 
@@ -252,10 +260,45 @@ def bvh_text(states: Sequence[FrameState], actor: str, figure: Figure, units: st
     return out.getvalue()
 
 
+def take_info(states: Sequence[FrameState], actor: str, units: str = "cm") -> dict:
+    """What the BVH of ``actor`` does not say: where its frames sit in the scene.
+
+    Returns
+    -------
+    dict
+        ``actor``, ``figure``, ``fps``, ``first_frame`` and ``last_frame`` (scene frames of BVH
+        frames 0 and ``frames - 1``), ``frames`` and ``units``: what ``NAME.bvh.json`` holds.
+
+    Raises
+    ------
+    ValueError
+        As :func:`bvh_text`.
+    """
+    states = list(states)
+    actor_states, fps = _actor_frames(states, actor)
+    frames = [s.frame for s in states if actor in s.actors]
+    return {
+        "actor": actor,
+        "figure": actor_states[0].figure,
+        "fps": int(fps),
+        "first_frame": int(frames[0]),
+        "last_frame": int(frames[-1]),
+        "frames": len(frames),
+        "units": units,
+    }
+
+
+def sidecar_path(path: str | Path) -> Path:
+    """The take's sidecar beside a BVH: ``ann.bvh`` -> ``ann.bvh.json``."""
+    path = Path(path)
+    return path.with_name(path.name + ".json")
+
+
 def write_bvh(
     path: str | Path, states: Iterable[FrameState], actor: str, figure: Figure, units: str = "cm"
 ) -> Path:
-    """Write one actor's motion as a BVH file, atomically.
+    """Write one actor's motion as a BVH file, and its take (:func:`take_info`) beside it as
+    ``NAME.bvh.json``, both atomically.
 
     Parameters
     ----------
@@ -277,8 +320,12 @@ def write_bvh(
     ValueError
         As :func:`bvh_text`.
     """
-    text = bvh_text(list(states), actor, figure, units)
-    return write_bytes_atomic(Path(path), text.encode("ascii"))
+    states = list(states)
+    text = bvh_text(states, actor, figure, units)
+    info = json.dumps(take_info(states, actor, units), indent=2, sort_keys=True) + "\n"
+    write_bytes_atomic(Path(path), text.encode("ascii"))
+    write_bytes_atomic(sidecar_path(path), info.encode("utf-8"))
+    return Path(path)
 
 
 def write_bvh_dir(
@@ -287,7 +334,8 @@ def write_bvh_dir(
     figures: Mapping[str, Figure],
     units: str = "cm",
 ) -> list[Path]:
-    """Write ``directory/ACTOR.bvh`` for every actor of the frame states.
+    """Write ``directory/ACTOR.bvh`` (and ``ACTOR.bvh.json``) for every actor of the frame
+    states; returns the BVH paths.
 
     ``figures`` maps a figure name (:attr:`ActorState.figure`) to its :class:`Figure`.
 

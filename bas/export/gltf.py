@@ -2,9 +2,15 @@
 
 Structure (docs/exports.md):
 
+* **Names**: every node name survives three.js unchanged (``PropertyBinding.sanitizeNodeName``
+  turns blanks into ``_`` and drops ``[ ] . : /``, which would rename ``ann/r_foot``) and is
+  unique: the parts are joined with ``-``, those characters become ``_`` here, and a name already
+  taken gets ``-2``, ``-3`` ... Each node's ``extras`` keep the exact names (``{"actor": ...,
+  "limb": ...}``, the mesh ``{"actor": ..., "part": "mesh"}``, ``{"prop": ...}``, ``{"area": ...}``);
+  see :func:`node_name`.
 * **Actors**: node ``ACTOR`` (a group with no transform) holds the joint hierarchy, one node
-  ``ACTOR/LIMB`` per limb in the limb tree. Each actor has a skin whose joints are those nodes in
-  the figure's limb order, and a skinned mesh (node ``mesh:ACTOR``, at the scene root, as the
+  ``ACTOR-LIMB`` per limb in the limb tree. Each actor has a skin whose joints are those nodes in
+  the figure's limb order, and a skinned mesh (node ``mesh-ACTOR``, at the scene root, as the
   spec wants for skinned meshes): one box per limb of non-zero width, of the limb's width, from
   its joint to its tip, each vertex bound to its limb alone (``JOINTS_0`` / ``WEIGHTS_0``
   ``(limb, 0, 0, 0)`` / ``(1, 0, 0, 0)``). The bind pose is the rest pose at the origin; the
@@ -13,11 +19,15 @@ Structure (docs/exports.md):
   the prop's frame (origin at the centre of its footprint). A prop whose pose changes (a carried
   glass) has its own translation and rotation channels; a still one a fixed node transform.
 * **Decor**: node ``floor`` (a grey rectangle at y = 0 around everything) with one child
-  ``area:NAME`` per area, a coloured rectangle 2 mm above it.
-* **Animation** ``take``: one sampler input shared by all channels, time in seconds from the
-  first frame state (``(frame - first) / fps``), one key per frame state, LINEAR. Every joint
-  node has a translation and a rotation channel (unit quaternions, xyzw, kept in one hemisphere
-  from key to key so interpolation takes the short way). An actor or prop absent from some frame
+  ``area-NAME`` per area, a coloured rectangle 2 mm above it.
+* **Time**: ``asset.extras`` holds ``fps``, ``frame_start`` and ``frame_end`` (the scene frames
+  of the first and last frame state) and ``frame_count``. The animation ``take`` has one sampler
+  input shared by all channels, time in seconds from the first frame state, one key per frame
+  state: the largest float32 not above ``(frame - frame_start) / fps`` (:func:`key_times`), so
+  that a player sampling at ``n / fps`` (float32 or float64) finds key ``n`` itself and a STEP
+  channel changes exactly on its frame. Every joint node has a LINEAR translation and rotation
+  channel (unit quaternions, xyzw, kept in one hemisphere from key to key so interpolation
+  takes the short way). An actor or prop absent from some frame
   states (created later, removed earlier) is hidden there by a STEP scale channel of 0 on its
   node; its pose is held from the nearest frame where it exists.
 
@@ -29,6 +39,7 @@ The file is written atomically: a hidden ``.NAME.partial`` in the same folder re
 
 from __future__ import annotations
 
+import re
 from collections.abc import Iterable, Mapping, Sequence
 from pathlib import Path
 
@@ -41,7 +52,7 @@ from bas.geometry import rigid_inverses
 from bas.render._meshes import Tris, floor_rect, prop_tris, rect_tris, segment_boxes
 from bas.state import FrameState
 
-__all__ = ["write_glb", "glb_bytes", "quaternions_from_matrices"]
+__all__ = ["write_glb", "glb_bytes", "quaternions_from_matrices", "key_times", "node_name"]
 
 _FLOOR_COLOUR = (0.55, 0.55, 0.52)
 _AREA_LIFT_M = 0.002  # areas above the floor so they do not z-fight with it
@@ -78,6 +89,36 @@ def quaternions_from_matrices(r: np.ndarray) -> np.ndarray:
     q = np.choose(k[..., None], cases)
     q = q / np.linalg.norm(q, axis=-1, keepdims=True)
     return np.where(q[..., 3:4] < 0, -q, q)
+
+
+def key_times(frames: np.ndarray, fps: int) -> np.ndarray:
+    """Animation key times (F,) float32, seconds: for each frame the largest float32 not above
+    ``(frame - frames[0]) / fps``.
+
+    Rounding to the nearest float32 puts about half the keys a little after their frame's time
+    (frame 5 at 25 fps: 0.2 becomes 0.200000003), and a STEP key there is found one frame late
+    by a player that samples at ``n / fps``. A key at or below the exact time is found by any
+    such sample, whether the player computes it in float64 or in float32 (rounding is
+    monotonic). The check is exact: a float32 times a small integer ``fps`` is exact in float64.
+    """
+    n = np.asarray(frames, dtype=np.int64) - int(frames[0])
+    t = (n / fps).astype(np.float32)
+    late = t.astype(np.float64) * fps > n
+    t[late] = np.nextafter(t[late], np.float32(-np.inf))
+    return t
+
+
+_THREE_RESERVED = re.compile(r"[\[\].:/\s]")
+
+
+def node_name(*parts: str) -> str:
+    """A node name that three.js keeps as it is: ``parts`` joined with ``-``, where blanks and
+    the characters three.js's ``PropertyBinding`` reserves (``[ ] . : /``) become ``_``.
+
+    >>> node_name("ann", "r_foot"), node_name("mesh", "bob the 2nd"), node_name("area", "bar.1")
+    ('ann-r_foot', 'mesh-bob_the_2nd', 'area-bar_1')
+    """
+    return "-".join(_THREE_RESERVED.sub("_", p) for p in parts)
 
 
 def _continuous(q: np.ndarray) -> np.ndarray:
@@ -177,17 +218,37 @@ def glb_bytes(states: Sequence[FrameState], figures: Mapping[str, Figure]) -> by
         raise ValueError(f"frame numbers must increase strictly, got {frames.tolist()[:10]}...")
     fps = states[0].fps
     F = len(states)
-    times = ((frames - frames[0]) / fps).astype(np.float32)
+    times = key_times(frames, fps)
 
-    gltf = g.GLTF2(asset=g.Asset(version="2.0", generator="bas (Basic Animation System)"))
+    gltf = g.GLTF2(
+        asset=g.Asset(
+            version="2.0",
+            generator="bas (Basic Animation System)",
+            extras={
+                "fps": int(fps),
+                "frame_start": int(frames[0]),
+                "frame_end": int(frames[-1]),
+                "frame_count": F,
+            },
+        )
+    )
     gltf.scene = 0
     blob = _Blob(gltf)
     roots: list[int] = []
     anim = g.Animation(name="take", samplers=[], channels=[])
     t_acc: list[int] = []  # the shared sampler input, made with the first channel
 
-    def node(**kw) -> int:
-        gltf.nodes.append(g.Node(**kw))
+    taken: set[str] = set()
+
+    def node(parts: tuple[str, ...], extras: dict | None = None, **kw) -> int:
+        """A node named :func:`node_name` of ``parts``, made unique with -2, -3 ..."""
+        name = base = node_name(*parts)
+        k = 1
+        while name in taken:
+            k += 1
+            name = f"{base}-{k}"
+        taken.add(name)
+        gltf.nodes.append(g.Node(name=name, extras=extras or {}, **kw))
         return len(gltf.nodes) - 1
 
     def material(name: str, colour) -> int:
@@ -279,13 +340,19 @@ def glb_bytes(states: Sequence[FrameState], figures: Mapping[str, Figure]) -> by
         rest_local = rest.copy()
         rest_local[nonroot] = rigid_inverses(rest[fig.parents[nonroot]]) @ rest[nonroot]
 
-        group = node(name=name, children=[])
+        group = node((name,), {"actor": name}, children=[])
         roots.append(group)
         joint_nodes = []
         for i, limb in enumerate(fig.limbs):
             t, r = _trs(local[0, i])
             joint_nodes.append(
-                node(name=f"{name}/{limb.name}", translation=t, rotation=r, children=[])
+                node(
+                    (name, limb.name),
+                    {"actor": name, "limb": limb.name},
+                    translation=t,
+                    rotation=r,
+                    children=[],
+                )
             )
             if limb.parent < 0:
                 gltf.nodes[group].children.append(joint_nodes[-1])
@@ -318,7 +385,14 @@ def glb_bytes(states: Sequence[FrameState], figures: Mapping[str, Figure]) -> by
             weights = np.zeros((len(boxes.positions), 4), dtype=np.float32)
             weights[:, 0] = 1.0
             m = mesh(f"{name} limbs", boxes, material(name, first.colour), joints, weights)
-            roots.append(node(name=f"mesh:{name}", mesh=m, skin=len(gltf.skins) - 1))
+            roots.append(
+                node(
+                    ("mesh", name),
+                    {"actor": name, "part": "mesh"},
+                    mesh=m,
+                    skin=len(gltf.skins) - 1,
+                )
+            )
 
     # -- props ----------------------------------------------------------------------------
     props: dict[str, object] = {}
@@ -337,7 +411,7 @@ def glb_bytes(states: Sequence[FrameState], figures: Mapping[str, Figure]) -> by
         zs += list(world[present, 2, 3] - r) + list(world[present, 2, 3] + r)
         m = mesh(name, prop_tris(first.kind, first.size), material(name, first.colour))
         t, q = _trs(world[0])
-        n = node(name=name, mesh=m, translation=t, rotation=q)
+        n = node((name,), {"prop": name}, mesh=m, translation=t, rotation=q)
         roots.append(n)
         if np.abs(world - world[0]).max() > 1e-9:
             channel(n, "translation", world[:, :3, 3], g.VEC3)
@@ -356,7 +430,8 @@ def glb_bytes(states: Sequence[FrameState], figures: Mapping[str, Figure]) -> by
     floor_mesh = mesh("floor", rect_tris((x0, z0, x1, z1), 0.0), material("floor", _FLOOR_COLOUR))
     area_nodes = [
         node(
-            name=f"area:{a.name}",
+            ("area", a.name),
+            {"area": a.name},
             mesh=mesh(
                 f"area:{a.name}",
                 rect_tris(a.rect, _AREA_LIFT_M),
@@ -365,7 +440,7 @@ def glb_bytes(states: Sequence[FrameState], figures: Mapping[str, Figure]) -> by
         )
         for a in areas.values()
     ]
-    roots.append(node(name="floor", mesh=floor_mesh, children=area_nodes or None))
+    roots.append(node(("floor",), mesh=floor_mesh, children=area_nodes or None))
 
     gltf.scenes.append(g.Scene(name="bas", nodes=roots))
     if anim.channels:
