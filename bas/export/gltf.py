@@ -6,8 +6,8 @@ Structure (docs/exports.md):
   turns blanks into ``_`` and drops ``[ ] . : /``, which would rename ``ann/r_foot``) and is
   unique: the parts are joined with ``-``, those characters become ``_`` here, and a name already
   taken gets ``-2``, ``-3`` ... Each node's ``extras`` keep the exact names (``{"actor": ...,
-  "limb": ...}``, the mesh ``{"actor": ..., "part": "mesh"}``, ``{"prop": ...}``, ``{"area": ...}``);
-  see :func:`node_name`.
+  "limb": ...}``, the mesh's ``{"actor": ..., "part": "mesh"}``, ``{"prop": ...}``,
+  ``{"area": ...}``); see :func:`node_name`.
 * **Actors**: node ``ACTOR`` (a group with no transform) holds the joint hierarchy, one node
   ``ACTOR-LIMB`` per limb in the limb tree. Each actor has a skin whose joints are those nodes in
   the figure's limb order, and a skinned mesh (node ``mesh-ACTOR``, at the scene root, as the
