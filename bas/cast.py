@@ -12,12 +12,23 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from bas.errors import did_you_mean
 from bas.figure import Figure
 from bas.geometry import rigid_inverse, rotation_y, translation, yaw_deg_of
 from bas.motion import MotionStructure
 from bas.skeleton import SkeletonPool
 
-__all__ = ["CastError", "Actor", "Prop", "Cast", "PROP_SHAPES", "segment_point_distance"]
+__all__ = [
+    "CastError",
+    "Actor",
+    "Prop",
+    "Cast",
+    "PROP_KINDS",
+    "PROP_SHAPES",
+    "DEFAULT_PROP_SIZE",
+    "DEFAULT_PROP_COLOUR",
+    "segment_point_distance",
+]
 
 
 class CastError(ValueError):
@@ -30,10 +41,32 @@ PROP_SHAPES = {
     "table": "circle",
     "chair": "circle",
     "stool": "circle",
-    "glass": "circle",
     "counter": "rect",
+    "glass": "circle",
     "door": "rect",
     "box": "rect",
+}
+#: The kinds of prop there are (the renderer has a model of each).
+PROP_KINDS = tuple(PROP_SHAPES)
+#: Size (x, y up, z; metres) and colour (RGB 0..1) of a prop of each kind when none is given,
+#: in a scene file and in a session alike.
+DEFAULT_PROP_SIZE = {
+    "table": (0.9, 0.75, 0.9),
+    "chair": (0.45, 0.9, 0.45),
+    "stool": (0.38, 0.75, 0.38),
+    "counter": (3.0, 1.05, 0.6),
+    "glass": (0.07, 0.12, 0.07),
+    "door": (1.0, 2.1, 0.1),
+    "box": (0.5, 0.5, 0.5),
+}
+DEFAULT_PROP_COLOUR = {
+    "table": (0.55, 0.35, 0.2),
+    "chair": (0.45, 0.3, 0.2),
+    "stool": (0.35, 0.35, 0.4),
+    "counter": (0.4, 0.25, 0.15),
+    "glass": (0.7, 0.85, 0.95),
+    "door": (0.5, 0.3, 0.15),
+    "box": (0.6, 0.5, 0.3),
 }
 
 
@@ -199,8 +232,19 @@ class Cast:
         obstacle: bool | None = None,
     ) -> Prop:
         """Create a static object standing at floor point ``position`` (x, z) with its base at
-        ``height`` above the floor (a glass on a counter), rotated by ``facing_deg`` about +Y."""
+        ``height`` above the floor (a glass on a counter), rotated by ``facing_deg`` about +Y.
+
+        Raises
+        ------
+        CastError
+            A name already taken, or a ``kind`` not in :data:`PROP_KINDS` (with the nearest).
+        """
         self._check_new(name)
+        if kind not in PROP_KINDS:
+            raise CastError(
+                f"unknown prop kind {kind!r}{did_you_mean(kind, PROP_KINDS)} "
+                f"(kinds: {', '.join(PROP_KINDS)})"
+            )
         x, z = (float(v) for v in position)
         m = translation((x, float(height), z)) @ rotation_y(facing_deg)
         shape = shape or PROP_SHAPES.get(kind, "circle")

@@ -147,7 +147,11 @@ def render_scene(
                 continue
             if writer is not None:
                 cam: Camera = cameras.get(opts.camera or state.camera, fallback)
-                writer.write(renderer.render(state, cam))
+                image = renderer.render(state, cam)
+                if opts.format == "mp4":
+                    writer.write(image)
+                else:  # frame_NNNNN.png, NNNNN the scene frame (--frames 25:27: 25, 26)
+                    writer.write(image, state.frame)
             done += 1
             if progress:
                 progress(done, len(wanted))

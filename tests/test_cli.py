@@ -55,10 +55,25 @@ def test_png_sequence_and_frames_slice(tmp_path):
         == 0
     )
     files = sorted(p.name for p in out.iterdir())
-    assert files == [f"frame_{i:05d}.png" for i in range(1, 6)]
+    assert files == [f"frame_{i:05d}.png" for i in range(2, 7)]  # named by the scene frame
     assert Image.open(out / files[0]).size == (64, 48)
     z = np.load(tmp_path / "t.npz")
     assert list(z["frames"]) == [2, 3, 4, 5, 6]
+
+
+def test_no_render_says_what_it_did(tmp_path, capsys):
+    scene = _scene(tmp_path)
+    out = tmp_path / "frames"
+    track = tmp_path / "t.npz"
+    assert render_main([str(scene), "-o", str(out), "--no-render", "--track", str(track)]) == 0
+    said = capsys.readouterr().out
+    assert said.startswith("simulated 12 frames in ") and "nothing drawn" in said, said
+    assert "rendered" not in said and str(track) in said
+    assert track.is_file() and not out.exists()
+    assert render_main([str(scene), "-o", str(out), "--no-render"]) == 0
+    said = capsys.readouterr().out
+    assert "nothing drawn or written" in said and "rendered" not in said, said
+    assert not out.exists()
 
 
 def test_mp4_has_frame_count_and_fps(tmp_path):

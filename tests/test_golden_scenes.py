@@ -31,6 +31,6 @@ def test_scene_golden(style, camera, tmp_path):
             platform="egl",
         ),
     )
-    image = np.asarray(Image.open(out / "frame_00001.png").convert("RGB"))
+    image = np.asarray(Image.open(out / "frame_00015.png").convert("RGB"))
     assert image.shape == (120, 160, 3)
     compare_with_golden(image, f"scene_{style}_{camera}", tmp_path)

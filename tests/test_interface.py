@@ -81,3 +81,13 @@ def test_camera_and_gesture(iface):
     assert iface.execute("gesture ann r_arm_swing off").ok
     assert iface.world.cast.actor("ann").gestures["r_arm_swing"] is False
     assert not iface.execute("gesture ann tail_wag on").ok
+
+
+def test_unknown_prop_kinds_are_refused_with_the_nearest(iface):
+    r = iface.execute("create prop w widget")
+    assert not r.ok and r.error.startswith(
+        "unknown prop kind 'widget' (kinds: table, chair, stool, counter"
+    )
+    r = iface.execute("create prop t tabel")
+    assert not r.ok and "unknown prop kind 'tabel'; did you mean table?" in r.error
+    assert iface.world.cast.props == {}

@@ -105,7 +105,8 @@ def test_valid_scene_loads_and_runs(tmp_path):
             ("skill: wave}", "skill: walk_to, args: ['1,3'], params: {face: glas}}"),
             13,
             5,
-            "face 'glas' is no actor, prop or area at frame 0; did you mean glass",
+            "face 'glas' is no actor, prop or area at frame 0, nor a point 'x,z'; did you mean "
+            "glass",
         ),
     ],
 )
@@ -141,6 +142,16 @@ def test_a_walk_with_no_face_or_a_point_face_loads(tmp_path):
                 "skill: wave}", f"skill: walk_to, args: ['-2,3'], params: {{face: {face}}}}}"
             ),
         )
+
+
+def test_a_reach_at_a_point_in_space_loads(tmp_path):
+    # reach's documented point target is "x,y,z"; "x,z" is a walk's, and no point for reach
+    scene = _load(tmp_path, BASE.replace("skill: wave}", "skill: reach, args: ['1.2,1.1,0.9']}"))
+    assert scene.spec.timeline[0].args == ["1.2,1.1,0.9"]
+    e = _error(tmp_path, BASE.replace("skill: wave}", "skill: reach, args: ['1.2,0.9']}"))
+    assert "target '1.2,0.9' is no actor, prop or area at frame 0, nor a point 'x,y,z'" in str(e)
+    e = _error(tmp_path, BASE.replace("skill: wave}", "skill: walk_to, args: ['1,2,3']}"))
+    assert "nor a point 'x,z'" in str(e)
 
 
 def test_yaml_is_loaded_safely(tmp_path):

@@ -173,6 +173,21 @@ def test_png_sequence_replaces_old_output_only_on_success(tmp_path, background):
         np.testing.assert_array_equal(np.asarray(Image.open(out / f"frame_{i:05d}.png")), frame)
 
 
+def test_png_frames_are_named_by_the_number_given(tmp_path):
+    frames = _frames(3)
+    with PngSequenceWriter(tmp_path / "f") as writer:
+        assert writer.write(frames[0], 25).name == "frame_00025.png"
+        assert writer.write(frames[1], 26).name == "frame_00026.png"
+        assert writer.write(frames[2]).name == "frame_00027.png"  # the next one
+        with pytest.raises(ValueError, match="26 is already written"):
+            writer.write(frames[0], 26)
+        with pytest.raises(ValueError, match="negative"):
+            writer.write(frames[0], -1)
+    names = sorted(p.name for p in (tmp_path / "f").iterdir())
+    assert names == ["frame_00025.png", "frame_00026.png", "frame_00027.png"]
+    np.testing.assert_array_equal(np.asarray(Image.open(tmp_path / "f" / names[1])), frames[1])
+
+
 def test_png_written_in_background_is_the_same_and_reports_a_failure(tmp_path):
     frames = _frames(12)
     for name, background in (("sync", False), ("bg", True)):

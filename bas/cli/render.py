@@ -139,9 +139,14 @@ def main(argv: list[str] | None = None) -> int:
         return 130
     for note in result.notes:
         print(f"bas-render: note: {note}", file=sys.stderr)
-    where = output_path(scene, opts) if opts.draw else ", ".join(map(str, result.outputs))
     fps = result.frames / max(result.seconds, 1e-9)
-    print(f"rendered {result.frames} frames in {result.seconds:.1f} s ({fps:.1f} fps) -> {where}")
+    took = f"{result.frames} frames in {result.seconds:.1f} s ({fps:.1f} fps)"
+    if opts.draw:
+        print(f"rendered {took} -> {output_path(scene, opts)}")
+    elif result.outputs:  # --no-render: nothing drawn, only the exports
+        print(f"simulated {took}, nothing drawn -> {', '.join(map(str, result.outputs))}")
+    else:
+        print(f"simulated {took}, nothing drawn or written (--no-render without an export)")
     return 0
 
 

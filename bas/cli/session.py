@@ -4,7 +4,8 @@ One command a line in, one reply a line out (``ok ...`` or ``error ...``); the c
 callbacks of finished skills come as their own ``callback ...`` lines right after the reply of
 the command during which they fired, and warnings as ``warning ...`` lines. The commands are
 those of :mod:`bas.interface` (send ``help``). With ``--render DIR`` every frame that
-``advance`` computes is also drawn to ``DIR/frame_00001.png`` ... (written when the session ends).
+``advance`` computes is also drawn to ``DIR/frame_NNNNN.png``, NNNNN the frame (written when the
+session ends).
 """
 
 from __future__ import annotations
@@ -69,7 +70,7 @@ def main(argv: list[str] | None = None, stdin=None, stdout=None) -> int:
             stdout.flush()
             if writer is not None:
                 for state in reply.states:
-                    writer.write(renderer.render(state, camera))
+                    writer.write(renderer.render(state, camera), state.frame)
             if line.split()[0].lower() == "finish":
                 break
     return 0

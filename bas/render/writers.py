@@ -6,8 +6,9 @@ Atomic means an interrupted or failed render leaves nothing that looks complete 
 * :class:`Mp4Writer` streams raw RGB frames through a pipe to ffmpeg (the one bundled with
   imageio-ffmpeg; libx264, yuv420p) into a hidden ``.name.mp4.partial`` in the same folder,
   and renames it to ``name.mp4`` only when the ``with`` block ends normally.
-* :class:`PngSequenceWriter` writes ``frame_00001.png, frame_00002.png, ...`` (1-based, in the
-  order written) into a hidden temporary sibling folder and moves it into place, replacing an
+* :class:`PngSequenceWriter` writes ``frame_NNNNN.png``, numbered by the scene frame it is
+  given (``bas-render --frames 25:27``: ``frame_00025.png, frame_00026.png``), or 1, 2, ... in
+  the order written, into a hidden temporary sibling folder and moves it into place, replacing an
   older output of the same name, only when the ``with`` block ends normally.
 
 On an exception inside the ``with`` block the partial output is removed and the exception
@@ -114,7 +115,11 @@ class _Abort(BaseException):
 
 
 class PngSequenceWriter:
-    """Writes ``out_dir/frame_00001.png, ...``; the folder appears only on success.
+    """Writes ``out_dir/frame_NNNNN.png``; the folder appears only on success.
+
+    Each frame is numbered by the ``number`` given to :meth:`write` (the scene frame, as
+    ``bas-render`` and ``bas-session --render`` do), or else by the number after the last one
+    written (1 for the first).
 
     Parameters
     ----------
@@ -147,6 +152,8 @@ class PngSequenceWriter:
         )
         self._compress_level = int(compress_level)
         self._count = 0
+        self._last = 0
+        self._numbers: set[int] = set()
         self._size: tuple[int, int] | None = None
         self._done = False
         self._feeder = (
@@ -163,8 +170,21 @@ class PngSequenceWriter:
         name, a = item
         Image.fromarray(a).save(self._tmp / name, compress_level=self._compress_level)
 
-    def write(self, frame) -> Path:
-        """Add one frame; returns the name it will have in ``out_dir`` once closed."""
+    def write(self, frame, number: int | None = None) -> Path:
+        """Add one frame as ``frame_{number:05d}.png``; returns the path it will have once
+        closed.
+
+        Raises
+        ------
+        ValueError
+            ``number`` negative or already written.
+        """
+        number = self._last + 1 if number is None else int(number)
+        if number < 0 or number in self._numbers:
+            raise ValueError(
+                f"PngSequenceWriter.write: frame number {number} is "
+                + ("negative" if number < 0 else "already written")
+            )
         if self._done:
             raise RuntimeError("PngSequenceWriter.write: the writer is closed")
         if self._feeder is not None:
@@ -172,7 +192,9 @@ class PngSequenceWriter:
         a = _check_frame(frame, self._size, "PngSequenceWriter")
         self._size = (a.shape[1], a.shape[0])
         self._count += 1
-        name = f"frame_{self._count:05d}.png"
+        self._last = number
+        self._numbers.add(number)
+        name = f"frame_{number:05d}.png"
         if self._feeder is not None:
             self._feeder.put((name, a))
         else:

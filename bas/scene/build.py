@@ -25,6 +25,8 @@ __all__ = ["LoadedScene", "load_scene", "scene_from_located", "Session"]
 # Parameters of procedural skills that name a thing in the scene ("x,z" points pass too); one
 # whose default is "" (none: walk_to's face) may also be given as "".
 NAME_PARAMS = {"target", "prop", "on", "to", "face"}
+# Their point form: "x,z" on the floor, but "x,y,z" where a skill aims at a point in space.
+POINT_FORMS = {("reach", "target"): "x,y,z"}
 
 
 def _near(name: str, names) -> str:
@@ -324,18 +326,23 @@ def _check_skill(scene: LoadedScene, c: Command, base, things: set[str], when: s
     for pname, value in list(bound.arguments.items())[1:]:
         if value == "" and params[pname].default == "":
             continue  # the parameter's own "none"
-        if pname in NAME_PARAMS and isinstance(value, str) and not _is_point(value):
+        form = POINT_FORMS.get((c.skill, pname), "x,z")
+        if pname in NAME_PARAMS and isinstance(value, str) and not _is_point(value, form):
             if value not in things:
                 raise scene.error(
                     base + ("args",),
-                    f"skill {c.skill!r}: {pname} {value!r} is "
-                    f"no actor, prop or area at {when}{_near(value, things)}",
+                    f"skill {c.skill!r}: {pname} {value!r} is no actor, prop or area at "
+                    f"{when}, nor a point {form!r}{_near(value, things)}",
                 )
 
 
-def _is_point(text: str) -> bool:
+def _is_point(text: str, form: str = "x,z") -> bool:
+    """Whether ``text`` is a point of ``form`` ("x,z" or "x,y,z"): that many numbers."""
+    parts = text.split(",")
+    if len(parts) != len(form.split(",")):
+        return False
     try:
-        x, z = (float(v) for v in text.split(","))
+        [float(v) for v in parts]
     except ValueError:
         return False
     return True

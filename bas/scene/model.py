@@ -20,6 +20,8 @@ from pydantic import (
     model_validator,
 )
 
+from bas.cast import DEFAULT_PROP_COLOUR, DEFAULT_PROP_SIZE, PROP_KINDS
+
 __all__ = [
     "Scene",
     "Floor",
@@ -46,26 +48,6 @@ Unit = Annotated[float, Field(ge=0.0, le=1.0)]
 Colour = tuple[Unit, Unit, Unit]
 Point = tuple[float, float]
 Vec3 = tuple[float, float, float]
-
-PROP_KINDS = ("table", "chair", "stool", "counter", "glass", "door", "box")
-DEFAULT_PROP_SIZE = {
-    "table": (0.9, 0.75, 0.9),
-    "chair": (0.45, 0.9, 0.45),
-    "stool": (0.38, 0.75, 0.38),
-    "counter": (3.0, 1.05, 0.6),
-    "glass": (0.07, 0.12, 0.07),
-    "door": (1.0, 2.1, 0.1),
-    "box": (0.5, 0.5, 0.5),
-}
-DEFAULT_PROP_COLOUR = {
-    "table": (0.55, 0.35, 0.2),
-    "chair": (0.45, 0.3, 0.2),
-    "stool": (0.35, 0.35, 0.4),
-    "counter": (0.4, 0.25, 0.15),
-    "glass": (0.7, 0.85, 0.95),
-    "door": (0.5, 0.3, 0.15),
-    "box": (0.6, 0.5, 0.3),
-}
 
 
 class _Strict(BaseModel):
