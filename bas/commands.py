@@ -45,6 +45,18 @@ __all__ = [
     "Near",
     "Who",
     "Skills",
+    "Version",
+    "Frame",
+    "Load",
+    "CreateCamera",
+    "PropInfo",
+    "Holding",
+    "ProcessState",
+    "Actors",
+    "Props",
+    "Areas",
+    "Cameras",
+    "Params",
     "VERBS",
     "split",
     "parse_words",
@@ -61,10 +73,11 @@ SkillValue = str | float | int | bool
 
 @dataclass(frozen=True)
 class Init:
-    """``init [fps=25]``: start a session."""
+    """``init [fps=25] [reset=no]``: start a session; on an open one only with ``reset``."""
 
     verb: ClassVar[str] = "init"
     fps: int = 25
+    reset: bool = False
 
 
 @dataclass(frozen=True)
@@ -106,17 +119,35 @@ class CreateActor:
 
 @dataclass(frozen=True)
 class CreateProp:
-    """``create prop NAME KIND [size=W,H,D] [x=0] [z=0] [height=0] [facing=0] [colour=R,G,B]``:
-    ``height`` is the base's height above the floor (metres)."""
+    """``create prop NAME KIND [size=W,H,D] [x=0] [z=0] [height=0 | on=PROP] [facing=0]
+    [colour=R,G,B]``: ``height`` is the base's height above the floor (metres), ``on`` the prop
+    whose top it stands on instead; ``size`` and ``colour`` None are the kind's defaults
+    (:data:`bas.cast.DEFAULT_PROP_SIZE`), as in scene files."""
 
     verb: ClassVar[str] = "create"
     name: str
     kind: str
-    size: Vec3 = (0.5, 0.5, 0.5)
-    colour: Vec3 = (0.6, 0.45, 0.3)
+    size: Vec3 | None = None
+    colour: Vec3 | None = None
     position: tuple[float, float] = (0.0, 0.0)
-    height: float = 0.0
+    height: float | None = None
     facing: float = 0.0
+    on: str | None = None
+
+
+@dataclass(frozen=True)
+class CreateCamera:
+    """``create camera NAME eye=X,Y,Z [target=0,0,0] [up=0,1,0] [projection=perspective]
+    [fov=50] [scale=5]``: a virtual camera (:class:`bas.camera.Camera`), metres and degrees."""
+
+    verb: ClassVar[str] = "create"
+    name: str
+    eye: Vec3
+    target: Vec3 = (0.0, 0.0, 0.0)
+    up: Vec3 = (0.0, 1.0, 0.0)
+    projection: str = "perspective"
+    fov: float = 50.0
+    scale: float = 5.0
 
 
 @dataclass(frozen=True)
@@ -228,6 +259,89 @@ class Skills:
     verb: ClassVar[str] = "skills"
 
 
+@dataclass(frozen=True)
+class Version:
+    """``version`` -> ``ok PROTOCOL BAS_VERSION``."""
+
+    verb: ClassVar[str] = "version"
+
+
+@dataclass(frozen=True)
+class Frame:
+    """``frame`` -> ``ok NOW``: the frame the next ``advance`` computes."""
+
+    verb: ClassVar[str] = "frame"
+
+
+@dataclass(frozen=True)
+class Load:
+    """``load PATH`` -> ``ok SKILL ...``: read a skill file into the session's skills."""
+
+    verb: ClassVar[str] = "load"
+    path: str
+
+
+@dataclass(frozen=True)
+class PropInfo:
+    """``prop NAME`` -> ``ok kind=K x=X y=Y z=Z facing=DEG size=W,H,D held_by=A hand=L``."""
+
+    verb: ClassVar[str] = "prop"
+    name: str
+
+
+@dataclass(frozen=True)
+class Holding:
+    """``holding ACTOR`` -> ``ok LIMB=PROP ...``."""
+
+    verb: ClassVar[str] = "holding"
+    actor: str
+
+
+@dataclass(frozen=True)
+class ProcessState:
+    """``process ACTOR N`` -> ``ok state=running|ok|failed skill=S start=F end=E [reason=R]``."""
+
+    verb: ClassVar[str] = "process"
+    actor: str
+    number: int
+
+
+@dataclass(frozen=True)
+class Actors:
+    """``actors`` -> ``ok NAME ...``."""
+
+    verb: ClassVar[str] = "actors"
+
+
+@dataclass(frozen=True)
+class Props:
+    """``props`` -> ``ok NAME ...``."""
+
+    verb: ClassVar[str] = "props"
+
+
+@dataclass(frozen=True)
+class Areas:
+    """``areas`` -> ``ok NAME ...``."""
+
+    verb: ClassVar[str] = "areas"
+
+
+@dataclass(frozen=True)
+class Cameras:
+    """``cameras`` -> ``ok NAME ...``."""
+
+    verb: ClassVar[str] = "cameras"
+
+
+@dataclass(frozen=True)
+class Params:
+    """``params SKILL`` -> ``ok NAME:TYPE[=DEFAULT] ...``."""
+
+    verb: ClassVar[str] = "params"
+    skill: str
+
+
 Command = (
     Init
     | Finish
@@ -246,6 +360,18 @@ Command = (
     | Near
     | Who
     | Skills
+    | Version
+    | Frame
+    | Load
+    | CreateCamera
+    | PropInfo
+    | Holding
+    | ProcessState
+    | Actors
+    | Props
+    | Areas
+    | Cameras
+    | Params
 )
 
 VERBS = tuple(
@@ -253,7 +379,8 @@ VERBS = tuple(
         {
             c.verb
             for c in (Init, Finish, Help, Area, CreateActor, Destroy, Skill, Bend, Cancel)
-            + (Gesture, SwitchCamera, Advance, Where, Near, Who, Skills)
+            + (Gesture, SwitchCamera, Advance, Where, Near, Who, Skills, Version, Frame, Load)
+            + (PropInfo, Holding, ProcessState, Actors, Props, Areas, Cameras, Params)
         }
     )
 )
@@ -274,30 +401,39 @@ def split(line: str) -> list[str]:
         raise CommandError(f"cannot split the command: {e}") from None
 
 
-def _int(word: str) -> int:
+def _int(word: str, name: str) -> int:
     try:
         return int(word)
-    except ValueError as e:
-        raise CommandError(str(e)) from None
+    except ValueError:
+        raise CommandError(f"{name}: expected an integer, got {word!r}") from None
 
 
-def _float(word: str) -> float:
+def _float(word: str, name: str) -> float:
     try:
         return float(word)
-    except ValueError as e:
-        raise CommandError(str(e)) from None
+    except ValueError:
+        raise CommandError(f"{name}: expected a number, got {word!r}") from None
 
 
-def _floats(text: str, n: int, what: str) -> tuple[float, ...]:
+def _floats(text: str, n: int, name: str, form: str) -> tuple[float, ...]:
     try:
         v = tuple(float(x) for x in text.split(","))
     except ValueError:
-        raise CommandError(
-            f"{what} must be {n} numbers separated by commas, got {text!r}"
-        ) from None
+        v = ()
     if len(v) != n:
-        raise CommandError(f"{what} must be {n} numbers separated by commas, got {text!r}")
+        raise CommandError(
+            f"{name}: expected {n} numbers separated by commas ({form}), got {text!r}"
+        )
     return v
+
+
+def _bool(word: str, name: str) -> bool:
+    w = word.lower()
+    if w in ("yes", "true", "on", "1"):
+        return True
+    if w in ("no", "false", "off", "0"):
+        return False
+    raise CommandError(f"{name}: expected yes or no, got {word!r}")
 
 
 def _need(pos: list[str], n: int, usage: str) -> None:
@@ -313,15 +449,39 @@ def _only(named: dict, allowed: set[str], usage: str) -> None:
         raise CommandError(f"unknown parameter {sorted(extra)[0]!r}: usage: {usage}")
 
 
+def _bare(pos: list[str], named: dict, verb: str) -> None:
+    """A verb that takes no operand and no parameter."""
+    _need(pos, 0, verb)
+    _only(named, set(), verb)
+
+
 def _process(named: dict) -> int | None:
-    return None if "process" not in named else _int(named["process"])
+    return None if "process" not in named else _int(named["process"], "process")
+
+
+def _colour(named: dict) -> Vec3 | None:
+    return _floats(named["colour"], 3, "colour", "R,G,B") if "colour" in named else None
+
+
+# Verbs that take no operand, and their values.
+_BARE = {
+    "finish": Finish,
+    "help": Help,
+    "skills": Skills,
+    "version": Version,
+    "frame": Frame,
+    "actors": Actors,
+    "props": Props,
+    "areas": Areas,
+    "cameras": Cameras,
+}
 
 
 def parse_words(verb: str, rest: list[str]) -> Command:
     """The command value of one line's words: ``verb`` (lower case) and the words after it.
 
-    Words with ``=`` (not first) are named parameters, the others positional; a verb ignores
-    the named parameters it does not take unless its usage lists the ones it takes.
+    Words with ``=`` (not first) are named parameters, the others positional. A bad number
+    names its parameter and the type expected (``x: expected a number, got 'one'``).
 
     Raises
     ------
@@ -331,21 +491,23 @@ def parse_words(verb: str, rest: list[str]) -> Command:
     """
     pos = [w for w in rest if "=" not in w or w.startswith("=")]
     named = dict(w.split("=", 1) for w in rest if "=" in w and not w.startswith("="))
+    if verb in _BARE:
+        _bare(pos, named, verb)
+        return _BARE[verb]()
     if verb == "init":
-        _only(named, {"fps"}, "init [fps=25]")
-        _need(pos, 0, "init [fps=25]")
-        return Init(_int(named.get("fps", 25)))
-    if verb == "finish":
-        return Finish()
-    if verb == "help":
-        return Help()
+        usage = "init [fps=25] [reset=no]"
+        _only(named, {"fps", "reset"}, usage)
+        _need(pos, 0, usage)
+        fps = _int(named.get("fps", "25"), "fps")
+        if fps <= 0:
+            raise CommandError(f"fps: expected a positive integer, got {fps}")
+        return Init(fps, _bool(named.get("reset", "no"), "reset"))
     if verb == "area":
         usage = "area NAME X0 Z0 X1 Z1 [colour=R,G,B]"
         _need(pos, 5, usage)
         _only(named, {"colour"}, usage)
-        rect = tuple(_float(v) for v in pos[1:5])
-        colour = _floats(named["colour"], 3, "colour") if "colour" in named else (0.5, 0.5, 0.5)
-        return Area(pos[0], rect, colour)
+        rect = tuple(_float(v, k) for v, k in zip(pos[1:5], ("X0", "Z0", "X1", "Z1")))
+        return Area(pos[0], rect, _colour(named) or (0.5, 0.5, 0.5))
     if verb == "create":
         return _parse_create(pos, named)
     if verb == "destroy":
@@ -353,7 +515,9 @@ def parse_words(verb: str, rest: list[str]) -> Command:
         return Destroy(pos[0])
     if verb == "skill":
         if len(pos) < 2:
-            raise CommandError("usage: skill ACTOR SKILL [ARG ...] [NAME=VALUE ...] [process=N]")
+            raise CommandError(
+                "missing operand: usage: skill ACTOR SKILL [ARG ...] [NAME=VALUE ...] [process=N]"
+            )
         process = _process(named)
         named.pop("process", None)
         return Skill(pos[0], pos[1], tuple(pos[2:]), named, process)
@@ -362,9 +526,13 @@ def parse_words(verb: str, rest: list[str]) -> Command:
         _need(pos, 5, usage)
         _only(named, {"process"}, usage)
         actor, limb, axis, deg, frames = pos
-        return Bend(actor, limb, axis, _float(deg), _int(frames), _process(named))
+        return Bend(
+            actor, limb, axis, _float(deg, "DEGREES"), _int(frames, "FRAMES"), _process(named)
+        )
     if verb == "cancel":
-        _need(pos, 1, "cancel ACTOR [process=N]")
+        usage = "cancel ACTOR [process=N]"
+        _need(pos, 1, usage)
+        _only(named, {"process"}, usage)
         return Cancel(pos[0], _process(named))
     if verb == "gesture":
         _need(pos, 3, "gesture ACTOR NAME on|off")
@@ -375,48 +543,95 @@ def parse_words(verb: str, rest: list[str]) -> Command:
         _need(pos, 1, "camera NAME")
         return SwitchCamera(pos[0])
     if verb == "advance":
+        usage = "advance [N=1]"
         if len(pos) > 1:
-            raise CommandError("usage: advance [N]")
-        n = _int(pos[0]) if pos else 1
+            raise CommandError(f"unexpected {pos[1]!r}: usage: {usage}")
+        _only(named, set(), usage)
+        n = _int(pos[0], "N") if pos else 1
         if n < 0:
-            raise CommandError(f"advance: N must be >= 0, got {n}")
+            raise CommandError(f"N: expected an integer >= 0, got {n}")
         return Advance(n)
     if verb == "where":
-        _need(pos, 1, "where ACTOR")
+        _need(pos, 1, "where NAME")
         return Where(pos[0])
     if verb == "near":
         _need(pos, 3, "near ACTOR TARGET DISTANCE")
-        return Near(pos[0], pos[1], _float(pos[2]))
+        return Near(pos[0], pos[1], _float(pos[2], "DISTANCE"))
     if verb == "who":
-        _need(pos, 4, "who X0 Z0 X1 Z1 [margin=0]")
-        x0, z0, x1, z1 = (_float(v) for v in pos)
-        return Who((x0, z0), (x1, z1), _float(named.get("margin", 0.0)))
-    if verb == "skills":
-        return Skills()
+        usage = "who X0 Z0 X1 Z1 [margin=0]"
+        _need(pos, 4, usage)
+        _only(named, {"margin"}, usage)
+        x0, z0, x1, z1 = (_float(v, k) for v, k in zip(pos, ("X0", "Z0", "X1", "Z1")))
+        return Who((x0, z0), (x1, z1), _float(named.get("margin", "0"), "margin"))
+    if verb == "load":
+        _need(pos, 1, "load PATH")
+        return Load(pos[0])
+    if verb == "prop":
+        _need(pos, 1, "prop NAME")
+        return PropInfo(pos[0])
+    if verb == "holding":
+        _need(pos, 1, "holding ACTOR")
+        return Holding(pos[0])
+    if verb == "process":
+        _need(pos, 2, "process ACTOR N")
+        return ProcessState(pos[0], _int(pos[1], "N"))
+    if verb == "params":
+        _need(pos, 1, "params SKILL")
+        return Params(pos[0])
     raise CommandError(f"unknown command {verb!r} (try: help)")
 
 
-def _parse_create(pos: list[str], named: dict) -> CreateActor | CreateProp:
-    if not pos or pos[0] not in ("actor", "prop"):
-        raise CommandError("usage: create actor NAME ... | create prop NAME KIND ...")
+def _parse_create(pos: list[str], named: dict) -> CreateActor | CreateProp | CreateCamera:
+    if not pos or pos[0] not in ("actor", "prop", "camera"):
+        raise CommandError(
+            "usage: create actor NAME ... | create prop NAME KIND ... | create camera NAME ..."
+        )
     if pos[0] == "actor":
         usage = "create actor NAME [figure=human] [x=0] [z=0] [facing=0] [colour=R,G,B]"
         _need(pos, 2, usage)
         _only(named, {"figure", "x", "z", "facing", "colour"}, usage)
-        position = (_float(named.get("x", 0)), _float(named.get("z", 0)))
-        facing = _float(named.get("facing", 0))
-        colour = _floats(named["colour"], 3, "colour") if "colour" in named else (0.8, 0.8, 0.8)
+        position = (_float(named.get("x", "0"), "x"), _float(named.get("z", "0"), "z"))
+        facing = _float(named.get("facing", "0"), "facing")
+        colour = _colour(named) or (0.8, 0.8, 0.8)
         return CreateActor(pos[1], named.get("figure"), position, facing, colour)
-    usage = "create prop NAME KIND [size=W,H,D] [x=0] [z=0] [height=0] [facing=0] [colour=R,G,B]"
+    if pos[0] == "camera":
+        usage = (
+            "create camera NAME eye=X,Y,Z [target=0,0,0] [up=0,1,0] "
+            "[projection=perspective|parallel] [fov=50] [scale=5]"
+        )
+        _need(pos, 2, usage)
+        _only(named, {"eye", "target", "up", "projection", "fov", "scale"}, usage)
+        if "eye" not in named:
+            raise CommandError(f"missing eye=X,Y,Z: usage: {usage}")
+        projection = named.get("projection", "perspective")
+        if projection not in ("perspective", "parallel"):
+            raise CommandError(f"projection: expected perspective or parallel, got {projection!r}")
+        return CreateCamera(
+            pos[1],
+            _floats(named["eye"], 3, "eye", "X,Y,Z"),
+            _floats(named.get("target", "0,0,0"), 3, "target", "X,Y,Z"),
+            _floats(named.get("up", "0,1,0"), 3, "up", "X,Y,Z"),
+            projection,
+            _float(named.get("fov", "50"), "fov"),
+            _float(named.get("scale", "5"), "scale"),
+        )
+    usage = (
+        "create prop NAME KIND [size=W,H,D] [x=0] [z=0] [height=0 | on=PROP] [facing=0] "
+        "[colour=R,G,B]"
+    )
     _need(pos, 3, usage)
-    _only(named, {"size", "x", "z", "height", "facing", "colour"}, usage)
-    size = _floats(named.get("size", "0.5,0.5,0.5"), 3, "size")
-    if min(size) <= 0:
-        raise CommandError(f"size must be positive, got {named.get('size')}")
-    colour = _floats(named["colour"], 3, "colour") if "colour" in named else (0.6, 0.45, 0.3)
-    position = (_float(named.get("x", 0)), _float(named.get("z", 0)))
-    height, facing = _float(named.get("height", 0)), _float(named.get("facing", 0))
-    return CreateProp(pos[1], pos[2], size, colour, position, height, facing)
+    _only(named, {"size", "x", "z", "height", "on", "facing", "colour"}, usage)
+    size = _floats(named["size"], 3, "size", "W,H,D") if "size" in named else None
+    if size is not None and min(size) <= 0:
+        raise CommandError(f"size must be positive, got {named['size']!r}")
+    if "height" in named and "on" in named:
+        raise CommandError("height= and on= exclude each other: on=PROP sets the height")
+    position = (_float(named.get("x", "0"), "x"), _float(named.get("z", "0"), "z"))
+    height = _float(named["height"], "height") if "height" in named else None
+    facing = _float(named.get("facing", "0"), "facing")
+    return CreateProp(
+        pos[1], pos[2], size, _colour(named), position, height, facing, named.get("on")
+    )
 
 
 def parse_line(line: str) -> Command | None:
@@ -455,8 +670,8 @@ def format_command(c: Command) -> str:
     """The command line of ``c`` (names quoted as needed; numbers as :func:`format_number`)."""
     q = shlex.quote
     if isinstance(c, Init):
-        return f"init fps={c.fps}"
-    if isinstance(c, (Finish, Help, Skills)):
+        return f"init fps={c.fps}" + (" reset=yes" if c.reset else "")
+    if isinstance(c, tuple(_BARE.values())):
         return c.verb
     if isinstance(c, Area):
         rect = " ".join(format_number(v) for v in c.rect)
@@ -469,11 +684,19 @@ def format_command(c: Command) -> str:
             f"colour={_nums(c.colour)}"
         )
     if isinstance(c, CreateProp):
+        words = [f"create prop {q(c.name)} {q(c.kind)}"]
+        words += [] if c.size is None else [f"size={_nums(c.size)}"]
+        words += [f"x={format_number(c.position[0])} z={format_number(c.position[1])}"]
+        words += [] if c.height is None else [f"height={format_number(c.height)}"]
+        words += [] if c.on is None else [f"on={q(c.on)}"]
+        words += [f"facing={format_number(c.facing)}"]
+        words += [] if c.colour is None else [f"colour={_nums(c.colour)}"]
+        return " ".join(words)
+    if isinstance(c, CreateCamera):
         return (
-            f"create prop {q(c.name)} {q(c.kind)} size={_nums(c.size)} "
-            f"x={format_number(c.position[0])} z={format_number(c.position[1])} "
-            f"height={format_number(c.height)} facing={format_number(c.facing)} "
-            f"colour={_nums(c.colour)}"
+            f"create camera {q(c.name)} eye={_nums(c.eye)} target={_nums(c.target)} "
+            f"up={_nums(c.up)} projection={c.projection} fov={format_number(c.fov)} "
+            f"scale={format_number(c.scale)}"
         )
     if isinstance(c, Destroy):
         return f"destroy {q(c.name)}"
@@ -503,4 +726,14 @@ def format_command(c: Command) -> str:
     if isinstance(c, Who):
         ends = " ".join(format_number(v) for v in (*c.start, *c.end))
         return f"who {ends} margin={format_number(c.margin)}"
+    if isinstance(c, Load):
+        return f"load {q(c.path)}"
+    if isinstance(c, PropInfo):
+        return f"prop {q(c.name)}"
+    if isinstance(c, Holding):
+        return f"holding {q(c.actor)}"
+    if isinstance(c, ProcessState):
+        return f"process {q(c.actor)} {c.number}"
+    if isinstance(c, Params):
+        return f"params {q(c.skill)}"
     raise TypeError(f"not a command: {c!r}")

@@ -1,35 +1,14 @@
 """The interface (seed 4.3): commands decoded into calls on the controllers.
 
 A command is a value of :mod:`bas.commands`; :meth:`Interface.execute` reads one from a line of
-text, :meth:`Interface.run` executes one (the scene timeline calls it directly).
+text, :meth:`Interface.run` executes one (the scene timeline calls it directly). Every command
+gets one :class:`Reply`: ``ok`` and its values, or an error, with the warnings and the
+completion callbacks it caused; :mod:`bas.protocol` writes it as lines (events first, then one
+final ``ok``/``error`` line). The protocol, every command and its reply: docs/protocol.md.
 
-An external task controller (any language, through ``bas-session``) or the scene timeline
-drives a session with one command a line; every command returns one reply line, and the
-completion callbacks of the motion structure come back as their own lines.
-
-Commands (words are separated by blanks; ``key=value`` words are named parameters; quote a
-word with blanks in it)::
-
-    init [fps=25]                       start a session (the decor, cast and camera)
-    finish                              end it
-    area NAME X0 Z0 X1 Z1 [colour=R,G,B]
-    create actor NAME [figure=human] [x=0] [z=0] [facing=0] [colour=R,G,B]
-    create prop NAME KIND [size=W,H,D] [x=0] [z=0] [height=0] [facing=0] [colour=R,G,B]
-    destroy NAME                        remove an actor or a prop
-    skill ACTOR SKILL [ARG ...] [NAME=VALUE ...] [process=N]
-    bend ACTOR LIMB AXIS DEGREES FRAMES [process=N]
-    cancel ACTOR [process=N]
-    gesture ACTOR NAME on|off           e.g. gesture ann r_arm_swing off
-    camera NAME                         switch the active camera
-    advance [N=1]                       compute N frames
-    where ACTOR                         -> ok X Z HEADING_DEG
-    near ACTOR TARGET DISTANCE          -> ok yes|no   (proximity to an actor or prop)
-    who X0 Z0 X1 Z1 [margin=0]          -> ok NAME ...  (actors within the segment)
-    skills                              -> ok NAME ...
-    help
-
-Replies: ``ok [values...]`` or ``error MESSAGE``. Callbacks:
-``callback PROCESS ACTOR SKILL FRAME ok`` or ``callback PROCESS ACTOR SKILL FRAME failed REASON``.
+Frames: :attr:`World.time <bas.simulate.World.time>`, *now*, is the frame the next ``advance``
+computes; every frame number of a reply names that frame of the animation (``advance`` and
+``finish`` reply *now*, a skill's ``end`` is the frame of its callback).
 """
 
 from __future__ import annotations
@@ -37,7 +16,11 @@ from __future__ import annotations
 from collections.abc import Callable
 from dataclasses import dataclass, field
 
+import bas
 from bas import commands as cmd
+from bas import protocol
+from bas.camera import Camera
+from bas.cast import DEFAULT_PROP_COLOUR, DEFAULT_PROP_SIZE
 from bas.errors import BasError, CommandError, did_you_mean
 from bas.motion import Completion
 from bas.skills.library import convert_args
@@ -49,7 +32,7 @@ __all__ = ["Interface", "CommandError", "Reply", "format_callback"]
 @dataclass
 class Reply:
     """The result of one command: ``ok`` and its values, or the error; plus the callbacks and
-    frame states produced while it ran (``advance``)."""
+    frame states produced while it ran (``advance``) and the warnings it raised."""
 
     ok: bool
     values: list[str] = field(default_factory=list)
@@ -59,14 +42,29 @@ class Reply:
     warnings: list[str] = field(default_factory=list)
 
     def line(self) -> str:
-        if not self.ok:
-            return f"error {self.error}"
-        return " ".join(["ok", *self.values])
+        """The final line: ``ok WORD ...`` (words quoted as input needs) or ``error ...``."""
+        return protocol.final_line(self.ok, self.values, self.error)
+
+    def lines(self) -> list[str]:
+        """Every line of the reply, in protocol order (:func:`bas.protocol.reply_lines`)."""
+        return protocol.reply_lines(self)
 
 
 def format_callback(c: Completion) -> str:
-    head = f"callback {c.process} {c.actor} {c.skill} {c.frame}"
-    return f"{head} ok" if c.ok else f"{head} failed {c.reason}"
+    """``callback PROCESS ACTOR SKILL FRAME ok|failed [REASON]``, the actor quoted."""
+    return protocol.callback_line(c.process, c.actor, c.skill, c.frame, c.ok, c.reason)
+
+
+def _f4(v: float) -> str:
+    """Metres with 4 decimals; no ``-0.0000``."""
+    text = f"{float(v):.4f}"
+    return "0.0000" if text == "-0.0000" else text
+
+
+def _deg(v: float) -> str:
+    """Degrees with 2 decimals; no ``-0.00``."""
+    text = f"{float(v):.2f}"
+    return "0.00" if text == "-0.00" else text
 
 
 class Interface:
@@ -77,6 +75,12 @@ class Interface:
     make_world : callable(fps) -> World
         Builds the world on ``init`` (so the figures and skill library are chosen by the caller).
 
+    Attributes
+    ----------
+    cameras : dict of name -> Camera
+        The cameras ``camera NAME`` may switch to: a scene's, and those made by ``create
+        camera``.
+
     Errors a command's user can mend (every :class:`bas.errors.BasError`) become ``error``
     replies; any other exception is a bug and propagates with its traceback.
     """
@@ -84,12 +88,15 @@ class Interface:
     def __init__(self, make_world: Callable[[int], object]):
         self._make_world = make_world
         self.world = None
-        self.cameras: set[str] = set()
+        self.cameras: dict[str, Camera] = {}
+        self._made_cameras: set[str] = set()  # by create camera: they go with their session
         self._pending: list[Completion] = []
+        self._ended: dict[tuple[str, int], Completion] = {}  # (actor, process) -> its callback
 
     # -- entry points ---------------------------------------------------------------------
     def execute(self, command: str) -> Reply:
-        """Read one command line and run it; a bad command gives an error reply."""
+        """Read one command line and run it; a bad command gives an error reply, a blank line
+        or a comment an empty ``ok``."""
         try:
             words = cmd.split(command)
         except CommandError as e:
@@ -100,7 +107,7 @@ class Interface:
         if verb not in cmd.VERBS:
             hint = did_you_mean(verb, cmd.VERBS, n=1, cutoff=0.6)
             return Reply(False, error=f"unknown command {verb!r}{hint} (try: help)")
-        if verb not in ("init", "help") and self.world is None:
+        if verb not in _WITHOUT_SESSION and self.world is None:
             return Reply(False, error="no session: send 'init' first")
         try:
             value = cmd.parse_words(verb, words[1:])
@@ -110,7 +117,7 @@ class Interface:
 
     def run(self, command: cmd.Command) -> Reply:
         """Execute one command value; a :class:`bas.errors.BasError` gives an error reply."""
-        if not isinstance(command, (cmd.Init, cmd.Help)) and self.world is None:
+        if command.verb not in _WITHOUT_SESSION and self.world is None:
             return Reply(False, error="no session: send 'init' first")
         handler = getattr(self, f"_run_{type(command).__name__}")
         try:
@@ -124,6 +131,7 @@ class Interface:
 
     def _completions(self, c: Completion) -> None:
         self._pending.append(c)
+        self._ended[(c.actor, c.process)] = c
 
     def _take_callbacks(self) -> list[Completion]:
         out, self._pending = self._pending, []
@@ -131,8 +139,17 @@ class Interface:
 
     # -- session --------------------------------------------------------------------------
     def _run_Init(self, c: cmd.Init) -> Reply:
+        if self.world is not None and not c.reset:
+            raise CommandError(
+                f"a session is open (at frame {self.world.time}): send 'init reset=yes' to "
+                "throw it away and start again, or 'finish' it first"
+            )
         self.world = self._make_world(c.fps)
         self.world.listeners.append(self._completions)
+        self._pending, self._ended = [], {}
+        for name in self._made_cameras:
+            self.cameras.pop(name, None)
+        self._made_cameras = set()
         return Reply(True, [str(self.world.fps)])
 
     def _run_Finish(self, c: cmd.Finish) -> Reply:
@@ -141,7 +158,20 @@ class Interface:
         return Reply(True, [str(frame)])
 
     def _run_Help(self, c: cmd.Help) -> Reply:
-        return Reply(True, [" ".join(cmd.VERBS)])
+        return Reply(True, list(cmd.VERBS))
+
+    def _run_Version(self, c: cmd.Version) -> Reply:
+        return Reply(True, [str(protocol.PROTOCOL_VERSION), bas.__version__])
+
+    def _run_Frame(self, c: cmd.Frame) -> Reply:
+        return Reply(True, [str(self.world.time)])
+
+    def _run_Load(self, c: cmd.Load) -> Reply:
+        try:
+            names = self.world.library.load_file(c.path)
+        except OSError as e:
+            raise CommandError(f"load: cannot read {c.path!r}: {e.strerror or e}") from None
+        return Reply(True, names)
 
     # -- decor and cast -------------------------------------------------------------------
     def _run_Area(self, c: cmd.Area) -> Reply:
@@ -153,11 +183,30 @@ class Interface:
         return Reply(True)
 
     def _run_CreateProp(self, c: cmd.CreateProp) -> Reply:
-        if min(c.size) <= 0:
-            raise CommandError(f"size must be positive, got {cmd.format_number(min(c.size))}")
-        self.world.cast.create_prop(
-            c.name, c.kind, c.size, c.colour, c.position, c.height, c.facing
+        cast = self.world.cast
+        size = c.size if c.size is not None else DEFAULT_PROP_SIZE.get(c.kind, (0.5, 0.5, 0.5))
+        colour = c.colour if c.colour is not None else DEFAULT_PROP_COLOUR.get(c.kind)
+        if min(size) <= 0:
+            raise CommandError(f"size must be positive, got {cmd.format_number(min(size))}")
+        if c.on is not None and c.height is not None:
+            raise CommandError("height= and on= exclude each other: on=PROP sets the height")
+        height = cast.prop(c.on).top_height if c.on is not None else (c.height or 0.0)
+        cast.create_prop(
+            c.name, c.kind, size, colour or (0.6, 0.45, 0.3), c.position, height, c.facing
         )
+        return Reply(True)
+
+    def _run_CreateCamera(self, c: cmd.CreateCamera) -> Reply:
+        if c.name in self.cameras:
+            raise CommandError(f"the camera name {c.name!r} is already taken")
+        try:
+            camera = Camera(c.name, c.projection, c.eye, c.target, c.up, c.fov, c.scale)
+        except ValueError as e:
+            raise CommandError(str(e)) from None
+        self.cameras[c.name] = camera
+        self._made_cameras.add(c.name)
+        if not self.world.camera:  # the first camera is the active one
+            self.world.camera = c.name
         return Reply(True)
 
     def _run_Destroy(self, c: cmd.Destroy) -> Reply:
@@ -180,15 +229,29 @@ class Interface:
             args, kwargs = [], {}
         inv = w.run_skill(c.actor, c.skill, *args, process=c.process, **kwargs)
         values = ["process", str(inv.process)]
-        if inv.end is not None:
-            values += ["end", str(inv.end)]
+        end = self._known_end(c.actor, inv.process)
+        if end is not None:
+            values += ["end", str(end)]
         return Reply(True, values, callbacks=self._take_callbacks())
+
+    def _known_end(self, actor: str, number: int) -> int | None:
+        """The frame a running process will end at, if that is fixed already: it has a
+        callback frame and nothing after it (no continuation, no sub-skill it waits for)."""
+        a = self.world.cast.actors.get(actor)
+        p = None if a is None else a.motion.processes.get(number)
+        if p is None or p.done or p.waiting or p.then is not None:
+            return None
+        return None if p.callback_frame is None else int(p.callback_frame)
 
     def _run_Bend(self, c: cmd.Bend) -> Reply:
         inv = self.world.run_skill(
             c.actor, "bend_dof", c.limb, c.axis, float(c.degrees), int(c.frames), process=c.process
         )
-        return Reply(True, ["process", str(inv.process), "end", str(inv.end)])
+        values = ["process", str(inv.process)]
+        end = self._known_end(c.actor, inv.process)
+        if end is not None:
+            values += ["end", str(end)]
+        return Reply(True, values, callbacks=self._take_callbacks())
 
     def _run_Cancel(self, c: cmd.Cancel) -> Reply:
         self.world.cancel(c.actor, c.process)
@@ -202,25 +265,82 @@ class Interface:
         return Reply(True)
 
     def _run_SwitchCamera(self, c: cmd.SwitchCamera) -> Reply:
-        if self.cameras and c.name not in self.cameras:
+        if c.name not in self.cameras:
+            known = ", ".join(self.cameras) or "none (create camera NAME eye=X,Y,Z)"
             hint = did_you_mean(c.name, self.cameras, n=1, cutoff=0.6)
-            raise CommandError(f"unknown camera {c.name!r}{hint}")
+            raise CommandError(f"no camera {c.name!r}{hint} (cameras: {known})")
         self.world.camera = c.name
         return Reply(True)
 
     def _run_Advance(self, c: cmd.Advance) -> Reply:
         if c.frames < 0:
-            raise CommandError(f"advance: N must be >= 0, got {c.frames}")
+            raise CommandError(f"N: expected an integer >= 0, got {c.frames}")
         states = [self.world.step() for _ in range(c.frames)]
-        return Reply(
-            True, [str(self.world.time - 1)], callbacks=self._take_callbacks(), states=states
-        )
+        return Reply(True, [str(self.world.time)], callbacks=self._take_callbacks(), states=states)
 
     # -- queries --------------------------------------------------------------------------
     def _run_Where(self, c: cmd.Where) -> Reply:
+        cast = self.world.cast
+        if c.actor in cast.actors:
+            a = cast.actors[c.actor]
+            x, z = a.position()
+            return Reply(True, [_f4(x), _f4(z), _deg(a.heading_deg())])
+        if c.actor in cast.props:
+            p = cast.props[c.actor]
+            x, z = p.position
+            return Reply(True, [_f4(x), _f4(z), _deg(_heading_deg(p.prop2world))])
+        hint = did_you_mean(c.actor, [*cast.actors, *cast.props])
+        raise CommandError(f"no actor or prop {c.actor!r}{hint}")
+
+    def _run_PropInfo(self, c: cmd.PropInfo) -> Reply:
+        p = self.world.cast.prop(c.name)
+        x, y, z = (float(v) for v in p.prop2world[:3, 3])
+        holder, hand = p.held_by or ("", "")
+        return Reply(
+            True,
+            [
+                f"kind={p.kind}",
+                f"x={_f4(x)}",
+                f"y={_f4(y)}",
+                f"z={_f4(z)}",
+                f"facing={_deg(_heading_deg(p.prop2world))}",
+                "size=" + ",".join(f"{v:g}" for v in p.size),
+                f"held_by={holder}",
+                f"hand={hand}",
+            ],
+        )
+
+    def _run_Holding(self, c: cmd.Holding) -> Reply:
         a = self.world.cast.actor(c.actor)
-        x, z = a.position()
-        return Reply(True, [f"{x:.4f}", f"{z:.4f}", f"{a.heading_deg():.2f}"])
+        return Reply(True, [f"{limb}={prop}" for limb, prop in a.holding.items()])
+
+    def _run_ProcessState(self, c: cmd.ProcessState) -> Reply:
+        a = self.world.cast.actors.get(c.actor)
+        running = None if a is None else a.motion.processes.get(c.number)
+        if running is not None and not running.done:
+            end = self._known_end(c.actor, c.number)
+            return Reply(
+                True,
+                [
+                    "state=running",
+                    f"skill={running.skill}",
+                    f"start={running.invoked}",
+                    f"end={'' if end is None else end}",
+                ],
+            )
+        ended = self._ended.get((c.actor, c.number))
+        if ended is None:
+            self.world.cast.actor(c.actor)  # an unknown actor says so first
+            raise CommandError(f"actor {c.actor!r} has no process {c.number}")
+        values = [
+            f"state={'ok' if ended.ok else 'failed'}",
+            f"skill={ended.skill}",
+            f"start={ended.start}",
+            f"end={ended.frame}",
+        ]
+        if not ended.ok:
+            values.append(f"reason={protocol.one_line(ended.reason)}")
+        return Reply(True, values)
 
     def _run_Near(self, c: cmd.Near) -> Reply:
         near = self.world.cast.within(c.actor, c.target, float(c.distance))
@@ -229,5 +349,32 @@ class Interface:
     def _run_Who(self, c: cmd.Who) -> Reply:
         return Reply(True, self.world.cast.actors_near_segment(c.start, c.end, float(c.margin)))
 
+    def _run_Actors(self, c: cmd.Actors) -> Reply:
+        return Reply(True, list(self.world.cast.actors))
+
+    def _run_Props(self, c: cmd.Props) -> Reply:
+        return Reply(True, list(self.world.cast.props))
+
+    def _run_Areas(self, c: cmd.Areas) -> Reply:
+        return Reply(True, list(self.world.decor.areas))
+
+    def _run_Cameras(self, c: cmd.Cameras) -> Reply:
+        return Reply(True, list(self.cameras))
+
     def _run_Skills(self, c: cmd.Skills) -> Reply:
         return Reply(True, self.world.library.names())
+
+    def _run_Params(self, c: cmd.Params) -> Reply:
+        skill = self.world.library.lookup(c.skill)
+        return Reply(True, protocol.parameter_words(skill) if callable(skill) else [])
+
+
+# Verbs that need no open session.
+_WITHOUT_SESSION = {"init", "help", "version"}
+
+
+def _heading_deg(m) -> float:
+    """Which way a transform's +x points on the floor, degrees (0: +x, 90: -z)."""
+    import math
+
+    return math.degrees(math.atan2(-float(m[2, 0]), float(m[0, 0])))

@@ -64,8 +64,7 @@ def reply_lines(reply) -> list[str]:
     ``callbacks`` of :class:`bas.motion.Completion`)."""
     lines = [f"warning {one_line(w)}" for w in reply.warnings]
     lines += [
-        callback_line(c.process, c.actor, c.skill, c.frame, c.ok, c.reason)
-        for c in reply.callbacks
+        callback_line(c.process, c.actor, c.skill, c.frame, c.ok, c.reason) for c in reply.callbacks
     ]
     lines.append(final_line(reply.ok, reply.values, reply.error))
     return lines

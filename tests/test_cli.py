@@ -193,9 +193,9 @@ def test_session_over_a_pipe():
     lines = r.stdout.splitlines()
     assert lines[:4] == ["ok 25", "ok", "ok", "ok process 7 end 12"]
     assert lines[4].startswith("error unknown skill 'nosuch'")
-    assert lines[5] == "ok 10"
-    assert lines[6:8] == ["ok 12", "callback 7 ann nod 12 ok"]
-    assert lines[8] == "ok 1.0000 2.0000 -0.00" or lines[8].startswith("ok 1.0000 2.0000")
+    assert lines[5] == "ok 11"  # now: the frame the next advance computes
+    assert lines[6:8] == ["callback 7 ann nod 12 ok", "ok 13"]  # events, then the final line
+    assert lines[8] == "ok 1.0000 2.0000 0.00"
     assert lines[9] == "ok yes" and lines[10] == "ok 13"  # frames computed
 
 
@@ -209,18 +209,22 @@ def test_session_drives_frame_by_frame_interactively():
     )
 
     def ask(line):
+        """Send a line; its reply's lines up to and with the final ok/error line."""
         proc.stdin.write(line + "\n")
         proc.stdin.flush()
-        return proc.stdout.readline().strip()
+        lines = [proc.stdout.readline().strip()]
+        while lines[-1].split(" ", 1)[0] not in ("ok", "error"):
+            lines.append(proc.stdout.readline().strip())
+        return lines if len(lines) > 1 else lines[0]
 
     try:
         assert ask("init") == "ok 25"
         assert ask("create actor bob") == "ok"
         assert ask("skill bob bend_dof head Y 30 3").startswith("ok process")
         replies = [ask("advance") for _ in range(3)]
-        assert replies == ["ok 0", "ok 1", "ok 2"]
-        assert ask("advance") == "ok 3"
-        assert proc.stdout.readline().strip().startswith("callback 1 bob bend_dof 3 ok")
+        assert replies == ["ok 1", "ok 2", "ok 3"]
+        assert ask("advance") == ["callback 1 bob bend_dof 3 ok", "ok 4"]
+        assert ask("frame") == "ok 4"
         assert ask("finish") == "ok 4"
     finally:
         proc.stdin.close()

@@ -33,7 +33,7 @@ def iface(human):
         ),
         (
             "create prop t table size=1,0.75,1 x=2 height=0.5",
-            cmd.CreateProp("t", "table", (1.0, 0.75, 1.0), (0.6, 0.45, 0.3), (2.0, 0.0), 0.5),
+            cmd.CreateProp("t", "table", (1.0, 0.75, 1.0), None, (2.0, 0.0), 0.5),
         ),
         (
             "skill ann walk_to bar speed=1.2 process=7",
@@ -48,6 +48,26 @@ def iface(human):
         ("near ann t 0.5", cmd.Near("ann", "t", 0.5)),
         ("who 0 1 2 3 margin=0.25", cmd.Who((0.0, 1.0), (2.0, 3.0), 0.25)),
         ("skills", cmd.Skills()),
+        ("init fps=30 reset=yes", cmd.Init(30, True)),
+        (
+            "create prop g glass x=1 on=t",
+            cmd.CreateProp("g", "glass", None, None, (1.0, 0.0), on="t"),
+        ),
+        (
+            "create camera top eye=0,9,1 projection=parallel scale=3",
+            cmd.CreateCamera("top", (0.0, 9.0, 1.0), projection="parallel", scale=3.0),
+        ),
+        ("version", cmd.Version()),
+        ("frame", cmd.Frame()),
+        ("load 'my skills/a.skill'", cmd.Load("my skills/a.skill")),
+        ("prop glass", cmd.PropInfo("glass")),
+        ("holding 'bob the 2nd'", cmd.Holding("bob the 2nd")),
+        ("process ann 3", cmd.ProcessState("ann", 3)),
+        ("actors", cmd.Actors()),
+        ("props", cmd.Props()),
+        ("areas", cmd.Areas()),
+        ("cameras", cmd.Cameras()),
+        ("params pick_up", cmd.Params("pick_up")),
         ("finish", cmd.Finish()),
     ],
 )
@@ -64,9 +84,9 @@ def test_a_formatted_command_keeps_every_digit():
 
 
 def test_bad_words_are_command_errors_with_the_replies_message():
-    with pytest.raises(errors.CommandError, match="invalid literal for int"):
+    with pytest.raises(errors.CommandError, match="N: expected an integer, got 'x'"):
         cmd.parse_line("advance x")
-    with pytest.raises(errors.CommandError, match="colour must be 3 numbers"):
+    with pytest.raises(errors.CommandError, match="colour: expected 3 numbers separated by"):
         cmd.parse_line("area a 0 0 1 1 colour=1,0")
     assert cmd.parse_line("   # a comment") is None
 
@@ -178,7 +198,9 @@ def test_an_internal_bug_is_not_an_error_reply(iface, monkeypatch):
     monkeypatch.setattr(type(iface.world), "step", lambda self: 1 / 0)
     with pytest.raises(ZeroDivisionError):
         iface.run(cmd.Advance(1))
-    assert iface.execute("where nobody").line().startswith("error no actor 'nobody'")  # user errors
+    assert (
+        iface.execute("where nobody").line().startswith("error no actor or prop 'nobody'")
+    )  # user errors
 
 
 def test_bas_session_lets_a_bug_through(monkeypatch):

@@ -51,7 +51,7 @@ def test_skills_callbacks_and_warnings(iface):
         "callback 6 ann bend_dof 4 ok",
         "callback 5 ann nod 12 ok",
     ]
-    assert len(r.states) == 13 and r.values == ["12"]
+    assert len(r.states) == 13 and r.values == ["13"]  # now: the next frame to compute
     r = iface.execute("skill ann nod_times times=two")
     assert not r.ok and "expects int" in r.error
     r = iface.execute("skill ann nod_times tims=2")
@@ -73,11 +73,21 @@ def test_cancel_sends_a_failure_callback(iface):
 
 
 def test_camera_and_gesture(iface):
-    iface.cameras = {"main", "top"}
+    r = iface.execute("camera top")
+    assert not r.ok and r.error == (
+        "no camera 'top' (cameras: none (create camera NAME eye=X,Y,Z))"
+    )
+    assert iface.execute("create camera main eye=6,4,6 target=0,1,0").ok
+    assert iface.world.camera == "main"  # the first camera made is the active one
+    assert iface.execute("create camera top eye=0,9,1 projection=parallel scale=3").ok
+    assert iface.cameras["top"].projection == "parallel" and iface.cameras["top"].scale == 3
     iface.execute("create actor ann")
     assert iface.execute("camera top").ok and iface.world.camera == "top"
     r = iface.execute("camera tpo")
     assert not r.ok and "did you mean top" in r.error
+    assert iface.execute("cameras").values == ["main", "top"]
+    r = iface.execute("create camera top eye=1,1,1")
+    assert not r.ok and "already taken" in r.error
     assert iface.execute("gesture ann r_arm_swing off").ok
     assert iface.world.cast.actor("ann").gestures["r_arm_swing"] is False
     assert not iface.execute("gesture ann tail_wag on").ok

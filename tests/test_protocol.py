@@ -75,7 +75,7 @@ MALFORMED = [
     ("area", "area a 0 0 one 2", "X1: expected a number, got 'one'"),
     ("area", "area a 0 0 1", "missing operand"),
     ("area", "area a 0 0 1 1 colour=1,2", "colour"),
-    ("area", "area bar 0 0 1 1", "'bar' is already taken"),
+    ("area", "area bar 0 0 1 1", "'bar' is already defined"),
     ("create", "create thing x", "create actor"),
     ("create", "create actor", "missing operand"),
     ("create", "create actor bob x=one", "x: expected a number, got 'one'"),
@@ -140,7 +140,7 @@ def test_every_command_malformed_gets_one_error_and_the_session_goes_on(tmp_path
         commands += [line, "frame"]
     commands += ["actors", "props", "areas", "cameras", "help"]
     replies = _session(commands, cwd=tmp_path)
-    assert all(r == ["ok"] for r in replies[: len(SET_UP)]), replies[: len(SET_UP)]
+    assert replies[: len(SET_UP)] == [["ok 25"]] + [["ok"]] * (len(SET_UP) - 1)
     for k, (_verb, line, fragment) in enumerate(MALFORMED):
         reply, after = replies[len(SET_UP) + 2 * k : len(SET_UP) + 2 * k + 2]
         assert len(reply) == 1 and reply[0].startswith("error "), (line, reply)
@@ -188,7 +188,7 @@ def test_a_reply_is_events_then_one_final_line():
 
 def test_names_are_quoted_on_output_as_input_needs():
     bob = "bob the 2nd"
-    odd = "it's \"odd\""
+    odd = 'it\'s "odd"'
     replies = _session(
         [
             "init",

@@ -1,10 +1,11 @@
 """``bas-session``: one animation session over standard input and output.
 
-One command a line in, one reply a line out (``ok ...`` or ``error ...``); the completion
-callbacks of finished skills come as their own ``callback ...`` lines right after the reply of
-the command during which they fired, and warnings as ``warning ...`` lines. The commands are
-those of :mod:`bas.interface` (send ``help``). With ``--render DIR`` every frame that
-``advance`` computes is also drawn to ``DIR/frame_NNNNN.png``, NNNNN the frame (written when the
+One command a line in; for each line, its event lines (``warning ...``, ``callback ...``) and
+then exactly one final line, ``ok ...`` or ``error ...``: the protocol of docs/protocol.md.
+The commands are those of :mod:`bas.interface` (send ``help``); every shipped figure can be
+used. With ``--render DIR`` every frame that ``advance`` computes is also drawn, through the
+session's active camera (``create camera``, ``camera NAME``; before any, the one of
+``--camera-eye``), to ``DIR/frame_NNNNN.png``, NNNNN the frame (the folder appears when the
 session ends).
 """
 
@@ -15,7 +16,10 @@ import contextlib
 import sys
 from pathlib import Path
 
+from bas import commands as cmd
 from bas.cli import add_version
+from bas.errors import BasError
+from bas.interface import Reply
 
 
 def parser() -> argparse.ArgumentParser:
@@ -25,7 +29,8 @@ def parser() -> argparse.ArgumentParser:
         description="Drive a bas animation session over stdin/stdout, one command a line.",
         epilog="example:\n  printf 'init fps=25\\ncreate actor ann\\nskill ann wave\\n"
         "advance 40\\nwhere ann\\nfinish\\n' | bas-session\n\n"
-        "Commands: see `help` inside a session, or the bas.interface docstring.",
+        "Every reply ends with one line `ok ...` or `error ...`; the protocol, every command\n"
+        "and its reply: docs/protocol.md (or `help` inside a session).",
     )
     p.add_argument("--render", type=Path, help="draw the frames into this folder (PNG)")
     add_version(p)
@@ -39,10 +44,11 @@ def main(argv: list[str] | None = None, stdin=None, stdout=None) -> int:
     args = parser().parse_args(argv)
     stdin = stdin or sys.stdin
     stdout = stdout or sys.stdout
-    from bas.defaults import default_world
-    from bas.interface import Interface, format_callback
+    from bas.defaults import default_figures, default_world
+    from bas.interface import Interface
 
-    interface = Interface(default_world)
+    figures = default_figures("human")
+    interface = Interface(lambda fps: default_world(fps, figures))
     renderer = writer = camera = None
     if args.render:
         from bas.camera import Camera
@@ -61,22 +67,42 @@ def main(argv: list[str] | None = None, stdin=None, stdout=None) -> int:
         if writer is not None:  # atomic frames; the renderer's buffers freed at the end
             stack.enter_context(renderer)
             stack.enter_context(writer)
-        for line in stdin:
-            line = line.strip()
-            if not line:
-                continue
-            reply = interface.execute(line)
-            out = [reply.line()]
-            out += [f"warning {w}" for w in reply.warnings]
-            out += [format_callback(c) for c in reply.callbacks]
-            stdout.write("\n".join(out) + "\n")
+        for raw in stdin:
+            line = raw.rstrip("\r\n")
+            value = _command(line)
+            if writer is not None and _restarts(interface, value):
+                reply = _REFUSED_RESET
+            else:
+                reply = interface.execute(line)
+            stdout.write("\n".join(reply.lines()) + "\n")
             stdout.flush()
             if writer is not None:
                 for state in reply.states:
-                    writer.write(renderer.render(state, camera), state.frame)
-            if line.split()[0].lower() == "finish":
+                    cam = interface.cameras.get(state.camera, camera)
+                    writer.write(renderer.render(state, cam), state.frame)
+            if reply.ok and isinstance(value, cmd.Finish):
                 break
     return 0
+
+
+def _command(line: str):
+    """The command value of a line, or None (blank, a comment, or a line that does not read:
+    the interface gives its error)."""
+    try:
+        return cmd.parse_line(line)
+    except BasError:
+        return None
+
+
+def _restarts(interface, value) -> bool:
+    return isinstance(value, cmd.Init) and value.reset and interface.world is not None
+
+
+_REFUSED_RESET = Reply(
+    False,
+    error="init reset=yes: not with --render (the new take would draw its frames over the "
+    "numbers already drawn); finish, and start another bas-session",
+)
 
 
 if __name__ == "__main__":

@@ -49,7 +49,7 @@ class Session:
         spec = scene.spec
         figures = default_figures("human")
         self.interface = Interface(lambda fps: World(fps, figures, scene.library))
-        self.interface.cameras = set(scene.cameras)
+        self.interface.cameras = dict(scene.cameras)
         self.callbacks: list = []
         self._run([cmd.Init(spec.fps)], ())
         for i, a in enumerate(spec.areas):
