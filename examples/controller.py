@@ -153,7 +153,7 @@ def story(s: Session) -> None:
     expect(c.frame < now, "a callback comes with the advance that computed its frame")
     _, ws = s.ok("holding ann")
     expect("r_hand=glass1" in ws, f"ann holds {ws}")
-    expect(fields(s.ok("process ann %d" % p)[1])["state"] == "ok", "the pick-up's state")
+    expect(fields(s.ok(f"process ann {p}")[1])["state"] == "ok", "the pick-up's state")
 
     # and serves it on the table
     p, end = start_skill(s, "ann", "skill ann put_down glass1 table1")

@@ -392,7 +392,7 @@ COMINGS_FRAMES = 40
 
 @pytest.fixture(scope="module")
 def comings(scene):
-    w = World(fps=25, figures={"human": scene.figure})
+    w = default_world(25, {"human": scene.figure})
     w.decor.add_area("bar:left", (2.0, -3.0, 5.0, -1.0), (0.9, 0.6, 0.3))
     states = []
     for f in range(COMINGS_FRAMES):
@@ -471,7 +471,7 @@ def test_gltf_node_names_survive_three_js_and_keep_the_exact_names(comings, comi
 
 
 def test_gltf_names_that_collide_once_sanitized_are_made_unique(scene, tmp_path):
-    w = World(fps=25, figures={"human": scene.figure})
+    w = default_world(25, {"human": scene.figure})
     w.create_actor("a.b")
     w.cast.create_prop("a b", "box", (0.5, 0.5, 0.5), (0.5, 0.5, 0.5), (2, 0))
     w.cast.create_prop("a:b", "box", (0.5, 0.5, 0.5), (0.5, 0.5, 0.5), (3, 0))
