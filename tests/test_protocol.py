@@ -345,3 +345,13 @@ def test_the_protocol_page_lists_every_verb():
     verbs = {v for v, *_ in MALFORMED if v}
     missing = sorted(v for v in verbs if f"| `{v}" not in text and f"`{v}`" not in text)
     assert missing == []
+
+
+def test_the_transcript_on_the_protocol_page_is_what_the_session_replies():
+    page = (REPO / "docs" / "protocol.md").read_text()
+    block = page[page.index("## A transcript") :].split("```")[1].strip().splitlines()
+    sent = [line[2:] for line in block if line.startswith("> ")]
+    expected = [line for line in block if not line.startswith("> ")]
+    expected = [f"ok 2 {bas.__version__}" if line == "ok 2 0.1.0" else line for line in expected]
+    got = [line for reply in _session(sent) for line in reply]
+    assert got == expected
