@@ -187,7 +187,8 @@ class Interface:
         size = c.size if c.size is not None else DEFAULT_PROP_SIZE.get(c.kind, (0.5, 0.5, 0.5))
         colour = c.colour if c.colour is not None else DEFAULT_PROP_COLOUR.get(c.kind)
         if min(size) <= 0:
-            raise CommandError(f"size must be positive, got {cmd.format_number(min(size))}")
+            text = ",".join(cmd.format_number(v) for v in size)
+            raise CommandError(f"size must be positive, got {text}")
         if c.on is not None and c.height is not None:
             raise CommandError("height= and on= exclude each other: on=PROP sets the height")
         height = cast.prop(c.on).top_height if c.on is not None else (c.height or 0.0)
