@@ -35,7 +35,7 @@ def test_scene_golden(style, camera, antialias, tmp_path):
             platform=GOLDEN_PLATFORM,
         ),
     )
-    image = np.asarray(Image.open(out / "frame_00001.png").convert("RGB"))
+    image = np.asarray(Image.open(out / "frame_00015.png").convert("RGB"))
     assert image.shape == (120, 160, 3)
     suffix = "" if antialias == 4 else f"_aa{antialias}"
     compare_with_golden(image, f"scene_{style}_{camera}{suffix}", tmp_path)
