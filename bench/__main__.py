@@ -8,6 +8,7 @@ import sys
 MODULES = [
     "bench.core_bench",
     "bench.plan_bench",
+    "bench.crowd_bench",
     "bench.pipeline_bench",
     "bench.osmesa_bench",
     "bench.reach_bench",

@@ -1,0 +1,368 @@
+"""The crowd suite (issue 17): seeded scenes of many walkers built with the World API, and the
+figures measured from their frame states only.
+
+Scenarios (``SCENARIOS``, built by :func:`scenario`):
+
+* ``circle_8``, ``circle_16``, ``circle_32``: walkers evenly on a circle, each walking to the
+  point opposite (a seeded phase; exactly symmetric otherwise);
+* ``lane_10``, ``lane_25``: two facing rows 6 m apart, 0.9 m between neighbours, each walking
+  to the spot opposite (the lane swaps of 2x10 and 2x25);
+* ``door_20``: 20 walkers in a block walking through a 1.2 m doorway in a wall of two boxes;
+* ``cross_10``: two perpendicular flows of 10 (blocks of 2x5) crossing at the centre;
+* ``room_30``: 30 walkers with seeded random starts and goals among the props of a furnished
+  room (tables, chairs, a counter, a sofa, shelves).
+
+Figures (:func:`measure`), over the walkers of one run or of the suite:
+
+* ``arrival_rate``: walkers whose ``walk_to`` ended ok with the body within 0.1 m of its goal,
+  over all walkers (a walk that failed, or still walked when the clock ran out, did not arrive);
+* ``min_body_gap_m``: least distance between two bodies' bounding circles over all frames;
+* ``time_ratio_p90``: the 90th percentile over walkers that arrived both ways of the frames
+  to arrive over the frames of the same walk alone (the same props, no other walker);
+* ``foot_skate_frames``: actor-frames in which a foot in contact with the floor (its ankle and
+  toe tip within ``CONTACT_M`` of it in this frame and the one before) moves more than
+  ``SKATE_M`` on the floor;
+* ``us_per_walker_frame``: wall time of :meth:`World.step` only, per walker and frame.
+
+    .venv/bin/python tools/crowd_suite.py [NAME ...]     (default: all)
+
+prints one line per scenario and the suite's figures; ``BAS_ROOT=/path/to/checkout`` measures
+that checkout's ``bas`` (a before/after comparison).
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import sys
+import time
+from dataclasses import dataclass, field
+
+ROOT = os.environ.get("BAS_ROOT", os.path.join(os.path.dirname(__file__), ".."))
+sys.path.insert(0, os.path.abspath(ROOT))
+
+import numpy as np  # noqa: E402
+
+from bas.defaults import default_world  # noqa: E402
+from bas.figures import builtin_figure  # noqa: E402
+from bas.simulate import World  # noqa: E402
+
+try:  # a checkout before issue 17 (BAS_ROOT) has no walk_crowd: one walk_to per walker
+    from bas.skills.walking import walk_crowd
+except ImportError:
+    walk_crowd = None
+
+SEED = 17
+FPS = 25
+FIG = builtin_figure("human")
+ARRIVED_M = 0.1  # a walk that ended ok arrived if the body stands this close to its goal
+CONTACT_M = 1e-4  # a foot is on the floor when its ankle and toe are this low (m)
+SKATE_M = 0.0005  # ... and it skates when either moves more than this on the floor in a frame
+SCENARIOS = (
+    "circle_8",
+    "circle_16",
+    "circle_32",
+    "lane_10",
+    "lane_25",
+    "door_20",
+    "cross_10",
+    "room_30",
+)
+FAST = ("circle_8", "lane_10")  # the subset the tests run
+
+
+@dataclass
+class Scenario:
+    """A crowd scene: props ``(name, kind, size, (x, z), facing_deg)`` and walkers
+    ``(name, (x, z), facing_deg, (gx, gz))``; ``clock`` frames at most."""
+
+    name: str
+    walkers: list[tuple[str, tuple[float, float], float, tuple[float, float]]]
+    props: list[tuple[str, str, tuple[float, float, float], tuple[float, float], float]] = field(
+        default_factory=list
+    )
+    clock: int = 1500
+
+
+def _facing(a, b) -> float:
+    """Heading (degrees, 0 = +x, positive towards -z) from floor point a to b."""
+    return math.degrees(math.atan2(-(b[1] - a[1]), b[0] - a[0]))
+
+
+def _walker(name, start, goal, facing=None):
+    start = (float(start[0]), float(start[1]))
+    goal = (float(goal[0]), float(goal[1]))
+    return (name, start, _facing(start, goal) if facing is None else float(facing), goal)
+
+
+def _circle(n, rng) -> Scenario:
+    r = max(3.0, n * 0.9 / (2 * math.pi))
+    phase = rng.uniform(0, 2 * math.pi)
+    out = []
+    for i in range(n):
+        a = phase + 2 * math.pi * i / n
+        p = (r * math.cos(a), r * math.sin(a))
+        out.append(_walker(f"w{i}", p, (-p[0], -p[1])))
+    return Scenario(f"circle_{n}", out)
+
+
+def _lane(n) -> Scenario:
+    out = []
+    for i in range(n):
+        z = (i - (n - 1) / 2) * 0.9
+        out.append(_walker(f"a{i}", (-3.0, z), (3.0, z)))
+        out.append(_walker(f"b{i}", (3.0, z), (-3.0, z)))
+    return Scenario(f"lane_{n}", out)
+
+
+def _door() -> Scenario:
+    gap, thick, length = 1.2, 0.2, 6.0
+    props = [
+        ("wall_n", "box", (thick, 2.0, length), (0.0, -(gap / 2 + length / 2)), 0.0),
+        ("wall_s", "box", (thick, 2.0, length), (0.0, gap / 2 + length / 2), 0.0),
+    ]
+    out = []
+    for i in range(20):
+        row, col = divmod(i, 5)
+        z = (col - 2) * 0.9
+        out.append(_walker(f"d{i}", (-2.0 - 0.9 * row, z), (2.0 + 0.9 * (3 - row), z)))
+    return Scenario("door_20", out, props)
+
+
+def _cross() -> Scenario:
+    out = []
+    for i in range(10):
+        row, col = divmod(i, 5)
+        s = (col - 2) * 0.9
+        out.append(_walker(f"e{i}", (-5.0 - 0.9 * row, s), (5.0 - 0.9 * row, s)))
+        out.append(_walker(f"n{i}", (s, 5.0 + 0.9 * row), (s, -5.0 + 0.9 * row)))
+    return Scenario("cross_10", out)
+
+
+def _room(rng) -> Scenario:
+    props = [
+        ("counter", "counter", (3.0, 1.1, 0.6), (0.0, -4.2), 0.0),
+        ("sofa", "box", (2.0, 0.8, 0.8), (-3.6, 2.5), 90.0),
+        ("shelf", "box", (1.6, 1.8, 0.4), (4.6, 1.0), 90.0),
+    ]
+    for k, (x, z) in enumerate([(-2.0, -1.0), (1.8, 1.6), (-0.4, 2.8), (2.4, -2.0)]):
+        props.append((f"t{k}", "table", (0.9, 0.75, 0.9), (x, z), 0.0))
+        props.append((f"c{k}", "chair", (0.45, 0.9, 0.45), (x + 0.75, z + 0.1), 0.0))
+    # free points: 0.45 m (+ the body radius) from every prop's bounding circle, 0.8 m apart
+    centres = np.array([p[3] for p in props])
+    radii = np.array([0.5 * math.hypot(p[2][0], p[2][2]) for p in props])
+
+    def free(taken):
+        while True:
+            q = rng.uniform(-5.5, 5.5, 2)
+            if (np.hypot(*(centres - q).T) - radii).min() < FIG.radius + 0.45:
+                continue
+            if taken and np.hypot(*(np.array(taken) - q).T).min() < 0.8:
+                continue
+            return (float(q[0]), float(q[1]))
+
+    starts, goals = [], []
+    for _ in range(30):
+        starts.append(free(starts))
+        while True:
+            g = free(goals)
+            if math.dist(g, starts[-1]) >= 3.0:
+                goals.append(g)
+                break
+    out = [
+        _walker(f"r{i}", s, g, facing=rng.uniform(-180, 180))
+        for i, (s, g) in enumerate(zip(starts, goals))
+    ]
+    return Scenario("room_30", out, props)
+
+
+def scenario(name: str) -> Scenario:
+    """The scenario ``name`` of :data:`SCENARIOS` (each seeded on its own)."""
+    rng = np.random.default_rng([SEED, SCENARIOS.index(name)])
+    kind, _, n = name.partition("_")
+    if kind == "circle":
+        return _circle(int(n), rng)
+    if kind == "lane":
+        return _lane(int(n))
+    if kind == "door":
+        return _door()
+    if kind == "cross":
+        return _cross()
+    return _room(rng)
+
+
+def build(sc: Scenario, only: tuple[str, ...] | None = None) -> World:
+    """A world with the scenario's props and walkers (``only`` those named)."""
+    world = default_world(FPS, figures={"human": FIG})
+    for name, kind, size, pos, facing in sc.props:
+        world.cast.create_prop(name, kind, size, position=pos, facing_deg=facing)
+    for name, start, facing, _ in sc.walkers:
+        if only is None or name in only:
+            world.create_actor(name, position=start, facing_deg=facing)
+    return world
+
+
+@dataclass
+class Run:
+    """What one run of a scenario left: per walker its completion (``None`` when the clock
+    ran out), and per frame the bodies' and feet's positions from the frame states."""
+
+    names: list[str]
+    goals: np.ndarray  # (N, 2)
+    radii: np.ndarray  # (N,)
+    done: dict  # name -> Completion
+    body: np.ndarray  # (F, N, 2) floor position of each body
+    ankle: np.ndarray  # (F, N, 2, 3) each foot's ankle (the foot limb's origin), l then r
+    toe: np.ndarray  # (F, N, 2, 3) each foot's toe tip
+    frames: int
+    step_s: float  # wall time of World.step only
+
+
+def run(sc: Scenario, only: tuple[str, ...] | None = None, record: bool = True) -> Run:
+    """Run the scenario's walks (``walk_to`` to each goal, all at frame 0) until every walk
+    has ended or the clock runs out."""
+    world = build(sc, only)
+    walkers = [w for w in sc.walkers if only is None or w[0] in only]
+    got = []
+    world.listeners.append(got.append)
+    moves = [(name, f"{goal[0]:.4f},{goal[1]:.4f}") for name, _, _, goal in walkers]
+    if walk_crowd is None:
+        procs = {world.run_skill(n, "walk_to", g).process: n for n, g in moves}
+    else:
+        procs = {m.invocation.process: m.actor for m in walk_crowd(world, moves)}
+    names = [w[0] for w in walkers]
+    body, ankle, toe = [], [], []
+    step_s, frames = 0.0, 0
+    for frames in range(1, sc.clock + 1):  # noqa: B007 (the frames it took)
+        t0 = time.perf_counter()
+        state = world.step()
+        step_s += time.perf_counter() - t0
+        if record:
+            a = [state.actors[n] for n in names]
+            root = list(a[0].parents).index(-1)
+            body.append([s.limb2world[root][[0, 2], 3] for s in a])
+            ankle.append([[s.limb(f"{f}_foot")[:3, 3] for f in "lr"] for s in a])
+            toe.append([[s.tip[s.limbs.index(f"{f}_foot")] for f in "lr"] for s in a])
+        if set(procs) <= {c.process for c in got}:
+            break
+    done = {procs[c.process]: c for c in got if c.process in procs}
+    return Run(
+        names,
+        np.array([w[3] for w in walkers]),
+        np.array([world.cast.actors[n].radius for n in names]),
+        done,
+        np.array(body).reshape(-1, len(names), 2),
+        np.array(ankle).reshape(-1, len(names), 2, 3),
+        np.array(toe).reshape(-1, len(names), 2, 3),
+        frames,
+        step_s,
+    )
+
+
+# -- the figures, from the frame states ---------------------------------------------------------
+
+
+def arrived(r: Run) -> np.ndarray:
+    """(N,) bool: the walk ended ok with the body within ``ARRIVED_M`` of its goal."""
+    end = r.body[-1]
+    ok = np.array([n in r.done and r.done[n].ok for n in r.names])
+    return ok & (np.hypot(*(end - r.goals).T) <= ARRIVED_M)
+
+
+def min_body_gap(body: np.ndarray, radii: np.ndarray) -> float:
+    """Least distance (m) between two bounding circles over all frames: body (F, N, 2)."""
+    if body.shape[1] < 2:
+        return math.inf
+    i, j = np.triu_indices(body.shape[1], 1)
+    d = np.hypot(*(body[:, i] - body[:, j]).transpose(2, 0, 1)) - (radii[i] + radii[j])
+    return float(d.min())
+
+
+def foot_skate_frames(ankle: np.ndarray, toe: np.ndarray) -> int:
+    """Actor-frames in which a foot on the floor (ankle and toe within ``CONTACT_M`` of it in
+    this frame and the one before) moves more than ``SKATE_M`` along the floor: ankle and toe
+    (F, N, 2, 3)."""
+    if len(ankle) < 2:
+        return 0
+    down = (np.abs(ankle[..., 1]) < CONTACT_M) & (np.abs(toe[..., 1]) < CONTACT_M)
+    held = down[1:] & down[:-1]
+    move = np.maximum(
+        np.hypot(*(ankle[1:] - ankle[:-1])[..., [0, 2]].transpose(3, 0, 1, 2)),
+        np.hypot(*(toe[1:] - toe[:-1])[..., [0, 2]].transpose(3, 0, 1, 2)),
+    )
+    return int((held & (move > SKATE_M)).any(axis=2).sum())
+
+
+def arrival_frames(r: Run) -> dict[str, int]:
+    """The frame each walker that arrived ended its walk at."""
+    ok = arrived(r)
+    return {n: int(r.done[n].frame) for n, a in zip(r.names, ok) if a}
+
+
+def measure(sc: Scenario, crowd: Run | None = None, alone: dict | None = None) -> dict:
+    """The figures of one scenario: run it (or take ``crowd``), and each walker alone (or take
+    ``alone``: name -> frames)."""
+    crowd = crowd or run(sc)
+    if alone is None:
+        alone = {}
+        for name, *_ in sc.walkers:
+            alone.update(arrival_frames(run(sc, only=(name,), record=True)))
+    frames = arrival_frames(crowd)
+    ratios = [frames[n] / alone[n] for n in frames if n in alone and alone[n] > 0]
+    fails = {n: c.reason for n, c in crowd.done.items() if not c.ok}
+    return {
+        "walkers": len(crowd.names),
+        "arrived": int(arrived(crowd).sum()),
+        "failed": fails,
+        "out_of_clock": [n for n in crowd.names if n not in crowd.done],
+        "min_body_gap_m": min_body_gap(crowd.body, crowd.radii),
+        "ratios": ratios,
+        "foot_skate_frames": foot_skate_frames(crowd.ankle, crowd.toe),
+        "frames": crowd.frames,
+        "us_per_walker_frame": crowd.step_s / (crowd.frames * len(crowd.names)) * 1e6,
+    }
+
+
+def suite_figures(results: dict[str, dict]) -> dict[str, float]:
+    """The suite's figures over the scenarios' results."""
+    walkers = sum(r["walkers"] for r in results.values())
+    ratios = [x for r in results.values() for x in r["ratios"]]
+    return {
+        "crowd_arrival_rate": sum(r["arrived"] for r in results.values()) / walkers,
+        "crowd_min_body_gap_m": min(r["min_body_gap_m"] for r in results.values()),
+        "crowd_time_ratio_p90": float(np.percentile(ratios, 90)) if ratios else math.inf,
+        "crowd_foot_skate_frames": float(sum(r["foot_skate_frames"] for r in results.values())),
+    }
+
+
+def us_per_walker_frame_50(frames: int = 200) -> float:
+    """Wall time of ``World.step`` per walker-frame in the 2x25 lane swap (simulation only),
+    over its first ``frames`` frames (while everyone walks)."""
+    sc = scenario("lane_25")
+    sc.clock = frames
+    r = run(sc, record=False)
+    return r.step_s / (r.frames * len(r.names)) * 1e6
+
+
+def main(names) -> None:
+    results = {}
+    for name in names:
+        t0 = time.perf_counter()
+        res = results[name] = measure(scenario(name))
+        ratios = res["ratios"]
+        print(
+            f"{name}: {res['arrived']}/{res['walkers']} arrived, {len(res['failed'])} failed, "
+            f"{len(res['out_of_clock'])} out of clock; min gap {res['min_body_gap_m']:.3f} m; "
+            f"time ratio p90 {np.percentile(ratios, 90) if ratios else math.nan:.2f}; "
+            f"skate {res['foot_skate_frames']}; {res['frames']} frames, "
+            f"{res['us_per_walker_frame']:.0f} us/walker-frame ({time.perf_counter() - t0:.0f} s)",
+            flush=True,
+        )
+        for n, why in list(res["failed"].items())[:3]:
+            print(f"  {n} failed: {why}")
+    for k, v in suite_figures(results).items():
+        print(f"{k} {v:.4g}")
+
+
+if __name__ == "__main__":
+    main(sys.argv[1:] or SCENARIOS)
