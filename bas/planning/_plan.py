@@ -12,7 +12,7 @@ from enum import StrEnum
 
 import numpy as np
 
-from bas.planning._exact import polyline, room_for
+from bas.planning._exact import ARC_OVERSHOOT_M, polyline, room_for
 from bas.planning._obstacles import (
     Circle,  # noqa: F401  (the example of plan_path uses it)
     Obstacle,
@@ -102,6 +102,7 @@ def plan_path(
     max_expansions: int = DEFAULT_MAX_EXPANSIONS,
     bounds=None,
     exact: bool = True,
+    arc_overshoot: float = ARC_OVERSHOOT_M,
 ) -> PlanResult:
     """Plan a collision-free polyline on the floor from ``start`` to ``goal``.
 
@@ -132,6 +133,12 @@ def plan_path(
         on it); ``None`` for an unbounded floor.
     exact : bool
         Let the exact method answer (``False``: the subdivision alone, as in the seed).
+    arc_overshoot : float, metres
+        The exact method's arcs round grown corners and circles come out as circumscribed
+        polygons (no side cuts into the disc) whose vertices lie at most this far out of it:
+        0.2 mm by default (lengths within a hair of the optimum); a walker asks for 2 cm (sides
+        of ~36 degrees on a 0.4 m corner, which it strides along, where 2.5 cm sides made it
+        step in place). A finer polygon is used where a coarse one meets another obstacle.
 
     Returns
     -------
@@ -221,10 +228,14 @@ def plan_path(
         return _failure(search, scene, start, inside_start)
 
     # 2. The exact method: the tangent graph of the grown obstacles (indexed once per room).
-    return _exact(start, goal, grown, scene, bounds, clearance, sub, search.expansions)
+    return _exact(
+        start, goal, grown, scene, bounds, clearance, sub, search.expansions, arc_overshoot
+    )
 
 
-def _exact(start, goal, grown, scene, bounds, clearance, sub, expansions) -> PlanResult:
+def _exact(
+    start, goal, grown, scene, bounds, clearance, sub, expansions, arc_overshoot=ARC_OVERSHOOT_M
+) -> PlanResult:
     room = room_for(grown, bounds)
     escape = _escape(start, grown, scene, bounds)
     if escape is None:
@@ -247,7 +258,7 @@ def _exact(start, goal, grown, scene, bounds, clearance, sub, expansions) -> Pla
         return _no_path(room, scene, start, goal, enclosed, expansions)
     overshoot = None
     for _ in range(4):
-        overshoot = 2e-4 if overshoot is None else overshoot * 0.1
+        overshoot = arc_overshoot if overshoot is None else min(overshoot * 0.1, ARC_OVERSHOOT_M)
         wps = tuple(prefix) + tuple(polyline(room, pieces, overshoot))
         wps = wps[:-1] + ((float(goal[0]), float(goal[1])),)
         if _clear(room, bounds, wps[len(prefix) - 1] if prefix else start, wps[len(prefix) :]):

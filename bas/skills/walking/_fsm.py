@@ -177,7 +177,9 @@ class _WalkTo:
             break
         left = path_left(self.path, self.i, pos)
         if left < self.best_left - _PROGRESS_M:
-            self.best_left, self.idle_swings = left, 0
+            if math.isfinite(self.best_left):  # real progress (after a re-plan: its measure)
+                self.idle_swings = 0
+            self.best_left = left
         else:
             self.idle_swings += 1
             if self.idle_swings > 2 * _IDLE_SWINGS:

@@ -24,6 +24,10 @@ from bas.skills.walking._obstacles import _actor_circle, _inside_any, prop_obsta
 from bas.skills.walking._targets import _Target
 from bas.skills.walking._walker import _SWEEP_SWINGS, _Walker
 
+#: Arcs of a walker's path as polygons whose corners lie up to 2 cm out of the grown disc
+#: (bas.planning.plan_path's arc_overshoot): sides the walker strides along.
+WALK_ARC_M = 0.02
+
 #: When the walk must end facing something, the last stretch of the path runs straight at it
 #: over this length (m), so that the walker arrives facing it instead of turning in place.
 LEAD_IN_M = 0.6
@@ -216,7 +220,7 @@ class _Planner:
         in place there. The plain plan is kept when the lead-in is blocked, or longer than the
         plain path by more than ``LEAD_IN_M`` (about what the turn in place it saves costs)."""
         bounds = self.floor_bounds()
-        res = plan_path(tuple(pos), tuple(goal), grown, bounds=bounds)
+        res = plan_path(tuple(pos), tuple(goal), grown, bounds=bounds, arc_overshoot=WALK_ARC_M)
         if not res.ok or face is None:
             return res
         goal = np.asarray(goal, float)
@@ -235,7 +239,7 @@ class _Planner:
         lead = goal - u * LEAD_IN_M
         if not segment_is_free(tuple(lead), tuple(goal), grown):
             return res
-        via = plan_path(tuple(pos), tuple(lead), grown, bounds=bounds)
+        via = plan_path(tuple(pos), tuple(lead), grown, bounds=bounds, arc_overshoot=WALK_ARC_M)
         if not via.ok:
             return res
         waypoints = via.waypoints + (tuple(map(float, goal)),)
