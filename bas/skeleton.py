@@ -127,6 +127,13 @@ class SkeletonPool:
         self.bend_t1[row, limb, axis] = start + max(int(duration), 0)
         self.bending[row, limb, axis] = True
 
+    def stop(self, row: int, limb: int, axis: int) -> bool:
+        """End a running bend where it is: the DOF keeps the angle of the last :meth:`advance`
+        (its target is forgotten). Returns whether a bend was running."""
+        was = bool(self.bending[row, limb, axis])
+        self.bending[row, limb, axis] = False
+        return was
+
     def fix(self, row: int, limb: int) -> None:
         """Fix ``limb`` (-1 releases) at its current world pose (from the last :meth:`solve`)."""
         self.fixed_limb[row] = limb
