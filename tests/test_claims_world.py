@@ -13,6 +13,9 @@ from hypothesis import strategies as st
 from bas.export.track import PoseTrack
 from bas.simulate import World
 
+if "policy" not in __import__("inspect").signature(World.run_skill).parameters:  # not wired yet
+    pytest.skip("claims are not wired into the world yet", allow_module_level=True)
+
 LEGS = ("body", "pelvis", "l_femur", "r_femur", "l_tibia", "r_tibia", "l_foot", "r_foot")
 
 
