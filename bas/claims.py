@@ -39,7 +39,7 @@ from collections.abc import Iterable
 from dataclasses import dataclass, field
 from typing import Any
 
-from bas.errors import BasError, did_you_mean
+from bas.errors import SkillError, did_you_mean
 
 __all__ = [
     "DOF",
@@ -69,8 +69,9 @@ POLICIES = ("queue", "replace", "reject")
 DEFAULT_POLICY = "queue"
 
 
-class ClaimError(BasError, ValueError):
-    """A policy that does not exist, or a claim that cannot be built (a limb the figure lacks)."""
+class ClaimError(SkillError):
+    """A policy that does not exist, or a claim that cannot be built (a limb the figure lacks,
+    a bad ``arm``): a :class:`bas.errors.SkillError`, as scheduling the skill would raise."""
 
 
 def check_policy(word: str) -> str:

@@ -29,6 +29,7 @@ from typing import Any
 
 import numpy as np
 
+from bas.claims import DEFAULT_POLICY, ClaimTable
 from bas.errors import SkillError
 
 __all__ = [
@@ -126,15 +127,29 @@ class Process:
     warnings: list[str] = field(default_factory=list)
     done: bool = False
     parent: Process | None = None  # set for a sub-skill started with SkillContext.call
-    waiting: bool = False  # a parent waiting for a sub-skill
+    waiting: bool = False  # a parent waiting for a sub-skill, or a process waiting for DOFs
+    policy: str = DEFAULT_POLICY  # when its claim overlaps others (bas.claims)
+    queued: bool = False  # waiting for its claim: nothing of it is scheduled yet
+
+    @property
+    def top(self) -> Process:
+        """The process of the command this one belongs to (itself, unless a sub-skill)."""
+        p = self
+        while p.parent is not None:
+            p = p.parent
+        return p
 
 
 class MotionStructure:
-    """One actor's scheduled moves and running processes (seed Figure 4-11)."""
+    """One actor's scheduled moves and running processes (seed Figure 4-11), the claims of
+    those processes (:class:`bas.claims.ClaimTable`), and which process drives each DOF's
+    running bend (``driving``: ``(limb, axis)`` indices -> process number)."""
 
     def __init__(self):
         self._moves: list[Move] = []  # a heap ordered by (start, seq)
         self.processes: dict[int, Process] = {}
+        self.claims = ClaimTable()
+        self.driving: dict[tuple[int, int], int] = {}
 
     @property
     def next_frame(self) -> float:
@@ -174,6 +189,15 @@ class MotionStructure:
         """Forget a process and its pending moves."""
         self.processes.pop(number, None)
         self._moves = [m for m in self._moves if m.process != number]
+        heapq.heapify(self._moves)
+
+    def drop_moves(self, number: int, limb: int, axis: int) -> None:
+        """Forget the pending bends of process ``number`` on one DOF."""
+        self._moves = [
+            m
+            for m in self._moves
+            if not (m.process == number and m.limb == limb and m.axis == axis and m.kind == "bend")
+        ]
         heapq.heapify(self._moves)
 
     def is_idle(self) -> bool:

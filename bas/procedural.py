@@ -19,6 +19,7 @@ from typing import TYPE_CHECKING, Any, Protocol
 
 import numpy as np
 
+from bas.claims import Claim
 from bas.errors import SkillError
 from bas.figure import AXES, axis_index
 from bas.motion import BendResult, Invocation, Move, Process, next_seq
@@ -38,6 +39,9 @@ class SkillExpander(Protocol):
 
     def __contains__(self, name: str) -> bool:
         """Whether a skill of this name exists."""
+
+    def claim_of(self, name: str, actor: Actor, args=(), kwargs=None) -> Claim:
+        """What invoking ``name`` on ``actor`` with these arguments claims."""
 
 
 class SkillHost(Protocol):
@@ -64,6 +68,15 @@ class SkillHost(Protocol):
 
     def end_process(self, actor: Actor, proc: Process, ok: bool, reason: str = "") -> None:
         """End a process and send its completion."""
+
+    def widen_claim(
+        self,
+        actor: Actor,
+        proc: Process,
+        claim: Claim,
+        then: Callable[[SkillContext], None] | None = None,
+    ) -> bool:
+        """Add ``claim`` to a running process's claim (see :meth:`SkillContext.widen`)."""
 
 
 class SkillContext:
@@ -113,6 +126,13 @@ class SkillContext:
         duration = int(duration)
         if duration < 0:
             raise SkillError(f"{kind} {limb} {axis}: duration must be >= 0 frames, got {duration}")
+        if not self.actor.motion.claims.may_drive(self.process.number, (limb, AXES[ai])):
+            raise SkillError(
+                f"{self._who()} {kind}s {limb} {AXES[ai]} outside its claim "
+                f"({self._claim_text()}); declare it with bas.skills.claims.claims"
+            )
+        if kind == "pivot":
+            self._need_fix(f"pivots {limb} {AXES[ai]}")
         target, clamped = self.actor.figure.clamp(li, ai, float(angle_deg))
         if clamped:
             lo, hi = self.actor.figure.limits[li, ai]
@@ -158,11 +178,42 @@ class SkillContext:
         fig = self.actor.figure
         if limb is not None and limb not in fig.index:
             raise SkillError(fig.unknown_limb_message(limb))
+        self._need_fix(f"fixes {limb}" if limb is not None else "unfixes")
         li = -1 if limb is None else fig.index[limb]
         self._kf_has_fix = True
         start = self.curr_time + self._kf_start
         self.actor.motion.schedule(Move(start, next_seq(), "fix", self.process.number, li))
         self.process.last_move_end = max(self.process.last_move_end, start)
+
+    def _who(self) -> str:
+        return f"skill {self.process.skill!r} (process {self.process.number})"
+
+    def _claim_text(self) -> str:
+        h = self.actor.motion.claims.held.get(self.process.number)
+        return "nothing" if h is None else str(h.claim)
+
+    def _need_fix(self, what: str) -> None:
+        if not self.actor.motion.claims.may_fix(self.process.number):
+            raise SkillError(
+                f"{self._who()} {what}: the fix is outside its claim ({self._claim_text()}); "
+                "a skill that fixes or pivots claims the fix"
+            )
+
+    def widen(self, claim: Claim, then: Callable[[SkillContext], None] | None = None) -> bool:
+        """Add ``claim`` to this process's claim (docs/skill-language.md, "Claims").
+
+        Returns True when it is granted now (under ``replace``, after cancelling the commands
+        that held it). Under ``queue``, when others hold part of it, returns False: this
+        process then waits and ``then(ctx)`` runs, with a fresh context, when it is granted
+        (the caller returns at once).
+
+        Raises
+        ------
+        SkillError
+            Under ``reject`` when others hold part of it, naming the owner; under ``queue``
+            without ``then``; or a wait that would deadlock.
+        """
+        return self.world.widen_claim(self.actor, self.process, claim, then)
 
     def at(self, rel_frame: int, fn: Callable[[], None]) -> None:
         """Run ``fn()`` at ``curr_time + rel_frame``, after that frame's kinematics."""

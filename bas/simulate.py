@@ -26,8 +26,9 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from bas.cast import Actor, Cast
+from bas.claims import DEFAULT_POLICY, Claim, Holder, check_policy, describe, whole_figure
 from bas.decor import Decor
-from bas.errors import CastError, SkillError
+from bas.errors import BasError, CastError, SkillError
 from bas.figure import Figure
 from bas.motion import Completion, Invocation, Move, Process, next_seq
 from bas.procedural import SkillContext
@@ -93,8 +94,8 @@ class World:
 
     def destroy_actor(self, name: str) -> None:
         actor = self.cast.actor(name)
-        for p in list(actor.motion.processes.values()):
-            self.end_process(actor, p, ok=False, reason=f"actor {name!r} was removed")
+        actor.motion.claims.waiting.clear()  # nothing starts on an actor going away
+        self.cancel(name, reason=f"actor {name!r} was removed")
         self.cast.destroy_actor(name)
 
     # -- skills ---------------------------------------------------------------------------
@@ -106,79 +107,193 @@ class World:
         process: int | None = None,
         parent: Process | None = None,
         at: int | None = None,
+        policy: str | None = None,
         **kwargs: Any,
     ) -> Invocation:
         """Schedule ``skill`` on ``actor`` from frame :attr:`time` on.
+
+        The skill first claims the DOFs it drives (docs/skill-language.md, "Claims"). When
+        other skills of the actor hold some of them, ``policy`` decides: ``"queue"`` (the
+        default) starts it when they have ended, ``"replace"`` cancels them and starts it now,
+        ``"reject"`` fails it at once (its failed completion names the owner). A sub-skill
+        (``parent``) takes its command's policy.
 
         Returns
         -------
         Invocation
             The process number; its :class:`Completion` comes through :attr:`listeners` and
-            :meth:`step`'s completions when the skill's last move ends.
+            :meth:`step`'s completions when the skill's last move ends. ``end`` is None while
+            the skill waits for its claim (or when it continues in steps not known yet).
 
         Raises
         ------
         SkillError
             Unknown skill (with the nearest names), limb, axis or bad parameters; nothing is
             scheduled then.
+        ClaimError
+            An unknown policy, or a claim naming a limb the figure lacks.
         CastError
             Unknown actor.
         """
         a = self.cast.actor(actor)
         number = self._next_process if process is None else int(process)
-        self._next_process = max(self._next_process, number + 1)
         if number in a.motion.processes:
             raise SkillError(f"process {number} is already running on {actor!r}")
+        pol = parent.top.policy if parent is not None else check_policy(policy or DEFAULT_POLICY)
+        claim = self._claim_of(a, skill, args, kwargs)
+        self._next_process = max(self._next_process, number + 1)
         now = self.time if at is None else int(at)
-        proc = Process(number, skill, actor, now, parent=parent)
+        proc = Process(number, skill, actor, now, parent=parent, policy=pol)
         a.motion.processes[number] = proc
-        ctx = SkillContext(self, a, proc, now)
+        table = a.motion.claims
+        up = None if parent is None else parent.number
+        d = table.decide(number, skill, claim, pol, up)
+        if d.action == "reject":
+            self.end_process(a, proc, ok=False, reason=d.reason)
+            return Invocation(number, actor, skill, now, None)
+        if d.action == "wait":
+            proc.queued = True
+            table.enqueue(Holder(number, skill, claim, pol, up, payload=(args, kwargs)))
+            return Invocation(number, actor, skill, now, None)
+        table.grant(number, skill, claim, pol, up)  # before the cancels: nothing jumps in
+        for top in d.cancel:
+            self.cancel(actor, top, reason=f"replaced by process {number} ({skill})")
+        self._take_over(a, d.taken)
         try:
-            self.library.expand(skill, ctx, *args, **kwargs)
+            self._expand(a, proc, now, args, kwargs)
         except Exception:
+            table.release(number)
             a.motion.drop_process(number)  # all or nothing
+            self._drain(a)
             raise
+        return Invocation(number, actor, skill, now, proc.callback_frame, tuple(proc.warnings))
+
+    def _claim_of(self, a: Actor, skill: str, args, kwargs) -> Claim:
+        claim_of = getattr(self.library, "claim_of", None)
+        if claim_of is None:  # a library that declares no claims: each skill takes the body
+            return whole_figure(a.figure)
+        return claim_of(skill, a, args, kwargs)
+
+    def _expand(self, a: Actor, proc: Process, now: int, args, kwargs) -> None:
+        ctx = SkillContext(self, a, proc, now)
+        self.library.expand(proc.skill, ctx, *args, **kwargs)
         if proc.callback_frame is None and not proc.done and not proc.waiting:
             # a skill that schedules nothing ends at once, not at frame 0
             proc.callback_frame = max(proc.last_move_end, now)
-        return Invocation(number, actor, skill, now, proc.callback_frame, tuple(proc.warnings))
+
+    def widen_claim(self, actor: Actor, proc: Process, claim: Claim, then=None) -> bool:
+        """Add ``claim`` to a running process's claim (:meth:`SkillContext.widen`)."""
+        table = actor.motion.claims
+        pol = proc.top.policy
+        d = table.decide(proc.number, proc.skill, claim, pol)
+        if d.action == "reject":
+            raise SkillError(f"{proc.skill}: {d.reason}")
+        if d.action == "wait":
+            if then is None:
+                raise SkillError(
+                    f"{proc.skill}: {describe(claim.tokens)} is held by process "
+                    f"{d.blockers[0]} and there is no continuation to wait with"
+                )
+            table.enqueue(Holder(proc.number, proc.skill, claim, pol, payload=then, widening=True))
+            proc.callback_frame, proc.then, proc.waiting = None, None, True
+            return False
+        table.grant(proc.number, proc.skill, claim, pol)
+        for top in d.cancel:
+            self.cancel(actor.name, top, reason=f"replaced by process {proc.number} ({proc.skill})")
+        self._take_over(actor, d.taken)
+        return True
+
+    def _take_over(self, a: Actor, taken) -> None:
+        """Gestures taken over: their running bends stop where they are, their pending bends on
+        the DOFs they drive are dropped (the next swing leaves the arm alone)."""
+        for name, owner in taken:
+            h = a.motion.claims.held[owner]
+            (g,) = [g for g in h.claim.gestures if g.name == name]
+            for limb, axis in sorted(g.drives):
+                li, ai = a.figure.index[limb], "XYZ".index(axis)
+                a.motion.drop_moves(owner, li, ai)
+                if a.motion.driving.get((li, ai)) == owner:
+                    a.pool.stop(a.row, li, ai)
+                    del a.motion.driving[(li, ai)]
+
+    def _stop(self, a: Actor, proc: Process) -> None:
+        """End the running bends of ``proc`` where they are; undo a pivot's fix it holds."""
+        for (li, ai), n in list(a.motion.driving.items()):
+            if n == proc.number:
+                a.pool.stop(a.row, li, ai)
+                del a.motion.driving[(li, ai)]
+        for m in a.motion.moves:
+            if m.process == proc.number and getattr(m.fn, "undoes_pivot", False):
+                m.fn()
+
+    def _drain(self, a: Actor) -> None:
+        """Start every waiting request of ``a`` that can start now, in the order they came."""
+        table = a.motion.claims
+        while True:
+            nxt = table.next_ready()
+            if nxt is None:
+                return
+            h, taken = nxt
+            proc = a.motion.processes.get(h.number)
+            if proc is None or proc.done:
+                table.release(h.number)
+                continue
+            self._take_over(a, taken)
+            now = self.time
+            if h.widening:
+                proc.waiting = False
+                self._continue(a, proc, now, h.payload)
+                continue
+            proc.queued = False
+            proc.invoked = now
+            args, kwargs = h.payload
+            try:
+                self._expand(a, proc, now, args, kwargs)
+            except BasError as e:
+                self.end_process(a, proc, ok=False, reason=str(e))
 
     def cancel(self, actor: str, process: int | None = None, reason: str = "cancelled") -> None:
-        """Stop a process (or every process) of an actor: its pending moves and those of its
-        sub-skills are dropped and a failure completion is sent. Bends already running
-        finish."""
+        """Stop a process (or every process) of an actor: its running bends end where they are
+        (they do not run on to their targets), its pending moves and those of its sub-skills
+        are dropped, its claim is released, and a failure completion is sent. A process still
+        waiting for its claim is withdrawn the same way."""
         a = self.cast.actor(actor)
         for p in list(a.motion.processes.values()):
-            if process is None or p.number == process:
-                for child in [c for c in a.motion.processes.values() if c.parent is p]:
-                    child.parent = None
-                    child.done = True
-                    a.motion.drop_process(child.number)
-                self.end_process(a, p, ok=False, reason=reason)
+            if p.done or (process is not None and p.number != process):
+                continue
+            below = [c for c in a.motion.processes.values() if c is not p and p in _ancestors(c)]
+            for child in sorted(below, key=lambda c: -len(_ancestors(c))):  # deepest first
+                self._stop(a, child)
+                child.done = True
+                a.motion.drop_process(child.number)
+                a.motion.claims.release(child.number)
+            self._stop(a, p)
+            self.end_process(a, p, ok=False, reason=reason)
 
     def end_process(self, actor: Actor, proc: Process, ok: bool, reason: str = "") -> None:
         if proc.done:
             return
         proc.done = True
         actor.motion.drop_process(proc.number)
+        actor.motion.claims.release(proc.number)
         frame = self.time
         if ok and proc.callback_frame is not None:
             frame = int(proc.callback_frame)
         parent = proc.parent
         if parent is not None:  # a sub-skill: tell the parent, not the outside world
-            if parent.done:
-                return
-            parent.waiting = False
-            if not ok:
-                self.end_process(actor, parent, ok=False, reason=reason)
-                return
-            parent.callback_frame = frame
-            self._callback(actor, parent, frame)
-            return
-        c = Completion(proc.number, actor.name, proc.skill, frame, ok, reason, proc.invoked)
-        self.completions.append(c)
-        for fn in self.listeners:
-            fn(c)
+            if not parent.done:
+                parent.waiting = False
+                if not ok:
+                    self.end_process(actor, parent, ok=False, reason=reason)
+                else:
+                    parent.callback_frame = frame
+                    self._callback(actor, parent, frame)
+        else:
+            c = Completion(proc.number, actor.name, proc.skill, frame, ok, reason, proc.invoked)
+            self.completions.append(c)
+            for fn in self.listeners:
+                fn(c)
+        self._drain(actor)
 
     # -- the frame loop -------------------------------------------------------------------
     def step(self) -> FrameState:
@@ -191,6 +306,7 @@ class World:
             for m in a.motion.pop_due(f):
                 if m.kind in ("bend", "pivot"):
                     a.pool.bend(a.row, m.limb, m.axis, m.target, m.start, m.duration)
+                    a.motion.driving[(m.limb, m.axis)] = m.process
                 if m.kind != "bend":
                     post.append((a, m))
         for pool in self.cast.pools.values():  # 2. interpolate, traverse, fix
@@ -220,6 +336,8 @@ class World:
             if int(a.pool.fixed_limb[a.row]) == m.limb:
                 a.pool.fix(a.row, previous)
 
+        restore.undoes_pivot = True  # run too when the pivot's process is cancelled
+
         a.motion.schedule(Move(m.start + m.duration, next_seq(), "call", m.process, fn=restore))
 
     def _callback(self, a: Actor, p: Process, f: int) -> None:
@@ -228,6 +346,11 @@ class World:
             self.end_process(a, p, ok=True)
             return
         p.callback_frame = None
+        self._continue(a, p, f, then)
+
+    def _continue(self, a: Actor, p: Process, f: int, then) -> None:
+        """Run the continuation ``then`` of ``p`` at frame ``f``; end ``p`` if it schedules no
+        more."""
         ctx = SkillContext(self, a, p, f)
         try:
             then(ctx)
@@ -294,3 +417,11 @@ class World:
             areas,
             self.camera,
         )
+
+
+def _ancestors(p: Process) -> list[Process]:
+    out = []
+    while p.parent is not None:
+        p = p.parent
+        out.append(p)
+    return out

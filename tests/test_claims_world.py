@@ -10,7 +10,10 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
+from bas.claims import FIX
+from bas.defaults import default_world
 from bas.export.track import PoseTrack
+from bas.figures import builtin_figure
 from bas.simulate import World
 
 if "policy" not in __import__("inspect").signature(World.run_skill).parameters:  # not wired yet
@@ -47,7 +50,7 @@ class Run:
 
 
 def _new(human, *actors, **props):
-    w = World(fps=25, figures={"human": human})
+    w = default_world(25, {"human": human})
     for name, pos in actors:
         w.create_actor(name, position=pos)
     return w
@@ -221,14 +224,15 @@ def test_cancel_stops_the_sub_skills_too(human):
             assert np.all(col[30:] == col[29]), f"{limb} {axis} moved after the cancel"
     assert [c.process for c in run.done] == [pick]
     # the body is free: another walk starts at once
-    assert w.run_skill("ann", "walk_to", "0,0", policy="reject").end is None  # a walk ends later
-    assert len(ann.motion.processes) == 1
+    again = w.run_skill("ann", "walk_to", "0,0", policy="reject").process
+    assert [c.process for c in run.done] == [pick]  # not rejected
+    assert list(ann.motion.processes) == [again] and ann.motion.claims.owner(FIX) == again
 
 
 # -- the fix and the claim are enforced -------------------------------------------------------
 def test_a_skill_cannot_bend_or_fix_outside_its_claim(human):
     from bas.claims import Claim
-    from bas.motion import SkillError
+    from bas.errors import SkillError
     from bas.skills.claims import claims
 
     w = _new(human, ("ann", (0.0, 0.0)))
@@ -328,8 +332,8 @@ def _recorder(world):
     st.integers(0, 40),
     st.sampled_from([None, "queue", "replace", "reject"]),
 )
-def test_random_pairs_of_skills_share_the_body(human, first, second, at, policy):
-    w = _glass_world(human)
+def test_random_pairs_of_skills_share_the_body(first, second, at, policy):
+    w = _glass_world(builtin_figure("human"))
     run = Run(w)
     starts, stops = _recorder(w)
     issued = [w.run_skill("ann", *first).process]
@@ -357,7 +361,8 @@ def test_random_pairs_of_skills_share_the_body(human, first, second, at, policy)
                 if cut:
                     until = min(until, min(cut))
                 assert s >= until, (
-                    f"{first} then {second} at {at} ({policy}): DOF {limb}/{axis} driven by "
+                    f"{first} then {second} at {at} ({policy}): DOF "
+                    f"{w.cast.actors['ann'].figure.names[limb]} {'XYZ'[axis]} driven by "
                     f"process {top0} until {until} and by {top} from {s}"
                 )
         last[key] = (s, e, top)

@@ -35,6 +35,24 @@ def test_bend_interpolates_linearly_and_hits_target_exactly(world):
 def test_new_bend_replaces_running_one_from_current_angle(world):
     world.create_actor("a")
 
+    def skill(ctx):
+        ctx.bend("head", "Y", 60, 10)
+        ctx.start(5)  # from frame 5, where the running bend is at 30
+        ctx.bend("head", "Y", -20, 4)
+
+    _proc(world, "twice", skill)
+    world.run_skill("a", "twice")
+    st = _states(world, 13)
+    i = st[0].actors["a"].limbs.index("head")
+    y = [s.actors["a"].angles[i, 1] for s in st]
+    assert y[4] == pytest.approx(24.0)
+    np.testing.assert_allclose(y[5:10], np.linspace(30, -20, 5), atol=1e-12)
+    assert y[9] == -20.0 and y[-1] == -20.0  # the first bend no longer pulls towards 60
+
+
+def test_a_skill_replacing_another_starts_where_the_cancelled_bend_stopped(world):
+    world.create_actor("a")
+
     def first(ctx):
         ctx.bend("head", "Y", 60, 10)
 
@@ -43,15 +61,20 @@ def test_new_bend_replaces_running_one_from_current_angle(world):
 
     _proc(world, "first", first)
     _proc(world, "second", second)
-    world.run_skill("a", "first")
+    got = []
+    world.listeners.append(got.append)
+    one = world.run_skill("a", "first").process
     st = _states(world, 5)  # frames 0..4: at frame 4 the angle is 24
     i = st[0].actors["a"].limbs.index("head")
-    assert st[-1].actors["a"].angles[i, 1] == pytest.approx(24.0)
-    world.run_skill("a", "second")  # from frame 5, where the running bend is at 30
-    st = _states(world, 8)
+    two = world.run_skill("a", "second", policy="replace").process
+    assert [(c.process, c.ok, c.reason, c.frame) for c in got] == [
+        (one, False, f"replaced by process {two} (second)", 5)
+    ]
+    st += _states(world, 8)
     y = [s.actors["a"].angles[i, 1] for s in st]
-    np.testing.assert_allclose(y[:5], np.linspace(30, -20, 5), atol=1e-12)
-    assert y[4] == -20.0 and y[-1] == -20.0  # the first bend no longer pulls towards 60
+    # the first stops at 24 (frame 4); the second starts there at frame 5, -20 at frame 9
+    np.testing.assert_allclose(y[4:10], [24.0, *np.linspace(24, -20, 5)], atol=1e-12)
+    assert y[-1] == -20.0 and [c.process for c in got] == [one, two]
 
 
 def test_consecutive_bends_on_one_dof_reach_every_target(world):

@@ -23,6 +23,7 @@ from bas.errors import CastError, SkillError
 from bas.geometry import rigid_inverse, rotation_y, translation
 from bas.procedural import SkillContext
 from bas.reach import ArmChain, arm_dofs, arm_forward, solve_reach
+from bas.skills.claims import lean_claim
 from bas.skills.reach import (
     ReachPlan,
     _Approach,
@@ -304,6 +305,8 @@ def receive(
     if plan is None:
         ctx.fail(f"receive {prop}: {why}")
         return
+    if plan.lean_deg is not None:
+        ctx.widen(lean_claim(ctx.actor.figure))  # the torso too (the giver checked it is idle)
     world, name, proc = ctx.world, ctx.actor.name, ctx.process
 
     def take() -> None:

@@ -9,9 +9,11 @@ from importlib.resources.abc import Traversable
 from pathlib import Path
 from typing import Any
 
+from bas.claims import Claim
 from bas.errors import SkillError, did_you_mean
 from bas.figure import Figure
 from bas.procedural import SkillContext
+from bas.skills.claims import skill_claim
 from bas.skills.language import (
     SkillDefinition,
     SkillSyntaxError,
@@ -161,19 +163,39 @@ class SkillLibrary:
             return self.procedures[name]
         raise SkillError(self.unknown_message(name))
 
-    def expand(self, name: str, ctx: SkillContext, *args: Any, **kwargs: Any) -> None:
-        """Expand skill ``name`` into moves of ``ctx``'s actor and process."""
+    def _check_args(self, name: str, args, kwargs) -> SkillDefinition | Callable:
         skill = self.lookup(name)
         if isinstance(skill, SkillDefinition):
             if args or kwargs:
                 raise SkillError(f"skill {name!r} is interpreted and takes no parameters")
-            _expand_interpreted(skill, ctx)
         else:
             try:
-                inspect.signature(skill).bind(ctx, *args, **kwargs)
+                inspect.signature(skill).bind(None, *args, **kwargs)
             except TypeError as e:
                 raise SkillError(f"skill {name!r}{signature_text(skill)}: {e}") from None
+        return skill
+
+    def expand(self, name: str, ctx: SkillContext, *args: Any, **kwargs: Any) -> None:
+        """Expand skill ``name`` into moves of ``ctx``'s actor and process."""
+        skill = self._check_args(name, args, kwargs)
+        if isinstance(skill, SkillDefinition):
+            _expand_interpreted(skill, ctx)
+        else:
             skill(ctx, *args, **kwargs)
+
+    def claim_of(self, name: str, actor, args=(), kwargs=None) -> Claim:
+        """What invoking ``name`` on ``actor`` with these arguments claims
+        (:func:`bas.skills.claims.skill_claim`).
+
+        Raises
+        ------
+        SkillError
+            Unknown skill or arguments that do not fit it, as :meth:`expand` would.
+        ClaimError
+            A claim naming a limb or DOF the actor's figure lacks.
+        """
+        self._check_args(name, tuple(args), dict(kwargs or {}))
+        return skill_claim(self, actor, name, args, kwargs)
 
 
 def _expand_interpreted(skill: SkillDefinition, ctx: SkillContext) -> None:

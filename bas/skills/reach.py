@@ -35,6 +35,7 @@ from bas.geometry import rigid_inverse
 from bas.procedural import SkillContext
 from bas.reach import ArmChain, arm_dofs, arm_forward, solve_reach, solve_reach_batch
 from bas.skeleton import local_poses
+from bas.skills.claims import lean_claim
 from bas.skills.registry import procedure
 from bas.skills.walking import PATH_MARGIN_M, prop_obstacles
 
@@ -317,6 +318,11 @@ class _Approach:
                 ctx.warn(
                     f"{self.what}: the held prop ends {plan.align_error_deg:.0f} deg from upright"
                 )
+            # a lean bends the torso too: claim it (under queue this may wait, then re-plan)
+            if plan.lean_deg is not None and not ctx.widen(
+                lean_claim(actor.figure), then=self.attempt
+            ):
+                return
             self.on_plan(ctx, plan)
             return
         if kind == "close" and not self.stepped and self._can(ctx, "step"):

@@ -22,11 +22,14 @@ def _arm_targets(side: str, forward: float) -> list[dict]:
 
 
 def swinging_arms(actor) -> list[str]:
-    """The arms that swing while ``actor`` walks: the gesture is on (``actor.gestures``) and the
-    hand holds nothing (``actor.holding``)."""
+    """The arms that swing while ``actor`` walks: the gesture is on (``actor.gestures``), no
+    other skill has taken it over (it claims a DOF of that arm, ``bas.claims``), and the hand
+    holds nothing (``actor.holding``)."""
     out = []
+    claims = actor.motion.claims
     for s in ("l", "r"):
         busy = any(h.startswith(f"{s}_") for h in actor.holding)
-        if actor.gestures.get(f"{s}_arm_swing", True) and not busy:
+        name = f"{s}_arm_swing"
+        if actor.gestures.get(name, True) and not busy and claims.gesture_active(name):
             out.append(f"{s}_arm")
     return out
