@@ -24,7 +24,8 @@ from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import Any, ClassVar
 
-from bas.errors import CommandError
+from bas.claims import POLICIES
+from bas.errors import CommandError, did_you_mean
 
 __all__ = [
     "Command",
@@ -129,10 +130,12 @@ class Destroy:
 
 @dataclass(frozen=True)
 class Skill:
-    """``skill ACTOR SKILL [ARG ...] [NAME=VALUE ...] [process=N]``.
+    """``skill ACTOR SKILL [ARG ...] [NAME=VALUE ...] [process=N] [policy=queue]``.
 
     ``args`` and ``params`` are converted to the procedure's annotated types when it runs
-    (words of a command line and values of a scene file alike).
+    (words of a command line and values of a scene file alike). ``policy`` says what happens
+    when the skill's claim overlaps skills running on the actor (``queue``, ``replace``,
+    ``reject``; None: the default, ``queue``; docs/skill-language.md, "Claims").
     """
 
     verb: ClassVar[str] = "skill"
@@ -141,12 +144,13 @@ class Skill:
     args: tuple[SkillValue, ...] = ()
     params: Mapping[str, SkillValue] = field(default_factory=dict)
     process: int | None = None
+    policy: str | None = None
 
 
 @dataclass(frozen=True)
 class Bend:
-    """``bend ACTOR LIMB AXIS DEGREES FRAMES [process=N]``: one DOF, as the ``bend_dof``
-    skill."""
+    """``bend ACTOR LIMB AXIS DEGREES FRAMES [process=N] [policy=queue]``: one DOF, as the
+    ``bend_dof`` skill."""
 
     verb: ClassVar[str] = "bend"
     actor: str
@@ -155,6 +159,7 @@ class Bend:
     degrees: float
     frames: int
     process: int | None = None
+    policy: str | None = None
 
 
 @dataclass(frozen=True)
@@ -317,6 +322,17 @@ def _process(named: dict) -> int | None:
     return None if "process" not in named else _int(named["process"])
 
 
+def _policy(named: dict) -> str | None:
+    if "policy" not in named:
+        return None
+    if named["policy"] not in POLICIES:
+        raise CommandError(
+            f"unknown policy {named['policy']!r}{did_you_mean(named['policy'], POLICIES)} "
+            f"(policies: {', '.join(POLICIES)})"
+        )
+    return named["policy"]
+
+
 def parse_words(verb: str, rest: list[str]) -> Command:
     """The command value of one line's words: ``verb`` (lower case) and the words after it.
 
@@ -353,16 +369,19 @@ def parse_words(verb: str, rest: list[str]) -> Command:
         return Destroy(pos[0])
     if verb == "skill":
         if len(pos) < 2:
-            raise CommandError("usage: skill ACTOR SKILL [ARG ...] [NAME=VALUE ...] [process=N]")
-        process = _process(named)
+            raise CommandError(
+                "usage: skill ACTOR SKILL [ARG ...] [NAME=VALUE ...] [process=N] [policy=queue]"
+            )
+        process, policy = _process(named), _policy(named)
         named.pop("process", None)
-        return Skill(pos[0], pos[1], tuple(pos[2:]), named, process)
+        named.pop("policy", None)
+        return Skill(pos[0], pos[1], tuple(pos[2:]), named, process, policy)
     if verb == "bend":
-        usage = "bend ACTOR LIMB AXIS DEGREES FRAMES [process=N]"
+        usage = "bend ACTOR LIMB AXIS DEGREES FRAMES [process=N] [policy=queue]"
         _need(pos, 5, usage)
-        _only(named, {"process"}, usage)
+        _only(named, {"process", "policy"}, usage)
         actor, limb, axis, deg, frames = pos
-        return Bend(actor, limb, axis, _float(deg), _int(frames), _process(named))
+        return Bend(actor, limb, axis, _float(deg), _int(frames), _process(named), _policy(named))
     if verb == "cancel":
         _need(pos, 1, "cancel ACTOR [process=N]")
         return Cancel(pos[0], _process(named))
@@ -478,6 +497,8 @@ def format_command(c: Command) -> str:
     if isinstance(c, Destroy):
         return f"destroy {q(c.name)}"
     process = "" if getattr(c, "process", None) is None else f" process={c.process}"
+    if getattr(c, "policy", None) is not None:
+        process += f" policy={c.policy}"
     if isinstance(c, Skill):
         words = [q(_value(a)) for a in c.args] + [
             f"{k}={q(_value(v))}" for k, v in c.params.items()

@@ -16,9 +16,10 @@ word with blanks in it)::
     create actor NAME [figure=human] [x=0] [z=0] [facing=0] [colour=R,G,B]
     create prop NAME KIND [size=W,H,D] [x=0] [z=0] [height=0] [facing=0] [colour=R,G,B]
     destroy NAME                        remove an actor or a prop
-    skill ACTOR SKILL [ARG ...] [NAME=VALUE ...] [process=N]
-    bend ACTOR LIMB AXIS DEGREES FRAMES [process=N]
-    cancel ACTOR [process=N]
+    skill ACTOR SKILL [ARG ...] [NAME=VALUE ...] [process=N] [policy=queue|replace|reject]
+                                        -> ok process N [end FRAME]
+    bend ACTOR LIMB AXIS DEGREES FRAMES [process=N] [policy=...]
+    cancel ACTOR [process=N]            stop it (or all): running bends end where they are
     gesture ACTOR NAME on|off           e.g. gesture ann r_arm_swing off
     camera NAME                         switch the active camera
     advance [N=1]                       compute N frames
@@ -30,6 +31,12 @@ word with blanks in it)::
 
 Replies: ``ok [values...]`` or ``error MESSAGE``. Callbacks:
 ``callback PROCESS ACTOR SKILL FRAME ok`` or ``callback PROCESS ACTOR SKILL FRAME failed REASON``.
+
+A skill claims the DOFs it drives; ``policy`` says what happens when skills running on the
+actor hold some of them (docs/skill-language.md, "Claims"): ``queue`` (the default) starts it
+when they end (the reply has no ``end`` then), ``replace`` cancels them (their callbacks say
+``failed replaced by process N (skill)``), ``reject`` fails it at once (its callback names the
+owner).
 """
 
 from __future__ import annotations
@@ -178,7 +185,7 @@ class Interface:
             raise CommandError(f"skill {c.skill!r} is interpreted and takes no parameters")
         else:
             args, kwargs = [], {}
-        inv = w.run_skill(c.actor, c.skill, *args, process=c.process, **kwargs)
+        inv = w.run_skill(c.actor, c.skill, *args, process=c.process, policy=c.policy, **kwargs)
         values = ["process", str(inv.process)]
         if inv.end is not None:
             values += ["end", str(inv.end)]
@@ -186,9 +193,19 @@ class Interface:
 
     def _run_Bend(self, c: cmd.Bend) -> Reply:
         inv = self.world.run_skill(
-            c.actor, "bend_dof", c.limb, c.axis, float(c.degrees), int(c.frames), process=c.process
+            c.actor,
+            "bend_dof",
+            c.limb,
+            c.axis,
+            float(c.degrees),
+            int(c.frames),
+            process=c.process,
+            policy=c.policy,
         )
-        return Reply(True, ["process", str(inv.process), "end", str(inv.end)])
+        values = ["process", str(inv.process)]
+        if inv.end is not None:
+            values += ["end", str(inv.end)]
+        return Reply(True, values, callbacks=self._take_callbacks())
 
     def _run_Cancel(self, c: cmd.Cancel) -> Reply:
         self.world.cancel(c.actor, c.process)

@@ -95,18 +95,24 @@ def test_wave_while_walking_moves_arm_and_legs_as_alone(human, wave_at):
     assert len(a["actor/ann/angles"]) == n  # the walk takes as long as alone
     for limb in LEGS:
         for axis in "XYZ":
-            np.testing.assert_array_equal(_col(a, "ann", limb, axis), _col(walk_alone, "ann", limb, axis))
+            np.testing.assert_array_equal(
+                _col(a, "ann", limb, axis), _col(walk_alone, "ann", limb, axis)
+            )
     np.testing.assert_array_equal(a["actor/ann/world"][:, 0], walk_alone["actor/ann/world"][:, 0])
     span = slice(wave_at, wave_at + 41)
     for limb, axis in (("r_arm", "X"), ("r_arm", "Y"), ("r_biceps", "Z")):
-        np.testing.assert_array_equal(_col(a, "ann", limb, axis)[span], _col(wave_alone, "ann", limb, axis))
+        np.testing.assert_array_equal(
+            _col(a, "ann", limb, axis)[span], _col(wave_alone, "ann", limb, axis)
+        )
     # the right arm's swing yields while the wave runs (its Z holds where the swing had it)
     rz = _col(a, "ann", "r_arm", "Z")
     assert np.ptp(rz[wave_at : wave_at + 41]) == 0.0
     assert rz[wave_at] == _col(walk_alone, "ann", "r_arm", "Z")[max(wave_at - 1, 0)]
     # ... and comes back after it; the left arm swings as alone throughout
     assert np.ptp(rz[wave_at + 41 :]) > 10.0
-    np.testing.assert_array_equal(_col(a, "ann", "l_arm", "Z"), _col(walk_alone, "ann", "l_arm", "Z"))
+    np.testing.assert_array_equal(
+        _col(a, "ann", "l_arm", "Z"), _col(walk_alone, "ann", "l_arm", "Z")
+    )
     _check_feet(a, "ann")
 
 
@@ -366,3 +372,68 @@ def test_random_pairs_of_skills_share_the_body(first, second, at, policy):
                     f"process {top0} until {until} and by {top} from {s}"
                 )
         last[key] = (s, e, top)
+
+
+# -- the policy in bas-session commands and in scene files ------------------------------------
+def test_the_policy_of_a_session_command(human):
+    from bas import commands as cmd
+    from bas.interface import Interface, format_callback
+
+    ui = Interface(lambda fps: default_world(fps, {"human": human}))
+    for line in ("init", "create actor ann", "skill ann walk_to 4,0"):
+        assert ui.execute(line).ok
+    assert ui.execute("advance 30").ok
+    r = ui.execute("skill ann walk_to 1,2 policy=replace")
+    assert r.line().startswith("ok process 2 end ")
+    assert [format_callback(c) for c in r.callbacks] == [
+        "callback 1 ann walk_to 30 failed replaced by process 2 (walk_to)"
+    ]
+    r = ui.execute("skill ann pick_up glass policy=qeue")
+    assert r.line() == (
+        "error unknown policy 'qeue'; did you mean queue? (policies: queue, replace, reject)"
+    )
+    r = ui.execute("bend ann r_femur Z 10 5")  # the legs are the walk's: it waits
+    assert r.line() == "ok process 3"
+    r = ui.execute("bend ann r_femur Z 10 5 policy=reject")
+    assert r.ok and [format_callback(c) for c in r.callbacks] == [
+        "callback 4 ann bend_dof 30 failed r_femur Z is claimed by process 2 (walk_to) "
+        "(policy reject)"
+    ]
+    c = cmd.parse_line("skill ann nod_times 2 depth_deg=10 policy=replace")
+    assert (c.policy, dict(c.params)) == ("replace", {"depth_deg": "10"})
+    assert cmd.format_command(c) == "skill ann nod_times 2 depth_deg=10 policy=replace"
+
+
+def test_the_policy_of_a_scene_entry(tmp_path):
+    from bas.scene import SceneError, Session, load_scene
+
+    text = """\
+fps: 25
+length: 90
+actors:
+  - {name: ann, position: [0, 0]}
+cameras:
+  - {name: front, eye: [0, 2, 6]}
+timeline:
+  - {at: 0, actor: ann, skill: walk_to, args: ["3,0"]}
+  - {at: 20, actor: ann, skill: walk_to, args: ["0,1"], policy: replace}
+  - {at: 21, actor: ann, bend: {limb: head, axis: Y, angle: 20, frames: 5}, policy: reject}
+"""
+    p = tmp_path / "s.yaml"
+    p.write_text(text)
+    session = Session(load_scene(p))
+    list(session.frames())
+    got = [(c.skill, c.ok, c.reason) for c in session.callbacks]
+    assert got[0] == ("walk_to", False, "replaced by process 2 (walk_to)")
+    assert ("bend_dof", True, "") in got
+    p.write_text(text.replace("policy: reject", "policy: rejct"))
+    with pytest.raises(SceneError) as e:
+        load_scene(p)
+    assert e.value.line == 10 and "reject" in str(e.value), str(e.value)
+    p.write_text(
+        text.replace(
+            "actor: ann, bend: {limb: head, axis: Y, angle: 20, frames: 5}", "camera: front"
+        )
+    )
+    with pytest.raises(SceneError, match="'policy' goes with 'skill' or 'bend' only"):
+        load_scene(p)

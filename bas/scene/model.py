@@ -174,6 +174,11 @@ class Command(_Strict):
     bend: dict[str, str | float | int] | None = Field(
         None, description="{limb, axis, angle, frames}"
     )
+    policy: Literal["queue", "replace", "reject"] | None = Field(
+        None,
+        description="when the skill's claim overlaps skills running on the actor: queue "
+        "(default: start when they end), replace (cancel them), reject (fail at once)",
+    )
     gesture: dict[str, bool] | None = Field(None, description="e.g. {r_arm_swing: false}")
     create_actor: ActorSpec | None = None
     create_prop: PropSpec | None = None
@@ -217,6 +222,8 @@ class Command(_Strict):
             raise ValueError(f"'actor' does not go with '{actions[0]}'")
         if (self.args or self.params) and actions[0] != "skill":
             raise ValueError("'args' and 'params' go with 'skill' only")
+        if self.policy is not None and actions[0] not in ("skill", "bend"):
+            raise ValueError("'policy' goes with 'skill' or 'bend' only")
         if self.bend is not None and set(self.bend) != {"limb", "axis", "angle", "frames"}:
             raise ValueError(
                 f"bend needs exactly limb, axis, angle, frames; got {sorted(self.bend)}"

@@ -30,11 +30,13 @@ def _floats(values) -> tuple[float, ...]:
     return tuple(float(v) for v in values)
 
 
-def _bend(actor: str, bend: dict) -> Step:
+def _bend(actor: str, bend: dict, policy: str | None = None) -> Step:
     """A ``bend:`` entry's command: its angle and frames read as a command line's words
     would; an entry whose numbers do not read stays text, so that it fails at its frame with
     the reply a controller would get."""
     words = [actor] + [str(bend[k]) for k in ("limb", "axis", "angle", "frames")]
+    if policy is not None:
+        words.append(f"policy={policy}")
     try:
         return cmd.parse_words("bend", words)
     except CommandError:
@@ -106,9 +108,9 @@ class Session:
     def _commands(self, c: Command) -> list[Step]:
         act = c.action
         if act == "skill":
-            return [cmd.Skill(c.actor, c.skill, tuple(c.args), dict(c.params))]
+            return [cmd.Skill(c.actor, c.skill, tuple(c.args), dict(c.params), policy=c.policy)]
         if act == "bend":
-            return [_bend(c.actor, c.bend)]
+            return [_bend(c.actor, c.bend, c.policy)]
         if act == "gesture":
             return [cmd.Gesture(c.actor, k, bool(v)) for k, v in c.gesture.items()]
         if act == "create_actor":
