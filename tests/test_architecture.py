@@ -13,6 +13,7 @@ CORE = [
     "bas.figure",
     "bas.skeleton",
     "bas.motion",
+    "bas.claims",
     "bas.skills",
     "bas.planning",
     "bas.reach",
@@ -70,6 +71,7 @@ def test_outputs_never_reach_back_into_the_simulation(folder):
     sim = {
         "bas.simulate",
         "bas.motion",
+        "bas.claims",
         "bas.skeleton",
         "bas.cast",
         "bas.interface",
