@@ -7,7 +7,8 @@ each ends. When the last move of an invocation ends, its sender is notified with
 :class:`Completion` (process number, frame).
 
 Skills build moves through :class:`bas.procedural.SkillContext`, the procedural API of seed
-4.2.6.2 (Figure 4-8); this module only holds what they build, and imports nothing of bas.
+4.2.6.2 (Figure 4-8); this module only holds what they build, and the claims of the running
+processes (:mod:`bas.claims`, the only part of bas it imports besides :mod:`bas.errors`).
 
 Timing within one frame ``f`` (the order :class:`bas.simulate.World` runs them in):
 
