@@ -437,3 +437,25 @@ timeline:
     )
     with pytest.raises(SceneError, match="'policy' goes with 'skill' or 'bend' only"):
         load_scene(p)
+
+
+def test_a_reach_that_must_lean_waits_for_the_torso_then_plans_again(human):
+    # alone, this reach leans the torso 15 degrees forward and takes 20 frames
+    solo = Run(_new(human, ("ann", (0.0, 0.0))))
+    p = solo.world.run_skill("ann", "reach", "0.75,1.1,0.2").process
+    assert solo.until(p)[p].frame == 20
+    assert _col(solo.arrays(), "ann", "torso", "Z")[-1] == pytest.approx(-15.0)
+
+    run = Run(_new(human, ("ann", (0.0, 0.0))))
+    w = run.world
+    bow = w.run_skill("ann", "bow").process  # torso Z and head Z, for 32 frames
+    reach = w.run_skill("ann", "reach", "0.75,1.1,0.2").process  # the arm is free: it starts
+    assert w.cast.actors["ann"].motion.claims.held[reach].claim.fix
+    got = run.until(bow, reach)
+    assert got[bow].ok and got[reach].ok and got[bow].frame == 32
+    assert got[reach].frame == 32 + 20  # planned again when the bow gave the torso back
+    a = run.arrays()
+    assert np.ptp(_col(a, "ann", "r_arm", "Z")[:33]) == 0.0  # nothing moved before
+    assert _col(a, "ann", "torso", "Z")[-1] == pytest.approx(-15.0)
+    tip = a["actor/ann/tip"][-1, list(a["actor/ann/limbs"]).index("r_hand")]
+    assert np.linalg.norm(tip - (0.75, 1.1, 0.2)) < 0.01
