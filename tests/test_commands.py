@@ -40,6 +40,14 @@ def iface(human):
             cmd.Skill("ann", "walk_to", ("bar",), {"speed": "1.2"}, 7),
         ),
         ("bend ann r_arm X -30 10", cmd.Bend("ann", "r_arm", "X", -30.0, 10)),
+        (
+            "skill ann walk_to bar policy=replace",
+            cmd.Skill("ann", "walk_to", ("bar",), {}, None, "replace"),
+        ),
+        (
+            "bend ann r_arm X -30 10 process=4 policy=reject",
+            cmd.Bend("ann", "r_arm", "X", -30.0, 10, 4, "reject"),
+        ),
         ("cancel ann process=3", cmd.Cancel("ann", 3)),
         ("gesture ann r_arm_swing off", cmd.Gesture("ann", "r_arm_swing", False)),
         ("camera top", cmd.SwitchCamera("top")),
