@@ -62,7 +62,8 @@ class ActorState:
         has planned none, or its last locomotion skill was a turn or a step).
     running : tuple of (skill, invoked)
         The top-level skills the actor is running at this frame, in the order they were
-        invoked: each one's name and the frame it was invoked at.
+        invoked: each one's name and the frame it started at (a skill that waited for its
+        claim starts when it gets it, and is not listed while it waits).
     """
 
     name: str

@@ -130,6 +130,8 @@ def test_pick_up_sent_during_a_walk_waits_for_the_walk_and_reaches_the_glass(hum
     run.step(12)
     pick = w.run_skill("ann", "pick_up", "glass")
     assert pick.end is None  # queued
+    run.step()
+    assert w.last_state.actors["ann"].running == (("walk_to", 0),)  # the waiting one is not
     got = run.until(walk, pick.process)
     assert got[walk].ok and got[pick.process].ok, got[pick.process].reason
     assert [c.process for c in run.done] == [walk, pick.process]  # the order of the requests
