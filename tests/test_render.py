@@ -12,6 +12,7 @@ and names them in the assertion message.
 
 from __future__ import annotations
 
+import ctypes.util
 import os
 import subprocess
 import sys
@@ -20,7 +21,7 @@ from types import MappingProxyType
 
 import numpy as np
 import pytest
-from golden_compare import compare_with_golden  # noqa: E402  (tests/golden_compare.py)
+from golden_compare import GOLDEN_PLATFORM, compare_with_golden  # noqa: E402
 
 from bas import geometry as g
 from bas.camera import Camera, default_camera
@@ -151,9 +152,10 @@ CAMERAS = {"perspective": PERSPECTIVE, "parallel": PARALLEL}
 
 @pytest.fixture(scope="module")
 def renderers():
-    # goldens are EGL images (OSMesa has no MSAA); the other tests follow the process's choice
+    # the goldens hold on EGL and OSMesa alike (tests/test_backends.py runs them on OSMesa)
     made = {
-        style: Renderer(160, 120, style=style, platform="egl") for style in ("wireframe", "shaded")
+        style: Renderer(160, 120, style=style, platform=GOLDEN_PLATFORM)
+        for style in ("wireframe", "shaded")
     }
     yield made
     for r in made.values():
@@ -185,6 +187,54 @@ def test_render_is_deterministic_and_colour_only():
         assert r.frames_reused == 0
     assert a.shape == (120, 160, 3) and a.dtype == np.uint8 and a.flags.writeable
     np.testing.assert_array_equal(a, b)
+
+
+@pytest.mark.parametrize("antialias", [0, 4])
+@pytest.mark.parametrize("style", ["wireframe", "shaded"])
+def test_lean_pass_draws_the_same_pixels_as_pyrenders_own(style, antialias):
+    """The lean forward pass (bas.render._gl) against pyrender's own pass, same frames: equal
+    to the byte, in both styles and both projections, with and without multisampling."""
+    with Renderer(160, 120, style=style, reuse=False, antialias=antialias) as r:
+        gl_renderer = r._context._renderer
+        for camera in CAMERAS.values():
+            lean = r.render(make_frame(), camera)
+            gl_renderer.lean = False
+            try:
+                own = r.render(make_frame(), camera)
+            finally:
+                gl_renderer.lean = True
+            np.testing.assert_array_equal(lean, own)
+
+
+def test_antialias_changes_the_picture_and_is_checked():
+    frame = make_frame()
+    with Renderer(160, 120, antialias=0) as r0, Renderer(160, 120, antialias=4) as r4:
+        aliased, smooth = r0.render(frame, PERSPECTIVE), r4.render(frame, PERSPECTIVE)
+        # without samples every pixel is either the background or a line's colour: no blends
+        # of the two along the lines, which 4 samples make
+        background = np.round(np.array(r0._static.scene.bg_color[:3]) * 255)
+        grey = np.all(np.abs(aliased - background) < 2, axis=2)
+        assert r0.antialias == 0 and r4.antialias == 4
+        assert grey.mean() > 0.5 and not np.array_equal(aliased, smooth)
+        near_smooth = np.all(np.abs(smooth.astype(int) - background) < 2, axis=2)
+        assert near_smooth.sum() < grey.sum()  # the smooth lines' edges blend into it
+        with pytest.raises(ValueError, match="antialias"):
+            r0.antialias = 3
+    with pytest.raises(ValueError, match="antialias"):
+        Renderer(16, 12, antialias=True)
+
+
+def test_more_samples_than_the_machine_offers_is_a_backend_error():
+    from OpenGL import GL
+
+    with Renderer(16, 12, antialias=0) as r:
+        r.render(make_frame(), PERSPECTIVE)
+        most = int(GL.glGetIntegerv(GL.GL_MAX_SAMPLES))
+        if most >= 8:
+            pytest.skip(f"this OpenGL offers {most} samples")
+        r.antialias = 8
+        with pytest.raises(RenderBackendError, match=f"at most {most}"):
+            r.render(make_frame(), PARALLEL)
 
 
 def _moved_glass(frame: FrameState, x: float) -> FrameState:
@@ -519,19 +569,51 @@ def test_opengl_imported_with_another_platform_renders_or_is_refused_by_name(imp
         assert f"PYOPENGL_PLATFORM={wanted}" in out
 
 
-def test_osmesa_option_renders_or_says_what_is_missing():
+def test_osmesa_renders_where_libosmesa_is_and_says_what_is_missing_elsewhere():
+    """With libOSMesa (``make system-deps`` installs it) OSMesa must draw; without it the
+    refusal names the library and the package. The missing case is made by hiding the
+    library from the loader: the check looks it up by name, as PyOpenGL does."""
     code = (
+        "import sys, ctypes, ctypes.util\n"
+        "if sys.argv[1] == 'hide':\n"
+        "    ctypes.util.find_library = lambda name: None\n"
+        "    real = ctypes.CDLL.__init__\n"
+        "    def cdll(self, name, *a, **k):\n"
+        "        if name and 'OSMesa' in str(name):\n"
+        "            raise OSError(name + ': cannot open shared object file')\n"
+        "        real(self, name, *a, **k)\n"
+        "    ctypes.CDLL.__init__ = cdll\n"
         "from bas.render import Renderer, RenderBackendError\n"
         "from tests.test_render import make_frame, PERSPECTIVE\n"
         "try:\n    r = Renderer(32, 24, platform='osmesa')\n"
         "except RenderBackendError as e:\n    print('MISSING', e)\n"
         "else:\n    print('RENDERED', r.render(make_frame(), PERSPECTIVE).shape)\n"
     )
-    done = _run_python(code)
-    assert (
-        "MISSING platform='osmesa' needs the system library libOSMesa" in done.stdout
-        and "libosmesa6" in done.stdout
-    ) or "RENDERED (24, 32, 3)" in done.stdout, done.stdout + done.stderr
+    env = {k: v for k, v in os.environ.items() if k != "PYOPENGL_PLATFORM"}
+    env["PYTHONPATH"] = os.pathsep.join([str(REPO), str(REPO / "tests")])
+    hidden = subprocess.run(
+        [sys.executable, "-c", code, "hide"],
+        capture_output=True,
+        text=True,
+        env=env,
+        timeout=120,
+        cwd=str(REPO),
+    )
+    assert "MISSING platform='osmesa' needs the system library libOSMesa" in hidden.stdout, (
+        hidden.stdout + hidden.stderr
+    )
+    assert "apt-get install libosmesa6" in hidden.stdout
+    if ctypes.util.find_library("OSMesa") is None and not os.environ.get("CI"):
+        pytest.skip("libOSMesa is not installed here (`make system-deps`)")
+    done = subprocess.run(
+        [sys.executable, "-c", code, "keep"],
+        capture_output=True,
+        text=True,
+        env=env,
+        timeout=120,
+        cwd=str(REPO),
+    )
+    assert "RENDERED (24, 32, 3)" in done.stdout, done.stdout + done.stderr
 
 
 # ---------------------------------------------------------------------------------------------
