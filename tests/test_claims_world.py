@@ -386,7 +386,7 @@ def test_the_policy_of_a_session_command(human):
         assert ui.execute(line).ok
     assert ui.execute("advance 30").ok
     r = ui.execute("skill ann walk_to 1,2 policy=replace")
-    assert r.line().startswith("ok process 2 end ")
+    assert r.line() == "ok process 2"  # a walk's end is not known when it starts
     assert [format_callback(c) for c in r.callbacks] == [
         "callback 1 ann walk_to 30 failed replaced by process 2 (walk_to)"
     ]
@@ -396,6 +396,7 @@ def test_the_policy_of_a_session_command(human):
     )
     r = ui.execute("bend ann r_femur Z 10 5")  # the legs are the walk's: it waits
     assert r.line() == "ok process 3"
+    assert ui.execute("process ann 3").line() == "ok state=queued skill=bend_dof start=30 end="
     r = ui.execute("bend ann r_femur Z 10 5 policy=reject")
     assert r.ok and [format_callback(c) for c in r.callbacks] == [
         "callback 4 ann bend_dof 30 failed r_femur Z is claimed by process 2 (walk_to) "

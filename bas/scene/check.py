@@ -26,6 +26,8 @@ __all__ = ["check", "checked_camera", "NAME_PARAMS"]
 # Parameters of procedural skills that name a thing in the scene ("x,z" points pass too); one
 # whose default is "" (none: walk_to's face) may also be given as "".
 NAME_PARAMS = {"target", "prop", "on", "to", "face"}
+# Their point form: "x,z" on the floor, but "x,y,z" where a skill aims at a point in space.
+POINT_FORMS = {("reach", "target"): "x,y,z"}
 
 
 def camera_of(spec: CameraSpec) -> Camera:
@@ -217,6 +219,7 @@ def _check_skill(
     for pname, value in list(bound.arguments.items())[1:]:
         if value == "" and params[pname].default == "":
             continue  # the parameter's own "none"
+        form = POINT_FORMS.get((c.skill, pname), "x,z")
         if c.skill == "walk_to" and pname == "target" and isinstance(value, str):
             if _is_point(value):
                 x, z = (float(v) for v in value.split(","))
@@ -227,12 +230,12 @@ def _check_skill(
                         f"skill 'walk_to': target {value!r} is off the floor (x {x0:g} to"
                         f" {x1:g}, z {z0:g} to {z1:g})",
                     )
-        if pname in NAME_PARAMS and isinstance(value, str) and not _is_point(value):
+        if pname in NAME_PARAMS and isinstance(value, str) and not _is_point(value, form):
             if value not in things:
                 raise scene.error(
                     base + ("args",),
-                    f"skill {c.skill!r}: {pname} {value!r} is "
-                    f"no actor, prop or area at {when}{did_you_mean(value, things)}",
+                    f"skill {c.skill!r}: {pname} {value!r} is no actor, prop or area at "
+                    f"{when}, nor a point {form!r}{did_you_mean(value, things)}",
                 )
 
 
@@ -242,9 +245,13 @@ def floor_rect(floor) -> tuple[float, float, float, float]:
     return (cx - sx / 2.0, cz - sz / 2.0, cx + sx / 2.0, cz + sz / 2.0)
 
 
-def _is_point(text: str) -> bool:
+def _is_point(text: str, form: str = "x,z") -> bool:
+    """Whether ``text`` is a point of ``form`` ("x,z" or "x,y,z"): that many numbers."""
+    parts = text.split(",")
+    if len(parts) != len(form.split(",")):
+        return False
     try:
-        x, z = (float(v) for v in text.split(","))
+        [float(v) for v in parts]
     except ValueError:
         return False
     return True
