@@ -9,6 +9,12 @@ final ``ok``/``error`` line). The protocol, every command and its reply: docs/pr
 Frames: :attr:`World.time <bas.simulate.World.time>`, *now*, is the frame the next ``advance``
 computes; every frame number of a reply names that frame of the animation (``advance`` and
 ``finish`` reply *now*, a skill's ``end`` is the frame of its callback).
+
+A skill claims the DOFs it drives; ``policy`` says what happens when skills running on the
+actor hold some of them (docs/skill-language.md, "Claims"): ``queue`` (the default) starts it
+when they end (the reply has no ``end`` then), ``replace`` cancels them (their callbacks say
+``failed replaced by process N (skill)``), ``reject`` fails it at once (its callback names the
+owner).
 """
 
 from __future__ import annotations
@@ -228,7 +234,7 @@ class Interface:
             raise CommandError(f"skill {c.skill!r} is interpreted and takes no parameters")
         else:
             args, kwargs = [], {}
-        inv = w.run_skill(c.actor, c.skill, *args, process=c.process, **kwargs)
+        inv = w.run_skill(c.actor, c.skill, *args, process=c.process, policy=c.policy, **kwargs)
         values = ["process", str(inv.process)]
         end = self._known_end(c.actor, inv.process)
         if end is not None:
@@ -246,7 +252,14 @@ class Interface:
 
     def _run_Bend(self, c: cmd.Bend) -> Reply:
         inv = self.world.run_skill(
-            c.actor, "bend_dof", c.limb, c.axis, float(c.degrees), int(c.frames), process=c.process
+            c.actor,
+            "bend_dof",
+            c.limb,
+            c.axis,
+            float(c.degrees),
+            int(c.frames),
+            process=c.process,
+            policy=c.policy,
         )
         values = ["process", str(inv.process)]
         end = self._known_end(c.actor, inv.process)
@@ -323,7 +336,7 @@ class Interface:
             return Reply(
                 True,
                 [
-                    "state=running",
+                    "state=queued" if running.queued else "state=running",
                     f"skill={running.skill}",
                     f"start={running.invoked}",
                     f"end={'' if end is None else end}",
