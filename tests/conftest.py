@@ -30,3 +30,30 @@ def human():
 @pytest.fixture
 def world(human):
     return default_world(25, {"human": human})
+
+
+# -- tiers ---------------------------------------------------------------------------------------
+# `make test` runs everything; `make test-fast` leaves out the tests marked slow: those that
+# start other processes to render, build or install (a wheel, a batch pool, a Dask cluster,
+# OSMesa, ffmpeg), or walk whole scenes. A test may also carry @pytest.mark.slow itself.
+SLOW_FILES = {"test_batch.py", "test_install.py", "test_backends.py", "test_fuzz.py"}
+SLOW_NAMES = (
+    "test_opengl_imported_with_another_platform",
+    "test_osmesa_renders_where_libosmesa_is",
+    "test_renderer_made_on_one_thread_renders_on_another",
+    "test_interrupted_render",
+    "test_killed_render",
+    "test_mp4_",
+    "test_session_cameras_are_drawn_with_render",
+    "controller_plays_its_story",
+    "test_crossing_",
+    "test_bar_",
+    "test_random_text_gives_skill_or_clean_error",
+    "test_prop_",
+)
+
+
+def pytest_collection_modifyitems(config, items):
+    for item in items:
+        if item.path.name in SLOW_FILES or any(n in item.name for n in SLOW_NAMES):
+            item.add_marker(pytest.mark.slow)
