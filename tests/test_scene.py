@@ -145,7 +145,7 @@ def test_a_walk_with_no_face_or_a_point_face_loads(tmp_path):
 
 def test_yaml_is_loaded_safely(tmp_path):
     e = _error(tmp_path, "fps: !!python/object/apply:os.system ['echo hi']\nlength: 3\n")
-    assert e.line == 1 and "invalid YAML" in str(e)
+    assert (e.line, e.col) == (1, 6) and "YAML tags are not allowed" in str(e)
 
 
 def test_duplicate_yaml_keys(tmp_path):

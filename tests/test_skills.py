@@ -106,11 +106,14 @@ def test_every_shipped_skill_runs_within_limits_without_clamping(world):
             assert a.tip[a.limbs.index(foot), 1] > -0.01, name
 
 
-def test_lookup_order_interpreted_first_then_procedures(human):
+def test_a_skill_file_may_not_shadow_a_procedure(human):
     lib = SkillLibrary(human, procedures={"nod": lambda ctx: None, "only_proc": lambda ctx: None})
-    lib.load_text("INSTRUCTION nod\n  MOVE 0\n    BEND head Z -10 3\nEND\n")
-    assert lib.lookup("nod") is lib.table["nod"]
-    assert callable(lib.lookup("only_proc"))
+    with pytest.raises(SkillSyntaxError) as e:
+        lib.load_text("\nINSTRUCTION nod\n  MOVE 0\n    BEND head Z -10 3\nEND\n", "x.skill")
+    assert (e.value.line, e.value.col) == (2, 1) and "procedural skill" in str(e.value)
+    assert "nod" not in lib.table and callable(lib.lookup("nod"))
+    lib.load_text("INSTRUCTION nod2\n  MOVE 0\n    BEND head Z -10 3\nEND\n")
+    assert lib.lookup("nod2") is lib.table["nod2"]
 
 
 def test_procedural_skill_with_parameters(world):

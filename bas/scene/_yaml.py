@@ -1,4 +1,13 @@
-"""Safe YAML loading that remembers where every key and value came from (line and column)."""
+"""Safe YAML loading that remembers where every key and value came from (line and column).
+
+The text is read by :func:`bas.textfile.read_text` (regular files only, size-limited, UTF-8,
+no control characters). The loader builds plain types only (mappings, lists, strings,
+numbers, ``true``/``false``, null): any explicit tag (``!!float``, ``!!binary``, ``!foo``) is
+refused where it is written; dates stay strings. It bounds the work a document can ask for:
+nesting depth (:data:`bas.limits.MAX_YAML_DEPTH`), aliases (``MAX_YAML_ALIASES``), values
+with aliases expanded (``MAX_YAML_NODES``: an alias bomb fails at once) and digits of an
+integer (``MAX_INT_DIGITS``). Every refusal is a :class:`SceneError` at ``file:line:col``.
+"""
 
 from __future__ import annotations
 
@@ -9,23 +18,21 @@ from typing import Any
 
 import yaml
 
+from bas.errors import LocatedError
+from bas.limits import MAX_INT_DIGITS, MAX_YAML_ALIASES, MAX_YAML_DEPTH, MAX_YAML_NODES
+from bas.textfile import check_text, read_text
+
 __all__ = ["SceneError", "Located", "load_located"]
 
 Path_ = tuple  # a key path: ("props", 2, "size")
 
 
-class SceneError(ValueError):
+class SceneError(LocatedError):
     """An invalid scene (or views or variants) file, located as ``file:line:col: message``.
 
     Attributes: ``file``, ``line``, ``col`` (1-based), ``message``, ``key_path`` (e.g.
     ``props[2].size``).
     """
-
-    def __init__(self, file: str, line: int, col: int, message: str, key_path: str = ""):
-        self.file, self.line, self.col = file, line, col
-        self.message, self.key_path = message, key_path
-        where = f" (at {key_path})" if key_path else ""
-        super().__init__(f"{file}:{line}:{col}: {message}{where}")
 
 
 def format_path(path: Path_) -> str:
@@ -64,11 +71,59 @@ class Located:
 
 class _Loader(yaml.SafeLoader):
     """SafeLoader with YAML 1.2 booleans: only true/false, so keys such as ``on`` (a
-    put_down parameter) and values such as ``no`` stay strings."""
+    put_down parameter) and values such as ``no`` stay strings; no timestamps (dates stay
+    strings); no explicit tags; bounded depth, aliases and integer digits."""
+
+    def __init__(self, text: str, file: str):
+        super().__init__(text)
+        self.file = file
+        self._depth = 0
+        self._aliases = 0
+
+    def _refuse(self, mark, message: str) -> SceneError:
+        return SceneError(self.file, mark.line + 1, mark.column + 1, message)
+
+    def compose_node(self, parent, index):
+        event = self.peek_event()
+        if isinstance(event, yaml.AliasEvent):
+            self._aliases += 1
+            if self._aliases > MAX_YAML_ALIASES:
+                raise self._refuse(
+                    event.start_mark, f"more than {MAX_YAML_ALIASES:,} aliases in one file"
+                )
+        else:
+            tag = getattr(event, "tag", None)
+            if tag is not None:
+                shown = tag.replace("tag:yaml.org,2002:", "!!")
+                raise self._refuse(
+                    event.start_mark,
+                    f"YAML tags are not allowed ({shown}): write the plain value "
+                    "(quote it to make it a string)",
+                )
+        self._depth += 1
+        if self._depth > MAX_YAML_DEPTH:
+            raise self._refuse(event.start_mark, f"nested more than {MAX_YAML_DEPTH} levels deep")
+        try:
+            return super().compose_node(parent, index)
+        finally:
+            self._depth -= 1
+
+    def construct_yaml_int(self, node):
+        digits = sum(c.isdigit() for c in node.value)
+        if digits > MAX_INT_DIGITS:
+            raise yaml.constructor.ConstructorError(
+                None, None, f"an integer of more than {MAX_INT_DIGITS} digits", node.start_mark
+            )
+        return super().construct_yaml_int(node)
 
 
+_Loader.add_constructor("tag:yaml.org,2002:int", _Loader.construct_yaml_int)
 _Loader.yaml_implicit_resolvers = {
-    k: [(tag, rx) for tag, rx in v if tag != "tag:yaml.org,2002:bool"]
+    k: [
+        (tag, rx)
+        for tag, rx in v
+        if tag not in ("tag:yaml.org,2002:bool", "tag:yaml.org,2002:timestamp")
+    ]
     for k, v in yaml.SafeLoader.yaml_implicit_resolvers.items()
 }
 _Loader.add_implicit_resolver(
@@ -76,12 +131,31 @@ _Loader.add_implicit_resolver(
 )
 
 
-def _walk(node: yaml.Node, path: Path_, loc: Located) -> None:
-    loc.values[path] = (node.start_mark.line + 1, node.start_mark.column + 1)
+def _walk(node: yaml.Node, path: Path_, loc: Located, budget: list[int]) -> None:
+    mark = (node.start_mark.line + 1, node.start_mark.column + 1)
+    budget[0] -= 1
+    if budget[0] < 0:
+        raise SceneError(
+            loc.file,
+            *mark,
+            f"the document expands to more than {MAX_YAML_NODES:,} values (aliases?)",
+            format_path(path),
+        )
+    if len(path) > MAX_YAML_DEPTH:  # only an alias to an enclosing collection gets here
+        raise SceneError(loc.file, *mark, "an alias refers to a collection that contains it")
+    loc.values[path] = mark
     if isinstance(node, yaml.MappingNode):
         seen: dict[Any, int] = {}
         for knode, vnode in node.value:
-            key = knode.value if isinstance(knode, yaml.ScalarNode) else str(knode.value)
+            if not isinstance(knode, yaml.ScalarNode):
+                raise SceneError(
+                    loc.file,
+                    knode.start_mark.line + 1,
+                    knode.start_mark.column + 1,
+                    "a key must be a plain word, not a list or a mapping",
+                    format_path(path),
+                )
+            key = knode.value
             if key in seen:
                 raise SceneError(
                     loc.file,
@@ -92,33 +166,32 @@ def _walk(node: yaml.Node, path: Path_, loc: Located) -> None:
                 )
             seen[key] = knode.start_mark.line + 1
             loc.keys[path + (key,)] = (knode.start_mark.line + 1, knode.start_mark.column + 1)
-            _walk(vnode, path + (key,), loc)
+            _walk(vnode, path + (key,), loc, budget)
     elif isinstance(node, yaml.SequenceNode):
         for i, item in enumerate(node.value):
-            _walk(item, path + (i,), loc)
+            _walk(item, path + (i,), loc, budget)
 
 
 def load_located(path: str | Path, text: str | None = None) -> Located:
-    """Load one YAML document safely (no object construction from tags) with its marks.
+    """Load one YAML document safely (plain types only, bounded work) with its marks.
+
+    ``text``, if given, is used instead of reading ``path`` (and checked the same way).
 
     Raises
     ------
     SceneError
-        Unreadable file, invalid YAML, duplicate keys; located where the problem is.
+        Unreadable file, invalid YAML, a tag, duplicate keys, past a limit; located where the
+        problem is.
     """
     file = str(path)
-    if text is None:
-        try:
-            text = Path(path).read_text(encoding="utf-8")
-        except OSError as e:
-            raise SceneError(file, 1, 1, f"cannot read the file: {e.strerror}") from e
-    loader = _Loader(text)
+    text = read_text(path, SceneError) if text is None else check_text(text, file, SceneError)
+    loader = _Loader(text, file)
     try:
         node = loader.get_single_node()
         if node is None:
             raise SceneError(file, 1, 1, "the file is empty: expected a mapping")
         loc = Located(file, None)
-        _walk(node, (), loc)
+        _walk(node, (), loc, [MAX_YAML_NODES])
         loc.data = loader.construct_document(node)
     except yaml.MarkedYAMLError as e:
         m = e.problem_mark or e.context_mark

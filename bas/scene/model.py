@@ -12,13 +12,12 @@ from pydantic import (
     BaseModel,
     ConfigDict,
     Field,
-    NonNegativeFloat,
-    NonNegativeInt,
-    PositiveFloat,
     PositiveInt,
     field_validator,
     model_validator,
 )
+
+from bas.limits import MAX_COORD, MAX_FPS, MAX_FRAMES, MAX_LINE, MAX_PIXELS, MAX_TIMELINE
 
 __all__ = [
     "Scene",
@@ -39,13 +38,20 @@ Name = Annotated[
     Field(
         pattern=r"^[A-Za-z_][A-Za-z0-9_.-]*$",
         min_length=1,
+        max_length=128,
         description="a name: letters, digits, _ . -, not starting with a digit",
     ),
 ]
 Unit = Annotated[float, Field(ge=0.0, le=1.0)]
 Colour = tuple[Unit, Unit, Unit]
-Point = tuple[float, float]
-Vec3 = tuple[float, float, float]
+#: A coordinate, an angle or another real number: finite and within ±MAX_COORD (bas.limits).
+Real = Annotated[float, Field(ge=-MAX_COORD, le=MAX_COORD)]
+#: A size or a distance: > 0 and at most MAX_COORD.
+Extent = Annotated[float, Field(gt=0.0, le=MAX_COORD)]
+Point = tuple[Real, Real]
+Vec3 = tuple[Real, Real, Real]
+#: A frame number or a count of frames (at most MAX_FRAMES).
+Frame = Annotated[int, Field(ge=0, le=MAX_FRAMES)]
 
 PROP_KINDS = ("table", "chair", "stool", "counter", "glass", "door", "box")
 DEFAULT_PROP_SIZE = {
@@ -69,13 +75,14 @@ DEFAULT_PROP_COLOUR = {
 
 
 class _Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True)
+    # NaN and infinities are refused everywhere a number is read
+    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
 
 
 class Floor(_Strict):
     """The floor: a rectangle centred at ``centre``."""
 
-    size: tuple[PositiveFloat, PositiveFloat] = Field((10.0, 10.0), description="x and z extent, m")
+    size: tuple[Extent, Extent] = Field((10.0, 10.0), description="x and z extent, m")
     centre: Point = (0.0, 0.0)
     colour: Colour = (0.82, 0.82, 0.78)
 
@@ -84,7 +91,7 @@ class AreaSpec(_Strict):
     """A named coloured rectangle on the floor (the decor controller's areas, seed 4.3.1)."""
 
     name: Name
-    rect: tuple[float, float, float, float] = Field(description="[x_min, z_min, x_max, z_max], m")
+    rect: tuple[Real, Real, Real, Real] = Field(description="[x_min, z_min, x_max, z_max], m")
     colour: Colour = (0.6, 0.6, 0.6)
 
     @field_validator("rect")
@@ -102,14 +109,16 @@ class PropSpec(_Strict):
 
     name: Name
     kind: Literal[PROP_KINDS]  # type: ignore[valid-type]
-    size: tuple[PositiveFloat, PositiveFloat, PositiveFloat] | None = Field(
+    size: tuple[Extent, Extent, Extent] | None = Field(
         None, description="extent along its own x, y (up), z, m; default per kind"
     )
     colour: Colour | None = None
     position: Point = Field((0.0, 0.0), description="[x, z] of the centre of its base, m")
-    height: NonNegativeFloat = Field(0.0, description="base height above the floor, m")
+    height: Annotated[float, Field(ge=0.0, le=MAX_COORD)] = Field(
+        0.0, description="base height above the floor, m"
+    )
     on: Name | None = Field(None, description="stand on top of this prop (sets height)")
-    facing: float = Field(0.0, description="rotation about +Y, degrees")
+    facing: Real = Field(0.0, description="rotation about +Y, degrees")
 
     @property
     def resolved_size(self) -> tuple[float, float, float]:
@@ -126,7 +135,7 @@ class ActorSpec(_Strict):
     name: Name
     figure: str = "human"
     position: Point = (0.0, 0.0)
-    facing: float = Field(0.0, description="degrees; 0 faces +x, 90 faces -z")
+    facing: Real = Field(0.0, description="degrees; 0 faces +x, 90 faces -z")
     colour: Colour = (0.85, 0.85, 0.85)
 
 
@@ -141,7 +150,7 @@ class CameraSpec(_Strict):
     fov: Annotated[float, Field(gt=0.0, lt=180.0)] = Field(
         50.0, description="vertical field of view, degrees (perspective)"
     )
-    scale: PositiveFloat = Field(5.0, description="half the visible height, m (parallel)")
+    scale: Extent = Field(5.0, description="half the visible height, m (parallel)")
 
 
 class Views(_Strict):
@@ -163,15 +172,15 @@ class Command(_Strict):
     records why).
     """
 
-    at: NonNegativeInt | None = Field(None, description="frame (or use after)")
+    at: Frame | None = Field(None, description="frame (or use after)")
     id: Name | None = Field(None, description="a name for this entry, for 'after'")
     after: Name | None = Field(None, description="run when the skill of entry ID has ended")
-    wait: NonNegativeInt = Field(0, description="frames to wait after 'after'")
+    wait: Frame = Field(0, description="frames to wait after 'after'")
     actor: Name | None = None
     skill: Name | None = None
-    args: list[str | float | int] = Field(default_factory=list)
-    params: dict[str, str | float | int | bool] = Field(default_factory=dict)
-    bend: dict[str, str | float | int] | None = Field(
+    args: list[str | Real | int] = Field(default_factory=list, max_length=64)
+    params: dict[str, str | Real | int | bool] = Field(default_factory=dict, max_length=64)
+    bend: dict[str, str | Real | int] | None = Field(
         None, description="{limb, axis, angle, frames}"
     )
     gesture: dict[str, bool] | None = Field(None, description="e.g. {r_arm_swing: false}")
@@ -179,7 +188,7 @@ class Command(_Strict):
     create_prop: PropSpec | None = None
     remove: Name | None = None
     camera: Name | None = None
-    command: str | None = None
+    command: Annotated[str, Field(max_length=MAX_LINE)] | None = None
 
     @model_validator(mode="after")
     def _one_action(self):
@@ -221,6 +230,14 @@ class Command(_Strict):
             raise ValueError(
                 f"bend needs exactly limb, axis, angle, frames; got {sorted(self.bend)}"
             )
+        if self.bend is not None:
+            angle, frames = self.bend["angle"], self.bend["frames"]
+            if isinstance(angle, bool) or not isinstance(angle, (int, float)):
+                raise ValueError(f"bend angle must be a number of degrees, got {angle!r}")
+            if isinstance(frames, bool) or not isinstance(frames, int) or frames < 0:
+                raise ValueError(f"bend frames must be a whole number >= 0, got {frames!r}")
+            if frames > MAX_FRAMES:
+                raise ValueError(f"bend frames must be at most {MAX_FRAMES:,}, got {frames:,}")
         return self
 
     @property
@@ -245,6 +262,14 @@ class RenderSpec(_Strict):
     """Defaults for bas-render (the command line overrides them)."""
 
     size: tuple[PositiveInt, PositiveInt] = (640, 480)
+
+    @field_validator("size")
+    @classmethod
+    def _pixels(cls, s):
+        if s[0] * s[1] > MAX_PIXELS:
+            raise ValueError(f"an image of at most {MAX_PIXELS:,} pixels, got {s[0]}x{s[1]}")
+        return s
+
     style: Literal["wireframe", "shaded"] = "wireframe"
     format: Literal["png", "mp4"] = "png"
     background: Colour = (0.12, 0.12, 0.14)
@@ -254,8 +279,8 @@ class Scene(_Strict):
     """A scene file: the floor and its areas, props, actors, cameras and a timeline."""
 
     name: Name | None = Field(None, description="default: the file name without .yaml")
-    fps: PositiveInt = 25
-    length: PositiveInt = Field(description="number of frames")
+    fps: Annotated[int, Field(gt=0, le=MAX_FPS)] = 25
+    length: Annotated[int, Field(gt=0, le=MAX_FRAMES)] = Field(description="number of frames")
     render: RenderSpec = RenderSpec()
     floor: Floor = Floor()
     areas: list[AreaSpec] = Field(default_factory=list)
@@ -267,6 +292,8 @@ class Scene(_Strict):
     )
     camera: Name | None = Field(None, description="the camera active at frame 0")
     skills: list[str] = Field(
-        default_factory=list, description="extra folders of .skill files, relative to the scene"
+        default_factory=list,
+        max_length=64,
+        description="extra folders of .skill files, relative to the scene",
     )
-    timeline: list[Command] = Field(default_factory=list)
+    timeline: list[Command] = Field(default_factory=list, max_length=MAX_TIMELINE)

@@ -24,7 +24,10 @@ import math
 import re
 from dataclasses import dataclass
 
+from bas.errors import LocatedError
 from bas.figure import AXES, Figure
+from bas.limits import MAX_COORD, MAX_FRAMES
+from bas.textfile import check_text
 
 __all__ = [
     "SkillSyntaxError",
@@ -40,12 +43,8 @@ KEYWORDS = ("INSTRUCTION", "MOVE", "BEND", "PIVOT", "FIX", "UNFIX", "END")
 _NAME = re.compile(r"[A-Za-z_][A-Za-z0-9_]*\Z")
 
 
-class SkillSyntaxError(ValueError):
+class SkillSyntaxError(LocatedError):
     """An error in a skill file, located as ``file:line:col: message`` (1-based)."""
-
-    def __init__(self, file: str, line: int, col: int, message: str):
-        self.file, self.line, self.col, self.message = file, line, col, message
-        super().__init__(f"{file}:{line}:{col}: {message}")
 
 
 @dataclass(frozen=True)
@@ -112,6 +111,7 @@ def parse_skills(text: str, file: str = "<string>") -> list[SkillDefinition]:
     SkillSyntaxError
         At the first error, with its file, line and column.
     """
+    text = check_text(text, file, SkillSyntaxError)
     skills: list[SkillDefinition] = []
     current: dict | None = None  # {"name", "line", "keyframes": [(start, line, [ops])]}
     names_seen: dict[str, int] = {}
@@ -126,11 +126,15 @@ def parse_skills(text: str, file: str = "<string>") -> list[SkillDefinition]:
             raise err(ln, col, f"expected {what} (a number), got {tok!r}") from None
         if not math.isfinite(v):
             raise err(ln, col, f"expected {what} (a finite number), got {tok!r}")
+        if abs(v) > MAX_COORD:
+            raise err(ln, col, f"{what} must be within ±{MAX_COORD:g}, got {tok!r}")
         return v
 
     def frames(tok: str, col: int, ln: int, what: str) -> int:
-        if not re.fullmatch(r"\d+", tok):
+        if not re.fullmatch(r"[0-9]+", tok):
             raise err(ln, col, f"expected {what} (a whole number of frames >= 0), got {tok!r}")
+        if len(tok.lstrip("0")) > len(str(MAX_FRAMES)) or int(tok) > MAX_FRAMES:
+            raise err(ln, col, f"{what} must be at most {MAX_FRAMES:,} frames, got {tok}")
         return int(tok)
 
     def arity(toks, n: int, ln: int, usage: str) -> None:

@@ -17,6 +17,7 @@ from bas.skills.language import (
     parse_skills,
 )
 from bas.skills.registry import PROCEDURES
+from bas.textfile import read_text
 
 __all__ = ["SkillLibrary", "SKILL_DIR", "convert_args"]
 
@@ -64,6 +65,13 @@ class SkillLibrary:
         skills = parse_skills(text, file)
         for s in skills:
             check_against_figure(s, self.figure)
+            if s.name in self.procedures:
+                raise SkillSyntaxError(
+                    file,
+                    s.line,
+                    1,
+                    f"skill {s.name!r} has the name of a procedural skill; choose another name",
+                )
             if s.name in self.table:
                 old = self.table[s.name]
                 raise SkillSyntaxError(
@@ -74,13 +82,24 @@ class SkillLibrary:
         return [s.name for s in skills]
 
     def load_file(self, path: str | Path) -> list[str]:
-        path = Path(path)
-        return self.load_text(path.read_text(encoding="utf-8"), str(path))
+        """Add the skills of one file, read by :func:`bas.textfile.read_text` (a regular
+        UTF-8 file within the size limit; a BOM is dropped)."""
+        return self.load_text(read_text(path, SkillSyntaxError), str(path))
 
     def load_dir(self, directory: str | Path) -> list[str]:
-        """Load every ``*.skill`` file of a folder, in name order."""
+        """Load every ``*.skill`` file of a folder, in name order.
+
+        Raises
+        ------
+        SkillSyntaxError
+            If ``directory`` is not a folder (at 1:1 of its name), or in a file.
+        """
+        directory = Path(directory)
+        if not directory.is_dir():
+            why = "it does not exist" if not directory.exists() else "it is not a folder"
+            raise SkillSyntaxError(str(directory), 1, 1, f"cannot read the skill folder: {why}")
         names: list[str] = []
-        for p in sorted(Path(directory).glob("*.skill")):
+        for p in sorted(directory.glob("*.skill")):
             names += self.load_file(p)
         return names
 
