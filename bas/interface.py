@@ -37,6 +37,15 @@ from dataclasses import dataclass, field
 
 from bas.cast import CastError
 from bas.figure import FigureError
+from bas.limits import (
+    MAX_ADVANCE,
+    MAX_FPS,
+    MAX_FRAMES,
+    MAX_INT_DIGITS,
+    MAX_LINE,
+    check_count,
+    check_number,
+)
 from bas.motion import Completion, SkillError
 from bas.skills.library import convert_args
 from bas.state import FrameState
@@ -71,16 +80,38 @@ def format_callback(c: Completion) -> str:
     return f"{head} ok" if c.ok else f"{head} failed {c.reason}"
 
 
-def _floats(text: str, n: int, what: str) -> tuple[float, ...]:
+def _real(text: str, what: str) -> float:
+    """A finite number within ±MAX_COORD written as ``text``; else CommandError."""
     try:
-        v = tuple(float(x) for x in text.split(","))
+        v = float(text)
     except ValueError:
-        raise CommandError(
-            f"{what} must be {n} numbers separated by commas, got {text!r}"
-        ) from None
-    if len(v) != n:
+        raise CommandError(f"{what} must be a number, got {text!r}") from None
+    try:
+        return check_number(v, what)
+    except ValueError as e:
+        raise CommandError(str(e)) from None
+
+
+def _int(text: str, what: str, limit: int, low: int = 0) -> int:
+    """A whole number ``low`` .. ``limit`` written as ``text`` (at most MAX_INT_DIGITS digits)."""
+    t = text.strip()
+    if len(t.lstrip("+-").lstrip("0")) > MAX_INT_DIGITS:
+        raise CommandError(f"{what} must be at most {limit:,}, got a number of {len(t)} digits")
+    try:
+        n = int(t)
+    except ValueError:
+        raise CommandError(f"{what} must be a whole number, got {text!r}") from None
+    try:
+        return check_count(n, what, limit, low)
+    except ValueError as e:
+        raise CommandError(str(e)) from None
+
+
+def _floats(text: str, n: int, what: str) -> tuple[float, ...]:
+    parts = text.split(",")
+    if len(parts) != n:
         raise CommandError(f"{what} must be {n} numbers separated by commas, got {text!r}")
-    return v
+    return tuple(_real(x, what) for x in parts)
 
 
 class Interface:
@@ -100,7 +131,14 @@ class Interface:
 
     # -- entry point ----------------------------------------------------------------------
     def execute(self, command: str) -> Reply:
-        """Run one command; never raises for a bad command (the reply carries the error)."""
+        """Run one command; never raises for a bad command (the reply carries the error).
+
+        A command is at most :data:`bas.limits.MAX_LINE` characters; its numbers must be
+        finite and within the limits of :mod:`bas.limits`."""
+        if len(command) > MAX_LINE:
+            return Reply(
+                False, error=f"the command is {len(command):,} characters; at most {MAX_LINE:,}"
+            )
         try:
             words = shlex.split(command, comments=True)
         except ValueError as e:
@@ -153,7 +191,7 @@ class Interface:
     def _cmd_init(self, pos, named):
         self._only(named, {"fps"}, "init [fps=25]")
         self._need(pos, 0, "init [fps=25]")
-        self.world = self._make_world(int(named.get("fps", 25)))
+        self.world = self._make_world(_int(named.get("fps", "25"), "fps", MAX_FPS, 1))
         self.world.listeners.append(self._completions)
         return Reply(True, [str(self.world.fps)])
 
@@ -170,7 +208,7 @@ class Interface:
         usage = "area NAME X0 Z0 X1 Z1 [colour=R,G,B]"
         self._need(pos, 5, usage)
         self._only(named, {"colour"}, usage)
-        rect = tuple(float(v) for v in pos[1:5])
+        rect = tuple(_real(v, "the area's corner") for v in pos[1:5])
         colour = _floats(named["colour"], 3, "colour") if "colour" in named else (0.5, 0.5, 0.5)
         self.world.decor.add_area(pos[0], rect, colour)
         return Reply(True)
@@ -186,8 +224,8 @@ class Interface:
             w.create_actor(
                 pos[1],
                 named.get("figure"),
-                (float(named.get("x", 0)), float(named.get("z", 0))),
-                float(named.get("facing", 0)),
+                (_real(named.get("x", "0"), "x"), _real(named.get("z", "0"), "z")),
+                _real(named.get("facing", "0"), "facing"),
                 _floats(named["colour"], 3, "colour") if "colour" in named else (0.8, 0.8, 0.8),
             )
         else:
@@ -205,9 +243,9 @@ class Interface:
                 pos[2],
                 size,
                 _floats(named["colour"], 3, "colour") if "colour" in named else (0.6, 0.45, 0.3),
-                (float(named.get("x", 0)), float(named.get("z", 0))),
-                float(named.get("height", 0)),
-                float(named.get("facing", 0)),
+                (_real(named.get("x", "0"), "x"), _real(named.get("z", "0"), "z")),
+                _real(named.get("height", "0"), "height"),
+                _real(named.get("facing", "0"), "facing"),
             )
         return Reply(True)
 
@@ -236,7 +274,11 @@ class Interface:
         else:
             args, kwargs = [], {}
         inv = w.run_skill(
-            actor, name, *args, process=None if process is None else int(process), **kwargs
+            actor,
+            name,
+            *args,
+            process=None if process is None else _int(process, "process", 10**9),
+            **kwargs,
         )
         values = ["process", str(inv.process)]
         if inv.end is not None:
@@ -253,15 +295,17 @@ class Interface:
             "bend_dof",
             limb,
             axis,
-            float(deg),
-            int(frames),
-            process=None if "process" not in named else int(named["process"]),
+            _real(deg, "degrees"),
+            _int(frames, "frames", MAX_FRAMES),
+            process=None if "process" not in named else _int(named["process"], "process", 10**9),
         )
         return Reply(True, ["process", str(inv.process), "end", str(inv.end)])
 
     def _cmd_cancel(self, pos, named):
         self._need(pos, 1, "cancel ACTOR [process=N]")
-        self.world.cancel(pos[0], None if "process" not in named else int(named["process"]))
+        self.world.cancel(
+            pos[0], None if "process" not in named else _int(named["process"], "process", 10**9)
+        )
         return Reply(True, callbacks=self._take_callbacks())
 
     def _cmd_gesture(self, pos, named):
@@ -288,9 +332,7 @@ class Interface:
     def _cmd_advance(self, pos, named):
         if len(pos) > 1:
             raise CommandError("usage: advance [N]")
-        n = int(pos[0]) if pos else 1
-        if n < 0:
-            raise CommandError(f"advance: N must be >= 0, got {n}")
+        n = _int(pos[0], "advance N", MAX_ADVANCE) if pos else 1
         states = [self.world.step() for _ in range(n)]
         return Reply(
             True, [str(self.world.time - 1)], callbacks=self._take_callbacks(), states=states
@@ -306,16 +348,17 @@ class Interface:
     def _cmd_near(self, pos, named):
         self._need(pos, 3, "near ACTOR TARGET DISTANCE")
         return Reply(
-            True, ["yes" if self.world.cast.within(pos[0], pos[1], float(pos[2])) else "no"]
+            True,
+            ["yes" if self.world.cast.within(pos[0], pos[1], _real(pos[2], "distance")) else "no"],
         )
 
     def _cmd_who(self, pos, named):
         self._need(pos, 4, "who X0 Z0 X1 Z1 [margin=0]")
-        x0, z0, x1, z1 = (float(v) for v in pos)
+        x0, z0, x1, z1 = (_real(v, "a corner") for v in pos)
         return Reply(
             True,
             self.world.cast.actors_near_segment(
-                (x0, z0), (x1, z1), float(named.get("margin", 0.0))
+                (x0, z0), (x1, z1), _real(named.get("margin", "0"), "margin")
             ),
         )
 

@@ -34,6 +34,7 @@ from bas.batch._keypath import (
 from bas.scene import LoadedScene, Located, SceneError, load_located, scene_from_located
 from bas.scene._yaml import format_path
 from bas.scene.model import Colour, Name
+from bas.textfile import read_text
 
 __all__ = [
     "Batch",
@@ -192,10 +193,12 @@ def load_variants(path: str | Path, out: str | Path | None = None) -> Batch:
         raise _validation_error(loc, e) from None
     base = path.parent / spec.base
     try:
-        base_text = base.read_text(encoding="utf-8")
-    except OSError as e:
+        base_text = read_text(base, SceneError)
+    except SceneError as e:
+        if (e.line, e.col) != (1, 1):
+            raise  # located in the base scene
         raise loc.error(
-            ("base",), f"cannot read the base scene {str(base)!r}: {e.strerror}"
+            ("base",), f"cannot read the base scene {str(base)!r}: {e.message}"
         ) from None
     base_loc = load_located(base, base_text)
     scene_from_located(base_loc, base)  # an invalid base scene fails the whole batch

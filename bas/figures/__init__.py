@@ -9,8 +9,6 @@ from __future__ import annotations
 from functools import cache
 from pathlib import Path
 
-import yaml
-
 from bas.figure import Figure, FigureError
 
 __all__ = ["FIGURE_DIR", "load_figure", "builtin_figure", "builtin_names"]
@@ -27,10 +25,12 @@ def load_figure(path: str | Path) -> Figure:
         With the file name, on invalid YAML or an invalid definition.
     """
     path = Path(path)
-    try:
-        data = yaml.safe_load(path.read_text(encoding="utf-8"))
-    except yaml.YAMLError as e:
-        raise FigureError(f"{path}: invalid YAML: {e}") from e
+    from bas.scene._yaml import SceneError, load_located
+
+    try:  # the one reader and loader of users' files (no tags, bounded)
+        data = load_located(path).data
+    except SceneError as e:
+        raise FigureError(str(e)) from None
     try:
         return Figure.from_mapping(data)
     except FigureError as e:

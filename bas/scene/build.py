@@ -199,6 +199,11 @@ def _check(scene: LoadedScene) -> None:
     if spec.camera is not None and spec.camera not in scene.cameras:
         raise err(("camera",), f"unknown camera {spec.camera!r}{_near(spec.camera, scene.cameras)}")
     human = builtin_figure("human")
+    for i, d in enumerate(spec.skills):
+        folder = scene.path.parent / d
+        if not folder.is_dir():
+            why = "does not exist" if not folder.exists() else "is not a folder"
+            raise err(("skills", i), f"the skill folder {str(folder)!r} {why}")
     try:
         scene.library = SkillLibrary.default(human, [scene.path.parent / d for d in spec.skills])
     except Exception as e:  # a skill file error is located in that file, report it as such

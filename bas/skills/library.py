@@ -9,6 +9,7 @@ from pathlib import Path
 from typing import Any
 
 from bas.figure import Figure
+from bas.limits import MAX_FRAMES, MAX_INT_DIGITS, MAX_REPEAT, check_number
 from bas.motion import SkillContext, SkillError
 from bas.skills.language import (
     SkillDefinition,
@@ -193,15 +194,27 @@ def convert_args(fn: Callable, words: list[str], named: dict[str, str]) -> tuple
 
     def conv(p: inspect.Parameter, word: str):
         ann = p.annotation
+        who = f"parameter {p.name!r} of {getattr(fn, 'skill_name', fn.__name__)}"
         try:
             if ann in (bool, "bool"):
                 return _to_bool(word)
-            return _CONVERT.get(ann, lambda w: w)(word)
+            if ann in (int, "int") and len(word.strip().lstrip("+-")) > MAX_INT_DIGITS:
+                raise ValueError
+            value = _CONVERT.get(ann, lambda w: w)(word)
         except ValueError:
             raise SkillError(
-                f"parameter {p.name!r} of {getattr(fn, 'skill_name', fn.__name__)}"
-                f" expects {getattr(ann, '__name__', ann)}, got {word!r}"
+                f"{who} expects {getattr(ann, '__name__', ann)}, got {word!r}"
             ) from None
+        try:  # bounded work: counts and numbers within bas.limits
+            if ann in (int, "int"):
+                limit = MAX_REPEAT if p.name == "times" else MAX_FRAMES
+                if abs(value) > limit:
+                    raise ValueError(f"{who} must be within ±{limit:,}, got {value:,}")
+            elif ann in (float, "float"):
+                check_number(value, who)
+        except ValueError as e:
+            raise SkillError(str(e)) from None
+        return value
 
     args = [conv(params[i], w) if i < len(params) else w for i, w in enumerate(words)]
     kwargs = {}
