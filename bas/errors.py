@@ -17,7 +17,7 @@ from __future__ import annotations
 import difflib
 from collections.abc import Iterable
 
-__all__ = ["BasError", "LocatedError", "did_you_mean"]
+__all__ = ["BasError", "LocatedError", "MachineError", "did_you_mean", "os_error_message"]
 
 
 class BasError(Exception):
@@ -48,6 +48,21 @@ class LocatedError(BasError, ValueError):
 
     def __reduce__(self):  # picklable across processes (bas-batch workers)
         return (type(self), (self.file, self.line, self.col, self.message, self.key_path))
+
+
+class MachineError(BasError):
+    """The machine cannot do what was asked, though the input is valid: an output that cannot
+    be written (a read-only folder, a full disk), a missing system library (OpenGL, EGL,
+    OSMesa), a platform that cannot be used. The programs print the message on one line and
+    exit with status 3."""
+
+
+def os_error_message(exc: OSError, verb: str = "write") -> str:
+    """``cannot write out/bar: Read-only file system``: an OSError on one line, naming the
+    file as the program gave it."""
+    name = exc.filename if exc.filename is not None else ""
+    why = exc.strerror or str(exc)
+    return f"cannot {verb} {name}: {why}" if name else f"cannot {verb}: {why}"
 
 
 def did_you_mean(name: str, names: Iterable[str], n: int = 3, cutoff: float = 0.5) -> str:

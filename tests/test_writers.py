@@ -11,6 +11,7 @@ import numpy as np
 import pytest
 from PIL import Image
 
+from bas.errors import MachineError
 from bas.render import Mp4Writer, PngSequenceWriter
 
 
@@ -72,9 +73,9 @@ def test_mp4_ffmpeg_error_is_raised_with_its_message_and_leaves_nothing(tmp_path
     for frame in _frames(3):
         writer.write(frame)
     with pytest.raises(
-        RuntimeError,
-        match=r"ffmpeg exited with status 3 writing .*clip.mp4\n  ffmpeg: first line"
-        r"\n  ffmpeg: Error opening output: no space left$",
+        MachineError,
+        match=r"^cannot write .*clip.mp4: ffmpeg: Error opening output: no space left "
+        r"\(ffmpeg exited with status 3\)$",
     ):
         writer.close()
     assert sorted(p.name for p in out.iterdir()) == ["clip.mp4"]
@@ -95,7 +96,7 @@ def test_mp4_ffmpeg_killed_mid_stream_fails_the_next_write(tmp_path):
     writer.write(_frames(1, (320, 240))[0])
     writer._proc.kill()
     writer._proc.wait()
-    with pytest.raises(RuntimeError, match="ffmpeg stopped reading frames"):
+    with pytest.raises(MachineError, match="ffmpeg stopped reading frames"):
         for frame in _frames(20, (320, 240)):  # more than the pipe holds
             writer.write(frame)
     writer.close()  # already aborted: nothing left to do
@@ -187,8 +188,9 @@ def test_png_written_in_background_is_the_same_and_reports_a_failure(tmp_path):
     writer = PngSequenceWriter(tmp_path / "broken", background=True)
     shutil.rmtree(writer._tmp)  # its hidden folder is gone: the thread's save fails
     writer.write(frames[0])
-    with pytest.raises(RuntimeError, match="writing a frame failed"):
+    with pytest.raises(OSError, match="No such file") as e:
         writer.close()
+    assert e.value.filename == str(tmp_path / "broken")
     assert sorted(p.name for p in tmp_path.iterdir()) == ["bg", "sync"]
 
 

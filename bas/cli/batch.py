@@ -9,6 +9,8 @@ import sys
 import time
 from pathlib import Path
 
+from bas.cli import run_main
+
 EXAMPLES = """\
 examples:
   bas-batch scenes/variants.yaml                  every variant, one worker per core
@@ -20,7 +22,8 @@ examples:
 Variants whose outputs are complete (OUT/<variant>/.complete.json matches) are skipped: run the
 same command again after an interruption. --force renders them again.
 Exit status: 0 all done or skipped, 1 a variant failed (see the table), 2 invalid variants file
-(the message says file:line:col).
+(the message says file:line:col), 3 the machine failed (an output folder that cannot be written,
+missing OpenGL libraries: one line), 130 interrupted (complete variants are kept: run again).
 Format, naming, resume, Dask: docs/batch.md.
 """
 
@@ -109,6 +112,11 @@ def _tty_progress(total: int, stream=sys.stderr):
 
 
 def main(argv: list[str] | None = None) -> int:
+    """Run bas-batch; the exit status as its --help says."""
+    return run_main("bas-batch", lambda: _main(argv), argv)
+
+
+def _main(argv: list[str] | None) -> int:
     args = parser().parse_args(argv)
     from bas.batch import format_table, load_variants, run_batch
     from bas.scene import SceneError
@@ -136,7 +144,7 @@ def main(argv: list[str] | None = None) -> int:
     except (OSError, TimeoutError) as e:
         where = f"the Dask scheduler at {args.scheduler}" if args.scheduler else batch.out
         print(f"bas-batch: cannot use {where}: {e}", file=sys.stderr)
-        return 1
+        return 3
     except KeyboardInterrupt:
         print(
             "\nbas-batch: interrupted; run the same command again to resume (complete "

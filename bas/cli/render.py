@@ -7,6 +7,9 @@ import json
 import sys
 from pathlib import Path
 
+from bas.cli import completed, run_main
+from bas.limits import MAX_PIXELS
+
 EXAMPLES = """\
 examples:
   bas-render scenes/bar.yaml                      PNG frames in out/bar/
@@ -16,8 +19,11 @@ examples:
   bas-render --check scenes/bar.yaml              validate only, write nothing
   bas-render --schema > scene.schema.json         JSON Schema for editors
 
-Exit status: 0 done, 2 invalid input (the message says file:line:col), 130 interrupted (Ctrl-C:
-nothing written), 1 anything else.
+Exit status: 0 done; 1 a program error (with its traceback); 2 invalid input (the message says
+file:line:col; nothing written); 3 the machine failed (an output folder that cannot be written or
+a full disk, missing OpenGL libraries, a bad $PYOPENGL_PLATFORM: one line, nothing left behind);
+130 interrupted (Ctrl-C: nothing that looks complete; once "rendered" is printed, 0).
+Limits (frames, fps, sizes, file size): docs/scene-format.md, "Limits".
 Scene format: docs/scene-format.md. Skills: docs/skill-language.md.
 """
 
@@ -31,6 +37,8 @@ def _size(text: str) -> tuple[int, int]:
         raise argparse.ArgumentTypeError(
             f"expected WIDTHxHEIGHT such as 640x480, got {text!r}"
         ) from None
+    if w * h > MAX_PIXELS:
+        raise argparse.ArgumentTypeError(f"at most {MAX_PIXELS:,} pixels, got {text!r}")
     return w, h
 
 
@@ -83,6 +91,11 @@ def parser() -> argparse.ArgumentParser:
 
 
 def main(argv: list[str] | None = None) -> int:
+    """Run bas-render; the exit status as its --help says."""
+    return run_main("bas-render", lambda: _main(argv), argv)
+
+
+def _main(argv: list[str] | None) -> int:
     args = parser().parse_args(argv)
     from bas.scene import SceneError, json_schema, load_scene
 
@@ -101,6 +114,15 @@ def main(argv: list[str] | None = None) -> int:
                 1,
                 f"--camera {args.camera!r}: no such camera; "
                 f"the scene has: {', '.join(scene.cameras) or 'none'}",
+            )
+        first, stop, _ = args.frames.indices(scene.spec.length)
+        if args.frames.step not in (None, 1) or first >= stop:
+            raise SceneError(
+                str(args.scene),
+                1,
+                1,
+                f"--frames {args.frames.start}:{args.frames.stop} selects no frames of "
+                f"0..{scene.spec.length - 1}",
             )
     except SceneError as e:
         print(f"bas-render: {e}", file=sys.stderr)
@@ -129,14 +151,10 @@ def main(argv: list[str] | None = None) -> int:
         platform=args.platform,
         draw=not args.no_render,
     )
-    try:
-        result = render_scene(scene, opts, progress=tty_progress())
-    except SceneError as e:
-        print(f"bas-render: {e}", file=sys.stderr)
-        return 2
-    except KeyboardInterrupt:  # the writers removed their partial output on the way out
-        print("\nbas-render: interrupted; nothing written", file=sys.stderr)
-        return 130
+    # invalid input says file:line:col (exit 2), the machine's failures one line (exit 3),
+    # Ctrl-C 130: bas.cli.run_main; the writers removed their partial output on the way out
+    result = render_scene(scene, opts, progress=tty_progress())
+    completed()  # the output is in place: from here Ctrl-C changes nothing
     for note in result.notes:
         print(f"bas-render: note: {note}", file=sys.stderr)
     where = output_path(scene, opts) if opts.draw else ", ".join(map(str, result.outputs))

@@ -35,6 +35,8 @@ import threading
 
 import numpy as np
 
+from bas.errors import MachineError
+
 __all__ = [
     "PLATFORMS",
     "RenderBackendError",
@@ -76,9 +78,13 @@ def interrupts_held():
             previous(signal.SIGINT, held[-1])
 
 
-class RenderBackendError(RuntimeError):
+class RenderBackendError(MachineError, RuntimeError):
     """The OpenGL platform cannot be used as asked (wrong platform already loaded, missing
     system library, no EGL device)."""
+
+
+class _PlatformNameError(RenderBackendError, ValueError):
+    """A platform name that is not one of PLATFORMS (a ValueError, as documented)."""
 
 
 def resolve_platform(platform: str | None) -> str:
@@ -97,7 +103,7 @@ def resolve_platform(platform: str | None) -> str:
         platform, source = os.environ.get("PYOPENGL_PLATFORM", "egl"), "$PYOPENGL_PLATFORM"
     platform = str(platform).lower()
     if platform not in PLATFORMS:
-        raise ValueError(
+        raise _PlatformNameError(
             f"{source} must be one of {PLATFORMS} for headless rendering, got {platform!r}"
         )
     return platform
@@ -356,7 +362,14 @@ def shared_context(platform: str | None, width: int, height: int) -> _SharedCont
     platform = select_platform(platform)
     with _lock, interrupts_held():
         if _context is None:
-            _context = _SharedContext(platform, width, height)
+            try:
+                _context = _SharedContext(platform, width, height)
+            except RenderBackendError:
+                raise
+            except Exception as exc:  # no GL library, a broken driver: the machine's failure
+                raise RenderBackendError(
+                    f"cannot load OpenGL for platform={platform!r}: {type(exc).__name__}: {exc}"
+                ) from exc
             if threading.current_thread() is not threading.main_thread():
                 _context._release_current()  # so that any thread may render next
         return _context

@@ -28,6 +28,8 @@ from pathlib import Path
 
 import numpy as np
 
+from bas.errors import MachineError
+from bas.export._atomic import folder_mode, make_parents, remove_created
 from bas.system import usable_cores
 
 __all__ = ["PngSequenceWriter", "Mp4Writer", "encoder_threads"]
@@ -96,7 +98,10 @@ class _Feeder:
         self._queue.put(item)
 
     def raise_error(self, what: str) -> None:
-        """Raise ``RuntimeError("<what>: <the thread's error>")`` if the thread failed."""
+        """Raise the thread's error if it failed: an OSError as it is (the machine's failure,
+        for the program to report on one line), else ``RuntimeError("<what>: <error>")``."""
+        if isinstance(self.error, OSError):
+            raise self.error
         if self.error is not None:
             raise RuntimeError(f"{what}: {self.error}") from self.error
 
@@ -133,6 +138,10 @@ class PngSequenceWriter:
     ------
     ValueError
         If ``out_dir`` exists and is not a folder.
+    OSError
+        If the folder cannot be written (at once, or at a later ``write`` or ``close``), with
+        ``filename`` the output folder: the temporary folder and the folders created for it
+        are removed. The folder gets the user's umask (0755 under umask 022).
     """
 
     QUEUE_FRAMES = 8  # frames waiting for the background thread, at most
@@ -141,10 +150,17 @@ class PngSequenceWriter:
         self.path = Path(out_dir)
         if self.path.exists() and not self.path.is_dir():
             raise ValueError(f"PngSequenceWriter: {self.path} exists and is not a folder")
-        self.path.parent.mkdir(parents=True, exist_ok=True)
-        self._tmp = Path(
-            tempfile.mkdtemp(prefix=f".{self.path.name}.", suffix=".partial", dir=self.path.parent)
-        )
+        self._made = make_parents(self.path)
+        try:
+            self._tmp = Path(
+                tempfile.mkdtemp(
+                    prefix=f".{self.path.name}.", suffix=".partial", dir=self.path.parent
+                )
+            )
+            os.chmod(self._tmp, folder_mode())  # mkdtemp makes it 0700
+        except OSError as exc:
+            remove_created(self._made)
+            raise OSError(exc.errno, exc.strerror, str(self.path)) from exc
         self._compress_level = int(compress_level)
         self._count = 0
         self._size: tuple[int, int] | None = None
@@ -161,7 +177,10 @@ class PngSequenceWriter:
         from PIL import Image
 
         name, a = item
-        Image.fromarray(a).save(self._tmp / name, compress_level=self._compress_level)
+        try:
+            Image.fromarray(a).save(self._tmp / name, compress_level=self._compress_level)
+        except OSError as exc:  # a full disk, a folder gone: named as the output folder
+            raise OSError(exc.errno, exc.strerror or str(exc), str(self.path)) from exc
 
     def write(self, frame) -> Path:
         """Add one frame; returns the name it will have in ``out_dir`` once closed."""
@@ -189,20 +208,23 @@ class PngSequenceWriter:
         if self._done:
             return
         self._done = True
-        if self._feeder is not None:
-            self._feeder.finish()
-            try:
+        try:
+            if self._feeder is not None:
+                self._feeder.finish()
                 self._feeder.raise_error("PngSequenceWriter: writing a frame failed")
-            except RuntimeError:
-                shutil.rmtree(self._tmp, ignore_errors=True)
-                raise
-        old = None
-        if self.path.exists():
-            old = Path(
-                tempfile.mkdtemp(prefix=f".{self.path.name}.", suffix=".old", dir=self.path.parent)
-            )
-            os.replace(self.path, old / self.path.name)
-        os.replace(self._tmp, self.path)
+            old = None
+            if self.path.exists():
+                old = Path(
+                    tempfile.mkdtemp(
+                        prefix=f".{self.path.name}.", suffix=".old", dir=self.path.parent
+                    )
+                )
+                os.replace(self.path, old / self.path.name)
+            os.replace(self._tmp, self.path)
+        except BaseException:
+            shutil.rmtree(self._tmp, ignore_errors=True)
+            remove_created(self._made)
+            raise
         if old is not None:
             shutil.rmtree(old, ignore_errors=True)
 
@@ -212,6 +234,7 @@ class PngSequenceWriter:
             self._feeder.finish(error=_Abort())  # drop what is still queued
         self._done = True
         shutil.rmtree(self._tmp, ignore_errors=True)
+        remove_created(self._made)
 
     def __enter__(self) -> PngSequenceWriter:
         return self
@@ -281,7 +304,7 @@ class Mp4Writer:
         if threads < 0:
             raise ValueError(f"Mp4Writer: threads must be 0 (x264's choice) or more, got {threads}")
         self.fps, self.size = fps, (width, height)
-        self.path.parent.mkdir(parents=True, exist_ok=True)
+        self._made = make_parents(self.path)
         self._partial = self.path.with_name(f".{self.path.name}.partial")
         rate = fps if isinstance(fps, Fraction) else Fraction(fps).limit_denominator()
         # ultrafast: a fraction of x264's default encoder time (larger files at the same crf),
@@ -320,14 +343,19 @@ class Mp4Writer:
         self._stderr = tempfile.TemporaryFile()  # a file, so a chatty ffmpeg never blocks
         # its own process group (POSIX): a Ctrl-C at the terminal reaches bas, which then
         # kills ffmpeg (abort), instead of ffmpeg ending the file on its own
-        self._proc = subprocess.Popen(
-            cmd,
-            stdin=subprocess.PIPE,
-            stdout=subprocess.DEVNULL,
-            stderr=self._stderr,
-            bufsize=0,
-            process_group=0 if os.name == "posix" else None,
-        )
+        try:
+            self._proc = subprocess.Popen(
+                cmd,
+                stdin=subprocess.PIPE,
+                stdout=subprocess.DEVNULL,
+                stderr=self._stderr,
+                bufsize=0,
+                process_group=0 if os.name == "posix" else None,
+            )
+        except OSError as exc:
+            self._stderr.close()
+            remove_created(self._made)
+            raise MachineError(f"cannot start ffmpeg ({cmd[0]}): {exc.strerror or exc}") from exc
         _enlarge_pipe(self._proc.stdin.fileno(), self.PIPE_BYTES)
         self._count = 0
         self._done = False
@@ -353,7 +381,7 @@ class Mp4Writer:
         except OSError as exc:  # BrokenPipeError: ffmpeg is gone
             message = self._failure("ffmpeg stopped reading frames")
             self.abort()
-            raise RuntimeError(message) from exc
+            raise MachineError(message) from exc
         self._count += 1
 
     def close(self) -> None:
@@ -373,8 +401,8 @@ class Mp4Writer:
             except OSError:  # ffmpeg already gone: its status says why
                 pass
             status = self._proc.wait()
-            if status != 0:
-                raise RuntimeError(self._failure(f"ffmpeg exited with status {status}"))
+            if status != 0:  # valid frames: the machine failed (a full disk, no folder)
+                raise MachineError(self._failure(f"ffmpeg exited with status {status}"))
             if self._count == 0 or not self._partial.is_file() or self._partial.stat().st_size == 0:
                 raise RuntimeError(
                     f"Mp4Writer: no video written to {self.path} "
@@ -384,6 +412,7 @@ class Mp4Writer:
         except BaseException:
             self._kill()
             self._partial.unlink(missing_ok=True)
+            remove_created(self._made)
             raise
         finally:
             self._stderr.close()
@@ -398,6 +427,7 @@ class Mp4Writer:
         finally:
             self._partial.unlink(missing_ok=True)
             self._stderr.close()
+            remove_created(self._made)
 
     def _kill(self) -> None:
         if self._proc.poll() is None:
@@ -409,12 +439,11 @@ class Mp4Writer:
             pass
 
     def _failure(self, what: str) -> str:
-        """``Mp4Writer: <what> writing <path>`` and ffmpeg's last lines of errors."""
+        """``cannot write <path>: ffmpeg: <its last error line> (<what>)``, one line."""
         self._stderr.seek(0)
-        lines = self._stderr.read().decode(errors="replace").strip().splitlines()[-5:]
-        return f"Mp4Writer: {what} writing {self.path}" + (
-            "".join(f"\n  ffmpeg: {line}" for line in lines) if lines else ""
-        )
+        lines = self._stderr.read().decode(errors="replace").strip().splitlines()[-1:]
+        why = f"ffmpeg: {lines[0].strip()}" if lines else "ffmpeg said nothing"
+        return f"cannot write {self.path}: {why} ({what})"
 
     def __enter__(self) -> Mp4Writer:
         return self
