@@ -17,10 +17,15 @@ ends, when the program was started from the command line (``main()`` with no ``a
 
 from __future__ import annotations
 
+import argparse
 import os
 import signal
 import sys
 from collections.abc import Callable
+
+import bas
+
+__all__ = ["add_version", "run_main", "completed", "EXIT_HELP"]
 
 EXIT_OK, EXIT_FAILED, EXIT_INPUT, EXIT_MACHINE, EXIT_INTERRUPTED = 0, 1, 2, 3, 130
 
@@ -80,3 +85,13 @@ def completed() -> None:
     kept), when the program runs from the command line."""
     if _own_signals:
         signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
+def add_version(parser: argparse.ArgumentParser) -> None:
+    """``--version``: the program's name and the installed bas version, then exit 0."""
+    parser.add_argument(
+        "--version",
+        action="version",
+        version=f"%(prog)s {bas.__version__}",
+        help="print the program's version and exit",
+    )

@@ -9,7 +9,7 @@ import sys
 import time
 from pathlib import Path
 
-from bas.cli import run_main
+from bas.cli import add_version, run_main
 
 EXAMPLES = """\
 examples:
@@ -49,6 +49,7 @@ def parser() -> argparse.ArgumentParser:
         epilog=EXAMPLES,
     )
     p.add_argument("variants", type=Path, help="the variants file (YAML)")
+    add_version(p)
     p.add_argument(
         "--list", action="store_true", help="print the variants and their overrides, render nothing"
     )

@@ -7,7 +7,7 @@ import json
 import sys
 from pathlib import Path
 
-from bas.cli import completed, run_main
+from bas.cli import add_version, completed, run_main
 from bas.limits import MAX_PIXELS
 
 EXAMPLES = """\
@@ -61,6 +61,7 @@ def parser() -> argparse.ArgumentParser:
         epilog=EXAMPLES,
     )
     p.add_argument("scene", nargs="?", type=Path, help="the scene file (YAML)")
+    add_version(p)
     p.add_argument(
         "-o", "--out", type=Path, help="output folder, or FILE.mp4 (default: out/<scene name>/)"
     )

@@ -19,7 +19,7 @@ import sys
 from collections.abc import Iterator
 from pathlib import Path
 
-from bas.cli import EXIT_HELP, run_main
+from bas.cli import EXIT_HELP, add_version, run_main
 from bas.limits import MAX_LINE, MAX_PIXELS
 
 
@@ -34,6 +34,7 @@ def parser() -> argparse.ArgumentParser:
         f"A line is at most {MAX_LINE:,} characters.\n" + EXIT_HELP,
     )
     p.add_argument("--render", type=Path, help="draw the frames into this folder (PNG)")
+    add_version(p)
     p.add_argument("--size", default="640x480", help="image size for --render, WxH")
     p.add_argument("--style", choices=["wireframe", "shaded"], default="wireframe")
     p.add_argument("--camera-eye", default="6,4,6", help="camera position for --render, x,y,z")
