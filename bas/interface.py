@@ -50,7 +50,7 @@ from bas.motion import Completion, SkillError
 from bas.skills.library import convert_args
 from bas.state import FrameState
 
-__all__ = ["Interface", "CommandError", "Reply", "format_callback"]
+__all__ = ["Interface", "CommandError", "Reply", "format_callback", "split_command", "verbs"]
 
 
 class CommandError(ValueError):
@@ -114,6 +114,37 @@ def _floats(text: str, n: int, what: str) -> tuple[float, ...]:
     return tuple(_real(x, what) for x in parts)
 
 
+def verbs() -> list[str]:
+    """The command words the interface knows, sorted."""
+    return sorted(n[5:] for n in dir(Interface) if n.startswith("_cmd_"))
+
+
+def split_command(command: str) -> tuple[str, list[str], dict[str, str]] | None:
+    """``(verb, positional words, named words)`` of a command, or None for a blank one.
+
+    Raises
+    ------
+    CommandError
+        Unbalanced quotes, an unknown verb (with the nearest known one).
+    """
+    try:
+        words = shlex.split(command, comments=True)
+    except ValueError as e:
+        raise CommandError(f"cannot split the command: {e}") from None
+    if not words:
+        return None
+    verb, rest = words[0].lower(), words[1:]
+    if not hasattr(Interface, f"_cmd_{verb}"):
+        import difflib
+
+        near = difflib.get_close_matches(verb, verbs(), n=1)
+        hint = f"; did you mean {near[0]}?" if near else ""
+        raise CommandError(f"unknown command {verb!r}{hint} (try: help)")
+    pos = [w for w in rest if "=" not in w or w.startswith("=")]
+    named = dict(w.split("=", 1) for w in rest if "=" in w and not w.startswith("="))
+    return verb, pos, named
+
+
 class Interface:
     """Decodes command strings into calls on a :class:`bas.simulate.World`.
 
@@ -140,24 +171,15 @@ class Interface:
                 False, error=f"the command is {len(command):,} characters; at most {MAX_LINE:,}"
             )
         try:
-            words = shlex.split(command, comments=True)
-        except ValueError as e:
-            return Reply(False, error=f"cannot split the command: {e}")
-        if not words:
+            parts = split_command(command)
+        except CommandError as e:
+            return Reply(False, error=str(e))
+        if parts is None:
             return Reply(True)
-        verb, rest = words[0].lower(), words[1:]
-        handler = getattr(self, f"_cmd_{verb}", None)
-        if handler is None:
-            import difflib
-
-            verbs = sorted(n[5:] for n in dir(self) if n.startswith("_cmd_"))
-            near = difflib.get_close_matches(verb, verbs, n=1)
-            hint = f"; did you mean {near[0]}?" if near else ""
-            return Reply(False, error=f"unknown command {verb!r}{hint} (try: help)")
+        verb, pos, named = parts
+        handler = getattr(self, f"_cmd_{verb}")
         if verb not in ("init", "help") and self.world is None:
             return Reply(False, error="no session: send 'init' first")
-        pos = [w for w in rest if "=" not in w or w.startswith("=")]
-        named = dict(w.split("=", 1) for w in rest if "=" in w and not w.startswith("="))
         try:
             reply = handler(pos, named)
         except (CommandError, SkillError, CastError, FigureError, ValueError) as e:

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import difflib
+import re
 import shlex
 from collections.abc import Iterator
 from dataclasses import dataclass, field
@@ -13,6 +14,7 @@ import pydantic
 from bas.camera import Camera
 from bas.figures import builtin_figure, builtin_names
 from bas.interface import Interface
+from bas.limits import MAX_FRAMES
 from bas.motion import SkillError
 from bas.scene._yaml import Located, SceneError, load_located
 from bas.scene.model import CameraSpec, Command, Scene, Views
@@ -238,13 +240,25 @@ def _check(scene: LoadedScene) -> None:
                     f"entry {c.after!r} runs no skill, so nothing ends for 'after' to wait on",
                 )
 
-    def root_frame(k: int, seen=()) -> int:
-        c = spec.timeline[k]
-        if c.at is not None:
-            return c.at
-        if k in seen:
-            raise err(("timeline", k, "after"), "the 'after' entries form a cycle")
-        return root_frame(ids[c.after], seen + (k,))
+    roots: dict[int, int] = {}
+
+    def root_frame(k: int) -> int:
+        """The frame of the fixed entry at the root of ``k``'s chain (iterative: a chain may
+        be as long as the timeline)."""
+        chain, seen = [], set()
+        while k not in roots:
+            c = spec.timeline[k]
+            if c.at is not None:
+                roots[k] = c.at
+                break
+            if k in seen:
+                raise err(("timeline", k, "after"), "the 'after' entries form a cycle")
+            seen.add(k)
+            chain.append(k)
+            k = ids[c.after]
+        for j in chain:
+            roots[j] = roots[k]
+        return roots[k]
 
     order = sorted(
         range(len(spec.timeline)), key=lambda k: (root_frame(k), spec.timeline[k].at is None, k)
@@ -292,6 +306,8 @@ def _check(scene: LoadedScene) -> None:
             things.add(item.name)
             if act == "create_actor":
                 actors.add(item.name)
+        elif act == "command":
+            _check_raw(scene, c.command, base + ("command",), things, actors, when)
         elif act == "remove":
             if c.remove not in things:
                 raise err(
@@ -303,17 +319,31 @@ def _check(scene: LoadedScene) -> None:
 
 
 def _check_skill(scene: LoadedScene, c: Command, base, things: set[str], when: str) -> None:
-    lib = scene.library
-    if c.skill not in lib:
-        raise scene.error(base + ("skill",), lib.unknown_message(c.skill))
-    fn = lib.lookup(c.skill)
     words = [_word(a) for a in c.args]
     named = {k: _word(v) for k, v in c.params.items()}
+    _check_skill_words(scene, c.skill, words, named, base, things, when)
+
+
+def _check_skill_words(
+    scene: LoadedScene, skill: str, words, named, base, things, when, raw: str = ""
+) -> None:
+    """Check a skill's name and parameters as the interface will convert them; ``raw``: the
+    raw timeline command they came from (errors then point at it)."""
+    lib = scene.library
+
+    def error(key: str, message: str) -> SceneError:
+        if raw:
+            return scene.error(base, f"{message} (command: {raw})")
+        return scene.error(base + (key,), message)
+
+    if skill not in lib:
+        raise error("skill", lib.unknown_message(skill))
+    fn = lib.lookup(skill)
     if not callable(fn):
         if words or named:
-            raise scene.error(
-                base + ("args" if words else "params",),
-                f"skill {c.skill!r} is interpreted and takes no parameters",
+            raise error(
+                "args" if words else "params",
+                f"skill {skill!r} is interpreted and takes no parameters",
             )
         return
     import inspect
@@ -322,20 +352,165 @@ def _check_skill(scene: LoadedScene, c: Command, base, things: set[str], when: s
         args, kwargs = convert_args(fn, words, named)
         bound = inspect.signature(fn).bind(None, *args, **kwargs)
     except SkillError as e:
-        raise scene.error(base + ("params",), str(e)) from None
+        raise error("params", str(e)) from None
     except TypeError as e:
-        raise scene.error(base + ("args",), f"skill {c.skill!r}: {e}") from None
+        raise error("args", f"skill {skill!r}: {e}") from None
     params = bound.signature.parameters
     for pname, value in list(bound.arguments.items())[1:]:
         if value == "" and params[pname].default == "":
             continue  # the parameter's own "none"
         if pname in NAME_PARAMS and isinstance(value, str) and not _is_point(value):
             if value not in things:
-                raise scene.error(
-                    base + ("args",),
-                    f"skill {c.skill!r}: {pname} {value!r} is "
+                raise error(
+                    "args",
+                    f"skill {skill!r}: {pname} {value!r} is "
                     f"no actor, prop or area at {when}{_near(value, things)}",
                 )
+
+
+#: Commands a timeline may not send: the scene's session starts, advances and ends itself.
+SESSION_VERBS = ("init", "advance", "finish")
+
+
+def _check_raw(scene: LoadedScene, text: str, base, things, actors, when: str) -> None:
+    """Check a raw ``command:`` timeline entry as the interface will run it: the verb, its
+    operands and numbers (finite, within bas.limits), the names it refers to at ``when``;
+    creations and removals update ``things`` and ``actors``."""
+    from bas.interface import CommandError, Interface, _int, _real, split_command
+
+    need, only = Interface._need, Interface._only
+    fig = builtin_figure("human")
+    for part in text.split("; "):  # as Session._run sends it
+
+        def error(message: str) -> SceneError:
+            return scene.error(base, f"{message} (command: {part})")  # noqa: B023
+
+        def actor(name: str) -> None:
+            if name not in actors:
+                raise error(f"no actor {name!r} exists at {when}{_near(name, actors)}")
+
+        try:
+            parts = split_command(part)
+            if parts is None:
+                continue
+            verb, pos, named = parts
+            if verb in SESSION_VERBS:
+                raise CommandError(
+                    f"{verb!r} cannot be a timeline command: the scene starts, advances and "
+                    "ends its session itself"
+                )
+            if "process" in named:
+                _int(named["process"], "process", 10**9)
+            if verb == "skill":
+                if len(pos) < 2:
+                    raise CommandError("usage: skill ACTOR SKILL [ARG ...] [NAME=VALUE ...]")
+                actor(pos[0])
+                rest = {k: v for k, v in named.items() if k != "process"}
+                _check_skill_words(scene, pos[1], pos[2:], rest, base, things, when, raw=part)
+            elif verb == "bend":
+                need(pos, 5, "bend ACTOR LIMB AXIS DEGREES FRAMES [process=N]")
+                only(named, {"process"}, "bend ACTOR LIMB AXIS DEGREES FRAMES [process=N]")
+                actor(pos[0])
+                limb, axis = pos[1], pos[2].upper()
+                if limb not in fig.index:
+                    raise CommandError(fig.unknown_limb_message(limb))
+                if axis not in ("X", "Y", "Z") or axis not in fig.dof_axes(limb):
+                    raise CommandError(
+                        f"limb {limb!r} has no {axis} DOF (it has: {fig.dof_axes(limb) or 'none'})"
+                    )
+                _real(pos[3], "degrees")
+                _int(pos[4], "frames", MAX_FRAMES)
+            elif verb in ("cancel", "where"):
+                need(pos, 1, f"{verb} ACTOR")
+                actor(pos[0])
+            elif verb == "gesture":
+                need(pos, 3, "gesture ACTOR NAME on|off")
+                actor(pos[0])
+                if pos[1] not in GESTURES:
+                    raise CommandError(f"unknown gesture {pos[1]!r}; known: {', '.join(GESTURES)}")
+                if pos[2] not in ("on", "off"):
+                    raise CommandError(f"gesture state must be on or off, got {pos[2]!r}")
+            elif verb == "camera":
+                need(pos, 1, "camera NAME")
+                if pos[0] not in scene.cameras:
+                    raise CommandError(f"unknown camera {pos[0]!r}{_near(pos[0], scene.cameras)}")
+            elif verb == "destroy":
+                need(pos, 1, "destroy NAME")
+                if pos[0] not in things or pos[0] in _areas(scene):
+                    raise CommandError(
+                        f"no actor or prop {pos[0]!r} exists at {when}{_near(pos[0], things)}"
+                    )
+                things.discard(pos[0])
+                actors.discard(pos[0])
+            elif verb == "near":
+                need(pos, 3, "near ACTOR TARGET DISTANCE")
+                actor(pos[0])
+                if pos[1] not in things:
+                    raise CommandError(f"nothing named {pos[1]!r} exists at {when}")
+                _real(pos[2], "distance")
+            elif verb == "who":
+                need(pos, 4, "who X0 Z0 X1 Z1 [margin=0]")
+                only(named, {"margin"}, "who X0 Z0 X1 Z1 [margin=0]")
+                for v in pos + [named.get("margin", "0")]:
+                    _real(v, "a corner")
+            elif verb in ("area", "create"):
+                _check_creation(verb, pos, named, things, actors, when)
+        except CommandError as e:
+            raise error(str(e)) from None
+
+
+GESTURES = ("l_arm_swing", "r_arm_swing")
+
+
+def _areas(scene: LoadedScene) -> set[str]:
+    return {a.name for a in scene.spec.areas}
+
+
+def _check_creation(verb: str, pos, named, things, actors, when: str) -> None:
+    """Check a raw ``area`` or ``create actor|prop`` command (names, numbers, operands)."""
+    from bas.interface import CommandError, Interface, _floats, _real
+    from bas.scene.model import PROP_KINDS
+
+    need, only = Interface._need, Interface._only
+    name_rule = re.compile(r"^[A-Za-z_][A-Za-z0-9_.-]*$")
+    if verb == "area":
+        usage = "area NAME X0 Z0 X1 Z1 [colour=R,G,B]"
+        need(pos, 5, usage)
+        only(named, {"colour"}, usage)
+        x0, z0, x1, z1 = (_real(v, "the area's corner") for v in pos[1:5])
+        if x1 <= x0 or z1 <= z0:
+            raise CommandError("rect must be X0 Z0 X1 Z1 with min < max")
+    elif not pos or pos[0] not in ("actor", "prop"):
+        raise CommandError("usage: create actor NAME ... | create prop NAME KIND ...")
+    elif pos[0] == "actor":
+        usage = "create actor NAME [figure=human] [x=0] [z=0] [facing=0] [colour=R,G,B]"
+        need(pos, 2, usage)
+        only(named, {"figure", "x", "z", "facing", "colour"}, usage)
+        if named.get("figure", "human") not in builtin_names():
+            raise CommandError(f"unknown figure {named['figure']!r}")
+        for k in ("x", "z", "facing"):
+            _real(named.get(k, "0"), k)
+    else:
+        usage = "create prop NAME KIND [size=W,H,D] [x=0] [z=0] [height=0] [facing=0]"
+        need(pos, 3, usage)
+        only(named, {"size", "x", "z", "height", "facing", "colour"}, usage)
+        if pos[2] not in PROP_KINDS:
+            raise CommandError(f"unknown prop kind {pos[2]!r}; known: {', '.join(PROP_KINDS)}")
+        if "size" in named and min(_floats(named["size"], 3, "size")) <= 0:
+            raise CommandError(f"size must be positive, got {named['size']}")
+        for k in ("x", "z", "height", "facing"):
+            _real(named.get(k, "0"), k)
+    if "colour" in named:
+        if not all(0 <= v <= 1 for v in _floats(named["colour"], 3, "colour")):
+            raise CommandError(f"colour must be 3 numbers in 0..1, got {named['colour']}")
+    name = pos[1] if verb == "create" else pos[0]
+    if not name_rule.match(name):
+        raise CommandError(f"invalid name {name!r}: letters, digits, _ . -")
+    if name in things:
+        raise CommandError(f"the name {name!r} is already taken at {when}")
+    things.add(name)
+    if verb == "create" and pos[0] == "actor":
+        actors.add(name)
 
 
 def _is_point(text: str) -> bool:
