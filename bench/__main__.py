@@ -12,6 +12,7 @@ MODULES = [
     "bench.osmesa_bench",
     "bench.reach_bench",
     "bench.batch_bench",
+    "bench.fuzz_bench",
 ]
 
 

@@ -36,18 +36,21 @@ def _near(name: str, names) -> str:
 
 def _pydantic_error(loc: Located, err: pydantic.ValidationError, prefix=()) -> SceneError:
     e = err.errors()[0]
-    path = prefix + tuple(p for p in e["loc"] if not (isinstance(p, str) and "[" in p))
-    # union and tagged branches add their own names to loc: keep only real keys/indices
+    path = prefix + tuple(e["loc"])
+    # union and tagged branches add their own names to loc ("str", "tuple[...]"): keep only
+    # the keys and indices found in the data (a key may itself hold "[")
     data, real = loc.data, []
-    for p in path:
+    for i, p in enumerate(path):
         if isinstance(data, dict) and p in data:
             data, real = data[p], real + [p]
-        elif isinstance(data, list) and isinstance(p, int) and p < len(data):
+        elif isinstance(data, list) and isinstance(p, int) and 0 <= p < len(data):
             data, real = data[p], real + [p]
-        elif e["type"] == "extra_forbidden" and p == path[-1]:
+        elif e["type"] == "extra_forbidden" and i == len(path) - 1:
             real.append(p)
-        else:
+        elif isinstance(data, (dict, list)) and not isinstance(p, str):
             break
+    if e["type"] == "extra_forbidden" and not real:
+        real = [path[-1]] if path else ["?"]
     path = tuple(real)
     if e["type"] == "extra_forbidden":
         key = path[-1]
