@@ -220,8 +220,10 @@ def _default_dofs(actor) -> list[str]:
     return [d for d in wanted if d.split(".")[0] in actor.limbs]
 
 
-def tty_progress(stream=sys.stderr) -> Callable[[int, int], None] | None:
-    """A one-line progress bar on a terminal, or None when ``stream`` is not one."""
+def tty_progress(stream=None) -> Callable[[int, int], None] | None:
+    """A one-line progress bar on a terminal (``stream``, default: the current
+    ``sys.stderr``), or None when it is not one."""
+    stream = sys.stderr if stream is None else stream
     if not stream.isatty():
         return None
     t0 = time.perf_counter()

@@ -48,7 +48,8 @@ def make_parents(path: str | Path) -> list[Path]:
     Raises
     ------
     OSError
-        As :meth:`pathlib.Path.mkdir` (the folders created before the failure are removed).
+        As :meth:`pathlib.Path.mkdir`, with ``filename`` the output ``path`` (the folders
+        created before the failure are removed).
     """
     missing = []
     p = Path(path).parent
@@ -64,6 +65,9 @@ def make_parents(path: str | Path) -> list[Path]:
             except FileExistsError:
                 continue
             made.append(d)
+    except OSError as exc:
+        remove_created(made)
+        raise OSError(exc.errno, exc.strerror or str(exc), str(path)) from exc
     except BaseException:
         remove_created(made)
         raise

@@ -134,12 +134,13 @@ _Loader.add_implicit_resolver(
 def _walk(node: yaml.Node, path: Path_, loc: Located, budget: list[int]) -> None:
     mark = (node.start_mark.line + 1, node.start_mark.column + 1)
     budget[0] -= 1
-    if budget[0] < 0:
+    if budget[0] < 0:  # blamed on the top-level value that holds the expansion
+        top = path[:1]
         raise SceneError(
             loc.file,
-            *mark,
+            *loc.values.get(top, mark),
             f"the document expands to more than {MAX_YAML_NODES:,} values (aliases?)",
-            format_path(path),
+            format_path(top),
         )
     if len(path) > MAX_YAML_DEPTH:  # only an alias to an enclosing collection gets here
         raise SceneError(loc.file, *mark, "an alias refers to a collection that contains it")
