@@ -81,6 +81,13 @@ SCENES = [
         "must be within ±10,000",
     ),
     (BASE + "skills: [missing]\n", 4, 10, "the skill folder"),
+    (
+        BASE + "timeline:\n  - {at: 0, create_prop: {name: b, kind: box}}\n"
+        "  - {at: 1, create_prop: {name: g, kind: glass, on: b}}\n",
+        6,
+        53,
+        "stands on a prop of 'props'",
+    ),
     (BASE + "views: /dev/zero\n", 1, 1, "not a regular file"),
     ("length: 1\nrender: {size: [100000, 100000]}\n", 2, 16, "at most 67,108,864 pixels"),
 ]

@@ -306,6 +306,12 @@ def _check(scene: LoadedScene) -> None:
                 raise err(
                     base + (act, "name"), f"the name {item.name!r} is already taken at {when}"
                 )
+            if act == "create_prop" and item.on is not None and item.on not in props:
+                raise err(
+                    base + (act, "on"),
+                    f"a prop created in the timeline stands on a prop of 'props'; "
+                    f"{item.on!r} is none{_near(item.on, props)}",
+                )
             things.add(item.name)
             if act == "create_actor":
                 actors.add(item.name)
