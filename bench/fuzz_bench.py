@@ -19,9 +19,9 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
 import fuzzing  # noqa: E402
 
 SEED = 23
-SCENE_CASES = 1400
-RUN_CASES = 40  # check-passing scene mutations also run (the first RUN_FRAMES frames)
-RUN_FRAMES = 60
+SCENE_CASES = 1300
+RUN_CASES = 25  # check-passing scene mutations also run (the first RUN_FRAMES frames)
+RUN_FRAMES = 40
 SKILL_CASES = 500
 SESSION_CASES = 300
 
