@@ -38,7 +38,8 @@ EXIT_HELP = (
 
 def _interrupted_early(signum, frame) -> None:  # pragma: no cover - timing dependent
     try:
-        os.write(2, b"\ninterrupted\n")
+        prog = os.path.basename(sys.argv[0] if sys.argv else "bas")
+        os.write(2, f"\n{prog}: interrupted; nothing written\n".encode())
     finally:
         os._exit(EXIT_INTERRUPTED)
 
