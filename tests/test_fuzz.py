@@ -6,12 +6,11 @@ past the time and memory budget of tests/fuzzing.py. Seeded by the conftest prof
 
 import copy
 
+import fuzzing
 import pytest
 import yaml
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
-
-import fuzzing
 
 MUTATIONS = st.lists(
     st.tuples(
