@@ -72,6 +72,8 @@ def run():
     yield "fuzz_tracebacks", sum(v for (t, k), v in counts.items() if k == "traceback"), "cases"
     yield "fuzz_over_budget", sum(v for (t, k), v in counts.items() if k == "over_budget"), "cases"
     yield "fuzz_located", sum(v for (t, k), v in counts.items() if k == "located"), "cases"
+    for target in ("scene", "run", "skill", "session"):
+        yield f"fuzz_{target}_cases", sum(v for (t, k), v in counts.items() if t == target), "cases"
     yield "fuzz_seconds", time.perf_counter() - t0, "s"
 
 
