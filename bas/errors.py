@@ -17,7 +17,23 @@ from __future__ import annotations
 import difflib
 from collections.abc import Iterable
 
-__all__ = ["BasError", "LocatedError", "MachineError", "did_you_mean", "os_error_message"]
+__all__ = [
+    "BasError",
+    "LocatedError",
+    "did_you_mean",
+    "os_error_message",
+    "SceneError",
+    "SkillSyntaxError",
+    "FigureFileError",
+    "CastError",
+    "CommandError",
+    "SkillError",
+    "UnreachableGoal",
+    "MachineError",
+    "RenderBackendError",
+    "PlatformNameError",
+    "FigureError",
+]
 
 
 class BasError(Exception):
@@ -50,11 +66,56 @@ class LocatedError(BasError, ValueError):
         return (type(self), (self.file, self.line, self.col, self.message, self.key_path))
 
 
+class SceneError(LocatedError):
+    """An invalid scene (or views or variants) file, located as ``file:line:col: message``."""
+
+
+class SkillSyntaxError(LocatedError):
+    """An error in a skill file, located as ``file:line:col: message`` (1-based)."""
+
+
+class FigureError(BasError, ValueError):
+    """A figure definition is invalid; the message names the limb and the field."""
+
+
+class FigureFileError(LocatedError, FigureError):
+    """An invalid figure file: ``file:line:col: message`` (the YAML or the definition)."""
+
+
+class CastError(BasError, ValueError):
+    """An unknown or duplicate actor, prop or area name, or an invalid holding operation."""
+
+
+class CommandError(BasError, ValueError):
+    """A command (a line of the command interface, or a command value) that cannot be decoded
+    or executed; the message says why."""
+
+
+class SkillError(BasError, ValueError):
+    """A skill could not be scheduled: unknown skill, limb or axis, two fixes in a keyframe,
+    bad parameters. The message says what and what would be right."""
+
+
+class UnreachableGoal(BasError, ValueError):
+    """A goal no configuration of the arm within its joint limits reaches; the message says
+    why (beyond the stretched arm, too close, or which DOF's limit stands in the way)."""
+
+
 class MachineError(BasError):
     """The machine cannot do what was asked, though the input is valid: an output that cannot
     be written (a read-only folder, a full disk), a missing system library (OpenGL, EGL,
     OSMesa), a platform that cannot be used. The programs print the message on one line and
     exit with status 3."""
+
+
+class RenderBackendError(MachineError, RuntimeError):
+    """The OpenGL platform cannot be used as asked (wrong platform already loaded, missing
+    system library, no EGL device)."""
+
+
+class PlatformNameError(RenderBackendError, ValueError):
+    """A platform name that is not one of :data:`bas.render.PLATFORMS` (a ValueError, as
+    documented)."""
 
 
 def os_error_message(exc: OSError, verb: str = "write") -> str:

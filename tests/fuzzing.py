@@ -278,11 +278,11 @@ def load_skill(folder: SceneFolder, data: bytes) -> Outcome:
 def session_lines(lines: list[str]) -> Outcome:
     """The ``session`` target: lines sent to a fresh interface; every reply must be ``ok``
     or ``error`` (an error reply counts as ``located``)."""
+    from bas.defaults import default_world
     from bas.interface import Interface
-    from bas.simulate import World
 
     def body():
-        interface = Interface(lambda fps: World(fps))
+        interface = Interface(default_world)
         errors = 0
         for line in lines:
             reply = interface.execute(line)

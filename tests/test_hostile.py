@@ -17,11 +17,11 @@ from bas import limits
 from bas.cli.render import main as render_main
 from bas.cli.session import _lines
 from bas.cli.session import main as session_main
+from bas.defaults import default_world
 from bas.errors import LocatedError
 from bas.figures import builtin_figure
 from bas.interface import Interface
 from bas.scene import SceneError, load_scene
-from bas.simulate import World
 from bas.skills import SkillLibrary, SkillSyntaxError
 from bas.textfile import read_text
 
@@ -194,7 +194,7 @@ def test_a_scene_skill_folder_that_shadows_a_procedure_is_an_error(tmp_path):
     ],
 )
 def test_session_numbers_are_finite_and_bounded(line, fragment):
-    interface = Interface(lambda fps: World(fps))
+    interface = Interface(default_world)
     assert interface.execute("init").ok and interface.execute("create actor ann").ok
     reply = interface.execute(line)
     assert not reply.ok and fragment in reply.error, reply.error
@@ -202,7 +202,7 @@ def test_session_numbers_are_finite_and_bounded(line, fragment):
 
 
 def test_session_init_fps_is_bounded():
-    interface = Interface(lambda fps: World(fps))
+    interface = Interface(default_world)
     for line in ("init fps=0", "init fps=99999999", "init fps=nan"):
         assert not interface.execute(line).ok
 

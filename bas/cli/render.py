@@ -98,7 +98,8 @@ def main(argv: list[str] | None = None) -> int:
 
 def _main(argv: list[str] | None) -> int:
     args = parser().parse_args(argv)
-    from bas.scene import SceneError, json_schema, load_scene
+    from bas.errors import SceneError
+    from bas.scene import json_schema, load_scene
 
     if args.schema:
         json.dump(json_schema(), sys.stdout, indent=2)

@@ -11,7 +11,8 @@ from importlib import resources
 from importlib.resources.abc import Traversable
 from pathlib import Path
 
-from bas.figure import Figure, FigureError
+from bas.errors import FigureError, FigureFileError
+from bas.figure import Figure
 
 __all__ = ["FIGURE_DIR", "load_figure", "builtin_figure", "builtin_names"]
 
@@ -25,10 +26,13 @@ def load_figure(path: str | Path | Traversable) -> Figure:
 
     Raises
     ------
-    FigureError
-        With the file name, on invalid YAML or an invalid definition.
+    FigureFileError
+        ``file:line:col: message`` (a :class:`bas.errors.LocatedError` and a
+        :class:`bas.figure.FigureError`), on invalid YAML (at the offending text) or an invalid
+        definition (at the top of the file: the message names the limb and the field).
     """
-    from bas.scene._yaml import SceneError, load_located
+    from bas.errors import SceneError
+    from bas.scene._yaml import load_located
 
     if not isinstance(path, Traversable):
         path = Path(path)
@@ -36,11 +40,11 @@ def load_figure(path: str | Path | Traversable) -> Figure:
         text = None if isinstance(path, Path) else path.read_text(encoding="utf-8")
         data = load_located(path, text).data
     except SceneError as e:
-        raise FigureError(str(e)) from None
+        raise FigureFileError(e.file, e.line, e.col, e.message, e.key_path) from None
     try:
         return Figure.from_mapping(data)
     except FigureError as e:
-        raise FigureError(f"{path}: {e}") from e
+        raise FigureFileError(str(path), 1, 1, str(e)) from None
 
 
 def builtin_names() -> list[str]:

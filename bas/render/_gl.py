@@ -35,7 +35,7 @@ import threading
 
 import numpy as np
 
-from bas.errors import MachineError
+from bas.errors import PlatformNameError, RenderBackendError
 
 __all__ = [
     "PLATFORMS",
@@ -78,15 +78,6 @@ def interrupts_held():
             previous(signal.SIGINT, held[-1])
 
 
-class RenderBackendError(MachineError, RuntimeError):
-    """The OpenGL platform cannot be used as asked (wrong platform already loaded, missing
-    system library, no EGL device)."""
-
-
-class _PlatformNameError(RenderBackendError, ValueError):
-    """A platform name that is not one of PLATFORMS (a ValueError, as documented)."""
-
-
 def resolve_platform(platform: str | None) -> str:
     """The platform to use: ``platform`` if given; else the one this process already renders
     with; else ``$PYOPENGL_PLATFORM``; else ``"egl"``.
@@ -103,7 +94,7 @@ def resolve_platform(platform: str | None) -> str:
         platform, source = os.environ.get("PYOPENGL_PLATFORM", "egl"), "$PYOPENGL_PLATFORM"
     platform = str(platform).lower()
     if platform not in PLATFORMS:
-        raise _PlatformNameError(
+        raise PlatformNameError(
             f"{source} must be one of {PLATFORMS} for headless rendering, got {platform!r}"
         )
     return platform

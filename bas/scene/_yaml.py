@@ -18,21 +18,13 @@ from typing import Any
 
 import yaml
 
-from bas.errors import LocatedError
+from bas.errors import SceneError
 from bas.limits import MAX_INT_DIGITS, MAX_YAML_ALIASES, MAX_YAML_DEPTH, MAX_YAML_NODES
 from bas.textfile import check_text, read_text
 
 __all__ = ["SceneError", "Located", "load_located"]
 
 Path_ = tuple  # a key path: ("props", 2, "size")
-
-
-class SceneError(LocatedError):
-    """An invalid scene (or views or variants) file, located as ``file:line:col: message``.
-
-    Attributes: ``file``, ``line``, ``col`` (1-based), ``message``, ``key_path`` (e.g.
-    ``props[2].size``).
-    """
 
 
 def format_path(path: Path_) -> str:

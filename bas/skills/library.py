@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import difflib
 import inspect
 from collections.abc import Callable, Iterable
 from importlib import resources
@@ -10,9 +9,10 @@ from importlib.resources.abc import Traversable
 from pathlib import Path
 from typing import Any
 
+from bas.errors import SkillError, did_you_mean
 from bas.figure import Figure
 from bas.limits import MAX_FRAMES, MAX_INT_DIGITS, MAX_REPEAT, check_number
-from bas.motion import SkillContext, SkillError
+from bas.procedural import SkillContext
 from bas.skills.language import (
     SkillDefinition,
     SkillSyntaxError,
@@ -156,8 +156,7 @@ class SkillLibrary:
         return name in self.table or name in self.procedures
 
     def unknown_message(self, name: str) -> str:
-        near = difflib.get_close_matches(name, self.names(), n=3, cutoff=0.4)
-        hint = f"; did you mean {', '.join(near)}?" if near else ""
+        hint = did_you_mean(name, self.names(), cutoff=0.4)
         return f"unknown skill {name!r}{hint}"
 
     def lookup(self, name: str) -> SkillDefinition | Callable:
@@ -222,8 +221,21 @@ def _to_bool(word: str) -> bool:
     raise ValueError(f"expected true or false, got {word!r}")
 
 
-def convert_args(fn: Callable, words: list[str], named: dict[str, str]) -> tuple[list, dict]:
-    """Convert the string parameters of a command to a procedure's annotated types.
+def _word(value: Any) -> str:
+    """A value as the word a command line would carry it in (booleans as true/false)."""
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    return str(value)
+
+
+def convert_args(fn: Callable, words: list, named: dict) -> tuple[list, dict]:
+    """Convert the parameters of a command to a procedure's annotated types (int, float, str,
+    bool; others are passed as words).
+
+    ``words`` and ``named``'s values are the words of a command line, or values of a scene file
+    (str, int, float, bool): a value converts exactly as its word would (``str(value)``,
+    booleans ``true``/``false``), without a round trip through text where it already has the
+    annotated type (an int or float for a float, an int for an int, a bool for a bool).
 
     Raises
     ------
@@ -233,19 +245,28 @@ def convert_args(fn: Callable, words: list[str], named: dict[str, str]) -> tuple
     params = list(inspect.signature(fn).parameters.values())[1:]
     by_name = {p.name: p for p in params}
 
-    def conv(p: inspect.Parameter, word: str):
+    def conv(p: inspect.Parameter, value):
         ann = p.annotation
         who = f"parameter {p.name!r} of {getattr(fn, 'skill_name', fn.__name__)}"
-        try:
-            if ann in (bool, "bool"):
-                return _to_bool(word)
-            if ann in (int, "int") and len(word.strip().lstrip("+-")) > MAX_INT_DIGITS:
-                raise ValueError
-            value = _CONVERT.get(ann, lambda w: w)(word)
-        except ValueError:
-            raise SkillError(
-                f"{who} expects {getattr(ann, '__name__', ann)}, got {word!r}"
-            ) from None
+        typed = not isinstance(value, str) and (
+            (ann in (float, "float") and type(value) in (int, float))
+            or (ann in (int, "int") and type(value) is int)
+            or (ann in (bool, "bool") and type(value) is bool)
+        )
+        if typed:  # already the annotated type: no round trip through text
+            value = float(value) if ann in (float, "float") else value
+        else:
+            word = value if isinstance(value, str) else _word(value)
+            try:
+                if ann in (bool, "bool"):
+                    return _to_bool(word)
+                if ann in (int, "int") and len(word.strip().lstrip("+-")) > MAX_INT_DIGITS:
+                    raise ValueError
+                value = _CONVERT.get(ann, lambda w: w)(word)
+            except ValueError:
+                raise SkillError(
+                    f"{who} expects {getattr(ann, '__name__', ann)}, got {word!r}"
+                ) from None
         try:  # bounded work: counts and numbers within bas.limits
             if ann in (int, "int"):
                 limit = MAX_REPEAT if p.name == "times" else MAX_FRAMES
@@ -257,12 +278,14 @@ def convert_args(fn: Callable, words: list[str], named: dict[str, str]) -> tuple
             raise SkillError(str(e)) from None
         return value
 
-    args = [conv(params[i], w) if i < len(params) else w for i, w in enumerate(words)]
+    args = [
+        conv(params[i], w) if i < len(params) else w if isinstance(w, str) else _word(w)
+        for i, w in enumerate(words)
+    ]
     kwargs = {}
     for k, v in named.items():
         if k not in by_name:
-            near = difflib.get_close_matches(k, list(by_name), n=2)
-            hint = f"; did you mean {', '.join(near)}?" if near else ""
+            hint = did_you_mean(k, by_name, n=2, cutoff=0.6)
             raise SkillError(
                 f"skill {getattr(fn, 'skill_name', fn.__name__)!r} has no "
                 f"parameter {k!r}{hint} (parameters: {signature_text(fn)})"
