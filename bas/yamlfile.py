@@ -1,4 +1,5 @@
-"""Safe YAML loading that remembers where every key and value came from (line and column).
+"""Safe YAML loading that remembers where every key and value came from (line and column):
+the one loader of the YAML files a user writes (scenes, views, variants, figures).
 
 The text is read by :func:`bas.textfile.read_text` (regular files only, size-limited, UTF-8,
 no control characters). The loader builds plain types only (mappings, lists, strings,

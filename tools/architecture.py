@@ -32,6 +32,7 @@ ROLES = {
     "bas.figures": "scene",
     "bas.defaults": "scene",
     "bas.textfile": "scene",
+    "bas.yamlfile": "scene",
     "bas.render": "outputs",
     "bas.export": "outputs",
     "bas.meshes": "outputs",

@@ -20,7 +20,7 @@ from typing import Annotated, Any
 from pydantic import BaseModel
 
 from bas.errors import did_you_mean
-from bas.scene._yaml import format_path
+from bas.yamlfile import format_path
 from bas.scene.model import Scene
 
 __all__ = [

@@ -32,7 +32,7 @@ def load_figure(path: str | Path | Traversable) -> Figure:
         definition (at the top of the file: the message names the limb and the field).
     """
     from bas.errors import SceneError
-    from bas.scene._yaml import load_located
+    from bas.yamlfile import load_located
 
     if not isinstance(path, Traversable):
         path = Path(path)

@@ -1,6 +1,6 @@
 """Scene files: YAML -> validated plain data -> a session run through the interface."""
 
-from bas.scene._yaml import Located, SceneError, load_located
+from bas.yamlfile import Located, SceneError, load_located
 from bas.scene.build import LoadedScene, load_scene, scene_from_located
 from bas.scene.model import Scene
 from bas.scene.session import Session

@@ -11,7 +11,7 @@ import pydantic
 
 from bas.errors import SceneError, did_you_mean
 from bas.scene import model as m
-from bas.scene._yaml import Located
+from bas.yamlfile import Located
 
 __all__ = ["pydantic_error"]
 

@@ -12,7 +12,7 @@ from pathlib import Path
 import pydantic
 
 from bas.scene._pydantic import pydantic_error
-from bas.scene._yaml import Located, load_located
+from bas.yamlfile import Located, load_located
 from bas.scene.check import check, checked_camera
 from bas.scene.loaded import LoadedScene
 from bas.scene.model import Scene, Views

@@ -7,7 +7,7 @@ from pathlib import Path
 
 from bas.camera import Camera
 from bas.errors import SceneError
-from bas.scene._yaml import Located
+from bas.yamlfile import Located
 from bas.scene.model import Scene
 from bas.skills import SkillLibrary
 
