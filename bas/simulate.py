@@ -32,6 +32,7 @@ from bas.figure import Figure
 from bas.motion import Completion, Invocation, Move, Process, next_seq
 from bas.procedural import SkillContext, SkillExpander
 from bas.state import ActorState, AreaState, FrameState, PropState, readonly
+from bas.traffic import Traffic
 
 __all__ = ["World", "Invocation"]
 
@@ -54,6 +55,8 @@ class World:
     ----------
     time : int
         The frame the next :meth:`step` computes. Commands issued now act from this frame.
+    traffic : bas.traffic.Traffic
+        What the walking actors publish to each other (their swings, who stands waiting).
     """
 
     def __init__(self, fps: int, figures: Mapping[str, Figure], library: SkillExpander):
@@ -67,6 +70,7 @@ class World:
         self.library = library
         self.decor = Decor()
         self.cast = Cast()
+        self.traffic = Traffic()  # what the walkers publish to each other (bas.traffic)
         self.time = 0
         self.camera = ""
         self.warnings: list[str] = []
@@ -270,6 +274,8 @@ class World:
                 ang[r],
                 fig.widths,
                 fig.radius,
+                tuple(a.planned_path),
+                _running(a.motion.processes),
             )
         props = {
             n: PropState(
@@ -291,4 +297,12 @@ class World:
             MappingProxyType(props),
             areas,
             self.camera,
+            MappingProxyType({n: pool.figure for n, pool in self.cast.pools.items()}),
         )
+
+
+def _running(processes: dict[int, Process]) -> tuple[tuple[str, int], ...]:
+    """The top-level skills of a motion structure's ``processes``: (skill, invoked frame)."""
+    if not processes:
+        return ()
+    return tuple([(p.skill, p.invoked) for p in processes.values() if p.parent is None])
