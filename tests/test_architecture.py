@@ -118,11 +118,8 @@ def _package_of(path: Path) -> str:
 
 #: Known reaches into another package's privates, to be made public by their owners' work:
 #: (importing module, what it imports).
-PRIVATE_IMPORTS_ALLOWED = {
-    # the line-marking YAML loader that scene and batch files share (bas.scene's to publish)
-    ("bas.batch._keypath", "bas.scene._yaml"),
-    ("bas.batch.variants", "bas.scene._yaml"),
-}
+#: (The line-marking YAML loader scene, batch and figure files share is public: bas.yamlfile.)
+PRIVATE_IMPORTS_ALLOWED: set[tuple[str, str]] = set()
 
 
 def test_no_module_reaches_into_another_packages_privates():

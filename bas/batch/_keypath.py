@@ -20,8 +20,8 @@ from typing import Annotated, Any
 from pydantic import BaseModel
 
 from bas.errors import did_you_mean
-from bas.yamlfile import format_path
 from bas.scene.model import Scene
+from bas.yamlfile import format_path
 
 __all__ = [
     "Select",

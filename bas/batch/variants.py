@@ -32,9 +32,9 @@ from bas.batch._keypath import (
     variant_name,
 )
 from bas.scene import LoadedScene, Located, SceneError, load_located, scene_from_located
-from bas.yamlfile import format_path
 from bas.scene.model import Colour, Name
 from bas.textfile import read_text
+from bas.yamlfile import format_path
 
 __all__ = [
     "Batch",

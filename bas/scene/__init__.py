@@ -1,9 +1,9 @@
 """Scene files: YAML -> validated plain data -> a session run through the interface."""
 
-from bas.yamlfile import Located, SceneError, load_located
 from bas.scene.build import LoadedScene, load_scene, scene_from_located
 from bas.scene.model import Scene
 from bas.scene.session import Session
+from bas.yamlfile import Located, SceneError, load_located
 
 __all__ = [
     "SceneError",

@@ -12,10 +12,10 @@ from pathlib import Path
 import pydantic
 
 from bas.scene._pydantic import pydantic_error
-from bas.yamlfile import Located, load_located
 from bas.scene.check import check, checked_camera
 from bas.scene.loaded import LoadedScene
 from bas.scene.model import Scene, Views
+from bas.yamlfile import Located, load_located
 
 __all__ = ["LoadedScene", "load_scene", "scene_from_located"]
 

@@ -17,11 +17,11 @@ from bas.camera import Camera
 from bas.errors import CommandError, SceneError, SkillError, SkillSyntaxError, did_you_mean
 from bas.figure import Figure
 from bas.figures import builtin_figure, builtin_names
-from bas.yamlfile import Located
 from bas.scene.loaded import LoadedScene
 from bas.scene.model import PROP_KINDS, CameraSpec, Command
 from bas.skills import SkillLibrary, convert_args
 from bas.skills.language import check_against_figure
+from bas.yamlfile import Located
 
 __all__ = ["check", "checked_camera", "NAME_PARAMS", "SESSION_VERBS"]
 

@@ -7,9 +7,9 @@ from pathlib import Path
 
 from bas.camera import Camera
 from bas.errors import SceneError
-from bas.yamlfile import Located
 from bas.scene.model import Scene
 from bas.skills import SkillLibrary
+from bas.yamlfile import Located
 
 __all__ = ["LoadedScene"]
 
