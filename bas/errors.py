@@ -3,7 +3,10 @@
 Every error that bas raises on purpose, because of what a user wrote or asked for, is a
 :class:`BasError`. The programs (``bas-render``, ``bas-session``, ``bas-batch``) and the command
 interface catch ``BasError`` and report its message (exit status 2, or an ``error`` reply);
-anything else is a program error and keeps its traceback.
+anything else is a program error and keeps its traceback. A :class:`MachineError` (a
+``BasError``) is the machine's failure on valid input (an unwritable or full output folder,
+missing OpenGL libraries, a platform that cannot be used): the programs print it on one line
+and exit with status 3 (:func:`bas.cli.run_main`).
 
 :class:`LocatedError` is the error of a file a user wrote (a scene, views, variants, skill or
 figure file): it carries ``file``, ``line`` and ``col`` (1-based) and, for YAML files, the key

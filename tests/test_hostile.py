@@ -73,6 +73,13 @@ SCENES = [
         "expects int, got 'abc' (command: skill ann nod_times times=abc)",
     ),
     (BASE + "timeline: [{at: 0, command: 'skill bob wave'}]", 4, 29, "no actor 'bob'"),
+    (BASE + "timeline: [{at: 0, command: 'bnd ann head Y 5 5'}]", 4, 29, "did you mean bend?"),
+    (  # a raw bend is checked against its actor's own figure, created in the same entry
+        BASE + "timeline: [{at: 0, command: 'create actor s figure=stick; bend s head Y 5 5'}]",
+        4,
+        29,
+        "figure 'stick' has no limb 'head' (command: bend s head Y 5 5)",
+    ),
     (BASE + "timeline: [{at: 0, command: 'create actor b x=nan'}]", 4, 29, "x must be a finite"),
     (
         BASE + "timeline: [{at: 0, actor: ann, skill: nod_times, params: {times: 1000000000}}]",
