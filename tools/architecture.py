@@ -36,6 +36,7 @@ ROLES = {
     "bas.render": "outputs",
     "bas.export": "outputs",
     "bas.meshes": "outputs",
+    "bas.outfile": "outputs",
     "bas.pipeline": "running",
     "bas.batch": "running",
     "bas.cli": "programs",

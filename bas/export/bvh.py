@@ -36,9 +36,9 @@ from pathlib import Path
 
 import numpy as np
 
-from bas.export._atomic import write_bytes_atomic
 from bas.figure import AXES, Figure
 from bas.geometry import rotations3_x, rotations3_y, rotations3_z
+from bas.outfile import write_bytes_atomic
 from bas.state import FrameState, figures_of
 
 __all__ = [

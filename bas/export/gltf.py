@@ -35,10 +35,10 @@ from pathlib import Path
 import numpy as np
 import pygltflib as g
 
-from bas.export._atomic import write_bytes_atomic
 from bas.figure import Figure
 from bas.geometry import rigid_inverses
 from bas.meshes import Tris, floor_rect, prop_tris, rect_tris, segment_boxes
+from bas.outfile import write_bytes_atomic
 from bas.state import FrameState, figures_of
 
 __all__ = ["write_glb", "glb_bytes", "quaternions_from_matrices"]

@@ -40,7 +40,7 @@ from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 from matplotlib.patches import Circle, Polygon, Rectangle
 
-from bas.export._atomic import write_bytes_atomic
+from bas.outfile import write_bytes_atomic
 from bas.state import FrameState
 
 __all__ = ["write_plan_map", "new_figure", "save_figure", "actor_colours", "FORMATS"]

@@ -22,7 +22,7 @@ from pathlib import Path
 
 import numpy as np
 
-from bas.export._atomic import atomic_file
+from bas.outfile import atomic_file
 from bas.state import FrameState
 
 __all__ = ["PoseTrack", "write_track", "read_track"]

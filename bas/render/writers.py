@@ -29,7 +29,7 @@ from pathlib import Path
 import numpy as np
 
 from bas.errors import MachineError
-from bas.export._atomic import folder_mode, make_parents, remove_created
+from bas.outfile import folder_mode, make_parents, remove_created
 from bas.system import usable_cores
 
 __all__ = ["PngSequenceWriter", "Mp4Writer", "encoder_threads"]

@@ -1,4 +1,5 @@
-"""Atomic file output: written under a hidden partial name, renamed into place when complete.
+"""Atomic file output: written under a hidden partial name, renamed into place when complete;
+the one writer of bas's output files (the exporters' and the frame writers').
 
 An interrupted or failed export leaves no file that looks complete, and never half of one
 under the final name; nor the folders it created for it (:func:`make_parents`,
