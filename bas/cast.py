@@ -30,6 +30,7 @@ PROP_SHAPES = {
     "counter": "rect",
     "door": "rect",
     "box": "rect",
+    "wall": "rect",
 }
 
 

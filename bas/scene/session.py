@@ -15,6 +15,7 @@ from bas import commands as cmd
 from bas.defaults import default_figures
 from bas.errors import BasError, CommandError
 from bas.interface import Interface, Reply
+from bas.scene.check import floor_rect
 from bas.scene.loaded import LoadedScene
 from bas.scene.model import ActorSpec, Command, PropSpec
 from bas.simulate import World
@@ -52,6 +53,7 @@ class Session:
         self.interface.cameras = set(scene.cameras)
         self.callbacks: list = []
         self._run([cmd.Init(spec.fps)], ())
+        self.world.floor = floor_rect(spec.floor)  # bounds every planned walk
         for i, a in enumerate(spec.areas):
             self._run([cmd.Area(a.name, _floats(a.rect), _floats(a.colour))], ("areas", i))
         tops: dict[str, float] = {}

@@ -194,8 +194,12 @@ class _Planner:
                     planned_path=(tuple(map(float, pos)),)
                     + tuple(tuple(map(float, w)) for w in res.waypoints),
                 )
-            if res.blocking in cast.actors:
-                return WaitFor(res.blocking, res.reason)
+            # an actor among those at fault may move on (a way shut only by people, or an
+            # enclosure one of whose walls is a person): wait for the first of them
+            at_fault = res.blockers or ((res.blocking,) if res.blocking else ())
+            people = [n for n in at_fault if n in cast.actors]
+            if people:
+                return WaitFor(people[0], res.reason)
         if last is None:
             return NoPath(f"no free place to stand near {self.target.text!r}")
         why = last.reason
@@ -211,7 +215,8 @@ class _Planner:
         steps head at what is to be faced, so the walker arrives facing it rather than turning
         in place there. The plain plan is kept when the lead-in is blocked, or longer than the
         plain path by more than ``LEAD_IN_M`` (about what the turn in place it saves costs)."""
-        res = plan_path(tuple(pos), tuple(goal), grown)
+        bounds = self.floor_bounds()
+        res = plan_path(tuple(pos), tuple(goal), grown, bounds=bounds)
         if not res.ok or face is None:
             return res
         goal = np.asarray(goal, float)
@@ -230,7 +235,7 @@ class _Planner:
         lead = goal - u * LEAD_IN_M
         if not segment_is_free(tuple(lead), tuple(goal), grown):
             return res
-        via = plan_path(tuple(pos), tuple(lead), grown)
+        via = plan_path(tuple(pos), tuple(lead), grown, bounds=bounds)
         if not via.ok:
             return res
         waypoints = via.waypoints + (tuple(map(float, goal)),)
@@ -238,6 +243,14 @@ class _Planner:
         if path_length(start, waypoints) > path_length(start, res.waypoints) + LEAD_IN_M:
             return res
         return PlanResult(True, waypoints, expansions=res.expansions + via.expansions)
+
+    def floor_bounds(self):
+        """Where the walker's centre may go: the world's floor shrunk by its radius (the body
+        stays on the floor), or ``None`` for an unbounded floor."""
+        floor, r = self.world.floor, self.body.radius
+        if floor is None or floor[2] - floor[0] < 2 * r or floor[3] - floor[1] < 2 * r:
+            return None
+        return (floor[0] + r, floor[1] + r, floor[2] - r, floor[3] - r)
 
     def grow(self, ob, goal):
         """An obstacle grown for planning: by the walker's radius and the margin, or by the
