@@ -21,7 +21,7 @@ from bas.defaults import default_world
 from bas.errors import LocatedError
 from bas.figures import builtin_figure
 from bas.interface import Interface
-from bas.scene import SceneError, load_scene
+from bas.scene import SceneError, Session, load_scene
 from bas.skills import SkillLibrary, SkillSyntaxError
 from bas.textfile import read_text
 
@@ -80,7 +80,7 @@ SCENES = [
         29,
         "figure 'stick' has no limb 'head' (command: bend s head Y 5 5)",
     ),
-    (BASE + "timeline: [{at: 0, command: 'create actor b x=nan'}]", 4, 29, "x must be a finite"),
+    (BASE + "timeline: [{at: 0, command: 'create actor b x=nan'}]", 4, 29, "x: expected a finite"),
     (
         BASE + "timeline: [{at: 0, actor: ann, skill: nod_times, params: {times: 1000000000}}]",
         4,
@@ -96,6 +96,25 @@ SCENES = [
         "stands on a prop of 'props'",
     ),
     (BASE + "views: /dev/zero\n", 1, 1, "not a regular file"),
+    # protocol's verbs in a raw timeline command: load reads a file mid-run, a session's
+    # camera is not the scene's (the renderer draws through 'cameras:'); names are checked
+    (BASE + "timeline: [{at: 0, command: 'load my.skill'}]", 4, 29, "'load' cannot be a timeline"),
+    (
+        BASE + "timeline: [{at: 0, command: 'create camera c eye=1,2,3'}]",
+        4,
+        29,
+        "'create camera' cannot be a timeline command",
+    ),
+    (BASE + "timeline: [{at: 0, command: 'holding bob'}]", 4, 29, "no actor 'bob' exists"),
+    (BASE + "timeline: [{at: 0, command: 'process bob 1'}]", 4, 29, "no actor 'bob' exists"),
+    (BASE + "timeline: [{at: 0, command: 'prop cup'}]", 4, 29, "nothing named 'cup' exists"),
+    (
+        BASE + "timeline: [{at: 0, command: 'create prop g glass on=shelf'}]",
+        4,
+        29,
+        "on=shelf: no prop 'shelf' exists at frame 0",
+    ),
+    (BASE + "timeline: [{at: 0, command: 'advance 1e5'}]", 4, 29, "'advance' cannot be"),
     ("length: 1\nrender: {size: [100000, 100000]}\n", 2, 16, "at most 67,108,864 pixels"),
 ]
 
@@ -114,6 +133,19 @@ def test_each_crasher_is_a_located_error(tmp_path, content, line, col, fragment)
     where = str(path) if "views:" not in str(content) else "/dev/zero"
     assert (e.value.file, e.value.line, e.value.col) == (where, line, col), str(e.value)
     assert fragment in e.value.message, str(e.value)
+
+
+def test_a_raw_command_may_change_the_world_and_query_it_with_protocols_verbs(tmp_path):
+    text = BASE + (
+        "timeline:\n"
+        "  - {at: 0, command: 'create prop c counter x=2; create prop g glass x=1.8 on=c'}\n"
+        "  - {at: 1, command: 'actors; props; version; frame; holding ann; prop g; where g'}\n"
+    )
+    scene = load_scene(_write(tmp_path, text))
+    states = list(Session(scene).frames())
+    assert set(states[0].props) == {"c", "g"}
+    # on=c: the glass stands on the counter's top (DEFAULT_PROP_SIZE's counter, 1.05 m)
+    assert states[-1].props["g"].prop2world[1, 3] == pytest.approx(1.05)
 
 
 def test_a_bom_and_a_long_after_chain_load(tmp_path):
@@ -188,14 +220,14 @@ def test_a_scene_skill_folder_that_shadows_a_procedure_is_an_error(tmp_path):
 @pytest.mark.parametrize(
     "line, fragment",
     [
-        ("advance " + "9" * 30, "advance N must be at most 10,000"),
-        ("advance 1000000000", "advance N must be at most 10,000"),
-        ("advance -1", "advance N must be 0 or more"),
-        ("create actor a x=nan", "x must be a finite number"),
-        ("create actor a facing=inf", "facing must be a finite number"),
-        ("create prop p box size=1,1,1e400", "size must be a finite number"),
+        ("advance " + "9" * 30, "N: at most 10,000"),
+        ("advance 1000000000", "N: at most 10,000 (bas's limit), got 1,000,000,000"),
+        ("advance -1", "N: expected an integer >= 0, got -1"),
+        ("create actor a x=nan", "x: expected a finite number, got 'nan'"),
+        ("create actor a facing=inf", "facing: expected a finite number"),
+        ("create prop p box size=1,1,1e400", "size: expected a finite number"),
         ("skill ann nod_times times=1000000000", "must be within ±10,000"),
-        ("bend ann head Y nan 5", "degrees must be a finite number"),
+        ("bend ann head Y nan 5", "DEGREES: expected a finite number"),
         ("who 0 0 1e308 1", "within ±1e+06"),
         ("x" * (limits.MAX_LINE + 1), "at most 8,192"),
     ],

@@ -32,7 +32,6 @@ DEFAULT_MAX_EXPANSIONS = 60
 #: optimum. Otherwise the exact method answers.
 ACCEPT_RATIO = 1.03
 _ESCAPE_M = 1e-7  # how far outside an obstacle (or inside the floor) a start is moved out to
-_MAX_ESCAPES = 8
 _NAMES_SHOWN = 6
 
 
@@ -371,23 +370,48 @@ def _clear(room, bounds, start, wps) -> bool:
     return not bool(room.shapes.blocked(chain[:-1], chain[1:]).any())
 
 
+_ESCAPE_DIRECTIONS = 72  # directions tried to leave the obstacles a start is inside
+
+
 def _escape(start, grown, scene: _Scene, bounds):
-    """A start inside grown obstacles or off the floor moved straight out (along the signed
-    distance's gradient, or onto the floor): ``(waypoints to the free point, the point)``, or
-    ``None`` when it stays caught after ``_MAX_ESCAPES`` moves."""
-    p, out = start, []
-    for _ in range(_MAX_ESCAPES + 1):
-        if bounds is not None and not _on_floor(p, bounds, 0.0):
-            x0, z0, x1, z1 = bounds
-            p = (min(max(p[0], x0), x1), min(max(p[1], z0), z1))
-            out.append(p)
-            continue
-        inside = scene.containing(p)
-        if not inside:
-            return out, p
-        p = _push_out(grown[inside[0]], p)
+    """A start inside grown obstacles or off the floor moved out: ``(waypoints to the free
+    point, the point)``, or ``None`` when there is no straight way out.
+
+    Off the floor, the start is first brought onto it. Inside obstacles, the way out is the
+    shortest straight move, among ``_ESCAPE_DIRECTIONS`` directions and each obstacle's own
+    outward direction, that leaves every obstacle holding the start without going deeper into
+    any of them (the signed distances are convex, so one that grows at the start grows all the
+    way), enters no other obstacle and ends on the floor."""
+    p, out = (float(start[0]), float(start[1])), []
+    if bounds is not None and not _on_floor(p, bounds, 0.0):
+        x0, z0, x1, z1 = bounds
+        p = (min(max(p[0], x0), x1), min(max(p[1], z0), z1))
         out.append(p)
-    return None
+    inside = scene.containing(p)
+    if not inside:
+        return out, p
+    angles = [2.0 * math.pi * k / _ESCAPE_DIRECTIONS for k in range(_ESCAPE_DIRECTIONS)]
+    for j in inside:  # straight out of each obstacle, as _push_out would go
+        q = _push_out(grown[j], p)
+        if q != p:
+            angles.append(math.atan2(q[1] - p[1], q[0] - p[0]))
+    best = None
+    for ang in angles:
+        ux, uz = math.cos(ang), math.sin(ang)
+        s_out = max(scene.ray_exit(j, p[0], p[1], ux, uz) for j in inside) + _ESCAPE_M
+        if s_out <= 0.0 or (best is not None and s_out >= best[0]):
+            continue
+        q = (p[0] + s_out * ux, p[1] + s_out * uz)
+        if scene.containing(q) or (bounds is not None and not _on_floor(q, bounds)):
+            continue
+        hits = scene.entries(np.array([p]), np.array([q]), True)
+        if np.isfinite(hits).any():
+            continue
+        best = (s_out, q)
+    if best is None:
+        return None
+    out.append(best[1])
+    return out, best[1]
 
 
 def _push_out(ob, p):

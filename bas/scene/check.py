@@ -14,11 +14,12 @@ import re
 
 from bas import commands as cmd
 from bas.camera import Camera
+from bas.cast import PROP_KINDS
 from bas.errors import CommandError, SceneError, SkillError, SkillSyntaxError, did_you_mean
 from bas.figure import Figure
 from bas.figures import builtin_figure, builtin_names
 from bas.scene.loaded import LoadedScene
-from bas.scene.model import PROP_KINDS, CameraSpec, Command
+from bas.scene.model import CameraSpec, Command
 from bas.skills import SkillLibrary, convert_args
 from bas.skills.language import check_against_figure
 from bas.yamlfile import Located
@@ -28,6 +29,8 @@ __all__ = ["check", "checked_camera", "NAME_PARAMS", "SESSION_VERBS"]
 # Parameters of procedural skills that name a thing in the scene ("x,z" points pass too); one
 # whose default is "" (none: walk_to's face) may also be given as "".
 NAME_PARAMS = {"target", "prop", "on", "to", "face"}
+# Their point form: "x,z" on the floor, but "x,y,z" where a skill aims at a point in space.
+POINT_FORMS = {("reach", "target"): "x,y,z"}
 
 
 def camera_of(spec: CameraSpec) -> Camera:
@@ -267,6 +270,7 @@ def _check_skill_words(
     for pname, value in list(bound.arguments.items())[1:]:
         if value == "" and sig[pname].default == "":
             continue  # the parameter's own "none"
+        form = POINT_FORMS.get((skill, pname), "x,z")
         if skill == "walk_to" and pname == "target" and isinstance(value, str):
             if _is_point(value):
                 x, z = (float(v) for v in value.split(","))
@@ -277,12 +281,12 @@ def _check_skill_words(
                         f"skill 'walk_to': target {value!r} is off the floor (x {x0:g} to"
                         f" {x1:g}, z {z0:g} to {z1:g})",
                     )
-        if pname in NAME_PARAMS and isinstance(value, str) and not _is_point(value):
+        if pname in NAME_PARAMS and isinstance(value, str) and not _is_point(value, form):
             if value not in things:
                 raise error(
                     "args",
-                    f"skill {skill!r}: {pname} {value!r} is "
-                    f"no actor, prop or area at {when}{did_you_mean(value, things)}",
+                    f"skill {skill!r}: {pname} {value!r} is no actor, prop or area at "
+                    f"{when}, nor a point {form!r}{did_you_mean(value, things)}",
                 )
 
 
@@ -292,8 +296,9 @@ def floor_rect(floor) -> tuple[float, float, float, float]:
     return (cx - sx / 2.0, cz - sz / 2.0, cx + sx / 2.0, cz + sz / 2.0)
 
 
-#: Commands a timeline may not send: the scene's session starts, advances and ends itself.
-SESSION_VERBS = ("init", "advance", "finish")
+#: Commands a timeline may not send: the scene's session starts, advances and ends itself,
+#: and reads its skills from the scene's ``skills:`` (``load`` would read a file mid-run).
+SESSION_VERBS = ("init", "advance", "finish", "load")
 
 # The names the cast accepts for actors, props and areas.
 _NAME_RULE = re.compile(r"^[A-Za-z_][A-Za-z0-9_.-]*$")
@@ -328,6 +333,11 @@ def _check_raw(
                     "ends its session itself"
                 )
             c = cmd.parse_words(verb, words[1:])
+            if isinstance(c, cmd.CreateCamera):
+                raise CommandError(
+                    "'create camera' cannot be a timeline command: a scene's cameras are its "
+                    "'cameras:' (the renderer draws through those); switch with 'camera NAME'"
+                )
             if isinstance(c, cmd.Skill):
                 fig = actor(c.actor)
                 _check_skill_words(
@@ -352,8 +362,14 @@ def _check_raw(
                         f"limb {c.limb!r} has no {axis} DOF "
                         f"(it has: {fig.dof_axes(c.limb) or 'none'})"
                     )
-            elif isinstance(c, (cmd.Cancel, cmd.Where)):
+            elif isinstance(c, (cmd.Cancel, cmd.Holding, cmd.ProcessState)):
                 actor(c.actor)
+            elif isinstance(c, (cmd.Where, cmd.PropInfo)):
+                name = c.actor if isinstance(c, cmd.Where) else c.name
+                if name not in things:
+                    raise CommandError(
+                        f"nothing named {name!r} exists at {when}{did_you_mean(name, things)}"
+                    )
             elif isinstance(c, cmd.Gesture):
                 actor(c.actor)
                 if c.name not in GESTURES:
@@ -404,7 +420,11 @@ def _check_creation(
             )
     elif c.kind not in PROP_KINDS:
         raise CommandError(f"unknown prop kind {c.kind!r}; known: {', '.join(PROP_KINDS)}")
-    if not all(0 <= v <= 1 for v in c.colour):
+    elif c.on is not None and c.on not in things:
+        raise CommandError(
+            f"on={c.on}: no prop {c.on!r} exists at {when}{did_you_mean(c.on, things)}"
+        )
+    if c.colour is not None and not all(0 <= v <= 1 for v in c.colour):
         colour = ",".join(cmd.format_number(v) for v in c.colour)
         raise CommandError(f"colour must be 3 numbers in 0..1, got {colour}")
     if not _NAME_RULE.match(c.name):
@@ -416,9 +436,13 @@ def _check_creation(
         figure_of[c.name] = c.figure or "human"
 
 
-def _is_point(text: str) -> bool:
+def _is_point(text: str, form: str = "x,z") -> bool:
+    """Whether ``text`` is a point of ``form`` ("x,z" or "x,y,z"): that many numbers."""
+    parts = text.split(",")
+    if len(parts) != len(form.split(",")):
+        return False
     try:
-        x, z = (float(v) for v in text.split(","))
+        [float(v) for v in parts]
     except ValueError:
         return False
     return True
