@@ -98,7 +98,7 @@ SCENES = [
     (BASE + "views: /dev/zero\n", 1, 1, "not a regular file"),
     # protocol's verbs in a raw timeline command: load reads a file mid-run, a session's
     # camera is not the scene's (the renderer draws through 'cameras:'); names are checked
-    (BASE + "timeline: [{at: 0, command: 'load my.skill'}]", 4, 29, "'load' cannot be a timeline"),
+    (BASE + "timeline: [{at: 0, command: 'load my.skill'}]", 4, 29, "come from its 'skills:'"),
     (
         BASE + "timeline: [{at: 0, command: 'create camera c eye=1,2,3'}]",
         4,

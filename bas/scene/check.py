@@ -327,6 +327,11 @@ def _check_raw(
             if not words:
                 continue
             verb = words[0].lower()
+            if verb == "load":
+                raise CommandError(
+                    "'load' cannot be a timeline command: a scene's skills come from its "
+                    "'skills:', read before it runs"
+                )
             if verb in SESSION_VERBS:
                 raise CommandError(
                     f"{verb!r} cannot be a timeline command: the scene starts, advances and "
