@@ -7,7 +7,8 @@ each ends. When the last move of an invocation ends, its sender is notified with
 :class:`Completion` (process number, frame).
 
 Skills build moves through :class:`bas.procedural.SkillContext`, the procedural API of seed
-4.2.6.2 (Figure 4-8); this module only holds what they build, and imports nothing of bas.
+4.2.6.2 (Figure 4-8); this module only holds what they build, and the claims of the running
+processes (:mod:`bas.claims`, the only part of bas it imports besides :mod:`bas.errors`).
 
 Timing within one frame ``f`` (the order :class:`bas.simulate.World` runs them in):
 
@@ -29,6 +30,7 @@ from typing import Any
 
 import numpy as np
 
+from bas.claims import DEFAULT_POLICY, ClaimTable
 from bas.errors import SkillError
 
 __all__ = [
@@ -126,15 +128,29 @@ class Process:
     warnings: list[str] = field(default_factory=list)
     done: bool = False
     parent: Process | None = None  # set for a sub-skill started with SkillContext.call
-    waiting: bool = False  # a parent waiting for a sub-skill
+    waiting: bool = False  # a parent waiting for a sub-skill, or a process waiting for DOFs
+    policy: str = DEFAULT_POLICY  # when its claim overlaps others (bas.claims)
+    queued: bool = False  # waiting for its claim: nothing of it is scheduled yet
+
+    @property
+    def top(self) -> Process:
+        """The process of the command this one belongs to (itself, unless a sub-skill)."""
+        p = self
+        while p.parent is not None:
+            p = p.parent
+        return p
 
 
 class MotionStructure:
-    """One actor's scheduled moves and running processes (seed Figure 4-11)."""
+    """One actor's scheduled moves and running processes (seed Figure 4-11), the claims of
+    those processes (:class:`bas.claims.ClaimTable`), and which process drives each DOF's
+    running bend (``driving``: ``(limb, axis)`` indices -> process number)."""
 
     def __init__(self):
         self._moves: list[Move] = []  # a heap ordered by (start, seq)
         self.processes: dict[int, Process] = {}
+        self.claims = ClaimTable()
+        self.driving: dict[tuple[int, int], int] = {}
 
     @property
     def next_frame(self) -> float:
@@ -174,6 +190,15 @@ class MotionStructure:
         """Forget a process and its pending moves."""
         self.processes.pop(number, None)
         self._moves = [m for m in self._moves if m.process != number]
+        heapq.heapify(self._moves)
+
+    def drop_moves(self, number: int, limb: int, axis: int) -> None:
+        """Forget the pending bends of process ``number`` on one DOF."""
+        self._moves = [
+            m
+            for m in self._moves
+            if not (m.process == number and m.limb == limb and m.axis == axis and m.kind == "bend")
+        ]
         heapq.heapify(self._moves)
 
     def is_idle(self) -> bool:

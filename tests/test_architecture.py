@@ -13,6 +13,7 @@ CORE = [
     "bas.figure",
     "bas.skeleton",
     "bas.motion",
+    "bas.claims",
     "bas.procedural",
     "bas.commands",
     "bas.errors",
@@ -76,6 +77,7 @@ def test_outputs_never_reach_back_into_the_simulation(folder):
     sim = {
         "bas.simulate",
         "bas.motion",
+        "bas.claims",
         "bas.skeleton",
         "bas.cast",
         "bas.interface",
@@ -201,6 +203,8 @@ _MUTATORS = {
 GLOBAL_STATE_ALLOWED = {
     # filled by @procedure when a skill module is imported: the code's registry, not a run's
     ("bas.skills.registry", "PROCEDURES"),
+    # filled by @claims likewise: the declared claims of procedures, by skill name
+    ("bas.skills.claims", "CLAIMS"),
     # a cache of values derived from a figure (immutable), keyed weakly by it
     ("bas.reach._chain", "_CHAINS"),
     # a tie-breaker for moves scheduled at one frame: only the order of its numbers matters,

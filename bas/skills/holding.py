@@ -38,6 +38,7 @@ from bas.skills.approach import (
     stand_point,
     walk_target_for,
 )
+from bas.skills.claims import lean_claim
 from bas.skills.registry import procedure
 
 __all__ = ["pick_up", "put_down", "give", "receive", "CARRY_POINT"]
@@ -304,6 +305,8 @@ def receive(
     if plan is None:
         ctx.fail(f"receive {prop}: {why}")
         return
+    if plan.lean_deg is not None:
+        ctx.widen(lean_claim(ctx.actor.figure))  # the torso too (the giver checked it is idle)
     world, name, proc = ctx.world, ctx.actor.name, ctx.process
 
     def take() -> None:
