@@ -19,6 +19,7 @@ Units: metres for positions and sizes (floor ``x, z``), degrees for angles, fram
 
 from __future__ import annotations
 
+import math
 import shlex
 from collections.abc import Mapping
 from dataclasses import dataclass, field
@@ -26,6 +27,13 @@ from typing import Any, ClassVar
 
 from bas.claims import POLICIES
 from bas.errors import CommandError, did_you_mean
+from bas.limits import (
+    MAX_ADVANCE,
+    MAX_COORD,
+    MAX_FPS,
+    MAX_FRAMES,
+    MAX_INT_DIGITS,
+)
 
 __all__ = [
     "Command",
@@ -70,6 +78,8 @@ Vec3 = tuple[float, float, float]
 # A skill's argument before the skill converts it: a word of a command line, or a value of a
 # scene file. See bas.skills.library.convert_args.
 SkillValue = str | float | int | bool
+# The largest process number a command may name (processes are numbered from 1 per actor).
+MAX_PROCESS = 10**9
 
 
 @dataclass(frozen=True)
@@ -406,30 +416,64 @@ def split(line: str) -> list[str]:
         raise CommandError(f"cannot split the command: {e}") from None
 
 
-def _int(word: str, name: str) -> int:
+def _int(word: str | int, name: str, limit: int, low: int = 0) -> int:
+    """A whole number ``low`` .. ``limit`` written as ``word`` (at most
+    :data:`bas.limits.MAX_INT_DIGITS` digits, so that a huge number is refused before it is
+    read)."""
+    t = str(word).strip()
+    if len(t.lstrip("+-").lstrip("0")) > MAX_INT_DIGITS:
+        raise CommandError(f"{name}: at most {limit:,}, got a number of {len(t)} digits")
     try:
-        return int(word)
+        n = int(t)
     except ValueError:
-        raise CommandError(f"{name}: expected an integer, got {word!r}") from None
+        raise CommandError(f"{name}: expected an integer, got {str(word)!r}") from None
+    if n < low:
+        wanted = "a positive integer" if low == 1 else f"an integer >= {low}"
+        raise CommandError(f"{name}: expected {wanted}, got {n}")
+    if n > limit:
+        raise CommandError(f"{name}: at most {limit:,} (bas's limit), got {n:,}")
+    return n
 
 
-def _float(word: str, name: str) -> float:
+def _finite(v: float, name: str, word: object) -> float:
+    """``v`` if it is finite and within ±:data:`bas.limits.MAX_COORD`."""
+    if not math.isfinite(v):
+        raise CommandError(f"{name}: expected a finite number, got {word!r}")
+    if abs(v) > MAX_COORD:
+        raise CommandError(f"{name}: expected a number within ±{MAX_COORD:g}, got {word!r}")
+    return v
+
+
+def _float(word: str | float, name: str) -> float:
+    """A finite number within ±:data:`bas.limits.MAX_COORD` written as ``word``."""
     try:
-        return float(word)
+        v = float(word)
     except ValueError:
-        raise CommandError(f"{name}: expected a number, got {word!r}") from None
+        raise CommandError(f"{name}: expected a number, got {str(word)!r}") from None
+    return _finite(v, name, str(word))
 
 
 def _floats(text: str, n: int, name: str, form: str) -> tuple[float, ...]:
+    """``n`` finite numbers written ``a,b,c`` (``form`` names them in the message)."""
+    parts = text.split(",")
     try:
-        v = tuple(float(x) for x in text.split(","))
+        v = tuple(float(x) for x in parts)
     except ValueError:
         v = ()
     if len(v) != n:
         raise CommandError(
             f"{name}: expected {n} numbers separated by commas ({form}), got {text!r}"
         )
-    return v
+    return tuple(_finite(x, name, text) for x in v)
+
+
+def _bool(word: str, name: str) -> bool:
+    w = word.lower()
+    if w in ("yes", "true", "on", "1"):
+        return True
+    if w in ("no", "false", "off", "0"):
+        return False
+    raise CommandError(f"{name}: expected yes or no, got {word!r}")
 
 
 def _bool(word: str, name: str) -> bool:
@@ -461,7 +505,7 @@ def _bare(pos: list[str], named: dict, verb: str) -> None:
 
 
 def _process(named: dict) -> int | None:
-    return None if "process" not in named else _int(named["process"], "process")
+    return None if "process" not in named else _int(named["process"], "process", MAX_PROCESS)
 
 
 def _colour(named: dict) -> Vec3 | None:
@@ -514,9 +558,7 @@ def parse_words(verb: str, rest: list[str]) -> Command:
         usage = "init [fps=25] [reset=no]"
         _only(named, {"fps", "reset"}, usage)
         _need(pos, 0, usage)
-        fps = _int(named.get("fps", "25"), "fps")
-        if fps <= 0:
-            raise CommandError(f"fps: expected a positive integer, got {fps}")
+        fps = _int(named.get("fps", "25"), "fps", MAX_FPS, 1)
         return Init(fps, _bool(named.get("reset", "no"), "reset"))
     if verb == "area":
         usage = "area NAME X0 Z0 X1 Z1 [colour=R,G,B]"
@@ -549,7 +591,7 @@ def parse_words(verb: str, rest: list[str]) -> Command:
             limb,
             axis,
             _float(deg, "DEGREES"),
-            _int(frames, "FRAMES"),
+            _int(frames, "FRAMES", MAX_FRAMES),
             _process(named),
             _policy(named),
         )
@@ -571,10 +613,7 @@ def parse_words(verb: str, rest: list[str]) -> Command:
         if len(pos) > 1:
             raise CommandError(f"unexpected {pos[1]!r}: usage: {usage}")
         _only(named, set(), usage)
-        n = _int(pos[0], "N") if pos else 1
-        if n < 0:
-            raise CommandError(f"N: expected an integer >= 0, got {n}")
-        return Advance(n)
+        return Advance(_int(pos[0], "N", MAX_ADVANCE) if pos else 1)
     if verb == "where":
         _need(pos, 1, "where NAME")
         return Where(pos[0])
@@ -598,11 +637,12 @@ def parse_words(verb: str, rest: list[str]) -> Command:
         return Holding(pos[0])
     if verb == "process":
         _need(pos, 2, "process ACTOR N")
-        return ProcessState(pos[0], _int(pos[1], "N"))
+        return ProcessState(pos[0], _int(pos[1], "N", MAX_PROCESS))
     if verb == "params":
         _need(pos, 1, "params SKILL")
         return Params(pos[0])
-    raise CommandError(f"unknown command {verb!r} (try: help)")
+    hint = did_you_mean(verb, VERBS, n=1, cutoff=0.6)
+    raise CommandError(f"unknown command {verb!r}{hint} (try: help)")
 
 
 def _parse_create(pos: list[str], named: dict) -> CreateActor | CreateProp | CreateCamera:

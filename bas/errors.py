@@ -3,7 +3,10 @@
 Every error that bas raises on purpose, because of what a user wrote or asked for, is a
 :class:`BasError`. The programs (``bas-render``, ``bas-session``, ``bas-batch``) and the command
 interface catch ``BasError`` and report its message (exit status 2, or an ``error`` reply);
-anything else is a program error and keeps its traceback.
+anything else is a program error and keeps its traceback. A :class:`MachineError` (a
+``BasError``) is the machine's failure on valid input (an unwritable or full output folder,
+missing OpenGL libraries, a platform that cannot be used): the programs print it on one line
+and exit with status 3 (:func:`bas.cli.run_main`).
 
 :class:`LocatedError` is the error of a file a user wrote (a scene, views, variants, skill or
 figure file): it carries ``file``, ``line`` and ``col`` (1-based) and, for YAML files, the key
@@ -21,6 +24,7 @@ __all__ = [
     "BasError",
     "LocatedError",
     "did_you_mean",
+    "os_error_message",
     "SceneError",
     "SkillSyntaxError",
     "FigureFileError",
@@ -28,7 +32,9 @@ __all__ = [
     "CommandError",
     "SkillError",
     "UnreachableGoal",
+    "MachineError",
     "RenderBackendError",
+    "PlatformNameError",
     "FigureError",
 ]
 
@@ -98,9 +104,29 @@ class UnreachableGoal(BasError, ValueError):
     why (beyond the stretched arm, too close, or which DOF's limit stands in the way)."""
 
 
-class RenderBackendError(BasError, RuntimeError):
+class MachineError(BasError):
+    """The machine cannot do what was asked, though the input is valid: an output that cannot
+    be written (a read-only folder, a full disk), a missing system library (OpenGL, EGL,
+    OSMesa), a platform that cannot be used. The programs print the message on one line and
+    exit with status 3."""
+
+
+class RenderBackendError(MachineError, RuntimeError):
     """The OpenGL platform cannot be used as asked (wrong platform already loaded, missing
     system library, no EGL device)."""
+
+
+class PlatformNameError(RenderBackendError, ValueError):
+    """A platform name that is not one of :data:`bas.render.PLATFORMS` (a ValueError, as
+    documented)."""
+
+
+def os_error_message(exc: OSError, verb: str = "write") -> str:
+    """``cannot write out/bar: Read-only file system``: an OSError on one line, naming the
+    file as the program gave it."""
+    name = exc.filename if exc.filename is not None else ""
+    why = exc.strerror or str(exc)
+    return f"cannot {verb} {name}: {why}" if name else f"cannot {verb}: {why}"
 
 
 def did_you_mean(name: str, names: Iterable[str], n: int = 3, cutoff: float = 0.5) -> str:

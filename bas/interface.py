@@ -28,6 +28,7 @@ from bas import protocol
 from bas.camera import Camera
 from bas.cast import DEFAULT_PROP_COLOUR, DEFAULT_PROP_SIZE
 from bas.errors import BasError, CommandError, did_you_mean
+from bas.limits import MAX_LINE
 from bas.motion import Completion
 from bas.skills.library import convert_args
 from bas.state import FrameState
@@ -102,7 +103,14 @@ class Interface:
     # -- entry points ---------------------------------------------------------------------
     def execute(self, command: str) -> Reply:
         """Read one command line and run it; a bad command gives an error reply, a blank line
-        or a comment an empty ``ok``."""
+        or a comment an empty ``ok``.
+
+        A command is at most :data:`bas.limits.MAX_LINE` characters; its numbers must be
+        finite and within the limits of :mod:`bas.limits` (:func:`bas.commands.parse_words`)."""
+        if len(command) > MAX_LINE:
+            return Reply(
+                False, error=f"the command is {len(command):,} characters; at most {MAX_LINE:,}"
+            )
         try:
             words = cmd.split(command)
         except CommandError as e:

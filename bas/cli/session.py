@@ -7,19 +7,26 @@ used. With ``--render DIR`` every frame that ``advance`` computes is also drawn,
 session's active camera (``create camera``, ``camera NAME``; before any, the one of
 ``--camera-eye``), to ``DIR/frame_NNNNN.png``, NNNNN the frame (the folder appears when the
 session ends).
+
+A line is at most :data:`bas.limits.MAX_LINE` characters of UTF-8: a longer line is read
+through without being held and answered with one ``error`` line, as is a line that is not
+UTF-8; the session goes on.
 """
 
 from __future__ import annotations
 
 import argparse
 import contextlib
+import math
 import sys
+from collections.abc import Iterator
 from pathlib import Path
 
 from bas import commands as cmd
-from bas.cli import add_version
+from bas.cli import EXIT_HELP, add_version, run_main
 from bas.errors import BasError
 from bas.interface import Reply
+from bas.limits import MAX_LINE, MAX_PIXELS
 
 
 def parser() -> argparse.ArgumentParser:
@@ -30,7 +37,8 @@ def parser() -> argparse.ArgumentParser:
         epilog="example:\n  printf 'init fps=25\\ncreate actor ann\\nskill ann wave\\n"
         "advance 40\\nwhere ann\\nfinish\\n' | bas-session\n\n"
         "Every reply ends with one line `ok ...` or `error ...`; the protocol, every command\n"
-        "and its reply: docs/protocol.md (or `help` inside a session).",
+        "and its reply: docs/protocol.md (or `help` inside a session).\n"
+        f"A line is at most {MAX_LINE:,} characters.\n" + EXIT_HELP,
     )
     p.add_argument("--render", type=Path, help="draw the frames into this folder (PNG)")
     add_version(p)
@@ -40,7 +48,40 @@ def parser() -> argparse.ArgumentParser:
     return p
 
 
+def _lines(stdin, limit: int = MAX_LINE) -> Iterator[tuple[str | None, str]]:
+    """``(line, "")`` for each line of ``stdin`` (text or, preferably, its binary buffer), or
+    ``(None, why)`` for a line over ``limit`` characters (read through in pieces, never held
+    whole) or not UTF-8."""
+    source = getattr(stdin, "buffer", stdin)
+    binary = source is not stdin or isinstance(stdin.read(0), bytes)
+    eol = b"\n" if binary else "\n"
+    while True:
+        piece = source.readline(4 * limit + 4 if binary else limit + 1)
+        if not piece:
+            return
+        if len(piece) > (4 * limit if binary else limit) and not piece.endswith(eol):
+            while piece and not piece.endswith(eol):  # the rest of the long line, dropped
+                piece = source.readline(1 << 16)
+            yield None, f"the line is over {limit:,} characters"
+            continue
+        if binary:
+            try:
+                piece = piece.decode("utf-8")
+            except UnicodeDecodeError as e:
+                yield None, f"byte 0x{piece[e.start]:02x} at column {e.start + 1} is not UTF-8"
+                continue
+        if len(piece.rstrip("\r\n")) > limit:
+            yield None, f"the line is over {limit:,} characters"
+            continue
+        yield piece, ""
+
+
 def main(argv: list[str] | None = None, stdin=None, stdout=None) -> int:
+    """Run bas-session; the exit status as its --help says."""
+    return run_main("bas-session", lambda: _main(argv, stdin, stdout), argv)
+
+
+def _main(argv: list[str] | None, stdin, stdout) -> int:
     args = parser().parse_args(argv)
     stdin = stdin or sys.stdin
     stdout = stdout or sys.stdout
@@ -57,8 +98,14 @@ def main(argv: list[str] | None = None, stdin=None, stdout=None) -> int:
         try:
             w, h = (int(v) for v in args.size.lower().split("x"))
             eye = tuple(float(v) for v in args.camera_eye.split(","))
+            if len(eye) != 3 or not all(map(math.isfinite, eye)) or not 0 < w * h <= MAX_PIXELS:
+                raise ValueError
         except ValueError:
-            print("bas-session: --size is WxH and --camera-eye x,y,z", file=sys.stderr)
+            print(
+                f"bas-session: --size is WxH (at most {MAX_PIXELS:,} pixels) and --camera-eye "
+                "x,y,z (finite)",
+                file=sys.stderr,
+            )
             return 2
         renderer = Renderer(w, h, style=args.style)
         writer = PngSequenceWriter(args.render, background=True)  # draw while compressing
@@ -67,13 +114,16 @@ def main(argv: list[str] | None = None, stdin=None, stdout=None) -> int:
         if writer is not None:  # atomic frames; the renderer's buffers freed at the end
             stack.enter_context(renderer)
             stack.enter_context(writer)
-        for raw in stdin:
-            line = raw.rstrip("\r\n")
-            value = _command(line)
-            if writer is not None and _restarts(interface, value):
-                reply = _REFUSED_RESET
+        for raw, why in _lines(stdin):
+            if raw is None:  # too long or not UTF-8: one error line, and the session goes on
+                value, reply = None, Reply(False, error=why)
             else:
-                reply = interface.execute(line)
+                line = raw.rstrip("\r\n")
+                value = _command(line)
+                if writer is not None and _restarts(interface, value):
+                    reply = _REFUSED_RESET
+                else:
+                    reply = interface.execute(line)
             stdout.write("\n".join(reply.lines()) + "\n")
             stdout.flush()
             if writer is not None:

@@ -11,8 +11,6 @@ from importlib import resources
 from importlib.resources.abc import Traversable
 from pathlib import Path
 
-import yaml
-
 from bas.errors import FigureError, FigureFileError
 from bas.figure import Figure
 
@@ -33,15 +31,16 @@ def load_figure(path: str | Path | Traversable) -> Figure:
         :class:`bas.figure.FigureError`), on invalid YAML (at the offending text) or an invalid
         definition (at the top of the file: the message names the limb and the field).
     """
+    from bas.errors import SceneError
+    from bas.yamlfile import load_located
+
     if not isinstance(path, Traversable):
         path = Path(path)
-    try:
-        data = yaml.safe_load(path.read_text(encoding="utf-8"))
-    except yaml.YAMLError as e:
-        mark = getattr(e, "problem_mark", None) or getattr(e, "context_mark", None)
-        line, col = (mark.line + 1, mark.column + 1) if mark is not None else (1, 1)
-        problem = getattr(e, "problem", None) or str(e)
-        raise FigureFileError(str(path), line, col, f"invalid YAML: {problem}") from None
+    try:  # the one reader and loader of users' files (no tags, bounded)
+        text = None if isinstance(path, Path) else path.read_text(encoding="utf-8")
+        data = load_located(path, text).data
+    except SceneError as e:
+        raise FigureFileError(e.file, e.line, e.col, e.message, e.key_path) from None
     try:
         return Figure.from_mapping(data)
     except FigureError as e:

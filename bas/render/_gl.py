@@ -36,7 +36,7 @@ import weakref
 
 import numpy as np
 
-from bas.errors import RenderBackendError
+from bas.errors import PlatformNameError, RenderBackendError
 
 __all__ = [
     "PLATFORMS",
@@ -97,7 +97,7 @@ def resolve_platform(platform: str | None) -> str:
         platform, source = os.environ.get("PYOPENGL_PLATFORM", "egl"), "$PYOPENGL_PLATFORM"
     platform = str(platform).lower()
     if platform not in PLATFORMS:
-        raise ValueError(
+        raise PlatformNameError(
             f"{source} must be one of {PLATFORMS} for headless rendering, got {platform!r}"
         )
     return platform
@@ -613,7 +613,14 @@ def shared_context(platform: str | None, width: int, height: int) -> _SharedCont
     platform = select_platform(platform)
     with _lock, interrupts_held():
         if _context is None:
-            _context = _SharedContext(platform, width, height)
+            try:
+                _context = _SharedContext(platform, width, height)
+            except RenderBackendError:
+                raise
+            except Exception as exc:  # no GL library, a broken driver: the machine's failure
+                raise RenderBackendError(
+                    f"cannot load OpenGL for platform={platform!r}: {type(exc).__name__}: {exc}"
+                ) from exc
             if threading.current_thread() is not threading.main_thread():
                 _context._release_current()  # so that any thread may render next
         return _context

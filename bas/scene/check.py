@@ -10,18 +10,21 @@ at its key path.
 from __future__ import annotations
 
 import inspect
+import re
 
+from bas import commands as cmd
 from bas.camera import Camera
-from bas.errors import SceneError, SkillError, SkillSyntaxError, did_you_mean
+from bas.cast import PROP_KINDS
+from bas.errors import CommandError, SceneError, SkillError, SkillSyntaxError, did_you_mean
 from bas.figure import Figure
 from bas.figures import builtin_figure, builtin_names
-from bas.scene._yaml import Located
 from bas.scene.loaded import LoadedScene
 from bas.scene.model import CameraSpec, Command
 from bas.skills import SkillLibrary, convert_args
 from bas.skills.language import check_against_figure
+from bas.yamlfile import Located
 
-__all__ = ["check", "checked_camera", "NAME_PARAMS"]
+__all__ = ["check", "checked_camera", "NAME_PARAMS", "SESSION_VERBS"]
 
 # Parameters of procedural skills that name a thing in the scene ("x,z" points pass too); one
 # whose default is "" (none: walk_to's face) may also be given as "".
@@ -86,6 +89,11 @@ def check(scene: LoadedScene) -> None:
             ("camera",), f"unknown camera {spec.camera!r}{did_you_mean(spec.camera, scene.cameras)}"
         )
     human = builtin_figure("human")
+    for i, d in enumerate(spec.skills):
+        folder = scene.path.parent / d
+        if not folder.is_dir():
+            why = "does not exist" if not folder.exists() else "is not a folder"
+            raise err(("skills", i), f"the skill folder {str(folder)!r} {why}")
     try:
         scene.library = SkillLibrary.default(human, [scene.path.parent / d for d in spec.skills])
     except SkillSyntaxError as e:  # located in that skill file: report it as such
@@ -93,9 +101,8 @@ def check(scene: LoadedScene) -> None:
     # Walk the timeline in frame order, keeping track of who exists. Entries chained with
     # 'after' have no fixed frame: they are checked after the fixed ones, in chain order,
     # against everything that exists at the end of their root's frame.
-    actors = {a.name for a in spec.actors}
-    figure_of = {a.name: a.figure for a in spec.actors}  # who exists, with their figure
-    things = set(props) | actors | {a.name for a in spec.areas}
+    figure_of = {a.name: a.figure for a in spec.actors}  # the actors that exist, their figure
+    things = set(props) | set(figure_of) | {a.name for a in spec.areas}
     ids: dict[str, int] = {}
     for k, c in enumerate(spec.timeline):
         if c.id is not None:
@@ -117,13 +124,25 @@ def check(scene: LoadedScene) -> None:
                     f"entry {c.after!r} runs no skill, so nothing ends for 'after' to wait on",
                 )
 
-    def root_frame(k: int, seen=()) -> int:
-        c = spec.timeline[k]
-        if c.at is not None:
-            return c.at
-        if k in seen:
-            raise err(("timeline", k, "after"), "the 'after' entries form a cycle")
-        return root_frame(ids[c.after], seen + (k,))
+    roots: dict[int, int] = {}
+
+    def root_frame(k: int) -> int:
+        """The frame of the fixed entry at the root of ``k``'s chain (iterative: a chain may
+        be as long as the timeline)."""
+        chain, seen = [], set()
+        while k not in roots:
+            c = spec.timeline[k]
+            if c.at is not None:
+                roots[k] = c.at
+                break
+            if k in seen:
+                raise err(("timeline", k, "after"), "the 'after' entries form a cycle")
+            seen.add(k)
+            chain.append(k)
+            k = ids[c.after]
+        for j in chain:
+            roots[j] = roots[k]
+        return roots[k]
 
     order = sorted(
         range(len(spec.timeline)), key=lambda k: (root_frame(k), spec.timeline[k].at is None, k)
@@ -139,10 +158,10 @@ def check(scene: LoadedScene) -> None:
             )
         base = ("timeline", k)
         when = f"frame {c.at}" if c.at is not None else f"its turn (after {c.after!r})"
-        if c.actor is not None and c.actor not in actors:
+        if c.actor is not None and c.actor not in figure_of:
             raise err(
                 base + ("actor",),
-                f"no actor {c.actor!r} exists at {when}{did_you_mean(c.actor, actors)}",
+                f"no actor {c.actor!r} exists at {when}{did_you_mean(c.actor, figure_of)}",
             )
         act = c.action
         fig = builtin_figure(figure_of[c.actor]) if c.actor is not None else None
@@ -169,11 +188,18 @@ def check(scene: LoadedScene) -> None:
                 raise err(
                     base + (act, "name"), f"the name {item.name!r} is already taken at {when}"
                 )
+            if act == "create_prop" and item.on is not None and item.on not in props:
+                raise err(
+                    base + (act, "on"),
+                    f"a prop created in the timeline stands on a prop of 'props'; "
+                    f"{item.on!r} is none{did_you_mean(item.on, props)}",
+                )
             if act == "create_actor":
                 known_figure(base + (act, "figure"), item.figure)
-                actors.add(item.name)
                 figure_of[item.name] = item.figure
             things.add(item.name)
+        elif act == "command":
+            _check_raw(scene, c.command, base + ("command",), things, figure_of, when)
         elif act == "remove":
             if c.remove not in things:
                 raise err(
@@ -181,60 +207,85 @@ def check(scene: LoadedScene) -> None:
                     f"nothing named {c.remove!r} exists at {when}{did_you_mean(c.remove, things)}",
                 )
             things.discard(c.remove)
-            actors.discard(c.remove)
             figure_of.pop(c.remove, None)
 
 
 def _check_skill(
     scene: LoadedScene, c: Command, base, things: set[str], when: str, figure: Figure
 ) -> None:
+    _check_skill_words(
+        scene, c.skill, list(c.args), dict(c.params), base, things, when, c.actor, figure
+    )
+
+
+def _check_skill_words(
+    scene: LoadedScene,
+    skill: str,
+    args: list,
+    params: dict,
+    base,
+    things: set[str],
+    when: str,
+    actor: str,
+    figure: Figure,
+    raw: str = "",
+) -> None:
+    """Check a skill's name and parameters as the interface will convert them, and an
+    interpreted skill against ``actor``'s ``figure``; ``raw``: the raw timeline command they
+    came from (errors then point at it and quote it)."""
     lib = scene.library
-    if c.skill not in lib:
-        raise scene.error(base + ("skill",), lib.unknown_message(c.skill))
-    fn = lib.lookup(c.skill)
+
+    def error(key: str, message: str) -> SceneError:
+        if raw:
+            return scene.error(base, f"{message} (command: {raw})")
+        return scene.error(base + (key,), message)
+
+    if skill not in lib:
+        raise error("skill", lib.unknown_message(skill))
+    fn = lib.lookup(skill)
     if not callable(fn):
-        if c.args or c.params:
-            raise scene.error(
-                base + ("args" if c.args else "params",),
-                f"skill {c.skill!r} is interpreted and takes no parameters",
+        if args or params:
+            raise error(
+                "args" if args else "params",
+                f"skill {skill!r} is interpreted and takes no parameters",
             )
         if figure is not lib.figure and figure.name != lib.figure.name:
             try:  # the library checked it against its figure; this actor may have another
                 check_against_figure(fn, figure)
             except SkillSyntaxError as e:
-                raise scene.error(
-                    base + ("skill",),
-                    f"skill {c.skill!r} does not fit actor {c.actor!r} of figure "
+                raise error(
+                    "skill",
+                    f"skill {skill!r} does not fit actor {actor!r} of figure "
                     f"{figure.name!r}: {e.message} (at {e.file}:{e.line}:{e.col})",
                 ) from None
         return
     try:
-        args, kwargs = convert_args(fn, list(c.args), dict(c.params))
+        args, kwargs = convert_args(fn, args, params)
         bound = inspect.signature(fn).bind(None, *args, **kwargs)
     except SkillError as e:
-        raise scene.error(base + ("params",), str(e)) from None
+        raise error("params", str(e)) from None
     except TypeError as e:
-        raise scene.error(base + ("args",), f"skill {c.skill!r}: {e}") from None
-    params = bound.signature.parameters
+        raise error("args", f"skill {skill!r}: {e}") from None
+    sig = bound.signature.parameters
     for pname, value in list(bound.arguments.items())[1:]:
-        if value == "" and params[pname].default == "":
+        if value == "" and sig[pname].default == "":
             continue  # the parameter's own "none"
-        form = POINT_FORMS.get((c.skill, pname), "x,z")
-        if c.skill == "walk_to" and pname == "target" and isinstance(value, str):
+        form = POINT_FORMS.get((skill, pname), "x,z")
+        if skill == "walk_to" and pname == "target" and isinstance(value, str):
             if _is_point(value):
                 x, z = (float(v) for v in value.split(","))
                 x0, z0, x1, z1 = floor_rect(scene.spec.floor)
                 if not (x0 <= x <= x1 and z0 <= z <= z1):
-                    raise scene.error(
-                        base + ("args",),
+                    raise error(
+                        "args",
                         f"skill 'walk_to': target {value!r} is off the floor (x {x0:g} to"
                         f" {x1:g}, z {z0:g} to {z1:g})",
                     )
         if pname in NAME_PARAMS and isinstance(value, str) and not _is_point(value, form):
             if value not in things:
-                raise scene.error(
-                    base + ("args",),
-                    f"skill {c.skill!r}: {pname} {value!r} is no actor, prop or area at "
+                raise error(
+                    "args",
+                    f"skill {skill!r}: {pname} {value!r} is no actor, prop or area at "
                     f"{when}, nor a point {form!r}{did_you_mean(value, things)}",
                 )
 
@@ -243,6 +294,151 @@ def floor_rect(floor) -> tuple[float, float, float, float]:
     """The scene's floor as ``(x_min, z_min, x_max, z_max)``, metres."""
     (sx, sz), (cx, cz) = floor.size, floor.centre
     return (cx - sx / 2.0, cz - sz / 2.0, cx + sx / 2.0, cz + sz / 2.0)
+
+
+#: Commands a timeline may not send: the scene's session starts, advances and ends itself,
+#: and reads its skills from the scene's ``skills:`` (``load`` would read a file mid-run).
+SESSION_VERBS = ("init", "advance", "finish", "load")
+
+# The names the cast accepts for actors, props and areas.
+_NAME_RULE = re.compile(r"^[A-Za-z_][A-Za-z0-9_.-]*$")
+
+
+def _check_raw(
+    scene: LoadedScene, text: str, base, things: set[str], figure_of: dict[str, str], when: str
+) -> None:
+    """Check a raw ``command:`` timeline entry as the interface will run it: each command
+    (``; ``-separated, as the session sends them) read by :func:`bas.commands.parse_words`
+    (the verb, its operands, numbers finite and within :mod:`bas.limits`), then the names it
+    refers to at ``when``; creations and removals update ``things`` and ``figure_of`` (the
+    actors that exist, with their figure)."""
+    for part in text.split("; "):  # as the session sends it
+
+        def error(message: str) -> SceneError:
+            return scene.error(base, f"{message} (command: {part})")  # noqa: B023
+
+        def actor(name: str) -> Figure:
+            if name not in figure_of:
+                raise error(f"no actor {name!r} exists at {when}{did_you_mean(name, figure_of)}")
+            return builtin_figure(figure_of[name])
+
+        try:
+            words = cmd.split(part)
+            if not words:
+                continue
+            verb = words[0].lower()
+            if verb == "load":
+                raise CommandError(
+                    "'load' cannot be a timeline command: a scene's skills come from its "
+                    "'skills:', read before it runs"
+                )
+            if verb in SESSION_VERBS:
+                raise CommandError(
+                    f"{verb!r} cannot be a timeline command: the scene starts, advances and "
+                    "ends its session itself"
+                )
+            c = cmd.parse_words(verb, words[1:])
+            if isinstance(c, cmd.CreateCamera):
+                raise CommandError(
+                    "'create camera' cannot be a timeline command: a scene's cameras are its "
+                    "'cameras:' (the renderer draws through those); switch with 'camera NAME'"
+                )
+            if isinstance(c, cmd.Skill):
+                fig = actor(c.actor)
+                _check_skill_words(
+                    scene,
+                    c.skill,
+                    list(c.args),
+                    dict(c.params),
+                    base,
+                    things,
+                    when,
+                    c.actor,
+                    fig,
+                    raw=part,
+                )
+            elif isinstance(c, cmd.Bend):
+                fig = actor(c.actor)
+                axis = c.axis.upper()
+                if c.limb not in fig.index:
+                    raise CommandError(fig.unknown_limb_message(c.limb))
+                if axis not in ("X", "Y", "Z") or axis not in fig.dof_axes(c.limb):
+                    raise CommandError(
+                        f"limb {c.limb!r} has no {axis} DOF "
+                        f"(it has: {fig.dof_axes(c.limb) or 'none'})"
+                    )
+            elif isinstance(c, (cmd.Cancel, cmd.Holding, cmd.ProcessState)):
+                actor(c.actor)
+            elif isinstance(c, (cmd.Where, cmd.PropInfo)):
+                name = c.actor if isinstance(c, cmd.Where) else c.name
+                if name not in things:
+                    raise CommandError(
+                        f"nothing named {name!r} exists at {when}{did_you_mean(name, things)}"
+                    )
+            elif isinstance(c, cmd.Gesture):
+                actor(c.actor)
+                if c.name not in GESTURES:
+                    raise CommandError(f"unknown gesture {c.name!r}; known: {', '.join(GESTURES)}")
+            elif isinstance(c, cmd.SwitchCamera):
+                if c.name not in scene.cameras:
+                    raise CommandError(
+                        f"unknown camera {c.name!r}{did_you_mean(c.name, scene.cameras)}"
+                    )
+            elif isinstance(c, cmd.Destroy):
+                if c.name not in things or c.name in {a.name for a in scene.spec.areas}:
+                    raise CommandError(
+                        f"no actor or prop {c.name!r} exists at {when}"
+                        f"{did_you_mean(c.name, things)}"
+                    )
+                things.discard(c.name)
+                figure_of.pop(c.name, None)
+            elif isinstance(c, cmd.Near):
+                actor(c.actor)
+                if c.target not in things:
+                    raise CommandError(f"nothing named {c.target!r} exists at {when}")
+            elif isinstance(c, (cmd.Area, cmd.CreateActor, cmd.CreateProp)):
+                _check_creation(c, things, figure_of, when)
+        except CommandError as e:
+            raise error(str(e)) from None
+
+
+#: The gestures every actor has (:class:`bas.cast.Actor`'s ``gestures``).
+GESTURES = ("l_arm_swing", "r_arm_swing")
+
+
+def _check_creation(
+    c: cmd.Area | cmd.CreateActor | cmd.CreateProp,
+    things: set[str],
+    figure_of: dict[str, str],
+    when: str,
+) -> None:
+    """Check a raw ``area`` or ``create actor|prop`` command's values the parser leaves to
+    the world (the rectangle's order, the figure, the prop's kind, colours, the name)."""
+    if isinstance(c, cmd.Area):
+        x0, z0, x1, z1 = c.rect
+        if x1 <= x0 or z1 <= z0:
+            raise CommandError("rect must be X0 Z0 X1 Z1 with min < max")
+    elif isinstance(c, cmd.CreateActor):
+        if c.figure is not None and c.figure not in builtin_names():
+            raise CommandError(
+                f"unknown figure {c.figure!r}; known: {', '.join(sorted(builtin_names()))}"
+            )
+    elif c.kind not in PROP_KINDS:
+        raise CommandError(f"unknown prop kind {c.kind!r}; known: {', '.join(PROP_KINDS)}")
+    elif c.on is not None and c.on not in things:
+        raise CommandError(
+            f"on={c.on}: no prop {c.on!r} exists at {when}{did_you_mean(c.on, things)}"
+        )
+    if c.colour is not None and not all(0 <= v <= 1 for v in c.colour):
+        colour = ",".join(cmd.format_number(v) for v in c.colour)
+        raise CommandError(f"colour must be 3 numbers in 0..1, got {colour}")
+    if not _NAME_RULE.match(c.name):
+        raise CommandError(f"invalid name {c.name!r}: letters, digits, _ . -")
+    if c.name in things:
+        raise CommandError(f"the name {c.name!r} is already taken at {when}")
+    things.add(c.name)
+    if isinstance(c, cmd.CreateActor):
+        figure_of[c.name] = c.figure or "human"
 
 
 def _is_point(text: str, form: str = "x,z") -> bool:

@@ -12,6 +12,7 @@ from typing import Any
 from bas.claims import Claim
 from bas.errors import SkillError, did_you_mean
 from bas.figure import Figure
+from bas.limits import MAX_FRAMES, MAX_INT_DIGITS, MAX_REPEAT, check_number
 from bas.procedural import SkillContext
 from bas.skills.claims import skill_claim
 from bas.skills.language import (
@@ -21,6 +22,7 @@ from bas.skills.language import (
     parse_skills,
 )
 from bas.skills.registry import PROCEDURES
+from bas.textfile import read_text
 
 __all__ = ["SkillLibrary", "SKILL_DIR", "convert_args", "shipped_skill_dir"]
 
@@ -98,6 +100,13 @@ class SkillLibrary:
         skills = parse_skills(text, file)
         for s in skills:
             check_against_figure(s, self.figure)
+            if s.name in self.procedures:
+                raise SkillSyntaxError(
+                    file,
+                    s.line,
+                    1,
+                    f"skill {s.name!r} has the name of a procedural skill; choose another name",
+                )
             if s.name in self.table:
                 old = self.table[s.name]
                 raise SkillSyntaxError(
@@ -108,9 +117,12 @@ class SkillLibrary:
         return [s.name for s in skills]
 
     def load_file(self, path: str | Path | Traversable) -> list[str]:
-        if not isinstance(path, Traversable):
-            path = Path(path)
-        return self.load_text(path.read_text(encoding="utf-8"), str(path))
+        """Add the skills of one file: a path is read by :func:`bas.textfile.read_text` (a
+        regular UTF-8 file within the size limit, no control characters; a BOM dropped), a
+        packaged resource (a wheel's shipped skills) as text, checked the same way."""
+        if isinstance(path, Traversable) and not isinstance(path, Path):
+            return self.load_text(path.read_text(encoding="utf-8"), str(path))
+        return self.load_text(read_text(path, SkillSyntaxError), str(path))
 
     def load_dir(self, directory: str | Path | Traversable) -> list[str]:
         """Load every ``*.skill`` file of a folder, in name order.
@@ -257,23 +269,36 @@ def convert_args(fn: Callable, words: list, named: dict) -> tuple[list, dict]:
 
     def conv(p: inspect.Parameter, value):
         ann = p.annotation
-        if not isinstance(value, str):
-            if ann in (float, "float") and type(value) in (int, float):
-                return float(value)
-            if ann in (int, "int") and type(value) is int:
-                return value
-            if ann in (bool, "bool") and type(value) is bool:
-                return value
-        word = value if isinstance(value, str) else _word(value)
-        try:
-            if ann in (bool, "bool"):
-                return _to_bool(word)
-            return _CONVERT.get(ann, lambda w: w)(word)
-        except ValueError:
-            raise SkillError(
-                f"parameter {p.name!r} of {getattr(fn, 'skill_name', fn.__name__)}"
-                f" expects {getattr(ann, '__name__', ann)}, got {word!r}"
-            ) from None
+        who = f"parameter {p.name!r} of {getattr(fn, 'skill_name', fn.__name__)}"
+        typed = not isinstance(value, str) and (
+            (ann in (float, "float") and type(value) in (int, float))
+            or (ann in (int, "int") and type(value) is int)
+            or (ann in (bool, "bool") and type(value) is bool)
+        )
+        if typed:  # already the annotated type: no round trip through text
+            value = float(value) if ann in (float, "float") else value
+        else:
+            word = value if isinstance(value, str) else _word(value)
+            try:
+                if ann in (bool, "bool"):
+                    return _to_bool(word)
+                if ann in (int, "int") and len(word.strip().lstrip("+-")) > MAX_INT_DIGITS:
+                    raise ValueError
+                value = _CONVERT.get(ann, lambda w: w)(word)
+            except ValueError:
+                raise SkillError(
+                    f"{who} expects {getattr(ann, '__name__', ann)}, got {word!r}"
+                ) from None
+        try:  # bounded work: counts and numbers within bas.limits
+            if ann in (int, "int"):
+                limit = MAX_REPEAT if p.name == "times" else MAX_FRAMES
+                if abs(value) > limit:
+                    raise ValueError(f"{who} must be within ±{limit:,}, got {value:,}")
+            elif ann in (float, "float"):
+                check_number(value, who)
+        except ValueError as e:
+            raise SkillError(str(e)) from None
+        return value
 
     args = [
         conv(params[i], w) if i < len(params) else w if isinstance(w, str) else _word(w)
