@@ -444,3 +444,13 @@ def test_the_import_graph_has_no_cycle():
 def test_the_cycle_finder_finds_cycles():
     assert _find_cycle({"a": {"b"}, "b": {"c"}, "c": {"a"}, "d": set()}) == ["a", "b", "c", "a"]
     assert _find_cycle({"a": {"b", "c"}, "b": {"c"}, "c": set()}) is None
+
+
+def test_the_drawing_of_the_house_is_current():
+    """docs/architecture.svg is made from the code by tools/architecture.py; a change to the
+    imports between parts must come with the drawing made again."""
+    tool = Path(__file__).resolve().parents[1] / "tools" / "architecture.py"
+    r = subprocess.run(
+        [sys.executable, str(tool), "--check"], capture_output=True, text=True, timeout=60
+    )
+    assert r.returncode == 0, r.stdout + r.stderr
