@@ -25,7 +25,7 @@ from collections.abc import Callable
 
 import bas
 
-__all__ = ["add_version", "run_main", "completed", "EXIT_HELP"]
+__all__ = ["add_version", "add_gl_options", "run_main", "completed", "EXIT_HELP"]
 
 EXIT_OK, EXIT_FAILED, EXIT_INPUT, EXIT_MACHINE, EXIT_INTERRUPTED = 0, 1, 2, 3, 130
 
@@ -86,6 +86,27 @@ def completed() -> None:
     kept), when the program runs from the command line."""
     if _own_signals:
         signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
+def add_gl_options(parser: argparse.ArgumentParser, antialias_help: str) -> None:
+    """``--antialias`` and ``--platform``, their choices taken from the renderer
+    (:data:`bas.render.SAMPLE_COUNTS`, :data:`bas.render.PLATFORMS`; importing bas.render
+    imports neither OpenGL nor pyrender)."""
+    from bas.render import PLATFORMS, SAMPLE_COUNTS
+
+    counts = list(SAMPLE_COUNTS)
+    parser.add_argument(
+        "--antialias",
+        type=int,
+        choices=counts,
+        metavar="{" + ",".join(map(str, counts)) + "}",
+        help=antialias_help,
+    )
+    parser.add_argument(
+        "--platform",
+        choices=list(PLATFORMS),
+        help="OpenGL platform (default: $PYOPENGL_PLATFORM or egl)",
+    )
 
 
 def add_version(parser: argparse.ArgumentParser) -> None:

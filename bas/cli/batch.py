@@ -9,7 +9,7 @@ import sys
 import time
 from pathlib import Path
 
-from bas.cli import add_version, run_main
+from bas.cli import add_gl_options, add_version, run_main
 
 EXAMPLES = """\
 examples:
@@ -69,17 +69,9 @@ def parser() -> argparse.ArgumentParser:
     )
     p.add_argument("--only", metavar="GLOB", help="only the variants whose name matches")
     p.add_argument("--force", action="store_true", help="render complete variants again")
-    p.add_argument(
-        "--antialias",
-        type=int,
-        choices=[0, 2, 4, 8],
-        metavar="{0,2,4,8}",
-        help="samples a pixel for every variant (over the file's render.antialias and matrix)",
-    )
-    p.add_argument(
-        "--platform",
-        choices=["egl", "osmesa"],
-        help="OpenGL platform (default: $PYOPENGL_PLATFORM or egl)",
+    add_gl_options(
+        p,
+        "samples a pixel for every variant (over the file's render.antialias and matrix)",
     )
     return p
 

@@ -7,7 +7,7 @@ import json
 import sys
 from pathlib import Path
 
-from bas.cli import add_version, completed, run_main
+from bas.cli import add_gl_options, add_version, completed, run_main
 from bas.limits import MAX_PIXELS
 
 EXAMPLES = """\
@@ -71,13 +71,6 @@ def parser() -> argparse.ArgumentParser:
     p.add_argument("--style", choices=["wireframe", "shaded"], help="default: the scene's")
     p.add_argument("--size", type=_size, help="WIDTHxHEIGHT in pixels, e.g. 640x480")
     p.add_argument(
-        "--antialias",
-        type=int,
-        choices=[0, 2, 4, 8],
-        metavar="{0,2,4,8}",
-        help="samples a pixel: 0 none (fastest), 4 smooth; default: the scene's render.antialias",
-    )
-    p.add_argument(
         "--frames",
         type=_frames,
         default=slice(None),
@@ -88,10 +81,9 @@ def parser() -> argparse.ArgumentParser:
     p.add_argument("--gltf", type=Path, help="also write the scene as binary glTF (.glb)")
     p.add_argument("--plan-map", type=Path, help="also draw the floor plan (.png or .svg)")
     p.add_argument("--curves", type=Path, help="also plot joint-angle curves (.png)")
-    p.add_argument(
-        "--platform",
-        choices=["egl", "osmesa"],
-        help="OpenGL platform (default: $PYOPENGL_PLATFORM or egl)",
+    add_gl_options(
+        p,
+        "samples a pixel: 0 none (fastest), 4 smooth; default: the scene's render.antialias",
     )
     p.add_argument("--no-render", action="store_true", help="simulate and export only")
     p.add_argument("--check", action="store_true", help="validate the scene and exit")
