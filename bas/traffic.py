@@ -25,6 +25,8 @@ class Traffic:
         self._intents: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
         # actor -> the frame until which it stands to wait (its track only closes the feet)
         self._standing: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
+        # the walkers among each other (bas.skills.walking._crowd.Crowd), made at the first walk
+        self.crowd = None
 
     def publish(self, actor, frames: np.ndarray, points: np.ndarray) -> None:
         """``actor``'s body will be at ``points`` (N, 2) at ``frames`` (N,), increasing."""

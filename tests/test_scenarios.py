@@ -138,3 +138,19 @@ def test_crossing_bodies_keep_out_of_the_props(crossing):
                 r = 0.5 * np.hypot(p.resolved_size[0], p.resolved_size[2])
                 d = np.linalg.norm(body - np.array(p.position), axis=1)
                 assert d.min() > r + radius - 0.02, (name, p.name, d.min())
+
+
+@pytest.mark.slow
+def test_crowd_everyone_arrives_apart_with_their_feet_held():
+    scene, session, track = _run("crowd.yaml")
+    walks = [c for c in session.callbacks if c.skill == "walk_to"]
+    assert len(walks) == 12 and all(c.ok for c in walks), [c.reason for c in walks if not c.ok]
+    _check_feet(track)
+    names = _actors(track)
+    body = {n: track[f"actor/{n}/world"][:, 0, :3, 3][:, [0, 2]] for n in names}
+    for i, a in enumerate(names):
+        for b in names[i + 1 :]:  # the bounding circles never overlap
+            assert np.hypot(*(body[a] - body[b]).T).min() >= 0.6, (a, b)
+    for n in names:  # each ends at the spot opposite its start
+        start = body[n][0]
+        assert np.hypot(*(body[n][-1] - [-start[0], start[1]])) < 0.1, n

@@ -50,6 +50,7 @@ Importing this package registers the procedures (``@procedure``) in the Motion L
 
 from bas.skills.walking._arms import ARM_SWING_DEG, swinging_arms
 from bas.skills.walking._choice import PERSONAL_M, turn_stride_cap
+from bas.skills.walking._crowd import CrowdMove, walk_crowd
 from bas.skills.walking._fsm import ARRIVE_M, FACE_TOL_DEG, walk_to
 from bas.skills.walking._gait import (
     LIFT_KNEE_DEG,
@@ -72,6 +73,8 @@ from bas.skills.walking._targets import STAND_GAP_M
 from bas.skills.walking._walker import PATH_MARGIN_M, Swing
 
 __all__ = [
+    "walk_crowd",
+    "CrowdMove",
     "walk_right_swing",
     "walk_left_swing",
     "walk_stop",

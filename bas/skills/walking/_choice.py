@@ -9,10 +9,13 @@ machine that asks it, once per swing.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from bas.planning import segments_are_free
-from bas.skills.walking._gait import MAX_TURN_DEG
+from bas.skills.walking._crowd import crowd_of
+from bas.skills.walking._gait import MAX_STRIDE_DEG, MAX_TURN_DEG, leg_length_m
 from bas.skills.walking._obstacles import _Clearance, prop_obstacles
 from bas.skills.walking._walker import _SAMPLES_PER_STAGE, PATH_MARGIN_M, Swing, _Walker
 
@@ -21,6 +24,7 @@ PERSONAL_M = 0.05
 _TURN_COST_M = 0.002  # landing error (m) worth one degree less turning
 _HUG_WEIGHT = 5.0  # metres of landing error worth one metre less room inside the margin
 _SAFE_M = 0.003  # the body keeps this far out of an obstacle grown by the walker's radius
+_NEAR_M = 2.7  # other actors further than this (m) cannot come near within a swing
 
 
 def turn_stride_cap(turn_deg: float) -> float:
@@ -40,10 +44,12 @@ class _SwingChooser:
         self.world = body.world
         self.exclude_props = exclude_props
         self._props_at = None  # (frame, grown props, their clearance): see props_in_the_way
+        self._others_memo = None  # (frame, {times: the others' predictions}): see others_at
 
     def forget(self) -> None:
-        """Look at the props afresh (a new decision)."""
+        """Look at the props and the other actors afresh (a new decision)."""
         self._props_at = None
+        self._others_memo = None
 
     def sample_times(self) -> np.ndarray:
         """Frames ahead at which a candidate swing's body track is checked: ``_SAMPLES_PER_STAGE``
@@ -99,6 +105,44 @@ class _SwingChooser:
                 got = self.best_swings(side, [t], w, normal, need, times, margin)[0]
                 if got is not None:
                     return Swing(side, got[0], t)
+        return None
+
+    def choose_among_walkers(self, t_want, w, pos) -> Swing | None:
+        """The swing that realises an ORCA velocity: its turn ``t_want`` (at the velocity,
+        clamped) and a stride whose landing is nearest ``w`` (where the velocity takes the body
+        in one swing's time), or a shorter one, or the turn 15 degrees either way; one batch
+        of candidates, the best safe by :meth:`pick_stride`. None when none is safe (then the
+        full search of :meth:`choose` runs)."""
+        body = self.body
+        here = self.room(np.array([pos, body.actor.position(), w]), np.zeros(3))
+        need = min(float(here[:2].min()), _SAFE_M) - 1e-9
+        margin = min(PATH_MARGIN_M, float(here[2]))
+        times = self.sample_times()
+        leg = leg_length_m(body.actor.figure)
+        want = float(np.hypot(*(w - pos)))
+        full = math.degrees(math.asin(min(1.0, want / (2.0 * leg)))) / (MAX_STRIDE_DEG / 2.0)
+        side = body.forced_side() or ("r" if t_want >= 0 else "l")
+        for turns in ([t_want], [t_want + 15.0, t_want - 15.0]):
+            groups = []
+            for t in turns:
+                t = max(-MAX_TURN_DEG, min(MAX_TURN_DEG, t))
+                cap = min(body.stride * turn_stride_cap(t), full)
+                groups.append((t, [(cap * k, t) for k in (1.0, 0.75, 0.5, 0.25)]))
+            cands = [c for _, g in groups for c in g]
+            rest, track = body.simulate(side, cands)
+            track = np.concatenate([track, rest[:, None]], axis=1)
+            room = self.room(track.reshape(-1, 2), np.tile(times, len(cands)))
+            room = room.reshape(track.shape[:2]).min(axis=1)
+            best = None
+            for g, (t, group) in enumerate(groups):
+                at = slice(4 * g, 4 * (g + 1))
+                found = self.pick_stride(
+                    group, rest[at], track[at], room[at], w, np.zeros(2), need, margin
+                )
+                if found is not None and found[0] > 1e-6 and (best is None or found[1] < best[0]):
+                    best = (found[1], found[0], t)
+            if best is not None:
+                return Swing(side, best[1], best[2])
         return None
 
     def escape(self, pos) -> Swing | None:
@@ -222,13 +266,39 @@ class _SwingChooser:
         props in the way (grown by the walker's radius) and from the other actors where they
         will be then (grown by both radii and ``PERSONAL_M``); negative inside."""
         out = self.props_in_the_way()[1](points)
-        for n, o in self.world.cast.actors.items():
-            if n == self.body.name:
-                continue
-            gap = o.radius + self.body.radius + PERSONAL_M
-            for there in self.predict_other(n, frames_ahead):
-                out = np.minimum(out, np.hypot(*(points - there).T) - gap)
+        u, inv = np.unique(np.asarray(frames_ahead, float), return_inverse=True)
+        there, gap = self.others_at(u)
+        if len(gap):
+            d = np.hypot(points[:, 0] - there[:, inv, 0], points[:, 1] - there[:, inv, 1])
+            out = np.minimum(out, (d - gap[:, None]).min(axis=0))
         return out
+
+    def others_at(self, frames_ahead: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Where the other actors near enough to matter may be (:meth:`predict_other`, every
+        prediction of each) ``frames_ahead`` (U,) from now: (M, U, 2), and the gap (M,) to keep
+        from each (both radii and ``PERSONAL_M``). Kept for the rest of the decision (nobody
+        else moves or publishes while this walker decides: :meth:`forget` drops them)."""
+        key = frames_ahead.tobytes()
+        memo = self._others_memo
+        if memo is None or memo[0] != self.world.time:
+            memo = self._others_memo = (self.world.time, {})
+        got = memo[1].get(key)
+        if got is None:
+            here = self.body.actor.position()
+            there, gap = [], []
+            for n, o in self.world.cast.actors.items():
+                if n == self.body.name:
+                    continue
+                if float(np.hypot(*(o.position() - here))) > _NEAR_M:
+                    continue  # too far to meet within a swing (and the closing of the feet)
+                for p in self.predict_other(n, frames_ahead):
+                    there.append(p)
+                    gap.append(o.radius + self.body.radius + PERSONAL_M)
+            got = memo[1][key] = (
+                np.array(there, float).reshape(-1, len(frames_ahead), 2),
+                np.array(gap, float),
+            )
+        return got
 
     def predict_other(self, name: str, frames_ahead: np.ndarray) -> tuple[np.ndarray, ...]:
         """Where another actor may be (N, 2) ``frames_ahead`` (N,) from now: along the track it
@@ -239,6 +309,13 @@ class _SwingChooser:
         v = self.body.velocity.get(name, np.zeros(2))
         f = now + np.asarray(frames_ahead, float)
         intent = self.body.traffic.intent(o)
+        chosen = crowd_of(self.world).chosen(name)
+        if chosen is not None and (intent is None or intent[0][0] != now):
+            # a walker deciding in this frame that has not yet swung: it takes the velocity
+            # the frame's ORCA step chose for it, or, if its own checks find no safe swing
+            # that way, stands
+            at = np.broadcast_to(o.position(), (len(f), 2))
+            return (at, at + np.outer(f - now, chosen / self.world.fps))
         if intent is not None and intent[0][-1] > now:
             fr, pts = intent
             at = np.stack([np.interp(f, fr, pts[:, 0]), np.interp(f, fr, pts[:, 1])], axis=1)

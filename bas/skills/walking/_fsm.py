@@ -14,7 +14,8 @@ from bas.errors import SkillError
 from bas.planning import segment_is_free
 from bas.procedural import SkillContext
 from bas.skills.registry import procedure
-from bas.skills.walking._choice import _SAFE_M, _SwingChooser
+from bas.skills.walking._choice import _SAFE_M, PERSONAL_M, _SwingChooser
+from bas.skills.walking._crowd import crowd_of
 from bas.skills.walking._gait import MAX_TURN_DEG, _turn_to_deg, leg_length_m, step_length_m
 from bas.skills.walking._obstacles import prop_obstacles
 from bas.skills.walking._planner import (
@@ -43,6 +44,9 @@ _PURSUIT_M = 1.5  # the walker steers at the planned line this far ahead
 _PROGRESS_M = 0.05  # progress along the path that counts (m) ...
 _IDLE_SWINGS = 8  # ... within this many swings (re-plan), or twice as many (fail)
 _EXACT_M = 0.015  # a waypoint this close is reached whatever lies beyond
+_CROWD_IDLE_SWINGS = 48  # ... or this many while making way for other walkers (about 29 s)
+_JAM_STANDS = 4  # standing this many decisions in a row for walkers is a jam ...
+_JAM_SWINGS = 8  # ... which it walks out of as among standing actors for this many swings
 
 
 def _pursuit_point(a: np.ndarray, b: np.ndarray, p: np.ndarray, ahead: float) -> np.ndarray:
@@ -97,16 +101,38 @@ class _WalkTo:
         self.stalls = 0
         self.best_left = math.inf  # the least path length still to go so far, metres
         self.idle_swings = 0  # swings since that last improved
+        # among other walkers (docs/walking.md, "Crowds")
+        self.crowd = crowd_of(self.world)
+        self.process = ctx.process
+        self.name = ctx.actor.name
+        self.planner.avoids = self.avoids
+        self.blocker: str | None = None  # the walker that constrained the last swing most
+        self.crowd_stands = 0  # decisions in a row it stood making way for other walkers
+        self.made_way = False  # whether it stood for walkers since it last made progress
+        self.jam_until = 0  # walks as among standing actors until this many swings: jammed
 
     def fail_now(self, ctx, reason: str) -> None:
         msg = f"walk_to {self.target.text!r}: {reason}"
+        self.crowd.leave(self)  # closing the feet: no longer walking among the others
         if self.body.swings == 0 and self.body.feet_down():
             ctx.fail(msg)
         else:
             self.body.stop(ctx, fail=msg)
 
+    # -- what the crowd reads (bas.skills.walking._crowd) ---------------------------------
+    @property
+    def due(self) -> int | None:
+        return self.body.due
+
+    def intent(self):
+        return self.body.intent()
+
+    def rest(self):
+        return self.body.rest()
+
     # -- the state machine ---------------------------------------------------------------
     def start(self, ctx: SkillContext) -> None:
+        self.crowd.join(self)
         pos, _ = self.body.rest()
         self.body.look()
         if self.replan(ctx, pos):
@@ -178,33 +204,115 @@ class _WalkTo:
         left = path_left(self.path, self.i, pos)
         if left < self.best_left - _PROGRESS_M:
             if math.isfinite(self.best_left):  # real progress (after a re-plan: its measure)
-                self.idle_swings = 0
+                self.idle_swings, self.made_way = 0, False
             self.best_left = left
         else:
             self.idle_swings += 1
-            if self.idle_swings > 2 * _IDLE_SWINGS:
-                self.fail_now(
-                    ctx,
-                    f"no progress from ({pos[0]:.2f}, {pos[1]:.2f}) in {self.idle_swings} swings",
-                )
+            # a walker making way for other walkers (a queue at a door) waits longer, but
+            # not for ever
+            limit = _CROWD_IDLE_SWINGS if self.made_way else 2 * _IDLE_SWINGS
+            if self.idle_swings > limit:
+                why = f"no progress from ({pos[0]:.2f}, {pos[1]:.2f}) in {self.idle_swings} swings"
+                if self.blocker is not None:
+                    why += f", blocked by {self.blocker!r}"
+                self.fail_now(ctx, why)
                 return
             if self.idle_swings % _IDLE_SWINGS == 0:
-                self.best_left = math.inf  # a fresh plan is measured afresh
                 if not self.replan(ctx, pos):  # no path (fail), or an actor in the way (wait)
                     return
+                self.best_left = math.inf  # a fresh plan is measured afresh
                 self.decide_on(ctx, pos, heading)
                 return
         self.decide_on(ctx, pos, heading)
 
-    def decide_on(self, ctx: SkillContext, pos, heading) -> None:
-        """Choose and schedule the next swing towards waypoint ``self.i``."""
+    # -- among other walkers -------------------------------------------------------------
+    def pace_mps(self) -> float:
+        """The walker's speed at its stride, m/s (docs/walking.md, "Step length and speed")."""
+        step_m = step_length_m(self.body.stride, leg_length_m(self.actor.figure))
+        return step_m * self.world.fps / (3 * self.body.stage)
+
+    def aim(self, pos) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The waypoint aimed at, the one before it, and the pursuit point on the way."""
         w = self.path[self.i]
         prev = self.path[self.i - 1] if self.i > 0 else np.asarray(self.actor.planned_path[0])
-        aim = _pursuit_point(prev, w, pos, _PURSUIT_M)
+        return w, prev, _pursuit_point(prev, w, pos, _PURSUIT_M)
+
+    def preferred_velocity(self) -> np.ndarray:
+        """The velocity (m/s) this walker would take alone: at its pace towards the pursuit
+        point of its plan, slowing to land on the goal with its last swing."""
+        if not self.path:
+            return np.zeros(2)
+        pos = self.body.rest()[0]
+        _, _, aim = self.aim(pos)
+        d = aim - pos
+        n = float(np.hypot(*d))
+        if n < 1e-9:
+            return np.zeros(2)
+        speed = self.pace_mps()
+        if self.i == len(self.path) - 1:
+            speed = min(speed, n * self.world.fps / (3 * self.body.stage))
+        return d / n * speed
+
+    def avoids(self, name: str, goal) -> bool:
+        """Whether this walker leaves actor ``name`` to ORCA on the way rather than planning
+        round it: a walker, unless this one is stuck among walkers (``jammed``) or the other
+        makes for a spot within reach of this one's ``goal`` (a rival for the spot: planned
+        round, and waited for when it stands there, as before)."""
+        if not self.crowd.is_walking(name) or self.jammed():
+            return False
+        o = self.world.cast.actors[name]
+        if goal is not None and o.planned_path:
+            reach = o.radius + self.body.radius + PERSONAL_M
+            if float(np.hypot(*(np.asarray(o.planned_path[-1]) - goal))) < reach:
+                return False
+        return True
+
+    def jammed(self) -> bool:
+        """Stuck among walkers: it stood making way ``_JAM_STANDS`` times in a row lately.
+        For the next ``_JAM_SWINGS`` swings it walks as among standing actors (the seed's
+        way: it plans round them, waits or yields), which gets it out of a gridlock that the
+        gait cannot turn out of with ORCA's velocities alone."""
+        return self.body.swings < self.jam_until
+
+    def landing(self) -> bool:
+        """Whether the next swing can land on the goal (within a full step of it): that
+        swing is chosen as alone, its checks keeping clear of the other actors."""
+        if not self.path or self.i != len(self.path) - 1:
+            return False
+        step_m = step_length_m(self.body.stride, leg_length_m(self.actor.figure))
+        return float(np.hypot(*(self.path[-1] - self.body.rest()[0]))) < step_m
+
+    def decide_on(self, ctx: SkillContext, pos, heading) -> None:
+        """Choose and schedule the next swing towards waypoint ``self.i``; among other
+        walkers, towards where the velocity the frame's ORCA step chose for it leads."""
+        w, prev, aim = self.aim(pos)
+        d = self.crowd.decision(self, self.preferred_velocity())
+        self.blocker = None if d.unhindered else d.blocker
+        standing = not d.unhindered and not d.velocity.any()
+        self.crowd_stands = self.crowd_stands + 1 if standing else 0
+        self.made_way |= standing
+        if self.crowd_stands >= _JAM_STANDS:
+            self.crowd_stands, self.jam_until = 0, self.body.swings + _JAM_SWINGS
+            if not self.replan(ctx, pos):  # round the walkers now: no path (fail) or wait
+                return
+            self.decide_on(ctx, pos, heading)
+            return
+        if not d.unhindered:
+            if standing:
+                who = f" for {d.blocker!r}" if d.blocker else ""
+                self.body.wait(ctx, f"making way{who}", then=self.decide, count=False)
+                return
+            # the swing that lands where the velocity takes the body in one swing's time
+            w = pos + d.velocity * (3 * self.body.stage) / self.world.fps
+            prev, aim = pos, w
         e = aim - pos
         err = _turn_to_deg(e, heading)
         t_want = max(-MAX_TURN_DEG, min(MAX_TURN_DEG, err))
-        pick = self.chooser.choose(t_want, w, prev, pos)
+        pick = None
+        if not d.unhindered:
+            pick = self.chooser.choose_among_walkers(t_want, w, pos)
+        if pick is None:
+            pick = self.chooser.choose(t_want, w, prev, pos)
         if pick is None or pick.goes_nowhere:
             pick = self.chooser.escape(pos) or pick
         if pick is None or pick.goes_nowhere:
@@ -259,6 +367,7 @@ class _WalkTo:
                 self.face_swings += 1
                 self.body.turn_swing(ctx, err, 45.0, then=lambda c: self.arrive(c))
                 return
+        self.crowd.leave(self)  # closing the feet: no longer walking among the others
         self.body.stop(ctx)
 
 

@@ -12,6 +12,7 @@ the failure reaches the caller unchanged.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 from itertools import pairwise
 
@@ -121,6 +122,9 @@ class _Planner:
         self.face_target = face_target
         self.exclude_props = exclude_props
         self.yields = 0  # times it stood to let a walking actor pass rather than go round
+        # whether an actor (name, the goal planned) is left to local avoidance on the way
+        # rather than planned round: set by walk_to (walkers, among other walkers), else none
+        self.avoids: Callable[[str, object], bool] = lambda name, goal: False
 
     # -- a plan ------------------------------------------------------------------------
     def plan(self, pos: np.ndarray) -> PlanOutcome:
@@ -128,9 +132,13 @@ class _Planner:
         body = self.body
         world, cast = self.world, self.world.cast
         props = prop_obstacles(world, self.exclude_props)
-        nearby = set(
-            cast.actors_near_segment(pos, self.target.centre(), margin=2.0, exclude=(body.name,))
-        )
+        nearby = {
+            n
+            for n in cast.actors_near_segment(
+                pos, self.target.centre(), margin=2.0, exclude=(body.name,)
+            )
+            if not self.avoids(n, self.target.centre())  # walkers: avoided by ORCA, not planned
+        }
         if self.target.kind == "actor":
             nearby.add(self.target.other.name)
         goals = self.goals(pos, props + [_actor_circle(cast.actors[n]) for n in nearby])
@@ -167,7 +175,9 @@ class _Planner:
                     near |= set(
                         cast.actors_near_segment(a, b, margin=body.clearance, exclude=(body.name,))
                     )
-                near = {n for n in near if not self.leading(n, pos, goal)}
+                near = {
+                    n for n in near if not self.avoids(n, goal) and not self.leading(n, pos, goal)
+                }
                 for n in list(near):  # standing on the goal: wait for them later
                     o = cast.actors[n]
                     if np.hypot(*(o.position() - goal)) < o.radius + body.clearance:
@@ -308,8 +318,8 @@ class _Planner:
             )
             if self.target.kind == "actor":
                 near.discard(self.target.other.name)
-            for n in near:
-                if self.leading(n, pos, route.goal):
+            for n in sorted(near):
+                if self.avoids(n, route.goal) or self.leading(n, pos, route.goal):
                     continue
                 if not segment_is_free(
                     tuple(a), tuple(b), (body.actor_obstacle(n).grown(body.radius),)

@@ -67,6 +67,7 @@ class _Walker:
         self._simulated = None
         self.swings = 0
         self.waits = 0
+        self.due: int | None = None  # the frame its next swing or wait ends (a decision)
         self.seen: dict[str, tuple[int, np.ndarray]] = {}  # other actors at the last look
         self.velocity: dict[str, np.ndarray] = {}  # their floor velocity, metres per frame
 
@@ -182,6 +183,10 @@ class _Walker:
         )
 
     # -- scheduling ----------------------------------------------------------------------
+    def intent(self):
+        """What this walker last published: ``(frames (N,), floor points (N, 2))`` or None."""
+        return self.traffic.intent(self.actor)
+
     def publish(self, frames_ahead: np.ndarray, points: np.ndarray) -> None:
         """Tell the other walkers where this body will be (the "smart table" of seed 4.3.2):
         ``points`` (N, 2) at ``frames_ahead`` (N,) from now."""
@@ -207,6 +212,7 @@ class _Walker:
         ctx.run(
             f"walk_{'right' if side == 'r' else 'left'}_swing", forward, sideways, turn, self.stage
         )
+        self.due = self.world.time + 3 * self.stage
         ctx.save_callback(3 * self.stage, then=then)
 
     def stop(
@@ -228,10 +234,17 @@ class _Walker:
         else:
             ctx.save_callback(self.stage, then=then)
 
-    def wait(self, ctx: SkillContext, why: str, then: Callable[[SkillContext], None]) -> None:
+    def wait(
+        self,
+        ctx: SkillContext,
+        why: str,
+        then: Callable[[SkillContext], None],
+        count: bool = True,
+    ) -> None:
         """Stand still for one swing's time (bounded), then call ``then`` (to decide again);
-        after ``_MAX_WAITS`` waits, close the feet and fail with ``why``."""
-        self.waits += 1
+        after ``_MAX_WAITS`` waits, close the feet and fail with ``why``. A wait that does not
+        ``count`` (making way in a crowd) is bounded by the walk's progress watchdog instead."""
+        self.waits += int(count)
         if self.waits > _MAX_WAITS:
             self.stop(ctx, fail=f"{why}; gave up after waiting {_MAX_WAITS} times")
             return
@@ -239,6 +252,7 @@ class _Walker:
         self.traffic.stand(self.actor, self.world.time + 3 * self.stage)
         if not self.feet_down():
             ctx.run("walk_stop", self.stage)
+        self.due = self.world.time + 3 * self.stage
         ctx.save_callback(3 * self.stage, then=then)
 
     def turn_swing(
