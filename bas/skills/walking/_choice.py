@@ -15,7 +15,7 @@ import numpy as np
 
 from bas.planning import segments_are_free
 from bas.skills.walking._crowd import crowd_of
-from bas.skills.walking._gait import MAX_STRIDE_DEG, MAX_TURN_DEG, leg_length_m
+from bas.skills.walking._gait import MAX_SIDE_DEG, MAX_STRIDE_DEG, MAX_TURN_DEG, _turn_to_deg, _wrap, leg_length_m
 from bas.skills.walking._obstacles import _Clearance, prop_obstacles
 from bas.skills.walking._walker import _SAMPLES_PER_STAGE, PATH_MARGIN_M, Swing, _Walker
 
@@ -24,6 +24,7 @@ PERSONAL_M = 0.05
 _TURN_COST_M = 0.002  # landing error (m) worth one degree less turning
 _HUG_WEIGHT = 5.0  # metres of landing error worth one metre less room inside the margin
 _SAFE_M = 0.003  # the body keeps this far out of an obstacle grown by the walker's radius
+_HEADING_COST_M = 0.004  # landing error (m) worth a degree less off the plan's way (past 45)
 _NEAR_M = 2.7  # other actors further than this (m) cannot come near within a swing
 
 
@@ -107,43 +108,81 @@ class _SwingChooser:
                     return Swing(side, got[0], t)
         return None
 
-    def choose_among_walkers(self, t_want, w, pos) -> Swing | None:
-        """The swing that realises an ORCA velocity: its turn ``t_want`` (at the velocity,
-        clamped) and a stride whose landing is nearest ``w`` (where the velocity takes the body
-        in one swing's time), or a shorter one, or the turn 15 degrees either way; one batch
-        of candidates, the best safe by :meth:`pick_stride`. None when none is safe (then the
-        full search of :meth:`choose` runs)."""
+    def realise(self, velocity, pos, heading, toward) -> Swing | None:
+        """The swing that realises an ORCA ``velocity`` (m/s): the one whose landing is
+        nearest where the velocity takes the body in one swing's time, among forward strides
+        with turns, back steps and side steps (towards the swing leg's side), whose tracks
+        keep out of the props and of the other actors where they will be; a little is paid
+        per degree of turn and per degree the new heading is off ``toward`` (the direction of
+        the walker's plan), so that it keeps facing its way. One batch of candidates per leg.
+        None when none is safe."""
         body = self.body
-        here = self.room(np.array([pos, body.actor.position(), w]), np.zeros(3))
-        need = min(float(here[:2].min()), _SAFE_M) - 1e-9
-        margin = min(PATH_MARGIN_M, float(here[2]))
+        here = self.room(np.array([pos, body.actor.position()]), np.zeros(2))
+        need = min(float(here.min()), _SAFE_M) - 1e-9
         times = self.sample_times()
         leg = leg_length_m(body.actor.figure)
-        want = float(np.hypot(*(w - pos)))
+        d = np.asarray(velocity, float) * (3 * body.stage) / self.world.fps
+        want = float(np.hypot(*d))
+        target = pos + d
+        h = math.radians(heading)
+        fwd = np.array([math.cos(h), -math.sin(h)])
+        right = np.array([-fwd[1], fwd[0]])
+        along, across = float(d @ fwd), float(d @ right)
         full = math.degrees(math.asin(min(1.0, want / (2.0 * leg)))) / (MAX_STRIDE_DEG / 2.0)
-        side = body.forced_side() or ("r" if t_want >= 0 else "l")
-        for turns in ([t_want], [t_want + 15.0, t_want - 15.0]):
-            groups = []
-            for t in turns:
-                t = max(-MAX_TURN_DEG, min(MAX_TURN_DEG, t))
+        t_v = max(-MAX_TURN_DEG, min(MAX_TURN_DEG, _turn_to_deg(d, heading)))
+        t_goal = _turn_to_deg(toward, heading)
+        forced = body.forced_side()
+        best = None
+        for side in [forced] if forced else ["r", "l"]:
+            cands = []
+            turns = {0.0}
+            for t in (t_v, t_v + 15.0, t_v - 15.0, 0.5 * t_v):
+                turns.add(round(max(-MAX_TURN_DEG, min(MAX_TURN_DEG, t)), 6))
+            for t in sorted(turns):
                 cap = min(body.stride * turn_stride_cap(t), full)
-                groups.append((t, [(cap * k, t) for k in (1.0, 0.75, 0.5, 0.25)]))
-            cands = [c for _, g in groups for c in g]
+                for k in (1.0, 0.7, 0.4, 0.2):
+                    if cap * k > 1e-3:
+                        cands.append((cap * k, t, 0.0))
+            if along < 0.0:  # a step back
+                back = min(0.6, math.degrees(math.asin(min(1.0, -along / (2.0 * leg))))
+                           / (MAX_STRIDE_DEG / 2.0))
+                for k in (1.0, 0.5):
+                    if back * k > 1e-3:
+                        cands.append((-back * k, 0.0, 0.0))
+            sgn = 1.0 if side == "r" else -1.0  # a side step goes towards the swing leg
+            if across * sgn > 0.0:
+                sw = min(1.0, math.degrees(math.asin(min(1.0, abs(across) / (2.0 * leg))))
+                         / (MAX_SIDE_DEG / 2.0))
+                fa = 0.0
+                if abs(along) > 1e-3:
+                    fa = math.copysign(
+                        min(0.5, math.degrees(math.asin(min(1.0, abs(along) / (2.0 * leg))))
+                            / (MAX_STRIDE_DEG / 2.0)), along)
+                for f, k in ((0.0, 1.0), (0.0, 0.5), (fa, 1.0), (fa, 0.5)):
+                    if sw * k > 1e-3:
+                        cands.append((f, 0.0, sw * k))
+            cands = list(dict.fromkeys(cands))
+            if not cands:
+                continue
             rest, track = body.simulate(side, cands)
             track = np.concatenate([track, rest[:, None]], axis=1)
             room = self.room(track.reshape(-1, 2), np.tile(times, len(cands)))
             room = room.reshape(track.shape[:2]).min(axis=1)
-            best = None
-            for g, (t, group) in enumerate(groups):
-                at = slice(4 * g, 4 * (g + 1))
-                found = self.pick_stride(
-                    group, rest[at], track[at], room[at], w, np.zeros(2), need, margin
-                )
-                if found is not None and found[0] > 1e-6 and (best is None or found[1] < best[0]):
-                    best = (found[1], found[0], t)
-            if best is not None:
-                return Swing(side, best[1], best[2])
-        return None
+            turn = np.array([c[1] for c in cands])
+            off = np.abs([_wrap(t_goal - t) for t in turn])
+            score = (
+                np.hypot(*(rest - target).T)
+                + _TURN_COST_M * np.abs(turn)
+                + _HEADING_COST_M * np.maximum(off - 45.0, 0.0)
+            )
+            score = np.where(room >= need, score, np.inf)
+            for k in np.argsort(score, kind="stable")[:4]:
+                if not np.isfinite(score[k]) or (best is not None and score[k] >= best[0]):
+                    break
+                if self.track_is_free(track[k], need):
+                    best = (float(score[k]), Swing(side, cands[k][0], cands[k][1], cands[k][2]))
+                    break
+        return None if best is None else best[1]
 
     def escape(self, pos) -> Swing | None:
         """A swing away from an obstacle the walker is pressed against (no other move was

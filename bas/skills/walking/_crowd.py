@@ -24,9 +24,13 @@ from bas.skills.walking._obstacles import prop_obstacles
 #: the velocity it chooses leaves the checks' personal gap.
 ORCA_PAD_M = 0.05
 #: An ORCA velocity slower than this fraction of the preferred speed is standing still.
-STAND_FRACTION = 0.2
-_BACK_COS = math.cos(math.radians(150.0))  # ... as is one more than 150 degrees off it
-_MAX_PRIORITY = 8  # standing longer than this many decisions gains no more right of way
+STAND_FRACTION = 0.1
+_MAX_PRIORITY = 8
+#: Everyone keeps right this much (radians, about 17 degrees): walkers meeting in the middle of
+#: a circle swap pass each other on the right, the same way every time, and the crowd turns
+#: round the centre as a roundabout instead of jamming there.
+KEEP_RIGHT_RAD = 0.3
+_PARAMS = OrcaParams(keep_right=KEEP_RIGHT_RAD)  # standing longer than this many decisions gains no more right of way
 
 
 class Decision:
@@ -146,7 +150,7 @@ class Crowd:
                 tie = (len(join) - join.get(w.name, 0)) / (len(join) + 1)
                 priority[index[w.name]] = min(w.crowd_stands, _MAX_PRIORITY) + tie
         res = orca_velocities(
-            pos, vel, pref, radii, vmax, dec, obstacles, OrcaParams(), priority=priority
+            pos, vel, pref, radii, vmax, dec, obstacles, _PARAMS, priority=priority
         )
         velocity, stand = _gait_velocities(res, pref, dec)
         unhindered = res.unhindered.copy()
@@ -177,8 +181,7 @@ def _gait_velocities(res, pref, dec) -> tuple[np.ndarray, np.ndarray]:
     makes way. Returns the velocities (N, 2) and which stand (N,)."""
     speed = np.hypot(*res.velocity.T)
     want = np.hypot(*pref.T)
-    cos = (res.velocity * pref).sum(axis=1) / np.maximum(speed * want, 1e-12)
-    stand = dec & ~res.unhindered & ((speed < STAND_FRACTION * want) | (cos < _BACK_COS))
+    stand = dec & ~res.unhindered & (speed < STAND_FRACTION * want)
     return np.where(stand[:, None], 0.0, res.velocity), stand
 
 

@@ -46,7 +46,8 @@ _IDLE_SWINGS = 8  # ... within this many swings (re-plan), or twice as many (fai
 _EXACT_M = 0.015  # a waypoint this close is reached whatever lies beyond
 _CROWD_IDLE_SWINGS = 48  # ... or this many while making way for other walkers (about 29 s)
 _JAM_STANDS = 4  # standing this many decisions in a row for walkers is a jam ...
-_JAM_SWINGS = 8  # ... which it walks out of as among standing actors for this many swings
+_JAM_SWINGS = 8
+_DENSE_M, _DENSE_N = 1.6, 3  # ... which it walks out of as among standing actors for this many swings
 
 
 def _pursuit_point(a: np.ndarray, b: np.ndarray, p: np.ndarray, ahead: float) -> np.ndarray:
@@ -272,7 +273,16 @@ class _WalkTo:
         For the next ``_JAM_SWINGS`` swings it walks as among standing actors (the seed's
         way: it plans round them, waits or yields), which gets it out of a gridlock that the
         gait cannot turn out of with ORCA's velocities alone."""
-        return self.body.swings < self.jam_until
+        return self.body.swings < self.jam_until or self.crowded()
+
+    def crowded(self) -> bool:
+        """Whether ``_DENSE_N`` other actors or more stand within ``_DENSE_M`` of this one."""
+        here = self.actor.position()
+        n = 0
+        for name, o in self.world.cast.actors.items():
+            if name != self.name and float(np.hypot(*(o.position() - here))) < _DENSE_M:
+                n += 1
+        return n >= _DENSE_N
 
     def landing(self) -> bool:
         """Whether the next swing can land on the goal (within a full step of it): that
@@ -302,17 +312,19 @@ class _WalkTo:
                 who = f" for {d.blocker!r}" if d.blocker else ""
                 self.body.wait(ctx, f"making way{who}", then=self.decide, count=False)
                 return
-            # the swing that lands where the velocity takes the body in one swing's time
+            # the swing that lands where the velocity takes the body in one swing's time:
+            # a stride with a turn, a step back or a side step
+            pick = self.chooser.realise(d.velocity, pos, heading, aim - pos)
+            if pick is not None and not pick.goes_nowhere:
+                self.stalls = 0
+                self.body.swing(ctx, pick, then=self.decide)
+                return
             w = pos + d.velocity * (3 * self.body.stage) / self.world.fps
             prev, aim = pos, w
         e = aim - pos
         err = _turn_to_deg(e, heading)
         t_want = max(-MAX_TURN_DEG, min(MAX_TURN_DEG, err))
-        pick = None
-        if not d.unhindered:
-            pick = self.chooser.choose_among_walkers(t_want, w, pos)
-        if pick is None:
-            pick = self.chooser.choose(t_want, w, prev, pos)
+        pick = self.chooser.choose(t_want, w, prev, pos)
         if pick is None or pick.goes_nowhere:
             pick = self.chooser.escape(pos) or pick
         if pick is None or pick.goes_nowhere:

@@ -39,8 +39,9 @@ class Swing:
 
     @property
     def goes_nowhere(self) -> bool:
-        """Whether it only changes the support foot in place (no stride, no real turn)."""
-        return self.forward < 1e-6 and abs(self.turn) < 1.0
+        """Whether it only changes the support foot in place (no stride forward, back or
+        sideways, no real turn)."""
+        return abs(self.forward) < 1e-6 and self.sideways < 1e-6 and abs(self.turn) < 1.0
 
 
 class _Walker:
@@ -96,7 +97,8 @@ class _Walker:
         return None if s is None else _other(s)
 
     def simulate(self, side: str, candidates) -> tuple[np.ndarray, np.ndarray]:
-        """Where a swing of ``side`` with each ``(forward, turn)`` candidate takes the body.
+        """Where a swing of ``side`` with each ``(forward, turn)`` or ``(forward, turn,
+        sideways)`` candidate takes the body (a sideways step does not turn).
 
         Exact forward kinematics of the keyframe poses and of poses within each stage (the
         angles interpolate linearly), with the fix on the support foot for stages 1-2 and
@@ -127,10 +129,11 @@ class _Walker:
             memo = self._simulated = ((side, heading), support2world.copy(), a.angles.copy(), {})
         known = memo[3]
         # each candidate once (e.g. the swing chosen, predicted again to publish it)
+        candidates = [c if len(c) == 3 else (c[0], c[1], 0.0) for c in candidates]
         todo = [c for c in dict.fromkeys(candidates) if c not in known]
         if todo:
             twist = _wrap(yaw_deg_of(support2world) - heading)
-            targets = [swing_targets(side, f, 0.0, t, twist) for f, t in todo]
+            targets = [swing_targets(side, f, sw, t, twist) for f, t, sw in todo]
             rest, track = self.kin.swing_track(
                 s, support2world, a.angles, targets, _SAMPLES_PER_STAGE
             )
@@ -203,12 +206,9 @@ class _Walker:
         side, forward, turn, sideways = swing.side, swing.forward, swing.turn, swing.sideways
         self.swings += 1
         self.traffic.walk_on(self.actor)
-        if sideways == 0.0:
-            _, track = self.simulate(side, [(forward, turn)])
-            n = _SAMPLES_PER_STAGE
-            self.publish(np.arange(1, 3 * n + 1) * self.stage / n, track[0])
-        else:
-            self.publish(np.zeros(1), self.actor.position()[None])
+        _, track = self.simulate(side, [(forward, turn, sideways)])
+        n = _SAMPLES_PER_STAGE
+        self.publish(np.arange(1, 3 * n + 1) * self.stage / n, track[0])
         ctx.run(
             f"walk_{'right' if side == 'r' else 'left'}_swing", forward, sideways, turn, self.stage
         )
