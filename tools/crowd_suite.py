@@ -27,7 +27,8 @@ Figures (:func:`measure`), over the walkers of one run or of the suite:
     .venv/bin/python tools/crowd_suite.py [NAME ...]     (default: all)
 
 prints one line per scenario and the suite's figures; ``BAS_ROOT=/path/to/checkout`` measures
-that checkout's ``bas`` (a before/after comparison).
+that checkout's ``bas`` (a before/after comparison); ``BAS_CROWD_AVOID=orca`` walks every walker
+with ``walk_to(..., avoid="orca")``.
 """
 
 from __future__ import annotations
@@ -52,6 +53,8 @@ try:  # a checkout before issue 17 (BAS_ROOT) has no walk_crowd: one walk_to per
 except ImportError:
     walk_crowd = None
 
+#: walk_to's avoid= for every walker ("" for its default): BAS_CROWD_AVOID=orca measures ORCA
+AVOID = os.environ.get("BAS_CROWD_AVOID", "")
 SEED = 17
 FPS = 25
 FIG = builtin_figure("human")
@@ -229,7 +232,8 @@ def run(sc: Scenario, only: tuple[str, ...] | None = None, record: bool = True) 
     if walk_crowd is None:
         procs = {world.run_skill(n, "walk_to", g).process: n for n, g in moves}
     else:
-        procs = {m.invocation.process: m.actor for m in walk_crowd(world, moves)}
+        extra = {"avoid": AVOID} if AVOID else {}
+        procs = {m.invocation.process: m.actor for m in walk_crowd(world, moves, **extra)}
     names = [w[0] for w in walkers]
     body, ankle, toe = [], [], []
     step_s, frames = 0.0, 0

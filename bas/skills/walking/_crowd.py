@@ -83,10 +83,10 @@ class Crowd:
         got = self._step.get(name) if self._frame == self.world.time else None
         if got is not None:
             return got.velocity
-        w = self.walkers.get(name)
-        if w is None or not self.is_walking(name):
-            return np.zeros(2)
-        intent = w.intent()
+        actor = self.world.cast.actors[name]
+        if self.world.traffic.standing_until(actor) > self.world.time:
+            return np.zeros(2)  # waiting: closing its feet
+        intent = self.world.traffic.intent(actor)  # any walker's published swing
         if intent is None:
             return np.zeros(2)
         fr, pts = intent

@@ -10,7 +10,7 @@ import math
 
 import numpy as np
 
-from bas.errors import SkillError
+from bas.errors import SkillError, did_you_mean
 from bas.planning import segment_is_free
 from bas.procedural import SkillContext
 from bas.skills.registry import procedure
@@ -32,6 +32,8 @@ from bas.skills.walking._walker import PATH_MARGIN_M, _Walker
 
 __all__ = ["walk_to", "ARRIVE_M", "FACE_TOL_DEG", "LEAD_IN_M", "YIELD_DETOUR_M"]
 
+#: How ``walk_to`` avoids other walkers: planning round them (the default), or ORCA.
+AVOID_MODES = ("plan", "orca")
 #: A goal is reached when the body would stand this close (m) to it.
 ARRIVE_M = 0.06
 #: At a prop or actor the walker turns until it faces it within this, degrees.
@@ -47,7 +49,8 @@ _EXACT_M = 0.015  # a waypoint this close is reached whatever lies beyond
 _CROWD_IDLE_SWINGS = 48  # ... or this many while making way for other walkers (about 29 s)
 _JAM_STANDS = 4  # standing this many decisions in a row for walkers is a jam ...
 _JAM_SWINGS = 8
-_DENSE_M, _DENSE_N = 1.6, 3  # ... which it walks out of as among standing actors for this many swings
+_DENSE_M, _DENSE_N = 1.6, 3
+_BLOCK_M = 0.5  # an actor this close (m, between the circles) to the way is in it  # ... which it walks out of as among standing actors for this many swings
 
 
 def _pursuit_point(a: np.ndarray, b: np.ndarray, p: np.ndarray, ahead: float) -> np.ndarray:
@@ -82,6 +85,7 @@ class _WalkTo:
         face: _Target | None = None,
         near: float = ARRIVE_M,
         face_tol: float = FACE_TOL_DEG,
+        avoid: str = "plan",
     ):
         self.body = body = _Walker(ctx, stage, stride, max_swings)
         self.world, self.actor = ctx.world, ctx.actor
@@ -106,7 +110,9 @@ class _WalkTo:
         self.crowd = crowd_of(self.world)
         self.process = ctx.process
         self.name = ctx.actor.name
-        self.planner.avoids = self.avoids
+        self.orca = avoid == "orca"  # walkers avoided by ORCA (else planned round, as ever)
+        if self.orca:
+            self.planner.avoids = self.avoids
         self.blocker: str | None = None  # the walker that constrained the last swing most
         self.crowd_stands = 0  # decisions in a row it stood making way for other walkers
         self.made_way = False  # whether it stood for walkers since it last made progress
@@ -133,7 +139,8 @@ class _WalkTo:
 
     # -- the state machine ---------------------------------------------------------------
     def start(self, ctx: SkillContext) -> None:
-        self.crowd.join(self)
+        if self.orca:
+            self.crowd.join(self)
         pos, _ = self.body.rest()
         self.body.look()
         if self.replan(ctx, pos):
@@ -214,8 +221,9 @@ class _WalkTo:
             limit = _CROWD_IDLE_SWINGS if self.made_way else 2 * _IDLE_SWINGS
             if self.idle_swings > limit:
                 why = f"no progress from ({pos[0]:.2f}, {pos[1]:.2f}) in {self.idle_swings} swings"
-                if self.blocker is not None:
-                    why += f", blocked by {self.blocker!r}"
+                blocker = self.blocker if self.orca else self.in_the_way(pos, self.path[self.i])
+                if blocker is not None:
+                    why += f", blocked by {blocker!r}"
                 self.fail_now(ctx, why)
                 return
             if self.idle_swings % _IDLE_SWINGS == 0:
@@ -296,31 +304,32 @@ class _WalkTo:
         """Choose and schedule the next swing towards waypoint ``self.i``; among other
         walkers, towards where the velocity the frame's ORCA step chose for it leads."""
         w, prev, aim = self.aim(pos)
-        d = self.crowd.decision(self, self.preferred_velocity())
-        self.blocker = None if d.unhindered else d.blocker
-        standing = not d.unhindered and not d.velocity.any()
-        self.crowd_stands = self.crowd_stands + 1 if standing else 0
-        self.made_way |= standing
-        if self.crowd_stands >= _JAM_STANDS:
-            self.crowd_stands, self.jam_until = 0, self.body.swings + _JAM_SWINGS
-            if not self.replan(ctx, pos):  # round the walkers now: no path (fail) or wait
+        if self.orca:
+            d = self.crowd.decision(self, self.preferred_velocity())
+            self.blocker = None if d.unhindered else d.blocker
+            standing = not d.unhindered and not d.velocity.any()
+            self.crowd_stands = self.crowd_stands + 1 if standing else 0
+            self.made_way |= standing
+            if self.crowd_stands >= _JAM_STANDS:
+                self.crowd_stands, self.jam_until = 0, self.body.swings + _JAM_SWINGS
+                if not self.replan(ctx, pos):  # round the walkers now: no path (fail) or wait
+                    return
+                self.decide_on(ctx, pos, heading)
                 return
-            self.decide_on(ctx, pos, heading)
-            return
-        if not d.unhindered:
-            if standing:
-                who = f" for {d.blocker!r}" if d.blocker else ""
-                self.body.wait(ctx, f"making way{who}", then=self.decide, count=False)
-                return
-            # the swing that lands where the velocity takes the body in one swing's time:
-            # a stride with a turn, a step back or a side step
-            pick = self.chooser.realise(d.velocity, pos, heading, aim - pos)
-            if pick is not None and not pick.goes_nowhere:
-                self.stalls = 0
-                self.body.swing(ctx, pick, then=self.decide)
-                return
-            w = pos + d.velocity * (3 * self.body.stage) / self.world.fps
-            prev, aim = pos, w
+            if not d.unhindered:
+                if standing:
+                    who = f" for {d.blocker!r}" if d.blocker else ""
+                    self.body.wait(ctx, f"making way{who}", then=self.decide, count=False)
+                    return
+                # the swing that lands where the velocity takes the body in one swing's time:
+                # a stride with a turn, a step back or a side step
+                pick = self.chooser.realise(d.velocity, pos, heading, aim - pos)
+                if pick is not None and not pick.goes_nowhere:
+                    self.stalls = 0
+                    self.body.swing(ctx, pick, then=self.decide)
+                    return
+                w = pos + d.velocity * (3 * self.body.stage) / self.world.fps
+                prev, aim = pos, w
         e = aim - pos
         err = _turn_to_deg(e, heading)
         t_want = max(-MAX_TURN_DEG, min(MAX_TURN_DEG, err))
@@ -346,6 +355,24 @@ class _WalkTo:
         else:
             self.stalls = 0
         self.body.swing(ctx, pick, then=self.decide)
+
+    def in_the_way(self, pos, w) -> str | None:
+        """The actor nearest the way from ``pos`` to the waypoint ``w`` (its bounding circle
+        within ``_BLOCK_M`` of the segment), which the no-progress watchdog names; None when
+        nobody is near it."""
+        a, b = np.asarray(pos, float), np.asarray(w, float)
+        d = b - a
+        n2 = float(d @ d)
+        best, who = _BLOCK_M, None
+        for name, o in self.world.cast.actors.items():
+            if name == self.name:
+                continue
+            p = o.position()
+            t = 0.0 if n2 < 1e-12 else min(1.0, max(0.0, float((p - a) @ d) / n2))
+            gap = float(np.hypot(*(a + t * d - p))) - o.radius - self.body.radius
+            if gap < best:
+                best, who = gap, name
+        return who
 
     def free_to(self, a, b) -> bool:
         """Whether the straight way a-b keeps half the planning margin from the props (or,
@@ -393,6 +420,7 @@ def walk_to(
     face: str = "",
     near: float = 0.0,
     face_tol: float = 0.0,
+    avoid: str = "plan",
 ):
     """Walk to ``target`` round the obstacles (seed 4.3.8, 4.4).
 
@@ -415,7 +443,10 @@ def walk_to(
     default), for a skill that only needs to be roughly there (the approach of a reach, a
     walk out through an exit). The planned waypoints are kept in ``actor.planned_path`` (the
     start first). Fails (``ctx.fail``) when the goal is inside an obstacle, no path exists, or
-    after ``max_swings`` swings; the feet are closed first.
+    after ``max_swings`` swings; the feet are closed first. ``avoid`` is how other walkers
+    are avoided: ``"plan"`` (the default) plans round them as above; ``"orca"`` (experimental,
+    docs/walking.md, "Crowds") leaves them to reciprocal collision avoidance among the walkers
+    that walk the same way, each swing realising the velocity ORCA chooses.
     """
     for pname, value, unit in (
         ("near", near, "a distance in metres"),
@@ -423,6 +454,11 @@ def walk_to(
     ):
         if not math.isfinite(float(value)) or float(value) < 0.0:
             raise SkillError(f"walk_to: {pname} must be {unit} >= 0, got {value!r}")
+    if str(avoid) not in AVOID_MODES:
+        raise SkillError(
+            f"walk_to: avoid must be one of {', '.join(AVOID_MODES)}, got {avoid!r}"
+            + did_you_mean(str(avoid), AVOID_MODES)
+        )
     t = _Target(ctx.world, ctx.actor.name, str(target))
     f = None
     if str(face):
@@ -430,5 +466,7 @@ def walk_to(
             f = _Target(ctx.world, ctx.actor.name, str(face))
         except SkillError as e:
             raise SkillError(f"walk_to face {str(face)!r}: {e}") from None
-    w = _WalkTo(ctx, t, stage, stride, max_swings, face=f, near=near, face_tol=face_tol)
+    w = _WalkTo(
+        ctx, t, stage, stride, max_swings, face=f, near=near, face_tol=face_tol, avoid=str(avoid)
+    )
     w.start(ctx)
