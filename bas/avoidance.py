@@ -63,6 +63,10 @@ class OrcaParams:
         The preferred velocity is turned to the walker's right by this angle (radians), the
         same for everyone: symmetric meetings (head-on, a circle swap) then break the same way
         every time, as people keep right.
+    pass_right : float
+        Two walkers pass each other on the right (the leg of the velocity obstacle that sends
+        both to their right) unless the relative velocity lies more than this angle (radians)
+        to the other side of the line between them.
     """
 
     horizon_s: float = 3.0
@@ -71,6 +75,7 @@ class OrcaParams:
     neighbour_m: float = 5.0
     max_neighbours: int = 10
     keep_right: float = 0.02
+    pass_right: float = 0.02
 
 
 @dataclass(frozen=True)
@@ -300,7 +305,7 @@ def _agent_lines(pos, vel, radius, deciding, nb, params, reciprocal=True, priori
     right = -np.stack([px * leg + pz * r, -px * r + pz * leg], axis=-1) / safe2
     # the left leg (in the (x, z) orientation: the walker's right) unless w lies clearly on
     # the other side: a meeting exactly head-on passes on the right, for both walkers
-    tie = np.sin(params.keep_right) * np.sqrt(dist2 * w2)
+    tie = np.sin(params.pass_right) * np.sqrt(dist2 * w2)
     leg_dir = np.where((_det(rel_p, w) > -tie)[..., None], left, right)
     leg_u = _dot(rel_v, leg_dir)[..., None] * leg_dir - rel_v
     use_circle = (on_circle | ~apart)[..., None]

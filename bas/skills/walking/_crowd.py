@@ -25,12 +25,12 @@ from bas.skills.walking._obstacles import prop_obstacles
 ORCA_PAD_M = 0.05
 #: An ORCA velocity slower than this fraction of the preferred speed is standing still.
 STAND_FRACTION = 0.1
-_MAX_PRIORITY = 8
-#: Everyone keeps right this much (radians, about 17 degrees): walkers meeting in the middle of
-#: a circle swap pass each other on the right, the same way every time, and the crowd turns
-#: round the centre as a roundabout instead of jamming there.
-KEEP_RIGHT_RAD = 0.3
-_PARAMS = OrcaParams(keep_right=KEEP_RIGHT_RAD)  # standing longer than this many decisions gains no more right of way
+_MAX_PRIORITY = 8  # standing longer than this many decisions gains no more right of way
+#: Two walkers pass each other on the right unless their relative velocity is more than this
+#: (radians, about 17 degrees) the other way: walkers meeting nearly head-on pass the same way
+#: every time.
+PASS_RIGHT_RAD = 0.3
+_PARAMS = OrcaParams(pass_right=PASS_RIGHT_RAD)
 
 
 class Decision:
@@ -138,17 +138,20 @@ class Crowd:
             vmax[i] = max(w.pace_mps(), float(np.hypot(*pref[i])))
             dec[i] = True
         obstacles = Obstacles.from_planning(prop_obstacles(self.world))
-        # Taking turns: a walker that has stood making way for two decisions or more in a row
-        # gains the right of way over those that stood less (they avoid it, it ignores them);
-        # among such walkers the longer standing first, then the first to join. Two walkers
-        # that block each other in a doorway so go one after the other, and the flow through
-        # it lets a walker in from the side, the same way every time.
+        # Taking turns: of two walkers deciding together the one of higher priority has the
+        # right of way (the other avoids it alone, it ignores the other). A walker that has
+        # stood making way for two decisions or more in a row comes before those that stood
+        # less, the longer standing first; otherwise the first to join comes first. So no
+        # meeting is symmetric (a circle swap, two walkers blocking each other in a doorway):
+        # one goes, the other makes way, the same way every time.
         join = {k: r for r, k in enumerate(self.walkers)}
         priority = np.zeros(n)
         for w in deciding:
+            tie = (len(join) - join.get(w.name, 0)) / (len(join) + 1)
             if w.crowd_stands >= 2:
-                tie = (len(join) - join.get(w.name, 0)) / (len(join) + 1)
                 priority[index[w.name]] = min(w.crowd_stands, _MAX_PRIORITY) + tie
+            else:
+                priority[index[w.name]] = tie
         res = orca_velocities(
             pos, vel, pref, radii, vmax, dec, obstacles, _PARAMS, priority=priority
         )

@@ -49,7 +49,6 @@ _EXACT_M = 0.015  # a waypoint this close is reached whatever lies beyond
 _CROWD_IDLE_SWINGS = 48  # ... or this many while making way for other walkers (about 29 s)
 _JAM_STANDS = 4  # standing this many decisions in a row for walkers is a jam ...
 _JAM_SWINGS = 8
-_DENSE_M, _DENSE_N = 1.6, 3
 _BLOCK_M = 0.5  # an actor this close (m, between the circles) to the way is in it  # ... which it walks out of as among standing actors for this many swings
 
 
@@ -281,16 +280,7 @@ class _WalkTo:
         For the next ``_JAM_SWINGS`` swings it walks as among standing actors (the seed's
         way: it plans round them, waits or yields), which gets it out of a gridlock that the
         gait cannot turn out of with ORCA's velocities alone."""
-        return self.body.swings < self.jam_until or self.crowded()
-
-    def crowded(self) -> bool:
-        """Whether ``_DENSE_N`` other actors or more stand within ``_DENSE_M`` of this one."""
-        here = self.actor.position()
-        n = 0
-        for name, o in self.world.cast.actors.items():
-            if name != self.name and float(np.hypot(*(o.position() - here))) < _DENSE_M:
-                n += 1
-        return n >= _DENSE_N
+        return self.body.swings < self.jam_until
 
     def landing(self) -> bool:
         """Whether the next swing can land on the goal (within a full step of it): that

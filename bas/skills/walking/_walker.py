@@ -252,6 +252,10 @@ class _Walker:
         self.traffic.stand(self.actor, self.world.time + 3 * self.stage)
         if not self.feet_down():
             ctx.run("walk_stop", self.stage)
+        elif _support_side(self.actor) is None:
+            # nothing holds the body yet (a walk that waits first): fix a foot now, so that
+            # the first swing's fix takes a foot at rest and not one its first frame moved
+            ctx.fix("l_foot")
         self.due = self.world.time + 3 * self.stage
         ctx.save_callback(3 * self.stage, then=then)
 
