@@ -1,8 +1,9 @@
 # A crowd: two groups of six cross a square from opposite sides at once, each walker to the
-# spot opposite, past a fountain. Every walk is planned round the props
-# (seed 4.4.1); among the walkers each swing follows the velocity that reciprocal collision
-# avoidance (ORCA, bas/avoidance.py) chooses for all of them together, frame by frame
-# (docs/walking.md, "Crowds"): they keep right, make way and take turns.
+# spot opposite, past a fountain. Every walk is planned round the props (seed 4.4.1) and round
+# the other walkers on its way, re-planned as they move, each swing checked against where the
+# others will be (the "smart table" of seed 4.3.2; docs/walking.md, "Crowds"): the groups
+# part and pass through each other. `params: {avoid: orca}` on a walk_to would leave the other
+# walkers to reciprocal collision avoidance instead (experimental).
 name: crowd
 fps: 25
 length: 600

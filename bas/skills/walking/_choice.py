@@ -15,8 +15,17 @@ import numpy as np
 
 from bas.planning import segments_are_free
 from bas.skills.walking._crowd import crowd_of
-from bas.skills.walking._gait import MAX_SIDE_DEG, MAX_STRIDE_DEG, MAX_TURN_DEG, _turn_to_deg, _wrap, leg_length_m
+from bas.skills.walking._gait import (
+    MAX_SIDE_DEG,
+    MAX_STRIDE_DEG,
+    MAX_TURN_DEG,
+    _turn_to_deg,
+    _wrap,
+    leg_length_m,
+)
+from bas.skills.walking._kinematics import _Kinematics
 from bas.skills.walking._obstacles import _Clearance, prop_obstacles
+from bas.skills.walking._swing import _support_side
 from bas.skills.walking._walker import _SAMPLES_PER_STAGE, PATH_MARGIN_M, Swing, _Walker
 
 #: Extra gap (m) the walker keeps from other actors' bounding circles.
@@ -46,6 +55,7 @@ class _SwingChooser:
         self.exclude_props = exclude_props
         self._props_at = None  # (frame, grown props, their clearance): see props_in_the_way
         self._others_memo = None  # (frame, {times: the others' predictions}): see others_at
+        self._kins: dict = {}  # id(figure) -> _Kinematics, for the others' rest positions
 
     def forget(self) -> None:
         """Look at the props and the other actors afresh (a new decision)."""
@@ -144,20 +154,31 @@ class _SwingChooser:
                     if cap * k > 1e-3:
                         cands.append((cap * k, t, 0.0))
             if along < 0.0:  # a step back
-                back = min(0.6, math.degrees(math.asin(min(1.0, -along / (2.0 * leg))))
-                           / (MAX_STRIDE_DEG / 2.0))
+                back = min(
+                    0.6,
+                    math.degrees(math.asin(min(1.0, -along / (2.0 * leg))))
+                    / (MAX_STRIDE_DEG / 2.0),
+                )
                 for k in (1.0, 0.5):
                     if back * k > 1e-3:
                         cands.append((-back * k, 0.0, 0.0))
             sgn = 1.0 if side == "r" else -1.0  # a side step goes towards the swing leg
             if across * sgn > 0.0:
-                sw = min(1.0, math.degrees(math.asin(min(1.0, abs(across) / (2.0 * leg))))
-                         / (MAX_SIDE_DEG / 2.0))
+                sw = min(
+                    1.0,
+                    math.degrees(math.asin(min(1.0, abs(across) / (2.0 * leg))))
+                    / (MAX_SIDE_DEG / 2.0),
+                )
                 fa = 0.0
                 if abs(along) > 1e-3:
                     fa = math.copysign(
-                        min(0.5, math.degrees(math.asin(min(1.0, abs(along) / (2.0 * leg))))
-                            / (MAX_STRIDE_DEG / 2.0)), along)
+                        min(
+                            0.5,
+                            math.degrees(math.asin(min(1.0, abs(along) / (2.0 * leg))))
+                            / (MAX_STRIDE_DEG / 2.0),
+                        ),
+                        along,
+                    )
                 for f, k in ((0.0, 1.0), (0.0, 0.5), (fa, 1.0), (fa, 0.5)):
                     if sw * k > 1e-3:
                         cands.append((f, 0.0, sw * k))
@@ -339,10 +360,26 @@ class _SwingChooser:
             )
         return got
 
+    def rest_of(self, actor) -> np.ndarray | None:
+        """Where ``actor``'s body would stand once its feet close over its fixed foot (2,),
+        None when no foot is fixed."""
+        side = _support_side(actor)
+        if side is None:
+            return None
+        kin = self._kins.get(id(actor.figure))
+        if kin is None:
+            if actor.figure is self.body.actor.figure:
+                kin = self.body.kin
+            else:
+                kin = _Kinematics(actor.figure)
+            self._kins[id(actor.figure)] = kin
+        return (actor.limb2world(f"{side}_foot") @ kin.rest_of[side])[[0, 2], 3]
+
     def predict_other(self, name: str, frames_ahead: np.ndarray) -> tuple[np.ndarray, ...]:
         """Where another actor may be (N, 2) ``frames_ahead`` (N,) from now: along the track it
         published for its current swing, then either on at its present velocity or standing
-        where that track ends (both are returned, the walker keeps clear of both)."""
+        where that track ends; one whose swing has ended with its feet apart, also where it
+        stands once it closes them (all are returned, the walker keeps clear of each)."""
         o = self.world.cast.actors[name]
         now = self.world.time
         v = self.body.velocity.get(name, np.zeros(2))
@@ -362,6 +399,14 @@ class _SwingChooser:
         else:
             at = np.broadcast_to(o.position(), (len(f), 2))
             beyond = (f - now)[:, None]
+            rest = self.rest_of(o)
+            if rest is not None and float(np.hypot(*(rest - at[0]))) > 1e-3:
+                # its swing has ended with the feet apart: it may close them (a wait, a stop),
+                # which carries the body over its support foot
+                closing = np.broadcast_to(rest, (len(f), 2))
+                if not np.any(v):
+                    return (at, closing)
+                return (at, closing, at + beyond * v)
         if not np.any(v):
             return (at,)
         ahead = beyond * v

@@ -48,8 +48,8 @@ _IDLE_SWINGS = 8  # ... within this many swings (re-plan), or twice as many (fai
 _EXACT_M = 0.015  # a waypoint this close is reached whatever lies beyond
 _CROWD_IDLE_SWINGS = 48  # ... or this many while making way for other walkers (about 29 s)
 _JAM_STANDS = 4  # standing this many decisions in a row for walkers is a jam ...
-_JAM_SWINGS = 8
-_BLOCK_M = 0.5  # an actor this close (m, between the circles) to the way is in it  # ... which it walks out of as among standing actors for this many swings
+_JAM_SWINGS = 8  # ... which it walks out of as among standing actors for this many swings
+_BLOCK_M = 0.5  # an actor this close (m, between the circles) to the way is in it
 
 
 def _pursuit_point(a: np.ndarray, b: np.ndarray, p: np.ndarray, ahead: float) -> np.ndarray:
