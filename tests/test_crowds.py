@@ -166,3 +166,65 @@ def test_orca_circle_swap_of_8_all_arrive_apart():
     radii = np.array([world.cast.actors[n].radius for n in names])
     assert cs.min_body_gap(body, radii) >= 0.0
     assert (np.hypot(*(body[-1] - np.array([g for *_, g in sc.walkers])).T) < 0.1).all()
+
+
+def _chooser(world, actor):
+    from types import SimpleNamespace
+
+    from bas.skills.walking._choice import _SwingChooser
+    from bas.skills.walking._walker import _Walker
+
+    ctx = SimpleNamespace(world=world, actor=actor, fps=world.fps)
+    return _SwingChooser(_Walker(ctx, 0, 1.0, 300))
+
+
+@pytest.mark.parametrize(
+    "velocity, kind",
+    [
+        ((1.1, 0.0), "forward"),  # straight on (heading 0 faces +x)
+        ((-0.4, 0.0), "back"),  # back, still facing the way: a step back, no turn
+        ((0.0, 0.6), "right"),  # to the right ((dx, dz) -> right is (-dz, dx): +z)
+        ((0.0, -0.6), "left"),
+    ],
+)
+def test_the_swing_realising_a_velocity_lands_where_it_leads(velocity, kind):
+    w = default_world(25)
+    a = w.create_actor("a", position=(0.0, 0.0), facing_deg=0.0)
+    ch = _chooser(w, a)
+    v = np.array(velocity)
+    pick = ch.realise(v, np.zeros(2), 0.0, np.array([1.0, 0.0]))
+    assert pick is not None
+    if kind == "forward":
+        assert pick.forward > 0.9 and abs(pick.turn) < 1.0 and pick.sideways == 0.0
+    elif kind == "back":
+        assert pick.forward < 0.0 and pick.turn == 0.0 and pick.sideways == 0.0
+    else:  # a side step, with the leg on that side
+        assert pick.sideways > 0.0 and pick.turn == 0.0
+        assert pick.side == ("r" if kind == "right" else "l")
+    # its exact prediction lands within 5 cm of where the velocity leads in one swing's time
+    rest, _ = ch.body.simulate(pick.side, [(pick.forward, pick.turn, pick.sideways)])
+    want = v * 3 * ch.body.stage / w.fps
+    assert np.hypot(*(rest[0] - want)) < 0.05, (pick, rest[0], want)
+
+
+@pytest.mark.parametrize(
+    "swing", [("r", 0.0, 0.0, 0.9), ("l", 0.3, 0.0, 0.6), ("r", -0.5, 0.0, 0.0)]
+)
+def test_the_prediction_of_a_side_or_back_step_is_the_step_made(swing):
+    side, forward, turn, sideways = swing
+    w = default_world(25)
+    a = w.create_actor("a", position=(0.0, 0.0), facing_deg=30.0)
+    ch = _chooser(w, a)
+    _, track = ch.body.simulate(side, [(forward, turn, sideways)])
+    name = "walk_right_swing" if side == "r" else "walk_left_swing"
+    w.run_skill("a", name, forward, sideways, turn)
+    made = []
+    stage = ch.body.stage
+    for _ in range(3 * stage + 1):
+        s = w.step()
+        made.append(s.actors["a"].limb2world[list(s.actors["a"].parents).index(-1)][[0, 2], 3])
+    made = np.array(made)
+    n = track.shape[1] // 3  # samples a stage: frames stage/n, 2 stage/n, ... 3 stage ahead
+    for k in (1, 2, 3):  # at the end of each stage
+        np.testing.assert_allclose(made[k * stage], track[0, k * n - 1], atol=1e-9)
+    assert np.hypot(*made[-1]) > 0.1  # it went somewhere

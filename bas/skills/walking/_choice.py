@@ -385,6 +385,7 @@ class _SwingChooser:
         v = self.body.velocity.get(name, np.zeros(2))
         f = now + np.asarray(frames_ahead, float)
         intent = self.body.traffic.intent(o)
+        closing: tuple[np.ndarray, ...] = ()
         chosen = crowd_of(self.world).chosen(name)
         if chosen is not None and (intent is None or intent[0][0] != now):
             # a walker deciding in this frame that has not yet swung: it takes the velocity
@@ -402,13 +403,11 @@ class _SwingChooser:
             rest = self.rest_of(o)
             if rest is not None and float(np.hypot(*(rest - at[0]))) > 1e-3:
                 # its swing has ended with the feet apart: it may close them (a wait, a stop),
-                # which carries the body over its support foot
-                closing = np.broadcast_to(rest, (len(f), 2))
-                if not np.any(v):
-                    return (at, closing)
-                return (at, closing, at + beyond * v)
+                # which carries the body over its support foot in a stage (walk_stop)
+                u = np.clip((f - now) / self.body.stage, 0.0, 1.0)[:, None]
+                closing = (at + u * (rest - at),)
         if not np.any(v):
-            return (at,)
+            return (at,) + closing
         ahead = beyond * v
         if o.planned_path:  # on at its velocity, but not past the goal it planned (public)
             speed = float(np.hypot(*v))
@@ -416,4 +415,4 @@ class _SwingChooser:
             ahead = (
                 ahead * np.minimum(1.0, to_goal / np.maximum(beyond[:, 0] * speed, 1e-12))[:, None]
             )
-        return (at, at + ahead)
+        return (at, at + ahead) + closing
