@@ -25,10 +25,13 @@ bas.planning). Figures printed (``NAME VALUE UNIT``):
   the planner answers ``Failure.NO_PATH``;
 * ``plan_found_rate_structured``, ``plan_length_ratio_max_structured``: the structured suites;
 * ``plan_collisions``: returned paths that leave the reference's free region (by > 1 um);
+* ``plan_reference_misses``: queries where the reference finds no path but the planner's path
+  lies in the reference's own free region (the reference at fault; goal 0);
 * ``plan_length_ratio_median``: all suites.
 
 Goals: found rate 1.0, p95 <= 1.05, max <= 1.15, no-path proved 1.0, p99 <= 20 ms,
-collisions 0. ``python -m bench.plan_bench`` prints the rows; ``-v`` prints every suite.
+collisions 0, reference misses 0. ``python -m bench.plan_bench`` prints the rows; ``-v`` prints
+every suite, its worst ratio and every query where the planner and the reference differ.
 """
 
 from __future__ import annotations
@@ -177,22 +180,37 @@ def _pt(p):
 
 
 def _run_room(obs, floor, pairs, ref: Reference, rec: dict) -> None:
+    room = rec["rooms"]
+    rec["rooms"] += 1
     for q, (s, g) in enumerate(pairs):
         t0 = time.perf_counter()
         res = plan_path(s, g, obs, clearance=CLEARANCE_M, bounds=floor)
         ms = (time.perf_counter() - t0) * 1e3
         (rec["first_ms"] if q == 0 else rec["ms"]).append(ms)
         opt = ref.length(s, g)
+        where = (room, q)
         if opt is None:
             rec["none"] += 1
-            rec["proved"] += res.failure == Failure.NO_PATH
+            if res.failure == Failure.NO_PATH:
+                rec["proved"] += 1
+            else:
+                rec["misses"].append((where, res.failure.value or "found"))
+                if res.ok and ref.covers_path((s,) + res.waypoints):
+                    # the planner's path lies in the reference's own free region: the
+                    # reference is wrong, not the planner
+                    rec["ref_misses"] += 1
             continue
         rec["exist"] += 1
         if res.ok:
             rec["found"] += 1
-            rec["ratios"].append(path_length(s, res.waypoints) / max(opt, 1e-12))
+            ratio = path_length(s, res.waypoints) / max(opt, 1e-12)
+            rec["ratios"].append(ratio)
+            if ratio > rec["worst"][0]:
+                rec["worst"] = (ratio, where)
             if not ref.covers_path((s,) + res.waypoints):
                 rec["collisions"] += 1
+        else:
+            rec["misses"].append((where, res.failure.value))
 
 
 def _record():
@@ -205,6 +223,10 @@ def _record():
         "none": 0,
         "proved": 0,
         "collisions": 0,
+        "ref_misses": 0,
+        "rooms": 0,
+        "misses": [],  # ((room, query), what the planner said) where it and the reference differ
+        "worst": (0.0, None),  # the largest ratio and its (room, query)
     }
 
 
@@ -279,6 +301,7 @@ def run(verbose: bool = False) -> list[tuple[str, float, str]]:
         ),
         ("plan_length_ratio_max_structured", max(s_ratios, default=float("nan")), "ratio"),
         ("plan_collisions", float(sum(r["collisions"] for r in recs.values())), "paths"),
+        ("plan_reference_misses", float(sum(r["ref_misses"] for r in recs.values())), "queries"),
         ("plan_length_ratio_median", float(np.median(all_ratios)), "ratio"),
     ]
     if verbose:
@@ -290,6 +313,10 @@ def run(verbose: bool = False) -> list[tuple[str, float, str]]:
                 f" p99 {_p(r['ms'], 99):.2f}, first p99 {_p(r['first_ms'], 99):.2f},"
                 f" collisions {r['collisions']}"
             )
+            if r["worst"][1] is not None:
+                print(f"#   worst ratio {r['worst'][0]:.4f} at (room, query) {r['worst'][1]}")
+            for where, said in r["misses"]:
+                print(f"#   differs from the reference at (room, query) {where}: {said}")
     return rows
 
 

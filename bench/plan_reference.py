@@ -10,7 +10,17 @@ tested with ``shapely.covers``.
 The buffered polygons are inscribed in the true arcs (their vertices lie on them), so the free
 region is a little larger than the true one: the reference length is a hair *below* the true
 optimum (by at most ``1 - cos(pi / (4 QUAD_SEGS))`` of the arc lengths, 0.21 % at 12), and a
-ratio planner / reference a hair above the planner's true ratio.
+ratio planner / reference a hair above the planner's true ratio. For the same reason a
+polygonised arc never narrows a gap: a doorway of 5 mm stays at least 5 mm wide.
+
+Exact for narrow gaps, whatever the union's floating-point noise: the rings are cleaned of
+repeated points (``SNAP_M`` apart or less: ``union_all`` leaves pairs 1e-15 m apart where two
+grown walls overlap, and the turn at such a pair reads as none, which dropped the corner where
+an arc meets a straight side and cut the graph in two), every vertex that is not a reflex one
+of the free region (a convex obstacle corner, or one on a straight side) is a node, turns and
+tangency are judged on unit vectors, and an edge is free when the free region grown by
+``SNAP_M`` covers it (a segment along a side through a union's vertex may pass 1e-16 m out).
+``SNAP_M`` (1 nm) opens no gap and closes none that the bench builds (5 mm and up).
 """
 
 from __future__ import annotations
@@ -24,6 +34,15 @@ from shapely.geometry import Point, Polygon, box
 from shapely.geometry.polygon import orient
 
 QUAD_SEGS = 12
+#: Points of one ring this close (m) are one; edges are tested against the free region grown
+#: by this much.
+SNAP_M = 1e-9
+#: A vertex whose turn (sine of the angle between unit edge vectors) is above this is a reflex
+#: vertex of the free region (a concave corner of the obstacles' union), never on a shortest path.
+_REFLEX_SIN = 1e-9
+#: Tangency at a vertex: the products of the sines of its neighbours' sides down to this count
+#: as on one side (a neighbour on the line itself).
+_TANGENT_EPS = 1e-12
 
 
 def grown_polygon(ob, clearance: float):
@@ -57,14 +76,31 @@ def free_region(obstacles, clearance: float, floor):
 
 
 def _rings(region):
+    """Each ring of the free region as (K, 2) vertices, free space on the left, no two
+    consecutive ones within ``SNAP_M``."""
     polys = list(region.geoms) if hasattr(region, "geoms") else [region]
     for p in polys:
         if p.is_empty:
             continue
         p = orient(p, 1.0)  # exterior counter-clockwise, holes clockwise: free on the left
-        yield np.asarray(p.exterior.coords)[:-1]
-        for hole in p.interiors:
-            yield np.asarray(hole.coords)[:-1]
+        for ring in (p.exterior, *p.interiors):
+            yield _dedupe(np.asarray(ring.coords)[:-1])
+
+
+def _dedupe(ring: np.ndarray) -> np.ndarray:
+    """The ring without the vertices within ``SNAP_M`` of the last one kept (cyclically)."""
+    keep = [0]
+    for i in range(1, len(ring)):
+        if np.hypot(*(ring[i] - ring[keep[-1]])) > SNAP_M:
+            keep.append(i)
+    while len(keep) > 1 and np.hypot(*(ring[keep[-1]] - ring[keep[0]])) <= SNAP_M:
+        keep.pop()
+    return ring[keep]
+
+
+def _unit(v):
+    n = np.hypot(v[..., 0], v[..., 1])[..., None]
+    return v / np.maximum(n, 1e-300)
 
 
 class Reference:
@@ -74,13 +110,17 @@ class Reference:
     def __init__(self, obstacles, clearance: float, floor):
         self.region = free_region(obstacles, clearance, floor)
         shapely.prepare(self.region)
+        self._tested = self.region.buffer(SNAP_M, quad_segs=2)
+        shapely.prepare(self._tested)
         verts, prevs, nexts = [], [], []
         for ring in _rings(self.region):
             if len(ring) < 3:
                 continue
             prv, nxt = np.roll(ring, 1, axis=0), np.roll(ring, -1, axis=0)
-            turn = _cross2(ring - prv, nxt - ring)
-            keep = turn < -1e-14  # a right turn with free on the left: a convex obstacle corner
+            turn = _cross2(_unit(ring - prv), _unit(nxt - ring))
+            # a right turn with free on the left is a convex obstacle corner; no turn, a vertex
+            # on a straight side (kept: a path along the side passes it); a left turn, reflex
+            keep = turn <= _REFLEX_SIN
             verts.append(ring[keep])
             prevs.append(prv[keep])
             nexts.append(nxt[keep])
@@ -102,16 +142,26 @@ class Reference:
         keep = np.hypot(d[:, 0], d[:, 1]) > 0.0
         ends = ((i, a), (j, b)) if both else ((j, b),)
         for k, p in ends:
-            # a bitangent: the line keeps the vertex's two ring neighbours on one side
-            s1 = _cross2(d, self.prv[k] - p)
-            s2 = _cross2(d, self.nxt[k] - p)
-            keep &= s1 * s2 >= -1e-18
+            keep &= self._tangent(k, p, d)
         i, j, a, b = i[keep], j[keep], a[keep], b[keep]
         if i.size == 0:
             return
-        ok = shapely.covers(self.region, shapely.linestrings(np.stack([a, b], axis=1)))
+        ok = self._free(a, b)
         length = np.hypot(*(b[ok] - a[ok]).T)
         self.graph.add_weighted_edges_from(zip(i[ok].tolist(), j[ok].tolist(), length.tolist()))
+
+    def _tangent(self, k, p, d):
+        """Whether the lines through vertices k = p along d keep the vertices' two ring
+        neighbours on one side (a bitangent there: a shortest path may turn at it)."""
+        u = _unit(d)
+        s1 = _cross2(u, _unit(self.prv[k] - p))
+        s2 = _cross2(u, _unit(self.nxt[k] - p))
+        return s1 * s2 >= -_TANGENT_EPS
+
+    def _free(self, a, b):
+        """(M,) bool: whether the segments a[m]-b[m] lie in the free region (grown by
+        ``SNAP_M``)."""
+        return shapely.covers(self._tested, shapely.linestrings(np.stack([a, b], axis=1)))
 
     def covers_path(self, points, tol: float = 1e-6) -> bool:
         """Whether the polyline stays in the free region grown by ``tol`` m."""
@@ -124,7 +174,7 @@ class Reference:
         s, g = np.asarray(start, float), np.asarray(goal, float)
         if not (self.region.covers(Point(s)) and self.region.covers(Point(g))):
             return None
-        if self.region.covers(shapely.linestrings([s, g])):
+        if self._free(s[None], g[None])[0]:
             return float(np.hypot(*(g - s)))
         gr = self.graph.copy()
         n = len(self.v)
@@ -134,13 +184,9 @@ class Reference:
             a = np.broadcast_to(p, (n, 2))
             d = self.v - a
             keep = np.hypot(d[:, 0], d[:, 1]) > 0.0
-            s1 = _cross2(d, self.prv - self.v)
-            s2 = _cross2(d, self.nxt - self.v)
-            keep &= s1 * s2 >= -1e-18
+            keep &= self._tangent(js, self.v, d)
             jj = js[keep]
-            ok = shapely.covers(
-                self.region, shapely.linestrings(np.stack([a[keep], self.v[jj]], 1))
-            )
+            ok = self._free(a[keep], self.v[jj])
             ln = np.hypot(*(self.v[jj[ok]] - p).T)
             gr.add_weighted_edges_from((node, int(k), float(w)) for k, w in zip(jj[ok], ln))
         try:
