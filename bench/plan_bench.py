@@ -18,9 +18,11 @@ bas.planning). Figures printed (``NAME VALUE UNIT``):
 
 * ``plan_found_rate_N`` (N = 20, 40): paths found / queries where the reference has one;
 * ``plan_length_ratio_p95_N``, ``plan_length_ratio_max_N``: planner length / optimum;
-* ``plan_ms_p99_N``: the 99th percentile of one query's wall time, the room already indexed
-  (every query but each room's first); ``plan_first_ms_p99_N``: each room's first query,
-  which builds the room's index;
+* ``plan_ms_p99_N``: the 99th percentile of one query's time, the room already indexed;
+  ``plan_first_ms_p99_N``: each room's first query and the one that built the room's index
+  (the first that the exact method answered). Times are the process's CPU time
+  (``time.process_time``), which other processes on a shared machine disturb less than the
+  wall clock does;
 * ``plan_no_path_proved_rate``: over every suite, queries where the reference has no path that
   the planner answers ``Failure.NO_PATH``;
 * ``plan_found_rate_structured``, ``plan_length_ratio_max_structured``: the structured suites;
@@ -43,6 +45,7 @@ import time
 import numpy as np
 
 from bas.planning import Circle, Failure, Rect, path_length, plan_path
+from bas.planning._exact import room_for
 from bench.plan_reference import Reference
 
 SEED = 20261217
@@ -183,10 +186,14 @@ def _run_room(obs, floor, pairs, ref: Reference, rec: dict) -> None:
     room = rec["rooms"]
     rec["rooms"] += 1
     for q, (s, g) in enumerate(pairs):
-        t0 = time.perf_counter()
+        built = room_for.cache_info().misses
+        t0 = time.process_time()
         res = plan_path(s, g, obs, clearance=CLEARANCE_M, bounds=floor)
-        ms = (time.perf_counter() - t0) * 1e3
-        (rec["first_ms"] if q == 0 else rec["ms"]).append(ms)
+        ms = (time.process_time() - t0) * 1e3
+        # the query that indexed the room (the first the exact method answered, which need not
+        # be the room's first query) is timed apart
+        indexed = room_for.cache_info().misses != built
+        (rec["first_ms"] if indexed or q == 0 else rec["ms"]).append(ms)
         opt = ref.length(s, g)
         where = (room, q)
         if opt is None:

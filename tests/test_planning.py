@@ -603,3 +603,47 @@ def test_prop_exact_paths_stay_clear_and_on_the_floor(obs, start, goal, floor):
     pts = np.concatenate([samples(a, b) for a, b in zip((start,) + res.waypoints, res.waypoints)])
     assert (pts[:, 0] >= x0 - 1e-9).all() and (pts[:, 0] <= x1 + 1e-9).all()
     assert (pts[:, 1] >= z0 - 1e-9).all() and (pts[:, 1] <= z1 + 1e-9).all()
+
+
+def test_arc_check_is_exact_against_a_neighbour_and_the_floor():
+    # The disc of a circle at the origin (radius 1); a neighbour circle at (1.5, 0) radius 1
+    # covers its rim where cos(theta) > (1 + 2.25 - 1) / 3 = 0.75; a rotated box whose grown
+    # corner reaches in; and the floor's edge at x = -0.8 cuts it where cos(theta) < -0.8.
+    from bas.planning._exact import room_for
+
+    lim, edge = math.acos(0.75), math.acos(-0.8)
+    obs = (Circle((0.0, 0.0), 1.0, "me"), Circle((1.5, 0.0), 1.0, "n"))
+    room = room_for(obs, (-0.8, -5.0, 5.0, 5.0))
+    k = 0  # the first disc is the first circle's
+    eps = 1e-7
+    # up to the neighbour's stretch and no further, from either side, either way round
+    assert room.arc_free(k, lim + eps, edge - lim - 2 * eps, 1)
+    assert not room.arc_free(k, lim - eps, 0.1, 1)
+    assert room.arc_free(k, -lim - eps, 0.5, -1)
+    assert not room.arc_free(k, -lim + eps, 0.5, -1)
+    # ... and the floor's stretch (edge, 2 pi - edge)
+    assert not room.arc_free(k, edge - eps, 0.1, 1)
+    # that way round runs over the floor's stretch
+    assert not room.arc_free(k, 2 * math.pi - edge + eps, 2 * math.pi - edge - lim - 3 * eps, -1)
+    assert room.arc_free(k, 2 * math.pi - edge + eps, edge - lim - 2 * eps, 1)
+    lo, hi = room.blocked_rim(k)
+    ang = np.linspace(0.0, 2 * math.pi, 20001)[:-1]
+    want = (np.cos(ang) > 0.75) | (np.cos(ang) < -0.8)
+    assert (in_stretches(ang, lo, hi) == want).all()
+    # a box rotated 30 degrees, its corner disc reaching over the rim: every blocked sample of
+    # a dense sampling lies in a blocked stretch, and every free one outside
+    box = Rect((-0.2, 1.3), (0.4, 0.2), 30.0, "b", corner_radius=0.1)
+    room = room_for((obs[0], box), None)
+    lo, hi = room.blocked_rim(0)
+    ang = np.linspace(0.0, 2 * math.pi, 20001)[:-1]
+    pts = np.stack([np.cos(ang), np.sin(ang)], 1)
+    inside = penetration(pts, box) > 1e-7
+    near = np.abs(penetration(pts, box)) < 1e-6
+    assert inside.any() and ((inside == in_stretches(ang, lo, hi)) | near).all()
+
+
+def in_stretches(ang, lo, hi):
+    """Whether each angle lies in one of the intervals [lo, hi) (mod 2 pi; the stretches are
+    open, but touching ones are not merged, as at the cut at angle 0)."""
+    off = (ang[:, None] - lo[None]) % (2 * math.pi)
+    return (off < (hi - lo)[None]).any(axis=1)

@@ -17,7 +17,8 @@ straight segments tangent to the corner discs and arcs along them, so its graph 
 The tangents among the static obstacles are built once per room (:class:`_Room`, cached on the
 obstacles and the floor); a query adds the start's and the goal's tangents and runs A* with the
 straight-line distance as heuristic. A* that runs out of nodes has proved that there is no path
-(up to the arc check, which samples arcs densely; see the docs).
+(each arc is checked exactly, against the stretches of its disc's rim that other obstacles
+and the floor's edges block, computed once per disc).
 
 numpy and the standard library only.
 """
@@ -39,12 +40,6 @@ MIN_CORNER_M = 1e-6
 #: The polyline that replaces an arc lies at most this far (m) outside the arc (its vertices
 #: are those of a circumscribed polygon, so it never cuts into the disc).
 ARC_OVERSHOOT_M = 2e-4
-#: Arcs are checked against the obstacles that overlap their disc at samples this far apart
-#: along the arc (m, at most; and at least every degree), and again 20 times finer, down to
-#: ``_ARC_FINE_M``, where a sample is too near an obstacle to decide (there a sample on an
-#: obstacle's boundary, within ``TOLERANCE_M``, counts as outside).
-_ARC_COARSE_M = 0.02
-_ARC_FINE_M = 1e-4
 _CACHE_ROOMS = 16  # rooms kept indexed
 _TWO_PI = 2.0 * math.pi
 
@@ -87,6 +82,13 @@ class _Shapes:
         negative inside."""
         js = np.arange(self.n) if js is None else np.asarray(js, dtype=np.intp)
         u, w = self.local(pts[:, 0:1], pts[:, 1:2], js)
+        qu, qw = np.abs(u) - self.h[js, 0], np.abs(w) - self.h[js, 1]
+        out = np.hypot(np.maximum(qu, 0.0), np.maximum(qw, 0.0))
+        return out + np.minimum(np.maximum(qu, qw), 0.0) - self.r[js]
+
+    def sdf_pairs(self, pts: np.ndarray, js: np.ndarray) -> np.ndarray:
+        """Signed distance (K,) of each point pts[i] (K, 2) to obstacle js[i]."""
+        u, w = self.local(pts[:, 0], pts[:, 1], js)
         qu, qw = np.abs(u) - self.h[js, 0], np.abs(w) - self.h[js, 1]
         out = np.hypot(np.maximum(qu, 0.0), np.maximum(qw, 0.0))
         return out + np.minimum(np.maximum(qu, qw), 0.0) - self.r[js]
@@ -196,6 +198,27 @@ def _cross(ax, az, bx, bz):
     return ax * bz - az * bx
 
 
+def _line_cuts(c, r: float, line) -> np.ndarray:
+    """(2, ...) angles psi where the circle of centre coordinate c (along an axis) and radius
+    r crosses the line at coordinate ``line`` on that axis: c + r cos(psi) = line (NaN where
+    it does not)."""
+    with np.errstate(invalid="ignore"):
+        a = np.arccos((line - c) / r)  # NaN when |line - c| > r
+    return np.stack([a, -a])
+
+
+def _circle_cuts(du, dw, r: float, rho) -> np.ndarray:
+    """(2, ...) angles psi where the circle of radius r centred at (du, dw) from the centre of
+    a circle of radius rho crosses it: |(du, dw) + r (cos psi, sin psi)| = rho (NaN where the
+    circles do not cross)."""
+    dist = np.hypot(du, dw)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        k = (rho * rho - r * r - dist * dist) / (2.0 * r * dist)
+        a = np.arccos(k)  # NaN when |k| > 1 (no crossing) or dist = 0
+    phi = np.arctan2(dw, du)
+    return np.stack([phi + a, phi - a])
+
+
 class _Room:
     """The static index of one room: the grown obstacles packed, their corner discs, the free
     tangents among the discs as directed graph edges, and each disc's nodes in angle order."""
@@ -207,6 +230,7 @@ class _Room:
         self.discs = _Discs(self.shapes)
         self._near = self._neighbours()
         self._build_tangents()
+        self._build_rims()
 
     # -- the static part -------------------------------------------------------------------
     def in_bounds(self, p: np.ndarray) -> np.ndarray:
@@ -315,56 +339,99 @@ class _Room:
     def arc_free(self, k: int, theta: float, delta: float, orient: int) -> bool:
         """Whether the arc of disc k from angle theta, delta radians round in the way orient
         (+1 counter-clockwise), stays on its obstacle's boundary, out of every other obstacle
-        and on the floor."""
+        and on the floor: it meets none of the disc's blocked stretches (:meth:`blocked_rim`,
+        open intervals, so an arc that only touches one is free)."""
         if delta <= 1e-12:
             return True
         d = self.discs
         if d.corner[k] and delta > 0.5 * math.pi + 1e-9:
             return False  # it would run through the corner's own obstacle
-        js, edge = self._near[k]
-        if js.size == 0 and not edge:
+        lo, hi = self.blocked_rim(k)
+        if lo.size == 0:
             return True
-        r = float(d.r[k])
-        return self._arc_samples_free(k, r, theta, delta, orient, js, edge, _ARC_COARSE_M, 0)
+        a0 = theta if orient > 0 else theta - delta  # the arc as [a0, a0 + delta] ccw
+        # each blocked stretch from its start's offset past a0: it meets the arc when it starts
+        # inside it or runs on past 2 pi back into it
+        off = (lo - a0) % _TWO_PI
+        return not bool(((off < delta - 1e-12) | (off + (hi - lo) > _TWO_PI + 1e-12)).any())
 
-    def _arc_samples_free(self, k, r, theta, delta, orient, js, edge, spacing, level) -> bool:
-        """Samples ``spacing`` m apart along the arc: blocked when one is inside an obstacle
-        (or off the floor); free when every one is farther than half a spacing from them (the
-        signed distance is 1-Lipschitz, so the arc between is clear too); otherwise the
-        stretches round the doubtful samples are sampled again 20 times finer, down to
-        ``_ARC_FINE_M``."""
-        step = min(spacing / max(r, 1e-12), math.radians(1.0))
-        m = max(2, int(math.ceil(delta / step)) + 1)
-        ang = theta + orient * np.linspace(0.0, delta, m)
-        pts = self.discs.c[k] + r * np.stack([np.cos(ang), np.sin(ang)], 1)
-        if edge and self.bounds is not None:
+    def blocked_rim(self, k: int) -> tuple[np.ndarray, np.ndarray]:
+        """Disc k's rim stretches that lie inside another obstacle (deeper than
+        ``TOLERANCE_M``) or off the floor (by more): open angle intervals ``(lo, hi)``
+        (radians, counter-clockwise, lo in [0, 2 pi), hi > lo; touching ones not merged)."""
+        a, b = self._rim_ptr[k], self._rim_ptr[k + 1]
+        return self._rim_lo[a:b], self._rim_hi[a:b]
+
+    def _build_rims(self) -> None:
+        """Every disc's blocked rim stretches (:meth:`blocked_rim`), for all discs at once.
+
+        Exact up to rounding: each rim is cut at every angle where it crosses the boundary of
+        a neighbour shrunk by the tolerance (a rounded box is two cross-shaped rectangles and
+        four corner discs: the crossings with their lines and circles include those with the
+        boundary), or an edge of the floor moved out by it, and each piece between two cuts
+        is tested at its middle."""
+        d, sh, tol = self.discs, self.shapes, TOLERANCE_M
+        nk = d.n
+        counts = np.array([js.size for js, _ in self._near], dtype=np.intp)
+        pk = np.repeat(np.arange(nk), counts)  # (P,) pairs disc - neighbour
+        pj = np.concatenate([js for js, _ in self._near] + [np.zeros(0, np.intp)])
+        r = d.r[pk]
+        u, w = sh.local(d.c[pk, 0], d.c[pk, 1], pj)
+        rot = np.arctan2(-sh.sin[pj], sh.cos[pj])  # world angle of the local +u axis
+        hx, hz, rj = sh.h[pj, 0], sh.h[pj, 1], sh.r[pj] - tol
+        cuts = []
+        for sgn in (1.0, -1.0):  # the cross's lines: u = +-(hx + rj), +-hx; w likewise
+            for line in (hx + rj, hx):
+                cuts.append(rot + _line_cuts(u, r, sgn * line))
+            for line in (hz + rj, hz):
+                cuts.append(rot + 0.5 * math.pi + _line_cuts(w, r, sgn * line))
+        for su in (1.0, -1.0):  # the corner circles
+            for sw in (1.0, -1.0):
+                cuts.append(rot + _circle_cuts(u - su * hx, w - sw * hz, r, rj))
+        ang = [np.concatenate(cuts, axis=0).ravel(), np.zeros(nk)]
+        disc = [np.tile(pk, 2 * len(cuts)), np.arange(nk)]
+        edge = np.array([e for _, e in self._near], dtype=bool) & (self.bounds is not None)
+        ke = np.flatnonzero(edge)
+        if ke.size:
             x0, z0, x1, z1 = self.bounds
-            gap = np.minimum(
-                np.minimum(pts[:, 0] - x0, x1 - pts[:, 0]),
-                np.minimum(pts[:, 1] - z0, z1 - pts[:, 1]),
-            )
-        else:
-            gap = np.full(m, np.inf)
-        if js.size:
-            gap = np.minimum(gap, self.shapes.sdf(pts, js).min(axis=1))
-        if (gap < -TOLERANCE_M).any():
-            return False
-        half = 0.5 * r * (delta / (m - 1))  # half the chord between samples, at most
-        doubt = np.flatnonzero(gap < half)
-        if doubt.size == 0 or spacing <= _ARC_FINE_M:
-            return True
-        seg = delta / (m - 1)
-        # each run of consecutive doubtful samples once (a neighbour's rim along this one, as
-        # at two walls' shared corner, doubts every sample: the work stays linear)
-        cut = np.flatnonzero(np.diff(doubt) > 1)
-        for i0, i1 in zip(np.r_[doubt[0], doubt[cut + 1]], np.r_[doubt[cut], doubt[-1]]):
-            lo = max(int(i0) - 1, 0) * seg
-            hi = min(int(i1) + 1, m - 1) * seg
-            if not self._arc_samples_free(
-                k, r, theta + orient * lo, hi - lo, orient, js, edge, spacing / 20.0, level + 1
-            ):
-                return False
-        return True
+            cx, cz, re = d.c[ke, 0], d.c[ke, 1], d.r[ke]
+            for line in (x0 - tol, x1 + tol):
+                ang.append(_line_cuts(cx, re, line).ravel())
+                disc.append(np.tile(ke, 2))
+            for line in (z0 - tol, z1 + tol):
+                ang.append(0.5 * math.pi + _line_cuts(cz, re, line).ravel())
+                disc.append(np.tile(ke, 2))
+        ang, disc = np.concatenate(ang), np.concatenate(disc)
+        ok = np.isfinite(ang)
+        ang, disc = ang[ok] % _TWO_PI, disc[ok]
+        order = np.lexsort((ang, disc))
+        ang, disc = ang[order], disc[order]
+        keep = np.r_[True, (np.diff(ang) > 0.0) | (np.diff(disc) != 0)]
+        ang, disc = ang[keep], disc[keep]
+        # each piece runs to the next cut of its disc, the last round to the first + 2 pi
+        last = np.r_[disc[1:] != disc[:-1], True]
+        first_of = np.searchsorted(disc, np.arange(nk))
+        nxt = np.where(last, ang[first_of[disc]] + _TWO_PI, np.r_[ang[1:], 0.0])
+        mid = 0.5 * (ang + nxt)
+        rr = d.r[disc]
+        pts = d.c[disc] + rr[:, None] * np.stack([np.cos(mid), np.sin(mid)], 1)
+        bad = np.zeros(mid.size, dtype=bool)
+        # each middle against its disc's neighbours only
+        reps = counts[disc]
+        if reps.sum():
+            mi = np.repeat(np.arange(mid.size), reps)
+            ptr = np.r_[0, np.cumsum(counts)]
+            offs = np.arange(mi.size) - np.repeat(np.cumsum(reps) - reps, reps)
+            jj = pj[ptr[disc[mi]] + offs]
+            inside = sh.sdf_pairs(pts[mi], jj) < -tol
+            np.logical_or.at(bad, mi[inside], True)
+        if ke.size:
+            x0, z0, x1, z1 = self.bounds
+            off = (pts[:, 0] < x0 - tol) | (pts[:, 0] > x1 + tol)
+            off |= (pts[:, 1] < z0 - tol) | (pts[:, 1] > z1 + tol)
+            bad |= off & edge[disc]
+        self._rim_lo, self._rim_hi = ang[bad], nxt[bad]
+        self._rim_ptr = np.searchsorted(disc[bad], np.arange(nk + 1))
 
     # -- a query ---------------------------------------------------------------------------
     def plan(self, start, goal):
