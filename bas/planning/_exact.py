@@ -2,11 +2,11 @@
 obstacles on their tangent (visibility) graph, searched with A* (docs/planning.md, "The exact
 method").
 
-Every obstacle is a *rounded box*: a core rectangle (half sizes >= 0) grown by a disc of
-radius r, which is the Minkowski sum that growing by the walker's radius makes. A circle is a
-rounded box with an empty core; a rectangle has four corner discs joined by straight sides.
-The shortest path from start to goal in the plane minus these convex shapes is a chain of
-straight segments tangent to the corner discs and arcs along them, so its graph has:
+The geometry (rounded boxes, corner discs, tangents, blocked rim stretches) is in
+:mod:`bas.planning._tangents`; what a failed search proves, in words, in
+:mod:`bas.planning._proof`. The shortest path from start to goal in the plane minus the grown
+obstacles is a chain of straight segments tangent to the corner discs and arcs along them, so
+its graph has:
 
 * nodes: the points where a common tangent of two corner discs (or a tangent from the start or
   to the goal) touches a disc, each with the way round that disc (counter-clockwise or
@@ -32,191 +32,20 @@ import math
 
 import numpy as np
 
-from bas.planning._obstacles import TOLERANCE_M, Circle, Rect
+from bas.planning._tangents import (
+    _Discs,
+    _Shapes,
+    bitangents,
+    cross,
+    point_tangents,
+    rim_stretches,
+)
 
-#: A sharp corner (a rectangle grown by 0 m) is planned as a disc of this radius (m): the
-#: obstacle grows by 1 micrometre, so the paths stay outside the true one.
-MIN_CORNER_M = 1e-6
 #: The polyline that replaces an arc lies at most this far (m) outside the arc (its vertices
 #: are those of a circumscribed polygon, so it never cuts into the disc).
 ARC_OVERSHOOT_M = 2e-4
 _CACHE_ROOMS = 16  # rooms kept indexed
 _TWO_PI = 2.0 * math.pi
-
-
-class _Shapes:
-    """Obstacles packed as rounded boxes: centre (N, 2), cos/sin of the angle (N,), core half
-    sizes (N, 2) and radius (N,), for the signed distances and the segment tests."""
-
-    def __init__(self, obstacles):
-        n = len(obstacles)
-        self.n = n
-        self.c = np.zeros((n, 2))
-        self.cos = np.ones(n)
-        self.sin = np.zeros(n)
-        self.h = np.zeros((n, 2))
-        self.r = np.zeros(n)
-        for j, ob in enumerate(obstacles):
-            self.c[j] = ob.center
-            if isinstance(ob, Circle):
-                self.r[j] = ob.radius
-            elif isinstance(ob, Rect):
-                a = math.radians(ob.angle_deg)
-                self.cos[j], self.sin[j] = math.cos(a), math.sin(a)
-                r = max(ob.corner_radius, MIN_CORNER_M)
-                hx, hz = ob.half_size
-                self.h[j] = (max(hx - ob.corner_radius, 0.0), max(hz - ob.corner_radius, 0.0))
-                self.r[j] = r
-            else:
-                raise TypeError(f"obstacles[{j}] must be a Circle or a Rect, got {ob!r}")
-        self.reach = np.hypot(self.h[:, 0], self.h[:, 1]) + self.r  # bounding radius
-
-    def local(self, x, z, j):
-        """World coordinates (arrays) to obstacle ``j``'s frame (j an index array or int)."""
-        dx, dz = x - self.c[j, 0], z - self.c[j, 1]
-        c, s = self.cos[j], self.sin[j]
-        return c * dx - s * dz, s * dx + c * dz
-
-    def sdf(self, pts: np.ndarray, js=None) -> np.ndarray:
-        """Signed distance (K, len(js)) of points (K, 2) to obstacles ``js`` (all by default),
-        negative inside."""
-        js = np.arange(self.n) if js is None else np.asarray(js, dtype=np.intp)
-        u, w = self.local(pts[:, 0:1], pts[:, 1:2], js)
-        qu, qw = np.abs(u) - self.h[js, 0], np.abs(w) - self.h[js, 1]
-        out = np.hypot(np.maximum(qu, 0.0), np.maximum(qw, 0.0))
-        return out + np.minimum(np.maximum(qu, qw), 0.0) - self.r[js]
-
-    def sdf_pairs(self, pts: np.ndarray, js: np.ndarray) -> np.ndarray:
-        """Signed distance (K,) of each point pts[i] (K, 2) to obstacle js[i]."""
-        u, w = self.local(pts[:, 0], pts[:, 1], js)
-        qu, qw = np.abs(u) - self.h[js, 0], np.abs(w) - self.h[js, 1]
-        out = np.hypot(np.maximum(qu, 0.0), np.maximum(qw, 0.0))
-        return out + np.minimum(np.maximum(qu, qw), 0.0) - self.r[js]
-
-    def blocked(self, a: np.ndarray, b: np.ndarray, js=None) -> np.ndarray:
-        """(M,) bool: whether segment i (a[i]-b[i], (M, 2) each) enters the interior of one of
-        the obstacles ``js`` (all by default): its distance to the core is below r."""
-        m = a.shape[0]
-        out = np.zeros(m, dtype=bool)
-        if m == 0 or self.n == 0:
-            return out
-        js = np.arange(self.n) if js is None else np.asarray(js, dtype=np.intp)
-        if js.size == 0:
-            return out
-        # Broad phase: the distance from each obstacle's centre to the segment.
-        d = b - a
-        dd = np.maximum((d * d).sum(-1), 1e-300)[:, None]
-        fx = self.c[js, 0] - a[:, 0:1]
-        fz = self.c[js, 1] - a[:, 1:2]
-        t = np.clip((fx * d[:, 0:1] + fz * d[:, 1:2]) / dd, 0.0, 1.0)
-        gx, gz = fx - t * d[:, 0:1], fz - t * d[:, 1:2]
-        near = gx * gx + gz * gz < (self.reach[js] - TOLERANCE_M) ** 2
-        si, sj = np.nonzero(near)
-        if si.size == 0:
-            return out
-        jj = js[sj]
-        au, aw = self.local(a[si, 0], a[si, 1], jj)
-        bu, bw = self.local(b[si, 0], b[si, 1], jj)
-        dist = _segment_box_distance(au, aw, bu, bw, self.h[jj, 0], self.h[jj, 1])
-        hit = dist < self.r[jj] - TOLERANCE_M
-        np.logical_or.at(out, si[hit], True)
-        return out
-
-    def blockers(self, a, b) -> list[int]:
-        """The obstacles that the single segment a-b enters."""
-        a2, b2 = np.asarray([a], float), np.asarray([b], float)
-        return [j for j in range(self.n) if self.blocked(a2, b2, [j])[0]]
-
-
-def _segment_box_distance(au, aw, bu, bw, hx, hz):
-    """Distance from the segments a-b to the solid boxes |u| <= hx, |w| <= hz (arrays of one
-    shape, in each box's frame): 0 where they meet, else the least of the endpoints' distances
-    to the box and the box corners' distances to the segment."""
-    du, dw = bu - au, bw - aw
-    with np.errstate(divide="ignore", invalid="ignore"):
-        lo, hi = np.zeros_like(au), np.ones_like(au)
-        for p, dp, h in ((au, du, hx), (aw, dw, hz)):
-            par = np.abs(dp) < 1e-300
-            t1, t2 = (-h - p) / dp, (h - p) / dp
-            tmin = np.where(par, np.where(np.abs(p) <= h, -np.inf, np.inf), np.minimum(t1, t2))
-            tmax = np.where(par, np.where(np.abs(p) <= h, np.inf, -np.inf), np.maximum(t1, t2))
-            lo, hi = np.maximum(lo, tmin), np.minimum(hi, tmax)
-    meet = lo <= hi
-
-    def point_box(pu, pw):
-        return np.hypot(np.maximum(np.abs(pu) - hx, 0.0), np.maximum(np.abs(pw) - hz, 0.0))
-
-    best = np.minimum(point_box(au, aw), point_box(bu, bw))
-    dd = np.maximum(du * du + dw * dw, 1e-300)
-    for su in (1.0, -1.0):
-        for sw in (1.0, -1.0):
-            cu, cw = su * hx - au, sw * hz - aw
-            t = np.clip((cu * du + cw * dw) / dd, 0.0, 1.0)
-            best = np.minimum(best, np.hypot(cu - t * du, cw - t * dw))
-    return np.where(meet, 0.0, best)
-
-
-class _Discs:
-    """The corner discs of the obstacles: one per circle, four per rectangle, with the
-    directions in which each one's rim is on the obstacle's boundary (a rectangle corner's
-    quarter)."""
-
-    def __init__(self, shapes: _Shapes):
-        ob, cen, sign = [], [], []
-        for j in range(shapes.n):
-            hx, hz = shapes.h[j]
-            if hx == 0.0 and hz == 0.0:
-                ob.append(j)
-                cen.append(shapes.c[j])
-                sign.append((0.0, 0.0))
-                continue
-            for su, sw in ((1.0, 1.0), (-1.0, 1.0), (-1.0, -1.0), (1.0, -1.0)):
-                u, w = su * hx, sw * hz
-                c, s = shapes.cos[j], shapes.sin[j]
-                cen.append((shapes.c[j, 0] + c * u + s * w, shapes.c[j, 1] - s * u + c * w))
-                ob.append(j)
-                # a degenerate side (hx or hz = 0) leaves that axis unconstrained
-                sign.append((su if hx > 0.0 else 0.0, sw if hz > 0.0 else 0.0))
-        self.ob = np.array(ob, dtype=np.intp)
-        self.c = np.array(cen, dtype=float).reshape(-1, 2)
-        self.r = shapes.r[self.ob]
-        self.sign = np.array(sign, dtype=float).reshape(-1, 2)
-        self.cos, self.sin = shapes.cos[self.ob], shapes.sin[self.ob]
-        self.corner = np.abs(self.sign).sum(1) > 0  # the rim is exposed on part only
-        self.n = len(ob)
-
-    def exposed(self, k: np.ndarray, theta: np.ndarray) -> np.ndarray:
-        """Whether the rim point of disc k at angle theta (outward normal) is on the boundary
-        of its obstacle (inside the corner's quarter, with a little slack)."""
-        nx, nz = np.cos(theta), np.sin(theta)
-        nu = self.cos[k] * nx - self.sin[k] * nz
-        nw = self.sin[k] * nx + self.cos[k] * nz
-        return (self.sign[k, 0] * nu >= -1e-9) & (self.sign[k, 1] * nw >= -1e-9)
-
-
-def _cross(ax, az, bx, bz):
-    return ax * bz - az * bx
-
-
-def _line_cuts(c, r: float, line) -> np.ndarray:
-    """(2, ...) angles psi where the circle of centre coordinate c (along an axis) and radius
-    r crosses the line at coordinate ``line`` on that axis: c + r cos(psi) = line (NaN where
-    it does not)."""
-    with np.errstate(invalid="ignore"):
-        a = np.arccos((line - c) / r)  # NaN when |line - c| > r
-    return np.stack([a, -a])
-
-
-def _circle_cuts(du, dw, r: float, rho) -> np.ndarray:
-    """(2, ...) angles psi where the circle of radius r centred at (du, dw) from the centre of
-    a circle of radius rho crosses it: |(du, dw) + r (cos psi, sin psi)| = rho (NaN where the
-    circles do not cross)."""
-    dist = np.hypot(du, dw)
-    with np.errstate(invalid="ignore", divide="ignore"):
-        k = (rho * rho - r * r - dist * dist) / (2.0 * r * dist)
-        a = np.arccos(k)  # NaN when |k| > 1 (no crossing) or dist = 0
-    phi = np.arctan2(dw, du)
-    return np.stack([phi + a, phi - a])
 
 
 class _Room:
@@ -230,7 +59,9 @@ class _Room:
         self.discs = _Discs(self.shapes)
         self._near = self._neighbours()
         self._build_tangents()
-        self._build_rims()
+        self._rim_lo, self._rim_hi, self._rim_ptr = rim_stretches(
+            self.discs, self.shapes, self._near, bounds
+        )
 
     # -- the static part -------------------------------------------------------------------
     def in_bounds(self, p: np.ndarray) -> np.ndarray:
@@ -264,37 +95,7 @@ class _Room:
         nodes_k, nodes_t, nodes_o, nodes_p = [], [], [], []
         tan_to, tan_len = [], []
         if d.n >= 2:
-            i, j = np.triu_indices(d.n, 1)
-            # pairs of discs of one obstacle: only its sides (adjacent corners) can be on a path
-            same = d.ob[i] == d.ob[j]
-            adj = (
-                same
-                & ((d.sign[i, 0] == d.sign[j, 0]) | (d.sign[i, 1] == d.sign[j, 1]))
-                & d.corner[i]
-            )
-            keep = ~same | adj
-            i, j = i[keep], j[keep]
-            c1, c2, r1, r2 = d.c[i], d.c[j], d.r[i], d.r[j]
-            v = c2 - c1
-            dist = np.hypot(v[:, 0], v[:, 1])
-            alpha = np.arctan2(v[:, 1], v[:, 0])
-            cand = []
-            with np.errstate(invalid="ignore", divide="ignore"):
-                ext = np.arccos(np.clip((r1 - r2) / dist, -1.0, 1.0))
-                ok_e = dist > np.abs(r1 - r2) + 1e-12
-                inn = np.arccos(np.clip((r1 + r2) / dist, -1.0, 1.0))
-                ok_i = (dist > r1 + r2 + 1e-12) & ~(d.ob[i] == d.ob[j])
-            for beta, ok, internal in ((ext, ok_e, False), (inn, ok_i, True)):
-                for sgn in (1.0, -1.0):
-                    phi = alpha + sgn * beta
-                    phi2 = phi + math.pi if internal else phi
-                    cand.append((ok, phi, phi2))
-            ii = np.concatenate([i[ok] for ok, _, _ in cand])
-            jj = np.concatenate([j[ok] for ok, _, _ in cand])
-            th1 = np.concatenate([p[ok] for ok, p, _ in cand]) % _TWO_PI
-            th2 = np.concatenate([p2[ok] for ok, _, p2 in cand]) % _TWO_PI
-            keep = d.exposed(ii, th1) & d.exposed(jj, th2)
-            ii, jj, th1, th2 = ii[keep], jj[keep], th1[keep], th2[keep]
+            ii, jj, th1, th2 = bitangents(d)
             p1 = d.c[ii] + d.r[ii, None] * np.stack([np.cos(th1), np.sin(th1)], 1)
             p2 = d.c[jj] + d.r[jj, None] * np.stack([np.cos(th2), np.sin(th2)], 1)
             keep = self.in_bounds(p1) & self.in_bounds(p2)
@@ -303,8 +104,8 @@ class _Room:
             ii, jj, th1, th2, p1, p2 = ii[free], jj[free], th1[free], th2[free], p1[free], p2[free]
             t = p2 - p1
             length = np.hypot(t[:, 0], t[:, 1])
-            o1 = np.where(_cross(np.cos(th1), np.sin(th1), t[:, 0], t[:, 1]) > 0.0, 1, -1)
-            o2 = np.where(_cross(np.cos(th2), np.sin(th2), t[:, 0], t[:, 1]) > 0.0, 1, -1)
+            o1 = np.where(cross(np.cos(th1), np.sin(th1), t[:, 0], t[:, 1]) > 0.0, 1, -1)
+            o2 = np.where(cross(np.cos(th2), np.sin(th2), t[:, 0], t[:, 1]) > 0.0, 1, -1)
             e = ii.size
             # four nodes per tangent: A=(i, o1) leaves, B=(j, o2) arrives; B'=(j, -o2) leaves
             # backwards, A'=(i, -o1) arrives
@@ -362,78 +163,6 @@ class _Room:
         a, b = self._rim_ptr[k], self._rim_ptr[k + 1]
         return self._rim_lo[a:b], self._rim_hi[a:b]
 
-    def _build_rims(self) -> None:
-        """Every disc's blocked rim stretches (:meth:`blocked_rim`), for all discs at once.
-
-        Exact up to rounding: each rim is cut at every angle where it crosses the boundary of
-        a neighbour shrunk by the tolerance (a rounded box is two cross-shaped rectangles and
-        four corner discs: the crossings with their lines and circles include those with the
-        boundary), or an edge of the floor moved out by it, and each piece between two cuts
-        is tested at its middle."""
-        d, sh, tol = self.discs, self.shapes, TOLERANCE_M
-        nk = d.n
-        counts = np.array([js.size for js, _ in self._near], dtype=np.intp)
-        pk = np.repeat(np.arange(nk), counts)  # (P,) pairs disc - neighbour
-        pj = np.concatenate([js for js, _ in self._near] + [np.zeros(0, np.intp)])
-        r = d.r[pk]
-        u, w = sh.local(d.c[pk, 0], d.c[pk, 1], pj)
-        rot = np.arctan2(-sh.sin[pj], sh.cos[pj])  # world angle of the local +u axis
-        hx, hz, rj = sh.h[pj, 0], sh.h[pj, 1], sh.r[pj] - tol
-        cuts = []
-        for sgn in (1.0, -1.0):  # the cross's lines: u = +-(hx + rj), +-hx; w likewise
-            for line in (hx + rj, hx):
-                cuts.append(rot + _line_cuts(u, r, sgn * line))
-            for line in (hz + rj, hz):
-                cuts.append(rot + 0.5 * math.pi + _line_cuts(w, r, sgn * line))
-        for su in (1.0, -1.0):  # the corner circles
-            for sw in (1.0, -1.0):
-                cuts.append(rot + _circle_cuts(u - su * hx, w - sw * hz, r, rj))
-        ang = [np.concatenate(cuts, axis=0).ravel(), np.zeros(nk)]
-        disc = [np.tile(pk, 2 * len(cuts)), np.arange(nk)]
-        edge = np.array([e for _, e in self._near], dtype=bool) & (self.bounds is not None)
-        ke = np.flatnonzero(edge)
-        if ke.size:
-            x0, z0, x1, z1 = self.bounds
-            cx, cz, re = d.c[ke, 0], d.c[ke, 1], d.r[ke]
-            for line in (x0 - tol, x1 + tol):
-                ang.append(_line_cuts(cx, re, line).ravel())
-                disc.append(np.tile(ke, 2))
-            for line in (z0 - tol, z1 + tol):
-                ang.append(0.5 * math.pi + _line_cuts(cz, re, line).ravel())
-                disc.append(np.tile(ke, 2))
-        ang, disc = np.concatenate(ang), np.concatenate(disc)
-        ok = np.isfinite(ang)
-        ang, disc = ang[ok] % _TWO_PI, disc[ok]
-        order = np.lexsort((ang, disc))
-        ang, disc = ang[order], disc[order]
-        keep = np.r_[True, (np.diff(ang) > 0.0) | (np.diff(disc) != 0)]
-        ang, disc = ang[keep], disc[keep]
-        # each piece runs to the next cut of its disc, the last round to the first + 2 pi
-        last = np.r_[disc[1:] != disc[:-1], True]
-        first_of = np.searchsorted(disc, np.arange(nk))
-        nxt = np.where(last, ang[first_of[disc]] + _TWO_PI, np.r_[ang[1:], 0.0])
-        mid = 0.5 * (ang + nxt)
-        rr = d.r[disc]
-        pts = d.c[disc] + rr[:, None] * np.stack([np.cos(mid), np.sin(mid)], 1)
-        bad = np.zeros(mid.size, dtype=bool)
-        # each middle against its disc's neighbours only
-        reps = counts[disc]
-        if reps.sum():
-            mi = np.repeat(np.arange(mid.size), reps)
-            ptr = np.r_[0, np.cumsum(counts)]
-            offs = np.arange(mi.size) - np.repeat(np.cumsum(reps) - reps, reps)
-            jj = pj[ptr[disc[mi]] + offs]
-            inside = sh.sdf_pairs(pts[mi], jj) < -tol
-            np.logical_or.at(bad, mi[inside], True)
-        if ke.size:
-            x0, z0, x1, z1 = self.bounds
-            off = (pts[:, 0] < x0 - tol) | (pts[:, 0] > x1 + tol)
-            off |= (pts[:, 1] < z0 - tol) | (pts[:, 1] > z1 + tol)
-            bad |= off & edge[disc]
-        self._rim_lo, self._rim_hi = ang[bad], nxt[bad]
-        self._rim_ptr = np.searchsorted(disc[bad], np.arange(nk + 1))
-
-    # -- a query ---------------------------------------------------------------------------
     def plan(self, start, goal):
         """A* from ``start`` to ``goal`` (both outside every obstacle and on the floor).
 
@@ -482,16 +211,7 @@ class _Query:
         if self.direct or d.n == 0:
             return
         for end, is_start in ((s, True), (g, False)):
-            v = end - d.c
-            dist = np.hypot(v[:, 0], v[:, 1])
-            ok = dist > d.r + 1e-12
-            with np.errstate(invalid="ignore"):
-                beta = np.arccos(np.clip(d.r / dist, -1.0, 1.0))
-            base = np.arctan2(v[:, 1], v[:, 0])
-            k = np.concatenate([np.flatnonzero(ok)] * 2)
-            th = np.concatenate([(base + beta)[ok], (base - beta)[ok]]) % _TWO_PI
-            keep = d.exposed(k, th)
-            k, th = k[keep], th[keep]
+            k, th = point_tangents(d, end)
             p = d.c[k] + d.r[k, None] * np.stack([np.cos(th), np.sin(th)], 1)
             keep = room.in_bounds(p)
             k, th, p = k[keep], th[keep], p[keep]
@@ -499,7 +219,7 @@ class _Query:
             free = ~room.shapes.blocked(ends, p)
             k, th, p = k[free], th[free], p[free]
             t = (p - end) if is_start else (end - p)  # the way of travel
-            o = np.where(_cross(np.cos(th), np.sin(th), t[:, 0], t[:, 1]) > 0.0, 1, -1)
+            o = np.where(cross(np.cos(th), np.sin(th), t[:, 0], t[:, 1]) > 0.0, 1, -1)
             length = np.hypot(t[:, 0], t[:, 1])
             for kk, tt, oo, pp, ll in zip(
                 k.tolist(), th.tolist(), o.tolist(), p.tolist(), length.tolist()

@@ -20,6 +20,7 @@ from bas.planning._obstacles import (
     _margin,
     _point,
 )
+from bas.planning._proof import enclosure
 from bas.planning._scene import _Scene
 from bas.planning._search import _depth_schedule, _Search, _shortcut
 
@@ -32,7 +33,6 @@ DEFAULT_MAX_EXPANSIONS = 60
 #: optimum. Otherwise the exact method answers.
 ACCEPT_RATIO = 1.03
 _ESCAPE_M = 1e-7  # how far outside an obstacle (or inside the floor) a start is moved out to
-_NAMES_SHOWN = 6
 
 
 class Failure(StrEnum):
@@ -279,63 +279,18 @@ def _exact(
 
 
 def _no_path(room, scene, start, goal, enclosed, expansions) -> PlanResult:
-    """The proof's answer: which end is enclosed (the one whose search reached fewer
-    obstacles), by which obstacles (those its search reached and those that rays from it meet
-    first) and whether by the floor's edge too (a ray from it meets the edge first)."""
-    from_start, from_goal = enclosed
-    if len(from_goal) <= len(from_start):
-        who, p, js = "goal", goal, set(from_goal)
-    else:
-        who, p, js = "start", start, set(from_start)
-    hits, edge = _ray_hits(scene, room.bounds, p)
-    js = sorted(js | hits)
-    names = tuple(scene.label(j) for j in js)
-    shown = ", ".join(repr(n) for n in names[:_NAMES_SHOWN])
-    if len(names) > _NAMES_SHOWN:
-        shown += f" and {len(names) - _NAMES_SHOWN} more"
-    if not names:
-        what = "the edge of the floor"
-    else:
-        what = shown + (" and the edge of the floor" if edge else "")
+    """The proof's answer (:func:`bas.planning._proof.enclosure`) as a result."""
+    reason, names = enclosure(room, scene, start, goal, enclosed)
     return PlanResult(
         False,
         (),
-        f"no path exists: the {who} {_fmt(p)} is enclosed by {what}",
+        reason,
         names[0] if names else "",
         expansions,
         Failure.NO_PATH,
         names,
         "visibility",
     )
-
-
-_RAYS = 72
-
-
-def _ray_hits(scene: _Scene, bounds, p) -> tuple[set, bool]:
-    """The obstacles that rays from ``p`` (every 5 degrees) meet first, and whether one ray
-    meets the floor's edge first."""
-    ang = np.arange(_RAYS) * (2.0 * math.pi / _RAYS)
-    u = np.stack([np.cos(ang), np.sin(ang)], 1)
-    if bounds is not None:
-        x0, z0, x1, z1 = bounds
-        with np.errstate(divide="ignore", invalid="ignore"):
-            tx = np.where(u[:, 0] > 0, (x1 - p[0]) / u[:, 0], (x0 - p[0]) / u[:, 0])
-            tz = np.where(u[:, 1] > 0, (z1 - p[1]) / u[:, 1], (z0 - p[1]) / u[:, 1])
-        tx = np.where(np.abs(u[:, 0]) > 1e-12, tx, np.inf)
-        tz = np.where(np.abs(u[:, 1]) > 1e-12, tz, np.inf)
-        reach = np.maximum(np.minimum(tx, tz), 0.0)
-    else:
-        span = max((abs(c) for ob in scene.obstacles for c in ob.center), default=0.0)
-        reach = np.full(_RAYS, 2.0 * span + 1e3)
-    a = np.broadcast_to(np.asarray(p, float), u.shape)
-    b = a + u * reach[:, None]
-    if scene.n == 0:
-        return set(), bounds is not None
-    t = scene.entries(a, b, from_start=False)
-    first = np.argmin(t, axis=1)
-    met = np.isfinite(t[np.arange(_RAYS), first])
-    return set(first[met].tolist()), bool(bounds is not None and (~met).any())
 
 
 @functools.lru_cache(maxsize=16)
