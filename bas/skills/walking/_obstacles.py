@@ -39,7 +39,11 @@ def _actor_circle(actor) -> Circle:
 class _Clearance:
     """Signed distance (N,) from floor points (N, 2) to the nearest of fixed ``obstacles``,
     negative inside: the obstacles are packed once into arrays (circles and rectangles apart),
-    so each call costs a few numpy operations however many there are."""
+    so each call costs a few numpy operations however many there are. A rectangle with a
+    ``corner_radius`` (a prop grown by the walker's radius) has rounded corners, as the
+    planner plans round them: the distance to its core (half sizes less the radius) less the
+    radius. (Read as square, the corner's room made the planner's path round it look like it
+    entered the prop, and the walker stepped in place there.)"""
 
     def __init__(self, obstacles):
         circ = [o for o in obstacles if isinstance(o, Circle)]
@@ -47,7 +51,9 @@ class _Clearance:
         self.cc = np.array([o.center for o in circ], dtype=float).reshape(-1, 2)
         self.cr = np.array([o.radius for o in circ], dtype=float)
         self.rc = np.array([o.center for o in rect], dtype=float).reshape(-1, 2)
+        self.rr = np.array([o.corner_radius for o in rect], dtype=float)
         self.rh = np.array([o.half_size for o in rect], dtype=float).reshape(-1, 2)
+        self.rh = self.rh - self.rr[:, None]  # the core
         self.rcos = np.array([math.cos(math.radians(o.angle_deg)) for o in rect], dtype=float)
         self.rsin = np.array([math.sin(math.radians(o.angle_deg)) for o in rect], dtype=float)
 
@@ -64,7 +70,7 @@ class _Clearance:
             d = np.hypot(np.maximum(qu, 0.0), np.maximum(qw, 0.0)) + np.minimum(
                 np.maximum(qu, qw), 0.0
             )
-            out = np.minimum(out, d.min(axis=1))
+            out = np.minimum(out, (d - self.rr).min(axis=1))
         return out
 
 
