@@ -27,7 +27,7 @@ from bas.planning._search import _depth_schedule, _Search, _shortcut
 DEFAULT_MAX_DEPTH = 32
 #: The subdivision's budget of segment tests as the first try (the exact method answers when
 #: it runs out); see docs/planning.md, "When the exact method answers".
-DEFAULT_MAX_EXPANSIONS = 60
+DEFAULT_MAX_EXPANSIONS = 20
 #: The subdivision's path is kept when it is at most this many times the straight distance
 #: from start to goal, a lower bound of the shortest path: then it is within this ratio of the
 #: optimum. Otherwise the exact method answers.
