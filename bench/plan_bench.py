@@ -18,17 +18,22 @@ bas.planning). Figures printed (``NAME VALUE UNIT``):
 
 * ``plan_found_rate_N`` (N = 20, 40): paths found / queries where the reference has one;
 * ``plan_length_ratio_p95_N``, ``plan_length_ratio_max_N``: planner length / optimum;
-* ``plan_ms_p99_N``: the 99th percentile of one query's wall time, the room already indexed
-  (every query but each room's first); ``plan_first_ms_p99_N``: each room's first query,
-  which builds the room's index;
+* ``plan_ms_p99_N``: the 99th percentile of one query's time, the room already indexed;
+  ``plan_first_ms_p99_N``: each room's first query and the one that built the room's index
+  (the first that the exact method answered). Times are the process's CPU time
+  (``time.process_time``), which other processes on a shared machine disturb less than the
+  wall clock does;
 * ``plan_no_path_proved_rate``: over every suite, queries where the reference has no path that
   the planner answers ``Failure.NO_PATH``;
 * ``plan_found_rate_structured``, ``plan_length_ratio_max_structured``: the structured suites;
 * ``plan_collisions``: returned paths that leave the reference's free region (by > 1 um);
+* ``plan_reference_misses``: queries where the reference finds no path but the planner's path
+  lies in the reference's own free region (the reference at fault; goal 0);
 * ``plan_length_ratio_median``: all suites.
 
 Goals: found rate 1.0, p95 <= 1.05, max <= 1.15, no-path proved 1.0, p99 <= 20 ms,
-collisions 0. ``python -m bench.plan_bench`` prints the rows; ``-v`` prints every suite.
+collisions 0, reference misses 0. ``python -m bench.plan_bench`` prints the rows; ``-v`` prints
+every suite, its worst ratio and every query where the planner and the reference differ.
 """
 
 from __future__ import annotations
@@ -40,6 +45,7 @@ import time
 import numpy as np
 
 from bas.planning import Circle, Failure, Rect, path_length, plan_path
+from bas.planning._exact import room_for
 from bench.plan_reference import Reference
 
 SEED = 20261217
@@ -177,22 +183,41 @@ def _pt(p):
 
 
 def _run_room(obs, floor, pairs, ref: Reference, rec: dict) -> None:
+    room = rec["rooms"]
+    rec["rooms"] += 1
     for q, (s, g) in enumerate(pairs):
-        t0 = time.perf_counter()
+        built = room_for.cache_info().misses
+        t0 = time.process_time()
         res = plan_path(s, g, obs, clearance=CLEARANCE_M, bounds=floor)
-        ms = (time.perf_counter() - t0) * 1e3
-        (rec["first_ms"] if q == 0 else rec["ms"]).append(ms)
+        ms = (time.process_time() - t0) * 1e3
+        # the query that indexed the room (the first the exact method answered, which need not
+        # be the room's first query) is timed apart
+        indexed = room_for.cache_info().misses != built
+        (rec["first_ms"] if indexed or q == 0 else rec["ms"]).append(ms)
         opt = ref.length(s, g)
+        where = (room, q)
         if opt is None:
             rec["none"] += 1
-            rec["proved"] += res.failure == Failure.NO_PATH
+            if res.failure == Failure.NO_PATH:
+                rec["proved"] += 1
+            else:
+                rec["misses"].append((where, res.failure.value or "found"))
+                if res.ok and ref.covers_path((s,) + res.waypoints):
+                    # the planner's path lies in the reference's own free region: the
+                    # reference is wrong, not the planner
+                    rec["ref_misses"] += 1
             continue
         rec["exist"] += 1
         if res.ok:
             rec["found"] += 1
-            rec["ratios"].append(path_length(s, res.waypoints) / max(opt, 1e-12))
+            ratio = path_length(s, res.waypoints) / max(opt, 1e-12)
+            rec["ratios"].append(ratio)
+            if ratio > rec["worst"][0]:
+                rec["worst"] = (ratio, where)
             if not ref.covers_path((s,) + res.waypoints):
                 rec["collisions"] += 1
+        else:
+            rec["misses"].append((where, res.failure.value))
 
 
 def _record():
@@ -205,6 +230,10 @@ def _record():
         "none": 0,
         "proved": 0,
         "collisions": 0,
+        "ref_misses": 0,
+        "rooms": 0,
+        "misses": [],  # ((room, query), what the planner said) where it and the reference differ
+        "worst": (0.0, None),  # the largest ratio and its (room, query)
     }
 
 
@@ -279,6 +308,7 @@ def run(verbose: bool = False) -> list[tuple[str, float, str]]:
         ),
         ("plan_length_ratio_max_structured", max(s_ratios, default=float("nan")), "ratio"),
         ("plan_collisions", float(sum(r["collisions"] for r in recs.values())), "paths"),
+        ("plan_reference_misses", float(sum(r["ref_misses"] for r in recs.values())), "queries"),
         ("plan_length_ratio_median", float(np.median(all_ratios)), "ratio"),
     ]
     if verbose:
@@ -290,6 +320,10 @@ def run(verbose: bool = False) -> list[tuple[str, float, str]]:
                 f" p99 {_p(r['ms'], 99):.2f}, first p99 {_p(r['first_ms'], 99):.2f},"
                 f" collisions {r['collisions']}"
             )
+            if r["worst"][1] is not None:
+                print(f"#   worst ratio {r['worst'][0]:.4f} at (room, query) {r['worst'][1]}")
+            for where, said in r["misses"]:
+                print(f"#   differs from the reference at (room, query) {where}: {said}")
     return rows
 
 

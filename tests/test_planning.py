@@ -603,3 +603,78 @@ def test_prop_exact_paths_stay_clear_and_on_the_floor(obs, start, goal, floor):
     pts = np.concatenate([samples(a, b) for a, b in zip((start,) + res.waypoints, res.waypoints)])
     assert (pts[:, 0] >= x0 - 1e-9).all() and (pts[:, 0] <= x1 + 1e-9).all()
     assert (pts[:, 1] >= z0 - 1e-9).all() and (pts[:, 1] <= z1 + 1e-9).all()
+
+
+def test_arc_check_is_exact_against_a_neighbour_and_the_floor():
+    # The disc of a circle at the origin (radius 1); a neighbour circle at (1.5, 0) radius 1
+    # covers its rim where cos(theta) > (1 + 2.25 - 1) / 3 = 0.75; a rotated box whose grown
+    # corner reaches in; and the floor's edge at x = -0.8 cuts it where cos(theta) < -0.8.
+    from bas.planning._exact import room_for
+
+    lim, edge = math.acos(0.75), math.acos(-0.8)
+    obs = (Circle((0.0, 0.0), 1.0, "me"), Circle((1.5, 0.0), 1.0, "n"))
+    room = room_for(obs, (-0.8, -5.0, 5.0, 5.0))
+    k = 0  # the first disc is the first circle's
+    eps = 1e-7
+    # up to the neighbour's stretch and no further, from either side, either way round
+    assert room.arc_free(k, lim + eps, edge - lim - 2 * eps, 1)
+    assert not room.arc_free(k, lim - eps, 0.1, 1)
+    assert room.arc_free(k, -lim - eps, 0.5, -1)
+    assert not room.arc_free(k, -lim + eps, 0.5, -1)
+    # ... and the floor's stretch (edge, 2 pi - edge)
+    assert not room.arc_free(k, edge - eps, 0.1, 1)
+    # that way round runs over the floor's stretch
+    assert not room.arc_free(k, 2 * math.pi - edge + eps, 2 * math.pi - edge - lim - 3 * eps, -1)
+    assert room.arc_free(k, 2 * math.pi - edge + eps, edge - lim - 2 * eps, 1)
+    lo, hi = room.blocked_rim(k)
+    ang = np.linspace(0.0, 2 * math.pi, 20001)[:-1]
+    want = (np.cos(ang) > 0.75) | (np.cos(ang) < -0.8)
+    assert (in_stretches(ang, lo, hi) == want).all()
+    # a box rotated 30 degrees, its corner disc reaching over the rim: every blocked sample of
+    # a dense sampling lies in a blocked stretch, and every free one outside
+    box = Rect((-0.2, 1.3), (0.4, 0.2), 30.0, "b", corner_radius=0.1)
+    room = room_for((obs[0], box), None)
+    lo, hi = room.blocked_rim(0)
+    ang = np.linspace(0.0, 2 * math.pi, 20001)[:-1]
+    pts = np.stack([np.cos(ang), np.sin(ang)], 1)
+    inside = penetration(pts, box) > 1e-7
+    near = np.abs(penetration(pts, box)) < 1e-6
+    assert inside.any() and ((inside == in_stretches(ang, lo, hi)) | near).all()
+
+
+def in_stretches(ang, lo, hi):
+    """Whether each angle lies in one of the intervals [lo, hi) (mod 2 pi; the stretches are
+    open, but touching ones are not merged, as at the cut at angle 0)."""
+    off = (ang[:, None] - lo[None]) % (2 * math.pi)
+    return (off < (hi - lo)[None]).any(axis=1)
+
+
+def test_the_bench_room_its_old_reference_called_shut():
+    # The bench's enclosure whose walls run corner to corner (rotated by -90, 180 and 90
+    # degrees) with a doorway of 1 cm once grown by 0.35 m: from outside, east, the way wraps
+    # the south-east corner disc and the lower disc of the doorway's east end, then goes up
+    # through the doorway (tests/test_plan_reference.py checks the reference on it too).
+    def wall_from_to(a, b, name, half=0.05):
+        a, b = np.asarray(a, float), np.asarray(b, float)
+        d = b - a
+        c = (a + b) / 2.0
+        ang = -math.degrees(math.atan2(d[1], d[0]))
+        return Rect((c[0], c[1]), (float(np.hypot(*d)) / 2.0, half), ang, name)
+
+    cx, cz, hw, hh, r, h = 4.98896, 4.21531, 1.16021, 1.61254, 0.35, 0.05
+    m, door = cx + 0.00893, 0.01 + 2 * r
+    sw, se, ne, nw = (cx - hw, cz - hh), (cx + hw, cz - hh), (cx + hw, cz + hh), (cx - hw, cz + hh)
+    walls = [
+        wall_from_to((sw[0] - h, sw[1]), (m - door / 2, sw[1]), "wall_s1"),
+        wall_from_to((m + door / 2, sw[1]), (se[0] + h, se[1]), "wall_s2"),
+        wall_from_to((se[0], se[1] - h), (ne[0], ne[1] + h), "wall_e"),
+        wall_from_to((ne[0] + h, ne[1]), (nw[0] - h, nw[1]), "wall_n"),
+        wall_from_to((nw[0], nw[1] + h), (sw[0], sw[1] - h), "wall_w"),
+    ]
+    start, goal = (7.35, 4.63), (4.97, 4.47)
+    best = wrap_length(start, goal, [(se[0] + h, se[1] - h), (m + door / 2, se[1] - h)], r)
+    for a, b in ((start, goal), (goal, start)):
+        res = plan_path(a, b, walls, clearance=r, bounds=(0.0, 0.0, 9.0, 9.0))
+        assert res.ok and res.method == "visibility"
+        assert best <= path_length(a, res.waypoints) <= best + 1e-3
+        assert_path_clear(a, res, [o.grown(r) for o in walls])
