@@ -56,6 +56,9 @@ class _SwingChooser:
         self._props_at = None  # (frame, grown props, their clearance): see props_in_the_way
         self._others_memo = None  # (frame, {times: the others' predictions}): see others_at
         self._kins: dict = {}  # id(figure) -> _Kinematics, for the others' rest positions
+        # among ORCA walkers (avoid="orca"): the others within _NEAR_M only, and the closing of
+        # their feet predicted too; off, the checks are the default walking's to the bit
+        self.crowd_mode = False
 
     def forget(self) -> None:
         """Look at the props and the other actors afresh (a new decision)."""
@@ -349,7 +352,7 @@ class _SwingChooser:
             for n, o in self.world.cast.actors.items():
                 if n == self.body.name:
                     continue
-                if float(np.hypot(*(o.position() - here))) > _NEAR_M:
+                if self.crowd_mode and float(np.hypot(*(o.position() - here))) > _NEAR_M:
                     continue  # too far to meet within a swing (and the closing of the feet)
                 for p in self.predict_other(n, frames_ahead):
                     there.append(p)
@@ -400,7 +403,7 @@ class _SwingChooser:
         else:
             at = np.broadcast_to(o.position(), (len(f), 2))
             beyond = (f - now)[:, None]
-            rest = self.rest_of(o)
+            rest = self.rest_of(o) if self.crowd_mode else None
             if rest is not None and float(np.hypot(*(rest - at[0]))) > 1e-3:
                 # its swing has ended with the feet apart: it may close them (a wait, a stop),
                 # which carries the body over its support foot in a stage (walk_stop)

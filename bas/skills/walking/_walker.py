@@ -68,6 +68,7 @@ class _Walker:
         self._simulated = None
         self.swings = 0
         self.waits = 0
+        self.fix_first = False  # a first wait fixes a foot (avoid="orca": docs "Crowds")
         self.due: int | None = None  # the frame its next swing or wait ends (a decision)
         self.seen: dict[str, tuple[int, np.ndarray]] = {}  # other actors at the last look
         self.velocity: dict[str, np.ndarray] = {}  # their floor velocity, metres per frame
@@ -252,7 +253,7 @@ class _Walker:
         self.traffic.stand(self.actor, self.world.time + 3 * self.stage)
         if not self.feet_down():
             ctx.run("walk_stop", self.stage)
-        elif _support_side(self.actor) is None:
+        elif self.fix_first and _support_side(self.actor) is None:
             # nothing holds the body yet (a walk that waits first): fix a foot now, so that
             # the first swing's fix takes a foot at rest and not one its first frame moved
             ctx.fix("l_foot")
