@@ -14,6 +14,7 @@ MODULES = [
     "bench.reach_bench",
     "bench.batch_bench",
     "bench.fuzz_bench",
+    "bench.gait_bench",
 ]
 
 

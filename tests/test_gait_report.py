@@ -1,0 +1,113 @@
+"""The gait report's measures (tools/gait_report.py), against a hand-built track."""
+
+import importlib.util
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+_REPORT = Path(__file__).resolve().parents[1] / "tools" / "gait_report.py"
+_spec = importlib.util.spec_from_file_location("gait_report", _REPORT)
+gr = importlib.util.module_from_spec(_spec)
+sys.modules.setdefault("gait_report", gr)  # its dataclasses look their module up
+_spec.loader.exec_module(gr)
+
+LIMBS = ["body", "pelvis", "l_femur", "r_femur", "l_tibia", "r_tibia", "l_foot", "r_foot"]
+
+
+def _walk(cycles=4, period=20):
+    """A hand-built walk along +x at 1 m a cycle of ``period`` frames: the left foot lands at
+    frames 0, 20, ... at x = k, the right one at 10, 30, ... at x = k + 0.5; each foot is on the
+    floor for 12 frames of 20 (60 %), so both are for frames 0-1 and 10-11 of a cycle (20 %).
+    Ankles 0.05 m either side of the body's line, lifted 5 cm in swing; straight legs; the body
+    at 1 + 0.02 cos(2 pi f / 10) m (4 cm of travel a cycle); the fixed foot is the one that
+    landed last."""
+    F = cycles * period + 1
+    L = len(LIMBS)
+    ix = {n: i for i, n in enumerate(LIMBS)}
+    world = np.tile(np.eye(4), (F, L, 1, 1))
+    tip = np.zeros((F, L, 3))
+    fixed = np.zeros((F, L), dtype=bool)
+    f = np.arange(F)
+    body = np.stack([0.05 * f, 1.0 + 0.02 * np.cos(2 * np.pi * f / 10), np.zeros(F)], axis=1)
+    for s, off, z in (("l", 0, -0.05), ("r", 10, 0.05)):
+        ph = (f - off) % period
+        k = (f - off) // period  # the landing of this cycle
+        land = k + off / period * 1.0
+        on = ph < 12
+        # in swing: from the last landing to the next, 5 cm up
+        u = np.clip((ph - 12) / 8.0, 0, 1)
+        x = np.where(on, land, land + u)
+        ankle = np.stack([x, np.where(on, 0.0, 0.05), np.full(F, z)], axis=1)
+        hip = body + [0.0, -0.06, z]
+        knee = (hip + ankle) / 2
+        world[:, ix[f"{s}_femur"], :3, 3], tip[:, ix[f"{s}_femur"]] = hip, knee
+        world[:, ix[f"{s}_tibia"], :3, 3], tip[:, ix[f"{s}_tibia"]] = knee, ankle
+        world[:, ix[f"{s}_foot"], :3, 3], tip[:, ix[f"{s}_foot"]] = ankle, ankle + [0.2, 0, 0]
+        fixed[:, ix[f"{s}_foot"]] = on & (ph >= 2)  # the other foot holds the first 2 frames
+    world[:, ix["body"], :3, 3] = body
+    world[:, ix["pelvis"], :3, 3] = body
+    tip[:, ix["body"]] = body
+    tip[:, ix["pelvis"]] = body + [0, -0.06, 0]
+    return world, tip, fixed
+
+
+def _measure(world, tip, fixed):
+    return gr.measure_actor("a", LIMBS, world, tip, fixed, 25.0).values()
+
+
+def test_the_hand_built_walk_measures_as_built():
+    v = _measure(*_walk())
+    assert v["cycles"] == 6  # left 20-40, 40-60, 60-80; right 10-30, 30-50, 50-70
+    assert v["double_support_pct"] == pytest.approx(20.0)
+    assert v["stance_pct"] == pytest.approx(60.0)
+    assert v["step_width_m"] == pytest.approx(0.10)
+    assert v["step_length_m"] == pytest.approx(0.5)
+    assert v["cadence_per_min"] == pytest.approx(60 * 25 / 10)
+    assert v["vertical_travel_m"] == pytest.approx(0.04)
+    assert v["min_toe_clearance_m"] == pytest.approx(0.05)
+    assert v["swing_knee_deg"] == pytest.approx(0.0, abs=1e-6)
+    assert v["fixed_drift_m"] == 0.0
+    assert v["below_floor_m"] == 0.0
+    assert np.isnan(v["heel_off_pct"])  # a flat foot: no heel off
+
+
+def test_a_fixed_foot_that_moves_and_a_foot_below_the_floor_are_reported():
+    world, tip, fixed = _walk()
+    j = LIMBS.index("l_foot")
+    run = np.flatnonzero(fixed[:, j])[:5]
+    world[run[3], j, 0, 3] += 1e-3  # slides 1 mm while fixed
+    tip[10, LIMBS.index("r_foot"), 1] = -0.002  # the right toe 2 mm into the floor as it lands
+    v = _measure(world, tip, fixed)
+    assert v["fixed_drift_m"] == pytest.approx(1e-3)
+    assert v["below_floor_m"] == pytest.approx(0.002)
+    assert set(gr.out_of_range(v)) >= {"fixed_drift_m", "below_floor_m"}
+
+
+def test_a_bent_knee_and_a_plantarflexed_toe_off_are_measured_in_degrees():
+    world, tip, fixed = _walk()
+    ix = {n: i for i, n in enumerate(LIMBS)}
+    # the right knee bent 60 degrees at frame 46 (mid-swing): the knee 0.45 m forward-up
+    f = 46
+    hip = world[f, ix["r_femur"], :3, 3]
+    knee = hip + 0.45 * np.array([np.sin(np.radians(30)), -np.cos(np.radians(30)), 0.0])
+    ankle = knee + 0.45 * np.array([-np.sin(np.radians(30)), -np.cos(np.radians(30)), 0.0])
+    tip[f, ix["r_femur"]], world[f, ix["r_tibia"], :3, 3] = knee, knee
+    tip[f, ix["r_tibia"]] = ankle
+    world[f, ix["r_foot"], :3, 3], tip[f, ix["r_foot"]] = ankle, ankle + [0.2, 0, 0]
+    g = gr.measure_actor("a", LIMBS, world, tip, fixed, 25.0)
+    assert max(g.cycles["swing_knee_deg"]) == pytest.approx(60.0)
+    # the right foot's last stance frame of its cycle 10-30 is 21: its toe 20 degrees down
+    # from a foot at right angles to the shank (the rest angle when no frame stands at rest)
+    world2, tip2, fixed2 = _walk()
+    a = np.radians(20)
+    tip2[21, ix["r_foot"]] = world2[21, ix["r_foot"], :3, 3] + 0.2 * np.array(
+        [np.cos(a), -np.sin(a), 0]
+    )
+    world2[21, ix["r_foot"], 1, 3] += 0.2 * np.sin(a)  # the heel up, the toe on the floor
+    tip2[21, ix["r_foot"], 1] += 0.2 * np.sin(a)
+    tip2[21, ix["r_tibia"]] = world2[21, ix["r_foot"], :3, 3]  # the shank vertical above it
+    world2[21, ix["r_tibia"], :3, 3] = tip2[21, ix["r_tibia"]] + [0, 0.45, 0]
+    g2 = gr.measure_actor("a", LIMBS, world2, tip2, fixed2, 25.0)
+    assert max(g2.cycles["toe_off_pf_deg"]) == pytest.approx(20.0, abs=1e-9)
