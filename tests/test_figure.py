@@ -21,18 +21,22 @@ def test_human_structure(human):
 
 
 def test_rest_pose_by_hand(human):
-    """Figure 4-10: all angles zero, limbs vertical or horizontal, facing +x, 1.75 m tall."""
+    """Figure 4-10: all angles zero, limbs vertical or horizontal (but the foot, ankle to
+    ball), facing +x, 1.75 m tall; the ankle 8 cm up, the heel, ball and toe on the floor."""
     pool = SkeletonPool(human)
     pool.add(np.eye(4))
     tip = lambda n: pool.tip[0, human.index[n]]  # noqa: E731
     org = lambda n: pool.limb2world[0, human.index[n], :3, 3]  # noqa: E731
     np.testing.assert_allclose(tip("head"), [0, 1.75, 0], atol=1e-12)
-    np.testing.assert_allclose(org("r_femur"), [0, 0.94, 0.09], atol=1e-12)
-    np.testing.assert_allclose(tip("r_tibia"), [0, 0.0, 0.09], atol=1e-12)
-    np.testing.assert_allclose(tip("l_foot"), [0.22, 0.0, -0.09], atol=1e-12)
+    np.testing.assert_allclose(org("r_femur"), [0, 0.94, 0.055], atol=1e-12)
+    np.testing.assert_allclose(tip("r_tibia"), [0, 0.08, 0.055], atol=1e-12)  # the ankle
+    np.testing.assert_allclose(tip("l_foot"), [0.14, 0.0, -0.055], atol=1e-12)  # the ball
+    np.testing.assert_allclose(org("l_heel"), [-0.05, 0.0, -0.055], atol=1e-12)
+    np.testing.assert_allclose(org("r_toe"), [0.14, 0.0, 0.055], atol=1e-12)
+    np.testing.assert_allclose(tip("r_toe"), [0.21, 0.0, 0.055], atol=1e-12)
     np.testing.assert_allclose(tip("r_hand"), [0, 1.5 - 0.75, 0.18], atol=1e-12)
     np.testing.assert_allclose(
-        pool.limb2world[0, :, :3, :3], np.broadcast_to(np.eye(3), (21, 3, 3))
+        pool.limb2world[0, :, :3, :3], np.broadcast_to(np.eye(3), (25, 3, 3))
     )
 
 

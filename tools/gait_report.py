@@ -28,7 +28,7 @@ Definitions (a frame is one sample of the track; ``h`` is height above the floor
   rises before the whole foot leaves the floor).
 * **Toe-off plantarflexion**: the ankle's angle at the last frame of the stance, + = toes down,
   relative to the rest pose's angle between the shank and the foot's line from the heel to the
-  toe (geometric, in the plane of the shank and the foot).
+  foot limb's tip (the ball; a toe limb beyond it bends on its own), geometric.
 * **Knee flexion**: the angle between the thigh (femur origin to tip) and the shank (tibia
   origin to tip). **Peak swing knee**: its largest value in the swing. **Stance knee at
   loading**: its largest value over the first 20 % of the cycle (the loading response).
@@ -218,7 +218,7 @@ def measure_actor(
         first = int(np.argmax(present))  # the foot's points in its first frame
         heel_i, toe_i = np.argmin(along[first]), np.argmax(along[first])
         heel_h = pts[:, heel_i, 1]
-        foot_line = pts[:, toe_i] - pts[:, heel_i]
+        foot_line = tip[:, foot] - pts[:, heel_i]  # the heel to the foot's tip (the ball)
         ankle = _angle_deg(-shank, foot_line)  # shank from the ankle up, and the foot
         rest_ankle = _rest_ankle(ankle, knee, hip, heel_h, pts[:, toe_i, 1], present)
         for a, b in zip(ic[s], ic[s][1:]):

@@ -19,6 +19,10 @@ from bas.skills.walking._gait import (
     leg_angles,
     swing_targets,
 )
+from bas.skills.walking._phases import MIN_FORWARD, HumanSwing, plan_swing
+
+#: A lifted foot lower than this (m) is lifted before it is put down (walk_stop).
+LIFT_CLEAR_M = 0.03
 
 # ---------------------------------------------------------------------------------------------
 # The swings (seed Figures 4-16 and 4-19).
@@ -71,9 +75,16 @@ def _schedule_swing(
         ctx.warn(f"{name}: a sideways step does not turn; turn {t:g} ignored")
         t = 0.0
     s = _other(side)
-    kfs = swing_targets(side, f, sw, t, _support_twist(ctx, s), ctx.angle("body", "Y"))
     arms = swinging_arms(ctx.actor)
     arm_kfs = _arm_targets(side, f)
+    if is_human(f, sw):
+        _schedule_human(ctx, HumanSwing(side, f, t), stage)
+        for k in range(3):
+            ctx.start(k * stage)
+            for arm in arms:
+                ctx.bend(arm, "Z", arm_kfs[k][arm], stage)
+        return
+    kfs = swing_targets(side, f, sw, t, _support_twist(ctx, s), ctx.angle("body", "Y"))
     ctx.save_callback(3 * stage)
     for k, kf in enumerate(kfs):
         ctx.start(k * stage)
@@ -83,8 +94,57 @@ def _schedule_swing(
             ctx.fix(f"{side}_foot")  # the weight passes to the front foot
         for (limb, axis), v in kf.items():
             ctx.bend(limb, axis, v, stage)
+        if k == 0:  # the contact limbs level with the foot (a human swing may leave them rolled)
+            for limb in (f"{side}_heel", f"{side}_toe", f"{s}_heel", f"{s}_toe"):
+                if limb in ctx.actor.figure.index:
+                    ctx.bend(limb, "Z", 0.0, stage)
         for arm in arms:
             ctx.bend(arm, "Z", arm_kfs[k][arm], stage)
+
+
+def is_human(forward: float, sideways: float) -> bool:
+    """Whether a swing takes the human phases (forward, not sideways, at least
+    ``MIN_FORWARD`` of a stride); the others are the seed's compass swing."""
+    return sideways == 0.0 and forward >= MIN_FORWARD
+
+
+#: The DOFs a human swing drives frame by frame.
+_HUMAN_DOFS = [("body", "Y"), ("pelvis", "Y")] + [
+    (f"{s}_{limb}", axis)
+    for s in "lr"
+    for limb, axes in (
+        ("femur", "XYZ"),
+        ("tibia", "Z"),
+        ("foot", "XZ"),
+        ("heel", "Z"),
+        ("toe", "Z"),
+    )
+    for axis in axes
+]
+
+
+def _schedule_human(ctx: SkillContext, swing: HumanSwing, stage: int) -> None:
+    """Bend every DOF of the legs, pelvis and body frame by frame to the angles of
+    :func:`plan_swing`, with its fixes and its pivot about the support's ball."""
+    fig = ctx.actor.figure
+    plan = plan_swing(fig, ctx.actor.angles, swing, stage)
+    a = plan.angles
+    n = len(a) - 1
+    ho, toe, span = plan.pivot
+    cols = [(limb, axis, fig.index[limb], "XYZ".index(axis)) for limb, axis in _HUMAN_DOFS]
+    fixes = dict(plan.fixes)
+    ctx.save_callback(n)
+    for k in range(n):
+        ctx.start(k)
+        if k in fixes and fixes[k] != ctx.actor.fixed_limb:
+            ctx.fix(fixes[k])
+        if k == ho:
+            ctx.pivot(toe, "Z", float(a[ho + span, fig.index[toe], 2]), span)
+        for limb, axis, i, j in cols:
+            if limb == toe and axis == "Z" and ho <= k < ho + span:
+                continue  # the pivot bends it
+            if a[k + 1, i, j] != a[k, i, j] or k == 0:
+                ctx.bend(limb, axis, float(a[k + 1, i, j]), 1)
 
 
 @procedure("walk_right_swing")
@@ -119,21 +179,51 @@ def walk_left_swing(
 
 def _support_side(actor) -> str | None:
     fixed = actor.fixed_limb
-    return fixed[0] if fixed in ("l_foot", "r_foot") else None
+    feet = [f"{s}_{p}" for s in "lr" for p in ("foot", "heel", "toe")]
+    return fixed[0] if fixed in feet else None
 
 
 @procedure("walk_stop")
 def walk_stop(ctx: SkillContext, stage: int = 0):
     """Put the lifted foot down beside the fixed one and stand upright (feet together).
 
-    The fixed foot stays fixed (the left one is fixed if none is); free arms return to 0."""
+    The fixed foot stays fixed (the left one is fixed if none is); free arms return to 0. A foot
+    that is still on the floor behind (at toe off, after a swing with human phases) is lifted
+    first (knee 35 degrees at half the stage, the foot level) so its toes clear the floor."""
     stage = _stage_of(ctx, stage)
     s = _support_side(ctx.actor) or "l"
+    w = _other(s)
+    fig = ctx.actor.figure
     k: dict = {}
     _put(k, s, leg_angles(0.0, 0.0, 0.0, _support_twist(ctx, s)))
-    _put(k, _other(s), leg_angles(0.0, 0.0, 0.0, 0.0))
+    _put(k, w, leg_angles(0.0, 0.0, 0.0, 0.0))
+    for side in "lr":
+        for limb in (f"{side}_heel", f"{side}_toe"):
+            if limb in fig.index:
+                k[(limb, "Z")] = 0.0
+    if "pelvis" in fig.index:
+        k[("pelvis", "Y")] = 0.0
     ctx.start(0)
-    ctx.fix(f"{s}_foot")
+    if ctx.actor.fixed_limb not in (f"{s}_foot", f"{s}_heel", f"{s}_toe"):
+        ctx.fix(f"{s}_foot")
+    low = min(ctx.actor.tip(f"{w}_foot")[1], ctx.actor.limb2world(f"{w}_foot")[1, 3])
+    half = stage // 2
+    if low < LIFT_CLEAR_M and half >= 1 and f"{w}_toe" in fig.index:
+        # the trailing foot rises first: knee bent, foot and toes level
+        fz = 0.5 * ctx.angle(f"{w}_femur", "Z") + 8.0
+        lift = {
+            (f"{w}_femur", "Z"): fz,
+            (f"{w}_tibia", "Z"): -35.0,
+            (f"{w}_foot", "Z"): 35.0 - fz,
+            (f"{w}_toe", "Z"): 0.0,
+        }
+        for (limb, axis), v in lift.items():
+            ctx.bend(limb, axis, v, half)
+        ctx.start(half)
+        for (limb, axis), v in lift.items():
+            ctx.bend(limb, axis, k[(limb, axis)], stage - half)
+        ctx.start(0)
+        k = {key: v for key, v in k.items() if key not in lift}
     for (limb, axis), v in k.items():
         ctx.bend(limb, axis, v, stage)
     for arm in swinging_arms(ctx.actor):

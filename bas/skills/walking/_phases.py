@@ -1,0 +1,355 @@
+"""The human phases of a forward swing (issue 19, docs/walking.md "The walk cycle"): heel
+strike, loading, mid-stance, heel off, double support and toe off, on the three stages of the
+seed's swing (4.3.8.1).
+
+One swing of leg ``w`` (the other, ``s``, supports) lasts ``N = 3 * stage`` frames and covers
+half a gait cycle, from the toe off of ``w`` to the toe off of ``s``:
+
+========  ===========================  ===========================================
+frames    swing leg ``w``              support leg ``s``
+========  ===========================  ===========================================
+0 .. S    stage 1: lift, knee to 60    mid-stance over the fixed heel; the turn
+S .. 2S   stage 2: stride, knee opens  mid-stance; heel off at ``ho`` (0.5 N): fix
+                                       the toe, pivot about the ball (toe Z)
+2S .. ic  stage 3: reach, heel strike  terminal stance, rolling on the ball
+ic .. N   loading: fix the heel, the   pre-swing: the toe stays on the floor (the
+          foot rolls flat about it,    leg is solved for it every frame), the heel
+          the knee bends to 16         rises on, the knee bends: toe off at N
+========  ===========================  ===========================================
+
+``ic = N + 1 - round(0.2 N)``: both feet are on the floor for a fifth of the frames of every
+swing (frames ``ic .. N``), 20 % of the cycle in two periods, as people's. The swing foot lands at ``ic`` exactly on its heel (the
+hip flexion at heel strike is solved in closed form for it, like the mirror-image legs of the
+compass gait). Each hand-over is one of the seed's operators: ``fix`` of the support heel at
+frame 0, ``pivot`` of the support toe from heel off to toe off (the ball holds still while the
+foot rolls about it), ``fix`` of the landing heel at ``ic``. Every support joint is chosen so
+the body stays upright: the sagittal angles of the chain from the body down to the fixed
+contact limb sum to 0 (femur Z + tibia Z + foot Z + heel or toe Z), the femur Y takes the
+pelvis's rotation and the turn (the seed's "supporting leg and body by the same amount, in
+opposite directions").
+
+:func:`plan_swing` returns the angles of every frame; the swing skills bend each DOF to them
+frame by frame, and the walker's prediction (:mod:`._kinematics`) forward-kinematicks the same
+angles, without the pre-swing solve of the trailing leg, which does not move the body.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from bas.geometry import rigid_inverses
+from bas.skeleton import local_poses
+
+#: Knee flexion of the swing leg at the end of stage 1 (its peak), degrees.
+SWING_KNEE_DEG = 60.0
+#: Knee flexion at heel strike, at the end of loading (its peak in stance) and at mid-stance.
+IC_KNEE_DEG, LOAD_KNEE_DEG, MID_KNEE_DEG = 4.0, 16.0, 4.0
+#: Swing ankle (foot Z, + = toes up) at the ends of stages 1 and 2, degrees.
+SWING_ANKLE_DEG = (15.0, 8.0)
+#: Support hip at heel off (an even pace over the stance), * forward.
+MID_EXTEND_DEG = 10.0
+#: Support hip, knee and roll about the ball at the other foot's heel strike, * forward.
+EXTEND_DEG, PRE_KNEE_DEG, HEEL_RISE_DEG = 15.0, 16.0, 13.0
+#: Support hip after loading: femur Z = heel-strike flexion - LOAD_SWEEP_DEG * forward.
+LOAD_SWEEP_DEG = 1.5
+#: The roll about the ball at toe off (toe Z), degrees: TOE_OFF_ROLL_DEG[0] + [1] * forward.
+TOE_OFF_ROLL_DEG = (35.0, 25.0)
+#: Pelvic rotation at heel strike (the swing side forward), degrees * forward.
+PELVIS_DEG = 4.0
+#: Forward fractions below this one swing with the compass gait (docs/walking.md).
+MIN_FORWARD = 0.3
+
+_SAG = ("femur", "tibia", "foot")
+
+
+@dataclass(frozen=True)
+class HumanSwing:
+    """The parameters of one swing with human phases: the swing leg (``"r"``/``"l"``), the
+    forward fraction (``MIN_FORWARD`` .. 1) and the turn, degrees (+ = left)."""
+
+    side: str
+    forward: float
+    turn: float
+
+
+@dataclass
+class SwingPlan:
+    """The frames of one swing.
+
+    Attributes
+    ----------
+    angles : (N + 1, L, 3) float, degrees; ``angles[0]`` is the pose now
+    fixes : list of (frame, limb name): ``fix`` at that frame (0 < frame < N, or 0)
+    pivot : (frame, limb name, duration): the support toe's Z is bent by a ``pivot`` from that
+        frame (heel off) to heel strike; after it, by bends, frame by frame
+    ic : the frame of heel strike
+    """
+
+    angles: np.ndarray
+    fixes: list
+    pivot: tuple
+    ic: int
+
+
+def _other(side: str) -> str:
+    return "l" if side == "r" else "r"
+
+
+def frames_of(stage: int) -> tuple[int, int, int]:
+    """``(N, ho, ic)``: the frames of a swing, of heel off and of heel strike."""
+    n = 3 * int(stage)
+    # both feet down from ic to n inclusive: a fifth of the swing's frames
+    ic = min(max(n + 1 - max(round(0.2 * n), 1), 2), n - 1)
+    ho = min(max(round(0.5 * n), 1), ic - 1)
+    return n, ho, ic
+
+
+def _ramp(a: np.ndarray, keys: list[tuple[int, float]]) -> None:
+    """Fill ``a`` (N + 1,) by linear interpolation through ``keys`` (frame, value), the first
+    key at frame 0; constant after the last key."""
+    f = np.arange(len(a))
+    fr = np.array([k for k, _ in keys], dtype=float)
+    va = np.array([v for _, v in keys], dtype=float)
+    a[:] = np.interp(f, fr, va)
+
+
+class _Legs:
+    """Index helpers for one figure: the (limb, axis) columns of the walking DOFs."""
+
+    def __init__(self, figure):
+        self.fig = figure
+        ix = figure.index
+        self.ix = ix
+        self.body = figure.root
+        self.pelvis = ix["pelvis"]
+        self.chain = {}
+        for s in "lr":
+            self.chain[s] = {
+                "heel": figure.chain(f"{s}_heel"),
+                "toe": figure.chain(f"{s}_toe"),
+                "foot": figure.chain(f"{s}_foot"),
+            }
+
+    def col(self, limb: str, axis: str) -> tuple[int, int]:
+        return self.ix[limb], "XYZ".index(axis)
+
+
+_LEGS: dict[int, _Legs] = {}
+
+
+def legs_of(figure) -> _Legs:
+    got = _LEGS.get(id(figure))
+    if got is None or got.fig is not figure:
+        got = _LEGS[id(figure)] = _Legs(figure)
+    return got
+
+
+def chain_poses(figure, chain: list[int], angles: np.ndarray) -> np.ndarray:
+    """The pose of the last limb of ``chain`` (root first) relative to the floor frame (the
+    actor's base) at each of ``angles`` (..., L, 3): (..., 4, 4)."""
+    ang = angles[..., chain, :]
+    shape = ang.shape[:-2]
+    loc = local_poses(
+        figure, ang.reshape(-1, 3), np.tile(np.asarray(chain), int(np.prod(shape, dtype=int)))
+    ).reshape(shape + (len(chain), 4, 4))
+    out = loc[..., 0, :, :]
+    for j in range(1, len(chain)):
+        out = out @ loc[..., j, :, :]
+    return out
+
+
+def plan_swing(
+    figure, angles: np.ndarray, swing: HumanSwing, stage: int, solve_trailing: bool = True
+) -> SwingPlan:
+    """The angles of every frame of a swing with human phases (the module's table), from the
+    pose ``angles`` (L, 3), degrees, with the support foot on the floor.
+
+    ``solve_trailing`` False leaves out the pre-swing solve of the trailing leg (frames
+    ``ic + 1 .. N``: the body's track does not depend on it), for predictions.
+    """
+    lg = legs_of(figure)
+    w, s = swing.side, _other(swing.side)
+    f = float(swing.forward)
+    turn = float(swing.turn)
+    n, ho, ic = frames_of(stage)
+    st = int(stage)
+    a = np.repeat(np.asarray(angles, dtype=float)[None], n + 1, axis=0)
+    cur = a[0]
+
+    def dof(limb, axis):
+        i, j = lg.col(limb, axis)
+        return a[:, i, j]
+
+    def now(limb, axis):
+        i, j = lg.col(limb, axis)
+        return float(cur[i, j])
+
+    # -- pelvis, body and the yaws --------------------------------------------------------
+    sign_w = 1.0 if w == "r" else -1.0  # pelvis Y + brings the right hip forward
+    p_ic = sign_w * PELVIS_DEG * f
+    pel = dof("pelvis", "Y")
+    _ramp(pel, [(0, now("pelvis", "Y")), (ic, p_ic), (n, 0.6 * p_ic)])
+    _ramp(dof("body", "Y"), [(0, now("body", "Y")), (st, now("body", "Y") + turn)])
+    # support: the body turns by the turn over stage 1, and the femur takes the pelvis's yaw
+    yaw0 = now(f"{s}_femur", "Y") + now("pelvis", "Y")
+    turned = np.interp(np.arange(n + 1), [0, st], [0.0, turn])
+    dof(f"{s}_femur", "Y")[:] = yaw0 - turned - pel
+    # swing: the foot lands along the new heading; once down it takes the pelvis's yaw
+    fy_w = dof(f"{w}_femur", "Y")
+    _ramp(fy_w, [(0, now(f"{w}_femur", "Y")), (ic, -p_ic)])
+    fy_w[ic:] = -pel[ic:]
+    for side in "lr":  # no sideways lean in this gait
+        _ramp(dof(f"{side}_femur", "X"), [(0, now(f"{side}_femur", "X")), (st, 0.0)])
+        _ramp(dof(f"{side}_foot", "X"), [(0, now(f"{side}_foot", "X")), (st, 0.0)])
+
+    # -- the support leg up to heel strike ------------------------------------------------
+    fz_s, tz_s, az_s = (dof(f"{s}_{p}", "Z") for p in _SAG)
+    toe_s, heel_s = dof(f"{s}_toe", "Z"), dof(f"{s}_heel", "Z")
+    _ramp(fz_s, [(0, now(f"{s}_femur", "Z")), (ho, -MID_EXTEND_DEG * f), (ic, -EXTEND_DEG * f)])
+    _ramp(tz_s, [(0, now(f"{s}_tibia", "Z")), (ho, -MID_KNEE_DEG), (ic, -PRE_KNEE_DEG * f)])
+    roll_ic = HEEL_RISE_DEG * f
+    roll_end = TOE_OFF_ROLL_DEG[0] + TOE_OFF_ROLL_DEG[1] * f
+    _ramp(toe_s, [(0, 0.0), (ho, 0.0), (ic, roll_ic), (n, roll_end)])
+    _ramp(heel_s, [(0, now(f"{s}_heel", "Z")), (1, 0.0)])
+    # upright over the fixed contact: femur + tibia + foot + (toe or heel) Z = 0
+    az_s[:] = -(fz_s + tz_s + toe_s + heel_s)
+
+    # -- the swing leg up to heel strike --------------------------------------------------
+    fz_w, tz_w, az_w = (dof(f"{w}_{p}", "Z") for p in _SAG)
+    toe_w, heel_w = dof(f"{w}_toe", "Z"), dof(f"{w}_heel", "Z")
+    hip1 = 10.0 + 14.0 * f
+    _ramp(
+        tz_w,
+        [
+            (0, now(f"{w}_tibia", "Z")),
+            ((st + 1) // 2, -SWING_KNEE_DEG + 5.0),  # it folds at once: the toes clear
+            (st, -SWING_KNEE_DEG),
+            (2 * st, -25.0),
+            (ic, -IC_KNEE_DEG),
+        ],
+    )
+    _ramp(
+        az_w, [(0, now(f"{w}_foot", "Z")), (st, SWING_ANKLE_DEG[0]), (2 * st, SWING_ANKLE_DEG[1])]
+    )
+    flat = (
+        abs(now(f"{w}_toe", "Z")) < 1e-6
+        and abs(now(f"{w}_femur", "Z") + now(f"{w}_tibia", "Z") + now(f"{w}_foot", "Z")) < 1.0
+    )
+    if flat:  # a first step from standing: the foot rises level (its toes cannot dip)
+        _ramp(fz_w, [(0, now(f"{w}_femur", "Z")), (st, hip1)])
+        lo_a, hi_a = figure.limits[lg.col(f"{w}_foot", "Z")]
+        lvl = np.clip(-(fz_w + tz_w), lo_a, hi_a)
+        az_w[: st + 1] = np.maximum(az_w[: st + 1], lvl[: st + 1])
+    # the hip flexion at heel strike that puts the heel on the floor (closed form)
+    f_ic = _heel_strike_flexion(figure, lg, a[ic], w, s, guess=18.0 * f)
+    _ramp(fz_w, [(0, now(f"{w}_femur", "Z")), (st, hip1), (2 * st, f_ic + 3.0), (ic, f_ic)])
+    # the toes kept level while the foot points down (they leave the floor last), then in line
+    lo, hi = figure.limits[lg.col(f"{w}_toe", "Z")]
+    level = np.clip(-(fz_w + tz_w + az_w), max(lo, 0.0), hi)
+    toe_w[: 2 * st + 1] = level[: 2 * st + 1]
+    toe_w[2 * st :] = np.interp(np.arange(2 * st, n + 1), [2 * st, ic], [level[2 * st], 0.0])
+    h_ic = -(f_ic - IC_KNEE_DEG + az_w[ic])  # the heel limb level at the strike
+    _ramp(heel_w, [(0, now(f"{w}_heel", "Z")), (2 * st, 0.0), (ic, h_ic)])
+
+    # -- loading: the landing leg rolls flat about its heel --------------------------------
+    k = np.arange(ic, n + 1)
+    fz_w[ic:] = np.interp(k, [ic, n], [f_ic, f_ic - LOAD_SWEEP_DEG * f])
+    tz_w[ic:] = np.interp(k, [ic, n], [-IC_KNEE_DEG, -LOAD_KNEE_DEG])
+    heel_w[ic:] = np.interp(k, [ic, n], [h_ic, 0.0])
+    az_w[ic:] = -(fz_w[ic:] + tz_w[ic:] + heel_w[ic:])
+
+    # -- pre-swing: the trailing leg keeps its toe where it is ------------------------------
+    if solve_trailing:
+        _solve_trailing(figure, lg, a, s, w, ic, n)
+    fixes = [(0, f"{s}_heel"), (ic, f"{w}_heel")]
+    return SwingPlan(a, fixes, (ho, f"{s}_toe", ic - ho), ic)
+
+
+def _heel_strike_flexion(figure, lg: _Legs, pose: np.ndarray, w: str, s: str, guess: float):
+    """The swing femur Z that puts the swing heel on the floor at heel strike, with the body
+    placed by the support's fixed toe (pose ``pose`` (L, 3), the swing femur Z unknown).
+
+    The body is upright and every rotation above the swing femur's Z is a yaw, so the heel's
+    height is ``hip_y + sin(F) v_x + cos(F) v_y``, ``v`` the heel in the femur's frame at F = 0:
+    ``F = asin(-hip_y / r) - atan2(v_y, v_x)`` on the branch nearest ``guess``."""
+    p = pose.copy()
+    fi, fj = lg.col(f"{w}_femur", "Z")
+    p[fi, fj] = 0.0
+    toe = chain_poses(figure, lg.chain[s]["toe"], p)
+    base = rigid_inverses(toe)  # the floor frame with the support toe at the origin (level)
+    femur_chain = figure.chain(f"{w}_femur")
+    hip = (
+        base
+        @ chain_poses(figure, femur_chain[:-1], p)
+        @ local_poses(figure, p[[femur_chain[-1]]], [femur_chain[-1]])[0]
+    )
+    heel = base @ chain_poses(figure, lg.chain[w]["heel"], p)
+    # the heel in the femur's frame at F = 0, and the height of the hip joint over the toe
+    v = (rigid_inverses(hip) @ heel)[:3, 3]
+    hy = hip[1, 3] - toe_floor_height(figure, lg, s)
+    r = math.hypot(v[0], v[1])
+    beta = math.atan2(v[1], v[0])
+    x = math.asin(max(-1.0, min(1.0, -hy / r)))
+    cands = [math.degrees(x - beta), math.degrees(math.pi - x - beta)]
+    cands = [((c + 180.0) % 360.0) - 180.0 for c in cands]
+    return min(cands, key=lambda c: abs(c - guess))
+
+
+def toe_floor_height(figure, lg: _Legs, s: str) -> float:
+    """0: the toe limb's joint (the ball) lies on the sole; kept as a function so a figure with
+    a ball above its sole would say so."""
+    return 0.0
+
+
+def _solve_trailing(figure, lg: _Legs, a: np.ndarray, s: str, w: str, ic: int, n: int) -> None:
+    """Frames ``ic + 1 .. n``: the trailing leg's femur X, Y, Z, tibia Z, foot X, Z solved so
+    that its toe keeps the pose it has at ``ic`` (Newton's method, to 1e-12 m), the body placed
+    by the landing heel, fixed from ``ic``."""
+    heel_c, toe_c = lg.chain[w]["heel"], lg.chain[s]["toe"]
+    cols = [
+        lg.col(f"{s}_femur", "X"),
+        lg.col(f"{s}_femur", "Y"),
+        lg.col(f"{s}_femur", "Z"),
+        lg.col(f"{s}_tibia", "Z"),
+        lg.col(f"{s}_foot", "X"),
+        lg.col(f"{s}_foot", "Z"),
+    ]
+    ri = np.array([c[0] for c in cols])
+    ci = np.array([c[1] for c in cols])
+    # world = W_heel @ inv(rel_heel) @ rel: take the floor frame at ic as the reference
+    heel_ic = chain_poses(figure, heel_c, a[ic])
+    toe_ic = chain_poses(figure, toe_c, a[ic])
+    for k in range(ic + 1, n + 1):
+        # the toe's target in frame k's floor frame: inv(base_k) @ base_ic @ toe_ic, where
+        # base_k = heel_world @ inv(rel_heel_k) and base_ic is the identity
+        target = chain_poses(figure, heel_c, a[k]) @ rigid_inverses(heel_ic) @ toe_ic
+        q = a[k - 1, ri, ci].copy()  # from the last frame's solution (or the strike's pose)
+        pose = a[k].copy()
+        for _ in range(12):
+            trial = np.repeat(pose[None], 7, axis=0)
+            trial[:, ri, ci] = q
+            h = 1e-6
+            trial[np.arange(1, 7), ri, ci] += h
+            m = chain_poses(figure, toe_c, trial)
+            err = _pose_error(m, target)  # (7, 6)
+            e0 = err[0]
+            if np.max(np.abs(e0)) < 1e-13:
+                break
+            jac = (err[1:] - e0).T / h  # (6, 6)
+            q = q - np.linalg.solve(jac, e0)
+        a[k, ri, ci] = q
+
+
+def _pose_error(m: np.ndarray, target: np.ndarray) -> np.ndarray:
+    """Position and small-rotation error of poses ``m`` (..., 4, 4) from ``target`` (4, 4):
+    (..., 6), metres and radians."""
+    dp = m[..., :3, 3] - target[:3, 3]
+    r = np.swapaxes(target[:3, :3], -1, -2) @ m[..., :3, :3]
+    dr = 0.5 * np.stack(
+        [r[..., 2, 1] - r[..., 1, 2], r[..., 0, 2] - r[..., 2, 0], r[..., 1, 0] - r[..., 0, 1]],
+        axis=-1,
+    )
+    return np.concatenate([dp, dr], axis=-1)
