@@ -65,16 +65,28 @@ def _heading(arrays, actor, frame=-1):
     return yaw_deg_of(arrays[f"actor/{actor}/world"][frame, 0])
 
 
-def _check_feet(arrays, actor, slide_m=1e-3, below_m=0.01):
-    """While a foot is fixed it moves at most ``slide_m`` per frame; no foot (origin or tip) is
-    more than ``below_m`` under the floor."""
+def _sole(arrays, actor, side):
+    """The sole points of a foot: origins and tips of its foot, heel and toe limbs, (F, P, 3)."""
+    world, tip = arrays[f"actor/{actor}/world"], arrays[f"actor/{actor}/tip"]
+    limbs = [_limb(arrays, actor, f"{side}_{p}") for p in ("foot", "heel", "toe")]
+    return np.concatenate([world[:, limbs][..., :3, 3], tip[:, limbs]], axis=1)
+
+
+def _check_feet(arrays, actor, slide_m=1e-9, below_m=1e-9):
+    """While a limb of a foot (foot, heel, toe) is fixed, its joint and tip move at most
+    ``slide_m`` from where they were when the fix began; no sole point is more than
+    ``below_m`` under the floor."""
     world, tip, fixed = (arrays[f"actor/{actor}/{k}"] for k in ("world", "tip", "fixed"))
-    for foot in ("l_foot", "r_foot"):
-        i = _limb(arrays, actor, foot)
-        held = fixed[1:, i] & fixed[:-1, i]
-        step = np.linalg.norm(np.diff(world[:, i, :3, 3], axis=0), axis=1)
-        assert step[held].max(initial=0.0) <= slide_m, f"{foot} slid while fixed"
-        assert world[:, i, 1, 3].min() >= -below_m and tip[:, i, 1].min() >= -below_m
+    for side in "lr":
+        for part in ("foot", "heel", "toe"):
+            i = _limb(arrays, actor, f"{side}_{part}")
+            f = fixed[:, i].astype(int)
+            starts = np.flatnonzero(np.diff(np.concatenate([[0], f])) == 1)
+            ends = np.flatnonzero(np.diff(np.concatenate([f, [0]])) == -1) + 1
+            for a, b in zip(starts, ends):
+                for p in (world[a:b, i, :3, 3], tip[a:b, i]):
+                    assert np.abs(p - p[0]).max() <= slide_m, f"{side}_{part} slid while fixed"
+        assert _sole(arrays, actor, side)[..., 1].min() >= -below_m
 
 
 def _obstacles(world):
@@ -173,25 +185,21 @@ def test_swings_hold_the_fixed_foot_and_keep_feet_on_the_floor(world, swings, st
     assert done["a"].ok
     _check_feet(arrays, "a")
     w, tip, fixed = (arrays[f"actor/a/{k}"] for k in ("world", "tip", "fixed"))
-    for foot in ("l_foot", "r_foot"):  # the swing foot clears the floor between its contacts
-        i = _limb(arrays, "a", foot)
-        height = np.minimum(w[:, i, 1, 3], tip[:, i, 1])
-        free = ~fixed[:, i]
-        runs = np.split(np.arange(len(free)), np.flatnonzero(np.diff(free.astype(int))) + 1)
+    for side in "lr":  # the swing foot clears the floor between its contacts
+        height = _sole(arrays, "a", side)[..., 1].min(axis=1)
+        up = height > 1e-6
+        runs = np.split(np.arange(len(up)), np.flatnonzero(np.diff(up.astype(int))) + 1)
         for run in runs:
-            if free[run[0]] and len(run) > 2 and height[run].max() > 1e-6:
-                inside = run[1:]
-                inside = inside[: np.flatnonzero(height[inside] > 1e-9).max() + 1]
-                assert height[inside].min() > 0.0 and height[run].max() > 0.03
-    # at the end: feet together on the floor, body upright, one foot fixed
+            if up[run[0]] and len(run) > 2:
+                assert height[run].max() > 0.03
+    # at the end: feet together and flat on the floor, body upright, one foot limb fixed
     end = w[-1]
     assert fixed[-1].sum() == 1
     assert np.allclose(end[0, :3, 1], [0, 1, 0], atol=1e-9)
-    for foot in ("l_foot", "r_foot"):
-        i = _limb(arrays, "a", foot)
-        assert abs(end[i, 1, 3]) < 1e-9 and abs(tip[-1, i, 1]) < 1e-9
+    for side in "lr":
+        assert np.abs(_sole(arrays, "a", side)[-1, 1:, 1]).max() < 1e-9  # heel, ball, toe
     li, ri = _limb(arrays, "a", "l_foot"), _limb(arrays, "a", "r_foot")
-    assert np.hypot(*(end[li, :3, 3] - end[ri, :3, 3])[[0, 2]]) == pytest.approx(0.18, abs=1e-9)
+    assert np.hypot(*(end[li, :3, 3] - end[ri, :3, 3])[[0, 2]]) == pytest.approx(0.11, abs=1e-9)
 
 
 @pytest.mark.parametrize("fraction", [1.0, 0.5, 0.2, -0.6])

@@ -6,6 +6,7 @@ from __future__ import annotations
 import math
 
 from bas.geometry import rotations3_x, rotations3_y, rotations3_z
+from bas.skills.walking._phases import MIN_FORWARD, HumanSwing
 
 #: Largest change of direction in one swing (seed Figure 4-19), degrees.
 MAX_TURN_DEG = 70.0
@@ -102,8 +103,40 @@ def swing_targets(
     turn_deg: float,
     twist_deg: float = 0.0,
     body_y_deg: float = 0.0,
+):
+    """What one swing does: for a forward swing with human phases (``forward`` at least
+    ``MIN_FORWARD``, not sideways) its :class:`HumanSwing` (the frames are planned from the pose
+    when it starts, :func:`plan_swing`); for the others the compass swing's three keyframes,
+    :func:`compass_targets`."""
+    if is_human(forward, sideways):
+        return HumanSwing(side, float(forward), float(turn_deg))
+    return compass_targets(side, forward, sideways, turn_deg, twist_deg, body_y_deg)
+
+
+def is_human(forward: float, sideways: float) -> bool:
+    """Whether a swing takes the human phases (forward, not sideways, at least
+    ``MIN_FORWARD`` of a stride); the others are the seed's compass swing."""
+    return sideways == 0.0 and forward >= MIN_FORWARD
+
+
+def sole_flat(actor, side: str, tol_m: float = 0.005) -> bool:
+    """Whether the foot of ``side`` stands flat on the floor: its heel and ball (or, for a
+    figure without a heel limb, its ankle and tip) within ``tol_m`` of it."""
+    fig = actor.figure
+    heel = f"{side}_heel" if f"{side}_heel" in fig.index else f"{side}_foot"
+    return abs(actor.limb2world(heel)[1, 3]) < tol_m and abs(actor.tip(f"{side}_foot")[1]) < tol_m
+
+
+def compass_targets(
+    side: str,
+    forward: float,
+    sideways: float,
+    turn_deg: float,
+    twist_deg: float = 0.0,
+    body_y_deg: float = 0.0,
 ) -> list[dict]:
-    """The leg and body targets at the end of the three stages of one swing.
+    """The leg and body targets at the end of the three stages of one compass swing (the
+    seed's, Figure 4-16: side steps, back steps, short steps and turns in place).
 
     Parameters
     ----------
@@ -155,20 +188,21 @@ def swing_targets(
 
 
 def leg_length_m(figure) -> float:
-    """Hip to ankle of a straight leg (femur + tibia), metres."""
+    """Hip to ankle of a straight leg (femur + tibia), metres (0.86 for the human figure)."""
     return (
         figure.limbs[figure.limb_index("r_femur")].length
         + figure.limbs[figure.limb_index("r_tibia")].length
     )
 
 
-def step_length_m(forward: float = 1.0, leg_m: float = 0.94) -> float:
-    """How far one swing moves the body: ``2 L sin(forward * 22 deg)`` (0.704 m at a full
-    stride for the 0.94 m leg of the human figure)."""
+def step_length_m(forward: float = 1.0, leg_m: float = 0.86) -> float:
+    """How far one compass swing moves the body: ``2 L sin(forward * 22 deg)`` (0.644 m at a
+    full stride for the 0.86 m leg of the human figure; a swing with human phases goes about
+    as far: 0.645 m measured at a full stride)."""
     return 2.0 * leg_m * math.sin(math.radians(forward * MAX_STRIDE_DEG / 2.0))
 
 
-def walking_speed_mps(fps: int, forward: float = 1.0, stage: int = 0, leg_m: float = 0.94) -> float:
+def walking_speed_mps(fps: int, forward: float = 1.0, stage: int = 0, leg_m: float = 0.86) -> float:
     """Steady walking speed: one step length per ``3 * stage`` frames."""
     stage = stage or default_stage(fps)
     return step_length_m(forward, leg_m) * fps / (3.0 * stage)

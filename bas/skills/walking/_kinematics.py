@@ -22,6 +22,7 @@ import numpy as np
 
 from bas.geometry import rigid_inverses
 from bas.skeleton import SkeletonPool, local_poses
+from bas.skills.walking._phases import HumanSwing, chain_poses, plan_swing
 
 # ---------------------------------------------------------------------------------------------
 # Where a swing will leave the walker: exact forward kinematics of the keyframe poses.
@@ -30,8 +31,9 @@ from bas.skeleton import SkeletonPool, local_poses
 class _Kinematics:
     """The body and leg chains of one figure, and where hypothetical poses put its body."""
 
-    def __init__(self, figure):
+    def __init__(self, figure, stage: int = 5):
         self.figure = figure
+        self.stage = int(stage)  # frames a stage: a swing with human phases is planned per frame
         pool = SkeletonPool(figure)  # the rest pose, floor frame = identity
         pool.add(np.eye(4))
         zero = pool.limb2world[0]
@@ -100,11 +102,64 @@ class _Kinematics:
         clamped to its DOF's limits, as a bend is; ``samples`` evenly spaced poses a stage
         (the angles interpolate linearly from keyframe to keyframe).
 
+        A swing with human phases (a :class:`HumanSwing` in ``targets``, from
+        :func:`swing_targets`) is planned frame by frame (:func:`plan_swing`, at
+        :attr:`stage` frames a stage) and its frames forward-kinematicked with its fixes: the
+        support heel, its toe from heel off, the landing heel from heel strike.
+
         Returns
         -------
         rest : (K, 2) the rest position over the landing foot (feet together)
         track : (K, 3 * samples, 2) the body's floor positions
         """
+        human = [i for i, t in enumerate(targets) if isinstance(t, HumanSwing)]
+        if human:
+            rest = np.empty((len(targets), 2))
+            track = np.empty((len(targets), 3 * samples, 2))
+            for i in human:
+                rest[i], track[i] = self._human_track(support2world, angles, targets[i], samples)
+            rest_c = [i for i in range(len(targets)) if i not in set(human)]
+            if rest_c:
+                r, t = self._compass_track(
+                    support, support2world, angles, [targets[i] for i in rest_c], samples
+                )
+                rest[rest_c], track[rest_c] = r, t
+            return rest, track
+        return self._compass_track(support, support2world, angles, targets, samples)
+
+    def _human_track(self, support2world, angles, swing: HumanSwing, samples: int):
+        """One swing with human phases: (rest (2,), track (3 * samples, 2))."""
+        fig = self.figure
+        w = swing.side
+        s = "l" if w == "r" else "r"
+        plan = plan_swing(fig, angles, swing, self.stage, solve_trailing=False)
+        a = plan.angles
+        n = len(a) - 1
+        ho, ic = plan.pivot[0], plan.ic
+        rel = {
+            limb: chain_poses(fig, fig.chain(limb), a)
+            for limb in (f"{s}_foot", f"{s}_heel", f"{s}_toe", f"{w}_heel", f"{w}_foot")
+        }
+        body = chain_poses(fig, [fig.root], a)
+        base0 = support2world @ rigid_inverses(rel[f"{s}_foot"][0])
+        bases = np.empty((n + 1, 4, 4))
+        fixed = base0 @ rel[f"{s}_heel"][0]
+        for lo, hi, limb, nxt in (
+            (0, ho, f"{s}_heel", f"{s}_toe"),
+            (ho, ic, f"{s}_toe", f"{w}_heel"),
+            (ic, n, f"{w}_heel", None),
+        ):
+            bases[lo : hi + 1] = fixed @ rigid_inverses(rel[limb][lo : hi + 1])
+            if nxt is not None:
+                fixed = bases[hi] @ rel[nxt][hi]
+        pos = (bases @ body)[:, [0, 2], 3]
+        t = np.arange(1, 3 * samples + 1) * (self.stage / samples)
+        track = np.stack([np.interp(t, np.arange(n + 1), pos[:, j]) for j in (0, 1)], axis=1)
+        landing = bases[n] @ rel[f"{w}_foot"][n]
+        return (landing @ self.rest_of[w])[[0, 2], 3], track
+
+    def _compass_track(self, support, support2world, angles, targets, samples):
+        """:meth:`swing_track` for compass swings (three keyframes each)."""
         swing = "l" if support == "r" else "r"
         limbs = self.limbs(support)
         h = len(self.leg[support])

@@ -18,11 +18,12 @@ ic .. N   loading: fix the heel, the   pre-swing: the toe stays on the floor (th
 ========  ===========================  ===========================================
 
 ``ic = N + 1 - round(0.2 N)``: both feet are on the floor for a fifth of the frames of every
-swing (frames ``ic .. N``), 20 % of the cycle in two periods, as people's. The swing foot lands at ``ic`` exactly on its heel (the
-hip flexion at heel strike is solved in closed form for it, like the mirror-image legs of the
-compass gait). Each hand-over is one of the seed's operators: ``fix`` of the support heel at
-frame 0, ``pivot`` of the support toe from heel off to toe off (the ball holds still while the
-foot rolls about it), ``fix`` of the landing heel at ``ic``. Every support joint is chosen so
+swing (frames ``ic .. N``), 20 % of the cycle in two periods, as people's. The swing foot
+lands at ``ic`` exactly on its heel (the hip flexion at heel strike is solved in closed form for
+it, like the mirror-image legs of the compass gait). Each hand-over is one of the seed's
+operators: ``fix`` of the support heel at frame 0, ``pivot`` of the support toe from heel off
+to heel strike (the ball holds still while the foot rolls about it), ``fix`` of the landing
+heel at ``ic``. Every support joint is chosen so
 the body stays upright: the sagittal angles of the chain from the body down to the fixed
 contact limb sum to 0 (femur Z + tibia Z + foot Z + heel or toe Z), the femur Y takes the
 pelvis's rotation and the turn (the seed's "supporting leg and body by the same amount, in
@@ -56,7 +57,7 @@ EXTEND_DEG, PRE_KNEE_DEG, HEEL_RISE_DEG = 15.0, 16.0, 13.0
 #: Support hip after loading: femur Z = heel-strike flexion - LOAD_SWEEP_DEG * forward.
 LOAD_SWEEP_DEG = 1.5
 #: The roll about the ball at toe off (toe Z), degrees: TOE_OFF_ROLL_DEG[0] + [1] * forward.
-TOE_OFF_ROLL_DEG = (35.0, 25.0)
+TOE_OFF_ROLL_DEG = (10.0, 50.0)
 #: Pelvic rotation at heel strike (the swing side forward), degrees * forward.
 PELVIS_DEG = 4.0
 #: Forward fractions below this one swing with the compass gait (docs/walking.md).

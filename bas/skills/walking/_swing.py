@@ -5,6 +5,8 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
+
 from bas.errors import SkillError
 from bas.geometry import yaw_deg_of
 from bas.procedural import SkillContext
@@ -15,14 +17,17 @@ from bas.skills.walking._gait import (
     _other,
     _put,
     _wrap,
+    compass_targets,
     default_stage,
+    is_human,
     leg_angles,
-    swing_targets,
 )
-from bas.skills.walking._phases import MIN_FORWARD, HumanSwing, plan_swing
+from bas.skills.walking._phases import HumanSwing, plan_swing
 
 #: A lifted foot lower than this (m) is lifted before it is put down (walk_stop).
 LIFT_CLEAR_M = 0.03
+#: Knee flexion a foot on the floor is picked up with, degrees.
+PICK_UP_KNEE_DEG = 60.0
 
 # ---------------------------------------------------------------------------------------------
 # The swings (seed Figures 4-16 and 4-19).
@@ -84,8 +89,9 @@ def _schedule_swing(
             for arm in arms:
                 ctx.bend(arm, "Z", arm_kfs[k][arm], stage)
         return
-    kfs = swing_targets(side, f, sw, t, _support_twist(ctx, s), ctx.angle("body", "Y"))
+    kfs = compass_targets(side, f, sw, t, _support_twist(ctx, s), ctx.angle("body", "Y"))
     ctx.save_callback(3 * stage)
+    picked = _pick_up(ctx, side, kfs[0], stage)
     for k, kf in enumerate(kfs):
         ctx.start(k * stage)
         if k == 0:
@@ -93,6 +99,8 @@ def _schedule_swing(
         elif k == 2:
             ctx.fix(f"{side}_foot")  # the weight passes to the front foot
         for (limb, axis), v in kf.items():
+            if k == 0 and (limb, axis) in picked:
+                continue
             ctx.bend(limb, axis, v, stage)
         if k == 0:  # the contact limbs level with the foot (a human swing may leave them rolled)
             for limb in (f"{side}_heel", f"{side}_toe", f"{s}_heel", f"{s}_toe"):
@@ -102,10 +110,47 @@ def _schedule_swing(
             ctx.bend(arm, "Z", arm_kfs[k][arm], stage)
 
 
-def is_human(forward: float, sideways: float) -> bool:
-    """Whether a swing takes the human phases (forward, not sideways, at least
-    ``MIN_FORWARD`` of a stride); the others are the seed's compass swing."""
-    return sideways == 0.0 and forward >= MIN_FORWARD
+def _pick_up(ctx: SkillContext, side: str, k1: dict, stage: int) -> set:
+    """A foot still on the floor (at toe off, after a swing with human phases) is picked up
+    before a compass swing or a stop moves it: over the first half of the stage the knee folds
+    to ``PICK_UP_KNEE_DEG`` with the hip held, the ankle lifts the toes as far as its limit lets
+    it and the toes stay level, then those DOFs go on to their
+    targets ``k1`` (``{(limb, axis): degrees}``) by the end of the stage. Returns the DOFs
+    it bends (the caller leaves them out of its own stage-long bends)."""
+    a = ctx.actor
+    fig = a.figure
+    low = min(float(np.min(_sole_heights(a, side))), 1.0)
+    half = stage // 2
+    if low >= LIFT_CLEAR_M or half < 1 or f"{side}_toe" not in fig.index:
+        return set()
+    fz = ctx.angle(f"{side}_femur", "Z")
+    lo, hi = fig.limits[fig.index[f"{side}_foot"], 2]
+    foot = float(np.clip(PICK_UP_KNEE_DEG - fz, lo, hi))
+    tlo, thi = fig.limits[fig.index[f"{side}_toe"], 2]
+    lift = {  # the hip holds while the knee folds (a thigh swinging forward lowers the foot)
+        (f"{side}_femur", "Z"): fz,
+        (f"{side}_tibia", "Z"): -PICK_UP_KNEE_DEG,
+        (f"{side}_foot", "Z"): foot,
+        (f"{side}_toe", "Z"): float(np.clip(PICK_UP_KNEE_DEG - fz - foot, max(tlo, 0.0), thi)),
+    }
+    ctx.start(0)
+    for (limb, axis), v in lift.items():
+        ctx.bend(limb, axis, v, half)
+    ctx.start(half)
+    for limb, axis in lift:
+        ctx.bend(limb, axis, k1.get((limb, axis), 0.0), stage - half)
+    ctx.start(0)
+    return set(lift)
+
+
+def _sole_heights(actor, side: str) -> np.ndarray:
+    """Heights of the sole points of a foot (joints and tips of its foot, heel, toe limbs)."""
+    out = []
+    for p in ("foot", "heel", "toe"):
+        limb = f"{side}_{p}"
+        if limb in actor.figure.index:
+            out += [actor.limb2world(limb)[1, 3], actor.tip(limb)[1]]
+    return np.array(out)
 
 
 #: The DOFs a human swing drives frame by frame.
@@ -189,7 +234,7 @@ def walk_stop(ctx: SkillContext, stage: int = 0):
 
     The fixed foot stays fixed (the left one is fixed if none is); free arms return to 0. A foot
     that is still on the floor behind (at toe off, after a swing with human phases) is lifted
-    first (knee 35 degrees at half the stage, the foot level) so its toes clear the floor."""
+    first (:func:`_pick_up`) so its toes clear the floor."""
     stage = _stage_of(ctx, stage)
     s = _support_side(ctx.actor) or "l"
     w = _other(s)
@@ -206,24 +251,8 @@ def walk_stop(ctx: SkillContext, stage: int = 0):
     ctx.start(0)
     if ctx.actor.fixed_limb not in (f"{s}_foot", f"{s}_heel", f"{s}_toe"):
         ctx.fix(f"{s}_foot")
-    low = min(ctx.actor.tip(f"{w}_foot")[1], ctx.actor.limb2world(f"{w}_foot")[1, 3])
-    half = stage // 2
-    if low < LIFT_CLEAR_M and half >= 1 and f"{w}_toe" in fig.index:
-        # the trailing foot rises first: knee bent, foot and toes level
-        fz = 0.5 * ctx.angle(f"{w}_femur", "Z") + 8.0
-        lift = {
-            (f"{w}_femur", "Z"): fz,
-            (f"{w}_tibia", "Z"): -35.0,
-            (f"{w}_foot", "Z"): 35.0 - fz,
-            (f"{w}_toe", "Z"): 0.0,
-        }
-        for (limb, axis), v in lift.items():
-            ctx.bend(limb, axis, v, half)
-        ctx.start(half)
-        for (limb, axis), v in lift.items():
-            ctx.bend(limb, axis, k[(limb, axis)], stage - half)
-        ctx.start(0)
-        k = {key: v for key, v in k.items() if key not in lift}
+    picked = _pick_up(ctx, w, k, stage)
+    k = {key: v for key, v in k.items() if key not in picked}
     for (limb, axis), v in k.items():
         ctx.bend(limb, axis, v, stage)
     for arm in swinging_arms(ctx.actor):

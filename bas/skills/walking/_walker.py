@@ -13,7 +13,7 @@ import numpy as np
 from bas.geometry import yaw_deg_of
 from bas.planning import Rect
 from bas.procedural import SkillContext
-from bas.skills.walking._gait import _other, _wrap, swing_targets
+from bas.skills.walking._gait import _other, _wrap, sole_flat, swing_targets
 from bas.skills.walking._kinematics import _Kinematics
 from bas.skills.walking._obstacles import _actor_circle
 from bas.skills.walking._swing import _stage_of, _support_side
@@ -61,7 +61,7 @@ class _Walker:
         self.max_swings = int(max_swings)
         self.radius = ctx.actor.radius
         self.clearance = self.radius + PATH_MARGIN_M
-        self.kin = _Kinematics(ctx.actor.figure)
+        self.kin = _Kinematics(ctx.actor.figure, self.stage)
         # the predictions for the pose now: ((side, heading), support2world, angles,
         # {candidate: (rest, track)})
         self._simulated = None
@@ -72,12 +72,7 @@ class _Walker:
 
     # -- the walker's state --------------------------------------------------------------
     def feet_down(self) -> bool:
-        a = self.actor
-        return all(
-            abs(a.limb2world(f"{s}_foot")[1, 3]) < _FEET_DOWN_M
-            and abs(a.tip(f"{s}_foot")[1]) < _FEET_DOWN_M
-            for s in "lr"
-        )
+        return all(sole_flat(self.actor, s, _FEET_DOWN_M) for s in "lr")
 
     def rest(self) -> tuple[np.ndarray, float]:
         """Where the body stands once the feet close (over the support foot), and its heading."""
