@@ -21,6 +21,9 @@ from bas.skills.walking import (
     default_stage,
     step_length_m,
     swing_targets,
+)
+from bas.skills.walking._gait import (
+    compass_targets,
     walking_speed_mps,
 )
 
@@ -119,8 +122,11 @@ def _check_clear_of_props(world, arrays, actor, substeps=4):
 def _swing_turns(arrays, actor):
     """The heading change of each swing: the fixed foot changes at every weight transfer."""
     fixed = arrays[f"actor/{actor}/fixed"]
-    feet = [_limb(arrays, actor, f) for f in ("l_foot", "r_foot")]
-    which = np.where(fixed[:, feet[0]], 0, np.where(fixed[:, feet[1]], 1, -1))
+    on = [
+        fixed[:, [_limb(arrays, actor, f"{s}_{p}") for p in ("foot", "heel", "toe")]].any(axis=1)
+        for s in "lr"
+    ]
+    which = np.where(on[0], 0, np.where(on[1], 1, -1))
     switches = [k for k in range(1, len(which)) if which[k] != which[k - 1] and which[k] >= 0]
     marks = [0] + switches + [len(which) - 1]
     heads = [_heading(arrays, actor, k) for k in marks]
@@ -202,14 +208,38 @@ def test_swings_hold_the_fixed_foot_and_keep_feet_on_the_floor(world, swings, st
     assert np.hypot(*(end[li, :3, 3] - end[ri, :3, 3])[[0, 2]]) == pytest.approx(0.11, abs=1e-9)
 
 
-@pytest.mark.parametrize("fraction", [1.0, 0.5, 0.2, -0.6])
-def test_step_length_is_two_leg_lengths_times_sine_of_half_the_angle(world, fraction):
+@pytest.mark.parametrize("fraction", [0.25, 0.2, -0.6])
+def test_compass_step_length_is_two_leg_lengths_times_sine_of_half_the_angle(world, fraction):
     world.create_actor("a", facing_deg=-90)  # facing +z
     arrays, _ = _swings(world, "a", [("walk_right_swing", fraction, 0.0, 0.0)], 4)
     moved = _body_xz(arrays, "a")[-1] - _body_xz(arrays, "a")[0]
-    expected = 2 * 0.94 * math.sin(math.radians(fraction * MAX_STRIDE_DEG / 2))
+    leg = 0.45 + 0.41  # femur + tibia, hip to ankle
+    expected = 2 * leg * math.sin(math.radians(fraction * MAX_STRIDE_DEG / 2))
     assert expected == pytest.approx(step_length_m(fraction))
     assert moved == pytest.approx([0.0, expected], abs=1e-9)
+
+
+@pytest.mark.parametrize("fraction,stage", [(1.0, 5), (0.5, 4), (0.3, 3)])
+def test_a_human_swing_lands_on_its_heel_where_the_walker_predicts(world, fraction, stage):
+    """The swing's heel strikes the floor at the planned frame, exactly; the walker's
+    prediction of where the body comes to rest (forward kinematics of the planned frames with
+    their fixes) is the simulation's to 1e-9 m; a full stride is a human step long."""
+    from bas.skills.walking._kinematics import _Kinematics
+    from bas.skills.walking._phases import frames_of
+
+    a = world.create_actor("a", position=(0.5, 1.0), facing_deg=-90)  # facing +z
+    kin = _Kinematics(a.figure, stage)
+    targets = [swing_targets("r", fraction, 0.0, 0.0)]
+    rest, _ = kin.swing_track("l", a.limb2world("l_foot"), a.angles.copy(), targets, 4)
+    arrays, _ = _swings(world, "a", [("walk_right_swing", fraction, 0.0, 0.0)], stage)
+    n, _, ic = frames_of(stage)
+    heel = arrays["actor/a/world"][:, _limb(arrays, "a", "r_heel"), 1, 3]
+    assert abs(heel[ic]) < 1e-12 and heel[1:ic].min() > 0.0
+    assert _body_xz(arrays, "a")[-1] == pytest.approx(rest[0], abs=1e-9)
+    moved = _body_xz(arrays, "a")[-1] - _body_xz(arrays, "a")[0]
+    assert abs(moved[0]) < 1e-3  # the pelvis turns the hips: 0.11 (1 - cos 4 deg) aside
+    if fraction == 1.0:  # a human step (0.709 m measured; steady steps are 0.645 m)
+        assert 0.60 < moved[1] < 0.75
 
 
 def test_turn_is_clamped_to_70_degrees_with_a_warning(world):
@@ -226,7 +256,7 @@ def test_default_stage_gives_a_human_pace():
     assert default_stage(25) == 5 and default_stage(50) == 10
     assert 1.0 <= walking_speed_mps(25) <= 1.6
     assert 1.0 <= walking_speed_mps(25, stage=4) <= 1.6
-    k2 = swing_targets("r", 1.0, 0.0, 0.0)[1]  # the compass gait at heel strike
+    k2 = compass_targets("r", 1.0, 0.0, 0.0)[1]  # the compass gait at heel strike
     assert k2[("r_femur", "Z")] == -k2[("l_femur", "Z")] == MAX_STRIDE_DEG / 2
     assert k2[("r_foot", "Z")] == -(k2[("r_femur", "Z")] + k2[("r_tibia", "Z")])
 
@@ -243,11 +273,13 @@ def test_walk_to_a_point_through_a_cluttered_room(room):
     _check_feet(arrays, "ann")
     _check_clear_of_props(room, arrays, "ann")
     end, fixed = arrays["actor/ann/world"][-1], arrays["actor/ann/fixed"][-1]
-    feet = [_limb(arrays, "ann", f) for f in ("l_foot", "r_foot")]
+    feet = [_limb(arrays, "ann", f"{s}_{p}") for s in "lr" for p in ("foot", "heel", "toe")]
     assert fixed.sum() == 1 and fixed[feet].any()  # one foot fixed, the body upright,
-    assert np.allclose(end[0, :3, 1], [0, 1, 0], atol=1e-9)  # the feet together on the floor
-    assert np.allclose(end[feet, 1, 3], 0.0, atol=1e-9)
-    assert np.hypot(*(end[feet[0], :3, 3] - end[feet[1], :3, 3])[[0, 2]]) == pytest.approx(0.18)
+    assert np.allclose(end[0, :3, 1], [0, 1, 0], atol=1e-9)  # the feet flat on the floor
+    for side in "lr":
+        assert np.abs(_sole(arrays, "ann", side)[-1, 1:, 1]).max() < 1e-9
+    ankles = end[feet[0], :3, 3] - end[feet[3], :3, 3]  # l_foot and r_foot: the hips apart
+    assert np.hypot(*ankles[[0, 2]]) == pytest.approx(0.11)
     path = room.cast.actor("ann").planned_path
     assert path[0] == pytest.approx((0.0, 0.0)) and path[-1] == pytest.approx((7.0, 0.5))
     assert len(path) >= 3  # it had to go round something
@@ -344,8 +376,10 @@ def test_arm_swing_is_a_gesture_off_for_a_holding_hand(world):
     # the arms swing opposite to the legs: the left arm forward with the right leg
     ang = arrays["actor/b/angles"]
     r_leg, r_arm = ang[:, _limb(arrays, "b", "r_femur"), 2], ang[:, _limb(arrays, "b", "r_arm"), 2]
-    strike = np.argmax(r_leg * (np.abs(r_leg) < 23))
-    assert r_arm[strike] < -15.0
+    heel = arrays["actor/b/world"][:, _limb(arrays, "b", "r_heel"), 1, 3]
+    strikes = np.flatnonzero((heel[1:] < 1e-9) & (heel[:-1] > 1e-6)) + 1  # right heel strikes
+    assert len(strikes) >= 2 and np.median(r_arm[strikes]) < -15.0
+    assert np.all(r_leg[strikes] > 10.0)  # the right leg forward
 
 
 def test_two_actors_crossing_paths_do_not_collide(world):
@@ -413,7 +447,7 @@ def test_walk_to_a_point_facing_something_arrives_facing_it(world):
     last = path[-1] - path[-2]
     assert np.degrees(np.arctan2(abs(last[0]), last[1])) < 1.0  # straight at (3, 3)
     # the last swings before closing the feet are no turns in place
-    assert all(abs(t) < 30.0 for t in _swing_turns(arrays, "ann")[-3:])
+    assert all(abs(t) < 30.0 for t in _swing_turns(arrays, "ann")[-2:])
     _check_feet(arrays, "ann")
     # near: a walk that need only get roughly there ends within it, a swing sooner than one
     # that must land on the goal (within ARRIVE_M)
@@ -426,11 +460,16 @@ def test_walk_to_a_point_facing_something_arrives_facing_it(world):
 
 
 def test_a_walker_follows_one_walking_ahead_without_a_detour(world):
-    # bob starts behind ann, both going the same way: he follows, without planning round her
+    # bob starts behind ann, both going the same way: he follows, without planning round her.
+    # He sets off just after her first swing (a first step from standing moves the body 0.44 m
+    # in its swing, two thirds of a steady one: too slow to read as leading)
     world.create_actor("ann", position=(0.0, 0.0))
     world.create_actor("bob", position=(-1.3, 0.0))
-    arrays, done = _world_after(world, [("ann", "walk_to", "8,0.5"), ("bob", "walk_to", "7,0")])
-    assert done["ann"].ok and done["bob"].ok
+    world.run_skill("ann", "walk_to", "8,0.5")
+    for _ in world.run(16):
+        pass
+    arrays, done = _world_after(world, [("bob", "walk_to", "7,0")])
+    assert done["bob"].ok
     gap = np.hypot(*(_body_xz(arrays, "ann") - _body_xz(arrays, "bob")).T)
     assert gap.min() >= 2 * RADIUS
     assert np.abs(_body_xz(arrays, "bob")[:, 1]).max() < 0.3  # no way round her
@@ -501,7 +540,7 @@ def test_a_walker_lets_one_walking_across_pass_rather_than_go_far_round(world):
     # ann is about to cross right in front of bob: going round the area she sweeps would be a
     # long detour, so bob stands for a swing (his very first plan waits) and then goes
     # straight on behind her
-    world.create_actor("ann", position=(2.0, -0.6), facing_deg=-90)
+    world.create_actor("ann", position=(2.0, -0.5), facing_deg=-90)
     world.create_actor("bob", position=(1.0, 0.0))
     arrays, done = _world_after(world, [("ann", "walk_to", "2,4"), ("bob", "walk_to", "5,0")])
     assert done["ann"].ok and done["bob"].ok

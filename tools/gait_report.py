@@ -34,8 +34,8 @@ Definitions (a frame is one sample of the track; ``h`` is height above the floor
   loading**: its largest value over the first 20 % of the cycle (the loading response).
 * **Hip range**: max - min over the cycle of the thigh's angle in the pelvis's sagittal plane
   (``atan2(forward, down)`` of the thigh in the pelvis frame).
-* **Step width**: at the initial contact of a cycle, the distance between the two ankles (foot
-  origins) across the body's heading. **Step length**: the same along the heading.
+* **Step length**: from the other heel where it struck last to this heel where it strikes, at
+  the initial contact of a cycle, along the body's heading; **step width** the same across it.
   **Cadence**: steps a minute, two steps a cycle.
 * **Vertical travel**: max - min of the body's (root's) height over the cycle.
 * **Minimum toe clearance**: the least height of the foot's lowest sole point over the middle
@@ -231,7 +231,11 @@ def measure_actor(
             if np.hypot(*(body[b, [0, 2]] - body[a, [0, 2]])) < _MIN_CYCLE_TRAVEL_M:
                 continue
             cs = contact[s][a:b]
-            d = org[a, ix[f"{s}_foot"]] - org[a, ix[f"{o}_foot"]]
+            # this heel where it strikes, from the other heel where it struck last
+            prev = ic[o][ic[o] < a]
+            if not prev.size:
+                continue
+            d = sole[s][a, heel_i] - sole[o][int(prev[-1]), heel_i]
             g.widths.append(abs(float(d @ side_dir[a])))
             g.lengths.append(abs(float(d @ heading[a])))
             g.step_frames.append(n / 2.0)

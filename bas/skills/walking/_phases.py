@@ -49,11 +49,11 @@ SWING_KNEE_DEG = 60.0
 #: Knee flexion at heel strike, at the end of loading (its peak in stance) and at mid-stance.
 IC_KNEE_DEG, LOAD_KNEE_DEG, MID_KNEE_DEG = 4.0, 16.0, 4.0
 #: Swing ankle (foot Z, + = toes up) at the ends of stages 1 and 2, degrees.
-SWING_ANKLE_DEG = (15.0, 8.0)
+SWING_ANKLE_DEG = (12.0, 4.0)
 #: Support hip at heel off (an even pace over the stance), * forward.
-MID_EXTEND_DEG = 10.0
+MID_EXTEND_DEG = 8.0
 #: Support hip, knee and roll about the ball at the other foot's heel strike, * forward.
-EXTEND_DEG, PRE_KNEE_DEG, HEEL_RISE_DEG = 15.0, 16.0, 13.0
+EXTEND_DEG, PRE_KNEE_DEG, HEEL_RISE_DEG = 12.5, 16.0, 10.0
 #: Support hip after loading: femur Z = heel-strike flexion - LOAD_SWEEP_DEG * forward.
 LOAD_SWEEP_DEG = 1.5
 #: The roll about the ball at toe off (toe Z), degrees: TOE_OFF_ROLL_DEG[0] + [1] * forward.
@@ -190,12 +190,14 @@ def plan_swing(
 
     # -- pelvis, body and the yaws --------------------------------------------------------
     sign_w = 1.0 if w == "r" else -1.0  # pelvis Y + brings the right hip forward
-    p_ic = sign_w * PELVIS_DEG * f
+    yaw0 = now(f"{s}_femur", "Y") + now("pelvis", "Y")
+    # the pelvis turns less when the support femur's Y would pass its limit with the turn
+    lim = float(np.min(np.abs(figure.limits[lg.col(f"{s}_femur", "Y")])))
+    p_ic = sign_w * min(PELVIS_DEG * f, max(0.0, lim - abs(turn) - abs(yaw0)))
     pel = dof("pelvis", "Y")
     _ramp(pel, [(0, now("pelvis", "Y")), (ic, p_ic), (n, 0.6 * p_ic)])
     _ramp(dof("body", "Y"), [(0, now("body", "Y")), (st, now("body", "Y") + turn)])
     # support: the body turns by the turn over stage 1, and the femur takes the pelvis's yaw
-    yaw0 = now(f"{s}_femur", "Y") + now("pelvis", "Y")
     turned = np.interp(np.arange(n + 1), [0, st], [0.0, turn])
     dof(f"{s}_femur", "Y")[:] = yaw0 - turned - pel
     # swing: the foot lands along the new heading; once down it takes the pelvis's yaw

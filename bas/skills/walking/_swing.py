@@ -26,6 +26,8 @@ from bas.skills.walking._phases import HumanSwing, plan_swing
 
 #: A lifted foot lower than this (m) is lifted before it is put down (walk_stop).
 LIFT_CLEAR_M = 0.03
+#: The part of its swing an arm keeps from heel strike to toe off.
+ARM_EASE = 0.85
 #: Knee flexion a foot on the floor is picked up with, degrees.
 PICK_UP_KNEE_DEG = 60.0
 
@@ -83,11 +85,12 @@ def _schedule_swing(
     arms = swinging_arms(ctx.actor)
     arm_kfs = _arm_targets(side, f)
     if is_human(f, sw):
-        _schedule_human(ctx, HumanSwing(side, f, t), stage)
-        for k in range(3):
-            ctx.start(k * stage)
+        ic = _schedule_human(ctx, HumanSwing(side, f, t), stage)
+        # the arms swing furthest at heel strike, and ease a little by toe off
+        for start, end, scale in ((0, ic, 1.0), (ic, 3 * stage, ARM_EASE)):
+            ctx.start(start)
             for arm in arms:
-                ctx.bend(arm, "Z", arm_kfs[k][arm], stage)
+                ctx.bend(arm, "Z", scale * arm_kfs[1][arm], end - start)
         return
     kfs = compass_targets(side, f, sw, t, _support_twist(ctx, s), ctx.angle("body", "Y"))
     ctx.save_callback(3 * stage)
@@ -168,9 +171,10 @@ _HUMAN_DOFS = [("body", "Y"), ("pelvis", "Y")] + [
 ]
 
 
-def _schedule_human(ctx: SkillContext, swing: HumanSwing, stage: int) -> None:
+def _schedule_human(ctx: SkillContext, swing: HumanSwing, stage: int) -> int:
     """Bend every DOF of the legs, pelvis and body frame by frame to the angles of
-    :func:`plan_swing`, with its fixes and its pivot about the support's ball."""
+    :func:`plan_swing`, with its fixes and its pivot about the support's ball; returns the
+    frame of heel strike."""
     fig = ctx.actor.figure
     plan = plan_swing(fig, ctx.actor.angles, swing, stage)
     a = plan.angles
@@ -178,10 +182,16 @@ def _schedule_human(ctx: SkillContext, swing: HumanSwing, stage: int) -> None:
     ho, toe, span = plan.pivot
     cols = [(limb, axis, fig.index[limb], "XYZ".index(axis)) for limb, axis in _HUMAN_DOFS]
     fixes = dict(plan.fixes)
+    fixed = ctx.actor.fixed_limb
+    if fixed is not None and fixed[0] != fixes[0][0]:
+        # the other foot holds the body now: the support's fix, due now, takes the pose of the
+        # next frame, so that frame holds still (the next one catches up)
+        a = a.copy()
+        a[1] = a[0]
     ctx.save_callback(n)
     for k in range(n):
         ctx.start(k)
-        if k in fixes and fixes[k] != ctx.actor.fixed_limb:
+        if k in fixes and (k > 0 or fixes[k] != fixed):
             ctx.fix(fixes[k])
         if k == ho:
             ctx.pivot(toe, "Z", float(a[ho + span, fig.index[toe], 2]), span)
@@ -190,6 +200,7 @@ def _schedule_human(ctx: SkillContext, swing: HumanSwing, stage: int) -> None:
                 continue  # the pivot bends it
             if a[k + 1, i, j] != a[k, i, j] or k == 0:
                 ctx.bend(limb, axis, float(a[k + 1, i, j]), 1)
+    return plan.ic
 
 
 @procedure("walk_right_swing")
