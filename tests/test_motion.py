@@ -219,9 +219,9 @@ def test_sit_down_keeps_feet_on_floor(world):
     limbs = st[0].actors["a"].limbs
     for s in st:
         a = s.actors["a"]
-        for foot in ("l_foot", "r_foot"):
-            i = limbs.index(foot)
-            assert abs(a.limb2world[i, 1, 3]) < 1e-9 and abs(a.tip[i, 1]) < 1e-9
+        for side in "lr":  # the heel and the ball on the floor
+            heel, foot = limbs.index(f"{side}_heel"), limbs.index(f"{side}_foot")
+            assert abs(a.limb2world[heel, 1, 3]) < 1e-9 and abs(a.tip[foot, 1]) < 1e-9
     body = st[-1].actors["a"].limb2world[0, :3, 3]
     np.testing.assert_allclose(body, [-0.45, 0.55, 0.0], atol=1e-9)  # a thigh back and down
 

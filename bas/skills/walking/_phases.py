@@ -237,17 +237,23 @@ def plan_swing(
     _ramp(
         az_w, [(0, now(f"{w}_foot", "Z")), (st, SWING_ANKLE_DEG[0]), (2 * st, SWING_ANKLE_DEG[1])]
     )
+    # the hip flexion at heel strike that puts the heel on the floor (closed form)
+    f_ic = _heel_strike_flexion(figure, lg, a[ic], w, s, guess=18.0 * f)
+    # a short stride's foot reaches forward toes up too (it would point them into the floor):
+    # at the end of stage 2 the sole is at least level, and the strike solved again with it
+    lo_a, hi_a = figure.limits[lg.col(f"{w}_foot", "Z")]
+    az2 = min(hi_a, max(SWING_ANKLE_DEG[1], 25.0 - 3.0 - f_ic))
+    if az2 != SWING_ANKLE_DEG[1]:
+        _ramp(az_w, [(0, now(f"{w}_foot", "Z")), (st, SWING_ANKLE_DEG[0]), (2 * st, az2)])
+        f_ic = _heel_strike_flexion(figure, lg, a[ic], w, s, guess=f_ic)
     flat = (
         abs(now(f"{w}_toe", "Z")) < 1e-6
         and abs(now(f"{w}_femur", "Z") + now(f"{w}_tibia", "Z") + now(f"{w}_foot", "Z")) < 1.0
     )
     if flat:  # a first step from standing: the foot rises level (its toes cannot dip)
         _ramp(fz_w, [(0, now(f"{w}_femur", "Z")), (st, hip1)])
-        lo_a, hi_a = figure.limits[lg.col(f"{w}_foot", "Z")]
         lvl = np.clip(-(fz_w + tz_w), lo_a, hi_a)
         az_w[: st + 1] = np.maximum(az_w[: st + 1], lvl[: st + 1])
-    # the hip flexion at heel strike that puts the heel on the floor (closed form)
-    f_ic = _heel_strike_flexion(figure, lg, a[ic], w, s, guess=18.0 * f)
     _ramp(fz_w, [(0, now(f"{w}_femur", "Z")), (st, hip1), (2 * st, f_ic + 3.0), (ic, f_ic)])
     # the toes kept level while the foot points down (they leave the floor last), then in line
     lo, hi = figure.limits[lg.col(f"{w}_toe", "Z")]

@@ -94,36 +94,43 @@ def _schedule_swing(
         return
     kfs = compass_targets(side, f, sw, t, _support_twist(ctx, s), ctx.angle("body", "Y"))
     ctx.save_callback(3 * stage)
-    picked = _pick_up(ctx, side, kfs[0], stage)
+    # the other foot holds the body now: the support's fix, due now, takes the pose of the next
+    # frame, so nothing moves in it (stage 1 runs one frame shorter)
+    fixed = ctx.actor.fixed_limb
+    d0 = 1 if stage > 1 and fixed is not None and fixed[0] != s else 0
+    picked = _pick_up(ctx, side, kfs[0], stage, d0)
     for k, kf in enumerate(kfs):
         ctx.start(k * stage)
         if k == 0:
             ctx.fix(f"{s}_foot")  # the supporting leg (Figure 4-19)
+            if d0:
+                ctx.start(d0)
         elif k == 2:
             ctx.fix(f"{side}_foot")  # the weight passes to the front foot
+        span = stage - d0 if k == 0 else stage
         for (limb, axis), v in kf.items():
             if k == 0 and (limb, axis) in picked:
                 continue
-            ctx.bend(limb, axis, v, stage)
+            ctx.bend(limb, axis, v, span)
         if k == 0:  # the contact limbs level with the foot (a human swing may leave them rolled)
             for limb in (f"{side}_heel", f"{side}_toe", f"{s}_heel", f"{s}_toe"):
                 if limb in ctx.actor.figure.index:
-                    ctx.bend(limb, "Z", 0.0, stage)
+                    ctx.bend(limb, "Z", 0.0, span)
         for arm in arms:
-            ctx.bend(arm, "Z", arm_kfs[k][arm], stage)
+            ctx.bend(arm, "Z", arm_kfs[k][arm], span)
 
 
-def _pick_up(ctx: SkillContext, side: str, k1: dict, stage: int) -> set:
+def _pick_up(ctx: SkillContext, side: str, k1: dict, stage: int, d0: int = 0) -> set:
     """A foot still on the floor (at toe off, after a swing with human phases) is picked up
     before a compass swing or a stop moves it: over the first half of the stage the knee folds
     to ``PICK_UP_KNEE_DEG`` with the hip held, the ankle lifts the toes as far as its limit lets
     it and the toes stay level, then those DOFs go on to their
-    targets ``k1`` (``{(limb, axis): degrees}``) by the end of the stage. Returns the DOFs
-    it bends (the caller leaves them out of its own stage-long bends)."""
+    targets ``k1`` (``{(limb, axis): degrees}``) by the end of the stage, all ``d0`` frames
+    late. Returns the DOFs it bends (the caller leaves them out of its own stage-long bends)."""
     a = ctx.actor
     fig = a.figure
     low = min(float(np.min(_sole_heights(a, side))), 1.0)
-    half = stage // 2
+    half = (stage - d0) // 2
     if low >= LIFT_CLEAR_M or half < 1 or f"{side}_toe" not in fig.index:
         return set()
     fz = ctx.angle(f"{side}_femur", "Z")
@@ -136,12 +143,12 @@ def _pick_up(ctx: SkillContext, side: str, k1: dict, stage: int) -> set:
         (f"{side}_foot", "Z"): foot,
         (f"{side}_toe", "Z"): float(np.clip(PICK_UP_KNEE_DEG - fz - foot, max(tlo, 0.0), thi)),
     }
-    ctx.start(0)
+    ctx.start(d0)
     for (limb, axis), v in lift.items():
         ctx.bend(limb, axis, v, half)
-    ctx.start(half)
+    ctx.start(d0 + half)
     for limb, axis in lift:
-        ctx.bend(limb, axis, k1.get((limb, axis), 0.0), stage - half)
+        ctx.bend(limb, axis, k1.get((limb, axis), 0.0), stage - d0 - half)
     ctx.start(0)
     return set(lift)
 
