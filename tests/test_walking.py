@@ -462,16 +462,11 @@ def test_walk_to_a_point_facing_something_arrives_facing_it(world):
 
 
 def test_a_walker_follows_one_walking_ahead_without_a_detour(world):
-    # bob starts behind ann, both going the same way: he follows, without planning round her.
-    # He sets off just after her first swing (a first step from standing moves the body 0.44 m
-    # in its swing, two thirds of a steady one: too slow to read as leading)
+    # bob starts behind ann, both going the same way: he follows, without planning round her
     world.create_actor("ann", position=(0.0, 0.0))
     world.create_actor("bob", position=(-1.3, 0.0))
-    world.run_skill("ann", "walk_to", "8,0.5")
-    for _ in world.run(16):
-        pass
-    arrays, done = _world_after(world, [("bob", "walk_to", "7,0")])
-    assert done["bob"].ok
+    arrays, done = _world_after(world, [("ann", "walk_to", "8,0.5"), ("bob", "walk_to", "7,0")])
+    assert done["ann"].ok and done["bob"].ok
     gap = np.hypot(*(_body_xz(arrays, "ann") - _body_xz(arrays, "bob")).T)
     assert gap.min() >= 2 * RADIUS
     assert np.abs(_body_xz(arrays, "bob")[:, 1]).max() < 0.3  # no way round her
@@ -542,7 +537,7 @@ def test_a_walker_lets_one_walking_across_pass_rather_than_go_far_round(world):
     # ann is about to cross right in front of bob: going round the area she sweeps would be a
     # long detour, so bob stands for a swing (his very first plan waits) and then goes
     # straight on behind her
-    world.create_actor("ann", position=(2.0, -0.5), facing_deg=-90)
+    world.create_actor("ann", position=(2.0, -0.6), facing_deg=-90)
     world.create_actor("bob", position=(1.0, 0.0))
     arrays, done = _world_after(world, [("ann", "walk_to", "2,4"), ("bob", "walk_to", "5,0")])
     assert done["ann"].ok and done["bob"].ok

@@ -54,6 +54,8 @@ SWING_ANKLE_DEG = (12.0, 4.0)
 MID_EXTEND_DEG = 8.0
 #: Support hip, knee and roll about the ball at the other foot's heel strike, * forward.
 EXTEND_DEG, PRE_KNEE_DEG, HEEL_RISE_DEG = 12.5, 16.0, 10.0
+#: How much further the support hip extends in a first step from standing.
+FIRST_STEP_GAIN = 0.7
 #: Support hip after loading: femur Z = heel-strike flexion - LOAD_SWEEP_DEG * forward.
 LOAD_SWEEP_DEG = 1.5
 #: The roll about the ball at toe off (toe Z), degrees: TOE_OFF_ROLL_DEG[0] + [1] * forward.
@@ -211,7 +213,11 @@ def plan_swing(
     # -- the support leg up to heel strike ------------------------------------------------
     fz_s, tz_s, az_s = (dof(f"{s}_{p}", "Z") for p in _SAG)
     toe_s, heel_s = dof(f"{s}_toe", "Z"), dof(f"{s}_heel", "Z")
-    _ramp(fz_s, [(0, now(f"{s}_femur", "Z")), (ho, -MID_EXTEND_DEG * f), (ic, -EXTEND_DEG * f)])
+    # from standing (the support leg straight under the body) the first step reaches further
+    # back: it starts the stance at mid-stance, and would otherwise be a short step
+    start = 1.0 + FIRST_STEP_GAIN * (abs(now(f"{s}_femur", "Z")) < 1e-6)
+    ext = EXTEND_DEG * f * start
+    _ramp(fz_s, [(0, now(f"{s}_femur", "Z")), (ho, -MID_EXTEND_DEG * f * start), (ic, -ext)])
     _ramp(tz_s, [(0, now(f"{s}_tibia", "Z")), (ho, -MID_KNEE_DEG), (ic, -PRE_KNEE_DEG * f)])
     roll_ic = HEEL_RISE_DEG * f
     roll_end = TOE_OFF_ROLL_DEG[0] + TOE_OFF_ROLL_DEG[1] * f
