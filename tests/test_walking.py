@@ -238,8 +238,8 @@ def test_a_human_swing_lands_on_its_heel_where_the_walker_predicts(world, fracti
     assert _body_xz(arrays, "a")[-1] == pytest.approx(rest[0], abs=1e-9)
     moved = _body_xz(arrays, "a")[-1] - _body_xz(arrays, "a")[0]
     assert abs(moved[0]) < 1e-3  # the pelvis turns the hips: 0.11 (1 - cos 4 deg) aside
-    if fraction == 1.0:  # a human step (0.709 m measured; steady steps are 0.645 m)
-        assert 0.60 < moved[1] < 0.75
+    if fraction == 1.0:  # a first step from standing (0.750 m measured; steady ones 0.637 m)
+        assert 0.65 < moved[1] < 0.80
 
 
 def test_turn_is_clamped_to_70_degrees_with_a_warning(world):
@@ -462,11 +462,16 @@ def test_walk_to_a_point_facing_something_arrives_facing_it(world):
 
 
 def test_a_walker_follows_one_walking_ahead_without_a_detour(world):
-    # bob starts behind ann, both going the same way: he follows, without planning round her
+    # bob starts behind ann, both going the same way: he follows, without planning round her.
+    # He sets off just after her first swing (a first step from standing moves the body 0.51 m
+    # in its swing, four fifths of a steady one: too slow to read as leading)
     world.create_actor("ann", position=(0.0, 0.0))
     world.create_actor("bob", position=(-1.3, 0.0))
-    arrays, done = _world_after(world, [("ann", "walk_to", "8,0.5"), ("bob", "walk_to", "7,0")])
-    assert done["ann"].ok and done["bob"].ok
+    world.run_skill("ann", "walk_to", "8,0.5")
+    for _ in world.run(16):
+        pass
+    arrays, done = _world_after(world, [("bob", "walk_to", "7,0")])
+    assert done["bob"].ok
     gap = np.hypot(*(_body_xz(arrays, "ann") - _body_xz(arrays, "bob")).T)
     assert gap.min() >= 2 * RADIUS
     assert np.abs(_body_xz(arrays, "bob")[:, 1]).max() < 0.3  # no way round her
@@ -536,8 +541,9 @@ def test_the_sweep_of_a_walker_runs_from_it_to_its_goal_not_past(world):
 def test_a_walker_lets_one_walking_across_pass_rather_than_go_far_round(world):
     # ann is about to cross right in front of bob: going round the area she sweeps would be a
     # long detour, so bob stands for a swing (his very first plan waits) and then goes
-    # straight on behind her
-    world.create_actor("ann", position=(2.0, -0.6), facing_deg=-90)
+    # straight on behind her (she starts 0.5 m off his line: her first step from standing,
+    # 0.51 m, sweeps less than the compass gait's 0.59 m did from 0.6 m)
+    world.create_actor("ann", position=(2.0, -0.5), facing_deg=-90)
     world.create_actor("bob", position=(1.0, 0.0))
     arrays, done = _world_after(world, [("ann", "walk_to", "2,4"), ("bob", "walk_to", "5,0")])
     assert done["ann"].ok and done["bob"].ok

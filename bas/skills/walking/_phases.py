@@ -55,7 +55,7 @@ MID_EXTEND_DEG = 8.0
 #: Support hip, knee and roll about the ball at the other foot's heel strike, * forward.
 EXTEND_DEG, PRE_KNEE_DEG, HEEL_RISE_DEG = 12.5, 16.0, 10.0
 #: How much further the support hip extends in a first step from standing.
-FIRST_STEP_GAIN = 0.7
+FIRST_STEP_GAIN = 0.3
 #: Support hip after loading: femur Z = heel-strike flexion - LOAD_SWEEP_DEG * forward.
 LOAD_SWEEP_DEG = 1.5
 #: The roll about the ball at toe off (toe Z), degrees: TOE_OFF_ROLL_DEG[0] + [1] * forward.
