@@ -1,13 +1,13 @@
 # The seed's bar scenario (4.3.2.2): a bar with a counter and glasses, a restaurant with
 # tables and chairs, an exit door. Three actors come in through the door one after another
 # (1.6 s apart), walk around the props and each other, each picks up a glass at the counter,
-# carries it to a table, puts it down, gestures and leaves by the door; 500 frames, 20 s at
+# carries it to a table, puts it down, gestures and leaves by the door; 560 frames, 22.4 s at
 # 25 fps. The camera cuts between perspective views and a parallel top view kept in
 # bar_views.yaml. Each actor's commands are chained on the completion of the previous one
 # (after:), as the seed's external task controller did with the motion structure's callbacks.
 name: bar
 fps: 25
-length: 500
+length: 560
 render: {size: [640, 480], style: wireframe, format: mp4}
 floor: {size: [8, 6.4], colour: [0.78, 0.76, 0.70]}
 areas:
