@@ -229,7 +229,7 @@ def plan_swing(
     # -- the swing leg up to heel strike --------------------------------------------------
     fz_w, tz_w, az_w = (dof(f"{w}_{p}", "Z") for p in _SAG)
     toe_w, heel_w = dof(f"{w}_toe", "Z"), dof(f"{w}_heel", "Z")
-    hip1 = 10.0 + 14.0 * f
+    hip1 = 16.0 + 8.0 * f  # the swing hip flexes far at any stride: the foot clears
     _ramp(
         tz_w,
         [
