@@ -60,5 +60,5 @@ def test_track_files_are_byte_reproducible(world, tmp_path):
     two = track.write(tmp_path / "two.npz").read_bytes()
     assert one == two
     z = read_track(tmp_path / "two.npz")
-    assert z["actor/a/world"].shape == (5, 21, 4, 4)
+    assert z["actor/a/world"].shape == (5, 25, 4, 4)  # the human figure's 25 limbs
     assert (tmp_path / "two.npz").stat().st_mode & 0o777 == 0o644

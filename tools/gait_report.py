@@ -233,11 +233,10 @@ def measure_actor(
             cs = contact[s][a:b]
             # this heel where it strikes, from the other heel where it struck last
             prev = ic[o][ic[o] < a]
-            if not prev.size:
-                continue
-            d = sole[s][a, heel_i] - sole[o][int(prev[-1]), heel_i]
-            g.widths.append(abs(float(d @ side_dir[a])))
-            g.lengths.append(abs(float(d @ heading[a])))
+            if prev.size:
+                d = sole[s][a, heel_i] - sole[o][int(prev[-1]), heel_i]
+                g.widths.append(abs(float(d @ side_dir[a])))
+                g.lengths.append(abs(float(d @ heading[a])))
             g.step_frames.append(n / 2.0)
             g.cycles["double_support_pct"].append(100.0 * np.count_nonzero(both[a:b]) / n)
             g.cycles["stance_pct"].append(100.0 * np.count_nonzero(cs) / n)

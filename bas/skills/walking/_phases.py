@@ -140,14 +140,9 @@ class _Legs:
         return self.ix[limb], "XYZ".index(axis)
 
 
-_LEGS: dict[int, _Legs] = {}
-
-
 def legs_of(figure) -> _Legs:
-    got = _LEGS.get(id(figure))
-    if got is None or got.fig is not figure:
-        got = _LEGS[id(figure)] = _Legs(figure)
-    return got
+    """The walking DOFs' indices of ``figure`` (a few look-ups: made per call, no cache)."""
+    return _Legs(figure)
 
 
 def chain_poses(figure, chain: list[int], angles: np.ndarray) -> np.ndarray:
@@ -201,7 +196,10 @@ def plan_swing(
     _ramp(dof("body", "Y"), [(0, now("body", "Y")), (st, now("body", "Y") + turn)])
     # support: the body turns by the turn over stage 1, and the femur takes the pelvis's yaw
     turned = np.interp(np.arange(n + 1), [0, st], [0.0, turn])
-    dof(f"{s}_femur", "Y")[:] = yaw0 - turned - pel
+    fy_s = dof(f"{s}_femur", "Y")
+    fy_lo, fy_hi = figure.limits[lg.col(f"{s}_femur", "Y")]
+    fy_s[:] = np.clip(yaw0 - turned - pel, fy_lo, fy_hi)
+    pel[:] = yaw0 - turned - fy_s  # where the femur is at its limit the pelvis turns less
     # swing: the foot lands along the new heading; once down it takes the pelvis's yaw
     fy_w = dof(f"{w}_femur", "Y")
     _ramp(fy_w, [(0, now(f"{w}_femur", "Y")), (ic, -p_ic)])

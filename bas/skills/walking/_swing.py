@@ -116,6 +116,10 @@ def _schedule_swing(
             for limb in (f"{side}_heel", f"{side}_toe", f"{s}_heel", f"{s}_toe"):
                 if limb in ctx.actor.figure.index:
                     ctx.bend(limb, "Z", 0.0, span)
+            if "pelvis" in ctx.actor.figure.index:
+                # the pelvis square again: the support twist (foot to body) counts its turn, so
+                # the femur's Y target takes it over, and the landing foot lines up with the body
+                ctx.bend("pelvis", "Y", 0.0, span)
         for arm in arms:
             ctx.bend(arm, "Z", arm_kfs[k][arm], span)
 
