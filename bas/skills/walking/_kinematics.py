@@ -22,7 +22,7 @@ import numpy as np
 
 from bas.geometry import rigid_inverses
 from bas.skeleton import SkeletonPool, local_poses
-from bas.skills.walking._phases import HumanSwing, chain_poses, plan_swing
+from bas.skills.walking._phases import HumanSwing, plan_swing, rel_poses
 
 # ---------------------------------------------------------------------------------------------
 # Where a swing will leave the walker: exact forward kinematics of the keyframe poses.
@@ -136,11 +136,9 @@ class _Kinematics:
         a = plan.angles
         n = len(a) - 1
         ho, ic = plan.pivot[0], plan.ic
-        rel = {
-            limb: chain_poses(fig, fig.chain(limb), a)
-            for limb in (f"{s}_foot", f"{s}_heel", f"{s}_toe", f"{w}_heel", f"{w}_foot")
-        }
-        body = chain_poses(fig, [fig.root], a)
+        names = (f"{s}_foot", f"{s}_heel", f"{s}_toe", f"{w}_heel", f"{w}_foot")
+        rel = rel_poses(fig, a, names + (fig.names[fig.root],))
+        body = rel[fig.names[fig.root]]
         base0 = support2world @ rigid_inverses(rel[f"{s}_foot"][0])
         bases = np.empty((n + 1, 4, 4))
         fixed = base0 @ rel[f"{s}_heel"][0]

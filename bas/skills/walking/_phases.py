@@ -145,6 +145,24 @@ def legs_of(figure) -> _Legs:
     return _Legs(figure)
 
 
+def rel_poses(figure, angles: np.ndarray, limbs) -> dict:
+    """The poses of ``limbs`` (names) relative to the floor frame (the actor's base) at each of
+    ``angles`` (..., L, 3): ``{name: (..., 4, 4)}``, from one batch of local poses, the chains'
+    common parts composed once."""
+    loc = local_poses(figure, np.asarray(angles, dtype=float))
+    memo: dict[int, np.ndarray] = {}
+
+    def rel(i: int) -> np.ndarray:
+        got = memo.get(i)
+        if got is None:
+            p = int(figure.parents[i])
+            got = loc[..., i, :, :] if p < 0 else rel(p) @ loc[..., i, :, :]
+            memo[i] = got
+        return got
+
+    return {n: rel(figure.index[n]) for n in limbs}
+
+
 def chain_poses(figure, chain: list[int], angles: np.ndarray) -> np.ndarray:
     """The pose of the last limb of ``chain`` (root first) relative to the floor frame (the
     actor's base) at each of ``angles`` (..., L, 3): (..., 4, 4)."""
@@ -291,15 +309,10 @@ def _heel_strike_flexion(figure, lg: _Legs, pose: np.ndarray, w: str, s: str, gu
     p = pose.copy()
     fi, fj = lg.col(f"{w}_femur", "Z")
     p[fi, fj] = 0.0
-    toe = chain_poses(figure, lg.chain[s]["toe"], p)
-    base = rigid_inverses(toe)  # the floor frame with the support toe at the origin (level)
-    femur_chain = figure.chain(f"{w}_femur")
-    hip = (
-        base
-        @ chain_poses(figure, femur_chain[:-1], p)
-        @ local_poses(figure, p[[femur_chain[-1]]], [femur_chain[-1]])[0]
-    )
-    heel = base @ chain_poses(figure, lg.chain[w]["heel"], p)
+    rel = rel_poses(figure, p, (f"{s}_toe", f"{w}_femur", f"{w}_heel"))
+    base = rigid_inverses(rel[f"{s}_toe"])  # the floor frame, the support toe at its origin
+    hip = base @ rel[f"{w}_femur"]  # the femur's frame at F = 0
+    heel = base @ rel[f"{w}_heel"]
     # the heel in the femur's frame at F = 0, and the height of the hip joint over the toe
     v = (rigid_inverses(hip) @ heel)[:3, 3]
     hy = hip[1, 3] - toe_floor_height(figure, lg, s)
