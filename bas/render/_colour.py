@@ -1,0 +1,317 @@
+"""pyrender's Renderer as bas draws with it: a chosen sample count, a colour-only read-back
+and a lean forward pass.
+
+* **Antialiasing as a choice.** pyrender's offscreen renderer always draws into a 4-sample
+  framebuffer; :class:`ColourRenderer` (made by :func:`colour_renderer_class` once the
+  platform is fixed) draws into framebuffers of its own with :data:`SAMPLE_COUNTS` samples.
+* **Colour-only read-back.** pyrender's offscreen path always reads and linearises the depth
+  buffer (~3 ms at 640x480 on llvmpipe); the renderer here returns colour only.
+* **The lean forward pass.** pyrender's per-primitive Python is skipped for what bas draws
+  (FLAT, untextured opaque materials): the same GL calls in the same order, so the same pixels.
+
+Importing this module does not import OpenGL (docs/rendering.md, "Cost model").
+"""
+
+from __future__ import annotations
+
+import ctypes
+import weakref
+
+import numpy as np
+
+from bas.errors import RenderBackendError
+
+__all__ = ["SAMPLE_COUNTS", "check_samples", "colour_renderer_class"]
+
+
+#: The sample counts a framebuffer may have: 0 draws without multisampling (aliased lines),
+#: 2, 4 or 8 samples per pixel resolved into the picture (docs/rendering.md, "Antialiasing").
+SAMPLE_COUNTS = (0, 2, 4, 8)
+
+
+def check_samples(samples) -> int:
+    """``samples`` as an int of :data:`SAMPLE_COUNTS`; ValueError otherwise."""
+    if isinstance(samples, bool) or samples not in SAMPLE_COUNTS:
+        raise ValueError(f"antialias must be one of {SAMPLE_COUNTS} samples, got {samples!r}")
+    return int(samples)
+
+
+def colour_renderer_class():
+    """pyrender's Renderer with a chosen sample count and a colour-only read-back (imported
+    only after the platform)."""
+    import pyrender
+    from OpenGL import GL
+
+    class ColourRenderer(pyrender.Renderer):
+        """pyrender's Renderer drawing into a framebuffer of :attr:`samples` samples a pixel
+        (pyrender's own always has 4) and reading colour only.
+
+        With ``samples == 0`` there is one single-sample framebuffer, drawn into and read
+        straight back; otherwise the multisampled one is resolved (blit) into the
+        single-sample one and that is read. The framebuffers are made again when the size or
+        the sample count changes."""
+
+        # what repeat() may give again: "framebuffer" (the last picture is still in it) or
+        # None (another read-back ran)
+        last_read = None
+        samples = 4
+        _main_fb_samples = None
+
+        def _configure_main_framebuffer(self):
+            dims = (self.viewport_width, self.viewport_height)
+            if self._main_fb is not None and (
+                dims != self._main_fb_dims or self.samples != self._main_fb_samples
+            ):
+                self._delete_main_framebuffer()
+            if self._main_fb is not None:
+                return
+            most = int(GL.glGetIntegerv(GL.GL_MAX_SAMPLES))
+            if self.samples > most:
+                raise RenderBackendError(
+                    f"antialias={self.samples} samples: this OpenGL "
+                    f"({GL.glGetString(GL.GL_RENDERER).decode(errors='replace')}) offers at "
+                    f"most {most}; choose one of "
+                    f"{tuple(n for n in SAMPLE_COUNTS if n <= most)}"
+                )
+            self._main_fb, self._main_cb, self._main_db = _framebuffer(*dims, 0)
+            if self.samples:
+                self._main_fb_ms, self._main_cb_ms, self._main_db_ms = _framebuffer(
+                    *dims, self.samples
+                )
+            else:  # pyrender draws into _main_fb_ms: the same framebuffer
+                self._main_fb_ms, self._main_cb_ms, self._main_db_ms = (
+                    self._main_fb,
+                    self._main_cb,
+                    self._main_db,
+                )
+            self._main_fb_dims = dims
+            self._main_fb_samples = self.samples
+
+        def _delete_main_framebuffer(self):
+            if self._main_fb is not None:
+                fbs = {self._main_fb, self._main_fb_ms} - {None}
+                GL.glDeleteFramebuffers(len(fbs), list(fbs))
+                rbs = {self._main_cb, self._main_cb_ms, self._main_db, self._main_db_ms} - {None}
+                GL.glDeleteRenderbuffers(len(rbs), list(rbs))
+            self._main_fb = self._main_cb = self._main_db = None
+            self._main_fb_ms = self._main_cb_ms = self._main_db_ms = None
+            self._main_fb_dims = (None, None)
+            self._main_fb_samples = None
+
+        def _read_main_framebuffer(self, scene, flags):
+            width, height = self._main_fb_dims
+            if self._main_fb_ms != self._main_fb:
+                GL.glBindFramebuffer(GL.GL_READ_FRAMEBUFFER, self._main_fb_ms)
+                GL.glBindFramebuffer(GL.GL_DRAW_FRAMEBUFFER, self._main_fb)
+                GL.glBlitFramebuffer(
+                    0, 0, width, height, 0, 0, width, height, GL.GL_COLOR_BUFFER_BIT, GL.GL_LINEAR
+                )
+            self.last_read = "framebuffer"  # the picture stays in _main_fb: read_again()
+            return self.read_again()
+
+        def read_again(self) -> np.ndarray:
+            """The picture in the single-sample framebuffer (the last one drawn and, with
+            samples, resolved), row 0 at the top: a new array."""
+            width, height = self._main_fb_dims
+            GL.glBindFramebuffer(GL.GL_READ_FRAMEBUFFER, self._main_fb)
+            return _top_down(_read_rgb(width, height))
+
+        # -- the lean forward pass ----------------------------------------------------------
+        _lean_programs: dict | None = None  # buf_flags -> (program, uniform locations)
+        lean = True  # False: every frame through pyrender's own pass (a test compares them)
+
+        def _forward_pass(self, scene, flags, seg_node_map=None):
+            """pyrender's forward pass for what bas draws (FLAT, offscreen, untextured
+            opaque materials), without its per-primitive Python: one program bound while it
+            serves, the camera's uniforms set once per program, the material's only when they
+            change, the blend, polygon and point state set once a frame, node poses read once,
+            uniform locations looked up once per program; the same GL calls in the same order
+            otherwise, so the same pixels. Anything else goes to pyrender's own pass."""
+            nodes = self._lean_nodes(scene, flags)
+            if nodes is None:
+                return super()._forward_pass(scene, flags, seg_node_map)
+            self._configure_forward_pass_viewport(flags)
+            GL.glClearColor(*scene.bg_color)
+            GL.glClear(GL.GL_COLOR_BUFFER_BIT | GL.GL_DEPTH_BUFFER_BIT)
+            (GL.glEnable if self.samples else GL.glDisable)(GL.GL_MULTISAMPLE)
+            V, P = self._get_camera_matrices(scene)
+            cam_pos = np.ascontiguousarray(np.linalg.inv(V)[:3, 3], dtype=np.float32)
+            V = np.ascontiguousarray(V, dtype=np.float32)
+            P = np.ascontiguousarray(P, dtype=np.float32)
+            GL.glEnable(GL.GL_BLEND)
+            GL.glBlendFunc(GL.GL_ONE, GL.GL_ZERO)
+            GL.glPolygonMode(GL.GL_FRONT_AND_BACK, GL.GL_FILL)
+            GL.glDisable(GL.GL_PROGRAM_POINT_SIZE)
+            GL.glEnable(GL.GL_CULL_FACE)
+            GL.glCullFace(GL.GL_BACK)
+            culling = True
+            bound = None
+            material_set = None
+            last_material = None
+            for pose, primitive in nodes:
+                program, where = self._lean_program(primitive, flags)
+                if program is not bound:
+                    program._bind()
+                    bound, material_set = program, None
+                    GL.glUniformMatrix4fv(where["V"], 1, GL.GL_TRUE, V)
+                    GL.glUniformMatrix4fv(where["P"], 1, GL.GL_TRUE, P)
+                    if where["cam_pos"] >= 0:
+                        GL.glUniform3fv(where["cam_pos"], 1, cam_pos)
+                GL.glUniformMatrix4fv(where["M"], 1, GL.GL_TRUE, pose)
+                material = primitive.material
+                if material is not last_material or material_set is None:
+                    last_material = material
+                    values = _material_values(material)
+                    if values != material_set:
+                        for name, value in zip(_MATERIAL_UNIFORMS, values):
+                            if where[name] >= 0:
+                                _set_float_uniform(where[name], value)
+                        material_set = values
+                cull = not material.doubleSided
+                if cull != culling:
+                    (GL.glEnable if cull else GL.glDisable)(GL.GL_CULL_FACE)
+                    culling = cull
+                primitive._bind()
+                if primitive.indices is not None:
+                    GL.glDrawElementsInstanced(
+                        primitive.mode,
+                        primitive.indices.size,
+                        GL.GL_UNSIGNED_INT,
+                        ctypes.c_void_p(0),
+                        1 if primitive.poses is None else len(primitive.poses),
+                    )
+                else:
+                    GL.glDrawArraysInstanced(
+                        primitive.mode,
+                        0,
+                        len(primitive.positions),
+                        1 if primitive.poses is None else len(primitive.poses),
+                    )
+            GL.glBindVertexArray(0)
+            GL.glUseProgram(0)
+            return self._read_main_framebuffer(scene, flags)
+
+        def _lean_nodes(self, scene, flags):
+            """[(pose (4, 4) float32, primitive)] of the visible mesh nodes in pyrender's
+            drawing order, or None when the lean pass does not serve this frame."""
+            lean_flags = pyrender.RenderFlags.OFFSCREEN | pyrender.RenderFlags.FLAT
+            if not self.lean or flags != lean_flags or scene.main_camera_node is None:
+                return None
+            cam_loc = scene.get_pose(scene.main_camera_node)[:3, 3]
+            keyed = []
+            for node in scene.mesh_nodes:
+                mesh = node.mesh
+                if mesh.is_transparent:
+                    return None
+                for primitive in mesh.primitives:
+                    m = primitive.material
+                    if m.tex_flags or m.alphaMode == "BLEND" or m.wireframe:
+                        return None
+                if not mesh.is_visible:
+                    continue
+                pose = scene.get_pose(node)
+                keyed.append((-float(np.linalg.norm(pose[:3, 3] - cam_loc)), node, pose))
+            keyed.sort(key=lambda k: k[0])  # pyrender's order: farthest first (stable)
+            pairs = []
+            for _, node, pose in keyed:
+                pose32 = np.ascontiguousarray(pose, dtype=np.float32)
+                pairs += [(pose32, p) for p in node.mesh.primitives]
+            return pairs
+
+        def _lean_program(self, primitive, flags):
+            if self._lean_programs is None:
+                self._lean_programs = {}
+                self._lean_keys = weakref.WeakKeyDictionary()  # primitive -> its key
+            key = self._lean_keys.get(primitive)
+            if key is None:
+                key = (primitive.buf_flags, primitive.mode == pyrender.GLTF.POINTS)
+                self._lean_keys[primitive] = key
+            entry = self._lean_programs.get(key)
+            if entry is None or entry[0]._program_id is None:
+                program = self._get_primitive_program(
+                    primitive, flags, pyrender.constants.ProgramFlags.USE_MATERIAL
+                )
+                where = {
+                    name: GL.glGetUniformLocation(program._program_id, name)
+                    for name in ("M", "V", "P", "cam_pos", *_MATERIAL_UNIFORMS)
+                }
+                entry = self._lean_programs[key] = (program, where)
+            return entry
+
+        def forget(self, meshes) -> None:
+            """Free the GL buffers of ``meshes`` if they are in this context."""
+            for mesh in set(meshes) & self._meshes:
+                for primitive in mesh.primitives:
+                    primitive.delete()
+                self._meshes.discard(mesh)
+
+    return ColourRenderer
+
+
+_MATERIAL_UNIFORMS = (
+    "material.emissive_factor",
+    "material.base_color_factor",
+    "material.metallic_factor",
+    "material.roughness_factor",
+)
+
+
+def _material_values(material) -> tuple:
+    """The values of :data:`_MATERIAL_UNIFORMS` for a MetallicRoughnessMaterial, as floats."""
+    return (
+        tuple(float(x) for x in material.emissiveFactor),
+        tuple(float(x) for x in material.baseColorFactor),
+        float(material.metallicFactor),
+        float(material.roughnessFactor),
+    )
+
+
+def _set_float_uniform(location: int, value) -> None:
+    from OpenGL import GL
+
+    if isinstance(value, float):
+        GL.glUniform1f(location, value)
+    elif len(value) == 3:
+        GL.glUniform3f(location, *value)
+    else:
+        GL.glUniform4f(location, *value)
+
+
+def _framebuffer(width: int, height: int, samples: int) -> tuple[int, int, int]:
+    """A new framebuffer with an RGBA8 colour and a 24-bit depth renderbuffer of ``samples``
+    samples a pixel (0: single-sample): (framebuffer, colour, depth) names."""
+    from OpenGL import GL
+
+    colour, depth = GL.glGenRenderbuffers(2)
+    for rb, fmt in ((colour, GL.GL_RGBA8), (depth, GL.GL_DEPTH_COMPONENT24)):
+        GL.glBindRenderbuffer(GL.GL_RENDERBUFFER, rb)
+        if samples:
+            GL.glRenderbufferStorageMultisample(GL.GL_RENDERBUFFER, samples, fmt, width, height)
+        else:
+            GL.glRenderbufferStorage(GL.GL_RENDERBUFFER, fmt, width, height)
+    fb = GL.glGenFramebuffers(1)
+    GL.glBindFramebuffer(GL.GL_DRAW_FRAMEBUFFER, fb)
+    GL.glFramebufferRenderbuffer(
+        GL.GL_DRAW_FRAMEBUFFER, GL.GL_COLOR_ATTACHMENT0, GL.GL_RENDERBUFFER, colour
+    )
+    GL.glFramebufferRenderbuffer(
+        GL.GL_DRAW_FRAMEBUFFER, GL.GL_DEPTH_ATTACHMENT, GL.GL_RENDERBUFFER, depth
+    )
+    return fb, colour, depth
+
+
+def _read_rgb(width: int, height: int) -> np.ndarray:
+    """The bound read framebuffer's colour, (height, width, 3) uint8 in GL's row order (the
+    bottom row first): a new array."""
+    from OpenGL import GL
+
+    GL.glPixelStorei(GL.GL_PACK_ALIGNMENT, 1)  # rows of odd widths are not 4-byte padded
+    # Reading into our own array skips PyOpenGL's bytes round trip (~1.5 ms at 640x480).
+    image = np.empty((height, width, 3), dtype=np.uint8)
+    GL.glReadPixels(0, 0, width, height, GL.GL_RGB, GL.GL_UNSIGNED_BYTE, image)
+    return image
+
+
+def _top_down(bottom_up: np.ndarray) -> np.ndarray:
+    """A new array with row 0 at the top (GL's origin is the bottom-left corner)."""
+    return np.ascontiguousarray(bottom_up[::-1])

@@ -1,0 +1,166 @@
+"""Which OpenGL platform the process renders with, and Ctrl-C held during GL work.
+
+* **Platform choice.** PyOpenGL picks its platform (EGL, OSMesa, GLX) from the environment
+  variable ``PYOPENGL_PLATFORM`` when ``OpenGL.platform`` is first imported, and never again.
+  :func:`select_platform` turns the renderer's explicit ``platform`` option into that variable
+  before the first OpenGL import, and raises :class:`RenderBackendError` if OpenGL was already
+  loaded with another platform (or the process already chose the other one).
+* **Ctrl-C during GL calls.** A KeyboardInterrupt raised while ctypes converts the arguments
+  of a PyOpenGL call comes out as ``ctypes.ArgumentError``, an ordinary exception that
+  PyOpenGL's wrappers may catch: the interrupt was lost (the render went on) or became a
+  program error, about one Ctrl-C in fifteen. :func:`interrupts_held` holds a SIGINT that
+  arrives during the context's work and raises it when that work is done.
+
+Importing this module does not import OpenGL (docs/rendering.md, "Platforms").
+"""
+
+from __future__ import annotations
+
+import contextlib
+import ctypes
+import ctypes.util
+import os
+import signal
+import sys
+import threading
+
+from bas.errors import PlatformNameError, RenderBackendError
+
+__all__ = [
+    "PLATFORMS",
+    "RenderBackendError",
+    "interrupts_held",
+    "resolve_platform",
+    "select_platform",
+]
+
+PLATFORMS = ("egl", "osmesa")
+
+_lock = threading.RLock()
+_chosen_platform: str | None = None
+
+
+@contextlib.contextmanager
+def interrupts_held():
+    """Hold a SIGINT (Ctrl-C) that arrives inside the block; on leaving it, hand the signal to
+    the handler that was there (Python's raises KeyboardInterrupt), outside any GL call.
+
+    Only in the main thread (where Python runs signal handlers) and only over a Python
+    handler; otherwise (a worker thread, SIGINT ignored or default) the block just runs. A
+    block of GL calls is one frame's drawing: a Ctrl-C waits for it, a few milliseconds."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    previous = signal.getsignal(signal.SIGINT)
+    if not callable(previous):
+        yield
+        return
+    held = []
+    signal.signal(signal.SIGINT, lambda signum, frame: held.append(frame))
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGINT, previous)
+        if held:
+            previous(signal.SIGINT, held[-1])
+
+
+def resolve_platform(platform: str | None) -> str:
+    """The platform to use: ``platform`` if given; else the one this process already renders
+    with; else ``$PYOPENGL_PLATFORM``; else ``"egl"``.
+
+    Raises
+    ------
+    ValueError
+        If the result is not one of :data:`PLATFORMS`.
+    """
+    source = "platform"
+    if platform is None and _chosen_platform is not None:
+        return _chosen_platform
+    if platform is None:
+        platform, source = os.environ.get("PYOPENGL_PLATFORM", "egl"), "$PYOPENGL_PLATFORM"
+    platform = str(platform).lower()
+    if platform not in PLATFORMS:
+        raise PlatformNameError(
+            f"{source} must be one of {PLATFORMS} for headless rendering, got {platform!r}"
+        )
+    return platform
+
+
+def _loaded_opengl_platform() -> tuple[str, frozenset[str]] | None:
+    """The platform PyOpenGL already loaded, or None: its name as PyOpenGL's platform class
+    gives it ("egl", "osmesa", "glx", "linux", ...) and which of :data:`PLATFORMS` it serves.
+
+    What it serves is read off what it can do, not off its name: PyOpenGL 3.1 loads one class
+    per platform (``EGLPlatform``, ``GLXPlatform``, ``OSMesaPlatform``), PyOpenGL 4 one
+    ``LinuxPlatform`` for the ``egl``, ``glx`` and ``linux`` keys alike, which serves EGL."""
+    module = sys.modules.get("OpenGL.platform")
+    loaded = getattr(module, "PLATFORM", None) if module is not None else None
+    if loaded is None:
+        return None
+    name = type(loaded).__name__.removesuffix("Platform").lower() or "unknown"
+    serves = set()
+    for wanted, api in (("egl", "EGL"), ("osmesa", "OSMesa")):
+        try:
+            if getattr(loaded, api, None) is not None:
+                serves.add(wanted)
+        except (AttributeError, OSError):
+            pass
+    return name, frozenset(serves)
+
+
+def _check_osmesa_library() -> None:
+    names = [ctypes.util.find_library("OSMesa"), "libOSMesa.so.8", "libOSMesa.so.6", "libOSMesa.so"]
+    for name in names:
+        if not name:
+            continue
+        try:
+            ctypes.CDLL(name)
+            return
+        except OSError:
+            continue
+    raise RenderBackendError(
+        "platform='osmesa' needs the system library libOSMesa, which was not found "
+        "(Debian/Ubuntu: apt-get install libosmesa6; or use platform='egl')"
+    )
+
+
+def select_platform(platform: str | None) -> str:
+    """Fix the process's OpenGL platform before OpenGL is imported; return its name.
+
+    Call this before importing ``OpenGL`` or ``pyrender``. Calling it again with the same
+    platform is free.
+
+    Raises
+    ------
+    ValueError
+        For a platform name other than :data:`PLATFORMS`.
+    RenderBackendError
+        If the process already uses another platform (chosen here, or loaded by an earlier
+        ``import OpenGL.GL`` under another ``PYOPENGL_PLATFORM``), or if OSMesa is asked for and
+        libOSMesa is missing.
+    """
+    global _chosen_platform
+    platform = resolve_platform(platform)
+    with _lock:
+        if _chosen_platform is not None:
+            if platform != _chosen_platform:
+                raise RenderBackendError(
+                    f"this process already renders with platform={_chosen_platform!r}; "
+                    f"platform={platform!r} needs a new process (PyOpenGL loads one platform "
+                    "per process)"
+                )
+            return platform
+        loaded = _loaded_opengl_platform()
+        if loaded is not None and platform not in loaded[1]:
+            raise RenderBackendError(
+                f"OpenGL was already imported with the {loaded[0]!r} platform, so "
+                f"platform={platform!r} cannot be used in this process; create the Renderer "
+                f"before anything imports OpenGL, or set PYOPENGL_PLATFORM={platform} before "
+                "starting Python"
+            )
+        if platform == "osmesa":
+            _check_osmesa_library()
+        os.environ["PYOPENGL_PLATFORM"] = platform
+        _chosen_platform = platform
+        return platform
