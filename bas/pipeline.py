@@ -17,6 +17,8 @@ from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
 
+import numpy as np
+
 from bas.camera import Camera, default_camera
 from bas.export.track import PoseTrack
 from bas.scene import LoadedScene, Session
@@ -160,6 +162,13 @@ def render_scene(
             if opts.format == "mp4"
             else PngSequenceWriter(out, background=opts.background_writes)
         )
+    # the picture is read back straight into the buffer the writer takes, when the writer is
+    # done with it before the next frame (MP4: into ffmpeg's pipe; PNG written in this thread)
+    buffer = (
+        np.empty((opts.size[1], opts.size[0], 3), np.uint8)
+        if writer is not None and (opts.format == "mp4" or not opts.background_writes)
+        else None
+    )
     states = []
     with writer if writer is not None else contextlib.nullcontext():  # atomic: abort on error
         done = 0
@@ -176,7 +185,7 @@ def render_scene(
                 continue
             if writer is not None:
                 cam: Camera = cameras.get(opts.camera or state.camera, fallback)
-                image = renderer.render(state, cam)
+                image = renderer.render(state, cam, out=buffer)
                 if opts.format == "mp4":
                     writer.write(image)
                 else:  # frame_NNNNN.png, NNNNN the scene frame (--frames 25:27: 25, 26)

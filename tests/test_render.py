@@ -206,6 +206,64 @@ def test_lean_pass_draws_the_same_pixels_as_pyrenders_own(style, antialias):
             np.testing.assert_array_equal(lean, own)
 
 
+@pytest.mark.parametrize("size", [(160, 120), (161, 121)])
+def test_read_back_into_a_given_array_top_down_either_way(size):
+    """The picture read straight into the caller's array, rows turned by the driver
+    (GL_MESA_pack_invert) or flipped in numpy, is the same to the byte, row 0 at the top
+    (the table's top is nearer the picture's top than its feet are)."""
+    width, height = size
+    with Renderer(width, height, reuse=False) as r:
+        own = type(r._context._renderer)
+        fresh = r.render(make_frame(), PERSPECTIVE)
+        out = np.zeros((height, width, 3), np.uint8)
+        assert r.render(make_frame(), PERSPECTIVE, out=out) is out
+        saved = own.pack_invert
+        own.pack_invert = False  # read bottom up, flipped in numpy
+        try:
+            flipped = r.render(make_frame(), PERSPECTIVE, out=np.zeros_like(out))
+        finally:
+            own.pack_invert = saved
+        np.testing.assert_array_equal(out, fresh)
+        np.testing.assert_array_equal(flipped, fresh)
+        # up is up: the background's rows at the top, the floor's lines at the bottom
+        background = np.round(np.array(r._static.scene.bg_color[:3]) * 255)
+        plain = np.all(np.abs(fresh.astype(int) - background) < 2, axis=2).mean(axis=1)
+        assert plain[: height // 8].mean() > plain[-height // 8 :].mean()
+        for bad in (
+            np.zeros((height, width, 4), np.uint8),
+            np.zeros((height, width, 3), np.float32),
+            np.zeros((width, height, 3), np.uint8),
+            np.zeros((height, 2 * width, 3), np.uint8)[:, ::2],
+        ):
+            with pytest.raises(ValueError, match="out must be"):
+                r.render(make_frame(), PERSPECTIVE, out=bad)
+
+
+def test_drawing_order_does_not_depend_on_the_order_of_pyrenders_set_of_nodes():
+    """pyrender keeps a scene's mesh nodes in a set whose order changes from run to run; the
+    cast and the decor are at the same distance from the camera (both at the origin), and
+    where their lines meet at one depth the first drawn shows. Ties go by name: the cast
+    first, the same order whatever the set's."""
+    from types import SimpleNamespace
+
+    with Renderer(160, 120) as r:
+        r.render(make_frame(), PERSPECTIVE)
+        scene = r._static.scene
+        nodes = list(scene.mesh_nodes)
+        own = r._context._renderer
+        orders = []
+        for arranged in (nodes, nodes[::-1], nodes[1:] + nodes[:1]):
+            fake = SimpleNamespace(
+                mesh_nodes=arranged,
+                main_camera_node=scene.main_camera_node,
+                get_pose=scene.get_pose,
+            )
+            orders.append([n.name for n in own._sorted_mesh_nodes(fake)])
+        assert orders[0] == orders[1] == orders[2]
+        names = orders[0]
+        assert names.index("cast") < names.index("decor")
+
+
 def test_antialias_changes_the_picture_and_is_checked():
     frame = make_frame()
     with Renderer(160, 120, antialias=0) as r0, Renderer(160, 120, antialias=4) as r4:

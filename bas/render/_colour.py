@@ -55,6 +55,12 @@ def colour_renderer_class():
         # None (another read-back ran)
         last_read = None
         samples = 4
+        # the array the next read-back fills ((height, width, 3) uint8, C order), or None: a
+        # new one
+        out = None
+        # GL_MESA_pack_invert: the driver writes the rows top down as it reads them (no flip
+        # copy in numpy); None until asked, False to read bottom up and flip (a test does)
+        pack_invert = None
         _main_fb_samples = None
 
         def _configure_main_framebuffer(self):
@@ -107,14 +113,17 @@ def colour_renderer_class():
                     0, 0, width, height, 0, 0, width, height, GL.GL_COLOR_BUFFER_BIT, GL.GL_LINEAR
                 )
             self.last_read = "framebuffer"  # the picture stays in _main_fb: read_again()
-            return self.read_again()
+            return self.read_again(self.out)
 
-        def read_again(self) -> np.ndarray:
+        def read_again(self, out: np.ndarray | None = None) -> np.ndarray:
             """The picture in the single-sample framebuffer (the last one drawn and, with
-            samples, resolved), row 0 at the top: a new array."""
+            samples, resolved), row 0 at the top: read into ``out`` ((height, width, 3)
+            uint8, C-contiguous) and returned, or into a new array."""
             width, height = self._main_fb_dims
             GL.glBindFramebuffer(GL.GL_READ_FRAMEBUFFER, self._main_fb)
-            return _top_down(_read_rgb(width, height))
+            if self.pack_invert is None:
+                type(self).pack_invert = _has_extension("GL_MESA_pack_invert")
+            return _read_top_down(width, height, out, self.pack_invert)
 
         # -- the lean forward pass ----------------------------------------------------------
         _lean_programs: dict | None = None  # buf_flags -> (program, uniform locations)
@@ -191,9 +200,30 @@ def colour_renderer_class():
             GL.glUseProgram(0)
             return self._read_main_framebuffer(scene, flags)
 
+        def _sorted_mesh_nodes(self, scene):
+            """pyrender's drawing order (opaque nodes, then transparent ones, each farthest
+            from the camera first) with ties broken by the nodes' names. pyrender leaves them
+            in the order of a set of nodes, which changes from run to run: the cast and the
+            decor both sit at the origin, and where their lines meet at one depth the first
+            drawn shows, so the same scene gave different pictures. By name the cast comes
+            before the decor: the figures show over the floor's lines."""
+            cam_loc = scene.get_pose(scene.main_camera_node)[:3, 3]
+            keyed = [
+                (
+                    bool(node.mesh.is_transparent),
+                    -float(np.linalg.norm(scene.get_pose(node)[:3, 3] - cam_loc)),
+                    node.name or "",
+                    node,
+                )
+                for node in scene.mesh_nodes
+            ]
+            keyed.sort(key=lambda k: k[:3])
+            return [k[3] for k in keyed]
+
         def _lean_nodes(self, scene, flags):
-            """[(pose (4, 4) float32, primitive)] of the visible mesh nodes in pyrender's
-            drawing order, or None when the lean pass does not serve this frame."""
+            """[(pose (4, 4) float32, primitive)] of the visible mesh nodes in the drawing
+            order of :meth:`_sorted_mesh_nodes`, or None when the lean pass does not serve
+            this frame."""
             lean_flags = pyrender.RenderFlags.OFFSCREEN | pyrender.RenderFlags.FLAT
             if not self.lean or flags != lean_flags or scene.main_camera_node is None:
                 return None
@@ -210,10 +240,11 @@ def colour_renderer_class():
                 if not mesh.is_visible:
                     continue
                 pose = scene.get_pose(node)
-                keyed.append((-float(np.linalg.norm(pose[:3, 3] - cam_loc)), node, pose))
-            keyed.sort(key=lambda k: k[0])  # pyrender's order: farthest first (stable)
+                distance = float(np.linalg.norm(pose[:3, 3] - cam_loc))
+                keyed.append((-distance, node.name or "", node, pose))
+            keyed.sort(key=lambda k: k[:2])  # as _sorted_mesh_nodes
             pairs = []
-            for _, node, pose in keyed:
+            for _, _, node, pose in keyed:
                 pose32 = np.ascontiguousarray(pose, dtype=np.float32)
                 pairs += [(pose32, p) for p in node.mesh.primitives]
             return pairs
@@ -300,18 +331,55 @@ def _framebuffer(width: int, height: int, samples: int) -> tuple[int, int, int]:
     return fb, colour, depth
 
 
-def _read_rgb(width: int, height: int) -> np.ndarray:
-    """The bound read framebuffer's colour, (height, width, 3) uint8 in GL's row order (the
-    bottom row first): a new array."""
+#: GL_MESA_pack_invert's pixel-store parameter: read-backs give the top row first.
+GL_PACK_INVERT_MESA = 0x8758
+
+
+def _has_extension(name: str) -> bool:
+    """Whether the current context offers the OpenGL extension ``name``."""
     from OpenGL import GL
 
+    count = int(GL.glGetIntegerv(GL.GL_NUM_EXTENSIONS))
+    wanted = name.encode()
+    return any(GL.glGetStringi(GL.GL_EXTENSIONS, i) == wanted for i in range(count))
+
+
+def check_out(out, width: int, height: int) -> np.ndarray:
+    """``out`` if it is a writable C-contiguous (height, width, 3) uint8 array; ValueError
+    otherwise."""
+    if (
+        not isinstance(out, np.ndarray)
+        or out.dtype != np.uint8
+        or out.shape != (height, width, 3)
+        or not out.flags.c_contiguous
+        or not out.flags.writeable
+    ):
+        got = f"{type(out).__name__} {getattr(out, 'shape', '')} {getattr(out, 'dtype', '')}"
+        raise ValueError(
+            f"out must be a writable C-contiguous ({height}, {width}, 3) uint8 array, got {got}"
+        )
+    return out
+
+
+def _read_top_down(width: int, height: int, out, invert: bool) -> np.ndarray:
+    """The bound read framebuffer's colour into ``out`` (or a new array), (height, width, 3)
+    uint8, row 0 at the top (GL's origin is the bottom-left corner).
+
+    With ``invert`` (GL_MESA_pack_invert) the driver writes the rows top down as it reads
+    them; otherwise they are read bottom up into a scratch array and flipped into ``out``.
+    Reading into our own array skips PyOpenGL's bytes round trip (~1.5 ms at 640x480)."""
+    from OpenGL import GL
+
+    out = np.empty((height, width, 3), np.uint8) if out is None else check_out(out, width, height)
     GL.glPixelStorei(GL.GL_PACK_ALIGNMENT, 1)  # rows of odd widths are not 4-byte padded
-    # Reading into our own array skips PyOpenGL's bytes round trip (~1.5 ms at 640x480).
-    image = np.empty((height, width, 3), dtype=np.uint8)
-    GL.glReadPixels(0, 0, width, height, GL.GL_RGB, GL.GL_UNSIGNED_BYTE, image)
-    return image
-
-
-def _top_down(bottom_up: np.ndarray) -> np.ndarray:
-    """A new array with row 0 at the top (GL's origin is the bottom-left corner)."""
-    return np.ascontiguousarray(bottom_up[::-1])
+    if invert:
+        GL.glPixelStorei(GL_PACK_INVERT_MESA, 1)
+        try:
+            GL.glReadPixels(0, 0, width, height, GL.GL_RGB, GL.GL_UNSIGNED_BYTE, out)
+        finally:  # pyrender's own read-backs flip for themselves
+            GL.glPixelStorei(GL_PACK_INVERT_MESA, 0)
+        return out
+    bottom_up = np.empty((height, width, 3), np.uint8)
+    GL.glReadPixels(0, 0, width, height, GL.GL_RGB, GL.GL_UNSIGNED_BYTE, bottom_up)
+    out[...] = bottom_up[::-1]
+    return out

@@ -19,7 +19,7 @@ import threading
 
 import numpy as np
 
-from bas.render._colour import SAMPLE_COUNTS, check_samples, colour_renderer_class
+from bas.render._colour import SAMPLE_COUNTS, check_out, check_samples, colour_renderer_class
 from bas.render._platform import (
     PLATFORMS,
     RenderBackendError,
@@ -33,6 +33,7 @@ __all__ = [
     "PLATFORMS",
     "SAMPLE_COUNTS",
     "RenderBackendError",
+    "check_out",
     "check_samples",
     "interrupts_held",
     "resolve_platform",
@@ -90,26 +91,33 @@ class _SharedContext:
         self._platform = platform
         self._renderer = self._renderer_class(width, height)
 
-    def render(self, scene, width: int, height: int, flags: int, samples: int = 4) -> np.ndarray:
+    def render(
+        self, scene, width: int, height: int, flags: int, samples: int = 4, out=None
+    ) -> np.ndarray:
         """Render ``scene`` at ``width`` x ``height`` with ``samples`` samples a pixel (one of
         :data:`SAMPLE_COUNTS`, on EGL and OSMesa alike);
-        (height, width, 3) uint8, colour only, row 0 at the top, a new array.
+        (height, width, 3) uint8, colour only, row 0 at the top: ``out`` (a writable
+        C-contiguous array of that shape) filled, or a new array.
 
         An EGL context is current to one thread at a time; a render on a thread other than the
         main one (a Dask worker's thread pool) hands the context back when it is done, so the
         next render may come from any thread."""
-        return self.draw(scene, width, height, flags, samples)[0]
+        return self.draw(scene, width, height, flags, samples, out)[0]
 
     def draw(
-        self, scene, width: int, height: int, flags: int, samples: int = 4
+        self, scene, width: int, height: int, flags: int, samples: int = 4, out=None
     ) -> tuple[np.ndarray, int]:
         """:meth:`render`, and the number that names this picture for :meth:`repeat`."""
+        if out is not None:
+            check_out(out, width, height)
         with _lock, interrupts_held():
             self._renderer.last_read = None
             self._renderer.samples = samples
+            self._renderer.out = out
             try:
                 image = self._render(scene, width, height, flags)
             finally:
+                self._renderer.out = None
                 if threading.current_thread() is not threading.main_thread():
                     self._release_current()
             self._serial += 1
@@ -118,17 +126,17 @@ class _SharedContext:
             self._last = self._renderer.last_read
             return image, self._serial
 
-    def repeat(self, serial: int) -> np.ndarray | None:
-        """The picture :meth:`draw` named ``serial`` again (a new array), if nothing was
-        drawn in this context since; else None. It is read again from the framebuffer that
-        holds it (no copy is kept per frame)."""
+    def repeat(self, serial: int, out=None) -> np.ndarray | None:
+        """The picture :meth:`draw` named ``serial`` again (in ``out``, or a new array), if
+        nothing was drawn in this context since; else None. It is read again from the
+        framebuffer that holds it (no copy is kept per frame)."""
         with _lock:
             if serial != self._serial or self._last is None:
                 return None
             with interrupts_held():
                 self._platform.make_current()
                 try:
-                    return self._renderer.read_again()
+                    return self._renderer.read_again(out)
                 finally:
                     if threading.current_thread() is not threading.main_thread():
                         self._release_current()

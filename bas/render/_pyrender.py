@@ -151,13 +151,21 @@ class Renderer:
         """Render later frames at ``width`` x ``height`` pixels (the static scene is kept)."""
         self._width, self._height = _size(width, height)
 
-    def render(self, frame: FrameState, camera: Camera) -> np.ndarray:
+    def render(
+        self, frame: FrameState, camera: Camera, out: np.ndarray | None = None
+    ) -> np.ndarray:
         """Draw ``frame`` as seen by ``camera``.
+
+        Parameters
+        ----------
+        out : (height, width, 3) uint8 array, optional
+            C-contiguous and writable: the picture is read back straight into it (the
+            pipeline hands the MP4 writer the same buffer every frame) and it is returned.
 
         Returns
         -------
         (height, width, 3) uint8
-            RGB, row 0 at the top; a new writable array each call.
+            RGB, row 0 at the top; ``out``, or a new writable array each call.
 
         Raises
         ------
@@ -165,6 +173,8 @@ class Renderer:
             If the renderer was closed.
         TypeError
             If ``camera`` is not a :class:`bas.camera.Camera`.
+        ValueError
+            If ``out`` is not such an array.
         """
         if self._closed:
             raise RuntimeError("Renderer.render: this renderer was closed")
@@ -172,6 +182,8 @@ class Renderer:
             raise TypeError(
                 f"Renderer.render: camera must be a bas.camera.Camera, got {type(camera).__name__}"
             )
+        if out is not None:
+            _gl.check_out(out, self._width, self._height)
         sc = self._scene_module
         key = sc.static_key(frame, self._style, self._floor)
         if key != self._static_key:
@@ -182,13 +194,13 @@ class Renderer:
         # a new static scene's first update is a change (it has no camera yet)
         changed = self._static.update(frame, camera, self._width, self._height)
         if not changed and self._reuse:  # drawn exactly as the last frame: its picture again
-            image = self._context.repeat(self._drawn)
+            image = self._context.repeat(self._drawn, out)
             if image is not None:
                 self._frames_reused += 1
                 return image
         flags = sc.pyrender.RenderFlags.FLAT  # both styles: the shaded one bakes its light
         image, self._drawn = self._context.draw(
-            self._static.scene, self._width, self._height, flags, self._samples
+            self._static.scene, self._width, self._height, flags, self._samples, out
         )
         return image
 
