@@ -36,6 +36,13 @@
   frame. ``render_floor_cpu_ratio_aa<n>`` is the same quotient of CPU time (this process with
   its llvmpipe threads, and ffmpeg): on a machine shared with other work the wall time of each
   waits for the cores as much as it works, the CPU time only counts the work.
+  The floor draws the pipeline's own vertices (checked: the same number as the renderer
+  draws, every tenth frame). Where the pipeline's time goes, timed in the same rounds:
+  ``render_draw_ms_640x480_aa<n>`` the renderer alone (``Renderer.render`` of every frame
+  from the frame states, read back into one buffer: what the floor does, from frame states
+  instead of vertices), ``render_draw_floor_ratio_aa<n>`` its ratio over the floor (with
+  ``_min`` / ``_max``) and ``demo_simulation_ms_per_frame`` the simulation alone; the
+  pipeline less both is ffmpeg's share of the cores, the writer and the pipeline's own work.
 * ``demo_fps_640x480_aa0`` / ``_aa4``: frames a second of that pipeline pass (``make demo``'s
   work: the bar scene simulated, drawn and encoded to MP4 at 640x480, through one camera),
   the rounds' median, with ``_min`` / ``_max``.
@@ -51,6 +58,8 @@ import time
 import types
 from pathlib import Path
 from statistics import median
+
+import numpy as np
 
 from bas.camera import default_camera
 from bas.pipeline import RenderOptions, render_scene, scene_floor_rect
@@ -177,7 +186,22 @@ def floor_rounds(scene, states, rounds: int = FLOOR_ROUNDS, samples=FLOOR_SAMPLE
     for n in samples:
         r.antialias = n
         floors[n] = FloorRun(r, states, view, n)
-    out = {n: {"pipeline": [], "floor": [], "pipeline_cpu": [], "floor_cpu": []} for n in samples}
+    keys = ("pipeline", "floor", "pipeline_cpu", "floor_cpu", "draw", "simulation")
+    out = {n: {k: [] for k in keys} for n in samples}
+    picture = np.empty((SIZE[1], SIZE[0], 3), np.uint8)
+
+    def draw_ms() -> float:  # the renderer alone: every frame drawn, read into one buffer
+        r._reuse = False
+        try:
+            return _pass_ms(lambda s: r.render(s, view, out=picture), states)
+        finally:
+            r._reuse = True
+
+    def simulation_ms() -> float:
+        t0 = time.perf_counter()
+        n_states = sum(1 for _ in Session(scene).frames(len(states)))
+        return (time.perf_counter() - t0) / n_states * 1e3
+
     with tempfile.TemporaryDirectory() as tmp:
         opts = {
             n: RenderOptions(
@@ -202,6 +226,9 @@ def floor_rounds(scene, states, rounds: int = FLOOR_ROUNDS, samples=FLOOR_SAMPLE
                 cpu = _cpu_seconds()
                 out[n]["floor"].append(floors[n].ms())
                 out[n]["floor_cpu"].append((_cpu_seconds() - cpu) / len(states) * 1e3)
+                r.antialias = n
+                out[n]["draw"].append(draw_ms())
+                out[n]["simulation"].append(simulation_ms())
     for f in floors.values():
         f.close()
     r.close()
@@ -217,7 +244,12 @@ def floor_rows(t: dict) -> list[tuple[str, float, str]]:
         ratios = [p / f for p, f in zip(times["pipeline"], times["floor"])]
         fps = [1e3 / p for p in times["pipeline"]]
         cpu_ratios = [p / f for p, f in zip(times["pipeline_cpu"], times["floor_cpu"])]
+        draw_ratios = [d / f for d, f in zip(times["draw"], times["floor"])]
         rows += [
+            (f"render_draw_ms_640x480_aa{n}", median(times["draw"]), "ms"),
+            (f"render_draw_floor_ratio_aa{n}", median(draw_ratios), "ratio"),
+            (f"render_draw_floor_ratio_aa{n}_min", min(draw_ratios), "ratio"),
+            (f"render_draw_floor_ratio_aa{n}_max", max(draw_ratios), "ratio"),
             (f"render_floor_cpu_ms_640x480_aa{n}", median(times["floor_cpu"]), "ms"),
             (f"render_pipeline_cpu_ms_640x480_aa{n}", median(times["pipeline_cpu"]), "ms"),
             (f"render_floor_cpu_ratio_aa{n}", median(cpu_ratios), "ratio"),
@@ -230,6 +262,8 @@ def floor_rows(t: dict) -> list[tuple[str, float, str]]:
             (f"demo_fps_640x480_aa{n}_min", min(fps), "fps"),
             (f"demo_fps_640x480_aa{n}_max", max(fps), "fps"),
         ]
+    simulation = [ms for times in t.values() for ms in times["simulation"]]
+    rows.append(("demo_simulation_ms_per_frame", median(simulation), "ms"))
     if DEFAULT_ANTIALIAS in t:
         times = t[DEFAULT_ANTIALIAS]
         ratios = [p / f for p, f in zip(times["pipeline"], times["floor"])]

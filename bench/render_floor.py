@@ -188,6 +188,9 @@ class FloorRun:
                     world = transform_points(np.asarray(prop.prop2world, float), model)
                     blocks.append(_block(world, np.broadcast_to(prop.colour, (len(model), 3))))
             self.casts.append(np.concatenate(blocks))
+        static_block = static_vertices(static, moving)  # as posed in the first frame
+        self.vertices = [len(static_block) + len(c) for c in self.casts]
+        self._check_vertices(renderer, states, camera)
         width, height = renderer.width, renderer.height
         proj = pyrender_camera(camera, width, height).get_projection_matrix(width, height)
         self.view_projection = (proj @ np.linalg.inv(camera.camera2world())).astype(np.float32)
@@ -198,9 +201,27 @@ class FloorRun:
                 width,
                 height,
                 samples,
-                static_vertices(static, moving),
+                static_block,
                 max(len(c) for c in self.casts),
             )
+
+    def _check_vertices(self, renderer, states, camera, every: int = 10) -> None:
+        """Raise if the floor would draw another number of vertices than the renderer draws
+        for a frame (every ``every``-th frame checked): both must draw the same lines."""
+        static = renderer._static
+        for k in range(0, len(states), every):
+            renderer.render(states[k], camera)
+            drawn = sum(
+                len(p.positions)
+                for node in static.scene.mesh_nodes
+                if node.mesh.is_visible
+                for p in node.mesh.primitives
+            )
+            if drawn != self.vertices[k]:
+                raise RuntimeError(
+                    f"render floor: frame {states[k].frame}: the renderer draws {drawn} "
+                    f"vertices, the floor {self.vertices[k]}"
+                )
 
     def ms(self) -> float:
         """One pass over the frames, ms per frame (each frame's picture read back)."""
