@@ -17,7 +17,12 @@ renders into a fresh folder (no variant is skipped); the runs alternate and each
 best of ``REPEATS``, since other load on a shared machine can only slow a run down (with one
 of two cores busy elsewhere the speedup drops to ~1.1). The workers' CPU seconds (user + sys,
 from ``RUSAGE_CHILDREN``) are printed too: equal CPU for both runs means that the second
-worker adds no work, so a low speedup is the machine's other load. ``python -m bench.batch_bench``.
+worker adds no work, so a low speedup is the machine's other load.
+``batch_grouped_over_ungrouped_2_workers``: the same bar batch on 2 workers, grouped (simulated
+once, ``batch_seconds_8_variants_2_workers_grouped``) over ungrouped (each variant simulated on
+its own, ``run_batch(group=False)``, as before December 2026: ``..._ungrouped``), timed in
+turns, the median of the pairs' ratios with ``_min`` / ``_max`` (goal: 0.5, the issue's
+"half"), and the same ratio of CPU seconds. ``python -m bench.batch_bench``.
 """
 
 from __future__ import annotations
@@ -27,6 +32,7 @@ import sys
 import tempfile
 import time
 from pathlib import Path
+from statistics import median
 
 SCENE = """\
 name: bench
@@ -82,14 +88,18 @@ def _cpu_children() -> float:
     return r.ru_utime + r.ru_stime
 
 
-def _time_batch(variants: Path, workers: int, k: int) -> tuple[float, float, int]:
+def _time_batch(
+    variants: Path, workers: int, k: int, group: bool = True
+) -> tuple[float, float, int]:
     """(wall seconds, CPU seconds of the workers and of this process's simulations,
-    simulations run) of one batch on a fresh pool."""
+    simulations run) of one batch on a fresh pool; ``group=False`` simulates every variant
+    on its own, as before variants were grouped."""
     from bas.batch import load_variants, run_batch
 
-    batch = load_variants(variants, out=variants.parent / f"out{workers}_{k}")
+    out = variants.parent / f"out{workers}_{k}{'' if group else '_ungrouped'}"
+    batch = load_variants(variants, out=out)
     cpu, t0, own = _cpu_children(), time.perf_counter(), time.process_time()
-    report = run_batch(batch, workers=workers, in_process=False)
+    report = run_batch(batch, workers=workers, in_process=False, group=group)
     seconds = time.perf_counter() - t0
     if not report.ok or report.count("done") != 8:
         raise RuntimeError(
@@ -107,6 +117,15 @@ def _speedup(variants: Path, repeats: int) -> tuple[tuple, tuple]:
     return min(one), min(two)
 
 
+def _grouping(variants: Path, repeats: int) -> tuple[list, list]:
+    """Pools of 2 workers, grouped and ungrouped in turns: ([grouped runs], [ungrouped])."""
+    grouped, alone = [], []
+    for k in range(repeats):
+        grouped.append(_time_batch(variants, 2, k, group=True))
+        alone.append(_time_batch(variants, 2, k, group=False))
+    return grouped, alone
+
+
 def run(repeats: int = REPEATS) -> list[tuple[str, float, str]]:
     with tempfile.TemporaryDirectory(prefix="bas-batch-bench-") as tmp:
         bar, small = Path(tmp) / "bar", Path(tmp) / "small"
@@ -117,6 +136,9 @@ def run(repeats: int = REPEATS) -> list[tuple[str, float, str]]:
         (small / "variants.yaml").write_text(VARIANTS)
         (one, cpu1, sims), (two, cpu2, _) = _speedup(bar / "variants.yaml", repeats)
         (s_one, *_), (s_two, *_) = _speedup(small / "variants.yaml", repeats)
+        grouped, alone = _grouping(bar / "variants.yaml", repeats)
+    paired = [g[0] / a[0] for g, a in zip(grouped, alone)]
+    cpu_paired = [g[1] / a[1] for g, a in zip(grouped, alone)]
     return [
         ("batch_simulations_8_variants", sims, "simulations"),
         ("batch_seconds_8_variants_1_worker", one, "s"),
@@ -127,6 +149,13 @@ def run(repeats: int = REPEATS) -> list[tuple[str, float, str]]:
         ("batch_seconds_8_small_variants_1_worker", s_one, "s"),
         ("batch_seconds_8_small_variants_2_workers", s_two, "s"),
         ("batch_speedup_2_workers_small_variants", s_one / s_two, "x"),
+        ("batch_simulations_8_variants_ungrouped", alone[0][2], "simulations"),
+        ("batch_seconds_8_variants_2_workers_grouped", min(g[0] for g in grouped), "s"),
+        ("batch_seconds_8_variants_2_workers_ungrouped", min(a[0] for a in alone), "s"),
+        ("batch_grouped_over_ungrouped_2_workers", median(paired), "ratio"),
+        ("batch_grouped_over_ungrouped_2_workers_min", min(paired), "ratio"),
+        ("batch_grouped_over_ungrouped_2_workers_max", max(paired), "ratio"),
+        ("batch_grouped_over_ungrouped_cpu_2_workers", median(cpu_paired), "ratio"),
     ]
 
 

@@ -25,6 +25,7 @@ import numpy as np
 
 from bas import geometry as g
 from bas.camera import Camera, default_camera
+from bas.render.synthetic import STAND, stick_actor, swung
 from bas.state import ActorState, AreaState, FrameState, PropState
 
 WIDTH, HEIGHT = 640, 480
@@ -32,78 +33,12 @@ N_FRAMES = 30
 REPEATS = 4
 COUNTS = (1, 10, 50)
 
-# limb: (parent, proximal joint, tip, width) of a standing figure facing +x, +z its right
-_LIMBS = {
-    "body": (-1, (0, 0.95, 0), (0, 0.95, 0), 0.0),
-    "spine": (0, (0, 0.95, 0), (0, 1.45, 0), 0.10),
-    "neck": (1, (0, 1.45, 0), (0, 1.55, 0), 0.05),
-    "head": (2, (0, 1.55, 0), (0.02, 1.78, 0), 0.16),
-    "hip_l": (0, (0, 0.95, 0), (0, 0.95, -0.1), 0.06),
-    "thigh_l": (4, (0, 0.95, -0.1), (0, 0.50, -0.1), 0.08),
-    "shin_l": (5, (0, 0.50, -0.1), (0, 0.08, -0.1), 0.06),
-    "foot_l": (6, (0, 0.08, -0.1), (0.18, 0.02, -0.1), 0.05),
-    "hip_r": (0, (0, 0.95, 0), (0, 0.95, 0.1), 0.06),
-    "thigh_r": (8, (0, 0.95, 0.1), (0, 0.50, 0.1), 0.08),
-    "shin_r": (9, (0, 0.50, 0.1), (0, 0.08, 0.1), 0.06),
-    "foot_r": (10, (0, 0.08, 0.1), (0.18, 0.02, 0.1), 0.05),
-    "shoulder_l": (1, (0, 1.45, 0), (0, 1.42, -0.2), 0.05),
-    "arm_l": (12, (0, 1.42, -0.2), (0, 1.12, -0.22), 0.05),
-    "forearm_l": (13, (0, 1.12, -0.22), (0, 0.85, -0.22), 0.04),
-    "hand_l": (14, (0, 0.85, -0.22), (0, 0.75, -0.22), 0.03),
-    "shoulder_r": (1, (0, 1.45, 0), (0, 1.42, 0.2), 0.05),
-    "arm_r": (16, (0, 1.42, 0.2), (0, 1.12, 0.22), 0.05),
-    "forearm_r": (17, (0, 1.12, 0.22), (0, 0.85, 0.22), 0.04),
-    "hand_r": (18, (0, 0.85, 0.22), (0, 0.75, 0.22), 0.03),
-}
-_NAMES = tuple(_LIMBS)
-_PARENTS = np.array([v[0] for v in _LIMBS.values()])
-_START = np.array([v[1] for v in _LIMBS.values()], dtype=float)
-_END = np.array([v[2] for v in _LIMBS.values()], dtype=float)
-_WIDTHS = np.array([v[3] for v in _LIMBS.values()])
-_SWING = {
-    "thigh_l": 1.0,
-    "shin_l": 1.0,
-    "foot_l": 1.0,
-    "thigh_r": -1.0,
-    "shin_r": -1.0,
-    "foot_r": -1.0,
-    "arm_l": -1.0,
-    "forearm_l": -1.0,
-    "hand_l": -1.0,
-    "arm_r": 1.0,
-    "forearm_r": 1.0,
-    "hand_r": 1.0,
-}
-
 
 def _actor(i: int, t: float, position, heading_deg: float) -> ActorState:
     """A figure swinging its legs and arms (rotation about the hip / shoulder height)."""
-    figure2world = g.translation(position) @ g.rotation_y(heading_deg)
-    start, end = _START.copy(), _END.copy()
-    for name, sign in _SWING.items():
-        k = _NAMES.index(name)
-        pivot_y = 0.95 if name.split("_")[0] in ("thigh", "shin", "foot") else 1.42
-        swing = g.rotation_about_axis((0, pivot_y, 0), (0, 0, 1), sign * 25 * np.sin(t))
-        start[k] = (swing @ np.append(start[k], 1))[:3]
-        end[k] = (swing @ np.append(end[k], 1))[:3]
-    limb2world = np.repeat(figure2world[None], len(_NAMES), axis=0)
-    limb2world[:, :3, 3] = start @ figure2world[:3, :3].T + figure2world[:3, 3]
-    tip = end @ figure2world[:3, :3].T + figure2world[:3, 3]
     hue = (i * 0.61803) % 1.0
     colour = tuple(float(0.25 + 0.6 * abs(np.sin(np.pi * (hue + k / 3)))) for k in range(3))
-    n = len(_NAMES)
-    return ActorState(
-        name=f"actor{i}",
-        figure="human",
-        colour=colour,
-        limbs=_NAMES,
-        parents=_PARENTS,
-        limb2world=limb2world,
-        tip=tip,
-        fixed=np.zeros(n, bool),
-        angles=np.zeros((n, 3)),
-        widths=_WIDTHS,
-    )
+    return stick_actor(f"actor{i}", colour, position, heading_deg, swung(STAND, 25 * np.sin(t)))
 
 
 def synthetic_frames(n_actors: int, n_frames: int = N_FRAMES) -> list[FrameState]:

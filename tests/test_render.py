@@ -26,40 +26,19 @@ from golden_compare import GOLDEN_PLATFORM, compare_with_golden  # noqa: E402
 from bas import geometry as g
 from bas.camera import Camera, default_camera
 from bas.render import RenderBackendError, Renderer
-from bas.state import ActorState, AreaState, FrameState, PropState
+from bas.render.synthetic import STAND
+from bas.render.synthetic import stick_actor as make_actor
+from bas.state import AreaState, FrameState, PropState
 
 REPO = Path(__file__).resolve().parents[1]
 
 # ---------------------------------------------------------------------------------------------
-# Synthetic frame states: stick figures from hand-made joint positions (facing +x, +z is the
-# figure's right, y up), a table, a chair, two glasses (one held), two areas.
+# Synthetic frame states: stick figures from hand-made joint positions (bas.render.synthetic,
+# shared with bench/render_bench.py), a table, a chair, two glasses (one held), two areas.
 # ---------------------------------------------------------------------------------------------
 
-# limb: (parent, proximal joint, tip, width) in the figure's frame, standing pose
-_STAND = {
-    "body": (-1, (0, 0.95, 0), (0, 0.95, 0), 0.0),
-    "spine": (0, (0, 0.95, 0), (0, 1.45, 0), 0.10),
-    "neck": (1, (0, 1.45, 0), (0, 1.55, 0), 0.05),
-    "head": (2, (0, 1.55, 0), (0.02, 1.78, 0), 0.16),
-    "hip_l": (0, (0, 0.95, 0), (0, 0.95, -0.1), 0.06),
-    "thigh_l": (4, (0, 0.95, -0.1), (0, 0.50, -0.1), 0.08),
-    "shin_l": (5, (0, 0.50, -0.1), (0, 0.08, -0.1), 0.06),
-    "foot_l": (6, (0, 0.08, -0.1), (0.18, 0.02, -0.1), 0.05),
-    "hip_r": (0, (0, 0.95, 0), (0, 0.95, 0.1), 0.06),
-    "thigh_r": (8, (0, 0.95, 0.1), (0, 0.50, 0.1), 0.08),
-    "shin_r": (9, (0, 0.50, 0.1), (0, 0.08, 0.1), 0.06),
-    "foot_r": (10, (0, 0.08, 0.1), (0.18, 0.02, 0.1), 0.05),
-    "shoulder_l": (1, (0, 1.45, 0), (0, 1.42, -0.2), 0.05),
-    "arm_l": (12, (0, 1.42, -0.2), (0, 1.12, -0.22), 0.05),
-    "forearm_l": (13, (0, 1.12, -0.22), (0, 0.85, -0.22), 0.04),
-    "hand_l": (14, (0, 0.85, -0.22), (0, 0.75, -0.22), 0.03),
-    "shoulder_r": (1, (0, 1.45, 0), (0, 1.42, 0.2), 0.05),
-    "arm_r": (16, (0, 1.42, 0.2), (0, 1.12, 0.22), 0.05),
-    "forearm_r": (17, (0, 1.12, 0.22), (0, 0.85, 0.22), 0.04),
-    "hand_r": (18, (0, 0.85, 0.22), (0, 0.75, 0.22), 0.03),
-}
 # a stride and a right arm reaching forward
-_REACH = dict(_STAND)
+_REACH = dict(STAND)
 _REACH.update(
     {
         "thigh_l": (4, (0, 0.95, -0.1), (0.2, 0.53, -0.1), 0.08),
@@ -70,30 +49,6 @@ _REACH.update(
         "hand_r": (18, (0.55, 1.25, 0.2), (0.65, 1.24, 0.2), 0.03),
     }
 )
-
-
-def make_actor(name, colour, position, heading_deg, pose=_STAND) -> ActorState:
-    """An actor whose limb frames are the figure's heading (limbs need no own rotation)."""
-    figure2world = g.translation(position) @ g.rotation_y(heading_deg)
-    limbs = tuple(pose)
-    n = len(limbs)
-    limb2world = np.empty((n, 4, 4))
-    tip = np.empty((n, 3))
-    for i, (_, start, end, _) in enumerate(pose.values()):
-        limb2world[i] = figure2world @ g.translation(start)
-        tip[i] = (figure2world @ np.append(end, 1.0))[:3]
-    return ActorState(
-        name=name,
-        figure="human",
-        colour=colour,
-        limbs=limbs,
-        parents=np.array([v[0] for v in pose.values()]),
-        limb2world=limb2world,
-        tip=tip,
-        fixed=np.zeros(n, bool),
-        angles=np.zeros((n, 3)),
-        widths=np.array([v[3] for v in pose.values()]),
-    )
 
 
 def make_frame(frame=0, shift=0.0, glass_colour=(0.3, 0.6, 0.9)) -> FrameState:
