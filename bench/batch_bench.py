@@ -89,14 +89,14 @@ def _cpu_children() -> float:
 
 
 def _time_batch(
-    variants: Path, workers: int, k: int, group: bool = True
+    variants: Path, workers: int, k: int, group: bool = True, tag: str = ""
 ) -> tuple[float, float, int]:
     """(wall seconds, CPU seconds of the workers and of this process's simulations,
-    simulations run) of one batch on a fresh pool; ``group=False`` simulates every variant
-    on its own, as before variants were grouped."""
+    simulations run) of one batch on a fresh pool into a fresh folder (``tag`` names it);
+    ``group=False`` simulates every variant on its own, as before variants were grouped."""
     from bas.batch import load_variants, run_batch
 
-    out = variants.parent / f"out{workers}_{k}{'' if group else '_ungrouped'}"
+    out = variants.parent / f"out{workers}_{k}{tag}"
     batch = load_variants(variants, out=out)
     cpu, t0, own = _cpu_children(), time.perf_counter(), time.process_time()
     report = run_batch(batch, workers=workers, in_process=False, group=group)
@@ -121,8 +121,8 @@ def _grouping(variants: Path, repeats: int) -> tuple[list, list]:
     """Pools of 2 workers, grouped and ungrouped in turns: ([grouped runs], [ungrouped])."""
     grouped, alone = [], []
     for k in range(repeats):
-        grouped.append(_time_batch(variants, 2, k, group=True))
-        alone.append(_time_batch(variants, 2, k, group=False))
+        grouped.append(_time_batch(variants, 2, k, group=True, tag="_grouped"))
+        alone.append(_time_batch(variants, 2, k, group=False, tag="_ungrouped"))
     return grouped, alone
 
 

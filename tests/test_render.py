@@ -147,18 +147,23 @@ def test_render_is_deterministic_and_colour_only():
 @pytest.mark.parametrize("antialias", [0, 4])
 @pytest.mark.parametrize("style", ["wireframe", "shaded"])
 def test_lean_pass_draws_the_same_pixels_as_pyrenders_own(style, antialias):
-    """The lean forward pass (bas.render._gl) against pyrender's own pass, same frames: equal
-    to the byte, in both styles and both projections, with and without multisampling."""
+    """The lean forward pass (bas.render._colour: the static primitives drawn from one merged
+    buffer) against pyrender's own pass (one draw call per node), same frames: equal to the
+    byte, in both styles and both projections, with and without multisampling."""
     with Renderer(160, 120, style=style, reuse=False, antialias=antialias) as r:
         gl_renderer = r._context._renderer
+        frames = [make_frame(), _moved_glass(make_frame(), 0.2), _moved_glass(make_frame(), -0.3)]
         for camera in CAMERAS.values():
-            lean = r.render(make_frame(), camera)
-            gl_renderer.lean = False
-            try:
-                own = r.render(make_frame(), camera)
-            finally:
-                gl_renderer.lean = True
-            np.testing.assert_array_equal(lean, own)
+            for frame in frames:  # a free prop moved: the merged buffer is written again
+                lean = r.render(frame, camera)
+                # the table, the chair and the free glass were drawn in one call
+                assert any(run.count > 0 for run in gl_renderer._merged.placed)
+                gl_renderer.lean = False
+                try:
+                    own = r.render(frame, camera)
+                finally:
+                    gl_renderer.lean = True
+                np.testing.assert_array_equal(lean, own)
 
 
 @pytest.mark.parametrize("size", [(160, 120), (161, 121)])

@@ -157,7 +157,9 @@ def colour_renderer_class():
             bound = None
             material_set = None
             last_material = None
-            for pose, primitive in nodes:
+            for step in self._lean_steps(nodes):
+                run = step if isinstance(step, _Run) else None
+                pose, primitive = (_IDENTITY, run.primitive) if run else step
                 program, where = self._lean_program(primitive, flags)
                 if program is not bound:
                     program._bind()
@@ -180,6 +182,10 @@ def colour_renderer_class():
                 if cull != culling:
                     (GL.glEnable if cull else GL.glDisable)(GL.GL_CULL_FACE)
                     culling = cull
+                if run is not None:  # static primitives in one buffer: one draw call
+                    GL.glBindVertexArray(self._merged.vao)
+                    GL.glDrawArrays(primitive.mode, run.first, run.count)
+                    continue
                 primitive._bind()
                 if primitive.indices is not None:
                     GL.glDrawElementsInstanced(
@@ -199,6 +205,49 @@ def colour_renderer_class():
             GL.glBindVertexArray(0)
             GL.glUseProgram(0)
             return self._read_main_framebuffer(scene, flags)
+
+        # -- static primitives drawn together --------------------------------------------
+        merge = True  # False: one draw call per primitive, as pyrender (a test compares them)
+        _merged = None  # _MergedBuffer of this context
+
+        def _lean_steps(self, nodes):
+            """``nodes`` ([(pose, primitive)] in drawing order) as the steps that draw them:
+            each run of two or more neighbours that :func:`_mergeable` lets share one draw
+            call becomes a :class:`_Run` of the merged buffer (written again only when what
+            it holds changed), every other primitive stays ``(pose, primitive)``."""
+            if not self.merge:
+                return nodes
+            runs, steps, run = [], [], []
+
+            def close():
+                if len(run) >= 2:
+                    runs.append(list(run))
+                    steps.append(len(runs) - 1)
+                else:
+                    steps.extend(run)
+                run.clear()
+
+            for pose, primitive in nodes:
+                if not _mergeable(primitive):
+                    close()
+                    steps.append((pose, primitive))
+                    continue
+                if run and not _same_draw(run[0][1], primitive):
+                    close()
+                run.append((pose, primitive))
+            close()
+            if not runs:
+                return steps
+            if self._merged is None:
+                self._merged = _MergedBuffer()
+            placed = self._merged.hold(runs)
+            return [placed[s] if isinstance(s, int) else s for s in steps]
+
+        def delete(self):
+            if self._merged is not None:
+                self._merged.delete()
+                self._merged = None
+            super().delete()
 
         def _sorted_mesh_nodes(self, scene):
             """pyrender's drawing order (opaque nodes, then transparent ones, each farthest
@@ -277,6 +326,112 @@ def colour_renderer_class():
                 self._meshes.discard(mesh)
 
     return ColourRenderer
+
+
+_IDENTITY = np.eye(4, dtype=np.float32)
+_FLOAT = 4  # bytes
+_MERGED_WIDTH = 3 + 4 + 16  # floats per merged vertex: position, RGBA, the node's pose
+
+
+def _mergeable(primitive) -> bool:
+    """Whether ``primitive`` may be drawn from the merged buffer: non-indexed lines or
+    triangles with positions and colours only, one instance, and not rewritten every frame
+    (the cast's ``per_frame``)."""
+    from pyrender.constants import GLTF, BufFlags
+
+    return (
+        primitive.indices is None
+        and primitive.poses is None
+        and primitive.buf_flags == BufFlags.POSITION | BufFlags.COLOR_0
+        and primitive.mode in (GLTF.LINES, GLTF.TRIANGLES)
+        and not getattr(primitive, "per_frame", False)
+    )
+
+
+def _same_draw(a, b) -> bool:
+    """Whether two mergeable primitives draw with the same program and state."""
+    return a.mode == b.mode and a.material is b.material
+
+
+class _Run:
+    """A run of merged primitives: vertices ``first`` to ``first + count`` of the merged
+    buffer, drawn as ``primitive`` (the first of them) with the identity model matrix."""
+
+    __slots__ = ("first", "count", "primitive")
+
+    def __init__(self, first: int, count: int, primitive) -> None:
+        self.first, self.count, self.primitive = first, count, primitive
+
+
+class _MergedBuffer:
+    """One vertex buffer holding runs of static primitives in drawing order, each vertex
+    with its node's pose as pyrender's per-instance model matrix (``inst_m``, here per
+    vertex). Drawn with the model matrix uniform ``M`` the identity, the vertex shader's
+    ``P * V * M * inst_m * position`` is, to the bit, what one draw call per node with ``M``
+    its pose and ``inst_m`` the identity gives (a product with the identity is exact), so the
+    pixels are the same. Written again only when the runs hold other primitives, poses or
+    vertices (a primitive's ``version``) than it holds."""
+
+    def __init__(self) -> None:
+        from OpenGL import GL
+
+        self.vao = GL.glGenVertexArrays(1)
+        self.vbo = GL.glGenBuffers(1)
+        self.capacity = 0
+        self.key = None
+        self.placed = None
+        GL.glBindVertexArray(self.vao)
+        GL.glBindBuffer(GL.GL_ARRAY_BUFFER, self.vbo)
+        stride = _MERGED_WIDTH * _FLOAT
+        for location, (size, offset) in enumerate(
+            [(3, 0), (4, 3)] + [(4, 7 + 4 * i) for i in range(4)]
+        ):
+            GL.glVertexAttribPointer(
+                location, size, GL.GL_FLOAT, GL.GL_FALSE, stride, ctypes.c_void_p(offset * _FLOAT)
+            )
+            GL.glEnableVertexAttribArray(location)
+        GL.glBindVertexArray(0)
+
+    def hold(self, runs) -> list[_Run]:
+        """Hold ``runs`` ([[(pose (4, 4) float32, primitive)]]); returns the runs to draw."""
+        key = tuple(
+            (len(run), tuple((p, getattr(p, "version", 0), pose.tobytes()) for pose, p in run))
+            for run in runs
+        )
+        if key == self.key:
+            return self.placed
+        from OpenGL import GL
+
+        blocks, placed, first = [], [], 0
+        for run in runs:
+            count = 0
+            for pose, p in run:
+                n = len(p.positions)
+                block = np.empty((n, _MERGED_WIDTH), np.float32)
+                block[:, :3] = p.positions
+                block[:, 3:7] = p.color_0
+                block[:, 7:] = pose.T.reshape(16)  # column by column, as pyrender's inst_m
+                blocks.append(block)
+                count += n
+            placed.append(_Run(first, count, run[0][1]))
+            first += count
+        data = np.ascontiguousarray(np.concatenate(blocks))
+        GL.glBindBuffer(GL.GL_ARRAY_BUFFER, self.vbo)
+        if len(data) > self.capacity:
+            self.capacity = max(len(data), 2 * self.capacity)
+            GL.glBufferData(
+                GL.GL_ARRAY_BUFFER, self.capacity * _MERGED_WIDTH * _FLOAT, None, GL.GL_DYNAMIC_DRAW
+            )
+        GL.glBufferSubData(GL.GL_ARRAY_BUFFER, 0, data.nbytes, data)
+        self.key, self.placed = key, placed
+        return placed
+
+    def delete(self) -> None:
+        from OpenGL import GL
+
+        GL.glDeleteBuffers(1, [self.vbo])
+        GL.glDeleteVertexArrays(1, [self.vao])
+        self.key = self.placed = None
 
 
 _MATERIAL_UNIFORMS = (

@@ -154,7 +154,7 @@ class StaticScene:
         self._camera_key = None
         self.to_light = np.array([0.0, 1.0, 0.0])
         mode = pyrender.GLTF.TRIANGLES if self.solid else pyrender.GLTF.LINES
-        self.cast = StreamPrimitive(mode, _material())
+        self.cast = StreamPrimitive(mode, _material(), per_frame=True)
         self.cast_node = self.scene.add(pyrender.Mesh([self.cast]), name="cast")
 
     # -- static geometry --------------------------------------------------------------------

@@ -43,7 +43,12 @@ class StreamPrimitive(pyrender.Primitive):
 
     _WIDTH = 3 + 4  # floats per vertex: position, RGBA
 
-    def __init__(self, mode: int, material, capacity: int = 4096) -> None:
+    def __init__(self, mode: int, material, capacity: int = 4096, per_frame: bool = False) -> None:
+        #: rewritten every frame (the cast): drawn from its own buffer, never merged with the
+        #: static primitives (bas.render._colour)
+        self.per_frame = bool(per_frame)
+        #: counts the changes of the vertices drawn (a merged copy is written again)
+        self.version = 0
         self._host = np.zeros((max(int(capacity), 1), self._WIDTH), dtype=np.float32)
         self._gl_capacity = 0  # vertices the GL buffer holds
         self._dirty = True
@@ -85,6 +90,7 @@ class StreamPrimitive(pyrender.Primitive):
         self._host[:n] = block
         self._set_count(n)
         self._dirty = True
+        self.version += 1
         return True
 
     # -- GL ---------------------------------------------------------------------------------
