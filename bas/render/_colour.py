@@ -15,6 +15,7 @@ Importing this module does not import OpenGL (docs/rendering.md, "Cost model").
 from __future__ import annotations
 
 import ctypes
+import math
 import weakref
 
 import numpy as np
@@ -288,8 +289,9 @@ def colour_renderer_class():
                         return None
                 if not mesh.is_visible:
                     continue
-                pose = scene.get_pose(node)
-                distance = float(np.linalg.norm(pose[:3, 3] - cam_loc))
+                pose = _world_pose(scene, node)
+                offset = pose[:3, 3] - cam_loc
+                distance = math.sqrt(offset.dot(offset))  # np.linalg.norm's arithmetic
                 keyed.append((-distance, node.name or "", node, pose))
             keyed.sort(key=lambda k: k[:2])  # as _sorted_mesh_nodes
             pairs = []
@@ -333,10 +335,31 @@ _FLOAT = 4  # bytes
 _MERGED_WIDTH = 3 + 4 + 16  # floats per merged vertex: position, RGBA, the node's pose
 
 
+def _world_pose(scene, node) -> np.ndarray:
+    """``scene.get_pose(node)``: (4, 4) float64, a new array. A node straight under the
+    scene's root (every node bas makes) is its own matrix; pyrender's ``get_pose`` multiplies
+    it by the identity, the same values at ~4x the cost."""
+    path = scene._path_cache.get(node)
+    if path is not None and len(path) == 2:
+        return node.matrix  # a copy
+    return scene.get_pose(node)
+
+
+_MERGEABLE = weakref.WeakKeyDictionary()  # primitive -> _mergeable's answer
+
+
 def _mergeable(primitive) -> bool:
     """Whether ``primitive`` may be drawn from the merged buffer: non-indexed lines or
     triangles with positions and colours only, one instance, and not rewritten every frame
-    (the cast's ``per_frame``)."""
+    (the cast's ``per_frame``). Asked once per primitive (what it answers from does not
+    change in bas's primitives)."""
+    answer = _MERGEABLE.get(primitive)
+    if answer is None:
+        answer = _MERGEABLE[primitive] = _is_mergeable(primitive)
+    return answer
+
+
+def _is_mergeable(primitive) -> bool:
     from pyrender.constants import GLTF, BufFlags
 
     return (
