@@ -7,7 +7,9 @@ and a lean forward pass.
 * **Colour-only read-back.** pyrender's offscreen path always reads and linearises the depth
   buffer (~3 ms at 640x480 on llvmpipe); the renderer here returns colour only.
 * **The lean forward pass.** pyrender's per-primitive Python is skipped for what bas draws
-  (FLAT, untextured opaque materials): the same GL calls in the same order, so the same pixels.
+  (FLAT, untextured opaque materials), and neighbouring static primitives are drawn in one
+  call from a merged buffer (:class:`_MergedBuffer`) with the same vertex arithmetic: the
+  same pixels as pyrender's own pass.
 
 Importing this module does not import OpenGL (docs/rendering.md, "Cost model").
 """
@@ -135,8 +137,9 @@ def colour_renderer_class():
             opaque materials), without its per-primitive Python: one program bound while it
             serves, the camera's uniforms set once per program, the material's only when they
             change, the blend, polygon and point state set once a frame, node poses read once,
-            uniform locations looked up once per program; the same GL calls in the same order
-            otherwise, so the same pixels. Anything else goes to pyrender's own pass."""
+            uniform locations looked up once per program, and runs of static primitives
+            drawn in one call each (:meth:`_lean_steps`); the same vertex arithmetic in the
+            same order, so the same pixels. Anything else goes to pyrender's own pass."""
             nodes = self._lean_nodes(scene, flags)
             if nodes is None:
                 return super()._forward_pass(scene, flags, seg_node_map)
