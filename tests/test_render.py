@@ -26,40 +26,19 @@ from golden_compare import GOLDEN_PLATFORM, compare_with_golden  # noqa: E402
 from bas import geometry as g
 from bas.camera import Camera, default_camera
 from bas.render import RenderBackendError, Renderer
-from bas.state import ActorState, AreaState, FrameState, PropState
+from bas.render.synthetic import STAND
+from bas.render.synthetic import stick_actor as make_actor
+from bas.state import AreaState, FrameState, PropState
 
 REPO = Path(__file__).resolve().parents[1]
 
 # ---------------------------------------------------------------------------------------------
-# Synthetic frame states: stick figures from hand-made joint positions (facing +x, +z is the
-# figure's right, y up), a table, a chair, two glasses (one held), two areas.
+# Synthetic frame states: stick figures from hand-made joint positions (bas.render.synthetic,
+# shared with bench/render_bench.py), a table, a chair, two glasses (one held), two areas.
 # ---------------------------------------------------------------------------------------------
 
-# limb: (parent, proximal joint, tip, width) in the figure's frame, standing pose
-_STAND = {
-    "body": (-1, (0, 0.95, 0), (0, 0.95, 0), 0.0),
-    "spine": (0, (0, 0.95, 0), (0, 1.45, 0), 0.10),
-    "neck": (1, (0, 1.45, 0), (0, 1.55, 0), 0.05),
-    "head": (2, (0, 1.55, 0), (0.02, 1.78, 0), 0.16),
-    "hip_l": (0, (0, 0.95, 0), (0, 0.95, -0.1), 0.06),
-    "thigh_l": (4, (0, 0.95, -0.1), (0, 0.50, -0.1), 0.08),
-    "shin_l": (5, (0, 0.50, -0.1), (0, 0.08, -0.1), 0.06),
-    "foot_l": (6, (0, 0.08, -0.1), (0.18, 0.02, -0.1), 0.05),
-    "hip_r": (0, (0, 0.95, 0), (0, 0.95, 0.1), 0.06),
-    "thigh_r": (8, (0, 0.95, 0.1), (0, 0.50, 0.1), 0.08),
-    "shin_r": (9, (0, 0.50, 0.1), (0, 0.08, 0.1), 0.06),
-    "foot_r": (10, (0, 0.08, 0.1), (0.18, 0.02, 0.1), 0.05),
-    "shoulder_l": (1, (0, 1.45, 0), (0, 1.42, -0.2), 0.05),
-    "arm_l": (12, (0, 1.42, -0.2), (0, 1.12, -0.22), 0.05),
-    "forearm_l": (13, (0, 1.12, -0.22), (0, 0.85, -0.22), 0.04),
-    "hand_l": (14, (0, 0.85, -0.22), (0, 0.75, -0.22), 0.03),
-    "shoulder_r": (1, (0, 1.45, 0), (0, 1.42, 0.2), 0.05),
-    "arm_r": (16, (0, 1.42, 0.2), (0, 1.12, 0.22), 0.05),
-    "forearm_r": (17, (0, 1.12, 0.22), (0, 0.85, 0.22), 0.04),
-    "hand_r": (18, (0, 0.85, 0.22), (0, 0.75, 0.22), 0.03),
-}
 # a stride and a right arm reaching forward
-_REACH = dict(_STAND)
+_REACH = dict(STAND)
 _REACH.update(
     {
         "thigh_l": (4, (0, 0.95, -0.1), (0.2, 0.53, -0.1), 0.08),
@@ -70,30 +49,6 @@ _REACH.update(
         "hand_r": (18, (0.55, 1.25, 0.2), (0.65, 1.24, 0.2), 0.03),
     }
 )
-
-
-def make_actor(name, colour, position, heading_deg, pose=_STAND) -> ActorState:
-    """An actor whose limb frames are the figure's heading (limbs need no own rotation)."""
-    figure2world = g.translation(position) @ g.rotation_y(heading_deg)
-    limbs = tuple(pose)
-    n = len(limbs)
-    limb2world = np.empty((n, 4, 4))
-    tip = np.empty((n, 3))
-    for i, (_, start, end, _) in enumerate(pose.values()):
-        limb2world[i] = figure2world @ g.translation(start)
-        tip[i] = (figure2world @ np.append(end, 1.0))[:3]
-    return ActorState(
-        name=name,
-        figure="human",
-        colour=colour,
-        limbs=limbs,
-        parents=np.array([v[0] for v in pose.values()]),
-        limb2world=limb2world,
-        tip=tip,
-        fixed=np.zeros(n, bool),
-        angles=np.zeros((n, 3)),
-        widths=np.array([v[3] for v in pose.values()]),
-    )
 
 
 def make_frame(frame=0, shift=0.0, glass_colour=(0.3, 0.6, 0.9)) -> FrameState:
@@ -192,18 +147,81 @@ def test_render_is_deterministic_and_colour_only():
 @pytest.mark.parametrize("antialias", [0, 4])
 @pytest.mark.parametrize("style", ["wireframe", "shaded"])
 def test_lean_pass_draws_the_same_pixels_as_pyrenders_own(style, antialias):
-    """The lean forward pass (bas.render._gl) against pyrender's own pass, same frames: equal
-    to the byte, in both styles and both projections, with and without multisampling."""
+    """The lean forward pass (bas.render._colour: the static primitives drawn from one merged
+    buffer) against pyrender's own pass (one draw call per node), same frames: equal to the
+    byte, in both styles and both projections, with and without multisampling."""
     with Renderer(160, 120, style=style, reuse=False, antialias=antialias) as r:
         gl_renderer = r._context._renderer
+        frames = [make_frame(), _moved_glass(make_frame(), 0.2), _moved_glass(make_frame(), -0.3)]
         for camera in CAMERAS.values():
-            lean = r.render(make_frame(), camera)
-            gl_renderer.lean = False
-            try:
-                own = r.render(make_frame(), camera)
-            finally:
-                gl_renderer.lean = True
-            np.testing.assert_array_equal(lean, own)
+            for frame in frames:  # a free prop moved: the merged buffer is written again
+                lean = r.render(frame, camera)
+                # the table, the chair and the free glass were drawn in one call
+                assert any(run.count > 0 for run in gl_renderer._merged.placed)
+                gl_renderer.lean = False
+                try:
+                    own = r.render(frame, camera)
+                finally:
+                    gl_renderer.lean = True
+                np.testing.assert_array_equal(lean, own)
+
+
+@pytest.mark.parametrize("size", [(160, 120), (161, 121)])
+def test_read_back_into_a_given_array_top_down_either_way(size):
+    """The picture read straight into the caller's array, rows turned by the driver
+    (GL_MESA_pack_invert) or flipped in numpy, is the same to the byte, row 0 at the top
+    (the table's top is nearer the picture's top than its feet are)."""
+    width, height = size
+    with Renderer(width, height, reuse=False) as r:
+        own = type(r._context._renderer)
+        fresh = r.render(make_frame(), PERSPECTIVE)
+        out = np.zeros((height, width, 3), np.uint8)
+        assert r.render(make_frame(), PERSPECTIVE, out=out) is out
+        saved = own.pack_invert
+        own.pack_invert = False  # read bottom up, flipped in numpy
+        try:
+            flipped = r.render(make_frame(), PERSPECTIVE, out=np.zeros_like(out))
+        finally:
+            own.pack_invert = saved
+        np.testing.assert_array_equal(out, fresh)
+        np.testing.assert_array_equal(flipped, fresh)
+        # up is up: the background's rows at the top, the floor's lines at the bottom
+        background = np.round(np.array(r._static.scene.bg_color[:3]) * 255)
+        plain = np.all(np.abs(fresh.astype(int) - background) < 2, axis=2).mean(axis=1)
+        assert plain[: height // 8].mean() > plain[-height // 8 :].mean()
+        for bad in (
+            np.zeros((height, width, 4), np.uint8),
+            np.zeros((height, width, 3), np.float32),
+            np.zeros((width, height, 3), np.uint8),
+            np.zeros((height, 2 * width, 3), np.uint8)[:, ::2],
+        ):
+            with pytest.raises(ValueError, match="out must be"):
+                r.render(make_frame(), PERSPECTIVE, out=bad)
+
+
+def test_drawing_order_does_not_depend_on_the_order_of_pyrenders_set_of_nodes():
+    """pyrender keeps a scene's mesh nodes in a set whose order changes from run to run; the
+    cast and the decor are at the same distance from the camera (both at the origin), and
+    where their lines meet at one depth the first drawn shows. Ties go by name: the cast
+    first, the same order whatever the set's."""
+    from types import SimpleNamespace
+
+    with Renderer(160, 120) as r:
+        r.render(make_frame(), PERSPECTIVE)
+        scene = r._static.scene
+        nodes = list(scene.mesh_nodes)
+        own = r._context._renderer
+        orders = []
+        for arranged in (nodes, nodes[::-1], nodes[1:] + nodes[:1]):
+            fake = SimpleNamespace(
+                mesh_nodes=arranged,
+                main_camera_node=scene.main_camera_node,
+                get_pose=scene.get_pose,
+            )
+            orders.append([n.name for n in own._sorted_mesh_nodes(fake)])
+        assert orders[0] == orders[1] == orders[2]
+        names = orders[0]
+        assert names.index("cast") < names.index("decor")
 
 
 def test_antialias_changes_the_picture_and_is_checked():

@@ -1,0 +1,566 @@
+"""pyrender's Renderer as bas draws with it: a chosen sample count, a colour-only read-back
+and a lean forward pass.
+
+* **Antialiasing as a choice.** pyrender's offscreen renderer always draws into a 4-sample
+  framebuffer; :class:`ColourRenderer` (made by :func:`colour_renderer_class` once the
+  platform is fixed) draws into framebuffers of its own with :data:`SAMPLE_COUNTS` samples.
+* **Colour-only read-back.** pyrender's offscreen path always reads and linearises the depth
+  buffer (~3 ms at 640x480 on llvmpipe); the renderer here returns colour only.
+* **The lean forward pass.** pyrender's per-primitive Python is skipped for what bas draws
+  (FLAT, untextured opaque materials), and neighbouring static primitives are drawn in one
+  call from a merged buffer (:class:`_MergedBuffer`) with the same vertex arithmetic: the
+  same pixels as pyrender's own pass.
+
+Importing this module does not import OpenGL (docs/rendering.md, "Cost model").
+"""
+
+from __future__ import annotations
+
+import ctypes
+import math
+import weakref
+
+import numpy as np
+
+from bas.errors import RenderBackendError
+
+__all__ = ["SAMPLE_COUNTS", "check_samples", "colour_renderer_class"]
+
+
+#: The sample counts a framebuffer may have: 0 draws without multisampling (aliased lines),
+#: 2, 4 or 8 samples per pixel resolved into the picture (docs/rendering.md, "Antialiasing").
+SAMPLE_COUNTS = (0, 2, 4, 8)
+
+
+def check_samples(samples) -> int:
+    """``samples`` as an int of :data:`SAMPLE_COUNTS`; ValueError otherwise."""
+    if isinstance(samples, bool) or samples not in SAMPLE_COUNTS:
+        raise ValueError(f"antialias must be one of {SAMPLE_COUNTS} samples, got {samples!r}")
+    return int(samples)
+
+
+def colour_renderer_class():
+    """pyrender's Renderer with a chosen sample count and a colour-only read-back (imported
+    only after the platform)."""
+    import pyrender
+    from OpenGL import GL
+
+    class ColourRenderer(pyrender.Renderer):
+        """pyrender's Renderer drawing into a framebuffer of :attr:`samples` samples a pixel
+        (pyrender's own always has 4) and reading colour only.
+
+        With ``samples == 0`` there is one single-sample framebuffer, drawn into and read
+        straight back; otherwise the multisampled one is resolved (blit) into the
+        single-sample one and that is read. The framebuffers are made again when the size or
+        the sample count changes."""
+
+        # what repeat() may give again: "framebuffer" (the last picture is still in it) or
+        # None (another read-back ran)
+        last_read = None
+        samples = 4
+        # the array the next read-back fills ((height, width, 3) uint8, C order), or None: a
+        # new one
+        out = None
+        # GL_MESA_pack_invert: the driver writes the rows top down as it reads them (no flip
+        # copy in numpy); None until asked, False to read bottom up and flip (a test does)
+        pack_invert = None
+        _main_fb_samples = None
+
+        def _configure_main_framebuffer(self):
+            dims = (self.viewport_width, self.viewport_height)
+            if self._main_fb is not None and (
+                dims != self._main_fb_dims or self.samples != self._main_fb_samples
+            ):
+                self._delete_main_framebuffer()
+            if self._main_fb is not None:
+                return
+            most = int(GL.glGetIntegerv(GL.GL_MAX_SAMPLES))
+            if self.samples > most:
+                raise RenderBackendError(
+                    f"antialias={self.samples} samples: this OpenGL "
+                    f"({GL.glGetString(GL.GL_RENDERER).decode(errors='replace')}) offers at "
+                    f"most {most}; choose one of "
+                    f"{tuple(n for n in SAMPLE_COUNTS if n <= most)}"
+                )
+            self._main_fb, self._main_cb, self._main_db = _framebuffer(*dims, 0)
+            if self.samples:
+                self._main_fb_ms, self._main_cb_ms, self._main_db_ms = _framebuffer(
+                    *dims, self.samples
+                )
+            else:  # pyrender draws into _main_fb_ms: the same framebuffer
+                self._main_fb_ms, self._main_cb_ms, self._main_db_ms = (
+                    self._main_fb,
+                    self._main_cb,
+                    self._main_db,
+                )
+            self._main_fb_dims = dims
+            self._main_fb_samples = self.samples
+
+        def _delete_main_framebuffer(self):
+            if self._main_fb is not None:
+                fbs = {self._main_fb, self._main_fb_ms} - {None}
+                GL.glDeleteFramebuffers(len(fbs), list(fbs))
+                rbs = {self._main_cb, self._main_cb_ms, self._main_db, self._main_db_ms} - {None}
+                GL.glDeleteRenderbuffers(len(rbs), list(rbs))
+            self._main_fb = self._main_cb = self._main_db = None
+            self._main_fb_ms = self._main_cb_ms = self._main_db_ms = None
+            self._main_fb_dims = (None, None)
+            self._main_fb_samples = None
+
+        def _read_main_framebuffer(self, scene, flags):
+            width, height = self._main_fb_dims
+            if self._main_fb_ms != self._main_fb:
+                GL.glBindFramebuffer(GL.GL_READ_FRAMEBUFFER, self._main_fb_ms)
+                GL.glBindFramebuffer(GL.GL_DRAW_FRAMEBUFFER, self._main_fb)
+                GL.glBlitFramebuffer(
+                    0, 0, width, height, 0, 0, width, height, GL.GL_COLOR_BUFFER_BIT, GL.GL_LINEAR
+                )
+            self.last_read = "framebuffer"  # the picture stays in _main_fb: read_again()
+            return self.read_again(self.out)
+
+        def read_again(self, out: np.ndarray | None = None) -> np.ndarray:
+            """The picture in the single-sample framebuffer (the last one drawn and, with
+            samples, resolved), row 0 at the top: read into ``out`` ((height, width, 3)
+            uint8, C-contiguous) and returned, or into a new array."""
+            width, height = self._main_fb_dims
+            GL.glBindFramebuffer(GL.GL_READ_FRAMEBUFFER, self._main_fb)
+            if self.pack_invert is None:
+                type(self).pack_invert = _has_extension("GL_MESA_pack_invert")
+            return _read_top_down(width, height, out, self.pack_invert)
+
+        # -- the lean forward pass ----------------------------------------------------------
+        _lean_programs: dict | None = None  # buf_flags -> (program, uniform locations)
+        lean = True  # False: every frame through pyrender's own pass (a test compares them)
+
+        def _forward_pass(self, scene, flags, seg_node_map=None):
+            """pyrender's forward pass for what bas draws (FLAT, offscreen, untextured
+            opaque materials), without its per-primitive Python: one program bound while it
+            serves, the camera's uniforms set once per program, the material's only when they
+            change, the blend, polygon and point state set once a frame, node poses read once,
+            uniform locations looked up once per program, and runs of static primitives
+            drawn in one call each (:meth:`_lean_steps`); the same vertex arithmetic in the
+            same order, so the same pixels. Anything else goes to pyrender's own pass."""
+            nodes = self._lean_nodes(scene, flags)
+            if nodes is None:
+                return super()._forward_pass(scene, flags, seg_node_map)
+            self._configure_forward_pass_viewport(flags)
+            GL.glClearColor(*scene.bg_color)
+            GL.glClear(GL.GL_COLOR_BUFFER_BIT | GL.GL_DEPTH_BUFFER_BIT)
+            (GL.glEnable if self.samples else GL.glDisable)(GL.GL_MULTISAMPLE)
+            V, P = self._get_camera_matrices(scene)
+            cam_pos = np.ascontiguousarray(np.linalg.inv(V)[:3, 3], dtype=np.float32)
+            V = np.ascontiguousarray(V, dtype=np.float32)
+            P = np.ascontiguousarray(P, dtype=np.float32)
+            GL.glEnable(GL.GL_BLEND)
+            GL.glBlendFunc(GL.GL_ONE, GL.GL_ZERO)
+            GL.glPolygonMode(GL.GL_FRONT_AND_BACK, GL.GL_FILL)
+            GL.glDisable(GL.GL_PROGRAM_POINT_SIZE)
+            GL.glEnable(GL.GL_CULL_FACE)
+            GL.glCullFace(GL.GL_BACK)
+            culling = True
+            bound = None
+            material_set = None
+            last_material = None
+            for step in self._lean_steps(nodes):
+                run = step if isinstance(step, _Run) else None
+                pose, primitive = (_IDENTITY, run.primitive) if run else step
+                program, where = self._lean_program(primitive, flags)
+                if program is not bound:
+                    program._bind()
+                    bound, material_set = program, None
+                    GL.glUniformMatrix4fv(where["V"], 1, GL.GL_TRUE, V)
+                    GL.glUniformMatrix4fv(where["P"], 1, GL.GL_TRUE, P)
+                    if where["cam_pos"] >= 0:
+                        GL.glUniform3fv(where["cam_pos"], 1, cam_pos)
+                GL.glUniformMatrix4fv(where["M"], 1, GL.GL_TRUE, pose)
+                material = primitive.material
+                if material is not last_material or material_set is None:
+                    last_material = material
+                    values = _material_values(material)
+                    if values != material_set:
+                        for name, value in zip(_MATERIAL_UNIFORMS, values):
+                            if where[name] >= 0:
+                                _set_float_uniform(where[name], value)
+                        material_set = values
+                cull = not material.doubleSided
+                if cull != culling:
+                    (GL.glEnable if cull else GL.glDisable)(GL.GL_CULL_FACE)
+                    culling = cull
+                if run is not None:  # static primitives in one buffer: one draw call
+                    GL.glBindVertexArray(self._merged.vao)
+                    GL.glDrawArrays(primitive.mode, run.first, run.count)
+                    continue
+                primitive._bind()
+                if primitive.indices is not None:
+                    GL.glDrawElementsInstanced(
+                        primitive.mode,
+                        primitive.indices.size,
+                        GL.GL_UNSIGNED_INT,
+                        ctypes.c_void_p(0),
+                        1 if primitive.poses is None else len(primitive.poses),
+                    )
+                else:
+                    GL.glDrawArraysInstanced(
+                        primitive.mode,
+                        0,
+                        len(primitive.positions),
+                        1 if primitive.poses is None else len(primitive.poses),
+                    )
+            GL.glBindVertexArray(0)
+            GL.glUseProgram(0)
+            return self._read_main_framebuffer(scene, flags)
+
+        # -- static primitives drawn together --------------------------------------------
+        merge = True  # False: one draw call per primitive, as pyrender (a test compares them)
+        _merged = None  # _MergedBuffer of this context
+
+        def _lean_steps(self, nodes):
+            """``nodes`` ([(pose, primitive)] in drawing order) as the steps that draw them:
+            each run of two or more neighbours that :func:`_mergeable` lets share one draw
+            call becomes a :class:`_Run` of the merged buffer (written again only when what
+            it holds changed), every other primitive stays ``(pose, primitive)``."""
+            if not self.merge:
+                return nodes
+            runs, steps, run = [], [], []
+
+            def close():
+                if len(run) >= 2:
+                    runs.append(list(run))
+                    steps.append(len(runs) - 1)
+                else:
+                    steps.extend(run)
+                run.clear()
+
+            for pose, primitive in nodes:
+                if not _mergeable(primitive):
+                    close()
+                    steps.append((pose, primitive))
+                    continue
+                if run and not _same_draw(run[0][1], primitive):
+                    close()
+                run.append((pose, primitive))
+            close()
+            if not runs:
+                return steps
+            if self._merged is None:
+                self._merged = _MergedBuffer()
+            placed = self._merged.hold(runs)
+            return [placed[s] if isinstance(s, int) else s for s in steps]
+
+        def delete(self):
+            if self._merged is not None:
+                self._merged.delete()
+                self._merged = None
+            super().delete()
+
+        def _sorted_mesh_nodes(self, scene):
+            """pyrender's drawing order (opaque nodes, then transparent ones, each farthest
+            from the camera first) with ties broken by the nodes' names. pyrender leaves them
+            in the order of a set of nodes, which changes from run to run: the cast and the
+            decor both sit at the origin, and where their lines meet at one depth the first
+            drawn shows, so the same scene gave different pictures. By name the cast comes
+            before the decor: the figures show over the floor's lines."""
+            cam_loc = scene.get_pose(scene.main_camera_node)[:3, 3]
+            keyed = [
+                (
+                    bool(node.mesh.is_transparent),
+                    -float(np.linalg.norm(scene.get_pose(node)[:3, 3] - cam_loc)),
+                    node.name or "",
+                    node,
+                )
+                for node in scene.mesh_nodes
+            ]
+            keyed.sort(key=lambda k: k[:3])
+            return [k[3] for k in keyed]
+
+        def _lean_nodes(self, scene, flags):
+            """[(pose (4, 4) float32, primitive)] of the visible mesh nodes in the drawing
+            order of :meth:`_sorted_mesh_nodes`, or None when the lean pass does not serve
+            this frame."""
+            lean_flags = pyrender.RenderFlags.OFFSCREEN | pyrender.RenderFlags.FLAT
+            if not self.lean or flags != lean_flags or scene.main_camera_node is None:
+                return None
+            cam_loc = scene.get_pose(scene.main_camera_node)[:3, 3]
+            keyed = []
+            for node in scene.mesh_nodes:
+                mesh = node.mesh
+                if mesh.is_transparent:
+                    return None
+                for primitive in mesh.primitives:
+                    m = primitive.material
+                    if m.tex_flags or m.alphaMode == "BLEND" or m.wireframe:
+                        return None
+                if not mesh.is_visible:
+                    continue
+                pose = _world_pose(scene, node)
+                offset = pose[:3, 3] - cam_loc
+                distance = math.sqrt(offset.dot(offset))  # np.linalg.norm's arithmetic
+                keyed.append((-distance, node.name or "", node, pose))
+            keyed.sort(key=lambda k: k[:2])  # as _sorted_mesh_nodes
+            pairs = []
+            for _, _, node, pose in keyed:
+                pose32 = np.ascontiguousarray(pose, dtype=np.float32)
+                pairs += [(pose32, p) for p in node.mesh.primitives]
+            return pairs
+
+        def _lean_program(self, primitive, flags):
+            if self._lean_programs is None:
+                self._lean_programs = {}
+                self._lean_keys = weakref.WeakKeyDictionary()  # primitive -> its key
+            key = self._lean_keys.get(primitive)
+            if key is None:
+                key = (primitive.buf_flags, primitive.mode == pyrender.GLTF.POINTS)
+                self._lean_keys[primitive] = key
+            entry = self._lean_programs.get(key)
+            if entry is None or entry[0]._program_id is None:
+                program = self._get_primitive_program(
+                    primitive, flags, pyrender.constants.ProgramFlags.USE_MATERIAL
+                )
+                where = {
+                    name: GL.glGetUniformLocation(program._program_id, name)
+                    for name in ("M", "V", "P", "cam_pos", *_MATERIAL_UNIFORMS)
+                }
+                entry = self._lean_programs[key] = (program, where)
+            return entry
+
+        def forget(self, meshes) -> None:
+            """Free the GL buffers of ``meshes`` if they are in this context."""
+            for mesh in set(meshes) & self._meshes:
+                for primitive in mesh.primitives:
+                    primitive.delete()
+                self._meshes.discard(mesh)
+
+    return ColourRenderer
+
+
+_IDENTITY = np.eye(4, dtype=np.float32)
+_FLOAT = 4  # bytes
+_MERGED_WIDTH = 3 + 4 + 16  # floats per merged vertex: position, RGBA, the node's pose
+
+
+def _world_pose(scene, node) -> np.ndarray:
+    """``scene.get_pose(node)``: (4, 4) float64, a new array. A node straight under the
+    scene's root (every node bas makes) is its own matrix; pyrender's ``get_pose`` multiplies
+    it by the identity, the same values at ~4x the cost."""
+    path = scene._path_cache.get(node)
+    if path is not None and len(path) == 2:
+        return node.matrix  # a copy
+    return scene.get_pose(node)
+
+
+_MERGEABLE = weakref.WeakKeyDictionary()  # primitive -> _mergeable's answer
+
+
+def _mergeable(primitive) -> bool:
+    """Whether ``primitive`` may be drawn from the merged buffer: non-indexed lines or
+    triangles with positions and colours only, one instance, and not rewritten every frame
+    (the cast's ``per_frame``). Asked once per primitive (what it answers from does not
+    change in bas's primitives)."""
+    answer = _MERGEABLE.get(primitive)
+    if answer is None:
+        answer = _MERGEABLE[primitive] = _is_mergeable(primitive)
+    return answer
+
+
+def _is_mergeable(primitive) -> bool:
+    from pyrender.constants import GLTF, BufFlags
+
+    return (
+        primitive.indices is None
+        and primitive.poses is None
+        and primitive.buf_flags == BufFlags.POSITION | BufFlags.COLOR_0
+        and primitive.mode in (GLTF.LINES, GLTF.TRIANGLES)
+        and not getattr(primitive, "per_frame", False)
+    )
+
+
+def _same_draw(a, b) -> bool:
+    """Whether two mergeable primitives draw with the same program and state."""
+    return a.mode == b.mode and a.material is b.material
+
+
+class _Run:
+    """A run of merged primitives: vertices ``first`` to ``first + count`` of the merged
+    buffer, drawn as ``primitive`` (the first of them) with the identity model matrix."""
+
+    __slots__ = ("first", "count", "primitive")
+
+    def __init__(self, first: int, count: int, primitive) -> None:
+        self.first, self.count, self.primitive = first, count, primitive
+
+
+class _MergedBuffer:
+    """One vertex buffer holding runs of static primitives in drawing order, each vertex
+    with its node's pose as pyrender's per-instance model matrix (``inst_m``, here per
+    vertex). Drawn with the model matrix uniform ``M`` the identity, the vertex shader's
+    ``P * V * M * inst_m * position`` is, to the bit, what one draw call per node with ``M``
+    its pose and ``inst_m`` the identity gives (a product with the identity is exact), so the
+    pixels are the same. Written again only when the runs hold other primitives, poses or
+    vertices (a primitive's ``version``) than it holds."""
+
+    def __init__(self) -> None:
+        from OpenGL import GL
+
+        self.vao = GL.glGenVertexArrays(1)
+        self.vbo = GL.glGenBuffers(1)
+        self.capacity = 0
+        self.key = None
+        self.placed = None
+        GL.glBindVertexArray(self.vao)
+        GL.glBindBuffer(GL.GL_ARRAY_BUFFER, self.vbo)
+        stride = _MERGED_WIDTH * _FLOAT
+        for location, (size, offset) in enumerate(
+            [(3, 0), (4, 3)] + [(4, 7 + 4 * i) for i in range(4)]
+        ):
+            GL.glVertexAttribPointer(
+                location, size, GL.GL_FLOAT, GL.GL_FALSE, stride, ctypes.c_void_p(offset * _FLOAT)
+            )
+            GL.glEnableVertexAttribArray(location)
+        GL.glBindVertexArray(0)
+
+    def hold(self, runs) -> list[_Run]:
+        """Hold ``runs`` ([[(pose (4, 4) float32, primitive)]]); returns the runs to draw."""
+        key = tuple(
+            (len(run), tuple((p, getattr(p, "version", 0), pose.tobytes()) for pose, p in run))
+            for run in runs
+        )
+        if key == self.key:
+            return self.placed
+        from OpenGL import GL
+
+        blocks, placed, first = [], [], 0
+        for run in runs:
+            count = 0
+            for pose, p in run:
+                n = len(p.positions)
+                block = np.empty((n, _MERGED_WIDTH), np.float32)
+                block[:, :3] = p.positions
+                block[:, 3:7] = p.color_0
+                block[:, 7:] = pose.T.reshape(16)  # column by column, as pyrender's inst_m
+                blocks.append(block)
+                count += n
+            placed.append(_Run(first, count, run[0][1]))
+            first += count
+        data = np.ascontiguousarray(np.concatenate(blocks))
+        GL.glBindBuffer(GL.GL_ARRAY_BUFFER, self.vbo)
+        if len(data) > self.capacity:
+            self.capacity = max(len(data), 2 * self.capacity)
+            GL.glBufferData(
+                GL.GL_ARRAY_BUFFER, self.capacity * _MERGED_WIDTH * _FLOAT, None, GL.GL_DYNAMIC_DRAW
+            )
+        GL.glBufferSubData(GL.GL_ARRAY_BUFFER, 0, data.nbytes, data)
+        self.key, self.placed = key, placed
+        return placed
+
+    def delete(self) -> None:
+        from OpenGL import GL
+
+        GL.glDeleteBuffers(1, [self.vbo])
+        GL.glDeleteVertexArrays(1, [self.vao])
+        self.key = self.placed = None
+
+
+_MATERIAL_UNIFORMS = (
+    "material.emissive_factor",
+    "material.base_color_factor",
+    "material.metallic_factor",
+    "material.roughness_factor",
+)
+
+
+def _material_values(material) -> tuple:
+    """The values of :data:`_MATERIAL_UNIFORMS` for a MetallicRoughnessMaterial, as floats."""
+    return (
+        tuple(float(x) for x in material.emissiveFactor),
+        tuple(float(x) for x in material.baseColorFactor),
+        float(material.metallicFactor),
+        float(material.roughnessFactor),
+    )
+
+
+def _set_float_uniform(location: int, value) -> None:
+    from OpenGL import GL
+
+    if isinstance(value, float):
+        GL.glUniform1f(location, value)
+    elif len(value) == 3:
+        GL.glUniform3f(location, *value)
+    else:
+        GL.glUniform4f(location, *value)
+
+
+def _framebuffer(width: int, height: int, samples: int) -> tuple[int, int, int]:
+    """A new framebuffer with an RGBA8 colour and a 24-bit depth renderbuffer of ``samples``
+    samples a pixel (0: single-sample): (framebuffer, colour, depth) names."""
+    from OpenGL import GL
+
+    colour, depth = GL.glGenRenderbuffers(2)
+    for rb, fmt in ((colour, GL.GL_RGBA8), (depth, GL.GL_DEPTH_COMPONENT24)):
+        GL.glBindRenderbuffer(GL.GL_RENDERBUFFER, rb)
+        if samples:
+            GL.glRenderbufferStorageMultisample(GL.GL_RENDERBUFFER, samples, fmt, width, height)
+        else:
+            GL.glRenderbufferStorage(GL.GL_RENDERBUFFER, fmt, width, height)
+    fb = GL.glGenFramebuffers(1)
+    GL.glBindFramebuffer(GL.GL_DRAW_FRAMEBUFFER, fb)
+    GL.glFramebufferRenderbuffer(
+        GL.GL_DRAW_FRAMEBUFFER, GL.GL_COLOR_ATTACHMENT0, GL.GL_RENDERBUFFER, colour
+    )
+    GL.glFramebufferRenderbuffer(
+        GL.GL_DRAW_FRAMEBUFFER, GL.GL_DEPTH_ATTACHMENT, GL.GL_RENDERBUFFER, depth
+    )
+    return fb, colour, depth
+
+
+#: GL_MESA_pack_invert's pixel-store parameter: read-backs give the top row first.
+GL_PACK_INVERT_MESA = 0x8758
+
+
+def _has_extension(name: str) -> bool:
+    """Whether the current context offers the OpenGL extension ``name``."""
+    from OpenGL import GL
+
+    count = int(GL.glGetIntegerv(GL.GL_NUM_EXTENSIONS))
+    wanted = name.encode()
+    return any(GL.glGetStringi(GL.GL_EXTENSIONS, i) == wanted for i in range(count))
+
+
+def check_out(out, width: int, height: int) -> np.ndarray:
+    """``out`` if it is a writable C-contiguous (height, width, 3) uint8 array; ValueError
+    otherwise."""
+    if (
+        not isinstance(out, np.ndarray)
+        or out.dtype != np.uint8
+        or out.shape != (height, width, 3)
+        or not out.flags.c_contiguous
+        or not out.flags.writeable
+    ):
+        got = f"{type(out).__name__} {getattr(out, 'shape', '')} {getattr(out, 'dtype', '')}"
+        raise ValueError(
+            f"out must be a writable C-contiguous ({height}, {width}, 3) uint8 array, got {got}"
+        )
+    return out
+
+
+def _read_top_down(width: int, height: int, out, invert: bool) -> np.ndarray:
+    """The bound read framebuffer's colour into ``out`` (or a new array), (height, width, 3)
+    uint8, row 0 at the top (GL's origin is the bottom-left corner).
+
+    With ``invert`` (GL_MESA_pack_invert) the driver writes the rows top down as it reads
+    them; otherwise they are read bottom up into a scratch array and flipped into ``out``.
+    Reading into our own array skips PyOpenGL's bytes round trip (~1.5 ms at 640x480)."""
+    from OpenGL import GL
+
+    out = np.empty((height, width, 3), np.uint8) if out is None else check_out(out, width, height)
+    GL.glPixelStorei(GL.GL_PACK_ALIGNMENT, 1)  # rows of odd widths are not 4-byte padded
+    if invert:
+        GL.glPixelStorei(GL_PACK_INVERT_MESA, 1)
+        try:
+            GL.glReadPixels(0, 0, width, height, GL.GL_RGB, GL.GL_UNSIGNED_BYTE, out)
+        finally:  # pyrender's own read-backs flip for themselves
+            GL.glPixelStorei(GL_PACK_INVERT_MESA, 0)
+        return out
+    bottom_up = np.empty((height, width, 3), np.uint8)
+    GL.glReadPixels(0, 0, width, height, GL.GL_RGB, GL.GL_UNSIGNED_BYTE, bottom_up)
+    out[...] = bottom_up[::-1]
+    return out
