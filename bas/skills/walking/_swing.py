@@ -5,6 +5,8 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
+
 from bas.errors import SkillError
 from bas.geometry import yaw_deg_of
 from bas.procedural import SkillContext
@@ -15,10 +17,19 @@ from bas.skills.walking._gait import (
     _other,
     _put,
     _wrap,
+    compass_targets,
     default_stage,
+    is_human,
     leg_angles,
-    swing_targets,
 )
+from bas.skills.walking._phases import HumanSwing, plan_swing
+
+#: A lifted foot lower than this (m) is lifted before it is put down (walk_stop).
+LIFT_CLEAR_M = 0.03
+#: The part of its swing an arm keeps from heel strike to toe off.
+ARM_EASE = 0.85
+#: Knee flexion a foot on the floor is picked up with, degrees.
+PICK_UP_KNEE_DEG = 60.0
 
 # ---------------------------------------------------------------------------------------------
 # The swings (seed Figures 4-16 and 4-19).
@@ -71,20 +82,136 @@ def _schedule_swing(
         ctx.warn(f"{name}: a sideways step does not turn; turn {t:g} ignored")
         t = 0.0
     s = _other(side)
-    kfs = swing_targets(side, f, sw, t, _support_twist(ctx, s), ctx.angle("body", "Y"))
     arms = swinging_arms(ctx.actor)
     arm_kfs = _arm_targets(side, f)
+    if is_human(f, sw):
+        ic = _schedule_human(ctx, HumanSwing(side, f, t), stage)
+        # the arms swing furthest at heel strike, and ease a little by toe off
+        for start, end, scale in ((0, ic, 1.0), (ic, 3 * stage, ARM_EASE)):
+            ctx.start(start)
+            for arm in arms:
+                ctx.bend(arm, "Z", scale * arm_kfs[1][arm], end - start)
+        return
+    kfs = compass_targets(side, f, sw, t, _support_twist(ctx, s), ctx.angle("body", "Y"))
     ctx.save_callback(3 * stage)
+    # the other foot holds the body now: the support's fix, due now, takes the pose of the next
+    # frame, so nothing moves in it (stage 1 runs one frame shorter)
+    fixed = ctx.actor.fixed_limb
+    d0 = 1 if stage > 1 and fixed is not None and fixed[0] != s else 0
+    picked = _pick_up(ctx, side, kfs[0], stage, d0)
     for k, kf in enumerate(kfs):
         ctx.start(k * stage)
         if k == 0:
             ctx.fix(f"{s}_foot")  # the supporting leg (Figure 4-19)
+            if d0:
+                ctx.start(d0)
         elif k == 2:
             ctx.fix(f"{side}_foot")  # the weight passes to the front foot
+        span = stage - d0 if k == 0 else stage
         for (limb, axis), v in kf.items():
-            ctx.bend(limb, axis, v, stage)
+            if k == 0 and (limb, axis) in picked:
+                continue
+            ctx.bend(limb, axis, v, span)
+        if k == 0:  # the contact limbs level with the foot (a human swing may leave them rolled)
+            for limb in (f"{side}_heel", f"{side}_toe", f"{s}_heel", f"{s}_toe"):
+                if limb in ctx.actor.figure.index:
+                    ctx.bend(limb, "Z", 0.0, span)
+            if "pelvis" in ctx.actor.figure.index:
+                # the pelvis square again: the support twist (foot to body) counts its turn, so
+                # the femur's Y target takes it over, and the landing foot lines up with the body
+                ctx.bend("pelvis", "Y", 0.0, span)
         for arm in arms:
-            ctx.bend(arm, "Z", arm_kfs[k][arm], stage)
+            ctx.bend(arm, "Z", arm_kfs[k][arm], span)
+
+
+def _pick_up(ctx: SkillContext, side: str, k1: dict, stage: int, d0: int = 0) -> set:
+    """A foot still on the floor (at toe off, after a swing with human phases) is picked up
+    before a compass swing or a stop moves it: over the first half of the stage the knee folds
+    to ``PICK_UP_KNEE_DEG`` with the hip held, the ankle lifts the toes as far as its limit lets
+    it and the toes stay level, then those DOFs go on to their
+    targets ``k1`` (``{(limb, axis): degrees}``) by the end of the stage, all ``d0`` frames
+    late. Returns the DOFs it bends (the caller leaves them out of its own stage-long bends)."""
+    a = ctx.actor
+    fig = a.figure
+    low = min(float(np.min(_sole_heights(a, side))), 1.0)
+    half = (stage - d0) // 2
+    if low >= LIFT_CLEAR_M or half < 1 or f"{side}_toe" not in fig.index:
+        return set()
+    fz = ctx.angle(f"{side}_femur", "Z")
+    lo, hi = fig.limits[fig.index[f"{side}_foot"], 2]
+    foot = float(np.clip(PICK_UP_KNEE_DEG - fz, lo, hi))
+    tlo, thi = fig.limits[fig.index[f"{side}_toe"], 2]
+    lift = {  # the hip holds while the knee folds (a thigh swinging forward lowers the foot)
+        (f"{side}_femur", "Z"): fz,
+        (f"{side}_tibia", "Z"): -PICK_UP_KNEE_DEG,
+        (f"{side}_foot", "Z"): foot,
+        (f"{side}_toe", "Z"): float(np.clip(PICK_UP_KNEE_DEG - fz - foot, max(tlo, 0.0), thi)),
+    }
+    ctx.start(d0)
+    for (limb, axis), v in lift.items():
+        ctx.bend(limb, axis, v, half)
+    ctx.start(d0 + half)
+    for limb, axis in lift:
+        ctx.bend(limb, axis, k1.get((limb, axis), 0.0), stage - d0 - half)
+    ctx.start(0)
+    return set(lift)
+
+
+def _sole_heights(actor, side: str) -> np.ndarray:
+    """Heights of the sole points of a foot (joints and tips of its foot, heel, toe limbs)."""
+    out = []
+    for p in ("foot", "heel", "toe"):
+        limb = f"{side}_{p}"
+        if limb in actor.figure.index:
+            out += [actor.limb2world(limb)[1, 3], actor.tip(limb)[1]]
+    return np.array(out)
+
+
+#: The DOFs a human swing drives frame by frame.
+_HUMAN_DOFS = [("body", "Y"), ("pelvis", "Y")] + [
+    (f"{s}_{limb}", axis)
+    for s in "lr"
+    for limb, axes in (
+        ("femur", "XYZ"),
+        ("tibia", "Z"),
+        ("foot", "XZ"),
+        ("heel", "Z"),
+        ("toe", "Z"),
+    )
+    for axis in axes
+]
+
+
+def _schedule_human(ctx: SkillContext, swing: HumanSwing, stage: int) -> int:
+    """Bend every DOF of the legs, pelvis and body frame by frame to the angles of
+    :func:`plan_swing`, with its fixes and its pivot about the support's ball; returns the
+    frame of heel strike."""
+    fig = ctx.actor.figure
+    plan = plan_swing(fig, ctx.actor.angles, swing, stage)
+    a = plan.angles
+    n = len(a) - 1
+    ho, toe, span = plan.pivot
+    cols = [(limb, axis, fig.index[limb], "XYZ".index(axis)) for limb, axis in _HUMAN_DOFS]
+    fixes = dict(plan.fixes)
+    fixed = ctx.actor.fixed_limb
+    if fixed is not None and fixed[0] != fixes[0][0]:
+        # the other foot holds the body now: the support's fix, due now, takes the pose of the
+        # next frame, so that frame holds still (the next one catches up)
+        a = a.copy()
+        a[1] = a[0]
+    ctx.save_callback(n)
+    for k in range(n):
+        ctx.start(k)
+        if k in fixes and (k > 0 or fixes[k] != fixed):
+            ctx.fix(fixes[k])
+        if k == ho:
+            ctx.pivot(toe, "Z", float(a[ho + span, fig.index[toe], 2]), span)
+        for limb, axis, i, j in cols:
+            if limb == toe and axis == "Z" and ho <= k < ho + span:
+                continue  # the pivot bends it
+            if a[k + 1, i, j] != a[k, i, j] or k == 0:
+                ctx.bend(limb, axis, float(a[k + 1, i, j]), 1)
+    return plan.ic
 
 
 @procedure("walk_right_swing")
@@ -119,21 +246,35 @@ def walk_left_swing(
 
 def _support_side(actor) -> str | None:
     fixed = actor.fixed_limb
-    return fixed[0] if fixed in ("l_foot", "r_foot") else None
+    feet = [f"{s}_{p}" for s in "lr" for p in ("foot", "heel", "toe")]
+    return fixed[0] if fixed in feet else None
 
 
 @procedure("walk_stop")
 def walk_stop(ctx: SkillContext, stage: int = 0):
     """Put the lifted foot down beside the fixed one and stand upright (feet together).
 
-    The fixed foot stays fixed (the left one is fixed if none is); free arms return to 0."""
+    The fixed foot stays fixed (the left one is fixed if none is); free arms return to 0. A foot
+    that is still on the floor behind (at toe off, after a swing with human phases) is lifted
+    first (:func:`_pick_up`) so its toes clear the floor."""
     stage = _stage_of(ctx, stage)
     s = _support_side(ctx.actor) or "l"
+    w = _other(s)
+    fig = ctx.actor.figure
     k: dict = {}
     _put(k, s, leg_angles(0.0, 0.0, 0.0, _support_twist(ctx, s)))
-    _put(k, _other(s), leg_angles(0.0, 0.0, 0.0, 0.0))
+    _put(k, w, leg_angles(0.0, 0.0, 0.0, 0.0))
+    for side in "lr":
+        for limb in (f"{side}_heel", f"{side}_toe"):
+            if limb in fig.index:
+                k[(limb, "Z")] = 0.0
+    if "pelvis" in fig.index:
+        k[("pelvis", "Y")] = 0.0
     ctx.start(0)
-    ctx.fix(f"{s}_foot")
+    if ctx.actor.fixed_limb not in (f"{s}_foot", f"{s}_heel", f"{s}_toe"):
+        ctx.fix(f"{s}_foot")
+    picked = _pick_up(ctx, w, k, stage)
+    k = {key: v for key, v in k.items() if key not in picked}
     for (limb, axis), v in k.items():
         ctx.bend(limb, axis, v, stage)
     for arm in swinging_arms(ctx.actor):
