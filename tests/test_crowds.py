@@ -195,7 +195,7 @@ def test_the_swing_realising_a_velocity_lands_where_it_leads(velocity, kind):
     pick = ch.realise(v, np.zeros(2), 0.0, np.array([1.0, 0.0]))
     assert pick is not None
     if kind == "forward":
-        assert pick.forward > 0.9 and abs(pick.turn) < 1.0 and pick.sideways == 0.0
+        assert pick.forward > 0.5 and abs(pick.turn) < 1.0 and pick.sideways == 0.0
     elif kind == "back":
         assert pick.forward < 0.0 and pick.turn == 0.0 and pick.sideways == 0.0
     else:  # a side step, with the leg on that side

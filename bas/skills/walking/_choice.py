@@ -153,7 +153,7 @@ class _SwingChooser:
                 turns.add(round(max(-MAX_TURN_DEG, min(MAX_TURN_DEG, t)), 6))
             for t in sorted(turns):
                 cap = min(body.stride * turn_stride_cap(t), full)
-                for k in (1.0, 0.7, 0.4, 0.2):
+                for k in (1.0, 0.85, 0.7, 0.55, 0.4, 0.2):
                     if cap * k > 1e-3:
                         cands.append((cap * k, t, 0.0))
             if along < 0.0:  # a step back
