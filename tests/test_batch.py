@@ -290,7 +290,8 @@ def test_a_worker_that_dies_loses_only_its_own_variant(tmp_path):
     # one variant kills its worker: the jobs lost with that pool are run again (together, then
     # the ones lost again each alone), so the others are rendered and only the killer is
     # reported failed
-    from bas.batch.run import _run_pool, jobs_for
+    from bas.batch._pool import run_pool
+    from bas.batch.run import jobs_for
 
     path = _files(
         tmp_path,
@@ -300,7 +301,7 @@ def test_a_worker_that_dies_loses_only_its_own_variant(tmp_path):
     batch = load_variants(path)
     jobs = jobs_for(batch)
     got = []
-    _run_pool(jobs, 2, None, got.append, run=_render_or_die)
+    run_pool(jobs, 2, None, got.append, run=_render_or_die)
     status = {r.name: r.status for r in got}
     assert sorted(status) == sorted(j.name for j in jobs)
     killer = [n for n in status if "position--1x" in n]
@@ -321,7 +322,8 @@ def test_a_worker_that_dies_loses_only_its_own_variant(tmp_path):
 def test_an_error_of_the_result_callback_is_not_the_variants(tmp_path):
     # a variant that rendered is not reported failed because the caller's callback raised:
     # the callback's error propagates
-    from bas.batch.run import _run_pool, jobs_for
+    from bas.batch._pool import run_pool
+    from bas.batch.run import jobs_for
 
     path = _files(
         tmp_path, "base: tiny.yaml\nout: out\nmatrix:\n  actors[name=bob].position: [[0, 0]]\n"
@@ -334,7 +336,7 @@ def test_an_error_of_the_result_callback_is_not_the_variants(tmp_path):
             raise KeyError("the caller's own bug")
 
     with pytest.raises(KeyError, match="the caller's own bug"):
-        _run_pool(jobs_for(load_variants(path)), 1, None, on_result)
+        run_pool(jobs_for(load_variants(path)), 1, None, on_result)
     assert [r.status for r in got] == ["done"]
 
 
