@@ -53,6 +53,14 @@ SLOW_NAMES = (
 )
 
 
+def pytest_ignore_collect(collection_path, config):
+    """Under ``-m "not slow"`` (``make test-fast``) the files whose every test is slow are not
+    even imported (their imports, bas.batch, the fuzzer, cost the quick tier a second)."""
+    if collection_path.name in SLOW_FILES and config.getoption("markexpr") == "not slow":
+        return True
+    return None
+
+
 def pytest_collection_modifyitems(config, items):
     for item in items:
         if item.path.name in SLOW_FILES or any(n in item.name for n in SLOW_NAMES):

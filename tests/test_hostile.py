@@ -365,9 +365,15 @@ def test_ctrl_c_during_the_imports_is_130_without_a_traceback(tmp_path):
     assert [p.name for p in tmp_path.iterdir()] == ["scene.yaml"]
 
 
-def test_the_exit_statuses_are_in_each_programs_help():
+def test_the_exit_statuses_are_in_each_programs_help(capsys):
+    # in this process: the help is argparse's text of each main (test_cli.py and
+    # test_protocol.py run the programs as processes)
+    import importlib
+
     for prog in ("render", "session", "batch"):
-        out = subprocess.run(
-            [sys.executable, "-m", f"bas.cli.{prog}", "--help"], capture_output=True, text=True
-        ).stdout
+        main = importlib.import_module(f"bas.cli.{prog}").main
+        with pytest.raises(SystemExit) as exit_:
+            main(["--help"])
+        assert exit_.value.code == 0, prog
+        out = capsys.readouterr().out
         assert "3 the machine failed" in " ".join(out.split()), prog

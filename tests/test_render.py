@@ -684,23 +684,29 @@ def test_a_ctrl_c_during_gl_work_is_held_until_the_block_ends():
 
     from bas.render._gl import interrupts_held
 
-    before = signal.getsignal(signal.SIGINT)
-    ran_on = []
-    with pytest.raises(KeyboardInterrupt):
-        with interrupts_held():
-            os.kill(os.getpid(), signal.SIGINT)
-            for _ in range(1000):  # Python runs the handler at one of these
-                ran_on.append(1)
-            assert len(ran_on) == 1000  # not interrupted inside
-    assert signal.getsignal(signal.SIGINT) is before
-    with interrupts_held():  # nothing pending: nothing raised
-        pass
+    # Python's own handler, whatever this process was started with (a shell starts a
+    # background job with SIGINT ignored, and then there is nothing to hold)
+    started_with = signal.signal(signal.SIGINT, signal.default_int_handler)
+    try:
+        before = signal.getsignal(signal.SIGINT)
+        ran_on = []
+        with pytest.raises(KeyboardInterrupt):
+            with interrupts_held():
+                os.kill(os.getpid(), signal.SIGINT)
+                for _ in range(1000):  # Python runs the handler at one of these
+                    ran_on.append(1)
+                assert len(ran_on) == 1000  # not interrupted inside
+        assert signal.getsignal(signal.SIGINT) is before
+        with interrupts_held():  # nothing pending: nothing raised
+            pass
 
-    def off_main():  # handlers belong to the main thread: off it, the block just runs
-        with interrupts_held():
-            ran_on.append(threading.current_thread().name)
+        def off_main():  # handlers belong to the main thread: off it, the block just runs
+            with interrupts_held():
+                ran_on.append(threading.current_thread().name)
 
-    t = threading.Thread(target=off_main, name="worker")
-    t.start()
-    t.join()
-    assert ran_on[-1] == "worker" and signal.getsignal(signal.SIGINT) is before
+        t = threading.Thread(target=off_main, name="worker")
+        t.start()
+        t.join()
+        assert ran_on[-1] == "worker" and signal.getsignal(signal.SIGINT) is before
+    finally:
+        signal.signal(signal.SIGINT, started_with)
