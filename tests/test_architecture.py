@@ -1,6 +1,7 @@
 """The house rules that keep bas easy to live in (DESIGN.md)."""
 
 import ast
+import functools
 import subprocess
 import sys
 from pathlib import Path
@@ -60,8 +61,14 @@ def test_simulation_core_imports_numpy_only():
     assert r.stdout.strip() == "", f"the core pulled in: {r.stdout.strip()}"
 
 
+@functools.cache
+def _tree(path: Path) -> ast.Module:
+    """The parsed source of ``path``, once per run (the checks below only read the trees)."""
+    return ast.parse(path.read_text())
+
+
 def _imports(path: Path) -> set[str]:
-    tree = ast.parse(path.read_text())
+    tree = _tree(path)
     out = set()
     for node in ast.walk(tree):
         if isinstance(node, ast.Import):
@@ -133,7 +140,7 @@ def test_no_module_reaches_into_another_packages_privates():
     bad = []
     for path in BAS.rglob("*.py"):
         pkg = _package_of(path)
-        for node in ast.walk(ast.parse(path.read_text())):
+        for node in ast.walk(_tree(path)):
             if isinstance(node, ast.Import):
                 mods = [(a.name, []) for a in node.names]
             elif isinstance(node, ast.ImportFrom) and node.module and node.level == 0:
@@ -394,7 +401,7 @@ def import_graph() -> dict[str, set[str]]:
     for me, path in paths.items():
         package = me if path.name == "__init__.py" else me.rpartition(".")[0]
         deps: set[str] = set()
-        for node in ast.walk(ast.parse(path.read_text())):
+        for node in ast.walk(_tree(path)):
             if isinstance(node, ast.Import):
                 for alias in node.names:
                     deps |= executed(alias.name, me)
@@ -446,11 +453,13 @@ def test_the_cycle_finder_finds_cycles():
     assert _find_cycle({"a": {"b", "c"}, "b": {"c"}, "c": set()}) is None
 
 
-def test_the_drawing_of_the_house_is_current():
+def test_the_drawing_of_the_house_is_current(capsys):
     """docs/architecture.svg is made from the code by tools/architecture.py; a change to the
     imports between parts must come with the drawing made again."""
+    import importlib.util
+
     tool = Path(__file__).resolve().parents[1] / "tools" / "architecture.py"
-    r = subprocess.run(
-        [sys.executable, str(tool), "--check"], capture_output=True, text=True, timeout=60
-    )
-    assert r.returncode == 0, r.stdout + r.stderr
+    spec = importlib.util.spec_from_file_location("bas_architecture_tool", tool)
+    architecture = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(architecture)  # the tool's own check, in this process
+    assert architecture.main(["--check"]) == 0, capsys.readouterr().out
