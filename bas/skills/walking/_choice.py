@@ -9,11 +9,23 @@ machine that asks it, once per swing.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from bas.planning import segments_are_free
-from bas.skills.walking._gait import MAX_TURN_DEG
+from bas.skills.walking._crowd import crowd_of
+from bas.skills.walking._gait import (
+    MAX_SIDE_DEG,
+    MAX_STRIDE_DEG,
+    MAX_TURN_DEG,
+    _turn_to_deg,
+    _wrap,
+    leg_length_m,
+)
+from bas.skills.walking._kinematics import _Kinematics
 from bas.skills.walking._obstacles import _Clearance, prop_obstacles
+from bas.skills.walking._swing import _support_side
 from bas.skills.walking._walker import _SAMPLES_PER_STAGE, PATH_MARGIN_M, Swing, _Walker
 
 #: Extra gap (m) the walker keeps from other actors' bounding circles.
@@ -21,6 +33,8 @@ PERSONAL_M = 0.05
 _TURN_COST_M = 0.002  # landing error (m) worth one degree less turning
 _HUG_WEIGHT = 5.0  # metres of landing error worth one metre less room inside the margin
 _SAFE_M = 0.003  # the body keeps this far out of an obstacle grown by the walker's radius
+_HEADING_COST_M = 0.004  # landing error (m) worth a degree less off the plan's way (past 45)
+_NEAR_M = 2.7  # other actors further than this (m) cannot come near within a swing
 
 
 def turn_stride_cap(turn_deg: float) -> float:
@@ -40,10 +54,16 @@ class _SwingChooser:
         self.world = body.world
         self.exclude_props = exclude_props
         self._props_at = None  # (frame, grown props, their clearance): see props_in_the_way
+        self._others_memo = None  # (frame, {times: the others' predictions}): see others_at
+        self._kins: dict = {}  # id(figure) -> _Kinematics, for the others' rest positions
+        # among ORCA walkers (avoid="orca"): the others within _NEAR_M only, and the closing of
+        # their feet predicted too; off, the checks are the default walking's to the bit
+        self.crowd_mode = False
 
     def forget(self) -> None:
-        """Look at the props afresh (a new decision)."""
+        """Look at the props and the other actors afresh (a new decision)."""
         self._props_at = None
+        self._others_memo = None
 
     def sample_times(self) -> np.ndarray:
         """Frames ahead at which a candidate swing's body track is checked: ``_SAMPLES_PER_STAGE``
@@ -100,6 +120,93 @@ class _SwingChooser:
                 if got is not None:
                     return Swing(side, got[0], t)
         return None
+
+    def realise(self, velocity, pos, heading, toward) -> Swing | None:
+        """The swing that realises an ORCA ``velocity`` (m/s): the one whose landing is
+        nearest where the velocity takes the body in one swing's time, among forward strides
+        with turns, back steps and side steps (towards the swing leg's side), whose tracks
+        keep out of the props and of the other actors where they will be; a little is paid
+        per degree of turn and per degree the new heading is off ``toward`` (the direction of
+        the walker's plan), so that it keeps facing its way. One batch of candidates per leg.
+        None when none is safe."""
+        body = self.body
+        here = self.room(np.array([pos, body.actor.position()]), np.zeros(2))
+        need = min(float(here.min()), _SAFE_M) - 1e-9
+        times = self.sample_times()
+        leg = leg_length_m(body.actor.figure)
+        d = np.asarray(velocity, float) * (3 * body.stage) / self.world.fps
+        want = float(np.hypot(*d))
+        target = pos + d
+        h = math.radians(heading)
+        fwd = np.array([math.cos(h), -math.sin(h)])
+        right = np.array([-fwd[1], fwd[0]])
+        along, across = float(d @ fwd), float(d @ right)
+        full = math.degrees(math.asin(min(1.0, want / (2.0 * leg)))) / (MAX_STRIDE_DEG / 2.0)
+        t_v = max(-MAX_TURN_DEG, min(MAX_TURN_DEG, _turn_to_deg(d, heading)))
+        t_goal = _turn_to_deg(toward, heading)
+        forced = body.forced_side()
+        best = None
+        for side in [forced] if forced else ["r", "l"]:
+            cands = []
+            turns = {0.0}
+            for t in (t_v, t_v + 15.0, t_v - 15.0, 0.5 * t_v):
+                turns.add(round(max(-MAX_TURN_DEG, min(MAX_TURN_DEG, t)), 6))
+            for t in sorted(turns):
+                cap = min(body.stride * turn_stride_cap(t), full)
+                for k in (1.0, 0.85, 0.7, 0.55, 0.4, 0.2):
+                    if cap * k > 1e-3:
+                        cands.append((cap * k, t, 0.0))
+            if along < 0.0:  # a step back
+                back = min(
+                    0.6,
+                    math.degrees(math.asin(min(1.0, -along / (2.0 * leg))))
+                    / (MAX_STRIDE_DEG / 2.0),
+                )
+                for k in (1.0, 0.5):
+                    if back * k > 1e-3:
+                        cands.append((-back * k, 0.0, 0.0))
+            sgn = 1.0 if side == "r" else -1.0  # a side step goes towards the swing leg
+            if across * sgn > 0.0:
+                sw = min(
+                    1.0,
+                    math.degrees(math.asin(min(1.0, abs(across) / (2.0 * leg))))
+                    / (MAX_SIDE_DEG / 2.0),
+                )
+                fa = 0.0
+                if abs(along) > 1e-3:
+                    fa = math.copysign(
+                        min(
+                            0.5,
+                            math.degrees(math.asin(min(1.0, abs(along) / (2.0 * leg))))
+                            / (MAX_STRIDE_DEG / 2.0),
+                        ),
+                        along,
+                    )
+                for f, k in ((0.0, 1.0), (0.0, 0.5), (fa, 1.0), (fa, 0.5)):
+                    if sw * k > 1e-3:
+                        cands.append((f, 0.0, sw * k))
+            cands = list(dict.fromkeys(cands))
+            if not cands:
+                continue
+            rest, track = body.simulate(side, cands)
+            track = np.concatenate([track, rest[:, None]], axis=1)
+            room = self.room(track.reshape(-1, 2), np.tile(times, len(cands)))
+            room = room.reshape(track.shape[:2]).min(axis=1)
+            turn = np.array([c[1] for c in cands])
+            off = np.abs([_wrap(t_goal - t) for t in turn])
+            score = (
+                np.hypot(*(rest - target).T)
+                + _TURN_COST_M * np.abs(turn)
+                + _HEADING_COST_M * np.maximum(off - 45.0, 0.0)
+            )
+            score = np.where(room >= need, score, np.inf)
+            for k in np.argsort(score, kind="stable")[:4]:
+                if not np.isfinite(score[k]) or (best is not None and score[k] >= best[0]):
+                    break
+                if self.track_is_free(track[k], need):
+                    best = (float(score[k]), Swing(side, cands[k][0], cands[k][1], cands[k][2]))
+                    break
+        return None if best is None else best[1]
 
     def escape(self, pos) -> Swing | None:
         """A swing away from an obstacle the walker is pressed against (no other move was
@@ -222,23 +329,73 @@ class _SwingChooser:
         props in the way (grown by the walker's radius) and from the other actors where they
         will be then (grown by both radii and ``PERSONAL_M``); negative inside."""
         out = self.props_in_the_way()[1](points)
-        for n, o in self.world.cast.actors.items():
-            if n == self.body.name:
-                continue
-            gap = o.radius + self.body.radius + PERSONAL_M
-            for there in self.predict_other(n, frames_ahead):
-                out = np.minimum(out, np.hypot(*(points - there).T) - gap)
+        u, inv = np.unique(np.asarray(frames_ahead, float), return_inverse=True)
+        there, gap = self.others_at(u)
+        if len(gap):
+            d = np.hypot(points[:, 0] - there[:, inv, 0], points[:, 1] - there[:, inv, 1])
+            out = np.minimum(out, (d - gap[:, None]).min(axis=0))
         return out
+
+    def others_at(self, frames_ahead: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Where the other actors near enough to matter may be (:meth:`predict_other`, every
+        prediction of each) ``frames_ahead`` (U,) from now: (M, U, 2), and the gap (M,) to keep
+        from each (both radii and ``PERSONAL_M``). Kept for the rest of the decision (nobody
+        else moves or publishes while this walker decides: :meth:`forget` drops them)."""
+        key = frames_ahead.tobytes()
+        memo = self._others_memo
+        if memo is None or memo[0] != self.world.time:
+            memo = self._others_memo = (self.world.time, {})
+        got = memo[1].get(key)
+        if got is None:
+            here = self.body.actor.position()
+            there, gap = [], []
+            for n, o in self.world.cast.actors.items():
+                if n == self.body.name:
+                    continue
+                if self.crowd_mode and float(np.hypot(*(o.position() - here))) > _NEAR_M:
+                    continue  # too far to meet within a swing (and the closing of the feet)
+                for p in self.predict_other(n, frames_ahead):
+                    there.append(p)
+                    gap.append(o.radius + self.body.radius + PERSONAL_M)
+            got = memo[1][key] = (
+                np.array(there, float).reshape(-1, len(frames_ahead), 2),
+                np.array(gap, float),
+            )
+        return got
+
+    def rest_of(self, actor) -> np.ndarray | None:
+        """Where ``actor``'s body would stand once its feet close over its fixed foot (2,),
+        None when no foot is fixed."""
+        side = _support_side(actor)
+        if side is None:
+            return None
+        kin = self._kins.get(id(actor.figure))
+        if kin is None:
+            if actor.figure is self.body.actor.figure:
+                kin = self.body.kin
+            else:
+                kin = _Kinematics(actor.figure)
+            self._kins[id(actor.figure)] = kin
+        return (actor.limb2world(f"{side}_foot") @ kin.rest_of[side])[[0, 2], 3]
 
     def predict_other(self, name: str, frames_ahead: np.ndarray) -> tuple[np.ndarray, ...]:
         """Where another actor may be (N, 2) ``frames_ahead`` (N,) from now: along the track it
         published for its current swing, then either on at its present velocity or standing
-        where that track ends (both are returned, the walker keeps clear of both)."""
+        where that track ends; one whose swing has ended with its feet apart, also where it
+        stands once it closes them (all are returned, the walker keeps clear of each)."""
         o = self.world.cast.actors[name]
         now = self.world.time
         v = self.body.velocity.get(name, np.zeros(2))
         f = now + np.asarray(frames_ahead, float)
         intent = self.body.traffic.intent(o)
+        closing: tuple[np.ndarray, ...] = ()
+        chosen = crowd_of(self.world).chosen(name)
+        if chosen is not None and (intent is None or intent[0][0] != now):
+            # a walker deciding in this frame that has not yet swung: it takes the velocity
+            # the frame's ORCA step chose for it, or, if its own checks find no safe swing
+            # that way, stands
+            at = np.broadcast_to(o.position(), (len(f), 2))
+            return (at, at + np.outer(f - now, chosen / self.world.fps))
         if intent is not None and intent[0][-1] > now:
             fr, pts = intent
             at = np.stack([np.interp(f, fr, pts[:, 0]), np.interp(f, fr, pts[:, 1])], axis=1)
@@ -246,8 +403,14 @@ class _SwingChooser:
         else:
             at = np.broadcast_to(o.position(), (len(f), 2))
             beyond = (f - now)[:, None]
+            rest = self.rest_of(o) if self.crowd_mode else None
+            if rest is not None and float(np.hypot(*(rest - at[0]))) > 1e-3:
+                # its swing has ended with the feet apart: it may close them (a wait, a stop),
+                # which carries the body over its support foot in a stage (walk_stop)
+                u = np.clip((f - now) / self.body.stage, 0.0, 1.0)[:, None]
+                closing = (at + u * (rest - at),)
         if not np.any(v):
-            return (at,)
+            return (at,) + closing
         ahead = beyond * v
         if o.planned_path:  # on at its velocity, but not past the goal it planned (public)
             speed = float(np.hypot(*v))
@@ -255,4 +418,4 @@ class _SwingChooser:
             ahead = (
                 ahead * np.minimum(1.0, to_goal / np.maximum(beyond[:, 0] * speed, 1e-12))[:, None]
             )
-        return (at, at + ahead)
+        return (at, at + ahead) + closing

@@ -10,11 +10,12 @@ import math
 
 import numpy as np
 
-from bas.errors import SkillError
+from bas.errors import SkillError, did_you_mean
 from bas.planning import segment_is_free
 from bas.procedural import SkillContext
 from bas.skills.registry import procedure
-from bas.skills.walking._choice import _SAFE_M, _SwingChooser
+from bas.skills.walking._choice import _SAFE_M, PERSONAL_M, _SwingChooser
+from bas.skills.walking._crowd import crowd_of
 from bas.skills.walking._gait import MAX_TURN_DEG, _turn_to_deg, leg_length_m, step_length_m
 from bas.skills.walking._obstacles import prop_obstacles
 from bas.skills.walking._planner import (
@@ -31,6 +32,8 @@ from bas.skills.walking._walker import PATH_MARGIN_M, _Walker
 
 __all__ = ["walk_to", "ARRIVE_M", "FACE_TOL_DEG", "LEAD_IN_M", "YIELD_DETOUR_M"]
 
+#: How ``walk_to`` avoids other walkers: planning round them (the default), or ORCA.
+AVOID_MODES = ("plan", "orca")
 #: A goal is reached when the body would stand this close (m) to it.
 ARRIVE_M = 0.06
 #: At a prop or actor the walker turns until it faces it within this, degrees.
@@ -43,6 +46,10 @@ _PURSUIT_M = 1.5  # the walker steers at the planned line this far ahead
 _PROGRESS_M = 0.05  # progress along the path that counts (m) ...
 _IDLE_SWINGS = 8  # ... within this many swings (re-plan), or twice as many (fail)
 _EXACT_M = 0.015  # a waypoint this close is reached whatever lies beyond
+_CROWD_IDLE_SWINGS = 48  # ... or this many while making way for other walkers (about 29 s)
+_JAM_STANDS = 4  # standing this many decisions in a row for walkers is a jam ...
+_JAM_SWINGS = 8  # ... which it walks out of as among standing actors for this many swings
+_BLOCK_M = 0.5  # an actor this close (m, between the circles) to the way is in it
 
 
 def _pursuit_point(a: np.ndarray, b: np.ndarray, p: np.ndarray, ahead: float) -> np.ndarray:
@@ -77,6 +84,7 @@ class _WalkTo:
         face: _Target | None = None,
         near: float = ARRIVE_M,
         face_tol: float = FACE_TOL_DEG,
+        avoid: str = "plan",
     ):
         self.body = body = _Walker(ctx, stage, stride, max_swings)
         self.world, self.actor = ctx.world, ctx.actor
@@ -97,16 +105,43 @@ class _WalkTo:
         self.stalls = 0
         self.best_left = math.inf  # the least path length still to go so far, metres
         self.idle_swings = 0  # swings since that last improved
+        # among other walkers (docs/walking.md, "Crowds")
+        self.crowd = crowd_of(self.world)
+        self.process = ctx.process
+        self.name = ctx.actor.name
+        self.orca = avoid == "orca"  # walkers avoided by ORCA (else planned round, as ever)
+        if self.orca:
+            self.planner.avoids = self.avoids
+            self.chooser.crowd_mode = True
+            body.fix_first = True
+        self.blocker: str | None = None  # the walker that constrained the last swing most
+        self.crowd_stands = 0  # decisions in a row it stood making way for other walkers
+        self.made_way = False  # whether it stood for walkers since it last made progress
+        self.jam_until = 0  # walks as among standing actors until this many swings: jammed
 
     def fail_now(self, ctx, reason: str) -> None:
         msg = f"walk_to {self.target.text!r}: {reason}"
+        self.crowd.leave(self)  # closing the feet: no longer walking among the others
         if self.body.swings == 0 and self.body.feet_down():
             ctx.fail(msg)
         else:
             self.body.stop(ctx, fail=msg)
 
+    # -- what the crowd reads (bas.skills.walking._crowd) ---------------------------------
+    @property
+    def due(self) -> int | None:
+        return self.body.due
+
+    def intent(self):
+        return self.body.intent()
+
+    def rest(self):
+        return self.body.rest()
+
     # -- the state machine ---------------------------------------------------------------
     def start(self, ctx: SkillContext) -> None:
+        if self.orca:
+            self.crowd.join(self)
         pos, _ = self.body.rest()
         self.body.look()
         if self.replan(ctx, pos):
@@ -178,29 +213,115 @@ class _WalkTo:
         left = path_left(self.path, self.i, pos)
         if left < self.best_left - _PROGRESS_M:
             if math.isfinite(self.best_left):  # real progress (after a re-plan: its measure)
-                self.idle_swings = 0
+                self.idle_swings, self.made_way = 0, False
             self.best_left = left
         else:
             self.idle_swings += 1
-            if self.idle_swings > 2 * _IDLE_SWINGS:
-                self.fail_now(
-                    ctx,
-                    f"no progress from ({pos[0]:.2f}, {pos[1]:.2f}) in {self.idle_swings} swings",
-                )
+            # a walker making way for other walkers (a queue at a door) waits longer, but
+            # not for ever
+            limit = _CROWD_IDLE_SWINGS if self.made_way else 2 * _IDLE_SWINGS
+            if self.idle_swings > limit:
+                why = f"no progress from ({pos[0]:.2f}, {pos[1]:.2f}) in {self.idle_swings} swings"
+                blocker = self.blocker if self.orca else self.in_the_way(pos, self.path[self.i])
+                if blocker is not None:
+                    why += f", blocked by {blocker!r}"
+                self.fail_now(ctx, why)
                 return
             if self.idle_swings % _IDLE_SWINGS == 0:
-                self.best_left = math.inf  # a fresh plan is measured afresh
                 if not self.replan(ctx, pos):  # no path (fail), or an actor in the way (wait)
                     return
+                self.best_left = math.inf  # a fresh plan is measured afresh
                 self.decide_on(ctx, pos, heading)
                 return
         self.decide_on(ctx, pos, heading)
 
-    def decide_on(self, ctx: SkillContext, pos, heading) -> None:
-        """Choose and schedule the next swing towards waypoint ``self.i``."""
+    # -- among other walkers -------------------------------------------------------------
+    def pace_mps(self) -> float:
+        """The walker's speed at its stride, m/s (docs/walking.md, "Step length and speed")."""
+        step_m = step_length_m(self.body.stride, leg_length_m(self.actor.figure))
+        return step_m * self.world.fps / (3 * self.body.stage)
+
+    def aim(self, pos) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The waypoint aimed at, the one before it, and the pursuit point on the way."""
         w = self.path[self.i]
         prev = self.path[self.i - 1] if self.i > 0 else np.asarray(self.actor.planned_path[0])
-        aim = _pursuit_point(prev, w, pos, _PURSUIT_M)
+        return w, prev, _pursuit_point(prev, w, pos, _PURSUIT_M)
+
+    def preferred_velocity(self) -> np.ndarray:
+        """The velocity (m/s) this walker would take alone: at its pace towards the pursuit
+        point of its plan, slowing to land on the goal with its last swing."""
+        if not self.path:
+            return np.zeros(2)
+        pos = self.body.rest()[0]
+        _, _, aim = self.aim(pos)
+        d = aim - pos
+        n = float(np.hypot(*d))
+        if n < 1e-9:
+            return np.zeros(2)
+        speed = self.pace_mps()
+        if self.i == len(self.path) - 1:
+            speed = min(speed, n * self.world.fps / (3 * self.body.stage))
+        return d / n * speed
+
+    def avoids(self, name: str, goal) -> bool:
+        """Whether this walker leaves actor ``name`` to ORCA on the way rather than planning
+        round it: a walker, unless this one is stuck among walkers (``jammed``) or the other
+        makes for a spot within reach of this one's ``goal`` (a rival for the spot: planned
+        round, and waited for when it stands there, as before)."""
+        if not self.crowd.is_walking(name) or self.jammed():
+            return False
+        o = self.world.cast.actors[name]
+        if goal is not None and o.planned_path:
+            reach = o.radius + self.body.radius + PERSONAL_M
+            if float(np.hypot(*(np.asarray(o.planned_path[-1]) - goal))) < reach:
+                return False
+        return True
+
+    def jammed(self) -> bool:
+        """Stuck among walkers: it stood making way ``_JAM_STANDS`` times in a row lately.
+        For the next ``_JAM_SWINGS`` swings it walks as among standing actors (the seed's
+        way: it plans round them, waits or yields), which gets it out of a gridlock that the
+        gait cannot turn out of with ORCA's velocities alone."""
+        return self.body.swings < self.jam_until
+
+    def landing(self) -> bool:
+        """Whether the next swing can land on the goal (within a full step of it): that
+        swing is chosen as alone, its checks keeping clear of the other actors."""
+        if not self.path or self.i != len(self.path) - 1:
+            return False
+        step_m = step_length_m(self.body.stride, leg_length_m(self.actor.figure))
+        return float(np.hypot(*(self.path[-1] - self.body.rest()[0]))) < step_m
+
+    def decide_on(self, ctx: SkillContext, pos, heading) -> None:
+        """Choose and schedule the next swing towards waypoint ``self.i``; among other
+        walkers, towards where the velocity the frame's ORCA step chose for it leads."""
+        w, prev, aim = self.aim(pos)
+        if self.orca:
+            d = self.crowd.decision(self, self.preferred_velocity())
+            self.blocker = None if d.unhindered else d.blocker
+            standing = not d.unhindered and not d.velocity.any()
+            self.crowd_stands = self.crowd_stands + 1 if standing else 0
+            self.made_way |= standing
+            if self.crowd_stands >= _JAM_STANDS:
+                self.crowd_stands, self.jam_until = 0, self.body.swings + _JAM_SWINGS
+                if not self.replan(ctx, pos):  # round the walkers now: no path (fail) or wait
+                    return
+                self.decide_on(ctx, pos, heading)
+                return
+            if not d.unhindered:
+                if standing:
+                    who = f" for {d.blocker!r}" if d.blocker else ""
+                    self.body.wait(ctx, f"making way{who}", then=self.decide, count=False)
+                    return
+                # the swing that lands where the velocity takes the body in one swing's time:
+                # a stride with a turn, a step back or a side step
+                pick = self.chooser.realise(d.velocity, pos, heading, aim - pos)
+                if pick is not None and not pick.goes_nowhere:
+                    self.stalls = 0
+                    self.body.swing(ctx, pick, then=self.decide)
+                    return
+                w = pos + d.velocity * (3 * self.body.stage) / self.world.fps
+                prev, aim = pos, w
         e = aim - pos
         err = _turn_to_deg(e, heading)
         t_want = max(-MAX_TURN_DEG, min(MAX_TURN_DEG, err))
@@ -226,6 +347,24 @@ class _WalkTo:
         else:
             self.stalls = 0
         self.body.swing(ctx, pick, then=self.decide)
+
+    def in_the_way(self, pos, w) -> str | None:
+        """The actor nearest the way from ``pos`` to the waypoint ``w`` (its bounding circle
+        within ``_BLOCK_M`` of the segment), which the no-progress watchdog names; None when
+        nobody is near it."""
+        a, b = np.asarray(pos, float), np.asarray(w, float)
+        d = b - a
+        n2 = float(d @ d)
+        best, who = _BLOCK_M, None
+        for name, o in self.world.cast.actors.items():
+            if name == self.name:
+                continue
+            p = o.position()
+            t = 0.0 if n2 < 1e-12 else min(1.0, max(0.0, float((p - a) @ d) / n2))
+            gap = float(np.hypot(*(a + t * d - p))) - o.radius - self.body.radius
+            if gap < best:
+                best, who = gap, name
+        return who
 
     def free_to(self, a, b) -> bool:
         """Whether the straight way a-b keeps half the planning margin from the props (or,
@@ -259,6 +398,7 @@ class _WalkTo:
                 self.face_swings += 1
                 self.body.turn_swing(ctx, err, 45.0, then=lambda c: self.arrive(c))
                 return
+        self.crowd.leave(self)  # closing the feet: no longer walking among the others
         self.body.stop(ctx)
 
 
@@ -272,6 +412,7 @@ def walk_to(
     face: str = "",
     near: float = 0.0,
     face_tol: float = 0.0,
+    avoid: str = "plan",
 ):
     """Walk to ``target`` round the obstacles (seed 4.3.8, 4.4).
 
@@ -294,7 +435,10 @@ def walk_to(
     default), for a skill that only needs to be roughly there (the approach of a reach, a
     walk out through an exit). The planned waypoints are kept in ``actor.planned_path`` (the
     start first). Fails (``ctx.fail``) when the goal is inside an obstacle, no path exists, or
-    after ``max_swings`` swings; the feet are closed first.
+    after ``max_swings`` swings; the feet are closed first. ``avoid`` is how other walkers
+    are avoided: ``"plan"`` (the default) plans round them as above; ``"orca"`` (experimental,
+    docs/walking.md, "Crowds") leaves them to reciprocal collision avoidance among the walkers
+    that walk the same way, each swing realising the velocity ORCA chooses.
     """
     for pname, value, unit in (
         ("near", near, "a distance in metres"),
@@ -302,6 +446,11 @@ def walk_to(
     ):
         if not math.isfinite(float(value)) or float(value) < 0.0:
             raise SkillError(f"walk_to: {pname} must be {unit} >= 0, got {value!r}")
+    if str(avoid) not in AVOID_MODES:
+        raise SkillError(
+            f"walk_to: avoid must be one of {', '.join(AVOID_MODES)}, got {avoid!r}"
+            + did_you_mean(str(avoid), AVOID_MODES)
+        )
     t = _Target(ctx.world, ctx.actor.name, str(target))
     f = None
     if str(face):
@@ -309,5 +458,7 @@ def walk_to(
             f = _Target(ctx.world, ctx.actor.name, str(face))
         except SkillError as e:
             raise SkillError(f"walk_to face {str(face)!r}: {e}") from None
-    w = _WalkTo(ctx, t, stage, stride, max_swings, face=f, near=near, face_tol=face_tol)
+    w = _WalkTo(
+        ctx, t, stage, stride, max_swings, face=f, near=near, face_tol=face_tol, avoid=str(avoid)
+    )
     w.start(ctx)

@@ -1,0 +1,245 @@
+"""Walking among walkers (issue 17): the crowd suite's fast subset on the default walking and
+with ``avoid="orca"``, crowd commands with bad moves, the watchdog's blocker, side and back
+steps. The suite's measures themselves: tests/test_crowd_suite.py."""
+
+import importlib.util
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from bas.defaults import default_world
+from bas.errors import SkillError
+from bas.skills.walking import walk_crowd
+from bas.skills.walking._fsm import _WalkTo
+
+_SUITE = Path(__file__).resolve().parents[1] / "tools" / "crowd_suite.py"
+_spec = importlib.util.spec_from_file_location("crowd_suite", _SUITE)
+cs = importlib.util.module_from_spec(_spec)
+sys.modules.setdefault("crowd_suite", cs)  # its dataclasses look their module up
+_spec.loader.exec_module(cs)
+
+
+# -- the fast subset of the suite ---------------------------------------------------------------
+
+
+@pytest.fixture(scope="module")
+def circle_8():
+    sc = cs.scenario("circle_8")
+    return sc, cs.run(sc)
+
+
+def test_circle_swap_of_8_all_arrive_apart_without_skating(circle_8):
+    sc, r = circle_8
+    res = cs.measure(sc, crowd=r)
+    assert res["arrived"] == 8, res["failed"]
+    assert res["min_body_gap_m"] >= 0.0
+    assert res["foot_skate_frames"] == 0
+    # measured 3.45 (goal 1.5, not met: docs/walking.md, "Crowds"); a bound against regressions
+    assert np.percentile(res["ratios"], 90) <= 4.0
+
+
+def test_a_walker_never_ends_farther_from_its_goal_than_it_started_unless_it_failed(circle_8):
+    sc, r = circle_8
+    start = np.array([w[1] for w in sc.walkers])
+    for k, n in enumerate(r.names):
+        if r.done[n].ok:
+            assert np.hypot(*(r.body[-1, k] - r.goals[k])) <= np.hypot(*(start[k] - r.goals[k]))
+
+
+def test_the_same_crowd_gives_the_same_track_to_the_bit(circle_8):
+    sc, r = circle_8
+    again = cs.run(sc)
+    assert again.body.tobytes() == r.body.tobytes()
+    assert again.ankle.tobytes() == r.ankle.tobytes()
+
+
+@pytest.fixture(scope="module")
+def lane_10():
+    sc = cs.scenario("lane_10")
+    return sc, cs.run(sc)
+
+
+@pytest.mark.slow
+def test_lane_swap_of_2x10(lane_10):
+    sc, r = lane_10
+    ok = cs.arrived(r)
+    assert ok.all(), {n: c.reason for n, c in r.done.items() if not c.ok}
+    assert cs.foot_skate_frames(r.ankle, r.toe) == 0
+    start = np.array([w[1] for w in sc.walkers])
+    assert (np.hypot(*(r.body[-1] - r.goals).T) <= np.hypot(*(start - r.goals).T)).all()
+
+
+@pytest.mark.slow
+@pytest.mark.xfail(
+    strict=True,
+    reason="main's walking with the human swing (issue 19, merged at bf9c295) lets two bodies "
+    "overlap by 8.8 cm in the 2x10 lane swap (0.061 m apart before it); the track is main's",
+)
+def test_lane_swap_of_2x10_keeps_the_bodies_apart(lane_10):
+    sc, r = lane_10
+    assert cs.min_body_gap(r.body, r.radii) >= 0.0
+
+
+# -- crowd commands ---------------------------------------------------------------------------
+
+
+def _world():
+    w = default_world(25)
+    w.cast.create_prop("crate", "box", (1.0, 0.8, 1.0), position=(4.0, 3.0))
+    for i in range(4):
+        w.create_actor(f"p{i}", position=(0.0, 1.5 * i))
+    got = []
+    w.listeners.append(got.append)
+    return w, got
+
+
+def _finish(w, got, frames=600):
+    for _ in range(frames):
+        w.step()
+    return {c.actor: c for c in got}
+
+
+def test_a_crowd_command_naming_an_actor_twice_fails_that_walker_and_the_others_go_on():
+    w, got = _world()
+    moves = walk_crowd(w, [("p0", "4,0"), ("p1", "4,1.5"), ("p0", "5,0"), ("p2", "4,4.5")])
+    assert [m.invocation is None for m in moves] == [True, False, True, False]
+    assert "'p0' is named by moves 1, 3" in moves[0].reason
+    done = _finish(w, got)
+    assert set(done) == {"p1", "p2"} and all(c.ok for c in done.values())
+    assert np.hypot(*(w.cast.actors["p1"].position() - [4.0, 1.5])) < 0.1
+    assert np.hypot(*(w.cast.actors["p0"].position() - [0.0, 0.0])) < 1e-9  # p0 stood
+
+
+def test_a_crowd_command_with_a_goal_inside_a_prop_fails_that_walker_and_the_others_go_on():
+    w, got = _world()
+    moves = walk_crowd(w, [("p0", "4,0"), ("p1", "4,3"), ("p2", "4,4.5"), ("p3", "nowhere")])
+    assert moves[3].invocation is None and "nowhere" in moves[3].reason
+    done = _finish(w, got)
+    assert not done["p1"].ok and "inside obstacle 'crate'" in done["p1"].reason
+    assert done["p0"].ok and done["p2"].ok
+
+
+def test_an_unknown_avoid_mode_is_refused_with_the_modes():
+    w, _ = _world()
+    with pytest.raises(SkillError, match="avoid must be one of plan, orca.*did you mean orca"):
+        w.run_skill("p0", "walk_to", "4,0", avoid="orcaa")
+        w.step()
+
+
+# -- the watchdog names who blocks --------------------------------------------------------------
+
+
+class _Probe:
+    """Just what _WalkTo.in_the_way reads: a world, a name, a body radius."""
+
+    def __init__(self, world, name):
+        self.world, self.name = world, name
+        self.body = type("B", (), {"radius": world.cast.actors[name].radius})()
+
+
+def test_the_actor_named_as_blocking_is_the_one_nearest_the_way():
+    w = default_world(25)
+    w.create_actor("me", position=(0.0, 0.0))
+    w.create_actor("side", position=(2.0, 0.95))  # 0.95 m off the way: 0.35 m between circles
+    w.create_actor("ahead", position=(3.0, 0.7))  # 0.7 m off: 0.1 m between circles
+    w.create_actor("behind", position=(-0.5, 0.0))  # beyond the start: 0.5 m off, -0.1
+    w.create_actor("far", position=(2.0, 3.0))
+    probe = _Probe(w, "me")
+    way = (np.zeros(2), np.array([4.0, 0.0]))
+    assert _WalkTo.in_the_way(probe, *way) == "behind"
+    w.destroy_actor("behind")
+    assert _WalkTo.in_the_way(probe, *way) == "ahead"
+    w.destroy_actor("ahead")
+    assert _WalkTo.in_the_way(probe, *way) == "side"
+    w.destroy_actor("side")
+    assert _WalkTo.in_the_way(probe, *way) is None  # 'far' is 2.4 m from the way
+
+
+# -- ORCA (avoid="orca"): the velocity a swing realises ---------------------------------------
+
+
+def test_orca_circle_swap_of_8_all_arrive_apart():
+    sc = cs.scenario("circle_8")
+    world = cs.build(sc)
+    got = []
+    world.listeners.append(got.append)
+    moves = [(n, f"{g[0]:.4f},{g[1]:.4f}") for n, _, _, g in sc.walkers]
+    procs = {m.invocation.process for m in walk_crowd(world, moves, avoid="orca")}
+    names = [wk[0] for wk in sc.walkers]
+    body = []
+    for _ in range(900):
+        state = world.step()
+        root = list(state.actors[names[0]].parents).index(-1)
+        body.append([state.actors[n].limb2world[root][[0, 2], 3] for n in names])
+        if procs <= {c.process for c in got}:
+            break
+    done = {c.actor: c for c in got}
+    assert all(done[n].ok for n in names), {n: c.reason for n, c in done.items() if not c.ok}
+    body = np.array(body)
+    radii = np.array([world.cast.actors[n].radius for n in names])
+    assert cs.min_body_gap(body, radii) >= 0.0
+    assert (np.hypot(*(body[-1] - np.array([g for *_, g in sc.walkers])).T) < 0.1).all()
+
+
+def _chooser(world, actor):
+    from types import SimpleNamespace
+
+    from bas.skills.walking._choice import _SwingChooser
+    from bas.skills.walking._walker import _Walker
+
+    ctx = SimpleNamespace(world=world, actor=actor, fps=world.fps)
+    return _SwingChooser(_Walker(ctx, 0, 1.0, 300))
+
+
+@pytest.mark.parametrize(
+    "velocity, kind",
+    [
+        ((1.1, 0.0), "forward"),  # straight on (heading 0 faces +x)
+        ((-0.4, 0.0), "back"),  # back, still facing the way: a step back, no turn
+        ((0.0, 0.6), "right"),  # to the right ((dx, dz) -> right is (-dz, dx): +z)
+        ((0.0, -0.6), "left"),
+    ],
+)
+def test_the_swing_realising_a_velocity_lands_where_it_leads(velocity, kind):
+    w = default_world(25)
+    a = w.create_actor("a", position=(0.0, 0.0), facing_deg=0.0)
+    ch = _chooser(w, a)
+    v = np.array(velocity)
+    pick = ch.realise(v, np.zeros(2), 0.0, np.array([1.0, 0.0]))
+    assert pick is not None
+    if kind == "forward":
+        assert pick.forward > 0.5 and abs(pick.turn) < 1.0 and pick.sideways == 0.0
+    elif kind == "back":
+        assert pick.forward < 0.0 and pick.turn == 0.0 and pick.sideways == 0.0
+    else:  # a side step, with the leg on that side
+        assert pick.sideways > 0.0 and pick.turn == 0.0
+        assert pick.side == ("r" if kind == "right" else "l")
+    # its exact prediction lands within 5 cm of where the velocity leads in one swing's time
+    rest, _ = ch.body.simulate(pick.side, [(pick.forward, pick.turn, pick.sideways)])
+    want = v * 3 * ch.body.stage / w.fps
+    assert np.hypot(*(rest[0] - want)) < 0.05, (pick, rest[0], want)
+
+
+@pytest.mark.parametrize(
+    "swing", [("r", 0.0, 0.0, 0.9), ("l", 0.3, 0.0, 0.6), ("r", -0.5, 0.0, 0.0)]
+)
+def test_the_prediction_of_a_side_or_back_step_is_the_step_made(swing):
+    side, forward, turn, sideways = swing
+    w = default_world(25)
+    a = w.create_actor("a", position=(0.0, 0.0), facing_deg=30.0)
+    ch = _chooser(w, a)
+    _, track = ch.body.simulate(side, [(forward, turn, sideways)])
+    name = "walk_right_swing" if side == "r" else "walk_left_swing"
+    w.run_skill("a", name, forward, sideways, turn)
+    made = []
+    stage = ch.body.stage
+    for _ in range(3 * stage + 1):
+        s = w.step()
+        made.append(s.actors["a"].limb2world[list(s.actors["a"].parents).index(-1)][[0, 2], 3])
+    made = np.array(made)
+    n = track.shape[1] // 3  # samples a stage: frames stage/n, 2 stage/n, ... 3 stage ahead
+    for k in (1, 2, 3):  # at the end of each stage
+        np.testing.assert_allclose(made[k * stage], track[0, k * n - 1], atol=1e-9)
+    assert np.hypot(*made[-1]) > 0.1  # it went somewhere
