@@ -138,6 +138,25 @@ class _WalkTo:
     def rest(self):
         return self.body.rest()
 
+    # -- waiting ------------------------------------------------------------------------
+    def closing_fits(self) -> bool:
+        """Whether closing the feet (``walk_stop``: the body carried over the support foot in a
+        stage, up to ~0.2 m after a full stride) keeps the body out of the others' room and the
+        props', or at least no deeper in than it stands now."""
+        body = self.body
+        if body.feet_down():
+            return True
+        here, rest = body.actor.position(), body.rest()[0]
+        u = np.linspace(0.0, 1.0, 6)
+        room = self.chooser.room(here + u[:, None] * (rest - here), u * body.stage)
+        return bool(room[1:].min() >= min(float(room[0]), 0.0) - 1e-9)
+
+    def wait(self, ctx: SkillContext, why: str, then, count: bool = True) -> None:
+        """:meth:`_Walker.wait`, closing the feet only where that carries the body into
+        nobody (:meth:`closing_fits`)."""
+        self.chooser.forget()
+        self.body.wait(ctx, why, then=then, count=count, close=self.closing_fits())
+
     # -- the state machine ---------------------------------------------------------------
     def start(self, ctx: SkillContext) -> None:
         if self.orca:
@@ -159,7 +178,7 @@ class _WalkTo:
             self.actor.planned_path = list(outcome.planned_path)
             return True
         if isinstance(outcome, WaitFor):
-            self.body.wait(ctx, outcome.reason, then=self.decide)
+            self.wait(ctx, outcome.reason, then=self.decide)
         else:
             assert isinstance(outcome, NoPath)
             self.fail_now(ctx, outcome.reason)
@@ -189,7 +208,7 @@ class _WalkTo:
                 continue
             if np.hypot(*(o.position() - goal)) < o.radius + body.clearance:
                 if np.hypot(*(pos - goal)) < o.radius + body.radius + 1.0:
-                    body.wait(ctx, f"the goal is occupied by {n!r}", then=self.decide)
+                    self.wait(ctx, f"the goal is occupied by {n!r}", then=self.decide)
                     return
             else:
                 self.occupants.discard(n)
@@ -311,7 +330,7 @@ class _WalkTo:
             if not d.unhindered:
                 if standing:
                     who = f" for {d.blocker!r}" if d.blocker else ""
-                    self.body.wait(ctx, f"making way{who}", then=self.decide, count=False)
+                    self.wait(ctx, f"making way{who}", then=self.decide, count=False)
                     return
                 # the swing that lands where the velocity takes the body in one swing's time:
                 # a stride with a turn, a step back or a side step
@@ -342,7 +361,7 @@ class _WalkTo:
                 if not self.replan(ctx, pos):  # plan afresh from here
                     return
             if pick is None:
-                self.body.wait(ctx, "no safe step", then=self.decide)
+                self.wait(ctx, "no safe step", then=self.decide)
                 return
         else:
             self.stalls = 0

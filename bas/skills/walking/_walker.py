@@ -236,17 +236,22 @@ class _Walker:
         why: str,
         then: Callable[[SkillContext], None],
         count: bool = True,
+        close: bool = True,
     ) -> None:
         """Stand still for one swing's time (bounded), then call ``then`` (to decide again);
         after ``_MAX_WAITS`` waits, close the feet and fail with ``why``. A wait that does not
-        ``count`` (making way in a crowd) is bounded by the walk's progress watchdog instead."""
+        ``count`` (making way in a crowd) is bounded by the walk's progress watchdog instead.
+        With ``close`` False the walker waits as it stands, feet apart (closing them would carry
+        the body into someone: :meth:`bas.skills.walking._fsm._WalkTo.closing_fits`)."""
         self.waits += int(count)
         if self.waits > _MAX_WAITS:
             self.stop(ctx, fail=f"{why}; gave up after waiting {_MAX_WAITS} times")
             return
-        self.publish(np.array([float(self.stage)]), self.rest()[0][None])
+        close = close or self.feet_down()
+        at = self.rest()[0] if close else self.actor.position().copy()
+        self.publish(np.array([float(self.stage)]), at[None])
         self.traffic.stand(self.actor, self.world.time + 3 * self.stage)
-        if not self.feet_down():
+        if close and not self.feet_down():
             ctx.run("walk_stop", self.stage)
         elif self.fix_first and _support_side(self.actor) is None:
             # nothing holds the body yet (a walk that waits first): fix a foot now, so that
