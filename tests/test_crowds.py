@@ -72,12 +72,10 @@ def test_lane_swap_of_2x10(lane_10):
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(
-    strict=True,
-    reason="main's walking with the human swing (issue 19, merged at bf9c295) lets two bodies "
-    "overlap by 8.8 cm in the 2x10 lane swap (0.061 m apart before it); the track is main's",
-)
 def test_lane_swap_of_2x10_keeps_the_bodies_apart(lane_10):
+    # the human swing's closing of the feet carries the body ~0.2 m: two walkers that met
+    # head-on closed theirs into each other (-0.088 m), and then a turn in place judged "no
+    # deeper in" from the rest point instead of where the body stood (-0.076 m)
     sc, r = lane_10
     assert cs.min_body_gap(r.body, r.radii) >= 0.0
 

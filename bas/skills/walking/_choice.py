@@ -79,7 +79,7 @@ class _SwingChooser:
         ``None`` when no candidate is safe."""
         # the room where the walker stands, and at w (how far the landing may hug the margin)
         here = self.room(np.array([pos, self.body.actor.position(), w]), np.zeros(3))
-        need = min(float(here[:2].min()), _SAFE_M) - 1e-9
+        need = min(float(here[1]), _SAFE_M) - 1e-9  # no deeper in than the body stands now
         margin = min(PATH_MARGIN_M, float(here[2]))
         times = self.sample_times()
         seg = w - prev
@@ -212,8 +212,9 @@ class _SwingChooser:
         """A swing away from an obstacle the walker is pressed against (no other move was
         safe): any turn, a short stride, whose track never enters an obstacle and whose end has
         more room than now; the one with the most room. None when there is none."""
-        here = np.array([pos, self.body.actor.position()])
-        now = float(self.room(here, np.zeros(2)).min())
+        # the room where the body stands now (the rest point ``pos`` may be deeper in: a
+        # walker that waits with its feet apart has not closed them, see _WalkTo.closing_fits)
+        now = float(self.room(self.body.actor.position()[None], np.zeros(1))[0])
         times = self.sample_times()
         forced = self.body.forced_side()
         best, best_room = None, now + 0.005
