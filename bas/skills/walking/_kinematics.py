@@ -22,7 +22,7 @@ import numpy as np
 
 from bas.geometry import rigid_inverses
 from bas.skeleton import SkeletonPool, local_poses
-from bas.skills.walking._phases import HumanSwing, plan_swing, rel_poses
+from bas.skills.walking._phases import HumanSwing, plan_swings, rel_poses
 
 # ---------------------------------------------------------------------------------------------
 # Where a swing will leave the walker: exact forward kinematics of the keyframe poses.
@@ -116,8 +116,9 @@ class _Kinematics:
         if human:
             rest = np.empty((len(targets), 2))
             track = np.empty((len(targets), 3 * samples, 2))
-            for i in human:
-                rest[i], track[i] = self._human_track(support2world, angles, targets[i], samples)
+            rest[human], track[human] = self._human_tracks(
+                support2world, angles, [targets[i] for i in human], samples
+            )
             rest_c = [i for i in range(len(targets)) if i not in set(human)]
             if rest_c:
                 r, t = self._compass_track(
@@ -127,34 +128,42 @@ class _Kinematics:
             return rest, track
         return self._compass_track(support, support2world, angles, targets, samples)
 
-    def _human_track(self, support2world, angles, swing: HumanSwing, samples: int):
-        """One swing with human phases: (rest (2,), track (3 * samples, 2))."""
+    def _human_tracks(self, support2world, angles, swings: list[HumanSwing], samples: int):
+        """Swings with human phases, all of the same leg: (rest (K, 2), track (K, 3 * samples,
+        2)). Planned together (:func:`plan_swings`), their frames forward-kinematicked in one
+        batch."""
         fig = self.figure
-        w = swing.side
+        w = swings[0].side
         s = "l" if w == "r" else "r"
-        plan = plan_swing(fig, angles, swing, self.stage, solve_trailing=False)
-        a = plan.angles
-        n = len(a) - 1
-        ho, ic = plan.pivot[0], plan.ic
+        plans = plan_swings(fig, angles, swings, self.stage, solve_trailing=False)
+        a = np.stack([p.angles for p in plans])  # (K, N + 1, L, 3)
+        n = a.shape[1] - 1
+        ho, ic = plans[0].pivot[0], plans[0].ic  # the same frames for every swing of a stage
         names = (f"{s}_foot", f"{s}_heel", f"{s}_toe", f"{w}_heel", f"{w}_foot")
         rel = rel_poses(fig, a, names + (fig.names[fig.root],))
         body = rel[fig.names[fig.root]]
-        base0 = support2world @ rigid_inverses(rel[f"{s}_foot"][0])
-        bases = np.empty((n + 1, 4, 4))
-        fixed = base0 @ rel[f"{s}_heel"][0]
+        base0 = support2world @ rigid_inverses(rel[f"{s}_foot"][:, 0])  # (K, 4, 4)
+        bases = np.empty((len(swings), n + 1, 4, 4))
+        fixed = base0 @ rel[f"{s}_heel"][:, 0]
         for lo, hi, limb, nxt in (
             (0, ho, f"{s}_heel", f"{s}_toe"),
             (ho, ic, f"{s}_toe", f"{w}_heel"),
             (ic, n, f"{w}_heel", None),
         ):
-            bases[lo : hi + 1] = fixed @ rigid_inverses(rel[limb][lo : hi + 1])
+            bases[:, lo : hi + 1] = fixed[:, None] @ rigid_inverses(rel[limb][:, lo : hi + 1])
             if nxt is not None:
-                fixed = bases[hi] @ rel[nxt][hi]
-        pos = (bases @ body)[:, [0, 2], 3]
+                fixed = bases[:, hi] @ rel[nxt][:, hi]
+        pos = (bases @ body)[..., [0, 2], 3]  # (K, N + 1, 2)
         t = np.arange(1, 3 * samples + 1) * (self.stage / samples)
-        track = np.stack([np.interp(t, np.arange(n + 1), pos[:, j]) for j in (0, 1)], axis=1)
-        landing = bases[n] @ rel[f"{w}_foot"][n]
-        return (landing @ self.rest_of[w])[[0, 2], 3], track
+        frames = np.arange(n + 1)
+        track = np.stack(
+            [
+                np.stack([np.interp(t, frames, pos[k, :, j]) for j in (0, 1)], axis=1)
+                for k in range(len(swings))
+            ]
+        )
+        landing = bases[:, n] @ rel[f"{w}_foot"][:, n]
+        return (landing @ self.rest_of[w])[:, [0, 2], 3], track
 
     def _compass_track(self, support, support2world, angles, targets, samples):
         """:meth:`swing_track` for compass swings (three keyframes each)."""

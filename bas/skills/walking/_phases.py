@@ -147,16 +147,32 @@ def legs_of(figure) -> _Legs:
 
 def rel_poses(figure, angles: np.ndarray, limbs) -> dict:
     """The poses of ``limbs`` (names) relative to the floor frame (the actor's base) at each of
-    ``angles`` (..., L, 3): ``{name: (..., 4, 4)}``, from one batch of local poses, the chains'
-    common parts composed once."""
-    loc = local_poses(figure, np.asarray(angles, dtype=float))
+    ``angles`` (..., L, 3): ``{name: (..., 4, 4)}``, from one batch of local poses of those
+    limbs and their ancestors only, the chains' common parts composed once."""
+    ang = np.asarray(angles, dtype=float)
+    parents = figure.parents
+    need: list[int] = []  # the limbs and their ancestors, each once, in first-seen order
+    row: dict[int, int] = {}
+    for n in limbs:
+        i = figure.index[n]
+        while i >= 0 and i not in row:
+            row[i] = len(need)
+            need.append(i)
+            i = int(parents[i])
+    sel = ang[..., need, :]
+    shape = sel.shape[:-2]
+    count = int(np.prod(shape, dtype=int))
+    loc = local_poses(figure, sel.reshape(-1, 3), np.tile(np.asarray(need), count)).reshape(
+        shape + (len(need), 4, 4)
+    )
     memo: dict[int, np.ndarray] = {}
 
     def rel(i: int) -> np.ndarray:
         got = memo.get(i)
         if got is None:
-            p = int(figure.parents[i])
-            got = loc[..., i, :, :] if p < 0 else rel(p) @ loc[..., i, :, :]
+            p = int(parents[i])
+            here = loc[..., row[i], :, :]
+            got = here if p < 0 else rel(p) @ here
             memo[i] = got
         return got
 
@@ -186,6 +202,42 @@ def plan_swing(
     ``solve_trailing`` False leaves out the pre-swing solve of the trailing leg (frames
     ``ic + 1 .. N``: the body's track does not depend on it), for predictions.
     """
+    return plan_swings(figure, angles, [swing], stage, solve_trailing)[0]
+
+
+def plan_swings(
+    figure, angles: np.ndarray, swings: list[HumanSwing], stage: int, solve_trailing: bool = True
+) -> list[SwingPlan]:
+    """:func:`plan_swing` for each of ``swings`` (all of the same leg), from the same pose: the
+    same plans to the bit, with the forward kinematics of their heel strikes in one batch."""
+    plans: list = [None] * len(swings)
+    steps = [_plan_steps(figure, angles, sw, stage, solve_trailing) for sw in swings]
+    asks = {}
+    for k, g in enumerate(steps):
+        asks[k] = next(g)
+    lg = legs_of(figure)
+    while asks:
+        keys = list(asks)
+        got = _heel_strike_flexions(
+            figure,
+            lg,
+            np.stack([asks[k][0] for k in keys]),
+            swings[keys[0]].side,
+            [asks[k][1] for k in keys],
+        )
+        asks = {}
+        for k, f_ic in zip(keys, got):
+            try:
+                asks[k] = steps[k].send(f_ic)
+            except StopIteration as done:
+                plans[k] = done.value
+    return plans
+
+
+def _plan_steps(figure, angles, swing: HumanSwing, stage: int, solve_trailing: bool):
+    """The body of :func:`plan_swing`: a generator that yields ``(pose (L, 3), guess)`` for
+    each heel-strike flexion it needs (:func:`_heel_strike_flexions`), is sent the flexion,
+    and returns the :class:`SwingPlan`."""
     lg = legs_of(figure)
     w, s = swing.side, _other(swing.side)
     f = float(swing.forward)
@@ -260,14 +312,14 @@ def plan_swing(
         az_w, [(0, now(f"{w}_foot", "Z")), (st, SWING_ANKLE_DEG[0]), (2 * st, SWING_ANKLE_DEG[1])]
     )
     # the hip flexion at heel strike that puts the heel on the floor (closed form)
-    f_ic = _heel_strike_flexion(figure, lg, a[ic], w, s, guess=18.0 * f)
+    f_ic = yield a[ic].copy(), 18.0 * f
     # a short stride's foot reaches forward toes up too (it would point them into the floor):
     # at the end of stage 2 the sole is at least level, and the strike solved again with it
     lo_a, hi_a = figure.limits[lg.col(f"{w}_foot", "Z")]
     az2 = min(hi_a, max(SWING_ANKLE_DEG[1], 25.0 - 3.0 - f_ic))
     if az2 != SWING_ANKLE_DEG[1]:
         _ramp(az_w, [(0, now(f"{w}_foot", "Z")), (st, SWING_ANKLE_DEG[0]), (2 * st, az2)])
-        f_ic = _heel_strike_flexion(figure, lg, a[ic], w, s, guess=f_ic)
+        f_ic = yield a[ic].copy(), f_ic
     flat = (
         abs(now(f"{w}_toe", "Z")) < 1e-6
         and abs(now(f"{w}_femur", "Z") + now(f"{w}_tibia", "Z") + now(f"{w}_foot", "Z")) < 1.0
@@ -299,29 +351,36 @@ def plan_swing(
     return SwingPlan(a, fixes, (ho, f"{s}_toe", ic - ho), ic)
 
 
-def _heel_strike_flexion(figure, lg: _Legs, pose: np.ndarray, w: str, s: str, guess: float):
+def _heel_strike_flexions(
+    figure, lg: _Legs, poses: np.ndarray, w: str, guesses: list[float]
+) -> list[float]:
     """The swing femur Z that puts the swing heel on the floor at heel strike, with the body
-    placed by the support's fixed toe (pose ``pose`` (L, 3), the swing femur Z unknown).
+    placed by the support's fixed toe, for each pose of ``poses`` (K, L, 3) (the swing femur Z
+    unknown), on the branch nearest its guess.
 
     The body is upright and every rotation above the swing femur's Z is a yaw, so the heel's
     height is ``hip_y + sin(F) v_x + cos(F) v_y``, ``v`` the heel in the femur's frame at F = 0:
     ``F = asin(-hip_y / r) - atan2(v_y, v_x)`` on the branch nearest ``guess``."""
-    p = pose.copy()
+    s = _other(w)
+    p = np.array(poses, dtype=float)
     fi, fj = lg.col(f"{w}_femur", "Z")
-    p[fi, fj] = 0.0
+    p[:, fi, fj] = 0.0
     rel = rel_poses(figure, p, (f"{s}_toe", f"{w}_femur", f"{w}_heel"))
     base = rigid_inverses(rel[f"{s}_toe"])  # the floor frame, the support toe at its origin
     hip = base @ rel[f"{w}_femur"]  # the femur's frame at F = 0
     heel = base @ rel[f"{w}_heel"]
     # the heel in the femur's frame at F = 0, and the height of the hip joint over the toe
-    v = (rigid_inverses(hip) @ heel)[:3, 3]
-    hy = hip[1, 3] - toe_floor_height(figure, lg, s)
-    r = math.hypot(v[0], v[1])
-    beta = math.atan2(v[1], v[0])
-    x = math.asin(max(-1.0, min(1.0, -hy / r)))
-    cands = [math.degrees(x - beta), math.degrees(math.pi - x - beta)]
-    cands = [((c + 180.0) % 360.0) - 180.0 for c in cands]
-    return min(cands, key=lambda c: abs(c - guess))
+    vs = (rigid_inverses(hip) @ heel)[:, :3, 3]
+    hys = hip[:, 1, 3] - toe_floor_height(figure, lg, s)
+    out = []
+    for v, hy, guess in zip(vs, hys, guesses):
+        r = math.hypot(v[0], v[1])
+        beta = math.atan2(v[1], v[0])
+        x = math.asin(max(-1.0, min(1.0, -hy / r)))
+        cands = [math.degrees(x - beta), math.degrees(math.pi - x - beta)]
+        cands = [((c + 180.0) % 360.0) - 180.0 for c in cands]
+        out.append(min(cands, key=lambda c: abs(c - guess)))
+    return out
 
 
 def toe_floor_height(figure, lg: _Legs, s: str) -> float:
