@@ -211,11 +211,11 @@ def plan_swings(
     """:func:`plan_swing` for each of ``swings`` (all of the same leg), from the same pose: the
     same plans to the bit, with the forward kinematics of their heel strikes in one batch."""
     plans: list = [None] * len(swings)
-    steps = [_plan_steps(figure, angles, sw, stage, solve_trailing) for sw in swings]
+    lg = legs_of(figure)
+    steps = [_plan_steps(figure, lg, angles, sw, stage, solve_trailing) for sw in swings]
     asks = {}
     for k, g in enumerate(steps):
         asks[k] = next(g)
-    lg = legs_of(figure)
     while asks:
         keys = list(asks)
         got = _heel_strike_flexions(
@@ -234,11 +234,10 @@ def plan_swings(
     return plans
 
 
-def _plan_steps(figure, angles, swing: HumanSwing, stage: int, solve_trailing: bool):
+def _plan_steps(figure, lg: _Legs, angles, swing: HumanSwing, stage: int, solve_trailing: bool):
     """The body of :func:`plan_swing`: a generator that yields ``(pose (L, 3), guess)`` for
     each heel-strike flexion it needs (:func:`_heel_strike_flexions`), is sent the flexion,
     and returns the :class:`SwingPlan`."""
-    lg = legs_of(figure)
     w, s = swing.side, _other(swing.side)
     f = float(swing.forward)
     turn = float(swing.turn)
