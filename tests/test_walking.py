@@ -252,6 +252,37 @@ def test_turn_is_clamped_to_70_degrees_with_a_warning(world):
     assert _heading(t.arrays(), "a") == pytest.approx(-70.0, abs=1e-6)
 
 
+def test_human_candidates_predicted_in_one_batch_are_each_predicted_alone_to_the_bit(world):
+    """The walker predicts a round of candidate human swings in one batch (their plans'
+    heel strikes and their frames' forward kinematics): the same plans and the same tracks,
+    bit for bit, as one candidate at a time, mid-walk and from standing."""
+    from bas.skills.walking._kinematics import _Kinematics
+    from bas.skills.walking._phases import HumanSwing, plan_swing, plan_swings
+
+    a = world.create_actor("a", position=(0.5, 1.0), facing_deg=-90)
+    kin = _Kinematics(a.figure, 5)
+    cands = [(1.0, 0.0), (0.6, 20.0), (0.3, -35.0), (0.8, 10.0)]
+    poses = [("l", a.limb2world("l_foot").copy(), a.angles.copy())]  # from standing
+    world.run_skill("a", "walk_right_swing", 1.0, 0.0, 0.0)
+    for _ in world.run(15):
+        pass
+    # on the right foot, the left one on its toes behind
+    poses.append(("r", a.limb2world("r_foot").copy(), a.angles.copy()))
+    for support, s2w, angles in poses:
+        swing = "r" if support == "l" else "l"
+        swings = [HumanSwing(swing, f, t) for f, t in cands]
+        together = plan_swings(a.figure, angles, swings, 5, solve_trailing=False)
+        for sw, plan in zip(swings, together):
+            alone = plan_swing(a.figure, angles, sw, 5, solve_trailing=False)
+            assert np.array_equal(plan.angles, alone.angles)
+        targets = [swing_targets(swing, f, 0.0, t) for f, t in cands]
+        assert all(isinstance(t, HumanSwing) for t in targets)
+        rest, track = kin.swing_track(support, s2w, angles, targets, 4)
+        for k, tg in enumerate(targets):
+            r1, t1 = kin.swing_track(support, s2w, angles, [tg], 4)
+            assert np.array_equal(rest[k], r1[0]) and np.array_equal(track[k], t1[0])
+
+
 def test_default_stage_gives_a_human_pace():
     assert default_stage(25) == 5 and default_stage(50) == 10
     assert 1.0 <= walking_speed_mps(25) <= 1.6
