@@ -39,8 +39,9 @@ class Swing:
 
     @property
     def goes_nowhere(self) -> bool:
-        """Whether it only changes the support foot in place (no stride, no real turn)."""
-        return self.forward < 1e-6 and abs(self.turn) < 1.0
+        """Whether it only changes the support foot in place (no stride forward, back or
+        sideways, no real turn)."""
+        return abs(self.forward) < 1e-6 and self.sideways < 1e-6 and abs(self.turn) < 1.0
 
 
 class _Walker:
@@ -67,6 +68,8 @@ class _Walker:
         self._simulated = None
         self.swings = 0
         self.waits = 0
+        self.fix_first = False  # a first wait fixes a foot (avoid="orca": docs "Crowds")
+        self.due: int | None = None  # the frame its next swing or wait ends (a decision)
         self.seen: dict[str, tuple[int, np.ndarray]] = {}  # other actors at the last look
         self.velocity: dict[str, np.ndarray] = {}  # their floor velocity, metres per frame
 
@@ -90,7 +93,8 @@ class _Walker:
         return None if s is None else _other(s)
 
     def simulate(self, side: str, candidates) -> tuple[np.ndarray, np.ndarray]:
-        """Where a swing of ``side`` with each ``(forward, turn)`` candidate takes the body.
+        """Where a swing of ``side`` with each ``(forward, turn)`` or ``(forward, turn,
+        sideways)`` candidate takes the body (a sideways step does not turn).
 
         Exact forward kinematics of the keyframe poses and of poses within each stage (the
         angles interpolate linearly), with the fix on the support foot for stages 1-2 and
@@ -121,10 +125,11 @@ class _Walker:
             memo = self._simulated = ((side, heading), support2world.copy(), a.angles.copy(), {})
         known = memo[3]
         # each candidate once (e.g. the swing chosen, predicted again to publish it)
+        candidates = [c if len(c) == 3 else (c[0], c[1], 0.0) for c in candidates]
         todo = [c for c in dict.fromkeys(candidates) if c not in known]
         if todo:
             twist = _wrap(yaw_deg_of(support2world) - heading)
-            targets = [swing_targets(side, f, 0.0, t, twist) for f, t in todo]
+            targets = [swing_targets(side, f, sw, t, twist) for f, t, sw in todo]
             rest, track = self.kin.swing_track(
                 s, support2world, a.angles, targets, _SAMPLES_PER_STAGE
             )
@@ -177,6 +182,10 @@ class _Walker:
         )
 
     # -- scheduling ----------------------------------------------------------------------
+    def intent(self):
+        """What this walker last published: ``(frames (N,), floor points (N, 2))`` or None."""
+        return self.traffic.intent(self.actor)
+
     def publish(self, frames_ahead: np.ndarray, points: np.ndarray) -> None:
         """Tell the other walkers where this body will be (the "smart table" of seed 4.3.2):
         ``points`` (N, 2) at ``frames_ahead`` (N,) from now."""
@@ -193,15 +202,13 @@ class _Walker:
         side, forward, turn, sideways = swing.side, swing.forward, swing.turn, swing.sideways
         self.swings += 1
         self.traffic.walk_on(self.actor)
-        if sideways == 0.0:
-            _, track = self.simulate(side, [(forward, turn)])
-            n = _SAMPLES_PER_STAGE
-            self.publish(np.arange(1, 3 * n + 1) * self.stage / n, track[0])
-        else:
-            self.publish(np.zeros(1), self.actor.position()[None])
+        _, track = self.simulate(side, [(forward, turn, sideways)])
+        n = _SAMPLES_PER_STAGE
+        self.publish(np.arange(1, 3 * n + 1) * self.stage / n, track[0])
         ctx.run(
             f"walk_{'right' if side == 'r' else 'left'}_swing", forward, sideways, turn, self.stage
         )
+        self.due = self.world.time + 3 * self.stage
         ctx.save_callback(3 * self.stage, then=then)
 
     def stop(
@@ -223,10 +230,17 @@ class _Walker:
         else:
             ctx.save_callback(self.stage, then=then)
 
-    def wait(self, ctx: SkillContext, why: str, then: Callable[[SkillContext], None]) -> None:
+    def wait(
+        self,
+        ctx: SkillContext,
+        why: str,
+        then: Callable[[SkillContext], None],
+        count: bool = True,
+    ) -> None:
         """Stand still for one swing's time (bounded), then call ``then`` (to decide again);
-        after ``_MAX_WAITS`` waits, close the feet and fail with ``why``."""
-        self.waits += 1
+        after ``_MAX_WAITS`` waits, close the feet and fail with ``why``. A wait that does not
+        ``count`` (making way in a crowd) is bounded by the walk's progress watchdog instead."""
+        self.waits += int(count)
         if self.waits > _MAX_WAITS:
             self.stop(ctx, fail=f"{why}; gave up after waiting {_MAX_WAITS} times")
             return
@@ -234,6 +248,11 @@ class _Walker:
         self.traffic.stand(self.actor, self.world.time + 3 * self.stage)
         if not self.feet_down():
             ctx.run("walk_stop", self.stage)
+        elif self.fix_first and _support_side(self.actor) is None:
+            # nothing holds the body yet (a walk that waits first): fix a foot now, so that
+            # the first swing's fix takes a foot at rest and not one its first frame moved
+            ctx.fix("l_foot")
+        self.due = self.world.time + 3 * self.stage
         ctx.save_callback(3 * self.stage, then=then)
 
     def turn_swing(
