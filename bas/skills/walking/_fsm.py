@@ -125,7 +125,8 @@ class _WalkTo:
         if self.body.swings == 0 and self.body.feet_down():
             ctx.fail(msg)
         else:
-            self.body.stop(ctx, fail=msg)
+            self.chooser.forget()
+            self.body.stop(ctx, fail=msg, close=self.closing_fits())
 
     # -- what the crowd reads (bas.skills.walking._crowd) ---------------------------------
     @property

@@ -216,8 +216,15 @@ class _Walker:
         ctx: SkillContext,
         fail: str | None = None,
         then: Callable[[SkillContext], None] | None = None,
+        close: bool = True,
     ) -> None:
-        """Close the feet, then end (ok; or call ``then``) or fail with ``fail``."""
+        """Close the feet, then end (ok; or call ``then``) or fail with ``fail``. With ``close``
+        False (a failing walk whose closing would carry the body into someone) it fails as it
+        stands, feet apart."""
+        if not close and fail:
+            self.publish(np.zeros(1), self.actor.position()[None])
+            ctx.fail(fail)
+            return
         if self.feet_down() and _support_side(self.actor) is not None:
             self.publish(np.zeros(1), self.actor.position()[None])
             if fail:
@@ -245,7 +252,7 @@ class _Walker:
         the body into someone: :meth:`bas.skills.walking._fsm._WalkTo.closing_fits`)."""
         self.waits += int(count)
         if self.waits > _MAX_WAITS:
-            self.stop(ctx, fail=f"{why}; gave up after waiting {_MAX_WAITS} times")
+            self.stop(ctx, fail=f"{why}; gave up after waiting {_MAX_WAITS} times", close=close)
             return
         close = close or self.feet_down()
         at = self.rest()[0] if close else self.actor.position().copy()
