@@ -71,8 +71,9 @@ def _random_room(rng, n: int):
     return obs, (0.0, 0.0, side, side)
 
 
-def _wall(a, b, name):
-    """A wall from floor point a to b (its centre line), 10 cm thick."""
+def wall_from_to(a, b, name):
+    """A wall from floor point a to b (its centre line), 10 cm thick, rotated by the angle of
+    a-b (so cos and sin of 90 degrees come out 6e-17, not 0, as in the bench's rooms)."""
     a, b = np.asarray(a, float), np.asarray(b, float)
     d = b - a
     length = float(np.hypot(*d))
@@ -114,7 +115,7 @@ def _wall_gaps(rng):
         edges += [c - gw / 2.0, c + gw / 2.0]
     edges.append(h)
     obs = [
-        _wall((x, edges[k]), (x, edges[k + 1]), f"wall{k // 2}")
+        wall_from_to((x, edges[k]), (x, edges[k + 1]), f"wall{k // 2}")
         for k in range(0, len(edges), 2)
         if edges[k + 1] - edges[k] > 1e-3
     ]
@@ -130,7 +131,11 @@ def _u_trap(rng):
     back = c + u * depth / 2.0  # the closed side faces +u, the goal's way
     p1, p2 = back + v * width / 2.0, back - v * width / 2.0
     q1, q2 = p1 - u * depth, p2 - u * depth
-    obs = [_wall(p1, p2, "u_back"), _wall(p1, q1, "u_left"), _wall(p2, q2, "u_right")]
+    obs = [
+        wall_from_to(p1, p2, "u_back"),
+        wall_from_to(p1, q1, "u_left"),
+        wall_from_to(p2, q2, "u_right"),
+    ]
     start = c + u * (depth / 2.0 - 0.6)
     goal = c + u * (depth / 2.0 + rng.uniform(1.0, 2.5)) + v * rng.uniform(-1.0, 1.0)
     return obs, (0.0, 0.0, side, side), [(tuple(start), tuple(goal))]
@@ -149,9 +154,12 @@ def _enclosure(rng, door: bool):
         if door and k == 0:
             gw = float(rng.choice([0.005, 0.01, rng.uniform(0.05, 0.6)])) + 2 * CLEARANCE_M
             m = (a + b) / 2.0 + d * rng.uniform(-0.3, 0.3)
-            obs += [_wall(a, m - d * gw / 2, "wall_s1"), _wall(m + d * gw / 2, b, "wall_s2")]
+            obs += [
+                wall_from_to(a, m - d * gw / 2, "wall_s1"),
+                wall_from_to(m + d * gw / 2, b, "wall_s2"),
+            ]
         else:
-            obs.append(_wall(a, b, ("wall_s", "wall_e", "wall_n", "wall_w")[k]))
+            obs.append(wall_from_to(a, b, ("wall_s", "wall_e", "wall_n", "wall_w")[k]))
     inside = tuple(c + rng.uniform(-0.3, 0.3, 2))
     outside = tuple(c + np.array([hw + 1.2, rng.uniform(-hh, hh)]))
     pairs = [(outside, inside), (inside, outside)]

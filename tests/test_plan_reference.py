@@ -9,6 +9,7 @@ import math
 
 import numpy as np
 import pytest
+from planning_rooms import doorway_enclosure
 
 from bas.planning import Circle, Rect
 from bench.plan_reference import QUAD_SEGS, Reference
@@ -118,16 +119,6 @@ def test_two_discs_five_mm_apart():
     assert got is not None and best * (1.0 - SAG) <= got <= best + 1e-9
 
 
-def wall_from_to(a, b, name, half=0.05):
-    """A wall from floor point a to b (its centre line), as the bench builds them: rotated by
-    the angle of a-b (so cos and sin of 90 degrees come out 6e-17, not 0)."""
-    a, b = np.asarray(a, float), np.asarray(b, float)
-    d = b - a
-    ang = -math.degrees(math.atan2(d[1], d[0]))
-    c = (a + b) / 2.0
-    return Rect((c[0], c[1]), (float(np.hypot(*d)) / 2.0, half), ang, name)
-
-
 def test_enclosure_walls_rotated_as_the_bench_builds_them():
     # The bench's enclosure_open room that the old reference called shut: four walls from
     # corner to corner (rotated by -90, 180 and 90 degrees), overlapping by their half
@@ -136,19 +127,8 @@ def test_enclosure_walls_rotated_as_the_bench_builds_them():
     # points 1e-15 m apart: the corner vanished and the graph fell in two. From outside, east,
     # the way wraps the south-east corner disc (6.199, 2.553) and the lower disc of the
     # doorway's east end (5.353, 2.553), then goes straight up through the doorway.
-    cx, cz, hw, hh, r, h = 4.98896, 4.21531, 1.16021, 1.61254, 0.35, 0.05
-    m, door = cx + 0.00893, 0.01 + 2 * r
-    sw, se, ne, nw = (cx - hw, cz - hh), (cx + hw, cz - hh), (cx + hw, cz + hh), (cx - hw, cz + hh)
-    walls = [
-        wall_from_to((sw[0] - h, sw[1]), (m - door / 2, sw[1]), "wall_s1"),
-        wall_from_to((m + door / 2, sw[1]), (se[0] + h, se[1]), "wall_s2"),
-        wall_from_to((se[0], se[1] - h), (ne[0], ne[1] + h), "wall_e"),
-        wall_from_to((ne[0] + h, ne[1]), (nw[0] - h, nw[1]), "wall_n"),
-        wall_from_to((nw[0], nw[1] + h), (sw[0], sw[1] - h), "wall_w"),
-    ]
-    ref = Reference(walls, r, (0.0, 0.0, 9.0, 9.0))
-    start, goal = (7.35, 4.63), (4.97, 4.47)
-    discs = [(se[0] + h, se[1] - h), (m + door / 2, se[1] - h)]
+    walls, r, bounds, start, goal, discs = doorway_enclosure()
+    ref = Reference(walls, r, bounds)
     best = wrap_length(start, goal, discs, r)
     for a, b in ((start, goal), (goal, start)):
         got = ref.length(a, b)

@@ -13,6 +13,7 @@ import numpy as np
 import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
+from planning_rooms import doorway_enclosure
 
 from bas.planning import (
     CIRCLE_PUSH,
@@ -654,27 +655,10 @@ def test_the_bench_room_its_old_reference_called_shut():
     # degrees) with a doorway of 1 cm once grown by 0.35 m: from outside, east, the way wraps
     # the south-east corner disc and the lower disc of the doorway's east end, then goes up
     # through the doorway (tests/test_plan_reference.py checks the reference on it too).
-    def wall_from_to(a, b, name, half=0.05):
-        a, b = np.asarray(a, float), np.asarray(b, float)
-        d = b - a
-        c = (a + b) / 2.0
-        ang = -math.degrees(math.atan2(d[1], d[0]))
-        return Rect((c[0], c[1]), (float(np.hypot(*d)) / 2.0, half), ang, name)
-
-    cx, cz, hw, hh, r, h = 4.98896, 4.21531, 1.16021, 1.61254, 0.35, 0.05
-    m, door = cx + 0.00893, 0.01 + 2 * r
-    sw, se, ne, nw = (cx - hw, cz - hh), (cx + hw, cz - hh), (cx + hw, cz + hh), (cx - hw, cz + hh)
-    walls = [
-        wall_from_to((sw[0] - h, sw[1]), (m - door / 2, sw[1]), "wall_s1"),
-        wall_from_to((m + door / 2, sw[1]), (se[0] + h, se[1]), "wall_s2"),
-        wall_from_to((se[0], se[1] - h), (ne[0], ne[1] + h), "wall_e"),
-        wall_from_to((ne[0] + h, ne[1]), (nw[0] - h, nw[1]), "wall_n"),
-        wall_from_to((nw[0], nw[1] + h), (sw[0], sw[1] - h), "wall_w"),
-    ]
-    start, goal = (7.35, 4.63), (4.97, 4.47)
-    best = wrap_length(start, goal, [(se[0] + h, se[1] - h), (m + door / 2, se[1] - h)], r)
+    walls, r, bounds, start, goal, discs = doorway_enclosure()
+    best = wrap_length(start, goal, discs, r)
     for a, b in ((start, goal), (goal, start)):
-        res = plan_path(a, b, walls, clearance=r, bounds=(0.0, 0.0, 9.0, 9.0))
+        res = plan_path(a, b, walls, clearance=r, bounds=bounds)
         assert res.ok and res.method == "visibility"
         assert best <= path_length(a, res.waypoints) <= best + 1e-3
         assert_path_clear(a, res, [o.grown(r) for o in walls])
