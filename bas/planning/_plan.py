@@ -337,6 +337,7 @@ def _clear(room, bounds, start, wps) -> bool:
 
 
 _ESCAPE_DIRECTIONS = 72  # directions tried to leave the obstacles a start is inside
+_ESCAPE_BATCH = 8  # ways out tested against the obstacles in one batch
 
 
 def _escape(start, grown, scene: _Scene, bounds):
@@ -361,23 +362,30 @@ def _escape(start, grown, scene: _Scene, bounds):
         q = _push_out(grown[j], p)
         if q != p:
             angles.append(math.atan2(q[1] - p[1], q[0] - p[0]))
-    best = None
-    for ang in angles:
+    # the shortest move first (the first direction of equal length): the first that ends
+    # outside every obstacle and on the floor and whose segment enters none; the segment
+    # tests in batches (row by row the same arithmetic as one at a time)
+    moves = []
+    for i, ang in enumerate(angles):
         ux, uz = math.cos(ang), math.sin(ang)
         s_out = max(scene.ray_exit(j, p[0], p[1], ux, uz) for j in inside) + _ESCAPE_M
-        if s_out <= 0.0 or (best is not None and s_out >= best[0]):
-            continue
-        q = (p[0] + s_out * ux, p[1] + s_out * uz)
-        if scene.containing(q) or (bounds is not None and not _on_floor(q, bounds)):
-            continue
-        hits = scene.entries(np.array([p]), np.array([q]), True)
-        if np.isfinite(hits).any():
-            continue
-        best = (s_out, q)
-    if best is None:
-        return None
-    out.append(best[1])
-    return out, best[1]
+        if s_out > 0.0:
+            moves.append((s_out, i, (p[0] + s_out * ux, p[1] + s_out * uz)))
+    moves.sort()
+    pending = []
+    for k, (_, _, q) in enumerate(moves):
+        if not scene.containing(q) and (bounds is None or _on_floor(q, bounds)):
+            pending.append(q)
+        if pending and (len(pending) == _ESCAPE_BATCH or k == len(moves) - 1):
+            ends = np.array(pending)
+            hits = scene.entries(np.broadcast_to(np.array(p), ends.shape), ends, True)
+            free = np.flatnonzero(~np.isfinite(hits).any(axis=1))
+            if free.size:
+                q = pending[int(free[0])]
+                out.append(q)
+                return out, q
+            pending = []
+    return None
 
 
 def _push_out(ob, p):

@@ -18,6 +18,7 @@ from itertools import pairwise
 
 import numpy as np
 
+from bas.cast import segment_point_distance
 from bas.planning import PlanResult, path_length, plan_path, segment_is_free
 from bas.skills.walking._choice import _SAFE_M, PERSONAL_M
 from bas.skills.walking._gait import leg_length_m, step_length_m
@@ -104,6 +105,25 @@ def path_left(path, i: int, pos) -> float:
     )
 
 
+class _Others:
+    """The other actors as they stand for one query (nothing moves while a walker decides):
+    their names in the cast's order, floor positions (N, 2) and radii (N,), read once for the
+    many "who is near this segment" questions of a plan (the cast's broadcast query,
+    :meth:`bas.cast.Cast.actors_near_segment`, with the same arithmetic)."""
+
+    def __init__(self, cast, exclude: str):
+        self.names = [n for n in cast.actors if n != exclude]
+        self.pts = np.array([cast.actors[n].position() for n in self.names])
+        self.radii = np.array([cast.actors[n].radius for n in self.names])
+
+    def near_segment(self, a, b, margin: float) -> list[str]:
+        """The names of those whose bounding circle grown by ``margin`` meets segment a-b."""
+        if not self.names:
+            return []
+        d = segment_point_distance(a, b, self.pts)
+        return [n for n, hit in zip(self.names, d <= self.radii + margin) if hit]
+
+
 class _Planner:
     """Plans the way of a walker (``body``) to ``target``, to end facing ``face_target`` (None:
     the target itself), round the world's props less ``exclude_props`` and the actors in the
@@ -132,11 +152,10 @@ class _Planner:
         body = self.body
         world, cast = self.world, self.world.cast
         props = prop_obstacles(world, self.exclude_props)
+        others = _Others(cast, body.name)
         nearby = {
             n
-            for n in cast.actors_near_segment(
-                pos, self.target.centre(), margin=2.0, exclude=(body.name,)
-            )
+            for n in others.near_segment(pos, self.target.centre(), 2.0)
             if not self.avoids(n, self.target.centre())  # walkers: avoided by ORCA, not planned
         }
         if self.target.kind == "actor":
@@ -172,9 +191,7 @@ class _Planner:
                 pts = [tuple(pos)] + list(res.waypoints)
                 near = set()
                 for a, b in pairwise(pts):
-                    near |= set(
-                        cast.actors_near_segment(a, b, margin=body.clearance, exclude=(body.name,))
-                    )
+                    near |= set(others.near_segment(a, b, body.clearance))
                 near = {
                     n for n in near if not self.avoids(n, goal) and not self.leading(n, pos, goal)
                 }
@@ -309,13 +326,10 @@ class _Planner:
         sweep *= _SWEEP_SWINGS * 3 * body.stage
         pts = [pos] + path[i:]
         run = 0.0
+        others = None
         for a, b in pairwise(pts):
-            near = (
-                set(
-                    cast.actors_near_segment(a, b, margin=body.radius + sweep, exclude=(body.name,))
-                )
-                - occupants
-            )
+            others = others or _Others(cast, body.name)
+            near = set(others.near_segment(a, b, body.radius + sweep)) - occupants
             if self.target.kind == "actor":
                 near.discard(self.target.other.name)
             for n in sorted(near):
