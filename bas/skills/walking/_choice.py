@@ -10,6 +10,7 @@ machine that asks it, once per swing.
 from __future__ import annotations
 
 import math
+import weakref
 
 import numpy as np
 
@@ -35,6 +36,24 @@ _HUG_WEIGHT = 5.0  # metres of landing error worth one metre less room inside th
 _SAFE_M = 0.003  # the body keeps this far out of an obstacle grown by the walker's radius
 _HEADING_COST_M = 0.004  # landing error (m) worth a degree less off the plan's way (past 45)
 _NEAR_M = 2.7  # other actors further than this (m) cannot come near within a swing
+
+
+_ZERO2 = np.zeros(2)
+_ZERO2.flags.writeable = False
+
+
+def _shared_tracks(world) -> dict:
+    """The frame's cache of points along the other actors' published tracks (name and frames
+    -> (the intent they came from, points, frames beyond its end)), shared by the walkers
+    deciding in the frame: an entry holds while the actor's intent is the same object (a new
+    swing or wait publishes a new one). Dropped when the frame changes."""
+    memo = _SHARED.get(world)
+    if memo is None or memo[0] != world.time:
+        memo = _SHARED[world] = (world.time, {})
+    return memo[1]
+
+
+_SHARED: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
 
 
 def turn_stride_cap(turn_deg: float) -> float:
@@ -350,14 +369,15 @@ class _SwingChooser:
         if got is None:
             here = self.body.actor.position()
             there, gap = [], []
+            shared = _shared_tracks(self.world)
             for n, o in self.world.cast.actors.items():
                 if n == self.body.name:
                     continue
                 if self.crowd_mode and float(np.hypot(*(o.position() - here))) > _NEAR_M:
                     continue  # too far to meet within a swing (and the closing of the feet)
-                for p in self.predict_other(n, frames_ahead):
-                    there.append(p)
-                    gap.append(o.radius + self.body.radius + PERSONAL_M)
+                got = self.predict_other(n, frames_ahead, shared)
+                there.extend(got)
+                gap.extend([o.radius + self.body.radius + PERSONAL_M] * len(got))
             got = memo[1][key] = (
                 np.array(there, float).reshape(-1, len(frames_ahead), 2),
                 np.array(gap, float),
@@ -379,14 +399,19 @@ class _SwingChooser:
             self._kins[id(actor.figure)] = kin
         return (actor.limb2world(f"{side}_foot") @ kin.rest_of[side])[[0, 2], 3]
 
-    def predict_other(self, name: str, frames_ahead: np.ndarray) -> tuple[np.ndarray, ...]:
+    def predict_other(
+        self, name: str, frames_ahead: np.ndarray, shared: dict | None = None
+    ) -> tuple[np.ndarray, ...]:
         """Where another actor may be (N, 2) ``frames_ahead`` (N,) from now: along the track it
         published for its current swing, then either on at its present velocity or standing
         where that track ends; one whose swing has ended with its feet apart, also where it
-        stands once it closes them (all are returned, the walker keeps clear of each)."""
+        stands once it closes them (all are returned, the walker keeps clear of each).
+        ``shared`` (:func:`_shared_tracks`) keeps the points along a published track for the
+        other walkers deciding in the frame (the same for all: only the velocity each saw
+        differs)."""
         o = self.world.cast.actors[name]
         now = self.world.time
-        v = self.body.velocity.get(name, np.zeros(2))
+        v = self.body.velocity.get(name, _ZERO2)
         f = now + np.asarray(frames_ahead, float)
         intent = self.body.traffic.intent(o)
         closing: tuple[np.ndarray, ...] = ()
@@ -399,8 +424,15 @@ class _SwingChooser:
             return (at, at + np.outer(f - now, chosen / self.world.fps))
         if intent is not None and intent[0][-1] > now:
             fr, pts = intent
-            at = np.stack([np.interp(f, fr, pts[:, 0]), np.interp(f, fr, pts[:, 1])], axis=1)
-            beyond = np.maximum(f - fr[-1], 0.0)[:, None]
+            key = (name, f.tobytes())
+            hit = None if shared is None else shared.get(key)
+            if hit is None or hit[0] is not intent:
+                at = np.stack([np.interp(f, fr, pts[:, 0]), np.interp(f, fr, pts[:, 1])], axis=1)
+                beyond = np.maximum(f - fr[-1], 0.0)[:, None]
+                if shared is not None:
+                    shared[key] = (intent, at, beyond)
+            else:
+                at, beyond = hit[1], hit[2]
         else:
             at = np.broadcast_to(o.position(), (len(f), 2))
             beyond = (f - now)[:, None]
