@@ -1,5 +1,6 @@
-"""Hand-built rooms that the planner's tests (tests/test_planning.py) and the bench reference's
-tests (tests/test_plan_reference.py) both use, built as the bench builds its rooms."""
+"""Hand-built rooms that the planner's tests (tests/test_planning_exact.py) and the bench
+reference's tests (tests/test_plan_reference.py) both use, built as the bench builds its
+rooms."""
 
 from __future__ import annotations
 

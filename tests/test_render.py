@@ -1,4 +1,7 @@
-"""Renderer and camera (the frame writers: tests/test_writers.py).
+"""The renderer: golden images and what it draws (the pictures reused between frames:
+tests/test_render_reuse.py; back ends, platforms, threads and Ctrl-C:
+tests/test_render_platforms.py; the camera: tests/test_camera.py; the frame writers:
+tests/test_writers.py; the frames drawn: tests/render_frames.py).
 
 Golden images (tests/golden/*.png, 160x120) are compared with a tolerance that survives a Mesa
 minor version: a pixel "differs" when any channel differs by more than GOLDEN_CHANNEL_TOL, and
@@ -12,97 +15,17 @@ and names them in the assertion message.
 
 from __future__ import annotations
 
-import ctypes.util
-import os
-import subprocess
-import sys
-from pathlib import Path
 from types import MappingProxyType
 
 import numpy as np
 import pytest
-from golden_compare import GOLDEN_PLATFORM, compare_with_golden  # noqa: E402
+from golden_compare import GOLDEN_PLATFORM, compare_with_golden
+from render_frames import CAMERAS, PARALLEL, PERSPECTIVE, _moved_glass, make_frame
 
 from bas import geometry as g
 from bas.camera import Camera, default_camera
 from bas.render import RenderBackendError, Renderer
-from bas.render.synthetic import STAND
-from bas.render.synthetic import stick_actor as make_actor
-from bas.state import AreaState, FrameState, PropState
-
-REPO = Path(__file__).resolve().parents[1]
-
-# ---------------------------------------------------------------------------------------------
-# Synthetic frame states: stick figures from hand-made joint positions (bas.render.synthetic,
-# shared with bench/render_bench.py), a table, a chair, two glasses (one held), two areas.
-# ---------------------------------------------------------------------------------------------
-
-# a stride and a right arm reaching forward
-_REACH = dict(STAND)
-_REACH.update(
-    {
-        "thigh_l": (4, (0, 0.95, -0.1), (0.2, 0.53, -0.1), 0.08),
-        "shin_l": (5, (0.2, 0.53, -0.1), (0.15, 0.08, -0.1), 0.06),
-        "foot_l": (6, (0.15, 0.08, -0.1), (0.33, 0.02, -0.1), 0.05),
-        "arm_r": (16, (0, 1.42, 0.2), (0.28, 1.30, 0.2), 0.05),
-        "forearm_r": (17, (0.28, 1.30, 0.2), (0.55, 1.25, 0.2), 0.04),
-        "hand_r": (18, (0.55, 1.25, 0.2), (0.65, 1.24, 0.2), 0.03),
-    }
-)
-
-
-def make_frame(frame=0, shift=0.0, glass_colour=(0.3, 0.6, 0.9)) -> FrameState:
-    john = make_actor("john", (0.15, 0.3, 0.8), (-1.0 + shift, 0.0, 0.5), 0.0, _REACH)
-    mary = make_actor("mary", (0.85, 0.2, 0.25), (1.6, 0.0, -1.0), 135.0)
-    bob = make_actor("bob", (0.2, 0.6, 0.25), (-0.5, 0.0, -1.6), -30.0)
-    hand = mary.limb("hand_r")
-    props = {
-        "table": PropState(
-            "table",
-            "table",
-            (1.2, 0.75, 0.8),
-            (0.55, 0.35, 0.18),
-            g.translation((0.6, 0.0, 0.6)),
-            shape="rect",
-        ),
-        "chair": PropState(
-            "chair",
-            "chair",
-            (0.45, 0.9, 0.45),
-            (0.45, 0.3, 0.15),
-            g.translation((1.55, 0.0, 0.6)) @ g.rotation_y(180.0),
-            shape="rect",
-        ),
-        "glass": PropState(
-            "glass", "glass", (0.08, 0.14, 0.08), glass_colour, g.translation((0.5, 0.75, 0.5))
-        ),
-        "glass2": PropState(
-            "glass2",
-            "glass",
-            (0.08, 0.14, 0.08),
-            (0.9, 0.7, 0.1),
-            hand @ g.translation((0.0, -0.12, 0.0)),
-            held_by="mary/hand_r",
-        ),
-    }
-    areas = (
-        AreaState("bar", (0.9, 0.75, 0.3), (-2.5, -2.5, -0.5, -0.5)),
-        AreaState("stage", (0.5, 0.8, 0.9), (1.0, -2.0, 2.5, -0.5)),
-    )
-    return FrameState(
-        frame=frame,
-        fps=25,
-        actors=MappingProxyType({a.name: a for a in (john, mary, bob)}),
-        props=MappingProxyType(props),
-        areas=areas,
-    )
-
-
-PERSPECTIVE = Camera(
-    "persp", "perspective", eye=(4.8, 3.4, 5.2), target=(0.1, 0.6, -0.2), yfov_deg=45.0
-)
-PARALLEL = Camera("front", "parallel", eye=(0.3, 6.0, 9.0), target=(0.3, 0.7, -0.3), scale=2.3)
-CAMERAS = {"perspective": PERSPECTIVE, "parallel": PARALLEL}
+from bas.state import FrameState, PropState
 
 
 @pytest.fixture(scope="module")
@@ -255,68 +178,6 @@ def test_more_samples_than_the_machine_offers_is_a_backend_error():
             r.render(make_frame(), PARALLEL)
 
 
-def _moved_glass(frame: FrameState, x: float) -> FrameState:
-    props = dict(frame.props)
-    props["glass"] = PropState(
-        "glass", "glass", (0.08, 0.14, 0.08), (0.3, 0.6, 0.9), g.translation((x, 0.75, 0.5))
-    )
-    return FrameState(frame.frame, 25, frame.actors, MappingProxyType(props), frame.areas)
-
-
-def _dropped_glass2(frame: FrameState) -> FrameState:
-    props = dict(frame.props)
-    held = props["glass2"]
-    props["glass2"] = PropState("glass2", "glass", held.size, held.colour, held.prop2world)
-    return FrameState(frame.frame, 25, frame.actors, MappingProxyType(props), frame.areas)
-
-
-@pytest.mark.parametrize("style", ["wireframe", "shaded"])
-def test_a_frame_drawn_as_the_one_before_gets_that_picture_again(style):
-    with Renderer(160, 120, style=style) as r:
-        first = r.render(make_frame(0), PERSPECTIVE)
-        again = r.render(make_frame(1), PERSPECTIVE)  # the next frame, nothing moved
-        assert r.frames_reused == 1
-        assert again is not first and again.flags.writeable
-        np.testing.assert_array_equal(again, first)
-        again[:] = 0  # the caller's own array: the picture kept is not touched
-        np.testing.assert_array_equal(r.render(make_frame(2), PERSPECTIVE), first)
-        assert r.frames_reused == 2
-        # whatever changes what is drawn is drawn: the camera, a free prop, an actor by a
-        # millimetre, each differing from the picture before; a held prop let go where it
-        # is (drawn as a prop of its own now, not with the cast: the same lines in wireframe)
-        changes = [
-            (make_frame(3), PARALLEL),
-            (make_frame(4), PERSPECTIVE),
-            (_moved_glass(make_frame(5), 0.2), PERSPECTIVE),
-            (make_frame(6, shift=0.001), PERSPECTIVE),
-            (_dropped_glass2(make_frame(7, shift=0.001)), PERSPECTIVE),
-        ]
-        before = r.render(make_frame(2), PERSPECTIVE)
-        for frame, camera in changes:
-            image = r.render(frame, camera)
-            assert r.frames_reused == 3, frame.frame  # only the unchanged make_frame(2)
-            if frame.frame < 7:
-                assert np.any(image != before), frame.frame
-            before = image
-        r.resize(120, 90)
-        assert r.render(_dropped_glass2(make_frame(8, shift=0.001)), PERSPECTIVE).shape == (
-            90,
-            120,
-            3,
-        )
-        assert r.frames_reused == 3
-
-
-def test_a_picture_is_not_reused_after_another_renderer_drew():
-    with Renderer(160, 120) as r, Renderer(160, 120) as other:
-        first = r.render(make_frame(0), PERSPECTIVE)
-        other.render(make_frame(0, shift=0.5), PARALLEL)  # the context's last picture now
-        np.testing.assert_array_equal(r.render(make_frame(1), PERSPECTIVE), first)
-        assert r.frames_reused == 0  # drawn again
-        np.testing.assert_array_equal(r.render(make_frame(2), PERSPECTIVE), first)
-        assert r.frames_reused == 1
-
-
 def test_static_scene_built_once_and_rebuilt_only_on_change(renderers):
     r = renderers["wireframe"]
     r.render(make_frame(), PERSPECTIVE)
@@ -327,44 +188,6 @@ def test_static_scene_built_once_and_rebuilt_only_on_change(renderers):
     assert np.any(first != moved)
     r.render(make_frame(3, glass_colour=(1.0, 0.0, 0.0)), PERSPECTIVE)  # a prop's colour
     assert r.static_builds == builds + 1
-
-
-def _crowd(n: int) -> FrameState:
-    frame = make_frame()
-    actors = {
-        f"a{i}": make_actor(
-            f"a{i}",
-            (0.2, 0.3 + 0.005 * i, 0.5),
-            (-2.0 + 0.2 * (i % 20), 0.0, -1.0 + 0.3 * (i // 20)),
-            7.0 * i,
-        )
-        for i in range(n)
-    }
-    return FrameState(0, 25, MappingProxyType(actors), frame.props, frame.areas)
-
-
-@pytest.mark.parametrize("style", ["wireframe", "shaded"])
-def test_cast_is_rewritten_in_place_and_grows(style):
-    # one cast node and GL vertex array for the whole run; a frame with more vertices than the
-    # buffer holds grows it; fewer vertices, or none, after more draw only what is there now
-    frames = [
-        make_frame(),
-        _crowd(120),
-        make_frame(shift=0.3),
-        FrameState(0, 25, props=make_frame().props, areas=make_frame().areas),
-        make_frame(),
-    ]
-    with Renderer(160, 120, style=style) as r:
-        r.render(frames[0], PERSPECTIVE)
-        cast, vaid = r._static.cast, r._static.cast._vaid
-        images = [r.render(f, PERSPECTIVE) for f in frames]
-        assert r._static.cast is cast and cast._vaid == vaid
-        # 120 actors: 4,632 line vertices (the buffer doubles to 8,192) or 82,368 box corners
-        assert len(cast._host) > 4096 and cast._gl_capacity == len(cast._host)
-    for frame, image in zip(frames, images):
-        with Renderer(160, 120, style=style) as fresh:
-            np.testing.assert_array_equal(fresh.render(frame, PERSPECTIVE), image)
-    assert np.any(images[1] != images[0]) and np.any(images[3] != images[0])
 
 
 def test_held_prop_follows_the_hand_and_free_prop_moves(renderers):
@@ -492,221 +315,6 @@ def test_closing_one_renderer_keeps_the_others_working(renderers):
     np.testing.assert_array_equal(renderers["wireframe"].render(make_frame(), PERSPECTIVE), before)
 
 
-def test_renderer_made_on_one_thread_renders_on_another():
-    # An EGL context is current to one thread at a time: one created on a worker thread that
-    # never renders there must not stay bound to it (a fresh process: the context is made once)
-    script = """
-import threading
-from bas.camera import default_camera
-from bas.render import Renderer
-from bas.state import FrameState
-made = []
-t = threading.Thread(target=lambda: made.append(Renderer(32, 24)))
-t.start(); t.join()
-out = []
-t = threading.Thread(target=lambda: out.append(made[0].render(FrameState(0, 25),
-                                                default_camera((-5, -5, 5, 5)))))
-t.start(); t.join()
-print(out[0].shape)
-"""
-    r = subprocess.run(
-        [sys.executable, "-c", script], capture_output=True, text=True, timeout=120, cwd=REPO
-    )
-    assert r.returncode == 0 and r.stdout.strip() == "(24, 32, 3)", r.stderr[-2000:]
-
-
-@pytest.mark.parametrize(
-    "kwargs, message",
-    [
-        (dict(width=0, height=10), "width"),
-        (dict(width=10, height=2.5), "height"),
-        (dict(width=10, height=10, style="toon"), "style"),
-        (dict(width=10, height=10, background=(1, 1)), "background"),
-        (dict(width=10, height=10, background=(0, 0, 300)), "background"),
-        (dict(width=10, height=10, platform="glx"), "platform"),
-        (dict(width=10, height=10, floor=(1, 1, 0, 2)), "floor"),
-    ],
-)
-def test_renderer_validation(kwargs, message):
-    with pytest.raises(ValueError, match=message):
-        Renderer(**kwargs)
-
-
 def test_other_platform_in_the_same_process_is_refused(renderers):
     with pytest.raises(RenderBackendError, match="already renders with platform='egl'"):
         Renderer(16, 16, platform="osmesa")
-
-
-def _run_python(code: str) -> subprocess.CompletedProcess:
-    env = dict(os.environ)
-    env.pop("PYOPENGL_PLATFORM", None)
-    env["PYTHONPATH"] = os.pathsep.join([str(REPO), str(REPO / "tests")])
-    return subprocess.run(
-        [sys.executable, "-c", code],
-        capture_output=True,
-        text=True,
-        env=env,
-        timeout=120,
-        cwd=str(REPO),
-    )
-
-
-@pytest.mark.parametrize("imported, wanted", [("glx", "egl"), ("osmesa", "egl"), ("egl", "osmesa")])
-def test_opengl_imported_with_another_platform_renders_or_is_refused_by_name(imported, wanted):
-    """OpenGL imported first under PYOPENGL_PLATFORM=imported, then a Renderer asks for
-    ``wanted``: if the platform PyOpenGL loaded can serve ``wanted`` (PyOpenGL 4's one Linux
-    platform serves EGL for the 'glx' key too) a frame is drawn; otherwise one clear refusal
-    that names the loaded platform and how to choose before starting Python. Asserted on what
-    the loaded platform can do, so it holds on PyOpenGL 3.1.x (one class per platform) and 4.x."""
-    api = {"egl": "EGL", "osmesa": "OSMesa"}[wanted]
-    code = (
-        f"import os; os.environ['PYOPENGL_PLATFORM'] = {imported!r}\n"
-        "import OpenGL.platform as P\n"
-        "try:\n"
-        f"    serves = getattr(P.PLATFORM, {api!r}, None) is not None\n"
-        "except OSError:\n    serves = False\n"
-        "print('LOADED', type(P.PLATFORM).__name__, 'SERVES', serves)\n"
-        "from bas.render import Renderer, RenderBackendError\n"
-        "from tests.test_render import make_frame, PERSPECTIVE\n"
-        f"try:\n    r = Renderer(32, 24, platform={wanted!r})\n"
-        "except RenderBackendError as e:\n    print('REFUSED', e)\n"
-        "else:\n    print('RENDERED', r.render(make_frame(), PERSPECTIVE).shape)\n"
-    )
-    done = _run_python(code)
-    out = done.stdout
-    assert done.returncode == 0 and "LOADED" in out, out + done.stderr
-    loaded_class = out.split("LOADED ", 1)[1].split()[0]
-    if "SERVES True" in out:
-        assert "RENDERED (24, 32, 3)" in out, out + done.stderr
-    else:
-        name = loaded_class.removesuffix("Platform").lower()
-        assert (
-            f"REFUSED OpenGL was already imported with the {name!r} platform, so "
-            f"platform={wanted!r} cannot be used in this process"
-        ) in out, out + done.stderr
-        assert f"PYOPENGL_PLATFORM={wanted}" in out
-
-
-def test_osmesa_renders_where_libosmesa_is_and_says_what_is_missing_elsewhere():
-    """With libOSMesa (``make system-deps`` installs it) OSMesa must draw; without it the
-    refusal names the library and the package. The missing case is made by hiding the
-    library from the loader: the check looks it up by name, as PyOpenGL does."""
-    code = (
-        "import sys, ctypes, ctypes.util\n"
-        "if sys.argv[1] == 'hide':\n"
-        "    ctypes.util.find_library = lambda name: None\n"
-        "    real = ctypes.CDLL.__init__\n"
-        "    def cdll(self, name, *a, **k):\n"
-        "        if name and 'OSMesa' in str(name):\n"
-        "            raise OSError(name + ': cannot open shared object file')\n"
-        "        real(self, name, *a, **k)\n"
-        "    ctypes.CDLL.__init__ = cdll\n"
-        "from bas.render import Renderer, RenderBackendError\n"
-        "from tests.test_render import make_frame, PERSPECTIVE\n"
-        "try:\n    r = Renderer(32, 24, platform='osmesa')\n"
-        "except RenderBackendError as e:\n    print('MISSING', e)\n"
-        "else:\n    print('RENDERED', r.render(make_frame(), PERSPECTIVE).shape)\n"
-    )
-    env = {k: v for k, v in os.environ.items() if k != "PYOPENGL_PLATFORM"}
-    env["PYTHONPATH"] = os.pathsep.join([str(REPO), str(REPO / "tests")])
-    hidden = subprocess.run(
-        [sys.executable, "-c", code, "hide"],
-        capture_output=True,
-        text=True,
-        env=env,
-        timeout=120,
-        cwd=str(REPO),
-    )
-    assert "MISSING platform='osmesa' needs the system library libOSMesa" in hidden.stdout, (
-        hidden.stdout + hidden.stderr
-    )
-    assert "apt-get install libosmesa6" in hidden.stdout
-    if ctypes.util.find_library("OSMesa") is None and not os.environ.get("CI"):
-        pytest.skip("libOSMesa is not installed here (`make system-deps`)")
-    done = subprocess.run(
-        [sys.executable, "-c", code, "keep"],
-        capture_output=True,
-        text=True,
-        env=env,
-        timeout=120,
-        cwd=str(REPO),
-    )
-    assert "RENDERED (24, 32, 3)" in done.stdout, done.stdout + done.stderr
-
-
-# ---------------------------------------------------------------------------------------------
-# Camera
-# ---------------------------------------------------------------------------------------------
-
-
-def test_camera2world_looks_at_target():
-    m = PERSPECTIVE.camera2world()
-    forward = -m[:3, 2]
-    to_target = np.subtract(PERSPECTIVE.target, PERSPECTIVE.eye)
-    np.testing.assert_allclose(forward, to_target / np.linalg.norm(to_target), atol=1e-12)
-    assert m[:3, 1][1] > 0.0  # up stays up
-
-
-@pytest.mark.parametrize(
-    "kwargs, message",
-    [
-        (dict(projection="fisheye"), "projection"),
-        (dict(eye=(0, 0)), "eye"),
-        (dict(target=(0, float("nan"), 0)), "target"),
-        (dict(eye=(1, 2, 3), target=(1, 2, 3)), "coincide"),
-        (dict(eye=(0, 5, 0), target=(0, 0, 0)), "parallel"),
-        (dict(yfov_deg=180.0), "yfov_deg"),
-        (dict(scale=0.0), "scale"),
-        (dict(znear=1.0, zfar=0.5), "znear"),
-    ],
-)
-def test_camera_validation(kwargs, message):
-    args = dict(name="c", projection="perspective", eye=(5, 2, 5), target=(0, 1, 0))
-    args.update(kwargs)
-    with pytest.raises(ValueError, match=message):
-        Camera(**args)
-
-
-def test_default_camera_frames_the_floor():
-    camera = default_camera((-3, -2, 5, 2))
-    assert camera.projection == "perspective"
-    np.testing.assert_allclose(camera.target, (1.0, 0.9, 0.0))
-    assert camera.eye[0] > 1.0 and camera.eye[1] > 0.9 and camera.eye[2] > 0.0
-    with pytest.raises(ValueError, match="bounds"):
-        default_camera((1, 1, 0, 0))
-
-
-def test_a_ctrl_c_during_gl_work_is_held_until_the_block_ends():
-    # a SIGINT inside the block would surface from a ctypes argument conversion as
-    # ctypes.ArgumentError (and be lost); held, it is raised as KeyboardInterrupt after it
-    import signal
-    import threading
-
-    from bas.render._gl import interrupts_held
-
-    # Python's own handler, whatever this process was started with (a shell starts a
-    # background job with SIGINT ignored, and then there is nothing to hold)
-    started_with = signal.signal(signal.SIGINT, signal.default_int_handler)
-    try:
-        before = signal.getsignal(signal.SIGINT)
-        ran_on = []
-        with pytest.raises(KeyboardInterrupt):
-            with interrupts_held():
-                os.kill(os.getpid(), signal.SIGINT)
-                for _ in range(1000):  # Python runs the handler at one of these
-                    ran_on.append(1)
-                assert len(ran_on) == 1000  # not interrupted inside
-        assert signal.getsignal(signal.SIGINT) is before
-        with interrupts_held():  # nothing pending: nothing raised
-            pass
-
-        def off_main():  # handlers belong to the main thread: off it, the block just runs
-            with interrupts_held():
-                ran_on.append(threading.current_thread().name)
-
-        t = threading.Thread(target=off_main, name="worker")
-        t.start()
-        t.join()
-        assert ran_on[-1] == "worker" and signal.getsignal(signal.SIGINT) is before
-    finally:
-        signal.signal(signal.SIGINT, started_with)

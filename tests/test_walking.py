@@ -1,136 +1,34 @@
-"""Walking (seed 4.3.8.1), arm swing (4.3.9) and walk_to's path following (4.4).
+"""walk_to's path following (seed 4.4) with walking (4.3.8.1) and the arm swing (4.3.9): through
+a cluttered room, to props and actors, the pace, sharp turns, blocked and near goals, arrival
+facing and near, walkers following, crossing and letting pass, and the crossing scene of
+scenes/crossing_sketch.md built through the World API. The single swings are in
+tests/test_walking_swings.py.
 
-Everything is read from the pose track (``bas.export.track.PoseTrack`` arrays), never from
+Everything is read from the pose track (helpers in tests/walking_checks.py), never from
 private attributes.
 """
 
 import math
-from itertools import pairwise
 
 import numpy as np
 import pytest
+from walking_checks import (
+    RADIUS,
+    _body_xz,
+    _check_clear_of_props,
+    _check_feet,
+    _heading,
+    _limb,
+    _sole,
+    _swing_turns,
+    _world_after,
+)
 
 from bas.defaults import default_world
-from bas.export.track import PoseTrack
-from bas.geometry import yaw_deg_of
 from bas.motion import SkillError
-from bas.planning import Circle, Rect
-from bas.skills.walking import (
-    MAX_STRIDE_DEG,
-    STAND_GAP_M,
-    default_stage,
-    step_length_m,
-    swing_targets,
-)
-from bas.skills.walking._gait import (
-    compass_targets,
-    walking_speed_mps,
-)
-
-RADIUS = 0.3  # the human figure's bounding circle
-
-
-# ---------------------------------------------------------------------------------------------
-# helpers
-
-
-def _run(world, commands, max_frames):
-    """Issue ``(actor, skill, *args)`` commands now and step until all of them have ended.
-
-    Returns the pose-track arrays and the completions, by actor."""
-    got = []
-    world.listeners.append(got.append)
-    procs = {world.run_skill(a, skill, *args).process for a, skill, *args in commands}
-    track = PoseTrack(world.fps)
-    for _ in range(max_frames):
-        if procs <= {c.process for c in got}:
-            break
-        track.add(world.step())
-    world.listeners.remove(got.append)
-    return track.arrays(), {c.actor: c for c in got if c.process in procs}
-
-
-def _world_after(world, commands, max_frames=2000):
-    arrays, done = _run(world, commands, max_frames)
-    assert set(done) == {c[0] for c in commands}, f"still running after {max_frames} frames"
-    return arrays, done
-
-
-def _limb(arrays, actor, limb):
-    return list(arrays[f"actor/{actor}/limbs"]).index(limb)
-
-
-def _body_xz(arrays, actor):
-    return arrays[f"actor/{actor}/world"][:, 0, :3, 3][:, [0, 2]]
-
-
-def _heading(arrays, actor, frame=-1):
-    return yaw_deg_of(arrays[f"actor/{actor}/world"][frame, 0])
-
-
-def _sole(arrays, actor, side):
-    """The sole points of a foot: origins and tips of its foot, heel and toe limbs, (F, P, 3)."""
-    world, tip = arrays[f"actor/{actor}/world"], arrays[f"actor/{actor}/tip"]
-    limbs = [_limb(arrays, actor, f"{side}_{p}") for p in ("foot", "heel", "toe")]
-    return np.concatenate([world[:, limbs][..., :3, 3], tip[:, limbs]], axis=1)
-
-
-def _check_feet(arrays, actor, slide_m=1e-9, below_m=1e-3):
-    """While a limb of a foot (foot, heel, toe) is fixed, its joint and tip move at most
-    ``slide_m`` from where they were when the fix began; no sole point is more than
-    ``below_m`` under the floor."""
-    world, tip, fixed = (arrays[f"actor/{actor}/{k}"] for k in ("world", "tip", "fixed"))
-    for side in "lr":
-        for part in ("foot", "heel", "toe"):
-            i = _limb(arrays, actor, f"{side}_{part}")
-            f = fixed[:, i].astype(int)
-            starts = np.flatnonzero(np.diff(np.concatenate([[0], f])) == 1)
-            ends = np.flatnonzero(np.diff(np.concatenate([f, [0]])) == -1) + 1
-            for a, b in zip(starts, ends):
-                for p in (world[a:b, i, :3, 3], tip[a:b, i]):
-                    assert np.abs(p - p[0]).max() <= slide_m, f"{side}_{part} slid while fixed"
-        assert _sole(arrays, actor, side)[..., 1].min() >= -below_m
-
-
-def _obstacles(world):
-    """The props in the way, as the tests see them (independently of the walking code)."""
-    out = []
-    for p in world.cast.props.values():
-        if not p.obstacle:
-            continue
-        c = (p.prop2world[0, 3], p.prop2world[2, 3])
-        if p.shape == "rect":
-            out.append(Rect(c, (p.size[0] / 2, p.size[2] / 2), yaw_deg_of(p.prop2world)))
-        else:
-            out.append(Circle(c, 0.5 * math.hypot(p.size[0], p.size[2])))
-    return out
-
-
-def _check_clear_of_props(world, arrays, actor, substeps=4):
-    """The body's floor trajectory, every frame and ``substeps`` points between frames, never
-    enters an obstacle grown by the walker's radius."""
-    grown = [o.grown(RADIUS) for o in _obstacles(world)]
-    p = _body_xz(arrays, actor)
-    u = np.linspace(0.0, 1.0, substeps, endpoint=False)
-    dense = (p[:-1, None] + u[None, :, None] * np.diff(p, axis=0)[:, None]).reshape(-1, 2)
-    dense = np.vstack([dense, p[-1:]])
-    for q in dense:
-        for o in grown:
-            assert not o.contains(q), f"{actor} entered {o} at {q}"
-
-
-def _swing_turns(arrays, actor):
-    """The heading change of each swing: the fixed foot changes at every weight transfer."""
-    fixed = arrays[f"actor/{actor}/fixed"]
-    on = [
-        fixed[:, [_limb(arrays, actor, f"{s}_{p}") for p in ("foot", "heel", "toe")]].any(axis=1)
-        for s in "lr"
-    ]
-    which = np.where(on[0], 0, np.where(on[1], 1, -1))
-    switches = [k for k in range(1, len(which)) if which[k] != which[k - 1] and which[k] >= 0]
-    marks = [0] + switches + [len(which) - 1]
-    heads = [_heading(arrays, actor, k) for k in marks]
-    return [((b - a + 180) % 360) - 180 for a, b in pairwise(heads)]
+from bas.planning import Rect
+from bas.skills.walking import STAND_GAP_M
+from bas.skills.walking._gait import walking_speed_mps
 
 
 @pytest.fixture
@@ -143,153 +41,6 @@ def room(world):
     c.create_prop("c1", "chair", (0.45, 0.9, 0.45), position=(2.8, -0.5))
     c.create_prop("box", "box", (0.8, 0.6, 0.5), position=(3.5, 0.4), facing_deg=30)
     return world
-
-
-# ---------------------------------------------------------------------------------------------
-# the swings
-
-
-def _swings(world, actor, swings, stage):
-    def chain(k):
-        def step(ctx):
-            if k == len(swings):
-                ctx.run("walk_stop", stage)
-                ctx.save_callback(stage)
-                return
-            name, *args = swings[k]
-            ctx.run(name, *args, stage)
-            ctx.save_callback(3 * stage, then=chain(k + 1))
-
-        return step
-
-    world.library.register("test_swings", chain(0))
-    return _world_after(world, [(actor, "test_swings")])
-
-
-@pytest.mark.parametrize("stage", [3, 5])
-@pytest.mark.parametrize(
-    "swings",
-    [
-        [("walk_right_swing", 1.0, 0.0, 0.0), ("walk_left_swing", 1.0, 0.0, 0.0)] * 2,
-        [
-            ("walk_right_swing", 0.6, 0.0, 50.0),
-            ("walk_left_swing", 1.0, 0.0, -30.0),
-            ("walk_right_swing", -0.7, 0.0, 0.0),
-            ("walk_left_swing", 0.0, 0.0, 70.0),
-        ],
-        [
-            ("walk_right_swing", 0.0, 1.0, 0.0),
-            ("walk_left_swing", 0.5, 0.5, 0.0),
-            ("walk_right_swing", 0.3, 0.0, -70.0),
-        ],
-    ],
-    ids=["straight", "turns-and-back", "sideways"],
-)
-def test_swings_hold_the_fixed_foot_and_keep_feet_on_the_floor(world, swings, stage):
-    world.create_actor("a", position=(1.0, -2.0), facing_deg=20)
-    arrays, done = _swings(world, "a", swings, stage)
-    assert done["a"].ok
-    _check_feet(arrays, "a")
-    w, tip, fixed = (arrays[f"actor/a/{k}"] for k in ("world", "tip", "fixed"))
-    for side in "lr":  # the swing foot clears the floor between its contacts
-        height = _sole(arrays, "a", side)[..., 1].min(axis=1)
-        up = height > 1e-6
-        runs = np.split(np.arange(len(up)), np.flatnonzero(np.diff(up.astype(int))) + 1)
-        for run in runs:
-            if up[run[0]] and len(run) > 2:
-                assert height[run].max() > 0.03
-    # at the end: feet together and flat on the floor, body upright, one foot limb fixed
-    end = w[-1]
-    assert fixed[-1].sum() == 1
-    assert np.allclose(end[0, :3, 1], [0, 1, 0], atol=1e-9)
-    for side in "lr":
-        assert np.abs(_sole(arrays, "a", side)[-1, 1:, 1]).max() < 1e-9  # heel, ball, toe
-    li, ri = _limb(arrays, "a", "l_foot"), _limb(arrays, "a", "r_foot")
-    assert np.hypot(*(end[li, :3, 3] - end[ri, :3, 3])[[0, 2]]) == pytest.approx(0.11, abs=1e-9)
-
-
-@pytest.mark.parametrize("fraction", [0.25, 0.2, -0.6])
-def test_compass_step_length_is_two_leg_lengths_times_sine_of_half_the_angle(world, fraction):
-    world.create_actor("a", facing_deg=-90)  # facing +z
-    arrays, _ = _swings(world, "a", [("walk_right_swing", fraction, 0.0, 0.0)], 4)
-    moved = _body_xz(arrays, "a")[-1] - _body_xz(arrays, "a")[0]
-    leg = 0.45 + 0.41  # femur + tibia, hip to ankle
-    expected = 2 * leg * math.sin(math.radians(fraction * MAX_STRIDE_DEG / 2))
-    assert expected == pytest.approx(step_length_m(fraction))
-    assert moved == pytest.approx([0.0, expected], abs=1e-9)
-
-
-@pytest.mark.parametrize("fraction,stage", [(1.0, 5), (0.5, 4), (0.3, 3)])
-def test_a_human_swing_lands_on_its_heel_where_the_walker_predicts(world, fraction, stage):
-    """The swing's heel strikes the floor at the planned frame, exactly; the walker's
-    prediction of where the body comes to rest (forward kinematics of the planned frames with
-    their fixes) is the simulation's to 1e-9 m; a full stride is a human step long."""
-    from bas.skills.walking._kinematics import _Kinematics
-    from bas.skills.walking._phases import frames_of
-
-    a = world.create_actor("a", position=(0.5, 1.0), facing_deg=-90)  # facing +z
-    kin = _Kinematics(a.figure, stage)
-    targets = [swing_targets("r", fraction, 0.0, 0.0)]
-    rest, _ = kin.swing_track("l", a.limb2world("l_foot"), a.angles.copy(), targets, 4)
-    arrays, _ = _swings(world, "a", [("walk_right_swing", fraction, 0.0, 0.0)], stage)
-    n, _, ic = frames_of(stage)
-    heel = arrays["actor/a/world"][:, _limb(arrays, "a", "r_heel"), 1, 3]
-    assert abs(heel[ic]) < 1e-12 and heel[1:ic].min() > 0.0
-    assert _body_xz(arrays, "a")[-1] == pytest.approx(rest[0], abs=1e-9)
-    moved = _body_xz(arrays, "a")[-1] - _body_xz(arrays, "a")[0]
-    assert abs(moved[0]) < 1e-3  # the pelvis turns the hips: 0.11 (1 - cos 4 deg) aside
-    if fraction == 1.0:  # a first step from standing (0.750 m measured; steady ones 0.637 m)
-        assert 0.65 < moved[1] < 0.80
-
-
-def test_turn_is_clamped_to_70_degrees_with_a_warning(world):
-    world.create_actor("a")
-    inv = world.run_skill("a", "walk_left_swing", 0.5, 0.0, -100.0)
-    assert any("turn -100 clamped to -70" in w for w in inv.warnings)
-    t = PoseTrack(world.fps)
-    for s in world.run(inv.duration + 1):
-        t.add(s)
-    assert _heading(t.arrays(), "a") == pytest.approx(-70.0, abs=1e-6)
-
-
-def test_human_candidates_predicted_in_one_batch_are_each_predicted_alone_to_the_bit(world):
-    """The walker predicts a round of candidate human swings in one batch (their plans'
-    heel strikes and their frames' forward kinematics): the same plans and the same tracks,
-    bit for bit, as one candidate at a time, mid-walk and from standing."""
-    from bas.skills.walking._kinematics import _Kinematics
-    from bas.skills.walking._phases import HumanSwing, plan_swing, plan_swings
-
-    a = world.create_actor("a", position=(0.5, 1.0), facing_deg=-90)
-    kin = _Kinematics(a.figure, 5)
-    cands = [(1.0, 0.0), (0.6, 20.0), (0.3, -35.0), (0.8, 10.0)]
-    poses = [("l", a.limb2world("l_foot").copy(), a.angles.copy())]  # from standing
-    world.run_skill("a", "walk_right_swing", 1.0, 0.0, 0.0)
-    for _ in world.run(15):
-        pass
-    # on the right foot, the left one on its toes behind
-    poses.append(("r", a.limb2world("r_foot").copy(), a.angles.copy()))
-    for support, s2w, angles in poses:
-        swing = "r" if support == "l" else "l"
-        swings = [HumanSwing(swing, f, t) for f, t in cands]
-        together = plan_swings(a.figure, angles, swings, 5, solve_trailing=False)
-        for sw, plan in zip(swings, together):
-            alone = plan_swing(a.figure, angles, sw, 5, solve_trailing=False)
-            assert np.array_equal(plan.angles, alone.angles)
-        targets = [swing_targets(swing, f, 0.0, t) for f, t in cands]
-        assert all(isinstance(t, HumanSwing) for t in targets)
-        rest, track = kin.swing_track(support, s2w, angles, targets, 4)
-        for k, tg in enumerate(targets):
-            r1, t1 = kin.swing_track(support, s2w, angles, [tg], 4)
-            assert np.array_equal(rest[k], r1[0]) and np.array_equal(track[k], t1[0])
-
-
-def test_default_stage_gives_a_human_pace():
-    assert default_stage(25) == 5 and default_stage(50) == 10
-    assert 1.0 <= walking_speed_mps(25) <= 1.6
-    assert 1.0 <= walking_speed_mps(25, stage=4) <= 1.6
-    k2 = compass_targets("r", 1.0, 0.0, 0.0)[1]  # the compass gait at heel strike
-    assert k2[("r_femur", "Z")] == -k2[("l_femur", "Z")] == MAX_STRIDE_DEG / 2
-    assert k2[("r_foot", "Z")] == -(k2[("r_femur", "Z")] + k2[("r_tibia", "Z")])
 
 
 # ---------------------------------------------------------------------------------------------
