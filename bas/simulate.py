@@ -306,32 +306,52 @@ class World:
         f = self.time
         self.completions = []
         busy = [a for a in self.cast.actors.values() if a.motion.next_frame <= f]
-        post: list[tuple[Actor, Any]] = []
-        for a in busy:  # 1. bends start (their start angle is the angle at f - 1)
+        post = self._start_due(busy, f)  # 1. bends start (their start angle is the angle at f - 1)
+        for pool in self.cast.pools.values():  # 2. interpolate, traverse, fix
+            pool.advance(f)
+            pool.solve()
+        self._act(post)  # 3. fixes, pivot anchors and actions act on the pose of frame f
+        self.cast.update_held()  # 4. held props follow their hands (equation 4)
+        for a in busy:
+            for p in a.motion.due_processes(f):
+                self._callback(a, p, f)
+        # 5. What the callbacks and the listeners of this frame's completions scheduled from
+        # frame f on (a walk's next swing) starts now, on the pose of frame f just solved: its
+        # bends start at f (they move nothing before f + 1), and its fixes, pivot anchors and
+        # actions act on f's pose, as if they had been scheduled before f. (Left to the next
+        # frame, a fix would be applied after f + 1 was solved with the fix before it, and
+        # its limb would move for a frame first.)
+        late = self._start_due(self.cast.actors.values(), f)
+        if late:
+            self._act(late)
+            self.cast.update_held()
+        state = self.snapshot()
+        self.last_state = state
+        self.time = f + 1
+        return state
+
+    def _start_due(self, actors, f: int) -> list[tuple[Actor, Move]]:
+        """Start the bends (and pivots' bends) of ``actors`` due at or before frame ``f``;
+        return the moves that act on the pose of frame ``f`` (fixes, pivots, calls)."""
+        post: list[tuple[Actor, Move]] = []
+        for a in actors:
             for m in a.motion.pop_due(f):
                 if m.kind in ("bend", "pivot"):
                     a.pool.bend(a.row, m.limb, m.axis, m.target, m.start, m.duration)
                     a.motion.driving[(m.limb, m.axis)] = m.process
                 if m.kind != "bend":
                     post.append((a, m))
-        for pool in self.cast.pools.values():  # 2. interpolate, traverse, fix
-            pool.advance(f)
-            pool.solve()
-        for a, m in post:  # 3. fixes, pivot anchors and actions act on the pose of frame f
+        return post
+
+    def _act(self, post: list[tuple[Actor, Move]]) -> None:
+        """Fixes, pivot anchors and actions, on the pose last solved."""
+        for a, m in post:
             if m.kind == "fix":
                 a.pool.fix(a.row, m.limb)
             elif m.kind == "pivot":
                 self._start_pivot(a, m)
             elif m.fn is not None:
                 m.fn()
-        self.cast.update_held()  # 4. held props follow their hands (equation 4)
-        for a in busy:
-            for p in a.motion.due_processes(f):
-                self._callback(a, p, f)
-        state = self.snapshot()
-        self.last_state = state
-        self.time = f + 1
-        return state
 
     def _start_pivot(self, a: Actor, m) -> None:
         previous = int(a.pool.fixed_limb[a.row])
