@@ -193,12 +193,7 @@ def _schedule_human(ctx: SkillContext, swing: HumanSwing, stage: int) -> int:
     ho, toe, span = plan.pivot
     cols = [(limb, axis, fig.index[limb], "XYZ".index(axis)) for limb, axis in _HUMAN_DOFS]
     fixes = dict(plan.fixes)
-    fixed = ctx.actor.fixed_limb
-    if fixed is not None and fixed[0] != fixes[0][0]:
-        # the other foot holds the body now: the support's fix, due now, takes the pose of the
-        # next frame, so that frame holds still (the next one catches up)
-        a = a.copy()
-        a[1] = a[0]
+    fixed = ctx.actor.fixed_limb  # the support's fix, due now, takes the pose of now
     ctx.save_callback(n)
     for k in range(n):
         ctx.start(k)
