@@ -29,6 +29,7 @@ from bas.planning import (
     path_length,
     plan_path,
     segment_is_free,
+    segments_are_free,
 )
 
 # -- obstacles ------------------------------------------------------------------------------
@@ -91,6 +92,25 @@ def test_segment_tests_by_hand():
     near = Circle((-3.0, 0.0), 0.5, "near")
     assert first_blocking((-5.0, 0.0), (5.0, 0.0), [c, near]) is near
     assert first_blocking((-5.0, 3.0), (5.0, 3.0), [c]) is None
+
+
+@pytest.mark.filterwarnings("error")
+@pytest.mark.parametrize("corner_radius", [0.0, 0.1])
+def test_a_segment_parallel_to_a_side_but_for_subnormals_is_tested_without_overflow(
+    corner_radius,
+):
+    # z goes up by 5e-324 m (the smallest float) over 4 m: the slab parameters of a box's z
+    # sides are beyond the largest float (numpy warned "overflow encountered in divide"). The
+    # answers are those of the exactly parallel segment: blocked with the box's z slab
+    # (|z - centre| < 0.3) round the segment, free along its side and beside it, batched and
+    # one at a time alike
+    a, b, flat = (0.0, 0.0), (4.0, 5e-324), (4.0, 0.0)
+    for centre_z, free in ((0.0, False), (0.25, False), (-0.3, True), (0.6, True)):
+        box = Rect((2.0, centre_z), (0.5, 0.3), 0.0, "box", corner_radius=corner_radius)
+        assert segment_is_free(a, b, [box]) == segment_is_free(a, flat, [box]) == free
+        both = segments_are_free(np.array([a, a]), np.array([b, flat]), [box])
+        assert both.tolist() == [free, free], centre_z
+        assert (first_blocking(a, b, [box]) is None) == free
 
 
 # -- hand-made plans ------------------------------------------------------------------------

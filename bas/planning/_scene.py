@@ -333,16 +333,30 @@ class _Scene:
         return ~np.isfinite(self.entries(a, b, from_start)).any(axis=1)
 
 
+_FLOAT_MAX = float(np.finfo(float).max)
+
+
 def _slab(p, dp, h, inside_axis):
     """Entry and exit parameters of p + t dp through the slab |.| < h (arrays of one shape)."""
-    lo = (-h - p) / dp
-    hi = (h - p) / dp
+    lo, hi = _quotient(-h - p, dp), _quotient(h - p, dp)
     tmin = np.minimum(lo, hi)
     tmax = np.maximum(lo, hi)
     par = dp == 0.0
     tmin = np.where(par, np.where(inside_axis, -np.inf, np.inf), tmin)
     tmax = np.where(par, np.where(inside_axis, np.inf, -np.inf), tmax)
     return tmin, tmax
+
+
+def _quotient(num, den):
+    """``num / den`` where ``den != 0``, a quotient beyond the largest float being the infinity
+    of its sign (what IEEE division rounds it to) without numpy's overflow warning: a segment
+    parallel to a side but for a few subnormal metres (hypothesis draws them) has slab
+    parameters that large. Where ``den == 0`` the value is left to the caller (``_slab``'s
+    parallel case); the finite quotients are ``num / den`` exactly."""
+    num, den = np.broadcast_arrays(num, den)
+    big = np.abs(num) / _FLOAT_MAX > np.abs(den)  # |num / den| > the largest float
+    q = num / np.where(big | (den == 0.0), 1.0, den)
+    return np.where(big, np.copysign(np.inf, num) * np.copysign(1.0, den), q)
 
 
 def _slab_scalar(l: float, d: float, h: float) -> tuple[float, float] | None:
