@@ -7,11 +7,12 @@ the swings (:mod:`bas.skills.walking._walker`)."""
 from __future__ import annotations
 
 import math
+import weakref
 
 import numpy as np
 
 from bas.errors import SkillError, did_you_mean
-from bas.planning import segment_is_free
+from bas.planning import Circle, plan_path, segment_is_free
 from bas.procedural import SkillContext
 from bas.skills.registry import procedure
 from bas.skills.walking._choice import _SAFE_M, PERSONAL_M, _SwingChooser
@@ -50,6 +51,25 @@ _CROWD_IDLE_SWINGS = 48  # ... or this many while making way for other walkers (
 _JAM_STANDS = 4  # standing this many decisions in a row for walkers is a jam ...
 _JAM_SWINGS = 8  # ... which it walks out of as among standing actors for this many swings
 _BLOCK_M = 0.5  # an actor this close (m, between the circles) to the way is in it
+_STUCK_DECISIONS = 64  # decisions without coming nearer the goal that fail any walk
+_SHUT_M = 1.5  # a walker takes its place after those whose places are this close (m) ...
+# ... if its standing there would shut them out (_WalkTo.shuts_out)
+
+
+def _circle_at(p, radius, name):
+    return Circle((float(p[0]), float(p[1])), float(radius), name=name)
+
+
+_WALKS: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
+
+
+def walks_of(world) -> dict:
+    """The world's ``walk_to`` walks under way (either ``avoid``), by actor name: who among
+    the actors in a walker's way will move on (a walker) and who stands for good."""
+    got = _WALKS.get(world)
+    if got is None:
+        got = _WALKS[world] = {}
+    return got
 
 
 def _pursuit_point(a: np.ndarray, b: np.ndarray, p: np.ndarray, ahead: float) -> np.ndarray:
@@ -118,10 +138,16 @@ class _WalkTo:
         self.crowd_stands = 0  # decisions in a row it stood making way for other walkers
         self.made_way = False  # whether it stood for walkers since it last made progress
         self.jam_until = 0  # walks as among standing actors until this many swings: jammed
+        # waits for walkers in the way (who will move on) since the last progress: they do not
+        # count against _MAX_WAITS, but more than _CROWD_IDLE_SWINGS of them fail the walk
+        self.crowd_waits = 0
+        self.best_dist = math.inf  # the body's least straight distance to the goal, metres
+        self.far_decisions = 0  # decisions since that last improved
 
     def fail_now(self, ctx, reason: str) -> None:
         msg = f"walk_to {self.target.text!r}: {reason}"
         self.crowd.leave(self)  # closing the feet: no longer walking among the others
+        self.leave()
         if self.body.swings == 0 and self.body.feet_down():
             ctx.fail(msg)
         else:
@@ -150,18 +176,126 @@ class _WalkTo:
         here, rest = body.actor.position(), body.rest()[0]
         u = np.linspace(0.0, 1.0, 6)
         room = self.chooser.room(here + u[:, None] * (rest - here), u * body.stage)
-        return bool(room[1:].min() >= min(float(room[0]), 0.0) - 1e-9)
+        least = min(float(room[0]), 0.0) - 1e-9
+        return bool(room[1:].min() >= least) and self.stays_clear(rest, least)
 
-    def wait(self, ctx: SkillContext, why: str, then, count: bool = True) -> None:
+    def stays_clear(self, rest: np.ndarray, least: float) -> bool:
+        """Whether the body standing at ``rest`` for the rest of a wait (stages 2-4) keeps at
+        least ``least`` of room from the swings the others have published and are making (a
+        walker that decided before this one, seeing it feet apart, may be swinging towards
+        where it will stand). Only the published tracks: a walker deciding later sees this
+        one's wait."""
+        body, now = self.body, self.world.time
+        f = now + np.array([2.0, 3.0, 4.0]) * body.stage
+        for n, o in self.world.cast.actors.items():
+            if n == self.name:
+                continue
+            intent = body.traffic.intent(o)
+            if intent is None or intent[0][-1] <= now:
+                continue
+            fr, pts = intent
+            at = np.stack([np.interp(f, fr, pts[:, 0]), np.interp(f, fr, pts[:, 1])], axis=1)
+            gap = np.hypot(*(at - rest).T) - (o.radius + body.radius + PERSONAL_M)
+            if float(gap.min()) < least:
+                return False
+        return True
+
+    def wait(
+        self, ctx: SkillContext, why: str, then, count: bool = True, blocker: str | None = None
+    ) -> None:
         """:meth:`_Walker.wait`, closing the feet only where that carries the body into
-        nobody (:meth:`closing_fits`)."""
+        nobody (:meth:`closing_fits`). A wait for ``blocker``, an actor walking (it will move
+        on), does not count against the walker's waits: it makes way, bounded by the walk's
+        progress instead (more than ``_CROWD_IDLE_SWINGS`` such waits since the last
+        progress fail the walk, naming it)."""
+        if blocker is not None and self.is_walking(blocker):
+            self.made_way, count = True, False
+            self.crowd_waits += 1
+            if self.crowd_waits > _CROWD_IDLE_SWINGS:
+                self.fail_now(ctx, f"{why}; gave up after waiting {_CROWD_IDLE_SWINGS} times")
+                return
         self.chooser.forget()
         self.body.wait(ctx, why, then=then, count=count, close=self.closing_fits())
+
+    def stuck(self, pos) -> bool:
+        """Whether the body has come no nearer (``_PROGRESS_M``, straight to the goal) in
+        ``_STUCK_DECISIONS`` decisions, whatever it did meanwhile (waits, swings, re-plans
+        whose shorter paths looked like progress): the bound that keeps a walk among walkers
+        from running on for ever."""
+        d = float(np.hypot(*(self.route.goal - pos)))
+        if d < self.best_dist - _PROGRESS_M:
+            self.best_dist, self.far_decisions = d, 0
+            return False
+        self.far_decisions += 1
+        return self.far_decisions > _STUCK_DECISIONS
+
+    # -- taking turns for places ---------------------------------------------------------
+    def shuts_out(self, goal, here=None) -> str | None:
+        """The walker (a walk under way, its goal within ``_SHUT_M`` of ``goal``) that this
+        one standing at ``goal`` would shut out of its own goal: the others standing for good
+        and the props leave it a way there, but not with this body at ``goal`` too (a place
+        in a block of places, the last way in between two taken ones). Of two walkers that
+        would shut each other out, only the later in the cast's order waits. With ``here``
+        (where it would wait), only one that it does not shut out standing there: waiting in
+        its way would help nobody. None if nobody."""
+        walks = walks_of(self.world)
+        cast = self.world.cast
+        mine = list(cast.actors).index(self.name)
+        for n in sorted(walks):
+            w = walks[n]
+            if n == self.name or not self.is_walking(n) or w.route is None:
+                continue
+            theirs = w.route.goal
+            if float(np.hypot(*(theirs - goal))) > _SHUT_M:
+                continue
+            there = w.body.actor.position()
+            if float(np.hypot(*(there - theirs))) < w.near + 0.05:
+                continue  # there already
+            if self._shuts(w, goal, theirs, there):
+                if here is not None and self._shuts(w, here, theirs, there):
+                    continue  # it stands in the way already: no use waiting here
+                if list(cast.actors).index(n) > mine and self.route is not None:
+                    if w._shuts(self, theirs, goal, self.body.actor.position()):
+                        continue  # each would shut the other out: the later one waits
+                return n
+        return None
+
+    def _shuts(self, other, goal, theirs, there) -> bool:
+        """Whether ``other`` (at ``there``) has a way to ``theirs`` round the props and the
+        actors standing for good, and none once this walker stands at ``goal`` too."""
+        cast = self.world.cast
+        stand = [
+            _circle_at(o.position(), o.radius, n)
+            for n, o in cast.actors.items()
+            if n not in (self.name, other.name) and not self.is_walking(n)
+        ]
+        props = prop_obstacles(self.world, other.exclude_props)
+        r = other.body.radius
+        bounds = other.planner.floor_bounds()
+        free = plan_path(tuple(there), tuple(theirs), props + stand, clearance=r, bounds=bounds)
+        if not free.ok:
+            return False  # shut out already, or never had a way: not this walker's doing
+        me = _circle_at(goal, self.body.radius, self.name)
+        obs = props + stand + [me]
+        return not plan_path(tuple(there), tuple(theirs), obs, clearance=r, bounds=bounds).ok
+
+    # -- the walks under way -------------------------------------------------------------
+    def leave(self) -> None:
+        """No longer a walk under way (it ends or fails)."""
+        walks = walks_of(self.world)
+        if walks.get(self.name) is self:
+            del walks[self.name]
+
+    def is_walking(self, name: str) -> bool:
+        """Whether actor ``name`` has a ``walk_to`` under way (it will move on)."""
+        w = walks_of(self.world).get(name)
+        return w is not None and not w.process.done and w.actor is self.world.cast.actors.get(name)
 
     # -- the state machine ---------------------------------------------------------------
     def start(self, ctx: SkillContext) -> None:
         if self.orca:
             self.crowd.join(self)
+        walks_of(self.world)[self.name] = self
         pos, _ = self.body.rest()
         self.body.look()
         if self.replan(ctx, pos):
@@ -179,7 +313,7 @@ class _WalkTo:
             self.actor.planned_path = list(outcome.planned_path)
             return True
         if isinstance(outcome, WaitFor):
-            self.wait(ctx, outcome.reason, then=self.decide)
+            self.wait(ctx, outcome.reason, then=self.decide, blocker=outcome.actor)
         else:
             assert isinstance(outcome, NoPath)
             self.fail_now(ctx, outcome.reason)
@@ -193,6 +327,14 @@ class _WalkTo:
             return
         pos, heading = body.rest()
         body.look()
+        if self.route is not None and self.stuck(pos):
+            blocker = self.in_the_way(pos, self.route.goal)
+            why = (
+                f"no nearer to the goal from ({pos[0]:.2f}, {pos[1]:.2f}) in "
+                f"{_STUCK_DECISIONS} decisions"
+            )
+            self.fail_now(ctx, why + (f", blocked by {blocker!r}" if blocker else ""))
+            return
         if not self.path:  # the first plan waited for an actor: there is no path yet
             if not self.replan(ctx, pos):
                 return
@@ -209,11 +351,19 @@ class _WalkTo:
                 continue
             if np.hypot(*(o.position() - goal)) < o.radius + body.clearance:
                 if np.hypot(*(pos - goal)) < o.radius + body.radius + 1.0:
-                    self.wait(ctx, f"the goal is occupied by {n!r}", then=self.decide)
+                    self.wait(ctx, f"the goal is occupied by {n!r}", then=self.decide, blocker=n)
                     return
             else:
                 self.occupants.discard(n)
         step_m = step_length_m(body.stride, leg_length_m(self.actor.figure))
+        # about to take its place: not while that would shut another walker out of its own
+        if float(np.hypot(*(goal - pos))) < _SHUT_M + step_m:
+            shut = self.shuts_out(goal, pos)
+            if shut is not None:
+                self.wait(
+                    ctx, f"letting {shut!r} reach its place first", then=self.decide, blocker=shut
+                )
+                return
         while True:
             w = self.path[self.i]
             last = self.i == len(self.path) - 1
@@ -233,16 +383,20 @@ class _WalkTo:
         left = path_left(self.path, self.i, pos)
         if left < self.best_left - _PROGRESS_M:
             if math.isfinite(self.best_left):  # real progress (after a re-plan: its measure)
-                self.idle_swings, self.made_way = 0, False
+                self.idle_swings, self.made_way, self.crowd_waits = 0, False, 0
             self.best_left = left
         else:
             self.idle_swings += 1
             # a walker making way for other walkers (a queue at a door) waits longer, but
             # not for ever
             limit = _CROWD_IDLE_SWINGS if self.made_way else 2 * _IDLE_SWINGS
+            blocker = None
+            if self.idle_swings > limit or self.idle_swings > 2 * _IDLE_SWINGS:
+                blocker = self.blocker if self.orca else self.in_the_way(pos, self.path[self.i])
+            if not self.orca and blocker is not None and self.is_walking(blocker):
+                limit = _CROWD_IDLE_SWINGS  # the way is held up by a walker: it will move on
             if self.idle_swings > limit:
                 why = f"no progress from ({pos[0]:.2f}, {pos[1]:.2f}) in {self.idle_swings} swings"
-                blocker = self.blocker if self.orca else self.in_the_way(pos, self.path[self.i])
                 if blocker is not None:
                     why += f", blocked by {blocker!r}"
                 self.fail_now(ctx, why)
@@ -351,12 +505,20 @@ class _WalkTo:
         if pick is None or pick.goes_nowhere:
             # no safe move, or one that goes nowhere (changing the support foot in place)
             self.stalls += 1
+            who = self.in_the_way(pos, w) if self.stalls > 6 else None
+            if who is not None and self.is_walking(who):
+                # boxed in by a walker who will move on: not stuck for good, make way for it
+                # (bounded by the waits for walkers), and go on stalling and re-planning
+                self.stalls = 3
+                self.wait(ctx, f"making way for {who!r}", then=self.decide, blocker=who)
+                return
             if self.stalls > 6:
-                self.fail_now(
-                    ctx,
-                    f"cannot move on from ({pos[0]:.2f}, {pos[1]:.2f}) without "
-                    "entering an obstacle",
+                why = (
+                    f"cannot move on from ({pos[0]:.2f}, {pos[1]:.2f}) without entering an obstacle"
                 )
+                if who is not None:
+                    why += f", blocked by {who!r}"
+                self.fail_now(ctx, why)
                 return
             if pick is None or self.stalls % 3 == 0:
                 if not self.replan(ctx, pos):  # plan afresh from here
@@ -419,6 +581,7 @@ class _WalkTo:
                 self.body.turn_swing(ctx, err, 45.0, then=lambda c: self.arrive(c))
                 return
         self.crowd.leave(self)  # closing the feet: no longer walking among the others
+        self.leave()
         self.body.stop(ctx)
 
 

@@ -1,0 +1,185 @@
+"""Walking among walkers on the default path (``walk_to(avoid="plan")``, issue 17): a walker
+boxed in by other walkers makes way for them instead of failing early, every failure names a
+blocker that is really in the way, and no walker ends farther from its goal than it started
+unless its walk failed. The suite itself: tools/crowd_suite.py; ORCA: tests/test_crowds.py."""
+
+import importlib.util
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from bas.defaults import default_world
+from bas.skills.walking import walk_crowd
+from bas.skills.walking._fsm import _BLOCK_M, _CROWD_IDLE_SWINGS, walks_of
+
+_SUITE = Path(__file__).resolve().parents[1] / "tools" / "crowd_suite.py"
+_spec = importlib.util.spec_from_file_location("crowd_suite", _SUITE)
+cs = importlib.util.module_from_spec(_spec)
+sys.modules.setdefault("crowd_suite", cs)  # its dataclasses look their module up
+_spec.loader.exec_module(cs)
+
+
+def _no_farther_unless_failed(sc, r):
+    """The walkers (names) that end farther from their goals than they started although their
+    walks did not fail (one still walking when the clock ran out counts too)."""
+    start = np.array([w[1] for w in sc.walkers])
+    end = np.hypot(*(r.body[-1] - r.goals).T)
+    began = np.hypot(*(start - r.goals).T)
+    return [n for k, n in enumerate(r.names) if end[k] > began[k] and not _failed(r, n)]
+
+
+def _failed(r, name) -> bool:
+    return name in r.done and not r.done[name].ok
+
+
+def _named_blockers_are_in_the_way(r):
+    """For every failed walk whose reason names a walker that blocks it ("blocked by 'x'",
+    "making way for 'x'", "occupied by 'x'"), whether that actor's body stood within reach of
+    the failed walker's when it failed: its circle within ``_BLOCK_M`` of the walker's, or of
+    the goal for "occupied". Returns the failures where it did not."""
+    wrong = []
+    for n, c in r.done.items():
+        if c.ok:
+            continue
+        for key in ("blocked by '", "making way for '", "occupied by '"):
+            if key not in c.reason:
+                continue
+            who = c.reason.split(key, 1)[1].split("'", 1)[0]
+            k, j = r.names.index(n), r.names.index(who)
+            f = min(c.frame, len(r.body) - 1)
+            ref = r.goals[k] if key == "occupied by '" else r.body[f, k]
+            gap = np.hypot(*(r.body[f, j] - ref)) - r.radii[j] - r.radii[k]
+            if gap > _BLOCK_M + 1e-9:
+                wrong.append((n, c.reason, float(gap)))
+    return wrong
+
+
+# -- the suite's scenes on the default path ---------------------------------------------------
+
+
+_RUNS: dict = {}
+
+
+def _run(name):
+    """The suite's scene ``name`` and its run, once per test session."""
+    if name not in _RUNS:
+        sc = cs.scenario(name)
+        _RUNS[name] = (sc, cs.run(sc))
+    return _RUNS[name]
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", ["circle_8", "circle_16", "lane_10"])
+def test_crowd_scenes_end_no_farther_from_the_goals_and_failures_name_real_blockers(name):
+    sc, r = _run(name)
+    assert _no_farther_unless_failed(sc, r) == []
+    assert _named_blockers_are_in_the_way(r) == []
+    assert cs.min_body_gap(r.body, r.radii) >= 0.0
+    assert cs.foot_skate_frames(r.ankle, r.toe) == 0
+
+
+def test_the_check_of_named_blockers_catches_a_blocker_far_away():
+    # the helper the suite's test relies on: a reason naming an actor 3 m away is caught
+    class C:
+        ok, frame, reason = False, 0, "walk_to 'x': no progress, blocked by 'b'"
+
+    r = cs.Run(
+        names=["a", "b"],
+        goals=np.array([[5.0, 0.0], [0.0, 5.0]]),
+        radii=np.array([0.3, 0.3]),
+        done={"a": C()},
+        body=np.array([[[0.0, 0.0], [3.6, 0.0]]]),
+        ankle=np.zeros((1, 2, 2, 3)),
+        toe=np.zeros((1, 2, 2, 3)),
+        frames=1,
+        step_s=0.0,
+    )
+    assert [w[0] for w in _named_blockers_are_in_the_way(r)] == ["a"]
+    r.body[0, 1] = (1.0, 0.0)  # 0.4 m between the circles: in the way
+    assert _named_blockers_are_in_the_way(r) == []
+
+
+# -- waiting for a walker on the goal -----------------------------------------------------------
+
+
+def _occupied_goal_world():
+    """'me' walks to (3, 0), where 'sit' stands; 'sit' walks to (3, 3), out of the room
+    through the one gap, which a standing 'door' closes: it waits on me's goal (its waits
+    count: 'door' never moves) and then fails there."""
+    w = default_world(25)
+    w.create_actor("me", position=(0.0, 0.0))
+    w.create_actor("sit", position=(3.0, 0.0), facing_deg=-90.0)
+    # a room closed but for a 0.8 m gap in its north wall (z = 1.2), x 2.6-3.4
+    w.cast.create_prop("wall_w", "box", (5.6, 1.0, 0.2), position=(-0.2, 1.2))
+    w.cast.create_prop("wall_e", "box", (5.6, 1.0, 0.2), position=(6.2, 1.2))
+    w.cast.create_prop("back", "box", (12.2, 1.0, 0.2), position=(3.0, -1.0))
+    w.cast.create_prop("end_w", "box", (0.2, 1.0, 2.4), position=(-3.0, 0.1))
+    w.cast.create_prop("end_e", "box", (0.2, 1.0, 2.4), position=(9.0, 0.1))
+    w.create_actor("door", position=(3.0, 1.2))
+    got = []
+    w.listeners.append(got.append)
+    return w, got
+
+
+def test_a_walker_waits_for_a_walker_on_its_goal_beyond_its_own_waits_and_names_it():
+    w, got = _occupied_goal_world()
+    walk_crowd(w, [("sit", "3,3"), ("me", "3,0")])
+    waits_of_me, sit_walking = [], []
+    for _ in range(1500):
+        w.step()
+        me = walks_of(w).get("me")
+        if me is not None:
+            waits_of_me.append(me.body.waits + me.crowd_waits)
+            sit_walking.append(me.is_walking("sit"))
+        if len({c.actor for c in got}) == 2:
+            break
+    done = {c.actor: c for c in got}
+    assert set(done) == {"me", "sit"}
+    assert not done["sit"].ok and "'door'" in done["sit"].reason
+    assert not done["me"].ok and "occupied by 'sit'" in done["me"].reason
+    # while 'sit' walked, me's waits for it did not count against its own 16 waits: it gave
+    # up only after 'sit' had failed (and stood there for good) and 16 more waits
+    assert done["me"].frame > done["sit"].frame
+    assert max(waits_of_me) > 16 and max(waits_of_me) <= 16 + _CROWD_IDLE_SWINGS + 1
+    assert any(sit_walking) and not sit_walking[-1]
+    gap = np.hypot(*(w.cast.actors["sit"].position() - (3.0, 0.0)))
+    assert gap < 0.3 + 0.3 + 0.1  # 'sit' really stands on the goal
+
+
+# -- taking turns for places --------------------------------------------------------------------
+
+
+def _alcove_world():
+    """A dead-end alcove 1.5 m wide (walls at z = +-0.75, its end at x = 3): 'inner' walks to
+    (2.4, 0) at its end, 'door' to (1.5, 0) in its mouth, from nearer. 'door' standing there
+    leaves 0.45 m each side, less than a body (0.6 m): it would shut 'inner' out."""
+    w = default_world(25)
+    w.cast.create_prop("north", "box", (3.2, 1.0, 0.2), position=(1.4, 0.85))
+    w.cast.create_prop("south", "box", (3.2, 1.0, 0.2), position=(1.4, -0.85))
+    w.cast.create_prop("end", "box", (0.2, 1.0, 1.9), position=(3.1, 0.0))
+    w.create_actor("inner", position=(-3.0, 0.8))
+    w.create_actor("door", position=(-0.8, -0.6))
+    got = []
+    w.listeners.append(got.append)
+    return w, got
+
+
+def test_a_walker_lets_another_reach_the_place_its_own_would_shut_off_first():
+    w, got = _alcove_world()
+    walk_crowd(w, [("inner", "2.4,0"), ("door", "1.5,0")])
+    waited = []
+    for _ in range(1500):
+        w.step()
+        d = walks_of(w).get("door")
+        if d is not None and d.shuts_out(np.array([1.5, 0.0]), d.body.rest()[0]) == "inner":
+            waited.append(w.time)
+        if len(got) == 2:
+            break
+    done = {c.actor: c for c in got}
+    assert done["inner"].ok and done["door"].ok, {n: c.reason for n, c in done.items()}
+    assert done["inner"].frame < done["door"].frame  # the inner place was taken first
+    assert waited  # 'door' would have shut 'inner' out for a while
+    assert np.hypot(*(w.cast.actors["inner"].position() - (2.4, 0.0))) < 0.1
+    assert np.hypot(*(w.cast.actors["door"].position() - (1.5, 0.0))) < 0.1
