@@ -10,7 +10,6 @@ machine that asks it, once per swing.
 from __future__ import annotations
 
 import math
-import weakref
 
 import numpy as np
 
@@ -46,14 +45,13 @@ def _shared_tracks(world) -> dict:
     """The frame's cache of points along the other actors' published tracks (name and frames
     -> (the intent they came from, points, frames beyond its end)), shared by the walkers
     deciding in the frame: an entry holds while the actor's intent is the same object (a new
-    swing or wait publishes a new one). Dropped when the frame changes."""
-    memo = _SHARED.get(world)
+    swing or wait publishes a new one). Dropped when the frame changes. Kept on the world's
+    traffic table (what the walkers of one world share), not in the module."""
+    traffic = world.traffic
+    memo = getattr(traffic, "walk_tracks", None)
     if memo is None or memo[0] != world.time:
-        memo = _SHARED[world] = (world.time, {})
+        memo = traffic.walk_tracks = (world.time, {})
     return memo[1]
-
-
-_SHARED: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
 
 
 def turn_stride_cap(turn_deg: float) -> float:

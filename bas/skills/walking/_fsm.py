@@ -7,7 +7,6 @@ the swings (:mod:`bas.skills.walking._walker`)."""
 from __future__ import annotations
 
 import math
-import weakref
 
 import numpy as np
 
@@ -60,15 +59,14 @@ def _circle_at(p, radius, name):
     return Circle((float(p[0]), float(p[1])), float(radius), name=name)
 
 
-_WALKS: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
-
-
 def walks_of(world) -> dict:
     """The world's ``walk_to`` walks under way (either ``avoid``), by actor name: who among
-    the actors in a walker's way will move on (a walker) and who stands for good."""
-    got = _WALKS.get(world)
+    the actors in a walker's way will move on (a walker) and who stands for good. Kept on the
+    world's traffic table, not in the module."""
+    traffic = world.traffic
+    got = getattr(traffic, "walks", None)
     if got is None:
-        got = _WALKS[world] = {}
+        got = traffic.walks = {}
     return got
 
 
