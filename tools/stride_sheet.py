@@ -1,14 +1,16 @@
 """A contact sheet of one stride, seen from the side (docs/walking.md, "The walk cycle").
 
-``python tools/stride_sheet.py [OUT.png]`` simulates ``tools/stride_scene.yaml`` (one actor
-walking along +x), finds the first right heel strike after 2 s (a steady stride), and draws
-every second frame of the stride that follows it (30 frames: 15 pictures), each from a parallel
-camera on the actor's right that follows the body, labelled with its frame and the phase of
-the right leg. Needs the renderer (OpenGL: EGL or OSMesa).
+``python tools/stride_sheet.py [OUT.png] [--speed V]`` simulates ``tools/stride_scene.yaml``
+(one actor walking along +x; with ``--speed``, ``walk_to(speed=V)`` m/s), finds the first right
+heel strike after 2 s (a steady stride), and draws every second frame of the stride that follows
+it (two swings: 30 frames, 15 pictures, at the default pace), each from a parallel camera on the
+actor's right that follows the body, labelled with its frame and which feet touch the floor.
+Needs the renderer (OpenGL: EGL or OSMesa).
 """
 
 from __future__ import annotations
 
+import argparse
 import dataclasses
 import sys
 import tempfile
@@ -26,9 +28,10 @@ SCENE = HERE / "stride_scene.yaml"
 SIZE = (200, 260)
 
 
-def stride_frames(scene) -> tuple[list, int, np.ndarray]:
-    """The frame states, the first right heel strike after 2 s, and each frame's contact
-    flags (F, 2): left, right foot on the floor."""
+def stride_frames(scene) -> tuple[list, int, np.ndarray, int]:
+    """The frame states, the first right heel strike after 2 s, each frame's contact flags
+    (F, 2): left, right foot on the floor, and the frames of the stride that follows it (to
+    the next right heel strike)."""
     states = list(Session(scene).frames(scene.spec.length))
     track = PoseTrack(scene.spec.fps)
     for s in states:
@@ -44,16 +47,28 @@ def stride_frames(scene) -> tuple[list, int, np.ndarray]:
     contact = np.stack(low, axis=1) < 1e-3
     heel = w[:, limbs.index("r_heel"), 1, 3]
     strikes = np.flatnonzero((heel[1:] < 1e-9) & (heel[:-1] > 1e-6)) + 1
-    first = int(strikes[strikes >= 2 * scene.spec.fps][0])
-    return states, first, contact
+    after = strikes[strikes >= 2 * scene.spec.fps]
+    first = int(after[0])
+    return states, first, contact, int(after[1]) - first
 
 
 def main(argv=None) -> int:
-    argv = sys.argv[1:] if argv is None else argv
-    out = Path(argv[0]) if argv else HERE.parent / "docs" / "walk_stride.png"
-    scene = load_scene(SCENE)
-    states, first, contact = stride_frames(scene)
-    frames = list(range(first, first + 30, 2))
+    p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    p.add_argument("out", nargs="?", type=Path, default=HERE.parent / "docs" / "walk_stride.png")
+    p.add_argument("--speed", type=float, default=0.0, help="walk_to's speed, m/s (0: default)")
+    args = p.parse_args(sys.argv[1:] if argv is None else argv)
+    out = args.out
+    text = SCENE.read_text()
+    if args.speed:
+        text = text.replace(
+            'args: ["3.5,0"]}', f'args: ["3.5,0"], params: {{speed: {args.speed}}}}}'
+        )
+    with tempfile.TemporaryDirectory() as tmp:
+        path = Path(tmp) / SCENE.name
+        path.write_text(text)
+        scene = load_scene(path)
+        states, first, contact, stride = stride_frames(scene)
+    frames = list(range(first, first + stride, 2))
     base = scene.cameras["side"]
     r = Renderer(*SIZE, style="shaded", floor=(-5.0, -1.5, 5.0, 1.5))
     tiles = []

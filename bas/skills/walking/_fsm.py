@@ -16,7 +16,14 @@ from bas.procedural import SkillContext
 from bas.skills.registry import procedure
 from bas.skills.walking._choice import _SAFE_M, PERSONAL_M, _SwingChooser
 from bas.skills.walking._crowd import crowd_of
-from bas.skills.walking._gait import MAX_TURN_DEG, _turn_to_deg, leg_length_m, step_length_m
+from bas.skills.walking._gait import (
+    MAX_TURN_DEG,
+    _turn_to_deg,
+    check_speed,
+    leg_length_m,
+    pace_for,
+    step_length_m,
+)
 from bas.skills.walking._obstacles import prop_obstacles
 from bas.skills.walking._planner import (
     LEAD_IN_M,
@@ -433,6 +440,7 @@ def walk_to(
     near: float = 0.0,
     face_tol: float = 0.0,
     avoid: str = "plan",
+    speed: float = 0.0,
 ):
     """Walk to ``target`` round the obstacles (seed 4.3.8, 4.4).
 
@@ -458,7 +466,10 @@ def walk_to(
     after ``max_swings`` swings; the feet are closed first. ``avoid`` is how other walkers
     are avoided: ``"plan"`` (the default) plans round them as above; ``"orca"`` (experimental,
     docs/walking.md, "Crowds") leaves them to reciprocal collision avoidance among the walkers
-    that walk the same way, each swing realising the velocity ORCA chooses.
+    that walk the same way, each swing realising the velocity ORCA chooses. ``speed`` (m/s,
+    0.6 to 1.8; 0 = the default pace, ``stage``'s) sets the cadence and the stride together as
+    people's (a constant walk ratio: :func:`bas.skills.walking._gait.pace_for`,
+    docs/walking.md "Speed"); ``stride`` is then a fraction of that pace's stride.
     """
     for pname, value, unit in (
         ("near", near, "a distance in metres"),
@@ -478,7 +489,18 @@ def walk_to(
             f = _Target(ctx.world, ctx.actor.name, str(face))
         except SkillError as e:
             raise SkillError(f"walk_to face {str(face)!r}: {e}") from None
+    v = check_speed(speed)
+    pace = None
+    if v:
+        if int(stage):
+            raise SkillError(
+                f"walk_to: give speed or stage, not both (speed {speed!r}, stage {stage!r})"
+            )
+        pace = pace_for(v, ctx.fps, leg_length_m(ctx.actor.figure))
+        stage = pace.stage
     w = _WalkTo(
         ctx, t, stage, stride, max_swings, face=f, near=near, face_tol=face_tol, avoid=str(avoid)
     )
+    if pace is not None:  # the walker caps a stride at a full one; a fast pace's is longer
+        w.body.stride = min(max(float(stride), 0.05), 1.0) * pace.stride
     w.start(ctx)

@@ -4,7 +4,9 @@ and 4-19), and the step length and speed they give (docs/walking.md)."""
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
+from bas.errors import SkillError
 from bas.geometry import rotations3_x, rotations3_y, rotations3_z
 from bas.skills.walking._phases import MIN_FORWARD, HumanSwing
 
@@ -12,6 +14,8 @@ from bas.skills.walking._phases import MIN_FORWARD, HumanSwing
 MAX_TURN_DEG = 70.0
 #: Angle between the legs at a full forward stride (seed Figure 4-20), degrees.
 MAX_STRIDE_DEG = 44.0
+#: Longest forward swing with human phases, fractions of a full stride (a fast walk's step).
+MAX_HUMAN_FORWARD = 1.4
 #: Angle between the legs at a full sideways step, degrees.
 MAX_SIDE_DEG = 24.0
 #: Knee flexion of the lifted swing leg (stage 1), forward / backward steps, degrees.
@@ -21,6 +25,82 @@ RETRACT_KNEE_DEG = 32.0
 #: Margin (degrees of hip flexion) that keeps the swing foot descending at heel strike and the
 #: trailing foot rising at toe-off (docs/walking.md, "Clearance").
 _HIP_MARGIN_DEG = 4.0
+
+
+#: The walk ratio: step length over cadence, metres per (step a minute). It is nearly the same
+#: at every walking speed (Sekiya and Nagasaki 1998, docs/walking.md "Speed"), so step length and
+#: cadence each grow as the square root of the speed. This one is the human figure's own: its
+#: full stride (0.637 m measured) at the default 100 steps a minute, for its 0.86 m leg.
+WALK_RATIO_M = 0.0064
+#: The leg (hip to ankle, m) ``WALK_RATIO_M`` is for; a figure's walk ratio scales with its leg.
+WALK_RATIO_LEG_M = 0.86
+#: The speeds ``walk_to(speed=)`` takes, m/s (slow to fast walking).
+SPEED_RANGE_MPS = (0.6, 1.8)
+
+
+@dataclass(frozen=True)
+class Pace:
+    """How a walk at a requested speed is made (:func:`pace_for`).
+
+    ``speed`` (m/s) asked; ``step_m`` and ``cadence`` (steps a minute) the walk ratio's for it
+    (the relation: ``step_m * cadence / 60 = speed``); ``stage`` the frames a stage of the walk's
+    swings (an integer: a swing lasts ``3 * stage`` frames, so the cadence made is
+    ``60 fps / (3 stage)``, the nearest to the relation's), and ``stride`` the fraction of a
+    full stride whose step, made at that cadence, walks at ``speed``."""
+
+    speed: float
+    step_m: float
+    cadence: float
+    stage: int
+    stride: float
+
+    def made_cadence(self, fps: int) -> float:
+        """The cadence the walk makes at ``fps``, steps a minute."""
+        return 60.0 * fps / (3 * self.stage)
+
+
+def check_speed(speed, who: str = "walk_to") -> float:
+    """``speed`` as a float: 0 (the default pace) or within ``SPEED_RANGE_MPS``; else a
+    :class:`SkillError` that says what is allowed."""
+    lo, hi = SPEED_RANGE_MPS
+    try:
+        v = float(speed)
+    except (TypeError, ValueError):
+        v = math.nan
+    if isinstance(speed, bool) or not (v == 0.0 or lo <= v <= hi):
+        raise SkillError(
+            f"{who}: speed must be a walking speed in m/s from {lo:g} to {hi:g} (0: the default"
+            f" pace), got {speed!r}"
+        )
+    return v
+
+
+def pace_for(speed: float, fps: int, leg_m: float = WALK_RATIO_LEG_M) -> Pace:
+    """The stage and stride of a walk at ``speed`` m/s (within ``SPEED_RANGE_MPS``) at ``fps``.
+
+    The relation (constant walk ratio ``r = WALK_RATIO_M * leg_m / WALK_RATIO_LEG_M``):
+    ``step = sqrt(r * 60 v)`` metres, ``cadence = sqrt(60 v / r)`` steps a minute. The swing
+    lasts a whole number of frames, ``3 * stage``: the stage is the one whose cadence is
+    nearest the relation's (on a log scale), of those at which the step stays within
+    ``MAX_HUMAN_FORWARD`` of a stride; the stride is then the one whose step (``2 L sin(22 f)``,
+    :func:`step_length_m`) makes the speed at that cadence exactly."""
+    v = float(speed)
+    ratio = WALK_RATIO_M * leg_m / WALK_RATIO_LEG_M
+    step = math.sqrt(ratio * 60.0 * v)
+    cadence = math.sqrt(60.0 * v / ratio)
+    ideal = 20.0 * fps / cadence  # frames a stage at the relation's cadence
+    stages = sorted(
+        {max(3, math.floor(ideal)), max(3, math.ceil(ideal))},
+        key=lambda st: abs(math.log(st / ideal)),
+    )
+    for st in stages + [st - 1 for st in stages if st > 3]:
+        made = v * 3 * st / fps
+        sin_a = made / (2.0 * leg_m)
+        if sin_a < 1.0:
+            f = math.degrees(math.asin(sin_a)) / (MAX_STRIDE_DEG / 2.0)
+            if f <= MAX_HUMAN_FORWARD:
+                return Pace(v, step, cadence, st, f)
+    raise SkillError(f"no pace walks at {v:g} m/s at {fps} frames a second")
 
 
 def default_stage(fps: int) -> int:

@@ -56,10 +56,16 @@ MID_EXTEND_DEG = 8.0
 EXTEND_DEG, PRE_KNEE_DEG, HEEL_RISE_DEG = 12.5, 16.0, 10.0
 #: How much further the support hip extends in a first step from standing.
 FIRST_STEP_GAIN = 0.3
+#: The longest first step from standing, fractions of a full stride (a fast walk's longer
+#: strides start from the second: the support hip would pass its limit).
+FIRST_STEP_MAX_FORWARD = 1.25
 #: Support hip after loading: femur Z = heel-strike flexion - LOAD_SWEEP_DEG * forward.
 LOAD_SWEEP_DEG = 1.5
-#: The roll about the ball at toe off (toe Z), degrees: TOE_OFF_ROLL_DEG[0] + [1] * forward.
+#: The roll about the ball at toe off (toe Z), degrees: TOE_OFF_ROLL_DEG[0] + [1] * forward, at
+#: most TOE_OFF_ROLL_MAX_DEG (a longer stride than a full one rolls no further: the toe's limit
+#: is 70).
 TOE_OFF_ROLL_DEG = (10.0, 50.0)
+TOE_OFF_ROLL_MAX_DEG = 60.0
 #: Pelvic rotation at heel strike (the swing side forward), degrees * forward.
 PELVIS_DEG = 4.0
 #: Forward fractions below this one swing with the compass gait (docs/walking.md).
@@ -254,6 +260,10 @@ def _plan_steps(figure, lg: _Legs, angles, swing: HumanSwing, stage: int, solve_
         i, j = lg.col(limb, axis)
         return float(cur[i, j])
 
+    standing = abs(now(f"{s}_femur", "Z")) < 1e-6  # the support leg straight under the body
+    if standing:
+        f = min(f, FIRST_STEP_MAX_FORWARD)
+
     # -- pelvis, body and the yaws --------------------------------------------------------
     sign_w = 1.0 if w == "r" else -1.0  # pelvis Y + brings the right hip forward
     yaw0 = now(f"{s}_femur", "Y") + now("pelvis", "Y")
@@ -282,12 +292,12 @@ def _plan_steps(figure, lg: _Legs, angles, swing: HumanSwing, stage: int, solve_
     toe_s, heel_s = dof(f"{s}_toe", "Z"), dof(f"{s}_heel", "Z")
     # from standing (the support leg straight under the body) the first step reaches further
     # back: it starts the stance at mid-stance, and would otherwise be a short step
-    start = 1.0 + FIRST_STEP_GAIN * (abs(now(f"{s}_femur", "Z")) < 1e-6)
+    start = 1.0 + FIRST_STEP_GAIN * standing
     ext = EXTEND_DEG * f * start
     _ramp(fz_s, [(0, now(f"{s}_femur", "Z")), (ho, -MID_EXTEND_DEG * f * start), (ic, -ext)])
     _ramp(tz_s, [(0, now(f"{s}_tibia", "Z")), (ho, -MID_KNEE_DEG), (ic, -PRE_KNEE_DEG * f)])
     roll_ic = HEEL_RISE_DEG * f
-    roll_end = TOE_OFF_ROLL_DEG[0] + TOE_OFF_ROLL_DEG[1] * f
+    roll_end = min(TOE_OFF_ROLL_DEG[0] + TOE_OFF_ROLL_DEG[1] * f, TOE_OFF_ROLL_MAX_DEG)
     _ramp(toe_s, [(0, 0.0), (ho, 0.0), (ic, roll_ic), (n, roll_end)])
     _ramp(heel_s, [(0, now(f"{s}_heel", "Z")), (1, 0.0)])
     # upright over the fixed contact: femur + tibia + foot + (toe or heel) Z = 0

@@ -13,6 +13,7 @@ from bas.procedural import SkillContext
 from bas.skills.registry import procedure
 from bas.skills.walking._arms import _arm_targets, swinging_arms
 from bas.skills.walking._gait import (
+    MAX_HUMAN_FORWARD,
     MAX_TURN_DEG,
     _other,
     _put,
@@ -69,9 +70,11 @@ def _schedule_swing(
             f"{name}: turn {t:g} clamped to {clamped:g} (at most {MAX_TURN_DEG:g} degrees a swing)"
         )
         t = clamped
-    if not -1.0 <= f <= 1.0:
-        ctx.warn(f"{name}: fraction_forward {f:g} clamped to [-1, 1]")
-        f = min(max(f, -1.0), 1.0)
+    # a forward swing with human phases may lengthen past a full stride (a fast walk)
+    hi = MAX_HUMAN_FORWARD if sw == 0.0 and f > 1.0 else 1.0
+    if not -1.0 <= f <= hi:
+        ctx.warn(f"{name}: fraction_forward {f:g} clamped to [-1, {hi:g}]")
+        f = min(max(f, -1.0), hi)
     if not 0.0 <= sw <= 1.0:
         ctx.warn(
             f"{name}: fraction_sideways {sw:g} clamped to [0, 1] (a sideways step goes "
@@ -114,7 +117,7 @@ def _schedule_swing(
             ctx.bend(limb, axis, v, span)
         if k == 0:  # the contact limbs level with the foot (a human swing may leave them rolled)
             for limb in (f"{side}_heel", f"{side}_toe", f"{s}_heel", f"{s}_toe"):
-                if limb in ctx.actor.figure.index:
+                if limb in ctx.actor.figure.index and (limb, "Z") not in picked:
                     ctx.bend(limb, "Z", 0.0, span)
             if "pelvis" in ctx.actor.figure.index:
                 # the pelvis square again: the support twist (foot to body) counts its turn, so
@@ -124,13 +127,17 @@ def _schedule_swing(
             ctx.bend(arm, "Z", arm_kfs[k][arm], span)
 
 
-def _pick_up(ctx: SkillContext, side: str, k1: dict, stage: int, d0: int = 0) -> set:
+def _pick_up(
+    ctx: SkillContext, side: str, k1: dict, stage: int, d0: int = 0, land: bool = False
+) -> set:
     """A foot still on the floor (at toe off, after a swing with human phases) is picked up
     before a compass swing or a stop moves it: over the first half of the stage the knee folds
     to ``PICK_UP_KNEE_DEG`` with the hip held, the ankle lifts the toes as far as its limit lets
     it and the toes stay level, then those DOFs go on to their
     targets ``k1`` (``{(limb, axis): degrees}``) by the end of the stage, all ``d0`` frames
-    late. Returns the DOFs it bends (the caller leaves them out of its own stage-long bends)."""
+    late; with ``land`` (a stop: ``k1`` puts the foot flat on the floor) the foot levels on
+    the way down as soon as its limit lets it. Returns the DOFs it bends (the caller leaves
+    them out of its own stage-long bends)."""
     a = ctx.actor
     fig = a.figure
     low = min(float(np.min(_sole_heights(a, side))), 1.0)
@@ -150,9 +157,31 @@ def _pick_up(ctx: SkillContext, side: str, k1: dict, stage: int, d0: int = 0) ->
     ctx.start(d0)
     for (limb, axis), v in lift.items():
         ctx.bend(limb, axis, v, half)
+    down = stage - d0 - half
+    foot_z, toe_z = (f"{side}_foot", "Z"), (f"{side}_toe", "Z")
+    fz_end, k_end = k1.get((f"{side}_femur", "Z"), 0.0), k1.get((f"{side}_tibia", "Z"), 0.0)
+    foot_end = k1.get(foot_z, 0.0)
+    m = None
+    if land and abs(fz_end + k_end + foot_end) < 1e-9:
+        # put down on a flat foot: the hip and knee go straight to their targets and the foot
+        # levels (ankle = -(hip + knee), linear in the frame, so level in every frame from
+        # ``m`` on) as soon as its limit lets it, the toes with it; a foot pointing down to
+        # the end would dip its ball below the floor in the last frames (at 7 frames a stage)
+        def level(j: int) -> float:
+            u = j / down
+            return -(fz + (fz_end - fz) * u - PICK_UP_KNEE_DEG + (k_end + PICK_UP_KNEE_DEG) * u)
+
+        m = next((j for j in range(1, down) if level(j) <= hi), None)
     ctx.start(d0 + half)
     for limb, axis in lift:
-        ctx.bend(limb, axis, k1.get((limb, axis), 0.0), stage - d0 - half)
+        if m is not None and (limb, axis) in (foot_z, toe_z):
+            continue
+        ctx.bend(limb, axis, k1.get((limb, axis), 0.0), down)
+    if m is not None:
+        ctx.bend(*foot_z, level(m), m)
+        ctx.bend(*toe_z, k1.get(toe_z, 0.0), m)
+        ctx.start(d0 + half + m)
+        ctx.bend(*foot_z, foot_end, down - m)
     ctx.start(0)
     return set(lift)
 
@@ -273,7 +302,7 @@ def walk_stop(ctx: SkillContext, stage: int = 0):
     ctx.start(0)
     if ctx.actor.fixed_limb not in (f"{s}_foot", f"{s}_heel", f"{s}_toe"):
         ctx.fix(f"{s}_foot")
-    picked = _pick_up(ctx, w, k, stage)
+    picked = _pick_up(ctx, w, k, stage, land=True)
     k = {key: v for key, v in k.items() if key not in picked}
     for (limb, axis), v in k.items():
         ctx.bend(limb, axis, v, stage)
