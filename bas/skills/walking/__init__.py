@@ -43,6 +43,7 @@ Layout (one concept a module; this ``__init__`` re-exports the public names):
   ``NoPath``);
 * ``_choice`` - the swing chooser (candidates, room, score), a ``Swing`` per decision;
 * ``_fsm`` - ``walk_to``: the state machine that composes walker, planner and chooser;
+* ``_finish`` - the side step that finishes a walk beside its goal;
 * ``_skills`` - ``turn_to`` and ``step``.
 
 Importing this package registers the procedures (``@procedure``) in the Motion Library.

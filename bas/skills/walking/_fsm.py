@@ -16,6 +16,7 @@ from bas.procedural import SkillContext
 from bas.skills.registry import procedure
 from bas.skills.walking._choice import _SAFE_M, PERSONAL_M, _SwingChooser
 from bas.skills.walking._crowd import crowd_of
+from bas.skills.walking._finish import side_step_onto
 from bas.skills.walking._gait import (
     MAX_TURN_DEG,
     _turn_to_deg,
@@ -323,6 +324,13 @@ class _WalkTo:
         """Choose and schedule the next swing towards waypoint ``self.i``; among other
         walkers, towards where the velocity the frame's ORCA step chose for it leads."""
         w, prev, aim = self.aim(pos)
+        if not self.orca and self.i == len(self.path) - 1:
+            # beside the goal: a side step onto it (docs/walking.md, "A side step to finish")
+            pick = side_step_onto(self.chooser, w, pos, heading, self.near)
+            if pick is not None:
+                self.stalls = 0
+                self.body.swing(ctx, pick, then=self.decide)
+                return
         if self.orca:
             d = self.crowd.decision(self, self.preferred_velocity())
             self.blocker = None if d.unhindered else d.blocker
