@@ -12,8 +12,13 @@ room):
 * ``crowd_us_per_walker_frame_50``: wall time of ``World.step`` per walker-frame in the 2x25
   lane swap, simulation only (goal <= 150).
 
-``python -m bench.crowd_bench [NAME ...]`` prints one ``NAME VALUE UNIT`` line per row (and one
-line per scenario on stderr).
+Both ways of avoiding other walkers are measured, on the same alone times: ``walk_to``'s
+default (``avoid="plan"``: the rows as named above) and ORCA (``avoid="orca"``: the same rows
+with the suffix ``_orca``, e.g. ``crowd_arrival_rate_orca``); ``make bench`` prints both.
+
+``python -m bench.crowd_bench [--avoid plan|orca|both] [NAME ...]`` prints one ``NAME VALUE
+UNIT`` line per row for those scenarios (default all; ``both`` is the default) and one line
+per scenario on stderr.
 """
 
 from __future__ import annotations
@@ -33,30 +38,55 @@ def _suite():
     return mod
 
 
-def run(names=None) -> list[tuple[str, float, str]]:
+#: walk_to's avoid= of each path measured, and the suffix of its rows
+PATHS = {"plan": "", "orca": "_orca"}
+_UNITS = {
+    "crowd_arrival_rate": "",
+    "crowd_min_body_gap_m": "m",
+    "crowd_time_ratio_p90": "",
+    "crowd_foot_skate_frames": "frames",
+}
+
+
+def run(names=None, avoid=("plan", "orca")) -> list[tuple[str, float, str]]:
+    """The rows of each path of ``avoid`` over the scenarios ``names`` (default all)."""
     cs = _suite()
-    results = {}
-    for name in names or cs.SCENARIOS:
-        res = results[name] = cs.measure(cs.scenario(name))
-        print(
-            f"# {name}: {res['arrived']}/{res['walkers']} arrived, {len(res['failed'])} failed, "
-            f"{len(res['out_of_clock'])} out of clock, gap {res['min_body_gap_m']:.3f} m",
-            file=sys.stderr,
-            flush=True,
-        )
-    fig = cs.suite_figures(results)
-    units = {
-        "crowd_arrival_rate": "",
-        "crowd_min_body_gap_m": "m",
-        "crowd_time_ratio_p90": "",
-        "crowd_foot_skate_frames": "frames",
-    }
-    rows = [(k, v, units[k]) for k, v in fig.items()]
-    best = min(cs.us_per_walker_frame_50() for _ in range(3))
-    rows.append(("crowd_us_per_walker_frame_50", best, "us"))
+    alone = {}
+    rows = []
+    for path in avoid:
+        suffix = PATHS[path]
+        results = {}
+        for name in names or cs.SCENARIOS:
+            sc = cs.scenario(name)
+            if name not in alone:  # the same for both paths (nobody to avoid)
+                alone[name] = cs.alone_frames(sc, path)
+            res = results[name] = cs.measure(sc, alone=alone[name], avoid=path)
+            res.pop("run")
+            print(
+                f"# {name} ({path}): {res['arrived']}/{res['walkers']} arrived, "
+                f"{len(res['failed'])} failed, {len(res['out_of_clock'])} out of clock, "
+                f"gap {res['min_body_gap_m']:.3f} m",
+                file=sys.stderr,
+                flush=True,
+            )
+        fig = cs.suite_figures(results)
+        rows += [(k + suffix, v, _UNITS[k]) for k, v in fig.items()]
+        best = min(cs.us_per_walker_frame_50(avoid=path) for _ in range(3))
+        rows.append(("crowd_us_per_walker_frame_50" + suffix, best, "us"))
     return rows
 
 
-if __name__ == "__main__":
-    for name, value, unit in run(sys.argv[1:] or None):
+def main(argv) -> None:
+    import argparse
+
+    ap = argparse.ArgumentParser(description="The crowd suite's figures (issue 17).")
+    ap.add_argument("names", nargs="*", help="scenarios (default all)")
+    ap.add_argument("--avoid", default="both", choices=("plan", "orca", "both"))
+    args = ap.parse_args(argv)
+    paths = ("plan", "orca") if args.avoid == "both" else (args.avoid,)
+    for name, value, unit in run(args.names or None, paths):
         print(f"{name} {value:.4g} {unit}")
+
+
+if __name__ == "__main__":
+    main(sys.argv[1:])

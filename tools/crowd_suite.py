@@ -24,11 +24,13 @@ Figures (:func:`measure`), over the walkers of one run or of the suite:
   ``SKATE_M`` on the floor;
 * ``us_per_walker_frame``: wall time of :meth:`World.step` only, per walker and frame.
 
-    .venv/bin/python tools/crowd_suite.py [NAME ...]     (default: all)
+    .venv/bin/python tools/crowd_suite.py [--avoid plan|orca] [--plot DIR] [NAME ...]
 
-prints one line per scenario and the suite's figures; ``BAS_ROOT=/path/to/checkout`` measures
-that checkout's ``bas`` (a before/after comparison); ``BAS_CROWD_AVOID=orca`` walks every walker
-with ``walk_to(..., avoid="orca")``.
+prints one line per scenario (default: all) and the suite's figures; ``--avoid orca`` walks
+every walker with ``walk_to(..., avoid="orca")`` (the default: walk_to's default, "plan"; the
+environment's ``BAS_CROWD_AVOID`` sets it too); ``--plot DIR`` also draws each scenario's top
+view (``DIR/NAME.png``: props, goals, the bodies' tracks and their circles at a few frames);
+``BAS_ROOT=/path/to/checkout`` measures that checkout's ``bas`` (a before/after comparison).
 """
 
 from __future__ import annotations
@@ -53,7 +55,8 @@ try:  # a checkout before issue 17 (BAS_ROOT) has no walk_crowd: one walk_to per
 except ImportError:
     walk_crowd = None
 
-#: walk_to's avoid= for every walker ("" for its default): BAS_CROWD_AVOID=orca measures ORCA
+#: walk_to's avoid= for every walker ("" for its default) unless a call names its own:
+#: BAS_CROWD_AVOID=orca measures ORCA
 AVOID = os.environ.get("BAS_CROWD_AVOID", "")
 SEED = 17
 FPS = 25
@@ -221,9 +224,16 @@ class Run:
     step_s: float  # wall time of World.step only
 
 
-def run(sc: Scenario, only: tuple[str, ...] | None = None, record: bool = True) -> Run:
-    """Run the scenario's walks (``walk_to`` to each goal, all at frame 0) until every walk
+def run(
+    sc: Scenario,
+    only: tuple[str, ...] | None = None,
+    record: bool = True,
+    avoid: str | None = None,
+) -> Run:
+    """Run the scenario's walks (``walk_to`` to each goal, all at frame 0, with ``avoid`` as
+    walk_to's ``avoid=``: None for :data:`AVOID`, "" for walk_to's default) until every walk
     has ended or the clock runs out."""
+    avoid = AVOID if avoid is None else avoid
     world = build(sc, only)
     walkers = [w for w in sc.walkers if only is None or w[0] in only]
     got = []
@@ -232,7 +242,7 @@ def run(sc: Scenario, only: tuple[str, ...] | None = None, record: bool = True) 
     if walk_crowd is None:
         procs = {world.run_skill(n, "walk_to", g).process: n for n, g in moves}
     else:
-        extra = {"avoid": AVOID} if AVOID else {}
+        extra = {"avoid": avoid} if avoid else {}
         procs = {m.invocation.process: m.actor for m in walk_crowd(world, moves, **extra)}
     names = [w[0] for w in walkers]
     body, ankle, toe = [], [], []
@@ -303,14 +313,24 @@ def arrival_frames(r: Run) -> dict[str, int]:
     return {n: int(r.done[n].frame) for n, a in zip(r.names, ok) if a}
 
 
-def measure(sc: Scenario, crowd: Run | None = None, alone: dict | None = None) -> dict:
-    """The figures of one scenario: run it (or take ``crowd``), and each walker alone (or take
-    ``alone``: name -> frames)."""
-    crowd = crowd or run(sc)
+def alone_frames(sc: Scenario, avoid: str | None = None) -> dict[str, int]:
+    """name -> the frames each walker of the scenario takes to arrive alone (the same props, no
+    other walker), for those that arrive. Alone, both ways of avoiding walkers walk the same
+    (nobody to avoid), so one set serves both."""
+    alone = {}
+    for name, *_ in sc.walkers:
+        alone.update(arrival_frames(run(sc, only=(name,), record=True, avoid=avoid)))
+    return alone
+
+
+def measure(
+    sc: Scenario, crowd: Run | None = None, alone: dict | None = None, avoid: str | None = None
+) -> dict:
+    """The figures of one scenario: run it with ``avoid`` (:func:`run`; or take ``crowd``),
+    and each walker alone (or take ``alone``: name -> frames, :func:`alone_frames`)."""
+    crowd = crowd or run(sc, avoid=avoid)
     if alone is None:
-        alone = {}
-        for name, *_ in sc.walkers:
-            alone.update(arrival_frames(run(sc, only=(name,), record=True)))
+        alone = alone_frames(sc, avoid)
     frames = arrival_frames(crowd)
     ratios = [frames[n] / alone[n] for n in frames if n in alone and alone[n] > 0]
     fails = {n: c.reason for n, c in crowd.done.items() if not c.ok}
@@ -324,6 +344,7 @@ def measure(sc: Scenario, crowd: Run | None = None, alone: dict | None = None) -
         "foot_skate_frames": foot_skate_frames(crowd.ankle, crowd.toe),
         "frames": crowd.frames,
         "us_per_walker_frame": crowd.step_s / (crowd.frames * len(crowd.names)) * 1e6,
+        "run": crowd,
     }
 
 
@@ -339,20 +360,78 @@ def suite_figures(results: dict[str, dict]) -> dict[str, float]:
     }
 
 
-def us_per_walker_frame_50(frames: int = 200) -> float:
+def us_per_walker_frame_50(frames: int = 200, avoid: str | None = None) -> float:
     """Wall time of ``World.step`` per walker-frame in the 2x25 lane swap (simulation only),
-    over its first ``frames`` frames (while everyone walks)."""
+    over its first ``frames`` frames (while everyone walks), walking with ``avoid``."""
     sc = scenario("lane_25")
     sc.clock = frames
-    r = run(sc, record=False)
+    r = run(sc, record=False, avoid=avoid)
     return r.step_s / (r.frames * len(r.names)) * 1e6
 
 
-def main(names) -> None:
+def plot(sc: Scenario, res: dict, path: str, frames: int = 4) -> None:
+    """Draw the top view of one measured run (``res`` from :func:`measure`) into the PNG
+    ``path``: the props, each walker's track (its colour; a cross at its goal, a dot at its
+    start) and its body's bounding circle at ``frames`` evenly spaced frames (fainter earlier),
+    walkers that did not arrive outlined in black. Floor x to the right, -z up (as the shipped
+    scenes' top cameras)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from matplotlib.patches import Circle, Polygon
+
+    r = res["run"]
+    fig, ax = plt.subplots(figsize=(7, 7), dpi=100)
+    for _, _, size, (x, z), facing in sc.props:
+        c, s_ = math.cos(math.radians(facing)), math.sin(math.radians(facing))
+        hx, hz = size[0] / 2, size[2] / 2
+        corners = [(u, w) for u, w in ((-hx, -hz), (hx, -hz), (hx, hz), (-hx, hz))]
+        pts = [(x + c * u + s_ * w, z - s_ * u + c * w) for u, w in corners]
+        ax.add_patch(Polygon(pts, closed=True, color="0.6"))
+    ok = arrived(r)
+    colours = plt.cm.hsv(np.linspace(0, 1, len(r.names), endpoint=False))
+    at = np.linspace(0, len(r.body) - 1, frames).round().astype(int)
+    for k, _name in enumerate(r.names):
+        col = colours[k]
+        ax.plot(r.body[:, k, 0], r.body[:, k, 1], "-", color=col, lw=0.8)
+        ax.plot(*r.body[0, k], "o", color=col, ms=3)
+        ax.plot(*r.goals[k], "x", color=col, ms=6)
+        for m, f in enumerate(at):
+            alpha = 0.15 + 0.6 * m / max(1, frames - 1)
+            ax.add_patch(Circle(r.body[f, k], r.radii[k], color=col, alpha=alpha, lw=0))
+        if not ok[k]:
+            ax.add_patch(Circle(r.body[-1, k], r.radii[k], fill=False, color="k", lw=1.5))
+    ax.set_aspect("equal")
+    ax.invert_yaxis()  # -z up
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("z (m), -z up")
+    ax.set_title(
+        f"{sc.name} ({AVOID or 'default'}): {res['arrived']}/{res['walkers']} arrived, "
+        f"gap {res['min_body_gap_m']:.3f} m; circles at frames {', '.join(map(str, at))}",
+        fontsize=9,
+    )
+    ax.autoscale_view()
+    fig.tight_layout()
+    fig.savefig(path)
+    plt.close(fig)
+
+
+def main(argv) -> None:
+    import argparse
+
+    global AVOID
+    ap = argparse.ArgumentParser(description="The crowd suite (issue 17), by scenario.")
+    ap.add_argument("names", nargs="*", help=f"scenarios (default all): {', '.join(SCENARIOS)}")
+    ap.add_argument("--avoid", default=AVOID, choices=("", "plan", "orca"), help="walk_to's avoid=")
+    ap.add_argument("--plot", metavar="DIR", help="also draw each scenario's top view there")
+    args = ap.parse_args(argv)
+    AVOID = args.avoid
     results = {}
-    for name in names:
+    for name in args.names or SCENARIOS:
         t0 = time.perf_counter()
-        res = results[name] = measure(scenario(name))
+        sc = scenario(name)
+        res = results[name] = measure(sc)
         ratios = res["ratios"]
         print(
             f"{name}: {res['arrived']}/{res['walkers']} arrived, {len(res['failed'])} failed, "
@@ -362,11 +441,16 @@ def main(names) -> None:
             f"{res['us_per_walker_frame']:.0f} us/walker-frame ({time.perf_counter() - t0:.0f} s)",
             flush=True,
         )
-        for n, why in list(res["failed"].items())[:3]:
+        for n, why in res["failed"].items():
             print(f"  {n} failed: {why}")
+        if res["out_of_clock"]:
+            print(f"  out of clock: {', '.join(res['out_of_clock'])}")
+        if args.plot:
+            os.makedirs(args.plot, exist_ok=True)
+            plot(sc, res, os.path.join(args.plot, f"{name}.png"))
     for k, v in suite_figures(results).items():
         print(f"{k} {v:.4g}")
 
 
 if __name__ == "__main__":
-    main(sys.argv[1:] or SCENARIOS)
+    main(sys.argv[1:])
