@@ -306,7 +306,7 @@ def _agent_lines(pos, vel, radius, deciding, nb, params, reciprocal=True, priori
     # the left leg (in the (x, z) orientation: the walker's right) unless w lies clearly on
     # the other side: a meeting exactly head-on passes on the right, for both walkers
     tie = np.sin(params.pass_right) * np.sqrt(dist2 * w2)
-    leg_dir = np.where((_det(rel_p, w) > -tie)[..., None], left, right)
+    leg_dir = np.where((_det(rel_p, w) >= -tie)[..., None], left, right)
     leg_u = _dot(rel_v, leg_dir)[..., None] * leg_dir - rel_v
     use_circle = (on_circle | ~apart)[..., None]
     direction = np.where(use_circle, circle_dir, leg_dir)

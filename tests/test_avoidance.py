@@ -197,3 +197,56 @@ def test_not_reciprocal_each_walker_takes_the_whole_avoidance():
         u = v.copy()
         u[k] = solo.velocity[k]
         assert _least_distance(p, u, OrcaParams().horizon_s) >= 2 * R - 1e-6
+
+
+# -- RVO2's half-planes, worked by hand (van den Berg et al. 2011, section 5; RVO2's
+# Agent::computeNewVelocity: the cut-off circle, the legs, the overlap within one time step)
+
+
+def test_the_cut_off_circle_case_two_standing_walkers_may_close_the_gap_half_each():
+    # A at 0 and B at (1, 0), both standing, radii 0.3 (sum 0.6), horizon 2 s. w = rel_v -
+    # rel_p / tau = (-0.5, 0) points back at the cut-off circle's centre, so the nearest
+    # point of the truncated cone is on that circle: |w| = 0.5, u = (0.6 / 2 - 0.5) * (-1, 0)
+    # = (0.2, 0); A's line passes through v_A + u / 2 = (0.1, 0) along (0, 1): A may approach
+    # B at 0.1 m/s at most (the 0.4 m gap closes in the 2 s horizon at 0.2 m/s together)
+    params = OrcaParams(horizon_s=2.0, keep_right=0.0, pass_right=0.0)
+    p = np.array([[0.0, 0.0], [1.0, 0.0]])
+    pref = np.array([[1.0, 0.0], [-1.0, 0.0]])
+    got = orca_velocities(p, np.zeros((2, 2)), pref, R, 1.2, params=params)
+    k = got.n_obstacle_lines
+    np.testing.assert_allclose(got.points[0, k], [0.1, 0.0], atol=1e-15)
+    np.testing.assert_allclose(np.abs(got.directions[0, k]), [0.0, 1.0], atol=1e-15)
+    np.testing.assert_allclose(got.velocity, [[0.1, 0.0], [-0.1, 0.0]], atol=1e-15)
+    # B standing still (not deciding): A takes all of u, 0.2 m/s
+    alone = orca_velocities(p, np.zeros((2, 2)), pref, R, 1.2, [True, False], params=params)
+    np.testing.assert_allclose(alone.velocity[0], [0.2, 0.0], atol=1e-15)
+
+
+def test_the_leg_case_head_on_at_full_speed_passes_along_the_cone_leg():
+    # A at 0 walking (1, 0), B standing at (3, 0); sum of radii 0.6, horizon 3 s: w = (1, 0)
+    # - (1, 0) = 0, not on the cut-off circle's side, so the nearest point is on a leg: the
+    # legs make sin(a) = 0.6 / 3 with the line of centres, and the relative velocity (1, 0)
+    # projects onto the leg: |u| = sin(a). Taking all of it (B does not decide), A's new
+    # velocity is the projection itself, of length cos(a), along the leg
+    params = OrcaParams(keep_right=0.0, pass_right=0.0)
+    p = np.array([[0.0, 0.0], [3.0, 0.0]])
+    v = np.array([[1.0, 0.0], [0.0, 0.0]])
+    got = orca_velocities(p, v, v, R, 1.2, [True, False], params=params)
+    a = math.asin(0.6 / 3.0)
+    u = got.velocity[0]
+    assert np.hypot(*u) == pytest.approx(math.cos(a), abs=1e-12)
+    assert abs(math.atan2(u[1], u[0])) == pytest.approx(a, abs=1e-12)
+    # a meeting exactly head-on passes on the walker's right: heading +x, the right is +z
+    assert u[1] > 0.0
+
+
+def test_the_overlap_case_asks_overlapping_bodies_to_separate_within_one_step():
+    # A at 0 and B at (0.5, 0) overlap by 0.1 m (radii sum 0.6). w = rel_v - rel_p / step =
+    # -(0.5, 0) / 0.6; u = (0.6 / 0.6 - |w|) * w / |w| = (-1 / 6, 0): each moves away at 1/12
+    # m/s at least, so that together they separate the 0.1 m in the step of 0.6 s
+    params = OrcaParams(step_s=0.6, keep_right=0.0, pass_right=0.0)
+    p = np.array([[0.0, 0.0], [0.5, 0.0]])
+    got = orca_velocities(p, np.zeros((2, 2)), np.zeros((2, 2)), R, 1.2, params=params)
+    k = got.n_obstacle_lines
+    np.testing.assert_allclose(got.points[0, k], [-1.0 / 12.0, 0.0], atol=1e-15)
+    np.testing.assert_allclose(got.velocity, [[-1.0 / 12.0, 0.0], [1.0 / 12.0, 0.0]], atol=1e-15)

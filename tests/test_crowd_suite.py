@@ -43,3 +43,41 @@ def test_foot_skate_counts_only_a_foot_on_the_floor_that_moves():
     toe3 = toe.copy()
     toe3[2:, 0, 0, 0] = 0.21  # actor 0's right foot turns about its heel at frame 2
     assert cs.foot_skate_frames(ankle, toe3) == 1
+
+
+def _run(body, goals, reasons):
+    from bas.motion import Completion
+
+    names = [f"w{k}" for k in range(body.shape[1])]
+    done = {
+        n: Completion(k, n, "walk_to", body.shape[0], ok=not why, reason=why)
+        for k, (n, why) in enumerate(zip(names, reasons))
+    }
+    z = np.zeros(body.shape[:2] + (2, 3))
+    return cs.Run(names, np.array(goals, float), np.full(len(names), 0.3), done, body, z, z, 4, 0)
+
+
+def test_a_failure_naming_a_blocker_in_its_way_checks_out_and_one_elsewhere_does_not():
+    sc = cs.Scenario("t", [], [("crate", "box", (1.0, 1.0, 1.0), (0.0, -1.5), 0.0)])
+    body = np.zeros((4, 3, 2))
+    body[:, 1] = [1.2, 0.0]  # w1 stands 1.2 m ahead of w0, on its way to (5, 0)
+    body[:, 2] = [0.0, 3.0]  # w2 stands 3 m to its side
+    why = "walk_to '5,0': no progress from (0.00, 0.00) in 49 swings, blocked by 'w1'"
+    ok = _run(body, [(5.0, 0.0), (1.2, 0.0), (0.0, 3.0)], [why, "", ""])
+    assert cs.reason_problems(sc, ok) == []
+    wrong = _run(body, [(5.0, 0.0), (1.2, 0.0), (0.0, 3.0)], [why.replace("w1", "w2"), "", ""])
+    assert cs.reason_problems(sc, wrong) == [
+        "w0: names 'w2', 2.40 m away",
+        "w0: blocked by 'w2', 2.40 m off its way",
+    ]
+    # the position it names must be where it stood; a prop it names must be near
+    moved = why.replace("(0.00, 0.00)", "(2.00, 0.00)")
+    assert cs.reason_problems(sc, _run(body, ok.goals, [moved, "", ""])) == [
+        "w0: says it stood at (2.00, 0.00), stood at [0. 0.]"
+    ]
+    near = "the start (0.0, 0.0) is inside obstacles 'crate'"
+    assert cs.reason_problems(sc, _run(body, ok.goals, [near, "", ""])) == []
+    body[:, 0] = [0.0, 3.0 - 0.6]  # now by w2, far from the crate
+    body[:, 2] = [0.0, 3.0]
+    got = cs.reason_problems(sc, _run(body, ok.goals, [near, "", ""]))
+    assert got == ["w0: names prop 'crate', which is not near"]

@@ -37,6 +37,7 @@ from __future__ import annotations
 
 import math
 import os
+import re
 import sys
 import time
 from dataclasses import dataclass, field
@@ -307,6 +308,77 @@ def foot_skate_frames(ankle: np.ndarray, toe: np.ndarray) -> int:
     return int((held & (move > SKATE_M)).any(axis=2).sum())
 
 
+#: A walker named in a failure's reason stood this close (m, between the bounding circles) to
+#: the one that failed, at the frame it failed; one it was "blocked by" that close to its way
+#: (the segment towards its goal, ``WAY_M`` long at most)
+NEAR_M = 1.0
+WAY_M = 2.0
+_BLOCK_M = 0.5
+
+
+def _quoted(reason: str) -> list[str]:
+    return re.findall(r"'([^']*)'", reason)
+
+
+def reason_problems(sc: Scenario, r: Run) -> list[str]:
+    """Each failure of the run whose reason is not true of the frame states, as a sentence
+    (empty: every reason checks out). At the frame a walk failed: every actor its reason
+    names stood within ``NEAR_M`` of the walker (a prop it names: its bounding circle); one
+    that ``blocked`` it, within ``_BLOCK_M`` of its way towards its goal; a position ``(x,
+    z)`` it names ("no progress from", "cannot move on from") is where its body was (5 cm);
+    and the goal it says is occupied had the named actor on it."""
+    props = {
+        name: (np.asarray(pos, float), 0.5 * math.hypot(size[0], size[2]))
+        for name, _, size, pos, _ in sc.props
+    }
+    index = {n: k for k, n in enumerate(r.names)}
+    out = []
+    for name, c in r.done.items():
+        if c.ok:
+            continue
+        k = index[name]
+        f = int(np.clip(c.frame - 1, 0, len(r.body) - 1))
+        frames = range(max(0, f - 2), min(len(r.body), f + 3))  # the frame, give or take
+        here = r.body[f, k]
+        why = c.reason
+
+        def gap(j, fr, k=k):
+            return float(np.hypot(*(r.body[fr, j] - r.body[fr, k])) - r.radii[j] - r.radii[k])
+
+        m = re.search(r"from \((-?[\d.]+), (-?[\d.]+)\)", why)
+        if m and math.dist(here, (float(m[1]), float(m[2]))) > 0.05:
+            out.append(f"{name}: says it stood at ({m[1]}, {m[2]}), stood at {here.round(2)}")
+        for who in _quoted(why):
+            if who in index and who != name:
+                j = index[who]
+                if min(gap(j, fr) for fr in frames) > NEAR_M:
+                    out.append(f"{name}: names {who!r}, {gap(j, f):.2f} m away")
+            elif who in props:
+                centre, rad = props[who]
+                if float(np.hypot(*(centre - here))) - rad - r.radii[k] > NEAR_M:
+                    out.append(f"{name}: names prop {who!r}, which is not near")
+        m = re.search(r"blocked by '([^']*)'", why)
+        if m and m[1] in index:
+            j, goal = index[m[1]], r.goals[k]
+            to = goal - here
+            length = float(np.hypot(*to))
+            end = here + to * min(1.0, WAY_M / max(length, 1e-9))
+            d = end - here
+            best = math.inf
+            for fr in frames:
+                q = r.body[fr, j] - here
+                t = float(np.clip(q @ d / max(float(d @ d), 1e-12), 0.0, 1.0))
+                best = min(best, float(np.hypot(*(q - t * d))) - r.radii[j] - r.radii[k])
+            if best > _BLOCK_M:
+                out.append(f"{name}: blocked by {m[1]!r}, {best:.2f} m off its way")
+        m = re.search(r"goal is occupied by '([^']*)'", why)
+        if m and m[1] in index:
+            j = index[m[1]]
+            if float(np.hypot(*(r.body[f, j] - r.goals[k]))) > r.radii[j] + r.radii[k] + 0.1:
+                out.append(f"{name}: its goal was not occupied by {m[1]!r}")
+    return out
+
+
 def arrival_frames(r: Run) -> dict[str, int]:
     """The frame each walker that arrived ended its walk at."""
     ok = arrived(r)
@@ -344,6 +416,7 @@ def measure(
         "foot_skate_frames": foot_skate_frames(crowd.ankle, crowd.toe),
         "frames": crowd.frames,
         "us_per_walker_frame": crowd.step_s / (crowd.frames * len(crowd.names)) * 1e6,
+        "false_reasons": reason_problems(sc, crowd),
         "run": crowd,
     }
 
@@ -443,6 +516,8 @@ def main(argv) -> None:
         )
         for n, why in res["failed"].items():
             print(f"  {n} failed: {why}")
+        for why in res["false_reasons"]:
+            print(f"  NOT TRUE: {why}")
         if res["out_of_clock"]:
             print(f"  out of clock: {', '.join(res['out_of_clock'])}")
         if args.plot:
