@@ -158,27 +158,73 @@ def test_the_actor_named_as_blocking_is_the_one_nearest_the_way():
 # -- ORCA (avoid="orca"): the velocity a swing realises ---------------------------------------
 
 
-def test_orca_circle_swap_of_8_all_arrive_apart():
+@pytest.fixture(scope="module")
+def alone_8():
+    return cs.alone_frames(cs.scenario("circle_8"))
+
+
+@pytest.fixture(scope="module")
+def orca_circle_8():
     sc = cs.scenario("circle_8")
-    world = cs.build(sc)
-    got = []
-    world.listeners.append(got.append)
-    moves = [(n, f"{g[0]:.4f},{g[1]:.4f}") for n, _, _, g in sc.walkers]
-    procs = {m.invocation.process for m in walk_crowd(world, moves, avoid="orca")}
-    names = [wk[0] for wk in sc.walkers]
-    body = []
-    for _ in range(900):
-        state = world.step()
-        root = list(state.actors[names[0]].parents).index(-1)
-        body.append([state.actors[n].limb2world[root][[0, 2], 3] for n in names])
-        if procs <= {c.process for c in got}:
-            break
-    done = {c.actor: c for c in got}
-    assert all(done[n].ok for n in names), {n: c.reason for n, c in done.items() if not c.ok}
-    body = np.array(body)
-    radii = np.array([world.cast.actors[n].radius for n in names])
-    assert cs.min_body_gap(body, radii) >= 0.0
-    assert (np.hypot(*(body[-1] - np.array([g for *_, g in sc.walkers])).T) < 0.1).all()
+    return sc, cs.run(sc, avoid="orca")
+
+
+def test_orca_circle_swap_of_8_all_arrive_apart_without_skating(orca_circle_8, alone_8):
+    sc, r = orca_circle_8
+    res = cs.measure(sc, crowd=r, alone=alone_8)
+    assert res["arrived"] == 8, res["failed"]
+    assert res["min_body_gap_m"] >= 0.0
+    assert res["foot_skate_frames"] == 0
+    assert res["false_reasons"] == []
+    # measured 2.22 (default walking 3.45; goal 1.5, not met: docs/walking.md, "Crowds"): a
+    # bound against regressions
+    assert np.percentile(res["ratios"], 90) <= 3.0
+    assert (np.hypot(*(r.body[-1] - r.goals).T) < cs.ARRIVED_M).all()
+
+
+def test_orca_a_walker_never_ends_farther_from_its_goal_than_it_started(orca_circle_8):
+    sc, r = orca_circle_8
+    start = np.array([w[1] for w in sc.walkers])
+    for k, n in enumerate(r.names):
+        if r.done[n].ok:
+            assert np.hypot(*(r.body[-1, k] - r.goals[k])) <= np.hypot(*(start[k] - r.goals[k]))
+
+
+def test_orca_the_same_crowd_gives_the_same_track_to_the_bit(orca_circle_8):
+    sc, r = orca_circle_8
+    again = cs.run(sc, avoid="orca")
+    assert again.body.tobytes() == r.body.tobytes()
+    assert again.ankle.tobytes() == r.ankle.tobytes()
+    assert again.toe.tobytes() == r.toe.tobytes()
+
+
+@pytest.fixture(scope="module")
+def orca_lane_10():
+    sc = cs.scenario("lane_10")
+    return sc, cs.run(sc, avoid="orca")
+
+
+@pytest.mark.slow
+def test_orca_lane_swap_of_2x10_keeps_bodies_apart_feet_still_and_reasons_true(orca_lane_10):
+    sc, r = orca_lane_10
+    assert cs.min_body_gap(r.body, r.radii) >= 0.0
+    assert cs.foot_skate_frames(r.ankle, r.toe) == 0
+    assert cs.reason_problems(sc, r) == []
+    start = np.array([w[1] for w in sc.walkers])
+    for k, n in enumerate(r.names):
+        if n in r.done and r.done[n].ok:
+            assert np.hypot(*(r.body[-1, k] - r.goals[k])) <= np.hypot(*(start[k] - r.goals[k]))
+
+
+@pytest.mark.slow
+@pytest.mark.xfail(
+    strict=True,
+    reason="ORCA path: one walker of the 2x10 lane swap (b3) still walks when the 60 s clock "
+    "runs out (issue 17, docs/walking.md, 'Crowds')",
+)
+def test_orca_lane_swap_of_2x10_all_arrive(orca_lane_10):
+    sc, r = orca_lane_10
+    assert cs.arrived(r).all()
 
 
 def _chooser(world, actor):
