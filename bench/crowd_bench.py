@@ -65,7 +65,8 @@ def run(names=None, avoid=("plan", "orca")) -> list[tuple[str, float, str]]:
             print(
                 f"# {name} ({path}): {res['arrived']}/{res['walkers']} arrived, "
                 f"{len(res['failed'])} failed, {len(res['out_of_clock'])} out of clock, "
-                f"gap {res['min_body_gap_m']:.3f} m",
+                f"gap {res['min_body_gap_m']:.3f} m, "
+                f"{len(res['false_reasons'])} failure reasons not true",
                 file=sys.stderr,
                 flush=True,
             )
