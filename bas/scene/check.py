@@ -20,7 +20,7 @@ from bas.figure import Figure
 from bas.figures import builtin_figure, builtin_names
 from bas.scene.loaded import LoadedScene
 from bas.scene.model import CameraSpec, Command
-from bas.skills import SkillLibrary, convert_args
+from bas.skills import ChoiceError, SkillLibrary, convert_args
 from bas.skills.language import check_against_figure
 from bas.yamlfile import Located
 
@@ -235,10 +235,10 @@ def _check_skill_words(
     came from (errors then point at it and quote it)."""
     lib = scene.library
 
-    def error(key: str, message: str) -> SceneError:
+    def error(key, message: str) -> SceneError:
         if raw:
             return scene.error(base, f"{message} (command: {raw})")
-        return scene.error(base + (key,), message)
+        return scene.error(base + (key if isinstance(key, tuple) else (key,)), message)
 
     if skill not in lib:
         raise error("skill", lib.unknown_message(skill))
@@ -262,6 +262,12 @@ def _check_skill_words(
     try:
         args, kwargs = convert_args(fn, args, params)
         bound = inspect.signature(fn).bind(None, *args, **kwargs)
+    except ChoiceError as e:  # at the value: params' key, or the arg's place in args
+        names = list(inspect.signature(fn).parameters)[1:]
+        at = (
+            ("params", e.parameter) if e.parameter in params else ("args", names.index(e.parameter))
+        )
+        raise error(at, str(e)) from None
     except SkillError as e:
         raise error("params", str(e)) from None
     except TypeError as e:

@@ -7,8 +7,8 @@ from bas.skills import (
     walking,  # noqa: F401  (registers the walking procedures)
 )
 from bas.skills.language import SkillDefinition, SkillSyntaxError, parse_skills
-from bas.skills.library import SKILL_DIR, SkillLibrary, convert_args
-from bas.skills.registry import PROCEDURES, procedure
+from bas.skills.library import SKILL_DIR, ChoiceError, SkillLibrary, convert_args
+from bas.skills.registry import PROCEDURES, OneOf, procedure
 
 __all__ = [
     "SkillDefinition",
@@ -19,4 +19,6 @@ __all__ = [
     "PROCEDURES",
     "procedure",
     "convert_args",
+    "ChoiceError",
+    "OneOf",
 ]

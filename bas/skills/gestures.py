@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from bas.errors import SkillError
 from bas.procedural import SkillContext
-from bas.skills.registry import procedure
+from bas.skills.registry import ARM, AXIS, procedure
 
 __all__ = ["bend_dof", "wave_hand", "nod_times", "turn_head", "point_at_height"]
 
@@ -18,14 +18,14 @@ def _side(arm: str) -> str:
     raise SkillError(f"arm must be 'left' or 'right', got {arm!r}")
 
 
-@procedure("bend_dof")
+@procedure("bend_dof", choices={"axis": AXIS})
 def bend_dof(ctx: SkillContext, limb: str, axis: str, angle_deg: float, frames: int = 10):
     """One bend as a skill: ``limb``'s ``axis`` DOF to ``angle_deg`` over ``frames``."""
     ctx.bend(limb, axis, angle_deg, frames)
     ctx.save_callback(frames)
 
 
-@procedure("wave_hand")
+@procedure("wave_hand", choices={"arm": ARM})
 def wave_hand(ctx: SkillContext, times: int = 3, arm: str = "right", stage: int = 5):
     """Raise one arm, forearm up, and wave the forearm ``times`` times, then lower it.
 
@@ -78,7 +78,7 @@ def turn_head(ctx: SkillContext, angle_deg: float = 45.0, frames: int = 10):
     ctx.save_callback(frames)
 
 
-@procedure("point_at_height")
+@procedure("point_at_height", choices={"arm": ARM})
 def point_at_height(
     ctx: SkillContext, elevation_deg: float = 0.0, arm: str = "right", frames: int = 12
 ):

@@ -39,7 +39,7 @@ from bas.skills.approach import (
     walk_target_for,
 )
 from bas.skills.claims import lean_claim
-from bas.skills.registry import procedure
+from bas.skills.registry import ARM, procedure
 
 __all__ = ["pick_up", "put_down", "give", "receive", "CARRY_POINT"]
 
@@ -98,7 +98,7 @@ def place_on(surface, near_xz, prop_radius: float) -> np.ndarray:
     return p[:3]
 
 
-@procedure("pick_up")
+@procedure("pick_up", choices={"arm": ARM})
 def pick_up(ctx: SkillContext, prop: str, arm: str = "right", frames: int = 0):
     """Pick up ``prop`` with one hand: approach it if needed, reach its centre, grasp it at the
     frame the hand arrives (equation 5: ``prop2hand = inv(hand2world) @ prop2world``), then
@@ -287,7 +287,7 @@ def give(ctx: SkillContext, prop: str, to: str, frames: int = 0):
     ).attempt(ctx)
 
 
-@procedure("receive")
+@procedure("receive", choices={"arm": ARM})
 def receive(
     ctx: SkillContext, prop: str, giver: str, point: str, arm: str = "right", frames: int = 0
 ):

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import inspect
-from collections.abc import Callable, Iterable
+from collections.abc import Callable, Iterable, Mapping
 from importlib import resources
 from importlib.resources.abc import Traversable
 from pathlib import Path
@@ -21,10 +21,17 @@ from bas.skills.language import (
     check_against_figure,
     parse_skills,
 )
-from bas.skills.registry import PROCEDURES
+from bas.skills.registry import PROCEDURES, choices_of
 from bas.textfile import read_text
 
-__all__ = ["SkillLibrary", "SKILL_DIR", "convert_args", "shipped_skill_dir"]
+__all__ = [
+    "SkillLibrary",
+    "SKILL_DIR",
+    "ChoiceError",
+    "check_choices",
+    "convert_args",
+    "shipped_skill_dir",
+]
 
 # Where people edit the shipped skill files: the top-level skills/ folder of a source checkout.
 # A built wheel carries copies of them as the package data bas/skills_data/ (setup.py copies
@@ -182,9 +189,10 @@ class SkillLibrary:
                 raise SkillError(f"skill {name!r} is interpreted and takes no parameters")
         else:
             try:
-                inspect.signature(skill).bind(None, *args, **kwargs)
+                bound = inspect.signature(skill).bind(None, *args, **kwargs)
             except TypeError as e:
                 raise SkillError(f"skill {name!r}{signature_text(skill)}: {e}") from None
+            check_choices(skill, bound.arguments)
         return skill
 
     def expand(self, name: str, ctx: SkillContext, *args: Any, **kwargs: Any) -> None:
@@ -225,6 +233,30 @@ def _expand_interpreted(skill: SkillDefinition, ctx: SkillContext) -> None:
     ctx.save_callback(skill.duration)
 
 
+class ChoiceError(SkillError):
+    """A parameter given a word outside its choices (:func:`bas.skills.registry.procedure`);
+    ``parameter`` names it."""
+
+    def __init__(self, message: str, parameter: str):
+        super().__init__(message)
+        self.parameter = parameter
+
+
+def check_choices(fn: Callable, arguments: Mapping[str, Any]) -> None:
+    """Refuse a value of ``arguments`` (parameter name -> value) outside the choices its
+    parameter declares for procedure ``fn``.
+
+    Raises
+    ------
+    ChoiceError
+        Naming the words the parameter takes and the nearest of them.
+    """
+    for pname, one in choices_of(fn).items():
+        if pname in arguments and not one.allows(arguments[pname]):
+            skill = getattr(fn, "skill_name", fn.__name__)
+            raise ChoiceError(one.refusal(skill, pname, arguments[pname]), pname)
+
+
 def signature_text(fn: Callable) -> str:
     """``(times: int = 3, arm: str = 'right')``: a procedure's parameters after the context."""
     params = list(inspect.signature(fn).parameters.values())[1:]
@@ -252,7 +284,7 @@ def _word(value: Any) -> str:
 
 def convert_args(fn: Callable, words: list, named: dict) -> tuple[list, dict]:
     """Convert the parameters of a command to a procedure's annotated types (int, float, str,
-    bool; others are passed as words).
+    bool; others are passed as words), and check the words of parameters with choices.
 
     ``words`` and ``named``'s values are the words of a command line, or values of a scene file
     (str, int, float, bool): a value converts exactly as its word would (``str(value)``,
@@ -262,7 +294,8 @@ def convert_args(fn: Callable, words: list, named: dict) -> tuple[list, dict]:
     Raises
     ------
     SkillError
-        Unknown parameter name or a value that does not convert.
+        Unknown parameter name or a value that does not convert; :class:`ChoiceError` for a
+        word outside a parameter's choices.
     """
     params = list(inspect.signature(fn).parameters.values())[1:]
     by_name = {p.name: p for p in params}
@@ -298,6 +331,7 @@ def convert_args(fn: Callable, words: list, named: dict) -> tuple[list, dict]:
                 check_number(value, who)
         except ValueError as e:
             raise SkillError(str(e)) from None
+        check_choices(fn, {p.name: value})
         return value
 
     args = [

@@ -41,7 +41,7 @@ from bas.skills.approach import (
     schedule_reach,
     walk_target_for,
 )
-from bas.skills.registry import procedure
+from bas.skills.registry import ARM, procedure
 
 __all__ = [
     "reach",
@@ -54,7 +54,7 @@ __all__ = [
 
 
 # -- the skills ------------------------------------------------------------------------------
-@procedure("reach")
+@procedure("reach", choices={"arm": ARM})
 def reach(ctx: SkillContext, target: str, arm: str = "right", frames: int = 0):
     """Reach ``target`` with one hand's tip: a prop (its centre) or a point "x,y,z" (world
     metres). Turns, leans or walks first when it is out of reach (seed 4.3.6 step i); fails

@@ -422,7 +422,7 @@ class _WalkTo:
         self.body.stop(ctx)
 
 
-@procedure("walk_to")
+@procedure("walk_to", choices={"avoid": AVOID_MODES})
 def walk_to(
     ctx: SkillContext,
     target: str,

@@ -6,7 +6,7 @@ import numpy as np
 
 from bas.errors import SkillError
 from bas.procedural import SkillContext
-from bas.skills.registry import procedure
+from bas.skills.registry import OneOf, procedure
 from bas.skills.walking._fsm import FACE_TOL_DEG
 from bas.skills.walking._gait import _turn_to_deg
 from bas.skills.walking._targets import _Target
@@ -63,7 +63,18 @@ class _Step:
             body.swing(ctx, Swing(side, forward, 0.0), then=lambda c: body.stop(c))
 
 
-@procedure("step")
+#: The directions of ``step``, in any case.
+STEP_DIRECTIONS = OneOf(
+    "forward",
+    "back",
+    "left",
+    "right",
+    aliases=("forwards", "ahead", "backward", "backwards"),
+    ignore_case=True,
+)
+
+
+@procedure("step", choices={"direction": STEP_DIRECTIONS})
 def step(ctx: SkillContext, direction: str = "forward", fraction: float = 0.5, stage: int = 0):
     """One step ``forward``, ``back``, ``left`` or ``right``, ``fraction`` of a full one (a
     forward step of 1 moves 0.70 m, a sideways one 0.39 m), then close the feet."""
