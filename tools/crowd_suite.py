@@ -24,17 +24,20 @@ Figures (:func:`measure`), over the walkers of one run or of the suite:
   ``SKATE_M`` on the floor;
 * ``us_per_walker_frame``: wall time of :meth:`World.step` only, per walker and frame.
 
-    .venv/bin/python tools/crowd_suite.py [NAME ...]     (default: all)
+    .venv/bin/python tools/crowd_suite.py [--avoid plan|orca] [--plot DIR] [NAME ...]
 
-prints one line per scenario and the suite's figures; ``BAS_ROOT=/path/to/checkout`` measures
-that checkout's ``bas`` (a before/after comparison); ``BAS_CROWD_AVOID=orca`` walks every walker
-with ``walk_to(..., avoid="orca")``.
+prints one line per scenario (default: all) and the suite's figures; ``--avoid orca`` walks
+every walker with ``walk_to(..., avoid="orca")`` (the default: walk_to's default, "plan"; the
+environment's ``BAS_CROWD_AVOID`` sets it too); ``--plot DIR`` also draws each scenario's top
+view (``DIR/NAME.png``: props, goals, the bodies' tracks and their circles at a few frames);
+``BAS_ROOT=/path/to/checkout`` measures that checkout's ``bas`` (a before/after comparison).
 """
 
 from __future__ import annotations
 
 import math
 import os
+import re
 import sys
 import time
 from dataclasses import dataclass, field
@@ -53,7 +56,8 @@ try:  # a checkout before issue 17 (BAS_ROOT) has no walk_crowd: one walk_to per
 except ImportError:
     walk_crowd = None
 
-#: walk_to's avoid= for every walker ("" for its default): BAS_CROWD_AVOID=orca measures ORCA
+#: walk_to's avoid= for every walker ("" for its default) unless a call names its own:
+#: BAS_CROWD_AVOID=orca measures ORCA
 AVOID = os.environ.get("BAS_CROWD_AVOID", "")
 SEED = 17
 FPS = 25
@@ -221,9 +225,16 @@ class Run:
     step_s: float  # wall time of World.step only
 
 
-def run(sc: Scenario, only: tuple[str, ...] | None = None, record: bool = True) -> Run:
-    """Run the scenario's walks (``walk_to`` to each goal, all at frame 0) until every walk
+def run(
+    sc: Scenario,
+    only: tuple[str, ...] | None = None,
+    record: bool = True,
+    avoid: str | None = None,
+) -> Run:
+    """Run the scenario's walks (``walk_to`` to each goal, all at frame 0, with ``avoid`` as
+    walk_to's ``avoid=``: None for :data:`AVOID`, "" for walk_to's default) until every walk
     has ended or the clock runs out."""
+    avoid = AVOID if avoid is None else avoid
     world = build(sc, only)
     walkers = [w for w in sc.walkers if only is None or w[0] in only]
     got = []
@@ -232,7 +243,7 @@ def run(sc: Scenario, only: tuple[str, ...] | None = None, record: bool = True) 
     if walk_crowd is None:
         procs = {world.run_skill(n, "walk_to", g).process: n for n, g in moves}
     else:
-        extra = {"avoid": AVOID} if AVOID else {}
+        extra = {"avoid": avoid} if avoid else {}
         procs = {m.invocation.process: m.actor for m in walk_crowd(world, moves, **extra)}
     names = [w[0] for w in walkers]
     body, ankle, toe = [], [], []
@@ -297,20 +308,101 @@ def foot_skate_frames(ankle: np.ndarray, toe: np.ndarray) -> int:
     return int((held & (move > SKATE_M)).any(axis=2).sum())
 
 
+#: A walker named in a failure's reason stood this close (m, between the bounding circles) to
+#: the one that failed, at the frame it failed; one it was "blocked by" that close to its way
+#: (the segment towards its goal, ``WAY_M`` long at most)
+NEAR_M = 1.0
+WAY_M = 2.0
+_BLOCK_M = 0.5
+
+
+def _quoted(reason: str) -> list[str]:
+    return re.findall(r"'([^']*)'", reason)
+
+
+def reason_problems(sc: Scenario, r: Run) -> list[str]:
+    """Each failure of the run whose reason is not true of the frame states, as a sentence
+    (empty: every reason checks out). At the frame a walk failed: every actor its reason
+    names stood within ``NEAR_M`` of the walker (a prop it names: its bounding circle); one
+    that ``blocked`` it, within ``_BLOCK_M`` of its way towards its goal; a position ``(x,
+    z)`` it names ("no progress from", "cannot move on from") is where its body was (5 cm);
+    and the goal it says is occupied had the named actor on it."""
+    props = {
+        name: (np.asarray(pos, float), 0.5 * math.hypot(size[0], size[2]))
+        for name, _, size, pos, _ in sc.props
+    }
+    index = {n: k for k, n in enumerate(r.names)}
+    out = []
+    for name, c in r.done.items():
+        if c.ok:
+            continue
+        k = index[name]
+        f = int(np.clip(c.frame - 1, 0, len(r.body) - 1))
+        frames = range(max(0, f - 2), min(len(r.body), f + 3))  # the frame, give or take
+        here = r.body[f, k]
+        why = c.reason
+
+        def gap(j, fr, k=k):
+            return float(np.hypot(*(r.body[fr, j] - r.body[fr, k])) - r.radii[j] - r.radii[k])
+
+        m = re.search(r"from \((-?[\d.]+), (-?[\d.]+)\)", why)
+        if m and math.dist(here, (float(m[1]), float(m[2]))) > 0.05:
+            out.append(f"{name}: says it stood at ({m[1]}, {m[2]}), stood at {here.round(2)}")
+        for who in _quoted(why):
+            if who in index and who != name:
+                j = index[who]
+                if min(gap(j, fr) for fr in frames) > NEAR_M:
+                    out.append(f"{name}: names {who!r}, {gap(j, f):.2f} m away")
+            elif who in props:
+                centre, rad = props[who]
+                if float(np.hypot(*(centre - here))) - rad - r.radii[k] > NEAR_M:
+                    out.append(f"{name}: names prop {who!r}, which is not near")
+        m = re.search(r"blocked by '([^']*)'", why)
+        if m and m[1] in index:
+            j, goal = index[m[1]], r.goals[k]
+            to = goal - here
+            length = float(np.hypot(*to))
+            end = here + to * min(1.0, WAY_M / max(length, 1e-9))
+            d = end - here
+            best = math.inf
+            for fr in frames:
+                q = r.body[fr, j] - here
+                t = float(np.clip(q @ d / max(float(d @ d), 1e-12), 0.0, 1.0))
+                best = min(best, float(np.hypot(*(q - t * d))) - r.radii[j] - r.radii[k])
+            if best > _BLOCK_M:
+                out.append(f"{name}: blocked by {m[1]!r}, {best:.2f} m off its way")
+        m = re.search(r"goal is occupied by '([^']*)'", why)
+        if m and m[1] in index:
+            j = index[m[1]]
+            if float(np.hypot(*(r.body[f, j] - r.goals[k]))) > r.radii[j] + r.radii[k] + 0.1:
+                out.append(f"{name}: its goal was not occupied by {m[1]!r}")
+    return out
+
+
 def arrival_frames(r: Run) -> dict[str, int]:
     """The frame each walker that arrived ended its walk at."""
     ok = arrived(r)
     return {n: int(r.done[n].frame) for n, a in zip(r.names, ok) if a}
 
 
-def measure(sc: Scenario, crowd: Run | None = None, alone: dict | None = None) -> dict:
-    """The figures of one scenario: run it (or take ``crowd``), and each walker alone (or take
-    ``alone``: name -> frames)."""
-    crowd = crowd or run(sc)
+def alone_frames(sc: Scenario, avoid: str | None = None) -> dict[str, int]:
+    """name -> the frames each walker of the scenario takes to arrive alone (the same props, no
+    other walker), for those that arrive. Alone, both ways of avoiding walkers walk the same
+    (nobody to avoid), so one set serves both."""
+    alone = {}
+    for name, *_ in sc.walkers:
+        alone.update(arrival_frames(run(sc, only=(name,), record=True, avoid=avoid)))
+    return alone
+
+
+def measure(
+    sc: Scenario, crowd: Run | None = None, alone: dict | None = None, avoid: str | None = None
+) -> dict:
+    """The figures of one scenario: run it with ``avoid`` (:func:`run`; or take ``crowd``),
+    and each walker alone (or take ``alone``: name -> frames, :func:`alone_frames`)."""
+    crowd = crowd or run(sc, avoid=avoid)
     if alone is None:
-        alone = {}
-        for name, *_ in sc.walkers:
-            alone.update(arrival_frames(run(sc, only=(name,), record=True)))
+        alone = alone_frames(sc, avoid)
     frames = arrival_frames(crowd)
     ratios = [frames[n] / alone[n] for n in frames if n in alone and alone[n] > 0]
     fails = {n: c.reason for n, c in crowd.done.items() if not c.ok}
@@ -324,6 +416,8 @@ def measure(sc: Scenario, crowd: Run | None = None, alone: dict | None = None) -
         "foot_skate_frames": foot_skate_frames(crowd.ankle, crowd.toe),
         "frames": crowd.frames,
         "us_per_walker_frame": crowd.step_s / (crowd.frames * len(crowd.names)) * 1e6,
+        "false_reasons": reason_problems(sc, crowd),
+        "run": crowd,
     }
 
 
@@ -339,20 +433,78 @@ def suite_figures(results: dict[str, dict]) -> dict[str, float]:
     }
 
 
-def us_per_walker_frame_50(frames: int = 200) -> float:
+def us_per_walker_frame_50(frames: int = 200, avoid: str | None = None) -> float:
     """Wall time of ``World.step`` per walker-frame in the 2x25 lane swap (simulation only),
-    over its first ``frames`` frames (while everyone walks)."""
+    over its first ``frames`` frames (while everyone walks), walking with ``avoid``."""
     sc = scenario("lane_25")
     sc.clock = frames
-    r = run(sc, record=False)
+    r = run(sc, record=False, avoid=avoid)
     return r.step_s / (r.frames * len(r.names)) * 1e6
 
 
-def main(names) -> None:
+def plot(sc: Scenario, res: dict, path: str, frames: int = 4) -> None:
+    """Draw the top view of one measured run (``res`` from :func:`measure`) into the PNG
+    ``path``: the props, each walker's track (its colour; a cross at its goal, a dot at its
+    start) and its body's bounding circle at ``frames`` evenly spaced frames (fainter earlier),
+    walkers that did not arrive outlined in black. Floor x to the right, -z up (as the shipped
+    scenes' top cameras)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from matplotlib.patches import Circle, Polygon
+
+    r = res["run"]
+    fig, ax = plt.subplots(figsize=(7, 7), dpi=100)
+    for _, _, size, (x, z), facing in sc.props:
+        c, s_ = math.cos(math.radians(facing)), math.sin(math.radians(facing))
+        hx, hz = size[0] / 2, size[2] / 2
+        corners = [(u, w) for u, w in ((-hx, -hz), (hx, -hz), (hx, hz), (-hx, hz))]
+        pts = [(x + c * u + s_ * w, z - s_ * u + c * w) for u, w in corners]
+        ax.add_patch(Polygon(pts, closed=True, color="0.6"))
+    ok = arrived(r)
+    colours = plt.cm.hsv(np.linspace(0, 1, len(r.names), endpoint=False))
+    at = np.linspace(0, len(r.body) - 1, frames).round().astype(int)
+    for k, _name in enumerate(r.names):
+        col = colours[k]
+        ax.plot(r.body[:, k, 0], r.body[:, k, 1], "-", color=col, lw=0.8)
+        ax.plot(*r.body[0, k], "o", color=col, ms=3)
+        ax.plot(*r.goals[k], "x", color=col, ms=6)
+        for m, f in enumerate(at):
+            alpha = 0.15 + 0.6 * m / max(1, frames - 1)
+            ax.add_patch(Circle(r.body[f, k], r.radii[k], color=col, alpha=alpha, lw=0))
+        if not ok[k]:
+            ax.add_patch(Circle(r.body[-1, k], r.radii[k], fill=False, color="k", lw=1.5))
+    ax.set_aspect("equal")
+    ax.invert_yaxis()  # -z up
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("z (m), -z up")
+    ax.set_title(
+        f"{sc.name} ({AVOID or 'default'}): {res['arrived']}/{res['walkers']} arrived, "
+        f"gap {res['min_body_gap_m']:.3f} m; circles at frames {', '.join(map(str, at))}",
+        fontsize=9,
+    )
+    ax.autoscale_view()
+    fig.tight_layout()
+    fig.savefig(path)
+    plt.close(fig)
+
+
+def main(argv) -> None:
+    import argparse
+
+    global AVOID
+    ap = argparse.ArgumentParser(description="The crowd suite (issue 17), by scenario.")
+    ap.add_argument("names", nargs="*", help=f"scenarios (default all): {', '.join(SCENARIOS)}")
+    ap.add_argument("--avoid", default=AVOID, choices=("", "plan", "orca"), help="walk_to's avoid=")
+    ap.add_argument("--plot", metavar="DIR", help="also draw each scenario's top view there")
+    args = ap.parse_args(argv)
+    AVOID = args.avoid
     results = {}
-    for name in names:
+    for name in args.names or SCENARIOS:
         t0 = time.perf_counter()
-        res = results[name] = measure(scenario(name))
+        sc = scenario(name)
+        res = results[name] = measure(sc)
         ratios = res["ratios"]
         print(
             f"{name}: {res['arrived']}/{res['walkers']} arrived, {len(res['failed'])} failed, "
@@ -362,11 +514,18 @@ def main(names) -> None:
             f"{res['us_per_walker_frame']:.0f} us/walker-frame ({time.perf_counter() - t0:.0f} s)",
             flush=True,
         )
-        for n, why in list(res["failed"].items())[:3]:
+        for n, why in res["failed"].items():
             print(f"  {n} failed: {why}")
+        for why in res["false_reasons"]:
+            print(f"  NOT TRUE: {why}")
+        if res["out_of_clock"]:
+            print(f"  out of clock: {', '.join(res['out_of_clock'])}")
+        if args.plot:
+            os.makedirs(args.plot, exist_ok=True)
+            plot(sc, res, os.path.join(args.plot, f"{name}.png"))
     for k, v in suite_figures(results).items():
         print(f"{k} {v:.4g}")
 
 
 if __name__ == "__main__":
-    main(sys.argv[1:] or SCENARIOS)
+    main(sys.argv[1:])
