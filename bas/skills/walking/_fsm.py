@@ -333,7 +333,7 @@ class _WalkTo:
             return
         pos, heading = body.rest()
         body.look()
-        if self.route is not None and self.stuck(pos):
+        if not self.orca and self.route is not None and self.stuck(pos):
             blocker = self.in_the_way(pos, self.route.goal)
             why = (
                 f"no nearer to the goal from ({pos[0]:.2f}, {pos[1]:.2f}) in "
