@@ -31,6 +31,7 @@ import numpy as np
 
 from bas.errors import MachineError
 from bas.outfile import folder_mode, make_parents, remove_created
+from bas.render._png import DEFAULT_LEVEL, encode_png
 from bas.system import usable_cores
 
 __all__ = ["PngSequenceWriter", "Mp4Writer", "encoder_threads"]
@@ -131,9 +132,11 @@ class PngSequenceWriter:
     out_dir : path
         The folder to create (or replace, on success). Its parent is created if needed.
     compress_level : int
-        zlib level 0-9 for PIL (6 is PIL's default; 1 is about twice as fast, larger files).
+        zlib level 0-9 (:func:`bas.render._png.encode_png`: rows unfiltered; the default 3
+        is ~3-4x faster than Pillow's level 6 for files of about the same size,
+        docs/rendering.md, "PNG frames").
     background : bool
-        Compress and write on a thread, so that the next frame is drawn meanwhile (Pillow
+        Compress and write on a thread, so that the next frame is drawn meanwhile (zlib
         releases the GIL while compressing; ~1.6x faster renders to PNG on two cores). A frame
         passed to :meth:`write` must not be changed afterwards (the renderer returns a new
         array each frame). An error on that thread is raised by the next ``write`` or by
@@ -151,7 +154,13 @@ class PngSequenceWriter:
 
     QUEUE_FRAMES = 8  # frames waiting for the background thread, at most
 
-    def __init__(self, out_dir, compress_level: int = 6, background: bool = False) -> None:
+    def __init__(
+        self, out_dir, compress_level: int = DEFAULT_LEVEL, background: bool = False
+    ) -> None:
+        if isinstance(compress_level, bool) or compress_level not in range(10):
+            raise ValueError(
+                f"PngSequenceWriter: compress_level must be 0-9, got {compress_level!r}"
+            )
         self.path = Path(out_dir)
         if self.path.exists() and not self.path.is_dir():
             raise ValueError(f"PngSequenceWriter: {self.path} exists and is not a folder")
@@ -181,11 +190,11 @@ class PngSequenceWriter:
         return self._count
 
     def _save(self, item) -> None:
-        from PIL import Image
-
         name, a = item
+        data = encode_png(a, self._compress_level)
         try:
-            Image.fromarray(a).save(self._tmp / name, compress_level=self._compress_level)
+            with open(self._tmp / name, "wb") as f:
+                f.write(data)
         except OSError as exc:  # a full disk, a folder gone: named as the output folder
             raise OSError(exc.errno, exc.strerror or str(exc), str(self.path)) from exc
 

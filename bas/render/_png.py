@@ -1,0 +1,60 @@
+"""PNG encoding of RGB frames with numpy and zlib: what :class:`bas.render.PngSequenceWriter`
+writes.
+
+Pillow's PNG encoder chooses a row filter per row (adaptive filtering: it tries all five and
+keeps the one whose bytes sum least), which on bas's pictures costs more than the compression
+itself and buys little: a rendered frame is mostly runs of one background colour and a few
+flat colours, which deflate compresses best unfiltered. Measured on the bar scene's frames at
+640x480 (docs/rendering.md, "PNG frames"): Pillow at its default level 6, 27 ms and 31.6 kB a
+wireframe frame, 24 ms and 18.1 kB a shaded one; unfiltered at zlib level 3 (this module's
+default), 7-8.5 ms and 30.5 kB, 5.6-5.9 ms and 20.3 kB.
+
+The file is a plain 8-bit RGB PNG (IHDR, one IDAT, IEND; filter type 0 on every row, no
+interlacing, no ancillary chunks), the same bytes for the same picture and level on every
+machine that has the same zlib. zlib releases the GIL while it compresses, so a writer thread
+compresses while the next frame is drawn.
+"""
+
+from __future__ import annotations
+
+import struct
+import zlib
+
+import numpy as np
+
+__all__ = ["DEFAULT_LEVEL", "encode_png"]
+
+#: zlib level of PNG frames by default (docs/rendering.md, "PNG frames": sizes and times).
+DEFAULT_LEVEL = 3
+
+_SIGNATURE = b"\x89PNG\r\n\x1a\n"
+
+
+def _chunk(kind: bytes, data: bytes) -> bytes:
+    return struct.pack(">I", len(data)) + kind + data + struct.pack(">I", zlib.crc32(kind + data))
+
+
+def encode_png(image: np.ndarray, level: int = DEFAULT_LEVEL) -> bytes:
+    """The PNG file of ``image`` ((height, width, 3) uint8 RGB, row 0 at the top), every row
+    unfiltered, compressed by zlib at ``level`` (0: stored, 1 fastest .. 9 smallest).
+
+    Raises
+    ------
+    ValueError
+        On another shape or dtype, or a level outside 0-9.
+    """
+    a = np.asarray(image)
+    if a.dtype != np.uint8 or a.ndim != 3 or a.shape[2] != 3 or 0 in a.shape:
+        raise ValueError(f"encode_png: want (height, width, 3) uint8, got {a.shape} {a.dtype}")
+    if isinstance(level, bool) or level not in range(10):
+        raise ValueError(f"encode_png: level must be 0-9, got {level!r}")
+    height, width, _ = a.shape
+    rows = np.zeros((height, 1 + 3 * width), np.uint8)  # a leading 0 a row: filter "None"
+    rows[:, 1:] = a.reshape(height, 3 * width)
+    header = struct.pack(">IIBBBBB", width, height, 8, 2, 0, 0, 0)  # 8 bits, RGB
+    return (
+        _SIGNATURE
+        + _chunk(b"IHDR", header)
+        + _chunk(b"IDAT", zlib.compress(rows, level))
+        + _chunk(b"IEND", b"")
+    )
