@@ -3,15 +3,20 @@
 The simulation runs from frame 0 (a frame's pose depends on all the frames before it); only the
 frames asked for are drawn and written. It runs ahead of the drawing by
 :data:`SIMULATE_AHEAD_FRAMES` frames at a time, since nothing drawn feeds back into it (the
-frame states are immutable). Every output is written atomically, so a failed or interrupted
-render leaves nothing that looks complete.
+frame states are immutable), on a thread of its own while frames are drawn
+(:func:`simulated_on_thread`): the renderer waits for the rasteriser in ``glReadPixels`` and
+for ffmpeg's pipe with the GIL released, and the simulation's Python runs meanwhile. Every
+output is written atomically, so a failed or interrupted render leaves nothing that looks
+complete.
 """
 
 from __future__ import annotations
 
 import contextlib
 import itertools
+import queue
 import sys
+import threading
 import time
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
@@ -31,6 +36,7 @@ __all__ = [
     "render_scene",
     "scene_floor_rect",
     "simulated_ahead",
+    "simulated_on_thread",
     "SIMULATE_AHEAD_FRAMES",
 ]
 
@@ -65,6 +71,10 @@ class RenderOptions:
     # faster on two cores); bas-batch's workers write in their own thread instead, since the
     # pool's workers are what spreads a batch over the cores
     background_writes: bool = True
+    # the simulation on a thread of its own, running ahead of the drawing
+    # (simulated_on_thread); False: in the render loop's thread, between runs of drawing.
+    # The same frames either way (a test compares the bytes written)
+    simulate_on_thread: bool = True
 
 
 @dataclass
@@ -172,27 +182,33 @@ def render_scene(
     states = []
     with writer if writer is not None else contextlib.nullcontext():  # atomic: abort on error
         done = 0
-        source = (
-            simulated_ahead(session.frames(stop), SIMULATE_AHEAD_FRAMES)
-            if simulated is None
-            else iter(simulated.states[:stop])
-        )
-        for state in source:
-            if track is not None and state.frame in wanted:
-                track.add(state)
-                states.append(state)
-            if state.frame < start:
-                continue
-            if writer is not None:
-                cam: Camera = cameras.get(opts.camera or state.camera, fallback)
-                image = renderer.render(state, cam, out=buffer)
-                if opts.format == "mp4":
-                    writer.write(image)
-                else:  # frame_NNNNN.png, NNNNN the scene frame (--frames 25:27: 25, 26)
-                    writer.write(image, state.frame)
-            done += 1
-            if progress:
-                progress(done, len(wanted))
+        if simulated is not None:
+            source = contextlib.nullcontext(iter(simulated.states[:stop]))
+        elif opts.simulate_on_thread:
+            source = contextlib.closing(
+                simulated_on_thread(session.frames(stop), SIMULATE_AHEAD_FRAMES)
+            )
+        else:
+            source = contextlib.nullcontext(
+                simulated_ahead(session.frames(stop), SIMULATE_AHEAD_FRAMES)
+            )
+        with source as frames:
+            for state in frames:
+                if track is not None and state.frame in wanted:
+                    track.add(state)
+                    states.append(state)
+                if state.frame < start:
+                    continue
+                if writer is not None:
+                    cam: Camera = cameras.get(opts.camera or state.camera, fallback)
+                    image = renderer.render(state, cam, out=buffer)
+                    if opts.format == "mp4":
+                        writer.write(image)
+                    else:  # frame_NNNNN.png, NNNNN the scene frame (--frames 25:27: 25, 26)
+                        writer.write(image, state.frame)
+                done += 1
+                if progress:
+                    progress(done, len(wanted))
     outputs = [out] if out else []
     if opts.track:
         outputs.append(track.write(opts.track))
@@ -220,6 +236,65 @@ def simulated_ahead(frames: Iterator[FrameState], n: int) -> Iterator[FrameState
         if not run:
             return
         yield from run
+
+
+#: Runs of :data:`SIMULATE_AHEAD_FRAMES` states :func:`simulated_on_thread` holds ready at most.
+THREAD_RUNS_AHEAD = 2
+
+
+def simulated_on_thread(
+    frames: Iterator[FrameState], n: int, runs_ahead: int = THREAD_RUNS_AHEAD
+) -> Iterator[FrameState]:
+    """The states of ``frames`` in order, computed on a thread of their own in runs of ``n``
+    (as :func:`simulated_ahead`), at most ``runs_ahead`` runs ahead of the one being given.
+
+    The simulation is single-threaded as ever (the one thread steps it, in order), so the
+    states are those :func:`simulated_ahead` gives, to the bit. What it buys: the consumer's
+    waits with the GIL released (``glReadPixels`` while the rasteriser's threads draw, a
+    blocking write to ffmpeg's pipe) are spent simulating (docs/rendering.md, "The frame's
+    budget"). An error in the simulation is raised, with its traceback, after the states of
+    the runs completed before it (as :func:`simulated_ahead`). Closing the generator (an
+    error in the drawing, Ctrl-C) stops the thread after the run it is in and waits for it,
+    so nothing steps the simulation once this returns or raises."""
+    ready: queue.Queue = queue.Queue(maxsize=max(1, int(runs_ahead)))
+    stop = threading.Event()
+    end = object()
+
+    def put(item) -> bool:
+        while not stop.is_set():
+            try:
+                ready.put(item, timeout=0.05)
+                return True
+            except queue.Full:
+                continue
+        return False
+
+    def produce() -> None:
+        try:
+            while not stop.is_set():
+                run = list(itertools.islice(frames, n))
+                if not run:
+                    break
+                if not put(run):
+                    return
+        except BaseException as exc:  # handed to the consumer, raised there
+            put(exc)
+            return
+        put(end)
+
+    worker = threading.Thread(target=produce, name="bas-simulation", daemon=True)
+    worker.start()
+    try:
+        while True:
+            item = ready.get()
+            if item is end:
+                break
+            if isinstance(item, BaseException):
+                raise item
+            yield from item
+    finally:
+        stop.set()
+        worker.join()
 
 
 def _exports(scene: LoadedScene, opts: RenderOptions, states, callbacks) -> list[Path]:
