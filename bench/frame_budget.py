@@ -13,7 +13,7 @@ machine, so the CPU figures are the budget and the wall ones its price that day)
   the cast's vertices, and the cast's vertices alone).
 * ``budget_draw_ms_aa<n>`` / ``_cpu``: ``Renderer.render`` of every frame into one buffer
   (all of the above, the lean pass, GL drawing and read-back); ``budget_floor_ms_aa<n>``: the
-  bare-OpenGL floor of the same frames (bench.render_floor); ``budget_readback_ms_aa<n>``:
+  bare-OpenGL floor of the same frames (bench.render_floor), with its CPU; ``budget_readback_ms_aa<n>``:
   the read-back alone (the last picture read again from its framebuffer).
 * ``budget_encoder_ms`` / ``_cpu``: ``Mp4Writer`` fed the scene's pictures (drawn
   beforehand, every tenth frame repeated ten times), ffmpeg's CPU included.
@@ -158,7 +158,7 @@ def budget_rounds(rounds: int = ROUNDS) -> dict[str, list[float]]:
                 add(f"budget_draw_ms_aa{k}", _timed(draw, n))
                 add(f"budget_readback_ms_aa{k}", _timed(readback, n), cpu=False)
                 r._reuse = True
-                out.setdefault(f"budget_floor_ms_aa{k}", []).append(floors[k].ms())
+                add(f"budget_floor_ms_aa{k}", _timed(floors[k].ms, n))  # one pass: n frames
                 thread = _timed(pipeline(k, True), n)
                 loop = _timed(pipeline(k, False), n)
                 add(f"budget_pipeline_ms_aa{k}", thread)
