@@ -12,9 +12,10 @@ machine, so the CPU figures are the budget and the wall ones its price that day)
   renderer's per-frame Python before it draws (the static scene's key, the scene update with
   the cast's vertices, and the cast's vertices alone).
 * ``budget_draw_ms_aa<n>`` / ``_cpu``: ``Renderer.render`` of every frame into one buffer
-  (all of the above, the lean pass, GL drawing and read-back); ``budget_floor_ms_aa<n>``: the
-  bare-OpenGL floor of the same frames (bench.render_floor), with its CPU; ``budget_readback_ms_aa<n>``:
-  the read-back alone (the last picture read again from its framebuffer).
+  (all of the above, the lean pass, GL drawing and read-back); ``budget_floor_ms_aa<n>`` /
+  ``_cpu``: the bare-OpenGL floor of the same frames (bench.render_floor);
+  ``budget_readback_ms_aa<n>``: the read-back alone (the last picture read again from its
+  framebuffer).
 * ``budget_encoder_ms`` / ``_cpu``: ``Mp4Writer`` fed the scene's pictures (drawn
   beforehand, every tenth frame repeated ten times), ffmpeg's CPU included.
 * ``budget_pipeline_ms_aa<n>`` / ``_cpu``: ``render_scene`` to MP4 (what ``make demo``
