@@ -5,9 +5,9 @@ Pillow's PNG encoder chooses a row filter per row (adaptive filtering: it tries 
 keeps the one whose bytes sum least), which on bas's pictures costs more than the compression
 itself and buys little: a rendered frame is mostly runs of one background colour and a few
 flat colours, which deflate compresses best unfiltered. Measured on the bar scene's frames at
-640x480 (docs/rendering.md, "PNG frames"): Pillow at its default level 6, 27 ms and 31.6 kB a
-wireframe frame, 24 ms and 18.1 kB a shaded one; unfiltered at zlib level 3 (this module's
-default), 7-8.5 ms and 30.5 kB, 5.6-5.9 ms and 20.3 kB.
+640x480 (docs/rendering.md, "PNG frames"; CPU a frame): Pillow at its default level 6, 14.9 ms
+and 36.2 KiB a wireframe frame, 14.1 ms and 19.6 KiB a shaded one; unfiltered at zlib level 3
+(this module's default), 3.3 ms and 33.1 KiB, 2.9 ms and 21.2 KiB.
 
 The file is a plain 8-bit RGB PNG (IHDR, one IDAT, IEND; filter type 0 on every row, no
 interlacing, no ancillary chunks), the same bytes for the same picture and level on every

@@ -133,7 +133,7 @@ class PngSequenceWriter:
         The folder to create (or replace, on success). Its parent is created if needed.
     compress_level : int
         zlib level 0-9 (:func:`bas.render._png.encode_png`: rows unfiltered; the default 3
-        is ~3-4x faster than Pillow's level 6 for files of about the same size,
+        takes ~4.5x less CPU than Pillow's level 6 for files of about the same size,
         docs/rendering.md, "PNG frames").
     background : bool
         Compress and write on a thread, so that the next frame is drawn meanwhile (zlib
