@@ -86,7 +86,13 @@ class _Feeder:
 
     def _run(self) -> None:
         while True:
-            item = self._queue.get()
+            try:
+                # a timeout, not a plain get: a Ctrl-C that lands in the caller's put() while
+                # it wakes this thread (Condition.notify is not signal-safe) can lose the
+                # wake-up, and a plain get would then wait forever for the item already queued
+                item = self._queue.get(timeout=0.1)
+            except queue.Empty:
+                continue
             if item is None:
                 return
             if self.error is not None:
