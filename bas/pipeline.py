@@ -3,9 +3,10 @@
 The simulation runs from frame 0 (a frame's pose depends on all the frames before it); only the
 frames asked for are drawn and written. It runs ahead of the drawing by
 :data:`SIMULATE_AHEAD_FRAMES` frames at a time, since nothing drawn feeds back into it (the
-frame states are immutable), on a thread of its own while frames are drawn
-(:func:`simulated_on_thread`): the renderer waits for the rasteriser in ``glReadPixels`` and
-for ffmpeg's pipe with the GIL released, and the simulation's Python runs meanwhile. Every
+frame states are immutable), optionally on a thread of its own while frames are drawn
+(:func:`simulated_on_thread`, ``RenderOptions(simulate_on_thread=True)``): the renderer
+waits for the rasteriser in ``glReadPixels`` and for ffmpeg's pipe with the GIL released,
+and the simulation's Python runs meanwhile. Every
 output is written atomically, so a failed or interrupted render leaves nothing that looks
 complete.
 """
@@ -71,10 +72,12 @@ class RenderOptions:
     # faster on two cores); bas-batch's workers write in their own thread instead, since the
     # pool's workers are what spreads a batch over the cores
     background_writes: bool = True
-    # the simulation on a thread of its own, running ahead of the drawing
-    # (simulated_on_thread); False: in the render loop's thread, between runs of drawing.
-    # The same frames either way (a test compares the bytes written)
-    simulate_on_thread: bool = True
+    # True: the simulation on a thread of its own, running ahead of the drawing
+    # (simulated_on_thread); False (the default): in the render loop's thread, between runs
+    # of drawing. The same frames either way (a test compares the bytes written). Not the
+    # default yet: with it, bas-render's Ctrl-C test timed out inside the full suite (not
+    # alone), unexplained (docs/rendering.md, "The frame's budget")
+    simulate_on_thread: bool = False
 
 
 @dataclass
