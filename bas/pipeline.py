@@ -75,8 +75,8 @@ class RenderOptions:
     # True: the simulation on a thread of its own, running ahead of the drawing
     # (simulated_on_thread); False (the default): in the render loop's thread, between runs
     # of drawing. The same frames either way (a test compares the bytes written). Not the
-    # default yet: with it, bas-render's Ctrl-C test timed out inside the full suite (not
-    # alone), unexplained (docs/rendering.md, "The frame's budget")
+    # default yet: its gain is within the rounds' spread at 4 samples (docs/rendering.md,
+    # "The frame's budget")
     simulate_on_thread: bool = False
 
 
