@@ -4,7 +4,7 @@ A figure here is not simulated: its limbs are placed from a table of joint posit
 figure's own frame (x forward, y up, z the figure's right; metres), turned by a heading and
 moved to a position. :data:`STAND` is a standing human of 20 limbs; :func:`swung` turns the
 legs and arms of such a table about the hips and shoulders; :func:`stick_actor` makes the
-:class:`bas.state.ActorState`. ``tests/test_render.py`` and ``bench/render_bench.py`` build
+:class:`bas.state.ActorState`. ``tests/render_frames.py`` and ``bench/render_bench.py`` build
 their frames from these (no OpenGL here).
 """
 
