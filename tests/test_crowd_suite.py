@@ -81,3 +81,17 @@ def test_a_failure_naming_a_blocker_in_its_way_checks_out_and_one_elsewhere_does
     body[:, 2] = [0.0, 3.0]
     got = cs.reason_problems(sc, _run(body, ok.goals, [near, "", ""]))
     assert got == ["w0: names prop 'crate', which is not near"]
+
+
+def test_a_goal_said_to_be_enclosed_checks_those_round_the_goal_not_round_the_walker():
+    sc = cs.Scenario("t", [], [])
+    body = np.zeros((4, 3, 2))
+    body[:, 1] = [5.0, 0.9]  # w1 and w2 stand by w0's goal (5, 0), 5 m from w0
+    body[:, 2] = [5.0, -0.9]
+    why = "no path exists: the goal (5.000, 0.000) is enclosed by 'w1', 'w2'; gave up waiting"
+    goals = [(5.0, 0.0), (5.0, 0.9), (5.0, -0.9)]
+    assert cs.reason_problems(sc, _run(body, goals, [why, "", ""])) == []
+    body[:, 2] = [5.0, -3.0]  # w2 is 3 m from that goal: it encloses nothing there
+    assert cs.reason_problems(sc, _run(body, goals, [why, "", ""])) == [
+        "w0: names 'w2', 2.40 m from (5.00, 0.00)"
+    ]

@@ -323,10 +323,12 @@ def _quoted(reason: str) -> list[str]:
 def reason_problems(sc: Scenario, r: Run) -> list[str]:
     """Each failure of the run whose reason is not true of the frame states, as a sentence
     (empty: every reason checks out). At the frame a walk failed: every actor its reason
-    names stood within ``NEAR_M`` of the walker (a prop it names: its bounding circle); one
-    that ``blocked`` it, within ``_BLOCK_M`` of its way towards its goal; a position ``(x,
-    z)`` it names ("no progress from", "cannot move on from") is where its body was (5 cm);
-    and the goal it says is occupied had the named actor on it."""
+    names stood within ``NEAR_M`` of the walker (a prop it names: its bounding circle), or,
+    for those it says enclose a point ("the goal (x, z) is enclosed by ..."), of a body of
+    the walker's size at that point; one that ``blocked`` it, within ``_BLOCK_M`` of its way
+    towards its goal; a position ``(x, z)`` it names ("no progress from", "cannot move on
+    from") is where its body was (5 cm); and the goal it says is occupied had the named actor
+    on it."""
     props = {
         name: (np.asarray(pos, float), 0.5 * math.hypot(size[0], size[2]))
         for name, _, size, pos, _ in sc.props
@@ -348,14 +350,28 @@ def reason_problems(sc: Scenario, r: Run) -> list[str]:
         m = re.search(r"from \((-?[\d.]+), (-?[\d.]+)\)", why)
         if m and math.dist(here, (float(m[1]), float(m[2]))) > 0.05:
             out.append(f"{name}: says it stood at ({m[1]}, {m[2]}), stood at {here.round(2)}")
+        # "the goal (x, z) is enclosed by 'a', 'b'": those it names stand round that point
+        # (a body of the walker's size there), not round the walker
+        m = re.search(r"the (?:start|goal) \((-?[\d.]+), (-?[\d.]+)\) is enclosed by ([^;]*)", why)
+        ring = set(_quoted(m[3])) if m else set()
+        at = np.array([float(m[1]), float(m[2])]) if m else here
         for who in _quoted(why):
+            there = at if who in ring else here
             if who in index and who != name:
                 j = index[who]
-                if min(gap(j, fr) for fr in frames) > NEAR_M:
-                    out.append(f"{name}: names {who!r}, {gap(j, f):.2f} m away")
+                if who in ring:
+                    d = min(
+                        float(np.hypot(*(r.body[fr, j] - there))) - r.radii[j] - r.radii[k]
+                        for fr in frames
+                    )
+                else:
+                    d = min(gap(j, fr) for fr in frames)
+                if d > NEAR_M:
+                    where = f"from ({there[0]:.2f}, {there[1]:.2f})" if who in ring else "away"
+                    out.append(f"{name}: names {who!r}, {d:.2f} m {where}")
             elif who in props:
                 centre, rad = props[who]
-                if float(np.hypot(*(centre - here))) - rad - r.radii[k] > NEAR_M:
+                if float(np.hypot(*(centre - there))) - rad - r.radii[k] > NEAR_M:
                     out.append(f"{name}: names prop {who!r}, which is not near")
         m = re.search(r"blocked by '([^']*)'", why)
         if m and m[1] in index:
