@@ -95,3 +95,15 @@ def test_a_goal_said_to_be_enclosed_checks_those_round_the_goal_not_round_the_wa
     assert cs.reason_problems(sc, _run(body, goals, [why, "", ""])) == [
         "w0: names 'w2', 2.40 m from (5.00, 0.00)"
     ]
+
+
+def test_the_occupant_of_a_goal_is_looked_for_on_the_goal_however_far_the_walker_is():
+    sc = cs.Scenario("t", [], [])
+    body = np.zeros((4, 2, 2))
+    body[:, 1] = [3.0, 0.0]  # w1 stands on w0's goal, 2.4 m (gap) from w0
+    why = "walk_to '3,0': the goal is occupied by 'w1'; gave up after waiting 48 times"
+    assert cs.reason_problems(sc, _run(body, [(3.0, 0.0), (3.0, 0.0)], [why, ""])) == []
+    body[:, 1] = [3.0, 2.0]  # w1 is 2 m off that goal
+    assert cs.reason_problems(sc, _run(body, [(3.0, 0.0), (3.0, 2.0)], [why, ""])) == [
+        "w0: its goal was not occupied by 'w1'"
+    ]

@@ -327,8 +327,8 @@ def reason_problems(sc: Scenario, r: Run) -> list[str]:
     for those it says enclose a point ("the goal (x, z) is enclosed by ..."), of a body of
     the walker's size at that point; one that ``blocked`` it, within ``_BLOCK_M`` of its way
     towards its goal; a position ``(x, z)`` it names ("no progress from", "cannot move on
-    from") is where its body was (5 cm); and the goal it says is occupied had the named actor
-    on it."""
+    from") is where its body was (5 cm); and the one it says occupies its goal stood on that
+    goal (wherever the walker was)."""
     props = {
         name: (np.asarray(pos, float), 0.5 * math.hypot(size[0], size[2]))
         for name, _, size, pos, _ in sc.props
@@ -355,7 +355,11 @@ def reason_problems(sc: Scenario, r: Run) -> list[str]:
         m = re.search(r"the (?:start|goal) \((-?[\d.]+), (-?[\d.]+)\) is enclosed by ([^;]*)", why)
         ring = set(_quoted(m[3])) if m else set()
         at = np.array([float(m[1]), float(m[2])]) if m else here
+        # the occupant of its goal is checked on the goal (below), not near the walker
+        occupant = re.findall(r"goal is occupied by '([^']*)'", why)
         for who in _quoted(why):
+            if who in occupant:
+                continue
             there = at if who in ring else here
             if who in index and who != name:
                 j = index[who]
