@@ -1,9 +1,14 @@
 """Hand-built rooms that the planner's tests (tests/test_planning_exact.py) and the bench
 reference's tests (tests/test_plan_reference.py) both use, built as the bench builds its
-rooms."""
+rooms, and the hand computation of a shortest length round discs."""
 
 from __future__ import annotations
 
+import math
+
+import numpy as np
+
+from bas.planning import Rect
 from bench.plan_bench import wall_from_to
 
 
@@ -30,3 +35,24 @@ def doorway_enclosure():
     ]
     discs = [(se[0] + h, se[1] - h), (m + door / 2, se[1] - h)]
     return walls, r, (0.0, 0.0, 9.0, 9.0), (7.35, 4.63), (4.97, 4.47), discs
+
+
+def wall(x0, z0, x1, z1, name, half=0.05):
+    """A wall along the x or z axis from (x0, z0) to (x1, z1), ``2 half`` thick."""
+    if z0 == z1:
+        return Rect(((x0 + x1) / 2, z0), (abs(x1 - x0) / 2, half), 0.0, name)
+    return Rect((x0, (z0 + z1) / 2), (half, abs(z1 - z0) / 2), 0.0, name)
+
+
+def wrap_length(start, goal, centres, r) -> float:
+    """The path from start wrapping the discs ``centres`` (radius r) clockwise, each on the
+    path's right, to goal: two tangents, the centre-to-centre segments (outer tangents of equal
+    discs are as long) and r times the whole clockwise heading change."""
+    s, g = np.asarray(start, float), np.asarray(goal, float)
+    c = [np.asarray(p, float) for p in centres]
+    ds, dg = np.hypot(*(c[0] - s)), np.hypot(*(c[-1] - g))
+    h0 = math.atan2(*(c[0] - s)[::-1]) + math.asin(r / ds)
+    h1 = math.atan2(*(c[-1] - g)[::-1]) - math.asin(r / dg) - math.pi
+    turn = (h0 - h1) % (2.0 * math.pi)
+    between = sum(np.hypot(*(b - a)) for a, b in zip(c[:-1], c[1:]))
+    return math.sqrt(ds * ds - r * r) + between + r * turn + math.sqrt(dg * dg - r * r)

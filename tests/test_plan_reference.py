@@ -9,9 +9,9 @@ import math
 
 import numpy as np
 import pytest
-from planning_rooms import doorway_enclosure
+from planning_rooms import doorway_enclosure, wall, wrap_length
 
-from bas.planning import Circle, Rect
+from bas.planning import Circle
 from bench.plan_reference import QUAD_SEGS, Reference
 
 #: The reference's polygonised arcs are inscribed: its length is below the true one by at
@@ -19,30 +19,9 @@ from bench.plan_reference import QUAD_SEGS, Reference
 SAG = 1.0 - math.cos(math.pi / (4 * QUAD_SEGS))
 
 
-def wall(x0, z0, x1, z1, name, half=0.05):
-    """A wall along the x or z axis from (x0, z0) to (x1, z1), ``2 half`` thick."""
-    if z0 == z1:
-        return Rect(((x0 + x1) / 2, z0), (abs(x1 - x0) / 2, half), 0.0, name)
-    return Rect((x0, (z0 + z1) / 2), (half, abs(z1 - z0) / 2), 0.0, name)
-
-
 def polyline_length(points) -> float:
     p = np.asarray(points, float)
     return float(np.hypot(*np.diff(p, axis=0).T).sum())
-
-
-def wrap_length(start, goal, centres, r) -> float:
-    """The path from start wrapping the discs ``centres`` (radius r) clockwise, each on the
-    path's right, to goal: two tangents, the centre-to-centre segments (outer tangents of equal
-    discs are as long) and r times the whole clockwise heading change."""
-    s, g = np.asarray(start, float), np.asarray(goal, float)
-    c = [np.asarray(p, float) for p in centres]
-    ds, dg = np.hypot(*(c[0] - s)), np.hypot(*(c[-1] - g))
-    h0 = math.atan2(*(c[0] - s)[::-1]) + math.asin(r / ds)
-    h1 = math.atan2(*(c[-1] - g)[::-1]) - math.asin(r / dg) - math.pi
-    turn = (h0 - h1) % (2.0 * math.pi)
-    between = sum(np.hypot(*(b - a)) for a, b in zip(c[:-1], c[1:]))
-    return math.sqrt(ds * ds - r * r) + between + r * turn + math.sqrt(dg * dg - r * r)
 
 
 @pytest.mark.parametrize("gap", [0.005, 0.01, 0.05, 0.24])

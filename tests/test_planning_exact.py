@@ -20,7 +20,7 @@ from planning_checks import (
     scenes,
     shortest_round_circle,
 )
-from planning_rooms import doorway_enclosure
+from planning_rooms import doorway_enclosure, wall, wrap_length
 
 from bas.planning import (
     Circle,
@@ -29,29 +29,6 @@ from bas.planning import (
     path_length,
     plan_path,
 )
-
-
-def wrap_length(start, goal, centres, r) -> float:
-    """The length of the path from start that wraps the discs ``centres`` (radius r, all on
-    the path's clockwise side, each turn clockwise) and goes on to goal: the tangent from the
-    start, the segments between the discs' centres (outer tangents of equal discs are as long),
-    the arcs (r times the whole heading change, clockwise) and the tangent to the goal."""
-    s, g = np.asarray(start, float), np.asarray(goal, float)
-    c = [np.asarray(p, float) for p in centres]
-    ds, dg = np.hypot(*(c[0] - s)), np.hypot(*(c[-1] - g))
-    # the tangent directions: the disc lies clockwise of the way of travel
-    h0 = math.atan2(*(c[0] - s)[::-1]) + math.asin(r / ds)
-    h1 = math.atan2(*(c[-1] - g)[::-1]) - math.asin(r / dg) - math.pi
-    turn = (h0 - h1) % (2.0 * math.pi)
-    between = sum(np.hypot(*(b - a)) for a, b in zip(c[:-1], c[1:]))
-    return math.sqrt(ds * ds - r * r) + between + r * turn + math.sqrt(dg * dg - r * r)
-
-
-def wall(x0, z0, x1, z1, name, half=0.05):
-    """A wall along the x or z axis from (x0, z0) to (x1, z1), ``2 half`` thick."""
-    if z0 == z1:
-        return Rect(((x0 + x1) / 2, z0), (abs(x1 - x0) / 2, half), 0.0, name)
-    return Rect((x0, (z0 + z1) / 2), (half, abs(z1 - z0) / 2), 0.0, name)
 
 
 def test_single_circle_is_tangent_arc_tangent():
