@@ -12,7 +12,8 @@ import pytest
 
 from bas.defaults import default_world
 from bas.skills.walking import walk_crowd
-from bas.skills.walking._fsm import _BLOCK_M, _CROWD_IDLE_SWINGS, walks_of
+from bas.skills.walking._fsm import _BLOCK_M, _CROWD_IDLE_SWINGS
+from bas.skills.walking._places import walks_of
 
 _SUITE = Path(__file__).resolve().parents[1] / "tools" / "crowd_suite.py"
 _spec = importlib.util.spec_from_file_location("crowd_suite", _SUITE)

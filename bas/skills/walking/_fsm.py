@@ -11,7 +11,7 @@ import math
 import numpy as np
 
 from bas.errors import SkillError, did_you_mean
-from bas.planning import Circle, plan_path, segment_is_free
+from bas.planning import segment_is_free
 from bas.procedural import SkillContext
 from bas.skills.registry import procedure
 from bas.skills.walking._choice import _SAFE_M, PERSONAL_M, _SwingChooser
@@ -26,6 +26,7 @@ from bas.skills.walking._gait import (
     step_length_m,
 )
 from bas.skills.walking._obstacles import prop_obstacles
+from bas.skills.walking._places import _SHUT_M, is_walking, shuts_out, stays_clear, walks_of
 from bas.skills.walking._planner import (
     LEAD_IN_M,
     YIELD_DETOUR_M,
@@ -59,23 +60,6 @@ _JAM_STANDS = 4  # standing this many decisions in a row for walkers is a jam ..
 _JAM_SWINGS = 8  # ... which it walks out of as among standing actors for this many swings
 _BLOCK_M = 0.5  # an actor this close (m, between the circles) to the way is in it
 _STUCK_DECISIONS = 64  # decisions without coming nearer the goal that fail any walk
-_SHUT_M = 1.5  # a walker takes its place after those whose places are this close (m) ...
-# ... if its standing there would shut them out (_WalkTo.shuts_out)
-
-
-def _circle_at(p, radius, name):
-    return Circle((float(p[0]), float(p[1])), float(radius), name=name)
-
-
-def walks_of(world) -> dict:
-    """The world's ``walk_to`` walks under way (either ``avoid``), by actor name: who among
-    the actors in a walker's way will move on (a walker) and who stands for good. Kept on the
-    world's traffic table, not in the module."""
-    traffic = world.traffic
-    got = getattr(traffic, "walks", None)
-    if got is None:
-        got = traffic.walks = {}
-    return got
 
 
 def _pursuit_point(a: np.ndarray, b: np.ndarray, p: np.ndarray, ahead: float) -> np.ndarray:
@@ -183,28 +167,7 @@ class _WalkTo:
         u = np.linspace(0.0, 1.0, 6)
         room = self.chooser.room(here + u[:, None] * (rest - here), u * body.stage)
         least = min(float(room[0]), 0.0) - 1e-9
-        return bool(room[1:].min() >= least) and self.stays_clear(rest, least)
-
-    def stays_clear(self, rest: np.ndarray, least: float) -> bool:
-        """Whether the body standing at ``rest`` for the rest of a wait (stages 2-4) keeps at
-        least ``least`` of room from the swings the others have published and are making (a
-        walker that decided before this one, seeing it feet apart, may be swinging towards
-        where it will stand). Only the published tracks: a walker deciding later sees this
-        one's wait."""
-        body, now = self.body, self.world.time
-        f = now + np.array([2.0, 3.0, 4.0]) * body.stage
-        for n, o in self.world.cast.actors.items():
-            if n == self.name:
-                continue
-            intent = body.traffic.intent(o)
-            if intent is None or intent[0][-1] <= now:
-                continue
-            fr, pts = intent
-            at = np.stack([np.interp(f, fr, pts[:, 0]), np.interp(f, fr, pts[:, 1])], axis=1)
-            gap = np.hypot(*(at - rest).T) - (o.radius + body.radius + PERSONAL_M)
-            if float(gap.min()) < least:
-                return False
-        return True
+        return bool(room[1:].min() >= least) and stays_clear(self, rest, least)
 
     def wait(
         self, ctx: SkillContext, why: str, then, count: bool = True, blocker: str | None = None
@@ -235,57 +198,11 @@ class _WalkTo:
         self.far_decisions += 1
         return self.far_decisions > _STUCK_DECISIONS
 
-    # -- taking turns for places ---------------------------------------------------------
+    # -- taking turns for places, the walks under way (bas.skills.walking._places) --------
     def shuts_out(self, goal, here=None) -> str | None:
-        """The walker (a walk under way, its goal within ``_SHUT_M`` of ``goal``) that this
-        one standing at ``goal`` would shut out of its own goal: the others standing for good
-        and the props leave it a way there, but not with this body at ``goal`` too (a place
-        in a block of places, the last way in between two taken ones). Of two walkers that
-        would shut each other out, only the later in the cast's order waits. With ``here``
-        (where it would wait), only one that it does not shut out standing there: waiting in
-        its way would help nobody. None if nobody."""
-        walks = walks_of(self.world)
-        cast = self.world.cast
-        mine = list(cast.actors).index(self.name)
-        for n in sorted(walks):
-            w = walks[n]
-            if n == self.name or not self.is_walking(n) or w.route is None:
-                continue
-            theirs = w.route.goal
-            if float(np.hypot(*(theirs - goal))) > _SHUT_M:
-                continue
-            there = w.body.actor.position()
-            if float(np.hypot(*(there - theirs))) < w.near + 0.05:
-                continue  # there already
-            if self._shuts(w, goal, theirs, there):
-                if here is not None and self._shuts(w, here, theirs, there):
-                    continue  # it stands in the way already: no use waiting here
-                if list(cast.actors).index(n) > mine and self.route is not None:
-                    if w._shuts(self, theirs, goal, self.body.actor.position()):
-                        continue  # each would shut the other out: the later one waits
-                return n
-        return None
+        """:func:`bas.skills.walking._places.shuts_out` for this walk."""
+        return shuts_out(self, goal, here)
 
-    def _shuts(self, other, goal, theirs, there) -> bool:
-        """Whether ``other`` (at ``there``) has a way to ``theirs`` round the props and the
-        actors standing for good, and none once this walker stands at ``goal`` too."""
-        cast = self.world.cast
-        stand = [
-            _circle_at(o.position(), o.radius, n)
-            for n, o in cast.actors.items()
-            if n not in (self.name, other.name) and not self.is_walking(n)
-        ]
-        props = prop_obstacles(self.world, other.exclude_props)
-        r = other.body.radius
-        bounds = other.planner.floor_bounds()
-        free = plan_path(tuple(there), tuple(theirs), props + stand, clearance=r, bounds=bounds)
-        if not free.ok:
-            return False  # shut out already, or never had a way: not this walker's doing
-        me = _circle_at(goal, self.body.radius, self.name)
-        obs = props + stand + [me]
-        return not plan_path(tuple(there), tuple(theirs), obs, clearance=r, bounds=bounds).ok
-
-    # -- the walks under way -------------------------------------------------------------
     def leave(self) -> None:
         """No longer a walk under way (it ends or fails)."""
         walks = walks_of(self.world)
@@ -294,8 +211,7 @@ class _WalkTo:
 
     def is_walking(self, name: str) -> bool:
         """Whether actor ``name`` has a ``walk_to`` under way (it will move on)."""
-        w = walks_of(self.world).get(name)
-        return w is not None and not w.process.done and w.actor is self.world.cast.actors.get(name)
+        return is_walking(self.world, name)
 
     # -- the state machine ---------------------------------------------------------------
     def start(self, ctx: SkillContext) -> None:
