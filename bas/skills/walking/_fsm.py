@@ -16,6 +16,7 @@ from bas.procedural import SkillContext
 from bas.skills.registry import procedure
 from bas.skills.walking._choice import _SAFE_M, PERSONAL_M, _SwingChooser
 from bas.skills.walking._crowd import crowd_of
+from bas.skills.walking._density import pace_stride
 from bas.skills.walking._finish import side_step_onto
 from bas.skills.walking._gait import (
     MAX_TURN_DEG,
@@ -32,6 +33,7 @@ from bas.skills.walking._places import (
     shuts_out,
     stays_clear,
     step_aside,
+    walker_beside,
     walks_of,
 )
 from bas.skills.walking._planner import (
@@ -45,7 +47,7 @@ from bas.skills.walking._planner import (
     pursuit_point,
 )
 from bas.skills.walking._targets import _Target
-from bas.skills.walking._walker import PATH_MARGIN_M, _Walker
+from bas.skills.walking._walker import _MAX_WAITS, PATH_MARGIN_M, _Walker
 
 __all__ = ["walk_to", "ARRIVE_M", "FACE_TOL_DEG", "LEAD_IN_M", "YIELD_DETOUR_M"]
 
@@ -128,8 +130,15 @@ class _WalkTo:
         # it took its place at its last decision (it is on its way in): the others nearer
         # than it to theirs judge them with it standing there (walking._places.shuts_out)
         self.taking = False
+        self.stepped_off = False  # whether it stepped off another's goal to give up
 
     def fail_now(self, ctx, reason: str) -> None:
+        if not self.stepped_off and self.body.swings and self.route is not None:
+            # giving up on another walker's goal would keep it out for good: step off first
+            self.stepped_off = True
+            pos, heading = self.body.rest()
+            if step_aside(self, ctx, None, pos, heading, then=lambda c: self.fail_now(c, reason)):
+                return
         msg = f"walk_to {self.target.text!r}: {reason}"
         self.crowd.leave(self)  # closing the feet: no longer walking among the others
         self.leave()
@@ -178,6 +187,9 @@ class _WalkTo:
             if self.crowd_waits > _CROWD_IDLE_SWINGS:
                 self.fail_now(ctx, f"{why}; gave up after waiting {_CROWD_IDLE_SWINGS} times")
                 return
+        if count and self.body.waits >= _MAX_WAITS:  # the last wait: give up (fail_now)
+            self.fail_now(ctx, f"{why}; gave up after waiting {_MAX_WAITS} times")
+            return
         self.chooser.forget()
         self.body.wait(ctx, why, then=then, count=count, close=self.closing_fits())
 
@@ -210,6 +222,7 @@ class _WalkTo:
 
     # -- the state machine ---------------------------------------------------------------
     def start(self, ctx: SkillContext) -> None:
+        self.free_stride = self.body.stride  # its pace with nobody close ahead
         if self.orca:
             self.crowd.join(self)
         walks_of(self.world)[self.name] = self
@@ -261,6 +274,7 @@ class _WalkTo:
         ):
             if not self.replan(ctx, pos):
                 return
+        body.stride = pace_stride(self, pos)  # shorter steps in a dense crowd ahead
         goal = self.route.goal
         # someone standing on the goal: wait near it rather than walk into them
         for n in sorted(self.occupants):
@@ -451,8 +465,10 @@ class _WalkTo:
             if pick is None or self.stalls % 3 == 0:
                 if not self.replan(ctx, pos):  # plan afresh from here
                     return
-            if pick is None:
-                self.wait(ctx, "no safe step", then=self.decide)
+            if pick is None:  # boxed in: by a walker beside it (who will move on), make way
+                who = walker_beside(self, self.actor.position())
+                why = "no safe step" + (f", making way for {who!r}" if who else "")
+                self.wait(ctx, why, then=self.decide, blocker=who)
                 return
         else:
             self.stalls = 0

@@ -203,27 +203,46 @@ class _Group:
         return plan_path(tuple(e.there), tuple(e.goal), grown, bounds=bounds).ok
 
 
-def step_aside(walk, ctx, name: str, pos, heading) -> bool:
-    """For ``walk`` (a ``_WalkTo``): two walkers each standing on the other's goal (``name``
-    stands on this one's) wait for each other for ever: the later of the two in the cast
-    steps aside, straight off the other's goal until it no longer counts as standing on it
-    (by ``_ASIDE_M``), and waits there; the other then walks to its goal, which leaves this
-    one's free. True when it took that swing; False when there is nothing to step off (or no
-    safe swing), and it waits as before."""
-    other = walks_of(walk.world).get(name)
-    if other is None or other.route is None or not walk.is_walking(name):
-        return False
+def goals_stood_on(walk, pos) -> list:
+    """The walks under way (other than ``walk``'s) whose goals ``walk`` stands on from ``pos``:
+    its body within their clearance of the goal (where they count it as occupied), nearest
+    first."""
+    out = []
+    for n in sorted(walks_of(walk.world)):
+        other = walks_of(walk.world)[n]
+        if n == walk.name or other.route is None or not walk.is_walking(n):
+            continue
+        d = float(np.hypot(*(np.asarray(pos, float) - other.route.goal)))
+        if d < walk.actor.radius + other.body.clearance:
+            out.append((d, n, other))
+    return [o for _, _, o in sorted(out, key=lambda x: (x[0], x[1]))]
+
+
+def step_aside(walk, ctx, name: str | None, pos, heading, then=None) -> bool:
+    """For ``walk`` (a ``_WalkTo``) standing on the goal of another walk under way while it
+    waits (its own goal occupied by ``name``, or it is giving up): step off, straight away from
+    that goal until the other no longer counts it as standing there (by ``_ASIDE_M``), then
+    ``then`` (default: decide again). Two walkers each on the other's goal would wait for each
+    other for ever: of those two only the later in the cast steps aside (the other then walks
+    to its goal, which leaves this one's free); any other walker stood on (a chain: A waits
+    for B on A's goal, and stands on C's) is stepped off at once. True when it took that
+    swing; False when there is nothing to step off (or no safe swing)."""
     order = list(walk.world.cast.actors)
-    if order.index(walk.name) < order.index(name):
-        return False  # the earlier stays: the other steps aside
+    for other in goals_stood_on(walk, pos):
+        if other.name == name and order.index(walk.name) < order.index(name):
+            continue  # the earlier stays: the other steps aside
+        if _step_off(walk, ctx, other, pos, heading, then):
+            return True
+    return False
+
+
+def _step_off(walk, ctx, other, pos, heading, then) -> bool:
     theirs = other.route.goal
     need = walk.actor.radius + other.body.clearance + _ASIDE_M
     away = np.asarray(pos, float) - theirs
     d = float(np.hypot(*away))
-    if d >= need - _ASIDE_M:
-        return False  # not on its goal: wait for it to leave this one's
     if d < 1e-6:
-        away = np.asarray(pos, float) - walk.world.cast.actors[name].position()
+        away = np.asarray(pos, float) - walk.world.cast.actors[other.name].position()
         d = max(float(np.hypot(*away)), 1e-9)
     aside = theirs + away / d * need
     err = _turn_to_deg(aside - pos, heading)
@@ -231,5 +250,19 @@ def step_aside(walk, ctx, name: str, pos, heading) -> bool:
     if pick is None or pick.goes_nowhere:
         return False
     walk.stalls = 0
-    walk.body.swing(ctx, pick, then=walk.decide)
+    walk.body.swing(ctx, pick, then=then or walk.decide)
     return True
+
+
+def walker_beside(walk, pos, within: float = 0.5) -> str | None:
+    """The nearest actor with a walk under way whose bounding circle lies within ``within`` (m)
+    of ``walk``'s body at ``pos``: the one a walker with no safe step makes way for (it will
+    move on); None when no walker is that close."""
+    best, who = within, None
+    for n, o in walk.world.cast.actors.items():
+        if n == walk.name or not walk.is_walking(n):
+            continue
+        gap = float(np.hypot(*(o.position() - pos))) - o.radius - walk.body.radius
+        if gap < best:
+            best, who = gap, n
+    return who
