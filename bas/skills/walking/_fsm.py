@@ -29,9 +29,9 @@ from bas.skills.walking._gait import (
 from bas.skills.walking._obstacles import prop_obstacles
 from bas.skills.walking._places import (
     _SHUT_M,
+    closing_fits,
     is_walking,
     shuts_out,
-    stays_clear,
     step_aside,
     walker_beside,
     walks_of,
@@ -161,17 +161,8 @@ class _WalkTo:
 
     # -- waiting ------------------------------------------------------------------------
     def closing_fits(self) -> bool:
-        """Whether closing the feet (``walk_stop``: the body carried over the support foot in a
-        stage, up to ~0.2 m after a full stride) keeps the body out of the others' room and the
-        props', or at least no deeper in than it stands now."""
-        body = self.body
-        if body.feet_down():
-            return True
-        here, rest = body.actor.position(), body.rest()[0]
-        u = np.linspace(0.0, 1.0, 6)
-        room = self.chooser.room(here + u[:, None] * (rest - here), u * body.stage)
-        least = min(float(room[0]), 0.0) - 1e-9
-        return bool(room[1:].min() >= least) and stays_clear(self, rest, least)
+        """:func:`bas.skills.walking._places.closing_fits` for this walk."""
+        return closing_fits(self)
 
     def wait(
         self, ctx: SkillContext, why: str, then, count: bool = True, blocker: str | None = None

@@ -60,6 +60,20 @@ def stays_clear(walk, rest: np.ndarray, least: float) -> bool:
     return True
 
 
+def closing_fits(walk) -> bool:
+    """Whether closing the feet of ``walk`` (a ``_WalkTo``; ``walk_stop``: the body carried
+    over the support foot in a stage, up to ~0.2 m after a full stride) keeps the body out of
+    the others' room and the props', or at least no deeper in than it stands now."""
+    body = walk.body
+    if body.feet_down():
+        return True
+    here, rest = body.actor.position(), body.rest()[0]
+    u = np.linspace(0.0, 1.0, 6)
+    room = walk.chooser.room(here + u[:, None] * (rest - here), u * body.stage)
+    least = min(float(room[0]), 0.0) - 1e-9
+    return bool(room[1:].min() >= least) and stays_clear(walk, rest, least)
+
+
 def shuts_out(walk, goal, here=None) -> str | None:
     """The walker (a walk under way, its goal within ``_GROUP_M`` of ``goal``) that ``walk``
     standing at ``goal`` from now on would shut out of its own goal, or None if nobody.
