@@ -32,11 +32,12 @@ def _weidmann_raw(rho):  # Weidmann 1993: v / v_free = 1 - exp(-1.913 (1/rho - 1
 
 def test_the_diagram_is_free_up_to_the_free_density_and_weidmanns_beyond():
     assert weidmann(0.0) == 1.0 and weidmann(FREE_RHO) == 1.0
-    for rho in (1.0, 2.0, 3.5):
-        assert weidmann(rho) == pytest.approx(_weidmann_raw(rho) / _weidmann_raw(0.5), rel=1e-12)
-    assert weidmann(2.0) == pytest.approx(0.467, abs=1e-3)  # half the speed at 2 people a m^2
+    assert weidmann(0.9) == 1.0
+    for rho in (1.5, 2.0, 3.5):
+        assert weidmann(rho) == pytest.approx(_weidmann_raw(rho) / _weidmann_raw(1.0), rel=1e-12)
+    assert weidmann(2.0) == pytest.approx(0.573, abs=1e-3)  # about half speed at 2 a m^2
     assert weidmann(RHO_MAX) == 0.0
-    speeds = [weidmann(r) for r in np.linspace(0.5, 5.4, 50)]
+    speeds = [weidmann(r) for r in np.linspace(1.0, 5.4, 50)]
     assert all(a > b for a, b in zip(speeds, speeds[1:]))
 
 
@@ -54,8 +55,8 @@ def test_a_crowded_stride_walks_the_diagrams_speed_at_the_walks_cadence():
     leg = leg_length_m(fig)
     stage, fps, free = 5, 25, 1.1
     free_speed = step_length_m(free, leg) * fps / (3 * stage)
-    assert crowd_stride(free, stage, fps, fig, 0.3) == free  # free flow: its own stride
-    for rho in (1.0, 2.0, 3.0, 5.0):
+    assert crowd_stride(free, stage, fps, fig, 0.9) == free  # free flow: its own stride
+    for rho in (1.5, 2.0, 3.0, 5.0):
         f = crowd_stride(free, stage, fps, fig, rho)
         speed = step_length_m(f, leg) * fps / (3 * stage)
         assert f < free

@@ -9,10 +9,12 @@ measurements of many studies::
     v(rho) = v_free * (1 - exp(-GAMMA * (1 / rho - 1 / RHO_MAX)))
 
 with ``rho`` in persons per square metre, ``GAMMA`` = 1.913 persons/m^2 and ``RHO_MAX`` =
-5.4 persons/m^2 (the jam density: nobody moves). At ``FREE_RHO`` (0.5 persons/m^2, about
-Fruin's level of service B of walkways, 2 m^2 a person and more) the diagram gives 97 % of the
-free speed; here it is normalised to give the free speed exactly up to that density, so a
-walker with nobody close ahead walks its own pace to the bit.
+5.4 persons/m^2 (the jam density: nobody moves). Up to ``FREE_RHO`` (1 person/m^2: J. J.
+Fruin, "Pedestrian Planning and Design", 1971: on walkways normal speed is still possible to
+about 1 m^2 a person, at the border of his levels of service D and E, below which it is
+restricted for everybody) a walker walks its own pace to the bit; beyond, the diagram
+normalised to 1 there. (Normalised at 0.5 persons/m^2 instead, two walkers side by side
+ahead slowed a third: the shipped bar scene's walks changed, and no crowd figure improved.)
 
 The density a walker sees is that of the other walkers in the half-disc of radius
 ``AHEAD_M`` in front of it (towards where it steers): people adapt to the crowd they walk
@@ -35,7 +37,7 @@ from bas.skills.walking._places import walks_of
 GAMMA = 1.913
 RHO_MAX = 5.4
 #: Up to this density (persons/m^2) a walker walks its free pace.
-FREE_RHO = 0.5
+FREE_RHO = 1.0
 #: The half-disc ahead whose walkers make the density a walker sees, radius (m).
 AHEAD_M = 1.5
 #: The slowest crowd pace, m/s (a shuffle in a dense crowd).
