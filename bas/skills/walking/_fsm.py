@@ -561,7 +561,8 @@ def walk_to(
     0.6 to 1.8; 0 = ``DEFAULT_SPEED_MPS``, 1.2, unless a ``stage`` is given or ``avoid`` is
     ``"orca"``: full strides at the stage) sets the cadence and the stride together as
     people's (a constant walk ratio: :func:`bas.skills.walking._gait.pace_for`, docs/walking.md
-    "Speed"); ``stride`` is then a fraction of that pace's stride.
+    "Speed"); ``stride`` is then a fraction of that pace's stride. In a crowd denser than 1
+    person/m^2 ahead the stride shortens (Weidmann's diagram, docs/walking.md "Crowds").
     """
     for pname, value, unit in (
         ("near", near, "a distance in metres"),
