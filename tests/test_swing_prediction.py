@@ -107,7 +107,7 @@ def test_local_poses_of_limbs_of_one_rotation_order_are_the_traversals(human):
     rng = np.random.default_rng(5)
     ang = rng.uniform(-60.0, 60.0, size=(len(human.names), 3))
     whole = local_poses(human, ang)
-    leg = human.chain("r_toe")[2:]  # hip to toe: one order
+    leg = human.chain("r_foot")[2:]  # hip to foot: one order (the toe's is ZYX)
     assert len({human.orders[i].tobytes() for i in leg}) == 1
     for limbs in (leg, [human.root] * 3, leg + [human.root]):
         got = local_poses(human, ang[limbs], np.array(limbs))

@@ -40,16 +40,21 @@ limbs:
   # The contact limbs of the sole (issue 19, docs/walking.md "The foot"). The heel: its joint
   # is the heel's point on the floor, 5 cm behind and 8 cm below the ankle; its Z is the
   # foot's roll about that point (- = toes up: a heel strike). The toe: its joint is the ball,
-  # its Z the roll of the foot about it (+ = heel up, the toes flat: a heel rise). A walk fixes
-  # the heel from heel strike and pivots about the ball from heel off to toe off.
+  # its Z the roll of the foot about it (+ = heel up, the toes flat: a heel rise), its Y the
+  # twist of the toes from the foot about the vertical through the ball (+ = the toes turned
+  # left of the foot; with the toes held on the floor, the foot turned right of them: a left
+  # turn on the ball takes it to -turn). Order ZYX (R = Rz @ Ry): with the toe flat on the floor its
+  # Y axis is the vertical, whatever the heel rise. A walk fixes the heel from heel strike and
+  # pivots about the ball from heel off to toe off; a turn in place pivots the toe's Y about
+  # the ball with the heel up (docs/walking.md "Turning in place").
   - {name: l_heel, parent: l_foot, offset: [-0.05, -0.08, 0], tip: [0.05, 0, 0], width: 0.07,
      dofs: {Z: [-40, 10]}}
   - {name: r_heel, parent: r_foot, offset: [-0.05, -0.08, 0], tip: [0.05, 0, 0], width: 0.07,
      dofs: {Z: [-40, 10]}}
   - {name: l_toe, parent: l_foot, offset: [0.14, -0.08, 0], tip: [0.07, 0, 0], width: 0.08,
-     dofs: {Z: [-20, 70]}}
+     order: ZYX, dofs: {Y: [-70, 70], Z: [-20, 70]}}
   - {name: r_toe, parent: r_foot, offset: [0.14, -0.08, 0], tip: [0.07, 0, 0], width: 0.08,
-     dofs: {Z: [-20, 70]}}
+     order: ZYX, dofs: {Y: [-70, 70], Z: [-20, 70]}}
   # --- spine chain --------------------------------------------------------------------
   - {name: torso, parent: body, offset: [0, 0, 0], tip: [0, 0.50, 0], width: 0.30,
      dofs: {X: [-35, 35], Y: [-45, 45], Z: [-90, 30]}}

@@ -209,6 +209,23 @@ def _put(targets: dict, side: str, leg: tuple) -> None:
     targets[(f"{side}_foot", "Z")] = az
 
 
+@dataclass(frozen=True)
+class BallTurn:
+    """A turn in place on the ball of the support foot (:mod:`._ballturn`): the swing leg
+    (``"r"``/``"l"``) and the turn, degrees (+ = left); ``twist_deg`` and ``body_y_deg`` are
+    what :func:`compass_targets` takes for a figure without a ball to turn on
+    (:meth:`compass`)."""
+
+    side: str
+    turn: float
+    twist_deg: float = 0.0
+    body_y_deg: float = 0.0
+
+    def compass(self) -> list[dict]:
+        """The compass swing's turn in place (about the ankle, landing re-centred)."""
+        return compass_targets(self.side, 0.0, 0.0, self.turn, self.twist_deg, self.body_y_deg)
+
+
 def swing_targets(
     side: str,
     forward: float,
@@ -219,11 +236,19 @@ def swing_targets(
 ):
     """What one swing does: for a forward swing with human phases (``forward`` at least
     ``MIN_FORWARD``, not sideways) its :class:`HumanSwing` (the frames are planned from the pose
-    when it starts, :func:`plan_swing`); for the others the compass swing's three keyframes,
-    :func:`compass_targets`."""
+    when it starts, :func:`plan_swing`); for a turn in place (no stride, a turn) its
+    :class:`BallTurn` (on the ball of the support foot, planned from the pose too); for the
+    others the compass swing's three keyframes, :func:`compass_targets`."""
     if is_human(forward, sideways):
         return HumanSwing(side, float(forward), float(turn_deg))
+    if is_turn_in_place(forward, sideways, turn_deg):
+        return BallTurn(side, float(turn_deg), float(twist_deg), float(body_y_deg))
     return compass_targets(side, forward, sideways, turn_deg, twist_deg, body_y_deg)
+
+
+def is_turn_in_place(forward: float, sideways: float, turn_deg: float) -> bool:
+    """Whether a swing is a turn in place: no stride forward, back or sideways, a turn."""
+    return sideways == 0.0 and forward == 0.0 and turn_deg != 0.0
 
 
 def is_human(forward: float, sideways: float) -> bool:
@@ -303,7 +328,7 @@ def compass_targets(
     sx = -1.0 if w == "r" else 1.0  # abduction: -X for the right leg, +X for the left
     a = forward * MAX_STRIDE_DEG / 2.0
     b = sideways * MAX_SIDE_DEG / 2.0
-    if sideways == 0.0 and forward == 0.0 and turn_deg != 0.0:
+    if is_turn_in_place(forward, sideways, turn_deg):
         # a turn in place lands where the turn about the support ankle does not carry it
         a, b = recentred_stride(side, forward, turn_deg)
     # The support leg sweeps uniformly from +a to -a over the three stages (compass gait):

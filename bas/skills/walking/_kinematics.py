@@ -22,6 +22,8 @@ import numpy as np
 
 from bas.geometry import rigid_inverses
 from bas.skeleton import SkeletonPool, local_poses
+from bas.skills.walking._ballturn import ball_track, has_ball, plan_ball_turns
+from bas.skills.walking._gait import BallTurn
 from bas.skills.walking._phases import HumanSwing, interp_rows, plan_batch, rel_poses
 
 # ---------------------------------------------------------------------------------------------
@@ -112,14 +114,19 @@ class _Kinematics:
         rest : (K, 2) the rest position over the landing foot (feet together)
         track : (K, 3 * samples, 2) the body's floor positions
         """
-        human = [i for i, t in enumerate(targets) if isinstance(t, HumanSwing)]
-        if human:
+        ball = has_ball(self.figure, support)
+        targets = [t.compass() if isinstance(t, BallTurn) and not ball else t for t in targets]
+        planned = [i for i, t in enumerate(targets) if isinstance(t, (HumanSwing, BallTurn))]
+        if planned:
             rest = np.empty((len(targets), 2))
             track = np.empty((len(targets), 3 * samples, 2))
-            rest[human], track[human] = self._human_tracks(
-                support2world, angles, [targets[i] for i in human], samples
-            )
-            rest_c = [i for i in range(len(targets)) if i not in set(human)]
+            for kind, fn in ((HumanSwing, self._human_tracks), (BallTurn, self._ball_tracks)):
+                some = [i for i in planned if isinstance(targets[i], kind)]
+                if some:
+                    rest[some], track[some] = fn(
+                        support2world, angles, [targets[i] for i in some], samples
+                    )
+            rest_c = [i for i in range(len(targets)) if i not in set(planned)]
             if rest_c:
                 r, t = self._compass_track(
                     support, support2world, angles, [targets[i] for i in rest_c], samples
@@ -127,6 +134,19 @@ class _Kinematics:
                 rest[rest_c], track[rest_c] = r, t
             return rest, track
         return self._compass_track(support, support2world, angles, targets, samples)
+
+    def _ball_tracks(self, support2world, angles, turns: list[BallTurn], samples: int):
+        """Turns in place on the ball, all of the same leg: (rest (K, 2), track (K, 3 *
+        samples, 2)), from their frames (:func:`plan_ball_turns`) forward-kinematicked with
+        their fixes (:func:`ball_track`)."""
+        w = turns[0].side
+        a = plan_ball_turns(self.figure, angles, turns, self.stage)
+        body, landing = ball_track(self.figure, support2world, a, w, self.stage)
+        n = a.shape[1] - 1
+        pos = body[..., [0, 2], 3]
+        t = np.arange(1, 3 * samples + 1) * (self.stage / samples)
+        track = np.swapaxes(interp_rows(t, np.arange(n + 1), np.swapaxes(pos, 1, 2)), 1, 2)
+        return (landing @ self.rest_of[w])[:, [0, 2], 3], track
 
     def _human_tracks(self, support2world, angles, swings: list[HumanSwing], samples: int):
         """Swings with human phases, all of the same leg: (rest (K, 2), track (K, 3 * samples,

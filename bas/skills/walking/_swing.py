@@ -12,15 +12,18 @@ from bas.geometry import yaw_deg_of
 from bas.procedural import SkillContext
 from bas.skills.registry import procedure
 from bas.skills.walking._arms import _arm_targets, swinging_arms
+from bas.skills.walking._ballturn import has_ball, plan_ball_turns
 from bas.skills.walking._gait import (
     MAX_HUMAN_FORWARD,
     MAX_TURN_DEG,
+    BallTurn,
     _other,
     _put,
     _wrap,
     compass_targets,
     default_stage,
     is_human,
+    is_turn_in_place,
     leg_angles,
 )
 from bas.skills.walking._phases import HumanSwing, plan_swing
@@ -94,6 +97,9 @@ def _schedule_swing(
             ctx.start(start)
             for arm in arms:
                 ctx.bend(arm, "Z", scale * arm_kfs[1][arm], end - start)
+        return
+    if is_turn_in_place(f, sw, t) and has_ball(ctx.actor.figure, s):
+        _schedule_ball(ctx, BallTurn(side, t), stage, arms, arm_kfs)
         return
     kfs = compass_targets(side, f, sw, t, _support_twist(ctx, s), ctx.angle("body", "Y"))
     ctx.save_callback(3 * stage)
@@ -236,6 +242,61 @@ def _schedule_human(ctx: SkillContext, swing: HumanSwing, stage: int) -> int:
             if a[k + 1, i, j] != a[k, i, j] or k == 0:
                 ctx.bend(limb, axis, float(a[k + 1, i, j]), 1)
     return plan.ic
+
+
+def _schedule_ball(ctx: SkillContext, turn: BallTurn, stage: int, arms, arm_kfs) -> None:
+    """A turn in place on the ball of the support foot (:mod:`._ballturn`): ``fix`` of the
+    support toe (the ball) and ``pivot`` of its Y by the turn over stage 1, the support leg,
+    body and pelvis bent frame by frame to :func:`plan_ball_turns`'s angles, the swing leg
+    lifted and put down beside in stages 1 and 2 (picked up first if it is on its toe), the
+    weight passed to it (``fix``) at the end of stage 2."""
+    fig = ctx.actor.figure
+    w, s = turn.side, _other(turn.side)
+    a = plan_ball_turns(fig, ctx.actor.angles, [turn], stage)[0]
+    n = len(a) - 1
+    ctx.save_callback(n)
+    swing_dofs = [
+        (f"{w}_{limb}", axis)
+        for limb, axes in (("femur", "XYZ"), ("tibia", "Z"), ("foot", "XZ"), ("heel", "Z"))
+        + (("toe", "YZ"),)
+        for axis in axes
+        if f"{w}_{limb}" in fig.index
+    ]
+    k1 = {d: float(a[stage, fig.index[d[0]], "XYZ".index(d[1])]) for d in swing_dofs}
+    picked = _pick_up(ctx, w, k1, stage)
+    for k in (0, 1):
+        ctx.start(k * stage)
+        for limb, axis in swing_dofs:
+            if k == 0 and (limb, axis) in picked:
+                continue
+            ctx.bend(
+                limb, axis, float(a[(k + 1) * stage, fig.index[limb], "XYZ".index(axis)]), stage
+            )
+    toe = f"{s}_toe"
+    planned = [("body", "Y"), ("pelvis", "Y")] + [
+        (f"{s}_{limb}", axis)
+        for limb, axes in (("femur", "XYZ"), ("tibia", "Z"), ("foot", "XZ"), ("heel", "Z"))
+        + (("toe", "YZ"),)
+        for axis in axes
+    ]
+    cols = [(limb, axis, fig.index[limb], "XYZ".index(axis)) for limb, axis in planned]
+    ti, tj = fig.index[toe], 1
+    for k in range(n):
+        ctx.start(k)
+        if k == 0:
+            ctx.fix(toe)  # the ball
+            ctx.pivot(toe, "Y", float(a[stage, ti, tj]), stage)  # the foot turns about it
+        elif k == 2 * stage:
+            ctx.fix(f"{w}_foot")  # the weight passes to the foot put down
+        for limb, axis, i, j in cols:
+            if (i, j) == (ti, tj) and k < stage:
+                continue  # the pivot bends it
+            if a[k + 1, i, j] != a[k, i, j] or k == 0:
+                ctx.bend(limb, axis, float(a[k + 1, i, j]), 1)
+    for k, kf in enumerate(arm_kfs):
+        ctx.start(k * stage)
+        for arm in arms:
+            ctx.bend(arm, "Z", kf[arm], stage)
 
 
 @procedure("walk_right_swing")
