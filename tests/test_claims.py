@@ -234,9 +234,9 @@ def test_shipped_skill_claims(world, human):
     assert skill_claim(lib, ann, "look_around") == Claim.of([("neck", "Y"), ("head", "Y")])
     assert skill_claim(lib, ann, "sit_down").fix
     walk = skill_claim(lib, ann, "walk_to", ["1,0"])
-    # body 3 + pelvis 3 + femurs 2 x 3 + tibias 2 x 1 + feet 2 x 2 + heels 2 x 1 + toes 2 x 1
+    # body 3 + pelvis 3 + femurs 2 x 3 + tibias 2 x 1 + feet 2 x 2 + heels 2 x 1 + toes 2 x 2
     # (hips have none)
-    assert len(walk.dofs) == 22 and walk.fix and walk == walking_claim(human)
+    assert len(walk.dofs) == 24 and walk.fix and walk == walking_claim(human)
     assert {g.name for g in walk.gestures} == {"l_arm_swing", "r_arm_swing"}
     (rs,) = [g for g in walk.gestures if g.name == "r_arm_swing"]
     assert rs.drives == {("r_arm", "Z")}

@@ -255,8 +255,8 @@ def test_walk_to_a_point_facing_something_arrives_facing_it(world):
 
 def test_a_walker_follows_one_walking_ahead_without_a_detour(world):
     # bob starts behind ann, both going the same way: he follows, without planning round her.
-    # He sets off just after her first swing (a first step from standing moves the body 0.51 m
-    # in its swing, four fifths of a steady one: too slow to read as leading)
+    # He sets off just after her first swing (a first step from standing moves the body 0.48 m
+    # in its swing, three quarters of a steady one: too slow to read as leading)
     world.create_actor("ann", position=(0.0, 0.0))
     world.create_actor("bob", position=(-1.3, 0.0))
     world.run_skill("ann", "walk_to", "8,0.5")
@@ -334,7 +334,7 @@ def test_a_walker_lets_one_walking_across_pass_rather_than_go_far_round(world):
     # ann is about to cross right in front of bob: going round the area she sweeps would be a
     # long detour, so bob stands for a swing (his very first plan waits) and then goes
     # straight on behind her (she starts 0.5 m off his line: her first step from standing,
-    # 0.51 m, sweeps less than the compass gait's 0.59 m did from 0.6 m)
+    # 0.48 m, sweeps less than the compass gait's 0.59 m did from 0.6 m)
     world.create_actor("ann", position=(2.0, -0.5), facing_deg=-90)
     world.create_actor("bob", position=(1.0, 0.0))
     arrays, done = _world_after(world, [("ann", "walk_to", "2,4"), ("bob", "walk_to", "5,0")])

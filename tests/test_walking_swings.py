@@ -105,7 +105,7 @@ def test_a_human_swing_lands_on_its_heel_where_the_walker_predicts(world, fracti
     assert _body_xz(arrays, "a")[-1] == pytest.approx(rest[0], abs=1e-9)
     moved = _body_xz(arrays, "a")[-1] - _body_xz(arrays, "a")[0]
     assert abs(moved[0]) < 1e-3  # the pelvis turns the hips: 0.11 (1 - cos 4 deg) aside
-    if fraction == 1.0:  # a first step from standing (0.750 m measured; steady ones 0.637 m)
+    if fraction == 1.0:  # a first step from standing (0.694 m measured; steady ones 0.637 m)
         assert 0.65 < moved[1] < 0.80
 
 
@@ -166,11 +166,11 @@ def test_default_stage_gives_a_human_pace():
     + [("left", 10.0)],
 )
 def test_a_turn_in_place_lands_re_centred(world, side, turn, stage):
-    """Stage 1's turn pivots the body about the support ankle (0.055 m beside the rest point);
-    the swing foot lands where the feet-together stance about the starting point puts it, so
-    once the feet close the body stands where it stood, turned. Before, the turn carried it
-    2 r sin(T / 2) round the ankle: 0.063 m at 70 degrees (a turning step with a stride still
-    does: the walk's escapes use it)."""
+    """A turn in place turns on the ball of the support foot with the body over the point
+    it stood on (tests/test_walking_turns.py); the swing foot lands where the feet-together
+    stance about that point puts it, so once the feet close the body stands where it stood,
+    turned. (Before the ball, the turn carried it 2 r sin(T / 2) round the ankle: 0.063 m at
+    70 degrees; a turning step with a stride still does: the walk's escapes use it.)"""
     world.create_actor("a", position=(1.0, -2.0), facing_deg=20)
     start = world.cast.actor("a").position().copy()
     arrays, done = _swings(world, "a", [(f"walk_{side}_swing", 0.0, 0.0, turn)], stage)
@@ -184,13 +184,13 @@ def test_a_turn_in_place_lands_re_centred(world, side, turn, stage):
 def test_turn_to_turns_in_place_and_ends_where_it_began(world, target, turned):
     """``turn_to`` in swings of at most 45 degrees: the body ends where it stood (the drift,
     the body's floor point before and after, under 1e-9 m: each swing lands re-centred) and
-    never strays further than the pivot of one swing's turn about the support ankle carries
-    it, 2 r sin(45 / 2) = 0.0421 m (r = 0.055 m, half the hips' distance), by hand."""
+    never strays from it (each turns on the ball with the body over it: before, the pivot
+    about the support ankle carried it up to 2 r sin(45 / 2) = 0.0421 m, r = 0.055 m)."""
     world.create_actor("a", position=(0.0, 0.0))
     arrays, done = _world_after(world, [("a", "turn_to", target)])
     assert done["a"].ok
     p = _body_xz(arrays, "a")
     assert np.hypot(*p[-1]) < 1e-9
-    assert np.hypot(*p.T).max() <= 2 * 0.055 * math.sin(math.radians(22.5)) + 1e-9
+    assert np.hypot(*p.T).max() < 1e-9
     assert _heading(arrays, "a") == pytest.approx(turned, abs=4.0)
     _check_feet(arrays, "a")

@@ -56,7 +56,7 @@ MID_EXTEND_DEG = 8.0
 #: Support hip, knee and roll about the ball at the other foot's heel strike, * forward.
 EXTEND_DEG, PRE_KNEE_DEG, HEEL_RISE_DEG = 12.5, 16.0, 10.0
 #: How much further the support hip extends in a first step from standing.
-FIRST_STEP_GAIN = 0.3
+FIRST_STEP_GAIN = 0.15
 #: The longest first step from standing, fractions of a full stride (a fast walk's longer
 #: strides start from the second: the support hip would pass its limit).
 FIRST_STEP_MAX_FORWARD = 1.25
