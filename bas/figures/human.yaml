@@ -46,7 +46,7 @@ limbs:
   # turn on the ball takes it to -turn). Order ZYX (R = Rz @ Ry): with the toe flat on the floor its
   # Y axis is the vertical, whatever the heel rise. A walk fixes the heel from heel strike and
   # pivots about the ball from heel off to toe off; a turn in place pivots the toe's Y about
-  # the ball with the heel up (docs/walking.md "Turning in place").
+  # the ball with the heel up (docs/walking.md "Turning in place on the ball").
   - {name: l_heel, parent: l_foot, offset: [-0.05, -0.08, 0], tip: [0.05, 0, 0], width: 0.07,
      dofs: {Z: [-40, 10]}}
   - {name: r_heel, parent: r_foot, offset: [-0.05, -0.08, 0], tip: [0.05, 0, 0], width: 0.07,
