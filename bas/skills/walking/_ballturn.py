@@ -21,7 +21,7 @@ S .. 2S    on the ball, held                                 put down beside: th
 
 ``C`` is the rest point over the support foot when the turn starts (the body's floor point
 with the feet together). Every frame to ``2S`` the support leg's femur X, Y, Z, tibia Z and
-foot X, Z are solved (Newton's method, to 1e-13) so that the body is where the turn puts it:
+foot X, Z are solved in closed form (:func:`_solve`) so that the body is where the turn puts it:
 upright, turned, its floor point going from where it is to ``C`` over stage 1 and held there,
 at the height it has standing. The swing foot lands straight below its hip, where the
 feet-together stance about ``C`` puts it along the new heading, so the turn ends where it
@@ -64,7 +64,7 @@ def has_ball(figure, side: str) -> bool:
     return i is not None and bool(figure.has_dof[i, 1]) and bool(figure.has_dof[i, 2])
 
 
-def frames_of(stage: int) -> tuple[int, int, int]:
+def turn_frames(stage: int) -> tuple[int, int, int]:
     """``(N, S, rise)``: the frames of a turn, of a stage, and of the heel's rise."""
     st = max(int(stage), 1)
     return 3 * st, st, max(1, (st + 1) // 2)
@@ -93,7 +93,7 @@ def plan_ball_turns(figure, angles: np.ndarray, turns: list[BallTurn], stage: in
     cur = np.asarray(angles, dtype=float)
     t = np.array([float(b.turn) for b in turns])
     k_n = len(t)
-    n, st, rise = frames_of(stage)
+    n, st, rise = turn_frames(stage)
     a = np.repeat(np.repeat(cur[None, None], n + 1, axis=1), k_n, axis=0)
     ks = np.arange(n + 1, dtype=float)
     u1 = ks / st  # the stage-1 bends' progress (past 1: done)
@@ -239,7 +239,7 @@ def ball_track(figure, support2world: np.ndarray, a: np.ndarray, side: str, stag
     (the ball) fixed to frame ``2S``, the landing foot after. Returns ``(body (K, N + 1, 4,
     4), landing foot (K, 4, 4))``."""
     s = _other(side)
-    n, st, _ = frames_of(stage)
+    n, st, _ = turn_frames(stage)
     e = 2 * st
     root = [figure.root]
     toe = chain_poses(figure, figure.chain(f"{s}_toe"), a[:, : e + 1])

@@ -107,7 +107,11 @@ class _Kinematics:
         A swing with human phases (a :class:`HumanSwing` in ``targets``, from
         :func:`swing_targets`) is planned frame by frame (:func:`plan_swing`, at
         :attr:`stage` frames a stage) and its frames forward-kinematicked with its fixes: the
-        support heel, its toe from heel off, the landing heel from heel strike.
+        support heel, its toe from heel off, the landing heel from heel strike. A turn in
+        place on the ball (a :class:`BallTurn`) is planned frame by frame too
+        (:func:`plan_ball_turns`), with the support toe fixed to the end of stage 2 and the
+        landing foot after (:func:`ball_track`); for a figure without a ball to turn on
+        (:func:`has_ball`) it is the compass swing's turn (:meth:`BallTurn.compass`).
 
         Returns
         -------
