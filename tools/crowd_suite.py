@@ -266,7 +266,10 @@ def run(
             body.append([s.limb2world[root][[0, 2], 3] for s in a])
             ankle.append([[s.limb(f"{f}_foot")[:3, 3] for f in "lr"] for s in a])
             toe.append([[s.tip[s.limbs.index(f"{f}_foot")] for f in "lr"] for s in a])
-        if set(procs) <= {c.process for c in got}:
+        # every walk ended, and nobody still making way for another (walking._giveway)
+        if set(procs) <= {c.process for c in got} and all(
+            a.motion.is_idle() for a in world.cast.actors.values()
+        ):
             break
     done = {procs[c.process]: c for c in got if c.process in procs}
     return Run(

@@ -26,9 +26,11 @@ from bas.skills.walking._gait import (
     step_length_m,
     walk_pace,
 )
+from bas.skills.walking._giveway import ASK_IDLE, ask_way, note_arrival
 from bas.skills.walking._obstacles import prop_obstacles
 from bas.skills.walking._places import (
     _SHUT_M,
+    actor_in_the_way,
     closing_fits,
     is_walking,
     shuts_out,
@@ -234,10 +236,12 @@ class _WalkTo:
             self.actor.planned_path = list(outcome.planned_path)
             return True
         if isinstance(outcome, WaitFor):
-            self.wait(ctx, outcome.reason, then=self.decide, blocker=outcome.actor)
+            if not ask_way(self, ctx, pos, blocked=True):  # one that arrived may make way
+                self.wait(ctx, outcome.reason, then=self.decide, blocker=outcome.actor)
         else:
             assert isinstance(outcome, NoPath)
-            self.fail_now(ctx, outcome.reason)
+            if not ask_way(self, ctx, pos, blocked=True):  # one that arrived may make way
+                self.fail_now(ctx, outcome.reason)
         return False
 
     def decide(self, ctx: SkillContext) -> None:
@@ -313,6 +317,8 @@ class _WalkTo:
             self.best_left = left
         else:
             self.idle_swings += 1
+            if self.idle_swings >= ASK_IDLE and ask_way(self, ctx, pos):
+                return  # an arrived walker in the way makes way (walking._giveway)
             # a walker making way for other walkers (a queue at a door) waits longer, but
             # not for ever
             limit = _CROWD_IDLE_SWINGS if self.made_way else 2 * _IDLE_SWINGS
@@ -456,6 +462,8 @@ class _WalkTo:
             if pick is None or self.stalls % 3 == 0:
                 if not self.replan(ctx, pos):  # plan afresh from here
                     return
+            if pick is None and ask_way(self, ctx, pos):
+                return  # boxed in by one that arrived: it makes way (walking._giveway)
             if pick is None:  # boxed in: by a walker beside it (who will move on), make way
                 who = walker_beside(self, self.actor.position())
                 why = "no safe step" + (f", making way for {who!r}" if who else "")
@@ -466,22 +474,8 @@ class _WalkTo:
         self.body.swing(ctx, pick, then=self.decide)
 
     def in_the_way(self, pos, w) -> str | None:
-        """The actor nearest the way from ``pos`` to the waypoint ``w`` (its bounding circle
-        within ``_BLOCK_M`` of the segment), which the no-progress watchdog names; None when
-        nobody is near it."""
-        a, b = np.asarray(pos, float), np.asarray(w, float)
-        d = b - a
-        n2 = float(d @ d)
-        best, who = _BLOCK_M, None
-        for name, o in self.world.cast.actors.items():
-            if name == self.name:
-                continue
-            p = o.position()
-            t = 0.0 if n2 < 1e-12 else min(1.0, max(0.0, float((p - a) @ d) / n2))
-            gap = float(np.hypot(*(a + t * d - p))) - o.radius - self.body.radius
-            if gap < best:
-                best, who = gap, name
-        return who
+        """:func:`bas.skills.walking._places.actor_in_the_way` (``_BLOCK_M``) for this walk."""
+        return actor_in_the_way(self, pos, w, _BLOCK_M)
 
     def free_to(self, a, b) -> bool:
         """Whether the straight way a-b keeps half the planning margin from the props (or,
@@ -517,6 +511,7 @@ class _WalkTo:
                 return
         self.crowd.leave(self)  # closing the feet: no longer walking among the others
         self.leave()
+        note_arrival(self)  # it may make way for a late walker (walking._giveway)
         self.body.stop(ctx)
 
 

@@ -280,3 +280,22 @@ def walker_beside(walk, pos, within: float = 0.5) -> str | None:
         if gap < best:
             best, who = gap, n
     return who
+
+
+def actor_in_the_way(walk, pos, w, within: float) -> str | None:
+    """The actor nearest the way of ``walk`` from ``pos`` to the waypoint ``w`` (its bounding
+    circle within ``within`` m of the segment), which the no-progress watchdog names; None
+    when nobody is near it."""
+    a, b = np.asarray(pos, float), np.asarray(w, float)
+    d = b - a
+    n2 = float(d @ d)
+    best, who = within, None
+    for name, o in walk.world.cast.actors.items():
+        if name == walk.name:
+            continue
+        p = o.position()
+        t = 0.0 if n2 < 1e-12 else min(1.0, max(0.0, float((p - a) @ d) / n2))
+        gap = float(np.hypot(*(a + t * d - p))) - o.radius - walk.body.radius
+        if gap < best:
+            best, who = gap, name
+    return who

@@ -1,0 +1,226 @@
+"""Walkers that have arrived let a late one through (docs/walking.md, "Crowds"): a walker
+held up with an arrived walker standing in its way asks it to make way, and that one steps
+aside off the late walker's way, waits there until the late one has gone by (or its walk has
+ended), and walks back to its place, facing as it stood, as people standing in a crowd do.
+
+Without it the walkers that arrived first stand for good, and in a dense crowd they fence the
+late ones out of their own places (the circle of 32: a ring of walkers on their goals 0.9 m
+apart, bodies 0.6 m across) or block their way (the circle of 16: one standing on the way
+across). Seed 4.3.2 (the cast: who is where).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from bas.planning import segment_is_free
+from bas.skills.registry import procedure
+from bas.skills.walking._obstacles import prop_obstacles
+from bas.skills.walking._places import is_walking
+
+#: A walker asks for way after this many decisions without progress along its path
+ASK_IDLE = 3
+#: An arrived walker this close (m, between the circles) to the way ahead is in it
+WAY_M = 0.5
+#: ... the way ahead: towards the waypoint aimed at, and straight to the goal within this (m)
+GOAL_M = 2.0
+#: An arrived walker makes way at most this many times (a crowd cannot keep it moving for ever)
+MAX_MAKE_WAY = 3
+#: It stands aside until the late walker has gone by, at most this many swings' time
+MAX_ASIDE_WAITS = 16
+#: It steps aside until the late walker's way passes its body by this much (m) more than the
+#: two bodies and the personal gaps
+ASIDE_PAD_M = 0.15
+_ASIDE_MIN_M, _ASIDE_MAX_M = 0.25, 0.8
+_HOME_M = 0.1  # an arrived walker still counts as on its place this close to it (m)
+_PASSED_M = 1.5  # the late walker has gone by when this far (m) from the place, and receding
+
+
+def _table(world) -> dict:
+    traffic = world.traffic
+    got = getattr(traffic, "arrived", None)
+    if got is None:
+        got = traffic.arrived = {}
+    return got
+
+
+def note_arrival(walk) -> None:
+    """Record that ``walk`` (a ``_WalkTo``) arrived: where its actor stands and faces, so that
+    a late walker may ask it to make way and it can come back there."""
+    pos, heading = walk.body.rest()
+    rec = _table(walk.world).get(walk.name)
+    made = rec["made"] if rec is not None else 0
+    _table(walk.world)[walk.name] = {
+        "at": np.asarray(pos, float).copy(),
+        "heading": float(heading),
+        "made": made,
+        "asked": rec["asked"] if rec is not None else set(),
+    }
+
+
+def arrived_standing(world, name: str):
+    """The arrival record of actor ``name`` if it arrived with a walk, still stands on that
+    place and does nothing else (idle); else None."""
+    rec = _table(world).get(name)
+    if rec is None:
+        return None
+    a = world.cast.actors.get(name)
+    if a is None or not a.motion.is_idle():
+        return None
+    if float(np.hypot(*(a.position() - rec["at"]))) > _HOME_M:
+        return None
+    return rec
+
+
+def _goal_of(walk) -> np.ndarray | None:
+    """The goal of ``walk``: its route's, or before any route its target point's (None for a
+    prop or an actor target not planned yet)."""
+    if walk.route is not None:
+        return np.asarray(walk.route.goal, float)
+    point = getattr(walk.target, "point", None)
+    return None if point is None else np.asarray(point, float)
+
+
+def _seg_gap(a, b, p) -> tuple[float, np.ndarray]:
+    """Distance (m) from ``p`` to the segment a-b, and the nearest point on it."""
+    d = b - a
+    n2 = float(d @ d)
+    t = 0.0 if n2 < 1e-12 else min(1.0, max(0.0, float((p - a) @ d) / n2))
+    q = a + t * d
+    return float(np.hypot(*(p - q))), q
+
+
+def arrived_in_the_way(
+    walk, pos, blocked: bool = False
+) -> tuple[str, np.ndarray, np.ndarray] | None:
+    """The arrived walker (:func:`arrived_standing`) nearest the way ahead of ``walk`` from
+    ``pos`` (towards its waypoint, and straight to its goal when that is within ``GOAL_M``;
+    its circle within ``WAY_M`` of either; with ``blocked``, no path: the straight way to the
+    goal), with the segment it is nearest; None if nobody.
+    One that has made way ``MAX_MAKE_WAY`` times, or once for ``walk`` already, is not
+    asked."""
+    pos = np.asarray(pos, float)
+    ways = [np.asarray(walk.path[walk.i], float)] if walk.path and not blocked else []
+    goal = _goal_of(walk)
+    if goal is None:
+        return None
+    if blocked or float(np.hypot(*(goal - pos))) < GOAL_M:
+        ways.append(goal)
+    best, out = WAY_M, None
+    for n in sorted(walk.world.cast.actors):
+        if n == walk.name or is_walking(walk.world, n):
+            continue
+        rec = arrived_standing(walk.world, n)
+        if rec is None or rec["made"] >= MAX_MAKE_WAY or walk.name in rec["asked"]:
+            continue
+        o = walk.world.cast.actors[n]
+        p = o.position()
+        for w in ways:
+            d, _ = _seg_gap(pos, w, p)
+            gap = d - o.radius - walk.body.radius
+            if gap < best:
+                best, out = gap, (n, pos, w)
+    return out
+
+
+def aside_point(walk, name: str, a, b) -> np.ndarray | None:
+    """Where the arrived walker ``name`` steps to, off the way a-b of ``walk``: straight away
+    from that way (perpendicular to it; either side when it stands on its line) until the way
+    passes its body by the two bodies, the personal gaps and ``ASIDE_PAD_M``, else straight
+    away from the late walker's goal; the first of these spots that keeps a body and the
+    personal gaps from every other actor and whose way there crosses no prop. None when no
+    spot is free."""
+    from bas.skills.walking._choice import PERSONAL_M
+
+    world = walk.world
+    o = world.cast.actors[name]
+    p = o.position()
+    a, b = np.asarray(a, float), np.asarray(b, float)
+    d, q = _seg_gap(a, b, p)
+    u = b - a
+    u = u / max(float(np.hypot(*u)), 1e-9)
+    right = np.array([u[1], -u[0]])
+    aways = [(p - q) / d] if d > 1e-6 else [right, -right]
+    need = o.radius + walk.body.radius + 2 * PERSONAL_M + ASIDE_PAD_M
+    step = min(_ASIDE_MAX_M, max(_ASIDE_MIN_M, need - d))
+    out = p - _goal_of(walk)
+    n = float(np.hypot(*out))
+    if n > 1e-6:
+        aways.append(out / n)
+    props = [g.grown(o.radius) for g in prop_obstacles(world)]
+    for away in aways:
+        spot = p + away * step
+        clear = True
+        for m, other in world.cast.actors.items():
+            if m == name:
+                continue
+            gap = float(np.hypot(*(other.position() - spot))) - other.radius - o.radius
+            if gap < 2 * PERSONAL_M:
+                clear = False
+                break
+        if clear and segment_is_free(tuple(p), tuple(spot), props):
+            return spot
+    return None
+
+
+def ask_way(walk, ctx, pos, blocked: bool = False) -> bool:
+    """``walk`` (a ``_WalkTo``) held up (``blocked``: it has no path): ask the arrived walker
+    in its way to make way (:func:`make_way`) and wait a swing for it. True when it asked (and
+    waits)."""
+    got = arrived_in_the_way(walk, pos, blocked)
+    if got is None:
+        return False
+    name, a, b = got
+    world = walk.world
+    rec = _table(world)[name]
+    home = rec["at"]
+    h = math.radians(rec["heading"])
+    face = home + np.array([math.cos(h), -math.sin(h)])  # heading 0 = +x, positive to -z
+    rec["asked"].add(walk.name)
+    aside = aside_point(walk, name, a, b)
+    if aside is None:
+        return False
+    rec["made"] += 1
+    world.run_skill(
+        name,
+        "make_way",
+        walk.name,
+        f"{aside[0]:.4f},{aside[1]:.4f}",
+        f"{home[0]:.4f},{home[1]:.4f}",
+        f"{face[0]:.4f},{face[1]:.4f}",
+    )
+    walk.wait(ctx, f"waiting for {name!r} to make way", then=walk.decide, count=False)
+    return True
+
+
+@procedure("make_way")
+def make_way(ctx, passer: str, aside: str, home: str, face: str):
+    """Make way for the walker ``passer``: walk to ``aside`` (a point "x,z"), stand there until
+    ``passer`` has gone by (its walk ended, or it is ``_PASSED_M`` from ``home`` and receding)
+    or ``MAX_ASIDE_WAITS`` swings' time have passed, then walk back to ``home`` facing
+    ``face``. A late walker asks this of an arrived one in its way (:func:`ask_way`)."""
+    world = ctx.world
+    xy = np.array([float(v) for v in home.split(",")])
+    state = {"waits": 0, "was": math.inf}
+
+    def gone(c) -> bool:
+        if not is_walking(world, passer):
+            return True
+        p = world.cast.actors.get(passer)
+        if p is None:
+            return True
+        d = float(np.hypot(*(p.position() - xy)))
+        went = d > _PASSED_M and d > state["was"]
+        state["was"] = d
+        return went
+
+    def wait(c) -> None:
+        if state["waits"] >= MAX_ASIDE_WAITS or gone(c):
+            c.call("walk_to", home, face=face)
+            return
+        state["waits"] += 1
+        c.save_callback(15, then=wait)
+
+    ctx.call("walk_to", aside, near=0.1, then=wait)

@@ -1,0 +1,63 @@
+"""Walkers that arrived let a late one through (issue 17, walking._giveway): a late walker
+whose goal they fence in asks the one in its way to make way; that one steps aside, waits
+until the late one has arrived, and walks back to its place."""
+
+import math
+
+import numpy as np
+
+from bas.defaults import default_world
+from bas.skills.walking import walk_crowd
+
+RING_M = 0.8  # five walkers round the late one's goal (0, 0): 1.0 m apart, bodies 0.6 across
+
+
+def _ring():
+    w = default_world(25)
+    spots = []
+    for k in range(5):
+        a = math.pi + 2 * math.pi * k / 5  # the first on the late walker's way in, at (-0.8, 0)
+        spot = (RING_M * math.cos(a), RING_M * math.sin(a))
+        start = (1.5 * spot[0] / RING_M * 1.6, 1.5 * spot[1] / RING_M * 1.6)
+        w.create_actor(f"r{k}", position=start, facing_deg=0.0)
+        spots.append(spot)
+    got = []
+    w.listeners.append(got.append)
+    walk_crowd(w, [(f"r{k}", f"{x:.4f},{z:.4f}") for k, (x, z) in enumerate(spots)])
+    for _ in range(600):
+        w.step()
+        if len(got) == 5:
+            break
+    assert all(c.ok for c in got), [c.reason for c in got]
+    return w, spots, got
+
+
+def test_an_arrived_walker_fencing_in_a_late_ones_goal_makes_way_and_comes_back():
+    w, spots, got = _ring()
+    # the ring closes the goal: 0.4 m between neighbouring bodies, none wide enough for one
+    pos = np.array([w.cast.actors[f"r{k}"].position() for k in range(5)])
+    assert np.hypot(*(pos[1] - pos[0])) - 0.6 < 0.45
+    w.create_actor("late", position=(-3.0, 0.0), facing_deg=0.0)
+    late = walk_crowd(w, [("late", "0,0")])[0].invocation.process
+    faced = {f"r{k}": w.cast.actors[f"r{k}"].heading_deg() for k in range(5)}
+    least, moved = math.inf, set()
+    for _ in range(1500):
+        w.step()
+        a = w.cast.actors
+        for n in a:
+            if n != "late" and np.hypot(*(a[n].position() - a["late"].position())) - 0.6 < least:
+                least = float(np.hypot(*(a[n].position() - a["late"].position())) - 0.6)
+        moved |= {f"r{k}" for k in range(5) if np.hypot(*(a[f"r{k}"].position() - spots[k])) > 0.2}
+        done = [c for c in got if c.process == late]
+        if done and all(x.motion.is_idle() for x in a.values()):
+            break
+    done = [c for c in got if c.process == late]
+    assert done and done[0].ok, done and done[0].reason  # before: "the goal is enclosed by"
+    assert np.hypot(*w.cast.actors["late"].position()) < 0.1
+    assert "r0" in moved  # the one on its way in stepped aside ...
+    for k in range(5):  # ... and every one stands on its place again, facing as it did
+        a = w.cast.actors[f"r{k}"]
+        assert np.hypot(*(a.position() - spots[k])) < 0.1, (k, a.position())
+        err = (a.heading_deg() - faced[f"r{k}"] + 180.0) % 360.0 - 180.0
+        assert abs(err) < 10.0, (k, err)
+    assert least >= 0.0
