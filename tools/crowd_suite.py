@@ -220,7 +220,8 @@ def build(sc: Scenario, only: tuple[str, ...] | None = None) -> World:
 @dataclass
 class Run:
     """What one run of a scenario left: per walker its completion (``None`` when the clock
-    ran out), and per frame the bodies' and feet's positions from the frame states."""
+    ran out), who still ran a skill at the end, and per frame the bodies' and feet's
+    positions from the frame states."""
 
     names: list[str]
     goals: np.ndarray  # (N, 2)
@@ -231,6 +232,9 @@ class Run:
     toe: np.ndarray  # (F, N, 2, 3) each foot's toe tip
     frames: int
     step_s: float  # wall time of World.step only
+    #: walkers with a skill still running at the end (making way for a late walker: it did
+    #: not end on its place)
+    busy: list = field(default_factory=list)
 
 
 def run(
@@ -282,6 +286,7 @@ def run(
         np.array(toe).reshape(-1, len(names), 2, 3),
         frames,
         step_s,
+        [n for n in names if not world.cast.actors[n].motion.is_idle()],
     )
 
 
@@ -457,7 +462,7 @@ def measure(
         "walkers": len(crowd.names),
         "arrived": int(arrived(crowd).sum()),
         "failed": fails,
-        "out_of_clock": [n for n in crowd.names if n not in crowd.done],
+        "out_of_clock": [n for n in crowd.names if n not in crowd.done or n in crowd.busy],
         "min_body_gap_m": min_body_gap(crowd.body, crowd.radii),
         "ratios": ratios,
         "foot_skate_frames": foot_skate_frames(crowd.ankle, crowd.toe),

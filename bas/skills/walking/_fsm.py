@@ -327,11 +327,12 @@ class _WalkTo:
                 blocker = self.blocker if self.orca else self.in_the_way(pos, self.path[self.i])
             if not self.orca and blocker is not None and self.is_walking(blocker):
                 limit = _CROWD_IDLE_SWINGS  # the way is held up by a walker: it will move on
-            if self.idle_swings > limit:
+            if self.idle_swings > limit and not ask_way(self, ctx, pos, blocked=True):
                 why = f"no progress from ({pos[0]:.2f}, {pos[1]:.2f}) in {self.idle_swings} swings"
                 if blocker is not None:
                     why += f", blocked by {blocker!r}"
                 self.fail_now(ctx, why)
+            if self.idle_swings > limit:  # failed, or one that arrived makes way: it waits
                 return
             if self.idle_swings % _IDLE_SWINGS == 0:
                 if not self.replan(ctx, pos):  # no path (fail), or an actor in the way (wait)

@@ -24,7 +24,7 @@ from bas.skills.walking._places import is_walking
 ASK_IDLE = 3
 #: An arrived walker this close (m, between the circles) to the way ahead is in it
 WAY_M = 0.5
-#: ... the way ahead: towards the waypoint aimed at, and straight to the goal within this (m)
+#: ... for a walker this close (m) to its goal: the way into its place
 GOAL_M = 2.0
 #: An arrived walker makes way at most this many times (a crowd cannot keep it moving for ever)
 MAX_MAKE_WAY = 3
@@ -96,18 +96,23 @@ def arrived_in_the_way(
     walk, pos, blocked: bool = False
 ) -> tuple[str, np.ndarray, np.ndarray] | None:
     """The arrived walker (:func:`arrived_standing`) nearest the way ahead of ``walk`` from
-    ``pos`` (towards its waypoint, and straight to its goal when that is within ``GOAL_M``;
-    its circle within ``WAY_M`` of either; with ``blocked``, no path: the straight way to the
-    goal), with the segment it is nearest; None if nobody.
+    ``pos`` when its goal is within ``GOAL_M`` (straight to its goal, and towards its
+    waypoint; its circle within ``WAY_M`` of either), or, ``blocked`` (no path, none but
+    through standing actors, or no progress for as long as the walk would bear), anywhere on
+    the straight way to its goal or its waypoint; with the segment it
+    is nearest; None if nobody. Held up farther from its goal, a walker plans round the
+    arrived ones as round any standing actor: asking them to move there only stirs a crowd.
     One that has made way ``MAX_MAKE_WAY`` times, or once for ``walk`` already, is not
     asked."""
     pos = np.asarray(pos, float)
-    ways = [np.asarray(walk.path[walk.i], float)] if walk.path and not blocked else []
     goal = _goal_of(walk)
     if goal is None:
         return None
-    if blocked or float(np.hypot(*(goal - pos))) < GOAL_M:
-        ways.append(goal)
+    if not blocked and float(np.hypot(*(goal - pos))) >= GOAL_M:
+        return None  # held up on the way: walkers who arrived are planned round, as props
+    ways = [goal]
+    if walk.path:
+        ways.append(np.asarray(walk.path[walk.i], float))
     best, out = WAY_M, None
     for n in sorted(walk.world.cast.actors):
         if n == walk.name or is_walking(walk.world, n):
