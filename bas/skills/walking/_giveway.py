@@ -22,8 +22,9 @@ from bas.skills.walking._places import is_walking
 
 #: A walker asks for way after this many decisions without progress along its path
 ASK_IDLE = 3
-#: An arrived walker this close (m, between the circles) to the way ahead is in it
-WAY_M = 0.5
+#: An arrived walker this close (m, between the circles) to the way ahead is in it (the
+#: personal gap and a little: one merely beside the way is passed)
+WAY_M = 0.1
 #: ... for a walker this close (m) to its goal: the way into its place
 GOAL_M = 2.0
 #: An arrived walker makes way at most this many times (a crowd cannot keep it moving for ever)
@@ -110,7 +111,7 @@ def arrived_in_the_way(
         return None
     if not blocked and float(np.hypot(*(goal - pos))) >= GOAL_M:
         return None  # held up on the way: walkers who arrived are planned round, as props
-    ways = [goal]
+    ways = [goal] if blocked or not walk.path else []  # with a path, the way it plans
     if walk.path:
         ways.append(np.asarray(walk.path[walk.i], float))
     best, out = WAY_M, None
@@ -123,6 +124,8 @@ def arrived_in_the_way(
         o = walk.world.cast.actors[n]
         p = o.position()
         for w in ways:
+            if float((p - pos) @ (w - pos)) <= 0.0:
+                continue  # beside or behind it: not in the way ahead
             d, _ = _seg_gap(pos, w, p)
             gap = d - o.radius - walk.body.radius
             if gap < best:
@@ -132,8 +135,8 @@ def arrived_in_the_way(
 
 def aside_point(walk, name: str, a, b) -> np.ndarray | None:
     """Where the arrived walker ``name`` steps to, off the way a-b of ``walk``: straight away
-    from that way (perpendicular to it; either side when it stands on its line) until the way
-    passes its body by the two bodies, the personal gaps and ``ASIDE_PAD_M``, else straight
+    from that way (perpendicular to it) until the way passes its body by the two bodies, the
+    personal gaps and ``ASIDE_PAD_M``, else as far the other side of the way, else straight
     away from the late walker's goal; the first of these spots that keeps a body and the
     personal gaps from every other actor and whose way there crosses no prop. None when no
     spot is free."""
@@ -147,16 +150,18 @@ def aside_point(walk, name: str, a, b) -> np.ndarray | None:
     u = b - a
     u = u / max(float(np.hypot(*u)), 1e-9)
     right = np.array([u[1], -u[0]])
-    aways = [(p - q) / d] if d > 1e-6 else [right, -right]
+    side = (p - q) / d if d > 1e-6 else right
     need = o.radius + walk.body.radius + 2 * PERSONAL_M + ASIDE_PAD_M
     step = min(_ASIDE_MAX_M, max(_ASIDE_MIN_M, need - d))
+    spots = [p + side * step, p - side * (need + d)]  # off the way: this side, the other
     out = p - _goal_of(walk)
     n = float(np.hypot(*out))
     if n > 1e-6:
-        aways.append(out / n)
+        spots.append(p + out / n * step)  # away from its goal
     props = [g.grown(o.radius) for g in prop_obstacles(world)]
-    for away in aways:
-        spot = p + away * step
+    for spot in spots:
+        if float(np.hypot(*(spot - p))) > _ASIDE_MAX_M + 0.5:
+            continue
         clear = True
         for m, other in world.cast.actors.items():
             if m == name:
