@@ -35,6 +35,7 @@ MAX_ASIDE_WAITS = 16
 #: two bodies and the personal gaps
 ASIDE_PAD_M = 0.15
 _ASIDE_MIN_M, _ASIDE_MAX_M = 0.25, 0.8
+_TIGHT_M = 0.07  # a spot keeps two personal gaps from the others, or this (m) nearer the way
 _HOME_M = 0.1  # an arrived walker still counts as on its place this close to it (m)
 _PASSED_M = 1.5  # the late walker has gone by when this far (m) from the place, and receding
 
@@ -137,8 +138,9 @@ def aside_point(walk, name: str, a, b) -> np.ndarray | None:
     """Where the arrived walker ``name`` steps to, off the way a-b of ``walk``: straight away
     from that way (perpendicular to it) until the way passes its body by the two bodies, the
     personal gaps and ``ASIDE_PAD_M``, else as far the other side of the way, else straight
-    away from the late walker's goal; the first of these spots that keeps a body and the
-    personal gaps from every other actor and whose way there crosses no prop. None when no
+    away from the late walker's goal; the first of these spots that keeps a body and two
+    personal gaps from every other actor and whose way there crosses no prop, else one
+    just off the way either side (without the ``ASIDE_PAD_M``) that keeps ``_TIGHT_M``. None when no
     spot is free."""
     from bas.skills.walking._choice import PERSONAL_M
 
@@ -159,7 +161,10 @@ def aside_point(walk, name: str, a, b) -> np.ndarray | None:
     if n > 1e-6:
         spots.append(p + out / n * step)  # away from its goal
     props = [g.grown(o.radius) for g in prop_obstacles(world)]
-    for spot in spots:
+    # then, where none of those is clear, nearer spots off the way, keeping less room
+    tight = need - ASIDE_PAD_M - d
+    near = [p + side * tight, p - side * (need - ASIDE_PAD_M + d)]
+    for spot, least in [(x, 2 * PERSONAL_M) for x in spots] + [(x, _TIGHT_M) for x in near]:
         if float(np.hypot(*(spot - p))) > _ASIDE_MAX_M + 0.5:
             continue
         clear = True
@@ -167,7 +172,7 @@ def aside_point(walk, name: str, a, b) -> np.ndarray | None:
             if m == name:
                 continue
             gap = float(np.hypot(*(other.position() - spot))) - other.radius - o.radius
-            if gap < 2 * PERSONAL_M:
+            if gap < least:
                 clear = False
                 break
         if clear and segment_is_free(tuple(p), tuple(spot), props):
