@@ -54,6 +54,11 @@ SIMULATE_AHEAD_FRAMES = 32
 #: read-back").
 MP4_CHANNELS = 4
 
+#: Channels of the pictures handed to the PNG writer: 4 too, RGBA read back (the repacking to
+#: RGB saved, ~1 ms a 640x480 frame) and the alpha dropped in the copy the PNG encoder makes
+#: of every row anyway: the same PNG files, byte for byte (docs/rendering.md, "The read-back").
+PNG_CHANNELS = 4
+
 
 @dataclass
 class RenderOptions:
@@ -184,11 +189,14 @@ def render_scene(
         )
     # the picture is read back straight into the buffer the writer takes, when the writer is
     # done with it before the next frame (MP4: into ffmpeg's pipe; PNG written in this thread)
+    # or, for PNG frames written on a thread, into a new array a frame; RGBA either way, the
+    # framebuffer's layout (PNG_CHANNELS, MP4_CHANNELS)
     buffer = None
     if writer is not None and opts.format == "mp4":
         buffer = np.empty((opts.size[1], opts.size[0], MP4_CHANNELS), np.uint8)
     elif writer is not None and not opts.background_writes:
-        buffer = np.empty((opts.size[1], opts.size[0], 3), np.uint8)
+        buffer = np.empty((opts.size[1], opts.size[0], PNG_CHANNELS), np.uint8)
+    fresh = writer is not None and opts.format != "mp4" and opts.background_writes
     states = []
     with writer if writer is not None else contextlib.nullcontext():  # atomic: abort on error
         done = 0
@@ -211,6 +219,8 @@ def render_scene(
                     continue
                 if writer is not None:
                     cam: Camera = cameras.get(opts.camera or state.camera, fallback)
+                    if fresh:  # the writer's thread holds the last ones
+                        buffer = np.empty((opts.size[1], opts.size[0], PNG_CHANNELS), np.uint8)
                     image = renderer.render(state, cam, out=buffer)
                     if opts.format == "mp4":
                         writer.write(image)

@@ -81,3 +81,34 @@ def test_the_mp4_from_rgba_pictures_is_the_one_from_rgb_pictures(tmp_path):
             for state in Session(scene).frames(40):
                 w.write(r.render(state, scene.cameras.get(state.camera, fallback)))
     assert (tmp_path / "a.mp4").read_bytes() == (tmp_path / "b.mp4").read_bytes()
+
+
+@pytest.mark.parametrize("background", [True, False])
+def test_the_png_frames_from_rgba_pictures_are_the_ones_from_rgb_pictures(tmp_path, background):
+    """PNG frames are read back as RGBA too (in the writer's thread a new array a frame, in
+    the render loop's one buffer) and the alpha dropped in the encoder's row copy: each file
+    is the same bytes as the PNG of that frame's RGB picture, drawn alone."""
+    from bas.camera import default_camera
+    from bas.pipeline import PNG_CHANNELS, scene_floor_rect
+    from bas.render import Renderer
+    from bas.render._png import encode_png
+
+    assert PNG_CHANNELS == 4
+    scene = load_scene(SCENES / "bar.yaml")
+    size, frames = (96, 72), slice(150, 162)  # figures moving and a prop held
+    out = tmp_path / "png"
+    render_scene(
+        scene,
+        RenderOptions(out=out, size=size, frames=frames, background_writes=background),
+    )
+    fallback = default_camera(scene_floor_rect(scene))
+    with Renderer(
+        *size, floor=scene_floor_rect(scene), background=scene.spec.render.background
+    ) as r:
+        states = list(Session(scene).frames(frames.stop))[frames.start :]
+        assert any(p.held_by for s in states for p in s.props.values())
+        for state in states:
+            rgb = r.render(state, scene.cameras.get(state.camera, fallback))
+            assert rgb.shape == (size[1], size[0], 3)
+            got = (out / f"frame_{state.frame:05d}.png").read_bytes()
+            assert got == encode_png(rgb)

@@ -69,7 +69,7 @@ def test_levels_trade_size_and_are_deterministic():
 
 @pytest.mark.parametrize(
     "bad",
-    [np.zeros((4, 4, 4), np.uint8), np.zeros((4, 4, 3), np.float32), np.zeros((0, 4, 3), np.uint8)],
+    [np.zeros((4, 4, 2), np.uint8), np.zeros((4, 4, 3), np.float32), np.zeros((0, 4, 3), np.uint8)],
 )
 def test_refuses_other_arrays(bad):
     with pytest.raises(ValueError, match="encode_png"):
@@ -95,3 +95,13 @@ def test_sequence_writer_writes_what_pillow_reads(tmp_path, background):
         data = (tmp_path / "f" / f"frame_{k + 10:05d}.png").read_bytes()
         assert data == encode_png(f, 1)
         assert np.array_equal(np.asarray(Image.open(io.BytesIO(data))), f)
+
+
+def test_an_rgba_picture_gives_the_rgb_pictures_file_whatever_its_alpha():
+    rng = np.random.default_rng(7)
+    rgb = rng.integers(0, 256, (5, 7, 3), dtype=np.uint8)
+    rgba = np.concatenate([rgb, rng.integers(0, 256, (5, 7, 1), dtype=np.uint8)], axis=2)
+    assert encode_png(rgba) == encode_png(rgb)
+    assert encode_png(rgba, 0) == encode_png(rgb, 0)
+    with pytest.raises(ValueError, match="want"):
+        encode_png(rgba[..., :2])

@@ -37,6 +37,7 @@ from bas.render._passes import (
     _Run,
     _same_draw,
     _set_float_uniform,
+    _floats,
     _world_pose,
 )
 
@@ -60,6 +61,7 @@ def colour_renderer_class():
     only after the platform)."""
     import pyrender
     from OpenGL import GL
+    from OpenGL.raw.GL.VERSION import GL_2_0 as raw  # pointers as they are: no conversion
 
     class ColourRenderer(pyrender.Renderer):
         """pyrender's Renderer drawing into a framebuffer of :attr:`samples` samples a pixel
@@ -204,7 +206,7 @@ def colour_renderer_class():
                     (
                         program,
                         where,
-                        pose,
+                        _floats(pose),
                         _material_values(material),
                         not material.doubleSided,
                         run,
@@ -215,9 +217,9 @@ def colour_renderer_class():
             return _Plan(
                 _plan_key(self, scene, flags),
                 tuple(float(c) for c in scene.bg_color),
-                V,
-                P,
-                cam_pos,
+                _floats(V),
+                _floats(P),
+                _floats(cam_pos),
                 steps,
                 (camera.znear, camera.zfar),
             )
@@ -243,11 +245,11 @@ def colour_renderer_class():
                 if program is not bound:
                     program._bind()
                     bound, material_set = program, None
-                    GL.glUniformMatrix4fv(where["V"], 1, GL.GL_TRUE, plan.V)
-                    GL.glUniformMatrix4fv(where["P"], 1, GL.GL_TRUE, plan.P)
+                    raw.glUniformMatrix4fv(where["V"], 1, GL.GL_TRUE, plan.V)
+                    raw.glUniformMatrix4fv(where["P"], 1, GL.GL_TRUE, plan.P)
                     if where["cam_pos"] >= 0:
-                        GL.glUniform3fv(where["cam_pos"], 1, plan.cam_pos)
-                GL.glUniformMatrix4fv(where["M"], 1, GL.GL_TRUE, pose)
+                        raw.glUniform3fv(where["cam_pos"], 1, plan.cam_pos)
+                raw.glUniformMatrix4fv(where["M"], 1, GL.GL_TRUE, pose)
                 if values != material_set:
                     for name, value in zip(_MATERIAL_UNIFORMS, values):
                         if where[name] >= 0:

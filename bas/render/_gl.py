@@ -25,6 +25,7 @@ from bas.render._platform import (
     PLATFORMS,
     RenderBackendError,
     _lock,
+    check_frame_errors,
     interrupts_held,
     resolve_platform,
     select_platform,
@@ -117,6 +118,8 @@ class _SharedContext:
             self._renderer.out = out
             try:
                 image = self._render(scene, width, height, flags)
+                # one ask a frame: PyOpenGL's check after every call is off (_platform)
+                check_frame_errors("drawing a frame")
             finally:
                 self._renderer.out = None
                 if threading.current_thread() is not threading.main_thread():
@@ -137,7 +140,9 @@ class _SharedContext:
             with interrupts_held():
                 self._platform.make_current()
                 try:
-                    return self._renderer.read_again(out)
+                    image = self._renderer.read_again(out)
+                    check_frame_errors("reading a frame back")
+                    return image
                 finally:
                     if threading.current_thread() is not threading.main_thread():
                         self._release_current()

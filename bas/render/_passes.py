@@ -17,11 +17,19 @@ import numpy as np
 _IDENTITY = np.eye(4, dtype=np.float32)
 
 
+def _floats(a: np.ndarray):
+    """A ctypes pointer to the data of ``a``, a C-contiguous float32 array (it keeps ``a``
+    alive), for PyOpenGL's raw entry points: passed on as it is, where its wrappers convert a
+    numpy array at every call (~29 us a matrix uniform against ~4)."""
+    return np.ascontiguousarray(a, dtype=np.float32).ctypes.data_as(ctypes.POINTER(ctypes.c_float))
+
+
 class _Plan:
     """What one lean pass drew, to draw again while ``key`` holds (``ColourRenderer``'s
-    ``render``): the clear colour, the camera's uniforms (V, P (4, 4) float32, cam_pos (3,)),
-    the steps ``(program, uniform locations, model matrix, material values, cull, merged run or
-    None, primitive)`` in drawing order, and the camera's (znear, zfar)."""
+    ``render``): the clear colour, the camera's uniforms (V, P (4, 4) float32 row by row,
+    cam_pos (3,), as :func:`_floats` pointers), the steps ``(program, uniform locations,
+    model matrix (a :func:`_floats` pointer), material values, cull, merged run or None,
+    primitive)`` in drawing order, and the camera's (znear, zfar)."""
 
     __slots__ = ("key", "background", "V", "P", "cam_pos", "steps", "depth_range")
 
@@ -269,16 +277,22 @@ def _read_top_down(width: int, height: int, out, invert: bool) -> np.ndarray:
     from OpenGL import GL
 
     out = np.empty((height, width, 3), np.uint8) if out is None else check_out(out, width, height)
+    from OpenGL.raw.GL.VERSION.GL_1_0 import glReadPixels  # the pointer as it is
+
     fmt = GL.GL_RGBA if out.shape[2] == 4 else GL.GL_RGB
     GL.glPixelStorei(GL.GL_PACK_ALIGNMENT, 1)  # rows of odd widths are not 4-byte padded
     if invert:
         GL.glPixelStorei(GL_PACK_INVERT_MESA, 1)
         try:
-            GL.glReadPixels(0, 0, width, height, fmt, GL.GL_UNSIGNED_BYTE, out)
+            glReadPixels(
+                0, 0, width, height, fmt, GL.GL_UNSIGNED_BYTE, ctypes.c_void_p(out.ctypes.data)
+            )
         finally:  # pyrender's own read-backs flip for themselves
             GL.glPixelStorei(GL_PACK_INVERT_MESA, 0)
         return out
     bottom_up = np.empty(out.shape, np.uint8)
-    GL.glReadPixels(0, 0, width, height, fmt, GL.GL_UNSIGNED_BYTE, bottom_up)
+    glReadPixels(
+        0, 0, width, height, fmt, GL.GL_UNSIGNED_BYTE, ctypes.c_void_p(bottom_up.ctypes.data)
+    )
     out[...] = bottom_up[::-1]
     return out

@@ -5,6 +5,13 @@
   :func:`select_platform` turns the renderer's explicit ``platform`` option into that variable
   before the first OpenGL import, and raises :class:`RenderBackendError` if OpenGL was already
   loaded with another platform (or the process already chose the other one).
+* **PyOpenGL's error check.** PyOpenGL checks for a GL error after every call it makes (a
+  Python wrapper and a ``glGetError`` a call); bas's frames make a few dozen calls.
+  :func:`select_platform` turns that per-call check off for the process when it is the first
+  to import OpenGL and ``PYOPENGL_ERROR_CHECKING`` is not set (set it to 1 to have every
+  call checked, for debugging); the renderer then asks for GL's error once a frame
+  (:func:`check_frame_errors`). An OpenGL that something else imported first keeps its
+  setting (docs/rendering.md, "PyOpenGL's error check").
 * **Ctrl-C during GL calls.** A KeyboardInterrupt raised while ctypes converts the arguments
   of a PyOpenGL call comes out as ``ctypes.ArgumentError``, an ordinary exception that
   PyOpenGL's wrappers may catch: the interrupt was lost (the render went on) or became a
@@ -34,6 +41,9 @@ from bas.errors import PlatformNameError, RenderBackendError
 __all__ = [
     "PLATFORMS",
     "RenderBackendError",
+    "ERROR_CHECKING_VARIABLE",
+    "check_frame_errors",
+    "gl_error_checking",
     "handed_over",
     "interrupts_held",
     "resolve_platform",
@@ -198,5 +208,75 @@ def select_platform(platform: str | None) -> str:
         if platform == "osmesa":
             _check_osmesa_library()
         os.environ["PYOPENGL_PLATFORM"] = platform
+        _settle_error_checking()
         _chosen_platform = platform
         return platform
+
+
+#: PyOpenGL's own environment variable for its per-call error check: "1" (or "true") checks
+#: every call, anything else none; unset, bas turns the check off when it imports OpenGL
+#: first (:func:`select_platform`).
+ERROR_CHECKING_VARIABLE = "PYOPENGL_ERROR_CHECKING"
+
+
+def _settle_error_checking() -> None:
+    """Turn PyOpenGL's per-call error check off, if OpenGL's flags are not read yet (nothing
+    imported ``OpenGL.GL`` or another API module: PyOpenGL reads ``OpenGL.ERROR_CHECKING``
+    once, into ``OpenGL._configflags``, and builds its wrappers by it) and
+    :data:`ERROR_CHECKING_VARIABLE` is not set. Imports only the ``OpenGL`` package (its
+    flags), no GL."""
+    if "OpenGL._configflags" in sys.modules or ERROR_CHECKING_VARIABLE in os.environ:
+        return
+    import OpenGL
+
+    OpenGL.ERROR_CHECKING = False
+
+
+def gl_error_checking() -> bool | None:
+    """Whether PyOpenGL checks every GL call for an error in this process: its setting once
+    an OpenGL API module was imported, None before (nothing is fixed yet)."""
+    flags = sys.modules.get("OpenGL._configflags")
+    return None if flags is None else bool(flags.ERROR_CHECKING)
+
+
+#: GL's error codes by name (GL_NO_ERROR is 0).
+_GL_ERRORS = {
+    0x0500: "GL_INVALID_ENUM",
+    0x0501: "GL_INVALID_VALUE",
+    0x0502: "GL_INVALID_OPERATION",
+    0x0503: "GL_STACK_OVERFLOW",
+    0x0504: "GL_STACK_UNDERFLOW",
+    0x0505: "GL_OUT_OF_MEMORY",
+    0x0506: "GL_INVALID_FRAMEBUFFER_OPERATION",
+}
+
+
+def check_frame_errors(what: str) -> None:
+    """Raise if GL flagged an error since the last ask (GL keeps the first error flagged
+    until ``glGetError`` reads it): one call a frame instead of PyOpenGL's check after every
+    call. ``what`` names the work, for the message.
+
+    Raises
+    ------
+    RenderBackendError
+        GL_OUT_OF_MEMORY (the machine).
+    RuntimeError
+        Any other error (a program error): the message says how to find the call
+        (:data:`ERROR_CHECKING_VARIABLE`)."""
+    from OpenGL import GL
+
+    codes = []
+    while len(codes) < 8:  # a context may keep one flag per kind of error
+        code = int(GL.glGetError())
+        if code == 0:
+            break
+        codes.append(code)
+    if not codes:
+        return
+    names = ", ".join(_GL_ERRORS.get(c, hex(c)) for c in codes)
+    if 0x0505 in codes:
+        raise RenderBackendError(f"{what}: OpenGL ran out of memory ({names})")
+    raise RuntimeError(
+        f"{what}: OpenGL reported {names}; run with {ERROR_CHECKING_VARIABLE}=1 to have the "
+        "call that failed raise it"
+    )

@@ -35,7 +35,8 @@ def _chunk(kind: bytes, data: bytes) -> bytes:
 
 
 def encode_png(image: np.ndarray, level: int = DEFAULT_LEVEL) -> bytes:
-    """The PNG file of ``image`` ((height, width, 3) uint8 RGB, row 0 at the top), every row
+    """The PNG file of ``image`` ((height, width, 3) uint8 RGB, or (height, width, 4) RGBA
+    whose alpha is ignored: the same file; row 0 at the top), an RGB PNG, every row
     unfiltered, compressed by zlib at ``level`` (0: stored, 1 fastest .. 9 smallest).
 
     Raises
@@ -44,13 +45,17 @@ def encode_png(image: np.ndarray, level: int = DEFAULT_LEVEL) -> bytes:
         On another shape or dtype, or a level outside 0-9.
     """
     a = np.asarray(image)
-    if a.dtype != np.uint8 or a.ndim != 3 or a.shape[2] != 3 or 0 in a.shape:
-        raise ValueError(f"encode_png: want (height, width, 3) uint8, got {a.shape} {a.dtype}")
+    if a.dtype != np.uint8 or a.ndim != 3 or a.shape[2] not in (3, 4) or 0 in a.shape:
+        raise ValueError(
+            f"encode_png: want (height, width, 3) or (height, width, 4) uint8, got {a.shape} "
+            f"{a.dtype}"
+        )
     if isinstance(level, bool) or level not in range(10):
         raise ValueError(f"encode_png: level must be 0-9, got {level!r}")
     height, width, _ = a.shape
     rows = np.zeros((height, 1 + 3 * width), np.uint8)  # a leading 0 a row: filter "None"
-    rows[:, 1:] = a.reshape(height, 3 * width)
+    # RGBA: the alpha dropped in the same copy (the renderer reads RGBA fastest)
+    rows[:, 1:].reshape(height, width, 3)[...] = a[..., :3]
     header = struct.pack(">IIBBBBB", width, height, 8, 2, 0, 0, 0)  # 8 bits, RGB
     return (
         _SIGNATURE

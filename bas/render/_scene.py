@@ -31,6 +31,7 @@ __all__ = [
     "static_key",
     "pyrender_camera",
     "cast_vertices",
+    "write_cast",
     "key_light",
     "FLOOR_COLOUR",
 ]
@@ -160,6 +161,8 @@ class StaticScene:
         mode = pyrender.GLTF.TRIANGLES if self.solid else pyrender.GLTF.LINES
         self.cast = StreamPrimitive(mode, _material(), per_frame=True)
         self.cast_node = self.scene.add(pyrender.Mesh([self.cast]), name="cast")
+        self._limb_colours_key = None  # cast_limbs: the actors its colours are for
+        self._limb_colours = None
 
     # -- static geometry --------------------------------------------------------------------
     def _decor_mesh(self, rect, areas) -> pyrender.Mesh:
@@ -196,6 +199,32 @@ class StaticScene:
             return solid.mesh
         return lines_mesh(model, _rgba(prop.colour, len(model)))
 
+    def cast_limbs(self, actors) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """Every limb of ``actors`` (ActorStates) in order, one batch: ``(start (L, 3), end
+        (L, 3), width (L,), colour (L, 3) float32)``, the start each limb's proximal joint,
+        the colour its actor's clipped to 0..1. The colours are made again only when the
+        actors (names, colours, limb counts) change."""
+        key = tuple((a.name, tuple(map(float, a.colour)), len(a.limbs)) for a in actors)
+        if key != self._limb_colours_key:
+            per_actor = np.array([np.asarray(a.colour, float)[:3] for a in actors])
+            counts = [len(a.limbs) for a in actors]
+            self._limb_colours = np.clip(np.repeat(per_actor, counts, axis=0), 0.0, 1.0).astype(
+                np.float32
+            )
+            self._limb_colours_key = key
+        if len(actors) == 1:
+            a = actors[0]
+            return (
+                a.limb2world[:, :3, 3],
+                np.asarray(a.tip),
+                np.asarray(a.widths, float),
+                (self._limb_colours),
+            )
+        start = np.concatenate([a.limb2world[:, :3, 3] for a in actors])
+        end = np.concatenate([a.tip for a in actors])
+        widths = np.concatenate([a.widths for a in actors]).astype(float, copy=False)
+        return start, end, widths, self._limb_colours
+
     # -- per frame --------------------------------------------------------------------------
     def update(self, frame: FrameState, camera: Camera, width: int, height: int) -> bool:
         """Put the camera (and the shaded style's light), move the props, and write this
@@ -225,8 +254,7 @@ class StaticScene:
                     self.scene.set_pose(node, prop2world)
             if self.solid and not held and (moved or camera_moved):  # the light is the camera's
                 static_changed |= self._solids[prop.name].relight(self.to_light, prop2world[:3, :3])
-        positions, colours = cast_vertices(frame, self)
-        changed = self.cast.set_vertices(positions, colours)
+        changed = write_cast(frame, self)
         visible = self.cast.count > 0
         if visible != self.cast_node.mesh.is_visible:
             self.cast_node.mesh.is_visible = visible
@@ -307,3 +335,40 @@ def cast_vertices(frame: FrameState, static: StaticScene) -> tuple[np.ndarray, n
     if not positions:
         return np.zeros((0, 3)), np.zeros((0, 4))
     return np.concatenate(positions), np.concatenate(colours)
+
+
+def write_cast(frame: FrameState, static: StaticScene) -> bool:
+    """Write ``frame``'s cast into ``static.cast`` (its :class:`StreamPrimitive`); whether
+    anything drawn changed. The vertices are :func:`cast_vertices`' to the bit (a test
+    compares them): in the wireframe style computed in one batch over all actors' limbs
+    straight into the primitive's staged array, the limbs' colours kept while the cast is
+    the same actors (no per-actor arrays, no concatenated copies a frame); the shaded style
+    goes through :func:`cast_vertices`."""
+    cast = static.cast
+    if static.solid:
+        return cast.set_vertices(*cast_vertices(frame, static))
+    actors = tuple(frame.actors.values())
+    held = [p for p in frame.props.values() if p.held_by]
+    k = 0
+    if actors:
+        start, end, widths, colours = static.cast_limbs(actors)
+        keep = (widths > 0.0) & (np.linalg.norm(end - start, axis=1) > 1e-9)  # limb_segments
+        if not keep.all():
+            start, end, colours = start[keep], end[keep], colours[keep]
+        k = len(start)
+    models = [static.prop_model(p) for p in held]
+    n = 2 * k + sum(len(m) for m in models)
+    block = static.cast.stage(n)
+    if k:
+        pairs = block[: 2 * k].reshape(k, 2, StreamPrimitive._WIDTH)
+        pairs[:, 0, :3] = start
+        pairs[:, 1, :3] = end
+        pairs[:, :, 3:6] = colours[:, None, :]
+    first = 2 * k
+    for prop, model in zip(held, models):
+        rows = block[first : first + len(model)]
+        rows[:, :3] = gm.transform_points(np.asarray(prop.prop2world, dtype=float), model)
+        rows[:, 3:6] = _rgba(prop.colour, 1)[0, :3]
+        first += len(model)
+    block[:, 6] = 1.0
+    return cast.commit(n)

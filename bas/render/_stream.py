@@ -4,8 +4,9 @@ pyrender uploads a primitive when its mesh enters the renderer's context and del
 the mesh leaves: a new cast mesh per frame means a new vertex array object and vertex buffer
 per frame, and on llvmpipe that costs more than drawing them (~1.3 ms a frame at 640x480 on
 the bar scene, measured: docs/rendering.md). :class:`StreamPrimitive` stays in the scene; each
-frame's vertices are copied into its host array, and the next draw writes them into the same
-GL buffer (``glBufferSubData``), growing it (doubling) only when a frame has more vertices than
+frame's vertices are written into a second host array (:meth:`StreamPrimitive.stage`), which
+becomes the one drawn when they changed (:meth:`StreamPrimitive.commit`), and the next draw
+writes them into the same GL buffer (``glBufferSubData``), growing it (doubling) only when a frame has more vertices than
 ever before.
 
 Imports pyrender (hence OpenGL): import only after :func:`bas.render._gl.select_platform`.
@@ -18,6 +19,7 @@ import ctypes
 import numpy as np
 import pyrender
 from OpenGL import GL
+from OpenGL.raw.GL.VERSION.GL_1_5 import glBufferSubData
 
 __all__ = ["StreamPrimitive"]
 
@@ -50,6 +52,7 @@ class StreamPrimitive(pyrender.Primitive):
         #: counts the changes of the vertices drawn (a merged copy is written again)
         self.version = 0
         self._host = np.zeros((max(int(capacity), 1), self._WIDTH), dtype=np.float32)
+        self._spare = np.zeros_like(self._host)  # the next frame's vertices (stage, commit)
         self._gl_capacity = 0  # vertices the GL buffer holds
         self._dirty = True
         super().__init__(
@@ -79,15 +82,34 @@ class StreamPrimitive(pyrender.Primitive):
         whether anything drawn changed: False when the vertices are those already held, as
         the 32-bit floats drawn (then the buffer is not written again)."""
         n = len(positions)
-        block = np.empty((n, self._WIDTH), dtype=np.float32)
+        block = self.stage(n)
         block[:, :3] = positions
         block[:, 3:6] = np.asarray(colours)[:, :3]
         block[:, 6] = 1.0
-        if n == self.count and np.array_equal(block, self._host[:n]):
+        return self.commit(n)
+
+    def stage(self, n: int) -> np.ndarray:
+        """A (n, 7) float32 array to write the next vertices into, in place: columns x, y, z
+        (metres), r, g, b, a (0..1; a is drawn as 1), then :meth:`commit`. A view of a
+        second host array kept for that (no allocation a frame once it is large enough); what
+        it holds before it is written is undefined."""
+        if n > len(self._spare):  # both grow (doubling), so that they keep one capacity
+            capacity = max(n, 2 * len(self._spare))
+            host = np.zeros((capacity, self._WIDTH), np.float32)
+            host[: self.count] = self._host[: self.count]
+            self._host, self._spare = host, np.zeros_like(host)
+            self._set_count(self.count)
+        return self._spare[:n]
+
+    def commit(self, n: int) -> bool:
+        """Draw the ``n`` vertices written into :meth:`stage` from now on; whether anything
+        drawn changed (as :meth:`set_vertices`): when they are the vertices already held,
+        nothing is swapped and the GL buffer is not written again. Otherwise the staged array
+        becomes the one drawn and the one drawn the next stage."""
+        staged = self._spare[:n]
+        if n == self.count and np.array_equal(staged, self._host[:n]):
             return False
-        if n > len(self._host):
-            self._host = np.zeros((max(n, 2 * len(self._host)), self._WIDTH), dtype=np.float32)
-        self._host[:n] = block
+        self._host, self._spare = self._spare, self._host
         self._set_count(n)
         self._dirty = True
         self.version += 1
@@ -146,6 +168,11 @@ class StreamPrimitive(pyrender.Primitive):
             self._gl_capacity = len(self._host)
             GL.glBufferData(GL.GL_ARRAY_BUFFER, self._host.nbytes, None, GL.GL_DYNAMIC_DRAW)
         n = self.count
-        if n:
-            GL.glBufferSubData(GL.GL_ARRAY_BUFFER, 0, n * self._WIDTH * _FLOAT, self._host[:n])
+        if n:  # the raw entry point: the host array's pointer as it is, no conversion
+            glBufferSubData(
+                GL.GL_ARRAY_BUFFER,
+                0,
+                n * self._WIDTH * _FLOAT,
+                ctypes.c_void_p(self._host.ctypes.data),
+            )
         self._dirty = False

@@ -13,7 +13,8 @@ Atomic means an interrupted or failed render leaves nothing that looks complete 
 
 On an exception inside the ``with`` block the partial output is removed and the exception
 propagates. Frames are (H, W, 3) uint8 RGB arrays, row 0 at the top (what ``Renderer.render``
-returns). No OpenGL here.
+returns), or (H, W, 4) RGBA whose alpha is ignored (what it reads back fastest: the MP4 writer
+with ``channels=4``, the PNG writer always; the same files). No OpenGL here.
 """
 
 from __future__ import annotations
@@ -58,12 +59,14 @@ def encoder_threads(size: tuple[int, int], cores: int | None = None) -> int:
     return 1 if cores <= 2 or width * height <= ONE_THREAD_PIXELS else 0
 
 
-def _check_frame(frame, size: tuple[int, int] | None, who: str, channels: int = 3) -> np.ndarray:
+def _check_frame(
+    frame, size: tuple[int, int] | None, who: str, channels: tuple[int, ...] = (3,)
+) -> np.ndarray:
     a = np.asarray(frame)
-    if a.dtype != np.uint8 or a.ndim != 3 or a.shape[2] != channels:
+    if a.dtype != np.uint8 or a.ndim != 3 or a.shape[2] not in channels:
+        shapes = " or ".join(f"(H, W, {c})" for c in channels)
         raise ValueError(
-            f"{who}: a frame must be an (H, W, {channels}) uint8 array, got shape {a.shape} "
-            f"dtype {a.dtype}"
+            f"{who}: a frame must be an {shapes} uint8 array, got shape {a.shape} dtype {a.dtype}"
         )
     if size is not None and (a.shape[1], a.shape[0]) != size:
         raise ValueError(
@@ -211,8 +214,8 @@ class PngSequenceWriter:
             raise OSError(exc.errno, exc.strerror or str(exc), str(self.path)) from exc
 
     def write(self, frame, number: int | None = None) -> Path:
-        """Add one frame as ``frame_{number:05d}.png``; returns the path it will have once
-        closed.
+        """Add one frame, (H, W, 3) RGB or (H, W, 4) RGBA (alpha ignored: the same RGB PNG),
+        as ``frame_{number:05d}.png``; returns the path it will have once closed.
 
         Raises
         ------
@@ -229,7 +232,7 @@ class PngSequenceWriter:
             raise RuntimeError("PngSequenceWriter.write: the writer is closed")
         if self._feeder is not None:
             self._feeder.raise_error("PngSequenceWriter: writing a frame failed")
-        a = _check_frame(frame, self._size, "PngSequenceWriter")
+        a = _check_frame(frame, self._size, "PngSequenceWriter", (3, 4))
         self._size = (a.shape[1], a.shape[0])
         self._count += 1
         self._last = number
@@ -429,7 +432,7 @@ class Mp4Writer:
         """
         if self._done:
             raise RuntimeError("Mp4Writer.write: the writer is closed")
-        data = memoryview(_check_frame(frame, self.size, "Mp4Writer", self.channels)).cast("B")
+        data = memoryview(_check_frame(frame, self.size, "Mp4Writer", (self.channels,))).cast("B")
         try:
             while data:  # a blocking pipe takes it all at once unless a signal came
                 data = data[self._proc.stdin.write(data) :]
