@@ -26,6 +26,7 @@ from bas.errors import RenderBackendError
 from bas.render._passes import (
     _IDENTITY,
     _MATERIAL_UNIFORMS,
+    _floats,
     _framebuffer,
     _has_extension,
     _material_values,
@@ -37,7 +38,6 @@ from bas.render._passes import (
     _Run,
     _same_draw,
     _set_float_uniform,
-    _floats,
     _world_pose,
 )
 

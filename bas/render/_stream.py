@@ -6,8 +6,8 @@ per frame, and on llvmpipe that costs more than drawing them (~1.3 ms a frame at
 the bar scene, measured: docs/rendering.md). :class:`StreamPrimitive` stays in the scene; each
 frame's vertices are written into a second host array (:meth:`StreamPrimitive.stage`), which
 becomes the one drawn when they changed (:meth:`StreamPrimitive.commit`), and the next draw
-writes them into the same GL buffer (``glBufferSubData``), growing it (doubling) only when a frame has more vertices than
-ever before.
+writes them into the same GL buffer (``glBufferSubData``), growing it (doubling) only when a
+frame has more vertices than ever before.
 
 Imports pyrender (hence OpenGL): import only after :func:`bas.render._gl.select_platform`.
 """
