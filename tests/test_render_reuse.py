@@ -105,3 +105,34 @@ def test_cast_is_rewritten_in_place_and_grows(style):
         with Renderer(160, 120, style=style) as fresh:
             np.testing.assert_array_equal(fresh.render(frame, PERSPECTIVE), image)
     assert np.any(images[1] != images[0]) and np.any(images[3] != images[0])
+
+
+def _drawn_block(positions, colours) -> np.ndarray:
+    block = np.empty((len(positions), 7), np.float32)
+    block[:, :3], block[:, 3:6], block[:, 6] = positions, np.asarray(colours)[:, :3], 1.0
+    return block
+
+
+@pytest.mark.parametrize("scene_name", ["bar", "greetings"])
+def test_the_batched_wireframe_cast_is_cast_vertices_to_the_bit(scene_name):
+    # write_cast computes the wireframe cast for all actors at once into the staged array:
+    # the float32 vertices drawn are cast_vertices' own, every frame (bar: props held)
+    from pathlib import Path
+
+    from bas.pipeline import scene_floor_rect
+    from bas.render._scene import cast_vertices, write_cast
+    from bas.scene import Session, load_scene
+
+    scene = load_scene(Path(__file__).resolve().parents[1] / "scenes" / f"{scene_name}.yaml")
+    states = list(Session(scene).frames(scene.spec.length))
+    frames = states + [_crowd(7), make_frame(), FrameState(0, 25, props=make_frame().props)]
+    with Renderer(32, 24, floor=scene_floor_rect(scene)) as r:
+        r.render(states[0], PERSPECTIVE)
+        static = r._static
+        for frame in frames:
+            write_cast(frame, static)
+            want = _drawn_block(*cast_vertices(frame, static))
+            got = static.cast._host[: static.cast.count]
+            assert got.shape == want.shape and got.tobytes() == want.tobytes(), frame.frame
+    if scene_name == "bar":
+        assert any(p.held_by for s in states for p in s.props.values())

@@ -11,7 +11,7 @@
   to import OpenGL and ``PYOPENGL_ERROR_CHECKING`` is not set (set it to 1 to have every
   call checked, for debugging); the renderer then asks for GL's error once a frame
   (:func:`check_frame_errors`). An OpenGL that something else imported first keeps its
-  setting (docs/rendering.md, "PyOpenGL's error check").
+  setting (docs/rendering.md, "Cost model", 11).
 * **Ctrl-C during GL calls.** A KeyboardInterrupt raised while ctypes converts the arguments
   of a PyOpenGL call comes out as ``ctypes.ArgumentError``, an ordinary exception that
   PyOpenGL's wrappers may catch: the interrupt was lost (the render went on) or became a
