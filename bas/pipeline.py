@@ -14,14 +14,19 @@ complete.
 from __future__ import annotations
 
 import contextlib
+import io
 import itertools
+import pickle
 import queue
+import signal
 import sys
 import threading
 import time
+import traceback
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
+from types import MappingProxyType
 
 import numpy as np
 
@@ -37,6 +42,7 @@ __all__ = [
     "render_scene",
     "scene_floor_rect",
     "simulated_ahead",
+    "simulated_in_process",
     "simulated_on_thread",
     "SIMULATE_AHEAD_FRAMES",
 ]
@@ -90,6 +96,11 @@ class RenderOptions:
     # ~1.16x the CPU a frame (the GIL handed over at every GL call; docs/rendering.md,
     # "The frame's budget")
     simulate_on_thread: bool = False
+    # True: the simulation in a process of its own (forked), running ahead of the drawing
+    # and sending the frame states through a pipe (simulated_in_process): the same frames,
+    # to the bit. Not the default yet (docs/rendering.md, "The frame's budget"). Where the
+    # system cannot fork, the loop's own thread simulates
+    simulate_in_process: bool = False
 
 
 @dataclass
@@ -202,6 +213,8 @@ def render_scene(
         done = 0
         if simulated is not None:
             source = contextlib.nullcontext(iter(simulated.states[:stop]))
+        elif opts.simulate_in_process and can_fork():
+            source = contextlib.closing(simulated_in_process(session, stop, SIMULATE_AHEAD_FRAMES))
         elif opts.simulate_on_thread:
             source = contextlib.closing(
                 simulated_on_thread(session.frames(stop), SIMULATE_AHEAD_FRAMES)
@@ -323,6 +336,107 @@ def simulated_on_thread(
         with interrupts_held():  # a second Ctrl-C: raised once the thread has ended
             stop.set()
             worker.join()
+
+
+def can_fork() -> bool:
+    """Whether :func:`simulated_in_process` can run here (a POSIX system that forks)."""
+    import multiprocessing
+
+    return "fork" in multiprocessing.get_all_start_methods()
+
+
+def _mappingproxy(items: dict) -> MappingProxyType:
+    return MappingProxyType(items)
+
+
+def _dumps(obj) -> bytes:
+    """``obj`` pickled, the frame states' read-only mappings (``MappingProxyType``, which
+    pickle refuses) as mappings of the same items."""
+    buffer = io.BytesIO()
+    pickler = pickle.Pickler(buffer, pickle.HIGHEST_PROTOCOL)
+    pickler.dispatch_table = {MappingProxyType: lambda m: (_mappingproxy, (dict(m),))}
+    pickler.dump(obj)
+    return buffer.getvalue()
+
+
+def _simulate_into(conn, session: Session, stop: int, n: int) -> None:
+    """The forked child of :func:`simulated_in_process`: ``session``'s frames up to ``stop``,
+    sent in runs of ``n`` (pickled lists of states), then ``("end", callbacks, skipped)``, or
+    ``("error", exception or None, its traceback)``. Ctrl-C is the parent's to handle (it
+    ends this process)."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    try:
+        frames = session.frames(stop)
+        while True:
+            run = list(itertools.islice(frames, n))
+            if not run:
+                break
+            conn.send_bytes(_dumps(("run", run)))
+        conn.send_bytes(_dumps(("end", session.callbacks, session.skipped)))
+    except BaseException as exc:  # handed to the parent, raised there
+        text = traceback.format_exc()
+        try:
+            message = _dumps(("error", exc, text))
+        except Exception:  # an exception that cannot be pickled: its text
+            message = _dumps(("error", None, text))
+        with contextlib.suppress(OSError):
+            conn.send_bytes(message)
+    finally:
+        conn.close()
+
+
+def simulated_in_process(session: Session, stop: int, n: int) -> Iterator[FrameState]:
+    """The states of ``session.frames(stop)`` in order, computed in a forked process of their
+    own in runs of ``n`` and sent through a pipe, while this process draws the ones before.
+
+    The child steps the simulation alone, in order, so the states are those
+    :func:`simulated_ahead` gives, to the bit (pickled floats are the same bits); at the end
+    ``session.callbacks`` and ``session.skipped`` here are set to the child's, for the notes
+    and the exports. An error in the simulation is raised here after the states of the runs
+    before it (the exception itself where it can be pickled, else a RuntimeError; the child's
+    traceback in its notes). Closing the generator (an error in the drawing, Ctrl-C) ends the
+    child and waits for it. What it costs and buys: docs/rendering.md, "The frame's budget"."""
+    import multiprocessing
+
+    context = multiprocessing.get_context("fork")
+    mine, theirs = context.Pipe(duplex=False)
+    child = context.Process(
+        target=_simulate_into, args=(theirs, session, stop, n), name="bas-simulation"
+    )
+    child.daemon = True
+    child.start()
+    theirs.close()
+    try:
+        while True:
+            try:
+                message = pickle.loads(mine.recv_bytes())
+            except EOFError:
+                raise RuntimeError(
+                    f"the simulation process ended without a word (exit code {child.exitcode})"
+                ) from None
+            if message[0] == "run":
+                yield from message[1]
+            elif message[0] == "end":
+                session.callbacks[:], session.skipped[:] = message[1], message[2]
+                return
+            else:
+                _, exc, text = message
+                if exc is None:
+                    raise RuntimeError(f"the simulation failed:\n{text}")
+                exc.add_note(f"in the simulation process:\n{text}")
+                raise exc
+    finally:
+        with _interrupts_held():  # a second Ctrl-C: raised once the child has ended
+            if child.is_alive():
+                child.kill()
+            child.join()
+            mine.close()
+
+
+def _interrupts_held():
+    from bas.render._platform import interrupts_held  # does not import OpenGL
+
+    return interrupts_held()
 
 
 def _exports(scene: LoadedScene, opts: RenderOptions, states, callbacks) -> list[Path]:
