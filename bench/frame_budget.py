@@ -10,7 +10,8 @@ machine, so the CPU figures are the budget and the wall ones its price that day)
   state).
 * ``budget_static_key_ms``, ``budget_scene_update_ms``, ``budget_cast_vertices_ms``: the
   renderer's per-frame Python before it draws (the static scene's key, the scene update with
-  the cast's vertices, and the cast's vertices alone).
+  the cast's vertices, and the cast's vertices alone: ``_scene.write_cast``, what the update
+  runs).
 * ``budget_draw_ms_aa<n>`` / ``_cpu``: ``Renderer.render`` of every frame into one RGBA
   buffer, as the pipeline reads the MP4's pictures (all of the above, the lean pass or its
   kept plan, GL drawing and read-back); ``budget_floor_ms_aa<n>`` /
@@ -123,7 +124,7 @@ def budget_rounds(rounds: int = ROUNDS) -> dict[str, list[float]]:
 
     def cast():
         for s in states:
-            sc.cast_vertices(s, r._static)
+            sc.write_cast(s, r._static)
 
     out: dict[str, list[float]] = {}
 
