@@ -16,6 +16,7 @@ from bas.procedural import SkillContext
 from bas.skills.registry import procedure
 from bas.skills.walking._choice import _SAFE_M, PERSONAL_M, _SwingChooser
 from bas.skills.walking._crowd import crowd_of
+from bas.skills.walking._density import pace_stride
 from bas.skills.walking._finish import side_step_onto
 from bas.skills.walking._gait import (
     MAX_TURN_DEG,
@@ -28,10 +29,11 @@ from bas.skills.walking._gait import (
 from bas.skills.walking._obstacles import prop_obstacles
 from bas.skills.walking._places import (
     _SHUT_M,
+    closing_fits,
     is_walking,
     shuts_out,
-    stays_clear,
     step_aside,
+    walker_beside,
     walks_of,
 )
 from bas.skills.walking._planner import (
@@ -45,7 +47,7 @@ from bas.skills.walking._planner import (
     pursuit_point,
 )
 from bas.skills.walking._targets import _Target
-from bas.skills.walking._walker import PATH_MARGIN_M, _Walker
+from bas.skills.walking._walker import _MAX_WAITS, PATH_MARGIN_M, _Walker
 
 __all__ = ["walk_to", "ARRIVE_M", "FACE_TOL_DEG", "LEAD_IN_M", "YIELD_DETOUR_M"]
 
@@ -128,8 +130,15 @@ class _WalkTo:
         # it took its place at its last decision (it is on its way in): the others nearer
         # than it to theirs judge them with it standing there (walking._places.shuts_out)
         self.taking = False
+        self.stepped_off = False  # whether it stepped off another's goal to give up
 
     def fail_now(self, ctx, reason: str) -> None:
+        if not self.stepped_off and self.body.swings and self.route is not None:
+            # giving up on another walker's goal would keep it out for good: step off first
+            self.stepped_off = True
+            pos, heading = self.body.rest()
+            if step_aside(self, ctx, None, pos, heading, then=lambda c: self.fail_now(c, reason)):
+                return
         msg = f"walk_to {self.target.text!r}: {reason}"
         self.crowd.leave(self)  # closing the feet: no longer walking among the others
         self.leave()
@@ -152,17 +161,8 @@ class _WalkTo:
 
     # -- waiting ------------------------------------------------------------------------
     def closing_fits(self) -> bool:
-        """Whether closing the feet (``walk_stop``: the body carried over the support foot in a
-        stage, up to ~0.2 m after a full stride) keeps the body out of the others' room and the
-        props', or at least no deeper in than it stands now."""
-        body = self.body
-        if body.feet_down():
-            return True
-        here, rest = body.actor.position(), body.rest()[0]
-        u = np.linspace(0.0, 1.0, 6)
-        room = self.chooser.room(here + u[:, None] * (rest - here), u * body.stage)
-        least = min(float(room[0]), 0.0) - 1e-9
-        return bool(room[1:].min() >= least) and stays_clear(self, rest, least)
+        """:func:`bas.skills.walking._places.closing_fits` for this walk."""
+        return closing_fits(self)
 
     def wait(
         self, ctx: SkillContext, why: str, then, count: bool = True, blocker: str | None = None
@@ -178,6 +178,9 @@ class _WalkTo:
             if self.crowd_waits > _CROWD_IDLE_SWINGS:
                 self.fail_now(ctx, f"{why}; gave up after waiting {_CROWD_IDLE_SWINGS} times")
                 return
+        if count and self.body.waits >= _MAX_WAITS:  # the last wait: give up (fail_now)
+            self.fail_now(ctx, f"{why}; gave up after waiting {_MAX_WAITS} times")
+            return
         self.chooser.forget()
         self.body.wait(ctx, why, then=then, count=count, close=self.closing_fits())
 
@@ -210,6 +213,7 @@ class _WalkTo:
 
     # -- the state machine ---------------------------------------------------------------
     def start(self, ctx: SkillContext) -> None:
+        self.free_stride = self.body.stride  # its pace with nobody close ahead
         if self.orca:
             self.crowd.join(self)
         walks_of(self.world)[self.name] = self
@@ -261,6 +265,7 @@ class _WalkTo:
         ):
             if not self.replan(ctx, pos):
                 return
+        body.stride = pace_stride(self, pos)  # shorter steps in a dense crowd ahead
         goal = self.route.goal
         # someone standing on the goal: wait near it rather than walk into them
         for n in sorted(self.occupants):
@@ -451,8 +456,10 @@ class _WalkTo:
             if pick is None or self.stalls % 3 == 0:
                 if not self.replan(ctx, pos):  # plan afresh from here
                     return
-            if pick is None:
-                self.wait(ctx, "no safe step", then=self.decide)
+            if pick is None:  # boxed in: by a walker beside it (who will move on), make way
+                who = walker_beside(self, self.actor.position())
+                why = "no safe step" + (f", making way for {who!r}" if who else "")
+                self.wait(ctx, why, then=self.decide, blocker=who)
                 return
         else:
             self.stalls = 0
@@ -554,7 +561,8 @@ def walk_to(
     0.6 to 1.8; 0 = ``DEFAULT_SPEED_MPS``, 1.2, unless a ``stage`` is given or ``avoid`` is
     ``"orca"``: full strides at the stage) sets the cadence and the stride together as
     people's (a constant walk ratio: :func:`bas.skills.walking._gait.pace_for`, docs/walking.md
-    "Speed"); ``stride`` is then a fraction of that pace's stride.
+    "Speed"); ``stride`` is then a fraction of that pace's stride. In a crowd denser than 1
+    person/m^2 ahead the stride shortens (Weidmann's diagram, docs/walking.md "Crowds").
     """
     for pname, value, unit in (
         ("near", near, "a distance in metres"),
