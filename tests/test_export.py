@@ -545,6 +545,18 @@ def test_plan_map_svg_states_its_pixel_size(scene, tmp_path):
     assert path.read_text().count("<path") > 50
 
 
+def test_svg_figures_are_the_same_bytes_each_time(scene, tmp_path):
+    # matplotlib salts its clip-path ids with a fresh uuid4 per save unless svg.hashsalt is set
+    dofs = ["r_arm.X", "l_femur.Z"]
+    a = write_curves(tmp_path / "a.svg", scene.states, "ann", dofs).read_bytes()
+    b = write_curves(tmp_path / "b.svg", scene.states, "ann", dofs).read_bytes()
+    assert b'clip-path="url(#' in a
+    assert a == b
+    m1 = write_plan_map(tmp_path / "m1.svg", scene.states).read_bytes()
+    m2 = write_plan_map(tmp_path / "m2.svg", scene.states).read_bytes()
+    assert m1 == m2
+
+
 def test_plan_map_rejects_unknown_planned_actor_and_suffix(scene, tmp_path):
     with pytest.raises(ValueError, match="zed"):
         write_plan_map(tmp_path / "m.png", scene.states, planned_paths={"zed": [(0, 0)]})

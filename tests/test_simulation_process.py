@@ -5,7 +5,6 @@ in the render loop, errors raised in the render loop, the child ended when the r
 from __future__ import annotations
 
 import multiprocessing
-import re
 from pathlib import Path
 
 import numpy as np
@@ -105,9 +104,7 @@ def test_the_same_files_as_simulating_in_the_render_loop(tmp_path, fmt):
         files = sorted(p for p in out.rglob("*") if p.is_file())
         outs[in_process] = [(p.relative_to(out), p.read_bytes()) for p in files]
         outs[in_process].append(("track", (tmp_path / f"{in_process}.npz").read_bytes()))
-        # the curves' SVG names its paths by random ids (matplotlib), the same render or not
-        svg = (tmp_path / f"{in_process}.svg").read_text()
-        outs[in_process].append(("curves", re.sub(r"\b[mp][0-9a-f]{10}\b", "id", svg)))
+        outs[in_process].append(("curves", (tmp_path / f"{in_process}.svg").read_bytes()))
     assert len(outs[True]) == (72 if fmt == "png" else 3)
     assert outs[True] == outs[False] and notes[True] == notes[False]
     assert not _children()

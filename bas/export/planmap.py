@@ -88,7 +88,10 @@ def save_figure(fig: Figure, path: str | Path) -> Path:
         fig.savefig(buf, format="png", dpi=_DPI)
         data = buf.getvalue()
     else:
-        fig.savefig(buf, format="svg", dpi=_DPI, metadata={"Date": None})
+        # matplotlib names clip paths and hatches with ids salted by a fresh uuid4 unless
+        # ``svg.hashsalt`` is set: a fixed salt makes the same figure the same bytes.
+        with matplotlib.rc_context({"svg.hashsalt": "bas"}):
+            fig.savefig(buf, format="svg", dpi=_DPI, metadata={"Date": None})
         text = buf.getvalue().decode("utf-8")
         # matplotlib writes the size in points (72 per inch); state it in pixels instead, the
         # viewBox scales the drawing.
