@@ -17,35 +17,32 @@ class _Scene:
     """Obstacles packed for segment tests: arrays (circles and rectangles apart) for batches of
     segments, bounding circles and plain tuples for the single segments of the search."""
 
+    #: the packed arrays, made on first use (:meth:`__getattr__`): the single segments of
+    #: the search and of :func:`bas.planning.segment_is_free` need the plain tuples only
+    _PACKED = frozenset(
+        "circ_idx rect_idx cc cr cr_in2 rc rh rh_in rcos rsin bcx bcz br2 rround any_round".split()
+    )
+
     def __init__(self, obstacles: Sequence[Obstacle]):
         self.obstacles = tuple(obstacles)
         for i, ob in enumerate(self.obstacles):
             if not isinstance(ob, (Circle, Rect)):
                 raise TypeError(f"obstacles[{i}] must be a Circle or a Rect, got {ob!r}")
-        circ = [i for i, ob in enumerate(self.obstacles) if isinstance(ob, Circle)]
-        rect = [i for i, ob in enumerate(self.obstacles) if isinstance(ob, Rect)]
-        self.circ_idx = np.array(circ, dtype=np.intp)
-        self.rect_idx = np.array(rect, dtype=np.intp)
-        self.cc = np.array([self.obstacles[i].center for i in circ], dtype=float).reshape(-1, 2)
-        self.cr = np.array([self.obstacles[i].radius for i in circ], dtype=float)
-        self.cr_in2 = np.maximum(self.cr - TOLERANCE_M, 0.0) ** 2
-        self.rc = np.array([self.obstacles[i].center for i in rect], dtype=float).reshape(-1, 2)
-        self.rh = np.array([self.obstacles[i].half_size for i in rect], dtype=float).reshape(-1, 2)
-        self.rh_in = self.rh - TOLERANCE_M
-        ang = np.radians([self.obstacles[i].angle_deg for i in rect])
-        self.rcos, self.rsin = np.cos(ang), np.sin(ang)
         self.n = len(self.obstacles)
-        # Every obstacle's bounding circle (exact for circles), for the scalar fast path.
+        # Every obstacle's bounding circle (exact for circles), for the scalar fast path:
+        # (centre x, centre z, radius squared less the tolerance), the packed arrays' values
         self.is_rect = [isinstance(ob, Rect) for ob in self.obstacles]
-        self.bcx = np.array([ob.center[0] for ob in self.obstacles], dtype=float)
-        self.bcz = np.array([ob.center[1] for ob in self.obstacles], dtype=float)
-        self.br2 = np.array(
-            [
-                math.hypot(*ob.half_size) ** 2 if r else max(ob.radius - TOLERANCE_M, 0.0) ** 2
-                for ob, r in zip(self.obstacles, self.is_rect)
-            ],
-            dtype=float,
-        )
+        self.bounds = [
+            (
+                float(ob.center[0]),
+                float(ob.center[1]),
+                float(
+                    math.hypot(*ob.half_size) ** 2 if r else max(ob.radius - TOLERANCE_M, 0.0) ** 2
+                ),
+            )
+            for ob, r in zip(self.obstacles, self.is_rect)
+        ]
+        rect = [i for i, r in enumerate(self.is_rect) if r]
         self.rect_params = {
             i: (
                 *self.obstacles[i].center,
@@ -56,11 +53,41 @@ class _Scene:
             for i in rect
         }
         # Rounded corners (a grown rectangle is a Minkowski sum): the corner radius of each.
+        self.corner_r = {i: self.obstacles[i].corner_radius for i in rect}
+        # none exempt (set_exempt's answer for an all-False mask)
+        self.exempt = np.zeros(self.n, dtype=bool)
+        self.any_exempt = False
+        self.exempt_list = []
+        self.exempt_list_set = frozenset()
+
+    def __getattr__(self, name: str):
+        """The packed arrays (circles and rectangles apart, ``_PACKED``), made on first use."""
+        if name in _Scene._PACKED:
+            self._pack()
+        elif name in ("_circ_exempt", "_rect_exempt"):
+            self._circ_exempt = self.exempt[self.circ_idx]
+            self._rect_exempt = self.exempt[self.rect_idx]
+        else:
+            raise AttributeError(name)
+        return self.__dict__[name]
+
+    def _pack(self) -> None:
+        circ = [i for i, r in enumerate(self.is_rect) if not r]
+        rect = [i for i, r in enumerate(self.is_rect) if r]
+        self.circ_idx = np.array(circ, dtype=np.intp)
+        self.rect_idx = np.array(rect, dtype=np.intp)
+        self.cc = np.array([self.obstacles[i].center for i in circ], dtype=float).reshape(-1, 2)
+        self.cr = np.array([self.obstacles[i].radius for i in circ], dtype=float)
+        self.cr_in2 = np.maximum(self.cr - TOLERANCE_M, 0.0) ** 2
+        self.rc = np.array([self.obstacles[i].center for i in rect], dtype=float).reshape(-1, 2)
+        self.rh = np.array([self.obstacles[i].half_size for i in rect], dtype=float).reshape(-1, 2)
+        self.rh_in = self.rh - TOLERANCE_M
+        ang = np.radians([self.obstacles[i].angle_deg for i in rect])
+        self.rcos, self.rsin = np.cos(ang), np.sin(ang)
+        b = np.array(self.bounds, dtype=float).reshape(-1, 3)
+        self.bcx, self.bcz, self.br2 = b[:, 0].copy(), b[:, 1].copy(), b[:, 2].copy()
         self.rround = np.array([self.obstacles[i].corner_radius for i in rect], dtype=float)
         self.any_round = bool((self.rround > 0.0).any())
-        self.corner_r = {i: self.obstacles[i].corner_radius for i in rect}
-        self.bounds = list(zip(self.bcx.tolist(), self.bcz.tolist(), self.br2.tolist()))
-        self.set_exempt(np.zeros(self.n, dtype=bool))
 
     def set_exempt(self, mask: np.ndarray) -> None:
         """Mark the obstacles that contain the start (see :meth:`entries`)."""
@@ -68,8 +95,8 @@ class _Scene:
         self.any_exempt = bool(self.exempt.any())
         self.exempt_list = np.flatnonzero(self.exempt).tolist()
         self.exempt_list_set = frozenset(self.exempt_list)
-        self._circ_exempt = self.exempt[self.circ_idx]
-        self._rect_exempt = self.exempt[self.rect_idx]
+        self.__dict__.pop("_circ_exempt", None)  # made again from this mask on first use
+        self.__dict__.pop("_rect_exempt", None)
 
     def label(self, i: int) -> str:
         name = self.obstacles[i].name
