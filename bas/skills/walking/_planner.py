@@ -105,6 +105,11 @@ def path_left(path, i: int, pos) -> float:
     )
 
 
+#: :meth:`_Others.near_segments` decides in one array computation every actor further than
+#: this (m, per metre of the coordinates' size) from the distance at which it is near
+_DECIDED_M = 1e-9
+
+
 class _Others:
     """The other actors as they stand for one query (nothing moves while a walker decides):
     their names in the cast's order, floor positions (N, 2) and radii (N,), read once for the
@@ -122,6 +127,38 @@ class _Others:
             return []
         d = segment_point_distance(a, b, self.pts)
         return [n for n, hit in zip(self.names, d <= self.radii + margin) if hit]
+
+    def near_segments(self, pts, margin: float) -> list[list[str]]:
+        """:meth:`near_segment` of each segment of the polyline ``pts`` (P, 2), P - 1 lists.
+
+        One array computation decides every (segment, actor) whose distance lies further
+        than ``_DECIDED_M`` (scaled by the coordinates' size) from the circle's edge: two
+        roundings of one distance differ by a few ulps of the coordinates (the foot of the
+        point on the segment is as well-conditioned as the distance), far less than that.
+        A segment with an actor nearer its edge than that is asked :meth:`near_segment`
+        itself, so each list is the one :meth:`near_segment` gives, to the last actor."""
+        pts = np.asarray(pts, dtype=float)
+        if not self.names or len(pts) < 2:
+            return [[] for _ in range(max(len(pts) - 1, 0))]
+        a, b = pts[:-1], pts[1:]
+        d = b - a  # (S, 2)
+        dd = d[:, 0] * d[:, 0] + d[:, 1] * d[:, 1]
+        fx = self.pts[:, 0] - a[:, 0:1]  # (S, N)
+        fz = self.pts[:, 1] - a[:, 1:2]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            t = (fx * d[:, 0:1] + fz * d[:, 1:2]) / dd[:, None]
+        t = np.where(dd[:, None] == 0.0, 0.0, np.clip(t, 0.0, 1.0))
+        gap = np.hypot(fx - t * d[:, 0:1], fz - t * d[:, 1:2]) - (self.radii + margin)
+        size = 1.0 + float(np.abs(pts).max()) + float(np.abs(self.pts).max())
+        unsure = (np.abs(gap) <= _DECIDED_M * size).any(axis=1)
+        hits = gap <= 0.0
+        out = []
+        for k in range(len(a)):
+            if unsure[k]:
+                out.append(self.near_segment(a[k], b[k], margin))
+            else:
+                out.append([n for n, hit in zip(self.names, hits[k].tolist()) if hit])
+        return out
 
 
 class _Planner:
@@ -180,21 +217,28 @@ class _Planner:
                         f"{ob.name!r} (grown by the walker's radius of {body.radius:.2f} m)"
                     )
             plain = None  # the length of the way round the props alone
+            # the obstacles grown for this goal, each once (nothing moves while it plans):
+            # every round plans round the same values as when each was grown afresh
+            grown_props = [self.grow(o, goal) for o in props]
+            grown_actors: dict = {}
+            leads: dict = {}  # name -> planned round (neither left to ORCA nor a leader)
             for _ in range(5):  # plan, ask who is on the way, plan round them too
                 known &= set(cast.actors)  # an actor may have left the scene
-                obs = props + [body.actor_obstacle(n) for n in sorted(known)]
-                res = self.plan_to(pos, goal, face, [self.grow(o, goal) for o in obs])
+                for n in known - grown_actors.keys():
+                    grown_actors[n] = self.grow(body.actor_obstacle(n), goal)
+                grown = grown_props + [grown_actors[n] for n in sorted(known)]
+                res = self.plan_to(pos, goal, face, grown)
                 if not res.ok:
                     break
                 if plain is None and not known:
                     plain = path_length(tuple(pos), res.waypoints)
                 pts = [tuple(pos)] + list(res.waypoints)
                 near = set()
-                for a, b in pairwise(pts):
-                    near |= set(others.near_segment(a, b, body.clearance))
-                near = {
-                    n for n in near if not self.avoids(n, goal) and not self.leading(n, pos, goal)
-                }
+                for names in others.near_segments(pts, body.clearance):
+                    near.update(names)
+                for n in near - leads.keys():
+                    leads[n] = not self.avoids(n, goal) and not self.leading(n, pos, goal)
+                near = {n for n in near if leads[n]}
                 for n in list(near):  # standing on the goal: wait for them later
                     o = cast.actors[n]
                     if np.hypot(*(o.position() - goal)) < o.radius + body.clearance:
@@ -325,23 +369,32 @@ class _Planner:
         sweep = max([float(np.hypot(*v)) for v in body.velocity.values()] + [0.0])
         sweep *= _SWEEP_SWINGS * 3 * body.stage
         pts = [pos] + path[i:]
-        run = 0.0
-        others = None
+        # the segments looked at: up to the first that ends beyond the lookahead
+        run, looked = 0.0, 0
         for a, b in pairwise(pts):
-            others = others or _Others(cast, body.name)
-            near = set(others.near_segment(a, b, body.radius + sweep)) - occupants
-            if self.target.kind == "actor":
-                near.discard(self.target.other.name)
-            for n in sorted(near):
-                if self.avoids(n, route.goal) or self.leading(n, pos, route.goal):
-                    continue
-                if not segment_is_free(
-                    tuple(a), tuple(b), (body.actor_obstacle(n).grown(body.radius),)
-                ):
-                    return True
+            looked += 1
             run += float(np.hypot(*(b - a)))
             if run > _LOOKAHEAD_M:
                 break
+        pts = pts[: looked + 1]
+        if len(pts) < 2:
+            return False
+        near_of = _Others(cast, body.name).near_segments(pts, body.radius + sweep)
+        # per actor, once (nothing moves while it decides): whether it is passed over (left
+        # to ORCA, or a leader), else its obstacle grown by the walker's radius
+        seen: dict = {}
+        for (a, b), names in zip(pairwise(pts), near_of):
+            near = set(names) - occupants
+            if self.target.kind == "actor":
+                near.discard(self.target.other.name)
+            for n in sorted(near):
+                if n not in seen:
+                    passed = self.avoids(n, route.goal) or self.leading(n, pos, route.goal)
+                    seen[n] = None if passed else body.actor_obstacle(n).grown(body.radius)
+                if seen[n] is None:
+                    continue
+                if not segment_is_free(tuple(a), tuple(b), (seen[n],)):
+                    return True
         return False
 
     def detour_is_needless(self, route: Planned, path, i: int, pos) -> bool:
