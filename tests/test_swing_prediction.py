@@ -175,3 +175,35 @@ def test_a_prediction_is_taken_only_for_its_own_pose_stage_and_swing(world):
     # the kept batch is read-only: nobody can change the frames handed out again
     with pytest.raises(ValueError):
         row[0][row[1]][0, 0, 0] = 1.0
+
+
+def test_the_strike_solved_again_for_a_new_ankle_is_the_whole_solve_to_the_bit(world):
+    """The heel-strike flexion solved again after the swing ankle changed (a short stride's
+    foot reaching forward toes up) re-poses only the foot and the heel, from the parts of the
+    first solve: the same numbers as solving the whole chains afresh. Parts of other poses
+    (stale) give other flexions, which this would see."""
+    from bas.skills.walking._phases import _heel_strike_flexions, legs_of
+
+    a, standing, walking = _mid_walk(world)
+    lg = legs_of(a.figure)
+    rng = np.random.default_rng(19)
+    fi, fj = lg.col("l_foot", "Z")
+    for base in (standing, walking):
+        poses = np.repeat(base[None], 12, axis=0)
+        poses[:, lg.ix["l_femur"], 2] += rng.uniform(-10, 30, 12)
+        guess = rng.uniform(0, 30, 12)
+        _, parts = _heel_strike_flexions(a.figure, lg, poses, "l", guess)
+        again = poses.copy()
+        again[:, fi, fj] = rng.uniform(0, 25, 12)  # the ankle solved again
+        want, _ = _heel_strike_flexions(a.figure, lg, again, "l", guess)
+        got, _ = _heel_strike_flexions(a.figure, lg, again, "l", guess, parts)
+        assert np.array_equal(got, want)
+        rows = np.array([1, 4, 7])
+        sub = tuple(x[rows] for x in parts)
+        got, _ = _heel_strike_flexions(a.figure, lg, again[rows], "l", guess[rows], sub)
+        assert np.array_equal(got, want[rows])
+        other = poses.copy()
+        other[:, lg.ix["r_femur"], 2] += 5.0  # the support leg moved: these parts are stale
+        _, stale = _heel_strike_flexions(a.figure, lg, other, "l", guess)
+        got, _ = _heel_strike_flexions(a.figure, lg, again, "l", guess, stale)
+        assert not np.array_equal(got, want)

@@ -394,7 +394,7 @@ def plan_batch(
     toe_w, heel_w = dof(f"{w}_toe", "Z"), dof(f"{w}_heel", "Z")
     hip1 = 16.0 + 8.0 * f  # the swing hip flexes far at any stride: the foot clears
     # the hip flexion at heel strike that puts the heel on the floor (closed form)
-    f_ic = _heel_strike_flexions(figure, lg, a[:, ic], w, 18.0 * f)
+    f_ic, parts = _heel_strike_flexions(figure, lg, a[:, ic], w, 18.0 * f)
     # a short stride's foot reaches forward toes up too (it would point them into the floor):
     # at the end of stage 2 the sole is at least level, and the strike solved again with it
     lo_a, hi_a = figure.limits[lg.col(f"{w}_foot", "Z")]
@@ -403,7 +403,10 @@ def plan_batch(
     if again.size:
         keys = [(0, az_now), (st, SWING_ANKLE_DEG[0]), (2 * st, az2[again])]
         az_w[again] = _ramps(n, again.size, [keys])[:, 0]
-        f_ic[again] = _heel_strike_flexions(figure, lg, a[again, ic], w, f_ic[again])
+        # only the swing foot changed: the support's chain and the swing hip are the same
+        f_ic[again] = _heel_strike_flexions(
+            figure, lg, a[again, ic], w, f_ic[again], parts and tuple(x[again] for x in parts)
+        )[0]
     h_ic = -(f_ic - IC_KNEE_DEG + az_w[:, ic])  # the heel limb level at the strike
     flat = (
         abs(now(f"{w}_toe", "Z")) < 1e-6
@@ -492,26 +495,46 @@ def _predicted(figure, angles, swings, stage) -> tuple:
 
 
 def _heel_strike_flexions(
-    figure, lg: _Legs, poses: np.ndarray, w: str, guesses: np.ndarray
-) -> np.ndarray:
+    figure, lg: _Legs, poses: np.ndarray, w: str, guesses: np.ndarray, parts=None
+) -> tuple[np.ndarray, tuple | None]:
     """The swing femur Z that puts the swing heel on the floor at heel strike, with the body
     placed by the support's fixed toe, for each pose of ``poses`` (K, L, 3) (the swing femur Z
     unknown), on the branch nearest its guess (K,): (K,) degrees.
 
     The body is upright and every rotation above the swing femur's Z is a yaw, so the heel's
     height is ``hip_y + sin(F) v_x + cos(F) v_y``, ``v`` the heel in the femur's frame at F = 0:
-    ``F = asin(-hip_y / r) - atan2(v_y, v_x)`` on the branch nearest ``guess``."""
+    ``F = asin(-hip_y / r) - atan2(v_y, v_x)`` on the branch nearest ``guess``.
+
+    Also returns the parts that do not depend on the swing foot's angles (the floor frame,
+    the hip's frame inverted, the hip's height, the swing tibia's pose: (K, 4, 4), (K, 4, 4),
+    (K,), (K, 4, 4)); given those ``parts`` of an earlier call, for poses that differ from
+    its poses only in the swing foot (an ankle solved again), only the foot and the heel are
+    posed again, in the same products as a whole chain's: the same numbers. None (and never
+    taken) for a figure whose heel does not hang from the foot and the foot from the tibia."""
     s = _other(w)
     p = np.array(poses, dtype=float)
     fi, fj = lg.col(f"{w}_femur", "Z")
     p[:, fi, fj] = 0.0
-    rel = rel_poses(figure, p, (f"{s}_toe", f"{w}_femur", f"{w}_heel"))
-    base = rigid_inverses(rel[f"{s}_toe"])  # the floor frame, the support toe at its origin
-    hip = base @ rel[f"{w}_femur"]  # the femur's frame at F = 0
-    heel = base @ rel[f"{w}_heel"]
-    # the heel in the femur's frame at F = 0, and the height of the hip joint over the toe
-    vs = (rigid_inverses(hip) @ heel)[:, :3, 3]
-    hys = hip[:, 1, 3] - toe_floor_height(figure, lg, s)
+    ix, parents = figure.index, figure.parents
+    foot, heel_i, tibia_i = ix[f"{w}_foot"], ix[f"{w}_heel"], ix[f"{w}_tibia"]
+    chained = parents[heel_i] == foot and parents[foot] == tibia_i
+    if parts is None or not chained:
+        limbs = (f"{s}_toe", f"{w}_femur", f"{w}_tibia", f"{w}_heel")
+        rel = rel_poses(figure, p, limbs)
+        base = rigid_inverses(rel[f"{s}_toe"])  # the floor frame, the support toe at its origin
+        hip = base @ rel[f"{w}_femur"]  # the femur's frame at F = 0
+        hip_inv = rigid_inverses(hip)
+        hys = hip[:, 1, 3] - toe_floor_height(figure, lg, s)  # the hip joint over the toe
+        heel = base @ rel[f"{w}_heel"]
+        parts = (base, hip_inv, hys, rel[f"{w}_tibia"]) if chained else None
+    else:
+        base, hip_inv, hys, tibia = parts
+        both = np.array([foot, heel_i])
+        loc = local_poses(figure, p[:, both].reshape(-1, 3), np.tile(both, len(p)))
+        loc = loc.reshape(len(p), 2, 4, 4)
+        heel = base @ (tibia @ loc[:, 0] @ loc[:, 1])  # rel_poses's products, parents first
+    # the heel in the femur's frame at F = 0
+    vs = (hip_inv @ heel)[:, :3, 3]
     xs, betas = [], []  # libm's asin and atan2, as the scalar solve has them
     for (vx, vy), hy in zip(vs[:, :2].tolist(), hys.tolist()):
         r = math.hypot(vx, vy)
@@ -522,7 +545,7 @@ def _heel_strike_flexions(
     cands = ((cands + 180.0) % 360.0) - 180.0
     guess = np.asarray(guesses, dtype=float)
     # the nearer branch; the first on a tie
-    return np.where(np.abs(cands[1] - guess) < np.abs(cands[0] - guess), cands[1], cands[0])
+    return np.where(np.abs(cands[1] - guess) < np.abs(cands[0] - guess), cands[1], cands[0]), parts
 
 
 def toe_floor_height(figure, lg: _Legs, s: str) -> float:
