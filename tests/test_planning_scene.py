@@ -1,6 +1,7 @@
 """The segment tests' packed scene (bas.planning._scene._Scene) packs its arrays on first use:
 the same answers as packed at once, and the obstacles that contain the start taken afresh at
-every ``set_exempt``."""
+every ``set_exempt``; the exact method's tangents among the discs in one array computation, as
+each kind alone."""
 
 import numpy as np
 
@@ -58,3 +59,51 @@ def test_the_exempt_obstacles_follow_each_set_exempt():
     fresh = _Scene(obs)
     fresh.set_exempt(np.array([False, True]))
     assert np.array_equal(t, fresh.entries(a, b, True))
+
+
+def _bitangents_kind_by_kind(d):
+    """The tangents of each kind (outer +, outer -, crossing +, crossing -) one kind at a time,
+    each end's exposure on its own: the reference for the one-array computation."""
+    import math
+
+    i, j = np.triu_indices(d.n, 1)
+    same = d.ob[i] == d.ob[j]
+    adj = same & ((d.sign[i, 0] == d.sign[j, 0]) | (d.sign[i, 1] == d.sign[j, 1])) & d.corner[i]
+    keep = ~same | adj
+    i, j = i[keep], j[keep]
+    v = d.c[j] - d.c[i]
+    r1, r2 = d.r[i], d.r[j]
+    dist = np.hypot(v[:, 0], v[:, 1])
+    alpha = np.arctan2(v[:, 1], v[:, 0])
+    with np.errstate(invalid="ignore", divide="ignore"):
+        ext = np.arccos(np.clip((r1 - r2) / dist, -1.0, 1.0))
+        ok_e = dist > np.abs(r1 - r2) + 1e-12
+        inn = np.arccos(np.clip((r1 + r2) / dist, -1.0, 1.0))
+        ok_i = (dist > r1 + r2 + 1e-12) & ~(d.ob[i] == d.ob[j])
+    out = []
+    for beta, ok, internal in ((ext, ok_e, False), (inn, ok_i, True)):
+        for sgn in (1.0, -1.0):
+            phi = alpha + sgn * beta
+            phi2 = phi + math.pi if internal else phi
+            out.append((i[ok], j[ok], phi[ok] % (2 * math.pi), phi2[ok] % (2 * math.pi)))
+    ii, jj, th1, th2 = (np.concatenate(c) for c in zip(*out))
+    keep = d.exposed(ii, th1) & d.exposed(jj, th2)
+    return ii[keep], jj[keep], th1[keep], th2[keep]
+
+
+def test_the_tangents_in_one_array_computation_are_each_kind_alone_to_the_bit():
+    from bas.planning._tangents import _Discs, _Shapes, bitangents
+
+    rng = np.random.default_rng(7)
+    for _ in range(60):
+        obs = _room(rng, int(rng.integers(1, 8)))
+        d = _Discs(_Shapes([o.grown(0.3) for o in obs]))
+        if d.n < 2:
+            continue
+        want = _bitangents_kind_by_kind(d)
+        got = bitangents(d, with_directions=True)
+        for w, g in zip(want, got[:4]):
+            assert np.array_equal(w, g)
+        c1, s1, c2, s2 = got[4:]
+        assert np.array_equal(c1, np.cos(got[2])) and np.array_equal(s1, np.sin(got[2]))
+        assert np.array_equal(c2, np.cos(got[3])) and np.array_equal(s2, np.sin(got[3]))

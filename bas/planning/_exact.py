@@ -96,17 +96,22 @@ class _Room:
         nodes_k, nodes_t, nodes_o, nodes_p = [], [], [], []
         tan_to, tan_len = [], []
         if d.n >= 2:
-            ii, jj, th1, th2 = bitangents(d)
-            p1 = d.c[ii] + d.r[ii, None] * np.stack([np.cos(th1), np.sin(th1)], 1)
-            p2 = d.c[jj] + d.r[jj, None] * np.stack([np.cos(th2), np.sin(th2)], 1)
-            keep = self.in_bounds(p1) & self.in_bounds(p2)
+            # the touching points' normals (numpy's cos and sin of their angles) come along
+            ii, jj, th1, th2, c1, s1, c2, s2 = bitangents(d, with_directions=True)
+            m = ii.size
+            kk = np.concatenate([ii, jj])
+            p12 = d.c[kk] + d.r[kk, None] * np.stack(
+                [np.concatenate([c1, c2]), np.concatenate([s1, s2])], 1
+            )
+            p1, p2 = p12[:m], p12[m:]
+            inb = self.in_bounds(p12)
+            keep = inb[:m] & inb[m:]
+            keep[keep] = ~self.shapes.blocked(p1[keep], p2[keep])  # and free
             ii, jj, th1, th2, p1, p2 = ii[keep], jj[keep], th1[keep], th2[keep], p1[keep], p2[keep]
-            free = ~self.shapes.blocked(p1, p2)
-            ii, jj, th1, th2, p1, p2 = ii[free], jj[free], th1[free], th2[free], p1[free], p2[free]
             t = p2 - p1
             length = np.hypot(t[:, 0], t[:, 1])
-            o1 = np.where(cross(np.cos(th1), np.sin(th1), t[:, 0], t[:, 1]) > 0.0, 1, -1)
-            o2 = np.where(cross(np.cos(th2), np.sin(th2), t[:, 0], t[:, 1]) > 0.0, 1, -1)
+            o1 = np.where(cross(c1[keep], s1[keep], t[:, 0], t[:, 1]) > 0.0, 1, -1)
+            o2 = np.where(cross(c2[keep], s2[keep], t[:, 0], t[:, 1]) > 0.0, 1, -1)
             e = ii.size
             # four nodes per tangent: A=(i, o1) leaves, B=(j, o2) arrives; B'=(j, -o2) leaves
             # backwards, A'=(i, -o1) arrives
@@ -121,7 +126,7 @@ class _Room:
         self.node_t = np.asarray(nodes_t, dtype=float).tolist()
         self.node_o = np.asarray(nodes_o, dtype=int).tolist()
         self.node_p = np.asarray(nodes_p, dtype=float).reshape(-1, 2)
-        self.node_xy = [tuple(p) for p in self.node_p.tolist()]
+        self.node_xy = list(map(tuple, self.node_p.tolist()))
         self.tan_to = np.asarray(tan_to, dtype=int).tolist()
         self.tan_len = np.asarray(tan_len, dtype=float).tolist()
         self.n_nodes = len(self.node_k)

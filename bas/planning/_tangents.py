@@ -12,6 +12,7 @@ numpy and the standard library only.
 
 from __future__ import annotations
 
+import functools
 import math
 
 import numpy as np
@@ -182,10 +183,12 @@ class _Discs:
         self.corner = np.abs(self.sign).sum(1) > 0  # the rim is exposed on part only
         self.n = len(ob)
 
-    def exposed(self, k: np.ndarray, theta: np.ndarray) -> np.ndarray:
+    def exposed(self, k: np.ndarray, theta: np.ndarray, nx=None, nz=None) -> np.ndarray:
         """Whether the rim point of disc k at angle theta (outward normal) is on the boundary
-        of its obstacle (inside the corner's quarter, with a little slack)."""
-        nx, nz = np.cos(theta), np.sin(theta)
+        of its obstacle (inside the corner's quarter, with a little slack); ``nx, nz``: the
+        cos and sin of theta when the caller has them."""
+        if nx is None:
+            nx, nz = np.cos(theta), np.sin(theta)
         nu = self.cos[k] * nx - self.sin[k] * nz
         nw = self.sin[k] * nx + self.cos[k] * nz
         return (self.sign[k, 0] * nu >= -1e-9) & (self.sign[k, 1] * nw >= -1e-9)
@@ -216,13 +219,27 @@ def _circle_cuts(du, dw, r: float, rho) -> np.ndarray:
     return np.stack([phi + a, phi - a])
 
 
-def bitangents(d: _Discs):
+@functools.lru_cache(maxsize=64)
+def _pairs(n: int) -> tuple[np.ndarray, np.ndarray]:
+    """``np.triu_indices(n, 1)``, kept (read-only) per n."""
+    i, j = np.triu_indices(n, 1)
+    i.flags.writeable = j.flags.writeable = False
+    return i, j
+
+
+def bitangents(d: _Discs, with_directions: bool = False):
     """The common tangents of the discs ``d`` that may be on a shortest path: four per pair
     (two outer, two crossing; none crossing between discs of one obstacle, and between one
     rectangle's corners only its sides), each touching both discs where their rims are on
     their obstacles' boundaries (the tangent supports both obstacles). Returns ``(i, j, th1,
-    th2)``: the discs (M,) and the angles (M,) of the touching points on them, radians."""
-    i, j = np.triu_indices(d.n, 1)
+    th2)``: the discs (M,) and the angles (M,) of the touching points on them, radians; with
+    ``with_directions`` also the touching points' outward normals ``(cos th1, sin th1, cos
+    th2, sin th2)``, (M,) each (numpy's cos and sin of those angles).
+
+    The four kinds of tangent are computed as rows of one (4, P) array and kept in the order
+    outer +, outer -, crossing +, crossing - (each kind's pairs in order): each angle the same
+    arithmetic as one kind at a time."""
+    i, j = _pairs(d.n)
     # pairs of discs of one obstacle: only its sides (adjacent corners) can be on a path
     same = d.ob[i] == d.ob[j]
     adj = same & ((d.sign[i, 0] == d.sign[j, 0]) | (d.sign[i, 1] == d.sign[j, 1])) & d.corner[i]
@@ -232,24 +249,33 @@ def bitangents(d: _Discs):
     v = c2 - c1
     dist = np.hypot(v[:, 0], v[:, 1])
     alpha = np.arctan2(v[:, 1], v[:, 0])
-    cand = []
     with np.errstate(invalid="ignore", divide="ignore"):
         ext = np.arccos(np.clip((r1 - r2) / dist, -1.0, 1.0))
         ok_e = dist > np.abs(r1 - r2) + 1e-12
         inn = np.arccos(np.clip((r1 + r2) / dist, -1.0, 1.0))
         ok_i = (dist > r1 + r2 + 1e-12) & ~(d.ob[i] == d.ob[j])
-    for beta, ok, internal in ((ext, ok_e, False), (inn, ok_i, True)):
-        for sgn in (1.0, -1.0):
-            phi = alpha + sgn * beta
-            phi2 = phi + math.pi if internal else phi
-            cand.append((ok, phi, phi2))
-    ii = np.concatenate([i[ok] for ok, _, _ in cand])
-    jj = np.concatenate([j[ok] for ok, _, _ in cand])
-    th1 = np.concatenate([p[ok] for ok, p, _ in cand]) % _TWO_PI
-    th2 = np.concatenate([p2[ok] for ok, _, p2 in cand]) % _TWO_PI
-    keep = d.exposed(ii, th1) & d.exposed(jj, th2)
-    ii, jj, th1, th2 = ii[keep], jj[keep], th1[keep], th2[keep]
-    return ii, jj, th1, th2
+    beta = np.stack([ext, ext, inn, inn])  # (4, P)
+    ok = np.stack([ok_e, ok_e, ok_i, ok_i])
+    phi = alpha + _SIGNS * beta  # alpha + sgn * beta, the kinds' rows
+    th1 = phi[ok] % _TWO_PI
+    phi[2:] += math.pi  # the crossing ones touch the second disc opposite
+    th2 = phi[ok] % _TWO_PI
+    n = ok.shape[1]
+    ii = np.broadcast_to(i, (4, n))[ok]
+    jj = np.broadcast_to(j, (4, n))[ok]
+    # both ends' exposure in one pass (the same elementwise arithmetic)
+    m = ii.size
+    k2, t2 = np.concatenate([ii, jj]), np.concatenate([th1, th2])
+    cos2, sin2 = np.cos(t2), np.sin(t2)
+    both = d.exposed(k2, t2, cos2, sin2)
+    keep = both[:m] & both[m:]
+    out = ii[keep], jj[keep], th1[keep], th2[keep]
+    if with_directions:
+        return out + (cos2[:m][keep], sin2[:m][keep], cos2[m:][keep], sin2[m:][keep])
+    return out
+
+
+_SIGNS = np.array([1.0, -1.0, 1.0, -1.0])[:, None]
 
 
 def point_tangents(d: _Discs, end: np.ndarray):
