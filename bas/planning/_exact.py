@@ -226,11 +226,11 @@ class _Query:
         # arithmetic as one test each)
         ends, parts = [], []
         for end in (s, g):
-            k, th = point_tangents(d, end)
-            p = d.c[k] + d.r[k, None] * np.stack([np.cos(th), np.sin(th)], 1)
+            k, th, nx, nz = point_tangents(d, end, with_directions=True)
+            p = d.c[k] + d.r[k, None] * np.stack([nx, nz], 1)
             keep = room.in_bounds(p)
-            k, th, p = k[keep], th[keep], p[keep]
-            parts.append((k, th, p))
+            k, th, p, nx, nz = k[keep], th[keep], p[keep], nx[keep], nz[keep]
+            parts.append((k, th, p, nx, nz))
             ends.append(np.broadcast_to(end, p.shape))
         a = np.concatenate([s[None], *ends])
         b = np.concatenate([g[None], parts[0][2], parts[1][2]])
@@ -239,13 +239,13 @@ class _Query:
         if self.direct:
             return
         n_s = parts[0][0].size
-        for (k, th, p), free, end, is_start in (
+        for (k, th, p, nx, nz), free, end, is_start in (
             (parts[0], ~hit[1 : 1 + n_s], s, True),
             (parts[1], ~hit[1 + n_s :], g, False),
         ):
             k, th, p = k[free], th[free], p[free]
             t = (p - end) if is_start else (end - p)  # the way of travel
-            o = np.where(cross(np.cos(th), np.sin(th), t[:, 0], t[:, 1]) > 0.0, 1, -1)
+            o = np.where(cross(nx[free], nz[free], t[:, 0], t[:, 1]) > 0.0, 1, -1)
             length = np.hypot(t[:, 0], t[:, 1])
             for kk, tt, oo, pp, ll in zip(
                 k.tolist(), th.tolist(), o.tolist(), p.tolist(), length.tolist()

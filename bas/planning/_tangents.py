@@ -23,6 +23,8 @@ from bas.planning._obstacles import TOLERANCE_M, Circle, Rect
 #: obstacle grows by 1 micrometre, so the paths stay outside the true one.
 MIN_CORNER_M = 1e-6
 _TWO_PI = 2.0 * math.pi
+# one-element pieces for np.concatenate (np.r_'s, without its index tricks)
+_TRUE, _ZERO, _NONE = np.ones(1, bool), np.zeros(1), np.zeros(1, np.intp)
 
 
 class _Shapes:
@@ -278,10 +280,11 @@ def bitangents(d: _Discs, with_directions: bool = False):
 _SIGNS = np.array([1.0, -1.0, 1.0, -1.0])[:, None]
 
 
-def point_tangents(d: _Discs, end: np.ndarray):
+def point_tangents(d: _Discs, end: np.ndarray, with_directions: bool = False):
     """The tangents from the point ``end`` (2,) to the discs ``d`` (two per disc the point is
     outside), kept where they touch a rim on its obstacle's boundary. Returns ``(k, th)``: the
-    discs (M,) and the touching points' angles (M,), radians."""
+    discs (M,) and the touching points' angles (M,), radians; with ``with_directions`` also
+    ``(cos th, sin th)`` (numpy's), (M,) each."""
     v = end - d.c
     dist = np.hypot(v[:, 0], v[:, 1])
     ok = dist > d.r + 1e-12
@@ -290,9 +293,11 @@ def point_tangents(d: _Discs, end: np.ndarray):
     base = np.arctan2(v[:, 1], v[:, 0])
     k = np.concatenate([np.flatnonzero(ok)] * 2)
     th = np.concatenate([(base + beta)[ok], (base - beta)[ok]]) % _TWO_PI
-    keep = d.exposed(k, th)
-    k, th = k[keep], th[keep]
-    return k, th
+    nx, nz = np.cos(th), np.sin(th)
+    keep = d.exposed(k, th, nx, nz)
+    if with_directions:
+        return k[keep], th[keep], nx[keep], nz[keep]
+    return k[keep], th[keep]
 
 
 def rim_stretches(d: _Discs, sh: _Shapes, near: list, bounds):
@@ -347,12 +352,12 @@ def rim_stretches(d: _Discs, sh: _Shapes, near: list, bounds):
     ang, disc = ang[ok] % _TWO_PI, disc[ok]
     order = np.lexsort((ang, disc))
     ang, disc = ang[order], disc[order]
-    keep = np.r_[True, (np.diff(ang) > 0.0) | (np.diff(disc) != 0)]
+    keep = np.concatenate([_TRUE, (np.diff(ang) > 0.0) | (np.diff(disc) != 0)])
     ang, disc = ang[keep], disc[keep]
     # each piece runs to the next cut of its disc, the last round to the first + 2 pi
-    last = np.r_[disc[1:] != disc[:-1], True]
+    last = np.concatenate([disc[1:] != disc[:-1], _TRUE])
     first_of = np.searchsorted(disc, np.arange(nk))
-    nxt = np.where(last, ang[first_of[disc]] + _TWO_PI, np.r_[ang[1:], 0.0])
+    nxt = np.where(last, ang[first_of[disc]] + _TWO_PI, np.concatenate([ang[1:], _ZERO]))
     mid = 0.5 * (ang + nxt)
     rr = d.r[disc]
     pts = d.c[disc] + rr[:, None] * np.stack([np.cos(mid), np.sin(mid)], 1)
@@ -361,11 +366,11 @@ def rim_stretches(d: _Discs, sh: _Shapes, near: list, bounds):
     reps = counts[disc]
     if reps.sum():
         mi = np.repeat(np.arange(mid.size), reps)
-        ptr = np.r_[0, np.cumsum(counts)]
+        ptr = np.concatenate([_NONE, np.cumsum(counts)])
         offs = np.arange(mi.size) - np.repeat(np.cumsum(reps) - reps, reps)
         jj = pj[ptr[disc[mi]] + offs]
         inside = sh.sdf_pairs(pts[mi], jj) < -tol
-        np.logical_or.at(bad, mi[inside], True)
+        bad[mi[inside]] = True  # (an OR: a middle inside any neighbour is blocked)
     if ke.size:
         x0, z0, x1, z1 = bounds
         off = (pts[:, 0] < x0 - tol) | (pts[:, 0] > x1 + tol)
