@@ -116,7 +116,7 @@ def test_local_poses_of_limbs_of_one_rotation_order_are_the_traversals(human):
 
 def _fresh_plan(figure, angles, sw, stage):
     """``plan_swing`` with no prediction kept: the plan made from scratch."""
-    from bas.skills.walking import _phases
+    from bas.skills.walking import _predicted as _phases
 
     kept = dict(_phases._PREDICTED)
     _phases._PREDICTED.clear()
@@ -128,9 +128,9 @@ def _fresh_plan(figure, angles, sw, stage):
 
 def test_a_swing_made_from_its_prediction_is_planned_afresh_to_the_bit(world):
     """The swing a walker makes takes the frames its prediction planned from the same pose
-    (``_phases._PREDICTED``) and solves only the trailing leg: every frame the same as the
+    (``_predicted._PREDICTED``) and solves only the trailing leg: every frame the same as the
     plan made from scratch, for each candidate of the batch, both legs, several stages."""
-    from bas.skills.walking import _phases
+    from bas.skills.walking import _predicted as _phases
 
     a, standing, walking = _mid_walk(world)
     params = [(1.0, 0.0), (0.3, 20.0), (0.45, -35.0), (0.8, 10.0), (1.3, 0.0)]
@@ -139,7 +139,7 @@ def test_a_swing_made_from_its_prediction_is_planned_afresh_to_the_bit(world):
             swings = [HumanSwing(side, f, t) for f, t in params]
             _phases._PREDICTED.clear()
             plan_batch(a.figure, angles, swings, stage, solve_trailing=False)
-            assert _phases._predicted(a.figure, angles, swings, stage)[0] is not None
+            assert _phases.predicted(a.figure, angles, swings, stage)[0] is not None
             for sw in swings:
                 made = plan_swing(a.figure, angles, sw, stage)
                 assert np.array_equal(made.angles, _fresh_plan(a.figure, angles, sw, stage).angles)
@@ -149,7 +149,7 @@ def test_a_prediction_is_taken_only_for_its_own_pose_stage_and_swing(world):
     """A kept prediction is not handed to another pose, stage or swing (nor to a turn of
     -0.0 for one of 0.0, which compare equal): each of those is planned afresh. A stale entry
     (the walker moved on, same swing) would give other frames: the checks would see it."""
-    from bas.skills.walking import _phases
+    from bas.skills.walking import _predicted as _phases
 
     a, standing, walking = _mid_walk(world)
     sw = HumanSwing("l", 0.8, 0.0)
@@ -163,7 +163,7 @@ def test_a_prediction_is_taken_only_for_its_own_pose_stage_and_swing(world):
         (walking, 5, HumanSwing("l", 0.8, -0.0)),
         (walking, 5, HumanSwing("l", 0.75, 0.0)),
     ):
-        assert _phases._predicted(a.figure, angles, [s], stage)[0] is None
+        assert _phases.predicted(a.figure, angles, [s], stage)[0] is None
         made = plan_swing(a.figure, angles, s, stage)
         assert np.array_equal(made.angles, _fresh_plan(a.figure, angles, s, stage).angles)
     # the pose moved on: its frames differ from the kept one's (what a stale entry would give)

@@ -44,6 +44,7 @@ import numpy as np
 
 from bas.geometry import rigid_inverses
 from bas.skeleton import local_poses
+from bas.skills.walking._predicted import predicted, remember
 
 #: Knee flexion of the swing leg at the end of stage 1 (its peak), degrees.
 SWING_KNEE_DEG = 60.0
@@ -212,13 +213,13 @@ def plan_swings(
     one array computation (:func:`plan_batch`); each plan's ``angles`` is a view of the batch.
 
     Swings that a prediction planned from this very pose (:func:`plan_batch` without the
-    trailing leg's solve, the walker's candidates: :data:`_PREDICTED`) are taken from it, and
+    trailing leg's solve, the walker's candidates: :mod:`._predicted`) are taken from it, and
     only the trailing leg is solved: a batch plans each row as it plans that swing alone, so
     the frames are the same to the bit."""
     s, w = _other(swings[0].side), swings[0].side
     a = None
     if solve_trailing:
-        a, ho, ic = _predicted(figure, angles, swings, stage)
+        a, ho, ic = predicted(figure, angles, swings, stage)
         if a is not None:
             lg = legs_of(figure)
             for one in a:
@@ -446,52 +447,8 @@ def plan_batch(
         for one in a:
             _solve_trailing(figure, lg, one, s, w, ic, n)
     else:
-        _remember(figure, cur, swings, stage, a, ho, ic)
+        remember(figure, cur, swings, stage, a, ho, ic)
     return a, ho, ic
-
-
-#: The last predictions' plans (:func:`plan_batch` without the trailing leg's solve), at most
-#: ``_PREDICTED_POSES`` poses: ``(id(figure), stage, the pose's bytes) -> (figure, {swing's bits:
-#: (batch, row)}, ho, ic)``, newest last. The swing a walker chose is one of the candidates
-#: it predicted from the pose it stands in, so making it (:func:`plan_swings`) takes the
-#: predicted frames and solves only the trailing leg. A memo of a pure function (the key is
-#: every input by value; the batch is kept read-only), not state.
-_PREDICTED: dict = {}
-_PREDICTED_POSES = 8
-
-
-def _pose_key(figure, angles: np.ndarray, stage: int) -> tuple:
-    a = np.ascontiguousarray(angles, dtype=float)
-    return (id(figure), int(stage), a.shape, a.tobytes())
-
-
-def _swing_key(sw: HumanSwing) -> tuple:
-    """A swing by the bits of its numbers (0.0 and -0.0 apart, which ``==`` takes as one)."""
-    return (sw.side, float(sw.forward).hex(), float(sw.turn).hex())
-
-
-def _remember(figure, angles, swings, stage, a, ho, ic) -> None:
-    """Keep the predicted plans ``a`` (K, N + 1, L, 3) of ``swings`` from pose ``angles``."""
-    key = _pose_key(figure, angles, stage)
-    got = _PREDICTED.pop(key, None)
-    if got is None or got[0] is not figure:
-        got = (figure, {}, ho, ic)
-    a.flags.writeable = False  # the rows are handed out again: nobody may change them
-    got[1].update((_swing_key(sw), (a, k)) for k, sw in enumerate(swings))
-    _PREDICTED[key] = got  # newest last
-    while len(_PREDICTED) > _PREDICTED_POSES:
-        del _PREDICTED[next(iter(_PREDICTED))]
-
-
-def _predicted(figure, angles, swings, stage) -> tuple:
-    """The predicted plans of ``swings`` from pose ``angles``, copied (K, N + 1, L, 3), with
-    ``ho, ic``; ``(None, None, None)`` unless every one of them was predicted."""
-    got = _PREDICTED.get(_pose_key(figure, angles, stage))
-    keys = [_swing_key(sw) for sw in swings]
-    if got is None or got[0] is not figure or any(k not in got[1] for k in keys):
-        return None, None, None
-    rows = [got[1][k] for k in keys]
-    return np.stack([b[k] for b, k in rows]), got[2], got[3]
 
 
 def _heel_strike_flexions(
