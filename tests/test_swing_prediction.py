@@ -114,69 +114,6 @@ def test_local_poses_of_limbs_of_one_rotation_order_are_the_traversals(human):
         assert np.array_equal(got, whole[limbs])
 
 
-def _fresh_plan(figure, angles, sw, stage):
-    """``plan_swing`` with no prediction kept: the plan made from scratch."""
-    from bas.skills.walking import _predicted as _phases
-
-    kept = dict(_phases._PREDICTED)
-    _phases._PREDICTED.clear()
-    try:
-        return plan_swing(figure, angles, sw, stage)
-    finally:
-        _phases._PREDICTED.update(kept)
-
-
-def test_a_swing_made_from_its_prediction_is_planned_afresh_to_the_bit(world):
-    """The swing a walker makes takes the frames its prediction planned from the same pose
-    (``_predicted._PREDICTED``) and solves only the trailing leg: every frame the same as the
-    plan made from scratch, for each candidate of the batch, both legs, several stages."""
-    from bas.skills.walking import _predicted as _phases
-
-    a, standing, walking = _mid_walk(world)
-    params = [(1.0, 0.0), (0.3, 20.0), (0.45, -35.0), (0.8, 10.0), (1.3, 0.0)]
-    for stage in (3, 5):
-        for side, angles in (("r", standing), ("l", walking)):
-            swings = [HumanSwing(side, f, t) for f, t in params]
-            _phases._PREDICTED.clear()
-            plan_batch(a.figure, angles, swings, stage, solve_trailing=False)
-            assert _phases.predicted(a.figure, angles, swings, stage)[0] is not None
-            for sw in swings:
-                made = plan_swing(a.figure, angles, sw, stage)
-                assert np.array_equal(made.angles, _fresh_plan(a.figure, angles, sw, stage).angles)
-
-
-def test_a_prediction_is_taken_only_for_its_own_pose_stage_and_swing(world):
-    """A kept prediction is not handed to another pose, stage or swing (nor to a turn of
-    -0.0 for one of 0.0, which compare equal): each of those is planned afresh. A stale entry
-    (the walker moved on, same swing) would give other frames: the checks would see it."""
-    from bas.skills.walking import _predicted as _phases
-
-    a, standing, walking = _mid_walk(world)
-    sw = HumanSwing("l", 0.8, 0.0)
-    _phases._PREDICTED.clear()
-    plan_batch(a.figure, walking, [sw], 5, solve_trailing=False)
-    other_pose = walking.copy()
-    other_pose[a.figure.index["body"], 1] += 7.0
-    for angles, stage, s in (
-        (other_pose, 5, sw),
-        (walking, 4, sw),
-        (walking, 5, HumanSwing("l", 0.8, -0.0)),
-        (walking, 5, HumanSwing("l", 0.75, 0.0)),
-    ):
-        assert _phases.predicted(a.figure, angles, [s], stage)[0] is None
-        made = plan_swing(a.figure, angles, s, stage)
-        assert np.array_equal(made.angles, _fresh_plan(a.figure, angles, s, stage).angles)
-    # the pose moved on: its frames differ from the kept one's (what a stale entry would give)
-    kept = _phases._PREDICTED[_phases._pose_key(a.figure, walking, 5)][1]
-    row = next(iter(kept.values()))
-    assert not np.array_equal(
-        plan_swing(a.figure, other_pose, sw, 5).angles[:1], row[0][row[1]][:1]
-    )
-    # the kept batch is read-only: nobody can change the frames handed out again
-    with pytest.raises(ValueError):
-        row[0][row[1]][0, 0, 0] = 1.0
-
-
 def test_the_strike_solved_again_for_a_new_ankle_is_the_whole_solve_to_the_bit(world):
     """The heel-strike flexion solved again after the swing ankle changed (a short stride's
     foot reaching forward toes up) re-poses only the foot and the heel, from the parts of the

@@ -44,7 +44,6 @@ import numpy as np
 
 from bas.geometry import rigid_inverses
 from bas.skeleton import local_poses
-from bas.skills.walking._predicted import predicted, remember
 
 #: Knee flexion of the swing leg at the end of stage 1 (its peak), degrees.
 SWING_KNEE_DEG = 60.0
@@ -210,22 +209,9 @@ def plan_swings(
     figure, angles: np.ndarray, swings: list[HumanSwing], stage: int, solve_trailing: bool = True
 ) -> list[SwingPlan]:
     """:func:`plan_swing` for each of ``swings`` (all of the same leg), from the same pose, in
-    one array computation (:func:`plan_batch`); each plan's ``angles`` is a view of the batch.
-
-    Swings that a prediction planned from this very pose (:func:`plan_batch` without the
-    trailing leg's solve, the walker's candidates: :mod:`._predicted`) are taken from it, and
-    only the trailing leg is solved: a batch plans each row as it plans that swing alone, so
-    the frames are the same to the bit."""
+    one array computation (:func:`plan_batch`); each plan's ``angles`` is a view of the batch."""
+    a, ho, ic = plan_batch(figure, angles, swings, stage, solve_trailing)
     s, w = _other(swings[0].side), swings[0].side
-    a = None
-    if solve_trailing:
-        a, ho, ic = predicted(figure, angles, swings, stage)
-        if a is not None:
-            lg = legs_of(figure)
-            for one in a:
-                _solve_trailing(figure, lg, one, s, w, ic, a.shape[1] - 1)
-    if a is None:
-        a, ho, ic = plan_batch(figure, angles, swings, stage, solve_trailing)
     fixes = [(0, f"{s}_heel"), (ic, f"{w}_heel")]
     return [SwingPlan(a[k], list(fixes), (ho, f"{s}_toe", ic - ho), ic) for k in range(len(a))]
 
@@ -446,8 +432,6 @@ def plan_batch(
     if solve_trailing:
         for one in a:
             _solve_trailing(figure, lg, one, s, w, ic, n)
-    else:
-        remember(figure, cur, swings, stage, a, ho, ic)
     return a, ho, ic
 
 
