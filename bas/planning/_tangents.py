@@ -12,6 +12,7 @@ numpy and the standard library only.
 
 from __future__ import annotations
 
+import functools
 import math
 
 import numpy as np
@@ -22,6 +23,8 @@ from bas.planning._obstacles import TOLERANCE_M, Circle, Rect
 #: obstacle grows by 1 micrometre, so the paths stay outside the true one.
 MIN_CORNER_M = 1e-6
 _TWO_PI = 2.0 * math.pi
+# one-element pieces for np.concatenate (np.r_'s, without its index tricks)
+_TRUE, _ZERO, _NONE = np.ones(1, bool), np.zeros(1), np.zeros(1, np.intp)
 
 
 class _Shapes:
@@ -182,10 +185,12 @@ class _Discs:
         self.corner = np.abs(self.sign).sum(1) > 0  # the rim is exposed on part only
         self.n = len(ob)
 
-    def exposed(self, k: np.ndarray, theta: np.ndarray) -> np.ndarray:
+    def exposed(self, k: np.ndarray, theta: np.ndarray, nx=None, nz=None) -> np.ndarray:
         """Whether the rim point of disc k at angle theta (outward normal) is on the boundary
-        of its obstacle (inside the corner's quarter, with a little slack)."""
-        nx, nz = np.cos(theta), np.sin(theta)
+        of its obstacle (inside the corner's quarter, with a little slack); ``nx, nz``: the
+        cos and sin of theta when the caller has them."""
+        if nx is None:
+            nx, nz = np.cos(theta), np.sin(theta)
         nu = self.cos[k] * nx - self.sin[k] * nz
         nw = self.sin[k] * nx + self.cos[k] * nz
         return (self.sign[k, 0] * nu >= -1e-9) & (self.sign[k, 1] * nw >= -1e-9)
@@ -216,13 +221,27 @@ def _circle_cuts(du, dw, r: float, rho) -> np.ndarray:
     return np.stack([phi + a, phi - a])
 
 
-def bitangents(d: _Discs):
+@functools.lru_cache(maxsize=64)
+def _pairs(n: int) -> tuple[np.ndarray, np.ndarray]:
+    """``np.triu_indices(n, 1)``, kept (read-only) per n."""
+    i, j = np.triu_indices(n, 1)
+    i.flags.writeable = j.flags.writeable = False
+    return i, j
+
+
+def bitangents(d: _Discs, with_directions: bool = False):
     """The common tangents of the discs ``d`` that may be on a shortest path: four per pair
     (two outer, two crossing; none crossing between discs of one obstacle, and between one
     rectangle's corners only its sides), each touching both discs where their rims are on
     their obstacles' boundaries (the tangent supports both obstacles). Returns ``(i, j, th1,
-    th2)``: the discs (M,) and the angles (M,) of the touching points on them, radians."""
-    i, j = np.triu_indices(d.n, 1)
+    th2)``: the discs (M,) and the angles (M,) of the touching points on them, radians; with
+    ``with_directions`` also the touching points' outward normals ``(cos th1, sin th1, cos
+    th2, sin th2)``, (M,) each (numpy's cos and sin of those angles).
+
+    The four kinds of tangent are computed as rows of one (4, P) array and kept in the order
+    outer +, outer -, crossing +, crossing - (each kind's pairs in order): each angle the same
+    arithmetic as one kind at a time."""
+    i, j = _pairs(d.n)
     # pairs of discs of one obstacle: only its sides (adjacent corners) can be on a path
     same = d.ob[i] == d.ob[j]
     adj = same & ((d.sign[i, 0] == d.sign[j, 0]) | (d.sign[i, 1] == d.sign[j, 1])) & d.corner[i]
@@ -232,30 +251,40 @@ def bitangents(d: _Discs):
     v = c2 - c1
     dist = np.hypot(v[:, 0], v[:, 1])
     alpha = np.arctan2(v[:, 1], v[:, 0])
-    cand = []
     with np.errstate(invalid="ignore", divide="ignore"):
         ext = np.arccos(np.clip((r1 - r2) / dist, -1.0, 1.0))
         ok_e = dist > np.abs(r1 - r2) + 1e-12
         inn = np.arccos(np.clip((r1 + r2) / dist, -1.0, 1.0))
         ok_i = (dist > r1 + r2 + 1e-12) & ~(d.ob[i] == d.ob[j])
-    for beta, ok, internal in ((ext, ok_e, False), (inn, ok_i, True)):
-        for sgn in (1.0, -1.0):
-            phi = alpha + sgn * beta
-            phi2 = phi + math.pi if internal else phi
-            cand.append((ok, phi, phi2))
-    ii = np.concatenate([i[ok] for ok, _, _ in cand])
-    jj = np.concatenate([j[ok] for ok, _, _ in cand])
-    th1 = np.concatenate([p[ok] for ok, p, _ in cand]) % _TWO_PI
-    th2 = np.concatenate([p2[ok] for ok, _, p2 in cand]) % _TWO_PI
-    keep = d.exposed(ii, th1) & d.exposed(jj, th2)
-    ii, jj, th1, th2 = ii[keep], jj[keep], th1[keep], th2[keep]
-    return ii, jj, th1, th2
+    beta = np.stack([ext, ext, inn, inn])  # (4, P)
+    ok = np.stack([ok_e, ok_e, ok_i, ok_i])
+    phi = alpha + _SIGNS * beta  # alpha + sgn * beta, the kinds' rows
+    th1 = phi[ok] % _TWO_PI
+    phi[2:] += math.pi  # the crossing ones touch the second disc opposite
+    th2 = phi[ok] % _TWO_PI
+    n = ok.shape[1]
+    ii = np.broadcast_to(i, (4, n))[ok]
+    jj = np.broadcast_to(j, (4, n))[ok]
+    # both ends' exposure in one pass (the same elementwise arithmetic)
+    m = ii.size
+    k2, t2 = np.concatenate([ii, jj]), np.concatenate([th1, th2])
+    cos2, sin2 = np.cos(t2), np.sin(t2)
+    both = d.exposed(k2, t2, cos2, sin2)
+    keep = both[:m] & both[m:]
+    out = ii[keep], jj[keep], th1[keep], th2[keep]
+    if with_directions:
+        return out + (cos2[:m][keep], sin2[:m][keep], cos2[m:][keep], sin2[m:][keep])
+    return out
 
 
-def point_tangents(d: _Discs, end: np.ndarray):
+_SIGNS = np.array([1.0, -1.0, 1.0, -1.0])[:, None]
+
+
+def point_tangents(d: _Discs, end: np.ndarray, with_directions: bool = False):
     """The tangents from the point ``end`` (2,) to the discs ``d`` (two per disc the point is
     outside), kept where they touch a rim on its obstacle's boundary. Returns ``(k, th)``: the
-    discs (M,) and the touching points' angles (M,), radians."""
+    discs (M,) and the touching points' angles (M,), radians; with ``with_directions`` also
+    ``(cos th, sin th)`` (numpy's), (M,) each."""
     v = end - d.c
     dist = np.hypot(v[:, 0], v[:, 1])
     ok = dist > d.r + 1e-12
@@ -264,9 +293,11 @@ def point_tangents(d: _Discs, end: np.ndarray):
     base = np.arctan2(v[:, 1], v[:, 0])
     k = np.concatenate([np.flatnonzero(ok)] * 2)
     th = np.concatenate([(base + beta)[ok], (base - beta)[ok]]) % _TWO_PI
-    keep = d.exposed(k, th)
-    k, th = k[keep], th[keep]
-    return k, th
+    nx, nz = np.cos(th), np.sin(th)
+    keep = d.exposed(k, th, nx, nz)
+    if with_directions:
+        return k[keep], th[keep], nx[keep], nz[keep]
+    return k[keep], th[keep]
 
 
 def rim_stretches(d: _Discs, sh: _Shapes, near: list, bounds):
@@ -321,12 +352,12 @@ def rim_stretches(d: _Discs, sh: _Shapes, near: list, bounds):
     ang, disc = ang[ok] % _TWO_PI, disc[ok]
     order = np.lexsort((ang, disc))
     ang, disc = ang[order], disc[order]
-    keep = np.r_[True, (np.diff(ang) > 0.0) | (np.diff(disc) != 0)]
+    keep = np.concatenate([_TRUE, (np.diff(ang) > 0.0) | (np.diff(disc) != 0)])
     ang, disc = ang[keep], disc[keep]
     # each piece runs to the next cut of its disc, the last round to the first + 2 pi
-    last = np.r_[disc[1:] != disc[:-1], True]
+    last = np.concatenate([disc[1:] != disc[:-1], _TRUE])
     first_of = np.searchsorted(disc, np.arange(nk))
-    nxt = np.where(last, ang[first_of[disc]] + _TWO_PI, np.r_[ang[1:], 0.0])
+    nxt = np.where(last, ang[first_of[disc]] + _TWO_PI, np.concatenate([ang[1:], _ZERO]))
     mid = 0.5 * (ang + nxt)
     rr = d.r[disc]
     pts = d.c[disc] + rr[:, None] * np.stack([np.cos(mid), np.sin(mid)], 1)
@@ -335,11 +366,11 @@ def rim_stretches(d: _Discs, sh: _Shapes, near: list, bounds):
     reps = counts[disc]
     if reps.sum():
         mi = np.repeat(np.arange(mid.size), reps)
-        ptr = np.r_[0, np.cumsum(counts)]
+        ptr = np.concatenate([_NONE, np.cumsum(counts)])
         offs = np.arange(mi.size) - np.repeat(np.cumsum(reps) - reps, reps)
         jj = pj[ptr[disc[mi]] + offs]
         inside = sh.sdf_pairs(pts[mi], jj) < -tol
-        np.logical_or.at(bad, mi[inside], True)
+        bad[mi[inside]] = True  # (an OR: a middle inside any neighbour is blocked)
     if ke.size:
         x0, z0, x1, z1 = bounds
         off = (pts[:, 0] < x0 - tol) | (pts[:, 0] > x1 + tol)
