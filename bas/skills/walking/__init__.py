@@ -33,6 +33,10 @@ Layout (one concept a module; this ``__init__`` re-exports the public names):
 
 * ``_gait`` - the joint angles of one swing (``leg_angles``, ``swing_targets``), the step
   length and speed formulas;
+* ``_phases`` - the human phases of a forward swing (heel strike, roll, toe-off), planned for
+  K candidates at once (``plan_batch``);
+* ``_ballturn`` - turns in place on the ball of the support foot (``fix`` on the toe,
+  ``pivot`` of its Y);
 * ``_arms`` - the arm swing gesture;
 * ``_swing`` - the procedures ``walk_right_swing``, ``walk_left_swing`` and ``walk_stop``;
 * ``_kinematics`` - exact forward kinematics of candidate swings (body and leg chains);
@@ -42,6 +46,11 @@ Layout (one concept a module; this ``__init__`` re-exports the public names):
 * ``_planner`` - ``walk_to``'s planner, a typed outcome per plan (``Planned``, ``WaitFor``,
   ``NoPath``);
 * ``_choice`` - the swing chooser (candidates, room, score), a ``Swing`` per decision;
+* ``_places`` - walkers among walkers: the walks under way, taking turns for places, stepping
+  off another's goal;
+* ``_density`` - the pace among walkers (Weidmann's fundamental diagram of the crowd ahead);
+* ``_giveway`` - walkers that have arrived stepping aside for a late one (``make_way``);
+* ``_crowd`` - ORCA velocities batched per frame (``avoid="orca"``) and ``walk_crowd``;
 * ``_fsm`` - ``walk_to``: the state machine that composes walker, planner and chooser;
 * ``_finish`` - the side step that finishes a walk beside its goal;
 * ``_skills`` - ``turn_to`` and ``step``.
