@@ -71,6 +71,7 @@ _CROWD_IDLE_SWINGS = 48  # ... or this many while making way for other walkers (
 _JAM_STANDS = 4  # standing this many decisions in a row for walkers is a jam ...
 _JAM_SWINGS = 8  # ... which it walks out of as among standing actors for this many swings
 _BLOCK_M = 0.5  # an actor this close (m, between the circles) to the way is in it
+_AHEAD_M = 0.9  # how far ahead (m) an ORCA walker's watchdog looks for who is in its way
 _STUCK_DECISIONS = 64  # decisions without coming nearer the goal that fail any walk
 
 
@@ -120,7 +121,6 @@ class _WalkTo:
         if self.orca:
             self.planner.avoids = self.avoids
             self.chooser.crowd_mode = True
-        self.blocker: str | None = None  # the walker that constrained the last swing most
         self.crowd_stands = 0  # decisions in a row it stood making way for other walkers
         self.made_way = False  # whether it stood for walkers since it last made progress
         self.jam_until = 0  # walks as among standing actors until this many swings: jammed
@@ -324,7 +324,13 @@ class _WalkTo:
             limit = _CROWD_IDLE_SWINGS if self.made_way else 2 * _IDLE_SWINGS
             blocker = None
             if self.idle_swings > limit or self.idle_swings > 2 * _IDLE_SWINGS:
-                blocker = self.blocker if self.orca else self.in_the_way(pos, self.path[self.i])
+                w = np.asarray(self.path[self.i], float)
+                if self.orca:  # the actor in its way within a step (ORCA's most binding
+                    # neighbour can stand a metre off the way: not what holds it up)
+                    w = pos + (w - pos) * min(
+                        1.0, _AHEAD_M / max(float(np.hypot(*(w - pos))), 1e-9)
+                    )
+                blocker = self.in_the_way(pos, w)
             if not self.orca and blocker is not None and self.is_walking(blocker):
                 limit = _CROWD_IDLE_SWINGS  # the way is held up by a walker: it will move on
             if self.idle_swings > limit and not ask_way(self, ctx, pos, blocked=True):
@@ -412,7 +418,6 @@ class _WalkTo:
                 return
         if self.orca:
             d = self.crowd.decision(self, self.preferred_velocity())
-            self.blocker = None if d.unhindered else d.blocker
             standing = not d.unhindered and not d.velocity.any()
             self.crowd_stands = self.crowd_stands + 1 if standing else 0
             self.made_way |= standing
