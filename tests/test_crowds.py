@@ -362,3 +362,15 @@ def test_the_prediction_of_a_side_or_back_step_is_the_step_made(swing):
     for k in (1, 2, 3):  # at the end of each stage
         np.testing.assert_allclose(made[k * stage], track[0, k * n - 1], atol=1e-9)
     assert np.hypot(*made[-1]) > 0.1  # it went somewhere
+
+
+@pytest.mark.slow
+def test_orca_circle_swap_of_32_failure_reasons_are_true():
+    # ORCA's watchdog named the neighbour that constrained the velocity most: in this swap it
+    # stood 1.06 m from w17 and 0.86 m off its way ("blocked by 'w8'", two NOT TRUE lines);
+    # it names the actor in its way within 0.9 m ahead now
+    sc = cs.scenario("circle_32")
+    r = cs.run(sc, avoid="orca")
+    failed = [n for n, d in r.done.items() if not d.ok]
+    assert any("blocked by" in r.done[n].reason for n in failed)  # the case is exercised
+    assert cs.reason_problems(sc, r) == []
