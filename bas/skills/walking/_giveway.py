@@ -18,7 +18,7 @@ import numpy as np
 from bas.planning import segment_is_free
 from bas.skills.registry import procedure
 from bas.skills.walking._obstacles import prop_obstacles
-from bas.skills.walking._places import is_walking
+from bas.skills.walking._places import is_walking, segment_gap
 
 #: A walker asks for way after this many decisions without progress along its path
 ASK_IDLE = 3
@@ -85,15 +85,6 @@ def _goal_of(walk) -> np.ndarray | None:
     return None if point is None else np.asarray(point, float)
 
 
-def _seg_gap(a, b, p) -> tuple[float, np.ndarray]:
-    """Distance (m) from ``p`` to the segment a-b, and the nearest point on it."""
-    d = b - a
-    n2 = float(d @ d)
-    t = 0.0 if n2 < 1e-12 else min(1.0, max(0.0, float((p - a) @ d) / n2))
-    q = a + t * d
-    return float(np.hypot(*(p - q))), q
-
-
 def arrived_in_the_way(
     walk, pos, blocked: bool = False
 ) -> tuple[str, np.ndarray, np.ndarray] | None:
@@ -127,7 +118,7 @@ def arrived_in_the_way(
         for w in ways:
             if float((p - pos) @ (w - pos)) <= 0.0:
                 continue  # beside or behind it: not in the way ahead
-            d, _ = _seg_gap(pos, w, p)
+            d, _ = segment_gap(pos, w, p)
             gap = d - o.radius - walk.body.radius
             if gap < best:
                 best, out = gap, (n, pos, w)
@@ -148,7 +139,7 @@ def aside_point(walk, name: str, a, b) -> np.ndarray | None:
     o = world.cast.actors[name]
     p = o.position()
     a, b = np.asarray(a, float), np.asarray(b, float)
-    d, q = _seg_gap(a, b, p)
+    d, q = segment_gap(a, b, p)
     u = b - a
     u = u / max(float(np.hypot(*u)), 1e-9)
     right = np.array([u[1], -u[0]])

@@ -282,20 +282,26 @@ def walker_beside(walk, pos, within: float = 0.5) -> str | None:
     return who
 
 
+def segment_gap(a, b, p) -> tuple[float, np.ndarray]:
+    """Distance (m) on the floor from the point ``p`` (2,) to the segment a-b ((2,) each), and
+    the nearest point of the segment (2,)."""
+    d = b - a
+    n2 = float(d @ d)
+    t = 0.0 if n2 < 1e-12 else min(1.0, max(0.0, float((p - a) @ d) / n2))
+    q = a + t * d
+    return float(np.hypot(*(p - q))), q
+
+
 def actor_in_the_way(walk, pos, w, within: float) -> str | None:
     """The actor nearest the way of ``walk`` from ``pos`` to the waypoint ``w`` (its bounding
     circle within ``within`` m of the segment), which the no-progress watchdog names; None
     when nobody is near it."""
     a, b = np.asarray(pos, float), np.asarray(w, float)
-    d = b - a
-    n2 = float(d @ d)
     best, who = within, None
     for name, o in walk.world.cast.actors.items():
         if name == walk.name:
             continue
-        p = o.position()
-        t = 0.0 if n2 < 1e-12 else min(1.0, max(0.0, float((p - a) @ d) / n2))
-        gap = float(np.hypot(*(a + t * d - p))) - o.radius - walk.body.radius
+        gap = segment_gap(a, b, o.position())[0] - o.radius - walk.body.radius
         if gap < best:
             best, who = gap, name
     return who
