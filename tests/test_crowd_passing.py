@@ -59,7 +59,7 @@ def test_a_walk_past_its_bound_fails_and_says_so(monkeypatch):
             break
     (c,) = got
     assert not c.ok
-    assert "took " in c.reason and "longer than its bound of 2.0 s" in c.reason
+    assert "took " in c.reason and "longer than its bound of 2.0 s (0 times" in c.reason
     assert "blocked by" not in c.reason  # nobody is in its way
     assert 50 < c.frame <= 50 + 2 * 15 + 15  # past 2 s: at the next decision, then the stop
     assert 0.5 < w.cast.actors["a"].position()[0] < 6.0 - 0.5

@@ -1,5 +1,6 @@
 """The crowd suite's measures (tools/crowd_suite.py), against hand-computed tracks."""
 
+import dataclasses
 import importlib.util
 import sys
 from pathlib import Path
@@ -107,3 +108,43 @@ def test_the_occupant_of_a_goal_is_looked_for_on_the_goal_however_far_the_walker
     assert cs.reason_problems(sc, _run(body, [(3.0, 0.0), (3.0, 2.0)], [why, ""])) == [
         "w0: its goal was not occupied by 'w1'"
     ]
+
+
+def test_a_blocker_on_the_way_to_a_waypoint_checks_out_against_that_way_not_the_goal():
+    # w0 at the origin walks to (5, 0) round a wall: its way on is to the waypoint (0, 2.5);
+    # w1 stands 1.5 m up that way, 0.3 m to its side (the circles overlap the way), and 1.5 m
+    # off the straight way to the goal (0.9 m between the circles there)
+    sc = cs.Scenario("t", [], [])
+    body = np.zeros((4, 2, 2))
+    body[:, 1] = [0.3, 1.5]
+    why = (
+        "walk_to '5,0': no progress from (0.00, 0.00) in 17 swings, "
+        "blocked by 'w1' on its way to (0.00, 2.50)"
+    )
+    goals = [(5.0, 0.0), (0.3, 1.5)]
+    assert cs.reason_problems(sc, _run(body, goals, [why, ""])) == []
+    # the same blocker, said to be on the way to a point behind the walker from it: nearest
+    # the walker, 1.53 m from it (0.93 m between the circles)
+    away = why.replace("(0.00, 2.50)", "(0.00, -2.50)")
+    assert cs.reason_problems(sc, _run(body, goals, [away, ""])) == [
+        "w0: blocked by 'w1', 0.93 m off its way"
+    ]
+    # a reason naming no way is measured towards the goal (2 m of it): w1 is off that way
+    bare = why.split(" on its way")[0]
+    assert cs.reason_problems(sc, _run(body, goals, [bare, ""])) == [
+        "w0: blocked by 'w1', 0.90 m off its way"
+    ]
+
+
+def test_the_frame_a_walk_failed_at_is_the_one_its_reason_is_checked_on():
+    # w0 walks on +x at 0.1 m a frame and fails at frame 3, where it stands at (0.3, 0)
+    sc = cs.Scenario("t", [], [])
+    body = np.zeros((5, 2, 2))
+    body[:, 0, 0] = np.arange(5) * 0.1
+    body[:, 1] = [3.0, 3.0]
+    why = "walk_to '5,0': no progress from (0.30, 0.00) in 17 swings"
+    r = _run(body, [(5.0, 0.0), (3.0, 3.0)], [why, ""])
+    r.done["w0"] = dataclasses.replace(r.done["w0"], frame=3)
+    assert cs.reason_problems(sc, r) == []
+    r.done["w0"] = dataclasses.replace(r.done["w0"], frame=2)
+    assert cs.reason_problems(sc, r) == ["w0: says it stood at (0.30, 0.00), stood at [0.2 0. ]"]

@@ -2,6 +2,7 @@
 with ``avoid="orca"``, crowd commands with bad moves, the watchdog's blocker, side and back
 steps. The suite's measures themselves: tests/test_crowd_suite.py."""
 
+import dataclasses
 import importlib.util
 import sys
 from pathlib import Path
@@ -201,6 +202,31 @@ def test_the_actor_named_as_blocking_is_the_one_nearest_the_way():
     assert _WalkTo.in_the_way(probe, *way) == "side"
     w.destroy_actor("side")
     assert _WalkTo.in_the_way(probe, *way) is None  # 'far' is 2.4 m from the way
+
+
+@pytest.mark.parametrize("avoid", ["", "orca"])
+def test_a_blocker_named_on_the_way_to_a_waypoint_is_on_that_way(avoid, monkeypatch):
+    # 'a' walks to (3, 0) round a wall (x = 1.5, z -4..2): its first waypoint is about
+    # (1.0, 2.3); 'b' stands beside that leg, 1.4 m off the straight way to the goal. With a
+    # bound of 1 s the walk fails by it at its next decision and names 'b', in its way to the
+    # waypoint (plan) or to the point 0.9 m along it (ORCA), and that point: the suite's
+    # check finds 'b' on that way (measured towards the goal it would not be: the reason
+    # once named no way and read as not true)
+    from bas.skills.walking import _passing
+
+    monkeypatch.setattr(_passing, "_BOUND_FACTOR", 0.0)
+    monkeypatch.setattr(_passing, "_BOUND_SLACK_S", 1.0)
+    wall = ("wall", "box", (0.3, 1.0, 6.0), (1.5, -1.0), 0.0)
+    walkers = [cs._walker("a", (0.0, 0.0), (3.0, 0.0)), ("b", (0.1, 2.1), 0.0, (0.1, 2.1))]
+    sc = cs.Scenario("t", walkers, [wall], clock=200)
+    r = cs.run(sc, avoid=avoid)
+    c = r.done["a"]
+    assert not c.ok and "longer than its bound" in c.reason
+    assert "blocked by 'b' on its way to (" in c.reason
+    assert cs.reason_problems(sc, r) == []
+    bare = dataclasses.replace(c, reason=c.reason.split(" on its way to")[0])
+    r.done["a"] = bare
+    assert "a: blocked by 'b'" in [p.split(",")[0] for p in cs.reason_problems(sc, r)]
 
 
 # -- ORCA (avoid="orca"): the velocity a swing realises ---------------------------------------

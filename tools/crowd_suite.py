@@ -349,8 +349,9 @@ def foot_skate_frames(ankle: np.ndarray, toe: np.ndarray) -> int:
 
 
 #: A walker named in a failure's reason stood this close (m, between the bounding circles) to
-#: the one that failed, at the frame it failed; one it was "blocked by" that close to its way
-#: (the segment towards its goal, ``WAY_M`` long at most)
+#: the one that failed, at the frame it failed; one it was "blocked by" that close to the way
+#: the reason names ("on its way to (x, z)": the segment from where it stood to that point;
+#: a reason naming none, the segment towards its goal, ``WAY_M`` long at most)
 NEAR_M = 1.0
 WAY_M = 2.0
 _BLOCK_M = 0.5
@@ -368,8 +369,9 @@ def reason_problems(sc: Scenario, r: Run) -> list[str]:
     (empty: every reason checks out). At the frame a walk failed: every actor its reason
     names stood within ``NEAR_M`` of the walker (a prop it names: its bounding circle), or,
     for those it says enclose a point ("the goal (x, z) is enclosed by ..."), of a body of
-    the walker's size at that point; one that ``blocked`` it, within ``_BLOCK_M`` of its way
-    towards its goal; a position ``(x, z)`` it names ("no progress from", "cannot move on
+    the walker's size at that point; one that ``blocked`` it, within ``_BLOCK_M`` of the way
+    it names (from where it stood to the point "on its way to (x, z)"; naming none, towards its
+    goal); a position ``(x, z)`` it names ("no progress from", "cannot move on
     from") is where its body was (5 cm); and the one it says occupies its goal stood on that
     goal (wherever the walker was); one it let reach its place first had its goal within
     ``PLACES_M`` of the walker's and was not on it yet."""
@@ -383,7 +385,9 @@ def reason_problems(sc: Scenario, r: Run) -> list[str]:
         if c.ok:
             continue
         k = index[name]
-        f = int(np.clip(c.frame - 1, 0, len(r.body) - 1))
+        # the frame it failed at (World.step records frame f at body[f]; the completion's
+        # frame is the frame its walk ended in)
+        f = int(np.clip(c.frame, 0, len(r.body) - 1))
         frames = range(max(0, f - 2), min(len(r.body), f + 3))  # the frame, give or take
         here = r.body[f, k]
         why = c.reason
@@ -403,8 +407,11 @@ def reason_problems(sc: Scenario, r: Run) -> list[str]:
         # it let reach its place first, at its place (below)
         occupant = re.findall(r"goal is occupied by '([^']*)'", why)
         letting = re.findall(r"letting '([^']*)' reach its place first", why)
+        # the one it was blocked by is checked on the way the reason names (below): it may
+        # stand further ahead on it than NEAR_M
+        blocking = re.findall(r"blocked by '([^']*)' on its way to", why)
         for who in _quoted(why):
-            if who in occupant or who in letting:
+            if who in occupant or who in letting or who in blocking:
                 continue
             there = at if who in ring else here
             if who in index and who != name:
@@ -423,12 +430,14 @@ def reason_problems(sc: Scenario, r: Run) -> list[str]:
                 centre, rad = props[who]
                 if float(np.hypot(*(centre - there))) - rad - r.radii[k] > NEAR_M:
                     out.append(f"{name}: names prop {who!r}, which is not near")
-        m = re.search(r"blocked by '([^']*)'", why)
+        m = re.search(r"blocked by '([^']*)'(?: on its way to \((-?[\d.]+), (-?[\d.]+)\))?", why)
         if m and m[1] in index:
-            j, goal = index[m[1]], r.goals[k]
-            to = goal - here
-            length = float(np.hypot(*to))
-            end = here + to * min(1.0, WAY_M / max(length, 1e-9))
+            j = index[m[1]]
+            if m[2] is not None:  # the way it names: from where it stood to that point
+                end = np.array([float(m[2]), float(m[3])])
+            else:  # a reason naming no way (an older checkout): its way towards its goal
+                to = r.goals[k] - here
+                end = here + to * min(1.0, WAY_M / max(float(np.hypot(*to)), 1e-9))
             d = end - here
             best = math.inf
             for fr in frames:

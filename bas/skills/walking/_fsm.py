@@ -59,6 +59,7 @@ from bas.skills.walking._watchdog import (
     _AHEAD_M,
     _CROWD_IDLE_SWINGS,
     _PROGRESS_M,
+    blocked_by,
     over_bound,
     watch_progress,
 )
@@ -283,7 +284,7 @@ class _WalkTo:
                 f"no nearer to the goal from ({pos[0]:.2f}, {pos[1]:.2f}) in "
                 f"{_STUCK_DECISIONS} decisions"
             )
-            self.fail_now(ctx, why + (f", blocked by {blocker!r}" if blocker else ""))
+            self.fail_now(ctx, why + blocked_by(blocker, self.route.goal))
             return
         if not self.path:  # the first plan waited for an actor: there is no path yet
             if not self.replan(ctx, pos):
@@ -459,9 +460,7 @@ class _WalkTo:
                 why = (
                     f"cannot move on from ({pos[0]:.2f}, {pos[1]:.2f}) without entering an obstacle"
                 )
-                if who is not None:
-                    why += f", blocked by {who!r}"
-                self.fail_now(ctx, why)
+                self.fail_now(ctx, why + blocked_by(who, w))
                 return
             if pick is None or self.stalls % 3 == 0:
                 if not self.replan(ctx, pos):  # plan afresh from here

@@ -13,7 +13,7 @@ import math
 import numpy as np
 
 from bas.skills.walking._giveway import ASK_IDLE, ask_way
-from bas.skills.walking._passing import _BOUND_FACTOR, _BOUND_SLACK_S
+from bas.skills.walking import _passing
 from bas.skills.walking._planner import path_left
 
 _PROGRESS_M = 0.05  # progress along the path that counts (m) ...
@@ -39,18 +39,18 @@ def watch_progress(walk, ctx, pos, heading) -> bool:
         # a walker making way for other walkers (a queue at a door) waits longer, but
         # not for ever
         limit = _CROWD_IDLE_SWINGS if walk.made_way else 2 * _IDLE_SWINGS
-        blocker = None
+        blocker, to = None, None
         if walk.idle_swings > limit or walk.idle_swings > 2 * _IDLE_SWINGS:
             # ORCA: the actor in its way within a step (its most binding neighbour can stand
             # a metre off the way: not what holds it up)
-            blocker = blocker_ahead(walk, pos, walk.path[walk.i], _AHEAD_M if walk.orca else None)
+            blocker, to = blocker_ahead(
+                walk, pos, walk.path[walk.i], _AHEAD_M if walk.orca else None
+            )
         if not walk.orca and blocker is not None and walk.is_walking(blocker):
             limit = _CROWD_IDLE_SWINGS  # the way is held up by a walker: it will move on
         if walk.idle_swings > limit and not ask_way(walk, ctx, pos, blocked=True):
             why = f"no progress from ({pos[0]:.2f}, {pos[1]:.2f}) in {walk.idle_swings} swings"
-            if blocker is not None:
-                why += f", blocked by {blocker!r}"
-            walk.fail_now(ctx, why)
+            walk.fail_now(ctx, why + blocked_by(blocker, to))
         if walk.idle_swings > limit:  # failed, or one that arrived makes way: it waits
             return True
         if walk.idle_swings % _IDLE_SWINGS == 0:
@@ -62,13 +62,24 @@ def watch_progress(walk, ctx, pos, heading) -> bool:
     return False
 
 
-def blocker_ahead(walk, pos, w, ahead: float | None = None) -> str | None:
-    """The actor in the way of ``walk`` from ``pos`` towards the waypoint ``w``, or within
-    ``ahead`` m of that way, if given; None if nobody."""
+def blocker_ahead(walk, pos, w, ahead: float | None = None) -> tuple[str | None, np.ndarray]:
+    """The actor in the way of ``walk`` from ``pos`` towards the waypoint ``w`` (x, z), or
+    within ``ahead`` m of that way, if given (None if nobody), and the end of the way looked
+    along (the waypoint, or the point ``ahead`` m towards it)."""
     w = np.asarray(w, float)
     if ahead is not None:
         w = pos + (w - pos) * min(1.0, ahead / max(float(np.hypot(*(w - pos))), 1e-9))
-    return walk.in_the_way(pos, w)
+    return walk.in_the_way(pos, w), w
+
+
+def blocked_by(blocker: str | None, to) -> str:
+    """The words a failure's reason ends with when actor ``blocker`` stands in the walker's
+    way towards the floor point ``to`` (x, z): its name and that point, so that the claim
+    carries the geometry it is true of (the way from where the body stands, its "from (x,
+    z)", to ``to``; tools/crowd_suite.py checks it against that segment). "" for nobody."""
+    if blocker is None:
+        return ""
+    return f", blocked by {blocker!r} on its way to ({to[0]:.2f}, {to[1]:.2f})"
 
 
 def over_bound(walk, pos, ahead: float | None = None) -> str | None:
@@ -79,10 +90,10 @@ def over_bound(walk, pos, ahead: float | None = None) -> str | None:
         return None
     fps = walk.world.fps
     w = walk.path[walk.i] if walk.path else walk.target.centre()
-    blocker = blocker_ahead(walk, pos, w, ahead)
+    blocker, to = blocker_ahead(walk, pos, w, ahead)
     why = (
         f"took {(walk.world.time - walk.started) / fps:.1f} s, longer than its bound of "
-        f"{(walk.deadline - walk.started) / fps:.1f} s ({_BOUND_FACTOR:g} times its way at "
-        f"its pace + {_BOUND_SLACK_S:g} s), from ({pos[0]:.2f}, {pos[1]:.2f})"
+        f"{(walk.deadline - walk.started) / fps:.1f} s ({_passing._BOUND_FACTOR:g} times its way "
+        f"at its pace + {_passing._BOUND_SLACK_S:g} s), from ({pos[0]:.2f}, {pos[1]:.2f})"
     )
-    return why + (f", blocked by {blocker!r}" if blocker else "")
+    return why + blocked_by(blocker, to)
