@@ -125,3 +125,48 @@ def test_no_side_step_with_nobody_near_nor_beside_one_walker_alone():
     a.route = dataclasses.replace(a.route, known=frozenset({"b"}))
     assert _passing.walkers_near(a, pos, 1.2) == 1
     assert _passing.side_step(a, pos, heading, np.array([0.0, 1.0]), -90.0) is None
+
+
+def _through_standing(w, walker, path):
+    """The actors (names) whose bounding circle the body of ``walker`` overlaps somewhere
+    along ``path`` (its start, then the waypoints), by hand: the distance from each centre
+    to each segment against the two radii."""
+    me = w.cast.actors[walker]
+    pts = [np.asarray(p, float) for p in path]
+    out = []
+    for n, o in w.cast.actors.items():
+        if n == walker:
+            continue
+        c = o.position()
+        for a, b in zip(pts, pts[1:]):
+            d = b - a
+            t = min(1.0, max(0.0, float((c - a) @ d) / max(float(d @ d), 1e-12)))
+            if float(np.hypot(*(c - a - t * d))) < o.radius + me.radius:
+                out.append(n)
+                break
+    return out
+
+
+def test_a_plan_never_goes_through_a_block_of_standing_actors():
+    # nine actors stand shoulder to shoulder (0.55 m apart, bodies 0.6 m wide: no way between
+    # them) across the way of 'me' to (4, 0): the planner's rounds (plan, ask who is on the
+    # way, plan round them too) found one or two more each time, and its fifth path went
+    # through the ninth (s0 at (2, -2.2)); now the way goes round the whole row
+    w = default_world(25)
+    w.create_actor("me", position=(0.0, 0.0), facing_deg=0.0)
+    for k in range(9):
+        w.create_actor(f"s{k}", position=(2.0 + 0.25 * (k % 2), (k - 4) * 0.55), facing_deg=180.0)
+    walk_crowd(w, [("me", "4,0")])
+    route = walks_of(w)["me"].route
+    path = [(0.0, 0.0)] + [tuple(p) for p in route.path]
+    assert _through_standing(w, "me", path) == []
+    assert max(abs(p[1]) for p in path) > 4 * 0.55 + 0.6  # round the end of the row
+    got = []
+    w.listeners.append(got.append)
+    for _ in range(1500):
+        w.step()
+        if got:
+            break
+    (c,) = got
+    assert c.ok, c.reason
+    assert float(np.hypot(*(w.cast.actors["me"].position() - (4.0, 0.0)))) < 0.1

@@ -14,12 +14,15 @@ crossing it), and the swing checks keep the bodies apart on the way, whatever th
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 
 from bas.planning import Rect
 from bas.skills.walking._choice import _SAFE_M
 from bas.skills.walking._obstacles import _actor_circle
-from bas.skills.walking._planner import _Planner, path_left
+from bas.skills.walking._places import is_walking
+from bas.skills.walking._planner import Planned, WaitFor, _Others, _Planner, path_left
 
 #: In a crowd (``_SIDE_STEP_CROWD`` walkers or more within ``_SIDE_STEP_NEAR_M``, m between
 #: the circles), a way more than ``_IN_PLACE_DEG`` off the heading (a turn in place: no
@@ -41,9 +44,61 @@ FAR_GOAL_M = 1.5
 
 class CrowdPlanner(_Planner):
     """:class:`_Planner` that does not plan round the sweep of a walker passing over its far
-    goal (the module's rule)."""
+    goal (the module's rule), and whose path never goes through an actor it would plan round.
+
+    The planner plans round the actors on its way in rounds (plan, ask who is on the path,
+    plan round them too), five at most: in a dense block each round's way round the actors
+    found so far can hit the next one, and the fifth round's path went through an actor
+    standing there (9 standing shoulder to shoulder: through the ninth). Such a path is
+    planned again round the standing actors it goes through as well (:meth:`plan`), until it
+    goes through none: each time at least one more actor is planned round, so this ends
+    within the cast."""
+
+    _through: frozenset = frozenset()  # actors planned round from the first round on
+
+    def plan(self, pos):
+        self._through = frozenset()
+        try:
+            for _ in range(len(self.world.cast.actors)):
+                out = super().plan(pos)
+                if not isinstance(out, Planned):
+                    return out
+                through = self.planned_through(pos, out) - self._through
+                if not through:
+                    return dataclasses.replace(out, known=out.known | self._through)
+                self._through |= through
+            name = min(through)  # not reached: each round plans round one actor more
+            return WaitFor(name, f"the planned way goes through {name!r}")
+        finally:
+            self._through = frozenset()
+
+    def planned_through(self, pos, out: Planned) -> frozenset:
+        """The standing actors the path of ``out`` (from ``pos``) goes through: the body's
+        circle along a segment overlaps theirs (an actor planned round is kept the clearance
+        off, less the few millimetres a chord of an arc round it cuts in; ``out.known`` also
+        names those the last round found on its way, not planned round), not standing on the
+        goal (waited for there). Walkers under way are left out: they move on, and the walk
+        re-plans when one comes onto its way within the look-ahead (``needs_replan``)."""
+        cast, body = self.world.cast, self.body
+        pts = [tuple(map(float, pos))] + [tuple(map(float, w)) for w in out.path]
+        near = set()
+        for names in _Others(cast, body.name).near_segments(pts, body.radius):
+            near.update(names)
+        return frozenset(
+            n
+            for n in near - out.occupants
+            if not is_walking(self.world, n)
+            and np.hypot(*(cast.actors[n].position() - out.goal))
+            >= cast.actors[n].radius + body.clearance
+        )
 
     def plan_to(self, pos, goal, face, grown):
+        have = {ob.name for ob in grown}
+        grown = list(grown) + [
+            self.grow(self.body.actor_obstacle(n), goal)
+            for n in sorted(self._through)
+            if n in self.world.cast.actors and n not in have
+        ]
         return super().plan_to(pos, goal, face, self.passing_over(pos, goal, grown))
 
     def passing_over(self, pos, goal, grown) -> list:

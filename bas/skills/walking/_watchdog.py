@@ -12,8 +12,8 @@ import math
 
 import numpy as np
 
-from bas.skills.walking._giveway import ASK_IDLE, ask_way
 from bas.skills.walking import _passing
+from bas.skills.walking._giveway import ASK_IDLE, ask_way
 from bas.skills.walking._planner import path_left
 
 _PROGRESS_M = 0.05  # progress along the path that counts (m) ...
