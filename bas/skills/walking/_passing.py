@@ -15,6 +15,7 @@ crossing it), and the swing checks keep the bodies apart on the way, whatever th
 from __future__ import annotations
 
 import dataclasses
+import math
 
 import numpy as np
 
@@ -22,7 +23,14 @@ from bas.planning import Rect
 from bas.skills.walking._choice import _SAFE_M
 from bas.skills.walking._obstacles import _actor_circle
 from bas.skills.walking._places import is_walking
-from bas.skills.walking._planner import Planned, WaitFor, _Others, _Planner, path_left
+from bas.skills.walking._planner import (
+    _LOOKAHEAD_M,
+    Planned,
+    WaitFor,
+    _Others,
+    _Planner,
+    path_left,
+)
 
 #: In a crowd (``_SIDE_STEP_CROWD`` walkers or more within ``_SIDE_STEP_NEAR_M``, m between
 #: the circles), a way more than ``_IN_PLACE_DEG`` off the heading (a turn in place: no
@@ -73,14 +81,23 @@ class CrowdPlanner(_Planner):
             self._through = frozenset()
 
     def planned_through(self, pos, out: Planned) -> frozenset:
-        """The standing actors the path of ``out`` (from ``pos``) goes through: the body's
-        circle along a segment overlaps theirs (an actor planned round is kept the clearance
-        off, less the few millimetres a chord of an arc round it cuts in; ``out.known`` also
-        names those the last round found on its way, not planned round), not standing on the
-        goal (waited for there). Walkers under way are left out: they move on, and the walk
-        re-plans when one comes onto its way within the look-ahead (``needs_replan``)."""
+        """The standing actors the path of ``out`` (from ``pos``) goes through, on its first
+        ``_LOOKAHEAD_M`` (the path ahead ``needs_replan`` checks: further on the walk plans
+        again on its way, from nearer): the body's circle along a segment overlaps theirs (an
+        actor planned round is kept the clearance off, less the few millimetres a chord of an
+        arc round it cuts in; ``out.known`` also names those the last round found on its way,
+        not planned round), not standing on the goal (waited for there). Walkers under way
+        are left out: they move on, and the walk re-plans when one comes onto its way within
+        the look-ahead (``needs_replan``)."""
         cast, body = self.world.cast, self.body
         pts = [tuple(map(float, pos))] + [tuple(map(float, w)) for w in out.path]
+        run, looked = 0.0, 0  # the path ahead as far as needs_replan looks: what it walks next
+        for a, b in zip(pts, pts[1:]):
+            looked += 1
+            run += math.dist(a, b)
+            if run > _LOOKAHEAD_M:
+                break
+        pts = pts[: looked + 1]
         near = set()
         for names in _Others(cast, body.name).near_segments(pts, body.radius):
             near.update(names)
