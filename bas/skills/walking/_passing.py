@@ -21,6 +21,7 @@ import numpy as np
 
 from bas.planning import Rect
 from bas.skills.walking._choice import _SAFE_M
+from bas.skills.walking._crowd import crowd_of
 from bas.skills.walking._obstacles import _actor_circle
 from bas.skills.walking._places import is_walking
 from bas.skills.walking._planner import (
@@ -89,7 +90,7 @@ class CrowdPlanner(_Planner):
         not planned round), not standing on the goal (waited for there). Walkers under way
         are left out: they move on, and the walk re-plans when one comes onto its way within
         the look-ahead (``needs_replan``)."""
-        cast, body = self.world.cast, self.body
+        cast, body, crowd = self.world.cast, self.body, crowd_of(self.world)
         pts = [tuple(map(float, pos))] + [tuple(map(float, w)) for w in out.path]
         run, looked = 0.0, 0  # the path ahead as far as needs_replan looks: what it walks next
         for a, b in zip(pts, pts[1:]):
@@ -105,6 +106,7 @@ class CrowdPlanner(_Planner):
             n
             for n in near - out.occupants
             if not is_walking(self.world, n)
+            and not crowd.is_walking(n)  # one starting its walk in this frame too
             and np.hypot(*(cast.actors[n].position() - out.goal))
             >= cast.actors[n].radius + body.clearance
         )
