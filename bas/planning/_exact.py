@@ -100,8 +100,9 @@ class _Room:
             ii, jj, th1, th2, c1, s1, c2, s2 = bitangents(d, with_directions=True)
             m = ii.size
             kk = np.concatenate([ii, jj])
-            p12 = d.c[kk] + d.r[kk, None] * np.stack(
-                [np.concatenate([c1, c2]), np.concatenate([s1, s2])], 1
+            p12 = (
+                d.c[kk]
+                + d.r[kk, None] * np.array([np.concatenate([c1, c2]), np.concatenate([s1, s2])]).T
             )
             p1, p2 = p12[:m], p12[m:]
             inb = self.in_bounds(p12)
@@ -116,11 +117,13 @@ class _Room:
             # four nodes per tangent: A=(i, o1) leaves, B=(j, o2) arrives; B'=(j, -o2) leaves
             # backwards, A'=(i, -o1) arrives
             base = np.arange(e) * 4
-            nodes_k = np.stack([ii, jj, jj, ii], 1).ravel()
-            nodes_t = np.stack([th1, th2, th2, th1], 1).ravel()
-            nodes_o = np.stack([o1, o2, -o2, -o1], 1).ravel()
-            nodes_p = np.stack([p1, p2, p2, p1], 1).reshape(-1, 2)
-            tan_to = np.stack([base + 1, -np.ones(e, int), base + 3, -np.ones(e, int)], 1).ravel()
+            # (4, E) arrays read tangent by tangent (their transposes, copied in order)
+            nodes_k = np.array([ii, jj, jj, ii]).T.ravel()
+            nodes_t = np.array([th1, th2, th2, th1]).T.ravel()
+            nodes_o = np.array([o1, o2, -o2, -o1]).T.ravel()
+            nodes_p = np.array([p1, p2, p2, p1]).transpose(1, 0, 2).reshape(-1, 2)
+            none = -np.ones(e, int)
+            tan_to = np.array([base + 1, none, base + 3, none]).T.ravel()
             tan_len = np.repeat(length, 4)
         self.node_k = np.asarray(nodes_k, dtype=np.intp).tolist()
         self.node_t = np.asarray(nodes_t, dtype=float).tolist()
@@ -227,7 +230,7 @@ class _Query:
         ends, parts = [], []
         for end in (s, g):
             k, th, nx, nz = point_tangents(d, end, with_directions=True)
-            p = d.c[k] + d.r[k, None] * np.stack([nx, nz], 1)
+            p = d.c[k] + d.r[k, None] * np.array([nx, nz]).T
             keep = room.in_bounds(p)
             k, th, p, nx, nz = k[keep], th[keep], p[keep], nx[keep], nz[keep]
             parts.append((k, th, p, nx, nz))

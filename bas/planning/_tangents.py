@@ -134,9 +134,9 @@ def _segment_box_distance(au, aw, bu, bw, hx, hz):
     shape (P,), in each box's frame): 0 where they meet, else the least of the endpoints'
     distances to the box and the box corners' distances to the segment."""
     du, dw = bu - au, bw - aw
-    pos = np.stack([au, aw])  # (2, P): the slab test on both axes at once
-    dp = np.stack([du, dw])
-    h = np.stack([hx, hz])
+    pos = np.array([au, aw])  # (2, P): the slab test on both axes at once
+    dp = np.array([du, dw])
+    h = np.array([hx, hz])
     with np.errstate(divide="ignore", invalid="ignore"):
         par = np.abs(dp) < 1e-300
         t1, t2 = (-h - pos) / dp, (h - pos) / dp
@@ -206,7 +206,7 @@ def _line_cuts(c, r: float, line) -> np.ndarray:
     it does not)."""
     with np.errstate(invalid="ignore"):
         a = np.arccos((line - c) / r)  # NaN when |line - c| > r
-    return np.stack([a, -a])
+    return np.array([a, -a])
 
 
 def _circle_cuts(du, dw, r: float, rho) -> np.ndarray:
@@ -218,7 +218,7 @@ def _circle_cuts(du, dw, r: float, rho) -> np.ndarray:
         k = (rho * rho - r * r - dist * dist) / (2.0 * r * dist)
         a = np.arccos(k)  # NaN when |k| > 1 (no crossing) or dist = 0
     phi = np.arctan2(dw, du)
-    return np.stack([phi + a, phi - a])
+    return np.array([phi + a, phi - a])
 
 
 @functools.lru_cache(maxsize=64)
@@ -252,12 +252,12 @@ def bitangents(d: _Discs, with_directions: bool = False):
     dist = np.hypot(v[:, 0], v[:, 1])
     alpha = np.arctan2(v[:, 1], v[:, 0])
     with np.errstate(invalid="ignore", divide="ignore"):
-        ext = np.arccos(np.clip((r1 - r2) / dist, -1.0, 1.0))
+        ext = np.arccos(np.minimum(np.maximum((r1 - r2) / dist, -1.0), 1.0))
         ok_e = dist > np.abs(r1 - r2) + 1e-12
-        inn = np.arccos(np.clip((r1 + r2) / dist, -1.0, 1.0))
+        inn = np.arccos(np.minimum(np.maximum((r1 + r2) / dist, -1.0), 1.0))
         ok_i = (dist > r1 + r2 + 1e-12) & ~(d.ob[i] == d.ob[j])
-    beta = np.stack([ext, ext, inn, inn])  # (4, P)
-    ok = np.stack([ok_e, ok_e, ok_i, ok_i])
+    beta = np.array([ext, ext, inn, inn])  # (4, P)
+    ok = np.array([ok_e, ok_e, ok_i, ok_i])
     phi = alpha + _SIGNS * beta  # alpha + sgn * beta, the kinds' rows
     th1 = phi[ok] % _TWO_PI
     phi[2:] += math.pi  # the crossing ones touch the second disc opposite
@@ -289,7 +289,7 @@ def point_tangents(d: _Discs, end: np.ndarray, with_directions: bool = False):
     dist = np.hypot(v[:, 0], v[:, 1])
     ok = dist > d.r + 1e-12
     with np.errstate(invalid="ignore"):
-        beta = np.arccos(np.clip(d.r / dist, -1.0, 1.0))
+        beta = np.arccos(np.minimum(np.maximum(d.r / dist, -1.0), 1.0))
     base = np.arctan2(v[:, 1], v[:, 0])
     k = np.concatenate([np.flatnonzero(ok)] * 2)
     th = np.concatenate([(base + beta)[ok], (base - beta)[ok]]) % _TWO_PI
@@ -328,8 +328,8 @@ def rim_stretches(d: _Discs, sh: _Shapes, near: list, bounds):
     # the cross's lines u = +-(hx + rj), +-hx and w likewise, and the four corner circles,
     # each kind for every pair at once ((4, P) rows; the same arithmetic as one at a time)
     ext_u, ext_w = hx + rj, hz + rj
-    lines_u = np.stack([ext_u, hx, -ext_u, -hx])
-    lines_w = np.stack([ext_w, hz, -ext_w, -hz])
+    lines_u = np.array([ext_u, hx, -ext_u, -hx])
+    lines_w = np.array([ext_w, hz, -ext_w, -hz])
     cuts = [
         rot + _line_cuts(u, r, lines_u),
         rot + 0.5 * math.pi + _line_cuts(w, r, lines_w),
@@ -360,7 +360,7 @@ def rim_stretches(d: _Discs, sh: _Shapes, near: list, bounds):
     nxt = np.where(last, ang[first_of[disc]] + _TWO_PI, np.concatenate([ang[1:], _ZERO]))
     mid = 0.5 * (ang + nxt)
     rr = d.r[disc]
-    pts = d.c[disc] + rr[:, None] * np.stack([np.cos(mid), np.sin(mid)], 1)
+    pts = d.c[disc] + rr[:, None] * np.array([np.cos(mid), np.sin(mid)]).T
     bad = np.zeros(mid.size, dtype=bool)
     # each middle against its disc's neighbours only
     reps = counts[disc]
