@@ -234,7 +234,7 @@ class _Query:
             keep = room.in_bounds(p)
             k, th, p, nx, nz = k[keep], th[keep], p[keep], nx[keep], nz[keep]
             parts.append((k, th, p, nx, nz))
-            ends.append(np.broadcast_to(end, p.shape))
+            ends.append(end[None].repeat(len(p), 0))
         a = np.concatenate([s[None], *ends])
         b = np.concatenate([g[None], parts[0][2], parts[1][2]])
         hit = room.shapes.blocked(a, b)

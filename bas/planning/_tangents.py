@@ -262,9 +262,8 @@ def bitangents(d: _Discs, with_directions: bool = False):
     th1 = phi[ok] % _TWO_PI
     phi[2:] += math.pi  # the crossing ones touch the second disc opposite
     th2 = phi[ok] % _TWO_PI
-    n = ok.shape[1]
-    ii = np.broadcast_to(i, (4, n))[ok]
-    jj = np.broadcast_to(j, (4, n))[ok]
+    ii = i[None].repeat(4, 0)[ok]
+    jj = j[None].repeat(4, 0)[ok]
     # both ends' exposure in one pass (the same elementwise arithmetic)
     m = ii.size
     k2, t2 = np.concatenate([ii, jj]), np.concatenate([th1, th2])
@@ -336,17 +335,18 @@ def rim_stretches(d: _Discs, sh: _Shapes, near: list, bounds):
         rot + _circle_cuts(u - _SU * hx, w - _SW * hz, r, rj),
     ]
     ang = [c.ravel() for c in cuts] + [np.zeros(nk)]
-    disc = [np.tile(pk, c.size // max(pk.size, 1)) for c in cuts] + [np.arange(nk)]
+    disc = [pk[None].repeat(c.size // max(pk.size, 1), 0).reshape(-1) for c in cuts]
+    disc.append(np.arange(nk))
     ke = np.flatnonzero(edge)
     if ke.size:
         x0, z0, x1, z1 = bounds
         cx, cz, re = d.c[ke, 0], d.c[ke, 1], d.r[ke]
         for line in (x0 - tol, x1 + tol):
             ang.append(_line_cuts(cx, re, line).ravel())
-            disc.append(np.tile(ke, 2))
+            disc.append(np.concatenate([ke, ke]))
         for line in (z0 - tol, z1 + tol):
             ang.append(0.5 * math.pi + _line_cuts(cz, re, line).ravel())
-            disc.append(np.tile(ke, 2))
+            disc.append(np.concatenate([ke, ke]))
     ang, disc = np.concatenate(ang), np.concatenate(disc)
     ok = np.isfinite(ang)
     ang, disc = ang[ok] % _TWO_PI, disc[ok]

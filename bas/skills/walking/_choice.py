@@ -241,7 +241,7 @@ class _SwingChooser:
                 continue
             rest, track = body.simulate(side, cands)
             track = np.concatenate([track, rest[:, None]], axis=1)
-            room = self.room(track.reshape(-1, 2), np.tile(times, len(cands)))
+            room = self.room(track.reshape(-1, 2), times[None].repeat(len(cands), 0).reshape(-1))
             room = room.reshape(track.shape[:2]).min(axis=1)
             turn = np.array([c[1] for c in cands])
             off = np.abs([_wrap(t_goal - t) for t in turn])
@@ -277,7 +277,7 @@ class _SwingChooser:
             ]
             rest, track = self.body.simulate(side, cands)
             track = np.concatenate([track, rest[:, None]], axis=1)
-            room = self.room(track.reshape(-1, 2), np.tile(times, len(cands)))
+            room = self.room(track.reshape(-1, 2), times[None].repeat(len(cands), 0).reshape(-1))
             room = room.reshape(track.shape[:2])
             for k in np.argsort(-room[:, -1]):
                 if room[k, -1] <= best_room:
@@ -308,7 +308,7 @@ class _SwingChooser:
             cands = [(float(f), s[0]) for s in live for f in s[2]]
             rest, track = self.body.simulate(side, cands)
             track = np.concatenate([track, rest[:, None]], axis=1)  # closing the feet
-            room = self.room(track.reshape(-1, 2), np.tile(times, len(cands)))
+            room = self.room(track.reshape(-1, 2), times[None].repeat(len(cands), 0).reshape(-1))
             room = room.reshape(track.shape[:2]).min(axis=1)
             for i, s in enumerate(live):
                 at = slice(grid_n * i, grid_n * (i + 1))
@@ -444,7 +444,7 @@ class _SwingChooser:
             intent = traffic.intent(o)
             chosen = crowd.chosen(name)
             if chosen is not None and (intent is None or intent[0][0] != now):
-                at = np.broadcast_to(o.position(), (len(f), 2))
+                at = o.position()[None].repeat(len(f), 0)
                 rows += [at, at + np.outer(f - now, chosen / self.world.fps)]
                 owner += [i, i]
                 continue
@@ -452,12 +452,10 @@ class _SwingChooser:
             if hit is None or hit[0] is not intent:
                 if intent is not None and intent[0][-1] > now:
                     fr, pts = intent
-                    at = np.stack(
-                        [np.interp(f, fr, pts[:, 0]), np.interp(f, fr, pts[:, 1])], axis=1
-                    )
+                    at = np.array([np.interp(f, fr, pts[:, 0]), np.interp(f, fr, pts[:, 1])]).T
                     hit = (intent, at, np.maximum(f - fr[-1], 0.0)[:, None], False)
                 else:  # standing where it is
-                    at = np.broadcast_to(o.position(), (len(f), 2))
+                    at = o.position()[None].repeat(len(f), 0)
                     hit = (intent, at, (f - now)[:, None], True)
                 shared[(name, fkey)] = hit
             _, at, beyond, standing = hit
@@ -475,9 +473,9 @@ class _SwingChooser:
             if v[0] != 0.0 or v[1] != 0.0:
                 moving.append((i, at, beyond, v, o.planned_path[-1] if o.planned_path else None))
         if moving:
-            at = np.stack([m[1] for m in moving])  # (M, U, 2)
-            beyond = np.stack([m[2] for m in moving])  # (M, U, 1)
-            v = np.stack([m[3] for m in moving])  # (M, 2)
+            at = np.array([m[1] for m in moving])  # (M, U, 2)
+            beyond = np.array([m[2] for m in moving])  # (M, U, 1)
+            v = np.array([m[3] for m in moving])  # (M, 2)
             ahead = beyond * v[:, None, :]
             # on at its velocity, but not past the goal it planned (public)
             g = [k for k, m in enumerate(moving) if m[4] is not None]

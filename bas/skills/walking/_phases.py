@@ -151,6 +151,12 @@ def legs_of(figure) -> _Legs:
     return _Legs(figure)
 
 
+def _tiled(idx, count: int) -> np.ndarray:
+    """``np.tile(idx, count)`` for limb indices ``idx`` (N,): (count * N,), without its Python
+    wrapper (a frame's many small chains pay for it)."""
+    return np.asarray(idx)[None].repeat(count, 0).reshape(-1)
+
+
 def rel_poses(figure, angles: np.ndarray, limbs) -> dict:
     """The poses of ``limbs`` (names) relative to the floor frame (the actor's base) at each of
     ``angles`` (..., L, 3): ``{name: (..., 4, 4)}``, from one batch of local poses of those
@@ -159,8 +165,8 @@ def rel_poses(figure, angles: np.ndarray, limbs) -> dict:
     need, steps, rows = _rel_layout(figure, tuple(limbs))
     sel = ang[..., need, :]
     shape = sel.shape[:-2]
-    count = int(np.prod(shape, dtype=int))
-    loc = local_poses(figure, sel.reshape(-1, 3), np.tile(need, count)).reshape(
+    count = math.prod(shape)
+    loc = local_poses(figure, sel.reshape(-1, 3), _tiled(need, count)).reshape(
         shape + (len(need), 4, 4)
     )
     rel: list = [None] * len(need)
@@ -192,9 +198,9 @@ def chain_poses(figure, chain: list[int], angles: np.ndarray) -> np.ndarray:
     actor's base) at each of ``angles`` (..., L, 3): (..., 4, 4)."""
     ang = angles[..., chain, :]
     shape = ang.shape[:-2]
-    loc = local_poses(
-        figure, ang.reshape(-1, 3), np.tile(np.asarray(chain), int(np.prod(shape, dtype=int)))
-    ).reshape(shape + (len(chain), 4, 4))
+    loc = local_poses(figure, ang.reshape(-1, 3), _tiled(chain, math.prod(shape))).reshape(
+        shape + (len(chain), 4, 4)
+    )
     out = loc[..., 0, :, :]
     for j in range(1, len(chain)):
         out = out @ loc[..., j, :, :]
@@ -234,7 +240,7 @@ def interp_rows(x: np.ndarray, xp: np.ndarray, fp: np.ndarray) -> np.ndarray:
     xp = np.asarray(xp, dtype=float)
     fp = np.asarray(fp, dtype=float)
     m = len(xp)
-    j = np.clip(np.searchsorted(xp, x, side="right") - 1, 0, m - 1)
+    j = np.minimum(np.maximum(np.searchsorted(xp, x, side="right") - 1, 0), m - 1)
     last, first = x >= xp[-1], x < xp[0]
     jn = np.minimum(j + 1, m - 1)
     with np.errstate(divide="ignore", invalid="ignore"):  # repeated keys: never used
@@ -280,7 +286,7 @@ def _ramps(n: int, k: int, ramps: list[list[tuple[int, object]]]) -> np.ndarray:
             fp[r * m + i] = v
     a = fp[lo]
     out = (fp[hi] - a) / den[..., None] * dx[..., None] + a
-    return np.moveaxis(np.where(exact[..., None], fp[at], out), -1, 0)
+    return np.where(exact[..., None], fp[at], out).transpose(2, 0, 1)  # (K, R, n + 1)
 
 
 def plan_batch(
@@ -481,7 +487,7 @@ def _heel_strike_flexions(
     else:
         base, hip_inv, hys, tibia = parts
         both = np.array([foot, heel_i])
-        loc = local_poses(figure, p[:, both].reshape(-1, 3), np.tile(both, len(p)))
+        loc = local_poses(figure, p[:, both].reshape(-1, 3), _tiled(both, len(p)))
         loc = loc.reshape(len(p), 2, 4, 4)
         heel = base @ (tibia @ loc[:, 0] @ loc[:, 1])  # rel_poses's products, parents first
     # the heel in the femur's frame at F = 0
@@ -545,7 +551,7 @@ def _solve_trailing(figure, lg: _Legs, a: np.ndarray, s: str, w: str, ic: int, n
     frames = a[ic + 1 : n + 1]
     targets = chain_poses(figure, heel_c, frames) @ heel2ic @ toe_ic
     fixed_all = local_poses(
-        figure, frames[:, toe_c].reshape(-1, 3), np.tile(toe_c, len(frames))
+        figure, frames[:, toe_c].reshape(-1, 3), _tiled(toe_c, len(frames))
     ).reshape(len(frames), len(toe_c), 4, 4)
     above_all = fixed_all[:, 0] if lo > 0 else None
     for j in range(1, lo):

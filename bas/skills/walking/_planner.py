@@ -148,7 +148,7 @@ class _Others:
         fz = self.pts[:, 1] - a[:, 1:2]
         with np.errstate(divide="ignore", invalid="ignore"):
             t = (fx * d[:, 0:1] + fz * d[:, 1:2]) / dd[:, None]
-        t = np.where(dd[:, None] == 0.0, 0.0, np.clip(t, 0.0, 1.0))
+        t = np.where(dd[:, None] == 0.0, 0.0, np.minimum(np.maximum(t, 0.0), 1.0))
         gap = np.hypot(fx - t * d[:, 0:1], fz - t * d[:, 1:2]) - (self.radii + margin)
         size = 1.0 + float(np.abs(pts).max()) + float(np.abs(self.pts).max())
         unsure = (np.abs(gap) <= _DECIDED_M * size).any(axis=1)
