@@ -205,6 +205,14 @@ class _WalkTo:
         self.chooser.forget()
         self.body.wait(ctx, why, then=then, count=count, close=self.closing_fits())
 
+    def wait_off_goals(self, ctx, pos, heading, why: str, blocker: str, keep=None) -> None:
+        """Near its goal, wait for ``blocker`` (:meth:`wait`, deciding again after), but
+        first step off any other walk's goal the body stands on (:func:`step_aside`; of two
+        walkers each on the other's goal, only the later in the cast steps off when ``keep``
+        names the other): one coming to that goal would wait for this one there, for ever."""
+        if not step_aside(self, ctx, keep, pos, heading):
+            self.wait(ctx, why, then=self.decide, blocker=blocker)
+
     def stuck(self, pos) -> bool:
         """Whether the body has come no nearer (``_PROGRESS_M``, straight to the goal) in
         ``_STUCK_DECISIONS`` decisions, whatever it did meanwhile (waits, swings, re-plans
@@ -303,9 +311,7 @@ class _WalkTo:
                 continue
             if np.hypot(*(o.position() - goal)) < o.radius + body.clearance:
                 if np.hypot(*(pos - goal)) < o.radius + body.radius + 1.0:
-                    if step_aside(self, ctx, n, pos, heading):
-                        return
-                    self.wait(ctx, f"the goal is occupied by {n!r}", then=self.decide, blocker=n)
+                    self.wait_off_goals(ctx, pos, heading, f"the goal is occupied by {n!r}", n, n)
                     return
             else:
                 self.occupants.discard(n)
@@ -314,12 +320,8 @@ class _WalkTo:
         if float(np.hypot(*(goal - pos))) < _SHUT_M + step_m:
             shut = self.shuts_out(goal, pos)
             if shut is not None:
-                # not on another walk's goal: one coming to it would wait for this one there
-                if step_aside(self, ctx, None, pos, heading):
-                    return
-                self.wait(
-                    ctx, f"letting {shut!r} reach its place first", then=self.decide, blocker=shut
-                )
+                why = f"letting {shut!r} reach its place first"
+                self.wait_off_goals(ctx, pos, heading, why, shut)
                 return
             self.taking = True
         while True:
