@@ -241,8 +241,7 @@ class _SwingChooser:
                 continue
             rest, track = body.simulate(side, cands)
             track = np.concatenate([track, rest[:, None]], axis=1)
-            room = self.room(track.reshape(-1, 2), times[None].repeat(len(cands), 0).reshape(-1))
-            room = room.reshape(track.shape[:2]).min(axis=1)
+            room = self.track_room(track, times).min(axis=1)
             turn = np.array([c[1] for c in cands])
             off = np.abs([_wrap(t_goal - t) for t in turn])
             score = (
@@ -277,8 +276,7 @@ class _SwingChooser:
             ]
             rest, track = self.body.simulate(side, cands)
             track = np.concatenate([track, rest[:, None]], axis=1)
-            room = self.room(track.reshape(-1, 2), times[None].repeat(len(cands), 0).reshape(-1))
-            room = room.reshape(track.shape[:2])
+            room = self.track_room(track, times)
             for k in np.argsort(-room[:, -1]):
                 if room[k, -1] <= best_room:
                     break
@@ -308,8 +306,7 @@ class _SwingChooser:
             cands = [(float(f), s[0]) for s in live for f in s[2]]
             rest, track = self.body.simulate(side, cands)
             track = np.concatenate([track, rest[:, None]], axis=1)  # closing the feet
-            room = self.room(track.reshape(-1, 2), times[None].repeat(len(cands), 0).reshape(-1))
-            room = room.reshape(track.shape[:2]).min(axis=1)
+            room = self.track_room(track, times).min(axis=1)
             for i, s in enumerate(live):
                 at = slice(grid_n * i, grid_n * (i + 1))
                 found = self.pick_stride(
@@ -384,6 +381,13 @@ class _SwingChooser:
         u, inv = np.unique(np.asarray(frames_ahead, float), return_inverse=True)
         there, gap, lo, hi = self.others_at(u, boxes=True)
         return least_gaps(out, points, inv, there, gap, lo, hi)
+
+    def track_room(self, track: np.ndarray, frames_ahead: np.ndarray) -> np.ndarray:
+        """:meth:`room` (C, T) at every point of the candidates' body tracks ``track``
+        (C, T, 2), point t of each ``frames_ahead[t]`` (T,) from now."""
+        c, t = track.shape[:2]
+        at = frames_ahead[None].repeat(c, 0).reshape(-1)
+        return self.room(track.reshape(-1, 2), at).reshape(c, t)
 
     def others_at(self, frames_ahead: np.ndarray, boxes: bool = False) -> tuple:
         """Where the other actors near enough to matter may be (:meth:`predict_others`, every

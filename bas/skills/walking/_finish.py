@@ -92,8 +92,7 @@ def _safe_best(chooser, side: str, cands: list, goal):
     times = chooser.sample_times()
     rest, track = body.simulate(side, cands)
     track = np.concatenate([track, rest[:, None]], axis=1)
-    room = chooser.room(track.reshape(-1, 2), np.tile(times, len(cands)))
-    room = room.reshape(track.shape[:2]).min(axis=1)
+    room = chooser.track_room(track, times).min(axis=1)
     err = np.hypot(*(rest - np.asarray(goal, float)).T)
     for k in np.argsort(np.where(room >= need, err, np.inf), kind="stable"):
         if room[k] < need:
