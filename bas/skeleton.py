@@ -230,9 +230,12 @@ def _trig_table(rad: np.ndarray) -> np.ndarray:
     np.cos(rad, out=src[..., 0:3])
     np.sin(rad, out=src[..., 3:6])
     np.negative(src[..., 3:6], out=src[..., 6:9])
-    src[..., 9] = 0.0
-    src[..., 10] = 1.0
+    src[..., 9:] = _ZERO_ONE
     return src
+
+
+_ZERO_ONE = np.array([0.0, 1.0])
+_ZERO_ONE.flags.writeable = False
 
 
 @functools.lru_cache(maxsize=16)
@@ -293,19 +296,19 @@ def local_poses(fig: Figure, angles_deg: np.ndarray, limbs=None) -> np.ndarray:
     (..., L, 4, 4) or (N, 4, 4) float
     """
     ang = np.asarray(angles_deg, dtype=float)
-    out = np.zeros(ang.shape[:-1] + (4, 4))
     src = _trig_table(np.radians(ang))
     if limbs is None:
+        out = np.zeros(ang.shape[:-1] + (4, 4))
         lead = ang.shape[:-2]
         picks = src.reshape(lead + (-1,)).take(_figure_picks(fig), axis=-1)
         out[..., :3, :3] = _rotations(picks.reshape(lead + (len(fig.offsets), 27)))
         out[..., :3, 3] = fig.offsets
-    else:
-        limbs = np.asarray(limbs, dtype=np.intp)
-        at, offsets = _limb_layout(fig, limbs.tobytes())
-        out[:, :3, :3] = _rotations(src.reshape(-1).take(at).reshape(-1, 27))
-        out[:, :3, 3] = offsets
-    out[..., 3, 3] = 1.0
+        out[..., 3, 3] = 1.0
+        return out
+    limbs = np.asarray(limbs, dtype=np.intp)
+    at, frame = _limb_layout(fig, limbs.tobytes())
+    out = frame.copy()  # the offsets and the bottom row
+    out[:, :3, :3] = _rotations(src.reshape(-1).take(at).reshape(-1, 27))
     return out
 
 
@@ -324,12 +327,15 @@ def _figure_picks(fig: Figure) -> np.ndarray:
 def _limb_layout(fig: Figure, limbs: bytes):
     """For :func:`local_poses` of the limbs ``limbs`` (an intp array's bytes), N of them:
     where each one's :func:`_order_picks` lie in their flattened :func:`_trig_table` rows
-    (N * 27,), and their offsets (N, 3). A memo: callers ask for the same few chains again
-    and again."""
+    (N * 27,), and their local poses' frame (N, 4, 4): the offsets, the bottom row (0, 0, 0,
+    1), zeros where the rotation goes. A memo: callers ask for the same few chains again and
+    again."""
     idx = np.frombuffer(limbs, dtype=np.intp)
     of = _groups_of(fig)[idx]
     picks = np.stack([_order_picks(tuple(order)) for order, _ in fig.order_groups])
     at = (np.arange(len(idx))[:, None] * 11 + picks[of]).ravel()
-    offsets = fig.offsets[idx]
-    at.flags.writeable = offsets.flags.writeable = False
-    return at, offsets
+    frame = np.zeros((len(idx), 4, 4))
+    frame[:, :3, 3] = fig.offsets[idx]
+    frame[:, 3, 3] = 1.0
+    at.flags.writeable = frame.flags.writeable = False
+    return at, frame

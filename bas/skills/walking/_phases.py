@@ -146,8 +146,10 @@ class _Legs:
         return self.ix[limb], "XYZ".index(axis)
 
 
+@functools.lru_cache(maxsize=16)
 def legs_of(figure) -> _Legs:
-    """The walking DOFs' indices of ``figure`` (a few look-ups: made per call, no cache)."""
+    """The walking DOFs' indices of ``figure``: a memo per figure (a figure's limbs never
+    change; every plan of a swing asks for them)."""
     return _Legs(figure)
 
 
@@ -175,10 +177,12 @@ def rel_poses(figure, angles: np.ndarray, limbs) -> dict:
     return {n: rel[r] for n, r in zip(limbs, rows)}
 
 
-def _rel_layout(figure, limbs: tuple) -> tuple[np.ndarray, list[tuple[int, int]], list[int]]:
+@functools.lru_cache(maxsize=128)
+def _rel_layout(figure, limbs: tuple) -> tuple[np.ndarray, tuple[tuple[int, int], ...], tuple]:
     """For :func:`rel_poses`: the limbs ``limbs`` (names) and their ancestors, each once
-    (their indices), the composition steps ``(row, parent's row or -1)`` parents first, and
-    the row of each of ``limbs``."""
+    (their indices, read-only), the composition steps ``(row, parent's row or -1)`` parents
+    first, and the row of each of ``limbs``. A memo: the predictions ask for the same few
+    chains again and again."""
     parents = figure.parents
     need: list[int] = []  # first-seen order
     row: dict[int, int] = {}
@@ -190,21 +194,34 @@ def _rel_layout(figure, limbs: tuple) -> tuple[np.ndarray, list[tuple[int, int]]
             i = int(parents[i])
     order = sorted(range(len(need)), key=lambda r: int(figure.depth[need[r]]))
     steps = [(r, row[int(parents[need[r]])] if parents[need[r]] >= 0 else -1) for r in order]
-    return np.array(need, dtype=np.intp), steps, [row[figure.index[n]] for n in limbs]
+    idx = np.array(need, dtype=np.intp)
+    idx.flags.writeable = False
+    return idx, tuple(steps), tuple(row[figure.index[n]] for n in limbs)
 
 
 def chain_poses(figure, chain: list[int], angles: np.ndarray) -> np.ndarray:
     """The pose of the last limb of ``chain`` (root first) relative to the floor frame (the
     actor's base) at each of ``angles`` (..., L, 3): (..., 4, 4)."""
-    ang = angles[..., chain, :]
+    idx = _chain_index(tuple(chain))
+    ang = angles[..., idx, :]
     shape = ang.shape[:-2]
-    loc = local_poses(figure, ang.reshape(-1, 3), _tiled(chain, math.prod(shape))).reshape(
-        shape + (len(chain), 4, 4)
+    count = math.prod(shape)
+    loc = local_poses(figure, ang.reshape(-1, 3), _tiled(idx, count)).reshape(
+        shape + (len(idx), 4, 4)
     )
     out = loc[..., 0, :, :]
-    for j in range(1, len(chain)):
+    for j in range(1, len(idx)):
         out = out @ loc[..., j, :, :]
     return out
+
+
+@functools.lru_cache(maxsize=64)
+def _chain_index(chain: tuple) -> np.ndarray:
+    """A chain's limb indices as a read-only array (a memo: the same few chains every
+    swing)."""
+    idx = np.array(chain, dtype=np.intp)
+    idx.flags.writeable = False
+    return idx
 
 
 def plan_swing(
@@ -239,15 +256,29 @@ def interp_rows(x: np.ndarray, xp: np.ndarray, fp: np.ndarray) -> np.ndarray:
     x = np.asarray(x, dtype=float)
     xp = np.asarray(xp, dtype=float)
     fp = np.asarray(fp, dtype=float)
+    j, jn, at, den, dx, exact = _interp_table(x.tobytes(), xp.tobytes())
+    with np.errstate(divide="ignore", invalid="ignore"):  # repeated keys: never used
+        slope = (fp[..., jn] - fp[..., j]) / den
+        out = slope * dx + fp[..., j]
+    return np.where(exact, fp[..., at], out)
+
+
+@functools.lru_cache(maxsize=64)
+def _interp_table(x: bytes, xp: bytes) -> tuple[np.ndarray, ...]:
+    """For :func:`interp_rows` at ``x`` (len(x),) over keys ``xp`` (M,) (float arrays'
+    bytes): each point's key below and above (``j``, ``jn``), the key it takes exactly
+    (where it is one, or lies outside), ``xp[jn] - xp[j]``, ``x - xp[j]`` and whether it is
+    exact; read-only. A memo: a prediction's samples and frames are the same every swing."""
+    x, xp = np.frombuffer(x), np.frombuffer(xp)
     m = len(xp)
     j = np.minimum(np.maximum(np.searchsorted(xp, x, side="right") - 1, 0), m - 1)
     last, first = x >= xp[-1], x < xp[0]
     jn = np.minimum(j + 1, m - 1)
-    with np.errstate(divide="ignore", invalid="ignore"):  # repeated keys: never used
-        slope = (fp[..., jn] - fp[..., j]) / (xp[jn] - xp[j])
-        out = slope * (x - xp[j]) + fp[..., j]
     exact = last | first | (xp[j] == x)
-    return np.where(exact, fp[..., np.where(last, m - 1, np.where(first, 0, j))], out)
+    out = (j, jn, np.where(last, m - 1, np.where(first, 0, j)), xp[jn] - xp[j], x - xp[j], exact)
+    for c in out:
+        c.flags.writeable = False
+    return out
 
 
 @functools.lru_cache(maxsize=64)
@@ -281,9 +312,18 @@ def _ramps(n: int, k: int, ramps: list[list[tuple[int, object]]]) -> np.ndarray:
     lo, hi, at, dx, den, exact = _ramp_table(n, tuple(tuple(f for f, _ in r) for r in ramps))
     m = max(len(r) for r in ramps)
     fp = np.zeros((len(ramps) * m, k))  # the key values, a row each
+    rows, vals, arows, avals = [], [], [], []  # numbers; (K,) arrays
     for r, keys in enumerate(ramps):
-        for i, (_, v) in enumerate(keys):
-            fp[r * m + i] = v
+        for i, (_, v) in enumerate(keys, start=r * m):
+            if isinstance(v, np.ndarray) and v.ndim:
+                arows.append(i)
+                avals.append(v)
+            else:
+                rows.append(i)
+                vals.append(v)
+    fp[rows] = np.array(vals, dtype=float)[:, None]
+    if arows:
+        fp[arows] = avals
     a = fp[lo]
     out = (fp[hi] - a) / den[..., None] * dx[..., None] + a
     return np.where(exact[..., None], fp[at], out).transpose(2, 0, 1)  # (K, R, n + 1)
@@ -371,8 +411,8 @@ def plan_batch(
         first[(f"{side}_femur", "X")] = [(0, now(f"{side}_femur", "X")), (st, 0.0)]
         first[(f"{side}_foot", "X")] = [(0, now(f"{side}_foot", "X")), (st, 0.0)]
     got = _ramps(n, K, list(first.values()) + [[(0, 0.0), (st, turn)]])
-    for r, d in enumerate(first):
-        dof(*d)[:] = got[:, r]
+    at = np.array([lg.col(*d) for d in first], dtype=np.intp)  # (R, 2): each ramp's DOF
+    a[:, :, at[:, 0], at[:, 1]] = got[:, : len(first)].transpose(0, 2, 1)
     turned = got[:, -1]  # the body turns by the turn over stage 1
 
     # -- pelvis and the yaws ---------------------------------------------------------------
@@ -575,7 +615,7 @@ def _solve_trailing(figure, lg: _Legs, a: np.ndarray, s: str, w: str, ic: int, n
                 m = m @ fixed[j]
             err = _pose_error(m, target)  # (7, 6)
             e0 = err[0]
-            if np.max(np.abs(e0)) < 1e-13:
+            if np.abs(e0).max() < 1e-13:
                 break
             jac = (err[1:] - e0).T / h  # (6, 6)
             q = q - np.linalg.solve(jac, e0)
