@@ -63,7 +63,9 @@ class SkeletonPool:
         self.fixed2world = np.zeros((0, 4, 4))
         self.limb2world = np.zeros((0, L, 4, 4))
         self.tip = np.zeros((0, L, 3))
+        # each limb's local pose as last solved, and the angles it was made at (_NOT_MADE: none)
         self._local = np.zeros((0, L, 4, 4))
+        self._local_at = np.zeros((0, L, 3))
         self._arange_l = np.arange(L)
         # the traversal's steps, level by level below the root: the limbs and their parents
         self._steps = [(lv, figure.parents[lv]) for lv in figure.levels[1:]]
@@ -88,6 +90,7 @@ class SkeletonPool:
         self.limb2world = grow(self.limb2world, np.zeros((L, 4, 4)))
         self.tip = grow(self.tip, np.zeros((L, 3)))
         self._local = grow(self._local, np.zeros((L, 4, 4)))
+        self._local_at = grow(self._local_at, _NOT_MADE[None].repeat(L, 0))
         row = len(self) - 1
         self.solve(rows=np.array([row]))
         return row
@@ -107,6 +110,7 @@ class SkeletonPool:
             "limb2world",
             "tip",
             "_local",
+            "_local_at",
         ):
             setattr(self, name, np.delete(getattr(self, name), row, axis=0))
 
@@ -172,7 +176,7 @@ class SkeletonPool:
         ang = self.angles[sel]
         if ang.shape[0] == 0:
             return
-        local = local_poses(fig, ang)
+        local = self._local_poses(ang, sel)
         # Traverse relative to the floor frame, then place: base @ rel. For a fixed actor the
         # base is solved from the fixed pose, base = fixed2world @ inv(rel[fixed]), rather than
         # corrected incrementally, so rounding errors cannot accumulate frame after frame.
@@ -197,6 +201,33 @@ class SkeletonPool:
             self.limb2world, self.tip = world, tip
         else:
             self.limb2world[rows], self.tip[rows] = world, tip
+
+    def _local_poses(self, ang: np.ndarray, sel) -> np.ndarray:
+        """:func:`local_poses` of the actors ``sel`` at their angles ``ang`` (R, L, 3): (R, L,
+        4, 4), the same numbers, made again only for the limbs whose angles have changed
+        since the last solve, bit for bit (most limbs hold still in most frames); the others'
+        kept from then (a limb's pose depends on its own angles only)."""
+        fig = self.figure
+        ang = np.ascontiguousarray(ang)
+        ne = ang.view(np.int64) != np.ascontiguousarray(self._local_at[sel]).view(np.int64)
+        changed = np.flatnonzero(ne[..., 0] | ne[..., 1] | ne[..., 2])
+        if changed.size == ne.shape[0] * self.L:
+            local = local_poses(fig, ang)
+            self._local[sel], self._local_at[sel] = local, ang
+            return local
+        if changed.size:
+            r, limb = np.divmod(changed, self.L)
+            got = ang[r, limb]
+            rr = r if isinstance(sel, slice) else sel[r]
+            self._local[rr, limb] = local_poses(fig, got, limb)
+            self._local_at[rr, limb] = got
+        return self._local[sel]
+
+
+#: The angles of a local pose not made yet: a NaN whose bits no arithmetic produces (all ones),
+#: so a new actor's limbs, whatever their angles (a NaN too), are made at its first solve.
+_NOT_MADE = np.full(3, -1, dtype=np.int64).view(float)
+_NOT_MADE.flags.writeable = False
 
 
 @functools.lru_cache(maxsize=64)
