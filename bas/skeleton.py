@@ -206,9 +206,14 @@ class SkeletonPool:
         """:func:`local_poses` of the actors ``sel`` at their angles ``ang`` (R, L, 3): (R, L,
         4, 4), the same numbers, made again only for the limbs whose angles have changed
         since the last solve, bit for bit (most limbs hold still in most frames); the others'
-        kept from then (a limb's pose depends on its own angles only)."""
+        kept from then (a limb's pose depends on its own angles only). A few actors' poses
+        (under ``_HELD_MIN_LIMBS`` limbs in all) are all made again: the look costs more."""
         fig = self.figure
         ang = np.ascontiguousarray(ang)
+        if ang.shape[0] * self.L < _HELD_MIN_LIMBS:
+            local = local_poses(fig, ang)
+            self._local[sel], self._local_at[sel] = local, ang
+            return local
         ne = ang.view(np.int64) != np.ascontiguousarray(self._local_at[sel]).view(np.int64)
         changed = np.flatnonzero(ne[..., 0] | ne[..., 1] | ne[..., 2])
         if changed.size == ne.shape[0] * self.L:
@@ -224,6 +229,10 @@ class SkeletonPool:
         return self._local[sel]
 
 
+#: :meth:`SkeletonPool.solve` keeps the local poses of limbs that hold still from this many
+#: limbs of a pool on (about four actors of the human figure: below, making them all is cheaper
+#: than finding those that moved)
+_HELD_MIN_LIMBS = 96
 #: The angles of a local pose not made yet: a NaN whose bits no arithmetic produces (all ones),
 #: so a new actor's limbs, whatever their angles (a NaN too), are made at its first solve.
 _NOT_MADE = np.full(3, -1, dtype=np.int64).view(float)
