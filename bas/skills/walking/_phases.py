@@ -141,6 +141,10 @@ class _Legs:
                 "toe": figure.chain(f"{s}_toe"),
                 "foot": figure.chain(f"{s}_foot"),
             }
+        # the support femur's yaw limit nearest 0 (how far the pelvis and the turn may twist it)
+        self.yaw_limit = {
+            s: float(np.min(np.abs(figure.limits[self.col(f"{s}_femur", "Y")]))) for s in "lr"
+        }
 
     def col(self, limb: str, axis: str) -> tuple[int, int]:
         return self.ix[limb], "XYZ".index(axis)
@@ -309,8 +313,8 @@ def _ramps(n: int, k: int, ramps: list[list[tuple[int, object]]]) -> np.ndarray:
     """R ramps over frames 0 .. n at once, for each of K rows: each ramp a list of keys
     (frame, value: a number or (K,) values) interpolated linearly, constant before its first
     key and after its last. (K, R, n + 1); each row what ``np.interp`` gives, to the bit."""
-    lo, hi, at, dx, den, exact = _ramp_table(n, tuple(tuple(f for f, _ in r) for r in ramps))
-    m = max(len(r) for r in ramps)
+    lo, hi, at, dx, den, exact = _ramp_table(n, tuple([tuple([f for f, _ in r]) for r in ramps]))
+    m = max([len(r) for r in ramps])
     fp = np.zeros((len(ramps) * m, k))  # the key values, a row each
     rows, vals, arows, avals = [], [], [], []  # numbers; (K,) arrays
     for r, keys in enumerate(ramps):
@@ -369,7 +373,7 @@ def plan_batch(
     sign_w = 1.0 if w == "r" else -1.0  # pelvis Y + brings the right hip forward
     yaw0 = now(f"{s}_femur", "Y") + now("pelvis", "Y")
     # the pelvis turns less when the support femur's Y would pass its limit with the turn
-    lim = float(np.min(np.abs(figure.limits[lg.col(f"{s}_femur", "Y")])))
+    lim = lg.yaw_limit[s]
     p_ic = sign_w * np.minimum(PELVIS_DEG * f, np.maximum(0.0, lim - np.abs(turn) - abs(yaw0)))
     # from standing (the support leg straight under the body) the first step reaches further
     # back: it starts the stance at mid-stance, and would otherwise be a short step
@@ -538,7 +542,7 @@ def _heel_strike_flexions(
         betas.append(math.atan2(vy, vx))
         xs.append(math.asin(max(-1.0, min(1.0, -hy / r))))
     x, beta = np.array(xs), np.array(betas)
-    cands = np.degrees(np.stack([x - beta, math.pi - x - beta]))
+    cands = np.degrees(np.array([x - beta, math.pi - x - beta]))
     cands = ((cands + 180.0) % 360.0) - 180.0
     guess = np.asarray(guesses, dtype=float)
     # the nearer branch; the first on a tie
