@@ -346,9 +346,11 @@ def local_poses(fig: Figure, angles_deg: np.ndarray, limbs=None) -> np.ndarray:
         out[..., 3, 3] = 1.0
         return out
     limbs = np.asarray(limbs, dtype=np.intp)
-    at, frame = _limb_layout(fig, limbs.tobytes())
-    out = frame.copy()  # the offsets and the bottom row
+    at, offsets = _limb_layout(fig, limbs.tobytes())
+    out = np.zeros((len(limbs), 4, 4))
     out[:, :3, :3] = _rotations(src.reshape(-1).take(at).reshape(-1, 27))
+    out[:, :3, 3] = offsets
+    out[:, 3, 3] = 1.0
     return out
 
 
@@ -367,15 +369,12 @@ def _figure_picks(fig: Figure) -> np.ndarray:
 def _limb_layout(fig: Figure, limbs: bytes):
     """For :func:`local_poses` of the limbs ``limbs`` (an intp array's bytes), N of them:
     where each one's :func:`_order_picks` lie in their flattened :func:`_trig_table` rows
-    (N * 27,), and their local poses' frame (N, 4, 4): the offsets, the bottom row (0, 0, 0,
-    1), zeros where the rotation goes. A memo: callers ask for the same few chains again and
-    again."""
+    (N * 27,), and their offsets (N, 3). A memo: callers ask for the same few chains again
+    and again."""
     idx = np.frombuffer(limbs, dtype=np.intp)
     of = _groups_of(fig)[idx]
     picks = np.stack([_order_picks(tuple(order)) for order, _ in fig.order_groups])
     at = (np.arange(len(idx))[:, None] * 11 + picks[of]).ravel()
-    frame = np.zeros((len(idx), 4, 4))
-    frame[:, :3, 3] = fig.offsets[idx]
-    frame[:, 3, 3] = 1.0
-    at.flags.writeable = frame.flags.writeable = False
-    return at, frame
+    offsets = fig.offsets[idx]
+    at.flags.writeable = offsets.flags.writeable = False
+    return at, offsets
