@@ -195,8 +195,17 @@ class SkeletonPool:
                 self.base[fx] = base[fx]
             else:
                 self.base[rows[fx]] = base[fx]
-        world = base[:, None] @ rel
-        tip = (world[..., :3, :3] @ fig.tips[:, :, None])[..., 0] + world[..., :3, 3]
+        world = each_times(base, rel)  # base[:, None] @ rel
+        # tip = world[..., :3, :3] @ tips + world[..., :3, 3]: per limb, every actor's rotation
+        # rows side by side times its tip (one product a limb, not one a limb of each actor)
+        r, L = rel.shape[:2]
+        rot = world[..., :3, :3].transpose(1, 0, 2, 3).reshape(L, 3 * r, 3)
+        tip = np.empty((r, L, 3))
+        np.add(
+            (rot @ fig.tips[:, :, None]).reshape(L, r, 3).transpose(1, 0, 2),
+            world[..., :3, 3],
+            out=tip,
+        )
         if rows is None:
             self.limb2world, self.tip = world, tip
         else:
@@ -237,6 +246,17 @@ _HELD_MIN_LIMBS = 96
 #: so a new actor's limbs, whatever their angles (a NaN too), are made at its first solve.
 _NOT_MADE = np.full(3, -1, dtype=np.int64).view(float)
 _NOT_MADE.flags.writeable = False
+
+
+def each_times(m: np.ndarray, stack: np.ndarray) -> np.ndarray:
+    """``m[:, None] @ stack`` for ``m`` (R, 4, 4) and ``stack`` (R, N, 4, 4): (R, N, 4, 4),
+    C-contiguous, the same numbers, as one product of each ``m[r]`` with its row's N matrices
+    side by side (R, 4, 4N): each entry is the same dot product, in the same order, as in
+    the N small products (numpy makes one BLAS call per matrix of a stack, the call costing
+    more than the arithmetic of a 4x4)."""
+    r, n = stack.shape[:2]
+    wide = stack.transpose(0, 2, 1, 3).reshape(r, 4, 4 * n)
+    return np.ascontiguousarray((m @ wide).reshape(r, 4, n, 4).transpose(0, 2, 1, 3))
 
 
 @functools.lru_cache(maxsize=64)

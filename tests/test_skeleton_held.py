@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from bas.figures import builtin_figure
-from bas.skeleton import _HELD_MIN_LIMBS, _NOT_MADE, SkeletonPool, local_poses
+from bas.skeleton import _HELD_MIN_LIMBS, _NOT_MADE, SkeletonPool, each_times, local_poses
 
 
 def _pool(fig, actors: int, rng) -> SkeletonPool:
@@ -55,6 +55,11 @@ def test_each_solve_is_a_fresh_solve_bit_for_bit(actors):
         fresh.solve()
         assert pool.limb2world.tobytes() == fresh.limb2world.tobytes()
         assert pool.tip.tobytes() == fresh.tip.tobytes()
+        w = pool.limb2world  # the tips as the stacked products give them
+        assert (
+            pool.tip.tobytes()
+            == ((w[..., :3, :3] @ fig.tips[:, :, None])[..., 0] + w[..., :3, 3]).tobytes()
+        )
 
 
 def test_a_new_actor_and_a_removed_one_keep_the_others_poses():
@@ -87,3 +92,18 @@ def test_the_least_change_of_an_angle_makes_the_pose_again():
     assert pool._local[5, li].tobytes() == local_poses(fig, pool.angles[5])[li].tobytes()
     assert pool.limb2world.tobytes() == _fresh(pool).limb2world.tobytes()
     assert pool.limb2world[5].tobytes() != before[5].tobytes()
+
+
+@pytest.mark.parametrize("shape", [(1, 1), (3, 25), (40, 7)])
+def test_each_times_is_the_stack_of_products_bit_for_bit(shape):
+    """One product of each matrix with its row's matrices side by side gives what numpy's
+    stacked product gives, to the bit (zeros and signed zeros among the entries)."""
+    rng = np.random.default_rng(sum(shape))
+    r, n = shape
+    m = rng.standard_normal((r, 4, 4)) * 10.0 ** rng.uniform(-3, 3, (r, 1, 1))
+    stack = rng.standard_normal((r, n, 4, 4))
+    stack[rng.random(stack.shape) < 0.3] = 0.0
+    stack[rng.random(stack.shape) < 0.1] = -0.0
+    got = each_times(m, stack)
+    assert got.flags.c_contiguous
+    assert got.tobytes() == (m[:, None] @ stack).tobytes()
