@@ -21,7 +21,7 @@ from __future__ import annotations
 import numpy as np
 
 from bas.geometry import rigid_inverses
-from bas.skeleton import SkeletonPool, local_poses
+from bas.skeleton import SkeletonPool, each_times, local_poses
 from bas.skills.walking._ballturn import ball_track, has_ball, plan_ball_turns
 from bas.skills.walking._gait import BallTurn, roll_flat, rolled
 from bas.skills.walking._phases import HumanSwing, interp_rows, plan_batch, rel_poses
@@ -193,7 +193,7 @@ class _Kinematics:
             (ic, n, land[f"{w}_heel"], None),
         ):
             at = rel[:, lo - ic : hi - ic + 1] if lo >= ic else rel[:, lo : hi + 1]
-            bases[:, lo : hi + 1] = fixed[:, None] @ rigid_inverses(at)
+            bases[:, lo : hi + 1] = each_times(fixed, rigid_inverses(at))
             if nxt is not None:
                 fixed = bases[:, hi] @ nxt
         pos = (bases @ body)[..., [0, 2], 3]  # (K, N + 1, 2)
@@ -257,9 +257,10 @@ class _Kinematics:
             rel_w = rel_w @ local[h + j]
         # the fix: body2world = fixed2world @ inv(rel[fixed]) @ rel[body]
         inv_s = rigid_inverses(rel_s)
-        body12 = (support2world @ inv_s) @ root[:, : e + 1]
+        body12 = each_times(support2world[None], inv_s.reshape(1, -1, 4, 4)).reshape(inv_s.shape)
+        body12 = body12 @ root[:, : e + 1]
         landing = (support2world @ inv_s[:, -1]) @ rel_w[:, 0]
-        body3 = (landing[:, None] @ rigid_inverses(rel_w[:, 1:])) @ root[:, e + 1 :]
+        body3 = each_times(landing, rigid_inverses(rel_w[:, 1:])) @ root[:, e + 1 :]
         track = np.concatenate([body12[..., [0, 2], 3], body3[..., [0, 2], 3]], axis=1)
         if roll is not None:  # samples within frame 0-1: the foot rolling flat about the heel
             early = np.flatnonzero(np.arange(1, n + 1) * st < n)
