@@ -172,60 +172,13 @@ def rel_poses(figure, angles: np.ndarray, limbs) -> dict:
     sel = ang[..., need, :]
     shape = sel.shape[:-2]
     count = math.prod(shape)
-    loc = _batch_locals(figure, sel.reshape(count, len(need), 3), need)
+    loc = local_poses(figure, sel.reshape(-1, 3), _tiled(need, count)).reshape(
+        shape + (len(need), 4, 4)
+    )
     rel: list = [None] * len(need)
     for r, p in steps:  # rel = rel[parent] @ local, parents first
-        rel[r] = loc[r] if p < 0 else _times(rel[p], loc[r])
-    return {n: _spread(rel[r], count, shape) for n, r in zip(limbs, rows)}
-
-
-def _batch_locals(figure, sel: np.ndarray, need: np.ndarray) -> list[np.ndarray]:
-    """The local poses of the limbs ``need`` (R,) at the M rows of their angles ``sel`` (M,
-    R, 3): for each limb (M, 4, 4), or (4, 4) for a limb whose angles are the same in every
-    row, bit for bit (made once: what would not change between the candidates of a batch,
-    or the frames of a swing). One batch of :func:`local_poses`: the same numbers."""
-    m, r = sel.shape[:2]
-    held = np.zeros(r, dtype=bool)
-    if m > 1:
-        bits = sel.view(np.int64)
-        held = (bits == bits[:1]).all(axis=(0, 2))
-    if not held.any() and m > 1:
-        loc = local_poses(figure, sel.reshape(-1, 3), _tiled(need, m)).reshape(m, r, 4, 4)
-        return [loc[:, j] for j in range(r)]
-    moving, still = np.flatnonzero(~held), np.flatnonzero(held)
-    nm = m * len(moving)
-    loc = local_poses(
-        figure,
-        np.concatenate([sel[:, moving].reshape(-1, 3), sel[0, still]]),
-        np.concatenate([_tiled(need[moving], m), need[still]]),
-    )
-    out: list = [None] * r
-    moved = loc[:nm].reshape(m, len(moving), 4, 4)
-    for k, j in enumerate(moving.tolist()):
-        out[j] = moved[:, k]
-    for k, j in enumerate(still.tolist()):
-        out[j] = loc[nm + k]
-    return out
-
-
-def _times(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """``a @ b`` for poses (M, 4, 4) or one pose (4, 4) each (a pose the same in every row,
-    :func:`_batch_locals`), the same numbers: a pose shared by every row is one product with
-    the rows stacked (numpy's stacked product makes one BLAS call a matrix)."""
-    if a.ndim == b.ndim:
-        return a @ b
-    if b.ndim == 2:  # the same right factor: the rows of every a stacked
-        return (a.reshape(-1, 4) @ b).reshape(a.shape)
-    m = len(b)  # the same left factor: every b side by side
-    return (a @ b.transpose(1, 0, 2).reshape(4, 4 * m)).reshape(4, m, 4).transpose(1, 0, 2)
-
-
-def _spread(pose: np.ndarray, count: int, shape: tuple) -> np.ndarray:
-    """Poses (count, 4, 4) or one pose (4, 4) for all, as ``shape + (4, 4)`` (a new array
-    for one pose)."""
-    if pose.ndim == 2:
-        pose = pose[None].repeat(count, 0)
-    return pose.reshape(shape + (4, 4))
+        rel[r] = loc[..., r, :, :] if p < 0 else rel[p] @ loc[..., r, :, :]
+    return {n: rel[r] for n, r in zip(limbs, rows)}
 
 
 @functools.lru_cache(maxsize=128)
@@ -257,11 +210,13 @@ def chain_poses(figure, chain: list[int], angles: np.ndarray) -> np.ndarray:
     ang = angles[..., idx, :]
     shape = ang.shape[:-2]
     count = math.prod(shape)
-    loc = _batch_locals(figure, np.ascontiguousarray(ang).reshape(count, len(idx), 3), idx)
-    out = loc[0]
+    loc = local_poses(figure, ang.reshape(-1, 3), _tiled(idx, count)).reshape(
+        shape + (len(idx), 4, 4)
+    )
+    out = loc[..., 0, :, :]
     for j in range(1, len(idx)):
-        out = _times(out, loc[j])
-    return _spread(out, count, shape)
+        out = out @ loc[..., j, :, :]
+    return out
 
 
 @functools.lru_cache(maxsize=64)
