@@ -188,10 +188,6 @@ REACHED = [
 
 #: The shipped scenes whose tracks are measured (bench/gait_bench.py pools the same).
 SCENES = ("bar.yaml", "crossing.yaml", "greetings.yaml")
-#: Each scene's own measures known out of range (docs/walking.md, "Limits"): the bar's
-#: vertical travel, 5.08 cm over its 4 steady cycles at the default 1.2 m/s (people's ~4 cm;
-#: it read 4.8 cm with its hip range 34.0 deg when cycles holding a stop or a start counted).
-KNOWN_OUT = {"bar.yaml": {"vertical_travel_m"}}
 #: What a scene with no steady walking cycles (greetings) is checked on.
 ALWAYS = ["fixed_drift_m", "below_floor_m"]
 
@@ -199,9 +195,8 @@ ALWAYS = ["fixed_drift_m", "below_floor_m"]
 @pytest.mark.slow
 def test_the_shipped_scenes_walk_in_the_human_ranges():
     """Pooled over the shipped scenes every counted measure is in its human range; each
-    scene's own summary too (a scene without steady cycles: no drift, no foot under the
-    floor), but for the measures ``KNOWN_OUT`` names, which must still be out (a fix moves
-    them out of that table)."""
+    scene's own summary too, every measure (a scene without steady cycles: no drift, no foot
+    under the floor)."""
     root = Path(__file__).resolve().parents[1] / "scenes"
     by_scene = {name: gr.measure_track(gr.simulate_scene(root / name)) for name in SCENES}
     v = gr.summarise([g for gaits in by_scene.values() for g in gaits])
@@ -212,7 +207,7 @@ def test_the_shipped_scenes_walk_in_the_human_ranges():
         v = gr.summarise(gaits)
         keys = REACHED if v["cycles"] else ALWAYS
         out = {k: v[k] for k in keys if not gr.in_range(gr.BY_KEY[k], v[k])}
-        assert set(out) == KNOWN_OUT.get(name, set()), (name, out)
+        assert out == {}, name
     # each walks enough to be measured alone (the bar's walks are short: 4 steady cycles)
     assert gr.summarise(by_scene["bar.yaml"])["cycles"] >= 4
     assert gr.summarise(by_scene["crossing.yaml"])["cycles"] >= 12

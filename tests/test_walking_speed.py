@@ -50,7 +50,8 @@ def _walk(world, *args, frames=1500, **kwargs):
 
 @pytest.mark.parametrize("speed,step_m,cadence", RELATION)
 def test_a_walk_at_a_speed_has_the_walk_ratios_stride_and_cadence(world, speed, step_m, cadence):
-    """Straight 12 m at 0.6, 1.1 and 1.8 m/s: the steady speed is the one asked (3 %); the
+    """Straight 12 m at 0.6, 1.1 and 1.8 m/s: the steady speed is the one asked (0.2 %: the
+    stride is solved for the swing's own step, heel rise included, :func:`human_stride`); the
     cadence and the step length measured by the gait report are the relation's within 6 % (a
     swing lasts a whole number of frames, 3 * stage: at 25 fps 71.4, 100 or 125 steps a minute
     here); the swing stays exact: no fixed contact moves, no foot goes under the floor."""
@@ -77,7 +78,7 @@ def test_a_walk_at_a_speed_has_the_walk_ratios_stride_and_cadence(world, speed, 
     strikes = np.flatnonzero((heel[1:] < 1e-9) & (heel[:-1] > 1e-6)) + 1
     a, b = int(strikes[1]), int(strikes[-2])
     x = world_m[:, 0, 0, 3]
-    assert (x[b] - x[a]) / ((b - a) / world.fps) == pytest.approx(speed, rel=0.03)
+    assert (x[b] - x[a]) / ((b - a) / world.fps) == pytest.approx(speed, rel=0.002)
     assert v["fixed_drift_m"] <= 1e-9
     assert v["below_floor_m"] <= 1e-3
     assert world_m[-1, 0, 0, 3] == pytest.approx(12.0, abs=0.06)  # it arrives
@@ -166,6 +167,26 @@ def test_a_fast_and_a_slow_swing_land_where_the_walker_predicts(world, fraction,
     assert poses[t0 + 3 * stage] == pytest.approx(end, abs=1e-9)
 
 
+def test_a_paces_stride_is_the_one_whose_own_step_walks_the_speed(human):
+    """For the human figure the stride is solved for the steady step of its swings with human
+    phases (:func:`human_step_m`, the heel rise included), not the compass formula's: at 1.2
+    m/s, stage 5, a step of 0.72 m (1.2 * 15 / 25, by hand) to 1e-9 m; the human step at a
+    stride is shorter than ``2 L sin(22 f)`` (the higher body at heel strike lets the leading
+    heel reach less far), so the stride is longer than the compass one. Measured independently:
+    the heel-to-heel step of the straight walk (above) is this step."""
+    from bas.skills.walking._gait import human_step_m, pace_for, step_length_m
+
+    pace = pace_for(1.2, 25, figure=human)
+    assert pace.stage == 5
+    assert float(human_step_m(human, pace.stride)[0]) == pytest.approx(0.72, abs=1e-9)
+    compass = pace_for(1.2, 25)
+    assert step_length_m(compass.stride) == pytest.approx(0.72, abs=1e-12)
+    assert pace.stride > compass.stride
+    # the step grows with the stride (the solve has one root)
+    steps = human_step_m(human, np.linspace(0.3, 1.4, 12))
+    assert np.all(np.diff(steps) > 0)
+
+
 def test_the_default_walk_is_a_normal_adults_pace():
     """Neither speed nor stage: 1.2 m/s, made as any speed (at 25 fps stage 5, 100 steps a
     minute, and the stride whose step 2 L sin(22 f) walks 1.2 m/s there: 0.72 m in 0.6 s, so
@@ -188,14 +209,16 @@ def test_the_default_walk_is_a_normal_adults_pace():
         walk_pace(2.5, 0, 25)
 
 
-def test_an_orca_walker_keeps_the_default_stages_full_strides(world):
+def test_an_orca_walker_keeps_the_default_stages_full_strides(world, human):
     """ORCA (experimental) was tuned at full strides at the default stage: without a speed its
-    walkers keep them (0.644 m in 15 frames: 1.07 m/s by the compass formula, 5 %)."""
-    from bas.skills.walking._gait import walking_speed_mps
+    walkers keep them: the human swing's full-stride step (:func:`human_step_m`, 0.600 m with
+    the heel rise; the compass formula's 0.644) in 15 frames, 1.0 m/s, to 2 % (the path's
+    bends)."""
+    from bas.skills.walking._gait import human_step_m
 
     world.create_actor("a", position=(0.0, 0.0))
     arrays = _walk(world, "9,0", avoid="orca")
     x = arrays["actor/a/world"][:, 0, 0, 3]
     steady = slice(30, len(x) - 30)
     speed = (x[steady][-1] - x[steady][0]) / ((len(x[steady]) - 1) / 25.0)
-    assert speed == pytest.approx(walking_speed_mps(25, 1.0, 5), rel=0.05)
+    assert speed == pytest.approx(float(human_step_m(human, 1.0)[0]) * 25 / 15, rel=0.02)

@@ -6,9 +6,11 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+import numpy as np
+
 from bas.errors import SkillError
-from bas.geometry import rotations3_x, rotations3_y, rotations3_z
-from bas.skills.walking._phases import MIN_FORWARD, HumanSwing
+from bas.geometry import rigid_inverses, rotations3_x, rotations3_y, rotations3_z
+from bas.skills.walking._phases import MIN_FORWARD, HumanSwing, plan_batch, rel_poses
 
 #: Largest change of direction in one swing (seed Figure 4-19), degrees.
 MAX_TURN_DEG = 70.0
@@ -87,15 +89,17 @@ def check_speed(speed, who: str = "walk_to") -> float:
     return v
 
 
-def pace_for(speed: float, fps: int, leg_m: float = WALK_RATIO_LEG_M) -> Pace:
+def pace_for(speed: float, fps: int, leg_m: float = WALK_RATIO_LEG_M, figure=None) -> Pace:
     """The stage and stride of a walk at ``speed`` m/s (within ``SPEED_RANGE_MPS``) at ``fps``.
 
     The relation (constant walk ratio ``r = WALK_RATIO_M * leg_m / WALK_RATIO_LEG_M``):
     ``step = sqrt(r * 60 v)`` metres, ``cadence = sqrt(60 v / r)`` steps a minute. The swing
     lasts a whole number of frames, ``3 * stage``: the stage is the one whose cadence is
     nearest the relation's (on a log scale), of those at which the step stays within
-    ``MAX_HUMAN_FORWARD`` of a stride; the stride is then the one whose step (``2 L sin(22 f)``,
-    :func:`step_length_m`) makes the speed at that cadence exactly."""
+    ``MAX_HUMAN_FORWARD`` of a stride; the stride is then the one whose step makes the speed
+    at that cadence exactly: for a ``figure`` that swings with human phases (:func:`has_human_swing`)
+    its swing's own steady step (:func:`human_step_m`, heel rise included), else the compass
+    swing's ``2 L sin(22 f)`` (:func:`step_length_m`)."""
     v = float(speed)
     ratio = WALK_RATIO_M * leg_m / WALK_RATIO_LEG_M
     step = math.sqrt(ratio * 60.0 * v)
@@ -105,17 +109,80 @@ def pace_for(speed: float, fps: int, leg_m: float = WALK_RATIO_LEG_M) -> Pace:
         {max(3, math.floor(ideal)), max(3, math.ceil(ideal))},
         key=lambda st: abs(math.log(st / ideal)),
     )
+    human = figure is not None and has_human_swing(figure)
     for st in stages + [st - 1 for st in stages if st > 3]:
         made = v * 3 * st / fps
-        sin_a = made / (2.0 * leg_m)
-        if sin_a < 1.0:
-            f = math.degrees(math.asin(sin_a)) / (MAX_STRIDE_DEG / 2.0)
-            if f <= MAX_HUMAN_FORWARD:
-                return Pace(v, step, cadence, st, f)
+        f = human_stride(figure, made) if human else _compass_stride(made, leg_m)
+        if f <= MAX_HUMAN_FORWARD:
+            return Pace(v, step, cadence, st, f)
     raise SkillError(f"no pace walks at {v:g} m/s at {fps} frames a second")
 
 
-def walk_pace(speed, stage, fps: int, leg_m: float = WALK_RATIO_LEG_M, who: str = "walk_to"):
+def _compass_stride(step_m: float, leg_m: float) -> float:
+    """The fraction of a full stride whose compass step ``2 L sin(22 f)`` is ``step_m``; inf
+    past the leg's reach."""
+    sin_a = step_m / (2.0 * leg_m)
+    if sin_a >= 1.0:
+        return math.inf
+    return math.degrees(math.asin(sin_a)) / (MAX_STRIDE_DEG / 2.0)
+
+
+def has_human_swing(figure) -> bool:
+    """Whether ``figure`` swings forward with human phases: a pelvis, and legs with a heel and
+    a toe limb (:mod:`._phases`)."""
+    need = ["pelvis"] + [f"{s}_{p}" for s in "lr" for p in ("femur", "tibia", "foot", "heel", "toe")]
+    return all(n in figure.index for n in need)
+
+
+def human_step_m(figure, forward) -> np.ndarray:
+    """The step (m) of a steady straight walk of swings with human phases at each of the
+    forward fractions ``forward`` (K,): the body's travel in one swing, which in a walk that
+    repeats itself is the distance along the heading from one heel strike to the next.
+
+    Exact, from the planned heel-strike pose (:func:`plan_batch`; it does not depend on the
+    pose a steady swing starts from nor on its stage): the swing heel, where it strikes,
+    relative to the support ball, which has held since heel off (the heel rise rolls the foot
+    about it), plus the ball's distance ahead of the support heel where that struck (the foot
+    flat: 0.19 m for the human figure). So it counts everything the swing does to the step:
+    the heel rise of the trailing foot, the stance knee, the pelvis's rotation, the heel
+    strike solved for the floor."""
+    f = np.atleast_1d(np.asarray(forward, dtype=float))
+    a0 = np.zeros((len(figure.names), 3))
+    a0[figure.index["l_femur"], 2] = -MID_STEP_HIP_DEG  # mid-walk: the support leg not upright
+    a, _, ic = plan_batch(
+        figure, a0, [HumanSwing("r", float(x), 0.0) for x in f], 3, solve_trailing=False
+    )
+    r = rel_poses(figure, a[:, ic], ("l_toe", "r_heel"))
+    heel = (rigid_inverses(r["l_toe"]) @ r["r_heel"])[:, 0, 3]
+    r0 = rel_poses(figure, a0, ("l_heel", "l_toe"))
+    ball = (rigid_inverses(r0["l_heel"]) @ r0["l_toe"])[0, 3]
+    return heel + ball
+
+
+#: The support hip (femur Z, degrees of extension) of the pose :func:`human_step_m` plans a
+#: swing from: any but 0 (a first step from standing reaches further back).
+MID_STEP_HIP_DEG = 5.0
+
+
+def human_stride(figure, step_m: float) -> float:
+    """The forward fraction whose steady step with human phases (:func:`human_step_m`) is
+    ``step_m`` (to 1e-12 m: the secant method from the compass swing's fraction); inf when
+    even ``MAX_HUMAN_FORWARD`` does not reach it."""
+    leg = leg_length_m(figure)
+    f0 = min(_compass_stride(step_m, leg), MAX_HUMAN_FORWARD)
+    f1 = min(f0 * 1.02, MAX_HUMAN_FORWARD + 0.1)
+    s0, s1 = (float(x) for x in human_step_m(figure, [f0, f1]))
+    for _ in range(30):
+        if abs(s1 - step_m) < 1e-12 or s1 == s0:
+            break
+        f0, s0, f1 = f1, s1, f1 + (step_m - s1) * (f1 - f0) / (s1 - s0)
+        s1 = float(human_step_m(figure, f1)[0])
+    return f1 if abs(s1 - step_m) < 1e-9 else math.inf
+
+
+def walk_pace(
+    speed, stage, fps: int, leg_m: float = WALK_RATIO_LEG_M, who: str = "walk_to", figure=None
+):
     """The :class:`Pace` of a walk asked for ``speed`` (m/s, 0 = none given) and ``stage``
     (frames, 0 = none given) at ``fps``: ``speed``'s (:func:`pace_for`); None for a ``stage``
     alone (full strides at that stage, the seed's parameter); ``DEFAULT_SPEED_MPS``'s when
@@ -129,9 +196,9 @@ def walk_pace(speed, stage, fps: int, leg_m: float = WALK_RATIO_LEG_M, who: str 
     if int(stage):
         return None
     if v:
-        return pace_for(v, fps, leg_m)
+        return pace_for(v, fps, leg_m, figure)
     try:
-        return pace_for(DEFAULT_SPEED_MPS, fps, leg_m)
+        return pace_for(DEFAULT_SPEED_MPS, fps, leg_m, figure)
     except SkillError:
         return None
 

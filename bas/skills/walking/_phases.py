@@ -54,8 +54,19 @@ IC_KNEE_DEG, LOAD_KNEE_DEG, MID_KNEE_DEG = 4.0, 16.0, 4.0
 SWING_ANKLE_DEG = (8.0, 4.0)
 #: Support hip at heel off (an even pace over the stance), * forward.
 MID_EXTEND_DEG = 8.0
-#: Support hip, knee and roll about the ball at the other foot's heel strike, * forward.
-EXTEND_DEG, PRE_KNEE_DEG, HEEL_RISE_DEG = 12.5, 16.0, 10.0
+#: Support hip and knee at the other foot's heel strike, * forward.
+EXTEND_DEG, PRE_KNEE_DEG = 12.5, 16.0
+#: The heel rise (the support's roll about the ball, toe Z) at the other foot's heel strike: from
+#: heel off the ankle holds its angle (the calf stops the shank turning over the foot, Perry,
+#: "Gait Analysis", terminal stance: the heel rises as the tibia advances), so the foot rolls on
+#: the ball by what the shank advances from heel off to heel strike (hip extension + knee
+#: flexion gained: 20.5 f - 4 deg at a steady walk's keys; 13.1 deg at 0.6 m/s, the cap's
+#: 16.5 from 1.1 m/s on). The body vaults over the longer lever (hip to ball), so it sinks
+#: less into double support: steady vertical travel 4.2 cm at 1.2 m/s (was 4.8 with 10 f deg;
+#: people's ~4 cm). At most a full stride's rise, ``HEEL_RISE_MAX_DEG``: a fast walk's longer
+#: strides (1.8 m/s: 1.39 of a stride in 12 frames a swing) would roll the foot 25 deg by heel
+#: strike and its ball dip 2.5 mm under the floor as the foot leaves it one frame later.
+HEEL_RISE_MAX_DEG = EXTEND_DEG + PRE_KNEE_DEG - MID_EXTEND_DEG - MID_KNEE_DEG
 #: How much further the support hip extends in a first step from standing.
 FIRST_STEP_GAIN = 0.15
 #: The longest first step from standing, fractions of a full stride (a fast walk's longer
@@ -329,7 +340,10 @@ def plan_batch(
     # back: it starts the stance at mid-stance, and would otherwise be a short step
     start = 1.0 + FIRST_STEP_GAIN * standing
     ext = EXTEND_DEG * f * start
-    roll_ic = HEEL_RISE_DEG * f
+    # the heel rise: the ankle holds its heel-off angle (the shank's advance over it since)
+    roll_ic = np.clip(
+        (ext + PRE_KNEE_DEG * f) - (MID_EXTEND_DEG * f * start + MID_KNEE_DEG), 0.0, HEEL_RISE_MAX_DEG
+    )
     roll_end = np.minimum(TOE_OFF_ROLL_DEG[0] + TOE_OFF_ROLL_DEG[1] * f, TOE_OFF_ROLL_MAX_DEG)
     body_y = now("body", "Y")
     az_now = now(f"{w}_foot", "Z")
