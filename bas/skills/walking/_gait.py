@@ -97,9 +97,9 @@ def pace_for(speed: float, fps: int, leg_m: float = WALK_RATIO_LEG_M, figure=Non
     lasts a whole number of frames, ``3 * stage``: the stage is the one whose cadence is
     nearest the relation's (on a log scale), of those at which the step stays within
     ``MAX_HUMAN_FORWARD`` of a stride; the stride is then the one whose step makes the speed
-    at that cadence exactly: for a ``figure`` that swings with human phases (:func:`has_human_swing`)
-    its swing's own steady step (:func:`human_step_m`, heel rise included), else the compass
-    swing's ``2 L sin(22 f)`` (:func:`step_length_m`)."""
+    at that cadence exactly: for a ``figure`` that swings with human phases
+    (:func:`has_human_swing`) its swing's own steady step (:func:`human_step_m`, heel rise
+    included), else the compass swing's ``2 L sin(22 f)`` (:func:`step_length_m`)."""
     v = float(speed)
     ratio = WALK_RATIO_M * leg_m / WALK_RATIO_LEG_M
     step = math.sqrt(ratio * 60.0 * v)
@@ -130,7 +130,9 @@ def _compass_stride(step_m: float, leg_m: float) -> float:
 def has_human_swing(figure) -> bool:
     """Whether ``figure`` swings forward with human phases: a pelvis, and legs with a heel and
     a toe limb (:mod:`._phases`)."""
-    need = ["pelvis"] + [f"{s}_{p}" for s in "lr" for p in ("femur", "tibia", "foot", "heel", "toe")]
+    need = ["pelvis"] + [
+        f"{s}_{p}" for s in "lr" for p in ("femur", "tibia", "foot", "heel", "toe")
+    ]
     return all(n in figure.index for n in need)
 
 

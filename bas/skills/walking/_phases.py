@@ -342,7 +342,9 @@ def plan_batch(
     ext = EXTEND_DEG * f * start
     # the heel rise: the ankle holds its heel-off angle (the shank's advance over it since)
     roll_ic = np.clip(
-        (ext + PRE_KNEE_DEG * f) - (MID_EXTEND_DEG * f * start + MID_KNEE_DEG), 0.0, HEEL_RISE_MAX_DEG
+        (ext + PRE_KNEE_DEG * f) - (MID_EXTEND_DEG * f * start + MID_KNEE_DEG),
+        0.0,
+        HEEL_RISE_MAX_DEG,
     )
     roll_end = np.minimum(TOE_OFF_ROLL_DEG[0] + TOE_OFF_ROLL_DEG[1] * f, TOE_OFF_ROLL_MAX_DEG)
     body_y = now("body", "Y")
