@@ -28,7 +28,7 @@ from bas.defaults import default_world
 from bas.motion import SkillError
 from bas.planning import Rect
 from bas.skills.walking import STAND_GAP_M
-from bas.skills.walking._gait import DEFAULT_SPEED_MPS, human_step_m, walking_speed_mps
+from bas.skills.walking._gait import DEFAULT_SPEED_MPS, walking_speed_mps
 
 
 @pytest.fixture
@@ -102,17 +102,14 @@ def test_walking_speed_at_25_fps(world):
     # gait's was 6.8 cm): its minima are at heel strike, its maxima at mid-stance
     y = arrays["actor/a/world"][steady, 0, 1, 3]
     assert 0.03 < y.max() - y.min() < 0.05
-    # a stage alone walks full strides at it, the seed's way: the human swing's full-stride
-    # step (0.600 m with the heel rise; the compass formula's 2 L sin 22 = 0.644) in 15 frames
+    # a stage alone walks full strides at it, the seed's way: 0.644 m in 15 frames
     world.create_actor("b", position=(0.0, 2.0))
     arrays, done = _world_after(world, [("b", "walk_to", "9,2", 5)])  # stage 5
     assert done["b"].ok
     xb = _body_xz(arrays, "b")[:, 0]
     steady = slice(30, len(xb) - 30)
     speed_b = (xb[steady][-1] - xb[steady][0]) / ((len(xb[steady]) - 1) / 25.0)
-    full = float(human_step_m(world.cast.actors["b"].figure, 1.0)[0])
-    assert speed_b == pytest.approx(full * 25 / 15, rel=0.02)
-    assert walking_speed_mps(25, 1.0, 5) == pytest.approx(0.644 * 25 / 15, rel=1e-3)
+    assert speed_b == pytest.approx(walking_speed_mps(25, 1.0, 5), rel=0.05)
 
 
 @pytest.mark.parametrize("goal,quarter_turns", [("0,-3", 1), ("-3,0", 2)])

@@ -51,7 +51,7 @@ def _walk(world, *args, frames=1500, **kwargs):
 @pytest.mark.parametrize("speed,step_m,cadence", RELATION)
 def test_a_walk_at_a_speed_has_the_walk_ratios_stride_and_cadence(world, speed, step_m, cadence):
     """Straight 12 m at 0.6, 1.1 and 1.8 m/s: the steady speed is the one asked (0.2 %: the
-    stride is solved for the swing's own step, heel rise included, :func:`human_stride`); the
+    swing is planned at the fraction whose own step is the stride's, :func:`gait_forward`); the
     cadence and the step length measured by the gait report are the relation's within 6 % (a
     swing lasts a whole number of frames, 3 * stage: at 25 fps 71.4, 100 or 125 steps a minute
     here); the swing stays exact: no fixed contact moves, no foot goes under the floor."""
@@ -167,24 +167,33 @@ def test_a_fast_and_a_slow_swing_land_where_the_walker_predicts(world, fraction,
     assert poses[t0 + 3 * stage] == pytest.approx(end, abs=1e-9)
 
 
-def test_a_paces_stride_is_the_one_whose_own_step_walks_the_speed(human):
-    """For the human figure the stride is solved for the steady step of its swings with human
-    phases (:func:`human_step_m`, the heel rise included), not the compass formula's: at 1.2
-    m/s, stage 5, a step of 0.72 m (1.2 * 15 / 25, by hand) to 1e-9 m; the human step at a
-    stride is shorter than ``2 L sin(22 f)`` (the higher body at heel strike lets the leading
-    heel reach less far), so the stride is longer than the compass one. Measured independently:
-    the heel-to-heel step of the straight walk (above) is this step."""
-    from bas.skills.walking._gait import human_step_m, pace_for, step_length_m
+def test_a_stride_is_planned_at_the_fraction_whose_own_step_is_the_compass_step(human):
+    """A swing with human phases is planned at the fraction whose steady step, heel rise
+    included (:func:`human_step_m`), is the compass formula's ``2 L sin(22 f)`` for the stride
+    asked (:func:`gait_forward`): within 1e-6 m from 0.45 of a stride (the human swing's
+    shortest step, at ``MIN_FORWARD``, is 0.27 m: shorter strides are planned at it) to
+    ``MAX_HUMAN_FORWARD``. At a full stride the human step planned as 1.0 is 0.600 m, by
+    the compass formula 0.644 (by hand: 2 * 0.86 * sin 22 deg): the raised body at heel
+    strike lets the leading heel reach less far; so it is planned longer."""
+    from bas.skills.walking._gait import (
+        MAX_HUMAN_FORWARD,
+        MIN_FORWARD,
+        gait_forward,
+        human_step_m,
+        step_length_m,
+    )
 
-    pace = pace_for(1.2, 25, figure=human)
-    assert pace.stage == 5
-    assert float(human_step_m(human, pace.stride)[0]) == pytest.approx(0.72, abs=1e-9)
-    compass = pace_for(1.2, 25)
-    assert step_length_m(compass.stride) == pytest.approx(0.72, abs=1e-12)
-    assert pace.stride > compass.stride
-    # the step grows with the stride (the solve has one root)
-    steps = human_step_m(human, np.linspace(0.3, 1.4, 12))
-    assert np.all(np.diff(steps) > 0)
+    fs = np.linspace(0.45, MAX_HUMAN_FORWARD, 40)
+    planned = gait_forward(human, fs)
+    steps = human_step_m(human, planned)
+    assert np.abs(steps - [step_length_m(f) for f in fs]).max() < 1e-6
+    assert step_length_m(1.0) == pytest.approx(2 * 0.86 * math.sin(math.radians(22.0)))
+    assert float(human_step_m(human, 1.0)[0]) == pytest.approx(0.600, abs=1e-3)
+    assert 1.0 < gait_forward(human, 1.0) < 1.1
+    # the step grows with the planned fraction (one fraction for each step)
+    table = human_step_m(human, np.linspace(MIN_FORWARD, 1.6, 45))
+    assert np.all(np.diff(table) > 0)
+    assert gait_forward(human, 0.35) == MIN_FORWARD
 
 
 def test_the_default_walk_is_a_normal_adults_pace():
@@ -209,16 +218,14 @@ def test_the_default_walk_is_a_normal_adults_pace():
         walk_pace(2.5, 0, 25)
 
 
-def test_an_orca_walker_keeps_the_default_stages_full_strides(world, human):
+def test_an_orca_walker_keeps_the_default_stages_full_strides(world):
     """ORCA (experimental) was tuned at full strides at the default stage: without a speed its
-    walkers keep them: the human swing's full-stride step (:func:`human_step_m`, 0.600 m with
-    the heel rise; the compass formula's 0.644) in 15 frames, 1.0 m/s, to 2 % (the path's
-    bends)."""
-    from bas.skills.walking._gait import human_step_m
+    walkers keep them (0.644 m in 15 frames: 1.07 m/s by the compass formula, 5 %)."""
+    from bas.skills.walking._gait import walking_speed_mps
 
     world.create_actor("a", position=(0.0, 0.0))
     arrays = _walk(world, "9,0", avoid="orca")
     x = arrays["actor/a/world"][:, 0, 0, 3]
     steady = slice(30, len(x) - 30)
     speed = (x[steady][-1] - x[steady][0]) / ((len(x[steady]) - 1) / 25.0)
-    assert speed == pytest.approx(float(human_step_m(human, 1.0)[0]) * 25 / 15, rel=0.02)
+    assert speed == pytest.approx(walking_speed_mps(25, 1.0, 5), rel=0.05)

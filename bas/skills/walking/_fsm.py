@@ -585,9 +585,7 @@ def walk_to(
     if str(avoid) != "orca" or check_speed(speed):
         # speed's, or with neither speed nor stage the default walk's; ORCA (experimental)
         # keeps the default stage's full strides it was tuned at unless a speed is given
-        pace = walk_pace(
-            speed, stage, ctx.fps, leg_length_m(ctx.actor.figure), figure=ctx.actor.figure
-        )
+        pace = walk_pace(speed, stage, ctx.fps, leg_length_m(ctx.actor.figure))
     if pace is not None:
         stage = pace.stage
     w = _WalkTo(

@@ -89,17 +89,15 @@ def check_speed(speed, who: str = "walk_to") -> float:
     return v
 
 
-def pace_for(speed: float, fps: int, leg_m: float = WALK_RATIO_LEG_M, figure=None) -> Pace:
+def pace_for(speed: float, fps: int, leg_m: float = WALK_RATIO_LEG_M) -> Pace:
     """The stage and stride of a walk at ``speed`` m/s (within ``SPEED_RANGE_MPS``) at ``fps``.
 
     The relation (constant walk ratio ``r = WALK_RATIO_M * leg_m / WALK_RATIO_LEG_M``):
     ``step = sqrt(r * 60 v)`` metres, ``cadence = sqrt(60 v / r)`` steps a minute. The swing
     lasts a whole number of frames, ``3 * stage``: the stage is the one whose cadence is
     nearest the relation's (on a log scale), of those at which the step stays within
-    ``MAX_HUMAN_FORWARD`` of a stride; the stride is then the one whose step makes the speed
-    at that cadence exactly: for a ``figure`` that swings with human phases
-    (:func:`has_human_swing`) its swing's own steady step (:func:`human_step_m`, heel rise
-    included), else the compass swing's ``2 L sin(22 f)`` (:func:`step_length_m`)."""
+    ``MAX_HUMAN_FORWARD`` of a stride; the stride is then the one whose step (``2 L sin(22 f)``,
+    :func:`step_length_m`) makes the speed at that cadence exactly."""
     v = float(speed)
     ratio = WALK_RATIO_M * leg_m / WALK_RATIO_LEG_M
     step = math.sqrt(ratio * 60.0 * v)
@@ -109,22 +107,14 @@ def pace_for(speed: float, fps: int, leg_m: float = WALK_RATIO_LEG_M, figure=Non
         {max(3, math.floor(ideal)), max(3, math.ceil(ideal))},
         key=lambda st: abs(math.log(st / ideal)),
     )
-    human = figure is not None and has_human_swing(figure)
     for st in stages + [st - 1 for st in stages if st > 3]:
         made = v * 3 * st / fps
-        f = human_stride(figure, made) if human else _compass_stride(made, leg_m)
-        if f <= MAX_HUMAN_FORWARD:
-            return Pace(v, step, cadence, st, f)
+        sin_a = made / (2.0 * leg_m)
+        if sin_a < 1.0:
+            f = math.degrees(math.asin(sin_a)) / (MAX_STRIDE_DEG / 2.0)
+            if f <= MAX_HUMAN_FORWARD:
+                return Pace(v, step, cadence, st, f)
     raise SkillError(f"no pace walks at {v:g} m/s at {fps} frames a second")
-
-
-def _compass_stride(step_m: float, leg_m: float) -> float:
-    """The fraction of a full stride whose compass step ``2 L sin(22 f)`` is ``step_m``; inf
-    past the leg's reach."""
-    sin_a = step_m / (2.0 * leg_m)
-    if sin_a >= 1.0:
-        return math.inf
-    return math.degrees(math.asin(sin_a)) / (MAX_STRIDE_DEG / 2.0)
 
 
 def has_human_swing(figure) -> bool:
@@ -166,25 +156,58 @@ def human_step_m(figure, forward) -> np.ndarray:
 MID_STEP_HIP_DEG = 5.0
 
 
-def human_stride(figure, step_m: float) -> float:
-    """The forward fraction whose steady step with human phases (:func:`human_step_m`) is
-    ``step_m`` (to 1e-12 m: the secant method from the compass swing's fraction); inf when
-    even ``MAX_HUMAN_FORWARD`` does not reach it."""
-    leg = leg_length_m(figure)
-    f0 = min(_compass_stride(step_m, leg), MAX_HUMAN_FORWARD)
-    f1 = min(f0 * 1.02, MAX_HUMAN_FORWARD + 0.1)
-    s0, s1 = (float(x) for x in human_step_m(figure, [f0, f1]))
-    for _ in range(30):
-        if abs(s1 - step_m) < 1e-12 or s1 == s0:
-            break
-        f0, s0, f1 = f1, s1, f1 + (step_m - s1) * (f1 - f0) / (s1 - s0)
-        s1 = float(human_step_m(figure, f1)[0])
-    return f1 if abs(s1 - step_m) < 1e-9 else math.inf
+#: The forward fractions of the table :func:`gait_forward` inverts: every 0.0025 of a stride
+#: from ``MIN_FORWARD`` to 1.6 (past the planned fraction of ``MAX_HUMAN_FORWARD``, 1.42).
+_TABLE_FORWARD = np.linspace(MIN_FORWARD, 1.6, 521)
+_TABLES: dict = {}
 
 
-def walk_pace(
-    speed, stage, fps: int, leg_m: float = WALK_RATIO_LEG_M, who: str = "walk_to", figure=None
-):
+def _step_table(figure) -> np.ndarray:
+    """:func:`human_step_m` at ``_TABLE_FORWARD`` for ``figure`` (made once per figure
+    geometry)."""
+    key = (
+        figure.names,
+        figure.parents.tobytes(),
+        figure.offsets.tobytes(),
+        figure.limits.tobytes(),
+        figure.orders.tobytes(),
+    )
+    got = _TABLES.get(key)
+    if got is None:
+        got = _TABLES[key] = human_step_m(figure, _TABLE_FORWARD)
+        got.flags.writeable = False
+    return got
+
+
+def gait_forward(figure, forward):
+    """The forward fraction a swing with human phases is planned at (:class:`HumanSwing`'s
+    ``forward``, which its angles scale with) for a stride of ``forward`` (a fraction of a full
+    stride, as every swing takes it): the one whose steady step (:func:`human_step_m`) is the
+    compass swing's, ``2 L sin(22 forward)`` (:func:`step_length_m`). So a fraction of a stride
+    is one distance in both gaits, whatever the human phases do to the step (the trailing
+    heel's rise lifts the body at heel strike and the leading heel reaches less far: 0.600 m
+    at a full stride planned as 1.0, 7 % short), and the speed of a pace (:func:`pace_for`)
+    and of the stride the walker chooses follow the compass formula. Inverted from a table of
+    :func:`human_step_m` (linear between fractions 0.0025 apart: within 2e-7 m of the step).
+    ``forward`` a float or an array; the same for a figure without the human phases'
+    limbs (:func:`has_human_swing`)."""
+    if not has_human_swing(figure):
+        return forward
+    half = np.asarray(forward, float) * (MAX_STRIDE_DEG / 2.0)
+    compass = 2.0 * leg_length_m(figure) * np.sin(np.radians(half))
+    got = np.interp(compass, _step_table(figure), _TABLE_FORWARD)
+    return float(got) if np.ndim(got) == 0 else got
+
+
+def planned_swings(figure, swings: list[HumanSwing]) -> list[HumanSwing]:
+    """``swings`` (their ``forward`` a stride, as asked) as they are planned: each at its
+    :func:`gait_forward`. The swing skills and the walker's prediction both plan these, so
+    the prediction stays the swing made."""
+    fs = gait_forward(figure, np.array([sw.forward for sw in swings]))
+    return [HumanSwing(sw.side, float(f), sw.turn) for sw, f in zip(swings, fs)]
+
+
+def walk_pace(speed, stage, fps: int, leg_m: float = WALK_RATIO_LEG_M, who: str = "walk_to"):
     """The :class:`Pace` of a walk asked for ``speed`` (m/s, 0 = none given) and ``stage``
     (frames, 0 = none given) at ``fps``: ``speed``'s (:func:`pace_for`); None for a ``stage``
     alone (full strides at that stage, the seed's parameter); ``DEFAULT_SPEED_MPS``'s when
@@ -198,9 +221,9 @@ def walk_pace(
     if int(stage):
         return None
     if v:
-        return pace_for(v, fps, leg_m, figure)
+        return pace_for(v, fps, leg_m)
     try:
-        return pace_for(DEFAULT_SPEED_MPS, fps, leg_m, figure)
+        return pace_for(DEFAULT_SPEED_MPS, fps, leg_m)
     except SkillError:
         return None
 

@@ -23,7 +23,7 @@ import numpy as np
 from bas.geometry import rigid_inverses
 from bas.skeleton import SkeletonPool, local_poses
 from bas.skills.walking._ballturn import ball_track, has_ball, plan_ball_turns
-from bas.skills.walking._gait import BallTurn, roll_flat, rolled
+from bas.skills.walking._gait import BallTurn, planned_swings, roll_flat, rolled
 from bas.skills.walking._phases import HumanSwing, interp_rows, plan_batch, rel_poses
 
 # ---------------------------------------------------------------------------------------------
@@ -173,6 +173,8 @@ class _Kinematics:
         w = swings[0].side
         s = "l" if w == "r" else "r"
         # the same frames (heel off, heel strike) for every swing of a stage
+        # each at the fraction its phases are planned at for its stride (:func:`gait_forward`)
+        swings = planned_swings(fig, swings)
         a, ho, ic = plan_batch(fig, angles, swings, self.stage, solve_trailing=False)
         n = a.shape[1] - 1
         # the poses each phase needs, relative to the floor frame: the support leg's up to

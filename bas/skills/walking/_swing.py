@@ -25,6 +25,7 @@ from bas.skills.walking._gait import (
     is_human,
     is_turn_in_place,
     leg_angles,
+    planned_swings,
     roll_flat,
     rolled,
 )
@@ -237,7 +238,8 @@ def _schedule_human(ctx: SkillContext, swing: HumanSwing, stage: int) -> int:
     :func:`plan_swing`, with its fixes and its pivot about the support's ball; returns the
     frame of heel strike."""
     fig = ctx.actor.figure
-    plan = plan_swing(fig, ctx.actor.angles, swing, stage)
+    # planned at the fraction whose step is the stride's (:func:`gait_forward`), as predicted
+    plan = plan_swing(fig, ctx.actor.angles, planned_swings(fig, [swing])[0], stage)
     a = plan.angles
     n = len(a) - 1
     ho, toe, span = plan.pivot
