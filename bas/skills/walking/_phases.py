@@ -64,8 +64,8 @@ EXTEND_DEG, PRE_KNEE_DEG = 12.5, 16.0
 #: 16.5 from 1.1 m/s on). The body vaults over the longer lever (hip to ball), so it sinks
 #: less into double support: steady vertical travel 4.2 cm at 1.2 m/s (was 4.8 with 10 f deg;
 #: people's ~4 cm). At most a full stride's rise, ``HEEL_RISE_MAX_DEG``: a fast walk's longer
-#: strides (1.8 m/s: 1.39 of a stride in 12 frames a swing) would roll the foot 25 deg by heel
-#: strike and its ball dip 2.5 mm under the floor as the foot leaves it one frame later.
+#: strides (1.8 m/s, 12 frames a swing) would roll the foot 25 deg by heel strike and its ball
+#: dip 2.8 mm under the floor as the foot leaves it one frame later (docs/walking.md).
 HEEL_RISE_MAX_DEG = EXTEND_DEG + PRE_KNEE_DEG - MID_EXTEND_DEG - MID_KNEE_DEG
 #: How much further the support hip extends in a first step from standing.
 FIRST_STEP_GAIN = 0.15
