@@ -3,6 +3,7 @@ and 4-19), and the step length and speed they give (docs/walking.md)."""
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 
@@ -159,24 +160,40 @@ MID_STEP_HIP_DEG = 5.0
 #: The forward fractions of the table :func:`gait_forward` inverts: every 0.0025 of a stride
 #: from ``MIN_FORWARD`` to 1.6 (past the planned fraction of ``MAX_HUMAN_FORWARD``, 1.42).
 _TABLE_FORWARD = np.linspace(MIN_FORWARD, 1.6, 521)
-_TABLES: dict = {}
+
+
+class _Geometry:
+    """A figure, hashed and compared by what :func:`human_step_m` reads of it (its limbs,
+    offsets, limits and orders): figures of one geometry share one table."""
+
+    def __init__(self, figure):
+        self.figure = figure
+        self.key = (
+            figure.names,
+            figure.parents.tobytes(),
+            figure.offsets.tobytes(),
+            figure.limits.tobytes(),
+            figure.orders.tobytes(),
+        )
+
+    def __hash__(self) -> int:
+        return hash(self.key)
+
+    def __eq__(self, other) -> bool:
+        return isinstance(other, _Geometry) and self.key == other.key
+
+
+@functools.lru_cache(maxsize=16)
+def _table(geometry: _Geometry) -> np.ndarray:
+    got = human_step_m(geometry.figure, _TABLE_FORWARD)
+    got.flags.writeable = False
+    return got
 
 
 def _step_table(figure) -> np.ndarray:
     """:func:`human_step_m` at ``_TABLE_FORWARD`` for ``figure`` (made once per figure
     geometry)."""
-    key = (
-        figure.names,
-        figure.parents.tobytes(),
-        figure.offsets.tobytes(),
-        figure.limits.tobytes(),
-        figure.orders.tobytes(),
-    )
-    got = _TABLES.get(key)
-    if got is None:
-        got = _TABLES[key] = human_step_m(figure, _TABLE_FORWARD)
-        got.flags.writeable = False
-    return got
+    return _table(_Geometry(figure))
 
 
 def gait_forward(figure, forward):
