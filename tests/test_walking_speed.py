@@ -170,9 +170,10 @@ def test_a_fast_and_a_slow_swing_land_where_the_walker_predicts(world, fraction,
 def test_a_stride_is_planned_at_the_fraction_whose_own_step_is_the_compass_step(human):
     """A swing with human phases is planned at the fraction whose steady step, heel rise
     included (:func:`human_step_m`), is the compass formula's ``2 L sin(22 f)`` for the stride
-    asked (:func:`gait_forward`): within 1e-6 m from 0.45 of a stride (the human swing's
-    shortest step, at ``MIN_FORWARD``, is 0.27 m: shorter strides are planned at it) to
-    ``MAX_HUMAN_FORWARD``. At a full stride the human step planned as 1.0 is 0.600 m, by
+    asked (:func:`gait_forward`): within 1e-6 m from 0.45 of a stride, 5e-5 m about the
+    step's kink at 0.984 planned (the strike's hip at 18 deg, where a short stride's swing
+    ankle stops reaching toes up further), to ``MAX_HUMAN_FORWARD`` (the human swing's
+    shortest step, at ``MIN_FORWARD``, is 0.27 m: shorter strides are planned at it). At a full stride the human step planned as 1.0 is 0.600 m, by
     the compass formula 0.644 (by hand: 2 * 0.86 * sin 22 deg): the raised body at heel
     strike lets the leading heel reach less far; so it is planned longer."""
     from bas.skills.walking._gait import (
@@ -183,10 +184,12 @@ def test_a_stride_is_planned_at_the_fraction_whose_own_step_is_the_compass_step(
         step_length_m,
     )
 
-    fs = np.linspace(0.45, MAX_HUMAN_FORWARD, 40)
+    fs = np.linspace(0.45, MAX_HUMAN_FORWARD, 400)
     planned = gait_forward(human, fs)
-    steps = human_step_m(human, planned)
-    assert np.abs(steps - [step_length_m(f) for f in fs]).max() < 1e-6
+    err = np.abs(human_step_m(human, planned) - [step_length_m(f) for f in fs])
+    kink = np.abs(planned - 0.984) < 0.003
+    assert 0 < kink.sum() < 10
+    assert err[~kink].max() < 1e-6 and err[kink].max() < 5e-5
     assert step_length_m(1.0) == pytest.approx(2 * 0.86 * math.sin(math.radians(22.0)))
     assert float(human_step_m(human, 1.0)[0]) == pytest.approx(0.600, abs=1e-3)
     assert 1.0 < gait_forward(human, 1.0) < 1.1

@@ -158,7 +158,7 @@ MID_STEP_HIP_DEG = 5.0
 
 
 #: The forward fractions of the table :func:`gait_forward` inverts: every 0.0025 of a stride
-#: from ``MIN_FORWARD`` to 1.6 (past the planned fraction of ``MAX_HUMAN_FORWARD``, 1.42).
+#: from ``MIN_FORWARD`` to 1.6 (past the planned fraction of ``MAX_HUMAN_FORWARD``, 1.41).
 _TABLE_FORWARD = np.linspace(MIN_FORWARD, 1.6, 521)
 
 
@@ -205,7 +205,9 @@ def gait_forward(figure, forward):
     heel's rise lifts the body at heel strike and the leading heel reaches less far: 0.600 m
     at a full stride planned as 1.0, 7 % short), and the speed of a pace (:func:`pace_for`)
     and of the stride the walker chooses follow the compass formula. Inverted from a table of
-    :func:`human_step_m` (linear between fractions 0.0025 apart: within 2e-7 m of the step).
+    :func:`human_step_m` (linear between fractions 0.0025 apart): within 6e-7 m of the step,
+    3e-5 m about 0.984 planned, where the step has a kink (the heel strike's hip flexion passes
+    18 deg: shorter strides reach with the swing ankle toes up further, 25 - 3 - flexion).
     ``forward`` a float or an array; the same for a figure without the human phases'
     limbs (:func:`has_human_swing`)."""
     if not has_human_swing(figure):
