@@ -173,7 +173,8 @@ def test_a_stride_is_planned_at_the_fraction_whose_own_step_is_the_compass_step(
     asked (:func:`gait_forward`): within 1e-6 m from 0.45 of a stride, 5e-5 m about the
     step's kink at 0.984 planned (the strike's hip at 18 deg, where a short stride's swing
     ankle stops reaching toes up further), to ``MAX_HUMAN_FORWARD`` (the human swing's
-    shortest step, at ``MIN_FORWARD``, is 0.27 m: shorter strides are planned at it). At a full stride the human step planned as 1.0 is 0.600 m, by
+    shortest step, at ``MIN_FORWARD``, is 0.27 m: shorter strides are planned at it). At a
+    full stride the human step planned as 1.0 is 0.600 m, by
     the compass formula 0.644 (by hand: 2 * 0.86 * sin 22 deg): the raised body at heel
     strike lets the leading heel reach less far; so it is planned longer."""
     from bas.skills.walking._gait import (
