@@ -289,3 +289,32 @@ def test_the_one_a_walker_let_in_first_is_checked_at_its_place_not_near_the_walk
     assert cs.reason_problems(sc, run(body, [(2.0, 0.0), (2.9, 0.0)])) == [
         "w0: lets 'w1' in first, which stood on its goal"
     ]
+
+
+def test_a_re_plan_by_the_progress_watchdog_is_the_decision_no_second_swing(monkeypatch):
+    """At the ``_IDLE_SWINGS``-th swing without progress the watchdog re-plans and decides
+    (``decide_on``, which schedules a swing) itself: it says so (True), so that ``decide``
+    does not choose a second swing in the same frame. Two swings at once make a motion no
+    prediction published (circle_32 on the default path: w21 at frame 870 ran a stride and a
+    70 deg turn on the ball together, its body 0.33 m off its track in a stage, into w8)."""
+    from types import SimpleNamespace
+
+    from bas.skills.walking import _watchdog
+
+    monkeypatch.setattr(_watchdog, "ask_way", lambda *a, **k: False)
+    made = []
+    walk = SimpleNamespace(
+        path=[np.array([3.0, 0.0])],
+        i=0,
+        best_left=1.0,  # 3 m left: no progress
+        idle_swings=_watchdog._IDLE_SWINGS - 1,
+        made_way=False,
+        crowd_waits=0,
+        orca=False,
+        replan=lambda ctx, pos: True,
+        decide_on=lambda ctx, pos, heading: made.append((ctx, heading)),
+    )
+    got = _watchdog.watch_progress(walk, "ctx", np.zeros(2), 0.0)
+    assert made == [("ctx", 0.0)]
+    assert got is True
+    assert walk.best_left == np.inf and walk.idle_swings == _watchdog._IDLE_SWINGS

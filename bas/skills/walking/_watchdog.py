@@ -58,7 +58,7 @@ def watch_progress(walk, ctx, pos, heading) -> bool:
                 return True
             walk.best_left = math.inf  # a fresh plan is measured afresh
             walk.decide_on(ctx, pos, heading)
-            return
+            return True  # decided here: the caller must not choose a second swing
     return False
 
 
