@@ -170,10 +170,11 @@ def test_a_fast_and_a_slow_swing_land_where_the_walker_predicts(world, fraction,
 def test_a_stride_is_planned_at_the_fraction_whose_own_step_is_the_compass_step(human):
     """A swing with human phases is planned at the fraction whose steady step, heel rise
     included (:func:`human_step_m`), is the compass formula's ``2 L sin(22 f)`` for the stride
-    asked (:func:`gait_forward`): within 1e-6 m from 0.45 of a stride, 5e-5 m about the
+    asked (:func:`gait_forward`): within 1e-6 m from 0.6 of a stride, 5e-5 m about the
     step's kink at 0.984 planned (the strike's hip at 18 deg, where a short stride's swing
-    ankle stops reaching toes up further), to ``MAX_HUMAN_FORWARD`` (the human swing's
-    shortest step, at ``MIN_FORWARD``, is 0.27 m: shorter strides are planned at it). At a
+    ankle stops reaching toes up further), to ``MAX_HUMAN_FORWARD``. Below ~0.55, where the
+    human swing steps further than the compass (0.27 m at ``MIN_FORWARD`` against 0.198), a
+    stride is planned as asked, so that every stride steps its own distance. At a
     full stride the human step planned as 1.0 is 0.600 m, by
     the compass formula 0.644 (by hand: 2 * 0.86 * sin 22 deg): the raised body at heel
     strike lets the leading heel reach less far; so it is planned longer."""
@@ -185,7 +186,7 @@ def test_a_stride_is_planned_at_the_fraction_whose_own_step_is_the_compass_step(
         step_length_m,
     )
 
-    fs = np.linspace(0.45, MAX_HUMAN_FORWARD, 400)
+    fs = np.linspace(0.6, MAX_HUMAN_FORWARD, 400)
     planned = gait_forward(human, fs)
     err = np.abs(human_step_m(human, planned) - [step_length_m(f) for f in fs])
     kink = np.abs(planned - 0.984) < 0.003
@@ -197,7 +198,12 @@ def test_a_stride_is_planned_at_the_fraction_whose_own_step_is_the_compass_step(
     # the step grows with the planned fraction (one fraction for each step)
     table = human_step_m(human, np.linspace(MIN_FORWARD, 1.6, 45))
     assert np.all(np.diff(table) > 0)
-    assert gait_forward(human, 0.35) == MIN_FORWARD
+    # short strides: planned as asked, each a step of its own, longer than the compass's
+    short = np.linspace(MIN_FORWARD, 0.5, 9)
+    assert np.array_equal(gait_forward(human, short), short)
+    steps = human_step_m(human, gait_forward(human, np.linspace(MIN_FORWARD, 1.4, 200)))
+    assert np.all(np.diff(steps) > 0)
+    assert np.all(human_step_m(human, short) > [step_length_m(f) for f in short])
 
 
 def test_the_default_walk_is_a_normal_adults_pace():

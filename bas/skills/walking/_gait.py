@@ -208,6 +208,9 @@ def gait_forward(figure, forward):
     :func:`human_step_m` (linear between fractions 0.0025 apart): within 6e-7 m of the step,
     3e-5 m about 0.984 planned, where the step has a kink (the heel strike's hip flexion passes
     18 deg: shorter strides reach with the swing ankle toes up further, 25 - 3 - flexion).
+    Never below ``forward``: a stride shorter than the one where both gaits step alike (~0.55)
+    is planned as asked and steps further than the compass formula (at ``MIN_FORWARD`` 0.272
+    against 0.198 m); every pace's stride (0.77 and up, :func:`pace_for`) is above it.
     ``forward`` a float or an array; the same for a figure without the human phases'
     limbs (:func:`has_human_swing`)."""
     if not has_human_swing(figure):
@@ -215,6 +218,10 @@ def gait_forward(figure, forward):
     half = np.asarray(forward, float) * (MAX_STRIDE_DEG / 2.0)
     compass = 2.0 * leg_length_m(figure) * np.sin(np.radians(half))
     got = np.interp(compass, _step_table(figure), _TABLE_FORWARD)
+    # Short strides (below ~0.55, where the human swing already steps further than the compass
+    # formula) are planned as asked: their steps stay distinct and growing with the stride (the
+    # table's floor, MIN_FORWARD's step 0.272 m, would make every stride of 0.30-0.41 one step).
+    got = np.maximum(got, forward)
     return float(got) if np.ndim(got) == 0 else got
 
 
