@@ -314,6 +314,9 @@ class _WalkTo:
         if float(np.hypot(*(goal - pos))) < _SHUT_M + step_m:
             shut = self.shuts_out(goal, pos)
             if shut is not None:
+                # not on another walk's goal: one coming to it would wait for this one there
+                if step_aside(self, ctx, None, pos, heading):
+                    return
                 self.wait(
                     ctx, f"letting {shut!r} reach its place first", then=self.decide, blocker=shut
                 )
