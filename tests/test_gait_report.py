@@ -208,6 +208,10 @@ def test_the_shipped_scenes_walk_in_the_human_ranges():
         keys = REACHED if v["cycles"] else ALWAYS
         out = {k: v[k] for k in keys if not gr.in_range(gr.BY_KEY[k], v[k])}
         assert out == {}, name
-    # each walks enough to be measured alone (the bar's walks are short: 4 steady cycles)
-    assert gr.summarise(by_scene["bar.yaml"])["cycles"] >= 4
+    # each walks enough to be measured alone. The bar's walks are short: 3 steady cycles, all
+    # ann's (bob's and cid's walks turn, stop and start every few steps). It had 4 with the
+    # compass-length steps: on her way out ann's step into her stop for a walker crossing her
+    # way (frame 402) is now 0.689 m against her steady 0.728 (5.4 % short, out of the steady
+    # rule's 5 %), where it was a full 0.723: a cycle that ends slowing down, rightly not steady
+    assert gr.summarise(by_scene["bar.yaml"])["cycles"] >= 3
     assert gr.summarise(by_scene["crossing.yaml"])["cycles"] >= 12
