@@ -19,8 +19,8 @@ import math
 
 import numpy as np
 
-from bas.planning import Rect
-from bas.skills.walking._choice import _SAFE_M
+from bas.planning import Rect, path_length
+from bas.skills.walking._choice import _SAFE_M, PERSONAL_M
 from bas.skills.walking._crowd import crowd_of
 from bas.skills.walking._obstacles import _actor_circle
 from bas.skills.walking._places import is_walking
@@ -49,6 +49,11 @@ _BOUND_SLACK_S = 20.0
 #: A goal further than this (m) from the walker is not waited for while another walker
 #: sweeps over it (two swings of the default walk cover 1.4 m)
 FAR_GOAL_M = 1.5
+#: A way round walkers ahead going the same way (a queue at a door) longer than the way
+#: through them by more than this (m, four swings of the default walk) is not taken: the
+#: walker waits behind them for the short way (``CrowdPlanner.plan_to``)
+QUEUE_DETOUR_M = 3.0
+_SAME_WAY_COS = math.cos(math.radians(45.0))  # their ways to their goals within 45 degrees
 
 
 class CrowdPlanner(_Planner):
@@ -64,12 +69,18 @@ class CrowdPlanner(_Planner):
     within the cast."""
 
     _through: frozenset = frozenset()  # actors planned round from the first round on
+    queue_for: str | None = None  # the walker queued ahead the last way planned waits for
 
     def plan(self, pos):
         self._through = frozenset()
         try:
             for _ in range(len(self.world.cast.actors)):
+                self.queue_for = None
                 out = super().plan(pos)
+                if self.queue_for is not None and not isinstance(out, WaitFor):
+                    # the way round walkers queued ahead is much longer than through them,
+                    # or there is none: wait in the queue (they will move on)
+                    return WaitFor(self.queue_for, f"queueing behind {self.queue_for!r}")
                 if not isinstance(out, Planned):
                     return out
                 through = self.planned_through(pos, out) - self._through
@@ -112,13 +123,63 @@ class CrowdPlanner(_Planner):
         )
 
     def plan_to(self, pos, goal, face, grown):
+        """:meth:`_Planner.plan_to` round ``grown``, with the standing actors planned round
+        from the first round on, less the sweeps over a far goal (:meth:`passing_over`).
+        Where that way is longer by more than ``QUEUE_DETOUR_M`` than the way through the
+        walkers queued ahead (:meth:`queued_ahead`), or there is none, ``self.queue_for``
+        names the nearest of them (else None): :meth:`plan` then waits for it."""
         have = {ob.name for ob in grown}
         grown = list(grown) + [
             self.grow(self.body.actor_obstacle(n), goal)
             for n in sorted(self._through)
             if n in self.world.cast.actors and n not in have
         ]
-        return super().plan_to(pos, goal, face, self.passing_over(pos, goal, grown))
+        grown = self.passing_over(pos, goal, grown)
+        res = super().plan_to(pos, goal, face, grown)
+        self.queue_for = None
+        cast = self.world.cast
+        queued = sorted(
+            (float(np.hypot(*(cast.actors[ob.name].position() - pos))), ob.name)
+            for ob in grown
+            if ob.name in cast.actors and self.queued_ahead(ob.name, pos, goal)
+        )
+        if not queued:
+            return res
+        names = {n for _, n in queued}
+        through = super().plan_to(pos, goal, face, [ob for ob in grown if ob.name not in names])
+        start = tuple(map(float, pos))
+        if through.ok and (
+            not res.ok
+            or path_length(start, res.waypoints)
+            > path_length(start, through.waypoints) + QUEUE_DETOUR_M
+        ):
+            self.queue_for = queued[0][1]
+        return res
+
+    def queued_ahead(self, name: str, pos, goal) -> bool:
+        """Whether actor ``name`` is a walker queued ahead of this one at ``pos`` on its way
+        to ``goal``: a ``walk_to`` under way (it will move on, even while it stands waiting
+        its turn), whose own goal lies the same way from it (within 45 degrees), ahead of
+        this walker along both ways (so of two walkers neither queues behind the other), and
+        not making for this walker's goal (a rival for the spot is planned round and waited
+        for near it, as ever)."""
+        o = self.world.cast.actors.get(name)
+        if o is None or not o.planned_path or not is_walking(self.world, name):
+            return False
+        goal, their_goal = np.asarray(goal, float), np.asarray(o.planned_path[-1], float)
+        mine, theirs = goal - np.asarray(pos, float), their_goal - o.position()
+        n_mine, n_theirs = float(np.hypot(*mine)), float(np.hypot(*theirs))
+        if n_mine < FAR_GOAL_M or n_theirs < 1e-6:
+            return False  # near its goal a walker plans round everyone, as ever
+        if float(np.hypot(*(their_goal - goal))) < o.radius + self.body.radius + PERSONAL_M:
+            return False
+        mine, theirs = mine / n_mine, theirs / n_theirs
+        rel = o.position() - np.asarray(pos, float)
+        return (
+            float(mine @ theirs) >= _SAME_WAY_COS
+            and float(rel @ mine) > 0.0
+            and float(rel @ theirs) > 0.0
+        )
 
     def passing_over(self, pos, goal, grown) -> list:
         """``grown`` (the obstacles grown for ``goal``) less the area a walker sweeps where
