@@ -22,7 +22,7 @@ import numpy as np
 from bas.planning import Rect, path_length
 from bas.skills.walking._choice import _SAFE_M, PERSONAL_M
 from bas.skills.walking._crowd import crowd_of
-from bas.skills.walking._obstacles import _actor_circle
+from bas.skills.walking._obstacles import _actor_circle, _Clearance, prop_obstacles
 from bas.skills.walking._places import is_walking
 from bas.skills.walking._planner import (
     _LOOKAHEAD_M,
@@ -51,7 +51,8 @@ _BOUND_SLACK_S = 20.0
 FAR_GOAL_M = 1.5
 #: A way round walkers ahead going the same way (a queue at a door) longer than the way
 #: through them by more than this (m, four swings of the default walk) is not taken: the
-#: walker waits behind them for the short way (``CrowdPlanner.plan_to``)
+#: walker waits behind them for the short way, where one of them shuts a narrows such as a
+#: door (``CrowdPlanner.plan_to``)
 QUEUE_DETOUR_M = 3.0
 _SAME_WAY_COS = math.cos(math.radians(45.0))  # their ways to their goals within 45 degrees
 
@@ -125,9 +126,11 @@ class CrowdPlanner(_Planner):
     def plan_to(self, pos, goal, face, grown):
         """:meth:`_Planner.plan_to` round ``grown``, with the standing actors planned round
         from the first round on, less the sweeps over a far goal (:meth:`passing_over`).
-        Where that way is longer by more than ``QUEUE_DETOUR_M`` than the way through the
-        walkers queued ahead (:meth:`queued_ahead`), or there is none, ``self.queue_for``
-        names the nearest of them (else None): :meth:`plan` then waits for it."""
+        Where one of the walkers queued ahead (:meth:`queued_ahead`) stands in a narrows
+        (:meth:`in_narrows`) and that way is longer by more than ``QUEUE_DETOUR_M`` than the
+        way through them, or there is none, ``self.queue_for`` names the nearest of them
+        (else None): :meth:`plan` then waits for it (a walker does not take the way round
+        the wall's ends for the moment someone stands in the door's mouth)."""
         have = {ob.name for ob in grown}
         grown = list(grown) + [
             self.grow(self.body.actor_obstacle(n), goal)
@@ -143,7 +146,7 @@ class CrowdPlanner(_Planner):
             for ob in grown
             if ob.name in cast.actors and self.queued_ahead(ob.name, pos, goal)
         )
-        if not queued:
+        if not queued or not self.in_narrows([n for _, n in queued]):
             return res
         names = {n for _, n in queued}
         through = super().plan_to(pos, goal, face, [ob for ob in grown if ob.name not in names])
@@ -155,6 +158,18 @@ class CrowdPlanner(_Planner):
         ):
             self.queue_for = queued[0][1]
         return res
+
+    def in_narrows(self, names) -> bool:
+        """Whether one of the actors ``names`` stands in a narrows: nearer a prop than its
+        radius and this walker's width (``2 * radius``), so that this walker cannot pass it
+        on that side (one standing in a door's mouth shuts the door)."""
+        props = prop_obstacles(self.world, self.exclude_props)
+        if not props:
+            return False
+        cast = self.world.cast
+        pts = np.array([cast.actors[n].position() for n in names], dtype=float)
+        width = np.array([cast.actors[n].radius for n in names]) + 2.0 * self.body.radius
+        return bool(np.any(_Clearance(props)(pts) < width))
 
     def queued_ahead(self, name: str, pos, goal) -> bool:
         """Whether actor ``name`` is a walker queued ahead of this one at ``pos`` on its way
