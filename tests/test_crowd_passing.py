@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from bas.defaults import default_world
-from bas.planning import Circle, Rect
+from bas.planning import Circle, Rect, path_length
 from bas.skills.walking import _passing, walk_crowd, walk_time_bound_s
 from bas.skills.walking._places import walks_of
 
@@ -170,3 +170,40 @@ def test_a_plan_never_goes_through_a_block_of_standing_actors():
     (c,) = got
     assert c.ok, c.reason
     assert float(np.hypot(*(w.cast.actors["me"].position() - (4.0, 0.0)))) < 0.1
+
+
+def _at_a_door(b_goal="4,0", walls=True):
+    """'a' at (-3, 0) walking to (3, 0) through a 1.2 m door in a wall at x = 0 (two boxes
+    0.2 m thick, 6 m long), 'b' in the door's mouth at (-0.2, 0), its walk under way to
+    ``b_goal``; a has let b pass 4 times already (``_MAX_YIELDS``: it would take the detour)."""
+    w = default_world(25)
+    if walls:
+        for name, z in (("wall_n", -3.6), ("wall_s", 3.6)):
+            w.cast.create_prop(name, "box", (0.2, 2.0, 6.0), position=(0.0, z), facing_deg=0.0)
+    w.create_actor("a", position=(-3.0, 0.0), facing_deg=0.0)
+    w.create_actor("b", position=(-0.2, 0.0), facing_deg=0.0 if b_goal[0] != "-" else 180.0)
+    walk_crowd(w, [("b", b_goal), ("a", "3,0")])
+    a = walks_of(w)["a"]
+    a.planner.yields = 4
+    return a.planner.plan(np.array([-3.0, 0.0]))
+
+
+def test_a_walker_queues_behind_one_in_the_doors_mouth_rather_than_go_round_the_wall():
+    """The way round b (through the door shut by b: round a wall's end, 15.6 m) is more than
+    ``QUEUE_DETOUR_M`` longer than the way through it (6 m), and b walks the same way, ahead,
+    standing in a narrows: a waits behind it. (Before: a took the 15.6 m way; door_20's d6
+    switched between the door and the wall's ends 9 times and failed.)"""
+    from bas.skills.walking._planner import Planned, WaitFor
+
+    got = _at_a_door()
+    assert isinstance(got, WaitFor) and got.actor == "b"
+    assert got.reason == "queueing behind 'b'"
+    # coming the other way, b is no queue (of two walkers neither waits for the other): the
+    # way round the wall, as ever
+    other = _at_a_door(b_goal="-4,0")
+    assert isinstance(other, Planned)
+    assert path_length((-3.0, 0.0), [tuple(p) for p in other.path]) > 6.0 + _passing.QUEUE_DETOUR_M
+    # in the open (no narrows) a walks round b: a short way
+    open_ = _at_a_door(walls=False)
+    assert isinstance(open_, Planned)
+    assert path_length((-3.0, 0.0), [tuple(p) for p in open_.path]) < 6.5
