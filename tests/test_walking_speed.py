@@ -50,7 +50,8 @@ def _walk(world, *args, frames=1500, **kwargs):
 
 @pytest.mark.parametrize("speed,step_m,cadence", RELATION)
 def test_a_walk_at_a_speed_has_the_walk_ratios_stride_and_cadence(world, speed, step_m, cadence):
-    """Straight 12 m at 0.6, 1.1 and 1.8 m/s: the steady speed is the one asked (3 %); the
+    """Straight 12 m at 0.6, 1.1 and 1.8 m/s: the steady speed is the one asked (0.2 %: the
+    swing is planned at the fraction whose own step is the stride's, :func:`gait_forward`); the
     cadence and the step length measured by the gait report are the relation's within 6 % (a
     swing lasts a whole number of frames, 3 * stage: at 25 fps 71.4, 100 or 125 steps a minute
     here); the swing stays exact: no fixed contact moves, no foot goes under the floor."""
@@ -77,7 +78,7 @@ def test_a_walk_at_a_speed_has_the_walk_ratios_stride_and_cadence(world, speed, 
     strikes = np.flatnonzero((heel[1:] < 1e-9) & (heel[:-1] > 1e-6)) + 1
     a, b = int(strikes[1]), int(strikes[-2])
     x = world_m[:, 0, 0, 3]
-    assert (x[b] - x[a]) / ((b - a) / world.fps) == pytest.approx(speed, rel=0.03)
+    assert (x[b] - x[a]) / ((b - a) / world.fps) == pytest.approx(speed, rel=0.002)
     assert v["fixed_drift_m"] <= 1e-9
     assert v["below_floor_m"] <= 1e-3
     assert world_m[-1, 0, 0, 3] == pytest.approx(12.0, abs=0.06)  # it arrives
@@ -164,6 +165,45 @@ def test_a_fast_and_a_slow_swing_land_where_the_walker_predicts(world, fraction,
         poses[world.time - 1] = st.actors["a"].limb2world[0, [0, 2], 3].copy()
     t0, end = predicted[0]
     assert poses[t0 + 3 * stage] == pytest.approx(end, abs=1e-9)
+
+
+def test_a_stride_is_planned_at_the_fraction_whose_own_step_is_the_compass_step(human):
+    """A swing with human phases is planned at the fraction whose steady step, heel rise
+    included (:func:`human_step_m`), is the compass formula's ``2 L sin(22 f)`` for the stride
+    asked (:func:`gait_forward`): within 1e-6 m from 0.6 of a stride, 5e-5 m about the
+    step's kink at 0.984 planned (the strike's hip at 18 deg, where a short stride's swing
+    ankle stops reaching toes up further), to ``MAX_HUMAN_FORWARD``. Below ~0.55, where the
+    human swing steps further than the compass (0.27 m at ``MIN_FORWARD`` against 0.198), a
+    stride is planned as asked, so that every stride steps its own distance. At a
+    full stride the human step planned as 1.0 is 0.600 m, by
+    the compass formula 0.644 (by hand: 2 * 0.86 * sin 22 deg): the raised body at heel
+    strike lets the leading heel reach less far; so it is planned longer."""
+    from bas.skills.walking._gait import (
+        MAX_HUMAN_FORWARD,
+        MIN_FORWARD,
+        gait_forward,
+        human_step_m,
+        step_length_m,
+    )
+
+    fs = np.linspace(0.6, MAX_HUMAN_FORWARD, 400)
+    planned = gait_forward(human, fs)
+    err = np.abs(human_step_m(human, planned) - [step_length_m(f) for f in fs])
+    kink = np.abs(planned - 0.984) < 0.003
+    assert 0 < kink.sum() < 10
+    assert err[~kink].max() < 1e-6 and err[kink].max() < 5e-5
+    assert step_length_m(1.0) == pytest.approx(2 * 0.86 * math.sin(math.radians(22.0)))
+    assert float(human_step_m(human, 1.0)[0]) == pytest.approx(0.600, abs=1e-3)
+    assert 1.0 < gait_forward(human, 1.0) < 1.1
+    # the step grows with the planned fraction (one fraction for each step)
+    table = human_step_m(human, np.linspace(MIN_FORWARD, 1.6, 45))
+    assert np.all(np.diff(table) > 0)
+    # short strides: planned as asked, each a step of its own, longer than the compass's
+    short = np.linspace(MIN_FORWARD, 0.5, 9)
+    assert np.array_equal(gait_forward(human, short), short)
+    steps = human_step_m(human, gait_forward(human, np.linspace(MIN_FORWARD, 1.4, 200)))
+    assert np.all(np.diff(steps) > 0)
+    assert np.all(human_step_m(human, short) > [step_length_m(f) for f in short])
 
 
 def test_the_default_walk_is_a_normal_adults_pace():

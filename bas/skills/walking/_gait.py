@@ -3,12 +3,15 @@ and 4-19), and the step length and speed they give (docs/walking.md)."""
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 
+import numpy as np
+
 from bas.errors import SkillError
-from bas.geometry import rotations3_x, rotations3_y, rotations3_z
-from bas.skills.walking._phases import MIN_FORWARD, HumanSwing
+from bas.geometry import rigid_inverses, rotations3_x, rotations3_y, rotations3_z
+from bas.skills.walking._phases import MIN_FORWARD, HumanSwing, plan_batch, rel_poses
 
 #: Largest change of direction in one swing (seed Figure 4-19), degrees.
 MAX_TURN_DEG = 70.0
@@ -113,6 +116,121 @@ def pace_for(speed: float, fps: int, leg_m: float = WALK_RATIO_LEG_M) -> Pace:
             if f <= MAX_HUMAN_FORWARD:
                 return Pace(v, step, cadence, st, f)
     raise SkillError(f"no pace walks at {v:g} m/s at {fps} frames a second")
+
+
+def has_human_swing(figure) -> bool:
+    """Whether ``figure`` swings forward with human phases: a pelvis, and legs with a heel and
+    a toe limb (:mod:`._phases`)."""
+    need = ["pelvis"] + [
+        f"{s}_{p}" for s in "lr" for p in ("femur", "tibia", "foot", "heel", "toe")
+    ]
+    return all(n in figure.index for n in need)
+
+
+def human_step_m(figure, forward) -> np.ndarray:
+    """The step (m) of a steady straight walk of swings with human phases at each of the
+    forward fractions ``forward`` (K,): the body's travel in one swing, which in a walk that
+    repeats itself is the distance along the heading from one heel strike to the next.
+
+    Exact, from the planned heel-strike pose (:func:`plan_batch`; it does not depend on the
+    pose a steady swing starts from nor on its stage): the swing heel, where it strikes,
+    relative to the support ball, which has held since heel off (the heel rise rolls the foot
+    about it), plus the ball's distance ahead of the support heel where that struck (the foot
+    flat: 0.19 m for the human figure). So it counts everything the swing does to the step:
+    the heel rise of the trailing foot, the stance knee, the pelvis's rotation, the heel
+    strike solved for the floor."""
+    f = np.atleast_1d(np.asarray(forward, dtype=float))
+    a0 = np.zeros((len(figure.names), 3))
+    a0[figure.index["l_femur"], 2] = -MID_STEP_HIP_DEG  # mid-walk: the support leg not upright
+    a, _, ic = plan_batch(
+        figure, a0, [HumanSwing("r", float(x), 0.0) for x in f], 3, solve_trailing=False
+    )
+    r = rel_poses(figure, a[:, ic], ("l_toe", "r_heel"))
+    heel = (rigid_inverses(r["l_toe"]) @ r["r_heel"])[:, 0, 3]
+    r0 = rel_poses(figure, a0, ("l_heel", "l_toe"))
+    ball = (rigid_inverses(r0["l_heel"]) @ r0["l_toe"])[0, 3]
+    return heel + ball
+
+
+#: The support hip (femur Z, degrees of extension) of the pose :func:`human_step_m` plans a
+#: swing from: any but 0 (a first step from standing reaches further back).
+MID_STEP_HIP_DEG = 5.0
+
+
+#: The forward fractions of the table :func:`gait_forward` inverts: every 0.0025 of a stride
+#: from ``MIN_FORWARD`` to 1.6 (past the planned fraction of ``MAX_HUMAN_FORWARD``, 1.41).
+_TABLE_FORWARD = np.linspace(MIN_FORWARD, 1.6, 521)
+
+
+class _Geometry:
+    """A figure, hashed and compared by what :func:`human_step_m` reads of it (its limbs,
+    offsets, limits and orders): figures of one geometry share one table."""
+
+    def __init__(self, figure):
+        self.figure = figure
+        self.key = (
+            figure.names,
+            figure.parents.tobytes(),
+            figure.offsets.tobytes(),
+            figure.limits.tobytes(),
+            figure.orders.tobytes(),
+        )
+
+    def __hash__(self) -> int:
+        return hash(self.key)
+
+    def __eq__(self, other) -> bool:
+        return isinstance(other, _Geometry) and self.key == other.key
+
+
+@functools.lru_cache(maxsize=16)
+def _table(geometry: _Geometry) -> np.ndarray:
+    got = human_step_m(geometry.figure, _TABLE_FORWARD)
+    got.flags.writeable = False
+    return got
+
+
+def _step_table(figure) -> np.ndarray:
+    """:func:`human_step_m` at ``_TABLE_FORWARD`` for ``figure`` (made once per figure
+    geometry)."""
+    return _table(_Geometry(figure))
+
+
+def gait_forward(figure, forward):
+    """The forward fraction a swing with human phases is planned at (:class:`HumanSwing`'s
+    ``forward``, which its angles scale with) for a stride of ``forward`` (a fraction of a full
+    stride, as every swing takes it): the one whose steady step (:func:`human_step_m`) is the
+    compass swing's, ``2 L sin(22 forward)`` (:func:`step_length_m`). So a fraction of a stride
+    is one distance in both gaits, whatever the human phases do to the step (the trailing
+    heel's rise lifts the body at heel strike and the leading heel reaches less far: 0.600 m
+    at a full stride planned as 1.0, 7 % short), and the speed of a pace (:func:`pace_for`)
+    and of the stride the walker chooses follow the compass formula. Inverted from a table of
+    :func:`human_step_m` (linear between fractions 0.0025 apart): within 6e-7 m of the step,
+    3e-5 m about 0.984 planned, where the step has a kink (the heel strike's hip flexion passes
+    18 deg: shorter strides reach with the swing ankle toes up further, 25 - 3 - flexion).
+    Never below ``forward``: a stride shorter than the one where both gaits step alike (~0.55)
+    is planned as asked and steps further than the compass formula (at ``MIN_FORWARD`` 0.272
+    against 0.198 m); every pace's stride (0.77 and up, :func:`pace_for`) is above it.
+    ``forward`` a float or an array; the same for a figure without the human phases'
+    limbs (:func:`has_human_swing`)."""
+    if not has_human_swing(figure):
+        return forward
+    half = np.asarray(forward, float) * (MAX_STRIDE_DEG / 2.0)
+    compass = 2.0 * leg_length_m(figure) * np.sin(np.radians(half))
+    got = np.interp(compass, _step_table(figure), _TABLE_FORWARD)
+    # Short strides (below ~0.55, where the human swing already steps further than the compass
+    # formula) are planned as asked: their steps stay distinct and growing with the stride (the
+    # table's floor, MIN_FORWARD's step 0.272 m, would make every stride of 0.30-0.41 one step).
+    got = np.maximum(got, forward)
+    return float(got) if np.ndim(got) == 0 else got
+
+
+def planned_swings(figure, swings: list[HumanSwing]) -> list[HumanSwing]:
+    """``swings`` (their ``forward`` a stride, as asked) as they are planned: each at its
+    :func:`gait_forward`. The swing skills and the walker's prediction both plan these, so
+    the prediction stays the swing made."""
+    fs = gait_forward(figure, np.array([sw.forward for sw in swings]))
+    return [HumanSwing(sw.side, float(f), sw.turn) for sw, f in zip(swings, fs)]
 
 
 def walk_pace(speed, stage, fps: int, leg_m: float = WALK_RATIO_LEG_M, who: str = "walk_to"):
