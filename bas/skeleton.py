@@ -63,7 +63,9 @@ class SkeletonPool:
         self.fixed2world = np.zeros((0, 4, 4))
         self.limb2world = np.zeros((0, L, 4, 4))
         self.tip = np.zeros((0, L, 3))
+        # each limb's local pose as last solved, and the angles it was made at (_NOT_MADE: none)
         self._local = np.zeros((0, L, 4, 4))
+        self._local_at = np.zeros((0, L, 3))
         self._arange_l = np.arange(L)
         # the traversal's steps, level by level below the root: the limbs and their parents
         self._steps = [(lv, figure.parents[lv]) for lv in figure.levels[1:]]
@@ -88,6 +90,7 @@ class SkeletonPool:
         self.limb2world = grow(self.limb2world, np.zeros((L, 4, 4)))
         self.tip = grow(self.tip, np.zeros((L, 3)))
         self._local = grow(self._local, np.zeros((L, 4, 4)))
+        self._local_at = grow(self._local_at, _NOT_MADE[None].repeat(L, 0))
         row = len(self) - 1
         self.solve(rows=np.array([row]))
         return row
@@ -107,6 +110,7 @@ class SkeletonPool:
             "limb2world",
             "tip",
             "_local",
+            "_local_at",
         ):
             setattr(self, name, np.delete(getattr(self, name), row, axis=0))
 
@@ -172,7 +176,7 @@ class SkeletonPool:
         ang = self.angles[sel]
         if ang.shape[0] == 0:
             return
-        local = local_poses(fig, ang)
+        local = self._local_poses(ang, sel)
         # Traverse relative to the floor frame, then place: base @ rel. For a fixed actor the
         # base is solved from the fixed pose, base = fixed2world @ inv(rel[fixed]), rather than
         # corrected incrementally, so rounding errors cannot accumulate frame after frame.
@@ -191,12 +195,68 @@ class SkeletonPool:
                 self.base[fx] = base[fx]
             else:
                 self.base[rows[fx]] = base[fx]
-        world = base[:, None] @ rel
-        tip = (world[..., :3, :3] @ fig.tips[:, :, None])[..., 0] + world[..., :3, 3]
+        world = each_times(base, rel)  # base[:, None] @ rel
+        # tip = world[..., :3, :3] @ tips + world[..., :3, 3]: per limb, every actor's rotation
+        # rows side by side times its tip (one product a limb, not one a limb of each actor)
+        r, L = rel.shape[:2]
+        rot = world[..., :3, :3].transpose(1, 0, 2, 3).reshape(L, 3 * r, 3)
+        tip = np.empty((r, L, 3))
+        np.add(
+            (rot @ fig.tips[:, :, None]).reshape(L, r, 3).transpose(1, 0, 2),
+            world[..., :3, 3],
+            out=tip,
+        )
         if rows is None:
             self.limb2world, self.tip = world, tip
         else:
             self.limb2world[rows], self.tip[rows] = world, tip
+
+    def _local_poses(self, ang: np.ndarray, sel) -> np.ndarray:
+        """:func:`local_poses` of the actors ``sel`` at their angles ``ang`` (R, L, 3): (R, L,
+        4, 4), the same numbers, made again only for the limbs whose angles have changed
+        since the last solve, bit for bit (most limbs hold still in most frames); the others'
+        kept from then (a limb's pose depends on its own angles only). A few actors' poses
+        (under ``_HELD_MIN_LIMBS`` limbs in all) are all made again: the look costs more."""
+        fig = self.figure
+        ang = np.ascontiguousarray(ang)
+        if ang.shape[0] * self.L < _HELD_MIN_LIMBS:
+            local = local_poses(fig, ang)
+            self._local[sel], self._local_at[sel] = local, ang
+            return local
+        ne = ang.view(np.int64) != np.ascontiguousarray(self._local_at[sel]).view(np.int64)
+        changed = np.flatnonzero(ne[..., 0] | ne[..., 1] | ne[..., 2])
+        if changed.size == ne.shape[0] * self.L:
+            local = local_poses(fig, ang)
+            self._local[sel], self._local_at[sel] = local, ang
+            return local
+        if changed.size:
+            r, limb = np.divmod(changed, self.L)
+            got = ang[r, limb]
+            rr = r if isinstance(sel, slice) else sel[r]
+            self._local[rr, limb] = local_poses(fig, got, limb)
+            self._local_at[rr, limb] = got
+        return self._local[sel]
+
+
+#: :meth:`SkeletonPool.solve` keeps the local poses of limbs that hold still from this many
+#: limbs of a pool on (about four actors of the human figure: below, making them all is cheaper
+#: than finding those that moved)
+_HELD_MIN_LIMBS = 96
+#: The angles of a local pose not made yet: a NaN whose bits no arithmetic produces (all ones),
+#: so a new actor's limbs, whatever their angles (a NaN too), are made at its first solve.
+_NOT_MADE = np.full(3, -1, dtype=np.int64).view(float)
+_NOT_MADE.flags.writeable = False
+
+
+def each_times(m: np.ndarray, stack: np.ndarray) -> np.ndarray:
+    """``m[:, None] @ stack`` for ``m`` (R, 4, 4) and ``stack`` (R, N, 4, 4): (R, N, 4, 4),
+    C-contiguous, the same numbers, as one product of each ``m[r]`` with its row's N matrices
+    side by side (R, 4, 4N): each entry is the same dot product, in the same order, as in
+    the N small products (numpy makes one BLAS call per matrix of a stack, the call costing
+    more than the arithmetic of a 4x4)."""
+    r, n = stack.shape[:2]
+    wide = stack.transpose(0, 2, 1, 3).reshape(r, 4, 4 * n)
+    return np.ascontiguousarray((m @ wide).reshape(r, 4, n, 4).transpose(0, 2, 1, 3))
 
 
 @functools.lru_cache(maxsize=64)
@@ -230,9 +290,12 @@ def _trig_table(rad: np.ndarray) -> np.ndarray:
     np.cos(rad, out=src[..., 0:3])
     np.sin(rad, out=src[..., 3:6])
     np.negative(src[..., 3:6], out=src[..., 6:9])
-    src[..., 9] = 0.0
-    src[..., 10] = 1.0
+    src[..., 9:] = _ZERO_ONE
     return src
+
+
+_ZERO_ONE = np.array([0.0, 1.0])
+_ZERO_ONE.flags.writeable = False
 
 
 @functools.lru_cache(maxsize=16)
@@ -293,19 +356,21 @@ def local_poses(fig: Figure, angles_deg: np.ndarray, limbs=None) -> np.ndarray:
     (..., L, 4, 4) or (N, 4, 4) float
     """
     ang = np.asarray(angles_deg, dtype=float)
-    out = np.zeros(ang.shape[:-1] + (4, 4))
     src = _trig_table(np.radians(ang))
     if limbs is None:
+        out = np.zeros(ang.shape[:-1] + (4, 4))
         lead = ang.shape[:-2]
         picks = src.reshape(lead + (-1,)).take(_figure_picks(fig), axis=-1)
         out[..., :3, :3] = _rotations(picks.reshape(lead + (len(fig.offsets), 27)))
         out[..., :3, 3] = fig.offsets
-    else:
-        limbs = np.asarray(limbs, dtype=np.intp)
-        at, offsets = _limb_layout(fig, limbs.tobytes())
-        out[:, :3, :3] = _rotations(src.reshape(-1).take(at).reshape(-1, 27))
-        out[:, :3, 3] = offsets
-    out[..., 3, 3] = 1.0
+        out[..., 3, 3] = 1.0
+        return out
+    limbs = np.asarray(limbs, dtype=np.intp)
+    at, offsets = _limb_layout(fig, limbs.tobytes())
+    out = np.zeros((len(limbs), 4, 4))
+    out[:, :3, :3] = _rotations(src.reshape(-1).take(at).reshape(-1, 27))
+    out[:, :3, 3] = offsets
+    out[:, 3, 3] = 1.0
     return out
 
 

@@ -152,13 +152,19 @@ class _Legs:
                 "toe": figure.chain(f"{s}_toe"),
                 "foot": figure.chain(f"{s}_foot"),
             }
+        # the support femur's yaw limit nearest 0 (how far the pelvis and the turn may twist it)
+        self.yaw_limit = {
+            s: float(np.min(np.abs(figure.limits[self.col(f"{s}_femur", "Y")]))) for s in "lr"
+        }
 
     def col(self, limb: str, axis: str) -> tuple[int, int]:
         return self.ix[limb], "XYZ".index(axis)
 
 
+@functools.lru_cache(maxsize=16)
 def legs_of(figure) -> _Legs:
-    """The walking DOFs' indices of ``figure`` (a few look-ups: made per call, no cache)."""
+    """The walking DOFs' indices of ``figure``: a memo per figure (a figure's limbs never
+    change; every plan of a swing asks for them)."""
     return _Legs(figure)
 
 
@@ -186,10 +192,12 @@ def rel_poses(figure, angles: np.ndarray, limbs) -> dict:
     return {n: rel[r] for n, r in zip(limbs, rows)}
 
 
-def _rel_layout(figure, limbs: tuple) -> tuple[np.ndarray, list[tuple[int, int]], list[int]]:
+@functools.lru_cache(maxsize=128)
+def _rel_layout(figure, limbs: tuple) -> tuple[np.ndarray, tuple[tuple[int, int], ...], tuple]:
     """For :func:`rel_poses`: the limbs ``limbs`` (names) and their ancestors, each once
-    (their indices), the composition steps ``(row, parent's row or -1)`` parents first, and
-    the row of each of ``limbs``."""
+    (their indices, read-only), the composition steps ``(row, parent's row or -1)`` parents
+    first, and the row of each of ``limbs``. A memo: the predictions ask for the same few
+    chains again and again."""
     parents = figure.parents
     need: list[int] = []  # first-seen order
     row: dict[int, int] = {}
@@ -201,21 +209,34 @@ def _rel_layout(figure, limbs: tuple) -> tuple[np.ndarray, list[tuple[int, int]]
             i = int(parents[i])
     order = sorted(range(len(need)), key=lambda r: int(figure.depth[need[r]]))
     steps = [(r, row[int(parents[need[r]])] if parents[need[r]] >= 0 else -1) for r in order]
-    return np.array(need, dtype=np.intp), steps, [row[figure.index[n]] for n in limbs]
+    idx = np.array(need, dtype=np.intp)
+    idx.flags.writeable = False
+    return idx, tuple(steps), tuple(row[figure.index[n]] for n in limbs)
 
 
 def chain_poses(figure, chain: list[int], angles: np.ndarray) -> np.ndarray:
     """The pose of the last limb of ``chain`` (root first) relative to the floor frame (the
     actor's base) at each of ``angles`` (..., L, 3): (..., 4, 4)."""
-    ang = angles[..., chain, :]
+    idx = _chain_index(tuple(chain))
+    ang = angles[..., idx, :]
     shape = ang.shape[:-2]
-    loc = local_poses(figure, ang.reshape(-1, 3), _tiled(chain, math.prod(shape))).reshape(
-        shape + (len(chain), 4, 4)
+    count = math.prod(shape)
+    loc = local_poses(figure, ang.reshape(-1, 3), _tiled(idx, count)).reshape(
+        shape + (len(idx), 4, 4)
     )
     out = loc[..., 0, :, :]
-    for j in range(1, len(chain)):
+    for j in range(1, len(idx)):
         out = out @ loc[..., j, :, :]
     return out
+
+
+@functools.lru_cache(maxsize=64)
+def _chain_index(chain: tuple) -> np.ndarray:
+    """A chain's limb indices as a read-only array (a memo: the same few chains every
+    swing)."""
+    idx = np.array(chain, dtype=np.intp)
+    idx.flags.writeable = False
+    return idx
 
 
 def plan_swing(
@@ -250,15 +271,29 @@ def interp_rows(x: np.ndarray, xp: np.ndarray, fp: np.ndarray) -> np.ndarray:
     x = np.asarray(x, dtype=float)
     xp = np.asarray(xp, dtype=float)
     fp = np.asarray(fp, dtype=float)
+    j, jn, at, den, dx, exact = _interp_table(x.tobytes(), xp.tobytes())
+    with np.errstate(divide="ignore", invalid="ignore"):  # repeated keys: never used
+        slope = (fp[..., jn] - fp[..., j]) / den
+        out = slope * dx + fp[..., j]
+    return np.where(exact, fp[..., at], out)
+
+
+@functools.lru_cache(maxsize=64)
+def _interp_table(x: bytes, xp: bytes) -> tuple[np.ndarray, ...]:
+    """For :func:`interp_rows` at ``x`` (len(x),) over keys ``xp`` (M,) (float arrays'
+    bytes): each point's key below and above (``j``, ``jn``), the key it takes exactly
+    (where it is one, or lies outside), ``xp[jn] - xp[j]``, ``x - xp[j]`` and whether it is
+    exact; read-only. A memo: a prediction's samples and frames are the same every swing."""
+    x, xp = np.frombuffer(x), np.frombuffer(xp)
     m = len(xp)
     j = np.minimum(np.maximum(np.searchsorted(xp, x, side="right") - 1, 0), m - 1)
     last, first = x >= xp[-1], x < xp[0]
     jn = np.minimum(j + 1, m - 1)
-    with np.errstate(divide="ignore", invalid="ignore"):  # repeated keys: never used
-        slope = (fp[..., jn] - fp[..., j]) / (xp[jn] - xp[j])
-        out = slope * (x - xp[j]) + fp[..., j]
     exact = last | first | (xp[j] == x)
-    return np.where(exact, fp[..., np.where(last, m - 1, np.where(first, 0, j))], out)
+    out = (j, jn, np.where(last, m - 1, np.where(first, 0, j)), xp[jn] - xp[j], x - xp[j], exact)
+    for c in out:
+        c.flags.writeable = False
+    return out
 
 
 @functools.lru_cache(maxsize=64)
@@ -289,12 +324,21 @@ def _ramps(n: int, k: int, ramps: list[list[tuple[int, object]]]) -> np.ndarray:
     """R ramps over frames 0 .. n at once, for each of K rows: each ramp a list of keys
     (frame, value: a number or (K,) values) interpolated linearly, constant before its first
     key and after its last. (K, R, n + 1); each row what ``np.interp`` gives, to the bit."""
-    lo, hi, at, dx, den, exact = _ramp_table(n, tuple(tuple(f for f, _ in r) for r in ramps))
-    m = max(len(r) for r in ramps)
+    lo, hi, at, dx, den, exact = _ramp_table(n, tuple([tuple([f for f, _ in r]) for r in ramps]))
+    m = max([len(r) for r in ramps])
     fp = np.zeros((len(ramps) * m, k))  # the key values, a row each
+    rows, vals, arows, avals = [], [], [], []  # numbers; (K,) arrays
     for r, keys in enumerate(ramps):
-        for i, (_, v) in enumerate(keys):
-            fp[r * m + i] = v
+        for i, (_, v) in enumerate(keys, start=r * m):
+            if isinstance(v, np.ndarray) and v.ndim:
+                arows.append(i)
+                avals.append(v)
+            else:
+                rows.append(i)
+                vals.append(v)
+    fp[rows] = np.array(vals, dtype=float)[:, None]
+    if arows:
+        fp[arows] = avals
     a = fp[lo]
     out = (fp[hi] - a) / den[..., None] * dx[..., None] + a
     return np.where(exact[..., None], fp[at], out).transpose(2, 0, 1)  # (K, R, n + 1)
@@ -340,7 +384,7 @@ def plan_batch(
     sign_w = 1.0 if w == "r" else -1.0  # pelvis Y + brings the right hip forward
     yaw0 = now(f"{s}_femur", "Y") + now("pelvis", "Y")
     # the pelvis turns less when the support femur's Y would pass its limit with the turn
-    lim = float(np.min(np.abs(figure.limits[lg.col(f"{s}_femur", "Y")])))
+    lim = lg.yaw_limit[s]
     p_ic = sign_w * np.minimum(PELVIS_DEG * f, np.maximum(0.0, lim - np.abs(turn) - abs(yaw0)))
     # from standing (the support leg straight under the body) the first step reaches further
     # back: it starts the stance at mid-stance, and would otherwise be a short step
@@ -387,8 +431,8 @@ def plan_batch(
         first[(f"{side}_femur", "X")] = [(0, now(f"{side}_femur", "X")), (st, 0.0)]
         first[(f"{side}_foot", "X")] = [(0, now(f"{side}_foot", "X")), (st, 0.0)]
     got = _ramps(n, K, list(first.values()) + [[(0, 0.0), (st, turn)]])
-    for r, d in enumerate(first):
-        dof(*d)[:] = got[:, r]
+    at = np.array([lg.col(*d) for d in first], dtype=np.intp)  # (R, 2): each ramp's DOF
+    a[:, :, at[:, 0], at[:, 1]] = got[:, : len(first)].transpose(0, 2, 1)
     turned = got[:, -1]  # the body turns by the turn over stage 1
 
     # -- pelvis and the yaws ---------------------------------------------------------------
@@ -514,7 +558,7 @@ def _heel_strike_flexions(
         betas.append(math.atan2(vy, vx))
         xs.append(math.asin(max(-1.0, min(1.0, -hy / r))))
     x, beta = np.array(xs), np.array(betas)
-    cands = np.degrees(np.stack([x - beta, math.pi - x - beta]))
+    cands = np.degrees(np.array([x - beta, math.pi - x - beta]))
     cands = ((cands + 180.0) % 360.0) - 180.0
     guess = np.asarray(guesses, dtype=float)
     # the nearer branch; the first on a tie
@@ -591,7 +635,7 @@ def _solve_trailing(figure, lg: _Legs, a: np.ndarray, s: str, w: str, ic: int, n
                 m = m @ fixed[j]
             err = _pose_error(m, target)  # (7, 6)
             e0 = err[0]
-            if np.max(np.abs(e0)) < 1e-13:
+            if np.abs(e0).max() < 1e-13:
                 break
             jac = (err[1:] - e0).T / h  # (6, 6)
             q = q - np.linalg.solve(jac, e0)
