@@ -233,7 +233,7 @@ class SkeletonPool:
             r, limb = np.divmod(changed, self.L)
             got = ang[r, limb]
             rr = r if isinstance(sel, slice) else sel[r]
-            self._local[rr, limb] = local_poses(fig, got, limb)
+            self._local[rr, limb] = local_poses(fig, got, limb, memo=False)
             self._local_at[rr, limb] = got
         return self._local[sel]
 
@@ -339,7 +339,7 @@ def _rotations(picked: np.ndarray) -> np.ndarray:
     return ab.reshape(shape) @ np.ascontiguousarray(picked[..., 18:]).reshape(shape)
 
 
-def local_poses(fig: Figure, angles_deg: np.ndarray, limbs=None) -> np.ndarray:
+def local_poses(fig: Figure, angles_deg: np.ndarray, limbs=None, memo: bool = True) -> np.ndarray:
     """Limb poses in their parents' frames, ``T(offset) @ R``, ``R = R_a @ R_b @ R_c`` in each
     limb's rotation order: the products :meth:`SkeletonPool.solve` makes (it calls this), so
     a caller that predicts poses gets its numbers exactly.
@@ -350,6 +350,10 @@ def local_poses(fig: Figure, angles_deg: np.ndarray, limbs=None) -> np.ndarray:
         Every limb's angles (``limbs`` None); or (N, 3), the angles of ``limbs``.
     limbs : (N,) int, optional
         Limb indices, in any order and with repeats.
+    memo : bool
+        Keep the layout of ``limbs`` for the next call (the prediction's few chains, asked
+        again and again); False for sets of limbs that seldom come again (the limbs that moved
+        in a frame), which would push those out.
 
     Returns
     -------
@@ -366,7 +370,7 @@ def local_poses(fig: Figure, angles_deg: np.ndarray, limbs=None) -> np.ndarray:
         out[..., 3, 3] = 1.0
         return out
     limbs = np.asarray(limbs, dtype=np.intp)
-    at, offsets = _limb_layout(fig, limbs.tobytes())
+    at, offsets = _limb_layout(fig, limbs.tobytes()) if memo else _layout(fig, limbs)
     out = np.zeros((len(limbs), 4, 4))
     out[:, :3, :3] = _rotations(src.reshape(-1).take(at).reshape(-1, 27))
     out[:, :3, 3] = offsets
@@ -391,7 +395,11 @@ def _limb_layout(fig: Figure, limbs: bytes):
     where each one's :func:`_order_picks` lie in their flattened :func:`_trig_table` rows
     (N * 27,), and their offsets (N, 3). A memo: callers ask for the same few chains again
     and again."""
-    idx = np.frombuffer(limbs, dtype=np.intp)
+    return _layout(fig, np.frombuffer(limbs, dtype=np.intp))
+
+
+def _layout(fig: Figure, idx: np.ndarray):
+    """:func:`_limb_layout` of the limbs ``idx`` (N,) intp, made afresh."""
     of = _groups_of(fig)[idx]
     picks = np.stack([_order_picks(tuple(order)) for order, _ in fig.order_groups])
     at = (np.arange(len(idx))[:, None] * 11 + picks[of]).ravel()

@@ -239,3 +239,22 @@ def test_an_orca_walker_keeps_the_default_stages_full_strides(world):
     steady = slice(30, len(x) - 30)
     speed = (x[steady][-1] - x[steady][0]) / ((len(x[steady]) - 1) / 25.0)
     assert speed == pytest.approx(walking_speed_mps(25, 1.0, 5), rel=0.05)
+
+
+def test_a_figure_whose_step_does_not_grow_with_the_stride_is_refused(human, monkeypatch):
+    """``gait_forward`` inverts the step table by interpolation, which needs a step that grows
+    with the stride: a figure of other proportions whose table does not is refused with a
+    reason naming where, not planned at a fraction picked from a table read wrongly."""
+    from bas.skills.walking import _gait
+
+    def flat_after_one(figure, forward):
+        f = np.atleast_1d(np.asarray(forward, dtype=float))
+        return np.minimum(f, 1.0) * 0.6  # the step stops growing at a full stride
+
+    monkeypatch.setattr(_gait, "human_step_m", flat_after_one)
+    _gait._table.cache_clear()
+    try:
+        with pytest.raises(SkillError, match=r"steps no further at 1\.0025 of a stride"):
+            _gait.gait_forward(human, 0.9)
+    finally:
+        _gait._table.cache_clear()

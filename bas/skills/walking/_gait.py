@@ -186,6 +186,15 @@ class _Geometry:
 @functools.lru_cache(maxsize=16)
 def _table(geometry: _Geometry) -> np.ndarray:
     got = human_step_m(geometry.figure, _TABLE_FORWARD)
+    bad = np.flatnonzero(np.diff(got) <= 0.0)
+    if bad.size:  # np.interp needs a step that grows with the stride to invert it
+        at = float(_TABLE_FORWARD[bad[0]])
+        raise SkillError(
+            f"figure {geometry.figure.name!r}: its swing with human phases steps no further at"
+            f" {at + 0.0025:.4f} of a stride than at {at:.4f} ({got[bad[0] + 1]:.4f} against"
+            f" {got[bad[0]]:.4f} m), so a stride cannot be planned from its step; legs of"
+            " other proportions (the human figure's step grows from 0.27 to 0.99 m)"
+        )
     got.flags.writeable = False
     return got
 

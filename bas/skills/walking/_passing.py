@@ -23,7 +23,7 @@ from bas.planning import Rect, path_length
 from bas.skills.walking._choice import _SAFE_M, PERSONAL_M
 from bas.skills.walking._crowd import crowd_of
 from bas.skills.walking._obstacles import _actor_circle, _Clearance, prop_obstacles
-from bas.skills.walking._places import is_walking
+from bas.skills.walking._places import is_walking, walks_of
 from bas.skills.walking._planner import (
     _LOOKAHEAD_M,
     Planned,
@@ -177,11 +177,14 @@ class CrowdPlanner(_Planner):
         its turn), whose own goal lies the same way from it (within 45 degrees), ahead of
         this walker along both ways (so of two walkers neither queues behind the other), and
         not making for this walker's goal (a rival for the spot is planned round and waited
-        for near it, as ever)."""
+        for near it, as ever). Its goal is its walk's route's: one whose walk has no route yet
+        (its first plan waits) is not queued ahead (``actor.planned_path`` still shows its
+        last walk's, where it stands)."""
         o = self.world.cast.actors.get(name)
-        if o is None or not o.planned_path or not is_walking(self.world, name):
+        walk = walks_of(self.world).get(name)
+        if o is None or walk is None or walk.route is None or not is_walking(self.world, name):
             return False
-        goal, their_goal = np.asarray(goal, float), np.asarray(o.planned_path[-1], float)
+        goal, their_goal = np.asarray(goal, float), np.asarray(walk.route.goal, float)
         mine, theirs = goal - np.asarray(pos, float), their_goal - o.position()
         n_mine, n_theirs = float(np.hypot(*mine)), float(np.hypot(*theirs))
         if n_mine < FAR_GOAL_M or n_theirs < 1e-6:
