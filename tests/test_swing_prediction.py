@@ -79,7 +79,8 @@ def test_the_made_swing_is_the_predicted_one_up_to_heel_strike(world):
     batch agree on every frame up to heel strike, and after it on every DOF but the trailing
     leg's, which keeps its toe where it is at heel strike to 1e-12 m."""
     from bas.geometry import rigid_inverses
-    from bas.skills.walking._phases import _Legs, chain_poses
+    from bas.skills.walking._chains import chain_poses
+    from bas.skills.walking._phases import _Legs
 
     a, _, walking = _mid_walk(world)
     sw = HumanSwing("l", 0.8, 10.0)

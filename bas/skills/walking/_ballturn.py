@@ -39,6 +39,7 @@ from __future__ import annotations
 import numpy as np
 
 from bas.geometry import rigid_inverses, rotations3_x, rotations3_y, rotations3_z
+from bas.skills.walking._chains import chain_poses
 from bas.skills.walking._gait import (
     _HIP_MARGIN_DEG,
     LIFT_KNEE_DEG,
@@ -49,7 +50,6 @@ from bas.skills.walking._gait import (
     roll_flat,
     rolled,
 )
-from bas.skills.walking._phases import chain_poses
 
 #: How far the support heel rises about the ball for a turn in place (toe Z), degrees.
 BALL_HEEL_RISE_DEG = 15.0

@@ -11,7 +11,8 @@ import numpy as np
 
 from bas.errors import SkillError
 from bas.geometry import rigid_inverses, rotations3_x, rotations3_y, rotations3_z
-from bas.skills.walking._phases import MIN_FORWARD, HumanSwing, plan_batch, rel_poses
+from bas.skills.walking._chains import rel_poses
+from bas.skills.walking._phases import MIN_FORWARD, HumanSwing, plan_batch
 
 #: Largest change of direction in one swing (seed Figure 4-19), degrees.
 MAX_TURN_DEG = 70.0

@@ -23,8 +23,9 @@ import numpy as np
 from bas.geometry import rigid_inverses
 from bas.skeleton import SkeletonPool, each_times, local_poses
 from bas.skills.walking._ballturn import ball_track, has_ball, plan_ball_turns
+from bas.skills.walking._chains import rel_poses
 from bas.skills.walking._gait import BallTurn, planned_swings, roll_flat, rolled
-from bas.skills.walking._phases import HumanSwing, interp_rows, plan_batch, rel_poses
+from bas.skills.walking._phases import HumanSwing, interp_rows, plan_batch
 
 # ---------------------------------------------------------------------------------------------
 # Where a swing will leave the walker: exact forward kinematics of the keyframe poses.

@@ -45,6 +45,7 @@ import numpy as np
 
 from bas.geometry import rigid_inverses
 from bas.skeleton import local_poses
+from bas.skills.walking._chains import chain_poses, rel_poses, tiled
 
 #: Knee flexion of the swing leg at the end of stage 1 (its peak), degrees.
 SWING_KNEE_DEG = 60.0
@@ -166,77 +167,6 @@ def legs_of(figure) -> _Legs:
     """The walking DOFs' indices of ``figure``: a memo per figure (a figure's limbs never
     change; every plan of a swing asks for them)."""
     return _Legs(figure)
-
-
-def _tiled(idx, count: int) -> np.ndarray:
-    """``np.tile(idx, count)`` for limb indices ``idx`` (N,): (count * N,), without its Python
-    wrapper (a frame's many small chains pay for it)."""
-    return np.asarray(idx)[None].repeat(count, 0).reshape(-1)
-
-
-def rel_poses(figure, angles: np.ndarray, limbs) -> dict:
-    """The poses of ``limbs`` (names) relative to the floor frame (the actor's base) at each of
-    ``angles`` (..., L, 3): ``{name: (..., 4, 4)}``, from one batch of local poses of those
-    limbs and their ancestors only, the chains' common parts composed once, proximal first."""
-    ang = np.asarray(angles, dtype=float)
-    need, steps, rows = _rel_layout(figure, tuple(limbs))
-    sel = ang[..., need, :]
-    shape = sel.shape[:-2]
-    count = math.prod(shape)
-    loc = local_poses(figure, sel.reshape(-1, 3), _tiled(need, count)).reshape(
-        shape + (len(need), 4, 4)
-    )
-    rel: list = [None] * len(need)
-    for r, p in steps:  # rel = rel[parent] @ local, parents first
-        rel[r] = loc[..., r, :, :] if p < 0 else rel[p] @ loc[..., r, :, :]
-    return {n: rel[r] for n, r in zip(limbs, rows)}
-
-
-@functools.lru_cache(maxsize=128)
-def _rel_layout(figure, limbs: tuple) -> tuple[np.ndarray, tuple[tuple[int, int], ...], tuple]:
-    """For :func:`rel_poses`: the limbs ``limbs`` (names) and their ancestors, each once
-    (their indices, read-only), the composition steps ``(row, parent's row or -1)`` parents
-    first, and the row of each of ``limbs``. A memo: the predictions ask for the same few
-    chains again and again."""
-    parents = figure.parents
-    need: list[int] = []  # first-seen order
-    row: dict[int, int] = {}
-    for n in limbs:
-        i = figure.index[n]
-        while i >= 0 and i not in row:
-            row[i] = len(need)
-            need.append(i)
-            i = int(parents[i])
-    order = sorted(range(len(need)), key=lambda r: int(figure.depth[need[r]]))
-    steps = [(r, row[int(parents[need[r]])] if parents[need[r]] >= 0 else -1) for r in order]
-    idx = np.array(need, dtype=np.intp)
-    idx.flags.writeable = False
-    return idx, tuple(steps), tuple(row[figure.index[n]] for n in limbs)
-
-
-def chain_poses(figure, chain: list[int], angles: np.ndarray) -> np.ndarray:
-    """The pose of the last limb of ``chain`` (root first) relative to the floor frame (the
-    actor's base) at each of ``angles`` (..., L, 3): (..., 4, 4)."""
-    idx = _chain_index(tuple(chain))
-    ang = angles[..., idx, :]
-    shape = ang.shape[:-2]
-    count = math.prod(shape)
-    loc = local_poses(figure, ang.reshape(-1, 3), _tiled(idx, count)).reshape(
-        shape + (len(idx), 4, 4)
-    )
-    out = loc[..., 0, :, :]
-    for j in range(1, len(idx)):
-        out = out @ loc[..., j, :, :]
-    return out
-
-
-@functools.lru_cache(maxsize=64)
-def _chain_index(chain: tuple) -> np.ndarray:
-    """A chain's limb indices as a read-only array (a memo: the same few chains every
-    swing)."""
-    idx = np.array(chain, dtype=np.intp)
-    idx.flags.writeable = False
-    return idx
 
 
 def plan_swing(
@@ -547,7 +477,7 @@ def _heel_strike_flexions(
     else:
         base, hip_inv, hys, tibia = parts
         both = np.array([foot, heel_i])
-        loc = local_poses(figure, p[:, both].reshape(-1, 3), _tiled(both, len(p)))
+        loc = local_poses(figure, p[:, both].reshape(-1, 3), tiled(both, len(p)))
         loc = loc.reshape(len(p), 2, 4, 4)
         heel = base @ (tibia @ loc[:, 0] @ loc[:, 1])  # rel_poses's products, parents first
     # the heel in the femur's frame at F = 0
@@ -611,7 +541,7 @@ def _solve_trailing(figure, lg: _Legs, a: np.ndarray, s: str, w: str, ic: int, n
     frames = a[ic + 1 : n + 1]
     targets = chain_poses(figure, heel_c, frames) @ heel2ic @ toe_ic
     fixed_all = local_poses(
-        figure, frames[:, toe_c].reshape(-1, 3), _tiled(toe_c, len(frames))
+        figure, frames[:, toe_c].reshape(-1, 3), tiled(toe_c, len(frames))
     ).reshape(len(frames), len(toe_c), 4, 4)
     above_all = fixed_all[:, 0] if lo > 0 else None
     for j in range(1, lo):
