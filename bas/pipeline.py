@@ -16,6 +16,7 @@ from __future__ import annotations
 import contextlib
 import io
 import itertools
+import os
 import pickle
 import queue
 import signal
@@ -360,11 +361,16 @@ def _dumps(obj) -> bytes:
     return buffer.getvalue()
 
 
-def _simulate_into(conn, session: Session, stop: int, n: int) -> None:
+def _simulate_into(conn, session: Session, stop: int, n: int, parents_end, parent: int) -> None:
     """The forked child of :func:`simulated_in_process`: ``session``'s frames up to ``stop``,
     sent in runs of ``n`` (pickled lists of states), then ``("end", callbacks, skipped)``, or
     ``("error", exception or None, its traceback)``. Ctrl-C is the parent's to handle (it
-    ends this process)."""
+    ends this process). The parent's end of the pipe (``parents_end``, inherited by the fork)
+    is closed here, so that a send fails once the parent has gone; on Linux this process is
+    also killed when the parent (process id ``parent``) dies: after a ``kill -9`` of
+    ``bas-render`` nothing is left blocked on a full pipe holding its outputs open."""
+    _die_with(parent)
+    parents_end.close()
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     try:
         frames = session.frames(stop)
@@ -402,7 +408,9 @@ def simulated_in_process(session: Session, stop: int, n: int) -> Iterator[FrameS
     context = multiprocessing.get_context("fork")
     mine, theirs = context.Pipe(duplex=False)
     child = context.Process(
-        target=_simulate_into, args=(theirs, session, stop, n), name="bas-simulation"
+        target=_simulate_into,
+        args=(theirs, session, stop, n, mine, os.getpid()),
+        name="bas-simulation",
     )
     child.daemon = True
     child.start()
@@ -432,6 +440,21 @@ def simulated_in_process(session: Session, stop: int, n: int) -> Iterator[FrameS
                 child.kill()
             child.join()
             mine.close()
+
+
+def _die_with(parent: int) -> None:
+    """Linux: have this (forked) process killed when its parent, process ``parent``, ends
+    (``PR_SET_PDEATHSIG``), and end it now if that one has gone already; elsewhere nothing
+    (the pipe's broken end then stops it at its next send)."""
+    if not sys.platform.startswith("linux"):
+        return
+    import ctypes
+
+    with contextlib.suppress(OSError, AttributeError):
+        libc = ctypes.CDLL(None, use_errno=True)
+        libc.prctl(1, signal.SIGKILL, 0, 0, 0)  # 1: PR_SET_PDEATHSIG
+    if os.getppid() != parent:  # it died before the call
+        os._exit(1)
 
 
 def _interrupts_held():

@@ -1,6 +1,10 @@
 """The pipeline behind bas-render: the simulation runs ahead of the drawing in runs of frames,
 and what it hands over is exactly what the simulation alone computes."""
 
+import subprocess
+import sys
+import textwrap
+import time
 from pathlib import Path
 
 import numpy as np
@@ -112,3 +116,42 @@ def test_the_png_frames_from_rgba_pictures_are_the_ones_from_rgb_pictures(tmp_pa
             assert rgb.shape == (size[1], size[0], 3)
             got = (out / f"frame_{state.frame:05d}.png").read_bytes()
             assert got == encode_png(rgb)
+
+
+def _running(pid: int) -> bool:
+    """Whether process ``pid`` exists and has not ended (a zombie has ended)."""
+    try:
+        stat = Path(f"/proc/{pid}/stat").read_text()
+    except OSError:
+        return False
+    return stat.rsplit(")", 1)[1].split()[0] not in ("Z", "X")
+
+
+@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="PR_SET_PDEATHSIG, /proc")
+def test_a_killed_render_leaves_no_simulation_process_behind():
+    # kill -9 of a render simulating in a process of its own (RenderOptions(
+    # simulate_in_process=True)): the simulation's process ends with it (before, it went on,
+    # blocked on a full pipe whose reading end it held itself, keeping stdout and stderr open)
+    code = textwrap.dedent(f"""\
+        import multiprocessing, time
+        from bas.pipeline import simulated_in_process
+        from bas.scene import Session, load_scene
+        scene = load_scene({str(SCENES / "bar.yaml")!r})
+        frames = simulated_in_process(Session(scene), scene.spec.length, 8)
+        next(frames)
+        (child,) = multiprocessing.active_children()
+        print(child.pid, flush=True)
+        time.sleep(120)
+        """)
+    proc = subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.PIPE)
+    try:
+        child = int(proc.stdout.readline())
+        assert _running(child)
+    finally:
+        proc.kill()
+        proc.wait()
+    deadline = time.monotonic() + 20
+    while _running(child) and time.monotonic() < deadline:
+        time.sleep(0.05)
+    assert not _running(child)
+    proc.stdout.close()
