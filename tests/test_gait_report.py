@@ -207,7 +207,7 @@ def test_the_shipped_scenes_walk_in_the_human_ranges():
         v = gr.summarise(gaits)
         keys = REACHED if v["cycles"] else ALWAYS
         out = {k: v[k] for k in keys if not gr.in_range(gr.BY_KEY[k], v[k])}
-        assert out == {}, name
+        assert out == {}, (name, out)
     # each walks enough to be measured alone. The bar's walks are short: 3 steady cycles, all
     # ann's (bob's and cid's walks turn, stop and start every few steps). It had 4 with the
     # compass-length steps: on her way out ann's step into her stop for a walker crossing her

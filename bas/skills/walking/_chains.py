@@ -15,8 +15,8 @@ from bas.skeleton import local_poses
 
 
 def tiled(idx, count: int) -> np.ndarray:
-    """``np.tile(idx, count)`` for limb indices ``idx`` (N,): (count * N,), without its Python
-    wrapper (a frame's many small chains pay for it)."""
+    """``np.tile(idx, count)`` for a 1-D ``idx`` (N,), limb indices or frames: (count * N,),
+    without its Python wrapper (a frame's many small chains and candidates pay for it)."""
     return np.asarray(idx)[None].repeat(count, 0).reshape(-1)
 
 

@@ -14,6 +14,7 @@ import math
 import numpy as np
 
 from bas.planning import segments_are_free
+from bas.skills.walking._chains import tiled
 from bas.skills.walking._crowd import crowd_of
 from bas.skills.walking._gait import (
     MAX_SIDE_DEG,
@@ -386,8 +387,7 @@ class _SwingChooser:
         """:meth:`room` (C, T) at every point of the candidates' body tracks ``track``
         (C, T, 2), point t of each ``frames_ahead[t]`` (T,) from now."""
         c, t = track.shape[:2]
-        at = frames_ahead[None].repeat(c, 0).reshape(-1)
-        return self.room(track.reshape(-1, 2), at).reshape(c, t)
+        return self.room(track.reshape(-1, 2), tiled(frames_ahead, c)).reshape(c, t)
 
     def others_at(self, frames_ahead: np.ndarray, boxes: bool = False) -> tuple:
         """Where the other actors near enough to matter may be (:meth:`predict_others`, every
