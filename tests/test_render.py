@@ -147,6 +147,30 @@ def test_a_kept_plan_draws_what_a_new_pass_draws(style, antialias):
     assert same == [True, False, True, False, False, False, False, True]
 
 
+@pytest.mark.parametrize("style", ["wireframe", "shaded"])
+def test_uniforms_kept_in_a_program_are_set_again_after_pyrenders_own_pass(style):
+    """The lean pass gives a program only the uniforms that differ from what the last lean
+    pass left in it. pyrender's own pass sets the same program's uniforms (another camera's
+    here): the next lean pass sets them all again, so its picture is the first one's, not a
+    picture through the other camera."""
+    frame = make_frame()
+    with Renderer(160, 120, style=style, reuse=False) as r:
+        gl_renderer = r._context._renderer
+        first = r.render(frame, PERSPECTIVE)
+        gl_renderer.lean = False
+        try:
+            through_parallel = r.render(frame, PARALLEL)
+        finally:
+            gl_renderer.lean = True
+        again = r.render(frame, PERSPECTIVE)
+        np.testing.assert_array_equal(again, first)
+        assert not np.array_equal(through_parallel, first)
+        # a cast moving alone is drawn from the kept plan, its uniforms already in place
+        moved = r.render(make_frame(1, shift=0.05), PERSPECTIVE)
+    with Renderer(160, 120, style=style, reuse=False) as fresh:
+        np.testing.assert_array_equal(moved, fresh.render(make_frame(1, shift=0.05), PERSPECTIVE))
+
+
 @pytest.mark.parametrize("size", [(160, 120), (161, 121)])
 def test_read_back_into_a_given_array_top_down_either_way(size):
     """The picture read straight into the caller's array (RGB or RGBA), rows turned by the

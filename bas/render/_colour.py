@@ -183,6 +183,7 @@ def colour_renderer_class():
             else goes to pyrender's own pass."""
             nodes = self._lean_nodes(scene, flags)
             if nodes is None:
+                self._uniforms_set = {}  # pyrender's pass sets the programs' uniforms itself
                 return super()._forward_pass(scene, flags, seg_node_map)
             plan = self._make_plan(scene, flags, nodes)
             if seg_node_map is None and plan.key[1] is not None:
@@ -202,24 +203,26 @@ def colour_renderer_class():
                 pose, primitive = (_IDENTITY, run.primitive) if run else step
                 program, where = self._lean_program(primitive, flags)
                 material = primitive.material
+                pose32 = np.ascontiguousarray(pose, dtype=np.float32)
                 steps.append(
                     (
                         program,
                         where,
-                        _floats(pose),
+                        _floats(pose32),
                         _material_values(material),
                         not material.doubleSided,
                         run,
                         primitive,
+                        pose32.tobytes(),
                     )
                 )
             camera = scene.main_camera_node.camera
             return _Plan(
                 _plan_key(self, scene, flags),
                 tuple(float(c) for c in scene.bg_color),
-                _floats(V),
-                _floats(P),
-                _floats(cam_pos),
+                V,
+                P,
+                cam_pos,
                 steps,
                 (camera.znear, camera.zfar),
             )
@@ -240,21 +243,32 @@ def colour_renderer_class():
             GL.glCullFace(GL.GL_BACK)
             culling = True
             bound = None
-            material_set = None
-            for program, where, pose, values, cull, run, primitive in plan.steps:
+            # program -> [its GL name, camera key, model matrix bytes, material values] as
+            # the lean passes left them; emptied when pyrender's own pass runs
+            kept = self.__dict__.setdefault("_uniforms_set", {})
+            for program, where, pose, values, cull, run, primitive, pose_key in plan.steps:
                 if program is not bound:
                     program._bind()
-                    bound, material_set = program, None
-                    raw.glUniformMatrix4fv(where["V"], 1, GL.GL_TRUE, plan.V)
-                    raw.glUniformMatrix4fv(where["P"], 1, GL.GL_TRUE, plan.P)
-                    if where["cam_pos"] >= 0:
-                        raw.glUniform3fv(where["cam_pos"], 1, plan.cam_pos)
-                raw.glUniformMatrix4fv(where["M"], 1, GL.GL_TRUE, pose)
-                if values != material_set:
+                    bound = program
+                    # a program keeps its uniforms' values: set only those that differ from
+                    # what the last lean pass left in it
+                    held = kept.get(program)
+                    if held is None or held[0] != program._program_id:
+                        held = kept[program] = [program._program_id, None, None, None]
+                    if held[1] != plan.camera_key:
+                        raw.glUniformMatrix4fv(where["V"], 1, GL.GL_TRUE, plan.V)
+                        raw.glUniformMatrix4fv(where["P"], 1, GL.GL_TRUE, plan.P)
+                        if where["cam_pos"] >= 0:
+                            raw.glUniform3fv(where["cam_pos"], 1, plan.cam_pos)
+                        held[1] = plan.camera_key
+                if held[2] != pose_key:
+                    raw.glUniformMatrix4fv(where["M"], 1, GL.GL_TRUE, pose)
+                    held[2] = pose_key
+                if held[3] != values:
                     for name, value in zip(_MATERIAL_UNIFORMS, values):
                         if where[name] >= 0:
                             _set_float_uniform(where[name], value)
-                    material_set = values
+                    held[3] = values
                 if cull != culling:
                     (GL.glEnable if cull else GL.glDisable)(GL.GL_CULL_FACE)
                     culling = cull
@@ -322,6 +336,7 @@ def colour_renderer_class():
 
         def delete(self):
             self._plan = None
+            self._uniforms_set = {}
             if self._merged is not None:
                 self._merged.delete()
                 self._merged = None

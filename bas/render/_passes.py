@@ -29,13 +29,16 @@ class _Plan:
     ``render``): the clear colour, the camera's uniforms (V, P (4, 4) float32 row by row,
     cam_pos (3,), as :func:`_floats` pointers), the steps ``(program, uniform locations,
     model matrix (a :func:`_floats` pointer), material values, cull, merged run or None,
-    primitive)`` in drawing order, and the camera's (znear, zfar)."""
+    primitive, the model matrix's bytes)`` in drawing order, and the camera's (znear,
+    zfar). ``camera_key`` is the bytes of V, P and cam_pos: a program that holds them is not
+    given them again."""
 
-    __slots__ = ("key", "background", "V", "P", "cam_pos", "steps", "depth_range")
+    __slots__ = ("key", "background", "V", "P", "cam_pos", "steps", "depth_range", "camera_key")
 
     def __init__(self, key, background, V, P, cam_pos, steps, depth_range) -> None:
         self.key, self.background = key, background
-        self.V, self.P, self.cam_pos = V, P, cam_pos
+        self.V, self.P, self.cam_pos = _floats(V), _floats(P), _floats(cam_pos)
+        self.camera_key = V.tobytes() + P.tobytes() + cam_pos.tobytes()
         self.steps, self.depth_range = steps, depth_range
 
 

@@ -163,6 +163,7 @@ class StaticScene:
         self.cast_node = self.scene.add(pyrender.Mesh([self.cast]), name="cast")
         self._limb_colours_key = None  # cast_limbs: the actors its colours are for
         self._limb_colours = None
+        self._rgb32: dict[tuple, np.ndarray] = {}  # rgb32: colour -> its row
 
     # -- static geometry --------------------------------------------------------------------
     def _decor_mesh(self, rect, areas) -> pyrender.Mesh:
@@ -224,6 +225,15 @@ class StaticScene:
         end = np.concatenate([a.tip for a in actors])
         widths = np.concatenate([a.widths for a in actors]).astype(float, copy=False)
         return start, end, widths, self._limb_colours
+
+    def rgb32(self, colour) -> np.ndarray:
+        """(3,) float32: ``colour``'s RGB clipped to 0..1, as :func:`_rgba` gives it (kept per
+        colour: a held prop's rows take it every frame)."""
+        key = tuple(map(float, colour))
+        rgb = self._rgb32.get(key)
+        if rgb is None:
+            rgb = self._rgb32[key] = _rgba(colour, 1)[0, :3]
+        return rgb
 
     # -- per frame --------------------------------------------------------------------------
     def update(self, frame: FrameState, camera: Camera, width: int, height: int) -> bool:
@@ -368,7 +378,7 @@ def write_cast(frame: FrameState, static: StaticScene) -> bool:
     for prop, model in zip(held, models):
         rows = block[first : first + len(model)]
         rows[:, :3] = gm.transform_points(np.asarray(prop.prop2world, dtype=float), model)
-        rows[:, 3:6] = _rgba(prop.colour, 1)[0, :3]
+        rows[:, 3:6] = static.rgb32(prop.colour)
         first += len(model)
     block[:, 6] = 1.0
     return cast.commit(n)
