@@ -29,11 +29,7 @@ from bas.skills.walking._gait import (
 )
 from bas.skills.walking._giveway import ask_way, note_arrival
 from bas.skills.walking._obstacles import prop_obstacles
-from bas.skills.walking._passing import (
-    CrowdPlanner,
-    deadline_of,
-    side_step,
-)
+from bas.skills.walking._passing import CrowdPlanner, deadline_of, keep_heading, side_step
 from bas.skills.walking._places import (
     _SHUT_M,
     actor_in_the_way,
@@ -257,7 +253,7 @@ class _WalkTo:
         """Plan afresh from ``pos`` and follow the new route; False when the walk must wait
         (an actor in the way) or fail (no path), which this has then arranged."""
         self.replans += 1
-        outcome = self.planner.plan(pos)
+        outcome = keep_heading(self, pos, self.planner.plan(pos))  # among walkers: costs turns
         if isinstance(outcome, Planned):
             self.route = outcome
             self.path, self.i = list(outcome.path), 0

@@ -19,9 +19,10 @@ import math
 
 import numpy as np
 
-from bas.planning import Rect, path_length
-from bas.skills.walking._choice import _SAFE_M, PERSONAL_M
+from bas.planning import Rect, path_length, segment_is_free
+from bas.skills.walking._choice import _SAFE_M, PERSONAL_M, turn_stride_cap
 from bas.skills.walking._crowd import crowd_of
+from bas.skills.walking._gait import MAX_TURN_DEG, _turn_to_deg, leg_length_m, step_length_m
 from bas.skills.walking._obstacles import _actor_circle, _Clearance, prop_obstacles
 from bas.skills.walking._places import is_walking, walks_of
 from bas.skills.walking._planner import (
@@ -55,6 +56,12 @@ FAR_GOAL_M = 1.5
 #: door (``CrowdPlanner.plan_to``)
 QUEUE_DETOUR_M = 3.0
 _SAME_WAY_COS = math.cos(math.radians(45.0))  # their ways to their goals within 45 degrees
+#: A re-plan round walkers whose way leaves more than this off the heading (degrees: from 20
+#: a turn shortens the stride, from 55 it is made in place) is weighed against the way on
+#: from a step ahead (``keep_heading``)
+_KEEP_HEADING_DEG = 45.0
+_FULL_TURN_DEG = 20.0  # a turn up to this keeps a full stride (_choice.turn_stride_cap)
+_WAYPOINT_M = 0.15  # a waypoint this close to the body is passed, not headed for
 
 
 class CrowdPlanner(_Planner):
@@ -286,3 +293,64 @@ def deadline_of(walk, pos) -> float:
     else:
         length = float(np.hypot(*(walk.target.centre() - pos)))
     return walk.started + walk_time_bound_s(length, walk.pace_mps()) * walk.world.fps
+
+
+def turn_cost_m(err_deg: float, step_m: float) -> float:
+    """The way (m) a walker loses turning ``err_deg`` onto a new way before it strides on
+    it: the stride it does not take, a full step (``step_m``) for each ``MAX_TURN_DEG`` of
+    the turn beyond ``_FULL_TURN_DEG`` (a turn up to that keeps a full stride, a sharper one
+    shortens it and one of 55 degrees or more is made in place: ``turn_stride_cap``)."""
+    assert turn_stride_cap(_FULL_TURN_DEG) == 1.0
+    return step_m * max(0.0, abs(err_deg) - _FULL_TURN_DEG) / MAX_TURN_DEG
+
+
+def keep_heading(walk, pos, out):
+    """The way ``walk`` (a ``_WalkTo`` at ``pos``, re-planning) takes of the planner's
+    outcome ``out`` and the way on from a step ahead: among walkers (the way goes round one
+    walking), a new way that leaves more than ``_KEEP_HEADING_DEG`` off the heading costs
+    the turn onto it (:func:`turn_cost_m`) on top of its length, and the way from a full step
+    ahead (the heading turned towards the goal as far as a full stride turns, the step free
+    of the props and the others, their sweeps as the planner grows them) costs that step
+    and its length. The cheaper is walked. In a jam each re-plan round the others' sweeps
+    could take another side: a walker that turned in place onto each new way spun where it
+    stood (circle_16: four turns of 70 degrees in a row, a third of the time lost), where
+    people keep walking the way they face while it leads on to the goal."""
+    if not isinstance(out, Planned) or walk.orca or walk.route is None:
+        return out
+    if not any(walk.is_walking(n) for n in out.known):
+        return out
+    pos = np.asarray(pos, float)
+    heading = walk.body.rest()[1]
+    ahead = next((w for w in out.path if float(np.hypot(*(w - pos))) > _WAYPOINT_M), None)
+    if ahead is None:
+        return out
+    err = _turn_to_deg(ahead - pos, heading)
+    if abs(err) <= _KEEP_HEADING_DEG:
+        return out
+    body = walk.body
+    step_m = step_length_m(body.stride, leg_length_m(walk.actor.figure))
+    to_goal = _turn_to_deg(out.goal - pos, heading)
+    h = math.radians(heading + max(-_FULL_TURN_DEG, min(_FULL_TURN_DEG, to_goal)))
+    q = pos + step_m * np.array([math.cos(h), -math.sin(h)])
+    grown = [o.grown(body.radius) for o in prop_obstacles(walk.world, walk.exclude_props)]
+    grown += [
+        body.actor_obstacle(n).grown(body.radius)
+        for n, o in walk.world.cast.actors.items()
+        if n != walk.name and float(np.hypot(*(o.position() - pos))) < 2.0 * step_m + 1.0
+    ]
+    if not segment_is_free(tuple(pos), tuple(q), grown):
+        return out
+    planner = walk.planner
+    yields = planner.yields  # a look from a step ahead lets nobody pass
+    alt = planner.plan(q)
+    planner.yields = yields
+    if not isinstance(alt, Planned):
+        return out
+    turned = path_left(out.path, 0, pos) + turn_cost_m(err, step_m)
+    if step_m + path_left(alt.path, 0, q) >= turned:
+        return out
+    return dataclasses.replace(
+        alt,
+        path=(q,) + alt.path,
+        planned_path=(tuple(map(float, pos)),) + alt.planned_path,
+    )
