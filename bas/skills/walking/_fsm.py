@@ -15,6 +15,7 @@ from bas.errors import SkillError, did_you_mean
 from bas.planning import segment_is_free
 from bas.procedural import SkillContext
 from bas.skills.registry import procedure
+from bas.skills.walking import _passing
 from bas.skills.walking._choice import _SAFE_M, PERSONAL_M, _SwingChooser
 from bas.skills.walking._crowd import crowd_of
 from bas.skills.walking._density import pace_stride
@@ -29,7 +30,7 @@ from bas.skills.walking._gait import (
 )
 from bas.skills.walking._giveway import ask_way, note_arrival
 from bas.skills.walking._obstacles import prop_obstacles
-from bas.skills.walking._passing import CrowdPlanner, deadline_of, keep_heading, side_step
+from bas.skills.walking._passing import CrowdPlanner, deadline_of, side_step
 from bas.skills.walking._places import (
     _SHUT_M,
     actor_in_the_way,
@@ -205,9 +206,11 @@ class _WalkTo:
         """Near its goal, wait for ``blocker`` (:meth:`wait`, deciding again after), but
         first step off any other walk's goal the body stands on (:func:`step_aside`; of two
         walkers each on the other's goal, only the later in the cast steps off when ``keep``
-        names the other): one coming to that goal would wait for this one there, for ever."""
+        names the other): one coming to that goal would wait for this one there, for ever;
+        and out of ``blocker``'s way (:func:`_passing.out_of_the_way`)."""
         if not step_aside(self, ctx, keep, pos, heading):
-            self.wait(ctx, why, then=self.decide, blocker=blocker)
+            if not _passing.out_of_the_way(self, ctx, blocker, pos, heading):
+                self.wait(ctx, why, then=self.decide, blocker=blocker)
 
     def stuck(self, pos) -> bool:
         """Whether the body has come no nearer (``_PROGRESS_M``, straight to the goal) in
@@ -253,7 +256,7 @@ class _WalkTo:
         """Plan afresh from ``pos`` and follow the new route; False when the walk must wait
         (an actor in the way) or fail (no path), which this has then arranged."""
         self.replans += 1
-        outcome = keep_heading(self, pos, self.planner.plan(pos))  # among walkers: costs turns
+        outcome = _passing.keep_heading(self, pos, self.planner.plan(pos))  # turns cost
         if isinstance(outcome, Planned):
             self.route = outcome
             self.path, self.i = list(outcome.path), 0

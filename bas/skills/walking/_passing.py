@@ -24,7 +24,7 @@ from bas.skills.walking._choice import _SAFE_M, PERSONAL_M, turn_stride_cap
 from bas.skills.walking._crowd import crowd_of
 from bas.skills.walking._gait import MAX_TURN_DEG, _turn_to_deg, leg_length_m, step_length_m
 from bas.skills.walking._obstacles import _actor_circle, _Clearance, prop_obstacles
-from bas.skills.walking._places import is_walking, walks_of
+from bas.skills.walking._places import is_walking, segment_gap, walks_of
 from bas.skills.walking._planner import (
     _LOOKAHEAD_M,
     Planned,
@@ -59,9 +59,14 @@ _SAME_WAY_COS = math.cos(math.radians(45.0))  # their ways to their goals within
 #: A re-plan round walkers whose way leaves more than this off the heading (degrees: from 20
 #: a turn shortens the stride, from 55 it is made in place) is weighed against the way on
 #: from a step ahead (``keep_heading``)
-_KEEP_HEADING_DEG = 45.0
+_KEEP_HEADING_DEG = 55.0
 _FULL_TURN_DEG = 20.0  # a turn up to this keeps a full stride (_choice.turn_stride_cap)
 _WAYPOINT_M = 0.15  # a waypoint this close to the body is passed, not headed for
+#: A waiting walker whose body comes this close (m, between the circles) to the way of the
+#: walker it waits for stands in its way (``out_of_the_way``) ...
+_IN_ITS_WAY_M = 0.5
+_ITS_WAY_M = 2.0  # ... along that way's first this many metres
+_OFF_WAY_M = 0.15  # ... and steps off it until it passes the way by this much more
 
 
 class CrowdPlanner(_Planner):
@@ -347,10 +352,50 @@ def keep_heading(walk, pos, out):
     if not isinstance(alt, Planned):
         return out
     turned = path_left(out.path, 0, pos) + turn_cost_m(err, step_m)
-    if step_m + path_left(alt.path, 0, q) >= turned:
+    then = next((w for w in alt.path if float(np.hypot(*(w - q))) > _WAYPOINT_M), None)
+    if then is None:
+        return out
+    then_err = _turn_to_deg(then - q, math.degrees(h))
+    if step_m + path_left(alt.path, 0, q) + turn_cost_m(then_err, step_m) >= turned:
         return out
     return dataclasses.replace(
         alt,
         path=(q,) + alt.path,
         planned_path=(tuple(map(float, pos)),) + alt.planned_path,
     )
+
+
+def out_of_the_way(walk, ctx, name: str, pos, heading) -> bool:
+    """For ``walk`` (a ``_WalkTo`` at ``pos``) about to wait for the walker ``name`` (on its
+    goal, or let reach its place first): where its body stands in that walker's way (the
+    first ``_ITS_WAY_M`` of the segment from it to the waypoint it aims at, the bodies within
+    ``_IN_ITS_WAY_M``; the watchdog's measure), step off that way, square to it, until the
+    bodies pass with ``_OFF_WAY_M`` to spare, and decide again. The one waited for can then
+    move on: standing there, the two waited for each other until both gave up (circle_32:
+    w16 waited for w18 on its goal, w18 had no safe step past w16). True when it took that
+    swing; False when it stands out of that way (or has no safe swing off it)."""
+    other = walks_of(walk.world).get(name)
+    if other is None or not other.path or name not in walk.world.cast.actors:
+        return False
+    a = walk.world.cast.actors[name].position()
+    to = np.asarray(other.path[min(other.i, len(other.path) - 1)], float) - a
+    n = float(np.hypot(*to))
+    if n < 1e-6:
+        return False
+    b = a + to * min(1.0, _ITS_WAY_M / n)
+    pos = np.asarray(pos, float)
+    gap, q = segment_gap(a, b, pos)
+    r = walk.body.radius + walk.world.cast.actors[name].radius
+    if gap - r >= _IN_ITS_WAY_M:
+        return False
+    side = (pos - q) / gap if gap > 1e-6 else np.array([to[1], -to[0]]) / n
+    aside = pos + side * (r + _IN_ITS_WAY_M + _OFF_WAY_M - gap)
+    # a side step (or a stride with a turn), keeping the facing, as side_step does
+    v = (aside - pos) * walk.world.fps / (3 * walk.body.stage)
+    h = math.radians(heading)
+    pick = walk.chooser.realise(v, pos, heading, np.array([math.cos(h), -math.sin(h)]))
+    if pick is None or pick.goes_nowhere or pick.forward < 0.0 or not _keeps_room(walk, pick):
+        return False
+    walk.stalls = 0
+    walk.body.swing(ctx, pick, then=walk.decide)
+    return True
