@@ -24,7 +24,7 @@ from bas.skills.walking._choice import _SAFE_M, PERSONAL_M, turn_stride_cap
 from bas.skills.walking._crowd import crowd_of
 from bas.skills.walking._gait import MAX_TURN_DEG, _turn_to_deg, leg_length_m, step_length_m
 from bas.skills.walking._obstacles import _actor_circle, _Clearance, prop_obstacles
-from bas.skills.walking._places import is_walking, segment_gap, walks_of
+from bas.skills.walking._places import goals_stood_on, is_walking, segment_gap, walks_of
 from bas.skills.walking._planner import (
     _LOOKAHEAD_M,
     Planned,
@@ -373,9 +373,13 @@ def out_of_the_way(walk, ctx, name: str, pos, heading) -> bool:
     bodies pass with ``_OFF_WAY_M`` to spare, and decide again. The one waited for can then
     move on: standing there, the two waited for each other until both gave up (circle_32:
     w16 waited for w18 on its goal, w18 had no safe step past w16). True when it took that
-    swing; False when it stands out of that way (or has no safe swing off it)."""
+    swing; False when it stands out of that way (or has no safe swing off it), or on that
+    walker's goal (two each on the other's goal: the later in the cast steps off it,
+    ``_places.step_aside``, the earlier walks on)."""
     other = walks_of(walk.world).get(name)
     if other is None or not other.path or name not in walk.world.cast.actors:
+        return False
+    if other in goals_stood_on(walk, pos):
         return False
     a = walk.world.cast.actors[name].position()
     to = np.asarray(other.path[min(other.i, len(other.path) - 1)], float) - a
