@@ -424,7 +424,11 @@ def out_of_the_way(walk, ctx, name: str, pos, heading) -> bool:
     v = (aside - pos) * walk.world.fps / (3 * walk.body.stage)
     h = math.radians(heading)
     pick = walk.chooser.realise(v, pos, heading, np.array([math.cos(h), -math.sin(h)]))
-    if pick is None or pick.goes_nowhere or pick.forward < 0.0 or not _keeps_room(walk, pick):
+    if pick is None or pick.goes_nowhere or not _keeps_room(walk, pick):
+        # no side step (nor a step back): the swing that lands nearest the spot off the way
+        err = max(-MAX_TURN_DEG, min(MAX_TURN_DEG, _turn_to_deg(aside - pos, heading)))
+        pick = walk.chooser.choose(err, aside, pos, pos)
+    if pick is None or pick.goes_nowhere:
         return False
     walk.stalls = 0
     walk.body.swing(ctx, pick, then=walk.decide)
