@@ -27,6 +27,8 @@ import importlib.util
 import sys
 from pathlib import Path
 
+import numpy as np
+
 _SUITE = Path(__file__).resolve().parents[1] / "tools" / "crowd_suite.py"
 
 
@@ -65,7 +67,8 @@ def run(names=None, avoid=("plan", "orca")) -> list[tuple[str, float, str]]:
             print(
                 f"# {name} ({path}): {res['arrived']}/{res['walkers']} arrived, "
                 f"{len(res['failed'])} failed, {len(res['out_of_clock'])} out of clock, "
-                f"gap {res['min_body_gap_m']:.3f} m, "
+                f"gap {res['min_body_gap_m']:.3f} m, time ratio p90 "
+                f"{np.percentile(res['ratios'], 90) if res['ratios'] else np.nan:.2f}, "
                 f"{len(res['false_reasons'])} failure reasons not true",
                 file=sys.stderr,
                 flush=True,

@@ -62,7 +62,6 @@ _SAME_WAY_COS = math.cos(math.radians(45.0))  # their ways to their goals within
 _KEEP_HEADING_DEG = 55.0
 _FULL_TURN_DEG = 20.0  # a turn up to this keeps a full stride (_choice.turn_stride_cap)
 _WAYPOINT_M = 0.15  # a waypoint this close to the body is passed, not headed for
-_MAX_HELD = 2  # waits in a row for walkers holding the step ahead, then it turns round
 #: A waiting walker whose body comes this close (m, between the circles) to the way of the
 #: walker it waits for stands in its way (``out_of_the_way``) ...
 _IN_ITS_WAY_M = 0.5
@@ -83,8 +82,6 @@ class CrowdPlanner(_Planner):
     within the cast."""
 
     _through: frozenset = frozenset()  # actors planned round from the first round on
-    held = 0  # waits in a row for walkers holding the step ahead (held_by) ...
-    held_at = -1  # ... at this many swings of the walk
     queue_for: str | None = None  # the walker queued ahead the last way planned waits for
 
     def plan(self, pos):
@@ -173,25 +170,6 @@ class CrowdPlanner(_Planner):
         ):
             self.queue_for = queued[0][1]
         return res
-
-    def held_by(self, ahead: list, out, turns_round: bool):
-        """The outcome of a re-plan whose new way ``out`` turns the walker round
-        (``turns_round``: the turn costs more than a swing's step, :func:`turn_cost_m`)
-        while the step ahead is held by the actors ``ahead`` (names): where all of them are
-        walking on (:meth:`walking_on`: they move, and do not stand waiting), wait a swing
-        for the first (``WaitFor``) rather than turn round, at most ``_MAX_HELD`` times in
-        a row (without a swing between); else ``out``. People in a crowd wait a moment for
-        the one in front to move on rather than turn back."""
-        swings = self.body.swings
-        if swings != self.held_at:
-            self.held, self.held_at = 0, swings
-        if not turns_round or self.held >= _MAX_HELD:
-            return out
-        cast = self.world.cast
-        if not all(n in cast.actors and self.walking_on(n) for n in ahead):
-            return out
-        self.held += 1
-        return WaitFor(ahead[0], f"waiting for {ahead[0]!r} ahead to walk on")
 
     def in_narrows(self, names) -> bool:
         """Whether one of the actors ``names`` stands in a narrows: nearer a prop than its
@@ -337,8 +315,9 @@ def keep_heading(walk, pos, out):
     walking), a new way that leaves more than ``_KEEP_HEADING_DEG`` off the heading costs
     the turn onto it (:func:`turn_cost_m`) on top of its length, and the way from a full step
     ahead (the heading turned towards the goal as far as a full stride turns, the step free
-    of the props and the others, their sweeps as the planner grows them) costs that step
-    and its length. The cheaper is walked. In a jam each re-plan round the others' sweeps
+    of the props and the others, their sweeps as the planner grows them) costs that step,
+    its length and the turn onto it there. The cheaper is walked (both counted, a walker
+    put off a turn it must make anyway does not gain by walking on first). In a jam each re-plan round the others' sweeps
     could take another side: a walker that turned in place onto each new way spun where it
     stood (circle_16: four turns of 70 degrees in a row, a third of the time lost), where
     people keep walking the way they face while it leads on to the goal."""
@@ -362,16 +341,14 @@ def keep_heading(walk, pos, out):
     props = [o.grown(body.radius) for o in prop_obstacles(walk.world, walk.exclude_props)]
     if not segment_is_free(tuple(pos), tuple(q), props):
         return out
-    planner = walk.planner
-    ahead = [
-        n
+    grown = [
+        body.actor_obstacle(n).grown(body.radius)
         for n, o in walk.world.cast.actors.items()
-        if n != walk.name
-        and float(np.hypot(*(o.position() - pos))) < 2.0 * step_m + 1.0
-        and not segment_is_free(tuple(pos), tuple(q), [body.actor_obstacle(n).grown(body.radius)])
+        if n != walk.name and float(np.hypot(*(o.position() - pos))) < 2.0 * step_m + 1.0
     ]
-    if ahead:
-        return planner.held_by(sorted(ahead), out, turn_cost_m(err, step_m) > step_m)
+    if not segment_is_free(tuple(pos), tuple(q), grown):
+        return out
+    planner = walk.planner
     yields = planner.yields  # a look from a step ahead lets nobody pass
     alt = planner.plan(q)
     planner.yields = yields
