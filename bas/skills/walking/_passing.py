@@ -62,9 +62,10 @@ _SAME_WAY_COS = math.cos(math.radians(45.0))  # their ways to their goals within
 _KEEP_HEADING_DEG = 55.0
 _FULL_TURN_DEG = 20.0  # a turn up to this keeps a full stride (_choice.turn_stride_cap)
 _WAYPOINT_M = 0.15  # a waypoint this close to the body is passed, not headed for
-#: A waiting walker whose body comes this close (m, between the circles) to the way of the
-#: walker it waits for stands in its way (``out_of_the_way``) ...
-_IN_ITS_WAY_M = 0.5
+#: A waiting walker whose body comes closer than this (m, between the circles) to the way of
+#: the walker it waits for stands in its way (``out_of_the_way``; a way planned round it
+#: passes it by the planning margin, ``PATH_MARGIN_M``) ...
+_IN_ITS_WAY_M = 0.1
 _ITS_WAY_M = 2.0  # ... along that way's first this many metres
 _OFF_WAY_M = 0.15  # ... and steps off it until it passes the way by this much more
 
@@ -317,10 +318,11 @@ def keep_heading(walk, pos, out):
     ahead (the heading turned towards the goal as far as a full stride turns, the step free
     of the props and the others, their sweeps as the planner grows them) costs that step,
     its length and the turn onto it there. The cheaper is walked (both counted, a walker
-    put off a turn it must make anyway does not gain by walking on first). In a jam each re-plan round the others' sweeps
-    could take another side: a walker that turned in place onto each new way spun where it
-    stood (circle_16: four turns of 70 degrees in a row, a third of the time lost), where
-    people keep walking the way they face while it leads on to the goal."""
+    put off a turn it must make anyway does not gain by walking on first). In a jam each
+    re-plan round the others' sweeps could take another side: a walker that turned in place
+    onto each new way spun where it stood (circle_16: four turns of 70 degrees in a row, a
+    third of the time lost), where people keep walking the way they face while it leads on
+    to the goal."""
     if not isinstance(out, Planned) or walk.orca or walk.route is None:
         return out
     if not any(walk.is_walking(n) for n in out.known):
@@ -370,9 +372,10 @@ def keep_heading(walk, pos, out):
 
 def out_of_the_way(walk, ctx, name: str, pos, heading) -> bool:
     """For ``walk`` (a ``_WalkTo`` at ``pos``) about to wait for the walker ``name`` (on its
-    goal, or let reach its place first): where its body stands in that walker's way (the
+    goal, or let reach its place first) and held up (it found no safe swing at its last
+    decision): where its body stands in that walker's way (the
     first ``_ITS_WAY_M`` of the segment from it to the waypoint it aims at, the bodies within
-    ``_IN_ITS_WAY_M``; the watchdog's measure), step off that way, square to it, until the
+    ``_IN_ITS_WAY_M``: it does not go round this one), step off that way, square to it, until the
     bodies pass with ``_OFF_WAY_M`` to spare, and decide again. The one waited for can then
     move on: standing there, the two waited for each other until both gave up (circle_32:
     w16 waited for w18 on its goal, w18 had no safe step past w16). True when it took that
@@ -384,6 +387,8 @@ def out_of_the_way(walk, ctx, name: str, pos, heading) -> bool:
         return False
     if other in goals_stood_on(walk, pos):
         return False
+    if other.stalls == 0:
+        return False  # it has a safe swing: it goes its way (round this one, once it re-plans)
     a = walk.world.cast.actors[name].position()
     to = np.asarray(other.path[min(other.i, len(other.path) - 1)], float) - a
     n = float(np.hypot(*to))
