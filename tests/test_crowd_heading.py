@@ -97,6 +97,12 @@ def test_a_walker_about_to_wait_in_the_way_of_the_one_it_waits_for_steps_off_tha
     b = walks_of(w)["b"]
     b.path, b.i = [np.array([-4.0, 0.0])], 0
     pos, heading = a.body.rest()
+    # while b has a safe swing it goes its way (it plans round a when it re-plans)
+    assert b.stalls == 0
+    assert not _passing.out_of_the_way(a, None, "b", pos, heading)
+    assert taken == []
+    # held up (no safe swing at its last decision), b waits on a: a steps off its way
+    b.stalls = 1
     assert _passing.out_of_the_way(a, None, "b", pos, heading)
     (pick,) = taken
     rest, _ = a.body.simulate(pick.side, [(pick.forward, pick.turn, pick.sideways)])
@@ -106,7 +112,7 @@ def test_a_walker_about_to_wait_in_the_way_of_the_one_it_waits_for_steps_off_tha
     # b's way passes a by 2 m to the side: a stands where it is (it waits)
     w, a, taken = _waiting_for((1.2, 2.0), "-4,2", 180.0)
     b = walks_of(w)["b"]
-    b.path, b.i = [np.array([-4.0, 2.0])], 0
+    b.path, b.i, b.stalls = [np.array([-4.0, 2.0])], 0, 1
     pos, heading = a.body.rest()
     assert not _passing.out_of_the_way(a, None, "b", pos, heading)
     assert taken == []
