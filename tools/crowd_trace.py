@@ -13,8 +13,9 @@ alone for a straight walk alone. Intervals are put in kinds:
 * ``wait: <why>`` (names and numbers blanked), with whom it waited for and whether that one
   was walking away from it at the time;
 * ``turn in place`` (no stride, a turn), ``side step`` (sideways), ``back``;
-* ``stride``: forward strides, split into the share of a full stride not taken (``short``) and
-  the share taken but not towards the goal (``detour``: going round);
+* ``stride``: forward strides, split into the distance strided but not towards the goal
+  (``detour``: going round) and the rest (``short/slow``: by the turn's cap on the stride,
+  the crowd's pace ahead, or the room the swing checks leave and landing on a waypoint);
 * the approach (``finish``: turning to face, closing the feet).
 
 Also counted per walk: re-plans and the body's track length over the straight way. Prints per
