@@ -369,8 +369,9 @@ def _slab(p, dp, h, inside_axis):
     tmin = np.minimum(lo, hi)
     tmax = np.maximum(lo, hi)
     par = dp == 0.0
-    tmin = np.where(par, np.where(inside_axis, -np.inf, np.inf), tmin)
-    tmax = np.where(par, np.where(inside_axis, np.inf, -np.inf), tmax)
+    if par.any():  # (where no segment is parallel, the wheres below keep tmin and tmax)
+        tmin = np.where(par, np.where(inside_axis, -np.inf, np.inf), tmin)
+        tmax = np.where(par, np.where(inside_axis, np.inf, -np.inf), tmax)
     return tmin, tmax
 
 
@@ -379,10 +380,15 @@ def _quotient(num, den):
     of its sign (what IEEE division rounds it to) without numpy's overflow warning: a segment
     parallel to a side but for a few subnormal metres (hypothesis draws them) has slab
     parameters that large. Where ``den == 0`` the value is left to the caller (``_slab``'s
-    parallel case); the finite quotients are ``num / den`` exactly."""
-    num, den = np.broadcast_arrays(num, den)
+    parallel case); the finite quotients are ``num / den`` exactly. (The usual case, no
+    quotient that large and no zero divisor, is one division: the same values.)"""
+    if num.shape != np.shape(den):
+        num, den = np.broadcast_arrays(num, den)
     big = np.abs(num) / _FLOAT_MAX > np.abs(den)  # |num / den| > the largest float
-    q = num / np.where(big | (den == 0.0), 1.0, den)
+    zero = den == 0.0
+    if not big.any():
+        return num / np.where(zero, 1.0, den) if zero.any() else num / den
+    q = num / np.where(big | zero, 1.0, den)
     return np.where(big, np.copysign(np.inf, num) * np.copysign(1.0, den), q)
 
 
@@ -435,32 +441,41 @@ def _rounded_entry(lu, lw, du, dw, hx, hz, r) -> float:
 
 def _rounded_entries(lu, lw, du, dw, half, rad, tr, inside):
     """:func:`_rounded_entry` for (M, Nr) arrays: ``tr`` (the square-box entries) refined
-    where the rectangle's corner radius is > 0; returns it and the rounded ``inside``."""
+    where the rectangle's corner radius is > 0; returns it and the rounded ``inside``.
+
+    The two core boxes' slabs on both axes are one stacked :func:`_slab` (axis, box, M, Nr),
+    and the four corner discs' quadratics one stacked computation (corner, M, Nr); the least
+    entry is then taken box by box and corner by corner in that order, as one at a time: each
+    element the same arithmetic."""
     rnd = rad > 0.0
     hx, hz = half[:, 0], half[:, 1]
-    best = np.full(tr.shape, np.inf)
-    for bu, bw in ((hx - TOLERANCE_M, hz - rad), (hx - rad, hz - TOLERANCE_M)):
-        ok = (bu > 0.0) & (bw > 0.0)
-        lo_u, hi_u = _slab(lu, du, bu, np.abs(lu) < bu)
-        lo_w, hi_w = _slab(lw, dw, bw, np.abs(lw) < bw)
-        enter = np.maximum(np.maximum(lo_u, lo_w), 0.0)
-        leave = np.minimum(np.minimum(hi_u, hi_w), 1.0)
-        best = np.where(ok & (enter < leave), np.minimum(best, enter), best)
+    bu = np.array([hx - TOLERANCE_M, hx - rad])  # (box, Nr): the two core boxes' half sizes
+    bw = np.array([hz - rad, hz - TOLERANCE_M])
+    ok = (bu > 0.0) & (bw > 0.0)
+    h = np.array([bu, bw])[:, :, None, :]  # (axis, box, 1, Nr)
+    p = np.array([lu, lw])[:, None]  # (axis, 1, M, Nr)
+    lo, hi = _slab(p, np.array([du, dw])[:, None], h, np.abs(p) < h)
+    enter = np.maximum(np.maximum(lo[0], lo[1]), 0.0)  # (box, M, Nr)
+    leave = np.minimum(np.minimum(hi[0], hi[1]), 1.0)
+    into = ok[:, None, :] & (enter < leave)
+    best = np.where(into[0], np.minimum(np.inf, enter[0]), np.inf)
+    best = np.where(into[1], np.minimum(best, enter[1]), best)
     r2 = np.maximum(rad - TOLERANCE_M, 0.0) ** 2
     dd = du * du + dw * dw
-    for su in (1.0, -1.0):
-        for sw in (1.0, -1.0):
-            px = lu - su * (hx - rad)
-            pz = lw - sw * (hz - rad)
-            bq = px * du + pz * dw
-            cq = px * px + pz * pz - r2
-            disc = bq * bq - dd * cq
-            sq = np.sqrt(np.maximum(disc, 0.0))
-            t1 = (-bq - sq) / dd
-            t2 = (-bq + sq) / dd
-            hit = (disc > 0.0) & (t1 < 1.0) & (t2 > 0.0) & (dd > 0.0)
-            best = np.where(hit, np.minimum(best, np.maximum(t1, 0.0)), best)
-            best = np.where((cq < 0.0) & (dd == 0.0), 0.0, best)
+    px = lu - _CORNER_SU * (hx - rad)  # (corner, M, Nr)
+    pz = lw - _CORNER_SW * (hz - rad)
+    bq = px * du + pz * dw
+    cq = px * px + pz * pz - r2
+    disc = bq * bq - dd * cq
+    sq = np.sqrt(np.maximum(disc, 0.0))
+    t1 = (-bq - sq) / dd
+    t2 = (-bq + sq) / dd
+    hit = (disc > 0.0) & (t1 < 1.0) & (t2 > 0.0) & (dd > 0.0)
+    t1 = np.maximum(t1, 0.0)
+    point = (cq < 0.0) & (dd == 0.0)
+    for c in range(4):
+        best = np.where(hit[c], np.minimum(best, t1[c]), best)
+        best = np.where(point[c], 0.0, best)
     qu, qw = np.abs(lu) - (hx - rad), np.abs(lw) - (hz - rad)
     in_round = (
         np.hypot(np.maximum(qu, 0.0), np.maximum(qw, 0.0))
@@ -468,3 +483,9 @@ def _rounded_entries(lu, lw, du, dw, half, rad, tr, inside):
         - rad
     ) < -TOLERANCE_M
     return np.where(rnd, best, tr), np.where(rnd, inside & in_round, inside)
+
+
+#: The corner discs' signs along u and w, in the order (1, 1), (1, -1), (-1, 1), (-1, -1),
+#: as (corner, 1, 1) arrays for :func:`_rounded_entries`.
+_CORNER_SU = np.array([1.0, 1.0, -1.0, -1.0])[:, None, None]
+_CORNER_SW = np.array([1.0, -1.0, 1.0, -1.0])[:, None, None]
