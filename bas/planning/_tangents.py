@@ -113,11 +113,10 @@ class _Shapes:
     def _segment_distance(self, a: np.ndarray, b: np.ndarray, jj: np.ndarray) -> np.ndarray:
         """(P,) distance from segment a[i]-b[i] ((P, 2) each) to obstacle jj[i]'s core, both
         ends moved to its frame at once (:func:`_segment_box_distance`'s arithmetic)."""
-        p = a.shape[0]
         j2 = np.concatenate([jj, jj])
         ends = np.concatenate([a, b])
         u, w = self.local(ends[:, 0], ends[:, 1], j2)
-        return _segment_box_distance(u[:p], w[:p], u[p:], w[p:], self.h[jj, 0], self.h[jj, 1])
+        return _segment_box_distance(u, w, a.shape[0], self.h[j2])
 
     def blockers(self, a, b) -> list[int]:
         """The obstacles that the single segment a-b enters."""
@@ -129,28 +128,32 @@ _SU = np.array([1.0, 1.0, -1.0, -1.0])[:, None]  # the four corners' signs along
 _SW = np.array([1.0, -1.0, 1.0, -1.0])[:, None]  # ... and w
 
 
-def _segment_box_distance(au, aw, bu, bw, hx, hz):
-    """Distance from the segments a-b to the solid boxes |u| <= hx, |w| <= hz (arrays of one
-    shape (P,), in each box's frame): 0 where they meet, else the least of the endpoints'
-    distances to the box and the box corners' distances to the segment."""
-    du, dw = bu - au, bw - aw
-    pos = np.array([au, aw])  # (2, P): the slab test on both axes at once
-    dp = np.array([du, dw])
-    h = np.array([hx, hz])
-    with np.errstate(divide="ignore", invalid="ignore"):
-        par = np.abs(dp) < 1e-300
+def _segment_box_distance(u, w, p: int, h2):
+    """Distance from the segments a-b to the solid boxes |u| <= hx, |w| <= hz, in each box's
+    frame: ``u, w`` (2P,) the ends' coordinates (the P starts a, then the P ends b), ``h2``
+    (2P, 2) the boxes' half sizes (hx, hz) for each end. 0 where they meet, else the least of
+    the endpoints' distances to the box and the box corners' distances to the segment. Both
+    axes go as rows of (2, P) arrays and both ends as (2P,) ones: each element the same
+    arithmetic as one at a time."""
+    uw = np.array([u, w])  # (axis, 2P)
+    pos, dp = uw[:, :p], uw[:, p:] - uw[:, :p]  # a and b - a, (axis, P)
+    h = h2[:p].T  # (axis, P)
+    par = np.abs(dp) < 1e-300  # the slab test on both axes at once
+    if par.any():
+        with np.errstate(divide="ignore", invalid="ignore"):
+            t1, t2 = (-h - pos) / dp, (h - pos) / dp
+        inside = np.abs(pos) <= h
+        tmin = np.where(par, np.where(inside, -np.inf, np.inf), np.minimum(t1, t2))
+        tmax = np.where(par, np.where(inside, np.inf, -np.inf), np.maximum(t1, t2))
+    else:
         t1, t2 = (-h - pos) / dp, (h - pos) / dp
-    inside = np.abs(pos) <= h
-    tmin = np.where(par, np.where(inside, -np.inf, np.inf), np.minimum(t1, t2))
-    tmax = np.where(par, np.where(inside, np.inf, -np.inf), np.maximum(t1, t2))
+        tmin, tmax = np.minimum(t1, t2), np.maximum(t1, t2)
     meet = np.maximum(tmin.max(0), 0.0) <= np.minimum(tmax.min(0), 1.0)
-    ends_u, ends_w = np.concatenate([au, bu]), np.concatenate([aw, bw])
-    hx2, hz2 = np.concatenate([hx, hx]), np.concatenate([hz, hz])
-    pb = np.hypot(np.maximum(np.abs(ends_u) - hx2, 0.0), np.maximum(np.abs(ends_w) - hz2, 0.0))
-    n = au.shape[0]
-    best = np.minimum(pb[:n], pb[n:])
+    pb = np.hypot(*np.maximum(np.abs(uw) - h2.T, 0.0))  # (2P,): each end's distance
+    best = np.minimum(pb[:p], pb[p:])
+    du, dw = dp
     dd = np.maximum(du * du + dw * dw, 1e-300)
-    cu, cw = _SU * hx - au, _SW * hz - aw  # (4, P): each corner from a
+    cu, cw = _SU * h[0] - pos[0], _SW * h[1] - pos[1]  # (4, P): each corner from a
     t = np.minimum(np.maximum((cu * du + cw * dw) / dd, 0.0), 1.0)
     best = np.minimum(best, np.hypot(cu - t * du, cw - t * dw).min(0))
     return np.where(meet, 0.0, best)
