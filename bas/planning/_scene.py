@@ -183,13 +183,14 @@ class _Scene:
                 du = cos * d[:, 0:1] - sin * d[:, 1:2]
                 dw = sin * d[:, 0:1] + cos * d[:, 1:2]
                 hu, hw = self.rh_in[:, 0], self.rh_in[:, 1]
-                in_u, in_w = np.abs(lu) < hu, np.abs(lw) < hw
-                lo_u, hi_u = _slab(lu, du, hu, in_u)
-                lo_w, hi_w = _slab(lw, dw, hw, in_w)
-                enter = np.maximum(np.maximum(lo_u, lo_w), 0.0)
-                leave = np.minimum(np.minimum(hi_u, hi_w), 1.0)
+                # both axes' slabs as the rows of (axis, M, Nr) arrays
+                pos, h = np.array([lu, lw]), self.rh_in.T[:, None, :]
+                in_axis = np.abs(pos) < h
+                lo, hi = _slab(pos, np.array([du, dw]), h, in_axis)
+                enter = np.maximum(np.maximum(lo[0], lo[1]), 0.0)
+                leave = np.minimum(np.minimum(hi[0], hi[1]), 1.0)
                 tr = np.where(enter < leave, enter, np.inf)
-                inside = in_u & in_w
+                inside = in_axis[0] & in_axis[1]
                 if self.any_round:
                     tr, inside = _rounded_entries(lu, lw, du, dw, self.rh, self.rround, tr, inside)
                 ex = inside & self._rect_exempt & fs[:, None]
@@ -381,9 +382,8 @@ def _quotient(num, den):
     parallel to a side but for a few subnormal metres (hypothesis draws them) has slab
     parameters that large. Where ``den == 0`` the value is left to the caller (``_slab``'s
     parallel case); the finite quotients are ``num / den`` exactly. (The usual case, no
-    quotient that large and no zero divisor, is one division: the same values.)"""
-    if num.shape != np.shape(den):
-        num, den = np.broadcast_arrays(num, den)
+    quotient that large and no zero divisor, is one division: the same values. ``num`` and
+    ``den`` broadcast.)"""
     big = np.abs(num) / _FLOAT_MAX > np.abs(den)  # |num / den| > the largest float
     zero = den == 0.0
     if not big.any():
