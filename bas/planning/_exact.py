@@ -37,7 +37,7 @@ from bas.planning._tangents import (
     _Shapes,
     bitangents,
     cross,
-    point_tangents,
+    ends_tangents,
     rim_stretches,
 )
 
@@ -226,10 +226,9 @@ class _Query:
             self.direct = not room.shapes.blocked(s[None], g[None])[0]
             return
         # the straight way and both ends' tangents in one segment test (row by row the same
-        # arithmetic as one test each)
+        # arithmetic as one test each); both ends' tangents found at once
         ends, parts = [], []
-        for end in (s, g):
-            k, th, nx, nz = point_tangents(d, end, with_directions=True)
+        for end, (k, th, nx, nz) in zip((s, g), ends_tangents(d, np.array([s, g]))):
             p = d.c[k] + d.r[k, None] * np.array([nx, nz]).T
             keep = room.in_bounds(p)
             k, th, p, nx, nz = k[keep], th[keep], p[keep], nx[keep], nz[keep]
@@ -249,20 +248,21 @@ class _Query:
             k, th, p = k[free], th[free], p[free]
             t = (p - end) if is_start else (end - p)  # the way of travel
             o = np.where(cross(nx[free], nz[free], t[:, 0], t[:, 1]) > 0.0, 1, -1)
-            length = np.hypot(t[:, 0], t[:, 1])
-            for kk, tt, oo, pp, ll in zip(
-                k.tolist(), th.tolist(), o.tolist(), p.tolist(), length.tolist()
-            ):
-                n = len(self.K)
-                self.K.append(kk)
-                self.T.append(tt)
-                self.O.append(oo)
-                self.XY.append(tuple(pp))
-                self.extra.setdefault((kk, oo), []).append(n)
-                if is_start:
-                    self.from_start.append((n, ll))
-                else:
-                    self.to_goal[n] = ll
+            length = np.hypot(t[:, 0], t[:, 1]).tolist()
+            n0 = len(self.K)
+            ks, os_ = k.tolist(), o.tolist()
+            self.K += ks
+            self.T += th.tolist()
+            self.O += os_
+            self.XY += map(tuple, p.tolist())
+            nodes = range(n0, n0 + len(ks))
+            extra = self.extra
+            for n, kk, oo in zip(nodes, ks, os_):
+                extra.setdefault((kk, oo), []).append(n)
+            if is_start:
+                self.from_start += zip(nodes, length)
+            else:
+                self.to_goal.update(zip(nodes, length))
 
     def chain(self, k, o):
         key = (k, o)

@@ -287,19 +287,40 @@ def point_tangents(d: _Discs, end: np.ndarray, with_directions: bool = False):
     outside), kept where they touch a rim on its obstacle's boundary. Returns ``(k, th)``: the
     discs (M,) and the touching points' angles (M,), radians; with ``with_directions`` also
     ``(cos th, sin th)`` (numpy's), (M,) each."""
-    v = end - d.c
-    dist = np.hypot(v[:, 0], v[:, 1])
+    k, th, nx, nz = ends_tangents(d, np.asarray(end, float)[None])[0]
+    if with_directions:
+        return k, th, nx, nz
+    return k, th
+
+
+def ends_tangents(d: _Discs, ends: np.ndarray) -> list:
+    """:func:`point_tangents` (with directions) from each of the points ``ends`` (E, 2) at
+    once: a list of E tuples ``(k, th, cos th, sin th)``. The ends go as the rows of (E, K)
+    arrays and their angles as one array: each element the same arithmetic as one end at a
+    time."""
+    v = ends[:, None, :] - d.c  # (E, K, 2)
+    dist = np.hypot(v[..., 0], v[..., 1])
     ok = dist > d.r + 1e-12
     with np.errstate(invalid="ignore"):
         beta = np.arccos(np.minimum(np.maximum(d.r / dist, -1.0), 1.0))
-    base = np.arctan2(v[:, 1], v[:, 0])
-    k = np.concatenate([np.flatnonzero(ok)] * 2)
-    th = np.concatenate([(base + beta)[ok], (base - beta)[ok]]) % _TWO_PI
+    base = np.arctan2(v[..., 1], v[..., 0])
+    plus, minus = base + beta, base - beta
+    ks, ths = [], []
+    for e in range(ends.shape[0]):
+        idx = np.flatnonzero(ok[e])
+        ks += [idx, idx]
+        ths += [plus[e, idx], minus[e, idx]]
+    k = np.concatenate(ks)
+    th = np.concatenate(ths) % _TWO_PI
     nx, nz = np.cos(th), np.sin(th)
     keep = d.exposed(k, th, nx, nz)
-    if with_directions:
-        return k[keep], th[keep], nx[keep], nz[keep]
-    return k[keep], th[keep]
+    out, a = [], 0
+    for e in range(ends.shape[0]):
+        b = a + 2 * ks[2 * e].size
+        kp = keep[a:b]
+        out.append((k[a:b][kp], th[a:b][kp], nx[a:b][kp], nz[a:b][kp]))
+        a = b
+    return out
 
 
 def rim_stretches(d: _Discs, sh: _Shapes, near: list, bounds):
