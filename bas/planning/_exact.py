@@ -72,24 +72,26 @@ class _Room:
         t = 1e-9
         return (p[:, 0] >= x0 - t) & (p[:, 0] <= x1 + t) & (p[:, 1] >= z0 - t) & (p[:, 1] <= z1 + t)
 
-    def _neighbours(self) -> list:
+    def _neighbours(self) -> tuple:
         """For each disc, the other obstacles that its rim may meet, and whether the rim may
-        leave the floor: the arcs on it are checked against these only."""
+        leave the floor: the arcs on it are checked against these only. Returns ``(pk, pj,
+        counts, edge)``: the pairs (disc pk[i], obstacle pj[i]) by disc (then obstacle),
+        ``counts`` (K,) the pairs of each disc, ``edge`` (K,) bool."""
         dc, dr, nk = self.discs.c, self.discs.r, self.discs.n
         if self.shapes.n and nk:
             meets = self.shapes.sdf(dc) < dr[:, None]  # (K, N)
             meets[np.arange(nk), self.discs.ob] = False  # not its own obstacle
-            rows, cols = np.nonzero(meets)
-            ptr = np.searchsorted(rows, np.arange(nk + 1)).tolist()
-            js = [cols[ptr[k] : ptr[k + 1]] for k in range(nk)]
+            pk, pj = np.nonzero(meets)
+            counts = np.count_nonzero(meets, axis=1)
         else:
-            js = [np.zeros(0, np.intp)] * nk
-        edge = [False] * nk
+            pk = pj = np.zeros(0, np.intp)
+            counts = np.zeros(nk, np.intp)
+        edge = np.zeros(nk, dtype=bool)
         if self.bounds is not None and nk:
             x0, z0, x1, z1 = self.bounds
             cx, cz = dc[:, 0], dc[:, 1]
-            edge = ((cx - dr < x0) | (cx + dr > x1) | (cz - dr < z0) | (cz + dr > z1)).tolist()
-        return list(zip(js, edge))
+            edge = (cx - dr < x0) | (cx + dr > x1) | (cz - dr < z0) | (cz + dr > z1)
+        return pk, pj, counts, edge
 
     def _build_tangents(self) -> None:
         d = self.discs
@@ -149,7 +151,7 @@ class _Room:
 
     def touches_edge(self, j: int) -> bool:
         """Whether obstacle j reaches past the floor's edge."""
-        return any(e for k, (_, e) in enumerate(self._near) if self.discs.ob[k] == j)
+        return bool(self._near[3][self.discs.ob == j].any())
 
     # -- arcs ------------------------------------------------------------------------------
     def arc_free(self, k: int, theta: float, delta: float, orient: int) -> bool:

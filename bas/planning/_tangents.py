@@ -203,15 +203,6 @@ def cross(ax, az, bx, bz):
     return ax * bz - az * bx
 
 
-def _line_cuts(c, r: float, line) -> np.ndarray:
-    """(2, ...) angles psi where the circle of centre coordinate c (along an axis) and radius
-    r crosses the line at coordinate ``line`` on that axis: c + r cos(psi) = line (NaN where
-    it does not)."""
-    with np.errstate(invalid="ignore"):
-        a = np.arccos((line - c) / r)  # NaN when |line - c| > r
-    return np.array([a, -a])
-
-
 def _circle_cuts(du, dw, r: float, rho) -> np.ndarray:
     """(2, ...) angles psi where the circle of radius r centred at (du, dw) from the centre of
     a circle of radius rho crosses it: |(du, dw) + r (cos psi, sin psi)| = rho (NaN where the
@@ -323,27 +314,28 @@ def ends_tangents(d: _Discs, ends: np.ndarray) -> list:
     return out
 
 
-def rim_stretches(d: _Discs, sh: _Shapes, near: list, bounds):
+def rim_stretches(d: _Discs, sh: _Shapes, near: tuple, bounds):
     """Every disc's rim stretches that lie inside another obstacle (deeper than
-    ``TOLERANCE_M``) or off the floor ``bounds`` (by more), for all discs at once: ``near[k]``
-    is ``(the obstacles disc k's rim may meet, whether it may leave the floor)``. Returns
-    ``(lo, hi, ptr)``: disc k's stretches are the open angle intervals ``(lo[i], hi[i])``
-    (radians, counter-clockwise, lo in [0, 2 pi), hi > lo) for i in ``ptr[k]:ptr[k + 1]``;
-    touching ones are not merged.
+    ``TOLERANCE_M``) or off the floor ``bounds`` (by more), for all discs at once: ``near``
+    is ``(pk, pj, counts, edge)``, the pairs (disc pk[i], obstacle pj[i] its rim may meet) in
+    disc order, the pairs of each disc (K,), and whether each rim may leave the floor (K,)
+    (:meth:`bas.planning._exact._Room._neighbours`). Returns ``(lo, hi, ptr)``: disc k's
+    stretches are the open angle intervals ``(lo[i], hi[i])`` (radians, counter-clockwise, lo
+    in [0, 2 pi), hi > lo) for i in ``ptr[k]:ptr[k + 1]``; touching ones are not merged.
 
     Exact up to rounding: each rim is cut at every angle where it crosses the boundary of
     a neighbour shrunk by the tolerance (a rounded box is two cross-shaped rectangles and
     four corner discs: the crossings with their lines and circles include those with the
     boundary), or an edge of the floor moved out by it, and each piece between two cuts
-    is tested at its middle."""
+    is tested at its middle. The kinds of cut are rows of stacked arrays (each element the
+    same arithmetic as one kind at a time), in the order: the u lines, the w lines, the
+    corner circles, every disc's angle 0, the floor's edges x0, x1, z0, z1."""
     tol = TOLERANCE_M
     nk = d.n
-    counts = np.array([js.size for js, _ in near], dtype=np.intp)
-    edge = np.array([e for _, e in near], dtype=bool) & (bounds is not None)
-    if not counts.any() and not edge.any():  # no rim meets anything: nothing is blocked
+    pk, pj, counts, edge = near
+    edge = edge & (bounds is not None)
+    if not pk.size and not edge.any():  # no rim meets anything: nothing is blocked
         return np.zeros(0), np.zeros(0), np.zeros(nk + 1, dtype=np.intp)
-    pk = np.repeat(np.arange(nk), counts)  # (P,) pairs disc - neighbour
-    pj = np.concatenate([js for js, _ in near] + [np.zeros(0, np.intp)])
     r = d.r[pk]
     u, w = sh.local(d.c[pk, 0], d.c[pk, 1], pj)
     rot = np.arctan2(-sh.sin[pj], sh.cos[pj])  # world angle of the local +u axis
@@ -351,26 +343,25 @@ def rim_stretches(d: _Discs, sh: _Shapes, near: list, bounds):
     # the cross's lines u = +-(hx + rj), +-hx and w likewise, and the four corner circles,
     # each kind for every pair at once ((4, P) rows; the same arithmetic as one at a time)
     ext_u, ext_w = hx + rj, hz + rj
-    lines_u = np.array([ext_u, hx, -ext_u, -hx])
-    lines_w = np.array([ext_w, hz, -ext_w, -hz])
-    cuts = [
-        rot + _line_cuts(u, r, lines_u),
-        rot + 0.5 * math.pi + _line_cuts(w, r, lines_w),
-        rot + _circle_cuts(u - _SU * hx, w - _SW * hz, r, rj),
-    ]
-    ang = [c.ravel() for c in cuts] + [np.zeros(nk)]
-    disc = [pk[None].repeat(c.size // max(pk.size, 1), 0).reshape(-1) for c in cuts]
-    disc.append(np.arange(nk))
+    lines = np.array([[ext_u, hx, -ext_u, -hx], [ext_w, hz, -ext_w, -hz]])  # (axis, 4, P)
+    with np.errstate(invalid="ignore"):
+        a = np.arccos((lines - np.array([u, w])[:, None, :]) / r)  # NaN: no crossing
+    turn = np.array([rot, rot + 0.5 * math.pi])[:, None, None, :]  # (axis, 1, 1, P)
+    line_cuts = turn + np.stack([a, -a], axis=1)  # (axis, 2, 4, P)
+    circle_cuts = rot + _circle_cuts(u - _SU * hx, w - _SW * hz, r, rj)  # (2, 4, P)
+    ang = [line_cuts.ravel(), circle_cuts.ravel(), np.zeros(nk)]
+    disc = [np.tile(pk, 24), np.arange(nk)]
     ke = np.flatnonzero(edge)
     if ke.size:
         x0, z0, x1, z1 = bounds
         cx, cz, re = d.c[ke, 0], d.c[ke, 1], d.r[ke]
-        for line in (x0 - tol, x1 + tol):
-            ang.append(_line_cuts(cx, re, line).ravel())
-            disc.append(np.concatenate([ke, ke]))
-        for line in (z0 - tol, z1 + tol):
-            ang.append(0.5 * math.pi + _line_cuts(cz, re, line).ravel())
-            disc.append(np.concatenate([ke, ke]))
+        edges = np.array([[x0 - tol], [x1 + tol], [z0 - tol], [z1 + tol]])
+        with np.errstate(invalid="ignore"):
+            ae = np.arccos((edges - np.array([cx, cx, cz, cz])) / re)  # (4, E)
+        edge_cuts = np.stack([ae, -ae], axis=1)  # (4, 2, E)
+        edge_cuts[2:] = 0.5 * math.pi + edge_cuts[2:]
+        ang.append(edge_cuts.ravel())
+        disc.append(np.tile(ke, 8))
     ang, disc = np.concatenate(ang), np.concatenate(disc)
     ok = np.isfinite(ang)
     ang, disc = ang[ok] % _TWO_PI, disc[ok]
@@ -388,7 +379,7 @@ def rim_stretches(d: _Discs, sh: _Shapes, near: list, bounds):
     bad = np.zeros(mid.size, dtype=bool)
     # each middle against its disc's neighbours only
     reps = counts[disc]
-    if reps.sum():
+    if pk.size:
         mi = np.repeat(np.arange(mid.size), reps)
         ptr = np.concatenate([_NONE, np.cumsum(counts)])
         offs = np.arange(mi.size) - np.repeat(np.cumsum(reps) - reps, reps)
