@@ -34,24 +34,28 @@ class _Shapes:
     def __init__(self, obstacles):
         n = len(obstacles)
         self.n = n
-        self.c = np.zeros((n, 2))
-        self.cos = np.ones(n)
-        self.sin = np.zeros(n)
-        self.h = np.zeros((n, 2))
-        self.r = np.zeros(n)
+        c, cos, sin, h, r = [], [], [], [], []  # the rows in plain floats, packed once
         for j, ob in enumerate(obstacles):
-            self.c[j] = ob.center
+            c.append(ob.center)
             if isinstance(ob, Circle):
-                self.r[j] = ob.radius
+                cos.append(1.0)
+                sin.append(0.0)
+                h.append((0.0, 0.0))
+                r.append(ob.radius)
             elif isinstance(ob, Rect):
                 a = math.radians(ob.angle_deg)
-                self.cos[j], self.sin[j] = math.cos(a), math.sin(a)
-                r = max(ob.corner_radius, MIN_CORNER_M)
+                cos.append(math.cos(a))
+                sin.append(math.sin(a))
                 hx, hz = ob.half_size
-                self.h[j] = (max(hx - ob.corner_radius, 0.0), max(hz - ob.corner_radius, 0.0))
-                self.r[j] = r
+                h.append((max(hx - ob.corner_radius, 0.0), max(hz - ob.corner_radius, 0.0)))
+                r.append(max(ob.corner_radius, MIN_CORNER_M))
             else:
                 raise TypeError(f"obstacles[{j}] must be a Circle or a Rect, got {ob!r}")
+        self.c = np.array(c, dtype=float).reshape(n, 2)
+        self.cos = np.array(cos, dtype=float)
+        self.sin = np.array(sin, dtype=float)
+        self.h = np.array(h, dtype=float).reshape(n, 2)
+        self.r = np.array(r, dtype=float)
         self.reach = np.hypot(self.h[:, 0], self.h[:, 1]) + self.r  # bounding radius
         # for the segment tests' broad phase: the centres' columns, the reach less the
         # tolerance squared
@@ -166,17 +170,20 @@ class _Discs:
 
     def __init__(self, shapes: _Shapes):
         ob, cen, sign = [], [], []
+        cs, hs = shapes.c.tolist(), shapes.h.tolist()  # plain floats: the same arithmetic
+        coss, sins = shapes.cos.tolist(), shapes.sin.tolist()
         for j in range(shapes.n):
-            hx, hz = shapes.h[j]
+            hx, hz = hs[j]
             if hx == 0.0 and hz == 0.0:
                 ob.append(j)
-                cen.append(shapes.c[j])
+                cen.append(cs[j])
                 sign.append((0.0, 0.0))
                 continue
+            cx, cz = cs[j]
+            c, s = coss[j], sins[j]
             for su, sw in ((1.0, 1.0), (-1.0, 1.0), (-1.0, -1.0), (1.0, -1.0)):
                 u, w = su * hx, sw * hz
-                c, s = shapes.cos[j], shapes.sin[j]
-                cen.append((shapes.c[j, 0] + c * u + s * w, shapes.c[j, 1] - s * u + c * w))
+                cen.append((cx + c * u + s * w, cz - s * u + c * w))
                 ob.append(j)
                 # a degenerate side (hx or hz = 0) leaves that axis unconstrained
                 sign.append((su if hx > 0.0 else 0.0, sw if hz > 0.0 else 0.0))
