@@ -44,7 +44,10 @@ from bas.planning._tangents import (
 #: The polyline that replaces an arc lies at most this far (m) outside the arc (its vertices
 #: are those of a circumscribed polygon, so it never cuts into the disc).
 ARC_OVERSHOOT_M = 2e-4
-_CACHE_ROOMS = 16  # rooms kept indexed
+#: Rooms kept indexed: a crowd's walker that stands plans the same room again some 130 to 250
+#: plans later (lane_25's first 150 frames: 125 of 1,250 rooms again with 256 kept, 28 with 16
+#: or 64); the largest rooms of the crowd suite (30 obstacles, ~500 nodes) take ~0.2 MB each
+_CACHE_ROOMS = 256
 _TWO_PI = 2.0 * math.pi
 
 
