@@ -230,6 +230,28 @@ def _pairs(n: int) -> tuple[np.ndarray, np.ndarray]:
     return i, j
 
 
+@functools.lru_cache(maxsize=256)
+def _disc_pairs(ob: bytes, sign: bytes, n: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The pairs (i, j), i < j, of the discs whose common tangents may be on a shortest path,
+    and whether the two are of different obstacles: every pair of discs of two obstacles,
+    and of one rectangle's corners only its sides (adjacent corners). ``ob`` and ``sign`` are
+    the discs' ``_Discs.ob`` (intp) and ``_Discs.sign`` (float) as bytes: the pairs depend on
+    the room's make-up alone (which obstacles are circles and which rectangles, in order), so
+    they are kept (read-only) per make-up, least recently used of 256."""
+    ob_ = np.frombuffer(ob, dtype=np.intp)
+    sign_ = np.frombuffer(sign, dtype=float).reshape(-1, 2)
+    corner = np.abs(sign_).sum(1) > 0
+    i, j = _pairs(n)
+    same = ob_[i] == ob_[j]
+    adj = same & ((sign_[i, 0] == sign_[j, 0]) | (sign_[i, 1] == sign_[j, 1])) & corner[i]
+    keep = ~same | adj
+    i, j = i[keep], j[keep]
+    apart = ~(ob_[i] == ob_[j])
+    for a in (i, j, apart):
+        a.flags.writeable = False
+    return i, j, apart
+
+
 def bitangents(d: _Discs, with_directions: bool = False):
     """The common tangents of the discs ``d`` that may be on a shortest path: four per pair
     (two outer, two crossing; none crossing between discs of one obstacle, and between one
@@ -242,12 +264,7 @@ def bitangents(d: _Discs, with_directions: bool = False):
     The four kinds of tangent are computed as rows of one (4, P) array and kept in the order
     outer +, outer -, crossing +, crossing - (each kind's pairs in order): each angle the same
     arithmetic as one kind at a time."""
-    i, j = _pairs(d.n)
-    # pairs of discs of one obstacle: only its sides (adjacent corners) can be on a path
-    same = d.ob[i] == d.ob[j]
-    adj = same & ((d.sign[i, 0] == d.sign[j, 0]) | (d.sign[i, 1] == d.sign[j, 1])) & d.corner[i]
-    keep = ~same | adj
-    i, j = i[keep], j[keep]
+    i, j, apart = _disc_pairs(d.ob.tobytes(), d.sign.tobytes(), d.n)
     c1, c2, r1, r2 = d.c[i], d.c[j], d.r[i], d.r[j]
     v = c2 - c1
     dist = np.hypot(v[:, 0], v[:, 1])
@@ -256,7 +273,7 @@ def bitangents(d: _Discs, with_directions: bool = False):
         ext = np.arccos(np.minimum(np.maximum((r1 - r2) / dist, -1.0), 1.0))
         ok_e = dist > np.abs(r1 - r2) + 1e-12
         inn = np.arccos(np.minimum(np.maximum((r1 + r2) / dist, -1.0), 1.0))
-        ok_i = (dist > r1 + r2 + 1e-12) & ~(d.ob[i] == d.ob[j])
+        ok_i = (dist > r1 + r2 + 1e-12) & apart
     beta = np.array([ext, ext, inn, inn])  # (4, P)
     ok = np.array([ok_e, ok_e, ok_i, ok_i])
     phi = alpha + _SIGNS * beta  # alpha + sgn * beta, the kinds' rows
