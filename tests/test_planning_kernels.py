@@ -242,3 +242,18 @@ def test_a_plan_through_the_memos_is_the_plan_made_afresh():
             if first.ok and warm.ok and first.method == "visibility":
                 moved_apart += int(warm.waypoints != first.waypoints)
     assert moved_apart > 10
+
+
+def test_the_ray_exits_at_once_are_each_ray_exit_to_the_bit():
+    """The ways out of the obstacles holding a start, every direction at once."""
+    for rng, obs, _ in _rooms(10, 60):
+        scene = _Scene(obs)
+        ang = np.concatenate([rng.uniform(-np.pi, np.pi, 20), [0.0, 0.5 * np.pi, np.pi]])
+        ux, uz = np.cos(ang), np.sin(ang)
+        ux = np.concatenate([ux, [1.0, 0.0, -1.0, 0.0]])  # along the axes exactly
+        uz = np.concatenate([uz, [0.0, 1.0, 0.0, -1.0]])
+        for j, ob in enumerate(obs):
+            for o in (ob.center, tuple(rng.uniform(-3, 3, 2))):
+                got = scene.ray_exits(j, o[0], o[1], ux, uz)
+                want = [scene.ray_exit(j, o[0], o[1], x, z) for x, z in zip(ux, uz)]
+                assert same_bits(got, np.array(want, dtype=float))

@@ -369,6 +369,11 @@ def _clear(room, bounds, start, wps) -> bool:
 
 _ESCAPE_DIRECTIONS = 72  # directions tried to leave the obstacles a start is inside
 _ESCAPE_BATCH = 8  # ways out tested against the obstacles in one batch
+#: the unit vectors of those directions, (cos, sin) of 2 pi k / _ESCAPE_DIRECTIONS
+_ESCAPE_UNITS = tuple(
+    (math.cos(a), math.sin(a))
+    for a in (2.0 * math.pi * k / _ESCAPE_DIRECTIONS for k in range(_ESCAPE_DIRECTIONS))
+)
 
 
 def _escape(start, grown, scene: _Scene, bounds):
@@ -388,23 +393,29 @@ def _escape(start, grown, scene: _Scene, bounds):
     inside = scene.containing(p)
     if not inside:
         return out, p
-    angles = [2.0 * math.pi * k / _ESCAPE_DIRECTIONS for k in range(_ESCAPE_DIRECTIONS)]
+    units = list(_ESCAPE_UNITS)
     for j in inside:  # straight out of each obstacle, as _push_out would go
         q = _push_out(grown[j], p)
         if q != p:
-            angles.append(math.atan2(q[1] - p[1], q[0] - p[0]))
+            ang = math.atan2(q[1] - p[1], q[0] - p[0])
+            units.append((math.cos(ang), math.sin(ang)))
     # the shortest move first (the first direction of equal length): the first that ends
-    # outside every obstacle and on the floor and whose segment enters none; the segment
-    # tests in batches (row by row the same arithmetic as one at a time)
-    moves = []
-    for i, ang in enumerate(angles):
-        ux, uz = math.cos(ang), math.sin(ang)
-        s_out = max(scene.ray_exit(j, p[0], p[1], ux, uz) for j in inside) + _ESCAPE_M
-        if s_out > 0.0:
-            moves.append((s_out, i, (p[0] + s_out * ux, p[1] + s_out * uz)))
-    moves.sort()
+    # outside every obstacle and on the floor and whose segment enters none; the exits along
+    # every direction at once, the segment tests in batches (row by row the same arithmetic
+    # as one at a time)
+    ux, uz = np.array(units).T
+    s_out = None
+    for j in inside:  # the last exit (the first of equal ones, as max() keeps)
+        e = scene.ray_exits(j, p[0], p[1], ux, uz)
+        s_out = e if s_out is None else np.maximum(s_out, e)
+    s_out = s_out + _ESCAPE_M
+    idx = np.flatnonzero(s_out > 0.0)
+    idx = idx[np.lexsort((idx, s_out[idx]))]  # by length, then direction
+    moves = list(
+        zip((p[0] + s_out[idx] * ux[idx]).tolist(), (p[1] + s_out[idx] * uz[idx]).tolist())
+    )
     pending = []
-    for k, (_, _, q) in enumerate(moves):
+    for k, q in enumerate(moves):
         if not scene.containing(q) and (bounds is None or _on_floor(q, bounds)):
             pending.append(q)
         if pending and (len(pending) == _ESCAPE_BATCH or k == len(moves) - 1):

@@ -301,6 +301,26 @@ class _Scene:
         ]
         return min(exits) if exits else 0.0
 
+    def ray_exits(self, j, ox, oz, ux: np.ndarray, uz: np.ndarray) -> np.ndarray:
+        """:meth:`ray_exit` along many unit vectors (ux, uz) at once ((D,) each): the same
+        arithmetic, direction by direction."""
+        if not self.is_rect[j]:
+            cx, cz, _ = self.bounds[j]
+            fx, fz = ox - cx, oz - cz
+            bq = fx * ux + fz * uz
+            r = self.obstacles[j].radius
+            return -bq + np.sqrt(np.maximum(bq * bq - (fx * fx + fz * fz - r * r), 0.0))
+        cx, cz, c, s, hu, hw = self.rect_params[j]
+        fx, fz = ox - cx, oz - cz
+        lu, lw = c * fx - s * fz, s * fx + c * fz
+        du, dw = c * ux - s * uz, s * ux + c * uz
+        hu, hw = hu + TOLERANCE_M, hw + TOLERANCE_M
+        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+            eu = np.maximum((hu - lu) / du, (-hu - lu) / du)
+            ew = np.maximum((hw - lw) / dw, (-hw - lw) / dw)
+        nu, nw = du != 0.0, dw != 0.0  # the axes the ray is not parallel to
+        return np.where(nu & nw, np.minimum(eu, ew), np.where(nu, eu, np.where(nw, ew, 0.0)))
+
     def _rect_local(self, j, ax, az, dx, dz):
         cx, cz, c, s, hu, hw = self.rect_params[j]
         fx, fz = ax - cx, az - cz
