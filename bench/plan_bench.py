@@ -29,7 +29,10 @@ bas.planning). Figures printed (``NAME VALUE UNIT``):
 * ``plan_collisions``: returned paths that leave the reference's free region (by > 1 um);
 * ``plan_reference_misses``: queries where the reference finds no path but the planner's path
   lies in the reference's own free region (the reference at fault; goal 0);
-* ``plan_length_ratio_median``: all suites.
+* ``plan_length_ratio_median``: all suites;
+* ``plan_crowd_us_p50``, ``plan_crowd_us_p90``: one plan's CPU time (us) in a seeded crowd's
+  rooms (:func:`crowd_us`), every memo empty (in a crowd nearly every room is new: the
+  others have moved), the cost that issue 17's crowds pay a plan.
 
 Goals: found rate 1.0, p95 <= 1.05, max <= 1.15, no-path proved 1.0, p99 <= 20 ms,
 collisions 0, reference misses 0. ``python -m bench.plan_bench`` prints the rows; ``-v`` prints
@@ -286,6 +289,48 @@ def measure(seed: int = SEED) -> dict:
     return out
 
 
+#: The crowd's rooms: the walker's clearance and the floor (m), rooms and plans per room
+CROWD_CLEARANCE_M = 0.3
+CROWD_FLOOR = (-4.0, -4.0, 4.0, 4.0)
+CROWD_ROOMS = 120
+
+
+def _crowd_room(rng) -> tuple[list, tuple, tuple]:
+    """One walker's planning room in a lane swap: 1 to 10 others near its way from x = -3 to
+    x = 3, each a body (a circle of 0.25 m) or the area it sweeps over its next swings (a
+    rectangle along its heading, turned up to 40 degrees either way), some within reach of
+    the start (which is then inside a grown obstacle: the planner moves it out first)."""
+    z0 = float(rng.uniform(-1.5, 1.5))
+    start, goal = (-3.0, z0), (3.0, float(z0 + rng.uniform(-0.5, 0.5)))
+    obs = []
+    for k in range(int(rng.integers(1, 11))):
+        c = (float(rng.uniform(-2.6, 2.3)), float(z0 + rng.uniform(-1.2, 1.2)))
+        if rng.random() < 0.4:
+            obs.append(Circle(c, 0.25, f"w{k}"))
+        else:
+            half = (float(rng.uniform(0.3, 0.7)), 0.25)
+            obs.append(Rect(c, half, float(rng.uniform(-40.0, 40.0)) + 180.0 * k, f"w{k}"))
+    return obs, start, goal
+
+
+def crowd_us(seed: int = SEED) -> list[float]:
+    """CPU time (us) of each plan in :data:`CROWD_ROOMS` seeded crowd rooms, with every memo
+    of the planner emptied first (the plans, the grown obstacles, the indexed rooms)."""
+    from bas.planning import _plan
+
+    rng = np.random.default_rng(seed + 17)
+    out = []
+    for _ in range(CROWD_ROOMS):
+        obs, start, goal = _crowd_room(rng)
+        _plan._plan.cache_clear()
+        _plan._prepared.cache_clear()
+        room_for.cache_clear()
+        t0 = time.process_time()
+        plan_path(start, goal, obs, CROWD_CLEARANCE_M, bounds=CROWD_FLOOR, arc_overshoot=0.02)
+        out.append((time.process_time() - t0) * 1e6)
+    return out
+
+
 def _p(values, q: float) -> float:
     return float(np.percentile(values, q)) if len(values) else float("nan")
 
@@ -319,6 +364,8 @@ def run(verbose: bool = False) -> list[tuple[str, float, str]]:
         ("plan_reference_misses", float(sum(r["ref_misses"] for r in recs.values())), "queries"),
         ("plan_length_ratio_median", float(np.median(all_ratios)), "ratio"),
     ]
+    crowd = crowd_us()
+    rows += [("plan_crowd_us_p50", _p(crowd, 50), "us"), ("plan_crowd_us_p90", _p(crowd, 90), "us")]
     if verbose:
         for name, r in recs.items():
             print(
