@@ -257,3 +257,29 @@ def test_the_ray_exits_at_once_are_each_ray_exit_to_the_bit():
                 got = scene.ray_exits(j, o[0], o[1], ux, uz)
                 want = [scene.ray_exit(j, o[0], o[1], x, z) for x, z in zip(ux, uz)]
                 assert same_bits(got, np.array(want, dtype=float))
+
+
+def test_the_segment_tests_box_first_keep_every_pair_the_distance_keeps(monkeypatch):
+    """Big batches of segment tests first keep the (segment, obstacle) pairs whose bounding
+    boxes meet: the same answers as the distance test on every pair, with segments drawn to
+    pass the obstacles' reach circles at a hair's distance either side."""
+    import bas.planning._tangents as tangents
+
+    for rng, obs, _ in _rooms(11, 40, most=12):
+        sh = _Shapes(obs)
+        a, b = _segments(rng, 120)
+        # segments along a tangent line of an obstacle's reach circle, a hair in or out
+        j = rng.integers(0, sh.n, 40)
+        ang = rng.uniform(-np.pi, np.pi, 40)
+        off = sh.reach[j] + rng.choice([-1e-9, -1e-12, 0.0, 1e-12, 1e-9, 1e-7], 40)
+        n = np.array([np.cos(ang), np.sin(ang)]).T
+        foot = sh.c[j] + off[:, None] * n
+        along = np.array([-n[:, 1], n[:, 0]]).T * rng.uniform(0.1, 2.0, (40, 1))
+        a[:40], b[:40] = foot - along, foot + along
+        monkeypatch.setattr(tangents, "_BOX_FIRST_FROM", 1 << 60)
+        want = sh.blocked(a, b)
+        some = [k for k in range(sh.n) if rng.random() < 0.6] or [0]
+        want_some = sh.blocked(a, b, some)
+        monkeypatch.setattr(tangents, "_BOX_FIRST_FROM", 0)
+        assert np.array_equal(sh.blocked(a, b), want)
+        assert np.array_equal(sh.blocked(a, b, some), want_some)

@@ -61,6 +61,9 @@ class _Shapes:
         # tolerance squared
         self._cx, self._cz = self.c[:, 0].copy(), self.c[:, 1].copy()
         self._reach2 = (self.reach - TOLERANCE_M) ** 2
+        # the bounding boxes' half side for the broad phase's first test (the reach and a
+        # hair: 1 um, and 1e-9 of the coordinates' size)
+        self._pad = self.reach + 1e-6 + 1e-9 * (np.abs(self._cx) + np.abs(self._cz) + self.reach)
 
     def local(self, x, z, j):
         """World coordinates (arrays) to obstacle ``j``'s frame (j an index array or int)."""
@@ -92,21 +95,41 @@ class _Shapes:
         if m == 0 or self.n == 0:
             return out
         if js is None:
-            cx, cz, reach2 = self._cx, self._cz, self._reach2
+            cx, cz, reach2, pad = self._cx, self._cz, self._reach2, self._pad
         else:
             js = np.asarray(js, dtype=np.intp)
             if js.size == 0:
                 return out
-            cx, cz, reach2 = self._cx[js], self._cz[js], self._reach2[js]
-        # Broad phase: the distance from each obstacle's centre to the segment.
+            cx, cz, reach2, pad = self._cx[js], self._cz[js], self._reach2[js], self._pad[js]
+        # Broad phase: the distance from each obstacle's centre to the segment. Many pairs
+        # first go through a cheaper test that keeps every pair the distance can keep: the
+        # segment's bounding box meets the obstacle's reach grown by a hair (1 um and more,
+        # far beyond the distance's rounding); the distance is then the same arithmetic on
+        # the pairs left, in the same order.
         d = b - a
-        dx, dz = d[:, 0:1], d[:, 1:2]
-        dd = np.maximum((d * d).sum(-1), 1e-300)[:, None]
-        fx = cx - a[:, 0:1]
-        fz = cz - a[:, 1:2]
-        t = np.minimum(np.maximum((fx * dx + fz * dz) / dd, 0.0), 1.0)
-        gx, gz = fx - t * dx, fz - t * dz
-        si, sj = np.nonzero(gx * gx + gz * gz < reach2)
+        dd = np.maximum((d * d).sum(-1), 1e-300)
+        if m * cx.size >= _BOX_FIRST_FROM:
+            lo, hi = np.minimum(a, b), np.maximum(a, b)
+            pi, pj = np.nonzero(
+                (lo[:, 0:1] <= cx + pad)
+                & (hi[:, 0:1] >= cx - pad)
+                & (lo[:, 1:2] <= cz + pad)
+                & (hi[:, 1:2] >= cz - pad)
+            )
+            dx, dz, ddp = d[pi, 0], d[pi, 1], dd[pi]
+            fx = cx[pj] - a[pi, 0]
+            fz = cz[pj] - a[pi, 1]
+            t = np.minimum(np.maximum((fx * dx + fz * dz) / ddp, 0.0), 1.0)
+            gx, gz = fx - t * dx, fz - t * dz
+            near = gx * gx + gz * gz < reach2[pj]
+            si, sj = pi[near], pj[near]
+        else:
+            dx, dz = d[:, 0:1], d[:, 1:2]
+            fx = cx - a[:, 0:1]
+            fz = cz - a[:, 1:2]
+            t = np.minimum(np.maximum((fx * dx + fz * dz) / dd[:, None], 0.0), 1.0)
+            gx, gz = fx - t * dx, fz - t * dz
+            si, sj = np.nonzero(gx * gx + gz * gz < reach2)
         if si.size == 0:
             return out
         jj = sj if js is None else js[sj]
@@ -128,6 +151,8 @@ class _Shapes:
         return [j for j in range(self.n) if self.blocked(a2, b2, [j])[0]]
 
 
+#: Segment tests of this many (segment, obstacle) pairs and more test the bounding boxes first
+_BOX_FIRST_FROM = 1024
 _SU = np.array([1.0, 1.0, -1.0, -1.0])[:, None]  # the four corners' signs along u ...
 _SW = np.array([1.0, -1.0, 1.0, -1.0])[:, None]  # ... and w
 
