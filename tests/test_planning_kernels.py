@@ -1,17 +1,17 @@
-"""The planner's kernels, restacked for fewer numpy calls (issue 17's cost), give what they gave
-before to the bit (their old forms: tests/planning_kernels_old.py) on seeded random rooms, with
-the degenerate cases drawn on purpose: rectangles with no core on an axis, segments parallel to
-an axis or of no length, points on the axes of an obstacle and exactly on a rim. The room memo
-answers for the room asked and never for another one a hair away, and a plan through the memos
-is the plan made afresh."""
+"""The planner's memos and its restacked kernels (issue 17's cost): the room memo answers for
+the room asked and never for another one a hair away, a plan through the memos is the plan
+made afresh, the ways out of a start at once are each way out alone, and the segment tests that
+look at bounding boxes first keep every pair the distance test keeps. (The restacked kernels
+were checked against their old forms to the bit on seeded random rooms and by replaying 4,309
+recorded plans when they were written; the planner's own tests hold them to exact
+references.)"""
 
 import numpy as np
-import planning_kernels_old as old
 
 from bas.planning import Circle, Rect, _exact, _plan, plan_path
-from bas.planning._exact import _Query, _Room
-from bas.planning._scene import _quotient, _rounded_entries, _Scene, _slab
-from bas.planning._tangents import _Discs, _segment_box_distance, _Shapes, point_tangents
+from bas.planning._exact import _Room
+from bas.planning._scene import _Scene
+from bas.planning._tangents import _Shapes
 
 
 def same_bits(a, b) -> bool:
@@ -58,16 +58,6 @@ def _rooms(seed, count, most=9):
         yield rng, obs, bounds
 
 
-def test_shapes_and_discs_pack_the_rows_as_one_row_at_a_time():
-    for _, obs, _ in _rooms(1, 80):
-        sh, want = _Shapes(obs), old.OldShapes(obs)
-        for name in ("c", "cos", "sin", "h", "r"):
-            assert same_bits(getattr(sh, name), getattr(want, name)), name
-        d, want_d = _Discs(sh), old.OldDiscs(sh)
-        for name in ("ob", "c", "r", "sign", "cos", "sin", "corner"):
-            assert same_bits(getattr(d, name), getattr(want_d, name)), name
-
-
 def _segments(rng, m, spread=4.0):
     """m segments, some parallel to an axis (in the world; rectangles at 0 or 90 degrees have
     them parallel to a side), some of no length, some from an obstacle's centre."""
@@ -77,114 +67,6 @@ def _segments(rng, m, spread=4.0):
     b[kind == 2, 1] = a[kind == 2, 1]  # parallel to x
     b[kind == 3] = a[kind == 3]  # no length
     return a, b
-
-
-def test_segment_box_distance_is_the_old_one_to_the_bit():
-    for rng, obs, _ in _rooms(2, 60):
-        sh = _Shapes(obs)
-        a, b = _segments(rng, 40)
-        a[:3] = sh.c[rng.integers(0, sh.n, 3)]  # from a centre: u or w exactly 0
-        jj = rng.integers(0, sh.n, 40)
-        j2 = np.concatenate([jj, jj])
-        ends = np.concatenate([a, b])
-        u, w = sh.local(ends[:, 0], ends[:, 1], j2)
-        got = _segment_box_distance(u, w, 40, sh.h[j2])
-        want = old.segment_box_distance(u[:40], w[:40], u[40:], w[40:], sh.h[jj, 0], sh.h[jj, 1])
-        assert same_bits(got, want)
-        assert same_bits(sh._segment_distance(a, b, jj), want)
-
-
-def test_rim_stretches_are_the_old_ones_to_the_bit():
-    checked = 0
-    for _, obs, bounds in _rooms(3, 80, most=12):
-        room = _Room(tuple(obs), bounds)
-        want = old.rim_stretches(room.discs, room.shapes, old.neighbours(room), bounds)
-        got = (room._rim_lo, room._rim_hi, room._rim_ptr)
-        for g, w in zip(got, want):
-            assert same_bits(g, w)
-        checked += int(want[0].size > 0)
-        assert [room.touches_edge(j) for j in range(len(obs))] == [
-            any(e for k, (_, e) in enumerate(old.neighbours(room)) if room.discs.ob[k] == j)
-            for j in range(len(obs))
-        ]
-    assert checked > 40  # most rooms have blocked stretches to compare
-
-
-def test_the_slab_and_the_rounded_entries_are_the_old_ones_to_the_bit():
-    rng = np.random.default_rng(4)
-    for _ in range(60):
-        m, nr = int(rng.integers(1, 12)), int(rng.integers(1, 6))
-        lu, lw = rng.uniform(-2, 2, (2, m, nr))
-        du, dw = rng.uniform(-3, 3, (2, m, nr))
-        du[rng.random((m, nr)) < 0.2] = 0.0  # parallel to a side
-        dw[rng.random((m, nr)) < 0.2] = 0.0
-        dw[rng.random((m, nr)) < 0.05] = 5e-324  # a quotient past the largest float
-        lu[rng.random((m, nr)) < 0.1] = -0.0
-        half = rng.uniform(0.1, 1.0, (nr, 2))
-        rad = rng.uniform(0.0, 1.0, nr) * half.min(1)
-        rad[rng.random(nr) < 0.3] = 0.0
-        rad[rng.random(nr) < 0.2] = half.min(1)[0] if nr else 0.0
-        rad = np.minimum(rad, half.min(1))
-        h = half[:, 0] - 1e-9
-        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-            for g, w in zip(_slab(lu, du, h, np.abs(lu) < h), old.slab(lu, du, h, np.abs(lu) < h)):
-                assert same_bits(g, w)
-            assert same_bits(_quotient(h - lu, dw), old.quotient(h - lu, dw))
-            tr = np.where(rng.random((m, nr)) < 0.5, np.inf, rng.uniform(0, 1, (m, nr)))
-            inside = rng.random((m, nr)) < 0.3
-            got = _rounded_entries(lu, lw, du, dw, half, rad, tr, inside)
-            want = old.rounded_entries(lu, lw, du, dw, half, rad, tr, inside)
-        for g, w in zip(got, want):
-            assert same_bits(g, w)
-
-
-def test_the_scene_entries_are_the_old_ones_to_the_bit():
-    """Against rectangles both axes' slabs are now one stacked computation."""
-    for rng, obs, _ in _rooms(5, 60):
-        a, b = _segments(rng, 25)
-        a[:2] = [ob.center for ob in obs[:1]] * 2  # from a centre
-        start = rng.random(25) < 0.3
-        new, want = _Scene(obs), old.OldScene(obs)
-        mask = rng.random(len(obs)) < 0.3
-        new.set_exempt(mask)
-        want.set_exempt(mask)
-        assert same_bits(new.entries(a, b, start), want.entries(a, b, start))
-        assert same_bits(new.entries(a, b, False), want.entries(a, b, False))
-
-
-def _free_points(rng, room, k, spread=4.0):
-    """k points outside every obstacle of ``room`` and on its floor."""
-    out = []
-    while len(out) < k:
-        p = rng.uniform(-spread, spread, 2)
-        if (room.shapes.sdf(p[None]) > 1e-6).all() and room.in_bounds(p[None])[0]:
-            out.append((float(p[0]), float(p[1])))
-    return out
-
-
-def _lists_same(a, b) -> bool:
-    return same_bits(np.array(a, dtype=float), np.array(b, dtype=float))
-
-
-def test_the_query_tangents_are_the_old_ones_to_the_bit():
-    searched = 0
-    for rng, obs, bounds in _rooms(6, 60):
-        room = _Room(tuple(obs), bounds)
-        for s, g in zip(*[iter(_free_points(rng, room, 6))] * 2):
-            new, want = _Query(room, s, g), old.OldQuery(room, s, g)
-            assert new.direct == want.direct
-            assert new.K == want.K and new.O == want.O
-            assert _lists_same(new.T, want.T) and _lists_same(new.XY, want.XY)
-            assert new.extra == want.extra
-            assert new.from_start == want.from_start and new.to_goal == want.to_goal
-            assert _lists_same([v for _, v in new.from_start], [v for _, v in want.from_start])
-            assert new.search() == want.search()
-            searched += int(not new.direct)
-        for end in _free_points(rng, room, 2):  # one end alone, as before
-            got = point_tangents(room.discs, np.array(end), with_directions=True)
-            for g_, w_ in zip(got, old.point_tangents(room.discs, np.array(end), True)):
-                assert same_bits(g_, w_)
-    assert searched > 30
 
 
 def _clear_memos():
