@@ -37,14 +37,17 @@ from bas.planning._tangents import (
     _Shapes,
     bitangents,
     cross,
-    point_tangents,
+    ends_tangents,
     rim_stretches,
 )
 
 #: The polyline that replaces an arc lies at most this far (m) outside the arc (its vertices
 #: are those of a circumscribed polygon, so it never cuts into the disc).
 ARC_OVERSHOOT_M = 2e-4
-_CACHE_ROOMS = 16  # rooms kept indexed
+#: Rooms kept indexed: a crowd's walker that stands plans the same room again some 130 to 250
+#: plans later (lane_25's first 150 frames: 125 of 1,250 rooms again with 256 kept, 28 with 16
+#: or 64); the largest rooms of the crowd suite (30 obstacles, ~500 nodes) take ~0.2 MB each
+_CACHE_ROOMS = 256
 _TWO_PI = 2.0 * math.pi
 
 
@@ -72,24 +75,26 @@ class _Room:
         t = 1e-9
         return (p[:, 0] >= x0 - t) & (p[:, 0] <= x1 + t) & (p[:, 1] >= z0 - t) & (p[:, 1] <= z1 + t)
 
-    def _neighbours(self) -> list:
+    def _neighbours(self) -> tuple:
         """For each disc, the other obstacles that its rim may meet, and whether the rim may
-        leave the floor: the arcs on it are checked against these only."""
+        leave the floor: the arcs on it are checked against these only. Returns ``(pk, pj,
+        counts, edge)``: the pairs (disc pk[i], obstacle pj[i]) by disc (then obstacle),
+        ``counts`` (K,) the pairs of each disc, ``edge`` (K,) bool."""
         dc, dr, nk = self.discs.c, self.discs.r, self.discs.n
         if self.shapes.n and nk:
             meets = self.shapes.sdf(dc) < dr[:, None]  # (K, N)
             meets[np.arange(nk), self.discs.ob] = False  # not its own obstacle
-            rows, cols = np.nonzero(meets)
-            ptr = np.searchsorted(rows, np.arange(nk + 1)).tolist()
-            js = [cols[ptr[k] : ptr[k + 1]] for k in range(nk)]
+            pk, pj = np.nonzero(meets)
+            counts = np.count_nonzero(meets, axis=1)
         else:
-            js = [np.zeros(0, np.intp)] * nk
-        edge = [False] * nk
+            pk = pj = np.zeros(0, np.intp)
+            counts = np.zeros(nk, np.intp)
+        edge = np.zeros(nk, dtype=bool)
         if self.bounds is not None and nk:
             x0, z0, x1, z1 = self.bounds
             cx, cz = dc[:, 0], dc[:, 1]
-            edge = ((cx - dr < x0) | (cx + dr > x1) | (cz - dr < z0) | (cz + dr > z1)).tolist()
-        return list(zip(js, edge))
+            edge = (cx - dr < x0) | (cx + dr > x1) | (cz - dr < z0) | (cz + dr > z1)
+        return pk, pj, counts, edge
 
     def _build_tangents(self) -> None:
         d = self.discs
@@ -149,7 +154,7 @@ class _Room:
 
     def touches_edge(self, j: int) -> bool:
         """Whether obstacle j reaches past the floor's edge."""
-        return any(e for k, (_, e) in enumerate(self._near) if self.discs.ob[k] == j)
+        return bool(self._near[3][self.discs.ob == j].any())
 
     # -- arcs ------------------------------------------------------------------------------
     def arc_free(self, k: int, theta: float, delta: float, orient: int) -> bool:
@@ -226,10 +231,9 @@ class _Query:
             self.direct = not room.shapes.blocked(s[None], g[None])[0]
             return
         # the straight way and both ends' tangents in one segment test (row by row the same
-        # arithmetic as one test each)
+        # arithmetic as one test each); both ends' tangents found at once
         ends, parts = [], []
-        for end in (s, g):
-            k, th, nx, nz = point_tangents(d, end, with_directions=True)
+        for end, (k, th, nx, nz) in zip((s, g), ends_tangents(d, np.array([s, g]))):
             p = d.c[k] + d.r[k, None] * np.array([nx, nz]).T
             keep = room.in_bounds(p)
             k, th, p, nx, nz = k[keep], th[keep], p[keep], nx[keep], nz[keep]
@@ -249,20 +253,21 @@ class _Query:
             k, th, p = k[free], th[free], p[free]
             t = (p - end) if is_start else (end - p)  # the way of travel
             o = np.where(cross(nx[free], nz[free], t[:, 0], t[:, 1]) > 0.0, 1, -1)
-            length = np.hypot(t[:, 0], t[:, 1])
-            for kk, tt, oo, pp, ll in zip(
-                k.tolist(), th.tolist(), o.tolist(), p.tolist(), length.tolist()
-            ):
-                n = len(self.K)
-                self.K.append(kk)
-                self.T.append(tt)
-                self.O.append(oo)
-                self.XY.append(tuple(pp))
-                self.extra.setdefault((kk, oo), []).append(n)
-                if is_start:
-                    self.from_start.append((n, ll))
-                else:
-                    self.to_goal[n] = ll
+            length = np.hypot(t[:, 0], t[:, 1]).tolist()
+            n0 = len(self.K)
+            ks, os_ = k.tolist(), o.tolist()
+            self.K += ks
+            self.T += th.tolist()
+            self.O += os_
+            self.XY += map(tuple, p.tolist())
+            nodes = range(n0, n0 + len(ks))
+            extra = self.extra
+            for n, kk, oo in zip(nodes, ks, os_):
+                extra.setdefault((kk, oo), []).append(n)
+            if is_start:
+                self.from_start += zip(nodes, length)
+            else:
+                self.to_goal.update(zip(nodes, length))
 
     def chain(self, k, o):
         key = (k, o)
