@@ -249,11 +249,11 @@ def _translation(v) -> np.ndarray:
     return out
 
 
-def ball_track(figure, support2world: np.ndarray, a: np.ndarray, side: str, stage: int):
-    """The body's world poses over the frames ``a`` (K, N + 1, L, 3) of turns of swing leg
-    ``side`` (:func:`plan_ball_turns`), the support foot at ``support2world`` now: the toe
-    (the ball) fixed to frame ``2S``, the landing foot after. Returns ``(body (K, N + 1, 4,
-    4), landing foot (K, 4, 4))``."""
+def ball_rel(figure, a: np.ndarray, side: str, stage: int) -> tuple:
+    """What :func:`ball_track` needs of the frames ``a`` (K, N + 1, L, 3) of turns of swing
+    leg ``side`` (:func:`plan_ball_turns`) that does not depend on where the walker stands:
+    the chains' poses relative to the floor frame and their inverses, read-only in use (a
+    prediction shares them among walkers, :mod:`._kinematics`)."""
     s = _other(side)
     n, st, _ = turn_frames(stage)
     d = roll_frames(figure, a[0, 0], s, stage)
@@ -262,16 +262,40 @@ def ball_track(figure, support2world: np.ndarray, a: np.ndarray, side: str, stag
     toe = chain_poses(figure, figure.chain(f"{s}_toe"), a[:, : e + 1])
     foot0 = chain_poses(figure, figure.chain(f"{s}_foot"), a[:, 0])
     body = chain_poses(figure, root, a)  # (K, N + 1, 4, 4)
-    base0 = support2world @ rigid_inverses(foot0)  # the floor frame now
-    out = np.empty_like(body)
+    heel = None
     if d:  # the heel held while the foot rolls flat about it, frames 0 .. d
         heel = chain_poses(figure, figure.chain(f"{s}_heel"), a[:, : d + 1])
-        heel2world = base0 @ heel[:, 0]
-        out[:, : d + 1] = (heel2world[:, None] @ rigid_inverses(heel)) @ body[:, : d + 1]
-        base0 = out[:, d] @ rigid_inverses(body[:, d])
-    toe2world = base0 @ toe[:, d]  # (K, 4, 4)
-    out[:, d : e + 1] = (toe2world[:, None] @ rigid_inverses(toe[:, d:])) @ body[:, d : e + 1]
+        heel = (heel[:, 0], rigid_inverses(heel), rigid_inverses(body[:, d]))
     land = chain_poses(figure, figure.chain(f"{side}_foot"), a[:, e:])
-    landing = out[:, e] @ rigid_inverses(body[:, e]) @ land[:, 0]
-    out[:, e:] = (landing[:, None] @ rigid_inverses(land)) @ body[:, e:]
+    return (
+        d,
+        e,
+        body,
+        rigid_inverses(foot0),
+        heel,
+        toe[:, d],
+        rigid_inverses(toe[:, d:]),
+        rigid_inverses(body[:, e]),
+        land[:, 0],
+        rigid_inverses(land),
+    )
+
+
+def ball_track(figure, support2world: np.ndarray, rel: tuple, side: str, stage: int):
+    """The body's world poses over the frames of turns of swing leg ``side``
+    (:func:`plan_ball_turns`; ``rel``, their :func:`ball_rel`), the support foot at
+    ``support2world`` now: the toe (the ball) fixed to frame ``2S``, the landing foot after.
+    Returns ``(body (K, N + 1, 4, 4), landing foot (K, 4, 4))``."""
+    d, e, body, inv_foot0, heel, toe_d, inv_toe, inv_body_e, land0, inv_land = rel
+    base0 = support2world @ inv_foot0  # the floor frame now
+    out = np.empty_like(body)
+    if d:  # the heel held while the foot rolls flat about it, frames 0 .. d
+        heel0, inv_heel, inv_body_d = heel
+        heel2world = base0 @ heel0
+        out[:, : d + 1] = (heel2world[:, None] @ inv_heel) @ body[:, : d + 1]
+        base0 = out[:, d] @ inv_body_d
+    toe2world = base0 @ toe_d  # (K, 4, 4)
+    out[:, d : e + 1] = (toe2world[:, None] @ inv_toe) @ body[:, d : e + 1]
+    landing = out[:, e] @ inv_body_e @ land0
+    out[:, e:] = (landing[:, None] @ inv_land) @ body[:, e:]
     return out, landing

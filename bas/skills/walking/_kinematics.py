@@ -22,13 +22,41 @@ import numpy as np
 
 from bas.geometry import rigid_inverses
 from bas.skeleton import SkeletonPool, each_times, local_poses
-from bas.skills.walking._ballturn import ball_track, has_ball, plan_ball_turns
+from bas.skills.walking._ballturn import ball_rel, ball_track, has_ball, plan_ball_turns
 from bas.skills.walking._chains import rel_poses
 from bas.skills.walking._gait import BallTurn, planned_swings, roll_flat, rolled
 from bas.skills.walking._phases import HumanSwing, interp_rows, plan_batch
 
 # ---------------------------------------------------------------------------------------------
 # Where a swing will leave the walker: exact forward kinematics of the keyframe poses.
+
+
+class _Shared:
+    """A small memo of what a prediction computes from a pose and its candidates alone (the
+    swings' frames and their poses relative to the floor frame), kept across walkers: in a
+    crowd, walkers standing or walking the same way predict the same swings from poses equal
+    to the bit (lane_25: a third of the predictions), and only where each stands differs. Keys
+    hold the inputs' bytes, so a hit returns exactly what the computation would; the values
+    are never written to. The oldest entry goes first once ``cap`` are kept."""
+
+    def __init__(self, cap: int):
+        self.cap = cap
+        self._d: dict = {}
+
+    def get(self, key):
+        return self._d.get(key)
+
+    def put(self, key, value) -> None:
+        if len(self._d) >= self.cap:
+            self._d.pop(next(iter(self._d)))
+        self._d[key] = value
+
+    def clear(self) -> None:
+        self._d.clear()
+
+
+#: The predictions' shared memo (:class:`_Shared`).
+_SHARED = _Shared(48)
 
 
 class _Kinematics:
@@ -156,11 +184,25 @@ class _Kinematics:
     def _ball_tracks(self, support2world, angles, turns: list[BallTurn], samples: int):
         """Turns in place on the ball, all of the same leg: (rest (K, 2), track (K, 3 *
         samples, 2)), from their frames (:func:`plan_ball_turns`) forward-kinematicked with
-        their fixes (:func:`ball_track`)."""
+        their fixes (:func:`ball_track`); the frames and their poses relative to the floor
+        frame (:func:`ball_rel`) shared by the walkers that predict the same turns from the
+        same pose (:data:`_SHARED`)."""
         w = turns[0].side
-        a = plan_ball_turns(self.figure, angles, turns, self.stage)
-        body, landing = ball_track(self.figure, support2world, a, w, self.stage)
-        n = a.shape[1] - 1
+        key = (
+            "ball",
+            self.figure,
+            self.stage,
+            np.ascontiguousarray(angles, dtype=float).tobytes(),
+            np.array([b.turn for b in turns], dtype=float).tobytes(),
+            tuple(b.side for b in turns),
+        )
+        rel = _SHARED.get(key)
+        if rel is None:
+            a = plan_ball_turns(self.figure, angles, turns, self.stage)
+            rel = ball_rel(self.figure, a, w, self.stage)
+            _SHARED.put(key, rel)
+        body, landing = ball_track(self.figure, support2world, rel, w, self.stage)
+        n = body.shape[1] - 1
         pos = body[..., [0, 2], 3]
         t = np.arange(1, 3 * samples + 1) * (self.stage / samples)
         track = np.swapaxes(interp_rows(t, np.arange(n + 1), np.swapaxes(pos, 1, 2)), 1, 2)
@@ -169,14 +211,50 @@ class _Kinematics:
     def _human_tracks(self, support2world, angles, swings: list[HumanSwing], samples: int):
         """Swings with human phases, all of the same leg: (rest (K, 2), track (K, 3 * samples,
         2)). Planned together (:func:`plan_batch`), their frames forward-kinematicked in one
-        batch."""
+        batch; what depends on the pose and the swings only (:meth:`_human_rel`) is shared by
+        every walker that predicts the same swings from the same pose (:data:`_SHARED`)."""
+        n, ic, phases, body, land_n = self._human_rel(angles, swings)
+        w = swings[0].side
+        inv_foot0, heel0 = phases[0][0], phases[0][1]
+        base0 = support2world @ inv_foot0  # (K, 4, 4)
+        bases = np.empty((len(swings), n + 1, 4, 4))
+        fixed = base0 @ heel0
+        # the fixed limb of each phase, frames lo .. hi; the next phase's, at hi
+        for lo, hi, inv_at, nxt in phases[1:]:
+            bases[:, lo : hi + 1] = each_times(fixed, inv_at)
+            if nxt is not None:
+                fixed = bases[:, hi] @ nxt
+        pos = (bases @ body)[..., [0, 2], 3]  # (K, N + 1, 2)
+        t = np.arange(1, 3 * samples + 1) * (self.stage / samples)
+        track = np.swapaxes(interp_rows(t, np.arange(n + 1), np.swapaxes(pos, 1, 2)), 1, 2)
+        # the landing heel (fixed, level on the floor; the foot still rolls flat about it)
+        landing = bases[:, n] @ land_n
+        return (landing @ self.rest_of_heel[w])[:, [0, 2], 3], track
+
+    def _human_rel(self, angles, swings: list[HumanSwing]) -> tuple:
+        """What :meth:`_human_tracks` needs that depends on the pose ``angles`` and the swings
+        only, not on where the walker stands: ``(N, ic, phases, body (K, N + 1, 4, 4), the
+        landing heel at N (K, 4, 4))``, ``phases`` the support foot's inverse and heel at frame
+        0, then ``(lo, hi, inverses of the fixed limb's poses over frames lo .. hi, the next
+        fixed limb's pose at hi or None)`` for each phase. Read-only, kept in :data:`_SHARED`."""
         fig = self.figure
+        key = (
+            "human",
+            fig,
+            self.stage,
+            np.ascontiguousarray(angles, dtype=float).tobytes(),
+            np.array([[sw.forward, sw.turn] for sw in swings], dtype=float).tobytes(),
+            tuple(sw.side for sw in swings),
+        )
+        got = _SHARED.get(key)
+        if got is not None:
+            return got
         w = swings[0].side
         s = "l" if w == "r" else "r"
         # the same frames (heel off, heel strike) for every swing of a stage
         # each at the fraction its phases are planned at for its stride (:func:`gait_forward`)
-        swings = planned_swings(fig, swings)
-        a, ho, ic = plan_batch(fig, angles, swings, self.stage, solve_trailing=False)
+        planned = planned_swings(fig, swings)
+        a, ho, ic = plan_batch(fig, angles, planned, self.stage, solve_trailing=False)
         n = a.shape[1] - 1
         # the poses each phase needs, relative to the floor frame: the support leg's up to
         # heel strike (it holds the body until then), the swing leg's from it, the body's in
@@ -186,25 +264,17 @@ class _Kinematics:
         sup = rel_poses(fig, a[:, : ic + 1], (f"{s}_foot", f"{s}_heel", f"{s}_toe", root))
         land = rel_poses(fig, a[:, ic:], (f"{w}_heel", f"{w}_foot", root))
         body = np.concatenate([sup[root], land[root][:, 1:]], axis=1)
-        base0 = support2world @ rigid_inverses(sup[f"{s}_foot"][:, 0])  # (K, 4, 4)
-        bases = np.empty((len(swings), n + 1, 4, 4))
-        fixed = base0 @ sup[f"{s}_heel"][:, 0]
-        # the fixed limb of each phase, frames lo .. hi; the next phase's, at hi
+        phases: list = [(rigid_inverses(sup[f"{s}_foot"][:, 0]), sup[f"{s}_heel"][:, 0])]
         for lo, hi, rel, nxt in (
             (0, ho, sup[f"{s}_heel"], sup[f"{s}_toe"][:, ho]),
             (ho, ic, sup[f"{s}_toe"], land[f"{w}_heel"][:, 0]),
             (ic, n, land[f"{w}_heel"], None),
         ):
             at = rel[:, lo - ic : hi - ic + 1] if lo >= ic else rel[:, lo : hi + 1]
-            bases[:, lo : hi + 1] = each_times(fixed, rigid_inverses(at))
-            if nxt is not None:
-                fixed = bases[:, hi] @ nxt
-        pos = (bases @ body)[..., [0, 2], 3]  # (K, N + 1, 2)
-        t = np.arange(1, 3 * samples + 1) * (self.stage / samples)
-        track = np.swapaxes(interp_rows(t, np.arange(n + 1), np.swapaxes(pos, 1, 2)), 1, 2)
-        # the landing heel (fixed, level on the floor; the foot still rolls flat about it)
-        landing = bases[:, n] @ land[f"{w}_heel"][:, n - ic]
-        return (landing @ self.rest_of_heel[w])[:, [0, 2], 3], track
+            phases.append((lo, hi, rigid_inverses(at), nxt))
+        got = (n, ic, tuple(phases), body, land[f"{w}_heel"][:, n - ic])
+        _SHARED.put(key, got)
+        return got
 
     def _compass_track(self, support, support2world, angles, targets, samples):
         """:meth:`swing_track` for compass swings (three keyframes each)."""
@@ -216,19 +286,55 @@ class _Kinematics:
             # fixed then: the swing's stage 1 runs from there, one frame shorter
             roll = (support2world, angles)
             support2world, angles = self._rolled_flat(support, support2world, angles)
+        flat = np.array([[v for kf in tg for v in kf.values()] for tg in targets])
+        key = (
+            "compass",
+            self.figure,
+            st,
+            support,
+            roll is not None,
+            samples,
+            np.ascontiguousarray(angles, dtype=float).tobytes(),
+            tuple(tuple(k) for k in targets[0]),
+            flat.tobytes(),
+        )
+        rel = _SHARED.get(key)
+        if rel is None:
+            rel = self._compass_rel(support, angles, targets, flat, samples, roll is not None)
+            _SHARED.put(key, rel)
+        inv_s, root12, root3, inv_w, rel_w0 = rel
+        body12 = each_times(support2world[None], inv_s.reshape(1, -1, 4, 4)).reshape(inv_s.shape)
+        body12 = body12 @ root12
+        landing = (support2world @ inv_s[:, -1]) @ rel_w0
+        body3 = each_times(landing, inv_w) @ root3
+        track = np.concatenate([body12[..., [0, 2], 3], body3[..., [0, 2], 3]], axis=1)
+        if roll is not None:  # samples within frame 0-1: the foot rolling flat about the heel
+            n = samples
+            early = np.flatnonzero(np.arange(1, n + 1) * st < n)
+            if early.size:
+                track[:, early] = self._rolling(support, *roll, angles, early, n)
+        rest = (landing @ self.rest_of[swing])[:, [0, 2], 3]
+        return rest, track
+
+    def _compass_rel(self, support, angles, targets, flat, samples: int, rolling: bool):
+        """What :meth:`_compass_track` needs that depends on the pose ``angles`` (flat on the
+        support foot) and the candidates' targets (``flat``: their values) only, not on where
+        the walker stands: the support leg's poses over stages 1-2 inverted, the body's over
+        stages 1-2 and 3, the swing leg's over stage 3 inverted (but its first) and its first,
+        each relative to the floor frame. Read-only in use (:data:`_SHARED`)."""
+        st = self.stage
         limbs = self.limbs(support)
         h = len(self.leg[support])
         frames, moved = self._layout(support, targets[0])
         keys = np.empty((len(targets), 4) + angles[limbs].shape)
         keys[:] = angles[limbs]
-        flat = np.array([[v for kf in tg for v in kf.values()] for tg in targets])
         for i, (sel, rows, cols, lo, hi) in enumerate(frames):
             keys[:, i + 1] = keys[:, i]
             keys[:, i + 1, rows, cols] = np.minimum(np.maximum(flat[:, sel], lo), hi)
         n = samples
         us = np.arange(1, n + 1)[:, None, None] / n
         u1 = us  # stage 1's progress at its samples; after a roll, from frame 1 on
-        if roll is not None:
+        if rolling:
             u1 = np.maximum(us * st - 1.0, 0.0) / (st - 1)
         ang = np.concatenate(
             [
@@ -260,17 +366,7 @@ class _Kinematics:
             rel_w = rel_w @ local[h + j]
         # the fix: body2world = fixed2world @ inv(rel[fixed]) @ rel[body]
         inv_s = rigid_inverses(rel_s)
-        body12 = each_times(support2world[None], inv_s.reshape(1, -1, 4, 4)).reshape(inv_s.shape)
-        body12 = body12 @ root[:, : e + 1]
-        landing = (support2world @ inv_s[:, -1]) @ rel_w[:, 0]
-        body3 = each_times(landing, rigid_inverses(rel_w[:, 1:])) @ root[:, e + 1 :]
-        track = np.concatenate([body12[..., [0, 2], 3], body3[..., [0, 2], 3]], axis=1)
-        if roll is not None:  # samples within frame 0-1: the foot rolling flat about the heel
-            early = np.flatnonzero(np.arange(1, n + 1) * st < n)
-            if early.size:
-                track[:, early] = self._rolling(support, *roll, angles, early, n)
-        rest = (landing @ self.rest_of[swing])[:, [0, 2], 3]
-        return rest, track
+        return inv_s, root[:, : e + 1], root[:, e + 1 :], rigid_inverses(rel_w[:, 1:]), rel_w[:, 0]
 
     def _rolling(self, support, support2world, angles, flat, early, n):
         """The body's floor position (2,) at the samples ``early`` (indices k: instants (k + 1)
