@@ -14,6 +14,7 @@ data and the cast's types, never the world, so skills and the world do not impor
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Callable
 from typing import TYPE_CHECKING, Any, Protocol
 
@@ -162,6 +163,55 @@ class SkillContext:
         """
         return self._schedule_bend("bend", limb, axis, angle_deg, duration)
 
+    def bends(self, dofs, angles_deg, duration: int) -> None:
+        """:meth:`bend` of each DOF of ``dofs`` (``(limb, axis)`` names, each once) to its
+        angle of ``angles_deg`` (degrees, one each), all over ``duration`` frames from the
+        keyframe start: the same moves, checks, clamps and warnings as that many :meth:`bend`
+        calls in that order, checked and clamped in one step (a swing with human phases bends
+        some twenty DOFs in every frame).
+
+        Raises
+        ------
+        SkillError
+            As :meth:`bend` would for the first DOF it refuses; nothing is scheduled then.
+        """
+        if not dofs:
+            return
+        fig = self.actor.figure
+        li, ai, lims = _dof_layout(fig, tuple(dofs))
+        if li is None:  # an unknown limb or axis, or a DOF the limb lacks: bend's error
+            for limb, axis in dofs:
+                self._limb_axis(limb, axis)
+        duration = int(duration)
+        if duration < 0:
+            limb, axis = dofs[0]
+            raise SkillError(
+                f"bend {limb} {AXES[ai[0]]}: duration must be >= 0 frames, got {duration}"
+            )
+        claims, number = self.actor.motion.claims, self.process.number
+        for limb, axis in dofs:
+            if not claims.may_drive(number, (limb, axis.upper())):
+                raise SkillError(
+                    f"{self._who()} bends {limb} {axis.upper()} outside its claim "
+                    f"({self._claim_text()}); declare it with bas.skills.claims.claims"
+                )
+        # Figure.clamp's scalar min and max, so a signed zero comes out as it does there
+        targets = []
+        for k, (v, lo, hi) in enumerate(zip(angles_deg, *lims)):
+            v = float(v)
+            t = min(max(v, lo), hi)
+            if t != v:
+                self.warn(
+                    f"bend {dofs[k][0]} {AXES[ai[k]]} {v:g} clamped to {t:g} "
+                    f"(limits [{lo:g}, {hi:g}])"
+                )
+            targets.append(t)
+        start = self.curr_time + self._kf_start
+        schedule = self.actor.motion.schedule
+        for limb_i, axis_i, t in zip(li, ai, targets):
+            schedule(Move(start, next_seq(), "bend", number, limb_i, axis_i, t, duration))
+        self.process.last_move_end = max(self.process.last_move_end, start + duration)
+
     def pivot(self, limb: str, axis: str, angle_deg: float, duration: int) -> BendResult:
         """Like :meth:`bend`, but ``limb`` and everything below it stay still while the rest of
         the figure rotates about the joint (seed 4.2.3, Figure 4-4b)."""
@@ -305,3 +355,23 @@ class SkillContext:
                 self._kf_start,
                 self._kf_has_fix,
             ) = saved
+
+
+@functools.lru_cache(maxsize=256)
+def _dof_layout(fig, dofs: tuple) -> tuple:
+    """For :meth:`SkillContext.bends`: the limb and axis indices of ``dofs`` (``(limb, axis)``
+    names) in ``fig`` and their limits, as lists (``(li, ai, (lo, hi))``), or Nones when one
+    of them is not a DOF of the figure. A memo: a swing bends the same DOFs every frame."""
+    li, ai = [], []
+    for limb, axis in dofs:
+        i = fig.index.get(limb)
+        try:
+            j = axis_index(axis)
+        except ValueError:
+            return None, None, None
+        if i is None or not fig.has_dof[i, j]:
+            return None, None, None
+        li.append(i)
+        ai.append(j)
+    lims = fig.limits[li, ai]
+    return li, ai, (lims[:, 0].tolist(), lims[:, 1].tolist())

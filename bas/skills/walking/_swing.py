@@ -243,22 +243,34 @@ def _schedule_human(ctx: SkillContext, swing: HumanSwing, stage: int) -> int:
     a = plan.angles
     n = len(a) - 1
     ho, toe, span = plan.pivot
-    cols = [(limb, axis, fig.index[limb], "XYZ".index(axis)) for limb, axis in _HUMAN_DOFS]
     fixes = dict(plan.fixes)
     fixed = ctx.actor.fixed_limb  # the support's fix, due now, takes the pose of now
     ctx.save_callback(n)
-    for k in range(n):
+    for k, dofs, values in _frame_bends(fig, a, _HUMAN_DOFS, (toe, "Z"), ho, ho + span):
         ctx.start(k)
         if k in fixes and (k > 0 or fixes[k] != fixed):
             ctx.fix(fixes[k])
         if k == ho:
             ctx.pivot(toe, "Z", float(a[ho + span, fig.index[toe], 2]), span)
-        for limb, axis, i, j in cols:
-            if limb == toe and axis == "Z" and ho <= k < ho + span:
-                continue  # the pivot bends it
-            if a[k + 1, i, j] != a[k, i, j] or k == 0:
-                ctx.bend(limb, axis, float(a[k + 1, i, j]), 1)
+        ctx.bends(dofs, values, 1)
     return plan.ic
+
+
+def _frame_bends(fig, a: np.ndarray, dofs: list, skip: tuple, lo: int, hi: int):
+    """For each frame ``k`` of a swing planned frame by frame (``a`` (N + 1, L, 3), degrees):
+    ``(k, the DOFs of dofs that change from frame k to k + 1 (all of them at k = 0), their
+    angles at k + 1)``, the bends that take the pose there, leaving out the DOF ``skip`` over
+    frames ``lo .. hi - 1`` (a pivot bends it)."""
+    ii = np.array([fig.index[limb] for limb, _ in dofs], dtype=np.intp)
+    jj = np.array(["XYZ".index(axis) for _, axis in dofs], dtype=np.intp)
+    vals = a[:, ii, jj]  # (N + 1, D)
+    change = vals[1:] != vals[:-1]
+    change[0] = True
+    if skip in dofs:
+        change[lo:hi, dofs.index(skip)] = False
+    for k in range(len(a) - 1):
+        at = np.flatnonzero(change[k]).tolist()
+        yield k, [dofs[d] for d in at], vals[k + 1, at].tolist()
 
 
 def _schedule_ball(ctx: SkillContext, turn: BallTurn, stage: int, arms, arm_kfs) -> None:
@@ -296,22 +308,17 @@ def _schedule_ball(ctx: SkillContext, turn: BallTurn, stage: int, arms, arm_kfs)
         + (("toe", "YZ"),)
         for axis in axes
     ]
-    cols = [(limb, axis, fig.index[limb], "XYZ".index(axis)) for limb, axis in planned]
     ti, tj = fig.index[toe], 1
     # a support foot still rolling flat about its fixed heel finishes the roll first
     d = roll_frames(fig, ctx.actor.angles, s, stage)
-    for k in range(n):
+    for k, dofs, values in _frame_bends(fig, a, planned, (toe, "Y"), 0, stage):
         ctx.start(k)
         if k == d:
             ctx.fix(toe)  # the ball
             ctx.pivot(toe, "Y", float(a[stage, ti, tj]), stage - d)  # the foot turns about it
         elif k == 2 * stage:
             ctx.fix(f"{w}_foot")  # the weight passes to the foot put down
-        for limb, axis, i, j in cols:
-            if (i, j) == (ti, tj) and k < stage:
-                continue  # the pivot bends it
-            if a[k + 1, i, j] != a[k, i, j] or k == 0:
-                ctx.bend(limb, axis, float(a[k + 1, i, j]), 1)
+        ctx.bends(dofs, values, 1)
     for k, kf in enumerate(arm_kfs):
         ctx.start(k * stage)
         for arm in arms:
