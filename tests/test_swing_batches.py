@@ -73,3 +73,80 @@ def test_bends_refuse_a_dof_outside_the_claim_and_a_negative_duration(world):
     assert a.motion.moves == []
     ctx.bends([], [], 1)  # nothing to bend
     assert a.motion.moves == []
+
+
+def _walking_pose(world):
+    """An actor mid-walk (the left foot fixed, rolling flat after a swing with human phases)."""
+    a = world.create_actor("w", position=(0.5, 1.0), facing_deg=-90)
+    world.run_skill("w", "walk_right_swing", 1.0, 0.0, 0.0)
+    for _ in world.run(15):
+        pass
+    return a
+
+
+def _candidates(side, twist):
+    from bas.skills.walking._gait import swing_targets
+
+    human = [swing_targets(side, f, 0.0, t, twist) for f, t in ((0.9, 0.0), (0.5, 12.0))]
+    ball = [swing_targets(side, 0.0, 0.0, t, twist) for t in (30.0, -45.0)]
+    compass = [swing_targets(side, f, 0.0, t, twist) for f, t in ((0.2, 5.0), (-0.3, 0.0))]
+    return human, ball, compass
+
+
+@pytest.mark.parametrize("walking", [False, True])
+def test_a_prediction_from_the_shared_memo_is_the_prediction_made_afresh(world, walking):
+    """Two walkers in the same pose but standing elsewhere: the second's prediction, which
+    takes the pose-only parts from the first's (:data:`_kinematics._SHARED`), is to the bit
+    what it is with the memo emptied first; for swings with human phases, turns on the ball
+    and compass swings (from standing and, rolling flat, mid-walk)."""
+    from bas.geometry import yaw_deg_of
+    from bas.skills.walking import _kinematics
+    from bas.skills.walking._gait import _wrap
+
+    a = _walking_pose(world) if walking else world.create_actor("w")
+    side = "l" if walking else "r"
+    s = "r" if side == "l" else "l"
+    kin = _kinematics._Kinematics(a.figure, 5)
+    s2w = a.limb2world(f"{s}_foot")
+    twist = _wrap(yaw_deg_of(s2w) - a.heading_deg())
+    moved = s2w.copy()
+    moved[:3, 3] += (3.25, 0.0, -1.5)  # another walker, the same pose, elsewhere
+    for targets in _candidates(side, twist):
+        _kinematics._SHARED.clear()
+        first = kin.swing_track(s, s2w, a.angles.copy(), targets, 4)
+        kept = dict(_kinematics._SHARED._values)
+        assert len(kept) == 1
+        hit = kin.swing_track(s, moved, a.angles.copy(), targets, 4)
+        assert _kinematics._SHARED._values == kept  # taken from the memo
+        _kinematics._SHARED.clear()
+        fresh = kin.swing_track(s, moved, a.angles.copy(), targets, 4)
+        for x, y in zip(hit, fresh):
+            assert x.tobytes() == y.tobytes()
+        assert not np.array_equal(first[1], hit[1])  # it does stand elsewhere
+
+
+def test_the_swing_made_from_its_predicted_plan_is_the_plan_alone_to_the_bit(world):
+    """``plan_swing`` of a swing the walker predicted (its row of the prediction's batch, the
+    trailing leg solved on a copy) and of the same swing made again from the same pose (the
+    memo of swings made) is to the bit the plan of that swing alone with the trailing solve;
+    the prediction's batch is not written to."""
+    from bas.skills.walking import _phases
+    from bas.skills.walking._phases import HumanSwing, plan_batch, plan_swing
+
+    a = _walking_pose(world)
+    angles = a.angles.copy()
+    swings = [HumanSwing("l", 0.8, 10.0), HumanSwing("l", 0.45, -5.0)]
+    _phases._PREDICTED.clear()
+    _phases._MADE.clear()
+    alone, _, ic = plan_batch(a.figure, angles, [swings[0]], 5, solve_trailing=True)
+    batch, _, _ = plan_batch(a.figure, angles, swings, 5, solve_trailing=False)
+    before = batch.copy()
+    made = plan_swing(a.figure, angles, swings[0], 5)
+    assert made.angles.tobytes() == alone[0].tobytes()
+    assert not np.array_equal(made.angles[ic + 1 :], batch[0, ic + 1 :])  # the solve ran
+    assert batch.tobytes() == before.tobytes()
+    again = plan_swing(a.figure, angles, swings[0], 5)
+    assert again.angles.tobytes() == alone[0].tobytes()
+    assert plan_swing(a.figure, angles, swings[1], 5).angles.tobytes() == (
+        plan_batch(a.figure, angles, [swings[1]], 5)[0][0].tobytes()
+    )

@@ -25,38 +25,17 @@ from bas.skeleton import SkeletonPool, each_times, local_poses
 from bas.skills.walking._ballturn import ball_rel, ball_track, has_ball, plan_ball_turns
 from bas.skills.walking._chains import rel_poses
 from bas.skills.walking._gait import BallTurn, planned_swings, roll_flat, rolled
+from bas.skills.walking._memo import Memo
 from bas.skills.walking._phases import HumanSwing, interp_rows, plan_batch
 
 # ---------------------------------------------------------------------------------------------
 # Where a swing will leave the walker: exact forward kinematics of the keyframe poses.
 
 
-class _Shared:
-    """A small memo of what a prediction computes from a pose and its candidates alone (the
-    swings' frames and their poses relative to the floor frame), kept across walkers: in a
-    crowd, walkers standing or walking the same way predict the same swings from poses equal
-    to the bit (lane_25: a third of the predictions), and only where each stands differs. Keys
-    hold the inputs' bytes, so a hit returns exactly what the computation would; the values
-    are never written to. The oldest entry goes first once ``cap`` are kept."""
-
-    def __init__(self, cap: int):
-        self.cap = cap
-        self._d: dict = {}
-
-    def get(self, key):
-        return self._d.get(key)
-
-    def put(self, key, value) -> None:
-        if len(self._d) >= self.cap:
-            self._d.pop(next(iter(self._d)))
-        self._d[key] = value
-
-    def clear(self) -> None:
-        self._d.clear()
-
-
-#: The predictions' shared memo (:class:`_Shared`).
-_SHARED = _Shared(48)
+#: What the predictions compute from a pose and its candidates alone (the swings' frames, their
+#: poses relative to the floor frame), shared by the walkers that predict the same candidates
+#: from poses equal to the bit (:class:`._memo.Memo`): only where each stands differs.
+_SHARED = Memo(48)
 
 
 class _Kinematics:

@@ -45,7 +45,9 @@ import numpy as np
 
 from bas.geometry import rigid_inverses
 from bas.skeleton import local_poses
-from bas.skills.walking._chains import chain_poses, rel_poses, tiled
+from bas.skills.walking._chains import rel_poses, tiled
+from bas.skills.walking._memo import Memo
+from bas.skills.walking._trailing import solve_trailing as _solve_trailing
 
 #: Knee flexion of the swing leg at the end of stage 1 (its peak), degrees.
 SWING_KNEE_DEG = 60.0
@@ -186,7 +188,10 @@ def plan_swings(
 ) -> list[SwingPlan]:
     """:func:`plan_swing` for each of ``swings`` (all of the same leg), from the same pose, in
     one array computation (:func:`plan_batch`); each plan's ``angles`` is a view of the batch."""
-    a, ho, ic = plan_batch(figure, angles, swings, stage, solve_trailing)
+    if solve_trailing and len(swings) == 1:
+        a, ho, ic = _made_plan(figure, angles, swings[0], stage)
+    else:
+        a, ho, ic = plan_batch(figure, angles, swings, stage, solve_trailing)
     s, w = _other(swings[0].side), swings[0].side
     fixes = [(0, f"{s}_heel"), (ic, f"{w}_heel")]
     return [SwingPlan(a[k], list(fixes), (ho, f"{s}_toe", ic - ho), ic) for k in range(len(a))]
@@ -438,6 +443,44 @@ def plan_batch(
     if solve_trailing:
         for one in a:
             _solve_trailing(figure, lg, one, s, w, ic, n)
+    else:  # a prediction: the swing chosen among these is planned again to be made
+        a.flags.writeable = False  # shared from here on
+        _PREDICTED.put_all(_plan_keys(figure, cur, swings, stage), [(a, k) for k in range(K)])
+    return a, ho, ic
+
+
+def _plan_keys(figure, angles: np.ndarray, swings: list[HumanSwing], stage: int) -> list:
+    """What the plan of each of ``swings`` from the pose ``angles`` depends on, to the bit."""
+    pose = (figure, int(stage), np.ascontiguousarray(angles, dtype=float).tobytes())
+    ft = np.array([[sw.forward, sw.turn] for sw in swings], dtype=float).tobytes()
+    return [(pose, sw.side, ft[16 * k : 16 * k + 16]) for k, sw in enumerate(swings)]
+
+
+#: The predictions' last plans (:func:`plan_batch` without the trailing solve) and the swings
+#: made (with it): a swing made is one the walker predicted just before (its row, to the bit
+#: the plan of the swing alone), and in a crowd others make the same swing from the same pose.
+_PREDICTED, _MADE = Memo(8), Memo(32)
+
+
+def _made_plan(figure, angles: np.ndarray, swing: HumanSwing, stage: int) -> tuple:
+    """:func:`plan_batch` of ``swing`` alone, with the trailing solve: ``(angles (1, N + 1,
+    L, 3), read-only, ho, ic)``. From the same swing made from the same pose before, or from
+    its predicted plan (a row of a batch is the plan alone, to the bit: every operation of
+    :func:`plan_batch` is row by row) with the trailing leg solved; else planned."""
+    (key,) = _plan_keys(figure, angles, [swing], stage)
+    n, ho, ic = frames_of(stage)
+    got = _MADE.get(key)
+    if got is not None:
+        return got, ho, ic
+    row = _PREDICTED.get(key)
+    if row is None:
+        a, ho, ic = plan_batch(figure, angles, [swing], stage, solve_trailing=True)
+    else:
+        a = row[0][row[1]][None].copy()
+        w = swing.side
+        _solve_trailing(figure, legs_of(figure), a[0], _other(w), w, ic, n)
+    a.flags.writeable = False
+    _MADE.put_all([key], [a])
     return a, ho, ic
 
 
@@ -499,86 +542,3 @@ def toe_floor_height(figure, lg: _Legs, s: str) -> float:
     """0: the toe limb's joint (the ball) lies on the sole; kept as a function so a figure with
     a ball above its sole would say so."""
     return 0.0
-
-
-def _solve_trailing(figure, lg: _Legs, a: np.ndarray, s: str, w: str, ic: int, n: int) -> None:
-    """Frames ``ic + 1 .. n``: the trailing leg's femur X, Y, Z, tibia Z, foot X, Z solved so
-    that its toe keeps the pose it has at ``ic`` (Newton's method with a forward-difference
-    Jacobian, to 1e-12 m), the body placed by the landing heel, fixed from ``ic``.
-
-    Each frame starts from the last frame's solution (or the strike's pose). Within a frame
-    only the limbs the unknowns move (femur to foot) are posed again per step, the chain's
-    products above them (body to hip) and below them (the toe) made once: the same products
-    as the whole chain's (:func:`chain_poses`), in the same order."""
-    heel_c, toe_c = lg.chain[w]["heel"], lg.chain[s]["toe"]
-    cols = [
-        lg.col(f"{s}_femur", "X"),
-        lg.col(f"{s}_femur", "Y"),
-        lg.col(f"{s}_femur", "Z"),
-        lg.col(f"{s}_tibia", "Z"),
-        lg.col(f"{s}_foot", "X"),
-        lg.col(f"{s}_foot", "Z"),
-    ]
-    ri = np.array([c[0] for c in cols])
-    ci = np.array([c[1] for c in cols])
-    # the chain's limbs the unknowns move: toe_c[lo:hi]; above them and below them, fixed
-    at = [toe_c.index(int(r)) for r in ri]
-    lo, hi = min(at), max(at) + 1
-    moving = np.array(toe_c[lo:hi])
-    mi = np.array(at) - lo  # each unknown's row among the moving limbs
-    trials = np.arange(1, 7)
-    limbs = np.tile(moving, 7)  # the moving limbs of the seven trials
-    h = 1e-6
-    # world = W_heel @ inv(rel_heel) @ rel: take the floor frame at ic as the reference
-    heel_ic = chain_poses(figure, heel_c, a[ic])
-    toe_ic = chain_poses(figure, toe_c, a[ic])
-    heel2ic = rigid_inverses(heel_ic)
-    # what does not depend on the unknowns, for every frame at once (the same products per
-    # frame: the heel's chain holds none of them, and frame k's unknowns are written only
-    # after its own solve): the toe's target in frame k's floor frame, inv(base_k) @ base_ic
-    # @ toe_ic, where base_k = heel_world @ inv(rel_heel_k) and base_ic is the identity; the
-    # local poses of the toe's chain
-    frames = a[ic + 1 : n + 1]
-    targets = chain_poses(figure, heel_c, frames) @ heel2ic @ toe_ic
-    fixed_all = local_poses(
-        figure, frames[:, toe_c].reshape(-1, 3), tiled(toe_c, len(frames))
-    ).reshape(len(frames), len(toe_c), 4, 4)
-    above_all = fixed_all[:, 0] if lo > 0 else None
-    for j in range(1, lo):
-        above_all = above_all @ fixed_all[:, j]
-    for k in range(ic + 1, n + 1):
-        pose = a[k]
-        target = targets[k - ic - 1]
-        fixed = fixed_all[k - ic - 1]
-        above = None if above_all is None else above_all[k - ic - 1]
-        q = a[k - 1, ri, ci].copy()  # from the last frame's solution (or the strike's pose)
-        start = np.repeat(pose[moving][None], 7, axis=0)
-        for _ in range(12):
-            ang = start.copy()
-            ang[:, mi, ci] = q
-            ang[trials, mi, ci] += h
-            loc = local_poses(figure, ang.reshape(-1, 3), limbs).reshape(7, len(moving), 4, 4)
-            m = loc[:, 0] if above is None else above @ loc[:, 0]
-            for j in range(1, len(moving)):
-                m = m @ loc[:, j]
-            for j in range(hi, len(toe_c)):
-                m = m @ fixed[j]
-            err = _pose_error(m, target)  # (7, 6)
-            e0 = err[0]
-            if np.abs(e0).max() < 1e-13:
-                break
-            jac = (err[1:] - e0).T / h  # (6, 6)
-            q = q - np.linalg.solve(jac, e0)
-        a[k, ri, ci] = q
-
-
-def _pose_error(m: np.ndarray, target: np.ndarray) -> np.ndarray:
-    """Position and small-rotation error of poses ``m`` (..., 4, 4) from ``target`` (4, 4):
-    (..., 6), metres and radians."""
-    dp = m[..., :3, 3] - target[:3, 3]
-    r = np.swapaxes(target[:3, :3], -1, -2) @ m[..., :3, :3]
-    dr = 0.5 * (r[..., _SKEW_I, _SKEW_J] - r[..., _SKEW_J, _SKEW_I])  # (r32 - r23, ...) / 2
-    return np.concatenate([dp, dr], axis=-1)
-
-
-_SKEW_I, _SKEW_J = np.array([2, 0, 1]), np.array([1, 2, 0])

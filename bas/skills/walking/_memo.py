@@ -1,0 +1,39 @@
+"""A small memo of what the swing prediction and planning compute from a pose alone (the
+swings' frames and their poses relative to the floor frame), kept across walkers and
+decisions (issue 17): in a crowd, walkers standing or walking the same way predict and make
+the same swings from poses equal to the bit (lane_25: about a third of the predictions, most
+of the swings made), and only where each stands differs."""
+
+from __future__ import annotations
+
+
+class Memo:
+    """Values under keys that hold their inputs' bytes (so a hit is exactly what the
+    computation would give), put in groups (a batch's rows) and forgotten a group at a time,
+    the oldest first once ``cap`` groups are kept. The values are never written to (arrays
+    are made read-only where they are handed out to callers)."""
+
+    def __init__(self, cap: int):
+        self.cap = int(cap)
+        self._values: dict = {}
+        self._groups: list[list] = []  # each group's keys, the oldest first
+
+    def get(self, key):
+        """The value under ``key``, or None."""
+        return self._values.get(key)
+
+    def put(self, key, value) -> None:
+        """``value`` under ``key``, a group of its own."""
+        self.put_all([key], [value])
+
+    def put_all(self, keys: list, values: list) -> None:
+        """Each of ``values`` under its key of ``keys``, as one group."""
+        if len(self._groups) >= self.cap:
+            for key in self._groups.pop(0):
+                self._values.pop(key, None)
+        self._groups.append(list(keys))
+        self._values.update(zip(keys, values))
+
+    def clear(self) -> None:
+        self._values.clear()
+        self._groups.clear()
