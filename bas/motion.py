@@ -25,7 +25,7 @@ from __future__ import annotations
 import heapq
 import itertools
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any
 
 import numpy as np
@@ -57,8 +57,11 @@ def next_seq() -> int:
 class Move:
     """One scheduled operation of an actor.
 
-    ``kind`` is "bend", "pivot", "fix" or "call". ``start`` is an absolute frame; ``target`` is
-    in degrees (clamped when scheduled); ``fn`` is the action of a "call" move.
+    ``kind`` is "bend", "pivot", "fix", "call" or "bends". ``start`` is an absolute frame;
+    ``target`` is in degrees (clamped when scheduled); ``fn`` is the action of a "call" move. A
+    "bends" move is that many "bend" moves of the same start and duration scheduled one after
+    the other, on different DOFs (:meth:`bas.procedural.SkillContext.bends`): ``dofs`` holds
+    their limbs, axes and targets, (D,) arrays each.
     """
 
     start: int
@@ -70,6 +73,7 @@ class Move:
     target: float = field(default=0.0, compare=False)
     duration: int = field(default=0, compare=False)
     fn: Callable[[], None] | None = field(default=None, compare=False)
+    dofs: tuple[np.ndarray, np.ndarray, np.ndarray] | None = field(default=None, compare=False)
 
 
 @dataclass(frozen=True)
@@ -197,16 +201,25 @@ class MotionStructure:
 
     def drop_moves(self, number: int, limb: int, axis: int) -> None:
         """Forget the pending bends of process ``number`` on one DOF."""
-        self._moves = [
-            e
-            for e in self._moves
-            if not (
-                (m := e[2]).process == number
-                and m.limb == limb
-                and m.axis == axis
-                and m.kind == "bend"
-            )
-        ]
+        kept = []
+        for e in self._moves:
+            m = e[2]
+            if m.process != number:
+                kept.append(e)
+            elif m.kind == "bend":
+                if not (m.limb == limb and m.axis == axis):
+                    kept.append(e)
+            elif m.kind == "bends":
+                li, ai, targets = m.dofs
+                keep = ~((li == limb) & (ai == axis))
+                if keep.all():
+                    kept.append(e)
+                elif keep.any():  # the others of its bends go on
+                    dofs = (li[keep], ai[keep], targets[keep])
+                    kept.append((e[0], e[1], replace(m, dofs=dofs)))
+            else:
+                kept.append(e)
+        self._moves = kept
         heapq.heapify(self._moves)
 
     def is_idle(self) -> bool:

@@ -166,9 +166,10 @@ class SkillContext:
     def bends(self, dofs, angles_deg, duration: int) -> None:
         """:meth:`bend` of each DOF of ``dofs`` (``(limb, axis)`` names, each once) to its
         angle of ``angles_deg`` (degrees, one each), all over ``duration`` frames from the
-        keyframe start: the same moves, checks, clamps and warnings as that many :meth:`bend`
-        calls in that order, checked and clamped in one step (a swing with human phases bends
-        some twenty DOFs in every frame).
+        keyframe start: the same checks, clamps and warnings as that many :meth:`bend` calls
+        in that order, and the same motion, checked, clamped and scheduled in one step (a swing
+        with human phases bends some twenty DOFs in every frame): one "bends" move
+        (:class:`bas.motion.Move`; "bend" moves where a DOF is named twice).
 
         Raises
         ------
@@ -178,7 +179,7 @@ class SkillContext:
         if not dofs:
             return
         fig = self.actor.figure
-        li, ai, lims = _dof_layout(fig, tuple(dofs))
+        li, ai, lims, unique = _dof_layout(fig, tuple(dofs))
         if li is None:  # an unknown limb or axis, or a DOF the limb lacks: bend's error
             for limb, axis in dofs:
                 self._limb_axis(limb, axis)
@@ -207,9 +208,16 @@ class SkillContext:
                 )
             targets.append(t)
         start = self.curr_time + self._kf_start
-        schedule = self.actor.motion.schedule
-        for limb_i, axis_i, t in zip(li, ai, targets):
-            schedule(Move(start, next_seq(), "bend", number, limb_i, axis_i, t, duration))
+        if unique:  # one move: its bends commute (different DOFs), as a block of the order
+            dofs = (_ro(np.array(li, np.intp)), _ro(np.array(ai, np.intp)), _ro(np.array(targets)))
+            self.actor.motion.schedule(
+                Move(start, next_seq(), "bends", number, duration=duration, dofs=dofs)
+            )
+        else:
+            for limb_i, axis_i, t in zip(li, ai, targets):
+                self.actor.motion.schedule(
+                    Move(start, next_seq(), "bend", number, limb_i, axis_i, t, duration)
+                )
         self.process.last_move_end = max(self.process.last_move_end, start + duration)
 
     def pivot(self, limb: str, axis: str, angle_deg: float, duration: int) -> BendResult:
@@ -368,10 +376,16 @@ def _dof_layout(fig, dofs: tuple) -> tuple:
         try:
             j = axis_index(axis)
         except ValueError:
-            return None, None, None
+            return None, None, None, False
         if i is None or not fig.has_dof[i, j]:
-            return None, None, None
+            return None, None, None, False
         li.append(i)
         ai.append(j)
     lims = fig.limits[li, ai]
-    return li, ai, (lims[:, 0].tolist(), lims[:, 1].tolist())
+    unique = len(set(zip(li, ai))) == len(li)
+    return li, ai, (lims[:, 0].tolist(), lims[:, 1].tolist()), unique
+
+
+def _ro(a: np.ndarray) -> np.ndarray:
+    a.flags.writeable = False
+    return a

@@ -135,6 +135,35 @@ class SkeletonPool:
         self.bend_t1[row, limb, axis] = start + max(int(duration), 0)
         self.bending[row, limb, axis] = True
 
+    def bends(
+        self,
+        row: int,
+        limbs: np.ndarray,
+        axes: np.ndarray,
+        targets: np.ndarray,
+        start: int,
+        duration: int,
+    ) -> None:
+        """:meth:`bend` of each DOF ``(limbs[k], axes[k])`` (D,) to ``targets[k]``, all from
+        ``start`` over ``duration`` frames, in one step: the same numbers as D :meth:`bend`
+        calls (the DOFs must differ: then those calls commute)."""
+        b = self.bending[row, limbs, axes]
+        start_from = self.angles[row, limbs, axes]
+        if b.any():
+            k = np.flatnonzero(b)
+            li, ai = limbs[k], axes[k]
+            t0, t1 = self.bend_t0[row, li, ai], self.bend_t1[row, li, ai]
+            f, to = self.bend_from[row, li, ai], self.bend_to[row, li, ai]
+            with np.errstate(divide="ignore", invalid="ignore"):  # t1 <= t0: not used
+                u = np.minimum(np.maximum((start - t0) / (t1 - t0), 0.0), 1.0)
+            u = np.where(t1 <= t0, 1.0, u)
+            start_from[k] = np.where(u >= 1.0, to, f + (to - f) * u)
+        self.bend_from[row, limbs, axes] = start_from
+        self.bend_to[row, limbs, axes] = targets
+        self.bend_t0[row, limbs, axes] = start
+        self.bend_t1[row, limbs, axes] = start + max(int(duration), 0)
+        self.bending[row, limbs, axes] = True
+
     def stop(self, row: int, limb: int, axis: int) -> bool:
         """End a running bend where it is: the DOF keeps the angle of the last :meth:`advance`
         (its target is forgotten). Returns whether a bend was running."""

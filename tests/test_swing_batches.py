@@ -19,10 +19,18 @@ def _context(world, name="a", claim=None):
 
 
 def _moves(actor):
-    return [
-        (m.start, m.kind, m.process, m.limb, m.axis, np.float64(m.target).tobytes(), m.duration)
-        for m in actor.motion.moves
-    ]
+    """Every bend scheduled, in order: a "bends" move as its bends one after the other."""
+    out = []
+    for m in actor.motion.moves:
+        if m.kind == "bends":
+            for li, ai, t in zip(*(x.tolist() for x in m.dofs)):
+                out.append(
+                    (m.start, "bend", m.process, li, ai, np.float64(t).tobytes(), m.duration)
+                )
+        else:
+            t = np.float64(m.target).tobytes()
+            out.append((m.start, m.kind, m.process, m.limb, m.axis, t, m.duration))
+    return out
 
 
 DOFS = [("r_femur", "Z"), ("r_tibia", "z"), ("l_foot", "X"), ("body", "Y"), ("r_toe", "Z")]
@@ -45,8 +53,55 @@ def test_bends_are_that_many_bends_to_the_bit(world):
     assert _moves(a1) and _moves(a1) == _moves(a2)
     assert p1.warnings == p2.warnings and len(p1.warnings) == 2
     assert p1.last_move_end == p2.last_move_end == 3 + 2 + 4
-    knee = [m for m in a2.motion.moves if m.limb == fig.index["r_tibia"]][0]
-    assert knee.target == 0.0 and np.signbit(knee.target)  # at the knee's limit 0, as -0.0
+    (one,) = a2.motion.moves  # one move holds them all
+    assert one.kind == "bends" and len(one.dofs[0]) == len(DOFS)
+    knee = one.dofs[2][DOFS.index(("r_tibia", "z"))]
+    assert knee == 0.0 and np.signbit(knee)  # at the knee's limit 0, as bend's -0.0
+    # a DOF named twice: bend moves, one each, the later one replacing the earlier
+    c2.bends([("r_femur", "Z"), ("r_femur", "Z")], [1.0, 2.0], 1)
+    assert [m.kind for m in a2.motion.moves].count("bend") == 2
+
+
+def test_a_gesture_taken_over_drops_its_dof_from_a_bends_move(world):
+    a, _, ctx = _context(world)
+    fig = a.figure
+    ctx.bends(DOFS[:3], [1.0, 2.0, 3.0], 2)
+    a.motion.drop_moves(1, fig.index["r_tibia"], 2)
+    assert [(m[3], m[4]) for m in _moves(a)] == [
+        (fig.index["r_femur"], 2),
+        (fig.index["l_foot"], 0),
+    ]
+    a.motion.drop_moves(1, fig.index["r_femur"], 2)
+    a.motion.drop_moves(1, fig.index["l_foot"], 0)
+    assert a.motion.moves == []
+
+
+def test_pool_bends_are_that_many_pool_bends_to_the_bit(human):
+    """``SkeletonPool.bends`` against one ``bend`` per DOF, from DOFs at rest, bending
+    half-way, at the end of their bend and past it, of zero duration, with random numbers."""
+    from bas.skeleton import SkeletonPool
+
+    rng = np.random.default_rng(17)
+    for _ in range(60):
+        pools = [SkeletonPool(human), SkeletonPool(human)]
+        for p in pools:
+            p.add(np.eye(4))
+        state = rng.normal(size=(len(human.names), 3)) * 40.0
+        for p in pools:
+            p.angles[0] = state
+        limbs, axes = np.divmod(rng.permutation(len(human.names) * 3)[:20], 3)
+        for li, ai in zip(limbs[:12].tolist(), axes[:12].tolist()):  # bends running before
+            t0 = int(rng.integers(0, 10))
+            target, duration = float(rng.normal() * 50.0), int(rng.integers(0, 6))
+            for p in pools:
+                p.bend(0, li, ai, target, t0, duration)
+        start, duration = int(rng.integers(0, 14)), int(rng.integers(0, 4))
+        targets = rng.normal(size=len(limbs)) * 60.0
+        for li, ai, t in zip(limbs.tolist(), axes.tolist(), targets.tolist()):
+            pools[0].bend(0, li, ai, t, start, duration)
+        pools[1].bends(0, limbs, axes, targets, start, duration)
+        for name in ("bend_from", "bend_to", "bend_t0", "bend_t1", "bending", "angles"):
+            assert getattr(pools[0], name).tobytes() == getattr(pools[1], name).tobytes(), name
 
 
 @pytest.mark.parametrize(
