@@ -205,3 +205,24 @@ def test_the_swing_made_from_its_predicted_plan_is_the_plan_alone_to_the_bit(wor
     assert plan_swing(a.figure, angles, swings[1], 5).angles.tobytes() == (
         plan_batch(a.figure, angles, [swings[1]], 5)[0][0].tobytes()
     )
+
+
+def test_a_ball_turn_made_from_its_predicted_row_is_the_turn_planned_alone(world):
+    """``planned_ball_turn`` after a prediction's batch takes that batch's row (read-only, not
+    planned again), to the bit the turn planned alone; a turn not predicted is planned."""
+    from bas.skills.walking import _ballturn
+    from bas.skills.walking._ballturn import plan_ball_turns, planned_ball_turn
+    from bas.skills.walking._gait import BallTurn
+
+    a = _walking_pose(world)
+    angles = a.angles.copy()
+    turns = [BallTurn("l", 40.0), BallTurn("l", -25.0), BallTurn("l", 65.0)]
+    _ballturn._PLANNED.clear()
+    alone = plan_ball_turns(a.figure, angles, [turns[1]], 5)[0].copy()
+    batch = plan_ball_turns(a.figure, angles, turns, 5)
+    got = planned_ball_turn(a.figure, angles, turns[1], 5)
+    assert got.base is batch or got.base is batch.base  # the prediction's row
+    assert got.tobytes() == alone.tobytes() and not got.flags.writeable
+    _ballturn._PLANNED.clear()
+    fresh = planned_ball_turn(a.figure, angles, BallTurn("l", -25.0), 5)
+    assert fresh.tobytes() == alone.tobytes()

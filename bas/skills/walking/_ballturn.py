@@ -50,6 +50,7 @@ from bas.skills.walking._gait import (
     roll_flat,
     rolled,
 )
+from bas.skills.walking._memo import Memo
 
 #: How far the support heel rises about the ball for a turn in place (toe Z), degrees.
 BALL_HEEL_RISE_DEG = 15.0
@@ -176,7 +177,34 @@ def plan_ball_turns(figure, angles: np.ndarray, turns: list[BallTurn], stage: in
         a[:, 2 * st :, i, j] = _lerp(v2, 0.0, u3[None, 2 * st :])
     if d:
         a[:, 0] = cur0
+    a.flags.writeable = False  # shared from here on (_PLANNED)
+    pose = (figure, int(stage), np.ascontiguousarray(cur0).tobytes(), w)
+    tb = t.tobytes()
+    _PLANNED.put_all(
+        [(pose, tb[8 * k : 8 * k + 8]) for k in range(k_n)], [(a, k) for k in range(k_n)]
+    )
     return a
+
+
+#: The last turns planned, each row under what it depends on (the figure, the stage, the pose's
+#: and the turn's bytes, the leg): the turn made is one the walker predicted just before, and a
+#: row of a batch is the turn planned alone, to the bit (every operation of
+#: :func:`plan_ball_turns` is row by row): :func:`planned_ball_turn`.
+_PLANNED = Memo(16)
+
+
+def planned_ball_turn(figure, angles: np.ndarray, turn: BallTurn, stage: int) -> np.ndarray:
+    """``plan_ball_turns(figure, angles, [turn], stage)[0]`` (N + 1, L, 3), read-only: the row
+    of the same turn planned from the same pose before (a prediction, or the same turn made
+    by another walker), else planned now."""
+    key = (
+        (figure, int(stage), np.ascontiguousarray(angles, dtype=float).tobytes(), turn.side),
+        np.array([float(turn.turn)]).tobytes(),
+    )
+    got = _PLANNED.get(key)
+    if got is None:
+        return plan_ball_turns(figure, angles, [turn], stage)[0]
+    return got[0][got[1]]
 
 
 def roll_frames(figure, angles: np.ndarray, s: str, stage: int) -> int:

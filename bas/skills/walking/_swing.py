@@ -12,7 +12,7 @@ from bas.geometry import yaw_deg_of
 from bas.procedural import SkillContext
 from bas.skills.registry import procedure
 from bas.skills.walking._arms import _arm_targets, swinging_arms
-from bas.skills.walking._ballturn import has_ball, plan_ball_turns, roll_frames
+from bas.skills.walking._ballturn import has_ball, planned_ball_turn, roll_frames
 from bas.skills.walking._gait import (
     MAX_HUMAN_FORWARD,
     MAX_TURN_DEG,
@@ -281,7 +281,7 @@ def _schedule_ball(ctx: SkillContext, turn: BallTurn, stage: int, arms, arm_kfs)
     weight passed to it (``fix``) at the end of stage 2."""
     fig = ctx.actor.figure
     w, s = turn.side, _other(turn.side)
-    a = plan_ball_turns(fig, ctx.actor.angles, [turn], stage)[0]
+    a = planned_ball_turn(fig, ctx.actor.angles, turn, stage)
     n = len(a) - 1
     ctx.save_callback(n)
     swing_dofs = [
