@@ -98,8 +98,9 @@ def _schedule_swing(
         # the arms swing furthest at heel strike, and ease a little by toe off
         for start, end, scale in ((0, ic, 1.0), (ic, 3 * stage, ARM_EASE)):
             ctx.start(start)
-            for arm in arms:
-                ctx.bend(arm, "Z", scale * arm_kfs[1][arm], end - start)
+            ctx.bends(
+                [(arm, "Z") for arm in arms], [scale * arm_kfs[1][arm] for arm in arms], end - start
+            )
         return
     if is_turn_in_place(f, sw, t) and has_ball(ctx.actor.figure, s):
         _schedule_ball(ctx, BallTurn(side, t), stage, arms, arm_kfs)
@@ -131,22 +132,30 @@ def _schedule_swing(
         elif k == 2:
             ctx.fix(f"{side}_foot")  # the weight passes to the front foot
         span = stage - d0 if k == 0 else stage
-        for (limb, axis), v in kf.items():
-            if k == 0 and (limb, axis) in picked:
-                continue
-            ctx.bend(limb, axis, v, span)
+        bends = {dof: v for dof, v in kf.items() if not (k == 0 and dof in picked)}
         if k == 0:  # the contact limbs level with the foot (a human swing may leave them rolled)
             for limb in (f"{side}_heel", f"{side}_toe", f"{s}_heel", f"{s}_toe"):
                 if limb == f"{s}_heel" and roll != 0.0:
                     continue  # rolled flat in frame 1
                 if limb in ctx.actor.figure.index and (limb, "Z") not in picked:
-                    ctx.bend(limb, "Z", 0.0, span)
+                    _bend(ctx, bends, limb, "Z", 0.0, span)
             if "pelvis" in ctx.actor.figure.index:
                 # the pelvis square again: the support twist (foot to body) counts its turn, so
                 # the femur's Y target takes it over, and the landing foot lines up with the body
-                ctx.bend("pelvis", "Y", 0.0, span)
+                _bend(ctx, bends, "pelvis", "Y", 0.0, span)
         for arm in arms:
-            ctx.bend(arm, "Z", arm_kfs[k][arm], span)
+            _bend(ctx, bends, arm, "Z", arm_kfs[k][arm], span)
+        ctx.bends(list(bends), list(bends.values()), span)
+
+
+def _bend(ctx: SkillContext, bends: dict, limb: str, axis: str, value: float, span: int) -> None:
+    """Add a bend to a keyframe's ``bends`` (``{(limb, axis): degrees}``, made together with
+    :meth:`SkillContext.bends`); a DOF already there is bent on its own, after them, as one
+    more :meth:`SkillContext.bend` in that order would."""
+    if (limb, axis) in bends:
+        ctx.bends(list(bends), list(bends.values()), span)
+        bends.clear()
+    bends[(limb, axis)] = value
 
 
 def _pick_up(
@@ -321,8 +330,7 @@ def _schedule_ball(ctx: SkillContext, turn: BallTurn, stage: int, arms, arm_kfs)
         ctx.bends(dofs, values, 1)
     for k, kf in enumerate(arm_kfs):
         ctx.start(k * stage)
-        for arm in arms:
-            ctx.bend(arm, "Z", kf[arm], stage)
+        ctx.bends([(arm, "Z") for arm in arms], [kf[arm] for arm in arms], stage)
 
 
 @procedure("walk_right_swing")
@@ -400,9 +408,8 @@ def walk_stop(ctx: SkillContext, stage: int = 0):
         ctx.start(1)
         ctx.fix(f"{s}_foot")  # the foot flat
         d = 1
-    for (limb, axis), v in k.items():
-        ctx.bend(limb, axis, v, stage - d)
+    ctx.bends(list(k), list(k.values()), stage - d)
     ctx.start(0)
-    for arm in swinging_arms(ctx.actor):
-        ctx.bend(arm, "Z", 0.0, stage)
+    arms = swinging_arms(ctx.actor)
+    ctx.bends([(arm, "Z") for arm in arms], [0.0] * len(arms), stage)
     ctx.save_callback(stage)
