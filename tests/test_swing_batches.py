@@ -226,3 +226,16 @@ def test_a_ball_turn_made_from_its_predicted_row_is_the_turn_planned_alone(world
     _ballturn._PLANNED.clear()
     fresh = planned_ball_turn(a.figure, angles, BallTurn("l", -25.0), 5)
     assert fresh.tobytes() == alone.tobytes()
+
+
+def test_the_memo_forgets_its_oldest_groups_whole():
+    from bas.skills.walking._memo import Memo
+
+    m = Memo(2)
+    m.put_all(["a", "b"], [1, 2])
+    m.put("c", 3)
+    assert (m.get("a"), m.get("b"), m.get("c")) == (1, 2, 3)
+    m.put("d", 4)  # the first group goes, both its keys
+    assert (m.get("a"), m.get("b"), m.get("c"), m.get("d")) == (None, None, 3, 4)
+    m.clear()
+    assert m.get("c") is None

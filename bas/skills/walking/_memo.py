@@ -28,8 +28,12 @@ class Memo:
 
     def put_all(self, keys: list, values: list) -> None:
         """Each of ``values`` under its key of ``keys``, as one group."""
-        if len(self._groups) >= self.cap:
-            for key in self._groups.pop(0):
+        while len(self._groups) >= self.cap:
+            try:
+                old = self._groups.pop(0)
+            except IndexError:  # emptied meanwhile (another thread's simulation)
+                break
+            for key in old:
                 self._values.pop(key, None)
         self._groups.append(list(keys))
         self._values.update(zip(keys, values))
