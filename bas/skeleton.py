@@ -147,22 +147,24 @@ class SkeletonPool:
         """:meth:`bend` of each DOF ``(limbs[k], axes[k])`` (D,) to ``targets[k]``, all from
         ``start`` over ``duration`` frames, in one step: the same numbers as D :meth:`bend`
         calls (the DOFs must differ: then those calls commute)."""
-        b = self.bending[row, limbs, axes]
-        start_from = self.angles[row, limbs, axes]
+        at = (row * self.L + limbs) * 3 + axes  # into the arrays flattened (C order)
+        angles, bending = _flat(self.angles), _flat(self.bending)
+        t0s, t1s = _flat(self.bend_t0), _flat(self.bend_t1)
+        froms, tos = _flat(self.bend_from), _flat(self.bend_to)
+        b = bending[at]
+        start_from = angles[at]
         if b.any():
-            k = np.flatnonzero(b)
-            li, ai = limbs[k], axes[k]
-            t0, t1 = self.bend_t0[row, li, ai], self.bend_t1[row, li, ai]
-            f, to = self.bend_from[row, li, ai], self.bend_to[row, li, ai]
-            with np.errstate(divide="ignore", invalid="ignore"):  # t1 <= t0: not used
-                u = np.minimum(np.maximum((start - t0) / (t1 - t0), 0.0), 1.0)
-            u = np.where(t1 <= t0, 1.0, u)
-            start_from[k] = np.where(u >= 1.0, to, f + (to - f) * u)
-        self.bend_from[row, limbs, axes] = start_from
-        self.bend_to[row, limbs, axes] = targets
-        self.bend_t0[row, limbs, axes] = start
-        self.bend_t1[row, limbs, axes] = start + max(int(duration), 0)
-        self.bending[row, limbs, axes] = True
+            k = at[b]
+            t0, t1, f, to = t0s[k], t1s[k], froms[k], tos[k]
+            ended = t1 <= t0
+            u = np.minimum(np.maximum((start - t0) / np.where(ended, 1.0, t1 - t0), 0.0), 1.0)
+            u[ended] = 1.0
+            start_from[b] = np.where(u >= 1.0, to, f + (to - f) * u)
+        froms[at] = start_from
+        tos[at] = targets
+        t0s[at] = start
+        t1s[at] = start + max(int(duration), 0)
+        bending[at] = True
 
     def stop(self, row: int, limb: int, axis: int) -> bool:
         """End a running bend where it is: the DOF keeps the angle of the last :meth:`advance`
@@ -275,6 +277,13 @@ _HELD_MIN_LIMBS = 96
 #: so a new actor's limbs, whatever their angles (a NaN too), are made at its first solve.
 _NOT_MADE = np.full(3, -1, dtype=np.int64).view(float)
 _NOT_MADE.flags.writeable = False
+
+
+def _flat(a: np.ndarray) -> np.ndarray:
+    """A C-contiguous array's elements as a 1-D view (writes go through)."""
+    if not a.flags.c_contiguous:  # pragma: no cover (the pool's arrays always are)
+        raise ValueError("not C-contiguous")
+    return a.reshape(-1)
 
 
 def each_times(m: np.ndarray, stack: np.ndarray) -> np.ndarray:
