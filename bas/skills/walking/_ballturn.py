@@ -36,6 +36,8 @@ prediction (:mod:`._kinematics`) forward-kinematicks the same angles.
 
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 
 from bas.geometry import rigid_inverses, rotations3_x, rotations3_y, rotations3_z
@@ -214,11 +216,15 @@ def roll_frames(figure, angles: np.ndarray, s: str, stage: int) -> int:
     return int(rolled(figure, angles, s) != 0.0 and turn_frames(stage)[1] > 1)
 
 
+@functools.lru_cache(maxsize=16)
 def _rest_of(figure, side: str) -> np.ndarray:
-    """foot2body of the feet-together stance: the body's pose over the foot ``side``."""
+    """foot2body of the feet-together stance: the body's pose over the foot ``side``
+    (read-only; a memo per figure and side: every turn planned asks for it)."""
     zero = np.zeros((len(figure.names), 3))
     foot = chain_poses(figure, figure.chain(f"{side}_foot"), zero)
-    return rigid_inverses(foot) @ chain_poses(figure, [figure.root], zero)
+    out = rigid_inverses(foot) @ chain_poses(figure, [figure.root], zero)
+    out.flags.writeable = False
+    return out
 
 
 def _solve(figure, s: str, poses: np.ndarray, prev: np.ndarray, target: np.ndarray) -> np.ndarray:
