@@ -339,16 +339,17 @@ class World:
         post: list[tuple[Actor, Move]] = []
         for a in actors:
             for m in a.motion.pop_due(f):
-                if m.kind == "bends":  # bends on different DOFs, in one step
+                if m.kind in ("bend", "pivot"):
+                    a.pool.bend(a.row, m.limb, m.axis, m.target, m.start, m.duration)
+                    a.motion.driving[(m.limb, m.axis)] = m.process
+                    if m.kind == "bend":
+                        continue
+                elif m.kind == "bends":  # bends on different DOFs, in one step
                     li, ai, targets = m.dofs
                     a.pool.bends(a.row, li, ai, targets, m.start, m.duration)
                     a.motion.driving.update(dict.fromkeys(zip(li.tolist(), ai.tolist()), m.process))
                     continue
-                if m.kind in ("bend", "pivot"):
-                    a.pool.bend(a.row, m.limb, m.axis, m.target, m.start, m.duration)
-                    a.motion.driving[(m.limb, m.axis)] = m.process
-                if m.kind != "bend":
-                    post.append((a, m))
+                post.append((a, m))
         return post
 
     def _act(self, post: list[tuple[Actor, Move]]) -> None:
