@@ -12,7 +12,7 @@ from bas.geometry import yaw_deg_of
 from bas.procedural import SkillContext
 from bas.skills.registry import procedure
 from bas.skills.walking._arms import _arm_targets, swinging_arms
-from bas.skills.walking._ballturn import has_ball, plan_ball_turns, roll_frames
+from bas.skills.walking._ballturn import has_ball, planned_ball_turn, roll_frames
 from bas.skills.walking._gait import (
     MAX_HUMAN_FORWARD,
     MAX_TURN_DEG,
@@ -98,8 +98,9 @@ def _schedule_swing(
         # the arms swing furthest at heel strike, and ease a little by toe off
         for start, end, scale in ((0, ic, 1.0), (ic, 3 * stage, ARM_EASE)):
             ctx.start(start)
-            for arm in arms:
-                ctx.bend(arm, "Z", scale * arm_kfs[1][arm], end - start)
+            ctx.bends(
+                [(arm, "Z") for arm in arms], [scale * arm_kfs[1][arm] for arm in arms], end - start
+            )
         return
     if is_turn_in_place(f, sw, t) and has_ball(ctx.actor.figure, s):
         _schedule_ball(ctx, BallTurn(side, t), stage, arms, arm_kfs)
@@ -131,22 +132,30 @@ def _schedule_swing(
         elif k == 2:
             ctx.fix(f"{side}_foot")  # the weight passes to the front foot
         span = stage - d0 if k == 0 else stage
-        for (limb, axis), v in kf.items():
-            if k == 0 and (limb, axis) in picked:
-                continue
-            ctx.bend(limb, axis, v, span)
+        bends = {dof: v for dof, v in kf.items() if not (k == 0 and dof in picked)}
         if k == 0:  # the contact limbs level with the foot (a human swing may leave them rolled)
             for limb in (f"{side}_heel", f"{side}_toe", f"{s}_heel", f"{s}_toe"):
                 if limb == f"{s}_heel" and roll != 0.0:
                     continue  # rolled flat in frame 1
                 if limb in ctx.actor.figure.index and (limb, "Z") not in picked:
-                    ctx.bend(limb, "Z", 0.0, span)
+                    _bend(ctx, bends, limb, "Z", 0.0, span)
             if "pelvis" in ctx.actor.figure.index:
                 # the pelvis square again: the support twist (foot to body) counts its turn, so
                 # the femur's Y target takes it over, and the landing foot lines up with the body
-                ctx.bend("pelvis", "Y", 0.0, span)
+                _bend(ctx, bends, "pelvis", "Y", 0.0, span)
         for arm in arms:
-            ctx.bend(arm, "Z", arm_kfs[k][arm], span)
+            _bend(ctx, bends, arm, "Z", arm_kfs[k][arm], span)
+        ctx.bends(list(bends), list(bends.values()), span)
+
+
+def _bend(ctx: SkillContext, bends: dict, limb: str, axis: str, value: float, span: int) -> None:
+    """Add a bend to a keyframe's ``bends`` (``{(limb, axis): degrees}``, made together with
+    :meth:`SkillContext.bends`); a DOF already there is bent on its own, after them, as one
+    more :meth:`SkillContext.bend` in that order would."""
+    if (limb, axis) in bends:
+        ctx.bends(list(bends), list(bends.values()), span)
+        bends.clear()
+    bends[(limb, axis)] = value
 
 
 def _pick_up(
@@ -243,22 +252,34 @@ def _schedule_human(ctx: SkillContext, swing: HumanSwing, stage: int) -> int:
     a = plan.angles
     n = len(a) - 1
     ho, toe, span = plan.pivot
-    cols = [(limb, axis, fig.index[limb], "XYZ".index(axis)) for limb, axis in _HUMAN_DOFS]
     fixes = dict(plan.fixes)
     fixed = ctx.actor.fixed_limb  # the support's fix, due now, takes the pose of now
     ctx.save_callback(n)
-    for k in range(n):
+    for k, dofs, values in _frame_bends(fig, a, _HUMAN_DOFS, (toe, "Z"), ho, ho + span):
         ctx.start(k)
         if k in fixes and (k > 0 or fixes[k] != fixed):
             ctx.fix(fixes[k])
         if k == ho:
             ctx.pivot(toe, "Z", float(a[ho + span, fig.index[toe], 2]), span)
-        for limb, axis, i, j in cols:
-            if limb == toe and axis == "Z" and ho <= k < ho + span:
-                continue  # the pivot bends it
-            if a[k + 1, i, j] != a[k, i, j] or k == 0:
-                ctx.bend(limb, axis, float(a[k + 1, i, j]), 1)
+        ctx.bends(dofs, values, 1)
     return plan.ic
+
+
+def _frame_bends(fig, a: np.ndarray, dofs: list, skip: tuple, lo: int, hi: int):
+    """For each frame ``k`` of a swing planned frame by frame (``a`` (N + 1, L, 3), degrees):
+    ``(k, the DOFs of dofs that change from frame k to k + 1 (all of them at k = 0), their
+    angles at k + 1)``, the bends that take the pose there, leaving out the DOF ``skip`` over
+    frames ``lo .. hi - 1`` (a pivot bends it)."""
+    ii = np.array([fig.index[limb] for limb, _ in dofs], dtype=np.intp)
+    jj = np.array(["XYZ".index(axis) for _, axis in dofs], dtype=np.intp)
+    vals = a[:, ii, jj]  # (N + 1, D)
+    change = vals[1:] != vals[:-1]
+    change[0] = True
+    if skip in dofs:
+        change[lo:hi, dofs.index(skip)] = False
+    for k in range(len(a) - 1):
+        at = np.flatnonzero(change[k]).tolist()
+        yield k, [dofs[d] for d in at], vals[k + 1, at].tolist()
 
 
 def _schedule_ball(ctx: SkillContext, turn: BallTurn, stage: int, arms, arm_kfs) -> None:
@@ -269,7 +290,7 @@ def _schedule_ball(ctx: SkillContext, turn: BallTurn, stage: int, arms, arm_kfs)
     weight passed to it (``fix``) at the end of stage 2."""
     fig = ctx.actor.figure
     w, s = turn.side, _other(turn.side)
-    a = plan_ball_turns(fig, ctx.actor.angles, [turn], stage)[0]
+    a = planned_ball_turn(fig, ctx.actor.angles, turn, stage)
     n = len(a) - 1
     ctx.save_callback(n)
     swing_dofs = [
@@ -296,26 +317,20 @@ def _schedule_ball(ctx: SkillContext, turn: BallTurn, stage: int, arms, arm_kfs)
         + (("toe", "YZ"),)
         for axis in axes
     ]
-    cols = [(limb, axis, fig.index[limb], "XYZ".index(axis)) for limb, axis in planned]
     ti, tj = fig.index[toe], 1
     # a support foot still rolling flat about its fixed heel finishes the roll first
     d = roll_frames(fig, ctx.actor.angles, s, stage)
-    for k in range(n):
+    for k, dofs, values in _frame_bends(fig, a, planned, (toe, "Y"), 0, stage):
         ctx.start(k)
         if k == d:
             ctx.fix(toe)  # the ball
             ctx.pivot(toe, "Y", float(a[stage, ti, tj]), stage - d)  # the foot turns about it
         elif k == 2 * stage:
             ctx.fix(f"{w}_foot")  # the weight passes to the foot put down
-        for limb, axis, i, j in cols:
-            if (i, j) == (ti, tj) and k < stage:
-                continue  # the pivot bends it
-            if a[k + 1, i, j] != a[k, i, j] or k == 0:
-                ctx.bend(limb, axis, float(a[k + 1, i, j]), 1)
+        ctx.bends(dofs, values, 1)
     for k, kf in enumerate(arm_kfs):
         ctx.start(k * stage)
-        for arm in arms:
-            ctx.bend(arm, "Z", kf[arm], stage)
+        ctx.bends([(arm, "Z") for arm in arms], [kf[arm] for arm in arms], stage)
 
 
 @procedure("walk_right_swing")
@@ -393,9 +408,8 @@ def walk_stop(ctx: SkillContext, stage: int = 0):
         ctx.start(1)
         ctx.fix(f"{s}_foot")  # the foot flat
         d = 1
-    for (limb, axis), v in k.items():
-        ctx.bend(limb, axis, v, stage - d)
+    ctx.bends(list(k), list(k.values()), stage - d)
     ctx.start(0)
-    for arm in swinging_arms(ctx.actor):
-        ctx.bend(arm, "Z", 0.0, stage)
+    arms = swinging_arms(ctx.actor)
+    ctx.bends([(arm, "Z") for arm in arms], [0.0] * len(arms), stage)
     ctx.save_callback(stage)
