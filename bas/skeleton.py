@@ -135,6 +135,37 @@ class SkeletonPool:
         self.bend_t1[row, limb, axis] = start + max(int(duration), 0)
         self.bending[row, limb, axis] = True
 
+    def bends(
+        self,
+        row: int,
+        limbs: np.ndarray,
+        axes: np.ndarray,
+        targets: np.ndarray,
+        start: int,
+        duration: int,
+    ) -> None:
+        """:meth:`bend` of each DOF ``(limbs[k], axes[k])`` (D,) to ``targets[k]``, all from
+        ``start`` over ``duration`` frames, in one step: the same numbers as D :meth:`bend`
+        calls (the DOFs must differ: then those calls commute)."""
+        at = (row * self.L + limbs) * 3 + axes  # into the arrays flattened (C order)
+        angles, bending = _flat(self.angles), _flat(self.bending)
+        t0s, t1s = _flat(self.bend_t0), _flat(self.bend_t1)
+        froms, tos = _flat(self.bend_from), _flat(self.bend_to)
+        b = bending[at]
+        start_from = angles[at]
+        if b.any():
+            k = at[b]
+            t0, t1, f, to = t0s[k], t1s[k], froms[k], tos[k]
+            ended = t1 <= t0
+            u = np.minimum(np.maximum((start - t0) / np.where(ended, 1.0, t1 - t0), 0.0), 1.0)
+            u[ended] = 1.0
+            start_from[b] = np.where(u >= 1.0, to, f + (to - f) * u)
+        froms[at] = start_from
+        tos[at] = targets
+        t0s[at] = start
+        t1s[at] = start + max(int(duration), 0)
+        bending[at] = True
+
     def stop(self, row: int, limb: int, axis: int) -> bool:
         """End a running bend where it is: the DOF keeps the angle of the last :meth:`advance`
         (its target is forgotten). Returns whether a bend was running."""
@@ -246,6 +277,13 @@ _HELD_MIN_LIMBS = 96
 #: so a new actor's limbs, whatever their angles (a NaN too), are made at its first solve.
 _NOT_MADE = np.full(3, -1, dtype=np.int64).view(float)
 _NOT_MADE.flags.writeable = False
+
+
+def _flat(a: np.ndarray) -> np.ndarray:
+    """A C-contiguous array's elements as a 1-D view (writes go through)."""
+    if not a.flags.c_contiguous:  # pragma: no cover (the pool's arrays always are)
+        raise ValueError("not C-contiguous")
+    return a.reshape(-1)
 
 
 def each_times(m: np.ndarray, stack: np.ndarray) -> np.ndarray:

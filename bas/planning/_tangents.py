@@ -34,29 +34,36 @@ class _Shapes:
     def __init__(self, obstacles):
         n = len(obstacles)
         self.n = n
-        self.c = np.zeros((n, 2))
-        self.cos = np.ones(n)
-        self.sin = np.zeros(n)
-        self.h = np.zeros((n, 2))
-        self.r = np.zeros(n)
+        c, cos, sin, h, r = [], [], [], [], []  # the rows in plain floats, packed once
         for j, ob in enumerate(obstacles):
-            self.c[j] = ob.center
+            c.append(ob.center)
             if isinstance(ob, Circle):
-                self.r[j] = ob.radius
+                cos.append(1.0)
+                sin.append(0.0)
+                h.append((0.0, 0.0))
+                r.append(ob.radius)
             elif isinstance(ob, Rect):
                 a = math.radians(ob.angle_deg)
-                self.cos[j], self.sin[j] = math.cos(a), math.sin(a)
-                r = max(ob.corner_radius, MIN_CORNER_M)
+                cos.append(math.cos(a))
+                sin.append(math.sin(a))
                 hx, hz = ob.half_size
-                self.h[j] = (max(hx - ob.corner_radius, 0.0), max(hz - ob.corner_radius, 0.0))
-                self.r[j] = r
+                h.append((max(hx - ob.corner_radius, 0.0), max(hz - ob.corner_radius, 0.0)))
+                r.append(max(ob.corner_radius, MIN_CORNER_M))
             else:
                 raise TypeError(f"obstacles[{j}] must be a Circle or a Rect, got {ob!r}")
+        self.c = np.array(c, dtype=float).reshape(n, 2)
+        self.cos = np.array(cos, dtype=float)
+        self.sin = np.array(sin, dtype=float)
+        self.h = np.array(h, dtype=float).reshape(n, 2)
+        self.r = np.array(r, dtype=float)
         self.reach = np.hypot(self.h[:, 0], self.h[:, 1]) + self.r  # bounding radius
         # for the segment tests' broad phase: the centres' columns, the reach less the
         # tolerance squared
         self._cx, self._cz = self.c[:, 0].copy(), self.c[:, 1].copy()
         self._reach2 = (self.reach - TOLERANCE_M) ** 2
+        # the bounding boxes' half side for the broad phase's first test (the reach and a
+        # hair: 1 um, and 1e-9 of the coordinates' size)
+        self._pad = self.reach + 1e-6 + 1e-9 * (np.abs(self._cx) + np.abs(self._cz) + self.reach)
 
     def local(self, x, z, j):
         """World coordinates (arrays) to obstacle ``j``'s frame (j an index array or int)."""
@@ -88,21 +95,41 @@ class _Shapes:
         if m == 0 or self.n == 0:
             return out
         if js is None:
-            cx, cz, reach2 = self._cx, self._cz, self._reach2
+            cx, cz, reach2, pad = self._cx, self._cz, self._reach2, self._pad
         else:
             js = np.asarray(js, dtype=np.intp)
             if js.size == 0:
                 return out
-            cx, cz, reach2 = self._cx[js], self._cz[js], self._reach2[js]
-        # Broad phase: the distance from each obstacle's centre to the segment.
+            cx, cz, reach2, pad = self._cx[js], self._cz[js], self._reach2[js], self._pad[js]
+        # Broad phase: the distance from each obstacle's centre to the segment. Many pairs
+        # first go through a cheaper test that keeps every pair the distance can keep: the
+        # segment's bounding box meets the obstacle's reach grown by a hair (1 um and more,
+        # far beyond the distance's rounding); the distance is then the same arithmetic on
+        # the pairs left, in the same order.
         d = b - a
-        dx, dz = d[:, 0:1], d[:, 1:2]
-        dd = np.maximum((d * d).sum(-1), 1e-300)[:, None]
-        fx = cx - a[:, 0:1]
-        fz = cz - a[:, 1:2]
-        t = np.minimum(np.maximum((fx * dx + fz * dz) / dd, 0.0), 1.0)
-        gx, gz = fx - t * dx, fz - t * dz
-        si, sj = np.nonzero(gx * gx + gz * gz < reach2)
+        dd = np.maximum((d * d).sum(-1), 1e-300)
+        if m * cx.size >= _BOX_FIRST_FROM:
+            lo, hi = np.minimum(a, b), np.maximum(a, b)
+            pi, pj = np.nonzero(
+                (lo[:, 0:1] <= cx + pad)
+                & (hi[:, 0:1] >= cx - pad)
+                & (lo[:, 1:2] <= cz + pad)
+                & (hi[:, 1:2] >= cz - pad)
+            )
+            dx, dz, ddp = d[pi, 0], d[pi, 1], dd[pi]
+            fx = cx[pj] - a[pi, 0]
+            fz = cz[pj] - a[pi, 1]
+            t = np.minimum(np.maximum((fx * dx + fz * dz) / ddp, 0.0), 1.0)
+            gx, gz = fx - t * dx, fz - t * dz
+            near = gx * gx + gz * gz < reach2[pj]
+            si, sj = pi[near], pj[near]
+        else:
+            dx, dz = d[:, 0:1], d[:, 1:2]
+            fx = cx - a[:, 0:1]
+            fz = cz - a[:, 1:2]
+            t = np.minimum(np.maximum((fx * dx + fz * dz) / dd[:, None], 0.0), 1.0)
+            gx, gz = fx - t * dx, fz - t * dz
+            si, sj = np.nonzero(gx * gx + gz * gz < reach2)
         if si.size == 0:
             return out
         jj = sj if js is None else js[sj]
@@ -113,11 +140,10 @@ class _Shapes:
     def _segment_distance(self, a: np.ndarray, b: np.ndarray, jj: np.ndarray) -> np.ndarray:
         """(P,) distance from segment a[i]-b[i] ((P, 2) each) to obstacle jj[i]'s core, both
         ends moved to its frame at once (:func:`_segment_box_distance`'s arithmetic)."""
-        p = a.shape[0]
         j2 = np.concatenate([jj, jj])
         ends = np.concatenate([a, b])
         u, w = self.local(ends[:, 0], ends[:, 1], j2)
-        return _segment_box_distance(u[:p], w[:p], u[p:], w[p:], self.h[jj, 0], self.h[jj, 1])
+        return _segment_box_distance(u, w, a.shape[0], self.h[j2])
 
     def blockers(self, a, b) -> list[int]:
         """The obstacles that the single segment a-b enters."""
@@ -125,32 +151,38 @@ class _Shapes:
         return [j for j in range(self.n) if self.blocked(a2, b2, [j])[0]]
 
 
+#: Segment tests of this many (segment, obstacle) pairs and more test the bounding boxes first
+_BOX_FIRST_FROM = 1024
 _SU = np.array([1.0, 1.0, -1.0, -1.0])[:, None]  # the four corners' signs along u ...
 _SW = np.array([1.0, -1.0, 1.0, -1.0])[:, None]  # ... and w
 
 
-def _segment_box_distance(au, aw, bu, bw, hx, hz):
-    """Distance from the segments a-b to the solid boxes |u| <= hx, |w| <= hz (arrays of one
-    shape (P,), in each box's frame): 0 where they meet, else the least of the endpoints'
-    distances to the box and the box corners' distances to the segment."""
-    du, dw = bu - au, bw - aw
-    pos = np.array([au, aw])  # (2, P): the slab test on both axes at once
-    dp = np.array([du, dw])
-    h = np.array([hx, hz])
-    with np.errstate(divide="ignore", invalid="ignore"):
-        par = np.abs(dp) < 1e-300
+def _segment_box_distance(u, w, p: int, h2):
+    """Distance from the segments a-b to the solid boxes |u| <= hx, |w| <= hz, in each box's
+    frame: ``u, w`` (2P,) the ends' coordinates (the P starts a, then the P ends b), ``h2``
+    (2P, 2) the boxes' half sizes (hx, hz) for each end. 0 where they meet, else the least of
+    the endpoints' distances to the box and the box corners' distances to the segment. Both
+    axes go as rows of (2, P) arrays and both ends as (2P,) ones: each element the same
+    arithmetic as one at a time."""
+    uw = np.array([u, w])  # (axis, 2P)
+    pos, dp = uw[:, :p], uw[:, p:] - uw[:, :p]  # a and b - a, (axis, P)
+    h = h2[:p].T  # (axis, P)
+    par = np.abs(dp) < 1e-300  # the slab test on both axes at once
+    if par.any():
+        with np.errstate(divide="ignore", invalid="ignore"):
+            t1, t2 = (-h - pos) / dp, (h - pos) / dp
+        inside = np.abs(pos) <= h
+        tmin = np.where(par, np.where(inside, -np.inf, np.inf), np.minimum(t1, t2))
+        tmax = np.where(par, np.where(inside, np.inf, -np.inf), np.maximum(t1, t2))
+    else:
         t1, t2 = (-h - pos) / dp, (h - pos) / dp
-    inside = np.abs(pos) <= h
-    tmin = np.where(par, np.where(inside, -np.inf, np.inf), np.minimum(t1, t2))
-    tmax = np.where(par, np.where(inside, np.inf, -np.inf), np.maximum(t1, t2))
+        tmin, tmax = np.minimum(t1, t2), np.maximum(t1, t2)
     meet = np.maximum(tmin.max(0), 0.0) <= np.minimum(tmax.min(0), 1.0)
-    ends_u, ends_w = np.concatenate([au, bu]), np.concatenate([aw, bw])
-    hx2, hz2 = np.concatenate([hx, hx]), np.concatenate([hz, hz])
-    pb = np.hypot(np.maximum(np.abs(ends_u) - hx2, 0.0), np.maximum(np.abs(ends_w) - hz2, 0.0))
-    n = au.shape[0]
-    best = np.minimum(pb[:n], pb[n:])
+    pb = np.hypot(*np.maximum(np.abs(uw) - h2.T, 0.0))  # (2P,): each end's distance
+    best = np.minimum(pb[:p], pb[p:])
+    du, dw = dp
     dd = np.maximum(du * du + dw * dw, 1e-300)
-    cu, cw = _SU * hx - au, _SW * hz - aw  # (4, P): each corner from a
+    cu, cw = _SU * h[0] - pos[0], _SW * h[1] - pos[1]  # (4, P): each corner from a
     t = np.minimum(np.maximum((cu * du + cw * dw) / dd, 0.0), 1.0)
     best = np.minimum(best, np.hypot(cu - t * du, cw - t * dw).min(0))
     return np.where(meet, 0.0, best)
@@ -163,17 +195,20 @@ class _Discs:
 
     def __init__(self, shapes: _Shapes):
         ob, cen, sign = [], [], []
+        cs, hs = shapes.c.tolist(), shapes.h.tolist()  # plain floats: the same arithmetic
+        coss, sins = shapes.cos.tolist(), shapes.sin.tolist()
         for j in range(shapes.n):
-            hx, hz = shapes.h[j]
+            hx, hz = hs[j]
             if hx == 0.0 and hz == 0.0:
                 ob.append(j)
-                cen.append(shapes.c[j])
+                cen.append(cs[j])
                 sign.append((0.0, 0.0))
                 continue
+            cx, cz = cs[j]
+            c, s = coss[j], sins[j]
             for su, sw in ((1.0, 1.0), (-1.0, 1.0), (-1.0, -1.0), (1.0, -1.0)):
                 u, w = su * hx, sw * hz
-                c, s = shapes.cos[j], shapes.sin[j]
-                cen.append((shapes.c[j, 0] + c * u + s * w, shapes.c[j, 1] - s * u + c * w))
+                cen.append((cx + c * u + s * w, cz - s * u + c * w))
                 ob.append(j)
                 # a degenerate side (hx or hz = 0) leaves that axis unconstrained
                 sign.append((su if hx > 0.0 else 0.0, sw if hz > 0.0 else 0.0))
@@ -200,15 +235,6 @@ def cross(ax, az, bx, bz):
     return ax * bz - az * bx
 
 
-def _line_cuts(c, r: float, line) -> np.ndarray:
-    """(2, ...) angles psi where the circle of centre coordinate c (along an axis) and radius
-    r crosses the line at coordinate ``line`` on that axis: c + r cos(psi) = line (NaN where
-    it does not)."""
-    with np.errstate(invalid="ignore"):
-        a = np.arccos((line - c) / r)  # NaN when |line - c| > r
-    return np.array([a, -a])
-
-
 def _circle_cuts(du, dw, r: float, rho) -> np.ndarray:
     """(2, ...) angles psi where the circle of radius r centred at (du, dw) from the centre of
     a circle of radius rho crosses it: |(du, dw) + r (cos psi, sin psi)| = rho (NaN where the
@@ -229,6 +255,28 @@ def _pairs(n: int) -> tuple[np.ndarray, np.ndarray]:
     return i, j
 
 
+@functools.lru_cache(maxsize=256)
+def _disc_pairs(ob: bytes, sign: bytes, n: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The pairs (i, j), i < j, of the discs whose common tangents may be on a shortest path,
+    and whether the two are of different obstacles: every pair of discs of two obstacles,
+    and of one rectangle's corners only its sides (adjacent corners). ``ob`` and ``sign`` are
+    the discs' ``_Discs.ob`` (intp) and ``_Discs.sign`` (float) as bytes: the pairs depend on
+    the room's make-up alone (which obstacles are circles and which rectangles, in order), so
+    they are kept (read-only) per make-up, least recently used of 256."""
+    ob_ = np.frombuffer(ob, dtype=np.intp)
+    sign_ = np.frombuffer(sign, dtype=float).reshape(-1, 2)
+    corner = np.abs(sign_).sum(1) > 0
+    i, j = _pairs(n)
+    same = ob_[i] == ob_[j]
+    adj = same & ((sign_[i, 0] == sign_[j, 0]) | (sign_[i, 1] == sign_[j, 1])) & corner[i]
+    keep = ~same | adj
+    i, j = i[keep], j[keep]
+    apart = ~(ob_[i] == ob_[j])
+    for a in (i, j, apart):
+        a.flags.writeable = False
+    return i, j, apart
+
+
 def bitangents(d: _Discs, with_directions: bool = False):
     """The common tangents of the discs ``d`` that may be on a shortest path: four per pair
     (two outer, two crossing; none crossing between discs of one obstacle, and between one
@@ -241,12 +289,7 @@ def bitangents(d: _Discs, with_directions: bool = False):
     The four kinds of tangent are computed as rows of one (4, P) array and kept in the order
     outer +, outer -, crossing +, crossing - (each kind's pairs in order): each angle the same
     arithmetic as one kind at a time."""
-    i, j = _pairs(d.n)
-    # pairs of discs of one obstacle: only its sides (adjacent corners) can be on a path
-    same = d.ob[i] == d.ob[j]
-    adj = same & ((d.sign[i, 0] == d.sign[j, 0]) | (d.sign[i, 1] == d.sign[j, 1])) & d.corner[i]
-    keep = ~same | adj
-    i, j = i[keep], j[keep]
+    i, j, apart = _disc_pairs(d.ob.tobytes(), d.sign.tobytes(), d.n)
     c1, c2, r1, r2 = d.c[i], d.c[j], d.r[i], d.r[j]
     v = c2 - c1
     dist = np.hypot(v[:, 0], v[:, 1])
@@ -255,7 +298,7 @@ def bitangents(d: _Discs, with_directions: bool = False):
         ext = np.arccos(np.minimum(np.maximum((r1 - r2) / dist, -1.0), 1.0))
         ok_e = dist > np.abs(r1 - r2) + 1e-12
         inn = np.arccos(np.minimum(np.maximum((r1 + r2) / dist, -1.0), 1.0))
-        ok_i = (dist > r1 + r2 + 1e-12) & ~(d.ob[i] == d.ob[j])
+        ok_i = (dist > r1 + r2 + 1e-12) & apart
     beta = np.array([ext, ext, inn, inn])  # (4, P)
     ok = np.array([ok_e, ok_e, ok_i, ok_i])
     phi = alpha + _SIGNS * beta  # alpha + sgn * beta, the kinds' rows
@@ -284,42 +327,64 @@ def point_tangents(d: _Discs, end: np.ndarray, with_directions: bool = False):
     outside), kept where they touch a rim on its obstacle's boundary. Returns ``(k, th)``: the
     discs (M,) and the touching points' angles (M,), radians; with ``with_directions`` also
     ``(cos th, sin th)`` (numpy's), (M,) each."""
-    v = end - d.c
-    dist = np.hypot(v[:, 0], v[:, 1])
+    k, th, nx, nz = ends_tangents(d, np.asarray(end, float)[None])[0]
+    if with_directions:
+        return k, th, nx, nz
+    return k, th
+
+
+def ends_tangents(d: _Discs, ends: np.ndarray) -> list:
+    """:func:`point_tangents` (with directions) from each of the points ``ends`` (E, 2) at
+    once: a list of E tuples ``(k, th, cos th, sin th)``. The ends go as the rows of (E, K)
+    arrays and their angles as one array: each element the same arithmetic as one end at a
+    time."""
+    v = ends[:, None, :] - d.c  # (E, K, 2)
+    dist = np.hypot(v[..., 0], v[..., 1])
     ok = dist > d.r + 1e-12
     with np.errstate(invalid="ignore"):
         beta = np.arccos(np.minimum(np.maximum(d.r / dist, -1.0), 1.0))
-    base = np.arctan2(v[:, 1], v[:, 0])
-    k = np.concatenate([np.flatnonzero(ok)] * 2)
-    th = np.concatenate([(base + beta)[ok], (base - beta)[ok]]) % _TWO_PI
+    base = np.arctan2(v[..., 1], v[..., 0])
+    plus, minus = base + beta, base - beta
+    ks, ths = [], []
+    for e in range(ends.shape[0]):
+        idx = np.flatnonzero(ok[e])
+        ks += [idx, idx]
+        ths += [plus[e, idx], minus[e, idx]]
+    k = np.concatenate(ks)
+    th = np.concatenate(ths) % _TWO_PI
     nx, nz = np.cos(th), np.sin(th)
     keep = d.exposed(k, th, nx, nz)
-    if with_directions:
-        return k[keep], th[keep], nx[keep], nz[keep]
-    return k[keep], th[keep]
+    out, a = [], 0
+    for e in range(ends.shape[0]):
+        b = a + 2 * ks[2 * e].size
+        kp = keep[a:b]
+        out.append((k[a:b][kp], th[a:b][kp], nx[a:b][kp], nz[a:b][kp]))
+        a = b
+    return out
 
 
-def rim_stretches(d: _Discs, sh: _Shapes, near: list, bounds):
+def rim_stretches(d: _Discs, sh: _Shapes, near: tuple, bounds):
     """Every disc's rim stretches that lie inside another obstacle (deeper than
-    ``TOLERANCE_M``) or off the floor ``bounds`` (by more), for all discs at once: ``near[k]``
-    is ``(the obstacles disc k's rim may meet, whether it may leave the floor)``. Returns
-    ``(lo, hi, ptr)``: disc k's stretches are the open angle intervals ``(lo[i], hi[i])``
-    (radians, counter-clockwise, lo in [0, 2 pi), hi > lo) for i in ``ptr[k]:ptr[k + 1]``;
-    touching ones are not merged.
+    ``TOLERANCE_M``) or off the floor ``bounds`` (by more), for all discs at once: ``near``
+    is ``(pk, pj, counts, edge)``, the pairs (disc pk[i], obstacle pj[i] its rim may meet) in
+    disc order, the pairs of each disc (K,), and whether each rim may leave the floor (K,)
+    (:meth:`bas.planning._exact._Room._neighbours`). Returns ``(lo, hi, ptr)``: disc k's
+    stretches are the open angle intervals ``(lo[i], hi[i])`` (radians, counter-clockwise, lo
+    in [0, 2 pi), hi > lo) for i in ``ptr[k]:ptr[k + 1]``; touching ones are not merged.
 
     Exact up to rounding: each rim is cut at every angle where it crosses the boundary of
     a neighbour shrunk by the tolerance (a rounded box is two cross-shaped rectangles and
     four corner discs: the crossings with their lines and circles include those with the
     boundary), or an edge of the floor moved out by it, and each piece between two cuts
-    is tested at its middle."""
+    is tested at its middle. The kinds of cut are rows of stacked arrays (each element the
+    same arithmetic as one kind at a time), in the order: the u lines, the w lines, the
+    corner circles, every disc's angle 0, the floor's edges x0, x1, z0, z1."""
     tol = TOLERANCE_M
     nk = d.n
-    counts = np.array([js.size for js, _ in near], dtype=np.intp)
-    edge = np.array([e for _, e in near], dtype=bool) & (bounds is not None)
-    if not counts.any() and not edge.any():  # no rim meets anything: nothing is blocked
+    pk, pj, counts, edge = near
+    edge = edge & (bounds is not None)
+    if not pk.size and not edge.any():  # no rim meets anything: nothing is blocked
         return np.zeros(0), np.zeros(0), np.zeros(nk + 1, dtype=np.intp)
-    pk = np.repeat(np.arange(nk), counts)  # (P,) pairs disc - neighbour
-    pj = np.concatenate([js for js, _ in near] + [np.zeros(0, np.intp)])
     r = d.r[pk]
     u, w = sh.local(d.c[pk, 0], d.c[pk, 1], pj)
     rot = np.arctan2(-sh.sin[pj], sh.cos[pj])  # world angle of the local +u axis
@@ -327,26 +392,25 @@ def rim_stretches(d: _Discs, sh: _Shapes, near: list, bounds):
     # the cross's lines u = +-(hx + rj), +-hx and w likewise, and the four corner circles,
     # each kind for every pair at once ((4, P) rows; the same arithmetic as one at a time)
     ext_u, ext_w = hx + rj, hz + rj
-    lines_u = np.array([ext_u, hx, -ext_u, -hx])
-    lines_w = np.array([ext_w, hz, -ext_w, -hz])
-    cuts = [
-        rot + _line_cuts(u, r, lines_u),
-        rot + 0.5 * math.pi + _line_cuts(w, r, lines_w),
-        rot + _circle_cuts(u - _SU * hx, w - _SW * hz, r, rj),
-    ]
-    ang = [c.ravel() for c in cuts] + [np.zeros(nk)]
-    disc = [pk[None].repeat(c.size // max(pk.size, 1), 0).reshape(-1) for c in cuts]
-    disc.append(np.arange(nk))
+    lines = np.array([[ext_u, hx, -ext_u, -hx], [ext_w, hz, -ext_w, -hz]])  # (axis, 4, P)
+    with np.errstate(invalid="ignore"):
+        a = np.arccos((lines - np.array([u, w])[:, None, :]) / r)  # NaN: no crossing
+    turn = np.array([rot, rot + 0.5 * math.pi])[:, None, None, :]  # (axis, 1, 1, P)
+    line_cuts = turn + np.stack([a, -a], axis=1)  # (axis, 2, 4, P)
+    circle_cuts = rot + _circle_cuts(u - _SU * hx, w - _SW * hz, r, rj)  # (2, 4, P)
+    ang = [line_cuts.ravel(), circle_cuts.ravel(), np.zeros(nk)]
+    disc = [np.tile(pk, 24), np.arange(nk)]
     ke = np.flatnonzero(edge)
     if ke.size:
         x0, z0, x1, z1 = bounds
         cx, cz, re = d.c[ke, 0], d.c[ke, 1], d.r[ke]
-        for line in (x0 - tol, x1 + tol):
-            ang.append(_line_cuts(cx, re, line).ravel())
-            disc.append(np.concatenate([ke, ke]))
-        for line in (z0 - tol, z1 + tol):
-            ang.append(0.5 * math.pi + _line_cuts(cz, re, line).ravel())
-            disc.append(np.concatenate([ke, ke]))
+        edges = np.array([[x0 - tol], [x1 + tol], [z0 - tol], [z1 + tol]])
+        with np.errstate(invalid="ignore"):
+            ae = np.arccos((edges - np.array([cx, cx, cz, cz])) / re)  # (4, E)
+        edge_cuts = np.stack([ae, -ae], axis=1)  # (4, 2, E)
+        edge_cuts[2:] = 0.5 * math.pi + edge_cuts[2:]
+        ang.append(edge_cuts.ravel())
+        disc.append(np.tile(ke, 8))
     ang, disc = np.concatenate(ang), np.concatenate(disc)
     ok = np.isfinite(ang)
     ang, disc = ang[ok] % _TWO_PI, disc[ok]
@@ -364,7 +428,7 @@ def rim_stretches(d: _Discs, sh: _Shapes, near: list, bounds):
     bad = np.zeros(mid.size, dtype=bool)
     # each middle against its disc's neighbours only
     reps = counts[disc]
-    if reps.sum():
+    if pk.size:
         mi = np.repeat(np.arange(mid.size), reps)
         ptr = np.concatenate([_NONE, np.cumsum(counts)])
         offs = np.arange(mi.size) - np.repeat(np.cumsum(reps) - reps, reps)

@@ -36,6 +36,8 @@ prediction (:mod:`._kinematics`) forward-kinematicks the same angles.
 
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 
 from bas.geometry import rigid_inverses, rotations3_x, rotations3_y, rotations3_z
@@ -50,6 +52,7 @@ from bas.skills.walking._gait import (
     roll_flat,
     rolled,
 )
+from bas.skills.walking._memo import Memo
 
 #: How far the support heel rises about the ball for a turn in place (toe Z), degrees.
 BALL_HEEL_RISE_DEG = 15.0
@@ -176,7 +179,34 @@ def plan_ball_turns(figure, angles: np.ndarray, turns: list[BallTurn], stage: in
         a[:, 2 * st :, i, j] = _lerp(v2, 0.0, u3[None, 2 * st :])
     if d:
         a[:, 0] = cur0
+    a.flags.writeable = False  # shared from here on (_PLANNED)
+    pose = (figure, int(stage), np.ascontiguousarray(cur0).tobytes(), w)
+    tb = t.tobytes()
+    _PLANNED.put_all(
+        [(pose, tb[8 * k : 8 * k + 8]) for k in range(k_n)], [(a, k) for k in range(k_n)]
+    )
     return a
+
+
+#: The last turns planned, each row under what it depends on (the figure, the stage, the pose's
+#: and the turn's bytes, the leg): the turn made is one the walker predicted just before, and a
+#: row of a batch is the turn planned alone, to the bit (every operation of
+#: :func:`plan_ball_turns` is row by row): :func:`planned_ball_turn`.
+_PLANNED = Memo(16)
+
+
+def planned_ball_turn(figure, angles: np.ndarray, turn: BallTurn, stage: int) -> np.ndarray:
+    """``plan_ball_turns(figure, angles, [turn], stage)[0]`` (N + 1, L, 3), read-only: the row
+    of the same turn planned from the same pose before (a prediction, or the same turn made
+    by another walker), else planned now."""
+    key = (
+        (figure, int(stage), np.ascontiguousarray(angles, dtype=float).tobytes(), turn.side),
+        np.array([float(turn.turn)]).tobytes(),
+    )
+    got = _PLANNED.get(key)
+    if got is None:
+        return plan_ball_turns(figure, angles, [turn], stage)[0]
+    return got[0][got[1]]
 
 
 def roll_frames(figure, angles: np.ndarray, s: str, stage: int) -> int:
@@ -186,11 +216,15 @@ def roll_frames(figure, angles: np.ndarray, s: str, stage: int) -> int:
     return int(rolled(figure, angles, s) != 0.0 and turn_frames(stage)[1] > 1)
 
 
+@functools.lru_cache(maxsize=16)
 def _rest_of(figure, side: str) -> np.ndarray:
-    """foot2body of the feet-together stance: the body's pose over the foot ``side``."""
+    """foot2body of the feet-together stance: the body's pose over the foot ``side``
+    (read-only; a memo per figure and side: every turn planned asks for it)."""
     zero = np.zeros((len(figure.names), 3))
     foot = chain_poses(figure, figure.chain(f"{side}_foot"), zero)
-    return rigid_inverses(foot) @ chain_poses(figure, [figure.root], zero)
+    out = rigid_inverses(foot) @ chain_poses(figure, [figure.root], zero)
+    out.flags.writeable = False
+    return out
 
 
 def _solve(figure, s: str, poses: np.ndarray, prev: np.ndarray, target: np.ndarray) -> np.ndarray:
@@ -249,11 +283,11 @@ def _translation(v) -> np.ndarray:
     return out
 
 
-def ball_track(figure, support2world: np.ndarray, a: np.ndarray, side: str, stage: int):
-    """The body's world poses over the frames ``a`` (K, N + 1, L, 3) of turns of swing leg
-    ``side`` (:func:`plan_ball_turns`), the support foot at ``support2world`` now: the toe
-    (the ball) fixed to frame ``2S``, the landing foot after. Returns ``(body (K, N + 1, 4,
-    4), landing foot (K, 4, 4))``."""
+def ball_rel(figure, a: np.ndarray, side: str, stage: int) -> tuple:
+    """What :func:`ball_track` needs of the frames ``a`` (K, N + 1, L, 3) of turns of swing
+    leg ``side`` (:func:`plan_ball_turns`) that does not depend on where the walker stands:
+    the chains' poses relative to the floor frame and their inverses, read-only in use (a
+    prediction shares them among walkers, :mod:`._kinematics`)."""
     s = _other(side)
     n, st, _ = turn_frames(stage)
     d = roll_frames(figure, a[0, 0], s, stage)
@@ -262,16 +296,40 @@ def ball_track(figure, support2world: np.ndarray, a: np.ndarray, side: str, stag
     toe = chain_poses(figure, figure.chain(f"{s}_toe"), a[:, : e + 1])
     foot0 = chain_poses(figure, figure.chain(f"{s}_foot"), a[:, 0])
     body = chain_poses(figure, root, a)  # (K, N + 1, 4, 4)
-    base0 = support2world @ rigid_inverses(foot0)  # the floor frame now
-    out = np.empty_like(body)
+    heel = None
     if d:  # the heel held while the foot rolls flat about it, frames 0 .. d
         heel = chain_poses(figure, figure.chain(f"{s}_heel"), a[:, : d + 1])
-        heel2world = base0 @ heel[:, 0]
-        out[:, : d + 1] = (heel2world[:, None] @ rigid_inverses(heel)) @ body[:, : d + 1]
-        base0 = out[:, d] @ rigid_inverses(body[:, d])
-    toe2world = base0 @ toe[:, d]  # (K, 4, 4)
-    out[:, d : e + 1] = (toe2world[:, None] @ rigid_inverses(toe[:, d:])) @ body[:, d : e + 1]
+        heel = (heel[:, 0], rigid_inverses(heel), rigid_inverses(body[:, d]))
     land = chain_poses(figure, figure.chain(f"{side}_foot"), a[:, e:])
-    landing = out[:, e] @ rigid_inverses(body[:, e]) @ land[:, 0]
-    out[:, e:] = (landing[:, None] @ rigid_inverses(land)) @ body[:, e:]
+    return (
+        d,
+        e,
+        body,
+        rigid_inverses(foot0),
+        heel,
+        toe[:, d],
+        rigid_inverses(toe[:, d:]),
+        rigid_inverses(body[:, e]),
+        land[:, 0],
+        rigid_inverses(land),
+    )
+
+
+def ball_track(figure, support2world: np.ndarray, rel: tuple, side: str, stage: int):
+    """The body's world poses over the frames of turns of swing leg ``side``
+    (:func:`plan_ball_turns`; ``rel``, their :func:`ball_rel`), the support foot at
+    ``support2world`` now: the toe (the ball) fixed to frame ``2S``, the landing foot after.
+    Returns ``(body (K, N + 1, 4, 4), landing foot (K, 4, 4))``."""
+    d, e, body, inv_foot0, heel, toe_d, inv_toe, inv_body_e, land0, inv_land = rel
+    base0 = support2world @ inv_foot0  # the floor frame now
+    out = np.empty_like(body)
+    if d:  # the heel held while the foot rolls flat about it, frames 0 .. d
+        heel0, inv_heel, inv_body_d = heel
+        heel2world = base0 @ heel0
+        out[:, : d + 1] = (heel2world[:, None] @ inv_heel) @ body[:, : d + 1]
+        base0 = out[:, d] @ inv_body_d
+    toe2world = base0 @ toe_d  # (K, 4, 4)
+    out[:, d : e + 1] = (toe2world[:, None] @ inv_toe) @ body[:, d : e + 1]
+    landing = out[:, e] @ inv_body_e @ land0
+    out[:, e:] = (landing[:, None] @ inv_land) @ body[:, e:]
     return out, landing

@@ -19,11 +19,12 @@ import math
 
 import numpy as np
 
-from bas.planning import Rect, path_length
-from bas.skills.walking._choice import _SAFE_M, PERSONAL_M
+from bas.planning import Rect, path_length, segment_is_free
+from bas.skills.walking._choice import _SAFE_M, PERSONAL_M, turn_stride_cap
 from bas.skills.walking._crowd import crowd_of
+from bas.skills.walking._gait import MAX_TURN_DEG, _turn_to_deg, leg_length_m, step_length_m
 from bas.skills.walking._obstacles import _actor_circle, _Clearance, prop_obstacles
-from bas.skills.walking._places import is_walking, walks_of
+from bas.skills.walking._places import goals_stood_on, is_walking, segment_gap, walks_of
 from bas.skills.walking._planner import (
     _LOOKAHEAD_M,
     Planned,
@@ -55,6 +56,18 @@ FAR_GOAL_M = 1.5
 #: door (``CrowdPlanner.plan_to``)
 QUEUE_DETOUR_M = 3.0
 _SAME_WAY_COS = math.cos(math.radians(45.0))  # their ways to their goals within 45 degrees
+#: A re-plan round walkers whose way leaves more than this off the heading (degrees: from 20
+#: a turn shortens the stride, from 55 it is made in place) is weighed against the way on
+#: from a step ahead (``keep_heading``)
+_KEEP_HEADING_DEG = 55.0
+_FULL_TURN_DEG = 20.0  # a turn up to this keeps a full stride (_choice.turn_stride_cap)
+_WAYPOINT_M = 0.15  # a waypoint this close to the body is passed, not headed for
+#: A waiting walker whose body comes closer than this (m, between the circles) to the way of
+#: the walker it waits for stands in its way (``out_of_the_way``; a way planned round it
+#: passes it by the planning margin, ``PATH_MARGIN_M``) ...
+_IN_ITS_WAY_M = 0.1
+_ITS_WAY_M = 2.0  # ... along that way's first this many metres
+_OFF_WAY_M = 0.15  # ... and steps off it until it passes the way by this much more
 
 
 class CrowdPlanner(_Planner):
@@ -286,3 +299,119 @@ def deadline_of(walk, pos) -> float:
     else:
         length = float(np.hypot(*(walk.target.centre() - pos)))
     return walk.started + walk_time_bound_s(length, walk.pace_mps()) * walk.world.fps
+
+
+def turn_cost_m(err_deg: float, step_m: float) -> float:
+    """The way (m) a walker loses turning ``err_deg`` onto a new way before it strides on
+    it: the stride it does not take, a full step (``step_m``) for each ``MAX_TURN_DEG`` of
+    the turn beyond ``_FULL_TURN_DEG`` (a turn up to that keeps a full stride, a sharper one
+    shortens it and one of 55 degrees or more is made in place: ``turn_stride_cap``)."""
+    assert turn_stride_cap(_FULL_TURN_DEG) == 1.0
+    return step_m * max(0.0, abs(err_deg) - _FULL_TURN_DEG) / MAX_TURN_DEG
+
+
+def keep_heading(walk, pos, out):
+    """The way ``walk`` (a ``_WalkTo`` at ``pos``, re-planning) takes of the planner's
+    outcome ``out`` and the way on from a step ahead: among walkers (the way goes round one
+    walking), a new way that leaves more than ``_KEEP_HEADING_DEG`` off the heading costs
+    the turn onto it (:func:`turn_cost_m`) on top of its length, and the way from a full step
+    ahead (the heading turned towards the goal as far as a full stride turns, the step free
+    of the props and the others, their sweeps as the planner grows them) costs that step,
+    its length and the turn onto it there. The cheaper is walked (both counted, a walker
+    put off a turn it must make anyway does not gain by walking on first). In a jam each
+    re-plan round the others' sweeps could take another side: a walker that turned in place
+    onto each new way spun where it stood (circle_16: four turns of 70 degrees in a row, a
+    third of the time lost), where people keep walking the way they face while it leads on
+    to the goal."""
+    if not isinstance(out, Planned) or walk.orca or walk.route is None:
+        return out
+    if not any(walk.is_walking(n) for n in out.known):
+        return out
+    pos = np.asarray(pos, float)
+    heading = walk.body.rest()[1]
+    ahead = next((w for w in out.path if float(np.hypot(*(w - pos))) > _WAYPOINT_M), None)
+    if ahead is None:
+        return out
+    err = _turn_to_deg(ahead - pos, heading)
+    if abs(err) <= _KEEP_HEADING_DEG:
+        return out
+    body = walk.body
+    step_m = step_length_m(body.stride, leg_length_m(walk.actor.figure))
+    to_goal = _turn_to_deg(out.goal - pos, heading)
+    h = math.radians(heading + max(-_FULL_TURN_DEG, min(_FULL_TURN_DEG, to_goal)))
+    q = pos + step_m * np.array([math.cos(h), -math.sin(h)])
+    props = [o.grown(body.radius) for o in prop_obstacles(walk.world, walk.exclude_props)]
+    if not segment_is_free(tuple(pos), tuple(q), props):
+        return out
+    grown = [
+        body.actor_obstacle(n).grown(body.radius)
+        for n, o in walk.world.cast.actors.items()
+        if n != walk.name and float(np.hypot(*(o.position() - pos))) < 2.0 * step_m + 1.0
+    ]
+    if not segment_is_free(tuple(pos), tuple(q), grown):
+        return out
+    planner = walk.planner
+    yields = planner.yields  # a look from a step ahead lets nobody pass
+    alt = planner.plan(q)
+    planner.yields = yields
+    if not isinstance(alt, Planned):
+        return out
+    turned = path_left(out.path, 0, pos) + turn_cost_m(err, step_m)
+    then = next((w for w in alt.path if float(np.hypot(*(w - q))) > _WAYPOINT_M), None)
+    if then is None:
+        return out
+    then_err = _turn_to_deg(then - q, math.degrees(h))
+    if step_m + path_left(alt.path, 0, q) + turn_cost_m(then_err, step_m) >= turned:
+        return out
+    return dataclasses.replace(
+        alt,
+        path=(q,) + alt.path,
+        planned_path=(tuple(map(float, pos)),) + alt.planned_path,
+    )
+
+
+def out_of_the_way(walk, ctx, name: str, pos, heading) -> bool:
+    """For ``walk`` (a ``_WalkTo`` at ``pos``) about to wait for the walker ``name`` (on its
+    goal, or let reach its place first) and held up (it found no safe swing at its last
+    decision): where its body stands in that walker's way (the
+    first ``_ITS_WAY_M`` of the segment from it to the waypoint it aims at, the bodies within
+    ``_IN_ITS_WAY_M``: it does not go round this one), step off that way, square to it, until the
+    bodies pass with ``_OFF_WAY_M`` to spare, and decide again. The one waited for can then
+    move on: standing there, the two waited for each other until both gave up (circle_32:
+    w16 waited for w18 on its goal, w18 had no safe step past w16). True when it took that
+    swing; False when it stands out of that way (or has no safe swing off it), or on that
+    walker's goal (two each on the other's goal: the later in the cast steps off it,
+    ``_places.step_aside``, the earlier walks on)."""
+    other = walks_of(walk.world).get(name)
+    if other is None or not other.path or name not in walk.world.cast.actors:
+        return False
+    if other in goals_stood_on(walk, pos):
+        return False
+    if other.stalls == 0:
+        return False  # it has a safe swing: it goes its way (round this one, once it re-plans)
+    a = walk.world.cast.actors[name].position()
+    to = np.asarray(other.path[min(other.i, len(other.path) - 1)], float) - a
+    n = float(np.hypot(*to))
+    if n < 1e-6:
+        return False
+    b = a + to * min(1.0, _ITS_WAY_M / n)
+    pos = np.asarray(pos, float)
+    gap, q = segment_gap(a, b, pos)
+    r = walk.body.radius + walk.world.cast.actors[name].radius
+    if gap - r >= _IN_ITS_WAY_M:
+        return False
+    side = (pos - q) / gap if gap > 1e-6 else np.array([to[1], -to[0]]) / n
+    aside = pos + side * (r + _IN_ITS_WAY_M + _OFF_WAY_M - gap)
+    # a side step (or a stride with a turn), keeping the facing, as side_step does
+    v = (aside - pos) * walk.world.fps / (3 * walk.body.stage)
+    h = math.radians(heading)
+    pick = walk.chooser.realise(v, pos, heading, np.array([math.cos(h), -math.sin(h)]))
+    if pick is None or pick.goes_nowhere or not _keeps_room(walk, pick):
+        # no side step (nor a step back): the swing that lands nearest the spot off the way
+        err = max(-MAX_TURN_DEG, min(MAX_TURN_DEG, _turn_to_deg(aside - pos, heading)))
+        pick = walk.chooser.choose(err, aside, pos, pos)
+    if pick is None or pick.goes_nowhere:
+        return False
+    walk.stalls = 0
+    walk.body.swing(ctx, pick, then=walk.decide)
+    return True
