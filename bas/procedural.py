@@ -174,12 +174,21 @@ class SkillContext:
         Raises
         ------
         SkillError
-            As :meth:`bend` would for the first DOF it refuses; nothing is scheduled then.
+            As :meth:`bend` would for the first DOF it refuses, or when ``angles_deg`` does
+            not hold one angle for each DOF; nothing is scheduled then (where a DOF is
+            refused after another was clamped, not even that clamp's warning is given).
         """
+        dofs = tuple((str(limb), str(axis)) for limb, axis in dofs)
+        angles_deg = [float(v) for v in angles_deg]
+        if len(angles_deg) != len(dofs):
+            raise SkillError(
+                f"bends: {len(dofs)} DOF(s) but {len(angles_deg)} angle(s); give one angle "
+                "(degrees) for each (limb, axis)"
+            )
         if not dofs:
             return
         fig = self.actor.figure
-        li, ai, lims, unique = _dof_layout(fig, tuple(dofs))
+        li, ai, lims, unique = _dof_layout(fig, dofs)
         if li is None:  # an unknown limb or axis, or a DOF the limb lacks: bend's error
             for limb, axis in dofs:
                 self._limb_axis(limb, axis)
@@ -199,7 +208,6 @@ class SkillContext:
         # Figure.clamp's scalar min and max, so a signed zero comes out as it does there
         targets = []
         for k, (v, lo, hi) in enumerate(zip(angles_deg, *lims)):
-            v = float(v)
             t = min(max(v, lo), hi)
             if t != v:
                 self.warn(
