@@ -130,6 +130,19 @@ def test_bends_refuse_a_dof_outside_the_claim_and_a_negative_duration(world):
     assert a.motion.moves == []
 
 
+def test_bends_want_one_angle_for_each_dof_and_take_lists_and_arrays(world):
+    a, _, ctx = _context(world)
+    for dofs, angles in (([("r_femur", "Z"), ("r_tibia", "Z")], [10.0]), (DOFS[:1], [1.0, 2.0])):
+        with pytest.raises(SkillError, match=r"bends: \d DOF\(s\) but \d angle\(s\)"):
+            ctx.bends(dofs, angles, 2)
+    assert a.motion.moves == []
+    b, _, listed = _context(world, "b")
+    c, _, arrays = _context(world, "c")
+    listed.bends([["r_femur", "Z"], ["r_tibia", "Z"]], [10.0, -20.0], 2)
+    arrays.bends(np.array([["r_femur", "Z"], ["r_tibia", "Z"]]), np.array([10.0, -20.0]), 2)
+    assert _moves(b) == _moves(c) and len(_moves(b)) == 2
+
+
 def _walking_pose(world):
     """An actor mid-walk (the left foot fixed, rolling flat after a swing with human phases)."""
     a = world.create_actor("w", position=(0.5, 1.0), facing_deg=-90)
@@ -239,3 +252,14 @@ def test_the_memo_forgets_its_oldest_groups_whole():
     assert (m.get("a"), m.get("b"), m.get("c"), m.get("d")) == (None, None, 3, 4)
     m.clear()
     assert m.get("c") is None
+
+
+def test_the_memo_makes_the_arrays_it_keeps_read_only():
+    from bas.skills.walking._memo import Memo
+
+    m = Memo(4)
+    value = (np.zeros(2), [np.ones((2, 2)), (np.arange(3.0), 5)], "name")
+    m.put("k", value)
+    for a in (value[0], value[1][0], value[1][1][0]):
+        with pytest.raises(ValueError, match="read-only"):
+            a[0] = 1.0

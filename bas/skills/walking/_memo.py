@@ -6,12 +6,16 @@ of the swings made), and only where each stands differs."""
 
 from __future__ import annotations
 
+import numpy as np
+
 
 class Memo:
     """Values under keys that hold their inputs' bytes (so a hit is exactly what the
     computation would give), put in groups (a batch's rows) and forgotten a group at a time,
-    the oldest first once ``cap`` groups are kept. The values are never written to (arrays
-    are made read-only where they are handed out to callers)."""
+    the oldest first once ``cap`` groups are kept. The values are never written to: the
+    arrays in them (in tuples and lists, at any depth) are made read-only as they are put, so
+    that a caller writing into a value it was handed fails there instead of changing what
+    the memo hands every other walker."""
 
     def __init__(self, cap: int):
         self.cap = int(cap)
@@ -35,9 +39,20 @@ class Memo:
                 break
             for key in old:
                 self._values.pop(key, None)
+        for value in values:
+            _freeze(value)
         self._groups.append(list(keys))
         self._values.update(zip(keys, values))
 
     def clear(self) -> None:
         self._values.clear()
         self._groups.clear()
+
+
+def _freeze(value) -> None:
+    """Make the arrays in ``value`` (an array, or tuples and lists of them) read-only."""
+    if isinstance(value, np.ndarray):
+        value.flags.writeable = False
+    elif isinstance(value, (tuple, list)):
+        for v in value:
+            _freeze(v)
