@@ -31,7 +31,8 @@ bas.planning). Figures printed (``NAME VALUE UNIT``):
   lies in the reference's own free region (the reference at fault; goal 0);
 * ``plan_length_ratio_median``: all suites;
 * ``plan_crowd_us_p50``, ``plan_crowd_us_p90``: one plan's CPU time (us) in a seeded crowd's
-  rooms (:func:`crowd_us`), every memo empty (in a crowd nearly every room is new: the
+  rooms (:func:`crowd_us`), the plans', grown obstacles' and rooms' memos empty (the disc
+  pairs' memo, ``_tangents._disc_pairs``, stays warm; in a crowd nearly every room is new: the
   others have moved), the cost that issue 17's crowds pay a plan.
 
 Goals: found rate 1.0, p95 <= 1.05, max <= 1.15, no-path proved 1.0, p99 <= 20 ms,
@@ -314,8 +315,10 @@ def _crowd_room(rng) -> tuple[list, tuple, tuple]:
 
 
 def crowd_us(seed: int = SEED) -> list[float]:
-    """CPU time (us) of each plan in :data:`CROWD_ROOMS` seeded crowd rooms, with every memo
-    of the planner emptied first (the plans, the grown obstacles, the indexed rooms)."""
+    """CPU time (us) of each plan in :data:`CROWD_ROOMS` seeded crowd rooms, with the
+    planner's memos of plans, grown obstacles and indexed rooms emptied first (the small
+    memo of which discs a room's tangents may join, ``_tangents._disc_pairs``, stays warm:
+    it is keyed by a room's make-up, which crowds repeat)."""
     from bas.planning import _plan
 
     rng = np.random.default_rng(seed + 17)

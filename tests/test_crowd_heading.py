@@ -33,6 +33,9 @@ def _step_m(a):
 
 
 def test_the_turn_onto_a_way_costs_a_step_for_each_seventy_degrees_past_twenty():
+    from bas.skills.walking._choice import turn_stride_cap
+
+    assert turn_stride_cap(_passing._FULL_TURN_DEG) == 1.0  # a turn up to it: a full stride
     assert _passing.turn_cost_m(20.0, 0.7) == 0.0
     assert _passing.turn_cost_m(-10.0, 0.7) == 0.0
     assert _passing.turn_cost_m(90.0, 0.7) == pytest.approx(0.7)

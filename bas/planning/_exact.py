@@ -152,10 +152,6 @@ class _Room:
         self.chains = {(int(ks[a]), int(os_[a])): pairs[a:b] for a, b in zip(starts, ends) if b > a}
         self._arc_ok: dict = {}
 
-    def touches_edge(self, j: int) -> bool:
-        """Whether obstacle j reaches past the floor's edge."""
-        return bool(self._near[3][self.discs.ob == j].any())
-
     # -- arcs ------------------------------------------------------------------------------
     def arc_free(self, k: int, theta: float, delta: float, orient: int) -> bool:
         """Whether the arc of disc k from angle theta, delta radians round in the way orient

@@ -20,7 +20,7 @@ import math
 import numpy as np
 
 from bas.planning import Rect, path_length, segment_is_free
-from bas.skills.walking._choice import _SAFE_M, PERSONAL_M, turn_stride_cap
+from bas.skills.walking._choice import _SAFE_M, PERSONAL_M
 from bas.skills.walking._crowd import crowd_of
 from bas.skills.walking._gait import MAX_TURN_DEG, _turn_to_deg, leg_length_m, step_length_m
 from bas.skills.walking._obstacles import _actor_circle, _Clearance, prop_obstacles
@@ -306,7 +306,6 @@ def turn_cost_m(err_deg: float, step_m: float) -> float:
     it: the stride it does not take, a full step (``step_m``) for each ``MAX_TURN_DEG`` of
     the turn beyond ``_FULL_TURN_DEG`` (a turn up to that keeps a full stride, a sharper one
     shortens it and one of 55 degrees or more is made in place: ``turn_stride_cap``)."""
-    assert turn_stride_cap(_FULL_TURN_DEG) == 1.0
     return step_m * max(0.0, abs(err_deg) - _FULL_TURN_DEG) / MAX_TURN_DEG
 
 
@@ -316,7 +315,8 @@ def keep_heading(walk, pos, out):
     walking), a new way that leaves more than ``_KEEP_HEADING_DEG`` off the heading costs
     the turn onto it (:func:`turn_cost_m`) on top of its length, and the way from a full step
     ahead (the heading turned towards the goal as far as a full stride turns, the step free
-    of the props and the others, their sweeps as the planner grows them) costs that step,
+    of the props and the others' sweeps grown by the body's radius alone: the step, not a
+    way, so without the planning margin, which the plan from there keeps) costs that step,
     its length and the turn onto it there. The cheaper is walked (both counted, a walker
     put off a turn it must make anyway does not gain by walking on first). In a jam each
     re-plan round the others' sweeps could take another side: a walker that turned in place
