@@ -8,7 +8,7 @@ references.)"""
 
 import numpy as np
 
-from bas.planning import Circle, Rect, _exact, _plan, plan_path
+from bas.planning import Circle, Rect, _exact, _plan, _tangents, plan_path
 from bas.planning._exact import _Room
 from bas.planning._scene import _Scene
 from bas.planning._tangents import _Shapes
@@ -73,6 +73,7 @@ def _clear_memos():
     _plan._plan.cache_clear()
     _plan._prepared.cache_clear()
     _exact.room_for.cache_clear()
+    _tangents._disc_pairs.cache_clear()
 
 
 def _nudged(ob, k=1):

@@ -60,10 +60,10 @@ class _Room:
         self.bounds = bounds  # (xmin, zmin, xmax, zmax) or None
         self.shapes = _Shapes(obstacles)
         self.discs = _Discs(self.shapes)
-        self._near = self._neighbours()
+        near = self._neighbours()
         self._build_tangents()
         self._rim_lo, self._rim_hi, self._rim_ptr = rim_stretches(
-            self.discs, self.shapes, self._near, bounds
+            self.discs, self.shapes, near, bounds
         )
 
     # -- the static part -------------------------------------------------------------------

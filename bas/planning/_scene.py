@@ -310,10 +310,7 @@ class _Scene:
             bq = fx * ux + fz * uz
             r = self.obstacles[j].radius
             return -bq + np.sqrt(np.maximum(bq * bq - (fx * fx + fz * fz - r * r), 0.0))
-        cx, cz, c, s, hu, hw = self.rect_params[j]
-        fx, fz = ox - cx, oz - cz
-        lu, lw = c * fx - s * fz, s * fx + c * fz
-        du, dw = c * ux - s * uz, s * ux + c * uz
+        lu, lw, du, dw, hu, hw = self._rect_local(j, ox, oz, ux, uz)
         hu, hw = hu + TOLERANCE_M, hw + TOLERANCE_M
         with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
             eu = np.maximum((hu - lu) / du, (-hu - lu) / du)

@@ -322,22 +322,13 @@ def bitangents(d: _Discs, with_directions: bool = False):
 _SIGNS = np.array([1.0, -1.0, 1.0, -1.0])[:, None]
 
 
-def point_tangents(d: _Discs, end: np.ndarray, with_directions: bool = False):
-    """The tangents from the point ``end`` (2,) to the discs ``d`` (two per disc the point is
-    outside), kept where they touch a rim on its obstacle's boundary. Returns ``(k, th)``: the
-    discs (M,) and the touching points' angles (M,), radians; with ``with_directions`` also
-    ``(cos th, sin th)`` (numpy's), (M,) each."""
-    k, th, nx, nz = ends_tangents(d, np.asarray(end, float)[None])[0]
-    if with_directions:
-        return k, th, nx, nz
-    return k, th
-
-
 def ends_tangents(d: _Discs, ends: np.ndarray) -> list:
-    """:func:`point_tangents` (with directions) from each of the points ``ends`` (E, 2) at
-    once: a list of E tuples ``(k, th, cos th, sin th)``. The ends go as the rows of (E, K)
-    arrays and their angles as one array: each element the same arithmetic as one end at a
-    time."""
+    """The tangents from each of the points ``ends`` (E, 2) to the discs ``d`` (two per disc
+    the point is outside), kept where they touch a rim on its obstacle's boundary: a list of
+    E tuples ``(k, th, cos th, sin th)``, the discs (M,), the touching points' angles (M,),
+    radians, and their cosines and sines (numpy's), (M,) each. The ends go as the rows of
+    (E, K) arrays and their angles as one array: each element the same arithmetic as one end
+    at a time."""
     v = ends[:, None, :] - d.c  # (E, K, 2)
     dist = np.hypot(v[..., 0], v[..., 1])
     ok = dist > d.r + 1e-12

@@ -151,6 +151,9 @@ def colour_renderer_class():
         lean = True  # False: every frame through pyrender's own pass (a test compares them)
         # the last lean pass's _Plan, drawn again as it is while its key holds
         _plan = None
+        # program -> [its GL name, camera key, model matrix bytes, material values] as the
+        # lean passes left them (None: none yet); emptied when pyrender's own pass runs
+        _uniforms_set: dict | None = None
         keep_plan = True  # False: the plan made again every frame (a test compares them)
 
         def render(self, scene, flags, seg_node_map=None):
@@ -243,9 +246,9 @@ def colour_renderer_class():
             GL.glCullFace(GL.GL_BACK)
             culling = True
             bound = None
-            # program -> [its GL name, camera key, model matrix bytes, material values] as
-            # the lean passes left them; emptied when pyrender's own pass runs
-            kept = self.__dict__.setdefault("_uniforms_set", {})
+            if self._uniforms_set is None:
+                self._uniforms_set = {}
+            kept = self._uniforms_set
             for program, where, pose, values, cull, run, primitive, pose_key in plan.steps:
                 if program is not bound:
                     program._bind()
