@@ -37,7 +37,7 @@ sys.path.insert(0, os.path.dirname(__file__))
 import crowd_suite as cs  # noqa: E402 (tools/, beside this file; sets sys.path for bas)
 import numpy as np  # noqa: E402
 
-from bas.skills.walking import _fsm, _walker  # noqa: E402
+from bas.skills.walking import _fsm, _walker, turn_stride_cap  # noqa: E402
 
 WHO: set = set()
 LOG: list = []  # (frame, name, kind, detail, extra)
@@ -148,6 +148,7 @@ def trace(name: str, slow_q: float, who: set[str]) -> dict:
         end = frames[n]
         evs = [e for e in by[n] if e[0] < end]
         lost = collections.Counter()
+        free = max((e[3][3] for e in evs if e[2] == "swing"), default=0.0)  # its free stride
         for j, ev in enumerate(evs):
             t0 = ev[0]
             t1 = evs[j + 1][0] if j + 1 < len(evs) else end
@@ -163,8 +164,7 @@ def trace(name: str, slow_q: float, who: set[str]) -> dict:
                 # the time of the distance moved but not towards the goal, the rest short
                 detour = (moved - prog) / v0
                 lost["stride: detour"] += detour
-                free = max(e[3][3] for e in evs if e[2] == "swing")
-                cap = min(1.0, max(0.0, (55.0 - abs(turn)) / 35.0))
+                cap = turn_stride_cap(turn)
                 if fwd >= 0.97 * stride and stride < 0.97 * free:
                     why = "density pace"
                 elif fwd >= 0.97 * stride:

@@ -179,7 +179,6 @@ def plan_ball_turns(figure, angles: np.ndarray, turns: list[BallTurn], stage: in
         a[:, 2 * st :, i, j] = _lerp(v2, 0.0, u3[None, 2 * st :])
     if d:
         a[:, 0] = cur0
-    a.flags.writeable = False  # shared from here on (_PLANNED)
     pose = (figure, int(stage), np.ascontiguousarray(cur0).tobytes(), w)
     tb = t.tobytes()
     _PLANNED.put_all(

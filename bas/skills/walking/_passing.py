@@ -59,7 +59,7 @@ _SAME_WAY_COS = math.cos(math.radians(45.0))  # their ways to their goals within
 #: A re-plan round walkers whose way leaves more than this off the heading (degrees: from 20
 #: a turn shortens the stride, from 55 it is made in place) is weighed against the way on
 #: from a step ahead (``keep_heading``)
-_KEEP_HEADING_DEG = 55.0
+_KEEP_HEADING_DEG = _IN_PLACE_DEG
 _FULL_TURN_DEG = 20.0  # a turn up to this keeps a full stride (_choice.turn_stride_cap)
 _WAYPOINT_M = 0.15  # a waypoint this close to the body is passed, not headed for
 #: A waiting walker whose body comes closer than this (m, between the circles) to the way of

@@ -444,7 +444,6 @@ def plan_batch(
         for one in a:
             _solve_trailing(figure, lg, one, s, w, ic, n)
     else:  # a prediction: the swing chosen among these is planned again to be made
-        a.flags.writeable = False  # shared from here on
         _PREDICTED.put_all(_plan_keys(figure, cur, swings, stage), [(a, k) for k in range(K)])
     return a, ho, ic
 
@@ -479,8 +478,7 @@ def _made_plan(figure, angles: np.ndarray, swing: HumanSwing, stage: int) -> tup
         a = row[0][row[1]][None].copy()
         w = swing.side
         _solve_trailing(figure, legs_of(figure), a[0], _other(w), w, ic, n)
-    a.flags.writeable = False
-    _MADE.put_all([key], [a])
+    _MADE.put_all([key], [a])  # read-only from here on (Memo.put_all)
     return a, ho, ic
 
 
