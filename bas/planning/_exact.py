@@ -32,6 +32,7 @@ import math
 
 import numpy as np
 
+from bas.planning import _small
 from bas.planning._tangents import (
     _Discs,
     _Shapes,
@@ -225,6 +226,9 @@ class _Query:
         s, g = self.s, self.g
         if d.n == 0:
             self.direct = not room.shapes.blocked(s[None], g[None])[0]
+            return
+        if d.n <= _small.PY_DISCS and _small.LIBM_AS_NUMPY:
+            _small.end_tangents(self)  # the same nodes, in plain Python
             return
         # the straight way and both ends' tangents in one segment test (row by row the same
         # arithmetic as one test each); both ends' tangents found at once

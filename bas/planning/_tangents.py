@@ -17,6 +17,7 @@ import math
 
 import numpy as np
 
+from bas.planning import _small
 from bas.planning._obstacles import TOLERANCE_M, Circle, Rect
 
 #: A sharp corner (a rectangle grown by 0 m) is planned as a disc of this radius (m): the
@@ -64,6 +65,7 @@ class _Shapes:
         # the bounding boxes' half side for the broad phase's first test (the reach and a
         # hair: 1 um, and 1e-9 of the coordinates' size)
         self._pad = self.reach + 1e-6 + 1e-9 * (np.abs(self._cx) + np.abs(self._cz) + self.reach)
+        self._rows = None  # the plain rows of bas.planning._small, made on first use
 
     def local(self, x, z, j):
         """World coordinates (arrays) to obstacle ``j``'s frame (j an index array or int)."""
@@ -90,7 +92,14 @@ class _Shapes:
     def blocked(self, a: np.ndarray, b: np.ndarray, js=None) -> np.ndarray:
         """(M,) bool: whether segment i (a[i]-b[i], (M, 2) each) enters the interior of one of
         the obstacles ``js`` (all by default): its distance to the core is below r."""
+        if not isinstance(a, np.ndarray):  # (x, z) pairs: _small.end_tangents' segments
+            a = np.asarray(a, dtype=float).reshape(-1, 2)
+            b = np.asarray(b, dtype=float).reshape(-1, 2)
         m = a.shape[0]
+        if js is None and 0 < m * self.n <= _small.PY_PAIRS:
+            if self._rows is None:
+                self._rows = _small.shape_rows(self)
+            return _small.blocked(self._rows, a, b)  # the same answers, in plain Python
         out = np.zeros(m, dtype=bool)
         if m == 0 or self.n == 0:
             return out
@@ -219,6 +228,7 @@ class _Discs:
         self.cos, self.sin = shapes.cos[self.ob], shapes.sin[self.ob]
         self.corner = np.abs(self.sign).sum(1) > 0  # the rim is exposed on part only
         self.n = len(ob)
+        self._rows = None  # the plain rows of bas.planning._small, made on first use
 
     def exposed(self, k: np.ndarray, theta: np.ndarray, nx=None, nz=None) -> np.ndarray:
         """Whether the rim point of disc k at angle theta (outward normal) is on the boundary

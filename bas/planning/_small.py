@@ -1,0 +1,255 @@
+"""Plain-Python forms of the exact method's segment test for small batches
+(:meth:`bas.planning._tangents._Shapes.blocked`): a crowd's rooms are small (median 4
+obstacles, 8 corner discs), where numpy's per-call overhead costs more than the arithmetic.
+
+Each value is the numpy form's, to the bit: the same IEEE operations (+, -, *, /, min, max,
+abs) in the same order on the same float64 values, so the same roundings. The only
+transcendental function of the test, ``np.hypot`` (libm's ``hypot``, which ``math.hypot`` is
+not: they differ in the last bit now and then), is not evaluated where the answer does not
+depend on it: a distance is compared with a threshold through its square, and only a square
+within a relative 1e-11 of the threshold's (far beyond the few ulps both can be off) asks
+``np.hypot`` itself for the distance.
+
+numpy and the standard library only.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from bas.planning._obstacles import TOLERANCE_M
+
+#: blocked() tests batches of at most this many (segment, obstacle) pairs in plain Python
+PY_PAIRS = 128
+_LO = (1.0 - 1e-11) ** 2  # a square below thr^2 * _LO is surely a distance below thr ...
+_HI = (1.0 + 1e-11) ** 2  # ... and one above thr^2 * _HI surely one that is not
+#: _Query's end tangents in plain Python for rooms of at most this many corner discs
+PY_DISCS = 64
+_TWO_PI = 2.0 * math.pi
+
+
+def _libm_as_numpy() -> bool:
+    """Whether ``math``'s acos, atan2, cos, sin and float ``%`` give numpy's values to the bit
+    (both call libm here; a numpy built with its own SIMD forms of them would not): checked
+    once, on seeded values, and the plain-Python end tangents are used only when they do."""
+    rng = np.random.default_rng(20261218)
+    u = rng.uniform(-1.0, 1.0, 512)
+    x, z = rng.uniform(-20.0, 20.0, (2, 512))
+    th = np.concatenate([rng.uniform(-20.0, 20.0, 512), [-0.0, 0.0, -1e-300, _TWO_PI]])
+    pairs = [
+        (np.arccos(u), [math.acos(v) for v in u.tolist()]),
+        (np.arctan2(z, x), [math.atan2(b, a) for a, b in zip(x.tolist(), z.tolist())]),
+        (np.cos(th), [math.cos(v) for v in th.tolist()]),
+        (np.sin(th), [math.sin(v) for v in th.tolist()]),
+        (th % _TWO_PI, [v % _TWO_PI for v in th.tolist()]),
+    ]
+    return all(np.array_equal(a.view(np.uint64), np.array(b).view(np.uint64)) for a, b in pairs)
+
+
+#: whether math's libm functions are numpy's here (end_tangents' condition)
+LIBM_AS_NUMPY = _libm_as_numpy()
+
+
+def shape_rows(sh) -> list[tuple]:
+    """Each obstacle of the packed shapes ``sh`` (:class:`bas.planning._tangents._Shapes`) as
+    one tuple of plain floats: centre x, z, the broad phase's squared reach and box pad, the
+    cos and sin of its angle, the core's half sizes, and the narrow phase's threshold
+    ``r - TOLERANCE_M`` with its squared bounds (see the module's note)."""
+    thr = (sh.r - TOLERANCE_M).tolist()
+    return [
+        (cx, cz, r2, pad, c, s, hx, hz, t, t * t * _LO, t * t * _HI)
+        for cx, cz, r2, pad, c, s, (hx, hz), t in zip(
+            sh._cx.tolist(),
+            sh._cz.tolist(),
+            sh._reach2.tolist(),
+            sh._pad.tolist(),
+            sh.cos.tolist(),
+            sh.sin.tolist(),
+            sh.h.tolist(),
+            thr,
+        )
+    ]
+
+
+def _near(x: float, y: float, thr: float) -> bool:
+    """Whether ``np.hypot(x, y) < thr``: the exact test, for a square too near thr's."""
+    return bool(np.hypot(x, y) < thr)
+
+
+def _apart(ua, wa, ub, wb, du, dw, hx, hz, thr, lo2, hi2) -> bool:
+    """Whether the segment (ua, wa)-(ub, wb) (d = (du, dw)), which misses the box of half
+    sizes hx, hz, keeps ``thr`` or more from it: the ends' distances to the box and the box
+    corners' to the segment, each tested through its square."""
+    x, y = max(abs(ua) - hx, 0.0), max(abs(wa) - hz, 0.0)
+    sq = x * x + y * y
+    if sq < lo2 or (sq <= hi2 and _near(x, y, thr)):
+        return False
+    x, y = max(abs(ub) - hx, 0.0), max(abs(wb) - hz, 0.0)
+    sq = x * x + y * y
+    if sq < lo2 or (sq <= hi2 and _near(x, y, thr)):
+        return False
+    dd = max(du * du + dw * dw, 1e-300)
+    for cu, cw in (
+        (hx - ua, hz - wa),
+        (hx - ua, -hz - wa),
+        (-hx - ua, hz - wa),
+        (-hx - ua, -hz - wa),
+    ):
+        t = min(max((cu * du + cw * dw) / dd, 0.0), 1.0)
+        x, y = cu - t * du, cw - t * dw
+        sq = x * x + y * y
+        if sq < lo2 or (sq <= hi2 and _near(x, y, thr)):
+            return False
+    return True
+
+
+def blocked(rows: list[tuple], a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """:meth:`bas.planning._tangents._Shapes.blocked` of every obstacle (``js=None``) in
+    plain Python: (M,) bool, whether segment a[i]-b[i] ((M, 2) each) enters an obstacle's
+    interior. The broad phase (the distance from each centre to the segment against the
+    reach, the bounding boxes first), then the distance to the core box against the radius
+    (:func:`bas.planning._tangents._segment_box_distance`: 0 where they meet, else the least
+    of the ends' distances to the box and the box corners' to the segment, each through its
+    square); a segment is left at the first obstacle it enters (the answer is an OR)."""
+    inf = np.inf
+    out = []
+    for (ax, az), (bx, bz) in zip(_rows_of(a), _rows_of(b)):
+        dx, dz = bx - ax, bz - az
+        dd = max(dx * dx + dz * dz, 1e-300)
+        # the segment's bounding box (a -0.0 for a 0.0 changes no comparison)
+        lox, hix = (ax, bx) if ax <= bx else (bx, ax)
+        loz, hiz = (az, bz) if az <= bz else (bz, az)
+        hit = False
+        for cx, cz, reach2, pad, c, s, hx, hz, thr, lo2, hi2 in rows:
+            if lox > cx + pad or hix < cx - pad or loz > cz + pad or hiz < cz - pad:
+                continue
+            fx, fz = cx - ax, cz - az
+            t = min(max((fx * dx + fz * dz) / dd, 0.0), 1.0)
+            gx, gz = fx - t * dx, fz - t * dz
+            if not (gx * gx + gz * gz < reach2):
+                continue
+            # both ends in the obstacle's frame
+            fx, fz = ax - cx, az - cz
+            ua, wa = c * fx - s * fz, s * fx + c * fz
+            fx, fz = bx - cx, bz - cz
+            ub, wb = c * fx - s * fz, s * fx + c * fz
+            du, dw = ub - ua, wb - wa
+            # the slab test on both axes (a parallel axis: all or nothing)
+            if abs(du) < 1e-300:
+                umin, umax = (-inf, inf) if abs(ua) <= hx else (inf, -inf)
+            else:
+                t1, t2 = (-hx - ua) / du, (hx - ua) / du
+                umin, umax = (t1, t2) if t1 <= t2 else (t2, t1)
+            if abs(dw) < 1e-300:
+                wmin, wmax = (-inf, inf) if abs(wa) <= hz else (inf, -inf)
+            else:
+                t1, t2 = (-hz - wa) / dw, (hz - wa) / dw
+                wmin, wmax = (t1, t2) if t1 <= t2 else (t2, t1)
+            if max(max(umin, wmin), 0.0) <= min(min(umax, wmax), 1.0):
+                hit = True  # they meet: distance 0 < thr (thr >= MIN_CORNER_M - 1 nm > 0)
+                break
+            # the ends' distances to the box, then the box corners' to the segment
+            if _apart(ua, wa, ub, wb, du, dw, hx, hz, thr, lo2, hi2):
+                continue
+            hit = True
+            break
+        out.append(hit)
+    return np.array(out, dtype=bool)
+
+
+def _rows_of(a) -> list:
+    """Segment ends as a list of (x, z) float pairs (an (M, 2) array or such a list)."""
+    return a.tolist() if isinstance(a, np.ndarray) else a
+
+
+def disc_rows(d) -> list[tuple]:
+    """Each corner disc of ``d`` (:class:`bas.planning._tangents._Discs`) as plain floats:
+    centre x, z, radius, the cos and sin of its obstacle's angle and the signs of its quarter."""
+    return list(
+        zip(
+            d.c[:, 0].tolist(),
+            d.c[:, 1].tolist(),
+            d.r.tolist(),
+            d.cos.tolist(),
+            d.sin.tolist(),
+            d.sign[:, 0].tolist(),
+            d.sign[:, 1].tolist(),
+        )
+    )
+
+
+def end_tangents(q) -> None:
+    """:meth:`bas.planning._exact._Query._tangents` in plain Python (the same nodes, in the
+    same order, with the same values): the straight way and the tangents from the start and
+    to the goal, for a room of few discs. ``math``'s acos, atan2, cos and sin are libm's, as
+    numpy's are here (:data:`bas.planning._small.LIBM_AS_NUMPY` checks it); the distances
+    are numpy's ``hypot``, of every end and disc at once."""
+    room = q.room
+    d = room.discs
+    if d._rows is None:
+        d._rows = disc_rows(d)
+    rows = d._rows
+    s = (float(q.s[0]), float(q.s[1]))
+    g = (float(q.g[0]), float(q.g[1]))
+    vx = [e[0] - r[0] for e in (s, g) for r in rows]
+    vz = [e[1] - r[1] for e in (s, g) for r in rows]
+    dist = np.hypot(np.array(vx), np.array(vz)).tolist()
+    bounds = room.bounds
+    if bounds is not None:
+        x0, z0, x1, z1 = bounds
+        x0, z0, x1, z1 = x0 - 1e-9, z0 - 1e-9, x1 + 1e-9, z1 + 1e-9
+    n = len(rows)
+    parts = []
+    for e in range(2):
+        ks, ths = [], []
+        plus, minus = [], []
+        for k in range(n):
+            i = e * n + k
+            r = rows[k][2]
+            if not (dist[i] > r + 1e-12):
+                continue
+            beta = math.acos(min(max(r / dist[i], -1.0), 1.0))
+            base = math.atan2(vz[i], vx[i])
+            ks.append(k)
+            plus.append(base + beta)
+            minus.append(base - beta)
+        kept = []
+        for k, phi in zip(ks + ks, plus + minus):
+            th = phi % _TWO_PI
+            nx, nz = math.cos(th), math.sin(th)
+            cx, cz, r, c, sn, su, sw = rows[k]
+            if not (su * (c * nx - sn * nz) >= -1e-9 and sw * (sn * nx + c * nz) >= -1e-9):
+                continue  # not on its obstacle's boundary
+            px, pz = cx + r * nx, cz + r * nz
+            if bounds is not None and not (x0 <= px <= x1 and z0 <= pz <= z1):
+                continue
+            kept.append((k, th, nx, nz, px, pz))
+        parts.append(kept)
+    end_s, end_g = parts
+    a = [s] + [s] * len(end_s) + [g] * len(end_g)
+    b = [g] + [(p[4], p[5]) for p in end_s] + [(p[4], p[5]) for p in end_g]
+    hit = room.shapes.blocked(a, b).tolist()
+    q.direct = not hit[0]
+    if q.direct:
+        return
+    free_s = [p for p, h in zip(end_s, hit[1 : 1 + len(end_s)]) if not h]
+    free_g = [p for p, h in zip(end_g, hit[1 + len(end_s) :]) if not h]
+    tx = [p[4] - s[0] for p in free_s] + [g[0] - p[4] for p in free_g]
+    tz = [p[5] - s[1] for p in free_s] + [g[1] - p[5] for p in free_g]
+    length = np.hypot(np.array(tx), np.array(tz)).tolist() if tx else []
+    extra = q.extra
+    for i, p in enumerate(free_s + free_g):
+        k, th, nx, nz, px, pz = p
+        o = 1 if nx * tz[i] - nz * tx[i] > 0.0 else -1
+        node = len(q.K)
+        q.K.append(k)
+        q.T.append(th)
+        q.O.append(o)
+        q.XY.append((px, pz))
+        extra.setdefault((k, o), []).append(node)
+        if i < len(free_s):
+            q.from_start.append((node, length[i]))
+        else:
+            q.to_goal[node] = length[i]
