@@ -97,7 +97,8 @@ def test_the_room_memo_answers_for_the_room_asked_never_a_neighbour():
         for room, key in ((a, obs), (b, near)):
             fresh = _Room(key, None)
             assert same_bits(room.node_p, fresh.node_p)
-            assert same_bits(room._rim_lo, fresh._rim_lo)
+            for k in range(room.discs.n):
+                assert same_bits(room.blocked_rim(k)[0], fresh.blocked_rim(k)[0])
             assert same_bits(room.discs.c, fresh.discs.c)
         assert not same_bits(a.shapes.c, b.shapes.c)  # the hair between them is in the index
 

@@ -63,9 +63,21 @@ class _Room:
         self.discs = _Discs(self.shapes)
         near = self._neighbours()
         self._build_tangents()
-        self._rim_lo, self._rim_hi, self._rim_ptr = rim_stretches(
-            self.discs, self.shapes, near, bounds
-        )
+        # each disc's blocked rim stretches: made for a disc when an arc round it is first
+        # asked (_small.disc_rim, plain Python), or all at once where math is not numpy's
+        self._rims: dict = {}
+        if _small.LIBM_AS_NUMPY:
+            pk, pj, _, edge = near
+            self._near_js = [[] for _ in range(self.discs.n)]
+            for k, j in zip(pk.tolist(), pj.tolist()):
+                self._near_js[k].append(j)
+            self._edge = (edge & (bounds is not None)).tolist()
+            self._radius = self.shapes.r.tolist()
+        else:
+            lo, hi, ptr = rim_stretches(self.discs, self.shapes, near, bounds)
+            lo, hi, ptr = lo.tolist(), hi.tolist(), ptr.tolist()
+            for k in range(self.discs.n):
+                self._rims[k] = lo[ptr[k] : ptr[k + 1]], hi[ptr[k] : ptr[k + 1]]
 
     # -- the static part -------------------------------------------------------------------
     def in_bounds(self, p: np.ndarray) -> np.ndarray:
@@ -164,21 +176,26 @@ class _Room:
         d = self.discs
         if d.corner[k] and delta > 0.5 * math.pi + 1e-9:
             return False  # it would run through the corner's own obstacle
-        lo, hi = self.blocked_rim(k)
-        if lo.size == 0:
-            return True
+        rim = self._rims.get(k)
+        if rim is None:
+            rim = self._rims[k] = _small.disc_rim(self, k)
         a0 = theta if orient > 0 else theta - delta  # the arc as [a0, a0 + delta] ccw
         # each blocked stretch from its start's offset past a0: it meets the arc when it starts
-        # inside it or runs on past 2 pi back into it
-        off = (lo - a0) % _TWO_PI
-        return not bool(((off < delta - 1e-12) | (off + (hi - lo) > _TWO_PI + 1e-12)).any())
+        # inside it or runs on past 2 pi back into it (float % is numpy's remainder)
+        for lo, hi in zip(*rim):
+            off = (lo - a0) % _TWO_PI
+            if off < delta - 1e-12 or off + (hi - lo) > _TWO_PI + 1e-12:
+                return False
+        return True
 
     def blocked_rim(self, k: int) -> tuple[np.ndarray, np.ndarray]:
         """Disc k's rim stretches that lie inside another obstacle (deeper than
         ``TOLERANCE_M``) or off the floor (by more): open angle intervals ``(lo, hi)``
         (radians, counter-clockwise, lo in [0, 2 pi), hi > lo; touching ones not merged)."""
-        a, b = self._rim_ptr[k], self._rim_ptr[k + 1]
-        return self._rim_lo[a:b], self._rim_hi[a:b]
+        rim = self._rims.get(k)
+        if rim is None:
+            rim = self._rims[k] = _small.disc_rim(self, k)
+        return np.array(rim[0], dtype=float), np.array(rim[1], dtype=float)
 
     def plan(self, start, goal):
         """A* from ``start`` to ``goal`` (both outside every obstacle and on the floor).

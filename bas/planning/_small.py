@@ -203,7 +203,7 @@ def end_tangents(q) -> None:
     n = len(rows)
     parts = []
     for e in range(2):
-        ks, ths = [], []
+        ks = []
         plus, minus = [], []
         for k in range(n):
             i = e * n + k
@@ -253,3 +253,96 @@ def end_tangents(q) -> None:
             q.from_start.append((node, length[i]))
         else:
             q.to_goal[node] = length[i]
+
+
+def disc_rim(room, k: int) -> tuple[list, list]:
+    """Disc k's blocked rim stretches, ``(lo, hi)`` lists of floats: the stretches that
+    :func:`bas.planning._tangents.rim_stretches` finds for disc k among all the room's discs,
+    for this one disc alone, in plain Python (the same cuts, sorted, the same middles and the
+    same tests of them; the distances, numpy's ``hypot``, in one call for the disc). A disc
+    is asked only when the search runs an arc round it: about a third of a crowd's discs."""
+    js, edge = room._near_js[k], room._edge[k]
+    if not js and not edge:
+        return [], []  # one piece, the whole rim, which meets nothing
+    tol = TOLERANCE_M
+    sh, d = room.shapes, room.discs
+    if sh._rows is None:
+        sh._rows = shape_rows(sh)
+    if d._rows is None:
+        d._rows = disc_rows(d)
+    rows = sh._rows
+    xk, zk, r = d._rows[k][:3]
+    cuts = [0.0]
+    circ = []  # the corner circles: (du, dw, rot, rj), their distances asked at once
+    quarter = 0.5 * math.pi
+    for j in js:
+        cx, cz, _, _, c, s, hx, hz, rj = rows[j][:9]
+        fx, fz = xk - cx, zk - cz
+        u, w = c * fx - s * fz, s * fx + c * fz
+        rot = math.atan2(-s, c)
+        ext_u, ext_w = hx + rj, hz + rj
+        for turn, p, lines in (
+            (rot, u, (ext_u, hx, -ext_u, -hx)),
+            (rot + quarter, w, (ext_w, hz, -ext_w, -hz)),
+        ):
+            for line in lines:
+                x = (line - p) / r
+                if -1.0 <= x <= 1.0:
+                    a = math.acos(x)
+                    cuts += (turn + a, turn + -a)
+        for su, sw in ((1.0, 1.0), (1.0, -1.0), (-1.0, 1.0), (-1.0, -1.0)):
+            circ.append((u - su * hx, w - sw * hz, rot, rj))
+    if circ:
+        dist = np.hypot(np.array([c[0] for c in circ]), np.array([c[1] for c in circ])).tolist()
+        for (du, dw, rot, rj), dd in zip(circ, dist):
+            den = 2.0 * r * dd
+            if den == 0.0:
+                continue  # numpy's quotient is inf or NaN there: its arccos NaN, no cut
+            x = (rj * rj - r * r - dd * dd) / den
+            if -1.0 <= x <= 1.0:
+                a = math.acos(x)
+                phi = math.atan2(dw, du)
+                cuts += (rot + (phi + a), rot + (phi - a))
+    if edge:
+        x0, z0, x1, z1 = room.bounds
+        for line, p, turn in (
+            (x0 - tol, xk, None),
+            (x1 + tol, xk, None),
+            (z0 - tol, zk, quarter),
+            (z1 + tol, zk, quarter),
+        ):
+            x = (line - p) / r
+            if -1.0 <= x <= 1.0:
+                a = math.acos(x)
+                cuts += (a, -a) if turn is None else (turn + a, turn + -a)
+    ang = sorted({c % _TWO_PI for c in cuts})
+    nxt = ang[1:] + [ang[0] + _TWO_PI]
+    pts = []
+    for a, b in zip(ang, nxt):
+        mid = 0.5 * (a + b)
+        pts.append((xk + r * math.cos(mid), zk + r * math.sin(mid)))
+    bad = [False] * len(ang)
+    if js:
+        qx, qy, qm, owner = [], [], [], []
+        for i, (px, pz) in enumerate(pts):
+            for j in js:
+                cx, cz, _, _, c, s, hx, hz = rows[j][:8]
+                fx, fz = px - cx, pz - cz
+                qu = abs(c * fx - s * fz) - hx
+                qw = abs(s * fx + c * fz) - hz
+                qx.append(max(qu, 0.0))
+                qy.append(max(qw, 0.0))
+                qm.append((min(max(qu, qw), 0.0), room._radius[j]))
+                owner.append(i)
+        hyp = np.hypot(np.array(qx), np.array(qy)).tolist()
+        for i, h, (m, rj) in zip(owner, hyp, qm):
+            if h + m - rj < -tol:
+                bad[i] = True
+    if edge:
+        x0, z0, x1, z1 = room.bounds
+        for i, (px, pz) in enumerate(pts):
+            if px < x0 - tol or px > x1 + tol or pz < z0 - tol or pz > z1 + tol:
+                bad[i] = True
+    lo = [a for a, bd in zip(ang, bad) if bd]
+    hi = [b for b, bd in zip(nxt, bad) if bd]
+    return lo, hi
