@@ -110,3 +110,25 @@ def test_where_math_is_not_numpy_s_the_rims_are_made_all_at_once(monkeypatch):
         for k in range(lazy.discs.n):
             for x, y in zip(lazy.blocked_rim(k), eager.blocked_rim(k)):
                 assert same_bits(x, y)
+
+
+@pytest.mark.skipif(not _small.LIBM_AS_NUMPY, reason="math's libm is not numpy's here")
+def test_the_room_s_tangents_in_plain_python_are_numpy_s(monkeypatch):
+    nodes = 0
+    for _, obs, bounds in _rooms(35, 200, most=9):
+        monkeypatch.setattr(_small, "PY_BUILD_DISCS", -1)
+        want = _Room(tuple(obs), bounds)
+        monkeypatch.setattr(_small, "PY_BUILD_DISCS", 10**9)
+        got = _Room(tuple(obs), bounds)
+        for name in ("node_k", "node_o", "tan_to", "n_nodes", "node_xy"):
+            assert getattr(got, name) == getattr(want, name)
+        for name in ("node_t", "tan_len", "node_p"):
+            assert same_bits(np.array(getattr(got, name)), np.array(getattr(want, name)))
+        assert list(got.chains) == list(want.chains)
+        for key, chain in want.chains.items():
+            assert [m for _, m in got.chains[key]] == [m for _, m in chain]
+            assert same_bits(
+                np.array([t for t, _ in got.chains[key]]), np.array([t for t, _ in chain])
+            )
+        nodes += want.n_nodes
+    assert nodes > 10000

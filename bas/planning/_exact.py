@@ -62,7 +62,10 @@ class _Room:
         self.shapes = _Shapes(obstacles)
         self.discs = _Discs(self.shapes)
         near = self._neighbours()
-        self._build_tangents()
+        if self.discs.n <= _small.PY_BUILD_DISCS and _small.LIBM_AS_NUMPY:
+            _small.build_tangents(self)  # the same nodes, in plain Python
+        else:
+            self._build_tangents()
         # each disc's blocked rim stretches: made for a disc when an arc round it is first
         # asked (_small.disc_rim, plain Python), or all at once where math is not numpy's
         self._rims: dict = {}

@@ -27,6 +27,8 @@ _LO = (1.0 - 1e-11) ** 2  # a square below thr^2 * _LO is surely a distance belo
 _HI = (1.0 + 1e-11) ** 2  # ... and one above thr^2 * _HI surely one that is not
 #: _Query's end tangents in plain Python for rooms of at most this many corner discs
 PY_DISCS = 64
+#: a room of at most this many corner discs builds its tangents in plain Python
+PY_BUILD_DISCS = 9
 _TWO_PI = 2.0 * math.pi
 
 
@@ -346,3 +348,100 @@ def disc_rim(room, k: int) -> tuple[list, list]:
     lo = [a for a, bd in zip(ang, bad) if bd]
     hi = [b for b, bd in zip(nxt, bad) if bd]
     return lo, hi
+
+
+def build_tangents(room) -> None:
+    """:meth:`bas.planning._exact._Room._build_tangents` in plain Python for a room of few
+    discs: the same nodes in the same order with the same values (node_k, node_t, node_o,
+    node_p, node_xy, tan_to, tan_len, chains). The tangents of each kind (outer +, outer -,
+    crossing +, crossing -) over the pairs of :func:`bas.planning._tangents._disc_pairs` in
+    order, as :func:`bas.planning._tangents.bitangents` has them; the distances and the
+    tangents' lengths are numpy's ``hypot``, one call each."""
+    d = room.discs
+    if d._rows is None:
+        d._rows = disc_rows(d)
+    rows = d._rows
+    n = d.n
+    ob = d.ob.tolist()
+    pairs = []  # (i, j, apart): every pair of two obstacles' discs, of one rectangle its sides
+    for i in range(n):
+        si0, si1 = rows[i][5], rows[i][6]
+        corner = si0 != 0.0 or si1 != 0.0
+        for j in range(i + 1, n):
+            if ob[i] != ob[j]:
+                pairs.append((i, j, True))
+            elif corner and (si0 == rows[j][5] or si1 == rows[j][6]):
+                pairs.append((i, j, False))
+    dist = []
+    if pairs:
+        vx = [rows[j][0] - rows[i][0] for i, j, _ in pairs]
+        vz = [rows[j][1] - rows[i][1] for i, j, _ in pairs]
+        dist = np.hypot(np.array(vx), np.array(vz)).tolist()
+    kinds = ([], [], [], [])  # (i, j, phi) of each kind, in pair order
+    for (i, j, apart), dd in zip(pairs, dist):
+        r1, r2 = rows[i][2], rows[j][2]
+        if not (dd > abs(r1 - r2) + 1e-12):
+            continue  # (a crossing one needs more still)
+        alpha = math.atan2(rows[j][1] - rows[i][1], rows[j][0] - rows[i][0])
+        ext = math.acos(min(max((r1 - r2) / dd, -1.0), 1.0))
+        kinds[0].append((i, j, alpha + ext))
+        kinds[1].append((i, j, alpha + -ext))
+        if dd > r1 + r2 + 1e-12 and apart:
+            inn = math.acos(min(max((r1 + r2) / dd, -1.0), 1.0))
+            kinds[2].append((i, j, alpha + inn))
+            kinds[3].append((i, j, alpha + -inn))
+    bounds = room.bounds
+    if bounds is not None:
+        x0, z0, x1, z1 = bounds
+        x0, z0, x1, z1 = x0 - 1e-9, z0 - 1e-9, x1 + 1e-9, z1 + 1e-9
+    tans = []  # (i, j, th1, th2, c1, s1, c2, s2, p1, p2) exposed at both ends and on the floor
+    for kind, lst in enumerate(kinds):
+        for i, j, phi in lst:
+            th1 = phi % _TWO_PI
+            th2 = (phi + math.pi if kind >= 2 else phi) % _TWO_PI
+            c1, s1, c2, s2 = math.cos(th1), math.sin(th1), math.cos(th2), math.sin(th2)
+            _, _, _, ci, si, su, sw = rows[i]
+            if not (su * (ci * c1 - si * s1) >= -1e-9 and sw * (si * c1 + ci * s1) >= -1e-9):
+                continue
+            _, _, _, cj, sj, su, sw = rows[j]
+            if not (su * (cj * c2 - sj * s2) >= -1e-9 and sw * (sj * c2 + cj * s2) >= -1e-9):
+                continue
+            xi, zi, ri = rows[i][:3]
+            xj, zj, rj = rows[j][:3]
+            p1 = (xi + ri * c1, zi + ri * s1)
+            p2 = (xj + rj * c2, zj + rj * s2)
+            if bounds is not None and not (
+                x0 <= p1[0] <= x1 and z0 <= p1[1] <= z1 and x0 <= p2[0] <= x1 and z0 <= p2[1] <= z1
+            ):
+                continue
+            tans.append((i, j, th1, th2, c1, s1, c2, s2, p1, p2))
+    if tans:
+        hit = room.shapes.blocked([t[8] for t in tans], [t[9] for t in tans]).tolist()
+        tans = [t for t, h in zip(tans, hit) if not h]
+    tx = [t[9][0] - t[8][0] for t in tans]
+    tz = [t[9][1] - t[8][1] for t in tans]
+    length = np.hypot(np.array(tx), np.array(tz)).tolist() if tans else []
+    node_k, node_t, node_o, node_xy, tan_to, tan_len = [], [], [], [], [], []
+    for e, (t, ln) in enumerate(zip(tans, length)):
+        i, j, th1, th2, c1, s1, c2, s2, p1, p2 = t
+        o1 = 1 if c1 * tz[e] - s1 * tx[e] > 0.0 else -1
+        o2 = 1 if c2 * tz[e] - s2 * tx[e] > 0.0 else -1
+        # four nodes: A=(i, o1) leaves, B=(j, o2) arrives; B'=(j, -o2) leaves backwards,
+        # A'=(i, -o1) arrives
+        node_k += (i, j, j, i)
+        node_t += (th1, th2, th2, th1)
+        node_o += (o1, o2, -o2, -o1)
+        node_xy += (p1, p2, p2, p1)
+        tan_to += (4 * e + 1, -1, 4 * e + 3, -1)
+        tan_len += (ln, ln, ln, ln)
+    room.node_k, room.node_t, room.node_o = node_k, node_t, node_o
+    room.node_p = np.array(node_xy, dtype=float).reshape(-1, 2)
+    room.node_xy = node_xy
+    room.tan_to, room.tan_len = tan_to, tan_len
+    room.n_nodes = len(node_k)
+    order = sorted(range(room.n_nodes), key=lambda m: (node_k[m], node_o[m], node_t[m], m))
+    chains: dict = {}
+    for m in order:
+        chains.setdefault((node_k[m], node_o[m]), []).append((node_t[m], m))
+    room.chains = chains
+    room._arc_ok = {}
