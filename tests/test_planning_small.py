@@ -10,6 +10,7 @@ from test_planning_kernels import _rooms, _segments, same_bits
 
 from bas.planning import _small
 from bas.planning._exact import _Query, _Room
+from bas.planning._scene import _Scene
 from bas.planning._tangents import rim_stretches
 
 
@@ -132,3 +133,31 @@ def test_the_room_s_tangents_in_plain_python_are_numpy_s(monkeypatch):
             )
         nodes += want.n_nodes
     assert nodes > 10000
+
+
+def test_the_subdivision_s_batched_test_in_plain_python_is_numpy_s(monkeypatch):
+    """_Scene.free_many on seeded rooms, some obstacles holding the starts (exempt: a segment
+    leaving one is blocked only going deeper), segments from the start and not, parallel to an
+    axis, of no length, and from points on the boundaries."""
+    checked = free = exempt_seen = 0
+    for rng, obs, _ in _rooms(36, 150, most=10):
+        sc = _Scene(tuple(obs))
+        a, b = _segments(rng, 20)
+        # starts inside obstacles: at their centres and a hair inside their boundaries
+        for j, ob in enumerate(obs[:3]):
+            a[j] = ob.center
+        fs = rng.random(20) < 0.5
+        for mask in (np.zeros(sc.n, bool), rng.random(sc.n) < 0.5):
+            sc.set_exempt(mask)
+            monkeypatch.setattr(_small, "PY_FREE_PAIRS", 0)
+            want = sc.free_many(a, b, fs)
+            monkeypatch.setattr(_small, "PY_FREE_PAIRS", 10**9)
+            got = sc.free_many(a, b, fs)
+            assert got.dtype == bool and same_bits(got, want)
+            got1 = sc.free_many(a, b, True)
+            monkeypatch.setattr(_small, "PY_FREE_PAIRS", 0)
+            assert same_bits(got1, sc.free_many(a, b, True))
+            checked += 20
+            free += int(want.sum())
+            exempt_seen += int(mask.any())
+    assert checked > 5000 and 0 < free < checked and exempt_seen > 100

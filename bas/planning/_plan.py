@@ -420,8 +420,9 @@ def _escape(start, grown, scene: _Scene, bounds):
             pending.append(q)
         if pending and (len(pending) == _ESCAPE_BATCH or k == len(moves) - 1):
             ends = np.array(pending)
-            hits = scene.entries(np.broadcast_to(np.array(p), ends.shape), ends, True)
-            free = np.flatnonzero(~np.isfinite(hits).any(axis=1))
+            free = np.flatnonzero(
+                scene.free_many(np.broadcast_to(np.array(p), ends.shape), ends, True)
+            )
             if free.size:
                 q = pending[int(free[0])]
                 out.append(q)

@@ -8,6 +8,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
+from bas.planning import _small
 from bas.planning._obstacles import TOLERANCE_M, Circle, Obstacle, Rect, _cos_sin
 
 _NUMPY_FROM = 48  # scenes this large test one segment with numpy, smaller ones in plain Python
@@ -59,6 +60,7 @@ class _Scene:
         self.any_exempt = False
         self.exempt_list = []
         self.exempt_list_set = frozenset()
+        self._rows = None  # the plain rows of bas.planning._small, made on first use
 
     def __getattr__(self, name: str):
         """The packed arrays (circles and rectangles apart, ``_PACKED``), made on first use."""
@@ -372,9 +374,12 @@ class _Scene:
         return (0.0 if g < -TOLERANCE_M * dlen else math.inf), int(qw > qu)
 
     def free_many(self, a: np.ndarray, b: np.ndarray, from_start) -> np.ndarray:
-        """(M,) bool: which segments cross no obstacle."""
+        """(M,) bool: which segments cross no obstacle (no finite :meth:`entries`; small
+        batches in plain Python, :func:`bas.planning._small.free_many`: the same answers)."""
         if self.n == 0:
             return np.ones(a.shape[0], dtype=bool)
+        if a.shape[0] * self.n <= _small.PY_FREE_PAIRS:
+            return _small.free_many(self, a, b, from_start)
         return ~np.isfinite(self.entries(a, b, from_start)).any(axis=1)
 
 

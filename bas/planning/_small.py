@@ -29,6 +29,9 @@ _HI = (1.0 + 1e-11) ** 2  # ... and one above thr^2 * _HI surely one that is not
 PY_DISCS = 64
 #: a room of at most this many corner discs builds its tangents in plain Python
 PY_BUILD_DISCS = 9
+#: the subdivision's batched segment tests (_Scene.free_many) of at most this many
+#: (segment, obstacle) pairs run in plain Python
+PY_FREE_PAIRS = 160
 _TWO_PI = 2.0 * math.pi
 
 
@@ -445,3 +448,125 @@ def build_tangents(room) -> None:
         chains.setdefault((node_k[m], node_o[m]), []).append((node_t[m], m))
     room.chains = chains
     room._arc_ok = {}
+
+
+def scene_rows(sc) -> list[tuple]:
+    """Each obstacle of the subdivision's packed scene ``sc``
+    (:class:`bas.planning._scene._Scene`) as plain floats, from its packed arrays: a circle
+    ``(False, cx, cz, r_in^2)``, a rectangle ``(True, cx, cz, cos, sin, hu_in, hw_in, hx, hz,
+    corner radius)``, in obstacle order."""
+    rows: list = [None] * sc.n
+    for j, (cx, cz), r2 in zip(sc.circ_idx.tolist(), sc.cc.tolist(), sc.cr_in2.tolist()):
+        rows[j] = (False, cx, cz, r2)
+    for j, (cx, cz), c, s, (hu, hw), (hx, hz), rr in zip(
+        sc.rect_idx.tolist(),
+        sc.rc.tolist(),
+        sc.rcos.tolist(),
+        sc.rsin.tolist(),
+        sc.rh_in.tolist(),
+        sc.rh.tolist(),
+        sc.rround.tolist(),
+    ):
+        rows[j] = (True, cx, cz, c, s, hu, hw, hx, hz, rr)
+    return rows
+
+
+def _slab1(p: float, dp: float, h: float):
+    """:func:`bas.planning._scene._slab` of one element: (t_min, t_max) of p + t dp in |.| < h
+    (IEEE's quotient, which overflows to the infinity of its sign: it is compared with 0 and
+    1 only, where that and ``_quotient``'s agree)."""
+    if dp == 0.0:
+        return (-math.inf, math.inf) if abs(p) < h else (math.inf, -math.inf)
+    lo, hi = (-h - p) / dp, (h - p) / dp
+    return (lo, hi) if lo <= hi else (hi, lo)
+
+
+def _rect_enters(lu, lw, du, dw, hu, hw, hx, hz, rr, exempt_from, dlen) -> bool:
+    """Whether :meth:`bas.planning._scene._Scene.entries` finds a finite entry of the local
+    segment l + t d into the rectangle (inner half sizes hu, hw; half sizes hx, hz; corner
+    radius rr), ``exempt_from``: it contains the start and the segment leaves from it."""
+    umin, umax = _slab1(lu, du, hu)
+    wmin, wmax = _slab1(lw, dw, hw)
+    enters = max(max(umin, wmin), 0.0) < min(min(umax, wmax), 1.0)
+    inside = abs(lu) < hu and abs(lw) < hw
+    if rr > 0.0:
+        enters = False
+        for bu, bw in ((hx - TOLERANCE_M, hz - rr), (hx - rr, hz - TOLERANCE_M)):
+            if bu > 0.0 and bw > 0.0:
+                umin, umax = _slab1(lu, du, bu)
+                wmin, wmax = _slab1(lw, dw, bw)
+                if max(max(umin, wmin), 0.0) < min(min(umax, wmax), 1.0):
+                    enters = True
+        t = max(rr - TOLERANCE_M, 0.0)
+        r2 = t * t
+        dd = du * du + dw * dw
+        for su, sw in ((1.0, 1.0), (1.0, -1.0), (-1.0, 1.0), (-1.0, -1.0)):
+            px, pz = lu - su * (hx - rr), lw - sw * (hz - rr)
+            bq = px * du + pz * dw
+            cq = px * px + pz * pz - r2
+            if dd > 0.0:
+                disc = bq * bq - dd * cq
+                sq = math.sqrt(max(disc, 0.0))
+                if disc > 0.0 and (-bq - sq) / dd < 1.0 and (-bq + sq) / dd > 0.0:
+                    enters = True
+            elif cq < 0.0:
+                enters = True
+        if inside and exempt_from:
+            qu, qw = abs(lu) - (hx - rr), abs(lw) - (hz - rr)
+            sd = np.hypot(max(qu, 0.0), max(qw, 0.0)) + min(max(qu, qw), 0.0) - rr
+            inside = bool(sd < -TOLERANCE_M)
+    if not (inside and exempt_from):
+        return enters
+    # leaving it: blocked where the signed distance decreases at a
+    qu, qw = abs(lu) - hu, abs(lw) - hw
+    qmax = max(qu, qw)
+    gu = (du if lu > 0.0 else -du) if abs(lu) > TOLERANCE_M else abs(du)
+    gw = (dw if lw > 0.0 else -dw) if abs(lw) > TOLERANCE_M else abs(dw)
+    act = 1e-12 * (1.0 + abs(qmax))
+    g = max(gu if qu >= qmax - act else -math.inf, gw if qw >= qmax - act else -math.inf)
+    return g < -TOLERANCE_M * dlen
+
+
+def free_many(sc, a, b, from_start) -> np.ndarray:
+    """:meth:`bas.planning._scene._Scene.free_many` in plain Python: (M,) bool, which of the
+    segments a[i]-b[i] ((M, 2) each) :meth:`~bas.planning._scene._Scene.entries` finds no
+    finite entry for, obstacle by obstacle with the same arithmetic (``from_start``: (M,)
+    bool or one bool, the segments leaving from the start)."""
+    if sc._rows is None:
+        sc._rows = scene_rows(sc)
+    rows, exempt = sc._rows, sc.exempt.tolist()
+    m = len(a)
+    fs = np.broadcast_to(np.asarray(from_start, dtype=bool), (m,)).tolist()
+    out = []
+    for (ax, az), (bx, bz), from_a in zip(_rows_of(a), _rows_of(b), fs):
+        dx, dz = bx - ax, bz - az
+        dd = dx * dx + dz * dz
+        dlen = math.sqrt(dd)
+        free = True
+        for j, row in enumerate(rows):
+            if row[0]:
+                _, cx, cz, c, s, hu, hw, hx, hz, rr = row
+                fx, fz = ax - cx, az - cz
+                lu, lw = c * fx - s * fz, s * fx + c * fz
+                du, dw = c * dx - s * dz, s * dx + c * dz
+                enters = _rect_enters(
+                    lu, lw, du, dw, hu, hw, hx, hz, rr, exempt[j] and from_a, dlen
+                )
+            else:
+                _, cx, cz, r2 = row
+                fx, fz = ax - cx, az - cz
+                bq = fx * dx + fz * dz
+                cq = fx * fx + fz * fz - r2
+                if cq < 0.0 and exempt[j] and from_a:
+                    enters = bq < -TOLERANCE_M * dlen  # leaving it: blocked if deeper
+                elif dd > 0.0:
+                    disc = bq * bq - dd * cq
+                    sq = math.sqrt(max(disc, 0.0))
+                    enters = disc > 0.0 and (-bq - sq) / dd < 1.0 and (-bq + sq) / dd > 0.0
+                else:
+                    enters = cq < 0.0  # a point segment inside
+            if enters:
+                free = False
+                break
+        out.append(free)
+    return np.array(out, dtype=bool)
