@@ -26,7 +26,7 @@ PY_PAIRS = 128
 _LO = (1.0 - 1e-11) ** 2  # a square below thr^2 * _LO is surely a distance below thr ...
 _HI = (1.0 + 1e-11) ** 2  # ... and one above thr^2 * _HI surely one that is not
 #: _Query's end tangents in plain Python for rooms of at most this many corner discs
-PY_DISCS = 64
+PY_DISCS = 40
 #: a room of at most this many corner discs builds its tangents in plain Python
 PY_BUILD_DISCS = 9
 #: the subdivision's batched segment tests (_Scene.free_many) of at most this many
