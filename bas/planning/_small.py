@@ -1,14 +1,21 @@
-"""Plain-Python forms of the exact method's segment test for small batches
-(:meth:`bas.planning._tangents._Shapes.blocked`): a crowd's rooms are small (median 4
-obstacles, 8 corner discs), where numpy's per-call overhead costs more than the arithmetic.
+"""Plain-Python forms of the planner's kernels for small rooms and batches, where numpy's
+per-call overhead costs more than the arithmetic (a crowd's rooms are small: median 4
+obstacles, 8 corner discs): the exact method's segment test (:func:`blocked`, of
+:meth:`bas.planning._tangents._Shapes.blocked`), the query's end tangents
+(:func:`end_tangents`), each disc's blocked rim stretches (:func:`disc_rim`, one disc when
+asked, of :func:`bas.planning._tangents.rim_stretches`), a room's tangents
+(:func:`build_tangents`) and the subdivision's batched segment test (:func:`free_many`, of
+:meth:`bas.planning._scene._Scene.free_many`). Their callers choose them by size.
 
-Each value is the numpy form's, to the bit: the same IEEE operations (+, -, *, /, min, max,
-abs) in the same order on the same float64 values, so the same roundings. The only
-transcendental function of the test, ``np.hypot`` (libm's ``hypot``, which ``math.hypot`` is
-not: they differ in the last bit now and then), is not evaluated where the answer does not
-depend on it: a distance is compared with a threshold through its square, and only a square
-within a relative 1e-11 of the threshold's (far beyond the few ulps both can be off) asks
-``np.hypot`` itself for the distance.
+Each value is the numpy form's, to the bit: the same IEEE operations (+, -, *, /, sqrt, min,
+max, abs, float ``%``) in the same order on the same float64 values, so the same roundings.
+``np.hypot`` (libm's ``hypot``, which ``math.hypot`` is not: they differ in the last bit now
+and then) is numpy's, in one call for all the values a kernel needs, or, in :func:`blocked`,
+not evaluated where the answer does not depend on it: a distance is compared with a threshold
+through its square, and only a square within a relative 1e-11 of the threshold's (far beyond
+the few ulps both can be off) asks ``np.hypot`` itself. ``math``'s acos, atan2, cos and sin
+are libm's, as numpy's are on this build; :data:`LIBM_AS_NUMPY` checks that at import, and
+the kernels that use them are not used where it fails.
 
 numpy and the standard library only.
 """
