@@ -172,3 +172,38 @@ def test_least_gaps_reading_the_near_rows_only_is_the_least_over_all_rows():
         far = np.hypot(*np.maximum(np.maximum(lo - points.max(0), points.min(0) - hi), 0).T)
         skipped += int((far - gap > want.max()).sum())
     assert skipped > 100  # far rows left out in many trials: the shortcut is exercised
+
+
+def test_each_legs_predictions_are_kept_while_the_pose_holds(world, monkeypatch):
+    """With both feet down a decision tries both legs, then predicts the chosen swing again to
+    publish it: that one costs no prediction, whichever leg was tried last, and gives the
+    first prediction's numbers. Once the pose changes, the leg's candidates are predicted
+    again (the memo is the pose's, not the candidate's)."""
+    from types import SimpleNamespace
+
+    from bas.skills.walking._kinematics import _Kinematics
+    from bas.skills.walking._walker import _Walker
+
+    a = world.create_actor("a", position=(0.0, 0.0), facing_deg=20.0)
+    body = _Walker(SimpleNamespace(world=world, actor=a, fps=world.fps), 0, 1.0, 300)
+    calls = []
+    track_of = _Kinematics.swing_track
+
+    def counted(self, *args):
+        calls.append(args[0])
+        return track_of(self, *args)
+
+    monkeypatch.setattr(_Kinematics, "swing_track", counted)
+    cands = [(0.0, 10.0), (0.2, 10.0), (0.8, 10.0), (0.8, 0.0)]
+    want_r = body.simulate("r", cands)
+    want_l = body.simulate("l", cands)
+    assert calls == ["l", "r"]  # the support legs
+    got = body.simulate("r", [cands[2]])
+    assert calls == ["l", "r"]
+    assert np.array_equal(got[0][0], want_r[0][2]) and np.array_equal(got[1][0], want_r[1][2])
+    assert not np.array_equal(want_r[0], want_l[0])  # the legs' own predictions
+    body.simulate("l", cands[:1])
+    assert calls == ["l", "r"]
+    a.angles[a.figure.index["l_femur"], 2] += 1.0  # the pose moved (in the pool's angles)
+    body.simulate("r", [cands[2]])
+    assert calls == ["l", "r", "l"]

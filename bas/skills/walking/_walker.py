@@ -82,9 +82,9 @@ class _Walker:
         self.radius = ctx.actor.radius
         self.clearance = self.radius + PATH_MARGIN_M
         self.kin = _Kinematics(ctx.actor.figure, self.stage)
-        # the predictions for the pose now: ((side, heading), support2world, angles,
-        # {candidate: (rest, track)})
-        self._simulated = None
+        # the predictions for the pose now, per swing leg: {side: (heading, support2world,
+        # angles, {candidate: (rest, track)})}
+        self._simulated: dict[str, tuple] = {}
         self.swings = 0
         self.waits = 0
         self.due: int | None = None  # the frame its next swing or wait ends (a decision)
@@ -118,9 +118,9 @@ class _Walker:
         Exact forward kinematics of the keyframe poses and of poses within each stage (the
         angles interpolate linearly), with the fix on the support foot for stages 1-2 and
         on the landing foot for stage 3 (:meth:`_Kinematics.swing_track`, one batch for all
-        the candidates). The predictions are kept while the walker's pose holds, so a
-        candidate predicted again in the same decision (the swing chosen, to publish it)
-        costs nothing.
+        the candidates). The predictions are kept while the walker's pose holds, for each
+        leg, so a candidate predicted again in the same decision (the swing chosen, to publish
+        it, after the other leg's candidates were tried too) costs nothing.
 
         Returns
         -------
@@ -133,15 +133,16 @@ class _Walker:
         s = _other(side)
         support2world = a.limb2world(f"{s}_foot")
         heading = a.heading_deg()
-        memo = self._simulated
+        memo = self._simulated.get(side)
         if (
             memo is None
-            or memo[0] != (side, heading)
+            or memo[0] != heading
             or not np.array_equal(memo[1], support2world)
             or not np.array_equal(memo[2], a.angles)
         ):
-            # the pose has changed since the last prediction: forget its results
-            memo = self._simulated = ((side, heading), support2world.copy(), a.angles.copy(), {})
+            # the pose has changed since this leg's last prediction: forget its results (the
+            # other leg's are checked the same way when it is asked for)
+            memo = self._simulated[side] = (heading, support2world.copy(), a.angles.copy(), {})
         known = memo[3]
         # each candidate once (e.g. the swing chosen, predicted again to publish it)
         candidates = [c if len(c) == 3 else (c[0], c[1], 0.0) for c in candidates]
