@@ -71,7 +71,10 @@ _OFF_WAY_M = 0.15  # ... and steps off it until it passes the way by this much m
 #: A re-plan keeps the side on which the walk's last way passed each walker it went round
 #: (``CrowdPlanner.keep_sides``) unless the way round the other side is shorter by more than
 #: this (m, about the stride a turn in place onto it does not take)
-KEEP_SIDE_M = 0.7
+KEEP_SIDE_M = 0.3
+#: ... for the walkers it passes this near (m, between the bodies' circles): those whose side
+#: decides where it heads now (further on, the way is planned again on the way)
+_SIDE_NEAR_M = 1.5
 #: A way that sweeps less than this (degrees) round a walker passes it on no side: one
 #: behind the walker, or far beside its way, is not kept to a side
 _SIDE_MIN_DEG = 20.0
@@ -218,12 +221,22 @@ class CrowdPlanner(_Planner):
         if not shut:
             return res
         kept = super().plan_to(pos, goal, face, list(grown) + shut)
-        start = tuple(map(float, pos))
-        if kept.ok and path_length(start, kept.waypoints) <= (
-            path_length(start, res.waypoints) + KEEP_SIDE_M
-        ):
+        if kept.ok and self.way_cost(pos, kept) <= self.way_cost(pos, res) + KEEP_SIDE_M:
             return kept
         return res
+
+    def way_cost(self, pos, res) -> float:
+        """What the way of ``res`` (a plan that found one) from ``pos`` costs (m): its length
+        and the turn onto it from the body's heading (:func:`turn_cost_m`)."""
+        body = self.body
+        start = tuple(map(float, pos))
+        cost = path_length(start, res.waypoints)
+        pos = np.asarray(pos, float)
+        ahead = next(
+            (w for w in res.waypoints if math.dist(w, start) > _WAYPOINT_M), res.waypoints[-1]
+        )
+        err = _turn_to_deg(np.asarray(ahead, float) - pos, body.rest()[1])
+        return cost + turn_cost_m(err, step_length_m(body.stride, leg_length_m(body.actor.figure)))
 
     def remember(self, pos, out) -> None:
         """After a re-plan from ``pos`` whose outcome ``out`` the walk takes: where it is a
@@ -232,13 +245,20 @@ class CrowdPlanner(_Planner):
         goes round are forgotten. A wait keeps them (the walker stands)."""
         if not isinstance(out, Planned):
             return
-        cast = self.world.cast
-        names = sorted(n for n in out.known if n in cast.actors and is_walking(self.world, n))
+        cast, pos = self.world.cast, np.asarray(pos, float)
+        r = self.body.radius + _SIDE_NEAR_M
+        names = sorted(
+            n
+            for n in out.known
+            if n in cast.actors
+            and is_walking(self.world, n)
+            and math.dist(cast.actors[n].position(), pos) < cast.actors[n].radius + r
+        )
         self.sides = {}
         if not names:
             return
         centres = np.array([cast.actors[n].position() for n in names], dtype=float)
-        pts = np.vstack([np.asarray(pos, float)[None], np.asarray(out.path, float)])
+        pts = np.vstack([pos[None], np.asarray(out.path, float)])
         for n, a in zip(names, swept_deg(pts, centres).tolist()):
             if abs(a) >= _SIDE_MIN_DEG:
                 self.sides[n] = 1 if a > 0.0 else -1
