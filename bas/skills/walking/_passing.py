@@ -71,10 +71,12 @@ _OFF_WAY_M = 0.15  # ... and steps off it until it passes the way by this much m
 #: A re-plan keeps the side on which the walk's last way passed each walker it went round
 #: (``CrowdPlanner.keep_sides``) unless the way round the other side is shorter by more than
 #: this (m, about the stride a turn in place onto it does not take)
-KEEP_SIDE_M = 0.3
+KEEP_SIDE_M = 1.0
 #: ... for the walkers it passes this near (m, between the bodies' circles): those whose side
 #: decides where it heads now (further on, the way is planned again on the way)
 _SIDE_NEAR_M = 1.5
+_TURN_AWARE = False
+_TURN_AWARE_M = 0.0
 #: A way that sweeps less than this (degrees) round a walker passes it on no side: one
 #: behind the walker, or far beside its way, is not kept to a side
 _SIDE_MIN_DEG = 20.0
@@ -203,6 +205,37 @@ class CrowdPlanner(_Planner):
         keeps to the left. In a jam each re-plan round the others' moving sweeps could take
         the other side of one, and the walker turned in place onto each new way (circle_16:
         a third of the time lost over alone was turns in place)."""
+        res = self.keep_sides_of(pos, goal, face, grown)
+        if _TURN_AWARE and res.ok:
+            res = self.cheaper_side(pos, goal, face, grown, res)
+        return res
+
+    def cheaper_side(self, pos, goal, face, grown, res):
+        cast = self.world.cast
+        pos = np.asarray(pos, float)
+        r = self.body.radius + _SIDE_NEAR_M
+        near = sorted(
+            (math.dist(cast.actors[ob.name].position(), pos), ob.name)
+            for ob in grown
+            if ob.name in cast.actors
+            and is_walking(self.world, ob.name)
+            and math.dist(cast.actors[ob.name].position(), pos) < cast.actors[ob.name].radius + r
+        )
+        if not near:
+            return res
+        c = cast.actors[near[0][1]].position()
+        a = float(swept_deg(np.vstack([pos[None], np.asarray(res.waypoints, float)]), c[None])[0])
+        if abs(a) < _SIDE_MIN_DEG:
+            return res
+        bar = shut_side(c, pos, a)
+        if bar.contains(tuple(pos)) or bar.contains(tuple(goal)):
+            return res
+        other = super().plan_to(pos, goal, face, list(grown) + [bar])
+        if other.ok and self.way_cost(pos, other) < self.way_cost(pos, res) - _TURN_AWARE_M:
+            return other
+        return res
+
+    def keep_sides_of(self, pos, goal, face, grown):
         res = super().plan_to(pos, goal, face, grown)
         cast = self.world.cast
         names = sorted({ob.name for ob in grown if ob.name in self.sides} & cast.actors.keys())
