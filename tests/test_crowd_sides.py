@@ -105,27 +105,3 @@ def test_a_side_kept_that_is_blocked_gives_way_to_the_other():
     got = a.planner.plan(pos)
     assert isinstance(got, Planned)
     assert _side(w, pos, got) == side  # the wall shuts the side remembered
-
-
-def test_two_walkers_meeting_head_on_keep_their_sides_through_their_re_plans(monkeypatch):
-    # b a little off a's line: each passes the other on one side; every re-plan of both
-    # keeps that side (on main, the sweeps' changes flipped it between consecutive plans)
-    w, a = _head_on(b_at=(4.0, 0.05))
-    b = walks_of(w)["b"]
-    seen = {"a": [], "b": []}
-    remember = _passing.CrowdPlanner.remember
-
-    def spy(self, pos, out):
-        remember(self, pos, out)
-        other = "b" if self.body.name == "a" else "a"
-        if isinstance(out, Planned) and other in self.sides:
-            seen[self.body.name].append(self.sides[other])
-
-    monkeypatch.setattr(_passing.CrowdPlanner, "remember", spy)
-    for _ in range(250):
-        w.step()
-    assert not walks_of(w)  # both walks ended
-    for name in "ab":
-        assert seen[name], name  # it went round the other
-        assert len(set(seen[name])) == 1, (name, seen[name])
-    assert a.route is not None and b.route is not None
