@@ -257,8 +257,6 @@ class _WalkTo:
         (an actor in the way) or fail (no path), which this has then arranged."""
         self.replans += 1
         outcome = _passing.keep_heading(self, pos, self.planner.plan(pos))  # turns cost
-        if not self.orca:
-            self.planner.remember(pos, outcome)  # the sides it passes walkers on (_passing)
         if isinstance(outcome, Planned):
             self.route = outcome
             self.path, self.i = list(outcome.path), 0

@@ -68,22 +68,6 @@ _WAYPOINT_M = 0.15  # a waypoint this close to the body is passed, not headed fo
 _IN_ITS_WAY_M = 0.1
 _ITS_WAY_M = 2.0  # ... along that way's first this many metres
 _OFF_WAY_M = 0.15  # ... and steps off it until it passes the way by this much more
-#: A re-plan keeps the side on which the walk's last way passed each walker it went round
-#: (``CrowdPlanner.keep_sides``) unless the way round the other side is shorter by more than
-#: this (m, about the stride a turn in place onto it does not take)
-KEEP_SIDE_M = 1.0
-#: ... for the walkers it passes this near (m, between the bodies' circles): those whose side
-#: decides where it heads now (further on, the way is planned again on the way)
-_SIDE_NEAR_M = 1.5
-_TURN_AWARE = False
-_TURN_AWARE_M = 0.0
-#: A way that sweeps less than this (degrees) round a walker passes it on no side: one
-#: behind the walker, or far beside its way, is not kept to a side
-_SIDE_MIN_DEG = 20.0
-#: The half-line that shuts the side not kept: from the walker passed, this long (m), and
-#: this thin (m, half the width): only the way's topology, not room (nobody walks there)
-_SHUT_SIDE_M = 6.0
-_SHUT_HALF_M = 0.005
 
 
 class CrowdPlanner(_Planner):
@@ -100,12 +84,6 @@ class CrowdPlanner(_Planner):
 
     _through: frozenset = frozenset()  # actors planned round from the first round on
     queue_for: str | None = None  # the walker queued ahead the last way planned waits for
-
-    def __init__(self, *args, **kwargs):
-        super().__init__(*args, **kwargs)
-        # the side (+1, -1: swept_deg's sign) the walk's last way passed each walker it
-        # went round, by name (remember); kept by keep_sides
-        self.sides: dict[str, int] = {}
 
     def plan(self, pos):
         self._through = frozenset()
@@ -173,7 +151,7 @@ class CrowdPlanner(_Planner):
             if n in self.world.cast.actors and n not in have
         ]
         grown = self.passing_over(pos, goal, grown)
-        res = self.keep_sides(pos, goal, face, grown)
+        res = super().plan_to(pos, goal, face, grown)
         self.queue_for = None
         cast = self.world.cast
         queued = sorted(
@@ -193,108 +171,6 @@ class CrowdPlanner(_Planner):
         ):
             self.queue_for = queued[0][1]
         return res
-
-    def keep_sides(self, pos, goal, face, grown):
-        """:meth:`_Planner.plan_to` round ``grown``, keeping to the side on which the last
-        way walked (``self.sides``, :meth:`remember`) passed each walker it goes round: where
-        the shortest way passes one of them on the other side (:func:`swept_deg`), that side
-        is shut by a thin half-line from the walker out through the middle of the angle that
-        way sweeps round it (:func:`shut_side`), and the way planned with those half-lines
-        is taken unless it is longer by more than ``KEEP_SIDE_M`` or there is none (the side
-        kept is blocked). As people do: one who has started to pass someone on the left
-        keeps to the left. In a jam each re-plan round the others' moving sweeps could take
-        the other side of one, and the walker turned in place onto each new way (circle_16:
-        a third of the time lost over alone was turns in place)."""
-        res = self.keep_sides_of(pos, goal, face, grown)
-        if _TURN_AWARE and res.ok:
-            res = self.cheaper_side(pos, goal, face, grown, res)
-        return res
-
-    def cheaper_side(self, pos, goal, face, grown, res):
-        cast = self.world.cast
-        pos = np.asarray(pos, float)
-        r = self.body.radius + _SIDE_NEAR_M
-        near = sorted(
-            (math.dist(cast.actors[ob.name].position(), pos), ob.name)
-            for ob in grown
-            if ob.name in cast.actors
-            and is_walking(self.world, ob.name)
-            and math.dist(cast.actors[ob.name].position(), pos) < cast.actors[ob.name].radius + r
-        )
-        if not near:
-            return res
-        c = cast.actors[near[0][1]].position()
-        a = float(swept_deg(np.vstack([pos[None], np.asarray(res.waypoints, float)]), c[None])[0])
-        if abs(a) < _SIDE_MIN_DEG:
-            return res
-        bar = shut_side(c, pos, a)
-        if bar.contains(tuple(pos)) or bar.contains(tuple(goal)):
-            return res
-        other = super().plan_to(pos, goal, face, list(grown) + [bar])
-        if other.ok and self.way_cost(pos, other) < self.way_cost(pos, res) - _TURN_AWARE_M:
-            return other
-        return res
-
-    def keep_sides_of(self, pos, goal, face, grown):
-        res = super().plan_to(pos, goal, face, grown)
-        cast = self.world.cast
-        names = sorted({ob.name for ob in grown if ob.name in self.sides} & cast.actors.keys())
-        if not res.ok or not names:
-            return res
-        pos = np.asarray(pos, float)
-        centres = np.array([cast.actors[n].position() for n in names], dtype=float)
-        swept = swept_deg(np.vstack([pos[None], np.asarray(res.waypoints, float)]), centres)
-        shut = []
-        for n, c, a in zip(names, centres, swept.tolist()):
-            if abs(a) < _SIDE_MIN_DEG or (a > 0.0) == (self.sides[n] > 0):
-                continue
-            bar = shut_side(c, pos, a)
-            if not bar.contains(tuple(pos)) and not bar.contains(tuple(goal)):
-                shut.append(bar)
-        if not shut:
-            return res
-        kept = super().plan_to(pos, goal, face, list(grown) + shut)
-        if kept.ok and self.way_cost(pos, kept) <= self.way_cost(pos, res) + KEEP_SIDE_M:
-            return kept
-        return res
-
-    def way_cost(self, pos, res) -> float:
-        """What the way of ``res`` (a plan that found one) from ``pos`` costs (m): its length
-        and the turn onto it from the body's heading (:func:`turn_cost_m`)."""
-        body = self.body
-        start = tuple(map(float, pos))
-        cost = path_length(start, res.waypoints)
-        pos = np.asarray(pos, float)
-        ahead = next(
-            (w for w in res.waypoints if math.dist(w, start) > _WAYPOINT_M), res.waypoints[-1]
-        )
-        err = _turn_to_deg(np.asarray(ahead, float) - pos, body.rest()[1])
-        return cost + turn_cost_m(err, step_length_m(body.stride, leg_length_m(body.actor.figure)))
-
-    def remember(self, pos, out) -> None:
-        """After a re-plan from ``pos`` whose outcome ``out`` the walk takes: where it is a
-        route, the side its way (from ``pos``) passes each walker it goes round (``known``,
-        walks under way) on, for :meth:`keep_sides`; the sides of the walkers it no longer
-        goes round are forgotten. A wait keeps them (the walker stands)."""
-        if not isinstance(out, Planned):
-            return
-        cast, pos = self.world.cast, np.asarray(pos, float)
-        r = self.body.radius + _SIDE_NEAR_M
-        names = sorted(
-            n
-            for n in out.known
-            if n in cast.actors
-            and is_walking(self.world, n)
-            and math.dist(cast.actors[n].position(), pos) < cast.actors[n].radius + r
-        )
-        self.sides = {}
-        if not names:
-            return
-        centres = np.array([cast.actors[n].position() for n in names], dtype=float)
-        pts = np.vstack([pos[None], np.asarray(out.path, float)])
-        for n, a in zip(names, swept_deg(pts, centres).tolist()):
-            if abs(a) >= _SIDE_MIN_DEG:
-                self.sides[n] = 1 if a > 0.0 else -1
 
     def in_narrows(self, names) -> bool:
         """Whether one of the actors ``names`` stands in a narrows: nearer a prop than its
@@ -353,37 +229,6 @@ class CrowdPlanner(_Planner):
                 continue
             out.append(ob)
         return out
-
-
-def swept_deg(pts, centres) -> np.ndarray:
-    """The signed angle (degrees, (K,)) the polyline ``pts`` ((P, 2) floor points, m) sweeps
-    round each of ``centres`` ((K, 2), m), seen from there: positive turning from +x towards
-    +z. Two ways from one start to one end that pass a centre on its two sides differ by
-    360 degrees: the sign says the side (a way seen sweeping little round it, less than
-    ``_SIDE_MIN_DEG``, passes it on neither)."""
-    pts, centres = np.asarray(pts, float), np.asarray(centres, float)
-    v = pts[None, :, :] - centres[:, None, :]  # (K, P, 2)
-    a, b = v[:, :-1], v[:, 1:]
-    cross = a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]
-    dot = a[..., 0] * b[..., 0] + a[..., 1] * b[..., 1]
-    return np.degrees(np.arctan2(cross, dot).sum(axis=1))
-
-
-def shut_side(centre, pos, swept: float) -> Rect:
-    """The thin rectangle (``_SHUT_SIDE_M`` long, ``2 * _SHUT_HALF_M`` wide) from ``centre``
-    (a walker passed, (2,) m) out through the middle of the angle ``swept`` (degrees,
-    :func:`swept_deg`) that a way from ``pos`` sweeps round it: a way on that side crosses
-    it, one on the other side (sweeping the rest of the turn) does not."""
-    c = np.asarray(centre, float)
-    v = np.asarray(pos, float) - c
-    h = math.atan2(v[1], v[0]) + math.radians(swept) / 2.0
-    u = np.array([math.cos(h), math.sin(h)])
-    mid = c + u * (_SHUT_SIDE_M / 2.0)
-    return Rect(
-        tuple(map(float, mid)),
-        (_SHUT_SIDE_M / 2.0, _SHUT_HALF_M),
-        math.degrees(math.atan2(-u[1], u[0])),
-    )
 
 
 def side_step(walk, pos, heading, e, err):
