@@ -11,17 +11,21 @@ and stands only when no such stride is safe.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
+from bas.planning import Rect
 from bas.skills.walking._choice import PERSONAL_M
 from bas.skills.walking._gait import MAX_TURN_DEG, _turn_to_deg
 from bas.skills.walking._obstacles import _Clearance
 from bas.skills.walking._places import is_walking
 from bas.skills.walking._planner import pursuit_point
-from bas.skills.walking._walker import Swing
+from bas.skills.walking._walker import PATH_MARGIN_M, Swing
 
 #: A yielding walker's stride, at most this fraction of its stride (its pace) at the time.
 YIELD_STRIDE = 0.5
+KEEP_PATH = True
 _AIM_M = 1.5  # it steers at the way this far ahead (as walk_to's pure pursuit)
 _SKIP_M = 0.15  # a waypoint of the way nearer than this is passed over
 _SWEEP_NEAR_M = 3.0  # walkers further than this (m) cannot sweep over the stride
@@ -41,6 +45,22 @@ def sweeps_clearance(walk, pos, only=None) -> _Clearance | None:
         and is_walking(world, n)
         and float(np.hypot(*(o.position() - pos))) < _SWEEP_NEAR_M
     ]
+    if only is not None and KEEP_PATH and only in world.cast.actors:
+        o = world.cast.actors[only]
+        pts = [o.position()] + [np.asarray(p, float) for p in (o.planned_path or ())[1:]]
+        for a, b in zip(pts[:-1], pts[1:]):
+            d = b - a
+            n = float(np.hypot(*d))
+            if n < 1e-6:
+                continue
+            grown.append(
+                Rect(
+                    tuple((a + b) / 2.0),
+                    (n / 2.0 + o.radius, o.radius),
+                    math.degrees(math.atan2(-d[1], d[0])),
+                    name=only,
+                ).grown(body.radius + PERSONAL_M + PATH_MARGIN_M)
+            )
     return _Clearance(grown) if grown else None
 
 
