@@ -26,6 +26,7 @@ from bas.skills.walking._walker import PATH_MARGIN_M, Swing
 #: A yielding walker's stride, at most this fraction of its stride (its pace) at the time.
 YIELD_STRIDE = 0.5
 KEEP_PATH = True
+TURN_MIN_DEG = 20.0
 _AIM_M = 1.5  # it steers at the way this far ahead (as walk_to's pure pursuit)
 _SKIP_M = 0.15  # a waypoint of the way nearer than this is passed over
 _SWEEP_NEAR_M = 3.0  # walkers further than this (m) cannot sweep over the stride
@@ -71,7 +72,7 @@ def yielding_stride(walk, pos, heading, way, passer=None) -> Swing | None:
     walker's and every point of its body's track out of the others' sweeps
     (:func:`sweeps_clearance`) as well as the chooser's own checks. None when there is no way,
     the body already stands in a sweep, or the only safe swing is no stride (it stands)."""
-    if YIELD_STRIDE <= 0.0:
+    if YIELD_STRIDE < 0.0:
         return None
     pts = [np.asarray(w, float) for w in way]
     pts = [w for w in pts if float(np.hypot(*(w - pos))) > _SKIP_M]
@@ -94,6 +95,8 @@ def yielding_stride(walk, pos, heading, way, passer=None) -> Swing | None:
         chooser.forget()
     if pick is None or pick.goes_nowhere:
         return None
+    if YIELD_STRIDE == 0.0 and abs(pick.turn) < TURN_MIN_DEG:
+        return None  # turning only: not for a small turn
     return pick
 
 
