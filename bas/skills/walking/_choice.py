@@ -36,14 +36,6 @@ _HUG_WEIGHT = 5.0  # metres of landing error worth one metre less room inside th
 _SAFE_M = 0.003  # the body keeps this far out of an obstacle grown by the walker's radius
 _HEADING_COST_M = 0.004  # landing error (m) worth a degree less off the plan's way (past 45)
 _NEAR_M = 2.7  # other actors further than this (m) cannot come near within a swing
-#: Among walkers (``_TURNING_CROWD`` walking within ``_TURNING_NEAR_M``) a turn takes a stride
-#: up to this turn (degrees): a turning stride, as people turn while they step (a step turn)
-#: rather than stopping to turn; full to 20 degrees, then shorter (``turn_stride_cap``).
-CROWD_NONE_FROM_DEG = 90.0
-_TURNING_CROWD = 2
-_TURNING_NEAR_M = 1.2
-#: the partial turns (degrees) a sharp wanted turn competes with among walkers
-_PARTIAL_TURNS = (45.0, 30.0)
 #: :meth:`_SwingChooser.room` reads this many of the others' predictions first, the nearest
 _ROOM_FIRST = 8
 
@@ -66,11 +58,10 @@ def _shared_tracks(world) -> dict:
     return memo[1]
 
 
-def turn_stride_cap(turn_deg: float, none_from: float = 55.0) -> float:
-    """Largest stride fraction with a turn: 1 up to 20 degrees, none from ``none_from``
-    (degrees; 55 alone: a sharp turn is made in place, so the body does not drift along the
-    old heading; ``CROWD_NONE_FROM_DEG`` among walkers, a turning stride: docs/walking.md)."""
-    return min(1.0, max(0.0, (none_from - abs(turn_deg)) / (none_from - 20.0)))
+def turn_stride_cap(turn_deg: float) -> float:
+    """Largest stride fraction with a turn: 1 up to 20 degrees, none from 55 (a sharp turn is
+    made in place, so the body does not drift along the old heading: docs/walking.md)."""
+    return min(1.0, max(0.0, (55.0 - abs(turn_deg)) / 35.0))
 
 
 def _gaps(points, there, gap, inv) -> np.ndarray:
@@ -120,10 +111,6 @@ class _SwingChooser:
         # among ORCA walkers (avoid="orca"): the others within _NEAR_M only, and the closing of
         # their feet predicted too; off, the checks are the default walking's to the bit
         self.crowd_mode = False
-        # a clearance (floor points (N, 2) -> (N,) m) the body's track must also keep out of,
-        # for one choice (walking._yielding: the sweeps of the walkers it lets pass); None: none
-        self.keep_out = None
-        self.none_from = 55.0  # turn_stride_cap's, for the choice under way (choose)
 
     def forget(self) -> None:
         """Look at the props and the other actors afresh (a new decision)."""
@@ -167,12 +154,8 @@ class _SwingChooser:
             t = max(-MAX_TURN_DEG, min(MAX_TURN_DEG, t))
             if all(abs(t - u) > 2.0 for u in turns):
                 turns.append(t)
-        # a small wanted turn competes with half of it and none, at a small cost a degree;
-        # among walkers a sharp one with a turning stride of less
-        self.none_from = CROWD_NONE_FROM_DEG if self.among_walkers() else 55.0
+        # a small wanted turn competes with half of it and none, at a small cost a degree
         pooled = [t_want, t_want / 2.0, 0.0] if 2.0 < abs(t_want) < 20.0 else [t_want]
-        if self.none_from > 55.0 and abs(t_want) >= 20.0:
-            pooled += [math.copysign(a, t_want) for a in _PARTIAL_TURNS if a < abs(t_want) - 2]
         pool = []
         for side in sides:
             for t, got in zip(
@@ -189,20 +172,6 @@ class _SwingChooser:
                 if got is not None:
                     return Swing(side, got[0], t)
         return None
-
-    def among_walkers(self) -> bool:
-        """Whether ``_TURNING_CROWD`` or more actors with a walk under way have their bounding
-        circles within ``_TURNING_NEAR_M`` of this body's: it turns with turning strides."""
-        from bas.skills.walking._places import is_walking  # (it imports this module)
-
-        here, r = self.body.actor.position(), self.body.radius
-        count = 0
-        for n, o in self.world.cast.actors.items():
-            if n == self.body.name or not is_walking(self.world, n):
-                continue
-            if float(np.hypot(*(o.position() - here))) - o.radius - r < _TURNING_NEAR_M:
-                count += 1
-        return count >= _TURNING_CROWD
 
     def realise(self, velocity, pos, heading, toward) -> Swing | None:
         """The swing that realises an ORCA ``velocity`` (m/s): the one whose landing is
@@ -329,7 +298,7 @@ class _SwingChooser:
         grid_n = 9
         state = []  # per turn: [t, cap, grid, best, still refining]
         for t in turns:
-            cap = self.body.stride * turn_stride_cap(t, self.none_from)
+            cap = self.body.stride * turn_stride_cap(t)
             state.append([t, cap, np.linspace(0.0, cap, grid_n), None, True])
         for _ in range(2):  # a coarse grid, then a finer one round its best
             live = [s for s in state if s[4]]
@@ -410,8 +379,6 @@ class _SwingChooser:
         props in the way (grown by the walker's radius) and from the other actors where they
         will be then (grown by both radii and ``PERSONAL_M``); negative inside."""
         out = self.props_in_the_way()[1](points)
-        if self.keep_out is not None:
-            out = np.minimum(out, self.keep_out(points))
         u, inv = np.unique(np.asarray(frames_ahead, float), return_inverse=True)
         there, gap, lo, hi = self.others_at(u, boxes=True)
         return least_gaps(out, points, inv, there, gap, lo, hi)

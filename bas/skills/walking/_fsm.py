@@ -60,7 +60,6 @@ from bas.skills.walking._watchdog import (
     over_bound,
     watch_progress,
 )
-from bas.skills.walking._yielding import yield_to
 
 __all__ = ["walk_to", "ARRIVE_M", "FACE_TOL_DEG", "LEAD_IN_M", "YIELD_DETOUR_M"]
 
@@ -266,7 +265,7 @@ class _WalkTo:
             return True
         if isinstance(outcome, WaitFor):
             if not ask_way(self, ctx, pos, blocked=True):  # one that arrived may make way
-                yield_to(self, ctx, pos, outcome)  # stand, or walk on short of its way
+                self.wait(ctx, outcome.reason, then=self.decide, blocker=outcome.actor)
         else:
             assert isinstance(outcome, NoPath)
             if not ask_way(self, ctx, pos, blocked=True):  # one that arrived may make way

@@ -80,13 +80,10 @@ class Planned:
 @dataclass(frozen=True)
 class WaitFor:
     """No route now: actor ``actor`` is in the way (or is let pass); stand a swing and plan
-    again. ``reason`` says why, in words. ``way``: when it lets a walker pass, its way round
-    the props alone (waypoints (x, z), m), along which it may step while that keeps out of the
-    walker's sweep (docs/walking.md, "Crowds": a yield walks on short of the other's way)."""
+    again. ``reason`` says why, in words."""
 
     actor: str
     reason: str
-    way: tuple = ()
 
 
 @dataclass(frozen=True)
@@ -221,7 +218,6 @@ class _Planner:
                         f"{ob.name!r} (grown by the walker's radius of {body.radius:.2f} m)"
                     )
             plain = None  # the length of the way round the props alone
-            plain_way: tuple = ()  # and its waypoints
             # the obstacles grown for this goal, each once (nothing moves while it plans):
             # every round plans round the same values as when each was grown afresh
             grown_props = [self.grow(o, goal) for o in props]
@@ -237,7 +233,6 @@ class _Planner:
                     break
                 if plain is None and not known:
                     plain = path_length(tuple(pos), res.waypoints)
-                    plain_way = tuple(res.waypoints)
                 pts = [tuple(pos)] + list(res.waypoints)
                 near = set()
                 for names in others.near_segments(pts, body.clearance):
@@ -259,7 +254,7 @@ class _Planner:
                 walking = sorted(n for n in known if n in cast.actors and self.walking_on(n))
                 if walking and path_length(tuple(pos), res.waypoints) > plain + YIELD_DETOUR_M:
                     self.yields += 1
-                    return WaitFor(walking[0], f"letting {walking[0]!r} pass", plain_way)
+                    return WaitFor(walking[0], f"letting {walking[0]!r} pass")
             if res.ok:
                 t = self.face_target or self.target
                 return Planned(
