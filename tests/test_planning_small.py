@@ -10,8 +10,9 @@ from test_planning_kernels import _rooms, _segments, same_bits
 
 from bas.planning import _small
 from bas.planning._exact import _Query, _Room
+from bas.planning._obstacles import TOLERANCE_M, Circle, Rect
 from bas.planning._scene import _Scene
-from bas.planning._tangents import rim_stretches
+from bas.planning._tangents import _Shapes, rim_stretches
 
 
 def _tangent_segments(room):
@@ -77,8 +78,10 @@ def test_the_end_tangents_in_plain_python_are_numpy_s(monkeypatch):
                 s = np.clip(s, bounds[:2], bounds[2:])
                 g = np.clip(g, bounds[:2], bounds[2:])
             monkeypatch.setattr(_small, "PY_DISCS", -1)
+            monkeypatch.setattr(_small, "PY_PAIRS", 0)  # numpy's segment test too
             want = _query_state(_Query(room, s, g))
             monkeypatch.setattr(_small, "PY_DISCS", 10**9)
+            monkeypatch.setattr(_small, "PY_PAIRS", 10**9)
             got = _query_state(_Query(room, s, g))
             assert _same_state(got, want)
             seen_direct += want[0]
@@ -102,15 +105,61 @@ def test_each_disc_s_rim_alone_is_the_rim_of_all_at_once():
 
 
 def test_where_math_is_not_numpy_s_the_rims_are_made_all_at_once(monkeypatch):
+    # numpy's own rims only: this fallback must hold on any build, the one it exists for too
+    monkeypatch.setattr(_small, "LIBM_AS_NUMPY", False)
     for _, obs, bounds in _rooms(34, 40, most=8):
-        monkeypatch.setattr(_small, "LIBM_AS_NUMPY", True)
-        lazy = _Room(tuple(obs), bounds)
-        monkeypatch.setattr(_small, "LIBM_AS_NUMPY", False)
         eager = _Room(tuple(obs), bounds)
         assert len(eager._rims) == eager.discs.n  # made with the room
-        for k in range(lazy.discs.n):
-            for x, y in zip(lazy.blocked_rim(k), eager.blocked_rim(k)):
-                assert same_bits(x, y)
+        lo, hi, ptr = rim_stretches(eager.discs, eager.shapes, eager._neighbours(), bounds)
+        for k in range(eager.discs.n):
+            got_lo, got_hi = eager.blocked_rim(k)
+            assert same_bits(got_lo, lo[ptr[k] : ptr[k + 1]])
+            assert same_bits(got_hi, hi[ptr[k] : ptr[k + 1]])
+
+
+def test_the_segment_test_asks_np_hypot_within_a_few_ulps_of_the_threshold(monkeypatch):
+    # segments starting thr * (1 + k ulp) from a core corner, |k| <= 8, outwards: the squares
+    # fall in the band where only np.hypot can decide, and the answers are still numpy's
+    near, calls = _small._near, [0]
+
+    def counted(*args):
+        calls[0] += 1
+        return near(*args)
+
+    monkeypatch.setattr(_small, "_near", counted)
+    rng = np.random.default_rng(35)
+    for it in range(120):
+        if it % 2:
+            ob = Circle(tuple(rng.uniform(-3, 3, 2)), float(rng.uniform(0.1, 1.0)))
+        else:
+            size = tuple(rng.uniform(0.2, 1.0, 2))
+            corner = float(rng.uniform(0.0, 0.15))
+            ob = Rect(
+                tuple(rng.uniform(-3, 3, 2)), size, float(rng.uniform(0, 90)), corner_radius=corner
+            )
+        sh = _Shapes((ob,))
+        thr = float(sh.r[0] - TOLERANCE_M)
+        (hx, hz), c, s, (cx, cz) = sh.h[0], float(sh.cos[0]), float(sh.sin[0]), sh.c[0]
+        su, sw = rng.choice([-1, 1], (2, 32))
+        ang = rng.uniform(0, 0.5 * np.pi, 32)
+        d = thr * (1 + rng.integers(-8, 9, 32) * 2.2e-16)
+        u, w = su * (hx + d * np.cos(ang)), sw * (hz + d * np.sin(ang))
+        a = np.stack([cx + c * u + s * w, cz - s * u + c * w], axis=1)
+        b = a + 3 * np.stack([su * np.cos(ang), sw * np.sin(ang)], axis=1)
+        monkeypatch.setattr(_small, "PY_PAIRS", 0)
+        want = sh.blocked(a, b)
+        monkeypatch.setattr(_small, "PY_PAIRS", 10**9)
+        assert same_bits(sh.blocked(a, b), want)
+    assert calls[0] > 1000
+
+
+def test_a_circle_under_the_tolerance_blocks_nothing_in_either_form(monkeypatch):
+    sh = _Shapes((Circle((0.0, 0.0), 1e-10),))  # its threshold r - TOLERANCE_M is below 0
+    a, b = np.array([[-1.0, 0.0], [0.0, -1.0]]), np.array([[1.0, 0.0], [0.0, 1.0]])
+    monkeypatch.setattr(_small, "PY_PAIRS", 0)
+    assert not sh.blocked(a, b).any()
+    monkeypatch.setattr(_small, "PY_PAIRS", 10**9)
+    assert not sh.blocked(a, b).any()
 
 
 @pytest.mark.skipif(not _small.LIBM_AS_NUMPY, reason="math's libm is not numpy's here")

@@ -135,6 +135,8 @@ def blocked(rows: list[tuple], a: np.ndarray, b: np.ndarray) -> np.ndarray:
         loz, hiz = (az, bz) if az <= bz else (bz, az)
         hit = False
         for cx, cz, reach2, pad, c, s, hx, hz, thr, lo2, hi2 in rows:
+            if thr <= 0.0:  # a circle under a nanometre: numpy's distance < thr never holds
+                continue
             if lox > cx + pad or hix < cx - pad or loz > cz + pad or hiz < cz - pad:
                 continue
             fx, fz = cx - ax, cz - az
@@ -160,7 +162,7 @@ def blocked(rows: list[tuple], a: np.ndarray, b: np.ndarray) -> np.ndarray:
                 t1, t2 = (-hz - wa) / dw, (hz - wa) / dw
                 wmin, wmax = (t1, t2) if t1 <= t2 else (t2, t1)
             if max(max(umin, wmin), 0.0) <= min(min(umax, wmax), 1.0):
-                hit = True  # they meet: distance 0 < thr (thr >= MIN_CORNER_M - 1 nm > 0)
+                hit = True  # they meet: distance 0 < thr (thr > 0 here)
                 break
             # the ends' distances to the box, then the box corners' to the segment
             if _apart(ua, wa, ub, wb, du, dw, hx, hz, thr, lo2, hi2):
