@@ -178,6 +178,13 @@ def _rows_of(a) -> list:
     return a.tolist() if isinstance(a, np.ndarray) else a
 
 
+def _exposed(row: tuple, nx: float, nz: float) -> bool:
+    """:meth:`bas.planning._tangents._Discs.exposed` of one disc row (:func:`disc_rows`) at the
+    rim normal (nx, nz): inside its corner's quarter, with the same slack."""
+    _, _, _, c, sn, su, sw = row
+    return su * (c * nx - sn * nz) >= -1e-9 and sw * (sn * nx + c * nz) >= -1e-9
+
+
 def disc_rows(d) -> list[tuple]:
     """Each corner disc of ``d`` (:class:`bas.planning._tangents._Discs`) as plain floats:
     centre x, z, radius, the cos and sin of its obstacle's angle and the signs of its quarter."""
@@ -233,9 +240,9 @@ def end_tangents(q) -> None:
         for k, phi in zip(ks + ks, plus + minus):
             th = phi % _TWO_PI
             nx, nz = math.cos(th), math.sin(th)
-            cx, cz, r, c, sn, su, sw = rows[k]
-            if not (su * (c * nx - sn * nz) >= -1e-9 and sw * (sn * nx + c * nz) >= -1e-9):
+            if not _exposed(rows[k], nx, nz):
                 continue  # not on its obstacle's boundary
+            cx, cz, r = rows[k][:3]
             px, pz = cx + r * nx, cz + r * nz
             if bounds is not None and not (x0 <= px <= x1 and z0 <= pz <= z1):
                 continue
@@ -412,11 +419,7 @@ def build_tangents(room) -> None:
             th1 = phi % _TWO_PI
             th2 = (phi + math.pi if kind >= 2 else phi) % _TWO_PI
             c1, s1, c2, s2 = math.cos(th1), math.sin(th1), math.cos(th2), math.sin(th2)
-            _, _, _, ci, si, su, sw = rows[i]
-            if not (su * (ci * c1 - si * s1) >= -1e-9 and sw * (si * c1 + ci * s1) >= -1e-9):
-                continue
-            _, _, _, cj, sj, su, sw = rows[j]
-            if not (su * (cj * c2 - sj * s2) >= -1e-9 and sw * (sj * c2 + cj * s2) >= -1e-9):
+            if not (_exposed(rows[i], c1, s1) and _exposed(rows[j], c2, s2)):
                 continue
             xi, zi, ri = rows[i][:3]
             xj, zj, rj = rows[j][:3]
