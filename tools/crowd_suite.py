@@ -30,6 +30,7 @@ prints one line per scenario (default: all) and the suite's figures; ``--avoid o
 every walker with ``walk_to(..., avoid="orca")`` (the default: walk_to's default, "plan"; the
 environment's ``BAS_CROWD_AVOID`` sets it too); ``--plot DIR`` also draws each scenario's top
 view (``DIR/NAME.png``: props, goals, the bodies' tracks and their circles at a few frames);
+``--seeds N`` runs variants 0..N of each (``NAME@K``: tools/crowd_variants.py);
 ``BAS_ROOT=/path/to/checkout`` measures that checkout's ``bas`` (a before/after comparison).
 """
 
@@ -186,9 +187,24 @@ def _room(rng) -> Scenario:
     return Scenario("room_30", out, props)
 
 
+def _variants():
+    """tools/crowd_variants.py, beside this file (the seeded variants ``NAME@K``)."""
+    if "crowd_variants" not in sys.modules:
+        import importlib.util
+
+        path = os.path.join(os.path.dirname(os.path.abspath(__file__)), "crowd_variants.py")
+        spec = importlib.util.spec_from_file_location("crowd_variants", path)
+        sys.modules["crowd_variants"] = importlib.util.module_from_spec(spec)
+        spec.loader.exec_module(sys.modules["crowd_variants"])
+    return sys.modules["crowd_variants"]
+
+
 def scenario(name: str) -> Scenario:
     """The scenario ``name`` of :data:`SCENARIOS` (each seeded on its own), or a circle swap
-    of another size, ``circle_N`` (the tests' small one: seeded by its size)."""
+    of another size, ``circle_N`` (the tests' small one: seeded by its size); ``NAME@K``, its
+    seeded variant K (tools/crowd_variants.py; ``@0``: the scenario itself)."""
+    if "@" in name:
+        return _variants().variant(sys.modules[__name__], name)
     kind, _, n = name.partition("_")
     if name in SCENARIOS:
         rng = np.random.default_rng([SEED, SCENARIOS.index(name)])
@@ -531,10 +547,13 @@ def main(argv) -> None:
     import argparse
 
     global AVOID
+    if any(a == "--seeds" or a.startswith("--seeds=") for a in argv):
+        return _variants().main(sys.modules[__name__], argv)
     ap = argparse.ArgumentParser(description="The crowd suite (issue 17), by scenario.")
     ap.add_argument("names", nargs="*", help=f"scenarios (default all): {', '.join(SCENARIOS)}")
     ap.add_argument("--avoid", default=AVOID, choices=("", "plan", "orca"), help="walk_to's avoid=")
     ap.add_argument("--plot", metavar="DIR", help="also draw each scenario's top view there")
+    ap.add_argument("--seeds", metavar="N", help="variants 0..N of each (crowd_variants.py)")
     args = ap.parse_args(argv)
     AVOID = args.avoid
     results = {}
