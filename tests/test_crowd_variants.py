@@ -1,0 +1,129 @@
+"""The crowd suite's seeded variants (tools/crowd_variants.py): ``NAME@K`` scenes, valid and
+reproducible, and the figures pooled over them (no walk is simulated here)."""
+
+import importlib.util
+import math
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+_TOOLS = Path(__file__).resolve().parents[1] / "tools"
+_spec = importlib.util.spec_from_file_location("crowd_suite", _TOOLS / "crowd_suite.py")
+cs = importlib.util.module_from_spec(_spec)
+sys.modules.setdefault("crowd_suite", cs)  # its dataclasses look their module up
+_spec.loader.exec_module(cs)
+cv = cs._variants()
+
+ALL = cs.SCENARIOS + ("circle_4",)
+
+
+def test_a_variant_differs_from_the_scenario_and_is_the_same_built_twice():
+    plain, one, again = (
+        cs.scenario("circle_4"),
+        cs.scenario("circle_4@1"),
+        cs.scenario("circle_4@1"),
+    )
+    assert one == again
+    assert one.name == "circle_4@1"
+    assert [w[1] for w in one.walkers] != [w[1] for w in plain.walkers]
+    assert cs.scenario("circle_4@2").walkers != one.walkers
+
+
+@pytest.mark.parametrize("name", ALL)
+def test_variant_zero_is_the_scenario_itself(name):
+    assert cs.scenario(f"{name}@0") == cs.scenario(name)
+
+
+@pytest.mark.parametrize("name", ALL)
+def test_every_variant_is_a_valid_scene_of_the_same_kind(name):
+    plain = cs.scenario(name)
+    assert cv.problems(cs, plain) == []
+    for k in range(1, 6):
+        sc = cs.scenario(f"{name}@{k}")
+        assert cv.problems(cs, sc) == [], f"{name}@{k}"
+        assert [w[0] for w in sc.walkers] == [w[0] for w in plain.walkers]
+        assert sc.props == plain.props
+        s = np.array([w[1] for w in sc.walkers])
+        g = np.array([w[3] for w in sc.walkers])
+        s0 = np.array([w[1] for w in plain.walkers])
+        g0 = np.array([w[3] for w in plain.walkers])
+        if name.startswith("circle"):  # the same circle, goals opposite
+            r = np.hypot(*s0.T)
+            assert np.hypot(*s.T) == pytest.approx(r)
+            assert g == pytest.approx(-s)
+        elif not name.startswith("room"):  # starts and goals moved by 0.1 m at most
+            assert np.hypot(*(s - s0).T).max() <= cv.JITTER_M + 1e-12
+            assert np.hypot(*(g - g0).T).max() <= cv.JITTER_M + 1e-12
+            assert np.hypot(*(s - s0).T).max() > 0.02
+            to = np.degrees(np.arctan2(-(g - s)[:, 1], (g - s)[:, 0]))
+            turn = (np.array([w[2] for w in sc.walkers]) - to + 180) % 360 - 180
+            assert np.abs(turn).max() <= cv.FACING_DEG + 1e-9
+        else:  # a new draw among the same props
+            assert not np.allclose(s, s0)
+
+
+def test_circle_variants_move_starts_along_the_circle_by_a_tenth_of_a_metre_at_most():
+    sc, n = cs.scenario("circle_16@3"), 16
+    a = np.sort(np.arctan2(*np.array([w[1] for w in sc.walkers])[:, ::-1].T))
+    step = np.diff(np.append(a, a[0] + 2 * math.pi))  # the angle to the next walker
+    r = max(3.0, n * 0.9 / (2 * math.pi))
+    assert np.abs(step - 2 * math.pi / n).max() * r <= 2 * cv.CIRCLE_JITTER_M + 1e-9
+    assert np.abs(step - 2 * math.pi / n).max() * r > 0.01
+
+
+def test_problems_catch_overlapping_starts_goals_in_props_and_circles_not_opposite():
+    sc = cs.scenario("door_20")
+    sc.walkers[1] = (sc.walkers[1][0], sc.walkers[0][1], 0.0, sc.walkers[1][3])
+    sc.walkers[2] = (sc.walkers[2][0], sc.walkers[2][1], 0.0, (0.0, -2.0))  # in wall_n
+    bad = cv.problems(cs, sc)
+    assert any("starts of 'd0' and 'd1'" in b for b in bad)
+    assert any("'d2' is inside prop 'wall_n'" in b for b in bad)
+    circle = cs.scenario("circle_4")
+    circle.walkers[0] = circle.walkers[0][:3] + ((0.0, 0.0),)
+    assert cv.problems(cs, circle) == ["the goal of 'w0' is not opposite"]
+
+
+@pytest.mark.parametrize("bad", ["circle_8@x", "circle_8@-1", "circle_8@", "circle_8@1.5"])
+def test_a_bad_variant_is_a_clear_value_error(bad):
+    with pytest.raises(ValueError, match="NAME@K with K an int >= 0"):
+        cs.scenario(bad)
+    with pytest.raises(ValueError, match="no crowd scenario 'lane_9'"):
+        cs.scenario("lane_9@2")
+
+
+def test_the_figures_pool_every_walker_of_every_variant(monkeypatch):
+    ratios = {  # scenario@k -> the walkers' time ratios
+        "circle_4": [1.0, 2.0],
+        "circle_4@1": [3.0, 4.0],
+        "lane_10": [1.5],
+        "lane_10@1": [5.0],
+    }
+
+    def measure(sc):
+        gap = -0.01 if sc.name == "lane_10@1" else 0.05
+        return {
+            "walkers": 2,
+            "arrived": 2,
+            "failed": {},
+            "out_of_clock": [],
+            "min_body_gap_m": gap,
+            "ratios": ratios[sc.name],
+            "foot_skate_frames": 0,
+            "false_reasons": [],
+            "run": None,
+        }
+
+    monkeypatch.setattr(cs, "measure", measure)
+    lines = []
+    fig = cv.measure_seeds(cs, ["circle_4", "lane_10"], 1, out=lines.append)
+    assert fig["pooled_p90"] == pytest.approx(np.percentile([1, 2, 3, 4, 1.5, 5], 90))
+    assert fig["variant_p90"][0] == pytest.approx(np.percentile([1, 2, 1.5], 90))
+    assert fig["variant_p90"][1] == pytest.approx(np.percentile([3, 4, 5], 90))
+    p = [np.percentile([1, 2], 90), np.percentile([3, 4], 90)]
+    assert any(f"circle_4 p90 over 2 variants: mean {np.mean(p):.2f}" in s for s in lines)
+    assert [w.split(":")[0] for w in fig["worst"]] == ["!! lane_10@1"]
+    out = cv.summary(fig)
+    assert any(s.startswith("!! 1 variants") for s in out)
+    assert out[1] == "arrival 8/8, least gap -0.0100 m"
