@@ -101,7 +101,8 @@ def test_the_figures_pool_every_walker_of_every_variant(monkeypatch):
         "lane_10@1": [5.0],
     }
 
-    def measure(sc):
+    def measure(sc, alone, avoid):
+        assert alone == {"w0": 1} and avoid == "plan"
         gap = -0.01 if sc.name == "lane_10@1" else 0.05
         return {
             "walkers": 2,
@@ -116,8 +117,9 @@ def test_the_figures_pool_every_walker_of_every_variant(monkeypatch):
         }
 
     monkeypatch.setattr(cs, "measure", measure)
+    monkeypatch.setattr(cs, "alone_frames", lambda sc, avoid: {"w0": 1})
     lines = []
-    fig = cv.measure_seeds(cs, ["circle_4", "lane_10"], 1, out=lines.append)
+    fig = cv.measure_seeds(cs, ["circle_4", "lane_10"], 1, out=lines.append, avoid="plan")
     assert fig["pooled_p90"] == pytest.approx(np.percentile([1, 2, 3, 4, 1.5, 5], 90))
     assert fig["variant_p90"][0] == pytest.approx(np.percentile([1, 2, 1.5], 90))
     assert fig["variant_p90"][1] == pytest.approx(np.percentile([3, 4, 5], 90))
@@ -127,3 +129,24 @@ def test_the_figures_pool_every_walker_of_every_variant(monkeypatch):
     out = cv.summary(fig)
     assert any(s.startswith("!! 1 variants") for s in out)
     assert out[1] == "arrival 8/8, least gap -0.0100 m"
+
+
+def test_the_bench_rows_over_variants():
+    from bench.crowd_bench import seed_rows
+
+    def res(ratios, arrived=2, gap=0.05):
+        return {"walkers": 2, "arrived": arrived, "min_body_gap_m": gap, "ratios": ratios}
+
+    per = {"circle_4": {0: res([1.0, 2.0]), 1: res([3.0, 4.0], arrived=1, gap=-0.02)}}
+    fig = {"per": per, "pooled_p90": 3.7, "variant_p90": {0: 1.9, 1: 3.9}}
+    rows = {n: v for n, v, _ in seed_rows(None, fig, "_orca")}
+    assert rows["crowd_time_ratio_p90_seeds_orca"] == 3.7
+    assert rows["crowd_time_ratio_p90_seeds_mean_orca"] == pytest.approx(2.9)
+    assert (
+        rows["crowd_time_ratio_p90_seeds_min_orca"],
+        rows["crowd_time_ratio_p90_seeds_max_orca"],
+    ) == (1.9, 3.9)
+    assert rows["crowd_time_ratio_p90_seeds_circle_4_orca"] == pytest.approx((1.9 + 3.9) / 2)
+    assert rows["crowd_time_ratio_p90_seeds_circle_4_max_orca"] == pytest.approx(3.9)
+    assert rows["crowd_arrival_rate_seeds_orca"] == 0.75
+    assert rows["crowd_min_body_gap_m_seeds_orca"] == -0.02

@@ -149,11 +149,14 @@ def _p90(x) -> float:
     return float(np.percentile(x, 90)) if len(x) else math.nan
 
 
-def measure_seeds(cs, names, seeds: int, out=None) -> dict:
-    """Measure variants 0..seeds of each scenario in names with crowd_suite ``cs`` (its AVOID),
-    printing as it goes; returns ``{"per": {name: {k: result}}, "pooled_p90", "variant_p90":
-    {k: pooled p90 of variant k}, "worst": [lines]}`` (the results without their runs)."""
+def measure_seeds(cs, names, seeds: int, out=None, avoid=None, alone=None) -> dict:
+    """Measure variants 0..seeds of each scenario in names with crowd_suite ``cs``, walking with
+    ``avoid`` (None: ``cs.AVOID``), printing as it goes (``out``: a function of a line; None:
+    print); ``alone`` caches each variant's alone frames (``NAME@K`` -> ``cs.alone_frames``)
+    across calls. Returns ``{"per": {name: {k: result}}, "pooled_p90", "variant_p90": {k:
+    pooled p90 of variant k}, "worst": [lines]}`` (the results without their runs)."""
     out = out or (lambda s: print(s, flush=True))
+    alone = {} if alone is None else alone
     per: dict = {}
     worst = []
     for name in names:
@@ -161,7 +164,10 @@ def measure_seeds(cs, names, seeds: int, out=None) -> dict:
         for k in range(seeds + 1):
             t0 = time.perf_counter()
             vname = f"{name}@{k}" if k else name
-            res = cs.measure(cs.scenario(vname))
+            sc = cs.scenario(vname)
+            if f"{name}@{k}" not in alone:  # the same for both paths (nobody to avoid)
+                alone[f"{name}@{k}"] = cs.alone_frames(sc, avoid)
+            res = cs.measure(sc, alone=alone[f"{name}@{k}"], avoid=avoid)
             res.pop("run")
             per[name][k] = res
             rat = res["ratios"]
