@@ -93,7 +93,7 @@ def test_a_bad_variant_is_a_clear_value_error(bad):
         cs.scenario("lane_9@2")
 
 
-def test_the_figures_pool_every_walker_of_every_variant(monkeypatch):
+def test_the_figures_pool_every_walker_of_every_variant(monkeypatch, tmp_path):
     ratios = {  # scenario@k -> the walkers' time ratios
         "circle_4": [1.0, 2.0],
         "circle_4@1": [3.0, 4.0],
@@ -129,6 +129,15 @@ def test_the_figures_pool_every_walker_of_every_variant(monkeypatch):
     out = cv.summary(fig)
     assert any(s.startswith("!! 1 variants") for s in out)
     assert out[1] == "arrival 8/8, least gap -0.0100 m"
+    cv.save(fig, tmp_path / "base.json")  # saved and pooled again: the same figures
+    back = cv.load([tmp_path / "base.json"])
+    assert back["pooled_p90"] == fig["pooled_p90"]
+    assert back["variant_p90"] == fig["variant_p90"]
+    assert back["worst"] == [w.split(", skate")[0] for w in fig["worst"]]
+    better = cv.figures({"circle_4": {0: {**back["per"]["circle_4"][0], "ratios": [1.0, 1.0]}}})
+    cmp = cv.against(better, back)
+    assert cmp[0] == "circle_4: p90 mean 1.00 against 1.90, lower in 1 of 1 variants (-0.90)"
+    assert cmp[-1] == "pooled p90 over the common variants: 1.000 against 1.900"
 
 
 def test_the_bench_rows_over_variants():

@@ -33,6 +33,9 @@ scenario the mean, min and max of p90 over its variants; and over everything run
 (every walker of every variant), and the mean and spread of the per-variant pooled p90s (the
 suite's p90 over the scenarios of variant k, for each k). A variant where a walker did not arrive
 or two bodies overlapped is marked ``!!`` and listed again at the end (the worst case matters).
+``--save FILE`` writes the per-variant figures as JSON; ``--pool FILE ...`` runs nothing and
+pools saved files (runs made in several processes); ``--against FILE`` compares with a saved
+baseline variant by variant.
 """
 
 from __future__ import annotations
@@ -149,16 +152,49 @@ def _p90(x) -> float:
     return float(np.percentile(x, 90)) if len(x) else math.nan
 
 
+def _line(vname: str, res: dict) -> str:
+    """One variant's line: ``!!`` first where a walker did not arrive or a gap was < 0."""
+    rat = res["ratios"]
+    bad = res["arrived"] < res["walkers"] or res["min_body_gap_m"] < 0
+    return (
+        f"{'!! ' if bad else ''}{vname}: arrived {res['arrived']}/{res['walkers']} "
+        f"({len(res['failed'])} failed, {len(res['out_of_clock'])} out of clock), "
+        f"least gap {res['min_body_gap_m']:.3f} m, mean ratio "
+        f"{np.mean(rat) if rat else math.nan:.2f}, p90 {_p90(rat):.2f}"
+    )
+
+
+def _scenario_line(name: str, v: dict) -> str:
+    p = [_p90(r["ratios"]) for r in v.values()]
+    return (
+        f"{name} p90 over {len(p)} variants: mean {np.mean(p):.2f}, min {np.min(p):.2f}, "
+        f"max {np.max(p):.2f} ({' '.join(f'{x:.2f}' for x in p)})"
+    )
+
+
+def figures(per: dict) -> dict:
+    """``{"per", "pooled_p90", "variant_p90": {k: p90 over the scenarios' variant k}, "worst":
+    [lines]}`` of per-variant results ``per`` (``{name: {k: result}}``)."""
+    pooled = _p90([x for v in per.values() for r in v.values() for x in r["ratios"]])
+    ks = sorted({k for v in per.values() for k in v})
+    vp = {k: _p90([x for v in per.values() if k in v for x in v[k]["ratios"]]) for k in ks}
+    worst = [
+        _line(f"{name}@{k}" if k else name, r)
+        for name, v in per.items()
+        for k, r in v.items()
+        if r["arrived"] < r["walkers"] or r["min_body_gap_m"] < 0
+    ]
+    return {"per": per, "pooled_p90": pooled, "variant_p90": vp, "worst": worst}
+
+
 def measure_seeds(cs, names, seeds: int, out=None, avoid=None, alone=None) -> dict:
     """Measure variants 0..seeds of each scenario in names with crowd_suite ``cs``, walking with
     ``avoid`` (None: ``cs.AVOID``), printing as it goes (``out``: a function of a line; None:
     print); ``alone`` caches each variant's alone frames (``NAME@K`` -> ``cs.alone_frames``)
-    across calls. Returns ``{"per": {name: {k: result}}, "pooled_p90", "variant_p90": {k:
-    pooled p90 of variant k}, "worst": [lines]}`` (the results without their runs)."""
+    across calls. Returns :func:`figures` (the results without their runs)."""
     out = out or (lambda s: print(s, flush=True))
     alone = {} if alone is None else alone
     per: dict = {}
-    worst = []
     for name in names:
         per[name] = {}
         for k in range(seeds + 1):
@@ -170,34 +206,21 @@ def measure_seeds(cs, names, seeds: int, out=None, avoid=None, alone=None) -> di
             res = cs.measure(sc, alone=alone[f"{name}@{k}"], avoid=avoid)
             res.pop("run")
             per[name][k] = res
-            rat = res["ratios"]
-            bad = res["arrived"] < res["walkers"] or res["min_body_gap_m"] < 0
-            line = (
-                f"{'!! ' if bad else ''}{vname}: arrived {res['arrived']}/{res['walkers']} "
-                f"({len(res['failed'])} failed, {len(res['out_of_clock'])} out of clock), "
-                f"least gap {res['min_body_gap_m']:.3f} m, mean ratio "
-                f"{np.mean(rat) if rat else math.nan:.2f}, p90 {_p90(rat):.2f}, "
-                f"skate {res['foot_skate_frames']} ({time.perf_counter() - t0:.0f} s)"
+            out(
+                f"{_line(vname, res)}, skate {res['foot_skate_frames']} "
+                f"({time.perf_counter() - t0:.0f} s)"
             )
-            out(line)
-            if bad:
-                worst.append(line)
             for n, why in res["failed"].items():
                 out(f"  {n} failed: {why}")
             for why in res["false_reasons"]:
                 out(f"  NOT TRUE: {why}")
-        p = [_p90(r["ratios"]) for r in per[name].values()]
-        out(
-            f"{name} p90 over {len(p)} variants: mean {np.mean(p):.2f}, min {np.min(p):.2f}, "
-            f"max {np.max(p):.2f} ({' '.join(f'{x:.2f}' for x in p)})"
-        )
-    pooled = _p90([x for v in per.values() for r in v.values() for x in r["ratios"]])
-    vp = {k: _p90([x for v in per.values() for x in v[k]["ratios"]]) for k in range(seeds + 1)}
-    return {"per": per, "pooled_p90": pooled, "variant_p90": vp, "worst": worst}
+        out(_scenario_line(name, per[name]))
+    return figures(per)
 
 
 def summary(fig: dict) -> list[str]:
-    """The pooled lines of :func:`measure_seeds`' figures."""
+    """The pooled lines of :func:`figures`: the pooled p90, the per-variant pooled p90s' mean,
+    range and sd, arrival and least gap over every run, and the ``!!`` variants again."""
     vp = list(fig["variant_p90"].values())
     per = fig["per"]
     walkers = sum(r["walkers"] for v in per.values() for r in v.values())
@@ -215,19 +238,79 @@ def summary(fig: dict) -> list[str]:
     return lines
 
 
+def save(fig: dict, path: str) -> None:
+    """Write the per-variant figures of ``fig`` as JSON (what :func:`load` reads back)."""
+    import json
+
+    keep = ("walkers", "arrived", "failed", "out_of_clock", "min_body_gap_m", "ratios")
+    per = {
+        n: {str(k): {f: r[f] for f in keep} for k, r in v.items()} for n, v in fig["per"].items()
+    }
+    with open(path, "w") as f:
+        json.dump(per, f, indent=1)
+
+
+def load(paths) -> dict:
+    """:func:`figures` of the files :func:`save` wrote (merged: a later file's scenario wins)."""
+    import json
+
+    per: dict = {}
+    for path in paths:
+        with open(path) as f:
+            for name, v in json.load(f).items():
+                per[name] = {int(k): r for k, r in v.items()}
+    return figures(per)
+
+
+def against(fig: dict, base: dict) -> list[str]:
+    """Lines comparing ``fig`` with ``base`` variant by variant (the variants both ran): per
+    scenario the p90s' mean each and how many variants' p90 fell, and the pooled p90s."""
+    lines = []
+    common = {}
+    for name, v in fig["per"].items():
+        ks = sorted(set(v) & set(base["per"].get(name, {})))
+        if not ks:
+            continue
+        common[name] = ks
+        a = [_p90(v[k]["ratios"]) for k in ks]
+        b = [_p90(base["per"][name][k]["ratios"]) for k in ks]
+        d = " ".join(f"{x - y:+.2f}" for x, y in zip(a, b))
+        lines.append(
+            f"{name}: p90 mean {np.mean(a):.2f} against {np.mean(b):.2f}, lower in "
+            f"{sum(x < y for x, y in zip(a, b))} of {len(ks)} variants ({d})"
+        )
+    pa = _p90([x for n, ks in common.items() for k in ks for x in fig["per"][n][k]["ratios"]])
+    pb = _p90([x for n, ks in common.items() for k in ks for x in base["per"][n][k]["ratios"]])
+    lines.append(f"pooled p90 over the common variants: {pa:.3f} against {pb:.3f}")
+    return lines
+
+
 def main(cs, argv) -> None:
     """``--seeds N [--avoid plan|orca] [NAME ...]`` with crowd_suite ``cs``."""
     import argparse
 
     ap = argparse.ArgumentParser(description="The crowd suite over seeded variants (issue 17).")
     ap.add_argument("names", nargs="*", help=f"scenarios (default all): {', '.join(cs.SCENARIOS)}")
-    ap.add_argument("--seeds", type=int, required=True, help="variants 1..N (and 0) of each")
+    ap.add_argument("--seeds", type=int, help="variants 1..N (and 0) of each")
     ap.add_argument("--avoid", default=cs.AVOID, choices=("", "plan", "orca"))
+    ap.add_argument("--save", metavar="FILE", help="write the per-variant figures there (JSON)")
+    ap.add_argument("--pool", metavar="FILE", nargs="+", help="run nothing: pool saved files")
+    ap.add_argument("--against", metavar="FILE", help="compare variant by variant with a save")
     args = ap.parse_args(argv)
-    if args.seeds < 0:
-        ap.error("--seeds N needs N >= 0")
-    cs.AVOID = args.avoid
-    for line in summary(measure_seeds(cs, args.names or cs.SCENARIOS, args.seeds)):
+    if args.pool:
+        fig = load(args.pool)
+        for name, v in fig["per"].items():
+            for k, r in v.items():
+                print(_line(f"{name}@{k}" if k else name, r))
+            print(_scenario_line(name, v))
+    else:
+        if args.seeds is None or args.seeds < 0:
+            ap.error("--seeds N needs N >= 0 (or --pool FILE ...)")
+        cs.AVOID = args.avoid
+        fig = measure_seeds(cs, args.names or cs.SCENARIOS, args.seeds)
+    if args.save:
+        save(fig, args.save)
+    for line in summary(fig) + (against(fig, load([args.against])) if args.against else []):
         print(line, flush=True)
 
 
