@@ -42,6 +42,7 @@ import re
 import sys
 import time
 from dataclasses import dataclass, field
+from types import SimpleNamespace
 
 ROOT = os.environ.get("BAS_ROOT", os.path.join(os.path.dirname(__file__), ".."))
 sys.path.insert(0, os.path.abspath(ROOT))
@@ -203,8 +204,8 @@ def scenario(name: str) -> Scenario:
     """The scenario ``name`` of :data:`SCENARIOS` (each seeded on its own), or a circle swap
     of another size, ``circle_N`` (the tests' small one: seeded by its size); ``NAME@K``, its
     seeded variant K (tools/crowd_variants.py; ``@0``: the scenario itself)."""
-    if "@" in name:
-        return _variants().variant(sys.modules[__name__], name)
+    if "@" in name:  # this module's names (another copy may be sys.modules["crowd_suite"])
+        return _variants().variant(SimpleNamespace(**globals()), name)
     kind, _, n = name.partition("_")
     if name in SCENARIOS:
         rng = np.random.default_rng([SEED, SCENARIOS.index(name)])
