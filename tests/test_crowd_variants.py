@@ -101,9 +101,16 @@ def test_the_figures_pool_every_walker_of_every_variant(monkeypatch, tmp_path):
         "lane_10@1": [5.0],
     }
 
+    from bas.motion import Completion
+
     def measure(sc, alone, avoid):
         assert alone == {"w0": 1} and avoid == "plan"
         gap = -0.01 if sc.name == "lane_10@1" else 0.05
+        body = np.zeros((1, 2, 2))
+        body[0, 1] = [0.2, 0.0] if sc.name == "circle_4@1" else [0.0, 0.0]  # w1 0.2 m off
+        done = {n: Completion(k, n, "walk_to", 1, ok=True, reason="") for k, n in enumerate("ab")}
+        z = np.zeros((1, 2, 2, 3))
+        run = cs.Run(["a", "b"], np.zeros((2, 2)), np.full(2, 0.3), done, body, z, z, 1, 0)
         return {
             "walkers": 2,
             "arrived": 2,
@@ -113,7 +120,7 @@ def test_the_figures_pool_every_walker_of_every_variant(monkeypatch, tmp_path):
             "ratios": ratios[sc.name],
             "foot_skate_frames": 0,
             "false_reasons": [],
-            "run": None,
+            "run": run,
         }
 
     monkeypatch.setattr(cs, "measure", measure)
@@ -126,8 +133,12 @@ def test_the_figures_pool_every_walker_of_every_variant(monkeypatch, tmp_path):
     p = [np.percentile([1, 2], 90), np.percentile([3, 4], 90)]
     assert any(f"circle_4 p90 over 2 variants: mean {np.mean(p):.2f}" in s for s in lines)
     assert [w.split(":")[0] for w in fig["worst"]] == ["!! lane_10@1"]
+    assert fig["per"]["circle_4"][1]["off_goal"] == {"b": 0.2}
+    assert fig["per"]["circle_4"][0]["off_goal"] == {}
+    assert "  b ended its walk ok 0.200 m from its goal" in lines
     out = cv.summary(fig)
     assert any(s.startswith("!! 1 variants") for s in out)
+    assert out[-1].startswith("!!   lane_10@1: arrived 2/2")
     assert out[1] == "arrival 8/8, least gap -0.0100 m"
     cv.save(fig, tmp_path / "base.json")  # saved and pooled again: the same figures
     back = cv.load([tmp_path / "base.json"])

@@ -204,7 +204,14 @@ def measure_seeds(cs, names, seeds: int, out=None, avoid=None, alone=None) -> di
             if f"{name}@{k}" not in alone:  # the same for both paths (nobody to avoid)
                 alone[f"{name}@{k}"] = cs.alone_frames(sc, avoid)
             res = cs.measure(sc, alone=alone[f"{name}@{k}"], avoid=avoid)
-            res.pop("run")
+            run = res.pop("run")
+            # walks that ended ok with the body off the goal (not arrived, not failed): m off
+            off = np.hypot(*(run.body[-1] - run.goals).T) if len(run.body) else []
+            res["off_goal"] = {
+                n: round(float(d), 3)
+                for n, d, a in zip(run.names, off, cs.arrived(run))
+                if not a and n in run.done and run.done[n].ok
+            }
             per[name][k] = res
             out(
                 f"{_line(vname, res)}, skate {res['foot_skate_frames']} "
@@ -214,6 +221,10 @@ def measure_seeds(cs, names, seeds: int, out=None, avoid=None, alone=None) -> di
                 out(f"  {n} failed: {why}")
             for why in res["false_reasons"]:
                 out(f"  NOT TRUE: {why}")
+            for n, d in res["off_goal"].items():
+                out(f"  {n} ended its walk ok {d:.3f} m from its goal")
+            if res["out_of_clock"]:
+                out(f"  out of clock: {', '.join(res['out_of_clock'])}")
         out(_scenario_line(name, per[name]))
     return figures(per)
 
@@ -234,7 +245,7 @@ def summary(fig: dict) -> list[str]:
     ]
     if fig["worst"]:
         lines.append(f"!! {len(fig['worst'])} variants with a walker not arrived or a gap < 0:")
-        lines += [f"!!   {w}" for w in fig["worst"]]
+        lines += [f"!!   {w.removeprefix('!! ')}" for w in fig["worst"]]
     return lines
 
 
@@ -242,7 +253,7 @@ def save(fig: dict, path: str) -> None:
     """Write the per-variant figures of ``fig`` as JSON (what :func:`load` reads back)."""
     import json
 
-    keep = ("walkers", "arrived", "failed", "out_of_clock", "min_body_gap_m", "ratios")
+    keep = ("walkers", "arrived", "failed", "out_of_clock", "min_body_gap_m", "ratios", "off_goal")
     per = {
         n: {str(k): {f: r[f] for f in keep} for k, r in v.items()} for n, v in fig["per"].items()
     }
