@@ -523,6 +523,14 @@ def measure(
     }
 
 
+def problem_lines(res: dict) -> list[str]:
+    """The lines under a scenario's figures (:func:`measure`): failed walks' reasons, reasons
+    found untrue, the walks still going when the clock ran out."""
+    lines = [f"  {n} failed: {why}" for n, why in res["failed"].items()]
+    lines += [f"  NOT TRUE: {why}" for why in res["false_reasons"]]
+    return lines + ([f"  out of clock: {', '.join(oc)}"] if (oc := res["out_of_clock"]) else [])
+
+
 def suite_figures(results: dict[str, dict]) -> dict[str, float]:
     """The suite's figures over the scenarios' results."""
     walkers = sum(r["walkers"] for r in results.values())
@@ -571,12 +579,8 @@ def main(argv) -> None:
             f"{res['us_per_walker_frame']:.0f} us/walker-frame ({time.perf_counter() - t0:.0f} s)",
             flush=True,
         )
-        for n, why in res["failed"].items():
-            print(f"  {n} failed: {why}")
-        for why in res["false_reasons"]:
-            print(f"  NOT TRUE: {why}")
-        if res["out_of_clock"]:
-            print(f"  out of clock: {', '.join(res['out_of_clock'])}")
+        for line in problem_lines(res):
+            print(line)
         if args.plot:
             os.makedirs(args.plot, exist_ok=True)
             from crowd_plot import plot  # tools/, beside this file

@@ -220,10 +220,8 @@ def trace(name: str, slow_q: float, who: set[str]) -> dict:
         f"{len(res['out_of_clock'])}, min gap {res['min_body_gap_m']:.3f} m, skate "
         f"{res['foot_skate_frames']}, {crowd.frames} frames, mean ratio {np.mean(vals):.2f}"
     )
-    for n, why in res["failed"].items():
-        print(f"  {n} failed: {why}")
-    for why in res["false_reasons"]:
-        print(f"  NOT TRUE: {why}")
+    for line in cs.problem_lines(res):
+        print(line)
     for title, tot in (("slow", tot_slow), ("all", tot_all)):
         s = sum(tot.values())
         print(f" lost frames, {title}: {s:.0f}")

@@ -217,14 +217,10 @@ def measure_seeds(cs, names, seeds: int, out=None, avoid=None, alone=None) -> di
                 f"{_line(vname, res)}, skate {res['foot_skate_frames']} "
                 f"({time.perf_counter() - t0:.0f} s)"
             )
-            for n, why in res["failed"].items():
-                out(f"  {n} failed: {why}")
-            for why in res["false_reasons"]:
-                out(f"  NOT TRUE: {why}")
+            for line in cs.problem_lines(res):
+                out(line)
             for n, d in res["off_goal"].items():
                 out(f"  {n} ended its walk ok {d:.3f} m from its goal")
-            if res["out_of_clock"]:
-                out(f"  out of clock: {', '.join(res['out_of_clock'])}")
         out(_scenario_line(name, per[name]))
     return figures(per)
 
