@@ -179,9 +179,7 @@ class _Room:
         d = self.discs
         if d.corner[k] and delta > 0.5 * math.pi + 1e-9:
             return False  # it would run through the corner's own obstacle
-        rim = self._rims.get(k)
-        if rim is None:
-            rim = self._rims[k] = _small.disc_rim(self, k)
+        rim = self._rim(k)
         a0 = theta if orient > 0 else theta - delta  # the arc as [a0, a0 + delta] ccw
         # each blocked stretch from its start's offset past a0: it meets the arc when it starts
         # inside it or runs on past 2 pi back into it (float % is numpy's remainder)
@@ -191,13 +189,19 @@ class _Room:
                 return False
         return True
 
+    def _rim(self, k: int) -> tuple[list, list]:
+        """Disc k's blocked rim stretches as lists ``(lo, hi)`` (:meth:`blocked_rim`), made when
+        first asked (:func:`bas.planning._small.disc_rim`) unless made with the room."""
+        rim = self._rims.get(k)
+        if rim is None:
+            rim = self._rims[k] = _small.disc_rim(self, k)
+        return rim
+
     def blocked_rim(self, k: int) -> tuple[np.ndarray, np.ndarray]:
         """Disc k's rim stretches that lie inside another obstacle (deeper than
         ``TOLERANCE_M``) or off the floor (by more): open angle intervals ``(lo, hi)``
         (radians, counter-clockwise, lo in [0, 2 pi), hi > lo; touching ones not merged)."""
-        rim = self._rims.get(k)
-        if rim is None:
-            rim = self._rims[k] = _small.disc_rim(self, k)
+        rim = self._rim(k)
         return np.array(rim[0], dtype=float), np.array(rim[1], dtype=float)
 
     def plan(self, start, goal):

@@ -85,6 +85,23 @@ def shape_rows(sh) -> list[tuple]:
     ]
 
 
+def rows_of(x, make):
+    """``x``'s plain rows (``x._rows``, a _Shapes, _Discs or _Scene), made by ``make(x)`` on
+    first use."""
+    if x._rows is None:
+        x._rows = make(x)
+    return x._rows
+
+
+def _segments_blocked(sh, a: list, b: list) -> list:
+    """:meth:`bas.planning._tangents._Shapes.blocked` (all obstacles) of the segments
+    a[i]-b[i] given as (x, z) pairs: (M,) bools, in plain Python for a small batch."""
+    if 0 < len(a) * sh.n <= PY_PAIRS:
+        return blocked(rows_of(sh, shape_rows), a, b).tolist()
+    a, b = (np.array(e, dtype=float).reshape(-1, 2) for e in (a, b))
+    return sh.blocked(a, b).tolist()
+
+
 def _near(x: float, y: float, thr: float) -> bool:
     """Whether ``np.hypot(x, y) < thr``: the exact test, for a square too near thr's."""
     return bool(np.hypot(x, y) < thr)
@@ -117,17 +134,18 @@ def _apart(ua, wa, ub, wb, du, dw, hx, hz, thr, lo2, hi2) -> bool:
     return True
 
 
-def blocked(rows: list[tuple], a: np.ndarray, b: np.ndarray) -> np.ndarray:
+def blocked(rows: list[tuple], a, b) -> np.ndarray:
     """:meth:`bas.planning._tangents._Shapes.blocked` of every obstacle (``js=None``) in
-    plain Python: (M,) bool, whether segment a[i]-b[i] ((M, 2) each) enters an obstacle's
-    interior. The broad phase (the distance from each centre to the segment against the
-    reach, the bounding boxes first), then the distance to the core box against the radius
-    (:func:`bas.planning._tangents._segment_box_distance`: 0 where they meet, else the least
-    of the ends' distances to the box and the box corners' to the segment, each through its
-    square); a segment is left at the first obstacle it enters (the answer is an OR)."""
+    plain Python: (M,) bool, whether segment a[i]-b[i] ((M, 2) arrays, or lists of (x, z)
+    pairs) enters an obstacle's interior. The broad phase (the distance from each centre to
+    the segment against the reach, the bounding boxes first), then the distance to the core
+    box against the radius (:func:`bas.planning._tangents._segment_box_distance`: 0 where
+    they meet, else the least of the ends' distances to the box and the box corners' to the
+    segment, each through its square); a segment is left at the first obstacle it enters
+    (the answer is an OR)."""
     inf = np.inf
     out = []
-    for (ax, az), (bx, bz) in zip(_rows_of(a), _rows_of(b)):
+    for (ax, az), (bx, bz) in zip(_pairs(a), _pairs(b)):
         dx, dz = bx - ax, bz - az
         dd = max(dx * dx + dz * dz, 1e-300)
         # the segment's bounding box (a -0.0 for a 0.0 changes no comparison)
@@ -173,7 +191,7 @@ def blocked(rows: list[tuple], a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return np.array(out, dtype=bool)
 
 
-def _rows_of(a) -> list:
+def _pairs(a) -> list:
     """Segment ends as a list of (x, z) float pairs (an (M, 2) array or such a list)."""
     return a.tolist() if isinstance(a, np.ndarray) else a
 
@@ -209,9 +227,7 @@ def end_tangents(q) -> None:
     are numpy's ``hypot``, of every end and disc at once."""
     room = q.room
     d = room.discs
-    if d._rows is None:
-        d._rows = disc_rows(d)
-    rows = d._rows
+    rows = rows_of(d, disc_rows)
     s = (float(q.s[0]), float(q.s[1]))
     g = (float(q.g[0]), float(q.g[1]))
     vx = [e[0] - r[0] for e in (s, g) for r in rows]
@@ -251,7 +267,7 @@ def end_tangents(q) -> None:
     end_s, end_g = parts
     a = [s] + [s] * len(end_s) + [g] * len(end_g)
     b = [g] + [(p[4], p[5]) for p in end_s] + [(p[4], p[5]) for p in end_g]
-    hit = room.shapes.blocked(a, b).tolist()
+    hit = _segments_blocked(room.shapes, a, b)
     q.direct = not hit[0]
     if q.direct:
         return
@@ -287,12 +303,8 @@ def disc_rim(room, k: int) -> tuple[list, list]:
         return [], []  # one piece, the whole rim, which meets nothing
     tol = TOLERANCE_M
     sh, d = room.shapes, room.discs
-    if sh._rows is None:
-        sh._rows = shape_rows(sh)
-    if d._rows is None:
-        d._rows = disc_rows(d)
-    rows = sh._rows
-    xk, zk, r = d._rows[k][:3]
+    rows = rows_of(sh, shape_rows)
+    xk, zk, r = rows_of(d, disc_rows)[k][:3]
     cuts = [0.0]
     circ = []  # the corner circles: (du, dw, rot, rj), their distances asked at once
     quarter = 0.5 * math.pi
@@ -377,9 +389,7 @@ def build_tangents(room) -> None:
     order, as :func:`bas.planning._tangents.bitangents` has them; the distances and the
     tangents' lengths are numpy's ``hypot``, one call each."""
     d = room.discs
-    if d._rows is None:
-        d._rows = disc_rows(d)
-    rows = d._rows
+    rows = rows_of(d, disc_rows)
     n = d.n
     ob = d.ob.tolist()
     pairs = []  # (i, j, apart): every pair of two obstacles' discs, of one rectangle its sides
@@ -431,7 +441,7 @@ def build_tangents(room) -> None:
                 continue
             tans.append((i, j, th1, th2, c1, s1, c2, s2, p1, p2))
     if tans:
-        hit = room.shapes.blocked([t[8] for t in tans], [t[9] for t in tans]).tolist()
+        hit = _segments_blocked(room.shapes, [t[8] for t in tans], [t[9] for t in tans])
         tans = [t for t, h in zip(tans, hit) if not h]
     tx = [t[9][0] - t[8][0] for t in tans]
     tz = [t[9][1] - t[8][1] for t in tans]
@@ -544,13 +554,11 @@ def free_many(sc, a, b, from_start) -> np.ndarray:
     segments a[i]-b[i] ((M, 2) each) :meth:`~bas.planning._scene._Scene.entries` finds no
     finite entry for, obstacle by obstacle with the same arithmetic (``from_start``: (M,)
     bool or one bool, the segments leaving from the start)."""
-    if sc._rows is None:
-        sc._rows = scene_rows(sc)
-    rows, exempt = sc._rows, sc.exempt.tolist()
+    rows, exempt = rows_of(sc, scene_rows), sc.exempt.tolist()
     m = len(a)
     fs = np.broadcast_to(np.asarray(from_start, dtype=bool), (m,)).tolist()
     out = []
-    for (ax, az), (bx, bz), from_a in zip(_rows_of(a), _rows_of(b), fs):
+    for (ax, az), (bx, bz), from_a in zip(_pairs(a), _pairs(b), fs):
         dx, dz = bx - ax, bz - az
         dd = dx * dx + dz * dz
         dlen = math.sqrt(dd)

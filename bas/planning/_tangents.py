@@ -92,14 +92,9 @@ class _Shapes:
     def blocked(self, a: np.ndarray, b: np.ndarray, js=None) -> np.ndarray:
         """(M,) bool: whether segment i (a[i]-b[i], (M, 2) each) enters the interior of one of
         the obstacles ``js`` (all by default): its distance to the core is below r."""
-        if not isinstance(a, np.ndarray):  # (x, z) pairs: _small.end_tangents' segments
-            a = np.asarray(a, dtype=float).reshape(-1, 2)
-            b = np.asarray(b, dtype=float).reshape(-1, 2)
         m = a.shape[0]
-        if js is None and 0 < m * self.n <= _small.PY_PAIRS:
-            if self._rows is None:
-                self._rows = _small.shape_rows(self)
-            return _small.blocked(self._rows, a, b)  # the same answers, in plain Python
+        if js is None and 0 < m * self.n <= _small.PY_PAIRS:  # the same answers, plain Python
+            return _small.blocked(_small.rows_of(self, _small.shape_rows), a, b)
         out = np.zeros(m, dtype=bool)
         if m == 0 or self.n == 0:
             return out
