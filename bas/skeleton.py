@@ -155,11 +155,7 @@ class SkeletonPool:
         start_from = angles[at]
         if b.any():
             k = at[b]
-            t0, t1, f, to = t0s[k], t1s[k], froms[k], tos[k]
-            ended = t1 <= t0
-            u = np.minimum(np.maximum((start - t0) / np.where(ended, 1.0, t1 - t0), 0.0), 1.0)
-            u[ended] = 1.0
-            start_from[b] = np.where(u >= 1.0, to, f + (to - f) * u)
+            start_from[b] = _bent(start, t0s[k], t1s[k], froms[k], tos[k])
         froms[at] = start_from
         tos[at] = targets
         t0s[at] = start
@@ -185,13 +181,8 @@ class SkeletonPool:
         b = self.bending
         if not b.any():
             return
-        t0, t1 = self.bend_t0[b], self.bend_t1[b]
-        span = t1 - t0
-        u = np.where(span > 0, (frame - t0) / np.where(span > 0, span, 1.0), 1.0)
-        u = np.clip(u, 0.0, 1.0)
-        f, to = self.bend_from[b], self.bend_to[b]
-        # Exactly the target at the end frame (no rounding drift from increments).
-        self.angles[b] = np.where(u >= 1.0, to, f + (to - f) * u)
+        t1 = self.bend_t1[b]
+        self.angles[b] = _bent(frame, self.bend_t0[b], t1, self.bend_from[b], self.bend_to[b])
         done = np.zeros_like(b)
         done[b] = frame >= t1
         self.bending &= ~done
@@ -277,6 +268,16 @@ _HELD_MIN_LIMBS = 96
 #: so a new actor's limbs, whatever their angles (a NaN too), are made at its first solve.
 _NOT_MADE = np.full(3, -1, dtype=np.int64).view(float)
 _NOT_MADE.flags.writeable = False
+
+
+def _bent(frame, t0, t1, f, to) -> np.ndarray:
+    """The angles (degrees, (B,)) at ``frame`` of bends from ``f`` at ``t0`` to ``to`` at
+    ``t1`` (frames, (B,) each), linear between: exactly ``to`` from ``t1`` on (no rounding
+    drift from increments), and at once for a bend of no span."""
+    span = t1 - t0
+    u = np.where(span > 0, (frame - t0) / np.where(span > 0, span, 1.0), 1.0)
+    u = np.clip(u, 0.0, 1.0)
+    return np.where(u >= 1.0, to, f + (to - f) * u)
 
 
 def _flat(a: np.ndarray) -> np.ndarray:
