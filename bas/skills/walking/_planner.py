@@ -114,12 +114,17 @@ class _Others:
     """The other actors as they stand for one query (nothing moves while a walker decides):
     their names in the cast's order, floor positions (N, 2) and radii (N,), read once for the
     many "who is near this segment" questions of a plan (the cast's broadcast query,
-    :meth:`bas.cast.Cast.actors_near_segment`, with the same arithmetic)."""
+    :meth:`bas.cast.Cast.actors_near_segment`, with the same arithmetic). ``seen``: ``(names,
+    positions (N, 2))`` of a look in this frame (:meth:`_Walker.look`), taken as they are
+    when its names are the cast's (the same numbers, gathered once)."""
 
-    def __init__(self, cast, exclude: str):
+    def __init__(self, cast, exclude: str, seen: tuple | None = None):
         self.names = [n for n in cast.actors if n != exclude]
         actors = [cast.actors[n] for n in self.names]
-        self.pts = floor_positions(actors)
+        if seen is not None and seen[0] == self.names:
+            self.pts = seen[1]  # their positions as a look in this frame read them
+        else:
+            self.pts = floor_positions(actors)
         self.radii = np.array([a.radius for a in actors])
 
     def near_segment(self, a, b, margin: float) -> list[str]:
@@ -183,6 +188,9 @@ class _Planner:
         # whether an actor (name, the goal planned) is left to local avoidance on the way
         # rather than planned round: set by walk_to (walkers, among other walkers), else none
         self.avoids: Callable[[str, object], bool] = lambda name, goal: False
+        # what one decision reads many times, made once for it (nothing moves while the
+        # walker decides): keyed by (frame, the body's looks), see _decided
+        self._memo: tuple = (None, {})
 
     # -- a plan ------------------------------------------------------------------------
     def plan(self, pos: np.ndarray) -> PlanOutcome:
@@ -190,7 +198,7 @@ class _Planner:
         body = self.body
         world, cast = self.world, self.world.cast
         props = prop_obstacles(world, self.exclude_props)
-        others = _Others(cast, body.name)
+        others = self.others()
         nearby = {
             n
             for n in others.near_segment(pos, self.target.centre(), 2.0)
@@ -367,7 +375,10 @@ class _Planner:
             and np.hypot(*(self.target.other.position() - route.target_seen)) > 0.25
         ):
             return True  # the actor walked to has moved: choose where to stand afresh
-        sweep = max([float(np.hypot(*v)) for v in body.velocity.values()] + [0.0])
+        # the fastest other's speed (one hypot call: its values are the scalar calls')
+        v = list(body.velocity.values())
+        sweep = float(np.hypot(*np.array(v).T).max()) if v else 0.0
+        sweep = max(sweep, 0.0)
         sweep *= _SWEEP_SWINGS * 3 * body.stage
         pts = [pos] + path[i:]
         # the segments looked at: up to the first that ends beyond the lookahead
@@ -380,7 +391,7 @@ class _Planner:
         pts = pts[: looked + 1]
         if len(pts) < 2:
             return False
-        near_of = _Others(cast, body.name).near_segments(pts, body.radius + sweep)
+        near_of = self.others().near_segments(pts, body.radius + sweep)
         # per actor, once (nothing moves while it decides): whether it is passed over (left
         # to ORCA, or a leader), else its obstacle grown by the walker's radius
         seen: dict = {}
@@ -417,6 +428,37 @@ class _Planner:
         return segment_is_free(tuple(pos), tuple(goal), grown)
 
     # -- the other actors --------------------------------------------------------------
+    def _decided(self) -> dict:
+        """This decision's memo (a new one when the frame or the body's look changed)."""
+        key = (self.world.time, self.body.looks)
+        if self._memo[0] != key:
+            self._memo = (key, {})
+        return self._memo[1]
+
+    def others(self) -> _Others:
+        """The other actors as they stand in this decision (:class:`_Others`, made once for
+        it, from the body's last look when it was taken in this frame)."""
+        memo = self._decided()
+        got = memo.get("others")
+        if got is None:
+            look = self.body.last_look
+            seen = look[1:] if look is not None and look[0] == self.world.time else None
+            got = memo["others"] = _Others(self.world.cast, self.body.name, seen)
+        return got
+
+    def _pace(self) -> tuple[np.ndarray, float]:
+        """The body's forward direction (2,) at rest and its own pace (m a frame) at its
+        stride, as :meth:`leading` reads them: once a decision (and stride: a decision sets
+        the stride for a dense crowd after its first plan)."""
+        memo, body = self._decided(), self.body
+        got = memo.get("pace")
+        if got is None or got[0] != body.stride:
+            h = math.radians(body.rest()[1])
+            fwd = np.array([math.cos(h), -math.sin(h)])
+            own = step_length_m(body.stride, leg_length_m(body.actor.figure)) / (3 * body.stage)
+            got = memo["pace"] = (body.stride, fwd, own)
+        return got[1], got[2]
+
     def leading(self, name: str, pos, goal) -> bool:
         """Whether actor ``name`` leads this walker: it is ahead, walks the same way (within
         45 degrees) at least 0.8 times as fast, and at the walker's own pace their distance
@@ -441,9 +483,7 @@ class _Planner:
         v = body.velocity.get(name)
         if v is None or float(np.hypot(*v)) < 1e-3:
             return False  # standing still: an obstacle
-        h = math.radians(body.rest()[1])
-        fwd = np.array([math.cos(h), -math.sin(h)])
-        own = step_length_m(body.stride, leg_length_m(body.actor.figure)) / (3 * body.stage)
+        fwd, own = self._pace()
         rel = self.world.cast.actors[name].position() - np.asarray(pos, float)
         along, dist = float(v @ fwd), float(np.hypot(*rel))
         closing = -float(rel @ (v - own * fwd)) / max(dist, 1e-9)  # m a frame, + when closing

@@ -90,6 +90,10 @@ class _Walker:
         self.due: int | None = None  # the frame its next swing or wait ends (a decision)
         self.seen: dict[str, tuple[int, np.ndarray]] = {}  # other actors at the last look
         self.velocity: dict[str, np.ndarray] = {}  # their floor velocity, metres per frame
+        self.looks = 0  # looks taken (one at the start of each decision)
+        # the last look: (frame, the others' names in the cast's order, their floor
+        # positions (N, 2)); read-only (nothing moves while the walker decides)
+        self.last_look: tuple | None = None
 
     # -- the walker's state --------------------------------------------------------------
     def feet_down(self) -> bool:
@@ -163,6 +167,8 @@ class _Walker:
         now = self.world.time
         others = [(n, o) for n, o in self.world.cast.actors.items() if n != self.name]
         where = floor_positions([o for _, o in others])
+        self.looks += 1
+        self.last_look = (now, [n for n, _ in others], where)
         for (n, o), p in zip(others, where):
             v = None
             if n in self.seen:
