@@ -84,3 +84,27 @@ def test_near_segments_on_the_edge_are_near_segments_to_the_last_actor(monkeypat
 def test_a_path_of_no_segment_has_no_one_near(n_pts):
     others = _Others(_Cast(np.zeros((3, 2)), np.full(3, 0.3)), "me")
     assert others.near_segments(np.zeros((n_pts, 2)), 0.5) == []
+
+
+def test_settled_actors_on_the_edge_are_not_asked_one_at_a_time(monkeypatch):
+    """Actors named ``settled`` (a plan's actors it already goes round) are decided in the
+    arrays even on the edge: no segment is asked again for them, and every other actor's
+    answer is still ``near_segment``'s."""
+    rng = np.random.default_rng(23)
+    seg, edge = _on_the_edge(rng, 6)
+    far = np.array([[20.0, 20.0], [-20.0, 3.0]]) + rng.uniform(-1, 1, (2, 2))
+    others = _Others(_Cast(np.vstack([edge, far]), np.full(8, 0.35)), "me")
+    exact = _one_at_a_time(others, seg, 0.4)
+    on_edge = {f"o{k}" for k in range(6)}
+    calls = []
+    real = others.near_segment
+    monkeypatch.setattr(others, "near_segment", lambda *a: calls.append(a) or real(*a))
+    assert others.near_segments(seg, 0.4) == exact and len(calls) == 1  # on the edge: asked
+    calls.clear()
+    got = others.near_segments(seg, 0.4, settled=on_edge)
+    assert calls == []  # all on the edge are settled: none asked again
+    assert [n for n in got[0] if n not in on_edge] == [n for n in exact[0] if n not in on_edge]
+    calls.clear()
+    some = {"o0", "o1", "o2"}  # the rest of the edge still asks, for the exact names
+    got = others.near_segments(seg, 0.4, settled=some)
+    assert len(calls) == 1 and got == exact

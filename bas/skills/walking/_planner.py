@@ -134,7 +134,7 @@ class _Others:
         d = segment_point_distance(a, b, self.pts)
         return [n for n, hit in zip(self.names, d <= self.radii + margin) if hit]
 
-    def near_segments(self, pts, margin: float) -> list[list[str]]:
+    def near_segments(self, pts, margin: float, settled=frozenset()) -> list[list[str]]:
         """:meth:`near_segment` of each segment of the polyline ``pts`` (P, 2), P - 1 lists.
 
         One array computation decides every (segment, actor) whose distance lies further
@@ -142,7 +142,10 @@ class _Others:
         roundings of one distance differ by a few ulps of the coordinates (the foot of the
         point on the segment is as well-conditioned as the distance), far less than that.
         A segment with an actor nearer its edge than that is asked :meth:`near_segment`
-        itself, so each list is the one :meth:`near_segment` gives, to the last actor."""
+        itself, so each list is the one :meth:`near_segment` gives, to the last actor;
+        except for the actors named in ``settled``, whose answer the caller does not need
+        (a plan's actors it already goes round, whose tangents touch the edge): on the edge,
+        they are listed or not as the array computation finds."""
         pts = np.asarray(pts, dtype=float)
         if not self.names or len(pts) < 2:
             return [[] for _ in range(max(len(pts) - 1, 0))]
@@ -156,7 +159,10 @@ class _Others:
         t = np.where(dd[:, None] == 0.0, 0.0, np.minimum(np.maximum(t, 0.0), 1.0))
         gap = np.hypot(fx - t * d[:, 0:1], fz - t * d[:, 1:2]) - (self.radii + margin)
         size = 1.0 + float(np.abs(pts).max()) + float(np.abs(self.pts).max())
-        unsure = (np.abs(gap) <= _DECIDED_M * size).any(axis=1)
+        edge = np.abs(gap) <= _DECIDED_M * size
+        if settled:
+            edge &= np.array([n not in settled for n in self.names])
+        unsure = edge.any(axis=1)
         hits = gap <= 0.0
         out = []
         for k in range(len(a)):
@@ -231,6 +237,7 @@ class _Planner:
             grown_props = [self.grow(o, goal) for o in props]
             grown_actors: dict = {}
             leads: dict = {}  # name -> planned round (neither left to ORCA nor a leader)
+            on_goal: dict = {}  # name -> standing on the goal (as the occupants' test reads)
             for _ in range(5):  # plan, ask who is on the way, plan round them too
                 known &= set(cast.actors)  # an actor may have left the scene
                 for n in known - grown_actors.keys():
@@ -242,8 +249,14 @@ class _Planner:
                 if plain is None and not known:
                     plain = path_length(tuple(pos), res.waypoints)
                 pts = [tuple(pos)] + list(res.waypoints)
+                # whether an actor already planned round is near changes nothing below
+                # unless it stands on the goal: the others need no exact answer on the edge
+                for n in known - on_goal.keys():
+                    o = cast.actors[n]
+                    on_goal[n] = bool(np.hypot(*(o.position() - goal)) < o.radius + body.clearance)
+                settled = {n for n in known if not on_goal[n]}
                 near = set()
-                for names in others.near_segments(pts, body.clearance):
+                for names in others.near_segments(pts, body.clearance, settled):
                     near.update(names)
                 for n in near - leads.keys():
                     leads[n] = not self.avoids(n, goal) and not self.leading(n, pos, goal)
