@@ -247,3 +247,24 @@ def test_shortcut_never_lengthens():
         if raw.ok:
             assert path_length(s, cut.waypoints) <= path_length(s, raw.waypoints) + 1e-12
             assert set(cut.waypoints) <= set(raw.waypoints)
+
+
+def test_grown_obstacles_are_the_checked_constructors():
+    """``grown`` makes its obstacle without running the checks again: the same object (equal,
+    the same hash) as the checked constructor gives, and the checks' error past the floats."""
+    rng = np.random.default_rng(18)
+    for _ in range(2000):
+        hx, hz = rng.uniform(0.01, 3.0, 2)
+        cr = float(min(hx, hz)) if rng.random() < 0.3 else float(rng.uniform(0.0, min(hx, hz)))
+        r = Rect(tuple(rng.uniform(-5, 5, 2)), (hx, hz), float(rng.uniform(-180, 180)), "r", cr)
+        c = Circle(tuple(rng.uniform(-5, 5, 2)), float(rng.uniform(0.01, 2.0)), "c")
+        m = 0.0 if rng.random() < 0.1 else float(rng.uniform(0.0, 1.0))
+        want = Rect(r.center, (hx + m, hz + m), r.angle_deg, "r", cr + m)
+        assert r.grown(m) == want and hash(r.grown(m)) == hash(want)
+        assert c.grown(m) == Circle(c.center, c.radius + m, "c")
+    with pytest.raises(ValueError, match="finite"):
+        Circle((0.0, 0.0), 1.7e308).grown(1.7e308)
+    with pytest.raises(ValueError, match="finite"):
+        Rect((0.0, 0.0), (1.7e308, 1.0)).grown(1.7e308)
+    with pytest.raises(ValueError, match="margin"):
+        Rect((0.0, 0.0), (1.0, 1.0)).grown(-math.inf)

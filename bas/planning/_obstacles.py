@@ -56,7 +56,15 @@ class Circle:
 
     def grown(self, margin: float) -> Circle:
         """This circle grown by ``margin`` metres (>= 0): the walker's radius."""
-        return Circle(self.center, self.radius + _margin(margin), self.name)
+        r = self.radius + _margin(margin)
+        if r == math.inf:
+            return Circle(self.center, r, self.name)  # the checks' error
+        grown = object.__new__(Circle)  # of checked values: what the checks would give
+        _set = object.__setattr__
+        _set(grown, "center", self.center)
+        _set(grown, "radius", r)
+        _set(grown, "name", self.name)
+        return grown
 
     def contains(self, p) -> bool:
         """Whether the point ``p`` (x, z) lies more than ``TOLERANCE_M`` inside."""
@@ -111,9 +119,18 @@ class Rect:
         radius."""
         m = _margin(margin)
         hx, hz = self.half_size
-        return Rect(
-            self.center, (hx + m, hz + m), self.angle_deg, self.name, self.corner_radius + m
-        )
+        # of checked values, so made as they are (what the checks would give: a corner
+        # radius r <= min(hx, hz) grows to r + m <= min(hx + m, hz + m), rounding included)
+        if max(hx, hz) + m == math.inf:
+            return Rect(self.center, (hx + m, hz + m), self.angle_deg, self.name)  # its error
+        grown = object.__new__(Rect)
+        _set = object.__setattr__
+        _set(grown, "center", self.center)
+        _set(grown, "half_size", (hx + m, hz + m))
+        _set(grown, "angle_deg", self.angle_deg)
+        _set(grown, "name", self.name)
+        _set(grown, "corner_radius", self.corner_radius + m)
+        return grown
 
     def to_local(self, p) -> tuple[float, float]:
         """World ``(x, z)`` to the rectangle's local frame (metres, origin at the centre)."""
