@@ -94,6 +94,7 @@ class _Walker:
         # the last look: (frame, the others' names in the cast's order, their floor
         # positions (N, 2)); read-only (nothing moves while the walker decides)
         self.last_look: tuple | None = None
+        self._obstacles: tuple = (None, {})  # ((frame, looks), {name: (actor, path, obstacle)})
 
     # -- the walker's state --------------------------------------------------------------
     def feet_down(self) -> bool:
@@ -188,8 +189,23 @@ class _Walker:
     def actor_obstacle(self, name: str):
         """Another actor as a planning obstacle: its bounding circle, or, while it walks, the
         rectangle it sweeps over the next two swings (``_SWEEP_SWINGS``), but not beyond the
-        goal of its planned path (``planned_path``)."""
+        goal of its planned path (``planned_path``). Made once a decision (the frame and the
+        look, which sets the velocities) for each actor and planned path (a new plan sets a
+        new list): nothing else it reads moves while the walker decides."""
         o = self.world.cast.actors[name]
+        key = (self.world.time, self.looks)
+        if self._obstacles[0] != key:
+            self._obstacles = (key, {})
+        memo = self._obstacles[1]
+        got = memo.get(name)
+        if got is not None and got[0] is o and got[1] is o.planned_path:
+            return got[2]
+        ob = self._swept(o, name)
+        memo[name] = (o, o.planned_path, ob)
+        return ob
+
+    def _swept(self, o, name: str):
+        """:meth:`actor_obstacle` of actor ``o`` (named ``name``), made afresh."""
         v = self.velocity.get(name, np.zeros(2))
         horizon = _SWEEP_SWINGS * 3 * self.stage
         reach = float(np.hypot(*v)) * horizon
