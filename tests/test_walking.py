@@ -322,12 +322,18 @@ def test_the_sweep_of_a_walker_runs_from_it_to_its_goal_not_past(world):
     bob = world.create_actor("bob", position=(0.0, 0.0))
     bob.planned_path = [(0.6, 0.0)]
     w = _Walker.__new__(_Walker)  # only what actor_obstacle reads
-    w.world, w.stage = world, 8
+    w.world, w.stage, w.looks, w._obstacles = world, 8, 0, (None, {})
     w.velocity = {"bob": np.array([1.5 / (_SWEEP_SWINGS * 3 * w.stage), 0.0])}
     sweep = w.actor_obstacle("bob")
     assert isinstance(sweep, Rect)
     np.testing.assert_allclose(sweep.center, (0.3, 0.0), atol=1e-12)
     np.testing.assert_allclose(sweep.half_size, (0.3 + bob.radius, bob.radius), atol=1e-12)
+    # made once a decision: a new plan of his (a new list) or a new look is seen at once
+    assert w.actor_obstacle("bob") is sweep
+    bob.planned_path = [(0.4, 0.0)]
+    np.testing.assert_allclose(w.actor_obstacle("bob").center, (0.2, 0.0), atol=1e-12)
+    w.velocity, w.looks = {"bob": np.zeros(2)}, 1  # the next look: he stands
+    assert not isinstance(w.actor_obstacle("bob"), Rect)
 
 
 def test_a_walker_lets_one_walking_across_pass_rather_than_go_far_round(world):
