@@ -251,21 +251,89 @@ def step_aside(walk, ctx, name: str | None, pos, heading, then=None) -> bool:
 
 
 def _step_off(walk, ctx, other, pos, heading, then) -> bool:
+    """Step ``walk`` off the goal of ``other`` (a walk under way): towards the spot straight
+    away from that goal, or, where that spot lies in the other's way in (two walkers each on
+    the other's goal, face to face: straight away from one goal is into the other walker), the
+    nearest spot of a ring round the goal off that way (:func:`aside_spots`) that a swing
+    brings the body nearer (a swing at a time: it decides again after each). True when it
+    took a swing."""
+    pos = np.asarray(pos, float)
     theirs = other.route.goal
     need = walk.actor.radius + other.body.clearance + _ASIDE_M
-    away = np.asarray(pos, float) - theirs
+    away = pos - theirs
     d = float(np.hypot(*away))
     if d < 1e-6:
-        away = np.asarray(pos, float) - walk.world.cast.actors[other.name].position()
+        away = pos - walk.world.cast.actors[other.name].position()
         d = max(float(np.hypot(*away)), 1e-9)
     aside = theirs + away / d * need
-    err = _turn_to_deg(aside - pos, heading)
-    pick = walk.chooser.choose(max(-MAX_TURN_DEG, min(MAX_TURN_DEG, err)), aside, pos, pos)
-    if pick is None or pick.goes_nowhere:
-        return False
+    if not _in_way_in(walk, other, aside):
+        err = _turn_to_deg(aside - pos, heading)
+        pick = walk.chooser.choose(max(-MAX_TURN_DEG, min(MAX_TURN_DEG, err)), aside, pos, pos)
+        if pick is None or pick.goes_nowhere:
+            return False
+        return _take(walk, ctx, pick, then)
+    for spot in aside_spots(walk, other, pos)[:_SPOTS_TRIED]:
+        pick = _swing_towards(walk, spot, pos, heading)
+        if pick is None:
+            continue
+        rest = walk.body.simulate(pick.side, [(pick.forward, pick.turn, pick.sideways)])[0][0]
+        if float(np.hypot(*(spot - rest))) < float(np.hypot(*(spot - pos))) - _GAIN_M:
+            return _take(walk, ctx, pick, then)
+    return False
+
+
+#: A step off another's goal tries the swings towards this many spots (the nearest first)
+_SPOTS_TRIED = 4
+#: ... and takes one that brings the body this much (m) nearer the spot
+_GAIN_M = 0.02
+#: The directions round a goal of the spots a walker on it steps to (:func:`aside_spots`)
+_ASIDE_RAYS = np.linspace(0.0, 2.0 * np.pi, 16, endpoint=False)
+
+
+def _take(walk, ctx, pick, then) -> bool:
     walk.stalls = 0
     walk.body.swing(ctx, pick, then=then or walk.decide)
     return True
+
+
+def _in_way_in(walk, other, spot) -> bool:
+    """Whether the body of ``walk`` standing at ``spot`` would be in the way of ``other``
+    (a walk under way) into its goal: within both radii and ``PERSONAL_M`` of the straight
+    way from where the other stands to its goal."""
+    a = walk.world.cast.actors[other.name]
+    gap = segment_gap(a.position(), other.route.goal, np.asarray(spot, float))[0]
+    return gap < walk.actor.radius + a.radius + PERSONAL_M
+
+
+def aside_spots(walk, other, pos) -> list:
+    """The spots (2,) that ``walk``, standing at ``pos`` on the goal of ``other`` (a walk
+    under way), may step to: round that goal (``_ASIDE_RAYS``) at the other's clearance, the
+    walker's radius and ``_ASIDE_M`` from it, out of the other's way in
+    (:func:`_in_way_in`), with room from the props and the others where they stand now
+    (the chooser's); the nearest ``pos`` first."""
+    theirs = other.route.goal
+    need = walk.actor.radius + other.body.clearance + _ASIDE_M
+    ring = theirs + need * np.stack([np.cos(_ASIDE_RAYS), np.sin(_ASIDE_RAYS)], axis=1)
+    room = walk.chooser.room(ring, np.zeros(len(ring)))
+    dist = np.hypot(*(ring - np.asarray(pos, float)).T)
+    return [
+        ring[k]
+        for k in np.argsort(dist, kind="stable")
+        if room[k] >= 0.0 and not _in_way_in(walk, other, ring[k])
+    ]
+
+
+def _swing_towards(walk, spot, pos, heading):
+    """The safe swing towards ``spot`` from ``pos``: a side step or a step back, keeping the
+    facing, or a stride with a turn (the chooser's :meth:`realise`), else the swing landing
+    nearest it (:meth:`choose`); None when neither has a swing that goes somewhere."""
+    v = (spot - pos) * walk.world.fps / (3 * walk.body.stage)
+    h = np.radians(heading)
+    pick = walk.chooser.realise(v, pos, heading, np.array([np.cos(h), -np.sin(h)]))
+    if pick is None or pick.goes_nowhere:
+        err = max(-MAX_TURN_DEG, min(MAX_TURN_DEG, _turn_to_deg(spot - pos, heading)))
+        pick = walk.chooser.choose(err, spot, pos, pos)
+    return None if pick is None or pick.goes_nowhere else pick
 
 
 def walker_beside(walk, pos, within: float = 0.5) -> str | None:
