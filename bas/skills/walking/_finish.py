@@ -100,3 +100,42 @@ def _safe_best(chooser, side: str, cands: list, goal):
         if chooser.track_is_free(track[k], need):
             return cands[int(k)], rest[int(k)]
     return None
+
+
+#: The turns (degrees) and the fractions of the stride the turn allows of the swings
+#: :func:`swing_nearest` tries; with side steps of these fractions of a full one, and steps back
+_NEAREST_TURNS = np.linspace(-70.0, 70.0, 15)
+_NEAREST_FORWARD = (0.0, 0.25, 0.5, 0.75, 1.0)
+_NEAREST_SIDEWAYS = (0.25, 0.5, 0.75, 1.0)
+_NEAREST_BACK = (-0.25, -0.5)
+
+
+def swing_nearest(chooser, spot) -> Swing | None:
+    """The safe swing whose predicted rest point lands nearest ``spot`` (2,): of strides with
+    turns (up to 70 degrees either way), steps back and side steps (towards the swing leg's
+    side, with a little forward or back), of either leg with both feet down, their body tracks
+    keeping the room the chooser asks of every swing (:func:`_safe_best`). For a walker to
+    step to a spot a swing or two away in any direction, off another's goal; None when no
+    candidate is safe or the best goes nowhere."""
+    from bas.skills.walking._choice import turn_stride_cap
+
+    body = chooser.body
+    forced = body.forced_side()
+    best = None
+    for side in [forced] if forced else ["r", "l"]:
+        cands = [
+            (body.stride * turn_stride_cap(float(t)) * f, float(t), 0.0)
+            for t in _NEAREST_TURNS
+            for f in _NEAREST_FORWARD
+        ]
+        cands += [(f, 0.0, 0.0) for f in _NEAREST_BACK]
+        cands += [(f, 0.0, sw) for sw in _NEAREST_SIDEWAYS for f in (0.0, 0.25, -0.25)]
+        got = _safe_best(chooser, side, list(dict.fromkeys(cands)), spot)
+        if got is None:
+            continue
+        err = float(np.hypot(*(got[1] - np.asarray(spot, float))))
+        if best is None or err < best[0]:
+            best = (err, Swing(side, *got[0]))
+    if best is None or best[1].goes_nowhere:
+        return None
+    return best[1]

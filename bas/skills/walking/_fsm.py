@@ -40,6 +40,7 @@ from bas.skills.walking._places import (
     step_aside,
     walker_beside,
     walks_of,
+    yields,
 )
 from bas.skills.walking._planner import (
     LEAD_IN_M,
@@ -309,7 +310,7 @@ class _WalkTo:
             if o is None:
                 continue
             if np.hypot(*(o.position() - goal)) < o.radius + body.clearance:
-                if np.hypot(*(pos - goal)) < o.radius + body.radius + 1.0:
+                if np.hypot(*(pos - goal)) < o.radius + body.radius + 1.0 or yields(self, n):
                     self.wait_off_goals(ctx, pos, heading, f"the goal is occupied by {n!r}", n, n)
                     return
             else:

@@ -243,11 +243,21 @@ def step_aside(walk, ctx, name: str | None, pos, heading, then=None) -> bool:
     swing; False when there is nothing to step off (or no safe swing)."""
     order = list(walk.world.cast.actors)
     for other in goals_stood_on(walk, pos):
-        if other.name == name and order.index(walk.name) < order.index(name):
-            continue  # the earlier stays: the other steps aside
+        if other.name == name:
+            if order.index(walk.name) < order.index(name):
+                continue  # the earlier stays: the other steps aside
+            walk.yields_to = name  # the later waits off the goal until the other is in
         if _step_off(walk, ctx, other, pos, heading, then):
             return True
     return False
+
+
+def yields(walk, name: str) -> bool:
+    """Whether ``walk`` stepped off the goal of ``name`` (of two each on the other's goal,
+    :func:`step_aside`) for it to walk in there first: then, while ``name`` stands on its
+    goal, ``walk`` waits for it wherever it stands (not only near its goal), rather than walk
+    back to its goal past the other's and stand on that again."""
+    return getattr(walk, "yields_to", None) == name
 
 
 def _step_off(walk, ctx, other, pos, heading, then) -> bool:
@@ -324,16 +334,11 @@ def aside_spots(walk, other, pos) -> list:
 
 
 def _swing_towards(walk, spot, pos, heading):
-    """The safe swing towards ``spot`` from ``pos``: a side step or a step back, keeping the
-    facing, or a stride with a turn (the chooser's :meth:`realise`), else the swing landing
-    nearest it (:meth:`choose`); None when neither has a swing that goes somewhere."""
-    v = (spot - pos) * walk.world.fps / (3 * walk.body.stage)
-    h = np.radians(heading)
-    pick = walk.chooser.realise(v, pos, heading, np.array([np.cos(h), -np.sin(h)]))
-    if pick is None or pick.goes_nowhere:
-        err = max(-MAX_TURN_DEG, min(MAX_TURN_DEG, _turn_to_deg(spot - pos, heading)))
-        pick = walk.chooser.choose(err, spot, pos, pos)
-    return None if pick is None or pick.goes_nowhere else pick
+    """The safe swing landing nearest ``spot`` from ``pos`` (:func:`_finish.swing_nearest`:
+    a stride with a turn, a step back or a side step); None when none goes somewhere."""
+    from bas.skills.walking._finish import swing_nearest
+
+    return swing_nearest(walk.chooser, spot)
 
 
 def walker_beside(walk, pos, within: float = 0.5) -> str | None:
