@@ -101,3 +101,32 @@ def test_a_walker_stepping_off_anothers_goal_keeps_out_of_its_way_in():
         assert math.hypot(beyond, s[1]) >= 0.6 + 0.05 - 1e-9
     # straight away from the goal (towards a) is not among them
     assert all(abs(s[1]) > 0.3 for s in spots if s[0] < 1.23)
+
+
+@pytest.mark.parametrize("beside_m", [0.69, 0.66])
+def test_a_walker_takes_its_place_beside_a_neighbour_standing_on_its_own(beside_m):
+    """A neighbour standing for good ``beside_m`` from the goal (a circle of 32's places, 0.7 m
+    apart at the least: bodies 0.6 m across) does not occupy it: the walker stands beside it,
+    bodies 0.05 m apart and more. circle_32@1's w22, walking back to its place after making
+    way, waited for w21 there (0.696 m away, inside the walker's clearance of 0.7 m) and gave
+    up, its first walk_to ending ok 0.263 m off its goal."""
+    w = default_world(25)
+    w.create_actor("s", position=(beside_m, 0.0), facing_deg=90.0)
+    w.create_actor("a", position=(-2.0, 0.0), facing_deg=0.0)
+    goals = {"a": (0.0, 0.0)}
+    done = _walk(w, goals, frames=600)
+    _assert_arrived(w, goals, done)  # before: "the goal is occupied by 's'"
+    gap = np.hypot(*(w.cast.actors["a"].position() - (beside_m, 0.0))) - 0.6
+    assert gap >= 0.0
+    assert np.hypot(*(w.cast.actors["s"].position() - (beside_m, 0.0))) < 1e-9
+
+
+def test_a_walker_still_waits_for_a_neighbour_standing_on_its_goal():
+    """... but one standing where the bodies would overlap occupies it: the walk fails after
+    its waits, naming it, and ends where it waited, short of the goal."""
+    w = default_world(25)
+    w.create_actor("s", position=(0.3, 0.0), facing_deg=90.0)
+    w.create_actor("a", position=(-2.0, 0.0), facing_deg=0.0)
+    done = _walk(w, {"a": (0.0, 0.0)}, frames=900)
+    assert not done["a"].ok and "occupied by 's'" in done["a"].reason
+    assert np.hypot(*(w.cast.actors["a"].position() - (0.3, 0.0))) >= 0.6

@@ -36,6 +36,7 @@ from bas.skills.walking._places import (
     actor_in_the_way,
     closing_fits,
     is_walking,
+    occupies_within,
     shuts_out,
     step_aside,
     walker_beside,
@@ -204,11 +205,10 @@ class _WalkTo:
         self.body.wait(ctx, why, then=then, count=count, close=self.closing_fits())
 
     def wait_off_goals(self, ctx, pos, heading, why: str, blocker: str, keep=None) -> None:
-        """Near its goal, wait for ``blocker`` (:meth:`wait`, deciding again after), but
-        first step off any other walk's goal the body stands on (:func:`step_aside`; of two
-        walkers each on the other's goal, only the later in the cast steps off when ``keep``
-        names the other): one coming to that goal would wait for this one there, for ever;
-        and out of ``blocker``'s way (:func:`_passing.out_of_the_way`)."""
+        """Wait for ``blocker`` (:meth:`wait`, deciding again after), but first step off any
+        other walk's goal the body stands on (:func:`step_aside`: of two each on the other's
+        goal, ``keep`` the other, the later steps off) and out of ``blocker``'s way
+        (:func:`_passing.out_of_the_way`)."""
         if not step_aside(self, ctx, keep, pos, heading):
             if not _passing.out_of_the_way(self, ctx, blocker, pos, heading):
                 self.wait(ctx, why, then=self.decide, blocker=blocker)
@@ -309,7 +309,7 @@ class _WalkTo:
             o = self.world.cast.actors.get(n)
             if o is None:
                 continue
-            if np.hypot(*(o.position() - goal)) < o.radius + body.clearance:
+            if np.hypot(*(o.position() - goal)) < occupies_within(self, n):
                 if np.hypot(*(pos - goal)) < o.radius + body.radius + 1.0 or yields(self, n):
                     self.wait_off_goals(ctx, pos, heading, f"the goal is occupied by {n!r}", n, n)
                     return

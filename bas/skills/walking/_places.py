@@ -217,6 +217,19 @@ class _Group:
         return plan_path(tuple(e.there), tuple(e.goal), grown, bounds=bounds).ok
 
 
+def occupies_within(walk, name: str) -> float:
+    """How near (m) the goal of ``walk`` actor ``name`` stands when it occupies that goal
+    (``walk`` waits for it rather than walk in): within the walker's clearance when it walks
+    (it will move on: room to get past it), within the two bodies and ``PERSONAL_M`` when it
+    stands for good (nobody to wait for: a neighbour on its own place 0.7 m away, as in a
+    circle of 32, leaves room to stand beside it; circle_32@1's w22 walking back to its place
+    waited for one such and gave up)."""
+    o = walk.world.cast.actors[name]
+    if walk.is_walking(name):
+        return o.radius + walk.body.clearance
+    return o.radius + walk.body.radius + PERSONAL_M
+
+
 def goals_stood_on(walk, pos) -> list:
     """The walks under way (other than ``walk``'s) whose goals ``walk`` stands on from ``pos``:
     its body within their clearance of the goal (where they count it as occupied), nearest
