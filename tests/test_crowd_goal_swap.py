@@ -68,6 +68,35 @@ def test_two_walkers_each_on_the_others_goal_both_arrive(case):
         assert np.hypot(*(w.cast.actors[f"s{k}"].position() - np.asarray(p))) < 1e-9
 
 
+def test_the_earlier_steps_off_where_the_later_is_boxed_in():
+    """Six actors standing round the earlier's goal leave the later no spot to step to off
+    it (every spot round it within a body of one of them, or in the earlier's way in): the
+    earlier steps off the later's goal instead, and the later walks in first."""
+    standing = ((1.23, 0.85), (1.23, -0.85), (2.0, 0.45), (2.0, -0.45), (0.75, 0.75))
+    standing += ((0.75, -0.75),)
+    w = default_world(25)
+    w.create_actor("a", position=(0.0, 0.0), facing_deg=0.0)
+    w.create_actor("b", position=(0.66, 0.0), facing_deg=180.0)
+    for k, p in enumerate(standing):
+        w.create_actor(f"s{k}", position=p, facing_deg=90.0)
+    from bas.skills.walking._places import aside_spots, walks_of
+
+    goals = {"a": (1.23, 0.0), "b": (-0.57, 0.0)}
+    walk_crowd(w, [(n, f"{g[0]:.4f},{g[1]:.4f}") for n, g in goals.items()])
+    walks = walks_of(w)
+    assert aside_spots(walks["b"], walks["a"], walks["b"].body.rest()[0]) == []
+    assert aside_spots(walks["a"], walks["b"], walks["a"].body.rest()[0])
+    got = []
+    w.listeners.append(got.append)
+    for _ in range(1500):
+        w.step()
+        if len(got) == 2:
+            break
+    done = {c.actor: c for c in got}
+    _assert_arrived(w, goals, done)  # before: both failed
+    assert done["b"].frame < done["a"].frame
+
+
 def test_four_walkers_swapping_across_a_square_of_goals_all_arrive():
     """Four walkers 0.7 m from the centre, each walking to the place opposite: two pairs
     each on the other's goal once they meet (before: w1 and w3 ran out their bounds)."""

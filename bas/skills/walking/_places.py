@@ -248,20 +248,28 @@ def goals_stood_on(walk, pos) -> list:
 def step_aside(walk, ctx, name: str | None, pos, heading, then=None) -> bool:
     """For ``walk`` (a ``_WalkTo``) standing on the goal of another walk under way while it
     waits (its own goal occupied by ``name``, or it is giving up): step off, straight away from
-    that goal until the other no longer counts it as standing there (by ``_ASIDE_M``), then
-    ``then`` (default: decide again). Two walkers each on the other's goal would wait for each
+    that goal (or round it, off the other's way in: :func:`_step_off`) until the other no
+    longer counts it as standing there (by ``_ASIDE_M``), then ``then`` (default: decide
+    again). Two walkers each on the other's goal would wait for each
     other for ever: of those two only the later in the cast steps aside (the other then walks
     to its goal, which leaves this one's free); any other walker stood on (a chain: A waits
     for B on A's goal, and stands on C's) is stepped off at once. True when it took that
-    swing; False when there is nothing to step off (or no safe swing)."""
+    swing; False when there is nothing to step off (or no safe swing). Where the later has
+    no swing off (no spot round the goal free: boxed in), the earlier steps off the later's
+    goal instead, and the later walks in first."""
     order = list(walk.world.cast.actors)
     for other in goals_stood_on(walk, pos):
-        if other.name == name:
-            if order.index(walk.name) < order.index(name):
+        pair = other.name == name
+        if pair:
+            later = order.index(walk.name) > order.index(name)
+            if not later and getattr(other, "boxed_on", None) != walk.name:
                 continue  # the earlier stays: the other steps aside
-            walk.yields_to = name  # the later waits off the goal until the other is in
+            walk.yields_to = name  # it waits off the goal until the other is in
         if _step_off(walk, ctx, other, pos, heading, then):
+            walk.boxed_on = None
             return True
+        if pair:
+            walk.boxed_on = name  # it cannot step off: the earlier steps off instead
     return False
 
 
