@@ -110,3 +110,32 @@ def test_a_late_walker_boxed_in_by_a_block_of_arrived_walkers_gets_through():
     for k, s in enumerate(spots):  # ... and every one stands on its place again
         assert np.hypot(*(w.cast.actors[f"b{k}"].position() - s)) < 0.1, (k, s)
     assert least >= 0.0
+
+
+def test_an_arrived_walker_makes_way_off_the_goals_of_the_walks_under_way():
+    """The spot an arrived walker steps aside to keeps off another walker's goal: standing
+    there it kept that one out (door_20@6: d15 made way for d10 on d16's goal, 0.26 m from
+    it, and d16 gave up after its 16 waits, 5 frames before d15 walked back)."""
+    from bas.skills.walking._giveway import aside_point
+    from bas.skills.walking._places import walks_of
+
+    def world(third_goal=None):
+        w = default_world(25)
+        w.create_actor("x", position=(0.0, 0.0), facing_deg=90.0)  # arrived, on the way
+        w.create_actor("late", position=(-2.0, 0.1), facing_deg=0.0)
+        moves = [("late", "2,0.1")]
+        if third_goal is not None:
+            w.create_actor("c", position=(0.0, 4.0), facing_deg=-90.0)
+            moves.append(("c", f"{third_goal[0]:.4f},{third_goal[1]:.4f}"))
+        walk_crowd(w, moves)
+        return w, walks_of(w)["late"]
+
+    w, late = world()
+    first = aside_point(late, "x", np.array([-2.0, 0.1]), np.array([2.0, 0.1]))
+    assert first is not None
+    w, late = world(third_goal=first)
+    c = walks_of(w)["c"]
+    got = aside_point(late, "x", np.array([-2.0, 0.1]), np.array([2.0, 0.1]))
+    assert got is not None
+    # off c's goal: outside where c counts it occupied (its clearance and x's radius)
+    assert np.hypot(*(got - c.route.goal)) >= c.body.clearance + w.cast.actors["x"].radius

@@ -18,7 +18,7 @@ import numpy as np
 from bas.planning import segment_is_free
 from bas.skills.registry import procedure
 from bas.skills.walking._obstacles import prop_obstacles
-from bas.skills.walking._places import is_walking, segment_gap
+from bas.skills.walking._places import is_walking, segment_gap, walks_of
 
 #: A walker asks for way after this many decisions without progress along its path
 ASK_IDLE = 3
@@ -190,7 +190,9 @@ def aside_point(walk, name: str, a, b, ways=()) -> np.ndarray | None:
     straight off the way is a neighbour's place, away from the goal is the late walker's way
     in), the nearest spot of a ring round it (``_RING_DEG`` apart, ``_RING_M`` away) that
     does: out of the block, off the way in, as people in a crowd step back to let one
-    through."""
+    through. Of these, the first off the goals of the walks under way (standing on one, it
+    would keep that walker out until it walks back: door_20@6's d15 made way for d10 on d16's
+    goal, and d16 gave up 5 frames before it left), else the first."""
     from bas.skills.walking._choice import PERSONAL_M
 
     world = walk.world
@@ -222,22 +224,37 @@ def aside_point(walk, name: str, a, b, ways=()) -> np.ndarray | None:
     cands = [(x, 2 * PERSONAL_M, need) for x in spots]
     cands += [(x, 2 * PERSONAL_M, need) for x in ring] if len(ways) > 1 else []
     cands += [(x, _TIGHT_M, need - ASIDE_PAD_M) for x in near]
-    for spot, least, off in cands:
-        if float(np.hypot(*(spot - p))) > _ASIDE_MAX_M + 0.5:
-            continue
-        if len(ways) > 1 and any(segment_gap(x, y, spot)[0] < off - 1e-6 for x, y in ways[1:]):
-            continue  # it would stand in the late walker's way in
-        clear = True
-        for m, other in world.cast.actors.items():
-            if m == name:
+    goals = _goals_under_way(world, o.radius)
+    for off_goals in (True, False):  # off the goals of the walks under way, if it can
+        for spot, least, off in cands:
+            if float(np.hypot(*(spot - p))) > _ASIDE_MAX_M + 0.5:
                 continue
-            gap = float(np.hypot(*(other.position() - spot))) - other.radius - o.radius
-            if gap < least:
-                clear = False
-                break
-        if clear and segment_is_free(tuple(p), tuple(spot), props):
-            return spot
+            if len(ways) > 1 and any(segment_gap(x, y, spot)[0] < off - 1e-6 for x, y in ways[1:]):
+                continue  # it would stand in the late walker's way in
+            if off_goals and len(goals) and bool((np.hypot(*(goals[0] - spot).T) < goals[1]).any()):
+                continue  # on another's goal: that one would wait for it there
+            clear = True
+            for m, other in world.cast.actors.items():
+                if m == name:
+                    continue
+                gap = float(np.hypot(*(other.position() - spot))) - other.radius - o.radius
+                if gap < least:
+                    clear = False
+                    break
+            if clear and segment_is_free(tuple(p), tuple(spot), props):
+                return spot
     return None
+
+
+def _goals_under_way(world, radius: float) -> tuple:
+    """The goals (K, 2) of the walks under way and how near (K,) a body of ``radius`` stands
+    on each (where that walk counts its goal occupied: its clearance and the radius)."""
+    walks = [w for n, w in sorted(walks_of(world).items()) if is_walking(world, n)]
+    walks = [w for w in walks if w.route is not None]
+    if not walks:
+        return ()
+    goals = np.array([w.route.goal for w in walks], float)
+    return goals, np.array([radius + w.body.clearance for w in walks])
 
 
 def ask_way(walk, ctx, pos, blocked: bool = False, boxed: bool = False) -> bool:
