@@ -217,6 +217,19 @@ class _Group:
         return plan_path(tuple(e.there), tuple(e.goal), grown, bounds=bounds).ok
 
 
+def occupies_within(walk, name: str) -> float:
+    """How near (m) the goal of ``walk`` actor ``name`` stands when it occupies that goal
+    (``walk`` waits for it rather than walk in): within the walker's clearance when it walks
+    (it will move on: room to get past it), within the two bodies and ``PERSONAL_M`` when it
+    stands for good (nobody to wait for: a neighbour on its own place 0.7 m away, as in a
+    circle of 32, leaves room to stand beside it; circle_32@1's w22 walking back to its place
+    waited for one such and gave up)."""
+    o = walk.world.cast.actors[name]
+    if walk.is_walking(name):
+        return o.radius + walk.body.clearance
+    return o.radius + walk.body.radius + PERSONAL_M
+
+
 def goals_stood_on(walk, pos) -> list:
     """The walks under way (other than ``walk``'s) whose goals ``walk`` stands on from ``pos``:
     its body within their clearance of the goal (where they count it as occupied), nearest
@@ -235,37 +248,118 @@ def goals_stood_on(walk, pos) -> list:
 def step_aside(walk, ctx, name: str | None, pos, heading, then=None) -> bool:
     """For ``walk`` (a ``_WalkTo``) standing on the goal of another walk under way while it
     waits (its own goal occupied by ``name``, or it is giving up): step off, straight away from
-    that goal until the other no longer counts it as standing there (by ``_ASIDE_M``), then
-    ``then`` (default: decide again). Two walkers each on the other's goal would wait for each
+    that goal (or round it, off the other's way in: :func:`_step_off`) until the other no
+    longer counts it as standing there (by ``_ASIDE_M``), then ``then`` (default: decide
+    again). Two walkers each on the other's goal would wait for each
     other for ever: of those two only the later in the cast steps aside (the other then walks
     to its goal, which leaves this one's free); any other walker stood on (a chain: A waits
     for B on A's goal, and stands on C's) is stepped off at once. True when it took that
-    swing; False when there is nothing to step off (or no safe swing)."""
+    swing; False when there is nothing to step off (or no safe swing). Where the later has
+    no swing off (no spot round the goal free: boxed in), the earlier steps off the later's
+    goal instead, and the later walks in first."""
     order = list(walk.world.cast.actors)
     for other in goals_stood_on(walk, pos):
-        if other.name == name and order.index(walk.name) < order.index(name):
-            continue  # the earlier stays: the other steps aside
+        pair = other.name == name
+        if pair:
+            later = order.index(walk.name) > order.index(name)
+            if not later and getattr(other, "boxed_on", None) != walk.name:
+                continue  # the earlier stays: the other steps aside
+            walk.yields_to = name  # it waits off the goal until the other is in
         if _step_off(walk, ctx, other, pos, heading, then):
+            walk.boxed_on = None
             return True
+        if pair:
+            walk.boxed_on = name  # it cannot step off: the earlier steps off instead
     return False
 
 
+def yields(walk, name: str) -> bool:
+    """Whether ``walk`` stepped off the goal of ``name`` (of two each on the other's goal,
+    :func:`step_aside`) for it to walk in there first: then, while ``name`` stands on its
+    goal, ``walk`` waits for it wherever it stands (not only near its goal), rather than walk
+    back to its goal past the other's and stand on that again."""
+    return getattr(walk, "yields_to", None) == name
+
+
 def _step_off(walk, ctx, other, pos, heading, then) -> bool:
+    """Step ``walk`` off the goal of ``other`` (a walk under way): towards the spot straight
+    away from that goal, or, where that spot lies in the other's way in (two walkers each on
+    the other's goal, face to face: straight away from one goal is into the other walker), the
+    nearest spot of a ring round the goal off that way (:func:`aside_spots`) that a swing
+    brings the body nearer (a swing at a time: it decides again after each). True when it
+    took a swing."""
+    pos = np.asarray(pos, float)
     theirs = other.route.goal
     need = walk.actor.radius + other.body.clearance + _ASIDE_M
-    away = np.asarray(pos, float) - theirs
+    away = pos - theirs
     d = float(np.hypot(*away))
     if d < 1e-6:
-        away = np.asarray(pos, float) - walk.world.cast.actors[other.name].position()
+        away = pos - walk.world.cast.actors[other.name].position()
         d = max(float(np.hypot(*away)), 1e-9)
     aside = theirs + away / d * need
-    err = _turn_to_deg(aside - pos, heading)
-    pick = walk.chooser.choose(max(-MAX_TURN_DEG, min(MAX_TURN_DEG, err)), aside, pos, pos)
-    if pick is None or pick.goes_nowhere:
-        return False
+    if not _in_way_in(walk, other, aside):
+        err = _turn_to_deg(aside - pos, heading)
+        pick = walk.chooser.choose(max(-MAX_TURN_DEG, min(MAX_TURN_DEG, err)), aside, pos, pos)
+        if pick is None or pick.goes_nowhere:
+            return False
+        return _take(walk, ctx, pick, then)
+    for spot in aside_spots(walk, other, pos)[:_SPOTS_TRIED]:
+        pick = _swing_towards(walk, spot, pos, heading)
+        if pick is None:
+            continue
+        rest = walk.body.simulate(pick.side, [(pick.forward, pick.turn, pick.sideways)])[0][0]
+        if float(np.hypot(*(spot - rest))) < float(np.hypot(*(spot - pos))) - _GAIN_M:
+            return _take(walk, ctx, pick, then)
+    return False
+
+
+#: A step off another's goal tries the swings towards this many spots (the nearest first)
+_SPOTS_TRIED = 4
+#: ... and takes one that brings the body this much (m) nearer the spot
+_GAIN_M = 0.02
+#: The directions round a goal of the spots a walker on it steps to (:func:`aside_spots`)
+_ASIDE_RAYS = np.linspace(0.0, 2.0 * np.pi, 16, endpoint=False)
+
+
+def _take(walk, ctx, pick, then) -> bool:
     walk.stalls = 0
     walk.body.swing(ctx, pick, then=then or walk.decide)
     return True
+
+
+def _in_way_in(walk, other, spot) -> bool:
+    """Whether the body of ``walk`` standing at ``spot`` would be in the way of ``other``
+    (a walk under way) into its goal: within both radii and ``PERSONAL_M`` of the straight
+    way from where the other stands to its goal."""
+    a = walk.world.cast.actors[other.name]
+    gap = segment_gap(a.position(), other.route.goal, np.asarray(spot, float))[0]
+    return gap < walk.actor.radius + a.radius + PERSONAL_M
+
+
+def aside_spots(walk, other, pos) -> list:
+    """The spots (2,) that ``walk``, standing at ``pos`` on the goal of ``other`` (a walk
+    under way), may step to: round that goal (``_ASIDE_RAYS``) at the other's clearance, the
+    walker's radius and ``_ASIDE_M`` from it, out of the other's way in
+    (:func:`_in_way_in`), with room from the props and the others where they stand now
+    (the chooser's); the nearest ``pos`` first."""
+    theirs = other.route.goal
+    need = walk.actor.radius + other.body.clearance + _ASIDE_M
+    ring = theirs + need * np.stack([np.cos(_ASIDE_RAYS), np.sin(_ASIDE_RAYS)], axis=1)
+    room = walk.chooser.room(ring, np.zeros(len(ring)))
+    dist = np.hypot(*(ring - np.asarray(pos, float)).T)
+    return [
+        ring[k]
+        for k in np.argsort(dist, kind="stable")
+        if room[k] >= 0.0 and not _in_way_in(walk, other, ring[k])
+    ]
+
+
+def _swing_towards(walk, spot, pos, heading):
+    """The safe swing landing nearest ``spot`` from ``pos`` (:func:`_finish.swing_nearest`:
+    a stride with a turn, a step back or a side step); None when none goes somewhere."""
+    from bas.skills.walking._finish import swing_nearest
+
+    return swing_nearest(walk.chooser, spot)
 
 
 def walker_beside(walk, pos, within: float = 0.5) -> str | None:
