@@ -286,7 +286,7 @@ def _exact(
     prefix, s_free = escape
     pieces, enclosed = room.plan(s_free, goal)
     if pieces is None:
-        return _no_path(room, scene, start, goal, enclosed, expansions)
+        return _no_path(room, scene, start, goal, enclosed, expansions, s_free)
     overshoot = None
     for _ in range(4):
         overshoot = arc_overshoot if overshoot is None else min(overshoot * 0.1, ARC_OVERSHOOT_M)
@@ -309,9 +309,10 @@ def _exact(
     return PlanResult(True, wps, "", "", expansions, method="visibility")
 
 
-def _no_path(room, scene, start, goal, enclosed, expansions) -> PlanResult:
-    """The proof's answer (:func:`bas.planning._proof.enclosure`) as a result."""
-    reason, names = enclosure(room, scene, start, goal, enclosed)
+def _no_path(room, scene, start, goal, enclosed, expansions, searched) -> PlanResult:
+    """The proof's answer (:func:`bas.planning._proof.enclosure`) as a result (``searched``:
+    the free point the search set out from)."""
+    reason, names = enclosure(room, scene, start, goal, enclosed, searched)
     return PlanResult(
         False,
         (),

@@ -17,18 +17,25 @@ from bas.planning._scene import _Scene
 _NAMES_SHOWN = 6
 
 
-def enclosure(room, scene: _Scene, start, goal, enclosed) -> tuple[str, tuple[str, ...]]:
+def enclosure(
+    room, scene: _Scene, start, goal, enclosed, searched=None
+) -> tuple[str, tuple[str, ...]]:
     """What a failed search proved, in words: which end is enclosed (the one whose search
     reached fewer obstacles), by which obstacles (those its search reached and those that rays
     from it meet first) and whether by the floor's edge too (a ray from it meets the edge
     first). ``enclosed`` is ``(obstacles reached from the start, from the goal)`` (indices);
-    returns ``(reason, the obstacles' names)``."""
+    ``searched``: the point the search set out from when the start lay inside obstacles and
+    was moved out of them (None: the start): the rays go out from there, since rays from
+    inside an obstacle meet none of its neighbours that wall the start in with it (room_30@4:
+    a start inside 't2' and a walker's swept area, walled in beyond them by two walkers, was
+    said to be enclosed by 't2' alone). Returns ``(reason, the obstacles' names)``."""
     from_start, from_goal = enclosed
     if len(from_goal) <= len(from_start):
-        who, p, js = "goal", goal, set(from_goal)
+        who, p, ray_p, js = "goal", goal, goal, set(from_goal)
     else:
+        ray_p = start if searched is None else searched
         who, p, js = "start", start, set(from_start)
-    hits, edge = _ray_hits(scene, room.bounds, p)
+    hits, edge = _ray_hits(scene, room.bounds, ray_p)
     js = sorted(js | hits)
     names = tuple(scene.label(j) for j in js)
     shown = ", ".join(repr(n) for n in names[:_NAMES_SHOWN])
