@@ -39,6 +39,7 @@ from bas.skills.walking._places import (
     occupies_within,
     shuts_out,
     step_aside,
+    wait_for_path,
     walker_beside,
     walks_of,
     yields,
@@ -205,10 +206,9 @@ class _WalkTo:
         self.body.wait(ctx, why, then=then, count=count, close=self.closing_fits())
 
     def wait_off_goals(self, ctx, pos, heading, why: str, blocker: str, keep=None) -> None:
-        """Wait for ``blocker`` (:meth:`wait`, deciding again after), but first step off any
-        other walk's goal the body stands on (:func:`step_aside`: of two each on the other's
-        goal, ``keep`` the other, the later steps off) and out of ``blocker``'s way
-        (:func:`_passing.out_of_the_way`)."""
+        """Wait for ``blocker`` (:meth:`wait`, deciding after), first stepping off any other
+        walk's goal the body stands on (:func:`step_aside`: of two on each other's goals,
+        ``keep`` the other, the later steps off), then out of its way (``out_of_the_way``)."""
         if not step_aside(self, ctx, keep, pos, heading):
             if not _passing.out_of_the_way(self, ctx, blocker, pos, heading):
                 self.wait(ctx, why, then=self.decide, blocker=blocker)
@@ -266,7 +266,7 @@ class _WalkTo:
             return True
         if isinstance(outcome, WaitFor):
             if not ask_way(self, ctx, pos, blocked=True):  # one that arrived may make way
-                self.wait(ctx, outcome.reason, then=self.decide, blocker=outcome.actor)
+                wait_for_path(self, ctx, pos, outcome.reason, outcome.actor)
         else:
             assert isinstance(outcome, NoPath)
             if not ask_way(self, ctx, pos, blocked=True):  # one that arrived may make way

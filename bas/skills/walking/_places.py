@@ -273,6 +273,19 @@ def step_aside(walk, ctx, name: str | None, pos, heading, then=None) -> bool:
     return False
 
 
+def wait_for_path(walk, ctx, pos, reason: str, blocker: str) -> None:
+    """``walk`` (a ``_WalkTo``) has no path now, for actor ``blocker`` (among those at fault,
+    ``reason`` in words): wait a swing for it and plan again; but where no path exists (the
+    proof's "no path exists: ... is enclosed by" with walkers among the walls) first step off
+    the goal of any walk under way it stands on (:func:`step_aside`), as a walker waiting
+    for an occupied goal does: standing there it would keep that walker out for as long as
+    it waits (door_20@4: d13, its own goal fenced in, waited on d19's goal until d19 gave up)."""
+    if reason.startswith("no path exists"):
+        if step_aside(walk, ctx, None, pos, walk.body.rest()[1]):
+            return
+    walk.wait(ctx, reason, then=walk.decide, blocker=blocker)
+
+
 def yields(walk, name: str) -> bool:
     """Whether ``walk`` stepped off the goal of ``name`` (of two each on the other's goal,
     :func:`step_aside`) for it to walk in there first: then, while ``name`` stands on its
