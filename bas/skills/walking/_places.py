@@ -279,8 +279,15 @@ def wait_for_path(walk, ctx, pos, reason: str, blocker: str) -> None:
     proof's "no path exists: ... is enclosed by" with walkers among the walls) first step off
     the goal of any walk under way it stands on (:func:`step_aside`), as a walker waiting
     for an occupied goal does: standing there it would keep that walker out for as long as
-    it waits (door_20@4: d13, its own goal fenced in, waited on d19's goal until d19 gave up)."""
-    if reason.startswith("no path exists"):
+    it waits (door_20@4: d13, its own goal fenced in, waited on d19's goal until d19 gave up).
+    Only once that walker has come near enough its goal to wait for the body on it (within
+    the two radii and 1 m, as walk_to waits for an occupied goal): stepping off the goals of
+    walkers still far off stirs the crowd for nothing (room_30@5's r25 then failed)."""
+    if reason.startswith("no path exists") and any(
+        float(np.hypot(*(walk.world.cast.actors[o.name].position() - o.route.goal)))
+        < walk.actor.radius + o.actor.radius + 1.0
+        for o in goals_stood_on(walk, pos)
+    ):
         if step_aside(walk, ctx, None, pos, walk.body.rest()[1]):
             return
     walk.wait(ctx, reason, then=walk.decide, blocker=blocker)
