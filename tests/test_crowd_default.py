@@ -12,7 +12,7 @@ import pytest
 
 from bas.defaults import default_world
 from bas.skills.walking import walk_crowd
-from bas.skills.walking._fsm import _BLOCK_M, _CROWD_IDLE_SWINGS, _WalkTo
+from bas.skills.walking._fsm import _BLOCK_M, _WalkTo
 from bas.skills.walking._places import walks_of
 
 _SUITE = Path(__file__).resolve().parents[1] / "tools" / "crowd_suite.py"
@@ -124,29 +124,33 @@ def _occupied_goal_world():
     return w, got
 
 
-def test_a_walker_waits_for_a_walker_on_its_goal_beyond_its_own_waits_and_names_it():
+def test_a_walker_with_no_path_steps_off_the_goal_of_a_walker_come_for_it():
+    """'sit' has no path ('door' shuts the gap for good) and waits on me's goal: once 'me'
+    has come near to wait for it there, it steps off first (walking._places.wait_for_path),
+    so 'me' arrives (before: 'sit' waited its 16 waits there, and 'me' waited for it beyond
+    its own 16 and failed, "the goal is occupied by 'sit'": the deadlock of door_20@4's d13
+    and d19)."""
     w, got = _occupied_goal_world()
     walk_crowd(w, [("sit", "3,3"), ("me", "3,0")])
-    waits_of_me, sit_walking = [], []
+    waits_of_me = []
     for _ in range(1500):
         w.step()
         me = walks_of(w).get("me")
         if me is not None:
             waits_of_me.append(me.body.waits + me.crowd_waits)
-            sit_walking.append(me.is_walking("sit"))
         if len({c.actor for c in got}) == 2:
             break
     done = {c.actor: c for c in got}
     assert set(done) == {"me", "sit"}
     assert not done["sit"].ok and "'door'" in done["sit"].reason
-    assert not done["me"].ok and "occupied by 'sit'" in done["me"].reason
-    # while 'sit' walked, me's waits for it did not count against its own 16 waits: it gave
-    # up only after 'sit' had failed (and stood there for good) and 16 more waits
-    assert done["me"].frame > done["sit"].frame
-    assert max(waits_of_me) > 16 and max(waits_of_me) <= 16 + _CROWD_IDLE_SWINGS + 1
-    assert any(sit_walking) and not sit_walking[-1]
+    assert "no path exists" in done["sit"].reason
+    assert done["me"].ok, done["me"].reason
+    assert np.hypot(*(w.cast.actors["me"].position() - (3.0, 0.0))) < 0.1
+    # 'sit' stepped off while it waited, not once it gave up: 'me' was in first
+    assert done["me"].frame < done["sit"].frame
+    assert max(waits_of_me) < 16
     gap = np.hypot(*(w.cast.actors["sit"].position() - (3.0, 0.0)))
-    assert gap < 0.3 + 0.3 + 0.1  # 'sit' really stands on the goal
+    assert gap > 0.3 + 0.3 + 0.1  # 'sit' stands off the goal, beyond me's clearance
 
 
 # -- taking turns for places --------------------------------------------------------------------
