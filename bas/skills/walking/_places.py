@@ -273,6 +273,26 @@ def step_aside(walk, ctx, name: str | None, pos, heading, then=None) -> bool:
     return False
 
 
+def wait_for_path(walk, ctx, pos, reason: str, blocker: str) -> None:
+    """``walk`` (a ``_WalkTo``) has no path now, for actor ``blocker`` (among those at fault,
+    ``reason`` in words): wait a swing for it and plan again; but where no path exists (the
+    proof's "no path exists: ... is enclosed by" with walkers among the walls) first step off
+    the goal of any walk under way it stands on (:func:`step_aside`), as a walker waiting
+    for an occupied goal does: standing there it would keep that walker out for as long as
+    it waits (door_20@4: d13, its own goal fenced in, waited on d19's goal until d19 gave up).
+    Only once that walker has come near enough its goal to wait for the body on it (within
+    the two radii and 1 m, as walk_to waits for an occupied goal): stepping off the goals of
+    walkers still far off stirs the crowd for nothing (room_30@5's r25 then failed)."""
+    if reason.startswith("no path exists") and any(
+        float(np.hypot(*(walk.world.cast.actors[o.name].position() - o.route.goal)))
+        < walk.actor.radius + o.actor.radius + 1.0
+        for o in goals_stood_on(walk, pos)
+    ):
+        if step_aside(walk, ctx, None, pos, walk.body.rest()[1]):
+            return
+    walk.wait(ctx, reason, then=walk.decide, blocker=blocker)
+
+
 def yields(walk, name: str) -> bool:
     """Whether ``walk`` stepped off the goal of ``name`` (of two each on the other's goal,
     :func:`step_aside`) for it to walk in there first: then, while ``name`` stands on its
