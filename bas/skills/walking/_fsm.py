@@ -136,14 +136,14 @@ class _WalkTo:
         self.crowd_stands = 0  # decisions in a row it stood making way for other walkers
         self.made_way = False  # whether it stood for walkers since it last made progress
         self.jam_until = 0  # walks as among standing actors until this many swings: jammed
-        # waits for walkers in the way (who will move on) since the last progress: they do not
-        # count against _MAX_WAITS, but more than _CROWD_IDLE_SWINGS of them fail the walk
+        # waits for walkers in the way since the last progress: not counted in _MAX_WAITS,
+        # more than _CROWD_IDLE_SWINGS of them fail the walk
         self.crowd_waits = 0
         self.best_dist = math.inf  # the body's least straight distance to the goal, metres
         self.far_decisions = 0  # decisions since that last improved
-        # it took its place at its last decision (it is on its way in): the others nearer
-        # than it to theirs judge them with it standing there (walking._places.shuts_out)
-        self.taking = False
+        self.taking = False  # it took its place at its last decision (_places.shuts_out)
+        self.yields_to: str | None = None  # it stepped off the goal of (_places.yields)
+        self.boxed_on: str | None = None  # on the goal of, with no step off (step_aside)
         self.stepped_off = False  # whether it stepped off another's goal to give up
         self.started = ctx.world.time  # the frame the walk began
         self.deadline: float | None = None  # the frame it fails by (walk_time_bound_s)
@@ -266,7 +266,7 @@ class _WalkTo:
             return True
         if isinstance(outcome, WaitFor):
             if not ask_way(self, ctx, pos, blocked=True):  # one that arrived may make way
-                wait_for_path(self, ctx, pos, outcome.reason, outcome.actor)
+                wait_for_path(self, ctx, pos, outcome)
         else:
             assert isinstance(outcome, NoPath)
             if not ask_way(self, ctx, pos, blocked=True):  # one that arrived may make way

@@ -262,7 +262,7 @@ def step_aside(walk, ctx, name: str | None, pos, heading, then=None) -> bool:
         pair = other.name == name
         if pair:
             later = order.index(walk.name) > order.index(name)
-            if not later and getattr(other, "boxed_on", None) != walk.name:
+            if not later and other.boxed_on != walk.name:
                 continue  # the earlier stays: the other steps aside
             walk.yields_to = name  # it waits off the goal until the other is in
         if _step_off(walk, ctx, other, pos, heading, then):
@@ -273,24 +273,24 @@ def step_aside(walk, ctx, name: str | None, pos, heading, then=None) -> bool:
     return False
 
 
-def wait_for_path(walk, ctx, pos, reason: str, blocker: str) -> None:
-    """``walk`` (a ``_WalkTo``) has no path now, for actor ``blocker`` (among those at fault,
-    ``reason`` in words): wait a swing for it and plan again; but where no path exists (the
-    proof's "no path exists: ... is enclosed by" with walkers among the walls) first step off
+def wait_for_path(walk, ctx, pos, outcome) -> None:
+    """``walk`` (a ``_WalkTo``) has no path now, for an actor among those at fault
+    (``outcome``, the planner's ``WaitFor``): wait a swing for it and plan again; but where no
+    path exists (``outcome.enclosed``: an enclosure with walkers among its walls) first step off
     the goal of any walk under way it stands on (:func:`step_aside`), as a walker waiting
     for an occupied goal does: standing there it would keep that walker out for as long as
     it waits (door_20@4: d13, its own goal fenced in, waited on d19's goal until d19 gave up).
     Only once that walker has come near enough its goal to wait for the body on it (within
     the two radii and 1 m, as walk_to waits for an occupied goal): stepping off the goals of
     walkers still far off stirs the crowd for nothing (room_30@5's r25 then failed)."""
-    if reason.startswith("no path exists") and any(
+    if outcome.enclosed and any(
         float(np.hypot(*(walk.world.cast.actors[o.name].position() - o.route.goal)))
         < walk.actor.radius + o.actor.radius + 1.0
         for o in goals_stood_on(walk, pos)
     ):
         if step_aside(walk, ctx, None, pos, walk.body.rest()[1]):
             return
-    walk.wait(ctx, reason, then=walk.decide, blocker=blocker)
+    walk.wait(ctx, outcome.reason, then=walk.decide, blocker=outcome.actor)
 
 
 def yields(walk, name: str) -> bool:
@@ -298,7 +298,7 @@ def yields(walk, name: str) -> bool:
     :func:`step_aside`) for it to walk in there first: then, while ``name`` stands on its
     goal, ``walk`` waits for it wherever it stands (not only near its goal), rather than walk
     back to its goal past the other's and stand on that again."""
-    return getattr(walk, "yields_to", None) == name
+    return walk.yields_to == name
 
 
 def _step_off(walk, ctx, other, pos, heading, then) -> bool:

@@ -19,7 +19,7 @@ from itertools import pairwise
 import numpy as np
 
 from bas.cast import segment_point_distance
-from bas.planning import PlanResult, path_length, plan_path, segment_is_free
+from bas.planning import Failure, PlanResult, path_length, plan_path, segment_is_free
 from bas.skills.walking._choice import _SAFE_M, PERSONAL_M
 from bas.skills.walking._gait import leg_length_m, step_length_m
 from bas.skills.walking._obstacles import _actor_circle, _inside_any, prop_obstacles
@@ -80,10 +80,12 @@ class Planned:
 @dataclass(frozen=True)
 class WaitFor:
     """No route now: actor ``actor`` is in the way (or is let pass); stand a swing and plan
-    again. ``reason`` says why, in words."""
+    again. ``reason`` says why, in words; ``enclosed``: the planner proved no path exists
+    (an enclosure with ``actor`` among its walls), not only a way shut or let pass."""
 
     actor: str
     reason: str
+    enclosed: bool = False
 
 
 @dataclass(frozen=True)
@@ -296,7 +298,7 @@ class _Planner:
             at_fault = res.blockers or ((res.blocking,) if res.blocking else ())
             people = [n for n in at_fault if n in cast.actors]
             if people:
-                return WaitFor(people[0], res.reason)
+                return WaitFor(people[0], res.reason, res.failure is Failure.NO_PATH)
         if last is None:
             return NoPath(f"no free place to stand near {self.target.text!r}")
         why = last.reason
