@@ -33,6 +33,7 @@ from bas.skills.walking._planner import (
     _Planner,
     path_left,
 )
+from bas.skills.walking._timed import timed_obstacle
 
 #: In a crowd (``_SIDE_STEP_CROWD`` walkers or more within ``_SIDE_STEP_NEAR_M``, m between
 #: the circles), a way more than ``_IN_PLACE_DEG`` off the heading (a turn in place: no
@@ -68,6 +69,7 @@ _WAYPOINT_M = 0.15  # a waypoint this close to the body is passed, not headed fo
 _IN_ITS_WAY_M = 0.1
 _ITS_WAY_M = 2.0  # ... along that way's first this many metres
 _OFF_WAY_M = 0.15  # ... and steps off it until it passes the way by this much more
+TIMED = True  # plan round walkers by the time of meeting (_timed.py)
 
 
 class CrowdPlanner(_Planner):
@@ -150,7 +152,7 @@ class CrowdPlanner(_Planner):
             for n in sorted(self._through)
             if n in self.world.cast.actors and n not in have
         ]
-        grown = self.passing_over(pos, goal, grown)
+        grown = self.passing_over(pos, goal, self.timed(pos, goal, grown))
         res = super().plan_to(pos, goal, face, grown)
         self.queue_for = None
         cast = self.world.cast
@@ -171,6 +173,36 @@ class CrowdPlanner(_Planner):
         ):
             self.queue_for = queued[0][1]
         return res
+
+    def speed(self) -> float:
+        """The walker's free speed, m a frame."""
+        body = self.body
+        return step_length_m(body.stride, leg_length_m(body.actor.figure)) / (3 * body.stage)
+
+    def timed(self, pos, goal, grown) -> list:
+        """``grown`` with each walker under way planned round where it will be when this
+        walker at ``pos`` could meet it (:func:`_timed.timed_obstacle`, grown as the planner
+        grows it for ``goal``), or left out when that is beyond the horizon."""
+        if not TIMED:
+            return grown
+        cast, out, s = self.world.cast, [], self.speed()
+        other = self.target.other.name if self.target.kind == "actor" else None
+        for ob in grown:
+            if ob.name in cast.actors and ob.name != other and isinstance(ob, Rect):
+                ob = timed_obstacle(self.body, ob.name, pos, s)
+                if ob is None:
+                    continue
+                ob = self.grow(ob, goal)
+            out.append(ob)
+        return out
+
+    def replan_obstacle(self, name: str, pos):
+        """:meth:`_Planner.replan_obstacle` of a walker under way: where it will be when this
+        walker could meet it (:meth:`timed`), grown by the radius; None beyond the horizon."""
+        if not TIMED or (self.target.kind == "actor" and self.target.other.name == name):
+            return super().replan_obstacle(name, pos)
+        ob = timed_obstacle(self.body, name, pos, self.speed())
+        return None if ob is None else ob.grown(self.body.radius)
 
     def in_narrows(self, names) -> bool:
         """Whether one of the actors ``names`` stands in a narrows: nearer a prop than its
