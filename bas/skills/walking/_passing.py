@@ -69,7 +69,11 @@ _WAYPOINT_M = 0.15  # a waypoint this close to the body is passed, not headed fo
 _IN_ITS_WAY_M = 0.1
 _ITS_WAY_M = 2.0  # ... along that way's first this many metres
 _OFF_WAY_M = 0.15  # ... and steps off it until it passes the way by this much more
-TIMED = True  # plan round walkers by the time of meeting (_timed.py)
+#: Among ``TIMED_CROWD`` walkers under way or more within ``TIMED_NEAR_M`` (m between the
+#: circles), walkers are planned round by the time of meeting (``_timed.py``)
+TIMED = True
+TIMED_CROWD = 4
+TIMED_NEAR_M = 3.0
 
 
 class CrowdPlanner(_Planner):
@@ -183,7 +187,7 @@ class CrowdPlanner(_Planner):
         """``grown`` with each walker under way planned round where it will be when this
         walker at ``pos`` could meet it (:func:`_timed.timed_obstacle`, grown as the planner
         grows it for ``goal``), or left out when that is beyond the horizon."""
-        if not TIMED:
+        if not self.in_a_knot(pos):
             return grown
         cast, out, s = self.world.cast, [], self.speed()
         other = self.target.other.name if self.target.kind == "actor" else None
@@ -196,10 +200,30 @@ class CrowdPlanner(_Planner):
             out.append(ob)
         return out
 
+    def in_a_knot(self, pos) -> bool:
+        """Whether the walker at ``pos`` plans by the time of meeting (:meth:`timed`): among
+        ``TIMED_CROWD`` or more walkers under way within ``TIMED_NEAR_M`` (m between the
+        circles). A few walkers crossing (the shipped scenes' two to four) plan round the
+        sweeps as ever."""
+        if not TIMED:
+            return False
+        cast, me, count = self.world.cast, self.body.name, 0
+        for n, o in cast.actors.items():
+            if n == me or not is_walking(self.world, n):
+                continue
+            d = float(np.hypot(*(o.position() - pos))) - o.radius - self.body.radius
+            if d < TIMED_NEAR_M:
+                count += 1
+                if count >= TIMED_CROWD:
+                    return True
+        return False
+
     def replan_obstacle(self, name: str, pos):
         """:meth:`_Planner.replan_obstacle` of a walker under way: where it will be when this
         walker could meet it (:meth:`timed`), grown by the radius; None beyond the horizon."""
-        if not TIMED or (self.target.kind == "actor" and self.target.other.name == name):
+        if (self.target.kind == "actor" and self.target.other.name == name) or not (
+            self.in_a_knot(pos)
+        ):
             return super().replan_obstacle(name, pos)
         ob = timed_obstacle(self.body, name, pos, self.speed())
         return None if ob is None else ob.grown(self.body.radius)
