@@ -10,7 +10,7 @@ import pytest
 
 from bas.defaults import default_world
 from bas.planning import Circle, Rect
-from bas.skills.walking import _timed, walk_crowd
+from bas.skills.walking import _passing, _timed, walk_crowd
 from bas.skills.walking._places import walks_of
 from bas.skills.walking._timed import meeting_frames, timed_obstacle
 
@@ -99,7 +99,8 @@ def test_a_standing_actor_is_planned_round_as_ever():
     assert timed_obstacle(body, "b", np.zeros(2), 0.05) is circle
 
 
-def test_the_crowd_planner_leaves_out_a_walker_it_cannot_reach_in_time():
+def _far_walker():
+    """'a' at the origin walking to (12, 0); 'b' 9 m off crossing its way, under way."""
     w = default_world(25)
     w.create_actor("a", position=(0.0, 0.0), facing_deg=0.0)
     w.create_actor("b", position=(9.0, 0.0), facing_deg=90.0)
@@ -111,7 +112,26 @@ def test_the_crowd_planner_leaves_out_a_walker_it_cannot_reach_in_time():
     assert float(np.hypot(*a.body.velocity["b"])) > 0.01  # b is under way
     sweep = a.body.actor_obstacle("b")
     assert isinstance(sweep, Rect)
+    return w, a, sweep
+
+
+def test_in_a_knot_the_crowd_planner_leaves_out_a_walker_it_cannot_reach_in_time(monkeypatch):
+    w, a, sweep = _far_walker()
+    monkeypatch.setattr(_passing, "TIMED_CROWD", 1)
+    monkeypatch.setattr(_passing, "TIMED_NEAR_M", 9.0)
     pos = w.cast.actors["a"].position()
     prop = Circle((3.0, 2.0), 0.4, name="t")
+    assert a.planner.in_a_knot(pos)
     assert a.planner.timed(pos, np.array([12.0, 0.0]), [prop, sweep]) == [prop]
     assert a.planner.replan_obstacle("b", pos) is None
+
+
+def test_among_a_few_walkers_their_sweeps_are_planned_round_as_ever():
+    w, a, sweep = _far_walker()
+    pos = w.cast.actors["a"].position()
+    assert not a.planner.in_a_knot(pos)  # one walker, 9 m off: no knot
+    prop = Circle((3.0, 2.0), 0.4, name="t")
+    assert a.planner.timed(pos, np.array([12.0, 0.0]), [prop, sweep]) == [prop, sweep]
+    got = a.planner.replan_obstacle("b", pos)
+    want = sweep.grown(a.body.radius)
+    assert got.center == pytest.approx(want.center) and got.half_size == want.half_size
