@@ -20,6 +20,7 @@ import math
 import numpy as np
 
 from bas.planning import Rect, path_length, segment_is_free
+from bas.skills.walking import _timed
 from bas.skills.walking._choice import _SAFE_M, PERSONAL_M
 from bas.skills.walking._crowd import crowd_of
 from bas.skills.walking._gait import MAX_TURN_DEG, _turn_to_deg, leg_length_m, step_length_m
@@ -33,7 +34,7 @@ from bas.skills.walking._planner import (
     _Planner,
     path_left,
 )
-from bas.skills.walking._timed import timed_obstacle
+from bas.skills.walking._timed import path_conflicts, timed_obstacle
 
 #: In a crowd (``_SIDE_STEP_CROWD`` walkers or more within ``_SIDE_STEP_NEAR_M``, m between
 #: the circles), a way more than ``_IN_PLACE_DEG`` off the heading (a turn in place: no
@@ -72,6 +73,8 @@ _OFF_WAY_M = 0.15  # ... and steps off it until it passes the way by this much m
 #: Among ``TIMED_CROWD`` walkers under way or more within ``TIMED_NEAR_M`` (m between the
 #: circles), walkers are planned round by the time of meeting (``_timed.py``)
 TIMED = True
+TIMED_ALL = False  # "path" mode: also walkers not near the path where they stand
+TIMED_MODE = "meet"  # or "path": round the walkers the planned path meets in time
 TIMED_CROWD = 4
 TIMED_NEAR_M = 3.0
 
@@ -156,8 +159,11 @@ class CrowdPlanner(_Planner):
             for n in sorted(self._through)
             if n in self.world.cast.actors and n not in have
         ]
-        grown = self.passing_over(pos, goal, self.timed(pos, goal, grown))
-        res = super().plan_to(pos, goal, face, grown)
+        if TIMED_MODE == "path" and self.in_a_knot(pos):
+            grown, res = self.plan_in_time(pos, goal, face, grown)
+        else:
+            grown = self.passing_over(pos, goal, self.timed(pos, goal, grown))
+            res = super().plan_to(pos, goal, face, grown)
         self.queue_for = None
         cast = self.world.cast
         queued = sorted(
@@ -199,6 +205,47 @@ class CrowdPlanner(_Planner):
                 ob = self.grow(ob, goal)
             out.append(ob)
         return out
+
+    def plan_in_time(self, pos, goal, face, grown):
+        """Plan round the props and standing actors of ``grown``, then round the walkers
+        under way that the path would meet at the same time (``_timed.path_conflicts``,
+        where each will be then), in rounds until the path meets no more (four at most).
+        Returns the obstacles planned round and :meth:`_Planner.plan_to`'s result."""
+        cast = self.world.cast
+        other = self.target.other.name if self.target.kind == "actor" else None
+        moving = [
+            ob.name
+            for ob in grown
+            if ob.name in cast.actors and ob.name != other and isinstance(ob, Rect)
+        ]
+        base = [ob for ob in grown if ob.name not in moving]
+        added: dict = {}
+        s = self.speed()
+        if TIMED_ALL:  # every walker under way that could be met within the horizon
+            reach = _timed.HORIZON_S * self.world.fps * 2.0 * s + 1.0
+            moving += [
+                n
+                for n, o in cast.actors.items()
+                if n != self.body.name
+                and n != other
+                and n not in moving
+                and is_walking(self.world, n)
+                and float(np.hypot(*(o.position() - pos))) < reach
+                and isinstance(self.body.actor_obstacle(n), Rect)
+                and not self.avoids(n, goal)
+                and not self.leading(n, pos, goal)
+            ]
+        for _ in range(4):
+            now = self.passing_over(pos, goal, base + [added[n] for n in sorted(added)])
+            res = _Planner.plan_to(self, pos, goal, face, now)
+            if not res.ok:
+                break
+            pts = [tuple(map(float, pos))] + list(res.waypoints)
+            new = path_conflicts(self.body, [n for n in moving if n not in added], pts, s)
+            if not new:
+                break
+            added.update({n: self.grow(ob, goal) for n, ob in new.items()})
+        return now, res
 
     def in_a_knot(self, pos) -> bool:
         """Whether the walker at ``pos`` plans by the time of meeting (:meth:`timed`): among

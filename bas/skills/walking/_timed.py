@@ -94,3 +94,59 @@ def timed_obstacle(body, name: str, pos, speed: float):
         math.degrees(math.atan2(-v[1], v[0])),
         name=name,
     )
+
+
+def _window_obstacle(o, name: str, v, t: float, w: float):
+    """The rectangle (or circle) actor ``o`` walking at ``v`` (2,) (m a frame) sweeps over
+    ``[t - w, t + w]`` frames, from where it stands, clipped to ``t >= 0`` and its planned
+    goal."""
+    vn = float(np.hypot(*v))
+    p0 = o.position()
+    u0, u1 = max(0.0, t - w) * vn, (t + w) * vn
+    if o.planned_path:
+        end = float(np.hypot(*(np.asarray(o.planned_path[-1]) - p0)))
+        u0, u1 = min(u0, end), min(u1, end)
+    d = v / vn
+    if u1 - u0 < _MIN_REACH_M:
+        return Circle(tuple(p0 + d * u0), o.radius, name=name)
+    return Rect(
+        tuple(p0 + d * (u0 + u1) / 2.0),
+        ((u1 - u0) / 2.0 + o.radius, o.radius),
+        math.degrees(math.atan2(-v[1], v[0])),
+        name=name,
+    )
+
+
+def path_conflicts(body, names, pts, speed: float) -> dict:
+    """The walkers of ``names`` that the walker ``body`` walking the polyline ``pts`` (P, 2)
+    from its start at ``speed`` (m a frame) would come within their radius and
+    ``body.clearance`` of, at the same time, within ``HORIZON_S``: name -> the rectangle it
+    sweeps over ``WINDOW_SWINGS`` swings either side of the first such frame (each walker at
+    its velocity, stopping at the goal it planned)."""
+    pts = np.asarray(pts, float)
+    if not names or len(pts) < 2:
+        return {}
+    h = HORIZON_S * body.world.fps
+    seg = np.hypot(*(pts[1:] - pts[:-1]).T)
+    run = np.concatenate([[0.0], np.cumsum(seg)])
+    t = np.arange(0.0, h + 1e-9, 1.0)  # frames
+    along = np.minimum(t * speed, run[-1])
+    me = np.stack([np.interp(along, run, pts[:, 0]), np.interp(along, run, pts[:, 1])], 1)
+    cast = body.world.cast
+    out = {}
+    for n in names:
+        o = cast.actors[n]
+        v = np.asarray(body.velocity.get(n, np.zeros(2)), float)
+        vn = float(np.hypot(*v))
+        if vn < 1e-9:
+            continue
+        p0 = o.position()
+        tmax = h
+        if o.planned_path:
+            tmax = float(np.hypot(*(np.asarray(o.planned_path[-1]) - p0))) / vn
+        them = p0 + np.minimum(t, tmax)[:, None] * v
+        hit = np.hypot(*(me - them).T) < o.radius + body.clearance
+        if hit.any():
+            tc = float(t[int(np.argmax(hit))])
+            out[n] = _window_obstacle(o, n, v, tc, WINDOW_SWINGS * 3 * body.stage)
+    return out
