@@ -135,3 +135,23 @@ def test_among_a_few_walkers_their_sweeps_are_planned_round_as_ever():
     got = a.planner.replan_obstacle("b", pos)
     want = sweep.grown(a.body.radius)
     assert got.center == pytest.approx(want.center) and got.half_size == want.half_size
+
+
+def test_the_path_meets_a_crossing_walker_only_when_both_are_there_at_once():
+    # 'a' walks along +x from the origin at 0.05 m a frame; 'b' crosses x = 2 going -z
+    pts = [(0.0, 0.0), (6.0, 0.0)]
+    w = 3 * 5 * _timed.WINDOW_SWINGS
+    # b reaches the crossing at frame 40, as a does: met, its window round the first frame
+    # they come within its radius and the clearance (0.7 m)
+    body = _body((2.0, 1.2), (0.0, -0.03))
+    got = _timed.path_conflicts(body, ["b"], pts, 0.05)
+    assert set(got) == {"b"}
+    ob = got["b"]
+    assert isinstance(ob, Rect) and ob.contains((2.0, 0.0))
+    assert ob.half_size[0] <= (2 * w * 0.03) / 2.0 + 0.3 + 1e-9
+    # b crossed long before a gets there (it starts past the way, going away): not met
+    body = _body((2.0, -1.5), (0.0, -0.03))
+    assert _timed.path_conflicts(body, ["b"], pts, 0.05) == {}
+    # b standing (no velocity): left to the planner's rounds, not met in time
+    body = _body((2.0, 0.0), (0.0, 0.0))
+    assert _timed.path_conflicts(body, ["b"], pts, 0.05) == {}
