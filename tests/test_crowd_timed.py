@@ -117,6 +117,7 @@ def _far_walker():
 
 def test_in_a_knot_the_crowd_planner_leaves_out_a_walker_it_cannot_reach_in_time(monkeypatch):
     w, a, sweep = _far_walker()
+    monkeypatch.setattr(_passing, "TIMED", True)
     monkeypatch.setattr(_passing, "TIMED_CROWD", 1)
     monkeypatch.setattr(_passing, "TIMED_NEAR_M", 9.0)
     pos = w.cast.actors["a"].position()
@@ -126,7 +127,8 @@ def test_in_a_knot_the_crowd_planner_leaves_out_a_walker_it_cannot_reach_in_time
     assert a.planner.replan_obstacle("b", pos) is None
 
 
-def test_among_a_few_walkers_their_sweeps_are_planned_round_as_ever():
+def test_among_a_few_walkers_their_sweeps_are_planned_round_as_ever(monkeypatch):
+    monkeypatch.setattr(_passing, "TIMED", True)
     w, a, sweep = _far_walker()
     pos = w.cast.actors["a"].position()
     assert not a.planner.in_a_knot(pos)  # one walker, 9 m off: no knot
@@ -155,3 +157,13 @@ def test_the_path_meets_a_crossing_walker_only_when_both_are_there_at_once():
     # b standing (no velocity): left to the planner's rounds, not met in time
     body = _body((2.0, 0.0), (0.0, 0.0))
     assert _timed.path_conflicts(body, ["b"], pts, 0.05) == {}
+
+
+def test_off_by_default_nobody_plans_by_the_time_of_meeting(monkeypatch):
+    assert _passing.TIMED is False  # measured: it lost walkers (docs/walking.md)
+    w, a, sweep = _far_walker()
+    monkeypatch.setattr(_passing, "TIMED_CROWD", 1)
+    monkeypatch.setattr(_passing, "TIMED_NEAR_M", 9.0)
+    pos = w.cast.actors["a"].position()
+    assert not a.planner.in_a_knot(pos)
+    assert a.planner.timed(pos, np.array([12.0, 0.0]), [sweep]) == [sweep]

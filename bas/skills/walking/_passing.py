@@ -70,13 +70,18 @@ _WAYPOINT_M = 0.15  # a waypoint this close to the body is passed, not headed fo
 _IN_ITS_WAY_M = 0.1
 _ITS_WAY_M = 2.0  # ... along that way's first this many metres
 _OFF_WAY_M = 0.15  # ... and steps off it until it passes the way by this much more
-#: Among ``TIMED_CROWD`` walkers under way or more within ``TIMED_NEAR_M`` (m between the
-#: circles), walkers are planned round by the time of meeting (``_timed.py``)
-TIMED = True
-TIMED_ALL = False  # "path" mode: also walkers not near the path where they stand
-TIMED_MODE = "meet"  # or "path": round the walkers the planned path meets in time
+#: With ``TIMED`` (off: measured, it lost walkers; docs/walking.md, "Planning by the time of
+#: meeting"), among ``TIMED_CROWD`` walkers under way or more within ``TIMED_NEAR_M`` (m
+#: between the circles), walkers are planned round by the time of meeting (``_timed.py``):
+#: ``TIMED_MODE`` "path" round those the planned path meets at the same time (with
+#: ``TIMED_ALL`` also those not near the path where they stand now), "meet" each where it
+#: will be at the first possible meeting
+TIMED = False
+TIMED_ALL = True
+TIMED_MODE = "path"
 TIMED_CROWD = 4
 TIMED_NEAR_M = 3.0
+TIMED_GOAL_M = 0.0  # ... and only with its goal at least this far (m)
 
 
 class CrowdPlanner(_Planner):
@@ -159,7 +164,8 @@ class CrowdPlanner(_Planner):
             for n in sorted(self._through)
             if n in self.world.cast.actors and n not in have
         ]
-        if TIMED_MODE == "path" and self.in_a_knot(pos):
+        far = float(np.hypot(*(np.asarray(goal, float) - pos))) >= TIMED_GOAL_M
+        if TIMED_MODE == "path" and far and self.in_a_knot(pos):
             grown, res = self.plan_in_time(pos, goal, face, grown)
         else:
             grown = self.passing_over(pos, goal, self.timed(pos, goal, grown))
@@ -193,7 +199,9 @@ class CrowdPlanner(_Planner):
         """``grown`` with each walker under way planned round where it will be when this
         walker at ``pos`` could meet it (:func:`_timed.timed_obstacle`, grown as the planner
         grows it for ``goal``), or left out when that is beyond the horizon."""
-        if not self.in_a_knot(pos):
+        if float(np.hypot(*(np.asarray(goal, float) - pos))) < TIMED_GOAL_M or not (
+            self.in_a_knot(pos)
+        ):
             return grown
         cast, out, s = self.world.cast, [], self.speed()
         other = self.target.other.name if self.target.kind == "actor" else None
@@ -268,8 +276,9 @@ class CrowdPlanner(_Planner):
     def replan_obstacle(self, name: str, pos):
         """:meth:`_Planner.replan_obstacle` of a walker under way: where it will be when this
         walker could meet it (:meth:`timed`), grown by the radius; None beyond the horizon."""
+        near = float(np.hypot(*(self.target.centre() - pos))) < TIMED_GOAL_M
         if (self.target.kind == "actor" and self.target.other.name == name) or not (
-            self.in_a_knot(pos)
+            not near and self.in_a_knot(pos)
         ):
             return super().replan_obstacle(name, pos)
         ob = timed_obstacle(self.body, name, pos, self.speed())
