@@ -20,7 +20,6 @@ import math
 import numpy as np
 
 from bas.planning import Rect, path_length, segment_is_free
-from bas.skills.walking import _timed
 from bas.skills.walking._choice import _SAFE_M, PERSONAL_M
 from bas.skills.walking._crowd import crowd_of
 from bas.skills.walking._gait import MAX_TURN_DEG, _turn_to_deg, leg_length_m, step_length_m
@@ -34,7 +33,6 @@ from bas.skills.walking._planner import (
     _Planner,
     path_left,
 )
-from bas.skills.walking._timed import path_conflicts, timed_obstacle
 
 #: In a crowd (``_SIDE_STEP_CROWD`` walkers or more within ``_SIDE_STEP_NEAR_M``, m between
 #: the circles), a way more than ``_IN_PLACE_DEG`` off the heading (a turn in place: no
@@ -70,18 +68,6 @@ _WAYPOINT_M = 0.15  # a waypoint this close to the body is passed, not headed fo
 _IN_ITS_WAY_M = 0.1
 _ITS_WAY_M = 2.0  # ... along that way's first this many metres
 _OFF_WAY_M = 0.15  # ... and steps off it until it passes the way by this much more
-#: With ``TIMED`` (off: measured, it lost walkers; docs/walking.md, "Planning by the time of
-#: meeting"), among ``TIMED_CROWD`` walkers under way or more within ``TIMED_NEAR_M`` (m
-#: between the circles), walkers are planned round by the time of meeting (``_timed.py``):
-#: ``TIMED_MODE`` "path" round those the planned path meets at the same time (with
-#: ``TIMED_ALL`` also those not near the path where they stand now), "meet" each where it
-#: will be at the first possible meeting
-TIMED = False
-TIMED_ALL = True
-TIMED_MODE = "path"
-TIMED_CROWD = 4
-TIMED_NEAR_M = 3.0
-TIMED_GOAL_M = 0.0  # ... and only with its goal at least this far (m)
 
 
 class CrowdPlanner(_Planner):
@@ -164,12 +150,8 @@ class CrowdPlanner(_Planner):
             for n in sorted(self._through)
             if n in self.world.cast.actors and n not in have
         ]
-        far = float(np.hypot(*(np.asarray(goal, float) - pos))) >= TIMED_GOAL_M
-        if TIMED_MODE == "path" and far and self.in_a_knot(pos):
-            grown, res = self.plan_in_time(pos, goal, face, grown)
-        else:
-            grown = self.passing_over(pos, goal, self.timed(pos, goal, grown))
-            res = super().plan_to(pos, goal, face, grown)
+        grown = self.passing_over(pos, goal, grown)
+        res = super().plan_to(pos, goal, face, grown)
         self.queue_for = None
         cast = self.world.cast
         queued = sorted(
@@ -189,100 +171,6 @@ class CrowdPlanner(_Planner):
         ):
             self.queue_for = queued[0][1]
         return res
-
-    def speed(self) -> float:
-        """The walker's free speed, m a frame."""
-        body = self.body
-        return step_length_m(body.stride, leg_length_m(body.actor.figure)) / (3 * body.stage)
-
-    def timed(self, pos, goal, grown) -> list:
-        """``grown`` with each walker under way planned round where it will be when this
-        walker at ``pos`` could meet it (:func:`_timed.timed_obstacle`, grown as the planner
-        grows it for ``goal``), or left out when that is beyond the horizon."""
-        if float(np.hypot(*(np.asarray(goal, float) - pos))) < TIMED_GOAL_M or not (
-            self.in_a_knot(pos)
-        ):
-            return grown
-        cast, out, s = self.world.cast, [], self.speed()
-        other = self.target.other.name if self.target.kind == "actor" else None
-        for ob in grown:
-            if ob.name in cast.actors and ob.name != other and isinstance(ob, Rect):
-                ob = timed_obstacle(self.body, ob.name, pos, s)
-                if ob is None:
-                    continue
-                ob = self.grow(ob, goal)
-            out.append(ob)
-        return out
-
-    def plan_in_time(self, pos, goal, face, grown):
-        """Plan round the props and standing actors of ``grown``, then round the walkers
-        under way that the path would meet at the same time (``_timed.path_conflicts``,
-        where each will be then), in rounds until the path meets no more (four at most).
-        Returns the obstacles planned round and :meth:`_Planner.plan_to`'s result."""
-        cast = self.world.cast
-        other = self.target.other.name if self.target.kind == "actor" else None
-        moving = [
-            ob.name
-            for ob in grown
-            if ob.name in cast.actors and ob.name != other and isinstance(ob, Rect)
-        ]
-        base = [ob for ob in grown if ob.name not in moving]
-        added: dict = {}
-        s = self.speed()
-        if TIMED_ALL:  # every walker under way that could be met within the horizon
-            reach = _timed.HORIZON_S * self.world.fps * 2.0 * s + 1.0
-            moving += [
-                n
-                for n, o in cast.actors.items()
-                if n != self.body.name
-                and n != other
-                and n not in moving
-                and is_walking(self.world, n)
-                and float(np.hypot(*(o.position() - pos))) < reach
-                and isinstance(self.body.actor_obstacle(n), Rect)
-                and not self.avoids(n, goal)
-                and not self.leading(n, pos, goal)
-            ]
-        for _ in range(4):
-            now = self.passing_over(pos, goal, base + [added[n] for n in sorted(added)])
-            res = _Planner.plan_to(self, pos, goal, face, now)
-            if not res.ok:
-                break
-            pts = [tuple(map(float, pos))] + list(res.waypoints)
-            new = path_conflicts(self.body, [n for n in moving if n not in added], pts, s)
-            if not new:
-                break
-            added.update({n: self.grow(ob, goal) for n, ob in new.items()})
-        return now, res
-
-    def in_a_knot(self, pos) -> bool:
-        """Whether the walker at ``pos`` plans by the time of meeting (:meth:`timed`): among
-        ``TIMED_CROWD`` or more walkers under way within ``TIMED_NEAR_M`` (m between the
-        circles). A few walkers crossing (the shipped scenes' two to four) plan round the
-        sweeps as ever."""
-        if not TIMED:
-            return False
-        cast, me, count = self.world.cast, self.body.name, 0
-        for n, o in cast.actors.items():
-            if n == me or not is_walking(self.world, n):
-                continue
-            d = float(np.hypot(*(o.position() - pos))) - o.radius - self.body.radius
-            if d < TIMED_NEAR_M:
-                count += 1
-                if count >= TIMED_CROWD:
-                    return True
-        return False
-
-    def replan_obstacle(self, name: str, pos):
-        """:meth:`_Planner.replan_obstacle` of a walker under way: where it will be when this
-        walker could meet it (:meth:`timed`), grown by the radius; None beyond the horizon."""
-        near = float(np.hypot(*(self.target.centre() - pos))) < TIMED_GOAL_M
-        if (self.target.kind == "actor" and self.target.other.name == name) or not (
-            not near and self.in_a_knot(pos)
-        ):
-            return super().replan_obstacle(name, pos)
-        ob = timed_obstacle(self.body, name, pos, self.speed())
-        return None if ob is None else ob.grown(self.body.radius)
 
     def in_narrows(self, names) -> bool:
         """Whether one of the actors ``names`` stands in a narrows: nearer a prop than its

@@ -391,17 +391,12 @@ class _Planner:
             for n in sorted(near):
                 if n not in seen:
                     passed = self.avoids(n, route.goal) or self.leading(n, pos, route.goal)
-                    seen[n] = None if passed else self.replan_obstacle(n, pos)
+                    seen[n] = None if passed else body.actor_obstacle(n).grown(body.radius)
                 if seen[n] is None:
                     continue
                 if not segment_is_free(tuple(a), tuple(b), (seen[n],)):
                     return True
         return False
-
-    def replan_obstacle(self, name: str, pos):
-        """Actor ``name`` as ``needs_replan`` tests the path ahead against it (the walker at
-        ``pos``): its obstacle grown by the walker's radius; None: not in the way."""
-        return self.body.actor_obstacle(name).grown(self.body.radius)
 
     def detour_is_needless(self, route: Planned, path, i: int, pos) -> bool:
         """Whether the way left goes round actors (``route.known``) although the straight way
