@@ -12,7 +12,7 @@ import pytest
 
 from bas.defaults import default_world
 from bas.skills.walking import walk_crowd
-from bas.skills.walking._fsm import _BLOCK_M, _WalkTo
+from bas.skills.walking._fsm import _BLOCK_M, _CROWD_IDLE_SWINGS, _WalkTo
 from bas.skills.walking._places import walks_of
 
 _SUITE = Path(__file__).resolve().parents[1] / "tools" / "crowd_suite.py"
@@ -105,10 +105,12 @@ def test_the_check_of_named_blockers_catches_a_blocker_far_away():
 # -- waiting for a walker on the goal -----------------------------------------------------------
 
 
-def _occupied_goal_world():
+def _occupied_goal_world(pocket: bool = False):
     """'me' walks to (3, 0), where 'sit' stands; 'sit' walks to (3, 3), out of the room
     through the one gap, which a standing 'door' closes: it waits on me's goal (its waits
-    count: 'door' never moves) and then fails there."""
+    count: 'door' never moves) and then fails there. With ``pocket``, 'sit' stands in a
+    pocket of walls open only to the west (me's way in) and in a 1 m gap to the north, where
+    'door' stands instead: no spot to step off me's goal to."""
     w = default_world(25)
     w.create_actor("me", position=(0.0, 0.0))
     w.create_actor("sit", position=(3.0, 0.0), facing_deg=-90.0)
@@ -118,7 +120,11 @@ def _occupied_goal_world():
     w.cast.create_prop("back", "box", (12.2, 1.0, 0.2), position=(3.0, -1.0))
     w.cast.create_prop("end_w", "box", (0.2, 1.0, 2.4), position=(-3.0, 0.1))
     w.cast.create_prop("end_e", "box", (0.2, 1.0, 2.4), position=(9.0, 0.1))
-    w.create_actor("door", position=(3.0, 1.2))
+    if pocket:
+        w.cast.create_prop("pocket_nw", "box", (0.3, 1.0, 0.2), position=(2.35, 0.65))
+        w.cast.create_prop("pocket_s", "box", (1.4, 1.0, 0.2), position=(2.9, -0.65))
+        w.cast.create_prop("pocket_e", "box", (0.2, 1.0, 1.5), position=(3.55, 0.0))
+    w.create_actor("door", position=(3.0, 0.8 if pocket else 1.2))
     got = []
     w.listeners.append(got.append)
     return w, got
@@ -151,6 +157,33 @@ def test_a_walker_with_no_path_steps_off_the_goal_of_a_walker_come_for_it():
     assert max(waits_of_me) < 16
     gap = np.hypot(*(w.cast.actors["sit"].position() - (3.0, 0.0)))
     assert gap > 0.3 + 0.3 + 0.1  # 'sit' stands off the goal, beyond me's clearance
+
+
+def test_a_walker_waits_for_a_walker_on_its_goal_beyond_its_own_waits_and_names_it():
+    """As above, but 'sit' stands in a pocket open only to me's way in (and north, where
+    'door' stands): it cannot step off me's goal, so it waits there. While 'sit' walks, me's
+    waits for it do not count against its own 16 (walk_to's crowd waits): 'me' gives up only
+    after 'sit' has failed and stands for good, and 16 more waits."""
+    w, got = _occupied_goal_world(pocket=True)
+    walk_crowd(w, [("sit", "3,3"), ("me", "3,0")])
+    waits_of_me, sit_walking = [], []
+    for _ in range(1500):
+        w.step()
+        me = walks_of(w).get("me")
+        if me is not None:
+            waits_of_me.append(me.body.waits + me.crowd_waits)
+            sit_walking.append(me.is_walking("sit"))
+        if len({c.actor for c in got}) == 2:
+            break
+    done = {c.actor: c for c in got}
+    assert set(done) == {"me", "sit"}
+    assert not done["sit"].ok and "'door'" in done["sit"].reason
+    assert not done["me"].ok and "occupied by 'sit'" in done["me"].reason
+    assert done["me"].frame > done["sit"].frame
+    assert max(waits_of_me) > 16 and max(waits_of_me) <= 16 + _CROWD_IDLE_SWINGS + 1
+    assert any(sit_walking) and not sit_walking[-1]
+    gap = np.hypot(*(w.cast.actors["sit"].position() - (3.0, 0.0)))
+    assert gap < 0.3 + 0.3 + 0.1  # 'sit' really stands on the goal
 
 
 # -- taking turns for places --------------------------------------------------------------------
