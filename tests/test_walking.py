@@ -322,7 +322,7 @@ def test_the_sweep_of_a_walker_runs_from_it_to_its_goal_not_past(world):
     bob = world.create_actor("bob", position=(0.0, 0.0))
     bob.planned_path = [(0.6, 0.0)]
     w = _Walker.__new__(_Walker)  # only what actor_obstacle reads
-    w.world, w.stage, w.looks, w._obstacles = world, 8, 0, (None, {})
+    w.world, w.stage, w.looks, w._decision = world, 8, 0, (None, {})
     w.velocity = {"bob": np.array([1.5 / (_SWEEP_SWINGS * 3 * w.stage), 0.0])}
     sweep = w.actor_obstacle("bob")
     assert isinstance(sweep, Rect)

@@ -18,7 +18,7 @@ import math
 
 import numpy as np
 
-from bas.skills.walking._choice import _SAFE_M
+from bas.skills.walking._choice import _SAFE_M, turn_stride_cap
 from bas.skills.walking._gait import MAX_SIDE_DEG, MAX_STRIDE_DEG, leg_length_m
 from bas.skills.walking._walker import Swing
 
@@ -117,8 +117,6 @@ def swing_nearest(chooser, spot) -> Swing | None:
     keeping the room the chooser asks of every swing (:func:`_safe_best`). For a walker to
     step to a spot a swing or two away in any direction, off another's goal; None when no
     candidate is safe or the best goes nowhere."""
-    from bas.skills.walking._choice import turn_stride_cap
-
     body = chooser.body
     forced = body.forced_side()
     best = None

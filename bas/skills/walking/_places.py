@@ -8,6 +8,7 @@ import numpy as np
 
 from bas.planning import Circle, plan_path, segments_are_free
 from bas.skills.walking._choice import PERSONAL_M
+from bas.skills.walking._finish import swing_nearest
 from bas.skills.walking._gait import MAX_TURN_DEG, _turn_to_deg
 from bas.skills.walking._obstacles import prop_obstacles
 from bas.skills.walking._planner import path_left
@@ -324,7 +325,7 @@ def _step_off(walk, ctx, other, pos, heading, then) -> bool:
             return False
         return _take(walk, ctx, pick, then)
     for spot in aside_spots(walk, other, pos)[:_SPOTS_TRIED]:
-        pick = _swing_towards(walk, spot, pos, heading)
+        pick = swing_nearest(walk.chooser, spot)
         if pick is None:
             continue
         rest = walk.body.simulate(pick.side, [(pick.forward, pick.turn, pick.sideways)])[0][0]
@@ -372,14 +373,6 @@ def aside_spots(walk, other, pos) -> list:
         for k in np.argsort(dist, kind="stable")
         if room[k] >= 0.0 and not _in_way_in(walk, other, ring[k])
     ]
-
-
-def _swing_towards(walk, spot, pos, heading):
-    """The safe swing landing nearest ``spot`` from ``pos`` (:func:`_finish.swing_nearest`:
-    a stride with a turn, a step back or a side step); None when none goes somewhere."""
-    from bas.skills.walking._finish import swing_nearest
-
-    return swing_nearest(walk.chooser, spot)
 
 
 def walker_beside(walk, pos, within: float = 0.5) -> str | None:

@@ -196,9 +196,6 @@ class _Planner:
         # whether an actor (name, the goal planned) is left to local avoidance on the way
         # rather than planned round: set by walk_to (walkers, among other walkers), else none
         self.avoids: Callable[[str, object], bool] = lambda name, goal: False
-        # what one decision reads many times, made once for it (nothing moves while the
-        # walker decides): keyed by (frame, the body's looks), see _decided
-        self._memo: tuple = (None, {})
 
     # -- a plan ------------------------------------------------------------------------
     def plan(self, pos: np.ndarray) -> PlanOutcome:
@@ -393,7 +390,6 @@ class _Planner:
         # the fastest other's speed (one hypot call: its values are the scalar calls')
         v = list(body.velocity.values())
         sweep = float(np.hypot(*np.array(v).T).max()) if v else 0.0
-        sweep = max(sweep, 0.0)
         sweep *= _SWEEP_SWINGS * 3 * body.stage
         pts = [pos] + path[i:]
         # the segments looked at: up to the first that ends beyond the lookahead
@@ -443,17 +439,10 @@ class _Planner:
         return segment_is_free(tuple(pos), tuple(goal), grown)
 
     # -- the other actors --------------------------------------------------------------
-    def _decided(self) -> dict:
-        """This decision's memo (a new one when the frame or the body's look changed)."""
-        key = (self.world.time, self.body.looks)
-        if self._memo[0] != key:
-            self._memo = (key, {})
-        return self._memo[1]
-
     def others(self) -> _Others:
         """The other actors as they stand in this decision (:class:`_Others`, made once for
         it, from the body's last look when it was taken in this frame)."""
-        memo = self._decided()
+        memo = self.body.decided()
         got = memo.get("others")
         if got is None:
             look = self.body.last_look
@@ -465,7 +454,7 @@ class _Planner:
         """The body's forward direction (2,) at rest and its own pace (m a frame) at its
         stride, as :meth:`leading` reads them: once a decision (and stride: a decision sets
         the stride for a dense crowd after its first plan)."""
-        memo, body = self._decided(), self.body
+        memo, body = self.body.decided(), self.body
         got = memo.get("pace")
         if got is None or got[0] != body.stride:
             h = math.radians(body.rest()[1])

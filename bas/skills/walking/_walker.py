@@ -94,7 +94,7 @@ class _Walker:
         # the last look: (frame, the others' names in the cast's order, their floor
         # positions (N, 2)); read-only (nothing moves while the walker decides)
         self.last_look: tuple | None = None
-        self._obstacles: tuple = (None, {})  # ((frame, looks), {name: (actor, path, obstacle)})
+        self._decision: tuple = (None, {})  # ((frame, looks), this decision's memo): decided()
 
     # -- the walker's state --------------------------------------------------------------
     def feet_down(self) -> bool:
@@ -186,6 +186,14 @@ class _Walker:
             self.velocity[n] = np.zeros(2) if v is None else v
             self.seen[n] = (now, p)
 
+    def decided(self) -> dict:
+        """This decision's memo, for what one decision reads many times (nothing moves while
+        the walker decides): a new one when the frame or the look changed."""
+        key = (self.world.time, self.looks)
+        if self._decision[0] != key:
+            self._decision = (key, {})
+        return self._decision[1]
+
     def actor_obstacle(self, name: str):
         """Another actor as a planning obstacle: its bounding circle, or, while it walks, the
         rectangle it sweeps over the next two swings (``_SWEEP_SWINGS``), but not beyond the
@@ -193,10 +201,7 @@ class _Walker:
         look, which sets the velocities) for each actor and planned path (a new plan sets a
         new list): nothing else it reads moves while the walker decides."""
         o = self.world.cast.actors[name]
-        key = (self.world.time, self.looks)
-        if self._obstacles[0] != key:
-            self._obstacles = (key, {})
-        memo = self._obstacles[1]
+        memo = self.decided().setdefault("obstacles", {})  # name -> (actor, path, obstacle)
         got = memo.get(name)
         if got is not None and got[0] is o and got[1] is o.planned_path:
             return got[2]
