@@ -9,7 +9,7 @@ moves at up to the walk's free speed (``DEFAULT_SPEED_MPS``, 1.2 m/s; a scenario
 by ORCA (van den Berg, Guy, Lin and Manocha, "Reciprocal n-Body Collision Avoidance", 2011):
 a small implementation of RVO2's method written here from the paper and the library's
 published algorithm (its ``linearProgram1-3``), not ``bas/avoidance.py``'s, so that the
-reference does not share the project's choices (its keep-right turn, passing side, priorities).
+reference shares neither the project's code nor its choices (its keep-right turn, priorities).
 
 Each step (``DT_S``) every disc that has not arrived
 
@@ -29,8 +29,14 @@ Each step (``DT_S``) every disc that has not arrived
 * moves by that velocity for ``DT_S``.
 
 A disc that has arrived stays a disc of the crowd (it prefers to stand on its goal; pushed off,
-it steps back). Symmetric meetings (a circle swap) are broken by a seeded perturbation of the
-preferred velocities of ``PERTURB_MPS`` (RVO2's examples do the same).
+it steps back). Symmetric meetings: on an exact collision course RVO2's least change only
+brakes (the cut-off circle), and circle swaps of 3 to 32 deadlocked at the centre at horizons
+of 1 to 10 s, with RVO2's perturbation of the preferred velocity (up to 0.1 m/s) or a turn of
+it to the right (up to 0.5 rad) alike. So on a collision course within the horizon, both discs
+of a pair take the leg that passes on the walker's right unless the relative velocity lies
+more than ``PASS_RIGHT_RAD`` to the left (a convention like the project's ``pass_right``; it
+keeps the pair reciprocal), and a hindered disc's preferred velocity is perturbed by up to
+``PERTURB_MPS`` (seeded).
 
 The figures, as ``crowd_suite.measure`` computes them:
 
@@ -38,23 +44,21 @@ The figures, as ``crowd_suite.measure`` computes them:
   time is the start of the step in which it got there plus the rest of its planned path at that
   step's start over its speed (its last part-step counted at full speed);
 * least gap: the least distance between two discs (bounding circles) at the ends of the steps;
-* time ratio: arrival time over the same walk alone. The suite's alone walk is the walker's
-  simulated walk with no other walker (its start-up, turns, strides, the closing of its feet);
-  a disc's alone walk is its planned path's length over its speed (what a lone disc takes
-  exactly), so each ratio compares like with like.
+* time ratio: arrival time over the same walk alone: the suite's is the walker's simulated walk
+  with no other walker (its start-up, turns, strides, closing its feet), a disc's its planned
+  path's length over its speed (what a lone disc takes exactly): like with like.
 
 :func:`door_bound` is an exact lower bound on the p90 any method can reach in ``door_20``
 (discs no faster than their free speed through the doorway; see its docstring).
 
     .venv/bin/python tools/crowd_reference.py [--seeds N] [--horizon S] [--dt S] [NAME ...]
 
-prints per scenario (variant) its arrival, least gap, mean ratio and p90, and the doorway's bound
-beside door_20's; then the pooled p90 (as crowd_suite and crowd_variants pool).
+prints per scenario variant its discs' arrival, least gap, mean ratio and p90, the doorway's
+bound, the walkers' p90 (``--against``, main's saved figures), and the pooled p90s.
 """
 
 from __future__ import annotations
 
-import importlib.util
 import math
 import os
 import sys
@@ -66,18 +70,8 @@ import numpy as np
 _HERE = os.path.dirname(os.path.abspath(__file__))
 
 
-def _suite():
-    """tools/crowd_suite.py, beside this file (its scenarios and constants)."""
-    if "crowd_suite" not in sys.modules:
-        spec = importlib.util.spec_from_file_location(
-            "crowd_suite", os.path.join(_HERE, "crowd_suite.py")
-        )
-        sys.modules["crowd_suite"] = importlib.util.module_from_spec(spec)
-        spec.loader.exec_module(sys.modules["crowd_suite"])
-    return sys.modules["crowd_suite"]
-
-
-cs = _suite()
+sys.path.insert(0, _HERE)
+import crowd_suite as cs  # noqa: E402  (beside this file: the scenarios; it puts bas on the path)
 
 from bas.planning import Circle, plan_path  # noqa: E402
 from bas.skills.walking._gait import DEFAULT_SPEED_MPS  # noqa: E402
@@ -91,7 +85,6 @@ OBSTACLE_HORIZON_S = 0.5  # ... and for props (s)
 NEIGHBOUR_M = 6.0  # discs whose centres are this close are neighbours (m)
 MAX_NEIGHBOURS = 10  # at most this many, the nearest first
 PERTURB_MPS = 1e-3  # the seeded perturbation of a hindered disc's preferred velocity (m/s, at most)
-KEEP_RIGHT_RAD = 0.0  # ... and its turn to its right (rad)
 PASS_RIGHT_RAD = 0.1  # on a collision course, pass on the right unless this far to the left
 ARRIVED_EPS_M = 1e-3  # a disc this close to its goal has arrived (m)
 SAFE_M = 0.003  # the planner's margin for a goal in the clearance (the walker's _SAFE_M)
@@ -295,8 +288,7 @@ class Reference:
         return np.isfinite(self.arrival_s)
 
     @property
-    def ratios(self) -> list[float]:
-        """Arrival over alone, for the discs that arrived (crowd_suite.measure's ratios)."""
+    def ratios(self) -> list[float]:  # arrival over alone of those that arrived, as the suite
         ok = self.arrived & (self.alone_s > 0)
         return list(map(float, self.arrival_s[ok] / self.alone_s[ok]))
 
@@ -352,7 +344,6 @@ def simulate(
     clock_s: float = CLOCK_S,
     seed: int | None = None,
     perturb_mps: float = PERTURB_MPS,
-    keep_right_rad: float = KEEP_RIGHT_RAD,
     pass_right_rad: float = PASS_RIGHT_RAD,
 ) -> Reference:
     """Walk the scenario's walkers as discs with ORCA (the module's docstring) until every disc
@@ -391,40 +382,29 @@ def simulate(
                 path = [tuple(pos[i]), tuple(goals[i])]
             q, rest[i] = _along(path, speed[i] * dt)
             pref[i] = (np.array(q) - pos[i]) / dt
-        # the tie-breaks, for a disc whose preferred velocity is not permitted (a hindered one:
-        # a disc alone walks its path exactly): turned to its right by keep_right_rad (the
-        # walker's right of (dx, dz) is (-dz, dx)), and the seeded perturbation
-        c, sn = math.cos(keep_right_rad), math.sin(keep_right_rad)
-        turned = np.c_[c * pref[:, 0] - sn * pref[:, 1], sn * pref[:, 0] + c * pref[:, 1]]
+        # the seeded perturbation, for a disc whose preferred velocity is not permitted (a
+        # hindered one: a disc alone walks its path exactly)
         a = rng.uniform(0.0, 2 * math.pi, n)
-        turned += perturb_mps * rng.uniform(0.0, 1.0, n)[:, None] * np.c_[np.cos(a), np.sin(a)]
+        turned = (
+            pref + perturb_mps * rng.uniform(0.0, 1.0, n)[:, None] * np.c_[np.cos(a), np.sin(a)]
+        )
         d = np.hypot(*(pos[:, None] - pos[None]).transpose(2, 0, 1))
         np.fill_diagonal(d, np.inf)
         order = np.argsort(d, axis=1, kind="stable")[:, :MAX_NEIGHBOURS]
         new = np.empty_like(vel)
         for i in range(n):
             p, v = tuple(pos[i]), tuple(vel[i])
+            near = [_nearest(ob, p) for ob in obstacles]
+            reach = radius + speed[i] * obstacle_horizon_s + 0.5  # props beyond cannot matter
             lines = [
-                _prop_line(p, _nearest(ob, p), radius, obstacle_horizon_s, dt)
-                for ob in obstacles
-                if math.dist(p, _nearest(ob, p)) < radius + speed[i] * obstacle_horizon_s + 0.5
+                _prop_line(p, q, radius, obstacle_horizon_s, dt)
+                for q in near
+                if math.dist(p, q) < reach
             ]
             n_obst = len(lines)
-            for j in order[i]:
-                if d[i, j] > NEIGHBOUR_M:
-                    break
-                lines.append(
-                    _disc_line(
-                        p,
-                        v,
-                        tuple(pos[j]),
-                        tuple(vel[j]),
-                        2 * radius,
-                        horizon_s,
-                        dt,
-                        pass_right_rad,
-                    )
-                )
+            for j in (j for j in order[i] if d[i, j] <= NEIGHBOUR_M):
+                q, u = tuple(pos[j]), tuple(vel[j])
+                lines.append(_disc_line(p, v, q, u, 2 * radius, horizon_s, dt, pass_right_rad))
             result = [float(pref[i, 0]), float(pref[i, 1])]
             if all(_det(dx, dz, px - result[0], pz - result[1]) <= 0.0 for px, pz, dx, dz in lines):
                 new[i] = result  # unhindered
@@ -447,20 +427,9 @@ def simulate(
         for ob in obstacles:
             for i in range(n):
                 min_prop_gap = min(min_prop_gap, math.dist(pos[i], _nearest(ob, pos[i])) - radius)
-    return Reference(
-        sc.name,
-        names,
-        arrival,
-        alone,
-        min_gap,
-        min_prop_gap,
-        steps,
-        time.process_time() - t_cpu,
-        np.array(track),
-        hindered,
-        infeasible,
-        failures,
-    )
+    cpu = time.process_time() - t_cpu
+    return Reference(sc.name, names, arrival, alone, min_gap, min_prop_gap, steps, cpu,
+                     np.array(track), hindered, infeasible, failures)  # fmt: skip
 
 
 # -- the doorway's capacity --------------------------------------------------------------------
@@ -534,15 +503,8 @@ def door_bound(sc, alone_s: np.ndarray, q: float = 90.0) -> dict | None:
     own = np.array([_via(a, b, x0, mid - half, mid + half) for a, b in zip(s, g)]) / v
     out = (g[:, 0] - x0 - rho) / v
     far = max(z_max, -z_min) + 100.0
-    round_s = (
-        np.array(
-            [
-                min(_via(a, b, x0, z_max + rho, far), _via(a, b, x0, -far, z_min - rho))
-                for a, b in zip(s, g)
-            ]
-        )
-        / v
-    )
+    ends = [(z_max + rho, far), (-far, z_min - rho)]  # round a wall's end instead
+    round_s = np.array([min(_via(a, b, x0, *e) for e in ends) for a, b in zip(s, g)]) / v
     n = len(s)
     need = int(math.floor(q / 100.0 * (n - 1))) + 1  # walkers at or under the bound
 
@@ -551,10 +513,9 @@ def door_bound(sc, alone_s: np.ndarray, q: float = 90.0) -> dict | None:
         ok_round = round_s <= dead
         count = int(ok_round.sum())
         door = np.sort((dead - out)[~ok_round & (own <= dead)])
-        k = 0
+        k = 0  # through the door in the order of the deadlines, each when the capacity allows
         for d in door:
-            if t0 + (k + 1) * c <= d + 1e-12:
-                k += 1
+            k += t0 + (k + 1) * c <= d + 1e-12
         return count + k >= need
 
     lo, hi = 0.0, 1.0
@@ -568,17 +529,8 @@ def door_bound(sc, alone_s: np.ndarray, q: float = 90.0) -> dict | None:
 
 # -- the table ---------------------------------------------------------------------------------
 
-#: main's per-scenario p90 (bench.crowd_bench --avoid plan, 509f442, 2026-12-18), for the table
-MAIN_P90 = {
-    "circle_8": 2.96,
-    "circle_16": 4.80,
-    "circle_32": 5.40,
-    "lane_10": 3.58,
-    "lane_25": 3.69,
-    "door_20": 5.17,
-    "cross_10": 3.41,
-    "room_30": 2.70,
-}
+#: main's figures over variants 0-3 (crowd_suite --seeds 3 --save, 509f442, 2026-12-18)
+AGAINST = os.path.join(_HERE, "crowd_seeds_goal17.json")
 
 
 def _p90(x) -> float:
@@ -593,25 +545,29 @@ def main(argv) -> None:
     ap.add_argument("--seeds", type=int, default=0, help="variants 0..N of each (crowd_variants)")
     ap.add_argument("--horizon", type=float, default=HORIZON_S, help="ORCA's horizon (s)")
     ap.add_argument("--dt", type=float, default=DT_S, help="the step (s)")
-    ap.add_argument("--keep-right", type=float, default=KEEP_RIGHT_RAD, help="tie-break (rad)")
+    ap.add_argument("--pass-right", type=float, default=PASS_RIGHT_RAD, help="tie-break (rad)")
+    ap.add_argument("--against", default=AGAINST, help="the walkers' figures (--save's JSON)")
     args = ap.parse_args(argv)
-    pooled, per_k = [], {}
+    base = cs._variants().load([args.against])["per"] if os.path.exists(args.against) else {}
+    pooled, per_k, theirs = [], {}, []
     for name in args.names or cs.SCENARIOS:
-        p90s = []
+        p90s, their = [], []
         for k in range(args.seeds + 1):
             vname = f"{name}@{k}" if k else name
             sc = cs.scenario(vname)
-            r = simulate(sc, args.dt, args.horizon, keep_right_rad=args.keep_right)
+            r = simulate(sc, args.dt, args.horizon, pass_right_rad=args.pass_right)
             rat = r.ratios
             pooled += rat
             per_k.setdefault(k, []).extend(rat)
             p90s.append(_p90(rat))
-            bound = door_bound(sc, r.alone_s)
+            b = door_bound(sc, r.alone_s)
             extra = (
-                f"; doorway bound p90 >= {bound['p90']:.2f} ({bound['per_s']:.2f} walkers/s)"
-                if bound
-                else ""
+                f"; doorway bound p90 >= {b['p90']:.2f} ({b['per_s']:.2f} walkers/s)" if b else ""
             )
+            if k in base.get(name, {}):
+                their.append(_p90(base[name][k]["ratios"]))
+                theirs += base[name][k]["ratios"]
+                extra += f"; the walkers' p90 {their[-1]:.2f}"
             print(
                 f"{vname}: arrived {int(r.arrived.sum())}/{len(r.names)}, least gap "
                 f"{r.min_gap_m:.3f} m (props {r.min_prop_gap_m:.3f} m), mean ratio "
@@ -619,17 +575,17 @@ def main(argv) -> None:
                 f"({r.steps} steps, {r.infeasible} infeasible, {r.cpu_s:.1f} s cpu)",
                 flush=True,
             )
-        base = MAIN_P90.get(name)
         print(
             f"{name} disc p90 over {len(p90s)} variants: mean {np.mean(p90s):.2f} "
             f"({' '.join(f'{x:.2f}' for x in p90s)})"
-            + (f"; main (variant 0) {base:.2f}" if base else ""),
+            + (f"; the walkers' mean {np.mean(their):.2f}" if their else ""),
             flush=True,
         )
     vp = [_p90(x) for x in per_k.values()]
     print(
         f"pooled disc p90 {_p90(pooled):.3f} over {len(pooled)} arrivals; per-variant pooled "
         f"{' '.join(f'{x:.3f}' for x in vp)} (sd {np.std(vp):.3f})"
+        + (f"; the walkers' pooled p90 {_p90(theirs):.3f} (the same variants)" if theirs else "")
     )
 
 
