@@ -85,7 +85,7 @@ OBSTACLE_HORIZON_S = 0.5  # ... and for props (s)
 NEIGHBOUR_M = 6.0  # discs whose centres are this close are neighbours (m)
 MAX_NEIGHBOURS = 10  # at most this many, the nearest first
 PERTURB_MPS = 1e-3  # the seeded perturbation of a hindered disc's preferred velocity (m/s, at most)
-PASS_RIGHT_RAD = 0.1  # on a collision course, pass on the right unless this far to the left
+PASS_RIGHT_RAD = 0.3  # on a collision course, pass on the right unless this far to the left
 ARRIVED_EPS_M = 1e-3  # a disc this close to its goal has arrived (m)
 SAFE_M = 0.003  # the planner's margin for a goal in the clearance (the walker's _SAFE_M)
 CLOCK_S = 120.0  # a disc not arrived by then did not arrive (s)
@@ -461,7 +461,7 @@ def _via(s, g, x0, z_lo, z_hi) -> float:
     return math.dist(s, (x0, z)) + math.dist((x0, z), g)
 
 
-def door_bound(sc, alone_s: np.ndarray, q: float = 90.0) -> dict | None:
+def door_bound(sc, alone_s: np.ndarray, q: float = 90.0, c_s: float | None = None) -> dict | None:
     """A lower bound on the ``q`` th percentile of the time ratio that any walk of the scene's
     discs (radius rho, each no faster than its free speed v) can reach, where every walker
     crosses a wall's line through a doorway (door_20); None for another scene.
@@ -484,6 +484,9 @@ def door_bound(sc, alone_s: np.ndarray, q: float = 90.0) -> dict | None:
     It ignores that discs are round (they do not fill the doorway as a fluid would) and the
     crowd before and after the door: a bound, not an estimate.
 
+    ``c_s`` replaces c (s a walker): ``2 rho / v`` is a single file of touching discs at free
+    speed, no longer a bound but what the crowd costs when the doorway flows that well.
+
     Returns ``{"p90": the bound, "per_s": walkers a second at most (1 / c), "c_s": c,
     "t0_s": t0}``."""
     walls = _door_walls(sc)
@@ -497,7 +500,7 @@ def door_bound(sc, alone_s: np.ndarray, q: float = 90.0) -> dict | None:
     if not ((s[:, 0] < x0 - rho).all() and (g[:, 0] > x0 + rho).all()):
         return None
     width = gap_hi - gap_lo
-    c = math.pi * rho * rho / (width * float(v.max()))
+    c = math.pi * rho * rho / (width * float(v.max())) if c_s is None else c_s
     t0 = float(((x0 - rho - s[:, 0]) / v).min())
     mid, half = 0.5 * (gap_lo + gap_hi), 0.5 * width - rho
     own = np.array([_via(a, b, x0, mid - half, mid + half) for a, b in zip(s, g)]) / v
@@ -561,9 +564,10 @@ def main(argv) -> None:
             per_k.setdefault(k, []).extend(rat)
             p90s.append(_p90(rat))
             b = door_bound(sc, r.alone_s)
-            extra = (
-                f"; doorway bound p90 >= {b['p90']:.2f} ({b['per_s']:.2f} walkers/s)" if b else ""
-            )
+            extra = f"; doorway bound p90 >= {b['p90']:.2f} ({b['per_s']:.2f}/s)" if b else ""
+            if b:  # a single file of touching discs at free speed (not a bound)
+                one = door_bound(sc, r.alone_s, c_s=2 * cs.FIG.radius / float(speeds_of(sc).max()))
+                extra += f", in single file {one['p90']:.2f}"
             if k in base.get(name, {}):
                 their.append(_p90(base[name][k]["ratios"]))
                 theirs += base[name][k]["ratios"]
