@@ -74,10 +74,9 @@ sys.path.insert(0, _HERE)
 import crowd_suite as cs  # noqa: E402  (beside this file: the scenarios; it puts bas on the path)
 
 from bas.planning import Circle, plan_path  # noqa: E402
-from bas.skills.walking._gait import DEFAULT_SPEED_MPS  # noqa: E402
-from bas.skills.walking._obstacles import prop_obstacles  # noqa: E402
-from bas.skills.walking._planner import WALK_ARC_M  # noqa: E402
-from bas.skills.walking._walker import PATH_MARGIN_M  # noqa: E402
+from bas.skills.walking import PATH_MARGIN_M, prop_obstacles  # noqa: E402
+from bas.skills.walking._gait import DEFAULT_SPEED_MPS  # noqa: E402  (walk_to's default)
+from bas.skills.walking._planner import WALK_ARC_M  # noqa: E402  (the walker's arc tolerance)
 
 DT_S = 0.05  # the step (s)
 HORIZON_S = 1.0  # ORCA's time horizon for other discs (s)
