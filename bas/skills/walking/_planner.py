@@ -40,6 +40,7 @@ _LOOKAHEAD_M = 3.0  # how much of the path ahead is checked for other actors
 #: (m) makes the walker stand and let them pass first, at most ``_MAX_YIELDS`` times a walk.
 YIELD_DETOUR_M = 1.0
 _MAX_YIELDS = 4
+_STOP_AT_YIELD = True
 _LEAD_COS = math.cos(math.radians(45.0))  # a leader goes this way within 45 degrees
 
 
@@ -247,6 +248,12 @@ class _Planner:
                     break
                 if plain is None and not known:
                     plain = path_length(tuple(pos), res.waypoints)
+                elif _STOP_AT_YIELD and plain is not None and known and self.yields < _MAX_YIELDS:
+                    if path_length(tuple(pos), res.waypoints) > plain + YIELD_DETOUR_M:
+                        walking = sorted(n for n in known if self.walking_on(n))
+                        if walking:
+                            self.yields += 1
+                            return WaitFor(walking[0], f"letting {walking[0]!r} pass")
                 pts = [tuple(pos)] + list(res.waypoints)
                 # whether an actor already planned round is near changes nothing below
                 # unless it stands on the goal: the others need no exact answer on the edge
