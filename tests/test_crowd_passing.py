@@ -207,3 +207,47 @@ def test_a_walker_queues_behind_one_in_the_doors_mouth_rather_than_go_round_the_
     open_ = _at_a_door(walls=False)
     assert isinstance(open_, Planned)
     assert path_length((-3.0, 0.0), [tuple(p) for p in open_.path]) < 6.5
+
+
+def test_a_plan_stops_its_rounds_once_the_way_round_walkers_makes_it_let_them_pass():
+    """'me' plans from (-3, 0) to (4, 0) across a file of six walkers crossing at x = 2-2.3:
+    each round of the plan finds more of them on its way and goes round them too. Once a
+    round's way round walking actors is longer than the way round the props alone by more
+    than ``YIELD_DETOUR_M``, the walker lets them pass: later rounds, round more of them,
+    could only make the way longer (the shortest way round more obstacles is never shorter),
+    so the plan stops there instead of running every round (before: all 5, the last two
+    already over the bound)."""
+    from bas.skills.walking._planner import YIELD_DETOUR_M, WaitFor
+
+    w = default_world(25)
+    w.create_actor("me", position=(-3.0, 0.0), facing_deg=0.0)
+    moves = []
+    for k in range(6):
+        x, z = 2.0 + 0.3 * (k % 2), -2.0 + 0.8 * k
+        w.create_actor(f"c{k}", position=(x, z), facing_deg=-90.0)
+        moves.append((f"c{k}", f"{x:.2f},{z + 6.0:.2f}"))
+    walk_crowd(w, moves)
+    for _ in range(3):  # under way: each has published a swing that moves it
+        w.step()
+    walk_crowd(w, [("me", "4,0")])
+    planner = walks_of(w)["me"].planner
+    rounds = []  # (the way's length, the actors it goes round) of each round
+    plan_to = planner.plan_to
+
+    def recorded(pos, goal, face, grown):
+        res = plan_to(pos, goal, face, grown)
+        names = {ob.name for ob in grown if ob.name in w.cast.actors}
+        rounds.append((path_length(tuple(pos), res.waypoints), names))
+        return res
+
+    planner.plan_to = recorded
+    yields = planner.yields  # (its walk's first plan, as it started, let them pass too)
+    got = planner.plan(np.array([-3.0, 0.0]))
+    assert isinstance(got, WaitFor) and got.reason == f"letting {got.actor!r} pass"
+    assert planner.yields == yields + 1
+    plain = rounds[0][0]
+    assert not rounds[0][1] and len(rounds) >= 3
+    assert rounds[-1][0] > plain + YIELD_DETOUR_M  # the round that stopped the plan ...
+    assert all(length <= plain + YIELD_DETOUR_M for length, _ in rounds[1:-1])  # ... the first
+    assert len(rounds) < 5 and len(rounds[-1][1]) < 6  # before every round, every walker
+    assert got.actor in rounds[-1][1]  # one it went round

@@ -40,7 +40,6 @@ _LOOKAHEAD_M = 3.0  # how much of the path ahead is checked for other actors
 #: (m) makes the walker stand and let them pass first, at most ``_MAX_YIELDS`` times a walk.
 YIELD_DETOUR_M = 1.0
 _MAX_YIELDS = 4
-_STOP_AT_YIELD = True
 _LEAD_COS = math.cos(math.radians(45.0))  # a leader goes this way within 45 degrees
 
 
@@ -248,12 +247,8 @@ class _Planner:
                     break
                 if plain is None and not known:
                     plain = path_length(tuple(pos), res.waypoints)
-                elif _STOP_AT_YIELD and plain is not None and known and self.yields < _MAX_YIELDS:
-                    if path_length(tuple(pos), res.waypoints) > plain + YIELD_DETOUR_M:
-                        walking = sorted(n for n in known if self.walking_on(n))
-                        if walking:
-                            self.yields += 1
-                            return WaitFor(walking[0], f"letting {walking[0]!r} pass")
+                elif (let := self.lets_pass(pos, res, plain, known)) is not None:
+                    return let  # rounds round more actors could only make the way longer
                 pts = [tuple(pos)] + list(res.waypoints)
                 # whether an actor already planned round is near changes nothing below
                 # unless it stands on the goal: the others need no exact answer on the edge
@@ -276,12 +271,8 @@ class _Planner:
                     break
                 known |= near
             last = res
-            if res.ok and plain is not None and self.yields < _MAX_YIELDS:
-                # a long way round someone walking across: let them pass (bounded) instead
-                walking = sorted(n for n in known if n in cast.actors and self.walking_on(n))
-                if walking and path_length(tuple(pos), res.waypoints) > plain + YIELD_DETOUR_M:
-                    self.yields += 1
-                    return WaitFor(walking[0], f"letting {walking[0]!r} pass")
+            if res.ok and (let := self.lets_pass(pos, res, plain, known)) is not None:
+                return let  # (known: also those the last round found, not planned round)
             if res.ok:
                 t = self.face_target or self.target
                 return Planned(
@@ -309,6 +300,30 @@ class _Planner:
         if last.blocking and repr(last.blocking) not in why:
             why += f"; the way is blocked by {last.blocking!r}"
         return NoPath(why, last)
+
+    def lets_pass(self, pos, res: PlanResult, plain: float | None, known) -> WaitFor | None:
+        """A long way round someone walking across: the way ``res`` (from ``pos``, round the
+        props and the actors ``known``) is longer than the way round the props alone
+        (``plain``, m; None: not known, no yield) by more than ``YIELD_DETOUR_M``, and one of
+        ``known`` walks on (:meth:`walking_on`): stand and let them pass (at most
+        ``_MAX_YIELDS`` times a walk, counted in ``yields``), the first of them by name.
+        None: go on planning (or walk the way).
+
+        :meth:`plan` asks after each round, not only after the last: a later round plans
+        round the same obstacles and more, and the shortest way round more obstacles is never
+        shorter, so the later rounds could only confirm the yield (the planner's ways are
+        within a few mm of the shortest: over the crowd suite no way fell back under the bound
+        in a later round). What the rounds skipped could change: which walker of them is
+        named (the first of more), and a later round may find no path (the start shut in by
+        those it found too), which waits for one of them (``WaitFor.enclosed``) instead."""
+        if plain is None or self.yields >= _MAX_YIELDS:
+            return None
+        cast = self.world.cast
+        walking = sorted(n for n in known if n in cast.actors and self.walking_on(n))
+        if not walking or path_length(tuple(pos), res.waypoints) <= plain + YIELD_DETOUR_M:
+            return None
+        self.yields += 1
+        return WaitFor(walking[0], f"letting {walking[0]!r} pass")
 
     def plan_to(self, pos, goal, face, grown) -> PlanResult:
         """Plan from ``pos`` to ``goal`` round the ``grown`` obstacles. When the walk ends
