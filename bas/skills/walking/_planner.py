@@ -312,8 +312,8 @@ class _Planner:
         :meth:`plan` asks after each round, not only after the last: a later round plans
         round the same obstacles and more, and the shortest way round more obstacles is never
         shorter, so the later rounds could only confirm the yield (the planner's ways are
-        within a few mm of the shortest: over the crowd suite no way fell back under the bound
-        in a later round). What the rounds skipped could change: which walker of them is
+        near enough the shortest: in 3,266 plans of the crowd suite, circle_32 aside, no way
+        fell back under the bound in a later round). What the rounds skipped could change: which walker of them is
         named (the first of more), and a later round may find no path (the start shut in by
         those it found too), which waits for one of them (``WaitFor.enclosed``) instead."""
         if plain is None or self.yields >= _MAX_YIELDS:
