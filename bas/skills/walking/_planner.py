@@ -313,9 +313,10 @@ class _Planner:
         round the same obstacles and more, and the shortest way round more obstacles is never
         shorter, so the later rounds could only confirm the yield (the planner's ways are
         near enough the shortest: in 3,266 plans of the crowd suite, circle_32 aside, no way
-        fell back under the bound in a later round). What the rounds skipped could change: which walker of them is
-        named (the first of more), and a later round may find no path (the start shut in by
-        those it found too), which waits for one of them (``WaitFor.enclosed``) instead."""
+        fell back under the bound in a later round). What the rounds skipped could change:
+        which walker of them is named (the first of more), and a later round may find no path
+        (the start shut in by those it found too), which waits for one of them
+        (``WaitFor.enclosed``) instead."""
         if plain is None or self.yields >= _MAX_YIELDS:
             return None
         cast = self.world.cast
