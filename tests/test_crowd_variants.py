@@ -139,7 +139,7 @@ def test_the_figures_pool_every_walker_of_every_variant(monkeypatch, tmp_path):
     out = cv.summary(fig)
     assert any(s.startswith("!! 1 variants") for s in out)
     assert out[-1].startswith("!!   lane_10@1: arrived 2/2")
-    assert out[1] == "arrival 8/8, least gap -0.0100 m"
+    assert out[1] == "arrival 8/8, least gap -0.0100 m, make-way failures 0"
     cv.save(fig, tmp_path / "base.json")  # saved and pooled again: the same figures
     back = cv.load([tmp_path / "base.json"])
     assert back["pooled_p90"] == fig["pooled_p90"]

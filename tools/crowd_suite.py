@@ -26,10 +26,14 @@ Figures (:func:`measure`), over the walkers of one run or of the suite:
 
     .venv/bin/python tools/crowd_suite.py [--avoid plan|orca] [--plot DIR] [NAME ...]
 
-prints one line per scenario (default: all) and the suite's figures; ``--avoid orca`` walks
-every walker with ``walk_to(..., avoid="orca")`` (the default: walk_to's default, "plan"; the
-environment's ``BAS_CROWD_AVOID`` sets it too); ``--plot DIR`` also draws each scenario's top
-view (``DIR/NAME.png``: props, goals, the bodies' tracks and their circles at a few frames);
+prints one line per scenario (default: all), under it each failed walk's reason, each reason
+found untrue ("NOT TRUE"), each make-way failure ("make way: ...": an arrived walker asked to
+step aside whose make_way failed, with the reason, or that ended off its goal;
+tools/crowd_ends.py) and the walkers out of clock, and then the suite's figures;
+``--avoid orca`` walks every walker with ``walk_to(..., avoid="orca")`` (the default:
+walk_to's default, "plan"; the environment's ``BAS_CROWD_AVOID`` sets it too); ``--plot
+DIR`` also draws each scenario's top view (``DIR/NAME.png``: props, goals, the bodies'
+tracks and their circles at a few frames);
 ``--seeds N`` runs variants 0..N of each (``NAME@K``: tools/crowd_variants.py);
 ``BAS_ROOT=/path/to/checkout`` measures that checkout's ``bas`` (a before/after comparison).
 """
@@ -188,16 +192,20 @@ def _room(rng) -> Scenario:
     return Scenario("room_30", out, props)
 
 
-def _variants():
-    """tools/crowd_variants.py, beside this file (the seeded variants ``NAME@K``)."""
-    if "crowd_variants" not in sys.modules:
+def _tool(name: str = "crowd_variants"):
+    """tools/NAME.py, beside this file (crowd_variants: the seeded variants ``NAME@K``;
+    crowd_ends: the clock, the make-way failures)."""
+    if name not in sys.modules:
         import importlib.util
 
-        path = os.path.join(os.path.dirname(os.path.abspath(__file__)), "crowd_variants.py")
-        spec = importlib.util.spec_from_file_location("crowd_variants", path)
-        sys.modules["crowd_variants"] = importlib.util.module_from_spec(spec)
-        spec.loader.exec_module(sys.modules["crowd_variants"])
-    return sys.modules["crowd_variants"]
+        path = os.path.join(os.path.dirname(os.path.abspath(__file__)), f"{name}.py")
+        spec = importlib.util.spec_from_file_location(name, path)
+        sys.modules[name] = importlib.util.module_from_spec(spec)
+        spec.loader.exec_module(sys.modules[name])
+    return sys.modules[name]
+
+
+_variants = _tool
 
 
 def scenario(name: str) -> Scenario:
@@ -253,28 +261,13 @@ class Run:
     #: walkers with a skill still running at the end (making way for a late walker: it did
     #: not end on its place)
     busy: list = field(default_factory=list)
-
-
-#: Frames the suite's clock runs past the last bound of the walks (a walk that fails steps
-#: off another's goal and closes its feet; one that made way walks back to its place)
-CLOCK_MARGIN_S = 20.0
-#: The clock of a walker with no bound of its own (a checkout before the walks had one)
-OLD_CLOCK = 1500
+    #: the completions of ``make_way`` (walkers asked to step aside), in the order they came
+    make_way: list = field(default_factory=list)
 
 
 def clock_of(world) -> int:
-    """The frames to run a world whose walks have all started: past the last frame any walk
-    under way may end by (each ``walk_to`` fails by its own bound,
-    ``bas.skills.walking.walk_time_bound_s``) by ``CLOCK_MARGIN_S``, so that a walker that
-    neither arrived nor failed by the clock would be a walk that broke its bound."""
-    try:
-        from bas.skills.walking._places import walks_of
-    except ImportError:
-        return OLD_CLOCK
-    ends = [getattr(w, "deadline", None) for w in walks_of(world).values()]
-    if not ends or any(e is None for e in ends):
-        return OLD_CLOCK if not ends else max(OLD_CLOCK, *(e for e in ends if e is not None))
-    return int(math.ceil(max(ends) - world.time + CLOCK_MARGIN_S * world.fps))
+    """The frames to run a world whose walks have all started (tools/crowd_ends.py)."""
+    return _tool("crowd_ends").clock_of(world)
 
 
 def run(
@@ -328,6 +321,7 @@ def run(
         frames,
         step_s,
         [n for n in names if not world.cast.actors[n].motion.is_idle()],
+        [c for c in got if c.skill == "make_way"],
     )
 
 
@@ -519,6 +513,7 @@ def measure(
         "frames": crowd.frames,
         "us_per_walker_frame": crowd.step_s / (crowd.frames * len(crowd.names)) * 1e6,
         "false_reasons": reason_problems(sc, crowd),
+        "make_way_failed": _tool("crowd_ends").make_way_failures(crowd, ARRIVED_M),
         "run": crowd,
     }
 
@@ -528,6 +523,7 @@ def problem_lines(res: dict) -> list[str]:
     found untrue, the walks still going when the clock ran out."""
     lines = [f"  {n} failed: {why}" for n, why in res["failed"].items()]
     lines += [f"  NOT TRUE: {why}" for why in res["false_reasons"]]
+    lines += [f"  make way: {why}" for why in res.get("make_way_failed", ())]
     return lines + ([f"  out of clock: {', '.join(oc)}"] if (oc := res["out_of_clock"]) else [])
 
 

@@ -156,9 +156,11 @@ def _line(vname: str, res: dict) -> str:
     """One variant's line: ``!!`` first where a walker did not arrive or a gap was < 0."""
     rat = res["ratios"]
     bad = res["arrived"] < res["walkers"] or res["min_body_gap_m"] < 0
+    mw = len(res.get("make_way_failed", ()))
     return (
         f"{'!! ' if bad else ''}{vname}: arrived {res['arrived']}/{res['walkers']} "
-        f"({len(res['failed'])} failed, {len(res['out_of_clock'])} out of clock), "
+        f"({len(res['failed'])} failed, {len(res['out_of_clock'])} out of clock"
+        f"{f', {mw} make-way failed' if mw else ''}), "
         f"least gap {res['min_body_gap_m']:.3f} m, mean ratio "
         f"{np.mean(rat) if rat else math.nan:.2f}, p90 {_p90(rat):.2f}"
     )
@@ -233,11 +235,12 @@ def summary(fig: dict) -> list[str]:
     walkers = sum(r["walkers"] for v in per.values() for r in v.values())
     arrived = sum(r["arrived"] for v in per.values() for r in v.values())
     gap = min(r["min_body_gap_m"] for v in per.values() for r in v.values())
+    mw = sum(len(r.get("make_way_failed", ())) for v in per.values() for r in v.values())
     lines = [
         f"pooled over {len(vp)} variants of {len(per)} scenarios: p90 {fig['pooled_p90']:.3f}; "
         f"per-variant pooled p90 mean {np.mean(vp):.3f}, min {np.min(vp):.3f}, max "
         f"{np.max(vp):.3f}, sd {np.std(vp):.3f} ({' '.join(f'{x:.3f}' for x in vp)})",
-        f"arrival {arrived}/{walkers}, least gap {gap:.4f} m",
+        f"arrival {arrived}/{walkers}, least gap {gap:.4f} m, make-way failures {mw}",
     ]
     if fig["worst"]:
         lines.append(f"!! {len(fig['worst'])} variants with a walker not arrived or a gap < 0:")
@@ -250,8 +253,10 @@ def save(fig: dict, path: str) -> None:
     import json
 
     keep = ("walkers", "arrived", "failed", "out_of_clock", "min_body_gap_m", "ratios", "off_goal")
+    keep += ("make_way_failed",)  # (a file saved before it has none)
     per = {
-        n: {str(k): {f: r[f] for f in keep} for k, r in v.items()} for n, v in fig["per"].items()
+        n: {str(k): {f: r[f] for f in keep if f in r} for k, r in v.items()}
+        for n, v in fig["per"].items()
     }
     with open(path, "w") as f:
         json.dump(per, f, indent=1)
