@@ -58,9 +58,9 @@ from bas.skills.walking._walker import _MAX_WAITS, PATH_MARGIN_M, _Walker
 from bas.skills.walking._watchdog import (
     _AHEAD_M,
     _CROWD_IDLE_SWINGS,
-    _PROGRESS_M,
     blocked_by,
     over_bound,
+    stuck,
     watch_progress,
 )
 
@@ -81,7 +81,6 @@ _EXACT_M = 0.015  # a waypoint this close is reached whatever lies beyond
 _JAM_STANDS = 4  # standing this many decisions in a row for walkers is a jam ...
 _JAM_SWINGS = 8  # ... which it walks out of as among standing actors for this many swings
 _BLOCK_M = 0.5  # an actor this close (m, between the circles) to the way is in it
-_STUCK_DECISIONS = 64  # decisions without coming nearer the goal that fail any walk
 _FROM = re.compile(r"from \(-?[\d.]+, -?[\d.]+\)")  # the place a failure's reason names
 
 
@@ -213,18 +212,6 @@ class _WalkTo:
             if not _passing.out_of_the_way(self, ctx, blocker, pos, heading):
                 self.wait(ctx, why, then=self.decide, blocker=blocker)
 
-    def stuck(self, pos) -> bool:
-        """Whether the body has come no nearer (``_PROGRESS_M``, straight to the goal) in
-        ``_STUCK_DECISIONS`` decisions, whatever it did meanwhile (waits, swings, re-plans
-        whose shorter paths looked like progress): the bound that keeps a walk among walkers
-        from running on for ever."""
-        d = float(np.hypot(*(self.route.goal - pos)))
-        if d < self.best_dist - _PROGRESS_M:
-            self.best_dist, self.far_decisions = d, 0
-            return False
-        self.far_decisions += 1
-        return self.far_decisions > _STUCK_DECISIONS
-
     # -- taking turns for places, the walks under way (bas.skills.walking._places) --------
     def shuts_out(self, goal, here=None) -> str | None:
         """:func:`bas.skills.walking._places.shuts_out` for this walk."""
@@ -286,14 +273,8 @@ class _WalkTo:
         if why is not None:
             self.fail_now(ctx, why)
             return
-        if not self.orca and self.route is not None and self.stuck(pos):
-            blocker = self.in_the_way(pos, self.route.goal)
-            why = (
-                f"no nearer to the goal from ({pos[0]:.2f}, {pos[1]:.2f}) in "
-                f"{_STUCK_DECISIONS} decisions"
-            )
-            self.fail_now(ctx, why + blocked_by(blocker, self.route.goal))
-            return
+        if not self.orca and self.route is not None and stuck(self, ctx, pos):
+            return  # it failed, or asks an arrived walker in its way to make way
         if not self.path:  # the first plan waited for an actor: there is no path yet
             if not self.replan(ctx, pos):
                 return

@@ -4,7 +4,10 @@ arrived walker in its way to make way (walking._giveway), and past twice as many
 ``_CROWD_IDLE_SWINGS`` while held up by walkers who will move on) fails, naming the actor in
 its way (issue 17: "a walker that makes no progress for a bounded time fails with a reason
 naming who blocks it"), and past the bound of its whole time
-(``walking._passing.walk_time_bound_s``) fails the same way (:func:`over_bound`)."""
+(``walking._passing.walk_time_bound_s``) fails the same way (:func:`over_bound`). Coming
+nearer its goal straight than ever counts as progress too. A walk that has come no nearer
+its goal in ``_STUCK_DECISIONS`` decisions asks an arrived walker on its way to make way, or
+fails (:func:`stuck`)."""
 
 from __future__ import annotations
 
@@ -20,6 +23,9 @@ _PROGRESS_M = 0.05  # progress along the path that counts (m) ...
 _IDLE_SWINGS = 8  # ... within this many swings (re-plan), or twice as many (fail)
 _CROWD_IDLE_SWINGS = 48  # ... or this many while making way for other walkers (about 29 s)
 _AHEAD_M = 0.9  # how far ahead (m) an ORCA walker's watchdog looks for who is in its way
+_STUCK_DECISIONS = 64  # decisions without coming nearer the goal that fail any walk ...
+#: ... unless an arrived walker in its way makes way: then it has this many more
+_STUCK_GRACE = 16
 
 
 def watch_progress(walk, ctx, pos, heading) -> bool:
@@ -28,7 +34,11 @@ def watch_progress(walk, ctx, pos, heading) -> bool:
     walker asked to make way, a re-plan and its swing, a wait or a failure), False when the
     walker goes on to choose its swing."""
     left = path_left(walk.path, walk.i, pos)
-    if left < walk.best_left - _PROGRESS_M:
+    # nearer its goal than ever (straight; :func:`stuck`, this decision) is progress too, on a
+    # plan longer than one it had (circle_32@5's w14, measured against a short plan it had
+    # dropped, failed walking round the crowd towards its goal): measured from here on
+    nearer = getattr(walk, "nearer_at", None) == walk.world.time
+    if left < walk.best_left - _PROGRESS_M or nearer:
         if math.isfinite(walk.best_left):  # real progress (after a re-plan: its measure)
             walk.idle_swings, walk.made_way, walk.crowd_waits = 0, False, 0
         walk.best_left = left
@@ -60,6 +70,33 @@ def watch_progress(walk, ctx, pos, heading) -> bool:
             walk.decide_on(ctx, pos, heading)
             return True  # decided here: the caller must not choose a second swing
     return False
+
+
+def stuck(walk, ctx, pos) -> bool:
+    """Whether ``walk`` (a ``_WalkTo`` at ``pos``, planned) is done with for this decision
+    because its body has come no nearer (``_PROGRESS_M``, straight to the goal) in
+    ``_STUCK_DECISIONS`` decisions, whatever it did meanwhile (waits, swings, re-plans whose
+    shorter paths looked like progress): the bound that keeps a walk among walkers from
+    running on for ever. Then it asks an arrived walker on its way (straight to the goal or
+    to its waypoint) to make way and has ``_STUCK_GRACE`` decisions more (each arrived walker
+    is asked once by a walker: circle_32@4's w25, round the outside of a ring of walkers on
+    their places, came to one standing on its way back in and failed), or fails naming the
+    actor in its way. False (nothing done) while it is not stuck."""
+    d = float(np.hypot(*(walk.route.goal - pos)))
+    if d < walk.best_dist - _PROGRESS_M:
+        walk.best_dist, walk.far_decisions, walk.stuck_limit = d, 0, _STUCK_DECISIONS
+        walk.nearer_at = walk.world.time
+        return False
+    walk.far_decisions += 1
+    if walk.far_decisions <= getattr(walk, "stuck_limit", _STUCK_DECISIONS):
+        return False
+    if ask_way(walk, ctx, pos, blocked=True):
+        walk.stuck_limit = walk.far_decisions + _STUCK_GRACE
+        return True
+    blocker = walk.in_the_way(pos, walk.route.goal)
+    why = f"no nearer to the goal from ({pos[0]:.2f}, {pos[1]:.2f}) in {walk.far_decisions - 1}"
+    walk.fail_now(ctx, why + " decisions" + blocked_by(blocker, walk.route.goal))
+    return True
 
 
 def blocker_ahead(walk, pos, w, ahead: float | None = None) -> tuple[str | None, np.ndarray]:
