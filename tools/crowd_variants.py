@@ -25,17 +25,17 @@ it drawn again.
 :func:`problems` checks a scene (no two bodies overlapping at the start, no goal inside a prop
 or within a body's width of another goal, circles' goals opposite their starts).
 
-    .venv/bin/python tools/crowd_variants.py --seeds N [--avoid plan|orca] [NAME ...]
+    .venv/bin/python tools/crowd_variants.py --seeds N [--first K] [--avoid plan|orca] [NAME ...]
 
-(or ``tools/crowd_suite.py --seeds N ...``) runs variants 0..N of each scenario (default all)
-and prints, per variant, its arrival, failures, least gap, mean time ratio and ratio p90; per
-scenario the mean, min and max of p90 over its variants; and over everything run, the pooled p90
-(every walker of every variant), and the mean and spread of the per-variant pooled p90s (the
-suite's p90 over the scenarios of variant k, for each k). A variant where a walker did not arrive
-or two bodies overlapped is marked ``!!`` and listed again at the end (the worst case matters).
-``--save FILE`` writes the per-variant figures as JSON; ``--pool FILE ...`` runs nothing and
-pools saved files (runs made in several processes); ``--against FILE`` compares with a saved
-baseline variant by variant.
+(or ``tools/crowd_suite.py --seeds N ...``) runs variants 0..N (K..N) of each scenario (default
+all) and prints, per variant, its arrival, failures (and make-way failures), least gap, mean
+time ratio and ratio p90; per scenario the mean, min and max of p90 over its variants; and over
+everything run, the pooled p90 (every walker of every variant), and the mean and spread of the
+per-variant pooled p90s (the suite's p90 over the scenarios of variant k, for each k). A variant
+where a walker did not arrive or two bodies overlapped is marked ``!!`` and listed again at the
+end (the worst case matters). ``--save FILE`` writes the per-variant figures as JSON; ``--pool
+FILE ...`` runs nothing and pools saved files (runs made in several processes); ``--against
+FILE`` compares with a saved baseline variant by variant.
 """
 
 from __future__ import annotations
@@ -189,17 +189,18 @@ def figures(per: dict) -> dict:
     return {"per": per, "pooled_p90": pooled, "variant_p90": vp, "worst": worst}
 
 
-def measure_seeds(cs, names, seeds: int, out=None, avoid=None, alone=None) -> dict:
-    """Measure variants 0..seeds of each scenario in names with crowd_suite ``cs``, walking with
-    ``avoid`` (None: ``cs.AVOID``), printing as it goes (``out``: a function of a line; None:
-    print); ``alone`` caches each variant's alone frames (``NAME@K`` -> ``cs.alone_frames``)
-    across calls. Returns :func:`figures` (the results without their runs)."""
+def measure_seeds(cs, names, seeds: int, out=None, avoid=None, alone=None, first=0) -> dict:
+    """Measure variants first..seeds (default 0..seeds) of each scenario in names with
+    crowd_suite ``cs``, walking with ``avoid`` (None: ``cs.AVOID``), printing as it goes
+    (``out``: a function of a line; None: print); ``alone`` caches each variant's alone frames
+    (``NAME@K`` -> ``cs.alone_frames``) across calls. Returns :func:`figures` (the results
+    without their runs)."""
     out = out or (lambda s: print(s, flush=True))
     alone = {} if alone is None else alone
     per: dict = {}
     for name in names:
         per[name] = {}
-        for k in range(seeds + 1):
+        for k in range(first, seeds + 1):
             t0 = time.perf_counter()
             vname = f"{name}@{k}" if k else name
             sc = cs.scenario(vname)
@@ -304,6 +305,7 @@ def main(cs, argv) -> None:
     ap = argparse.ArgumentParser(description="The crowd suite over seeded variants (issue 17).")
     ap.add_argument("names", nargs="*", help=f"scenarios (default all): {', '.join(cs.SCENARIOS)}")
     ap.add_argument("--seeds", type=int, help="variants 1..N (and 0) of each")
+    ap.add_argument("--first", type=int, default=0, help="from variant K on (a hunt: 8..11)")
     ap.add_argument("--avoid", default=cs.AVOID, choices=("", "plan", "orca"))
     ap.add_argument("--save", metavar="FILE", help="write the per-variant figures there (JSON)")
     ap.add_argument("--pool", metavar="FILE", nargs="+", help="run nothing: pool saved files")
@@ -319,7 +321,7 @@ def main(cs, argv) -> None:
         if args.seeds is None or args.seeds < 0:
             ap.error("--seeds N needs N >= 0 (or --pool FILE ...)")
         cs.AVOID = args.avoid
-        fig = measure_seeds(cs, args.names or cs.SCENARIOS, args.seeds)
+        fig = measure_seeds(cs, args.names or cs.SCENARIOS, args.seeds, first=args.first)
     if args.save:
         save(fig, args.save)
     for line in summary(fig) + (against(fig, load([args.against])) if args.against else []):
