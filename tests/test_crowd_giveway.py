@@ -139,3 +139,31 @@ def test_an_arrived_walker_makes_way_off_the_goals_of_the_walks_under_way():
     assert got is not None
     # off c's goal: outside where c counts it occupied (its clearance and x's radius)
     assert np.hypot(*(got - c.route.goal)) >= c.body.clearance + w.cast.actors["x"].radius
+
+
+def test_an_arrived_walker_making_way_walks_back_to_its_goal_not_to_where_it_stood():
+    """Where an arrived walker stood is within ``ARRIVE_M`` of its goal, and a walk back
+    there ends within that of it again: walking back to where it stood drifted off the goal
+    (circle_32@5's w15 made way and ended 0.103 m off its goal; the suite counts 0.1)."""
+    w, spots, got = _ring()
+    asked = []
+    run0 = w.run_skill
+
+    def run_skill(actor, skill, *args, **kw):
+        if skill == "make_way":
+            asked.append((actor, args))
+        return run0(actor, skill, *args, **kw)
+
+    w.run_skill = run_skill
+    stood = {f"r{k}": w.cast.actors[f"r{k}"].position().copy() for k in range(5)}
+    w.create_actor("late", position=(-3.0, 0.0), facing_deg=0.0)
+    walk_crowd(w, [("late", "0,0")])
+    for _ in range(600):
+        w.step()
+        if asked:
+            break
+    assert asked, "nobody was asked to make way"
+    name, (_, _, home, _) = asked[0]
+    goal = spots[int(name[1:])]
+    assert home == f"{goal[0]:.4f},{goal[1]:.4f}", (home, goal)  # its goal ...
+    assert np.hypot(*(stood[name] - goal)) > 1e-4  # ... not where it stood, off it

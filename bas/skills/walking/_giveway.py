@@ -53,13 +53,17 @@ def _table(world) -> dict:
 
 
 def note_arrival(walk) -> None:
-    """Record that ``walk`` (a ``_WalkTo``) arrived: where its actor stands and faces, so that
-    a late walker may ask it to make way and it can come back there."""
+    """Record that ``walk`` (a ``_WalkTo``) arrived: where its actor stands and faces, and
+    its goal, so that a late walker may ask it to make way and it can come back there."""
     pos, heading = walk.body.rest()
     rec = _table(walk.world).get(walk.name)
     made = rec["made"] if rec is not None else 0
+    goal = _goal_of(walk)
     _table(walk.world)[walk.name] = {
         "at": np.asarray(pos, float).copy(),
+        # its place: the goal it walked to (walking back to where it stood instead, within
+        # ARRIVE_M of that, drifts: circle_32@5's w15 ended 0.103 m off its goal)
+        "goal": np.asarray(pos if goal is None else goal, float).copy(),
         "heading": float(heading),
         "made": made,
         "asked": rec["asked"] if rec is not None else set(),
@@ -269,7 +273,7 @@ def ask_way(walk, ctx, pos, blocked: bool = False, boxed: bool = False) -> bool:
     name, a, b = got
     world = walk.world
     rec = _table(world)[name]
-    home = rec["at"]
+    home = rec["goal"]
     h = math.radians(rec["heading"])
     face = home + np.array([math.cos(h), -math.sin(h)])  # heading 0 = +x, positive to -z
     rec["asked"].add(walk.name)

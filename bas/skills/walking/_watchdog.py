@@ -34,11 +34,7 @@ def watch_progress(walk, ctx, pos, heading) -> bool:
     walker asked to make way, a re-plan and its swing, a wait or a failure), False when the
     walker goes on to choose its swing."""
     left = path_left(walk.path, walk.i, pos)
-    # nearer its goal than ever (straight; :func:`stuck`, this decision) is progress too, on a
-    # plan longer than one it had (circle_32@5's w14, measured against a short plan it had
-    # dropped, failed walking round the crowd towards its goal): measured from here on
-    nearer = getattr(walk, "nearer_at", None) == walk.world.time
-    if left < walk.best_left - _PROGRESS_M or nearer:
+    if left < walk.best_left - _PROGRESS_M:
         if math.isfinite(walk.best_left):  # real progress (after a re-plan: its measure)
             walk.idle_swings, walk.made_way, walk.crowd_waits = 0, False, 0
         walk.best_left = left
@@ -58,6 +54,12 @@ def watch_progress(walk, ctx, pos, heading) -> bool:
             )
         if not walk.orca and blocker is not None and walk.is_walking(blocker):
             limit = _CROWD_IDLE_SWINGS  # the way is held up by a walker: it will move on
+        if walk.idle_swings > limit and not walk.orca and walk.far_decisions < walk.idle_swings:
+            # it came nearer its goal straight meanwhile (:func:`stuck`), on a plan longer than
+            # one it had (circle_32@5's w14, measured against a short plan it had dropped, failed
+            # walking round the crowd towards its goal): no failure, measured from here on
+            walk.idle_swings, walk.best_left = 0, left
+            return False
         if walk.idle_swings > limit and not ask_way(walk, ctx, pos, blocked=True):
             why = f"no progress from ({pos[0]:.2f}, {pos[1]:.2f}) in {walk.idle_swings} swings"
             walk.fail_now(ctx, why + blocked_by(blocker, to))
@@ -85,7 +87,6 @@ def stuck(walk, ctx, pos) -> bool:
     d = float(np.hypot(*(walk.route.goal - pos)))
     if d < walk.best_dist - _PROGRESS_M:
         walk.best_dist, walk.far_decisions, walk.stuck_limit = d, 0, _STUCK_DECISIONS
-        walk.nearer_at = walk.world.time
         return False
     walk.far_decisions += 1
     if walk.far_decisions <= getattr(walk, "stuck_limit", _STUCK_DECISIONS):
