@@ -4,10 +4,10 @@ arrived walker in its way to make way (walking._giveway), and past twice as many
 ``_CROWD_IDLE_SWINGS`` while held up by walkers who will move on) fails, naming the actor in
 its way (issue 17: "a walker that makes no progress for a bounded time fails with a reason
 naming who blocks it"), and past the bound of its whole time
-(``walking._passing.walk_time_bound_s``) fails the same way (:func:`over_bound`). Coming
-nearer its goal straight than ever counts as progress too. A walk that has come no nearer
-its goal in ``_STUCK_DECISIONS`` decisions asks an arrived walker on its way to make way, or
-fails (:func:`stuck`)."""
+(``walking._passing.walk_time_bound_s``) fails the same way (:func:`over_bound`). One that
+came nearer its goal straight than ever meanwhile is not failed: measured afresh. A walk that
+has come no nearer its goal in ``_STUCK_DECISIONS`` decisions asks an arrived walker on its
+way to make way, or fails (:func:`stuck`)."""
 
 from __future__ import annotations
 
