@@ -29,8 +29,6 @@ WAY_M = 0.1
 GOAL_M = 2.0
 #: An arrived walker makes way at most this many times (a crowd cannot keep it moving for ever)
 MAX_MAKE_WAY = 3
-#: It stands aside until the late walker has gone by, at most this many swings' time
-MAX_ASIDE_WAITS = 16
 #: It steps aside until the late walker's way passes its body by this much (m) more than the
 #: two bodies and the personal gaps
 ASIDE_PAD_M = 0.15
@@ -297,13 +295,16 @@ def ask_way(walk, ctx, pos, blocked: bool = False, boxed: bool = False) -> bool:
 @procedure("make_way")
 def make_way(ctx, passer: str, aside: str, home: str, face: str):
     """Make way for the walker ``passer``: walk to ``aside`` (a point "x,z"), stand there until
-    ``passer`` has gone by (its walk ended, or it came within ``_PASSED_M`` of ``home`` and
-    is now that far and receding) or ``MAX_ASIDE_WAITS`` swings' time have passed (then the
-    passer may ask it once more), then walk back to ``home`` facing ``face``. A late walker
-    asks this of an arrived one in its way (:func:`ask_way`)."""
+    ``passer`` has gone by (its walk ended, or it came within ``_PASSED_M`` of ``home`` and is
+    now that far, receding and nearer its goal than ``home`` is), then walk back to ``home``
+    facing ``face``. A late walker asks this of an arrived one in its way (:func:`ask_way`).
+    It stands aside as long as the passer walks (bounded by the passer's walk, which fails by
+    its own bound): walking back earlier it would wait for the passer to take its place
+    first, and give up (door_20@4: d18 walked back after 16 swings, when d13 walked away round
+    the block, and gave up after waiting 48 times; d13 then found its way in shut)."""
     world = ctx.world
     xy = np.array([float(v) for v in home.split(",")])
-    state = {"waits": 0, "was": math.inf, "came": math.inf}
+    state = {"was": math.inf, "came": math.inf}
 
     def gone(c) -> bool:
         if not is_walking(world, passer):
@@ -313,18 +314,16 @@ def make_way(ctx, passer: str, aside: str, home: str, face: str):
             return True
         d = float(np.hypot(*(p.position() - xy)))
         went = d > _PASSED_M and d > state["was"] and state["came"] < _PASSED_M
+        goal = _goal_of(walks_of(world)[passer])
+        if went and goal is not None:  # by, on its way: nearer its goal than the place is
+            went = float(np.hypot(*(p.position() - goal))) < float(np.hypot(*(xy - goal)))
         state["was"], state["came"] = d, min(state["came"], d)
         return went
 
     def wait(c) -> None:
-        went = gone(c)
-        if state["waits"] >= MAX_ASIDE_WAITS or went:
-            rec = _table(world).get(c.actor.name)
-            if not went and rec is not None:
-                rec["asked"].discard(passer)  # it did not get by: it may ask once more
+        if gone(c):
             c.call("walk_to", home, face=face)
             return
-        state["waits"] += 1
         c.save_callback(15, then=wait)
 
     ctx.call("walk_to", aside, near=0.1, then=wait)
