@@ -167,3 +167,39 @@ def test_an_arrived_walker_making_way_walks_back_to_its_goal_not_to_where_it_sto
     goal = spots[int(name[1:])]
     assert home == f"{goal[0]:.4f},{goal[1]:.4f}", (home, goal)  # its goal ...
     assert np.hypot(*(stood[name] - goal)) > 1e-4  # ... not where it stood, off it
+
+
+def test_an_arrived_walker_stands_aside_while_the_passer_walks_and_has_not_gone_by():
+    """Walking back before the passer has gone by, it waits for the passer to take its place
+    first, and gives up (door_20@4: d18 walked back after 16 swings' time while d13 walked
+    away round the block, and gave up after waiting 48 times)."""
+    w = default_world(25)
+    w.create_actor("a", position=(0.0, 1.5), facing_deg=-90.0)
+    got = []
+    w.listeners.append(got.append)
+    first = walk_crowd(w, [("a", "0.0000,0.0000")])[0].invocation.process
+    for _ in range(300):
+        w.step()
+        if got:
+            break
+    assert got and got[0].process == first and got[0].ok, got
+    w.create_actor("p", position=(-10.0, 8.0), facing_deg=-90.0)  # far off: never comes by
+    passer = walk_crowd(w, [("p", "-10.0000,-12.0000")])[0].invocation.process
+    w.run_skill("a", "make_way", "p", "0.8000,0.0000", "0.0000,0.0000", "1.0000,0.0000")
+    aside_at_end = None
+    for _ in range(2000):
+        w.step()
+        ended = {c.process for c in got}
+        if passer in ended and aside_at_end is None:
+            aside_at_end = float(np.hypot(*(w.cast.actors["a"].position() - (0.8, 0.0))))
+        if any(c.skill == "make_way" for c in got) and all(
+            x.motion.is_idle() for x in w.cast.actors.values()
+        ):
+            break
+    walks = {c.process: c for c in got}
+    assert walks[passer].ok and walks[passer].frame - walks[passer].start > 16 * 15
+    # still aside when the passer's walk ended (before: home again after 16 swings' time) ...
+    assert aside_at_end is not None and aside_at_end < 0.15, aside_at_end
+    mw = [c for c in got if c.skill == "make_way"]
+    assert mw and mw[0].ok and mw[0].frame > walks[passer].frame, mw
+    assert np.hypot(*w.cast.actors["a"].position()) < 0.1  # ... and home after it
