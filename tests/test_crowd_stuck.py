@@ -2,7 +2,7 @@
 away"): a walk that has come no nearer its goal for 64 decisions asks an arrived walker on its
 way to make way before it fails (circle_32@4's w25 failed "no nearer to the goal ... blocked by
 'w17'", standing outside a ring of walkers on their places, w17 on its way back in), and a
-walker nearer its goal than ever is making progress whatever its path measure says
+walker nearer its goal than ever is not failed for no progress, whatever its path measure says
 (circle_32@5's w14 failed "no progress ... in 19 swings" walking round the crowd towards its
 goal, its progress measured against a shorter plan it had dropped)."""
 
@@ -58,7 +58,7 @@ def test_a_walk_stuck_asks_the_arrived_walker_on_its_way_to_make_way_before_fail
     assert np.hypot(*(w.cast.actors["a"].position() - home)) < ARRIVED_M  # ... and came back
 
 
-def test_a_walker_nearer_its_goal_than_ever_is_making_progress():
+def test_a_walker_nearer_its_goal_than_ever_is_not_failed_for_no_progress():
     w = default_world(25)
     w.create_actor("m", position=(0.0, 0.0), facing_deg=0.0)
     got = []
