@@ -139,3 +139,67 @@ def test_an_arrived_walker_makes_way_off_the_goals_of_the_walks_under_way():
     assert got is not None
     # off c's goal: outside where c counts it occupied (its clearance and x's radius)
     assert np.hypot(*(got - c.route.goal)) >= c.body.clearance + w.cast.actors["x"].radius
+
+
+def test_an_arrived_walker_making_way_walks_back_to_its_goal_not_to_where_it_stood():
+    """Where an arrived walker stood is within ``ARRIVE_M`` of its goal, and a walk back
+    there ends within that of it again: walking back to where it stood drifted off the goal
+    (circle_32@5's w15 made way and ended 0.103 m off its goal; the suite counts 0.1)."""
+    w, spots, got = _ring()
+    asked = []
+    run0 = w.run_skill
+
+    def run_skill(actor, skill, *args, **kw):
+        if skill == "make_way":
+            asked.append((actor, args))
+        return run0(actor, skill, *args, **kw)
+
+    w.run_skill = run_skill
+    stood = {f"r{k}": w.cast.actors[f"r{k}"].position().copy() for k in range(5)}
+    w.create_actor("late", position=(-3.0, 0.0), facing_deg=0.0)
+    walk_crowd(w, [("late", "0,0")])
+    for _ in range(600):
+        w.step()
+        if asked:
+            break
+    assert asked, "nobody was asked to make way"
+    name, (_, _, home, _) = asked[0]
+    goal = spots[int(name[1:])]
+    assert home == f"{goal[0]:.4f},{goal[1]:.4f}", (home, goal)  # its goal ...
+    assert np.hypot(*(stood[name] - goal)) > 1e-4  # ... not where it stood, off it
+
+
+def test_an_arrived_walker_stands_aside_while_the_passer_walks_and_has_not_gone_by():
+    """Walking back before the passer has gone by, it waits for the passer to take its place
+    first, and gives up (door_20@4: d18 walked back after 16 swings' time while d13 walked
+    away round the block, and gave up after waiting 48 times)."""
+    w = default_world(25)
+    w.create_actor("a", position=(0.0, 1.5), facing_deg=-90.0)
+    got = []
+    w.listeners.append(got.append)
+    first = walk_crowd(w, [("a", "0.0000,0.0000")])[0].invocation.process
+    for _ in range(300):
+        w.step()
+        if got:
+            break
+    assert got and got[0].process == first and got[0].ok, got
+    w.create_actor("p", position=(-10.0, 8.0), facing_deg=-90.0)  # far off: never comes by
+    passer = walk_crowd(w, [("p", "-10.0000,-12.0000")])[0].invocation.process
+    w.run_skill("a", "make_way", "p", "0.8000,0.0000", "0.0000,0.0000", "1.0000,0.0000")
+    aside_at_end = None
+    for _ in range(2000):
+        w.step()
+        ended = {c.process for c in got}
+        if passer in ended and aside_at_end is None:
+            aside_at_end = float(np.hypot(*(w.cast.actors["a"].position() - (0.8, 0.0))))
+        if any(c.skill == "make_way" for c in got) and all(
+            x.motion.is_idle() for x in w.cast.actors.values()
+        ):
+            break
+    walks = {c.process: c for c in got}
+    assert walks[passer].ok and walks[passer].frame - walks[passer].start > 16 * 15
+    # still aside when the passer's walk ended (before: home again after 16 swings' time) ...
+    assert aside_at_end is not None and aside_at_end < 0.15, aside_at_end
+    mw = [c for c in got if c.skill == "make_way"]
+    assert mw and mw[0].ok and mw[0].frame > walks[passer].frame, mw
+    assert np.hypot(*w.cast.actors["a"].position()) < 0.1  # ... and home after it

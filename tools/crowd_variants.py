@@ -25,17 +25,17 @@ it drawn again.
 :func:`problems` checks a scene (no two bodies overlapping at the start, no goal inside a prop
 or within a body's width of another goal, circles' goals opposite their starts).
 
-    .venv/bin/python tools/crowd_variants.py --seeds N [--avoid plan|orca] [NAME ...]
+    .venv/bin/python tools/crowd_variants.py --seeds N [--first K] [--avoid plan|orca] [NAME ...]
 
-(or ``tools/crowd_suite.py --seeds N ...``) runs variants 0..N of each scenario (default all)
-and prints, per variant, its arrival, failures, least gap, mean time ratio and ratio p90; per
-scenario the mean, min and max of p90 over its variants; and over everything run, the pooled p90
-(every walker of every variant), and the mean and spread of the per-variant pooled p90s (the
-suite's p90 over the scenarios of variant k, for each k). A variant where a walker did not arrive
-or two bodies overlapped is marked ``!!`` and listed again at the end (the worst case matters).
-``--save FILE`` writes the per-variant figures as JSON; ``--pool FILE ...`` runs nothing and
-pools saved files (runs made in several processes); ``--against FILE`` compares with a saved
-baseline variant by variant.
+(or ``tools/crowd_suite.py --seeds N ...``) runs variants 0..N (K..N) of each scenario (default
+all) and prints, per variant, its arrival, failures (and make-way failures), least gap, mean
+time ratio and ratio p90; per scenario the mean, min and max of p90 over its variants; and over
+everything run, the pooled p90 (every walker of every variant), and the mean and spread of the
+per-variant pooled p90s (the suite's p90 over the scenarios of variant k, for each k). A variant
+where a walker did not arrive or two bodies overlapped is marked ``!!`` and listed again at the
+end (the worst case matters). ``--save FILE`` writes the per-variant figures as JSON; ``--pool
+FILE ...`` runs nothing and pools saved files (runs made in several processes); ``--against
+FILE`` compares with a saved baseline variant by variant.
 """
 
 from __future__ import annotations
@@ -156,9 +156,11 @@ def _line(vname: str, res: dict) -> str:
     """One variant's line: ``!!`` first where a walker did not arrive or a gap was < 0."""
     rat = res["ratios"]
     bad = res["arrived"] < res["walkers"] or res["min_body_gap_m"] < 0
+    mw = len(res.get("make_way_failed", ()))
     return (
         f"{'!! ' if bad else ''}{vname}: arrived {res['arrived']}/{res['walkers']} "
-        f"({len(res['failed'])} failed, {len(res['out_of_clock'])} out of clock), "
+        f"({len(res['failed'])} failed, {len(res['out_of_clock'])} out of clock"
+        f"{f', {mw} make-way failed' if mw else ''}), "
         f"least gap {res['min_body_gap_m']:.3f} m, mean ratio "
         f"{np.mean(rat) if rat else math.nan:.2f}, p90 {_p90(rat):.2f}"
     )
@@ -187,17 +189,18 @@ def figures(per: dict) -> dict:
     return {"per": per, "pooled_p90": pooled, "variant_p90": vp, "worst": worst}
 
 
-def measure_seeds(cs, names, seeds: int, out=None, avoid=None, alone=None) -> dict:
-    """Measure variants 0..seeds of each scenario in names with crowd_suite ``cs``, walking with
-    ``avoid`` (None: ``cs.AVOID``), printing as it goes (``out``: a function of a line; None:
-    print); ``alone`` caches each variant's alone frames (``NAME@K`` -> ``cs.alone_frames``)
-    across calls. Returns :func:`figures` (the results without their runs)."""
+def measure_seeds(cs, names, seeds: int, out=None, avoid=None, alone=None, first=0) -> dict:
+    """Measure variants first..seeds (default 0..seeds) of each scenario in names with
+    crowd_suite ``cs``, walking with ``avoid`` (None: ``cs.AVOID``), printing as it goes
+    (``out``: a function of a line; None: print); ``alone`` caches each variant's alone frames
+    (``NAME@K`` -> ``cs.alone_frames``) across calls. Returns :func:`figures` (the results
+    without their runs)."""
     out = out or (lambda s: print(s, flush=True))
     alone = {} if alone is None else alone
     per: dict = {}
     for name in names:
         per[name] = {}
-        for k in range(seeds + 1):
+        for k in range(first, seeds + 1):
             t0 = time.perf_counter()
             vname = f"{name}@{k}" if k else name
             sc = cs.scenario(vname)
@@ -233,11 +236,12 @@ def summary(fig: dict) -> list[str]:
     walkers = sum(r["walkers"] for v in per.values() for r in v.values())
     arrived = sum(r["arrived"] for v in per.values() for r in v.values())
     gap = min(r["min_body_gap_m"] for v in per.values() for r in v.values())
+    mw = sum(len(r.get("make_way_failed", ())) for v in per.values() for r in v.values())
     lines = [
         f"pooled over {len(vp)} variants of {len(per)} scenarios: p90 {fig['pooled_p90']:.3f}; "
         f"per-variant pooled p90 mean {np.mean(vp):.3f}, min {np.min(vp):.3f}, max "
         f"{np.max(vp):.3f}, sd {np.std(vp):.3f} ({' '.join(f'{x:.3f}' for x in vp)})",
-        f"arrival {arrived}/{walkers}, least gap {gap:.4f} m",
+        f"arrival {arrived}/{walkers}, least gap {gap:.4f} m, make-way failures {mw}",
     ]
     if fig["worst"]:
         lines.append(f"!! {len(fig['worst'])} variants with a walker not arrived or a gap < 0:")
@@ -250,8 +254,10 @@ def save(fig: dict, path: str) -> None:
     import json
 
     keep = ("walkers", "arrived", "failed", "out_of_clock", "min_body_gap_m", "ratios", "off_goal")
+    keep += ("make_way_failed",)  # (a file saved before it has none)
     per = {
-        n: {str(k): {f: r[f] for f in keep} for k, r in v.items()} for n, v in fig["per"].items()
+        n: {str(k): {f: r[f] for f in keep if f in r} for k, r in v.items()}
+        for n, v in fig["per"].items()
     }
     with open(path, "w") as f:
         json.dump(per, f, indent=1)
@@ -299,6 +305,7 @@ def main(cs, argv) -> None:
     ap = argparse.ArgumentParser(description="The crowd suite over seeded variants (issue 17).")
     ap.add_argument("names", nargs="*", help=f"scenarios (default all): {', '.join(cs.SCENARIOS)}")
     ap.add_argument("--seeds", type=int, help="variants 1..N (and 0) of each")
+    ap.add_argument("--first", type=int, default=0, help="from variant K on (a hunt: 8..11)")
     ap.add_argument("--avoid", default=cs.AVOID, choices=("", "plan", "orca"))
     ap.add_argument("--save", metavar="FILE", help="write the per-variant figures there (JSON)")
     ap.add_argument("--pool", metavar="FILE", nargs="+", help="run nothing: pool saved files")
@@ -314,7 +321,7 @@ def main(cs, argv) -> None:
         if args.seeds is None or args.seeds < 0:
             ap.error("--seeds N needs N >= 0 (or --pool FILE ...)")
         cs.AVOID = args.avoid
-        fig = measure_seeds(cs, args.names or cs.SCENARIOS, args.seeds)
+        fig = measure_seeds(cs, args.names or cs.SCENARIOS, args.seeds, first=args.first)
     if args.save:
         save(fig, args.save)
     for line in summary(fig) + (against(fig, load([args.against])) if args.against else []):
