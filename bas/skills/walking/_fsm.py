@@ -58,6 +58,7 @@ from bas.skills.walking._walker import _MAX_WAITS, PATH_MARGIN_M, _Walker
 from bas.skills.walking._watchdog import (
     _AHEAD_M,
     _CROWD_IDLE_SWINGS,
+    _STUCK_DECISIONS,
     blocked_by,
     over_bound,
     stuck,
@@ -140,6 +141,7 @@ class _WalkTo:
         self.crowd_waits = 0
         self.best_dist = math.inf  # the body's least straight distance to the goal, metres
         self.far_decisions = 0  # decisions since that last improved
+        self.stuck_limit = _STUCK_DECISIONS  # far_decisions that fail it (more once it asked)
         self.taking = False  # it took its place at its last decision (_places.shuts_out)
         self.yields_to: str | None = None  # it stepped off the goal of (_places.yields)
         self.boxed_on: str | None = None  # on the goal of, with no step off (step_aside)

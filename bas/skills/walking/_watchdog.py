@@ -89,7 +89,7 @@ def stuck(walk, ctx, pos) -> bool:
         walk.best_dist, walk.far_decisions, walk.stuck_limit = d, 0, _STUCK_DECISIONS
         return False
     walk.far_decisions += 1
-    if walk.far_decisions <= getattr(walk, "stuck_limit", _STUCK_DECISIONS):
+    if walk.far_decisions <= walk.stuck_limit:
         return False
     if ask_way(walk, ctx, pos, blocked=True):
         walk.stuck_limit = walk.far_decisions + _STUCK_GRACE
