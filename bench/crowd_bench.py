@@ -99,7 +99,7 @@ def run(names=None, avoid=("plan", "orca"), seeds: int = 0) -> list[tuple[str, f
         suffix = PATHS[path]
         results = {}
         if seeds > 0:
-            cv = cs._variants()
+            cv = cs._tool("crowd_variants")
             say = lambda line, p=path: print(f"# ({p}) {line}", file=sys.stderr, flush=True)  # noqa: E731
             fig = cv.measure_seeds(cs, names or cs.SCENARIOS, seeds, say, path, alone)
             results = {n: v[0] for n, v in fig["per"].items()}  # variant 0: the plain rows

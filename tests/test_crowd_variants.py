@@ -14,7 +14,7 @@ _spec = importlib.util.spec_from_file_location("crowd_suite", _TOOLS / "crowd_su
 cs = importlib.util.module_from_spec(_spec)
 sys.modules.setdefault("crowd_suite", cs)  # its dataclasses look their module up
 _spec.loader.exec_module(cs)
-cv = cs._variants()
+cv = cs._tool("crowd_variants")
 
 ALL = cs.SCENARIOS + ("circle_4",)
 

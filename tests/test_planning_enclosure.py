@@ -11,20 +11,24 @@ from bas.planning import Circle, Failure, Rect, plan_path
 # walkers' swept areas (rounded rectangles); the start lies inside 't2' and 'r6'
 _T2 = Circle(center=(-0.4, 2.8), radius=1.0363961030678928, name="t2")
 _R19 = Circle(center=(-1.4700933389442874, 0.7818202463934655), radius=0.7, name="r19")
-_R28 = Rect(
-    center=(-0.04986173473443323, 1.1008144957085981),
-    half_size=(1.0136499472804503, 0.7),
-    angle_deg=-138.9906342853111,
-    name="r28",
-    corner_radius=0.4,
+
+
+def _swept(cx, cz, half_length, angle_deg, name):
+    """A walker's swept area as the planner grows it: a rounded rectangle 0.7 m half-wide."""
+    return Rect(
+        center=(cx, cz),
+        half_size=(half_length, 0.7),
+        angle_deg=angle_deg,
+        name=name,
+        corner_radius=0.4,
+    )
+
+
+_R28 = _swept(
+    -0.04986173473443323, 1.1008144957085981, 1.0136499472804503, -138.9906342853111, "r28"
 )
-_R6 = Rect(
-    center=(-2.0086612271494495, 1.5232761275786064),
-    half_size=(1.0333918271700027, 0.7),
-    angle_deg=-70.441042737532,
-    name="r6",
-    corner_radius=0.4,
-)
+_R6 = _swept(-2.0086612271494495, 1.5232761275786064, 1.0333918271700027, -70.441042737532, "r6")
+
 _START = (-1.1235696587459811, 2.058292061626419)
 _GOAL = (2.2339, -5.2014)
 

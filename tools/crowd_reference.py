@@ -550,7 +550,11 @@ def main(argv) -> None:
     ap.add_argument("--pass-right", type=float, default=PASS_RIGHT_RAD, help="tie-break (rad)")
     ap.add_argument("--against", default=AGAINST, help="the walkers' figures (--save's JSON)")
     args = ap.parse_args(argv)
-    base = cs._variants().load([args.against])["per"] if os.path.exists(args.against) else {}
+    base = (
+        cs._tool("crowd_variants").load([args.against])["per"]
+        if os.path.exists(args.against)
+        else {}
+    )
     pooled, per_k, theirs = [], {}, []
     for name in args.names or cs.SCENARIOS:
         p90s, their = [], []

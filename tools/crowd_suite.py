@@ -192,7 +192,7 @@ def _room(rng) -> Scenario:
     return Scenario("room_30", out, props)
 
 
-def _tool(name: str = "crowd_variants"):
+def _tool(name: str):
     """tools/NAME.py, beside this file (crowd_variants: the seeded variants ``NAME@K``;
     crowd_ends: the clock, the make-way failures)."""
     if name not in sys.modules:
@@ -205,15 +205,12 @@ def _tool(name: str = "crowd_variants"):
     return sys.modules[name]
 
 
-_variants = _tool
-
-
 def scenario(name: str) -> Scenario:
     """The scenario ``name`` of :data:`SCENARIOS` (each seeded on its own), or a circle swap
     of another size, ``circle_N`` (the tests' small one: seeded by its size); ``NAME@K``, its
     seeded variant K (tools/crowd_variants.py; ``@0``: the scenario itself)."""
     if "@" in name:  # this module's names (another copy may be sys.modules["crowd_suite"])
-        return _variants().variant(SimpleNamespace(**globals()), name)
+        return _tool("crowd_variants").variant(SimpleNamespace(**globals()), name)
     kind, _, n = name.partition("_")
     if name in SCENARIOS:
         rng = np.random.default_rng([SEED, SCENARIOS.index(name)])
@@ -553,7 +550,7 @@ def main(argv) -> None:
 
     global AVOID
     if any(a == "--seeds" or a.startswith("--seeds=") for a in argv):
-        return _variants().main(sys.modules[__name__], argv)
+        return _tool("crowd_variants").main(sys.modules[__name__], argv)
     ap = argparse.ArgumentParser(description="The crowd suite (issue 17), by scenario.")
     ap.add_argument("names", nargs="*", help=f"scenarios (default all): {', '.join(SCENARIOS)}")
     ap.add_argument("--avoid", default=AVOID, choices=("", "plan", "orca"), help="walk_to's avoid=")
