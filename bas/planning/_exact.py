@@ -32,7 +32,7 @@ import math
 
 import numpy as np
 
-from bas.planning import _small
+from bas.planning import _reuse, _small
 from bas.planning._tangents import (
     _Discs,
     _Shapes,
@@ -63,7 +63,7 @@ class _Room:
         self.discs = _Discs(self.shapes)
         near = self._neighbours()
         if self.discs.n <= _small.PY_BUILD_DISCS and _small.LIBM_AS_NUMPY:
-            _small.build_tangents(self)  # the same nodes, in plain Python
+            _reuse.build_tangents(self)  # the same nodes, in plain Python
         else:
             self._build_tangents()
         # each disc's blocked rim stretches: made for a disc when an arc round it is first
@@ -194,7 +194,7 @@ class _Room:
         first asked (:func:`bas.planning._small.disc_rim`) unless made with the room."""
         rim = self._rims.get(k)
         if rim is None:
-            rim = self._rims[k] = _small.disc_rim(self, k)
+            rim = self._rims[k] = _reuse.disc_rim(self, k)
         return rim
 
     def blocked_rim(self, k: int) -> tuple[np.ndarray, np.ndarray]:
@@ -252,7 +252,7 @@ class _Query:
             self.direct = not room.shapes.blocked(s[None], g[None])[0]
             return
         if d.n <= _small.PY_DISCS and _small.LIBM_AS_NUMPY:
-            _small.end_tangents(self)  # the same nodes, in plain Python
+            _reuse.end_tangents(self)  # the same nodes, in plain Python
             return
         # the straight way and both ends' tangents in one segment test (row by row the same
         # arithmetic as one test each); both ends' tangents found at once

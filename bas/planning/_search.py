@@ -218,19 +218,22 @@ def _escape_rays(ob: Obstacle, a, b):
 def _shortcut(scene: _Scene, start, pts: list) -> list:
     """Greedy: from each point jump to the farthest later waypoint in a free straight line.
 
-    Every non-adjacent pair of the chain is tested in one batched call (adjacent pairs are the
-    planner's own, already free segments).
+    From each point the jumps past the next one are tested in one batched call, and only
+    from the points the greedy reaches (adjacent pairs are the planner's own, already free
+    segments; each segment's answer is its own, whatever else the batch holds).
     """
     chain = np.asarray([start] + pts, dtype=float)
     n = chain.shape[0]
-    i, j = np.triu_indices(n, 2)
-    free = np.zeros((n, n), dtype=bool)
-    free[np.arange(n - 1), np.arange(1, n)] = True
-    if i.size:
-        free[i, j] = scene.free_many(chain[i], chain[j], from_start=(i == 0))
     out, k = [], 0
     while k < n - 1:
-        k = int(np.flatnonzero(free[k])[-1])
+        nxt = k + 1
+        if k + 2 < n:
+            ends = chain[k + 2 :]
+            free = scene.free_many(np.broadcast_to(chain[k], ends.shape), ends, k == 0)
+            f = np.flatnonzero(free)
+            if f.size:
+                nxt = k + 2 + int(f[-1])
+        k = nxt
         out.append(pts[k - 1])
     return out
 

@@ -143,52 +143,58 @@ def blocked(rows: list[tuple], a, b) -> np.ndarray:
     they meet, else the least of the ends' distances to the box and the box corners' to the
     segment, each through its square); a segment is left at the first obstacle it enters
     (the answer is an OR)."""
+    return np.array(
+        [
+            first_blocker(rows, ax, az, bx, bz) >= 0
+            for (ax, az), (bx, bz) in zip(_pairs(a), _pairs(b))
+        ],
+        dtype=bool,
+    )
+
+
+def first_blocker(rows: list[tuple], ax: float, az: float, bx: float, bz: float) -> int:
+    """The first of the obstacles ``rows`` (:func:`shape_rows`) whose interior the segment
+    (ax, az)-(bx, bz) enters (its index in ``rows``), or -1: :func:`blocked`'s test of one
+    segment, obstacle by obstacle (each obstacle's answer depends on it alone)."""
     inf = np.inf
-    out = []
-    for (ax, az), (bx, bz) in zip(_pairs(a), _pairs(b)):
-        dx, dz = bx - ax, bz - az
-        dd = max(dx * dx + dz * dz, 1e-300)
-        # the segment's bounding box (a -0.0 for a 0.0 changes no comparison)
-        lox, hix = (ax, bx) if ax <= bx else (bx, ax)
-        loz, hiz = (az, bz) if az <= bz else (bz, az)
-        hit = False
-        for cx, cz, reach2, pad, c, s, hx, hz, thr, lo2, hi2 in rows:
-            if thr <= 0.0:  # a circle under a nanometre: numpy's distance < thr never holds
-                continue
-            if lox > cx + pad or hix < cx - pad or loz > cz + pad or hiz < cz - pad:
-                continue
-            fx, fz = cx - ax, cz - az
-            t = min(max((fx * dx + fz * dz) / dd, 0.0), 1.0)
-            gx, gz = fx - t * dx, fz - t * dz
-            if not (gx * gx + gz * gz < reach2):
-                continue
-            # both ends in the obstacle's frame
-            fx, fz = ax - cx, az - cz
-            ua, wa = c * fx - s * fz, s * fx + c * fz
-            fx, fz = bx - cx, bz - cz
-            ub, wb = c * fx - s * fz, s * fx + c * fz
-            du, dw = ub - ua, wb - wa
-            # the slab test on both axes (a parallel axis: all or nothing)
-            if abs(du) < 1e-300:
-                umin, umax = (-inf, inf) if abs(ua) <= hx else (inf, -inf)
-            else:
-                t1, t2 = (-hx - ua) / du, (hx - ua) / du
-                umin, umax = (t1, t2) if t1 <= t2 else (t2, t1)
-            if abs(dw) < 1e-300:
-                wmin, wmax = (-inf, inf) if abs(wa) <= hz else (inf, -inf)
-            else:
-                t1, t2 = (-hz - wa) / dw, (hz - wa) / dw
-                wmin, wmax = (t1, t2) if t1 <= t2 else (t2, t1)
-            if max(max(umin, wmin), 0.0) <= min(min(umax, wmax), 1.0):
-                hit = True  # they meet: distance 0 < thr (thr > 0 here)
-                break
-            # the ends' distances to the box, then the box corners' to the segment
-            if _apart(ua, wa, ub, wb, du, dw, hx, hz, thr, lo2, hi2):
-                continue
-            hit = True
-            break
-        out.append(hit)
-    return np.array(out, dtype=bool)
+    dx, dz = bx - ax, bz - az
+    dd = max(dx * dx + dz * dz, 1e-300)
+    # the segment's bounding box (a -0.0 for a 0.0 changes no comparison)
+    lox, hix = (ax, bx) if ax <= bx else (bx, ax)
+    loz, hiz = (az, bz) if az <= bz else (bz, az)
+    for i, (cx, cz, reach2, pad, c, s, hx, hz, thr, lo2, hi2) in enumerate(rows):
+        if thr <= 0.0:  # a circle under a nanometre: numpy's distance < thr never holds
+            continue
+        if lox > cx + pad or hix < cx - pad or loz > cz + pad or hiz < cz - pad:
+            continue
+        fx, fz = cx - ax, cz - az
+        t = min(max((fx * dx + fz * dz) / dd, 0.0), 1.0)
+        gx, gz = fx - t * dx, fz - t * dz
+        if not (gx * gx + gz * gz < reach2):
+            continue
+        # both ends in the obstacle's frame
+        fx, fz = ax - cx, az - cz
+        ua, wa = c * fx - s * fz, s * fx + c * fz
+        fx, fz = bx - cx, bz - cz
+        ub, wb = c * fx - s * fz, s * fx + c * fz
+        du, dw = ub - ua, wb - wa
+        # the slab test on both axes (a parallel axis: all or nothing)
+        if abs(du) < 1e-300:
+            umin, umax = (-inf, inf) if abs(ua) <= hx else (inf, -inf)
+        else:
+            t1, t2 = (-hx - ua) / du, (hx - ua) / du
+            umin, umax = (t1, t2) if t1 <= t2 else (t2, t1)
+        if abs(dw) < 1e-300:
+            wmin, wmax = (-inf, inf) if abs(wa) <= hz else (inf, -inf)
+        else:
+            t1, t2 = (-hz - wa) / dw, (hz - wa) / dw
+            wmin, wmax = (t1, t2) if t1 <= t2 else (t2, t1)
+        if max(max(umin, wmin), 0.0) <= min(min(umax, wmax), 1.0):
+            return i  # they meet: distance 0 < thr (thr > 0 here)
+        # the ends' distances to the box, then the box corners' to the segment
+        if not _apart(ua, wa, ub, wb, du, dw, hx, hz, thr, lo2, hi2):
+            return i
+    return -1
 
 
 def _pairs(a) -> list:
@@ -219,92 +225,16 @@ def disc_rows(d) -> list[tuple]:
     )
 
 
-def end_tangents(q) -> None:
-    """:meth:`bas.planning._exact._Query._tangents` in plain Python (the same nodes, in the
-    same order, with the same values): the straight way and the tangents from the start and
-    to the goal, for a room of few discs. ``math``'s acos, atan2, cos and sin are libm's, as
-    numpy's are here (:data:`bas.planning._small.LIBM_AS_NUMPY` checks it); the distances
-    are numpy's ``hypot``, of every end and disc at once."""
-    room = q.room
-    d = room.discs
-    rows = rows_of(d, disc_rows)
-    s = (float(q.s[0]), float(q.s[1]))
-    g = (float(q.g[0]), float(q.g[1]))
-    vx = [e[0] - r[0] for e in (s, g) for r in rows]
-    vz = [e[1] - r[1] for e in (s, g) for r in rows]
-    dist = np.hypot(np.array(vx), np.array(vz)).tolist()
-    bounds = room.bounds
-    if bounds is not None:
-        x0, z0, x1, z1 = bounds
-        x0, z0, x1, z1 = x0 - 1e-9, z0 - 1e-9, x1 + 1e-9, z1 + 1e-9
-    n = len(rows)
-    parts = []
-    for e in range(2):
-        ks = []
-        plus, minus = [], []
-        for k in range(n):
-            i = e * n + k
-            r = rows[k][2]
-            if not (dist[i] > r + 1e-12):
-                continue
-            beta = math.acos(min(max(r / dist[i], -1.0), 1.0))
-            base = math.atan2(vz[i], vx[i])
-            ks.append(k)
-            plus.append(base + beta)
-            minus.append(base - beta)
-        kept = []
-        for k, phi in zip(ks + ks, plus + minus):
-            th = phi % _TWO_PI
-            nx, nz = math.cos(th), math.sin(th)
-            if not _exposed(rows[k], nx, nz):
-                continue  # not on its obstacle's boundary
-            cx, cz, r = rows[k][:3]
-            px, pz = cx + r * nx, cz + r * nz
-            if bounds is not None and not (x0 <= px <= x1 and z0 <= pz <= z1):
-                continue
-            kept.append((k, th, nx, nz, px, pz))
-        parts.append(kept)
-    end_s, end_g = parts
-    a = [s] + [s] * len(end_s) + [g] * len(end_g)
-    b = [g] + [(p[4], p[5]) for p in end_s] + [(p[4], p[5]) for p in end_g]
-    hit = _segments_blocked(room.shapes, a, b)
-    q.direct = not hit[0]
-    if q.direct:
-        return
-    free_s = [p for p, h in zip(end_s, hit[1 : 1 + len(end_s)]) if not h]
-    free_g = [p for p, h in zip(end_g, hit[1 + len(end_s) :]) if not h]
-    tx = [p[4] - s[0] for p in free_s] + [g[0] - p[4] for p in free_g]
-    tz = [p[5] - s[1] for p in free_s] + [g[1] - p[5] for p in free_g]
-    length = np.hypot(np.array(tx), np.array(tz)).tolist() if tx else []
-    extra = q.extra
-    for i, p in enumerate(free_s + free_g):
-        k, th, nx, nz, px, pz = p
-        o = 1 if nx * tz[i] - nz * tx[i] > 0.0 else -1
-        node = len(q.K)
-        q.K.append(k)
-        q.T.append(th)
-        q.O.append(o)
-        q.XY.append((px, pz))
-        extra.setdefault((k, o), []).append(node)
-        if i < len(free_s):
-            q.from_start.append((node, length[i]))
-        else:
-            q.to_goal[node] = length[i]
-
-
-def disc_rim(room, k: int) -> tuple[list, list]:
-    """Disc k's blocked rim stretches, ``(lo, hi)`` lists of floats: the stretches that
-    :func:`bas.planning._tangents.rim_stretches` finds for disc k among all the room's discs,
-    for this one disc alone, in plain Python (the same cuts, sorted, the same middles and the
-    same tests of them; the distances, numpy's ``hypot``, in one call for the disc). A disc
-    is asked only when the search runs an arc round it: about a third of a crowd's discs."""
-    js, edge = room._near_js[k], room._edge[k]
-    if not js and not edge:
-        return [], []  # one piece, the whole rim, which meets nothing
+def disc_rim(rows, radius, js, edge, bounds, xk, zk, r) -> tuple[list, list]:
+    """The blocked rim stretches of the disc at (xk, zk) of radius r (m), ``(lo, hi)`` lists of
+    floats: the stretches that :func:`bas.planning._tangents.rim_stretches` finds for that
+    disc among all the room's discs, for this one disc alone, in plain Python (the same cuts,
+    sorted, the same middles and the same tests of them; the distances, numpy's ``hypot``, in
+    one call for the disc). ``js``: the obstacles its rim may meet (their plain ``rows``,
+    :func:`shape_rows`, and ``radius``), ``edge``: whether it may leave the floor ``bounds``.
+    A disc is asked only when the search runs an arc round it: about a third of a crowd's
+    discs (:func:`bas.planning._reuse.disc_rim` keeps the answers)."""
     tol = TOLERANCE_M
-    sh, d = room.shapes, room.discs
-    rows = rows_of(sh, shape_rows)
-    xk, zk, r = rows_of(d, disc_rows)[k][:3]
     cuts = [0.0]
     circ = []  # the corner circles: (du, dw, rot, rj), their distances asked at once
     quarter = 0.5 * math.pi
@@ -337,7 +267,7 @@ def disc_rim(room, k: int) -> tuple[list, list]:
                 phi = math.atan2(dw, du)
                 cuts += (rot + (phi + a), rot + (phi - a))
     if edge:
-        x0, z0, x1, z1 = room.bounds
+        x0, z0, x1, z1 = bounds
         for line, p, turn in (
             (x0 - tol, xk, None),
             (x1 + tol, xk, None),
@@ -365,111 +295,20 @@ def disc_rim(room, k: int) -> tuple[list, list]:
                 qw = abs(s * fx + c * fz) - hz
                 qx.append(max(qu, 0.0))
                 qy.append(max(qw, 0.0))
-                qm.append((min(max(qu, qw), 0.0), room._radius[j]))
+                qm.append((min(max(qu, qw), 0.0), radius[j]))
                 owner.append(i)
         hyp = np.hypot(np.array(qx), np.array(qy)).tolist()
         for i, h, (m, rj) in zip(owner, hyp, qm):
             if h + m - rj < -tol:
                 bad[i] = True
     if edge:
-        x0, z0, x1, z1 = room.bounds
+        x0, z0, x1, z1 = bounds
         for i, (px, pz) in enumerate(pts):
             if px < x0 - tol or px > x1 + tol or pz < z0 - tol or pz > z1 + tol:
                 bad[i] = True
     lo = [a for a, bd in zip(ang, bad) if bd]
     hi = [b for b, bd in zip(nxt, bad) if bd]
     return lo, hi
-
-
-def build_tangents(room) -> None:
-    """:meth:`bas.planning._exact._Room._build_tangents` in plain Python for a room of few
-    discs: the same nodes in the same order with the same values (node_k, node_t, node_o,
-    node_p, node_xy, tan_to, tan_len, chains). The tangents of each kind (outer +, outer -,
-    crossing +, crossing -) over the pairs of :func:`bas.planning._tangents._disc_pairs` in
-    order, as :func:`bas.planning._tangents.bitangents` has them; the distances and the
-    tangents' lengths are numpy's ``hypot``, one call each."""
-    d = room.discs
-    rows = rows_of(d, disc_rows)
-    n = d.n
-    ob = d.ob.tolist()
-    pairs = []  # (i, j, apart): every pair of two obstacles' discs, of one rectangle its sides
-    for i in range(n):
-        si0, si1 = rows[i][5], rows[i][6]
-        corner = si0 != 0.0 or si1 != 0.0
-        for j in range(i + 1, n):
-            if ob[i] != ob[j]:
-                pairs.append((i, j, True))
-            elif corner and (si0 == rows[j][5] or si1 == rows[j][6]):
-                pairs.append((i, j, False))
-    dist = []
-    if pairs:
-        vx = [rows[j][0] - rows[i][0] for i, j, _ in pairs]
-        vz = [rows[j][1] - rows[i][1] for i, j, _ in pairs]
-        dist = np.hypot(np.array(vx), np.array(vz)).tolist()
-    kinds = ([], [], [], [])  # (i, j, phi) of each kind, in pair order
-    for (i, j, apart), dd in zip(pairs, dist):
-        r1, r2 = rows[i][2], rows[j][2]
-        if not (dd > abs(r1 - r2) + 1e-12):
-            continue  # (a crossing one needs more still)
-        alpha = math.atan2(rows[j][1] - rows[i][1], rows[j][0] - rows[i][0])
-        ext = math.acos(min(max((r1 - r2) / dd, -1.0), 1.0))
-        kinds[0].append((i, j, alpha + ext))
-        kinds[1].append((i, j, alpha + -ext))
-        if dd > r1 + r2 + 1e-12 and apart:
-            inn = math.acos(min(max((r1 + r2) / dd, -1.0), 1.0))
-            kinds[2].append((i, j, alpha + inn))
-            kinds[3].append((i, j, alpha + -inn))
-    bounds = room.bounds
-    if bounds is not None:
-        x0, z0, x1, z1 = bounds
-        x0, z0, x1, z1 = x0 - 1e-9, z0 - 1e-9, x1 + 1e-9, z1 + 1e-9
-    tans = []  # (i, j, th1, th2, c1, s1, c2, s2, p1, p2) exposed at both ends and on the floor
-    for kind, lst in enumerate(kinds):
-        for i, j, phi in lst:
-            th1 = phi % _TWO_PI
-            th2 = (phi + math.pi if kind >= 2 else phi) % _TWO_PI
-            c1, s1, c2, s2 = math.cos(th1), math.sin(th1), math.cos(th2), math.sin(th2)
-            if not (_exposed(rows[i], c1, s1) and _exposed(rows[j], c2, s2)):
-                continue
-            xi, zi, ri = rows[i][:3]
-            xj, zj, rj = rows[j][:3]
-            p1 = (xi + ri * c1, zi + ri * s1)
-            p2 = (xj + rj * c2, zj + rj * s2)
-            if bounds is not None and not (
-                x0 <= p1[0] <= x1 and z0 <= p1[1] <= z1 and x0 <= p2[0] <= x1 and z0 <= p2[1] <= z1
-            ):
-                continue
-            tans.append((i, j, th1, th2, c1, s1, c2, s2, p1, p2))
-    if tans:
-        hit = _segments_blocked(room.shapes, [t[8] for t in tans], [t[9] for t in tans])
-        tans = [t for t, h in zip(tans, hit) if not h]
-    tx = [t[9][0] - t[8][0] for t in tans]
-    tz = [t[9][1] - t[8][1] for t in tans]
-    length = np.hypot(np.array(tx), np.array(tz)).tolist() if tans else []
-    node_k, node_t, node_o, node_xy, tan_to, tan_len = [], [], [], [], [], []
-    for e, (t, ln) in enumerate(zip(tans, length)):
-        i, j, th1, th2, c1, s1, c2, s2, p1, p2 = t
-        o1 = 1 if c1 * tz[e] - s1 * tx[e] > 0.0 else -1
-        o2 = 1 if c2 * tz[e] - s2 * tx[e] > 0.0 else -1
-        # four nodes: A=(i, o1) leaves, B=(j, o2) arrives; B'=(j, -o2) leaves backwards,
-        # A'=(i, -o1) arrives
-        node_k += (i, j, j, i)
-        node_t += (th1, th2, th2, th1)
-        node_o += (o1, o2, -o2, -o1)
-        node_xy += (p1, p2, p2, p1)
-        tan_to += (4 * e + 1, -1, 4 * e + 3, -1)
-        tan_len += (ln, ln, ln, ln)
-    room.node_k, room.node_t, room.node_o = node_k, node_t, node_o
-    room.node_p = np.array(node_xy, dtype=float).reshape(-1, 2)
-    room.node_xy = node_xy
-    room.tan_to, room.tan_len = tan_to, tan_len
-    room.n_nodes = len(node_k)
-    order = sorted(range(room.n_nodes), key=lambda m: (node_k[m], node_o[m], node_t[m], m))
-    chains: dict = {}
-    for m in order:
-        chains.setdefault((node_k[m], node_o[m]), []).append((node_t[m], m))
-    room.chains = chains
-    room._arc_ok = {}
 
 
 def scene_rows(sc) -> list[tuple]:
