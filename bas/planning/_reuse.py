@@ -30,6 +30,7 @@ from bas.planning._small import _exposed, disc_rows, rows_of, shape_rows
 
 #: entries each memo holds before it is emptied (a crowd of 50 makes some 10,000 a second)
 KEPT = 1 << 16
+MEMO_SEGMENTS = True
 _TWO_PI = 2.0 * math.pi
 _RIMS: dict = {}
 _PAIRS: dict = {}
@@ -100,6 +101,8 @@ def segments_blocked(rows: list, row_set: frozenset, a: list, b: list) -> list[b
     answers of :func:`bas.planning._small.blocked`, each segment tested only against the
     obstacles not yet tested for it (kept: the first obstacle found to block it, or the set
     of obstacles that left it free)."""
+    if not MEMO_SEGMENTS:
+        return [_small.first_blocker(rows, ax, az, bx, bz) >= 0 for (ax, az), (bx, bz) in zip(a, b)]
     out = []
     get = _SEGS.get
     left: dict = {}  # a set of obstacles tested -> the rows still to test (None: not a subset)

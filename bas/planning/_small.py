@@ -314,11 +314,15 @@ def disc_rim(rows, radius, js, edge, bounds, xk, zk, r) -> tuple[list, list]:
 def scene_rows(sc) -> list[tuple]:
     """Each obstacle of the subdivision's packed scene ``sc``
     (:class:`bas.planning._scene._Scene`) as plain floats, from its packed arrays: a circle
-    ``(False, cx, cz, r_in^2)``, a rectangle ``(True, cx, cz, cos, sin, hu_in, hw_in, hx, hz,
-    corner radius)``, in obstacle order."""
+    ``(False, cx, cz, box, r_in^2)``, a rectangle ``(True, cx, cz, box, cos, sin, hu_in,
+    hw_in, hx, hz, corner radius)``, in obstacle order; ``box`` ``(x0, x1, z0, z1)`` is a
+    square round the centre that holds the obstacle with room to spare (its reach, and 1 um
+    and 1e-9 of the coordinates' size: far beyond the rounding of any test of it)."""
     rows: list = [None] * sc.n
-    for j, (cx, cz), r2 in zip(sc.circ_idx.tolist(), sc.cc.tolist(), sc.cr_in2.tolist()):
-        rows[j] = (False, cx, cz, r2)
+    for j, (cx, cz), r, r2 in zip(
+        sc.circ_idx.tolist(), sc.cc.tolist(), sc.cr.tolist(), sc.cr_in2.tolist()
+    ):
+        rows[j] = (False, cx, cz, _pad(cx, cz, r), r2)
     for j, (cx, cz), c, s, (hu, hw), (hx, hz), rr in zip(
         sc.rect_idx.tolist(),
         sc.rc.tolist(),
@@ -328,8 +332,19 @@ def scene_rows(sc) -> list[tuple]:
         sc.rh.tolist(),
         sc.rround.tolist(),
     ):
-        rows[j] = (True, cx, cz, c, s, hu, hw, hx, hz, rr)
+        rows[j] = (True, cx, cz, _pad(cx, cz, math.hypot(hx, hz)), c, s, hu, hw, hx, hz, rr)
     return rows
+
+
+#: free_many tests the obstacles' squares for segments within this many metres of the origin
+#: (where a quadratic's rounding, some 1e-16 of the squared coordinates, stays far below the
+#: squares' margin of 1 um)
+_BOX_WITHIN_M = 1e3
+
+
+def _pad(cx: float, cz: float, reach: float) -> tuple:
+    pad = reach + 1e-6 + 1e-9 * (abs(cx) + abs(cz) + reach)
+    return cx - pad, cx + pad, cz - pad, cz + pad
 
 
 def _slab1(p: float, dp: float, h: float):
@@ -401,10 +416,20 @@ def free_many(sc, a, b, from_start) -> np.ndarray:
         dx, dz = bx - ax, bz - az
         dd = dx * dx + dz * dz
         dlen = math.sqrt(dd)
+        lox, hix = (ax, bx) if ax <= bx else (bx, ax)
+        loz, hiz = (az, bz) if az <= bz else (bz, az)
+        if max(-lox, hix, -loz, hiz) > _BOX_WITHIN_M:  # far out: no square is tested
+            lox = loz = -math.inf
+            hix = hiz = math.inf
         free = True
         for j, row in enumerate(rows):
+            # an obstacle whose square the segment's bounding box misses cannot be entered
+            # (every entry, and every start inside, is a point of the segment in it)
+            x0, x1, z0, z1 = row[3]
+            if lox > x1 or hix < x0 or loz > z1 or hiz < z0:
+                continue
             if row[0]:
-                _, cx, cz, c, s, hu, hw, hx, hz, rr = row
+                _, cx, cz, _, c, s, hu, hw, hx, hz, rr = row
                 fx, fz = ax - cx, az - cz
                 lu, lw = c * fx - s * fz, s * fx + c * fz
                 du, dw = c * dx - s * dz, s * dx + c * dz
@@ -412,7 +437,7 @@ def free_many(sc, a, b, from_start) -> np.ndarray:
                     lu, lw, du, dw, hu, hw, hx, hz, rr, exempt[j] and from_a, dlen
                 )
             else:
-                _, cx, cz, r2 = row
+                _, cx, cz, _, r2 = row
                 fx, fz = ax - cx, az - cz
                 bq = fx * dx + fz * dz
                 cq = fx * fx + fz * fz - r2
