@@ -30,19 +30,27 @@ from bas.planning._small import _exposed, disc_rows, rows_of, shape_rows
 
 #: entries each memo holds before it is emptied (a crowd of 50 makes some 10,000 a second)
 KEPT = 1 << 16
-MEMO_SEGMENTS = True
 _TWO_PI = 2.0 * math.pi
-_RIMS: dict = {}
-_PAIRS: dict = {}
-_ENDS: dict = {}
-_SEGS: dict = {}
 
 
-def _put(memo: dict, key, value):
-    if len(memo) >= KEPT:
-        memo.clear()
-    memo[key] = value
-    return value
+class _Memo(dict):
+    """The answers of a pure function by their question, as ``functools.lru_cache`` keeps
+    the planner's other memos (its plans and rooms): what it holds changes no answer, only
+    how soon it comes, so the worlds of one process share it as they share those. Emptied
+    when it holds ``KEPT``."""
+
+    def keep(self, key, value):
+        """Keep ``value`` as the answer to ``key`` and return it."""
+        if len(self) >= KEPT:
+            self.clear()
+        self[key] = value
+        return value
+
+
+_RIMS = _Memo()
+_PAIRS = _Memo()
+_ENDS = _Memo()
+_SEGS = _Memo()
 
 
 def _bits(values) -> bytes:
@@ -91,7 +99,7 @@ def disc_rim(room, k: int) -> tuple[list, list]:
     key += tuple(keys[j] for j in js)
     got = _RIMS.get(key)
     if got is None:
-        got = _put(_RIMS, key, _small.disc_rim(rows, radius, js, edge, room.bounds, xk, zk, r))
+        got = _RIMS.keep(key, _small.disc_rim(rows, radius, js, edge, room.bounds, xk, zk, r))
     return list(got[0]), list(got[1])
 
 
@@ -101,8 +109,6 @@ def segments_blocked(rows: list, row_set: frozenset, a: list, b: list) -> list[b
     answers of :func:`bas.planning._small.blocked`, each segment tested only against the
     obstacles not yet tested for it (kept: the first obstacle found to block it, or the set
     of obstacles that left it free)."""
-    if not MEMO_SEGMENTS:
-        return [_small.first_blocker(rows, ax, az, bx, bz) >= 0 for (ax, az), (bx, bz) in zip(a, b)]
     out = []
     get = _SEGS.get
     left: dict = {}  # a set of obstacles tested -> the rows still to test (None: not a subset)
@@ -123,11 +129,11 @@ def segments_blocked(rows: list, row_set: frozenset, a: list, b: list) -> list[b
                     )
             if blocker is None and todo is not None:
                 i = _small.first_blocker(todo, ax, az, bx, bz) if todo else -1
-                _SEGS[key] = (todo[i], None) if i >= 0 else (None, row_set)
+                _SEGS.keep(key, (todo[i], None) if i >= 0 else (None, row_set))
                 out.append(i >= 0)
                 continue
         i = _small.first_blocker(rows, ax, az, bx, bz)
-        _put(_SEGS, key, (rows[i], None) if i >= 0 else (None, row_set))
+        _SEGS.keep(key, (rows[i], None) if i >= 0 else (None, row_set))
         out.append(i >= 0)
     return out
 
@@ -221,7 +227,7 @@ def build_tangents(room) -> None:
     if missing:
         made = _pair_tangents(rows, [pairs[m] for m in missing], bounds)
         for m, v in zip(missing, made):
-            got[m] = _put(_PAIRS, keys[m], v)
+            got[m] = _PAIRS.keep(keys[m], v)
     tans = [  # (i, j, th1, th2, p1, p2, o1, o2, length), kind by kind, pair by pair
         (i, j, *v[kind])
         for kind in range(4)
@@ -316,7 +322,7 @@ def end_tangents(q) -> None:
         missing = [k for k, v in enumerate(got) if v is None]
         if missing:
             for k, v in zip(missing, _end_tangents(rows, missing, end, is_start, bounds)):
-                got[k] = _put(_ENDS, keys[k], v)
+                got[k] = _ENDS.keep(keys[k], v)
         # every disc's + tangent, then every disc's - one
         parts.append([(k, *v[way]) for way in (0, 1) for k, v in enumerate(got) if v[way]])
     end_s, end_g = parts

@@ -1,11 +1,12 @@
 """Plain-Python forms of the planner's kernels for small rooms and batches, where numpy's
 per-call overhead costs more than the arithmetic (a crowd's rooms are small: median 4
 obstacles, 8 corner discs): the exact method's segment test (:func:`blocked`, of
-:meth:`bas.planning._tangents._Shapes.blocked`), the query's end tangents
-(:func:`end_tangents`), each disc's blocked rim stretches (:func:`disc_rim`, one disc when
-asked, of :func:`bas.planning._tangents.rim_stretches`), a room's tangents
-(:func:`build_tangents`) and the subdivision's batched segment test (:func:`free_many`, of
-:meth:`bas.planning._scene._Scene.free_many`). Their callers choose them by size.
+:meth:`bas.planning._tangents._Shapes.blocked`, one segment at a time :func:`first_blocker`),
+each disc's blocked rim stretches (:func:`disc_rim`, one disc when asked, of
+:func:`bas.planning._tangents.rim_stretches`) and the subdivision's batched segment test
+(:func:`free_many`, of :meth:`bas.planning._scene._Scene.free_many`). Their callers choose
+them by size. The query's end tangents and a room's tangents, in plain Python from the
+pieces that earlier rooms made, are :mod:`bas.planning._reuse`'s.
 
 Each value is the numpy form's, to the bit: the same IEEE operations (+, -, *, /, sqrt, min,
 max, abs, float ``%``) in the same order on the same float64 values, so the same roundings.
