@@ -14,6 +14,7 @@ import math
 import numpy as np
 
 from bas.planning import segments_are_free
+from bas.skills.walking._ballturn import has_ball
 from bas.skills.walking._chains import tiled
 from bas.skills.walking._crowd import crowd_of
 from bas.skills.walking._gait import (
@@ -300,19 +301,35 @@ class _SwingChooser:
         for t in turns:
             cap = self.body.stride * turn_stride_cap(t)
             state.append([t, cap, np.linspace(0.0, cap, grid_n), None, True])
+        floor = self.in_place_floor(side, w, normal)
         for _ in range(2):  # a coarse grid, then a finer one round its best
             live = [s for s in state if s[4]]
             if not live:
                 break
             cands = [(float(f), s[0]) for s in live for f in s[2]]
-            rest, track = self.body.simulate(side, cands)
-            track = np.concatenate([track, rest[:, None]], axis=1)  # closing the feet
-            room = self.track_room(track, times).min(axis=1)
+            # a turn in place (no stride, a turn) is predicted only where it could be the
+            # best: it ends where the body stands (``in_place_floor``)
+            later = [floor is not None and c[0] == 0.0 and c[1] != 0.0 for c in cands]
+            asked = [k for k, c in enumerate(later) if not c]
+            where = np.full(len(cands), -1)
+            where[asked] = np.arange(len(asked))
+            if asked:
+                rest, track = self.body.simulate(side, [cands[k] for k in asked])
+                track = np.concatenate([track, rest[:, None]], axis=1)  # closing the feet
+                room = self.track_room(track, times).min(axis=1)
             for i, s in enumerate(live):
-                at = slice(grid_n * i, grid_n * (i + 1))
-                found = self.pick_stride(
-                    cands[at], rest[at], track[at], room[at], w, normal, need, margin
-                )
+                ks = range(grid_n * i, grid_n * (i + 1))
+                mine = [where[k] for k in ks if where[k] >= 0]
+                found = None
+                if mine:
+                    found = self.pick_stride(
+                        [cands[k] for k in ks if where[k] >= 0],
+                        rest[mine], track[mine], room[mine], w, normal, need, margin,
+                    )  # fmt: skip
+                if len(mine) < grid_n and (found is None or found[1] >= floor):
+                    found = self.grid_pick(
+                        side, cands[ks[0] : ks[-1] + 1], w, normal, need, times, margin
+                    )
                 if found is None:
                     s[4] = False
                     continue
@@ -323,6 +340,30 @@ class _SwingChooser:
                 h = s[1] / 8.0
                 s[2] = np.linspace(max(0.0, found[0] - h), min(s[1], found[0] + h), grid_n)
         return [s[3] for s in state]
+
+    def grid_pick(self, side, cands, w, normal, need, times, margin):
+        """:meth:`pick_stride` of one turn's grid of candidates ``cands``, all predicted."""
+        rest, track = self.body.simulate(side, cands)
+        track = np.concatenate([track, rest[:, None]], axis=1)
+        room = self.track_room(track, times).min(axis=1)
+        return self.pick_stride(cands, rest, track, room, w, normal, need, margin)
+
+    def in_place_floor(self, side, w, normal) -> float | None:
+        """A floor under :meth:`pick_stride`'s score of any turn in place of ``side`` (no
+        stride, a turn: on the ball of the support foot, :mod:`._ballturn`), or None where
+        the figure turns otherwise. Such a turn ends where it began, over the rest point of
+        the support foot (the body never leaves it), so its landing is that point to the
+        rounding (1e-15 m in the crowd suite); the floor allows a millimetre. A grid's best
+        stride scoring under it is the grid's best with the turn in place too: that turn
+        sorts after it, so the same candidates are tried before it, in the same order (the
+        scores of different strides do not tie to the bit)."""
+        support = "l" if side == "r" else "r"
+        if not has_ball(self.body.actor.figure, support):
+            return None
+        here = self.body.kin.rest_pose(self.body.actor, support)[[0, 2], 3]
+        d = here - w
+        slack = 1e-3
+        return max(float(np.hypot(*d)) - slack, 0.0) + max(abs(float(d @ normal)) - slack, 0.0)
 
     def pick_stride(
         self, cands, rest, track, room, w, normal, need, margin
