@@ -294,8 +294,10 @@ class _SwingChooser:
         """For each turn ``t`` of ``turns``, the best stride (and its score) for a swing of
         ``side`` turning ``t``, among those whose track is safe; None when none is. A coarse
         grid of strides, then a finer one round its best; each round predicts the
-        candidates of every turn in one batch. ``margin``: how far the landing may come into
-        the planning margin unpenalised (as far as w itself is out of it)."""
+        candidates of every turn in one batch, but a turn in place (stride 0) only for the
+        grids whose best stride does not score under its floor (:meth:`in_place_floor`).
+        ``margin``: how far the landing may come into the planning margin unpenalised (as far
+        as w itself is out of it)."""
         grid_n = 9
         state = []  # per turn: [t, cap, grid, best, still refining]
         for t in turns:
