@@ -40,6 +40,7 @@ import numpy as np  # noqa: E402
 from bas.skills.walking import _fsm, _walker, turn_stride_cap  # noqa: E402
 
 WHO: set = set()
+_ANGLE_BANDS = (55.0, 90.0, 135.0, 181.0)  # the upper ends of the aim angle's bands (degrees)
 LOG: list = []  # (frame, name, kind, detail, extra)
 AIMS: dict = {}  # (name, frame) -> (turn to the aim, distance to the waypoint, i)
 
@@ -138,6 +139,7 @@ def trace(name: str, slow_q: float, who: set[str]) -> dict:
     whom = collections.Counter()  # waits of the slow: (why, blocker walking away?)
     lines = []
     turns = collections.Counter()  # lost frames turning in place by the waypoint's distance
+    angles = collections.Counter()  # ... and by the aim's angle off the heading (degrees)
     for n in crowd.names:
         if n not in ratios:
             continue
@@ -185,6 +187,7 @@ def trace(name: str, slow_q: float, who: set[str]) -> dict:
                     err, dw, i = AIMS[(n, t0)]
                     band = "<0.3" if dw < 0.3 else ("<0.8" if dw < 0.8 else ">0.8")
                     turns[(band, "first" if i == 0 else "later")] += loss
+                    angles[next(b for b in _ANGLE_BANDS if abs(err) < b)] += loss
                 if kind.startswith("wait"):
                     m = re.findall(r"'([^']*)'", ev[3])
                     away = "?"
@@ -233,6 +236,9 @@ def trace(name: str, slow_q: float, who: set[str]) -> dict:
     print(" turns in place by the distance to the waypoint aimed at (m), lost frames:")
     for key, v in sorted(turns.items()):
         print(f"   {v:6.0f}  {key}")
+    print(" turns in place by the aim's angle off the heading (degrees, under), lost frames:")
+    for key, v in sorted(angles.items()):
+        print(f"   {v:6.0f}  <{key:.0f}")
     for line in lines:
         print(line)
     return ratios
