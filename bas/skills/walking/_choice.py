@@ -38,10 +38,6 @@ _HEADING_COST_M = 0.004  # landing error (m) worth a degree less off the plan's 
 _NEAR_M = 2.7  # other actors further than this (m) cannot come near within a swing
 #: :meth:`_SwingChooser.room` reads this many of the others' predictions first, the nearest
 _ROOM_FIRST = 8
-#: The turning gait (``turn_stride_cap(turning=True)``): a full stride up to this turn
-#: (degrees), and this fraction of it at the sharpest turn (``MAX_TURN_DEG``)
-_TURNING_FULL_DEG = 20.0
-_TURNING_AT_MAX = 0.3
 
 
 _ZERO2 = np.zeros(2)
@@ -62,17 +58,10 @@ def _shared_tracks(world) -> dict:
     return memo[1]
 
 
-def turn_stride_cap(turn_deg: float, turning: bool = False) -> float:
+def turn_stride_cap(turn_deg: float) -> float:
     """Largest stride fraction with a turn: 1 up to 20 degrees, none from 55 (a sharp turn is
-    made in place, so the body does not drift along the old heading: docs/walking.md).
-    ``turning`` (a walker in a crowd, ``_SwingChooser.turning``): the turning gait's, 1 up to
-    ``_TURNING_FULL_DEG``, then falling to ``_TURNING_AT_MAX`` at ``MAX_TURN_DEG``, as people
-    turn 45-90 degrees over a step or two with a shorter step rather than stopping to turn."""
-    a = abs(turn_deg)
-    if turning:
-        over = (a - _TURNING_FULL_DEG) / (MAX_TURN_DEG - _TURNING_FULL_DEG)
-        return min(1.0, max(0.0, 1.0 - (1.0 - _TURNING_AT_MAX) * over))
-    return min(1.0, max(0.0, (55.0 - a) / 35.0))
+    made in place, so the body does not drift along the old heading: docs/walking.md)."""
+    return min(1.0, max(0.0, (55.0 - abs(turn_deg)) / 35.0))
 
 
 def _gaps(points, there, gap, inv) -> np.ndarray:
@@ -122,9 +111,6 @@ class _SwingChooser:
         # among ORCA walkers (avoid="orca"): the others within _NEAR_M only, and the closing of
         # their feet predicted too; off, the checks are the default walking's to the bit
         self.crowd_mode = False
-        # in a crowd (set by the state machine for each decision): a stride keeps part of
-        # its length through a sharp turn (turn_stride_cap's turning gait)
-        self.turning = False
 
     def forget(self) -> None:
         """Look at the props and the other actors afresh (a new decision)."""
@@ -312,7 +298,7 @@ class _SwingChooser:
         grid_n = 9
         state = []  # per turn: [t, cap, grid, best, still refining]
         for t in turns:
-            cap = self.body.stride * turn_stride_cap(t, self.turning)
+            cap = self.body.stride * turn_stride_cap(t)
             state.append([t, cap, np.linspace(0.0, cap, grid_n), None, True])
         for _ in range(2):  # a coarse grid, then a finer one round its best
             live = [s for s in state if s[4]]

@@ -429,9 +429,7 @@ class _WalkTo:
                 self.stalls = 0
                 self.body.swing(ctx, pick, then=self.decide)
                 return
-        self.chooser.turning = _passing.turning_gait(self, pos)  # in a crowd: turning strides
         pick = self.chooser.choose(t_want, w, prev, pos)
-        self.chooser.turning = False
         if pick is None or pick.goes_nowhere:
             pick = self.chooser.escape(pos) or pick
         if pick is None or pick.goes_nowhere:

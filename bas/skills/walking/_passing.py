@@ -257,19 +257,6 @@ def side_step(walk, pos, heading, e, err):
     return pick
 
 
-def turning_gait(walk, pos) -> bool:
-    """Whether ``walk`` (a ``_WalkTo`` at ``pos``) strides through its sharp turns (the
-    chooser's ``turning``, :func:`turn_stride_cap`'s turning gait): in a crowd on a way round
-    walkers, as the side step (``_SIDE_STEP_CROWD`` walkers within ``_SIDE_STEP_NEAR_M``, the
-    route going round one walking). Alone, among a few, or round props only, a turn of 55
-    degrees or more stays in place (the shipped scenes' tracks)."""
-    if walk.orca or walk.route is None:
-        return False
-    if not any(walk.is_walking(n) for n in walk.route.known):
-        return False
-    return walkers_near(walk, pos, _SIDE_STEP_NEAR_M) >= _SIDE_STEP_CROWD
-
-
 def walkers_near(walk, pos, within: float) -> int:
     """How many actors with a walk under way have their bounding circles within ``within``
     (m) of the body of ``walk`` (a ``_WalkTo``) at ``pos``."""
