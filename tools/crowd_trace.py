@@ -18,7 +18,10 @@ alone for a straight walk alone. Intervals are put in kinds:
   the crowd's pace ahead, or the room the swing checks leave and landing on a waypoint);
 * the approach (``finish``: turning to face, closing the feet).
 
-Also counted per walk: re-plans and the body's track length over the straight way. Prints per
+Turns in place are also split by the distance to the waypoint aimed at and by the aim's
+angle off the heading (under 55 degrees: a stride was allowed but found no room; 55-90: a
+stride capped to nothing; beyond 90: onto a way behind). Also counted per walk: re-plans and
+the body's track length over the straight way. Prints per
 scenario the totals over the walkers at or above the ``--slow`` quantile of the time ratio
 (default 0.8) and the whole scenario's, and a line per slow walker. ``--who`` prints those
 walkers' decisions one by one.
