@@ -8,31 +8,38 @@ reference's tracks to the bit, tests/test_crowd_constrained.py) with any of five
 each from the walker's own figures (read from ``bas.skills.walking``):
 
 ``swing``  decisions once a swing: a disc chooses its velocity only at the start of each swing
-    (``3 * stage`` frames at 30 fps of the walk's pace, :func:`pace_for`: 0.6 s at 1.2 m/s)
-    and holds it for the swing (its preferred velocity the chord to the point a swing's walk
-    along its plan, over the swing; ORCA's overlap branch and the props' horizon use the
-    swing's length, so a held velocity keeps the half-planes' promise).
-``turn``   turning: a disc walks along its heading (the suite's start facing); the heading
-    changes by at most ``MAX_TURN_DEG`` (70) a swing, and the step along the new heading is at
-    most ``turn_stride_cap`` of a full one (full to 20 degrees, none from 55: a sharper change
-    is a turn in place). Of those moves it takes the one whose landing is nearest where the
-    ORCA velocity takes it, paying ``_TURN_COST_M`` a degree of turn and ``_HEADING_COST_M`` a
-    degree the new heading lies more than 45 off its plan's way: the score of the walker's
-    ``_SwingChooser.realise``. Without ``swing`` the decision is every step and the limits are
-    the swing's pro rata (70 x 0.05 / 0.6 = 5.8 degrees a step, the cap of the turn's rate).
-``face``   facing: no move backwards of the heading. With ``turn``, a disc may also side-step
-    (heading kept): across up to the full side step ``2 L sin(MAX_SIDE_DEG / 2)`` (0.358 m a
-    swing), forward up to half a stride (``2 L sin(11 deg)``, 0.328 m), as ``realise``'s
-    side steps (either side: the walker's go towards its swing leg's). Without ``turn`` the
-    heading is the way it last moved and the velocity is projected onto the half-plane ahead
-    of it (a turn of up to 90 degrees a decision).
+    (``3 * stage`` frames at 30 fps of the walk's pace, :func:`pace_for`: 0.6 s at 1.2 m/s;
+    the discs' swings start together) and holds it for the swing (its preferred velocity the
+    chord to the point a swing's walk along its plan, over the swing; ORCA's overlap branch
+    and the props' horizon use the swing's length, so a held velocity keeps their promise).
+``turn``   turning: a disc walks along its heading (the suite's start facing). Of ORCA's
+    velocity it makes the walker's swing (``_SwingChooser.realise``): a turn ``t`` of at most
+    ``MAX_TURN_DEG`` (70) with a stride along the new heading of at most ``turn_stride_cap(t)``
+    of a full one (full to 20 degrees, none from 55: a sharper change is a turn in place),
+    and, when ORCA hinders it, a side step or a step back (heading kept, ``SIDE_M`` across
+    and ``SIDE_FORWARD_M`` forward, ``BACK_M`` back, a swing); the landing nearest where the
+    velocity takes it, paying ``_TURN_COST_M`` a degree of turn and ``_HEADING_COST_M`` a
+    degree the new heading lies more than 45 off the plan's way (realise's score) and
+    ``_AIM_COST_M`` a degree off the velocity's way (so that a disc with no stride permitted
+    turns in place towards where ORCA sends it); every stride is the one nearest the wanted
+    move that ORCA's half-planes permit along its heading (:func:`turn_move`), none where they
+    permit none. Within a step of the goal the disc walks onto it (the walker's last swing
+    lands on it or side-steps onto it). Without ``swing`` it decides every step, a twelfth of
+    the swing's choice (the turn pro rata: 5.8 degrees a step at most).
+``face``   facing: no step backwards. With ``turn``: no step back (side steps only). Without:
+    the heading is the way it last moved and ORCA's velocity is kept ahead of it (a hard
+    half-plane, as the props': a turn of up to 90 degrees a decision).
 ``start``  start and stop: the first swing moves ``FIRST_STEP_M`` (0.48 m, docs/walking.md "Step
-    length and speed") where a steady one moves 0.72 m, and closing the feet at the goal adds
-    ``CLOSE_S``: the rest of the walker's 0.60 s over its disc on the open floor (5.60 s
-    against 5.00 s for 6 m, docs/walking.md).
+    length and speed") where a steady one moves 0.72 m (the speed capped so for the first
+    swing's time), and closing the feet at the goal adds ``CLOSE_S``: the rest of the lone
+    walker's 0.60 s over its disc on the open floor (5.60 s against 5.00 s for 6 m).
 ``room``   bigger room: ORCA keeps the discs' circles ``ORCA_PAD_M`` (0.05 m) larger each, as the
     walker's ORCA does (``bas.skills.walking._crowd``); the least gap is still measured between
     the bodies' circles.
+
+Nothing checks a move once chosen (the walker's swing checks do): where the constraints leave
+ORCA no velocity its 3-D program's least violation stands, and discs may overlap (the least
+gap is printed).
 
 The ratio is each disc's arrival over its own alone walk under the same constraints (a disc
 walked alone with them, as the suite divides each walker by its own walk alone); with no
