@@ -85,7 +85,6 @@ SIDE_FORWARD_M = 2 * LEG_M * math.sin(math.radians(MAX_STRIDE_DEG / 4))  # half 
 BACK_M = 2 * LEG_M * math.sin(math.radians(0.6 * MAX_STRIDE_DEG / 2))  # realise's (m)
 FIRST_STEP_M = 0.48  # the body's travel in a first step from standing (docs/walking.md), m
 CLOSE_S = 0.60 - (0.72 - FIRST_STEP_M) / 1.2  # the closing of the feet (s): 0.40
-FULL_TURN_DEG = 20.0  # turn_stride_cap's full stride up to this
 CONSTRAINTS = ("swing", "turn", "face", "start", "room")
 _TURNS = 141  # sampled turns of a decision (and the ORCA velocity's own)
 #: landing error (m) worth a degree of the new heading off the wanted velocity's: so that a
@@ -293,7 +292,6 @@ def simulate(sc, cfg: Config = Config(), seed: int | None = None, clock_s: float
     )
     track = [pos.copy()]
     min_gap, min_prop_gap, infeasible, failures, hindered = math.inf, math.inf, 0, 0, 0
-    side_steps = 0
     steps = 0
     iu, ju = np.triu_indices(n, 1)
     rest = np.zeros(n)  # the planned path's length left at the last decision (m)
@@ -365,7 +363,6 @@ def simulate(sc, cfg: Config = Config(), seed: int | None = None, clock_s: float
                                          discs, top, back=not cfg.face)  # fmt: skip
                         if got is not None and got[1] < score:
                             move, turn = got[0], 0.0
-                            side_steps += 1
                     result = move / h_i
                     heading[i] += turn
                 elif cfg.face and math.hypot(*result) > 1e-6:
@@ -411,7 +408,8 @@ DEFAULT_CONFIGS = ("none", "swing", "turn", "face", "start", "room", "all")
 
 def run(names, configs, seeds: int, out=print) -> dict:
     """Each configuration on each scenario's variants 0..``seeds``: ``{config: {name: [(ratios,
-    arrived, walkers, least gap m, cpu s) per variant]}}``, printing a line a run."""
+    arrived, walkers, least gap m, cpu s, the stuck's ratios at the clock) per variant]}}``,
+    printing a line a run."""
     table = {c: {} for c in configs}
     for name in names:
         for k in range(seeds + 1):
@@ -423,32 +421,39 @@ def run(names, configs, seeds: int, out=print) -> dict:
                 alone = alone_times(sc, cfg)
                 ok = r.arrived & (alone > 0)
                 rat = list(map(float, r.arrival_s[ok] / alone[ok]))
-                row = (rat, int(r.arrived.sum()), len(r.names), r.min_gap_m, r.cpu_s)
+                stuck = ~r.arrived & (alone > 0)  # counted as arriving at the clock (at least)
+                late = list(map(float, cr.CLOCK_S / alone[stuck]))
+                row = (rat, int(r.arrived.sum()), len(r.names), r.min_gap_m, r.cpu_s, late)
                 table[c].setdefault(name, []).append(row)
                 out(
                     f"{vname} {c}: arrived {row[1]}/{row[2]}, least gap {r.min_gap_m:.3f} m, "
-                    f"p90 {cr._p90(rat):.2f} ({r.cpu_s:.1f} s cpu)"
+                    f"p90 {cr._p90(rat):.2f}, with the stuck at the clock {cr._p90(rat + late):.2f}"
+                    f" ({r.cpu_s:.1f} s cpu)"
                 )
     return table
 
 
 def report(table, out=print) -> None:
     """The table: per scenario the mean over its variants of each configuration's p90; then
-    the pooled p90 (all variants' ratios), per variant pooled, arrivals and least gap."""
+    the pooled p90 (all variants' ratios), per variant pooled, arrivals and least gap. A disc
+    that did not arrive counts as arriving at the clock (``CLOCK_S``: its ratio at least that)."""
     configs = list(table)
     names = list(next(iter(table.values())))
     out("| scenario | " + " | ".join(configs) + " |")
     out("|---|" + "---|" * len(configs))
     for name in names:
-        cells = [np.mean([cr._p90(row[0]) for row in table[c][name]]) for c in configs]
+        cells = [np.mean([cr._p90(row[0] + row[5]) for row in table[c][name]]) for c in configs]
         out(f"| {name} | " + " | ".join(f"{x:.2f}" for x in cells) + " |")
     pooled, per, arrived, gap = [], [], [], []
     for c in configs:
         rows = [row for name in names for row in table[c][name]]
-        pooled.append(cr._p90([x for row in rows for x in row[0]]))
+        pooled.append(cr._p90([x for row in rows for x in row[0] + row[5]]))
         nk = len(table[c][names[0]])
         per.append(
-            [cr._p90([x for name in names for x in table[c][name][k][0]]) for k in range(nk)]
+            [
+                cr._p90([x for name in names for x in sum(table[c][name][k][0::5], [])])
+                for k in range(nk)
+            ]
         )
         arrived.append(f"{sum(r[1] for r in rows)}/{sum(r[2] for r in rows)}")
         gap.append(min(r[3] for r in rows))
