@@ -66,7 +66,7 @@ import numpy as np
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import crowd_reference as cr  # noqa: E402  (beside this file: the discs, their ORCA, the suite)
 
-from bas.skills.walking import prop_obstacles, turn_stride_cap  # noqa: E402
+from bas.skills.walking import prop_obstacles  # noqa: E402
 from bas.skills.walking._choice import _HEADING_COST_M, _TURN_COST_M  # noqa: E402
 from bas.skills.walking._crowd import ORCA_PAD_M  # noqa: E402
 from bas.skills.walking._gait import (  # noqa: E402
@@ -206,14 +206,16 @@ def turn_move(want, heading, toward, step_m, scale, lines, hold_s):
     turns = np.unique(np.r_[np.linspace(-lim, lim, _TURNS), min(lim, max(-lim, _wrap_deg(th)))])
     a = heading + np.radians(turns / scale)
     u = np.c_[np.cos(a), np.sin(a)]  # (K, 2) the directions made
-    cap = step_m * np.array([turn_stride_cap(t) for t in turns])
+    cap = step_m * np.minimum(
+        1.0, np.maximum(0.0, (55.0 - np.abs(turns)) / 35.0)
+    )  # turn_stride_cap
     lo, hi = _interval(u, cap, lines, hold_s)
     a_sw = heading + np.radians(turns)
     u_sw = np.c_[np.cos(a_sw), np.sin(a_sw)]  # as the swing would land
     s = np.where(lo <= hi, np.clip(u_sw @ want, lo, hi), 0.0)
     land = u * s[:, None]
-    off = np.abs([_wrap_deg(tg - t) for t in turns])
-    pushed = np.abs([_wrap_deg(th - t) for t in turns]) if np.hypot(*want) > 1e-9 else 0.0
+    off = np.abs(_wrap_deg(tg - turns))
+    pushed = np.abs(_wrap_deg(th - turns)) if np.hypot(*want) > 1e-9 else 0.0
     score = (
         np.hypot(*(u_sw * s[:, None] - want).T) * scale
         + _TURN_COST_M * np.abs(turns)
@@ -240,7 +242,7 @@ def ahead_line(heading) -> tuple[float, float, float, float]:
     return (0.0, 0.0, float(h[1]), float(-h[0]))
 
 
-def _wrap_deg(x: float) -> float:
+def _wrap_deg(x):
     return (x + 180.0) % 360.0 - 180.0
 
 
@@ -406,7 +408,7 @@ def alone_times(sc, cfg: Config) -> np.ndarray:
 DEFAULT_CONFIGS = ("none", "swing", "turn", "face", "start", "room", "all")
 
 
-def run(names, configs, seeds: int, out=print) -> dict:
+def run(names, configs, seeds: int, out=print, clock_s: float = cr.CLOCK_S) -> dict:
     """Each configuration on each scenario's variants 0..``seeds``: ``{config: {name: [(ratios,
     arrived, walkers, least gap m, cpu s, the stuck's ratios at the clock) per variant]}}``,
     printing a line a run."""
@@ -417,12 +419,12 @@ def run(names, configs, seeds: int, out=print) -> dict:
             sc = cs.scenario(vname)
             for c in configs:
                 cfg = Config.parse(c)
-                r = simulate(sc, cfg)
+                r = simulate(sc, cfg, clock_s=clock_s)
                 alone = alone_times(sc, cfg)
                 ok = r.arrived & (alone > 0)
                 rat = list(map(float, r.arrival_s[ok] / alone[ok]))
                 stuck = ~r.arrived & (alone > 0)  # counted as arriving at the clock (at least)
-                late = list(map(float, cr.CLOCK_S / alone[stuck]))
+                late = list(map(float, clock_s / alone[stuck]))
                 row = (rat, int(r.arrived.sum()), len(r.names), r.min_gap_m, r.cpu_s, late)
                 table[c].setdefault(name, []).append(row)
                 out(
@@ -436,7 +438,7 @@ def run(names, configs, seeds: int, out=print) -> dict:
 def report(table, out=print) -> None:
     """The table: per scenario the mean over its variants of each configuration's p90; then
     the pooled p90 (all variants' ratios), per variant pooled, arrivals and least gap. A disc
-    that did not arrive counts as arriving at the clock (``CLOCK_S``: its ratio at least that)."""
+    that did not arrive counts as arriving at the clock (``run``'s: its ratio at least that)."""
     configs = list(table)
     names = list(next(iter(table.values())))
     out("| scenario | " + " | ".join(configs) + " |")
@@ -472,9 +474,12 @@ def main(argv) -> None:
     ap.add_argument("--seeds", type=int, default=0, help="variants 0..N of each (crowd_variants)")
     ap.add_argument("--configs", default=",".join(DEFAULT_CONFIGS), help="comma-separated")
     ap.add_argument("--save", help="write the table's ratios as JSON here")
+    ap.add_argument(
+        "--clock", type=float, default=cr.CLOCK_S, help="a disc not there by then is stuck (s)"
+    )
     args = ap.parse_args(argv)
     table = run(args.names or cs.SCENARIOS, args.configs.split(","), args.seeds,
-                out=lambda s: print(s, flush=True))  # fmt: skip
+                out=lambda s: print(s, flush=True), clock_s=args.clock)  # fmt: skip
     if args.save:
         with open(args.save, "w") as f:
             json.dump(table, f)
