@@ -10,6 +10,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from bas.skills.walking import turn_stride_cap
+
 _TOOLS = Path(__file__).resolve().parents[1] / "tools"
 for _name in ("crowd_reference", "crowd_constrained"):
     _spec = importlib.util.spec_from_file_location(_name, _TOOLS / f"{_name}.py")
@@ -114,7 +116,7 @@ def test_the_turn_rule_is_turn_stride_caps():
     move, turn, _ = cc.turn_move(_at(40, step), 0.0, _at(40), step, 1.0, [], 0.6)
     t = math.degrees(turn)
     assert 20.0 <= t <= 40.0 + 1e-9
-    assert math.hypot(*move) <= step * cc.turn_stride_cap(t) + 1e-12
+    assert math.hypot(*move) <= step * turn_stride_cap(t) + 1e-12
     move, turn, _ = cc.turn_move(_at(120, step), 0.0, _at(120), step, 1.0, [], 0.6)
     assert math.hypot(*move) == 0.0 and math.degrees(turn) == pytest.approx(70.0)
     # deciding every step (12 a swing) makes a twelfth of the swing's choice
