@@ -55,6 +55,7 @@ prints per scenario the mean over its variants of each configuration's p90, and 
 
 from __future__ import annotations
 
+import json
 import math
 import os
 import sys
@@ -408,7 +409,7 @@ def alone_times(sc, cfg: Config) -> np.ndarray:
 DEFAULT_CONFIGS = ("none", "swing", "turn", "face", "start", "room", "all")
 
 
-def run(names, configs, seeds: int, out=print, clock_s: float = cr.CLOCK_S) -> dict:
+def run(names, configs, seeds: int, out=print, clock_s: float = cr.CLOCK_S, save=None) -> dict:
     """Each configuration on each scenario's variants 0..``seeds``: ``{config: {name: [(ratios,
     arrived, walkers, least gap m, cpu s, the stuck's ratios at the clock) per variant]}}``,
     printing a line a run."""
@@ -427,6 +428,9 @@ def run(names, configs, seeds: int, out=print, clock_s: float = cr.CLOCK_S) -> d
                 late = list(map(float, clock_s / alone[stuck]))
                 row = (rat, int(r.arrived.sum()), len(r.names), r.min_gap_m, r.cpu_s, late)
                 table[c].setdefault(name, []).append(row)
+                if save:  # as it goes: a long run stopped keeps what it did
+                    with open(save, "w") as f:
+                        json.dump(table, f)
                 out(
                     f"{vname} {c}: arrived {row[1]}/{row[2]}, least gap {r.min_gap_m:.3f} m, "
                     f"p90 {cr._p90(rat):.2f}, with the stuck at the clock {cr._p90(rat + late):.2f}"
@@ -467,7 +471,6 @@ def report(table, out=print) -> None:
 
 def main(argv) -> None:
     import argparse
-    import json
 
     ap = argparse.ArgumentParser(description="The crowd's discs with walker-like constraints.")
     ap.add_argument("names", nargs="*", help=f"scenarios (default all): {', '.join(cs.SCENARIOS)}")
@@ -479,10 +482,7 @@ def main(argv) -> None:
     )
     args = ap.parse_args(argv)
     table = run(args.names or cs.SCENARIOS, args.configs.split(","), args.seeds,
-                out=lambda s: print(s, flush=True), clock_s=args.clock)  # fmt: skip
-    if args.save:
-        with open(args.save, "w") as f:
-            json.dump(table, f)
+                out=lambda s: print(s, flush=True), clock_s=args.clock, save=args.save)  # fmt: skip
     report(table)
 
 
