@@ -67,7 +67,6 @@ import numpy as np
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import crowd_reference as cr  # noqa: E402  (beside this file: the discs, their ORCA, the suite)
 
-from bas.skills.walking import prop_obstacles  # noqa: E402
 from bas.skills.walking._choice import _HEADING_COST_M, _TURN_COST_M  # noqa: E402
 from bas.skills.walking._crowd import ORCA_PAD_M  # noqa: E402
 from bas.skills.walking._gait import (  # noqa: E402
@@ -269,20 +268,10 @@ def simulate(sc, cfg: Config = Config(), seed: int | None = None, clock_s: float
     ``arrival_s`` includes ``CLOSE_S`` with ``start``)."""
     dt, horizon_s = cr.DT_S, cr.HORIZON_S
     t_cpu = time.process_time()
-    names = [w[0] for w in sc.walkers]
+    names, pos, goals, speed, radius, obstacles, planners, alone, rng = cr.start(sc, seed)
     n = len(names)
-    pos = np.array([w[1] for w in sc.walkers], float).reshape(n, 2)
-    goals = np.array([w[3] for w in sc.walkers], float).reshape(n, 2)
     heading = np.array([-math.radians(w[2]) for w in sc.walkers], float)  # the suite's facing
-    speed = cr.speeds_of(sc)
-    radius = float(cs.FIG.radius)
     pair_r = 2 * radius + (2 * ORCA_PAD_M if cfg.room else 0.0)
-    obstacles = prop_obstacles(cs.build(sc, only=()))
-    planners = [cr._Planner(obstacles, radius, g) for g in goals]
-    alone = np.full(n, np.nan)
-    for i in range(n):
-        path = planners[i].path(pos[i])
-        alone[i] = cr._along(path, 0.0)[1] / speed[i] if path else np.nan
     swing = np.array([swing_s(v) for v in speed])
     k_of = np.array([max(1, round(s / dt)) for s in swing]) if cfg.swing else np.ones(n, int)
     hold = k_of * dt  # (N,) the decision's length (s)
@@ -290,9 +279,6 @@ def simulate(sc, cfg: Config = Config(), seed: int | None = None, clock_s: float
     obst_h = np.maximum(cr.OBSTACLE_HORIZON_S, hold) if cfg.swing else None
     vel = np.zeros((n, 2))
     arrival = np.full(n, np.nan)
-    rng = np.random.default_rng(
-        seed if seed is not None else [cs.SEED, sum(map(ord, sc.name)), len(sc.name)]
-    )
     track = [pos.copy()]
     min_gap, min_prop_gap, infeasible, failures, hindered = math.inf, math.inf, 0, 0, 0
     steps = 0

@@ -68,8 +68,6 @@ from dataclasses import dataclass, field
 import numpy as np
 
 _HERE = os.path.dirname(os.path.abspath(__file__))
-
-
 sys.path.insert(0, _HERE)
 import crowd_suite as cs  # noqa: E402  (beside this file: the scenarios; it puts bas on the path)
 
@@ -335,6 +333,22 @@ def speeds_of(sc) -> np.ndarray:
     return np.array(own if own is not None else [DEFAULT_SPEED_MPS] * len(sc.walkers), float)
 
 
+def start(sc, seed: int | None = None):
+    """A disc run's start: ``names``, ``pos`` and ``goals`` (N, 2) m, ``speed`` (N,) m/s, the
+    ``radius`` m, the props, each disc's planner round them, its ``alone`` time (N,) s and the
+    seeded ``rng`` (``seed``; None: the suite's SEED and the scenario's name)."""
+    pos = np.array([w[1] for w in sc.walkers], float).reshape(-1, 2)
+    goals = np.array([w[3] for w in sc.walkers], float).reshape(-1, 2)
+    speed, radius = speeds_of(sc), float(cs.FIG.radius)
+    obstacles = prop_obstacles(cs.build(sc, only=()))
+    planners = [_Planner(obstacles, radius, g) for g in goals]
+    paths = [p.path(q) for p, q in zip(planners, pos)]
+    alone = np.array([_along(p, 0.0)[1] / v if p else np.nan for p, v in zip(paths, speed)])
+    key = seed if seed is not None else [cs.SEED, sum(map(ord, sc.name)), len(sc.name)]
+    rng = np.random.default_rng(key)
+    return [w[0] for w in sc.walkers], pos, goals, speed, radius, obstacles, planners, alone, rng
+
+
 def simulate(
     sc,
     dt: float = DT_S,
@@ -346,26 +360,12 @@ def simulate(
     pass_right_rad: float = PASS_RIGHT_RAD,
 ) -> Reference:
     """Walk the scenario's walkers as discs with ORCA (the module's docstring) until every disc
-    has arrived or ``clock_s`` has passed; the perturbation is seeded by ``seed`` (None: the
-    suite's SEED and the scenario's name)."""
+    has arrived or ``clock_s`` has passed; the perturbation seeded by ``seed`` (:func:`start`)."""
     t_cpu = time.process_time()
-    names = [w[0] for w in sc.walkers]
+    names, pos, goals, speed, radius, obstacles, planners, alone, rng = start(sc, seed)
     n = len(names)
-    pos = np.array([w[1] for w in sc.walkers], float).reshape(n, 2)
-    goals = np.array([w[3] for w in sc.walkers], float).reshape(n, 2)
-    speed = speeds_of(sc)
-    radius = float(cs.FIG.radius)
-    obstacles = prop_obstacles(cs.build(sc, only=()))
-    planners = [_Planner(obstacles, radius, g) for g in goals]
-    alone = np.full(n, np.nan)
-    for i in range(n):
-        path = planners[i].path(pos[i])
-        alone[i] = _along(path, 0.0)[1] / speed[i] if path else np.nan
     vel = np.zeros((n, 2))
     arrival = np.full(n, np.nan)
-    rng = np.random.default_rng(
-        seed if seed is not None else [cs.SEED, sum(map(ord, sc.name)), len(sc.name)]
-    )
     track = [pos.copy()]
     min_gap, min_prop_gap, infeasible, failures, hindered = math.inf, math.inf, 0, 0, 0
     steps = 0
