@@ -316,10 +316,11 @@ def _crowd_room(rng) -> tuple[list, tuple, tuple]:
 
 def crowd_us(seed: int = SEED) -> list[float]:
     """CPU time (us) of each plan in :data:`CROWD_ROOMS` seeded crowd rooms, with the
-    planner's memos of plans, grown obstacles and indexed rooms emptied first (the small
-    memo of which discs a room's tangents may join, ``_tangents._disc_pairs``, stays warm:
-    it is keyed by a room's make-up, which crowds repeat)."""
-    from bas.planning import _plan
+    planner's memos of plans, grown obstacles, indexed rooms and the pieces rooms share
+    (:mod:`bas.planning._reuse`) emptied first (the small memo of which discs a room's
+    tangents may join, ``_tangents._disc_pairs``, stays warm: it is keyed by a room's
+    make-up, which crowds repeat)."""
+    from bas.planning import _plan, _reuse
 
     rng = np.random.default_rng(seed + 17)
     out = []
@@ -328,6 +329,7 @@ def crowd_us(seed: int = SEED) -> list[float]:
         _plan._plan.cache_clear()
         _plan._prepared.cache_clear()
         room_for.cache_clear()
+        _reuse.clear()
         t0 = time.process_time()
         plan_path(start, goal, obs, CROWD_CLEARANCE_M, bounds=CROWD_FLOOR, arc_overshoot=0.02)
         out.append((time.process_time() - t0) * 1e6)
