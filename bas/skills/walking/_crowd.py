@@ -1,5 +1,7 @@
 """Walking among walkers: the velocity each ``walk_to`` takes from ORCA, batched per frame
-(docs/walking.md, "Crowds").
+(docs/walking.md, "Crowds"), for ``walk_to(avoid="orca")`` only. The default
+(``avoid="plan"``) plans round the other walkers instead: its walks do not join the crowd, and
+this step is never solved for them.
 
 Every walker that has a walk under way is in its world's crowd. When the first of the walkers
 that decide in a frame asks, one ORCA step (:func:`bas.avoidance.orca_velocities`) chooses the
