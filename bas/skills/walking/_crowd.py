@@ -3,7 +3,7 @@
 (``avoid="plan"``) plans round the other walkers instead: its walks do not join the crowd, and
 this step is never solved for them.
 
-Every walker that has a walk under way is in its world's crowd. When the first of the walkers
+Every such walker with a walk under way is in its world's crowd. When the first of the walkers
 that decide in a frame asks, one ORCA step (:func:`bas.avoidance.orca_velocities`) chooses the
 velocities of all of them at once: each from its preferred velocity (towards the pursuit point
 of its static plan, at its pace), the others' positions and velocities (a walker in the middle
